@@ -1,0 +1,144 @@
+"""Modal analysis of a platform: the library call behind ``eli-vib modal``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from eli_vib import DOF_NAMES
+from eli_vib.modal import Modes, dof_groups, solve_modes
+from eli_vib.rigid_body import (
+    STANDARD_GRAVITY,
+    matrices,
+    static_deflection,
+    support_reactions,
+)
+from eli_vib.system import System
+
+TENSION_TOL = 1e-9
+"""Reactions below -TENSION_TOL x (weight) count as tension."""
+
+# The paper's pulsations by DOF group: (X, phi_y) -> p1, p2; (Y, phi_x) ->
+# p3, p4; Z -> p5; phi_z -> p6.
+_PAPER_GROUPS = {
+    (0, 4): ("p1", "p2"),
+    (1, 3): ("p3", "p4"),
+    (2,): ("p5",),
+    (5,): ("p6",),
+}
+
+
+@dataclass(frozen=True)
+class ModalResult:
+    """Everything ``eli-vib modal`` reports about a platform."""
+
+    system: System
+    mass_matrix: np.ndarray
+    stiffness_matrix: np.ndarray
+    damping_matrix: np.ndarray
+    modes: Modes
+    groups: list[list[int]]
+    static_deflection: np.ndarray | None
+    """Static displacement under gravity, or None without equilibrium."""
+    reactions: np.ndarray | None
+    """Static reaction of each support along its own axes [N]."""
+    closed_form: dict[str, float | None] | None
+    """The paper's closed forms (symmetric layout only)."""
+    paper_names: tuple[str | None, ...]
+    """For each numeric mode, the paper's pulsation it matches (p1 ... p6)."""
+    warnings: list[str] = field(default_factory=list)
+
+
+def analyse(system: System) -> ModalResult:
+    """Modes, DOF groups, static state and closed forms of a platform.
+
+    Parameters
+    ----------
+    system : System
+        Solver-ready platform.
+
+    Returns
+    -------
+    ModalResult
+    """
+    m, k, c = matrices(system)
+    modes = solve_modes(m, k)
+    groups = dof_groups(m, k)
+    warnings: list[str] = []
+
+    free = np.flatnonzero(modes.rigid)
+    if free.size:
+        listing = ", ".join(f"{i + 1} ({modes.labels[i]})" for i in free)
+        warnings.append(
+            f"the supports leave {free.size} direction{'s' if free.size > 1 else ''} "
+            f"free: mode{'s' if free.size > 1 else ''} {listing} "
+            f"{'are' if free.size > 1 else 'is a'} 0 Hz rigid-body mode"
+            f"{'s' if free.size > 1 else ''}"
+        )
+
+    weight = system.mass * STANDARD_GRAVITY
+    gravity = np.zeros(6)
+    gravity[2] = -weight
+    q0: np.ndarray | None
+    reactions: np.ndarray | None
+    try:
+        q0 = static_deflection(k, gravity)
+        reactions = support_reactions(system, q0)
+    except ValueError:
+        q0 = reactions = None
+        warnings.append(
+            "no static equilibrium under gravity: the supports leave the body "
+            "free to fall; static deflection and support loads are not reported"
+        )
+    if reactions is not None:
+        for name, r in zip(system.support_names, reactions, strict=True):
+            if r[2] < -TENSION_TOL * weight:
+                warnings.append(
+                    f"support '{name}' is in tension under gravity "
+                    f"({r[2]:.4g} N along its own z axis)"
+                )
+
+    closed = None
+    paper: list[str | None] = [None] * 6
+    if system.symmetric is not None:
+        from eli_vib.closed_form import from_system
+
+        closed = from_system(system)
+        if closed is not None:
+            paper = _paper_names(modes, groups)
+    return ModalResult(
+        system=system,
+        mass_matrix=m,
+        stiffness_matrix=k,
+        damping_matrix=c,
+        modes=modes,
+        groups=groups,
+        static_deflection=q0,
+        reactions=reactions,
+        closed_form=closed,
+        paper_names=tuple(paper),
+        warnings=warnings,
+    )
+
+
+def _paper_names(modes: Modes, groups: list[list[int]]) -> list[str | None]:
+    """Match each numeric mode to the paper's p1 ... p6 by its DOF group."""
+    names: list[str | None] = [None] * len(modes.omega)
+    for dofs, pnames in _PAPER_GROUPS.items():
+        in_group = [
+            j
+            for j in range(len(modes.omega))
+            if np.sum(modes.energy[j, list(dofs)]) > 0.5
+        ]
+        if len(in_group) == len(pnames) and (list(dofs) in groups or len(dofs) == 1):
+            for j, pn in zip(
+                sorted(in_group, key=lambda j: modes.omega[j]), pnames, strict=True
+            ):
+                names[j] = pn
+    return names
+
+
+def dof_name(i: int) -> str:
+    """Name of DOF ``i``."""
+    return DOF_NAMES[i]

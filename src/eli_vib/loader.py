@@ -1,0 +1,444 @@
+"""Safe YAML loading with a line and column for every error.
+
+The file is read with hard limits (size, text, UTF-8), composed into YAML
+nodes (which keep their positions), checked for alias bombs and duplicate
+keys, turned into plain Python data, then validated by the pydantic models.
+Every problem becomes one line ``file:line:col: field.path: message``.
+"""
+
+from __future__ import annotations
+
+import difflib
+import re
+import types
+import typing
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, TypeVar
+
+import yaml
+from pydantic import BaseModel, ValidationError
+
+from eli_vib.errors import FieldError, InputError, format_path
+
+MAX_FILE_BYTES = 2 * 1024 * 1024
+"""Largest input file accepted [bytes]."""
+MAX_NODES = 200_000
+"""Largest number of YAML nodes after expanding aliases (alias-bomb guard)."""
+MAX_DEPTH = 64
+"""Deepest nesting of YAML collections accepted."""
+
+Model = TypeVar("Model", bound=BaseModel)
+Loc = tuple[str | int, ...]
+
+# YAML 1.1 (PyYAML) reads 1e5 and -3e5 as strings; YAML 1.2 and engineers
+# read them as numbers.
+_FLOAT_12 = re.compile(
+    r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)(?:[eE][-+]?[0-9]+)?$"
+)
+
+
+class _Loader(yaml.CSafeLoader if hasattr(yaml, "CSafeLoader") else yaml.SafeLoader):  # type: ignore[misc]
+    """Safe loader that also reads YAML 1.2 floats such as ``2e5``."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float", _FLOAT_12, list("-+0123456789.")
+)
+
+
+@dataclass
+class Document:
+    """Plain data of a YAML file with the node of every value and key."""
+
+    filename: str
+    data: Any
+    nodes: dict[Loc, yaml.Node] = field(default_factory=dict)
+    keys: dict[Loc, yaml.Node] = field(default_factory=dict)
+
+    def position(self, loc: Loc, *, key: bool = False) -> tuple[int, int]:
+        """Line and column (1-based) of ``loc``, or of its nearest ancestor."""
+        loc = tuple(loc)
+        while True:
+            node = (self.keys.get(loc) if key else None) or self.nodes.get(loc)
+            if node is not None:
+                return node.start_mark.line + 1, node.start_mark.column + 1
+            if not loc:
+                return 1, 1
+            loc = loc[:-1]
+            key = False
+
+    def error_at(self, node: yaml.Node, loc: Loc, message: str) -> str:
+        """Format one error line for the field ``loc``, positioned at ``node``."""
+        m = node.start_mark
+        where = format_path(loc)
+        prefix = f"{self.filename}:{m.line + 1}:{m.column + 1}: "
+        return prefix + (f"{where}: " if where else "") + message
+
+    def error(
+        self, loc: Loc, message: str, *, at: Loc | None = None, key: bool = False
+    ) -> str:
+        """Format one error line for the field ``loc``, positioned at ``at``."""
+        line, col = self.position(loc if at is None else at, key=key)
+        where = format_path(loc)
+        return (
+            f"{self.filename}:{line}:{col}: "
+            + (f"{where}: " if where else "")
+            + message
+        )
+
+
+def read_text(path: str | Path) -> str:
+    """Read an input file as UTF-8 text, refusing what is not a sane text file.
+
+    Raises
+    ------
+    InputError
+        Missing file, directory, too large, binary or not UTF-8.
+    """
+    p = Path(path)
+    name = str(path)
+    try:
+        if p.is_dir():
+            raise InputError([f"{name}: is a directory, not a YAML file"])
+        size = p.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise InputError(
+                [f"{name}: file is {size} bytes, over the {MAX_FILE_BYTES} byte limit"]
+            )
+        raw = p.read_bytes()
+    except FileNotFoundError:
+        raise InputError([f"{name}: file not found"]) from None
+    except PermissionError:
+        raise InputError([f"{name}: permission denied"]) from None
+    except OSError as exc:
+        raise InputError([f"{name}: cannot read ({exc.strerror})"]) from None
+    if len(raw) > MAX_FILE_BYTES:  # a special file may not report its size
+        raise InputError([f"{name}: file is over the {MAX_FILE_BYTES} byte limit"])
+    if b"\x00" in raw:
+        line, col = _line_col(raw, raw.index(b"\x00"))
+        raise InputError(
+            [f"{name}:{line}:{col}: binary file (NUL byte), not YAML text"]
+        )
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line, col = _line_col(raw, exc.start)
+        raise InputError(
+            [f"{name}:{line}:{col}: not valid UTF-8 (byte 0x{raw[exc.start]:02x})"]
+        ) from None
+    return text.removeprefix("\ufeff")
+
+
+def _line_col(raw: bytes, offset: int) -> tuple[int, int]:
+    before = raw[:offset]
+    line = before.count(b"\n") + 1
+    col = offset - (before.rfind(b"\n") + 1) + 1
+    return line, col
+
+
+def parse_yaml(text: str, filename: str) -> Document:
+    """Compose YAML text into a :class:`Document`.
+
+    Raises
+    ------
+    InputError
+        Invalid YAML, alias bombs, too deep nesting, duplicate keys.
+    """
+    loader = _Loader(text)
+    try:
+        root = loader.get_single_node()
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        where = f"{mark.line + 1}:{mark.column + 1}:" if mark else "1:1:"
+        problem = exc.problem or exc.context or "invalid YAML"
+        raise InputError([f"{filename}:{where} invalid YAML: {problem}"]) from None
+    except yaml.YAMLError as exc:
+        raise InputError([f"{filename}:1:1: invalid YAML: {exc}"]) from None
+    except RecursionError:
+        raise InputError([f"{filename}:1:1: invalid YAML: nesting too deep"]) from None
+    finally:
+        loader.dispose()
+    doc = Document(filename, None)
+    if root is None:
+        raise InputError([f"{filename}:1:1: file is empty"])
+    _check_size(root, doc)
+    doc.data = _to_python(root, (), doc, _Loader(""), 0)
+    return doc
+
+
+def _check_size(root: yaml.Node, doc: Document) -> None:
+    """Refuse alias bombs and recursive aliases before expanding anything."""
+    sizes: dict[int, int] = {}
+    active: set[int] = set()
+
+    def size(node: yaml.Node) -> int:
+        key = id(node)
+        if key in sizes:
+            return sizes[key]
+        if key in active:
+            raise InputError([doc.error_at(node, (), "recursive YAML alias")])
+        active.add(key)
+        total = 1
+        for child in _children(node):
+            total += size(child)
+            if total > MAX_NODES:
+                msg = (
+                    f"YAML aliases expand to more than {MAX_NODES} values (alias bomb?)"
+                )
+                raise InputError([doc.error_at(node, (), msg)])
+        active.discard(key)
+        sizes[key] = total
+        return total
+
+    try:
+        size(root)
+    except RecursionError:
+        raise InputError([f"{doc.filename}:1:1: YAML nesting too deep"]) from None
+
+
+def _children(node: yaml.Node) -> Iterator[yaml.Node]:
+    if isinstance(node, yaml.MappingNode):
+        for k, v in node.value:
+            yield k
+            yield v
+    elif isinstance(node, yaml.SequenceNode):
+        yield from node.value
+
+
+def _to_python(node: yaml.Node, loc: Loc, doc: Document, ctor: Any, depth: int) -> Any:
+    doc.nodes.setdefault(loc, node)
+    if depth > MAX_DEPTH:
+        raise InputError([doc.error(loc, f"nesting deeper than {MAX_DEPTH} levels")])
+    if isinstance(node, yaml.MappingNode):
+        ctor.flatten_mapping(node)  # resolve merge keys (<<)
+        out: dict[str, Any] = {}
+        for key_node, value_node in node.value:
+            if not isinstance(key_node, yaml.ScalarNode):
+                raise InputError(
+                    [doc.error_at(key_node, loc, "keys must be plain names")]
+                )
+            key = str(key_node.value)
+            if key in out:
+                first = doc.keys[(*loc, key)].start_mark.line + 1
+                msg = f"duplicate key (first at line {first})"
+                raise InputError([doc.error_at(key_node, (*loc, key), msg)])
+            doc.keys[(*loc, key)] = key_node
+            out[key] = _to_python(value_node, (*loc, key), doc, ctor, depth + 1)
+        return out
+    if isinstance(node, yaml.SequenceNode):
+        return [
+            _to_python(child, (*loc, i), doc, ctor, depth + 1)
+            for i, child in enumerate(node.value)
+        ]
+    try:
+        return ctor.construct_object(node)
+    except yaml.YAMLError as exc:
+        raise InputError([doc.error(loc, f"bad value: {exc}")]) from None
+
+
+def load_document(path: str | Path) -> Document:
+    """Read and parse a YAML file into a :class:`Document`."""
+    return parse_yaml(read_text(path), str(path))
+
+
+# --- validation -------------------------------------------------------------
+
+
+def validate(model: type[Model], doc: Document, base: Loc = ()) -> Model:
+    """Validate ``doc.data`` (or its part at ``base``) against ``model``.
+
+    Raises
+    ------
+    InputError
+        One line per problem, with position and field path.
+    """
+    data = doc.data
+    for part in base:
+        data = data[part]
+    if not isinstance(data, dict):
+        raise InputError([doc.error(base, f"must be a mapping (got {_kind(data)})")])
+    try:
+        return model.model_validate(data)
+    except ValidationError as exc:
+        lines = []
+        for err in exc.errors(include_url=False):
+            loc = tuple(
+                p for i, p in enumerate(err["loc"]) if not _is_tag(model, err["loc"], i)
+            )
+            lines.append(_error_line(model, doc, (*base, *loc), tuple(err["loc"]), err))
+        raise InputError(_unique(lines)) from None
+
+
+def _unique(lines: list[str]) -> list[str]:
+    return list(dict.fromkeys(lines))
+
+
+def _is_tag(model: type[BaseModel], loc: tuple[Any, ...], i: int) -> bool:
+    """Tell whether ``loc[i]`` is a tag pydantic put in for a tagged union."""
+    from eli_vib.model import UNION_TAGS
+
+    if i == 0 or not isinstance(loc[i], str) or loc[i] not in UNION_TAGS:
+        return False
+    ann = _annotation_at(model, tuple(loc[:i]))
+    return _is_union(ann)
+
+
+def _field_error(doc: Document, exc: FieldError, base: Loc = ()) -> InputError:
+    return InputError([doc.error((*base, *exc.path), exc.message)])
+
+
+def field_error(doc: Document, exc: FieldError, base: Loc = ()) -> InputError:
+    """Turn a :class:`FieldError` into a positioned :class:`InputError`."""
+    return _field_error(doc, exc, base)
+
+
+def _kind(value: Any) -> str:
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return "a list"
+    if value is None:
+        return "nothing"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return repr(value)
+    return str(value)
+
+
+def _source(doc: Document, loc: Loc, value: Any) -> str:
+    """The value as the user wrote it."""
+    node = doc.nodes.get(loc)
+    if isinstance(node, yaml.ScalarNode) and not isinstance(value, (dict, list)):
+        if isinstance(value, str):
+            return repr(node.value)
+        return str(node.value) if node.value != "" else "nothing"
+    return _kind(value)
+
+
+def _error_line(
+    model: type[BaseModel], doc: Document, loc: Loc, model_loc: Loc, err: Any
+) -> str:
+    """One line for one pydantic error; ``model_loc`` is pydantic's own loc."""
+    kind = err["type"]
+    ctx = err.get("ctx") or {}
+    value = err.get("input")
+    got = _source(doc, loc, value)
+    if kind == "extra_forbidden":
+        key = str(loc[-1])
+        valid = _valid_keys(model, model_loc[:-1])
+        hint = difflib.get_close_matches(key, valid, n=1, cutoff=0.6)
+        msg = f"unknown key '{key}'"
+        if hint:
+            msg += f" (did you mean '{hint[0]}'?)"
+        elif valid:
+            msg += f" (valid: {', '.join(valid)})"
+        return doc.error(loc[:-1], msg, at=loc, key=True)
+    if kind == "missing":
+        return doc.error(loc, "required key missing", at=loc[:-1])
+    messages = {
+        "greater_than_equal": lambda: f"must be >= {_num(ctx.get('ge'))} (got {got})",
+        "greater_than": lambda: f"must be > {_num(ctx.get('gt'))} (got {got})",
+        "less_than_equal": lambda: f"must be <= {_num(ctx.get('le'))} (got {got})",
+        "less_than": lambda: f"must be < {_num(ctx.get('lt'))} (got {got})",
+        "finite_number": lambda: f"must be a finite number (got {got})",
+        "float_type": lambda: f"must be a number (got {got})",
+        "int_type": lambda: f"must be a whole number (got {got})",
+        "float_parsing": lambda: f"must be a number (got {got})",
+        "string_type": lambda: f"must be a string (got {got}; quote it)",
+        "bool_type": lambda: f"must be true or false (got {got})",
+        "dict_type": lambda: f"must be a mapping (got {got})",
+        "model_type": lambda: f"must be a mapping (got {got})",
+        "model_attributes_type": lambda: f"must be a mapping (got {got})",
+        "list_type": lambda: f"must be a list (got {got})",
+        "too_short": lambda: _length_message(ctx, value, "at least"),
+        "too_long": lambda: _length_message(ctx, value, "at most"),
+        "literal_error": lambda: f"must be one of {ctx.get('expected')} (got {got})",
+        "enum": lambda: f"must be one of {ctx.get('expected')} (got {got})",
+    }
+    if kind in messages:
+        msg = messages[kind]()
+    elif kind == "value_error":
+        msg = str(ctx.get("error", err["msg"]))
+    else:
+        msg = str(err["msg"])
+        msg = msg[0].lower() + msg[1:] if msg else kind
+    return doc.error(loc, msg)
+
+
+def _length_message(ctx: dict[str, Any], value: Any, bound: str) -> str:
+    n = ctx.get("min_length") if bound == "at least" else ctx.get("max_length")
+    actual = ctx.get("actual_length", len(value) if hasattr(value, "__len__") else "?")
+    noun = "item" if n == 1 else "items"
+    return f"must have {bound} {n} {noun} (got {actual})"
+
+
+def _num(value: Any) -> str:
+    if isinstance(value, float) and value.is_integer():
+        return str(int(value))
+    return str(value)
+
+
+# --- walking the model's types for key suggestions ---------------------------
+
+
+def _unwrap(ann: Any) -> Any:
+    while typing.get_origin(ann) is typing.Annotated:
+        ann = typing.get_args(ann)[0]
+    return ann
+
+
+def _is_union(ann: Any) -> bool:
+    origin = typing.get_origin(_unwrap(ann))
+    return origin is typing.Union or origin is types.UnionType
+
+
+def _annotation_at(model: type[BaseModel], loc: Loc) -> Any:
+    """The type annotation at ``loc`` inside ``model`` (None if unknown)."""
+    ann: Any = model
+    for part in loc:
+        ann = _step(ann, part)
+        if ann is None:
+            return None
+    return ann
+
+
+def _step(ann: Any, part: str | int) -> Any:
+    ann = _unwrap(ann)
+    if _is_union(ann):
+        from eli_vib.model import UNION_TAGS
+
+        members = typing.get_args(ann)
+        if isinstance(part, str) and part in UNION_TAGS:
+            for m in members:
+                meta = getattr(m, "__metadata__", ())
+                if any(getattr(x, "tag", None) == part for x in meta):
+                    return m
+        for m in members:
+            nxt = _step(m, part)
+            if nxt is not None:
+                return nxt
+        return None
+    if isinstance(ann, type) and issubclass(ann, BaseModel):
+        fld = ann.model_fields.get(str(part))
+        return fld.annotation if fld is not None else None
+    origin = typing.get_origin(ann)
+    if origin is list and isinstance(part, int):
+        return typing.get_args(ann)[0]
+    if origin is dict and isinstance(part, str):
+        return typing.get_args(ann)[1]
+    return None
+
+
+def _valid_keys(model: type[BaseModel], loc: Loc) -> list[str]:
+    ann = _annotation_at(model, loc)
+    ann = _unwrap(ann)
+    candidates = typing.get_args(ann) if _is_union(ann) else (ann,)
+    keys: list[str] = []
+    for c in candidates:
+        c = _unwrap(c)
+        if isinstance(c, type) and issubclass(c, BaseModel):
+            keys.extend(k for k in c.model_fields if k not in keys)
+    return keys

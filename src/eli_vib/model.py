@@ -1,0 +1,302 @@
+"""Pydantic models of the platform YAML, and their conversion to arrays.
+
+Every field carries a docstring: they become the descriptions of the JSON
+Schema (``eli-vib schema``). Solvers never see these objects: ``to_system``
+turns a validated ``Platform`` into a plain :class:`eli_vib.system.System`.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_validator
+
+from eli_vib.errors import FieldError
+from eli_vib.system import SymmetricLayout, System
+
+REALISABILITY_RTOL = 1e-6
+"""Relative slack allowed in the triangle inequality of principal moments."""
+
+FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+Vec3 = Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]
+
+
+class Strict(BaseModel):
+    """Base of every input model: no unknown keys, no type coercion."""
+
+    model_config = ConfigDict(
+        extra="forbid",
+        strict=True,
+        allow_inf_nan=False,
+        use_attribute_docstrings=True,
+        frozen=True,
+    )
+
+
+class AxisValues(Strict):
+    """Non-negative values along (or about) x, y and z."""
+
+    x: NonNegative = 0.0
+    """Value along (or about) the x axis."""
+    y: NonNegative = 0.0
+    """Value along (or about) the y axis."""
+    z: NonNegative = 0.0
+    """Value along (or about) the z axis."""
+
+    def array(self) -> np.ndarray:
+        """Return ``[x, y, z]`` as an array."""
+        return np.array([self.x, self.y, self.z], dtype=float)
+
+
+class Stiffness(AxisValues):
+    """Translational stiffness along each axis [N/m]; all three are required."""
+
+    x: NonNegative
+    """Stiffness along x [N/m]."""
+    y: NonNegative
+    """Stiffness along y [N/m]."""
+    z: NonNegative
+    """Stiffness along z [N/m]."""
+
+
+class Radii(Strict):
+    """Radii of gyration about axes through the centre of mass [m]."""
+
+    x: Positive
+    """Radius of gyration about x [m]: J_xx = m i_x^2."""
+    y: Positive
+    """Radius of gyration about y [m]: J_yy = m i_y^2."""
+    z: Positive
+    """Radius of gyration about z [m]: J_zz = m i_z^2."""
+
+
+class Inertia(Strict):
+    """Inertia tensor about the centre of mass [kg m^2].
+
+    Products follow the tensor convention: ``xy = J_xy = -integral(x y dm)``.
+    """
+
+    xx: Positive
+    """Moment of inertia about x [kg m^2]."""
+    yy: Positive
+    """Moment of inertia about y [kg m^2]."""
+    zz: Positive
+    """Moment of inertia about z [kg m^2]."""
+    xy: FiniteFloat = 0.0
+    """Tensor element J_xy = -integral(x y dm) [kg m^2]."""
+    xz: FiniteFloat = 0.0
+    """Tensor element J_xz = -integral(x z dm) [kg m^2]."""
+    yz: FiniteFloat = 0.0
+    """Tensor element J_yz = -integral(y z dm) [kg m^2]."""
+
+    def tensor(self) -> np.ndarray:
+        """Return the 3x3 inertia tensor."""
+        return np.array(
+            [
+                [self.xx, self.xy, self.xz],
+                [self.xy, self.yy, self.yz],
+                [self.xz, self.yz, self.zz],
+            ]
+        )
+
+
+def realisability_problem(tensor: np.ndarray) -> str | None:
+    """Say why an inertia tensor is not that of a real body, or None if it is.
+
+    Parameters
+    ----------
+    tensor : ndarray, shape (3, 3)
+        Inertia tensor about the centre of mass [kg m^2].
+
+    Returns
+    -------
+    str or None
+    """
+    principal = np.linalg.eigvalsh(tensor)
+    if principal[0] <= 0:
+        return (
+            "inertia tensor is not positive definite "
+            f"(principal moments {', '.join(f'{p:.6g}' for p in principal)})"
+        )
+    i1, i2, i3 = principal
+    if i1 + i2 < i3 * (1 - REALISABILITY_RTOL):
+        return (
+            "inertia tensor is not physically realisable: principal moments "
+            f"{i1:.6g}, {i2:.6g}, {i3:.6g} break the triangle inequality "
+            "(the two smaller must sum to at least the largest)"
+        )
+    return None
+
+
+class Body(Strict):
+    """The rigid body: its mass and its inertia about the centre of mass."""
+
+    mass: Positive
+    """Mass of the body [kg]."""
+    radii_of_gyration: Radii | None = None
+    """Radii of gyration about the body axes [m] (principal axes); give this or
+    ``inertia``."""
+    inertia: Inertia | None = None
+    """Full inertia tensor about the centre of mass [kg m^2]; give this or
+    ``radii_of_gyration``."""
+
+    @model_validator(mode="after")
+    def _one_inertia(self) -> Body:
+        if (self.radii_of_gyration is None) == (self.inertia is None):
+            raise ValueError(
+                "give exactly one of 'radii_of_gyration' and 'inertia'"
+                + (" (got both)" if self.inertia is not None else " (got neither)")
+            )
+        problem = realisability_problem(self.tensor())
+        if problem:
+            raise ValueError(problem)
+        return self
+
+    def tensor(self) -> np.ndarray:
+        """Return the inertia tensor about the centre of mass [kg m^2]."""
+        if self.inertia is not None:
+            return self.inertia.tensor()
+        assert self.radii_of_gyration is not None
+        r = self.radii_of_gyration
+        return self.mass * np.diag([r.x**2, r.y**2, r.z**2])
+
+
+class SymmetricSupports(Strict):
+    """The paper's layout: four identical supports at (+-a, +-b, -h)."""
+
+    a: NonNegative
+    """Half spacing along x: supports at x = +-a [m]."""
+    b: NonNegative
+    """Half spacing along y: supports at y = +-b [m]."""
+    h: FiniteFloat
+    """Height of the centre of mass above the support plane: supports at
+    z = -h [m]."""
+    stiffness: Stiffness
+    """Stiffness of each of the four supports along x, y, z [N/m]."""
+    damping: AxisValues = AxisValues()
+    """Viscous damping of each support along x, y, z [N s/m]."""
+
+
+class SymmetricBlock(Strict):
+    """Wrapper so that ``supports: {symmetric: {...}}`` selects the layout."""
+
+    symmetric: SymmetricSupports
+    """Four identical supports placed symmetrically about the centre of mass."""
+
+
+class Support(Strict):
+    """One elastic support (spring, mount, isolator) at a point of the body."""
+
+    name: str | None = None
+    """Name used in reports; defaults to ``support-N``."""
+    position: Vec3
+    """Support point relative to the centre of mass [m]."""
+    stiffness: Stiffness
+    """Stiffness along the support's own axes [N/m]."""
+    rotational_stiffness: AxisValues = AxisValues()
+    """Rotational stiffness about the support's own axes [N m/rad]."""
+    damping: AxisValues = AxisValues()
+    """Viscous damping along the support's own axes [N s/m]."""
+    orientation: Vec3 = [0.0, 0.0, 0.0]
+    """Support axes as the body axes rotated about body x, then body y, then
+    body z [deg] (R = Rz Ry Rx)."""
+
+
+def _supports_kind(value: Any) -> str:
+    return "list" if isinstance(value, list) else "symmetric"
+
+
+SupportsField = Annotated[
+    Annotated[SymmetricBlock, Tag("symmetric")]
+    | Annotated[list[Support], Field(min_length=1), Tag("list")],
+    Discriminator(_supports_kind),
+]
+
+UNION_TAGS = frozenset({"symmetric", "list"})
+"""Tags pydantic inserts in error locations of tagged unions."""
+
+
+class Platform(Strict):
+    """A rigid platform on elastic supports: the whole input file."""
+
+    name: str | None = None
+    """Name of the platform, shown in reports."""
+    body: Body
+    """The rigid body."""
+    supports: SupportsField
+    """Either ``{symmetric: {...}}`` (the paper's four-support layout) or a
+    list of supports."""
+    points: dict[str, Vec3] = {}
+    """Named points on the body, relative to the centre of mass [m]."""
+
+
+def to_system(platform: Platform) -> System:
+    """Convert a validated platform into solver-ready arrays.
+
+    Parameters
+    ----------
+    platform : Platform
+        Validated input.
+
+    Returns
+    -------
+    System
+
+    Raises
+    ------
+    FieldError
+        For problems that need more than one field to see.
+    """
+    from eli_vib.rigid_body import rotation_matrix
+
+    body = platform.body
+    symmetric = None
+    if isinstance(platform.supports, SymmetricBlock):
+        s = platform.supports.symmetric
+        signs = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=float)
+        positions = np.column_stack(
+            [signs[:, 0] * s.a, signs[:, 1] * s.b, np.full(4, -s.h)]
+        )
+        rotations = np.tile(np.eye(3), (4, 1, 1))
+        k = np.tile(s.stiffness.array(), (4, 1))
+        c = np.tile(s.damping.array(), (4, 1))
+        kr = np.zeros((4, 3))
+        names = ("+a+b", "-a+b", "-a-b", "+a-b")
+        symmetric = SymmetricLayout(
+            a=s.a, b=s.b, h=s.h, k=s.stiffness.array(), c=s.damping.array()
+        )
+    else:
+        sup = platform.supports
+        positions = np.array([x.position for x in sup], dtype=float)
+        rotations = rotation_matrix(np.array([x.orientation for x in sup]))
+        k = np.array([x.stiffness.array() for x in sup])
+        kr = np.array([x.rotational_stiffness.array() for x in sup])
+        c = np.array([x.damping.array() for x in sup])
+        names = tuple(x.name or f"support-{i + 1}" for i, x in enumerate(sup))
+        seen: dict[str, int] = {}
+        for i, nm in enumerate(names):
+            if nm in seen:
+                raise FieldError(
+                    ("supports", i, "name"),
+                    f"duplicate support name '{nm}' (also supports[{seen[nm]}])",
+                )
+            seen[nm] = i
+    return System(
+        mass=body.mass,
+        inertia=body.tensor(),
+        positions=positions,
+        rotations=rotations,
+        k=k,
+        kr=kr,
+        c=c,
+        support_names=names,
+        points={n: np.array(p, dtype=float) for n, p in platform.points.items()},
+        name=platform.name,
+        symmetric=symmetric,
+    )
+
+
+LiteralDof = Literal["X", "Y", "Z", "phi_x", "phi_y", "phi_z"]
