@@ -23,6 +23,7 @@ References
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal, NamedTuple
@@ -63,7 +64,7 @@ class ThirdOctaveBands(NamedTuple):
 
 def _band_index(f_hz: float) -> int:
     """Index ``n`` of the base-10 third-octave band nearest to ``f_hz``."""
-    return round(10.0 * np.log10(f_hz / _REFERENCE_HZ))
+    return round(10.0 * math.log10(f_hz / _REFERENCE_HZ))
 
 
 def _nominal_label(n: int) -> float:
@@ -73,7 +74,7 @@ def _nominal_label(n: int) -> float:
     exponent = decade + 1  # n = 0 -> 1000 Hz = 100 * 10**1
     if exponent >= 0:
         return float(mantissa * 10**exponent)
-    return mantissa / 10**-exponent  # exact integers: one correctly rounded division
+    return float(mantissa / 10**-exponent)  # exact ints: one correctly rounded division
 
 
 def third_octave_bands(f_min_hz: float, f_max_hz: float) -> ThirdOctaveBands:
@@ -155,7 +156,18 @@ _ISO_QUOTED = "ISO-derived human-occupancy curves as quoted with the VC curves"
 def _vc(name: str, um_s: float, shape: CurveShape, confirmed: bool) -> Curve:
     # Levels: Gordon (1999) / IEST-RP-CC012 [2]; flat 1-80 Hz, the upper end
     # (80 vs 100 Hz between editions) is marked *confirm* in the reference.
-    return Curve(name, um_s * UM_S, 1.0, 80.0, shape, confirmed, False, _GORDON)
+    return Curve(
+        name, um_s * UM_S, 1.0, 80.0, shape,
+        confirmed=confirmed, range_confirmed=False, source=_GORDON,
+    )  # fmt: skip
+
+
+def _iso(name: str, um_s: float) -> Curve:
+    # Human-occupancy levels quoted with the VC curves [2]; *confirm*.
+    return Curve(
+        name, um_s * UM_S, 1.0, 80.0, "flat",
+        confirmed=False, range_confirmed=False, source=_ISO_QUOTED,
+    )  # fmt: skip
 
 
 CURVES: dict[str, Curve] = {
@@ -185,21 +197,10 @@ CURVES: dict[str, Curve] = {
         ),
         # Human-occupancy curves, ISO-derived, all marked *confirm* in the
         # reference; quoted as single flat levels, range 1-80 Hz as for VC.
-        Curve("workshop", 800 * UM_S, 1.0, 80.0, "flat", False, False, _ISO_QUOTED),
-        Curve("office", 400 * UM_S, 1.0, 80.0, "flat", False, False, _ISO_QUOTED),
-        Curve(
-            "residential-day", 200 * UM_S, 1.0, 80.0, "flat", False, False, _ISO_QUOTED
-        ),
-        Curve(
-            "operating-theatre",
-            100 * UM_S,
-            1.0,
-            80.0,
-            "flat",
-            False,
-            False,
-            _ISO_QUOTED,
-        ),
+        _iso("workshop", 800.0),
+        _iso("office", 400.0),
+        _iso("residential-day", 200.0),
+        _iso("operating-theatre", 100.0),
     )
 }
 """Registry of criterion curves by name."""
@@ -463,7 +464,7 @@ class WeightingParameters:
 
 
 WEIGHTINGS: dict[str, WeightingParameters] = {
-    # ISO 2631-1:1997 Table A.2 [4] (via reference/criteria.md): Wk, vertical z.
+    # ISO 2631-1:1997 Annex A [4] (via reference/criteria.md): Wk, vertical z.
     "Wk": WeightingParameters(0.4, 100.0, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91),
     # ISO 2631-1:1997 [4]: Wd, horizontal x, y.
     "Wd": WeightingParameters(0.4, 100.0, 2.0, 2.0, 0.63),
@@ -592,7 +593,7 @@ def weighted_rms_harmonic(
     a = np.asarray(accel_amplitude, dtype=float)
     if np.any(a < 0.0):
         raise ValueError("accel_amplitude must be >= 0")
-    return weighting_magnitude(name, f_hz) * a / np.sqrt(2.0)
+    return np.asarray(weighting_magnitude(name, f_hz) * a / np.sqrt(2.0), dtype=float)
 
 
 def weighted_rms_multi(

@@ -258,12 +258,18 @@ def validate(model: type[Model], doc: Document, base: Loc = ()) -> Model:
     for part in base:
         data = data[part]
     if not isinstance(data, dict):
-        raise InputError([doc.error(base, f"must be a mapping (got {_kind(data)})")])
+        what = "must be a mapping" if base else "the top level must be a mapping"
+        raise InputError([doc.error(base, f"{what} (got {_kind(data)})")])
     try:
         return model.model_validate(data)
     except ValidationError as exc:
         lines = []
-        for err in exc.errors(include_url=False):
+        # Unknown keys first: a misspelt key also makes a required one missing.
+        errors = sorted(
+            exc.errors(include_url=False),
+            key=lambda e: {"extra_forbidden": 0, "missing": 2}.get(e["type"], 1),
+        )
+        for err in errors:
             loc = tuple(
                 p for i, p in enumerate(err["loc"]) if not _is_tag(model, err["loc"], i)
             )

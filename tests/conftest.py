@@ -1,0 +1,47 @@
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from eli_vib.rigid_body import rotation_matrix
+from eli_vib.system import System
+
+ROOT = Path(__file__).resolve().parent.parent
+CONFIGS = ROOT / "configs"
+
+
+def make_system(
+    mass: float,
+    inertia: np.ndarray,
+    positions: np.ndarray,
+    k: np.ndarray,
+    *,
+    orientations: np.ndarray | None = None,
+    kr: np.ndarray | None = None,
+    c: np.ndarray | None = None,
+) -> System:
+    positions = np.asarray(positions, dtype=float)
+    n = len(positions)
+    k = np.broadcast_to(np.asarray(k, dtype=float), (n, 3)).copy()
+    rot = (
+        np.tile(np.eye(3), (n, 1, 1))
+        if orientations is None
+        else rotation_matrix(np.asarray(orientations, dtype=float))
+    )
+    return System(
+        mass=mass,
+        inertia=np.asarray(inertia, dtype=float),
+        positions=positions,
+        rotations=rot,
+        k=k,
+        kr=np.zeros((n, 3)) if kr is None else np.broadcast_to(kr, (n, 3)).copy(),
+        c=np.zeros((n, 3)) if c is None else np.broadcast_to(c, (n, 3)).copy(),
+        support_names=tuple(f"s{i}" for i in range(n)),
+    )
+
+
+@pytest.fixture
+def configs() -> Path:
+    return CONFIGS
