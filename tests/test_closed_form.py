@@ -399,6 +399,7 @@ def test_from_system_rejects_non_paper_systems() -> None:
         ((1.0, 1.0, -1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0), "jy must be"),
         ((1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, -1.0, 1.0), "ky must be"),
         ((1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, math.nan), "kz must be"),
+        ((1.0, 1.0, 1.0, 1.0, 1.0, 1.0, math.inf, 1.0, 1.0, 1.0), "h must be"),
     ],
 )
 def test_invalid_parameters(args: tuple[float, ...], message: str) -> None:

@@ -169,12 +169,9 @@ def schema() -> None:
     """Print the JSON Schema of the platform YAML (for editors' language servers)."""
     import json
 
-    from eli_vib.model import Platform
+    from eli_vib.model import json_schema
 
-    doc = Platform.model_json_schema()
-    doc["$schema"] = "https://json-schema.org/draft/2020-12/schema"
-    doc["title"] = "eli-vib platform"
-    sys.stdout.write(json.dumps(doc, indent=2) + "\n")
+    sys.stdout.write(json.dumps(json_schema(), indent=2) + "\n")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -66,8 +66,18 @@ enough for support axes built from rotation angles (``cos(pi) = -1`` but
 ``sin(pi) = 1.2e-16``), tight enough to reject any real asymmetry."""
 
 
-def _check(mass: float, jx: float, jy: float, jz: float, k: tuple[float, ...]) -> None:
+def _check(
+    mass: float,
+    jx: float,
+    jy: float,
+    jz: float,
+    geometry: tuple[float, ...],
+    k: tuple[float, ...],
+) -> None:
     """Raise ``ValueError`` for inputs outside the model's domain."""
+    for name, value in zip(("a", "b", "h"), geometry, strict=True):
+        if not math.isfinite(value):
+            raise ValueError(f"{name} must be finite, got {value!r}")
     for name, value in (("mass", mass), ("jx", jx), ("jy", jy), ("jz", jz)):
         if not (math.isfinite(value) and value > 0.0):
             raise ValueError(f"{name} must be finite and positive, got {value!r}")
@@ -144,7 +154,7 @@ def _squares(
     kz: float,
 ) -> dict[str, float | None]:
     """Squared pulsations, coupling terms and ratios (see symmetric_modal)."""
-    _check(mass, jx, jy, jz, (kx, ky, kz))
+    _check(mass, jx, jy, jz, (a, b, h), (kx, ky, kz))
     # Table 1, uncoupled pulsations (squared) [rad^2/s^2].
     p_x2 = 4.0 * kx / mass  # Eq. (17) notation, p_X = 2 sqrt(k_x / m)
     p_y2 = 4.0 * ky / mass  # Eq. (28) notation, p_Y = 2 sqrt(k_y / m)
@@ -256,8 +266,8 @@ def symmetric_modal(
     Raises
     ------
     ValueError
-        If the mass or a moment of inertia is not positive, or a stiffness
-        is negative, or any of them is not finite.
+        If the mass or a moment of inertia is not positive, a stiffness is
+        negative, or any parameter is not finite.
 
     Notes
     -----

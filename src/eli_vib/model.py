@@ -25,13 +25,17 @@ Vec3 = Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]
 
 
 class Strict(BaseModel):
-    """Base of every input model: no unknown keys, no type coercion."""
+    """Base of every input model: no unknown keys, no type coercion.
+
+    Field docstrings are read by :func:`json_schema` rather than by pydantic's
+    ``use_attribute_docstrings``, which parses the source at import time and
+    would slow every command down.
+    """
 
     model_config = ConfigDict(
         extra="forbid",
         strict=True,
         allow_inf_nan=False,
-        use_attribute_docstrings=True,
         frozen=True,
     )
 
@@ -219,6 +223,105 @@ UNION_TAGS = frozenset({"symmetric", "list"})
 """Tags pydantic inserts in error locations of tagged unions."""
 
 
+FORCE_DIRECTIONS = {"x": 0, "y": 1, "z": 2}
+BASE_DIRECTIONS = {"X": 0, "Y": 1, "Z": 2, "phi_x": 3, "phi_y": 4, "phi_z": 5}
+_SHORTHAND = ("force", "torque", "base")
+
+
+class Excitation(Strict):
+    """A harmonic load or ground motion, at the swept (or given) frequency."""
+
+    kind: Literal["force", "torque", "base"]
+    """``force`` [N] at a point, ``torque`` [N m] on the body, or ``base``:
+    motion of the rigid floor under all supports."""
+    direction: str
+    """Axis ``x``, ``y`` or ``z`` (also ``Fz``, ``Mx`` ...) for a force or torque;
+    DOF ``X``, ``Y``, ``Z``, ``phi_x``, ``phi_y`` or ``phi_z`` for the floor."""
+    amplitude: FiniteFloat = 1.0
+    """Amplitude in SI: N, N m, or for the floor m (rad), m/s (rad/s) or m/s^2
+    (rad/s^2) according to ``base_input``."""
+    phase: FiniteFloat = 0.0
+    """Phase relative to the other excitations [deg]."""
+    point: str | Vec3 | None = None
+    """Where a force acts: a name from ``points`` or ``[x, y, z]`` from the CM
+    [m]; the CM when omitted."""
+    base_input: Literal["displacement", "velocity", "acceleration"] = "displacement"
+    """What ``amplitude`` of a floor motion gives."""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _shorthand(cls, data: Any) -> Any:
+        """Accept ``{force: Fz, at: pump}`` for ``{kind: force, direction: z,
+        point: pump}``.
+        """
+        if not isinstance(data, dict):
+            return data
+        data = dict(data)
+        given = [k for k in _SHORTHAND if k in data]
+        if given and "kind" not in data and "direction" not in data:
+            kind = given[0]
+            if len(given) > 1:
+                raise ValueError(
+                    f"give one of {', '.join(_SHORTHAND)} (got {', '.join(given)})"
+                )
+            data["kind"], data["direction"] = kind, data.pop(kind)
+        if "at" in data and "point" not in data:
+            data["point"] = data.pop("at")
+        return data
+
+    @model_validator(mode="after")
+    def _check(self) -> Excitation:
+        if self.kind == "base":
+            if self.direction not in BASE_DIRECTIONS:
+                raise ValueError(
+                    "a base motion direction must be one of "
+                    f"{', '.join(BASE_DIRECTIONS)} (got '{self.direction}')"
+                )
+            if self.point is not None:
+                raise ValueError("a base motion moves the whole floor: remove 'point'")
+        else:
+            self.axis_index()  # raises on a bad direction
+            if self.kind == "torque" and self.point is not None:
+                raise ValueError(
+                    "a torque on a rigid body acts the same wherever it is applied: "
+                    "remove 'point'"
+                )
+        return self
+
+    def axis_index(self) -> int:
+        """Index 0-2 of the axis of a force or torque."""
+        prefix = "F" if self.kind == "force" else "M"
+        d = self.direction
+        if len(d) == 2 and d[0] == prefix:
+            d = d[1]
+        if d not in FORCE_DIRECTIONS:
+            raise ValueError(
+                f"a {self.kind} direction must be x, y or z (or {prefix}x, {prefix}y, "
+                f"{prefix}z) (got '{self.direction}')"
+            )
+        return FORCE_DIRECTIONS[d]
+
+
+class ModalDamping(Strict):
+    """Damping added to the support dampers: modal ratio or structural loss."""
+
+    ratio: NonNegative | list[NonNegative] | None = None
+    """Modal viscous damping ratio zeta of every mode, or one per mode in
+    ascending order of frequency (six values)."""
+    loss_factor: NonNegative | None = None
+    """Structural loss factor eta: the stiffness becomes K (1 + i eta)."""
+
+    @model_validator(mode="after")
+    def _one(self) -> ModalDamping:
+        if (self.ratio is None) == (self.loss_factor is None):
+            raise ValueError("give exactly one of 'ratio' and 'loss_factor'")
+        if isinstance(self.ratio, list) and len(self.ratio) != 6:
+            raise ValueError(
+                f"'ratio' needs one value per mode: 6 (got {len(self.ratio)})"
+            )
+        return self
+
+
 class Platform(Strict):
     """A rigid platform on elastic supports: the whole input file."""
 
@@ -231,6 +334,11 @@ class Platform(Strict):
     list of supports."""
     points: dict[str, Vec3] = {}
     """Named points on the body, relative to the centre of mass [m]."""
+    damping: ModalDamping | None = None
+    """Damping besides the support dampers: a modal ratio or a loss factor."""
+    excitations: list[Excitation] = []
+    """Loads and floor motions that ``eli-vib sweep`` applies together when no
+    excitation is given on the command line."""
 
 
 def to_system(platform: Platform) -> System:
@@ -300,3 +408,61 @@ def to_system(platform: Platform) -> System:
 
 
 LiteralDof = Literal["X", "Y", "Z", "phi_x", "phi_y", "phi_z"]
+
+
+def field_docs(module_path: str | None = None) -> dict[str, dict[str, str]]:
+    """Attribute docstrings of the models: ``{class name: {field: text}}``.
+
+    Parameters
+    ----------
+    module_path : str, optional
+        Source file to read; defaults to this module.
+    """
+    import ast
+    import inspect
+    import itertools
+    import sys
+
+    source = (
+        open(module_path, encoding="utf-8").read()
+        if module_path
+        else inspect.getsource(sys.modules[__name__])
+    )
+    docs: dict[str, dict[str, str]] = {}
+    for node in ast.walk(ast.parse(source)):
+        if not isinstance(node, ast.ClassDef):
+            continue
+        for stmt, nxt in itertools.pairwise(node.body):
+            if (
+                isinstance(stmt, ast.AnnAssign)
+                and isinstance(stmt.target, ast.Name)
+                and isinstance(nxt, ast.Expr)
+                and isinstance(nxt.value, ast.Constant)
+                and isinstance(nxt.value.value, str)
+            ):
+                text = inspect.cleandoc(nxt.value.value)
+                docs.setdefault(node.name, {})[stmt.target.id] = text
+    return docs
+
+
+def json_schema() -> dict[str, Any]:
+    """JSON Schema of the input file, with every field's docstring."""
+    schema = Platform.model_json_schema()
+    docs = field_docs()
+    models: dict[str, type] = {}
+    stack: list[type] = [Strict]
+    while stack:
+        for sub in stack.pop().__subclasses__():
+            models[sub.__name__] = sub
+            stack.append(sub)
+    definitions = [*schema.get("$defs", {}).items(), ("Platform", schema)]
+    for cls_name, definition in definitions:
+        merged: dict[str, str] = {}  # a subclass's docstring wins over its base's
+        for base in reversed(getattr(models.get(cls_name), "__mro__", ())):
+            merged.update(docs.get(base.__name__, {}))
+        for field_name, prop in definition.get("properties", {}).items():
+            if field_name in merged:
+                prop["description"] = merged[field_name]
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = "eli-vib platform"
+    return schema

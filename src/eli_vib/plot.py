@@ -1,0 +1,111 @@
+"""Plots of frequency sweeps (matplotlib is optional: ``eli-vib[plot]``)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+MISSING_MATPLOTLIB = "plotting needs matplotlib: pip install 'eli-vib[plot]'"
+"""Message of the ImportError raised when matplotlib is not installed."""
+
+FORMATS = {".png": "png", ".svg": "svg"}
+"""File suffixes accepted by :func:`plot_sweep` and their formats."""
+
+
+def plot_sweep(
+    path: str | Path,
+    freq_hz: ArrayLike,
+    response_by_name: Mapping[str, ArrayLike],
+    natural_hz: ArrayLike,
+    title: str,
+) -> Path:
+    """Draw amplitude and phase of a frequency sweep to a PNG or SVG file.
+
+    Parameters
+    ----------
+    path : str or Path
+        Output file; the suffix (``.png`` or ``.svg``) selects the format.
+    freq_hz : array_like, shape (n_freq,)
+        Frequencies [Hz].
+    response_by_name : mapping of str to array_like, shape (n_freq,)
+        Complex response per curve, e.g. ``{"Z [m]": q[:, 2]}``; the name is
+        the legend entry (put the unit in it).
+    natural_hz : array_like
+        Natural frequencies [Hz], drawn as vertical dashed lines.
+    title : str
+        Figure title.
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    ImportError
+        If matplotlib is not installed.
+    ValueError
+        If the suffix is neither ``.png`` nor ``.svg``.
+
+    Notes
+    -----
+    Amplitude is drawn log-log and phase [deg] against log frequency.
+    Points that are zero, infinite (undamped resonance) or at 0 Hz cannot be
+    drawn on log axes and are left as gaps.
+    """
+    out = Path(path)
+    fmt = FORMATS.get(out.suffix.lower())
+    if fmt is None:
+        raise ValueError(f"plot file must end in .png or .svg, got {out.name!r}")
+    try:
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+    except ImportError as exc:
+        raise ImportError(MISSING_MATPLOTLIB) from exc
+
+    f = np.asarray(freq_hz, dtype=float)
+    fig = Figure(figsize=(8.0, 6.5), layout="constrained")
+    FigureCanvasAgg(fig)  # Agg backend, no pyplot global state
+    ax_amp, ax_phase = fig.subplots(2, 1, sharex=True)
+    drawn = False
+    for name, values in response_by_name.items():
+        v = np.asarray(values, dtype=complex)
+        if v.shape != f.shape:
+            raise ValueError(f"response {name!r} must have the shape of freq_hz")
+        amp = np.abs(v)
+        ok = np.isfinite(v) & (amp > 0) & (f > 0)
+        if not ok.any():
+            continue
+        drawn = True
+        ax_amp.plot(f[ok], amp[ok], label=name)
+        phase = np.where(ok, np.degrees(np.angle(np.where(ok, v, 1.0))), np.nan)
+        ax_phase.plot(f[f > 0], phase[f > 0], label=name)
+    positive = f[f > 0]
+    if positive.size > 1 and positive.max() > positive.min():
+        lo, hi = float(positive.min()), float(positive.max())
+        label: str | None = "natural frequency"
+        for fn in np.asarray(natural_hz, dtype=float).ravel():
+            if np.isfinite(fn) and lo <= fn <= hi:
+                for ax in (ax_amp, ax_phase):
+                    ax.axvline(fn, color="0.5", linestyle="--", linewidth=0.8,
+                               label=label if ax is ax_amp else None)
+                label = None
+        ax_amp.set_xlim(lo, hi)
+    ax_amp.set_xscale("log")
+    if drawn:
+        ax_amp.set_yscale("log")
+    ax_amp.set_ylabel("amplitude")
+    ax_phase.set_ylabel("phase [deg]")
+    ax_phase.set_xlabel("frequency [Hz]")
+    ax_phase.set_ylim(-180.0, 180.0)
+    ax_phase.set_yticks(np.arange(-180, 181, 90))
+    for ax in (ax_amp, ax_phase):
+        ax.grid(True, which="both", linewidth=0.3)
+    if drawn or label is None:
+        ax_amp.legend(loc="best", fontsize="small")
+    fig.suptitle(title)
+    fig.savefig(out, format=fmt)
+    return out

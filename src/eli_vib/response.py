@@ -1,0 +1,989 @@
+"""Harmonic steady-state response of the rigid body on elastic supports.
+
+Equations (e^{i omega t} time dependence, amplitudes are complex):
+
+* load ``f``: ``M q'' + C q' + K q = f`` gives
+  ``(K* - omega^2 M + i omega C) Q = F``                          (R1)
+* rigid motion ``q_g`` of the floor under all supports:
+  ``M q'' + C (q' - q_g') + K (q - q_g) = 0`` gives
+  ``(K* - omega^2 M + i omega C) Q = (K* + i omega C) Q_g``        (R2)
+
+with ``K* = K (1 + i eta)`` (structural loss factor ``eta``) and ``C`` the
+support viscous damping plus the modal viscous damping
+``C_modal = M Phi diag(2 zeta_j omega_j) Phi^T M``. Both damping models act
+on the motion of the body relative to the floor, as support damping does.
+
+Two evaluation paths share one set of undamped modes ``Phi`` (mass
+normalised, ``Phi^T M Phi = I``, ``Phi^T K Phi = diag(omega_j^2)``):
+
+* modes the modal damping matrix ``D = Phi^T C Phi`` leaves uncoupled are
+  summed as one-DOF terms ``1 / (omega_j^2 (1 + i eta) - omega^2 + i omega
+  D_jj)`` (modal superposition; exact because all six modes are kept);
+* groups of modes coupled by ``D`` (non-classical damping) go through the
+  first-order form: the state matrix of the group is eigen-decomposed once
+  and the response is a sum of ``residue / (i omega - lambda_r)``.
+
+Both are vectorised over frequency. An undamped response at an exact natural
+frequency is unbounded: it is returned as a complex infinity (never nan),
+and ``0 * inf`` is taken as 0 (an input of zero gives a response of zero).
+See ``docs/response.md``.
+
+References
+----------
+.. [1] Analysis of the support vibrations for the ELI-NP system with impact
+   on the human body and optoelectronic equipment, Eq. (44)-(48).
+.. [2] K.-J. Bathe, Finite Element Procedures, 2nd ed., 2014, Sec. 9.3
+   (mode superposition).
+.. [3] F. Tisseur and K. Meerbergen, "The quadratic eigenvalue problem",
+   SIAM Review 43(2), 2001, Sec. 3.4 (linearisation).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from eli_vib import DOF_NAMES
+from eli_vib.modal import dof_groups, solve_modes
+from eli_vib.rigid_body import point_transform
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+
+COUPLING_TOL = 1e-10
+"""Modes j, k count as coupled by damping when |D_jk| > tol sqrt(D_jj D_kk)."""
+
+DAMPING_CLEAN = 1e-14
+"""Modal damping entries below this fraction of the largest are round-off."""
+
+UNDAMPED_SNAP = 1e-12
+"""An undamped mode is at resonance when |omega^2 - omega_j^2| <= this * omega_j^2.
+
+This absorbs the round-off of converting a natural frequency to Hz and back,
+so that a grid point placed at a natural frequency gives inf, not 1e16.
+"""
+
+STATE_SPACE_COND = 1e6
+"""Largest condition number of the state-space eigenvectors that is used.
+
+Above it (near-defective, e.g. a critically damped coupled mode) the group
+falls back to solving its small complex system per frequency (vectorised).
+"""
+
+ZERO_DOF = 1e-10
+"""find_peaks ignores a DOF whose amplitude never exceeds this fraction of
+the largest amplitude of all DOFs (identically zero up to round-off)."""
+
+GROUND_KINDS = ("displacement", "velocity", "acceleration")
+"""Kinds of floor input accepted by :func:`base_input_to_displacement`."""
+
+
+# --------------------------------------------------------------------------
+# nan-free arithmetic with infinities (used only where infinities occur)
+# --------------------------------------------------------------------------
+
+
+def _complex_inf(direction: ArrayLike) -> ComplexArray:
+    """Complex infinity pointing along ``direction`` (+inf where it is 0)."""
+    d = np.asarray(direction, dtype=complex)
+    re = np.where(d.real > 0, np.inf, np.where(d.real < 0, -np.inf, 0.0))
+    im = np.where(d.imag > 0, np.inf, np.where(d.imag < 0, -np.inf, 0.0))
+    re = np.where((d.real == 0) & (d.imag == 0), np.inf, re)
+    out = np.empty(d.shape, dtype=complex)
+    out.real = re
+    out.imag = im
+    return out
+
+
+def _direction(x: ComplexArray) -> ComplexArray:
+    """``x`` where finite, else the signs of its infinite parts."""
+    inf_re, inf_im = np.isinf(x.real), np.isinf(x.imag)
+    re = np.where(inf_re, np.sign(x.real), np.where(inf_im, 0.0, x.real))
+    im = np.where(inf_im, np.sign(x.imag), np.where(inf_re, 0.0, x.imag))
+    return re + 1j * im
+
+
+def _safe_mul(a: ArrayLike, b: ArrayLike) -> ComplexArray:
+    """Elementwise product with ``0 * inf = 0`` and directed infinities."""
+    a = np.asarray(a, dtype=complex)
+    b = np.asarray(b, dtype=complex)
+    with np.errstate(all="ignore"):
+        p = a * b
+    zero = (a == 0) | (b == 0)
+    inf = ~(np.isfinite(a) & np.isfinite(b)) & ~zero
+    if np.any(inf):
+        p = np.where(inf, _complex_inf(_direction(a) * _direction(b)), p)
+    return np.where(zero, 0j, p)
+
+
+def _safe_div(a: ArrayLike, b: ArrayLike) -> ComplexArray:
+    """Elementwise ``a / b`` with ``x / 0 = inf`` (directed), ``0 / 0 = 0``."""
+    a = np.asarray(a, dtype=complex)
+    b = np.asarray(b, dtype=complex)
+    a_inf, b_inf = ~np.isfinite(a), ~np.isfinite(b)
+    with np.errstate(all="ignore"):
+        q = a / np.where(b == 0, 1.0, b)
+        q = np.where(a_inf & ~b_inf & (b != 0), _complex_inf(_direction(a) / b), q)
+        q = np.where(b_inf & ~a_inf, 0j, q)
+        q = np.where(
+            b_inf & a_inf, _complex_inf(_direction(a) / _direction(b)), q
+        )
+    q = np.where((b == 0) & (a != 0), _complex_inf(_direction(a)), q)
+    return np.where(a == 0, 0j, q)
+
+
+def _safe_sum(p: ComplexArray, axis: int) -> ComplexArray:
+    """Sum where infinities add by direction; opposite ones give +inf."""
+    inf = ~np.isfinite(p)
+    total = np.sum(np.where(inf, 0j, p), axis=axis)
+    if not np.any(inf):
+        return total
+    direction = np.sum(np.where(inf, _direction(p), 0j), axis=axis)
+    return np.where(np.any(inf, axis=axis), _complex_inf(direction), total)
+
+
+def _safe_matmul(a: ArrayLike, b: ArrayLike) -> ComplexArray:
+    """``a @ b`` for small 2-D arrays without nan from ``0 * inf``."""
+    a = np.asarray(a, dtype=complex)
+    b = np.asarray(b, dtype=complex)
+    return _safe_sum(_safe_mul(a[:, :, None], b[None, :, :]), axis=1)
+
+
+def _safe_matvec(a: ArrayLike, x: ArrayLike) -> ComplexArray:
+    """``a @ x`` for a 2-D ``a`` and 1-D ``x`` without nan."""
+    return _safe_matmul(a, np.asarray(x, dtype=complex)[:, None])[:, 0]
+
+
+# --------------------------------------------------------------------------
+# the modal model
+# --------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _Group:
+    """Modes coupled by non-classical damping, in first-order form."""
+
+    index: NDArray[np.intp]
+    """Mode indices of the group."""
+    damping: FloatArray
+    """Modal damping block ``D_GG`` [1/s]."""
+    poles: ComplexArray | None
+    """Eigenvalues ``lambda_r`` of the state matrix [rad/s]; None: fallback."""
+    right: ComplexArray | None
+    """Modal displacement part of each eigenvector, shape (g, 2g)."""
+    left: ComplexArray | None
+    """Rows of the inverse eigenvector matrix acting on the modal force,
+    divided by the time scale, shape (2g, g) [s/rad]."""
+
+
+@dataclass(frozen=True)
+class ResponseModel:
+    """Undamped modes and modal damping, ready for fast evaluation.
+
+    Build it with :func:`response_model`; it depends only on ``M``, ``K``,
+    ``C``, ``zeta`` and ``eta``, so build it once and evaluate many times.
+
+    Attributes
+    ----------
+    mass : ndarray, shape (6, 6)
+        Mass matrix [kg, kg m^2].
+    shapes : ndarray, shape (6, 6)
+        Mass-normalised undamped mode shapes (columns).
+    omega_n : ndarray, shape (6,)
+        Undamped natural angular frequencies [rad/s] (0 for free modes).
+    rigid : ndarray of bool, shape (6,)
+        Free (rigid-body) modes.
+    kstar : ndarray, shape (6,)
+        Complex modal stiffness ``omega_j^2 (1 + i eta)`` [rad^2/s^2].
+    damping : ndarray, shape (6, 6)
+        Modal viscous damping ``Phi^T C Phi + diag(2 zeta_j omega_j)`` [1/s].
+    single : ndarray of int
+        Modes that damping leaves uncoupled (summed one by one).
+    groups : tuple
+        Groups of modes coupled by damping (first-order form).
+    """
+
+    mass: FloatArray
+    shapes: FloatArray
+    omega_n: FloatArray
+    rigid: NDArray[np.bool_]
+    kstar: ComplexArray
+    damping: FloatArray
+    single: NDArray[np.intp]
+    groups: tuple[_Group, ...]
+
+    @property
+    def classical(self) -> bool:
+        """True when damping is classical (modal superposition only)."""
+        return not self.groups
+
+    def _single_denominator(self, omega: FloatArray) -> ComplexArray:
+        """``omega_j^2 (1 + i eta) - omega^2 + i omega D_jj``, shape (n, ns)."""
+        j = self.single
+        w = omega[:, None]
+        w2 = w * w
+        d = (self.kstar[j] - w2) + 1j * w * np.diag(self.damping)[j]
+        on2 = self.omega_n[j] ** 2
+        undamped = (self.kstar[j].imag == 0) & (np.diag(self.damping)[j] == 0)
+        snap = undamped & (np.abs(w2 - on2) <= UNDAMPED_SNAP * on2) & (on2 > 0)
+        return np.where(snap, 0j, d)
+
+    # ---- fast, vectorised over frequency --------------------------------
+
+    def _fast(
+        self, omega: FloatArray, fm: ComplexArray, a: ComplexArray
+    ) -> ComplexArray:
+        """Physical response from modal load ``fm`` and modal ground ``a``."""
+        s = 1j * omega
+        b = fm + self.kstar * a + s[:, None] * (a @ self.damping.T)
+        b = np.broadcast_to(b, (omega.size, self.kstar.size))
+        q = np.zeros((omega.size, 6), dtype=complex)
+        if self.single.size:
+            p = b[:, self.single] / self._single_denominator(omega)
+            q += p @ self.shapes[:, self.single].T
+        for g in self.groups:
+            bg = b[:, g.index]
+            if g.poles is not None and g.left is not None and g.right is not None:
+                c = (bg @ g.left.T) / (s[:, None] - g.poles)
+                q += c @ (self.shapes[:, g.index] @ g.right).T
+            else:
+                q += _solve_rows(self._group_matrix(g, omega), bg) @ (
+                    self.shapes[:, g.index].T
+                )
+        return q
+
+    def _fast_receptance(self, omega: FloatArray) -> ComplexArray:
+        """Receptance matrices, shape (n_freq, 6, 6)."""
+        s = 1j * omega
+        h = np.zeros((omega.size, 36), dtype=complex)
+        if self.single.size:
+            phi = self.shapes[:, self.single]
+            outer = np.einsum("ij,kj->jik", phi, phi).reshape(-1, 36)
+            h += (1.0 / self._single_denominator(omega)) @ outer
+        for g in self.groups:
+            phi = self.shapes[:, g.index]
+            if g.poles is not None and g.left is not None and g.right is not None:
+                outer = np.einsum("ir,kr->rik", phi @ g.right, phi @ g.left.T)
+                h += (1.0 / (s[:, None] - g.poles)) @ outer.reshape(-1, 36)
+            else:
+                eye = np.broadcast_to(
+                    np.eye(g.index.size, dtype=complex),
+                    (omega.size, g.index.size, g.index.size),
+                )
+                hg = _solve_rows(self._group_matrix(g, omega), eye)
+                h += np.einsum("ij,fjl,kl->fik", phi, hg, phi).reshape(-1, 36)
+        return h.reshape(-1, 6, 6)
+
+    def _group_matrix(self, g: _Group, omega: FloatArray) -> ComplexArray:
+        """Modal dynamic stiffness of a group, shape (n_freq, g, g)."""
+        w = omega[:, None, None]
+        eye = np.eye(g.index.size)
+        return (
+            np.diag(self.kstar[g.index])[None] - w * w * eye + 1j * w * g.damping
+        )
+
+    # ---- careful, one frequency at a time (zeros, infinities) -----------
+
+    def _modal_receptance_at(self, omega: float) -> ComplexArray:
+        """Modal receptance at one frequency, infinities allowed."""
+        n = self.kstar.size
+        if omega == 0.0:
+            # Static: Z(0) = diag(K*) in modal coordinates.
+            return np.diag(_safe_div(1.0, self.kstar))
+        h = np.zeros((n, n), dtype=complex)
+        j = self.single
+        if j.size:
+            d = self._single_denominator(np.array([omega]))[0]
+            h[j, j] = _safe_div(1.0, d)
+        for g in self.groups:
+            idx = np.ix_(g.index, g.index)
+            if g.poles is not None and g.left is not None and g.right is not None:
+                coeff = _safe_div(1.0, 1j * omega - g.poles)
+                residues = g.right[:, None, :] * g.left.T[None, :, :]
+                h[idx] = _safe_sum(_safe_mul(residues, coeff[None, None, :]), -1)
+            else:
+                z = self._group_matrix(g, np.array([omega]))[0]
+                try:
+                    h[idx] = np.linalg.solve(z, np.eye(g.index.size))
+                except np.linalg.LinAlgError:
+                    h[idx] = _complex_inf(np.ones((g.index.size,) * 2))
+        return h
+
+    def _careful(
+        self, omega: float, load: ComplexArray, ground: ComplexArray
+    ) -> ComplexArray:
+        """Physical response at one frequency; inputs may hold infinities."""
+        hm = self._modal_receptance_at(omega)
+        fm = _safe_matvec(self.shapes.T, load)
+        a = _safe_matvec(self.shapes.T @ self.mass, ground)
+        if omega == 0.0:
+            # Static limit: the body follows the floor, also along free
+            # directions (where any position is an equilibrium).
+            tm = np.eye(self.kstar.size, dtype=complex)
+        else:
+            tm = _safe_matmul(hm, np.diag(self.kstar) + 1j * omega * self.damping)
+        p = _safe_sum(
+            np.stack([_safe_matvec(hm, fm), _safe_matvec(tm, a)]), axis=0
+        )
+        return _safe_matvec(self.shapes, p)
+
+    # ---- public evaluation ------------------------------------------------
+
+    def receptance(self, omega: ArrayLike) -> ComplexArray:
+        """Receptance ``H(omega) = (K* - omega^2 M + i omega C)^-1``.
+
+        Parameters
+        ----------
+        omega : array_like, shape (n_freq,) or scalar
+            Angular frequencies [rad/s].
+
+        Returns
+        -------
+        ndarray, shape (n_freq, 6, 6) (or (6, 6) for a scalar), complex
+            Displacement per unit generalised force [m/N, rad/(N m), ...].
+        """
+        w, scalar = _as_omega(omega)
+        with np.errstate(all="ignore"):
+            h = self._fast_receptance(w)
+        bad = (w == 0) | ~np.isfinite(h).all(axis=(1, 2))
+        for i in np.flatnonzero(bad):
+            hm = self._modal_receptance_at(float(w[i]))
+            h[i] = _safe_matmul(_safe_matmul(self.shapes, hm), self.shapes.T)
+        return h[0] if scalar else h
+
+    def response(
+        self,
+        omega: ArrayLike,
+        load: ArrayLike | None = None,
+        ground: ArrayLike | None = None,
+    ) -> ComplexArray:
+        """Complex amplitude of the body's motion, Eqs. (R1) and (R2).
+
+        Parameters
+        ----------
+        omega : array_like, shape (n_freq,) or scalar
+            Angular frequencies [rad/s].
+        load : array_like, shape (6,) or (n_freq, 6), optional
+            Generalised force amplitude [N, N m] at the CM.
+        ground : array_like, shape (6,) or (n_freq, 6), optional
+            Rigid displacement amplitude of the floor [m, rad] about the CM.
+
+        Returns
+        -------
+        ndarray, shape (n_freq, 6) (or (6,) for a scalar), complex
+            Displacement amplitude ``Q`` [m, rad].
+        """
+        w, scalar = _as_omega(omega)
+        f = _as_input(load, w.size, "load")
+        g = _as_input(ground, w.size, "ground")
+        with np.errstate(all="ignore"):
+            fm = f @ self.shapes
+            a = g @ (self.mass @ self.shapes)
+            q = self._fast(w, fm, a)
+        bad = (w == 0) | ~np.isfinite(q).all(axis=1)
+        bad |= ~(np.isfinite(f).all(axis=1) & np.isfinite(g).all(axis=1))
+        for i in np.flatnonzero(bad):
+            fi = f[i if f.shape[0] > 1 else 0]
+            gi = g[i if g.shape[0] > 1 else 0]
+            q[i] = self._careful(float(w[i]), fi, gi)
+        return q[0] if scalar else q
+
+
+def _solve_rows(z: ComplexArray, b: ComplexArray) -> ComplexArray:
+    """Batched ``solve(z[i], b[i])``; exactly singular rows become nan.
+
+    The nan rows are recomputed by the careful path afterwards.
+    """
+    vec = b.ndim == 2
+    rhs = b[..., None] if vec else b
+    try:
+        x = np.linalg.solve(z, rhs)
+    except np.linalg.LinAlgError:
+        x = np.empty(np.broadcast_shapes(z.shape[:-1] + rhs.shape[-1:]), complex)
+        for i in range(z.shape[0]):
+            try:
+                x[i] = np.linalg.solve(z[i], rhs[i])
+            except np.linalg.LinAlgError:
+                x[i] = np.nan
+    return x[..., 0] if vec else x
+
+
+def _as_omega(omega: ArrayLike) -> tuple[FloatArray, bool]:
+    """Validate angular frequencies; returns a 1-D array and a scalar flag."""
+    w = np.asarray(omega, dtype=float)
+    if w.ndim > 1:
+        raise ValueError("omega must be a scalar or a 1-D array [rad/s]")
+    if not np.all(np.isfinite(w)):
+        raise ValueError("omega must be finite [rad/s]")
+    return np.atleast_1d(w), w.ndim == 0
+
+
+def _as_input(value: ArrayLike | None, n_freq: int, name: str) -> ComplexArray:
+    """Validate a (6,) or (n_freq, 6) input; returns shape (1 or n_freq, 6)."""
+    if value is None:
+        return np.zeros((1, 6), dtype=complex)
+    v = np.asarray(value, dtype=complex)
+    if v.shape == (6,):
+        v = v[None, :]
+    if v.ndim != 2 or v.shape[1] != 6 or v.shape[0] not in (1, n_freq):
+        raise ValueError(f"{name} must have shape (6,) or (n_freq, 6)")
+    if np.any(np.isnan(v)):
+        raise ValueError(f"{name} contains nan")
+    return v
+
+
+def _state_space_group(
+    index: NDArray[np.intp], kstar: ComplexArray, damping: FloatArray
+) -> _Group:
+    """Eigen-decompose the first-order form of a damping-coupled group.
+
+    For modal coordinates ``p`` of the group, ``(s^2 I + s D + K*) p = b``
+    with ``s = i omega``. With ``x = [p, s p]`` this is ``(s I - A) x =
+    [0, b]``, ``A = [[0, I], [-K*, -D]]`` (Ref. [3]). Writing
+    ``A = V diag(lambda) V^-1``: ``p = sum_r V_top[:, r] (V^-1)[r, bottom] b
+    / (s - lambda_r)``. Time is scaled by ``w0`` before the decomposition so
+    that displacement and velocity parts have similar size.
+    """
+    g = index.size
+    dg = damping[np.ix_(index, index)]
+    kg = kstar[index]
+    w0 = float(np.sqrt(np.max(np.abs(kg))))
+    if w0 == 0.0:
+        w0 = float(np.max(np.abs(np.diag(dg)))) or 1.0
+    a = np.zeros((2 * g, 2 * g), dtype=complex)
+    a[:g, g:] = np.eye(g)
+    a[g:, :g] = -np.diag(kg) / w0**2
+    a[g:, g:] = -dg / w0
+    mu, v = np.linalg.eig(a)
+    cond = np.linalg.cond(v)
+    if not np.isfinite(cond) or cond > STATE_SPACE_COND:
+        return _Group(index=index, damping=dg, poles=None, right=None, left=None)
+    w = np.linalg.inv(v)
+    return _Group(
+        index=index,
+        damping=dg,
+        poles=w0 * mu,
+        right=v[:g, :],
+        left=w[:, g:] / w0,
+    )
+
+
+def response_model(
+    m: ArrayLike,
+    k: ArrayLike,
+    c: ArrayLike | None = None,
+    *,
+    zeta: ArrayLike | None = None,
+    eta: float | None = None,
+) -> ResponseModel:
+    """Prepare the modal model used by :func:`receptance` and :func:`response`.
+
+    Parameters
+    ----------
+    m, k : array_like, shape (6, 6)
+        Mass [kg, kg m^2] and stiffness [N/m, N m/rad] matrices.
+    c : array_like, shape (6, 6), optional
+        Support viscous damping matrix [N s/m, N m s/rad].
+    zeta : float or array_like, shape (6,), optional
+        Modal viscous damping ratio [-], one value or one per mode in
+        ascending frequency order; free modes get none.
+    eta : float, optional
+        Structural loss factor [-]: ``K -> K (1 + i eta)``.
+
+    Returns
+    -------
+    ResponseModel
+    """
+    mm = np.asarray(m, dtype=float)
+    kk = np.asarray(k, dtype=float)
+    cc = np.zeros((6, 6)) if c is None else np.asarray(c, dtype=float)
+    for name, mat in (("m", mm), ("k", kk), ("c", cc)):
+        if mat.shape != (6, 6) or not np.all(np.isfinite(mat)):
+            raise ValueError(f"{name} must be a finite 6x6 matrix")
+    loss = 0.0 if eta is None else float(eta)
+    if not np.isfinite(loss) or loss < 0:
+        raise ValueError("eta must be a finite loss factor >= 0")
+    modes = solve_modes(mm, kk)
+    n = modes.omega.size
+    z = np.zeros(n) if zeta is None else np.broadcast_to(
+        np.asarray(zeta, dtype=float), (n,)
+    )
+    if not np.all(np.isfinite(z)) or np.any(z < 0):
+        raise ValueError("zeta must be finite damping ratios >= 0")
+    z = np.where(modes.rigid, 0.0, z)
+    phi = modes.shapes
+    # Modal damping, Eq. (R1) in modal coordinates: Phi^T C Phi + 2 zeta w.
+    d = phi.T @ cc @ phi + np.diag(2.0 * z * modes.omega)
+    scale = float(np.max(np.abs(np.diag(d)))) or float(np.max(np.abs(d)))
+    d = np.where(np.abs(d) <= DAMPING_CLEAN * scale, 0.0, d)
+    kstar = modes.omega**2 * (1.0 + 1j * loss)
+    single: list[int] = []
+    groups: list[_Group] = []
+    for grp in dof_groups(d, d.T, tol=COUPLING_TOL):
+        if len(grp) == 1:
+            single.append(grp[0])
+        else:
+            groups.append(_state_space_group(np.array(grp), kstar, d))
+    return ResponseModel(
+        mass=mm,
+        shapes=phi,
+        omega_n=modes.omega,
+        rigid=modes.rigid,
+        kstar=kstar,
+        damping=d,
+        single=np.array(single, dtype=np.intp),
+        groups=tuple(groups),
+    )
+
+
+def receptance(
+    m: ArrayLike,
+    k: ArrayLike,
+    c: ArrayLike | None,
+    omega: ArrayLike,
+    *,
+    zeta: ArrayLike | None = None,
+    eta: float | None = None,
+) -> ComplexArray:
+    """Receptance matrices ``(K* - omega^2 M + i omega C)^-1``, Eq. (R1).
+
+    Parameters
+    ----------
+    m, k : array_like, shape (6, 6)
+        Mass [kg, kg m^2] and stiffness [N/m, N m/rad] matrices.
+    c : array_like, shape (6, 6) or None
+        Support viscous damping matrix [N s/m, N m s/rad].
+    omega : array_like, shape (n_freq,) or scalar
+        Angular frequencies [rad/s].
+    zeta : float or array_like, shape (6,), optional
+        Modal viscous damping ratio [-] (per mode, ascending frequency).
+    eta : float, optional
+        Structural loss factor [-].
+
+    Returns
+    -------
+    ndarray, shape (n_freq, 6, 6), complex
+        Displacement [m, rad] per unit generalised force [N, N m]. Symmetric
+        (reciprocity). Entries an undamped resonance (or a free mode at
+        ``omega = 0``) makes unbounded are complex infinities, never nan.
+    """
+    return response_model(m, k, c, zeta=zeta, eta=eta).receptance(omega)
+
+
+def response(
+    m: ArrayLike,
+    k: ArrayLike,
+    c: ArrayLike | None,
+    omega: ArrayLike,
+    load: ArrayLike | None,
+    *,
+    zeta: ArrayLike | None = None,
+    eta: float | None = None,
+    ground: ArrayLike | None = None,
+) -> ComplexArray:
+    """Steady-state displacement amplitude under a load and/or floor motion.
+
+    Solves ``(K* - omega^2 M + i omega C) Q = F + (K* + i omega C) Q_g``,
+    Eqs. (R1) and (R2), by modal superposition where damping is classical
+    and through the first-order (complex-mode) form otherwise.
+
+    Parameters
+    ----------
+    m, k : array_like, shape (6, 6)
+        Mass [kg, kg m^2] and stiffness [N/m, N m/rad] matrices.
+    c : array_like, shape (6, 6) or None
+        Support viscous damping matrix [N s/m, N m s/rad].
+    omega : array_like, shape (n_freq,) or scalar
+        Angular frequencies [rad/s].
+    load : array_like, shape (6,) or (n_freq, 6), or None
+        Generalised force amplitude at the CM [N, N m].
+    zeta : float or array_like, shape (6,), optional
+        Modal viscous damping ratio [-] (per mode, ascending frequency).
+    eta : float, optional
+        Structural loss factor [-] (also acts on the floor's spring force).
+    ground : array_like, shape (6,) or (n_freq, 6), optional
+        Rigid displacement amplitude of the floor [m, rad], same DOF about
+        the CM; see :func:`base_input_to_displacement`.
+
+    Returns
+    -------
+    ndarray, shape (n_freq, 6) (or (6,) for a scalar omega), complex
+        Absolute displacement amplitude ``Q`` [m, rad].
+
+    Notes
+    -----
+    At ``omega = 0`` the static answer is returned: ``Q = Q_g + K^+ F``
+    (the body follows the floor also along free directions), and a load
+    along a free direction gives inf. Undamped resonances give inf.
+    """
+    model = response_model(m, k, c, zeta=zeta, eta=eta)
+    return model.response(omega, load, ground)
+
+
+def direct_response(
+    m: ArrayLike,
+    k: ArrayLike,
+    c: ArrayLike | None,
+    omega: ArrayLike,
+    load: ArrayLike | None,
+    *,
+    zeta: ArrayLike | None = None,
+    eta: float | None = None,
+    ground: ArrayLike | None = None,
+) -> ComplexArray:
+    """Same as :func:`response`, by a 6x6 complex solve per frequency.
+
+    A plain loop, kept as the baseline of the benchmark and as an independent
+    check: it never uses the modal damping matrix or the state space.
+
+    Parameters
+    ----------
+    m, k, c, omega, load, zeta, eta, ground
+        As for :func:`response`; ``load`` and ``ground`` must be finite.
+
+    Returns
+    -------
+    ndarray, shape (n_freq, 6) (or (6,) for a scalar omega), complex
+        Displacement amplitude [m, rad]. Where the dynamic stiffness is
+        exactly singular every DOF is set to complex inf.
+    """
+    mm = np.asarray(m, dtype=float)
+    kk = np.asarray(k, dtype=float)
+    cc = np.zeros((6, 6)) if c is None else np.asarray(c, dtype=float)
+    w, scalar = _as_omega(omega)
+    f = _as_input(load, w.size, "load")
+    g = _as_input(ground, w.size, "ground")
+    if not (np.all(np.isfinite(f)) and np.all(np.isfinite(g))):
+        raise ValueError("direct_response needs finite load and ground")
+    if zeta is not None:
+        modes = solve_modes(mm, kk)
+        z = np.broadcast_to(np.asarray(zeta, dtype=float), modes.omega.shape)
+        z = np.where(modes.rigid, 0.0, z)
+        mphi = mm @ modes.shapes
+        cc = cc + mphi @ np.diag(2.0 * z * modes.omega) @ mphi.T
+    kstar = kk * (1.0 + 1j * (0.0 if eta is None else float(eta)))
+    out = np.empty((w.size, 6), dtype=complex)
+    for i, wi in enumerate(w):
+        zs = kstar + 1j * wi * cc
+        rhs = f[i if f.shape[0] > 1 else 0] + zs @ g[i if g.shape[0] > 1 else 0]
+        try:
+            out[i] = np.linalg.solve(zs - wi * wi * mm, rhs)
+        except np.linalg.LinAlgError:
+            out[i] = _complex_inf(np.ones(6))
+    return out[0] if scalar else out
+
+
+# --------------------------------------------------------------------------
+# helpers: loads, floor input, point motion
+# --------------------------------------------------------------------------
+
+
+def force_at_point(r: ArrayLike, force_xyz: ArrayLike) -> ComplexArray:
+    """Generalised force of a force applied at a body point.
+
+    Parameters
+    ----------
+    r : array_like, shape (..., 3)
+        Point of application relative to the CM [m].
+    force_xyz : array_like, shape (..., 3)
+        Force amplitude in body axes [N], may be complex.
+
+    Returns
+    -------
+    ndarray, shape (..., 6), complex
+        ``[F, r x F]`` [N, N m] (equals ``G(r)^T F``).
+    """
+    rr = np.asarray(r, dtype=float)
+    ff = np.asarray(force_xyz, dtype=complex)
+    if rr.shape[-1:] != (3,) or ff.shape[-1:] != (3,):
+        raise ValueError("r and force_xyz must have 3 components")
+    ff, rr = np.broadcast_arrays(ff, rr)
+    return np.concatenate([ff, np.cross(rr, ff)], axis=-1)
+
+
+def base_input_to_displacement(
+    value: ArrayLike, omega: ArrayLike, kind: str
+) -> ComplexArray:
+    """Convert a floor velocity or acceleration amplitude to displacement.
+
+    Parameters
+    ----------
+    value : array_like, shape (6,) or (n_freq, 6)
+        Floor motion amplitude: [m, rad], [m/s, rad/s] or [m/s^2, rad/s^2].
+    omega : array_like, shape (n_freq,) or scalar
+        Angular frequencies [rad/s].
+    kind : {"displacement", "velocity", "acceleration"}
+        What ``value`` is.
+
+    Returns
+    -------
+    ndarray, shape (n_freq, 6) (or (6,) for a scalar omega), complex
+        Floor displacement amplitude [m, rad]: ``value``, ``value / (i
+        omega)`` or ``value / (-omega^2)``. At ``omega = 0`` a non-zero
+        velocity or acceleration gives complex inf (a steady velocity or
+        acceleration has no bounded displacement); zero stays zero.
+    """
+    if kind not in GROUND_KINDS:
+        raise ValueError(f"kind must be one of {', '.join(GROUND_KINDS)}")
+    w, scalar = _as_omega(omega)
+    v = _as_input(value, w.size, "value")
+    v = np.broadcast_to(v, (w.size, 6))
+    if kind == "displacement":
+        out = np.array(v, dtype=complex)
+    else:
+        factor = 1j * w if kind == "velocity" else -(w**2) + 0j
+        out = _safe_div(v, factor[:, None])
+    return out[0] if scalar else out
+
+
+def point_motion(
+    q: ArrayLike, r: ArrayLike, omega: ArrayLike
+) -> dict[str, ComplexArray]:
+    """Displacement, velocity and acceleration of a body point.
+
+    Parameters
+    ----------
+    q : array_like, shape (n_freq, 6)
+        Displacement amplitude of the body [m, rad].
+    r : array_like, shape (3,)
+        Point relative to the CM [m].
+    omega : array_like, shape (n_freq,)
+        Angular frequencies [rad/s].
+
+    Returns
+    -------
+    dict of str to ndarray, shape (n_freq, 3), complex
+        ``"displacement"`` ``u = G(r) q`` [m], ``"velocity"`` ``i omega u``
+        [m/s], ``"acceleration"`` ``-omega^2 u`` [m/s^2]. Infinities stay
+        infinities; ``0 * inf`` is 0.
+    """
+    w, _ = _as_omega(omega)
+    qq = np.atleast_2d(np.asarray(q, dtype=complex))
+    if qq.shape != (w.size, 6):
+        raise ValueError("q must have shape (n_freq, 6) matching omega")
+    g = point_transform(np.asarray(r, dtype=float))
+    with np.errstate(all="ignore"):
+        u = qq @ g.T
+    for i in np.flatnonzero(~np.isfinite(qq).all(axis=1)):
+        u[i] = _safe_matvec(g, qq[i])
+    return {
+        "displacement": u,
+        "velocity": _safe_mul(u, 1j * w[:, None]),
+        "acceleration": _safe_mul(u, -(w[:, None] ** 2)),
+    }
+
+
+# --------------------------------------------------------------------------
+# frequency grid and peaks
+# --------------------------------------------------------------------------
+
+
+def frequency_grid(
+    f_from_hz: float,
+    f_to_hz: float,
+    points: int,
+    log: bool,
+    natural_hz: ArrayLike = (),
+) -> FloatArray:
+    """Frequency grid with every natural frequency in range inserted.
+
+    Parameters
+    ----------
+    f_from_hz, f_to_hz : float
+        Range [Hz], ``f_from_hz < f_to_hz`` (``f_from_hz > 0`` for a log grid).
+    points : int
+        Number of grid points before insertion (>= 2).
+    log : bool
+        Logarithmic (geometric) spacing if True, else linear.
+    natural_hz : array_like
+        Natural frequencies [Hz]; those within the closed range are added.
+
+    Returns
+    -------
+    ndarray
+        Sorted, unique frequencies [Hz].
+    """
+    lo, hi = float(f_from_hz), float(f_to_hz)
+    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
+        raise ValueError("need finite f_from_hz < f_to_hz")
+    if int(points) < 2:
+        raise ValueError("points must be at least 2")
+    if log:
+        if lo <= 0:
+            raise ValueError("a logarithmic grid needs f_from_hz > 0")
+        grid = np.geomspace(lo, hi, int(points))
+    else:
+        if lo < 0:
+            raise ValueError("f_from_hz must be >= 0")
+        grid = np.linspace(lo, hi, int(points))
+    grid[0], grid[-1] = lo, hi
+    nat = np.asarray(natural_hz, dtype=float).ravel()
+    nat = nat[np.isfinite(nat) & (nat >= lo) & (nat <= hi)]
+    return np.unique(np.concatenate([grid, nat]))
+
+
+def _golden_max(
+    fun: Callable[[float], float], lo: float, hi: float, tol: float
+) -> tuple[float, float]:
+    """Maximise ``fun`` on ``[lo, hi]`` by golden-section search.
+
+    Returns the best abscissa and value; stops when the bracket is narrower
+    than ``tol`` (absolute, in the search variable).
+    """
+    inv_phi = (np.sqrt(5.0) - 1.0) / 2.0
+    a, b = lo, hi
+    c = b - inv_phi * (b - a)
+    d = a + inv_phi * (b - a)
+    fc, fd = fun(c), fun(d)
+    best = (c, fc) if fc >= fd else (d, fd)
+    while b - a > tol:
+        if fc >= fd:
+            b, d, fd = d, c, fc
+            c = b - inv_phi * (b - a)
+            fc = fun(c)
+            if fc > best[1]:
+                best = (c, fc)
+        else:
+            a, c, fc = c, d, fd
+            d = a + inv_phi * (b - a)
+            fd = fun(d)
+            if fd > best[1]:
+                best = (d, fd)
+    return best
+
+
+def _evaluate_one(evaluate: Callable[[float], Any], f_hz: float) -> ComplexArray:
+    """Call the user's evaluator for one frequency; returns shape (6,)."""
+    return np.reshape(np.asarray(evaluate(f_hz), dtype=complex), (-1, 6))[0]
+
+
+def find_peaks(
+    freq_hz: ArrayLike,
+    amplitude_by_dof: ArrayLike,
+    evaluate: Callable[[float], Any],
+    natural_hz: ArrayLike,
+    rtol: float = 1e-6,
+) -> list[dict[str, Any]]:
+    """Resonance peaks of each DOF, refined between grid points.
+
+    Parameters
+    ----------
+    freq_hz : array_like, shape (n_freq,)
+        Ascending frequency grid [Hz].
+    amplitude_by_dof : array_like, shape (n_freq, 6)
+        Response on the grid (complex or its modulus) [m, rad, or any unit
+        per DOF]; columns in ``DOF_NAMES`` order.
+    evaluate : callable
+        ``evaluate(f_hz) -> (6,)`` complex response at one frequency [Hz],
+        the same quantity as ``amplitude_by_dof``; ``evaluate(0.0)`` gives
+        the static response.
+    natural_hz : array_like
+        Natural frequencies [Hz] in mode order (for ``"mode"``).
+    rtol : float
+        Relative accuracy of the refined peak frequency.
+
+    Returns
+    -------
+    list of dict
+        One per peak, sorted by frequency then DOF: ``"frequency_hz"``
+        [Hz], ``"dof"`` (name from ``DOF_NAMES``), ``"amplitude"`` (modulus,
+        inf for an undamped peak), ``"static_amplitude"`` (modulus at 0 Hz),
+        ``"amplification"`` (ratio of the two, None when the static response
+        is 0 or infinite), ``"mode"`` (1-based index of the nearest natural
+        frequency, None without natural frequencies).
+
+    Notes
+    -----
+    A peak is a grid point above its left and not below its right neighbour
+    (grid ends are not peaks). It is refined by golden-section search on
+    ``log f`` over the two neighbouring intervals to a bracket narrower than
+    ``rtol / 10``; since ``|Q|`` is flat at its maximum, the amplitude is
+    then exact to about ``rtol^2``. A DOF never above ``ZERO_DOF`` times the
+    largest amplitude is skipped. Infinite grid values are peaks as they
+    are; a natural frequency inside a bracket where ``evaluate`` is
+    infinite is reported as an undamped peak.
+    """
+    f = np.asarray(freq_hz, dtype=float)
+    amp = np.abs(np.asarray(amplitude_by_dof))
+    if amp.shape != (f.size, 6):
+        raise ValueError("amplitude_by_dof must have shape (n_freq, 6)")
+    if f.size > 1 and np.any(np.diff(f) <= 0):
+        raise ValueError("freq_hz must be strictly ascending")
+    nat = np.asarray(natural_hz, dtype=float).ravel()
+    finite_amp = amp[np.isfinite(amp)]
+    scale = float(finite_amp.max()) if finite_amp.size else 0.0
+    static = np.abs(_evaluate_one(evaluate, 0.0))
+    peaks: list[dict[str, Any]] = []
+
+    def record(f_peak: float, dof: int, value: float) -> None:
+        st = float(static[dof])
+        usable = np.isfinite(st) and st > 1e-12 * value and st > 0
+        peaks.append(
+            {
+                "frequency_hz": float(f_peak),
+                "dof": DOF_NAMES[dof],
+                "amplitude": float(value),
+                "static_amplitude": st,
+                "amplification": float(value / st) if usable else None,
+                "mode": int(np.argmin(np.abs(nat - f_peak))) + 1 if nat.size else None,
+            }
+        )
+
+    for dof in range(6):
+        col = amp[:, dof]
+        inf = ~np.isfinite(col)
+        if not inf.any() and float(col.max(initial=0.0)) <= ZERO_DOF * scale:
+            continue
+        for i in np.flatnonzero(inf):
+            record(f[i], dof, np.inf)
+        for i in range(1, f.size - 1):
+            if inf[i - 1] or inf[i] or inf[i + 1]:
+                continue
+            if not (col[i] > col[i - 1] and col[i] >= col[i + 1]):
+                continue
+            lo, hi = f[i - 1], f[i + 1]
+            inside = nat[(nat > lo) & (nat < hi)]
+            at_nat = [abs(_evaluate_one(evaluate, fn)[dof]) for fn in inside]
+            if any(not np.isfinite(v) for v in at_nat):
+                fn = inside[[not np.isfinite(v) for v in at_nat]][0]
+                record(fn, dof, np.inf)
+                continue
+            if lo > 0:
+                x, v = _golden_max(
+                    lambda x, d=dof: abs(_evaluate_one(evaluate, np.exp(x))[d]),
+                    np.log(lo),
+                    np.log(hi),
+                    rtol / 10,
+                )
+                f_peak = float(np.exp(x))
+            else:
+                f_peak, v = _golden_max(
+                    lambda x, d=dof: abs(_evaluate_one(evaluate, x)[d]),
+                    lo,
+                    hi,
+                    rtol / 10 * hi,
+                )
+            if col[i] > v:  # the grid point itself is the best seen
+                f_peak, v = float(f[i]), float(col[i])
+            record(f_peak, dof, v)
+    peaks.sort(key=lambda p: (p["frequency_hz"], DOF_NAMES.index(p["dof"])))
+    return peaks
+
+
+__all__: Sequence[str] = (
+    "GROUND_KINDS",
+    "ResponseModel",
+    "base_input_to_displacement",
+    "direct_response",
+    "find_peaks",
+    "force_at_point",
+    "frequency_grid",
+    "point_motion",
+    "receptance",
+    "response",
+    "response_model",
+)
