@@ -251,8 +251,9 @@ class Excitation(Strict):
     @model_validator(mode="before")
     @classmethod
     def _shorthand(cls, data: Any) -> Any:
-        """Accept ``{force: Fz, at: pump}`` for ``{kind: force, direction: z,
-        point: pump}``.
+        """Accept the shorthand ``{force: Fz, at: pump}``.
+
+        It stands for ``{kind: force, direction: z, point: pump}``.
         """
         if not isinstance(data, dict):
             return data
@@ -322,6 +323,214 @@ class ModalDamping(Strict):
         return self
 
 
+Axis = Literal["x", "y", "z"]
+
+
+class FrequencyBounds(Strict):
+    """Band that every mode (except rigid-body modes) must lie in [Hz]."""
+
+    min: Positive | None = None
+    """Lowest allowed natural frequency [Hz]."""
+    max: Positive | None = None
+    """Highest allowed natural frequency [Hz]."""
+
+    @model_validator(mode="after")
+    def _bounds(self) -> FrequencyBounds:
+        if self.min is None and self.max is None:
+            raise ValueError("give 'min', 'max' or both")
+        if self.min is not None and self.max is not None and self.min > self.max:
+            raise ValueError(f"'min' ({self.min:g}) is above 'max' ({self.max:g})")
+        return self
+
+
+class ModeLimit(FrequencyBounds):
+    """Frequency band of one particular mode, chosen by index or by label."""
+
+    mode: Annotated[int, Field(ge=1)] | None = None
+    """1-based index of the mode, in ascending order of frequency."""
+    label: str | None = None
+    """Label of the mode, as ``eli-vib modal`` prints it (``Z``, ``X+phi_y``)."""
+
+    @model_validator(mode="after")
+    def _which(self) -> ModeLimit:
+        if (self.mode is None) == (self.label is None):
+            raise ValueError("give exactly one of 'mode' and 'label'")
+        return self
+
+
+class AvoidFrequency(Strict):
+    """An excitation frequency that no mode may come near."""
+
+    name: str
+    """What runs at this frequency (shown in reports)."""
+    frequency_hz: Positive
+    """Excitation frequency [Hz]."""
+    margin: Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False)] = 0.1
+    """No mode within this relative distance: 0.2 keeps modes out of +-20 %."""
+
+
+class Separation(Strict):
+    """Spacing between consecutive modes."""
+
+    min_ratio: Annotated[float, Field(ge=1, allow_inf_nan=False)]
+    """Each mode at least this factor above the one below (1.05: 5 %)."""
+
+
+class Decoupling(Strict):
+    """How pure each mode must be."""
+
+    min_energy: Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)]
+    """Least kinetic-energy fraction the dominant DOF of each mode must hold."""
+
+
+class StaticLimits(Strict):
+    """Limits on the static state under gravity."""
+
+    max_deflection: Positive | None = None
+    """Largest static displacement of any support point or the CM [m]."""
+    no_tension: bool = False
+    """Fail when any support is in tension under gravity."""
+
+
+class GroundInput(Strict):
+    """Ground vibration in one-third-octave bands: a named curve or a spectrum."""
+
+    curve: str | None = None
+    """Name of a criterion curve (VC-A ... VC-G, NIST-A, ...): the ground
+    vibrates at that level in every band."""
+    spectrum: str | None = None
+    """CSV file (relative to this YAML file) with columns ``band_hz, x, y, z``:
+    band centre [Hz] and RMS velocity per axis [m/s]."""
+    bands: dict[str, AxisValues] | None = None
+    """Measured spectrum inline: band centre [Hz] -> RMS velocity per axis
+    [m/s], e.g. ``{4: {x: 2.0e-6, y: 2.0e-6, z: 5.0e-6}}``."""
+    axes: list[Axis] = ["x", "y", "z"]
+    """Ground directions that vibrate."""
+
+    @model_validator(mode="after")
+    def _one(self) -> GroundInput:
+        given = [
+            n for n in ("curve", "spectrum", "bands") if getattr(self, n) is not None
+        ]
+        if len(given) != 1:
+            raise ValueError(
+                "give exactly one of 'curve', 'spectrum' and 'bands'"
+                + (f" (got {', '.join(given)})" if given else "")
+            )
+        if self.curve is not None:
+            _check_curve(self.curve)
+        if self.bands is not None:
+            for key in self.bands:
+                try:
+                    value = float(key)
+                except ValueError:
+                    value = float("nan")
+                if not (value > 0 and np.isfinite(value)):
+                    raise ValueError(
+                        f"band centres must be positive numbers in Hz (got '{key}')"
+                    )
+        return self
+
+
+def _check_curve(name: str) -> None:
+    from eli_vib.criteria import curve_names
+
+    if name not in curve_names():
+        raise ValueError(f"unknown curve '{name}' (valid: {', '.join(curve_names())})")
+
+
+class HumanLimit(Strict):
+    """ISO 2631 weighted RMS acceleration limit for people."""
+
+    weighting: Literal["Wk", "Wd", "Wm", "total"]
+    """``Wk`` (vertical, z), ``Wd`` (horizontal: worst of x, y), ``Wm``
+    (buildings, ISO 2631-2: worst of x, y, z) or ``total`` (vibration total
+    value: Wd on x and y with k = 1.4, Wk on z)."""
+    max_aw: Positive
+    """Largest weighted RMS acceleration [m/s^2] (0.315: ISO 2631-1 'not
+    uncomfortable')."""
+
+
+class TimedExcitation(Excitation):
+    """An excitation at one frequency, for a human-comfort check."""
+
+    frequency_hz: Positive
+    """Frequency of the excitation [Hz]."""
+
+
+class ResponseLimit(Strict):
+    """Vibration at a named point.
+
+    Either ground-borne vibration against a criterion curve, or the response to
+    a harmonic excitation against an ISO 2631 limit.
+    """
+
+    point: str
+    """Name of the point (from ``points``)."""
+    ground: GroundInput | None = None
+    """Ground vibration reaching the platform through its supports."""
+    criterion: str | None = None
+    """Criterion curve the point's vibration must stay below (e.g. VC-E)."""
+    axes: list[Axis] = ["x", "y", "z"]
+    """Axes of the point that are checked, each on its own."""
+    method: Literal["band-integrated", "band-centre"] = "band-integrated"
+    """How a band's response is found: mean of |T|^2 over the band (default)
+    or |T| at the band centre."""
+    excitation: TimedExcitation | list[TimedExcitation] | None = None
+    """Harmonic load(s) or floor motion(s) for a human-comfort check."""
+    human: HumanLimit | None = None
+    """ISO 2631 limit for the response to ``excitation``."""
+
+    @model_validator(mode="after")
+    def _kind(self) -> ResponseLimit:
+        ground = self.ground is not None or self.criterion is not None
+        human = self.excitation is not None or self.human is not None
+        if ground == human:
+            raise ValueError(
+                "give either 'ground' with 'criterion', or 'excitation' with 'human'"
+            )
+        if ground and (self.ground is None or self.criterion is None):
+            raise ValueError(
+                "a ground-vibration check needs both 'ground' and 'criterion'"
+            )
+        if human and (self.excitation is None or self.human is None):
+            raise ValueError("a comfort check needs both 'excitation' and 'human'")
+        if self.criterion is not None:
+            _check_curve(self.criterion)
+        return self
+
+
+class Limits(Strict):
+    """Design limits that ``eli-vib check`` turns into pass/fail checks."""
+
+    frequency_hz: FrequencyBounds | None = None
+    """Band for every mode that is not a rigid-body mode [Hz]."""
+    modes: list[ModeLimit] = []
+    """Bands for particular modes."""
+    avoid: list[AvoidFrequency] = []
+    """Excitation frequencies to stay clear of."""
+    separation: Separation | None = None
+    """Least ratio between consecutive natural frequencies."""
+    decoupling: Decoupling | None = None
+    """Least energy fraction of each mode's dominant DOF."""
+    static: StaticLimits | None = None
+    """Static deflection and support tension under gravity."""
+    response: list[ResponseLimit] = []
+    """Vibration of named points."""
+
+    def is_empty(self) -> bool:
+        """True when no check at all is asked for."""
+        return not (
+            self.frequency_hz
+            or self.modes
+            or self.avoid
+            or self.separation
+            or self.decoupling
+            or self.response
+            or (self.static and (self.static.max_deflection or self.static.no_tension))
+        )
+
+
 class Platform(Strict):
     """A rigid platform on elastic supports: the whole input file."""
 
@@ -339,6 +548,8 @@ class Platform(Strict):
     excitations: list[Excitation] = []
     """Loads and floor motions that ``eli-vib sweep`` applies together when no
     excitation is given on the command line."""
+    limits: Limits | None = None
+    """Design limits for ``eli-vib check``."""
 
 
 def to_system(platform: Platform) -> System:
