@@ -158,6 +158,345 @@ def modal(platform: str | None, fmt: str, output: str | None, matrices: bool) ->
     emit(text, output, (platform,))
 
 
+def damping_of(platform: Any) -> tuple[Any, float | None]:
+    """Modal damping ratio(s) and loss factor from the platform's ``damping``."""
+    d = platform.damping
+    if d is None:
+        return None, None
+    zeta = None if d.ratio is None else d.ratio
+    if isinstance(zeta, list):
+        import numpy as np
+
+        zeta = np.array(zeta, dtype=float)
+    return zeta, d.loss_factor
+
+
+def _parse_at(value: str, points: dict[str, Any]) -> tuple[Any, str | None]:
+    import numpy as np
+
+    if value in points:
+        return points[value], value
+    parts = value.split(",")
+    if len(parts) == 3:
+        try:
+            r = np.array([float(p) for p in parts])
+        except ValueError:
+            r = None
+        if r is not None and np.all(np.isfinite(r)):
+            return r, None
+    known = ", ".join(points) or "none defined"
+    raise UsageError(
+        f"--at {value}: not a point name or x,y,z in metres (points: {known})"
+    )
+
+
+@cli.command()
+@platform_argument
+@click.option(
+    "--torque",
+    type=click.Choice(["Mx", "My", "Mz"]),
+    help="Harmonic torque on the body.",
+)
+@click.option(
+    "--force",
+    type=click.Choice(["Fx", "Fy", "Fz"]),
+    help="Harmonic force (at the CM unless --at).",
+)
+@click.option(
+    "--at",
+    "at",
+    metavar="x,y,z|POINT",
+    help="Where --force acts: x,y,z from the CM [m] or a point name.",
+)
+@click.option(
+    "--base",
+    type=click.Choice(["X", "Y", "Z", "phi_x", "phi_y", "phi_z"]),
+    help="Harmonic motion of the floor under all supports.",
+)
+@click.option(
+    "--base-input",
+    type=click.Choice(["displacement", "velocity", "acceleration"]),
+    default=None,
+    help="What --amplitude of --base gives  [default: displacement].",
+)
+@click.option(
+    "--amplitude",
+    type=float,
+    default=1.0,
+    show_default=True,
+    help="Amplitude in SI (N, N m, m, m/s, m/s^2, rad); 1 gives receptance or transmissibility.",
+)
+@click.option(
+    "--from",
+    "f_from",
+    type=float,
+    default=0.1,
+    show_default=True,
+    help="Lowest frequency [Hz].",
+)
+@click.option(
+    "--to",
+    "f_to",
+    type=float,
+    default=100.0,
+    show_default=True,
+    help="Highest frequency [Hz].",
+)
+@click.option(
+    "--points",
+    type=int,
+    default=1000,
+    show_default=True,
+    help="Grid points (natural frequencies are added).",
+)
+@click.option(
+    "--log/--linear",
+    default=True,
+    show_default=True,
+    help="Logarithmic or linear frequency grid.",
+)
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["table", "json", "csv"]),
+    default="table",
+    show_default=True,
+    help="Output format.",
+)
+@output_option
+@click.option(
+    "--plot",
+    "plot_file",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Draw amplitude and phase to FILE.png or FILE.svg (needs eli-vib[plot]).",
+)
+def sweep(
+    platform: str | None,
+    torque: str | None,
+    force: str | None,
+    at: str | None,
+    base: str | None,
+    base_input: str | None,
+    amplitude: float,
+    f_from: float,
+    f_to: float,
+    points: int,
+    log: bool,
+    fmt: str,
+    output: str | None,
+    plot_file: str | None,
+) -> None:
+    """Forced and ground-borne harmonic response of PLATFORM over frequency.
+
+    Give one of --torque, --force or --base, or list combined loads under
+    `excitations:` in the YAML. Without PLATFORM, uses ./eli-vib.yaml, else
+    the built-in example.
+    """
+    import math
+
+    from eli_vib import report
+    from eli_vib import sweep as sw
+
+    flags = [
+        n for n, v in (("--torque", torque), ("--force", force), ("--base", base)) if v
+    ]
+    if len(flags) > 1:
+        raise UsageError(
+            f"give one of --torque, --force and --base (got {' and '.join(flags)})"
+        )
+    if at is not None and force is None:
+        raise UsageError("--at goes with --force")
+    if base_input is not None and base is None:
+        raise UsageError("--base-input goes with --base")
+    if not math.isfinite(amplitude):
+        raise UsageError(f"--amplitude must be a finite number (got {amplitude})")
+    if (
+        not (math.isfinite(f_from) and math.isfinite(f_to))
+        or f_from < 0
+        or f_from >= f_to
+    ):
+        raise UsageError(f"need 0 <= --from < --to (got {f_from:g} and {f_to:g})")
+    if log and f_from <= 0:
+        raise UsageError("a --log grid needs --from > 0 (or use --linear)")
+    if points < 2:
+        raise UsageError(f"--points must be at least 2 (got {points})")
+    if plot_file is not None and not plot_file.lower().endswith((".png", ".svg")):
+        raise UsageError(f"--plot {plot_file}: the file name must end in .png or .svg")
+
+    source, doc, plat = load(platform)
+    system = to_system(doc, plat)
+    if flags:
+        if torque:
+            drives = [sw.make_drive("torque", "xyz".index(torque[1]), amplitude)]
+        elif force:
+            r, name = (None, None) if at is None else _parse_at(at, system.points)
+            drives = [
+                sw.make_drive(
+                    "force", "xyz".index(force[1]), amplitude, r=r, point_name=name
+                )
+            ]
+        else:
+            assert base is not None
+            drives = [
+                sw.make_drive(
+                    "base",
+                    ["X", "Y", "Z", "phi_x", "phi_y", "phi_z"].index(base),
+                    amplitude,
+                    base_input=base_input or "displacement",
+                )
+            ]
+        if plat.excitations:
+            _warn("note: the command-line excitation replaces the file's excitations:")
+    elif plat.excitations:
+        from eli_vib import loader
+        from eli_vib.errors import FieldError
+
+        try:
+            drives = sw.drives_from_excitations(
+                plat.excitations, system.points, ("excitations",)
+            )
+        except FieldError as exc:
+            raise loader.field_error(doc, exc) from None
+    else:
+        raise UsageError(
+            "no excitation: give --torque, --force or --base, or list "
+            "'excitations:' in the platform file"
+        )
+    zeta, eta = damping_of(plat)
+    result = sw.run_sweep(system, drives, f_from, f_to, points, log, zeta=zeta, eta=eta)
+    for w in result.warnings:
+        _warn(f"warning: {w}")
+    if plot_file is not None:
+        from eli_vib.plot import plot_sweep
+
+        curves = {
+            f"{n} [{'m' if i < 3 else 'rad'}]": result.response[:, i]
+            for i, n in enumerate(("X", "Y", "Z", "phi_x", "phi_y", "phi_z"))
+        }
+        title = f"{system.name or source}: " + ", ".join(d.label for d in drives)
+        import os
+        import tempfile
+
+        target = Path(plot_file)
+        fd, tmp = tempfile.mkstemp(
+            prefix=f".{target.stem}.", suffix=target.suffix, dir=target.parent
+        )
+        os.close(fd)
+        try:
+            plot_sweep(tmp, result.frequency_hz, curves, result.natural_hz, title)
+            os.replace(tmp, target)
+        except ImportError as exc:
+            raise UsageError(str(exc)) from None
+        finally:
+            Path(tmp).unlink(missing_ok=True)
+    writers = {
+        "json": lambda: report.to_json(report.sweep_payload(result, source)),
+        "csv": lambda: report.sweep_csv(result),
+        "table": lambda: report.sweep_table(result, source, system.name),
+    }
+    emit(writers[fmt](), output, (platform,))
+
+
+def _limits(
+    plat: Any, doc: Any, system: Any, limits_file: str | None, platform_file: str
+) -> Any:
+    """The check's limits, from --limits FILE or the platform's ``limits:``."""
+    from eli_vib import limits as lim
+    from eli_vib import loader, model
+    from eli_vib.errors import FieldError
+
+    if limits_file is not None:
+        ldoc = loader.load_document(limits_file)
+        base: tuple[str | int, ...] = ()
+        if isinstance(ldoc.data, dict) and set(ldoc.data) == {"limits"}:
+            base = ("limits",)
+        spec = loader.validate(model.Limits, ldoc, base)
+        where, src_doc, base_dir = limits_file, ldoc, Path(limits_file).parent
+    else:
+        spec, where, src_doc, base = plat.limits, platform_file, doc, ("limits",)
+        base_dir = Path(platform_file).parent
+        if spec is None:
+            raise UsageError(
+                f"{platform_file}: no limits to check: add a 'limits:' section "
+                "or give --limits FILE"
+            )
+    if spec.is_empty():
+        raise UsageError(f"{where}: the limits ask for no check at all")
+    try:
+        return lim.to_checks(spec, system, base_dir, base)
+    except FieldError as exc:
+        raise loader.field_error(src_doc, exc) from None
+
+
+@cli.command()
+@platform_argument
+@click.option(
+    "--limits",
+    "limits_file",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="YAML file of limits (instead of the platform's 'limits:').",
+)
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["table", "json", "junit"]),
+    default="table",
+    show_default=True,
+    help="Output format.",
+)
+@output_option
+@click.option(
+    "--junit",
+    "junit_file",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Also write a JUnit XML report to FILE (for CI).",
+)
+def check(
+    platform: str | None,
+    limits_file: str | None,
+    fmt: str,
+    output: str | None,
+    junit_file: str | None,
+) -> None:
+    """Check PLATFORM against frequency limits and vibration criteria.
+
+    Exit code 0 when every check passes, 1 when any fails, 2 for bad input.
+    Without PLATFORM, uses ./eli-vib.yaml; never the built-in example.
+    """
+    from eli_vib import report
+    from eli_vib.analysis import analyse
+    from eli_vib.checks import Damping, run_checks, sort_for_report
+    from eli_vib.errors import CheckFailed
+
+    source, doc, plat = load(platform, allow_example=False)
+    system = to_system(doc, plat)
+    spec = _limits(plat, doc, system, limits_file, source)
+    result = analyse(system)
+    for w in result.warnings:
+        _warn(f"warning: {w}")
+    zeta, eta = damping_of(plat)
+    results = sort_for_report(run_checks(result, spec, Damping(zeta=zeta, eta=eta)))
+    title = system.name or Path(source).stem
+    writers = {
+        "json": lambda: report.to_json(report.check_payload(results, source)),
+        "junit": lambda: report.junit_xml(results, title, source),
+        "table": lambda: report.check_table(results, title, source),
+    }
+    emit(writers[fmt](), output, (platform, limits_file))
+    if junit_file is not None:
+        emit(
+            report.junit_xml(results, title, source),
+            junit_file,
+            (platform, limits_file),
+        )
+    failed = sum(not r.passed for r in results)
+    if failed:
+        raise CheckFailed(f"{failed} of {len(results)} checks failed")
+
+
 @cli.command()
 def example() -> None:
     """Print the built-in example platform YAML (a starting point)."""

@@ -365,7 +365,7 @@ class AvoidFrequency(Strict):
     """What runs at this frequency (shown in reports)."""
     frequency_hz: Positive
     """Excitation frequency [Hz]."""
-    margin: Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False)] = 0.1
+    margin: Annotated[float, Field(gt=0, lt=1, allow_inf_nan=False)] = 0.1
     """No mode within this relative distance: 0.2 keeps modes out of +-20 %."""
 
 

@@ -90,8 +90,13 @@ def plot_sweep(
         for fn in np.asarray(natural_hz, dtype=float).ravel():
             if np.isfinite(fn) and lo <= fn <= hi:
                 for ax in (ax_amp, ax_phase):
-                    ax.axvline(fn, color="0.5", linestyle="--", linewidth=0.8,
-                               label=label if ax is ax_amp else None)
+                    ax.axvline(
+                        fn,
+                        color="0.5",
+                        linestyle="--",
+                        linewidth=0.8,
+                        label=label if ax is ax_amp else None,
+                    )
                 label = None
         ax_amp.set_xlim(lo, hi)
     ax_amp.set_xscale("log")

@@ -25,6 +25,8 @@ if TYPE_CHECKING:
     from rich.console import Console
 
     from eli_vib.analysis import ModalResult
+    from eli_vib.checks import CheckResult
+    from eli_vib.sweep import SweepResult
 
 DOF_SYMBOLS = ("X", "Y", "Z", "φx", "φy", "φz")
 """Short DOF names for table headers."""
@@ -289,6 +291,351 @@ def _matrix_table(title: str, a: np.ndarray) -> Any:
     for i, s in enumerate(DOF_NAMES):
         t.add_row(s, *(f"{v:.4g}" if v else "0" for v in a[i]))
     return t
+
+
+# --- sweep ----------------------------------------------------------------
+
+AXES = ("x", "y", "z")
+
+
+def _amp_phase(z: np.ndarray) -> dict[str, list[Any]]:
+    """Amplitude and phase [deg] lists; inf stays "inf", its phase is null."""
+    amp = np.abs(z)
+    with np.errstate(invalid="ignore"):
+        phase = np.degrees(np.angle(z))
+    phase = np.where(np.isfinite(amp), phase, np.nan)
+    return {"amplitude": jsonable(amp), "phase_deg": jsonable(phase)}
+
+
+def sweep_payload(result: SweepResult, source: str) -> dict[str, Any]:
+    """The JSON document of ``eli-vib sweep``.
+
+    Keys (contract): ``excitation, frequency_hz, response{DOF: {amplitude,
+    phase_deg}}, points{NAME: {displacement, velocity, acceleration: {x, y,
+    z}}}, peaks[{frequency_hz, dof, amplitude, mode}]``. Unbounded values
+    (undamped resonance) are the string ``"inf"``; their phase is ``null``.
+    """
+    out: dict[str, Any] = {
+        "source": source,
+        "eli_vib_version": __version__,
+        "units": "SI: displacement m or rad, velocity m/s, acceleration m/s^2; "
+        "phases in degrees relative to the excitation",
+        "excitation": {
+            "drives": [d.describe() for d in result.drives],
+            "damped": result.damped,
+        },
+        "natural_frequency_hz": result.natural_hz,
+        "frequency_hz": result.frequency_hz,
+        "response": {
+            n: _amp_phase(result.response[:, i]) for i, n in enumerate(DOF_NAMES)
+        },
+        "points": {},
+        "peaks": result.peaks,
+        "warnings": result.warnings,
+    }
+    if len(result.drives) == 1:
+        out["excitation"].update(result.drives[0].describe())
+    if result.transmissibility is not None:
+        out["transmissibility"] = {
+            n: _amp_phase(result.transmissibility[:, i])
+            for i, n in enumerate(DOF_NAMES)
+        }
+    for name, motion in result.points.items():
+        entry: dict[str, Any] = {
+            q: {a: jsonable(np.abs(motion[q][:, j])) for j, a in enumerate(AXES)}
+            for q in ("displacement", "velocity", "acceleration")
+        }
+        if name in result.point_transmissibility:
+            t = result.point_transmissibility[name]
+            entry["transmissibility"] = {
+                a: jsonable(np.abs(t[:, j])) for j, a in enumerate(AXES)
+            }
+        out["points"][name] = entry
+    return out
+
+
+def sweep_csv(result: SweepResult) -> str:
+    """One row per frequency: DOF amplitude and phase, then point amplitudes."""
+    import csv
+
+    header = ["frequency_hz"]
+    cols: list[np.ndarray] = [result.frequency_hz]
+    for i, n in enumerate(DOF_NAMES):
+        z = result.response[:, i]
+        header += [f"{n}_amplitude", f"{n}_phase_deg"]
+        with np.errstate(invalid="ignore"):
+            ph = np.where(np.isfinite(np.abs(z)), np.degrees(np.angle(z)), np.nan)
+        cols += [np.abs(z), ph]
+    for name, motion in result.points.items():
+        for q in ("displacement", "velocity", "acceleration"):
+            for j, a in enumerate(AXES):
+                header.append(f"{name}_{q}_{a}")
+                cols.append(np.abs(motion[q][:, j]))
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(header)
+    table = np.column_stack(cols)
+    for row in table:
+        w.writerow(
+            [
+                "" if np.isnan(v) else ("inf" if np.isinf(v) else f"{v:.10g}")
+                for v in row
+            ]
+        )
+    return buf.getvalue()
+
+
+SPARK = "▁▂▃▄▅▆▇█"
+
+
+def sparkline(freq_hz: np.ndarray, amp: np.ndarray, width: int = 48) -> str:
+    """Log-amplitude sparkline on a log-frequency axis."""
+    f = np.asarray(freq_hz, float)
+    a = np.abs(np.asarray(amp))
+    lo, hi = f[f > 0].min() if np.any(f > 0) else f.min(), f.max()
+    edges = (
+        np.geomspace(lo, hi, width + 1) if lo > 0 else np.linspace(lo, hi, width + 1)
+    )
+    out = []
+    vals = []
+    for j in range(width):
+        sel = (f >= edges[j]) & (f <= edges[j + 1])
+        vals.append(a[sel].max() if sel.any() else np.nan)
+    v = np.array(vals)
+    finite = v[np.isfinite(v) & (v > 0)]
+    if finite.size == 0:
+        return " " * width
+    top, bottom = np.log10(finite.max()), np.log10(finite.min())
+    span = max(top - bottom, 1e-12)
+    for x in v:
+        if np.isnan(x):
+            out.append(" ")
+        elif np.isinf(x):
+            out.append("█")
+        elif x <= 0:
+            out.append(" ")
+        else:
+            out.append(
+                SPARK[int(round((np.log10(x) - bottom) / span * (len(SPARK) - 1)))]
+            )
+    return "".join(out)
+
+
+def sweep_table(result: SweepResult, source: str, name: str | None) -> str:
+    """Human-readable report of ``eli-vib sweep``: peaks and curve shapes."""
+    from rich import box
+    from rich.table import Table
+
+    f = result.frequency_hz
+
+    def draw(console: Console) -> None:
+        console.print(f"[bold]{name or Path(source).stem}[/bold]  ({source})")
+        console.print(
+            "excitation: "
+            + "; ".join(
+                d.label + f" amplitude {fmt(abs(d.amplitude))}" for d in result.drives
+            )
+        )
+        console.print(
+            f"{len(f)} frequencies from {fmt(f[0])} to {fmt(f[-1])} Hz"
+            + ("" if result.damped else "  (undamped)")
+        )
+        peaks = Table(
+            box=box.SIMPLE_HEAD, title="Resonance peaks", title_justify="left"
+        )
+        for col, just in (
+            ("f [Hz]", "right"),
+            ("DOF", "left"),
+            ("amplitude", "right"),
+            ("amplification", "right"),
+            ("mode", "right"),
+        ):
+            peaks.add_column(col, justify=just)  # type: ignore[arg-type]
+        for p in result.peaks:
+            unit = "m" if p["dof"] in ("X", "Y", "Z") else "rad"
+            peaks.add_row(
+                f"{p['frequency_hz']:.5g}",
+                p["dof"],
+                f"{fmt(p['amplitude'])} {unit}",
+                fmt(p["amplification"]),
+                "—" if p["mode"] is None else str(p["mode"]),
+            )
+        if result.peaks:
+            console.print(peaks)
+        else:
+            console.print("no resonance peak inside the range")
+        curves = Table(
+            box=box.SIMPLE_HEAD,
+            title="Amplitude over frequency (log-log)",
+            title_justify="left",
+        )
+        curves.add_column("DOF")
+        curves.add_column(f"{fmt(f[0])} Hz … {fmt(f[-1])} Hz")
+        curves.add_column("max", justify="right")
+        curves.add_column("at f [Hz]", justify="right")
+        amp = np.abs(result.response)
+        for i, n in enumerate(DOF_NAMES):
+            a = amp[:, i]
+            if not np.any(a > 0):
+                continue
+            j = int(np.nanargmax(np.where(np.isnan(a), -1, a)))
+            unit = "m" if i < 3 else "rad"
+            curves.add_row(n, sparkline(f, a), f"{fmt(a[j])} {unit}", f"{f[j]:.4g}")
+        console.print(curves)
+        if result.points:
+            pts = Table(
+                box=box.SIMPLE_HEAD,
+                title="Points: largest amplitude",
+                title_justify="left",
+            )
+            for col in (
+                "point",
+                "axis",
+                "displacement [m]",
+                "velocity [m/s]",
+                "acceleration [m/s²]",
+                "at f [Hz]",
+            ):
+                pts.add_column(
+                    col, justify="left" if col in ("point", "axis") else "right"
+                )
+            for pname, motion in result.points.items():
+                for j, ax in enumerate(AXES):
+                    d = np.abs(motion["displacement"][:, j])
+                    if not np.any(d > 0):
+                        continue
+                    k = int(np.argmax(d))
+                    pts.add_row(
+                        pname,
+                        ax,
+                        fmt(d.max()),
+                        fmt(np.abs(motion["velocity"][:, j]).max()),
+                        fmt(np.abs(motion["acceleration"][:, j]).max()),
+                        f"{f[k]:.4g}",
+                    )
+            console.print(pts)
+
+    return render(draw)
+
+
+# --- check ----------------------------------------------------------------
+
+
+def check_payload(results: Sequence[CheckResult], source: str) -> dict[str, Any]:
+    """The JSON document of ``eli-vib check``.
+
+    Keys (contract): ``passed`` and ``checks[{name, passed, value, limit,
+    margin, detail}]``; also ``kind`` per check and a ``summary``.
+    """
+    failed = sum(not r.passed for r in results)
+    return {
+        "passed": failed == 0,
+        "source": source,
+        "eli_vib_version": __version__,
+        "summary": {"checks": len(results), "failed": failed},
+        "checks": [
+            {
+                "name": r.name,
+                "passed": r.passed,
+                "value": r.value,
+                "limit": r.limit,
+                "margin": r.margin,
+                "detail": r.detail,
+                "kind": r.kind,
+            }
+            for r in results
+        ],
+    }
+
+
+def verdict(results: Sequence[CheckResult]) -> str:
+    """One-line verdict."""
+    failed = [r for r in results if not r.passed]
+    if not failed:
+        return f"PASS: all {len(results)} checks pass"
+    return (
+        f"FAIL: {len(failed)} of {len(results)} checks failed; first: "
+        f"{failed[0].name}: {failed[0].detail}"
+    )
+
+
+def check_table(results: Sequence[CheckResult], title: str, source: str) -> str:
+    """Human-readable report of ``eli-vib check``: failures first, in red."""
+    from rich import box
+    from rich.table import Table
+
+    def draw(console: Console) -> None:
+        console.print(f"[bold]{title}[/bold]  ({source})")
+        t = Table(box=box.SIMPLE_HEAD, title="Design checks", title_justify="left")
+        t.add_column("", no_wrap=True)
+        t.add_column("check")
+        t.add_column("value", justify="right")
+        t.add_column("limit", justify="right")
+        t.add_column("margin", justify="right")
+        t.add_column("detail (failures)")
+        for r in results:
+            style = None if r.passed else "red"
+            t.add_row(
+                "pass" if r.passed else "FAIL",
+                r.name,
+                fmt(r.value),
+                fmt(r.limit),
+                "—" if r.margin is None else f"{100 * r.margin:+.1f} %",
+                "" if r.passed else r.detail,
+                style=style,
+            )
+        console.print(t)
+        v = verdict(results)
+        console.print(f"[bold {'green' if v.startswith('PASS') else 'red'}]{v}[/]")
+
+    return render(draw)
+
+
+def junit_xml(results: Sequence[CheckResult], title: str, source: str) -> str:
+    """JUnit XML: one testcase per check, failures with their message."""
+    import xml.etree.ElementTree as ET
+
+    failed = sum(not r.passed for r in results)
+    suites = ET.Element(
+        "testsuites",
+        name="eli-vib check",
+        tests=str(len(results)),
+        failures=str(failed),
+        errors="0",
+    )
+    suite = ET.SubElement(
+        suites,
+        "testsuite",
+        name=f"eli-vib check: {title}",
+        tests=str(len(results)),
+        failures=str(failed),
+        errors="0",
+        skipped="0",
+        time="0",
+    )
+    props = ET.SubElement(suite, "properties")
+    ET.SubElement(props, "property", name="source", value=source)
+    ET.SubElement(props, "property", name="eli_vib_version", value=__version__)
+    for r in results:
+        case = ET.SubElement(
+            suite, "testcase", classname=f"eli_vib.{r.kind}", name=r.name, time="0"
+        )
+        text = f"value={fmt(r.value, 6)} limit={fmt(r.limit, 6)} margin=" + (
+            "—" if r.margin is None else f"{100 * r.margin:+.2f} %"
+        )
+        if r.passed:
+            ET.SubElement(case, "system-out").text = f"{r.detail} ({text})"
+        else:
+            fail = ET.SubElement(
+                case, "failure", message=r.detail, type="DesignCheckFailed"
+            )
+            fail.text = text
+    ET.indent(suites)
+    return (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        + ET.tostring(suites, encoding="unicode")
+        + "\n"
+    )
 
 
 def lines(items: Sequence[str]) -> str:

@@ -32,15 +32,15 @@ References
 ----------
 .. [1] Analysis of the support vibrations for the ELI-NP system with impact
    on the human body and optoelectronic equipment, Eq. (44)-(48).
-.. [2] K.-J. Bathe, Finite Element Procedures, 2nd ed., 2014, Sec. 9.3
-   (mode superposition).
+.. [2] K.-J. Bathe, Finite Element Procedures, 2nd ed., 2014 (mode
+   superposition).
 .. [3] F. Tisseur and K. Meerbergen, "The quadratic eigenvalue problem",
-   SIAM Review 43(2), 2001, Sec. 3.4 (linearisation).
+   SIAM Review 43(2), 2001 (linearisation of a quadratic matrix polynomial).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -51,8 +51,8 @@ from eli_vib import DOF_NAMES
 from eli_vib.modal import dof_groups, solve_modes
 from eli_vib.rigid_body import point_transform
 
-FloatArray = NDArray[np.float64]
-ComplexArray = NDArray[np.complex128]
+FloatArray = NDArray[np.floating[Any]]
+ComplexArray = NDArray[np.complexfloating[Any, Any]]
 
 COUPLING_TOL = 1e-10
 """Modes j, k count as coupled by damping when |D_jk| > tol sqrt(D_jj D_kk)."""
@@ -77,6 +77,9 @@ falls back to solving its small complex system per frequency (vectorised).
 ZERO_DOF = 1e-10
 """find_peaks ignores a DOF whose amplitude never exceeds this fraction of
 the largest amplitude of all DOFs (identically zero up to round-off)."""
+
+CHUNK = 16384
+"""Frequencies evaluated per block by the vectorised paths (cache size)."""
 
 GROUND_KINDS = ("displacement", "velocity", "acceleration")
 """Kinds of floor input accepted by :func:`base_input_to_displacement`."""
@@ -129,9 +132,7 @@ def _safe_div(a: ArrayLike, b: ArrayLike) -> ComplexArray:
         q = a / np.where(b == 0, 1.0, b)
         q = np.where(a_inf & ~b_inf & (b != 0), _complex_inf(_direction(a) / b), q)
         q = np.where(b_inf & ~a_inf, 0j, q)
-        q = np.where(
-            b_inf & a_inf, _complex_inf(_direction(a) / _direction(b)), q
-        )
+        q = np.where(b_inf & a_inf, _complex_inf(_direction(a) / _direction(b)), q)
     q = np.where((b == 0) & (a != 0), _complex_inf(_direction(a)), q)
     return np.where(a == 0, 0j, q)
 
@@ -147,14 +148,14 @@ def _safe_sum(p: ComplexArray, axis: int) -> ComplexArray:
 
 
 def _safe_matmul(a: ArrayLike, b: ArrayLike) -> ComplexArray:
-    """``a @ b`` for small 2-D arrays without nan from ``0 * inf``."""
+    """Multiply small 2-D arrays without nan from ``0 * inf``."""
     a = np.asarray(a, dtype=complex)
     b = np.asarray(b, dtype=complex)
     return _safe_sum(_safe_mul(a[:, :, None], b[None, :, :]), axis=1)
 
 
 def _safe_matvec(a: ArrayLike, x: ArrayLike) -> ComplexArray:
-    """``a @ x`` for a 2-D ``a`` and 1-D ``x`` without nan."""
+    """Multiply a 2-D ``a`` by a 1-D ``x`` without nan from ``0 * inf``."""
     return _safe_matmul(a, np.asarray(x, dtype=complex)[:, None])[:, 0]
 
 
@@ -164,20 +165,18 @@ def _safe_matvec(a: ArrayLike, x: ArrayLike) -> ComplexArray:
 
 
 @dataclass(frozen=True)
-class _Group:
-    """Modes coupled by non-classical damping, in first-order form."""
+class _Solved:
+    """Small complex systems for damping-coupled groups that are near-defective.
+
+    Used when the state-space eigenvectors of a group are too ill-conditioned
+    (e.g. a critically damped coupled mode): the group's modal dynamic
+    stiffness is then solved per frequency, vectorised.
+    """
 
     index: NDArray[np.intp]
     """Mode indices of the group."""
     damping: FloatArray
     """Modal damping block ``D_GG`` [1/s]."""
-    poles: ComplexArray | None
-    """Eigenvalues ``lambda_r`` of the state matrix [rad/s]; None: fallback."""
-    right: ComplexArray | None
-    """Modal displacement part of each eigenvector, shape (g, 2g)."""
-    left: ComplexArray | None
-    """Rows of the inverse eigenvector matrix acting on the modal force,
-    divided by the time scale, shape (2g, g) [s/rad]."""
 
 
 @dataclass(frozen=True)
@@ -202,9 +201,17 @@ class ResponseModel:
     damping : ndarray, shape (6, 6)
         Modal viscous damping ``Phi^T C Phi + diag(2 zeta_j omega_j)`` [1/s].
     single : ndarray of int
-        Modes that damping leaves uncoupled (summed one by one).
-    groups : tuple
-        Groups of modes coupled by damping (first-order form).
+        Modes that damping leaves uncoupled, summed one by one.
+    poles : ndarray, shape (n_poles,)
+        Eigenvalues ``lambda_r`` of the first-order form of the modes coupled
+        by damping [rad/s].
+    left : ndarray, shape (n_poles, 6)
+        Rows of the inverse eigenvector matrix acting on the modal force of
+        each group (zero outside the group) [s/rad].
+    right : ndarray, shape (6, n_poles)
+        Modal displacement part of each eigenvector (zero outside its group).
+    solved : tuple
+        Damping-coupled groups too near-defective for the eigen-decomposition.
     """
 
     mass: FloatArray
@@ -214,77 +221,135 @@ class ResponseModel:
     kstar: ComplexArray
     damping: FloatArray
     single: NDArray[np.intp]
-    groups: tuple[_Group, ...]
+    poles: ComplexArray
+    left: ComplexArray
+    right: ComplexArray
+    solved: tuple[_Solved, ...] = ()
 
     @property
     def classical(self) -> bool:
         """True when damping is classical (modal superposition only)."""
-        return not self.groups
+        return self.poles.size == 0 and not self.solved
 
     def _single_denominator(self, omega: FloatArray) -> ComplexArray:
-        """``omega_j^2 (1 + i eta) - omega^2 + i omega D_jj``, shape (n, ns)."""
+        """``omega_j^2 (1 + i eta) - omega^2 + i omega D_jj``, shape (ns, n_freq)."""
         j = self.single
-        w = omega[:, None]
-        w2 = w * w
-        d = (self.kstar[j] - w2) + 1j * w * np.diag(self.damping)[j]
+        dj = np.diag(self.damping)[j]
+        den = np.multiply(dj[:, None], 1j * omega)
+        den += self.kstar[j][:, None]
+        w2 = omega * omega
+        den -= w2
         on2 = self.omega_n[j] ** 2
-        undamped = (self.kstar[j].imag == 0) & (np.diag(self.damping)[j] == 0)
-        snap = undamped & (np.abs(w2 - on2) <= UNDAMPED_SNAP * on2) & (on2 > 0)
-        return np.where(snap, 0j, d)
+        undamped = (self.kstar[j].imag == 0) & (dj == 0) & (on2 > 0)
+        for row in np.flatnonzero(undamped):
+            snap = np.abs(w2 - on2[row]) <= UNDAMPED_SNAP * on2[row]
+            den[row, snap] = 0.0
+        return den
 
     # ---- fast, vectorised over frequency --------------------------------
+    # Arrays are laid out (term, frequency) so that numpy's inner loops run
+    # over the long frequency axis, and frequencies go in blocks of CHUNK so
+    # that the temporaries stay in cache.
 
     def _fast(
-        self, omega: FloatArray, fm: ComplexArray, a: ComplexArray
+        self, omega: FloatArray, b0: ComplexArray, b1: ComplexArray
     ) -> ComplexArray:
-        """Physical response from modal load ``fm`` and modal ground ``a``."""
-        s = 1j * omega
-        b = fm + self.kstar * a + s[:, None] * (a @ self.damping.T)
-        b = np.broadcast_to(b, (omega.size, self.kstar.size))
-        q = np.zeros((omega.size, 6), dtype=complex)
-        if self.single.size:
-            p = b[:, self.single] / self._single_denominator(omega)
-            q += p @ self.shapes[:, self.single].T
-        for g in self.groups:
-            bg = b[:, g.index]
-            if g.poles is not None and g.left is not None and g.right is not None:
-                c = (bg @ g.left.T) / (s[:, None] - g.poles)
-                q += c @ (self.shapes[:, g.index] @ g.right).T
+        """Physical response to the modal force ``b0 + i omega b1``.
+
+        ``b0`` and ``b1`` have shape (1, n) (same at every frequency) or
+        (n_freq, n).
+        """
+        q = np.empty((omega.size, 6), dtype=complex)
+        for start in range(0, omega.size, CHUNK):
+            sl = slice(start, start + CHUNK)
+            q[sl] = self._fast_block(
+                omega[sl],
+                b0 if b0.shape[0] == 1 else b0[sl],
+                b1 if b1.shape[0] == 1 else b1[sl],
+            )
+        return q
+
+    def _fast_block(
+        self, omega: FloatArray, b0: ComplexArray, b1: ComplexArray
+    ) -> ComplexArray:
+        """One block of :meth:`_fast`."""
+        iw = 1j * omega
+        npol = self.poles.size
+        ns = self.single.size
+        coeff = np.empty((npol + ns, omega.size), dtype=complex)
+        weights = np.empty((npol + ns, 6), dtype=complex)
+        if npol:
+            # p = sum_r right_r left_r (b0 + lambda_r b1) / (s - lambda_r):
+            # the constant term sum_r right_r left_r b1 of the split
+            # (b0 + s b1) / (s - lambda) = b1 + (b0 + lambda b1) / (s - lambda)
+            # is zero (top-right block of V V^-1 = I), so it is left out.
+            cg = coeff[:npol]
+            np.subtract(iw, self.poles[:, None], out=cg)
+            phys = (self.shapes @ self.right).T
+            if b0.shape[0] == 1 and b1.shape[0] == 1:
+                rho = self.left @ b0[0] + self.poles * (self.left @ b1[0])
+                np.divide(1.0, cg, out=cg)
+                weights[:npol] = rho[:, None] * phys
             else:
-                q += _solve_rows(self._group_matrix(g, omega), bg) @ (
-                    self.shapes[:, g.index].T
-                )
+                rho_t = self.left @ b0.T + self.poles[:, None] * (self.left @ b1.T)
+                np.divide(rho_t, cg, out=cg)
+                weights[:npol] = phys
+        if ns:
+            j = self.single
+            cs = coeff[npol:]
+            np.multiply(b1[:, j].T, iw, out=cs)
+            cs += b0[:, j].T
+            cs /= self._single_denominator(omega)
+            weights[npol:] = self.shapes[:, j].T
+        q = coeff.T @ weights
+        for g in self.solved:
+            b = b0[:, g.index] + iw[:, None] * b1[:, g.index]
+            q += _solve_rows(self._group_matrix(g, omega), b) @ (
+                self.shapes[:, g.index].T
+            )
         return q
 
     def _fast_receptance(self, omega: FloatArray) -> ComplexArray:
         """Receptance matrices, shape (n_freq, 6, 6)."""
-        s = 1j * omega
-        h = np.zeros((omega.size, 36), dtype=complex)
-        if self.single.size:
+        h = np.empty((omega.size, 6, 6), dtype=complex)
+        for start in range(0, omega.size, CHUNK):
+            sl = slice(start, start + CHUNK)
+            h[sl] = self._fast_receptance_block(omega[sl])
+        return h
+
+    def _fast_receptance_block(self, omega: FloatArray) -> ComplexArray:
+        """One block of :meth:`_fast_receptance`."""
+        iw = 1j * omega
+        npol = self.poles.size
+        ns = self.single.size
+        coeff = np.empty((npol + ns, omega.size), dtype=complex)
+        outer = np.empty((npol + ns, 36), dtype=complex)
+        if npol:
+            phys_r = self.shapes @ self.right
+            phys_l = self.shapes @ self.left.T
+            outer[:npol] = np.einsum("ir,kr->rik", phys_r, phys_l).reshape(-1, 36)
+            np.subtract(iw, self.poles[:, None], out=coeff[:npol])
+            np.divide(1.0, coeff[:npol], out=coeff[:npol])
+        if ns:
             phi = self.shapes[:, self.single]
-            outer = np.einsum("ij,kj->jik", phi, phi).reshape(-1, 36)
-            h += (1.0 / self._single_denominator(omega)) @ outer
-        for g in self.groups:
+            outer[npol:] = np.einsum("ij,kj->jik", phi, phi).reshape(-1, 36)
+            np.divide(1.0, self._single_denominator(omega), out=coeff[npol:])
+        h = coeff.T @ outer
+        for g in self.solved:
             phi = self.shapes[:, g.index]
-            if g.poles is not None and g.left is not None and g.right is not None:
-                outer = np.einsum("ir,kr->rik", phi @ g.right, phi @ g.left.T)
-                h += (1.0 / (s[:, None] - g.poles)) @ outer.reshape(-1, 36)
-            else:
-                eye = np.broadcast_to(
-                    np.eye(g.index.size, dtype=complex),
-                    (omega.size, g.index.size, g.index.size),
-                )
-                hg = _solve_rows(self._group_matrix(g, omega), eye)
-                h += np.einsum("ij,fjl,kl->fik", phi, hg, phi).reshape(-1, 36)
+            eye = np.broadcast_to(
+                np.eye(g.index.size, dtype=complex),
+                (omega.size, g.index.size, g.index.size),
+            )
+            hg = _solve_rows(self._group_matrix(g, omega), eye)
+            h += np.einsum("ij,fjl,kl->fik", phi, hg, phi).reshape(-1, 36)
         return h.reshape(-1, 6, 6)
 
-    def _group_matrix(self, g: _Group, omega: FloatArray) -> ComplexArray:
+    def _group_matrix(self, g: _Solved, omega: FloatArray) -> ComplexArray:
         """Modal dynamic stiffness of a group, shape (n_freq, g, g)."""
         w = omega[:, None, None]
         eye = np.eye(g.index.size)
-        return (
-            np.diag(self.kstar[g.index])[None] - w * w * eye + 1j * w * g.damping
-        )
+        return np.diag(self.kstar[g.index])[None] - w * w * eye + 1j * w * g.damping
 
     # ---- careful, one frequency at a time (zeros, infinities) -----------
 
@@ -297,20 +362,20 @@ class ResponseModel:
         h = np.zeros((n, n), dtype=complex)
         j = self.single
         if j.size:
-            d = self._single_denominator(np.array([omega]))[0]
+            d = self._single_denominator(np.array([omega]))[:, 0]
             h[j, j] = _safe_div(1.0, d)
-        for g in self.groups:
+        if self.poles.size:
+            coeff = _safe_div(1.0, 1j * omega - self.poles)
+            residues = self.right[:, None, :] * self.left.T[None, :, :]
+            hp = _safe_sum(_safe_mul(residues, coeff[None, None, :]), axis=-1)
+            h = _safe_sum(np.stack([h, hp]), axis=0)
+        for g in self.solved:
             idx = np.ix_(g.index, g.index)
-            if g.poles is not None and g.left is not None and g.right is not None:
-                coeff = _safe_div(1.0, 1j * omega - g.poles)
-                residues = g.right[:, None, :] * g.left.T[None, :, :]
-                h[idx] = _safe_sum(_safe_mul(residues, coeff[None, None, :]), -1)
-            else:
-                z = self._group_matrix(g, np.array([omega]))[0]
-                try:
-                    h[idx] = np.linalg.solve(z, np.eye(g.index.size))
-                except np.linalg.LinAlgError:
-                    h[idx] = _complex_inf(np.ones((g.index.size,) * 2))
+            z = self._group_matrix(g, np.array([omega]))[0]
+            try:
+                h[idx] = np.linalg.solve(z, np.eye(g.index.size))
+            except np.linalg.LinAlgError:
+                h[idx] = _complex_inf(np.ones((g.index.size,) * 2))
         return h
 
     def _careful(
@@ -326,9 +391,7 @@ class ResponseModel:
             tm = np.eye(self.kstar.size, dtype=complex)
         else:
             tm = _safe_matmul(hm, np.diag(self.kstar) + 1j * omega * self.damping)
-        p = _safe_sum(
-            np.stack([_safe_matvec(hm, fm), _safe_matvec(tm, a)]), axis=0
-        )
+        p = _safe_sum(np.stack([_safe_matvec(hm, fm), _safe_matvec(tm, a)]), axis=0)
         return _safe_matvec(self.shapes, p)
 
     # ---- public evaluation ------------------------------------------------
@@ -349,7 +412,9 @@ class ResponseModel:
         w, scalar = _as_omega(omega)
         with np.errstate(all="ignore"):
             h = self._fast_receptance(w)
-        bad = (w == 0) | ~np.isfinite(h).all(axis=(1, 2))
+        bad = w == 0
+        if not np.isfinite(h.sum()):
+            bad |= ~np.isfinite(h).all(axis=(1, 2))
         for i in np.flatnonzero(bad):
             hm = self._modal_receptance_at(float(w[i]))
             h[i] = _safe_matmul(_safe_matmul(self.shapes, hm), self.shapes.T)
@@ -380,12 +445,18 @@ class ResponseModel:
         w, scalar = _as_omega(omega)
         f = _as_input(load, w.size, "load")
         g = _as_input(ground, w.size, "ground")
+        finite_in: NDArray[np.bool_] = np.asarray(
+            np.isfinite(f).all(axis=1) & np.isfinite(g).all(axis=1), dtype=bool
+        )
         with np.errstate(all="ignore"):
-            fm = f @ self.shapes
-            a = g @ (self.mass @ self.shapes)
-            q = self._fast(w, fm, a)
-        bad = (w == 0) | ~np.isfinite(q).all(axis=1)
-        bad |= ~(np.isfinite(f).all(axis=1) & np.isfinite(g).all(axis=1))
+            fm = np.where(finite_in[:, None], f, 0.0) @ self.shapes
+            a = np.where(finite_in[:, None], g, 0.0) @ (self.mass @ self.shapes)
+            # Modal force of Eq. (R2): Phi^T (F + (K* + i omega C) Q_g)
+            # = fm + K* a + i omega D a, with a = Phi^T M Q_g.
+            q = self._fast(w, fm + self.kstar * a, (a @ self.damping.T) + 0j)
+        bad = (w == 0) | ~np.broadcast_to(finite_in, w.shape)
+        if not np.isfinite(q.sum()):
+            bad |= ~np.isfinite(q).all(axis=1)
         for i in np.flatnonzero(bad):
             fi = f[i if f.shape[0] > 1 else 0]
             gi = g[i if g.shape[0] > 1 else 0]
@@ -438,7 +509,7 @@ def _as_input(value: ArrayLike | None, n_freq: int, name: str) -> ComplexArray:
 
 def _state_space_group(
     index: NDArray[np.intp], kstar: ComplexArray, damping: FloatArray
-) -> _Group:
+) -> tuple[ComplexArray, ComplexArray, ComplexArray] | None:
     """Eigen-decompose the first-order form of a damping-coupled group.
 
     For modal coordinates ``p`` of the group, ``(s^2 I + s D + K*) p = b``
@@ -447,6 +518,12 @@ def _state_space_group(
     ``A = V diag(lambda) V^-1``: ``p = sum_r V_top[:, r] (V^-1)[r, bottom] b
     / (s - lambda_r)``. Time is scaled by ``w0`` before the decomposition so
     that displacement and velocity parts have similar size.
+
+    Returns
+    -------
+    (poles, left, right) or None
+        ``lambda_r`` [rad/s], ``(V^-1)[:, bottom] / w0`` shape (2g, g) and
+        ``V_top`` shape (g, 2g); None when ``V`` is too ill-conditioned.
     """
     g = index.size
     dg = damping[np.ix_(index, index)]
@@ -461,14 +538,12 @@ def _state_space_group(
     mu, v = np.linalg.eig(a)
     cond = np.linalg.cond(v)
     if not np.isfinite(cond) or cond > STATE_SPACE_COND:
-        return _Group(index=index, damping=dg, poles=None, right=None, left=None)
+        return None
     w = np.linalg.inv(v)
-    return _Group(
-        index=index,
-        damping=dg,
-        poles=w0 * mu,
-        right=v[:g, :],
-        left=w[:, g:] / w0,
+    return (
+        np.asarray(w0 * mu, dtype=complex),
+        np.asarray(w[:, g:] / w0, dtype=complex),
+        np.asarray(v[:g, :], dtype=complex),
     )
 
 
@@ -509,9 +584,10 @@ def response_model(
         raise ValueError("eta must be a finite loss factor >= 0")
     modes = solve_modes(mm, kk)
     n = modes.omega.size
-    z = np.zeros(n) if zeta is None else np.broadcast_to(
-        np.asarray(zeta, dtype=float), (n,)
-    )
+    z = np.zeros(n) if zeta is None else np.asarray(zeta, dtype=float)
+    if z.shape not in ((), (n,)):
+        raise ValueError(f"zeta must be one ratio or {n}, one per mode")
+    z = np.broadcast_to(z, (n,))
     if not np.all(np.isfinite(z)) or np.any(z < 0):
         raise ValueError("zeta must be finite damping ratios >= 0")
     z = np.where(modes.rigid, 0.0, z)
@@ -522,12 +598,27 @@ def response_model(
     d = np.where(np.abs(d) <= DAMPING_CLEAN * scale, 0.0, d)
     kstar = modes.omega**2 * (1.0 + 1j * loss)
     single: list[int] = []
-    groups: list[_Group] = []
+    poles: list[ComplexArray] = []
+    lefts: list[ComplexArray] = []
+    rights: list[ComplexArray] = []
+    solved: list[_Solved] = []
     for grp in dof_groups(d, d.T, tol=COUPLING_TOL):
-        if len(grp) == 1:
+        index = np.array(grp, dtype=np.intp)
+        if index.size == 1:
             single.append(grp[0])
-        else:
-            groups.append(_state_space_group(np.array(grp), kstar, d))
+            continue
+        decomposed = _state_space_group(index, kstar, d)
+        if decomposed is None:
+            solved.append(_Solved(index=index, damping=d[np.ix_(index, index)]))
+            continue
+        lam, left_g, right_g = decomposed
+        left = np.zeros((lam.size, n), dtype=complex)
+        left[:, index] = left_g
+        right = np.zeros((n, lam.size), dtype=complex)
+        right[index, :] = right_g
+        poles.append(lam)
+        lefts.append(left)
+        rights.append(right)
     return ResponseModel(
         mass=mm,
         shapes=phi,
@@ -536,7 +627,10 @@ def response_model(
         kstar=kstar,
         damping=d,
         single=np.array(single, dtype=np.intp),
-        groups=tuple(groups),
+        poles=np.concatenate(poles) if poles else np.zeros(0, dtype=complex),
+        left=np.vstack(lefts) if lefts else np.zeros((0, n), dtype=complex),
+        right=np.hstack(rights) if rights else np.zeros((n, 0), dtype=complex),
+        solved=tuple(solved),
     )
 
 
@@ -635,7 +729,7 @@ def direct_response(
     eta: float | None = None,
     ground: ArrayLike | None = None,
 ) -> ComplexArray:
-    """Same as :func:`response`, by a 6x6 complex solve per frequency.
+    """Compute :func:`response` by a 6x6 complex solve per frequency.
 
     A plain loop, kept as the baseline of the benchmark and as an independent
     check: it never uses the modal damping matrix or the state space.
@@ -747,22 +841,29 @@ def point_motion(
 
     Parameters
     ----------
-    q : array_like, shape (n_freq, 6)
+    q : array_like, shape (n_freq, 6) (or (6,) for a scalar omega)
         Displacement amplitude of the body [m, rad].
     r : array_like, shape (3,)
         Point relative to the CM [m].
-    omega : array_like, shape (n_freq,)
+    omega : array_like, shape (n_freq,) or scalar
         Angular frequencies [rad/s].
 
     Returns
     -------
-    dict of str to ndarray, shape (n_freq, 3), complex
+    dict of str to ndarray, shape (n_freq, 3) (or (3,)), complex
         ``"displacement"`` ``u = G(r) q`` [m], ``"velocity"`` ``i omega u``
-        [m/s], ``"acceleration"`` ``-omega^2 u`` [m/s^2]. Infinities stay
-        infinities; ``0 * inf`` is 0.
+        [m/s], ``"acceleration"`` ``-omega^2 u`` [m/s^2].
+
+    Notes
+    -----
+    Infinite displacements stay infinite and a zero displacement gives zero
+    velocity and acceleration. An infinite displacement at ``omega = 0``
+    (a static load on a free mode, a floor velocity or acceleration at
+    0 Hz) has an indeterminate velocity and acceleration; they are returned
+    as inf, which errs on the safe side. Start such sweeps above 0 Hz.
     """
-    w, _ = _as_omega(omega)
-    qq = np.atleast_2d(np.asarray(q, dtype=complex))
+    w, scalar = _as_omega(omega)
+    qq = np.asarray(q, dtype=complex).reshape(-1, 6)
     if qq.shape != (w.size, 6):
         raise ValueError("q must have shape (n_freq, 6) matching omega")
     g = point_transform(np.asarray(r, dtype=float))
@@ -770,11 +871,16 @@ def point_motion(
         u = qq @ g.T
     for i in np.flatnonzero(~np.isfinite(qq).all(axis=1)):
         u[i] = _safe_matvec(g, qq[i])
-    return {
+    out = {
         "displacement": u,
         "velocity": _safe_mul(u, 1j * w[:, None]),
-        "acceleration": _safe_mul(u, -(w[:, None] ** 2)),
+        "acceleration": _safe_mul(u, -(w[:, None] ** 2) + 0j),
     }
+    unknown = ~np.isfinite(u) & (w[:, None] == 0)
+    if np.any(unknown):
+        for key in ("velocity", "acceleration"):
+            out[key] = np.where(unknown, _complex_inf(1.0), out[key])
+    return {key: v[0] for key, v in out.items()} if scalar else out
 
 
 # --------------------------------------------------------------------------
@@ -861,6 +967,30 @@ def _evaluate_one(evaluate: Callable[[float], Any], f_hz: float) -> ComplexArray
     return np.reshape(np.asarray(evaluate(f_hz), dtype=complex), (-1, 6))[0]
 
 
+def _refine_peak(
+    evaluate: Callable[[float], Any], dof: int, lo: float, hi: float, rtol: float
+) -> tuple[float, float]:
+    """Maximise ``|evaluate(f)[dof]|`` on ``[lo, hi]`` [Hz].
+
+    Searches ``log f`` (relative accuracy ``rtol / 10``) when ``lo > 0``,
+    else ``f`` itself (accuracy ``rtol / 10 * hi``).
+    """
+    if lo > 0:
+
+        def amplitude_log(x: float) -> float:
+            return float(abs(_evaluate_one(evaluate, float(np.exp(x)))[dof]))
+
+        x, v = _golden_max(
+            amplitude_log, float(np.log(lo)), float(np.log(hi)), rtol / 10
+        )
+        return float(np.exp(x)), v
+
+    def amplitude(f: float) -> float:
+        return float(abs(_evaluate_one(evaluate, f)[dof]))
+
+    return _golden_max(amplitude, lo, hi, rtol / 10 * hi)
+
+
 def find_peaks(
     freq_hz: ArrayLike,
     amplitude_by_dof: ArrayLike,
@@ -893,7 +1023,8 @@ def find_peaks(
         [Hz], ``"dof"`` (name from ``DOF_NAMES``), ``"amplitude"`` (modulus,
         inf for an undamped peak), ``"static_amplitude"`` (modulus at 0 Hz),
         ``"amplification"`` (ratio of the two, None when the static response
-        is 0 or infinite), ``"mode"`` (1-based index of the nearest natural
+        is infinite or 0, i.e. below 1e-12 of the peak; inf for an undamped
+        peak), ``"mode"`` (1-based index of the nearest natural
         frequency, None without natural frequencies).
 
     Notes
@@ -921,7 +1052,9 @@ def find_peaks(
 
     def record(f_peak: float, dof: int, value: float) -> None:
         st = float(static[dof])
-        usable = np.isfinite(st) and st > 1e-12 * value and st > 0
+        # a static response below 1e-12 of a finite peak is round-off: "0"
+        negligible = np.isfinite(value) and st <= 1e-12 * value
+        usable = np.isfinite(st) and st > 0 and not negligible
         peaks.append(
             {
                 "frequency_hz": float(f_peak),
@@ -938,8 +1071,8 @@ def find_peaks(
         inf = ~np.isfinite(col)
         if not inf.any() and float(col.max(initial=0.0)) <= ZERO_DOF * scale:
             continue
-        for i in np.flatnonzero(inf):
-            record(f[i], dof, np.inf)
+        for i_inf in np.flatnonzero(inf):
+            record(float(f[i_inf]), dof, np.inf)
         for i in range(1, f.size - 1):
             if inf[i - 1] or inf[i] or inf[i + 1]:
                 continue
@@ -947,26 +1080,15 @@ def find_peaks(
                 continue
             lo, hi = f[i - 1], f[i + 1]
             inside = nat[(nat > lo) & (nat < hi)]
-            at_nat = [abs(_evaluate_one(evaluate, fn)[dof]) for fn in inside]
-            if any(not np.isfinite(v) for v in at_nat):
-                fn = inside[[not np.isfinite(v) for v in at_nat]][0]
-                record(fn, dof, np.inf)
+            undamped = [
+                fn
+                for fn in inside
+                if not np.isfinite(_evaluate_one(evaluate, float(fn))[dof])
+            ]
+            if undamped:
+                record(float(undamped[0]), dof, np.inf)
                 continue
-            if lo > 0:
-                x, v = _golden_max(
-                    lambda x, d=dof: abs(_evaluate_one(evaluate, np.exp(x))[d]),
-                    np.log(lo),
-                    np.log(hi),
-                    rtol / 10,
-                )
-                f_peak = float(np.exp(x))
-            else:
-                f_peak, v = _golden_max(
-                    lambda x, d=dof: abs(_evaluate_one(evaluate, x)[d]),
-                    lo,
-                    hi,
-                    rtol / 10 * hi,
-                )
+            f_peak, v = _refine_peak(evaluate, dof, float(lo), float(hi), rtol)
             if col[i] > v:  # the grid point itself is the best seen
                 f_peak, v = float(f[i]), float(col[i])
             record(f_peak, dof, v)
@@ -974,7 +1096,7 @@ def find_peaks(
     return peaks
 
 
-__all__: Sequence[str] = (
+__all__ = [
     "GROUND_KINDS",
     "ResponseModel",
     "base_input_to_displacement",
@@ -986,4 +1108,4 @@ __all__: Sequence[str] = (
     "receptance",
     "response",
     "response_model",
-)
+]
