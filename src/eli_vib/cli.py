@@ -154,7 +154,9 @@ def modal(platform: str | None, fmt: str, output: str | None, matrices: bool) ->
     if fmt == "json":
         text = report.to_json(report.modal_payload(result, source))
     else:
-        text = report.modal_table(result, source, matrices=matrices)
+        text = report.modal_table(
+            result, source, matrices=matrices, color=False if output else None
+        )
     emit(text, output, (platform,))
 
 
@@ -393,7 +395,9 @@ def sweep(
     writers = {
         "json": lambda: report.to_json(report.sweep_payload(result, source)),
         "csv": lambda: report.sweep_csv(result),
-        "table": lambda: report.sweep_table(result, source, system.name),
+        "table": lambda: report.sweep_table(
+            result, source, system.name, color=False if output else None
+        ),
     }
     emit(writers[fmt](), output, (platform,))
 
@@ -483,7 +487,9 @@ def check(
     writers = {
         "json": lambda: report.to_json(report.check_payload(results, source)),
         "junit": lambda: report.junit_xml(results, title, source),
-        "table": lambda: report.check_table(results, title, source),
+        "table": lambda: report.check_table(
+            results, title, source, color=False if output else None
+        ),
     }
     emit(writers[fmt](), output, (platform, limits_file))
     if junit_file is not None:

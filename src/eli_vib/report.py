@@ -103,9 +103,16 @@ def render(draw: Callable[[Console], None], *, color: bool | None = None) -> str
         color_system="auto" if tty else None,
         width=width or _terminal_width(),
         highlight=False,
+        markup=False,
     )
     draw(console)
     return buf.getvalue()
+
+
+def _heading(console: Console, title: str, source: str) -> None:
+    from rich.text import Text
+
+    console.print(Text.assemble((title, "bold"), f"  ({source})"))
 
 
 def _terminal_width() -> int:
@@ -185,7 +192,13 @@ def _static_payload(result: ModalResult) -> dict[str, Any] | None:
     }
 
 
-def modal_table(result: ModalResult, source: str, *, matrices: bool = False) -> str:
+def modal_table(
+    result: ModalResult,
+    source: str,
+    *,
+    matrices: bool = False,
+    color: bool | None = None,
+) -> str:
     """Human-readable report of ``eli-vib modal``."""
     from rich import box
     from rich.table import Table
@@ -202,7 +215,7 @@ def modal_table(result: ModalResult, source: str, *, matrices: bool = False) -> 
             if sysm.symmetric is not None
             else f"{len(sysm.support_names)} supports"
         )
-        console.print(f"[bold]{title}[/bold]  ({source})")
+        _heading(console, title, source)
         console.print(f"mass {fmt(sysm.mass)} kg, {layout}")
         table = Table(
             box=box.SIMPLE_HEAD, title="Rigid-body modes", title_justify="left"
@@ -272,7 +285,7 @@ def modal_table(result: ModalResult, source: str, *, matrices: bool = False) -> 
                     )
                 )
 
-    return render(draw)
+    return render(draw, color=color)
 
 
 def _pct(e: float) -> str:
@@ -421,7 +434,9 @@ def sparkline(freq_hz: np.ndarray, amp: np.ndarray, width: int = 48) -> str:
     return "".join(out)
 
 
-def sweep_table(result: SweepResult, source: str, name: str | None) -> str:
+def sweep_table(
+    result: SweepResult, source: str, name: str | None, *, color: bool | None = None
+) -> str:
     """Human-readable report of ``eli-vib sweep``: peaks and curve shapes."""
     from rich import box
     from rich.table import Table
@@ -429,7 +444,7 @@ def sweep_table(result: SweepResult, source: str, name: str | None) -> str:
     f = result.frequency_hz
 
     def draw(console: Console) -> None:
-        console.print(f"[bold]{name or Path(source).stem}[/bold]  ({source})")
+        _heading(console, name or Path(source).stem, source)
         console.print(
             "excitation: "
             + "; ".join(
@@ -515,7 +530,7 @@ def sweep_table(result: SweepResult, source: str, name: str | None) -> str:
                     )
             console.print(pts)
 
-    return render(draw)
+    return render(draw, color=color)
 
 
 # --- check ----------------------------------------------------------------
@@ -559,13 +574,19 @@ def verdict(results: Sequence[CheckResult]) -> str:
     )
 
 
-def check_table(results: Sequence[CheckResult], title: str, source: str) -> str:
+def check_table(
+    results: Sequence[CheckResult],
+    title: str,
+    source: str,
+    *,
+    color: bool | None = None,
+) -> str:
     """Human-readable report of ``eli-vib check``: failures first, in red."""
     from rich import box
     from rich.table import Table
 
     def draw(console: Console) -> None:
-        console.print(f"[bold]{title}[/bold]  ({source})")
+        _heading(console, title, source)
         t = Table(box=box.SIMPLE_HEAD, title="Design checks", title_justify="left")
         t.add_column("", no_wrap=True)
         t.add_column("check")
@@ -586,9 +607,9 @@ def check_table(results: Sequence[CheckResult], title: str, source: str) -> str:
             )
         console.print(t)
         v = verdict(results)
-        console.print(f"[bold {'green' if v.startswith('PASS') else 'red'}]{v}[/]")
+        console.print(v, style="bold green" if v.startswith("PASS") else "bold red")
 
-    return render(draw)
+    return render(draw, color=color)
 
 
 def junit_xml(results: Sequence[CheckResult], title: str, source: str) -> str:
