@@ -10,6 +10,7 @@ Usage: python benchmarks/run.py [--quick]
 
 from __future__ import annotations
 
+import os
 import shutil
 import statistics
 import subprocess
@@ -22,14 +23,16 @@ ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 
 
-def _wall(cmd: list[str]) -> float:
+def _wall(cmd: list[str], env: dict[str, str] | None = None) -> float:
     t0 = time.perf_counter()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    subprocess.run(
+        cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env
+    )
     return time.perf_counter() - t0
 
 
-def startup(repeats: int = 21) -> tuple[float, float]:
-    """Median wall times [s] of the modal command and of importing numpy."""
+def startup(repeats: int = 21) -> tuple[float, float, float]:
+    """Median wall times [s]: modal (cache warm), modal (no cache), numpy import."""
     script = Path(sys.executable).parent / "eli-vib"
     if script.exists():
         tool = [str(script)]
@@ -39,22 +42,30 @@ def startup(repeats: int = 21) -> tuple[float, float]:
         tool = [sys.executable, "-m", "eli_vib.cli"]
     modal = [*tool, "modal", str(ROOT / "configs" / "eli-np-platform.yaml")]
     numpy = [sys.executable, "-c", "import numpy"]
-    _wall(modal), _wall(numpy)  # warm the file cache
-    a, b = [], []
-    for _ in range(repeats):  # interleaved, so machine load hits both alike
+    cold_env = {**os.environ, "ELI_VIB_NO_CACHE": "1"}
+    _wall(modal), _wall(numpy)  # warm the OS file cache and eli-vib's cache
+    a, b, c = [], [], []
+    for _ in range(repeats):  # interleaved, so machine load hits all alike
         a.append(_wall(modal))
-        b.append(_wall(numpy))
-    return statistics.median(a), statistics.median(b)
+        b.append(_wall(modal, cold_env))
+        c.append(_wall(numpy))
+    return statistics.median(a), statistics.median(b), statistics.median(c)
 
 
 def main() -> None:
     """Run every benchmark and print the figures."""
     quick = "--quick" in sys.argv
-    t_modal, t_numpy = startup(7 if quick else 21)
-    print("start-up (whole process, median)")
-    print(f"  eli-vib modal configs/eli-np-platform.yaml  {1000 * t_modal:7.1f} ms")
-    print(f"  python -c 'import numpy'                   {1000 * t_numpy:7.1f} ms")
-    print(f"  ratio                                      {t_modal / t_numpy:7.2f}  (target <= 2.0)")
+    t_warm, t_cold, t_numpy = startup(7 if quick else 21)
+    print("start-up (whole process, median of interleaved runs)")
+    print(f"  python -c 'import numpy'                       {1000 * t_numpy:7.1f} ms")
+    print(
+        f"  eli-vib modal configs/eli-np-platform.yaml     {1000 * t_warm:7.1f} ms"
+        f"   ratio {t_warm / t_numpy:5.2f}  (validated-file cache hit; target <= 2.0)"
+    )
+    print(
+        f"  ... with ELI_VIB_NO_CACHE=1 (validates)        {1000 * t_cold:7.1f} ms"
+        f"   ratio {t_cold / t_numpy:5.2f}  (first run on a file: pydantic import)"
+    )
     try:
         import bench_sweep
     except ImportError:

@@ -28,7 +28,11 @@ def run(command: str) -> str:
     env["NO_COLOR"] = "1"
     r = subprocess.run(
         [sys.executable, "-m", "eli_vib.cli", *args[1:]],
-        cwd=ROOT, capture_output=True, text=True, env=env, check=False,
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
     )
     text = r.stdout + r.stderr
     return "\n".join(line.rstrip() for line in text.splitlines()) + "\n"

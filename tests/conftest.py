@@ -1,5 +1,7 @@
 from __future__ import annotations
 
+import os
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -7,6 +9,11 @@ import pytest
 
 from eli_vib.rigid_body import rotation_matrix
 from eli_vib.system import System
+
+# The validated-file cache of `eli-vib modal` goes to a private directory, so
+# that tests neither read a user's cache nor leave entries in it.
+os.environ["ELI_VIB_CACHE_DIR"] = tempfile.mkdtemp(prefix="eli-vib-test-cache-")
+os.environ.pop("ELI_VIB_NO_CACHE", None)
 
 ROOT = Path(__file__).resolve().parent.parent
 CONFIGS = ROOT / "configs"

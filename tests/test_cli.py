@@ -26,8 +26,15 @@ def test_modal_json_contract(capsys):
     code, out, err = run(["modal", str(ELI), "--format", "json"], capsys)
     assert code == 0 and err == ""
     doc = json.loads(out)
-    for key in ("name", "source", "modes", "groups", "mass_matrix", "stiffness_matrix",
-                "closed_form"):
+    for key in (
+        "name",
+        "source",
+        "modes",
+        "groups",
+        "mass_matrix",
+        "stiffness_matrix",
+        "closed_form",
+    ):
         assert key in doc
     assert doc["source"] == str(ELI)
     assert len(doc["modes"]) == 6
@@ -36,7 +43,9 @@ def test_modal_json_contract(capsys):
         assert mode["index"] == i
         assert set(mode["shape"]) == set(dofs) == set(mode["energy"])
         assert set(mode["effective_mass"]) == set(dofs)
-        assert mode["omega_rad_s"] == pytest.approx(2 * 3.141592653589793 * mode["frequency_hz"])
+        assert mode["omega_rad_s"] == pytest.approx(
+            2 * 3.141592653589793 * mode["frequency_hz"]
+        )
     assert doc["groups"] == [["X", "phi_y"], ["Y", "phi_x"], ["Z"], ["phi_z"]]
     for p in ("p1", "p2", "p3", "p4", "p5", "p6", "mu1", "mu2", "mu3", "mu4", "p_X"):
         assert p in doc["closed_form"]
@@ -61,7 +70,9 @@ def test_modal_matrices_flag(capsys):
 
 
 def test_asymmetric_machine_has_no_closed_form(capsys, configs):
-    code, out, _ = run(["modal", str(configs / "machine-on-mounts.yaml"), "--format", "json"], capsys)
+    code, out, _ = run(
+        ["modal", str(configs / "machine-on-mounts.yaml"), "--format", "json"], capsys
+    )
     assert code == 0
     doc = json.loads(out)
     assert "closed_form" not in doc
@@ -116,7 +127,9 @@ def test_builtin_example_is_the_eli_np_config(capsys):
 
 def test_output_is_written_atomically_and_never_over_the_input(capsys, tmp_path):
     target = tmp_path / "modes.json"
-    code, out, _ = run(["modal", str(ELI), "--format", "json", "--output", str(target)], capsys)
+    code, out, _ = run(
+        ["modal", str(ELI), "--format", "json", "--output", str(target)], capsys
+    )
     assert code == 0 and out == ""
     assert json.loads(target.read_text())["name"]
     assert [p.name for p in tmp_path.iterdir()] == ["modes.json"]  # no temp left
@@ -160,7 +173,10 @@ def test_console_script_runs_without_traceback(tmp_path):
     bad.write_text("body: [")
     r = subprocess.run(
         [sys.executable, "-m", "eli_vib.cli", "modal", str(bad)],
-        capture_output=True, text=True, env={**os.environ, "COLUMNS": "100"}, check=False,
+        capture_output=True,
+        text=True,
+        env={**os.environ, "COLUMNS": "100"},
+        check=False,
     )
     assert r.returncode == 2
     assert "Traceback" not in r.stderr and r.stderr.count("\n") == 1

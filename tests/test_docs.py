@@ -12,7 +12,9 @@ from eli_vib.cli import cli
 ROOT = Path(__file__).resolve().parent.parent
 README = (ROOT / "README.md").read_text(encoding="utf-8")
 
-spec = importlib.util.spec_from_file_location("update_readme", ROOT / "docs" / "update_readme.py")
+spec = importlib.util.spec_from_file_location(
+    "update_readme", ROOT / "docs" / "update_readme.py"
+)
 assert spec and spec.loader
 update_readme = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(update_readme)

@@ -90,7 +90,9 @@ def platforms(draw):
         [[draw(st.floats(-1.0, 1.0)) * d / 2 for d in dims] for _ in range(n)]
     )
     base = draw(st.floats(1e3, 1e8))
-    k = np.array([[base * draw(st.floats(0.1, 10.0)) for _ in range(3)] for _ in range(n)])
+    k = np.array(
+        [[base * draw(st.floats(0.1, 10.0)) for _ in range(3)] for _ in range(n)]
+    )
     orient = np.array([[draw(st.floats(-45, 45)) for _ in range(3)] for _ in range(n)])
     return make_system(m, inertia, pos, k, orientations=orient)
 
@@ -133,7 +135,12 @@ def test_rotating_the_layout_or_scaling_changes_no_frequency(s, yaw, scale):
     np.testing.assert_allclose(got, ref, atol=1e-9 * ref.max(), rtol=1e-8)
     # Scaling mass, inertia and stiffness together keeps every frequency.
     scaled = type(s)(
-        **{**s.__dict__, "mass": s.mass * scale, "inertia": s.inertia * scale, "k": s.k * scale}
+        **{
+            **s.__dict__,
+            "mass": s.mass * scale,
+            "inertia": s.inertia * scale,
+            "k": s.k * scale,
+        }
     )
     got = solve_modes(*_well_posed(scaled)).omega
     np.testing.assert_allclose(got, ref, atol=1e-9 * ref.max(), rtol=1e-8)
@@ -158,7 +165,7 @@ def test_tension_is_warned():
     # far outboard of an offset CM does. Two springs on one side, one beyond.
     m = 100.0
     pos = np.array([[0.0, 0.5, 0], [0.0, -0.5, 0], [2.0, 0.0, 0], [-1.0, 0.0, 0]])
-    s = make_system(m, np.diag([10.0, 20.0, 25.0]), pos + [0.5, 0, 0], [1e4, 1e4, 1e5])
+    s = make_system(m, np.diag([10.0, 20.0, 25.0]), pos + np.array([0.5, 0, 0]), [1e4, 1e4, 1e5])
     r = analyse(s)
     assert r.reactions is not None
     assert (r.reactions[:, 2] < 0).any()
@@ -166,7 +173,9 @@ def test_tension_is_warned():
 
 
 def test_no_equilibrium_when_free_to_fall():
-    s = make_system(10.0, np.eye(3), np.array([[1.0, 0, 0], [-1.0, 0, 0]]), [1e3, 1e3, 0])
+    s = make_system(
+        10.0, np.eye(3), np.array([[1.0, 0, 0], [-1.0, 0, 0]]), [1e3, 1e3, 0]
+    )
     r = analyse(s)
     assert r.static_deflection is None
     assert any("no static equilibrium" in w for w in r.warnings)
@@ -176,8 +185,10 @@ def test_no_equilibrium_when_free_to_fall():
 
 def test_labels_use_dof_names():
     s = make_system(
-        100.0, np.diag([10.0, 20.0, 25.0]),
-        np.column_stack([CORNERS * [1.0, 0.5], np.full(4, -0.5)]), [1e4, 1e4, 1e5],
+        100.0,
+        np.diag([10.0, 20.0, 25.0]),
+        np.column_stack([CORNERS * [1.0, 0.5], np.full(4, -0.5)]),
+        [1e4, 1e4, 1e5],
     )
     modes = solve_modes(*matrices(s)[:2])
     for label in modes.labels:

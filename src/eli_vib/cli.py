@@ -67,6 +67,28 @@ def load(path: str | None, *, allow_example: bool = True) -> tuple[str, Any, Any
     return source, doc, platform
 
 
+def load_system(path: str | None) -> tuple[str, Any]:
+    """Source label and solver-ready system, from the cache when it is valid.
+
+    The modal analysis needs only the system; a file that validated before is
+    not validated again (see :mod:`eli_vib.cache`), which keeps pydantic off
+    this path.
+    """
+    from eli_vib import cache, files
+
+    source, file = resolve_platform(path, allow_example=True)
+    raw = example_text().encode() if file is None else files.read_bytes(file)
+    system = cache.get(raw)
+    if system is None:
+        from eli_vib import loader, model
+
+        name = EXAMPLE_SOURCE if file is None else file
+        doc = loader.parse_yaml(files.decode(raw, name), name)
+        system = to_system(doc, loader.validate(model.Platform, doc))
+        cache.put(raw, system)
+    return source, system
+
+
 def to_system(doc: Any, platform: Any) -> Any:
     """Solver-ready arrays, with cross-field errors positioned in the file."""
     from eli_vib import loader, model
@@ -78,23 +100,37 @@ def to_system(doc: Any, platform: Any) -> Any:
         raise loader.field_error(doc, exc) from None
 
 
-def emit(text: str, output: str | None, inputs: tuple[str | None, ...] = ()) -> None:
+def guard_output(
+    output: str | None, inputs: tuple[str | None, ...], option: str = "--output"
+) -> None:
+    """Refuse an output path that is one of the inputs, or a directory."""
+    if output is None:
+        return
+    out = Path(output)
+    for src in inputs:
+        if src and out.exists() and Path(src).exists() and os.path.samefile(out, src):
+            raise UsageError(
+                f"{option} {output} is an input file; refusing to overwrite it"
+            )
+    if out.is_dir():
+        raise UsageError(f"{option} {output} is a directory")
+
+
+def emit(
+    text: str,
+    output: str | None,
+    inputs: tuple[str | None, ...] = (),
+    option: str = "--output",
+) -> None:
     """Print ``text`` or write it atomically to ``output``."""
     if output is None:
         sys.stdout.write(text)
         return
     from eli_vib.report import write_atomic
 
-    out = Path(output)
-    for src in inputs:
-        if src and out.exists() and Path(src).exists() and os.path.samefile(out, src):
-            raise UsageError(
-                f"--output {output} is an input file; refusing to overwrite it"
-            )
-    if out.is_dir():
-        raise UsageError(f"--output {output} is a directory")
+    guard_output(output, inputs, option)
     try:
-        write_atomic(out, text)
+        write_atomic(output, text)
     except OSError as exc:
         raise UsageError(f"cannot write {output}: {exc.strerror}") from None
 
@@ -147,8 +183,8 @@ def modal(platform: str | None, fmt: str, output: str | None, matrices: bool) ->
     from eli_vib import report
     from eli_vib.analysis import analyse
 
-    source, doc, plat = load(platform)
-    result = analyse(to_system(doc, plat))
+    source, system = load_system(platform)
+    result = analyse(system)
     for w in result.warnings:
         _warn(f"warning: {w}")
     if fmt == "json":
@@ -157,7 +193,7 @@ def modal(platform: str | None, fmt: str, output: str | None, matrices: bool) ->
         text = report.modal_table(
             result, source, matrices=matrices, color=False if output else None
         )
-    emit(text, output, (platform,))
+    emit(text, output, (source,))
 
 
 def damping_of(platform: Any) -> tuple[Any, float | None]:
@@ -226,7 +262,8 @@ def _parse_at(value: str, points: dict[str, Any]) -> tuple[Any, str | None]:
     type=float,
     default=1.0,
     show_default=True,
-    help="Amplitude in SI (N, N m, m, m/s, m/s^2, rad); 1 gives receptance or transmissibility.",
+    help="Amplitude in SI (N, N m, m, m/s, m/s^2, rad); 1 gives receptance "
+    "or transmissibility.",
 )
 @click.option(
     "--from",
@@ -377,21 +414,17 @@ def sweep(
             for i, n in enumerate(("X", "Y", "Z", "phi_x", "phi_y", "phi_z"))
         }
         title = f"{system.name or source}: " + ", ".join(d.label for d in drives)
-        import os
-        import tempfile
-
-        target = Path(plot_file)
-        fd, tmp = tempfile.mkstemp(
-            prefix=f".{target.stem}.", suffix=target.suffix, dir=target.parent
-        )
-        os.close(fd)
         try:
-            plot_sweep(tmp, result.frequency_hz, curves, result.natural_hz, title)
-            os.replace(tmp, target)
+            report.replace_atomic(
+                plot_file,
+                lambda tmp: plot_sweep(
+                    tmp, result.frequency_hz, curves, result.natural_hz, title
+                ),
+            )
         except ImportError as exc:
             raise UsageError(str(exc)) from None
-        finally:
-            Path(tmp).unlink(missing_ok=True)
+        except OSError as exc:
+            raise UsageError(f"cannot write {plot_file}: {exc.strerror}") from None
     writers = {
         "json": lambda: report.to_json(report.sweep_payload(result, source)),
         "csv": lambda: report.sweep_csv(result),
@@ -399,13 +432,17 @@ def sweep(
             result, source, system.name, color=False if output else None
         ),
     }
-    emit(writers[fmt](), output, (platform,))
+    emit(writers[fmt](), output, (source,))
 
 
 def _limits(
     plat: Any, doc: Any, system: Any, limits_file: str | None, platform_file: str
 ) -> Any:
-    """The check's limits, from --limits FILE or the platform's ``limits:``."""
+    """The check's limits, from --limits FILE or the platform's ``limits:``.
+
+    Returns the limits and the spectrum files they read (inputs that
+    ``--output`` must not overwrite).
+    """
     from eli_vib import limits as lim
     from eli_vib import loader, model
     from eli_vib.errors import FieldError
@@ -427,8 +464,13 @@ def _limits(
             )
     if spec.is_empty():
         raise UsageError(f"{where}: the limits ask for no check at all")
+    spectra = tuple(
+        str(base_dir / r.ground.spectrum)
+        for r in spec.response
+        if r.ground is not None and r.ground.spectrum is not None
+    )
     try:
-        return lim.to_checks(spec, system, base_dir, base)
+        return lim.to_checks(spec, system, base_dir, base), spectra
     except FieldError as exc:
         raise loader.field_error(src_doc, exc) from None
 
@@ -477,7 +519,8 @@ def check(
 
     source, doc, plat = load(platform, allow_example=False)
     system = to_system(doc, plat)
-    spec = _limits(plat, doc, system, limits_file, source)
+    spec, spectra = _limits(plat, doc, system, limits_file, source)
+    inputs = (source, limits_file, *spectra)
     result = analyse(system)
     for w in result.warnings:
         _warn(f"warning: {w}")
@@ -491,13 +534,11 @@ def check(
             results, title, source, color=False if output else None
         ),
     }
-    emit(writers[fmt](), output, (platform, limits_file))
+    guard_output(output, inputs)
+    guard_output(junit_file, inputs, "--junit")
+    emit(writers[fmt](), output, inputs)
     if junit_file is not None:
-        emit(
-            report.junit_xml(results, title, source),
-            junit_file,
-            (platform, limits_file),
-        )
+        emit(report.junit_xml(results, title, source), junit_file, inputs, "--junit")
     failed = sum(not r.passed for r in results)
     if failed:
         raise CheckFailed(f"{failed} of {len(results)} checks failed")

@@ -15,7 +15,7 @@ import numpy as np
 
 from eli_vib import checks, criteria
 from eli_vib.errors import FieldError, InputError
-from eli_vib.loader import read_text
+from eli_vib.files import read_text
 from eli_vib.system import System
 
 Loc = tuple[str | int, ...]
@@ -108,6 +108,9 @@ def _ground(
     path = Path(g.spectrum)
     if not path.is_absolute():
         path = base_dir / path
+    if not path.is_file():
+        what = "is a directory" if path.is_dir() else "not found"
+        raise FieldError((*loc, "spectrum"), f"spectrum file {path} {what}")
     bands, levels = read_spectrum_csv(path)
     return bands, {a: levels.get(a, np.zeros_like(bands)) for a in g.axes}
 

@@ -21,9 +21,17 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from eli_vib.errors import FieldError, InputError, format_path
+from eli_vib.files import MAX_FILE_BYTES, read_text
 
-MAX_FILE_BYTES = 2 * 1024 * 1024
-"""Largest input file accepted [bytes]."""
+__all__ = [
+    "MAX_FILE_BYTES",
+    "Document",
+    "load_document",
+    "parse_yaml",
+    "read_text",
+    "validate",
+]
+
 MAX_NODES = 200_000
 """Largest number of YAML nodes after expanding aliases (alias-bomb guard)."""
 MAX_DEPTH = 64
@@ -87,55 +95,6 @@ class Document:
             + (f"{where}: " if where else "")
             + message
         )
-
-
-def read_text(path: str | Path) -> str:
-    """Read an input file as UTF-8 text, refusing what is not a sane text file.
-
-    Raises
-    ------
-    InputError
-        Missing file, directory, too large, binary or not UTF-8.
-    """
-    p = Path(path)
-    name = str(path)
-    try:
-        if p.is_dir():
-            raise InputError([f"{name}: is a directory, not a YAML file"])
-        size = p.stat().st_size
-        if size > MAX_FILE_BYTES:
-            raise InputError(
-                [f"{name}: file is {size} bytes, over the {MAX_FILE_BYTES} byte limit"]
-            )
-        raw = p.read_bytes()
-    except FileNotFoundError:
-        raise InputError([f"{name}: file not found"]) from None
-    except PermissionError:
-        raise InputError([f"{name}: permission denied"]) from None
-    except OSError as exc:
-        raise InputError([f"{name}: cannot read ({exc.strerror})"]) from None
-    if len(raw) > MAX_FILE_BYTES:  # a special file may not report its size
-        raise InputError([f"{name}: file is over the {MAX_FILE_BYTES} byte limit"])
-    if b"\x00" in raw:
-        line, col = _line_col(raw, raw.index(b"\x00"))
-        raise InputError(
-            [f"{name}:{line}:{col}: binary file (NUL byte), not YAML text"]
-        )
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line, col = _line_col(raw, exc.start)
-        raise InputError(
-            [f"{name}:{line}:{col}: not valid UTF-8 (byte 0x{raw[exc.start]:02x})"]
-        ) from None
-    return text.removeprefix("\ufeff")
-
-
-def _line_col(raw: bytes, offset: int) -> tuple[int, int]:
-    before = raw[:offset]
-    line = before.count(b"\n") + 1
-    col = offset - (before.rfind(b"\n") + 1) + 1
-    return line, col
 
 
 def parse_yaml(text: str, filename: str) -> Document:

@@ -16,6 +16,9 @@ from eli_vib import DOF_NAMES
 LABEL_ENERGY = 0.10
 """Energy fraction a DOF must hold to appear in a mode's label."""
 
+ENERGY_SNAP = 1e-12
+"""Energy fractions this close to 0 or 1 are taken as exactly 0 or 1."""
+
 RIGID_TOL = 1e-10
 """Eigenvalues below this fraction of the largest one are rigid-body modes."""
 
@@ -138,6 +141,10 @@ def solve_modes(m: np.ndarray, k: np.ndarray) -> Modes:
 
     mv = m @ shapes
     energy = (shapes * mv).T  # row j: v_i (M v)_i, sums to v^T M v = 1
+    # A DOF holding all (or none) of a mode's energy comes out 1 (0) only to
+    # round-off; snap those so that a pure mode reads exactly 1.
+    snapped = np.round(energy)
+    energy = np.where(np.abs(energy - snapped) < ENERGY_SNAP, snapped, energy)
     # Sign: the DOF holding most of the energy moves positively.
     lead = np.argmax(np.abs(energy), axis=1)
     sign = np.sign(shapes[lead, np.arange(n)])

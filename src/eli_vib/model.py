@@ -219,9 +219,19 @@ SupportsField = Annotated[
     Discriminator(_supports_kind),
 ]
 
-UNION_TAGS = frozenset({"symmetric", "list"})
+UNION_TAGS = frozenset({"symmetric", "list", "name", "xyz"})
 """Tags pydantic inserts in error locations of tagged unions."""
 
+
+def _point_kind(value: Any) -> str:
+    return "name" if isinstance(value, str) else "xyz"
+
+
+PointRef = Annotated[
+    Annotated[str, Tag("name")] | Annotated[Vec3, Tag("xyz")],
+    Discriminator(_point_kind),
+]
+"""A point: a name from ``points`` or ``[x, y, z]`` from the CM [m]."""
 
 FORCE_DIRECTIONS = {"x": 0, "y": 1, "z": 2}
 BASE_DIRECTIONS = {"X": 0, "Y": 1, "Z": 2, "phi_x": 3, "phi_y": 4, "phi_z": 5}
@@ -242,7 +252,7 @@ class Excitation(Strict):
     (rad/s^2) according to ``base_input``."""
     phase: FiniteFloat = 0.0
     """Phase relative to the other excitations [deg]."""
-    point: str | Vec3 | None = None
+    point: PointRef | None = None
     """Where a force acts: a name from ``points`` or ``[x, y, z]`` from the CM
     [m]; the CM when omitted."""
     base_input: Literal["displacement", "velocity", "acceleration"] = "displacement"
@@ -583,7 +593,7 @@ def to_system(platform: Platform) -> System:
         k = np.tile(s.stiffness.array(), (4, 1))
         c = np.tile(s.damping.array(), (4, 1))
         kr = np.zeros((4, 3))
-        names = ("+a+b", "-a+b", "-a-b", "+a-b")
+        names: tuple[str, ...] = ("+a+b", "-a+b", "-a-b", "+a-b")
         symmetric = SymmetricLayout(
             a=s.a, b=s.b, h=s.h, k=s.stiffness.array(), c=s.damping.array()
         )
@@ -663,6 +673,7 @@ def json_schema() -> dict[str, Any]:
     models: dict[str, type] = {}
     stack: list[type] = [Strict]
     while stack:
+        sub: type
         for sub in stack.pop().__subclasses__():
             models[sub.__name__] = sub
             stack.append(sub)

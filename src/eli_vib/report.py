@@ -12,7 +12,6 @@ import json
 import math
 import os
 import sys
-import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -72,12 +71,32 @@ def write_atomic(path: str | Path, text: str) -> None:
     A reader never sees a half-written file, and a failure leaves any
     previous file untouched.
     """
+
+    def write(tmp: Path) -> None:
+        with tmp.open("w", encoding="utf-8", newline="") as fh:
+            fh.write(text)
+
+    replace_atomic(path, write)
+
+
+def replace_atomic(path: str | Path, write: Callable[[Path], object]) -> None:
+    """Let ``write`` fill a temporary file beside ``path``, then rename it.
+
+    The temporary file keeps the suffix of ``path`` (so writers that pick a
+    format from it work), gets the permissions a new file would get (or
+    those of the file it replaces) and is removed if anything fails.
+    """
+    import tempfile
+
     target = Path(path)
     directory = target.parent if str(target.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
+    fd, name = tempfile.mkstemp(
+        prefix=f".{target.stem}.", suffix=f".tmp{target.suffix}", dir=directory
+    )
+    os.close(fd)
+    tmp = Path(name)
     try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
-            fh.write(text)
+        write(tmp)
         if target.exists():
             os.chmod(tmp, target.stat().st_mode & 0o777)
         else:
@@ -86,7 +105,7 @@ def write_atomic(path: str | Path, text: str) -> None:
             os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, target)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        tmp.unlink(missing_ok=True)
         raise
 
 
@@ -428,9 +447,7 @@ def sparkline(freq_hz: np.ndarray, amp: np.ndarray, width: int = 48) -> str:
         elif x <= 0:
             out.append(" ")
         else:
-            out.append(
-                SPARK[int(round((np.log10(x) - bottom) / span * (len(SPARK) - 1)))]
-            )
+            out.append(SPARK[round((np.log10(x) - bottom) / span * (len(SPARK) - 1))])
     return "".join(out)
 
 
@@ -607,7 +624,11 @@ def check_table(
             )
         console.print(t)
         v = verdict(results)
-        console.print(v, style="bold green" if v.startswith("PASS") else "bold red")
+        console.print(
+            v,
+            style="bold green" if v.startswith("PASS") else "bold red",
+            soft_wrap=True,
+        )
 
     return render(draw, color=color)
 

@@ -68,6 +68,14 @@ class Drive:
         return out
 
 
+def unit_phasor(phase_deg: float) -> complex:
+    """``exp(i phase)``, exact at multiples of 90 degrees (so 0 and 180 cancel)."""
+    quarter, rest = divmod(float(phase_deg), 90.0)
+    if rest == 0.0:
+        return (1 + 0j, 1j, -1 + 0j, -1j)[int(quarter) % 4]
+    return complex(np.exp(1j * np.radians(phase_deg)))
+
+
 def make_drive(
     kind: str,
     index: int,
@@ -88,7 +96,7 @@ def make_drive(
             None if r is None else "[" + ", ".join(f"{v:g}" for v in r) + "]"
         )
         label = name + (f" at {where}" if where else " at the CM")
-    amp = complex(amplitude * np.exp(1j * np.radians(phase_deg)))
+    amp = amplitude * unit_phasor(phase_deg)
     return Drive(kind, index, amp, r, base_input, label)
 
 
@@ -165,6 +173,20 @@ def ground_displacement(
         vec[d.index] = d.amplitude
         total = total + base_input_to_displacement(vec, omega, d.base_input)
     return total
+
+
+def ratio(num: np.ndarray, den: np.ndarray) -> np.ndarray:
+    """``num / den`` without NaN: inf/inf (floor velocity input at 0 Hz) is inf.
+
+    0/0 is 0.
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = np.asarray(num / den, dtype=complex)
+    bad = np.isnan(out)
+    if np.any(bad):
+        big = np.abs(np.broadcast_to(num, out.shape)[bad]) > 0
+        out[bad] = np.where(big, np.inf, 0.0)
+    return out
 
 
 @dataclass(frozen=True)
@@ -244,28 +266,36 @@ def run_sweep(
         return out[0] if np.ndim(fq) == 0 else out
 
     q = evaluate(f_hz)
-    damped = bool(
-        np.any(c) or np.any(np.asarray(zeta if zeta is not None else 0)) or eta
-    )
+    # A mode is undamped when no damping term touches it (modal coordinates).
+    undamped = [
+        j
+        for j in range(6)
+        if not modes.rigid[j] and not eta and not np.any(model.damping[j])
+    ]
+    damped = not undamped
     warnings = []
-    if not damped:
+    if undamped and len(undamped) == int(np.sum(~modes.rigid)):
         warnings.append(
             "no damping given: the response at a natural frequency is unbounded "
             "and reported as inf"
+        )
+    elif undamped:
+        names = ", ".join(f"{j + 1} ({modes.labels[j]})" for j in undamped)
+        warnings.append(
+            f"no damping acts on mode{'s' if len(undamped) > 1 else ''} {names}: "
+            "the response at a natural frequency is unbounded and reported as inf"
         )
     base = [d for d in drives if d.kind == "base"]
     trans = None
     point_trans: dict[str, np.ndarray] = {}
     motions = {name: point_motion(q, r, omega) for name, r in system.points.items()}
     if len(base) == 1 and not has_load:
-        from eli_vib.response import _safe_div
-
         g = ground_displacement(base, omega)
         assert g is not None
         gin = g[:, base[0].index]
-        trans = _safe_div(q, gin[:, None])
+        trans = ratio(q, gin[:, None])
         for name, mo in motions.items():
-            point_trans[name] = _safe_div(mo["displacement"], gin[:, None])
+            point_trans[name] = ratio(mo["displacement"], gin[:, None])
     peaks = find_peaks(f_hz, q, evaluate, natural_hz)
     return SweepResult(
         frequency_hz=f_hz,
