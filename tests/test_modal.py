@@ -165,7 +165,9 @@ def test_tension_is_warned():
     # far outboard of an offset CM does. Two springs on one side, one beyond.
     m = 100.0
     pos = np.array([[0.0, 0.5, 0], [0.0, -0.5, 0], [2.0, 0.0, 0], [-1.0, 0.0, 0]])
-    s = make_system(m, np.diag([10.0, 20.0, 25.0]), pos + np.array([0.5, 0, 0]), [1e4, 1e4, 1e5])
+    s = make_system(
+        m, np.diag([10.0, 20.0, 25.0]), pos + np.array([0.5, 0, 0]), [1e4, 1e4, 1e5]
+    )
     r = analyse(s)
     assert r.reactions is not None
     assert (r.reactions[:, 2] < 0).any()
