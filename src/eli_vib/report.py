@@ -267,12 +267,16 @@ def modal_table(
                     row += ["—", "—", "—"]
             table.add_row(*row)
         console.print(table)
-        console.print(
-            "DOF groups (decoupled): "
-            + "  ".join(
-                "(" + ", ".join(DOF_NAMES[i] for i in g) + ")" for g in result.groups
+        if len(result.groups) == 1:
+            console.print("DOF groups: none decouple; all six DOF are coupled")
+        else:
+            console.print(
+                "decoupled DOF groups: "
+                + "  ".join(
+                    "(" + ", ".join(DOF_NAMES[i] for i in g) + ")"
+                    for g in result.groups
+                )
             )
-        )
         if result.static_deflection is not None and result.reactions is not None:
             q = result.static_deflection
             console.print(
@@ -283,11 +287,7 @@ def modal_table(
                     if abs(v) > 1e-12 * max(np.abs(q).max(), 1e-300)
                 )
             )
-            rz = result.reactions[:, 2]
-            console.print(
-                f"support loads (local z, compression +): min {fmt(rz.min())} N, "
-                f"max {fmt(rz.max())} N over {len(rz)} supports"
-            )
+            console.print(_support_table(result))
         if matrices:
             console.print(
                 _matrix_table("Mass matrix M [kg, kg m^2]", result.mass_matrix)
@@ -305,6 +305,37 @@ def modal_table(
                 )
 
     return render(draw, color=color)
+
+
+def _support_table(result: ModalResult) -> Any:
+    """Static reaction of each support under gravity, along its own axes."""
+    from rich import box
+    from rich.table import Table
+
+    assert result.reactions is not None
+    t = Table(
+        box=box.SIMPLE_HEAD,
+        title="Support loads under gravity (own axes; z > 0: compression)",
+        title_justify="left",
+    )
+    for col in ("support", "position [m]", "Fx [N]", "Fy [N]", "Fz [N]", ""):
+        t.add_column(col, justify="left" if col in ("support", "") else "right")
+    weight = result.system.mass * 9.80665
+    for name, pos, r in zip(
+        result.system.support_names,
+        result.system.positions,
+        result.reactions,
+        strict=True,
+    ):
+        clean = np.where(np.abs(r) < 1e-12 * weight, 0.0, r)
+        t.add_row(
+            name,
+            ", ".join(f"{v:g}" for v in pos),
+            *(fmt(v) for v in clean),
+            "TENSION" if r[2] < 0 else "",
+            style="red" if r[2] < 0 else None,
+        )
+    return t
 
 
 def _pct(e: float) -> str:
