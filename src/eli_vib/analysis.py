@@ -6,7 +6,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from eli_vib import DOF_NAMES
 from eli_vib.modal import Modes, dof_groups, solve_modes
 from eli_vib.rigid_body import (
     STANDARD_GRAVITY,
@@ -137,8 +136,3 @@ def _paper_names(modes: Modes, groups: list[list[int]]) -> list[str | None]:
             ):
                 names[j] = pn
     return names
-
-
-def dof_name(i: int) -> str:
-    """Name of DOF ``i``."""
-    return DOF_NAMES[i]

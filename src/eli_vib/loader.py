@@ -250,13 +250,9 @@ def _is_tag(model: type[BaseModel], loc: tuple[Any, ...], i: int) -> bool:
     return _is_union(ann)
 
 
-def _field_error(doc: Document, exc: FieldError, base: Loc = ()) -> InputError:
-    return InputError([doc.error((*base, *exc.path), exc.message)])
-
-
 def field_error(doc: Document, exc: FieldError, base: Loc = ()) -> InputError:
     """Turn a :class:`FieldError` into a positioned :class:`InputError`."""
-    return _field_error(doc, exc, base)
+    return InputError([doc.error((*base, *exc.path), exc.message)])
 
 
 def _kind(value: Any) -> str:

@@ -709,8 +709,3 @@ def junit_xml(results: Sequence[CheckResult], title: str, source: str) -> str:
         + ET.tostring(suites, encoding="unicode")
         + "\n"
     )
-
-
-def lines(items: Sequence[str]) -> str:
-    """Join lines with a trailing newline."""
-    return "".join(f"{x}\n" for x in items)
