@@ -990,15 +990,38 @@ def test_spectrum_csv_errors(tmp_path, capsys, csv, line, col, message):
 def test_spectrum_relative_to_the_limits_file(tmp_path, capsys):
     sub = tmp_path / "lim"
     sub.mkdir()
-    (sub / "site.csv").write_text("band_hz,z\n8,1e-9\n")
+    (sub / "site.csv").write_text("band_hz,x,y,z\n8,0,0,1e-9\n")
     f = tmp_path / "p.yaml"
     f.write_text(PLATFORM_HEAD)
     lim = sub / "l.yaml"
     lim.write_text(SPECTRUM_LIMITS % "site.csv")
     code, doc, _ = run_json(["check", f, "--limits", lim], capsys)
-    # Missing x, y columns: no ground motion there, so only z moves; 1 nm/s
-    # is far below VC-E.
+    # No ground motion along x, y, so only z moves; 1 nm/s is far below VC-E.
     assert code == 0 and len(doc["checks"]) == 3
+
+
+def test_spectrum_without_a_checked_axis_is_an_error(tmp_path, capsys):
+    # A missing column must not silently mean "no vibration" and pass.
+    (tmp_path / "site.csv").write_text("band_hz,z\n8,1e-9\n")
+    f = tmp_path / "p.yaml"
+    f.write_text(PLATFORM_HEAD)
+    lim = tmp_path / "l.yaml"
+    lim.write_text(SPECTRUM_LIMITS % "site.csv")
+    code, _, err = run(["check", f, "--limits", lim], capsys)
+    assert code == 2 and err.count("\n") == 1
+    assert "ground.spectrum: spectrum file" in err
+    assert "has no column for axis x, y (axes: x, y, z)" in err
+
+
+def test_band_that_is_not_a_third_octave_centre_is_an_error(tmp_path, capsys):
+    (tmp_path / "site.csv").write_text("band_hz,x,y,z\n1.3,0,0,1e-9\n")
+    f = tmp_path / "p.yaml"
+    f.write_text(PLATFORM_HEAD)
+    lim = tmp_path / "l.yaml"
+    lim.write_text(SPECTRUM_LIMITS % "site.csv")
+    code, _, err = run(["check", f, "--limits", lim], capsys)
+    assert code == 2
+    assert err.startswith(f"{tmp_path / 'site.csv'}:2:1: 1.3 Hz is not a one-third-octave band centre")
 
 
 def test_missing_spectrum_file_exit_2_one_line(tmp_path, capsys):
@@ -1095,7 +1118,7 @@ def test_output_refuses_to_overwrite_default_platform(tmp_path, capsys, monkeypa
 
 def test_output_refuses_to_overwrite_spectrum_csv(tmp_path, capsys):
     csv = tmp_path / "site.csv"
-    csv.write_text("band_hz,z\n8,1e-9\n")
+    csv.write_text("band_hz,x,y,z\n8,0,0,1e-9\n")
     f = tmp_path / "p.yaml"
     f.write_text(PLATFORM_HEAD + "limits:\n" + _indent(SPECTRUM_LIMITS % "site.csv"))
     before = csv.read_bytes()

@@ -197,6 +197,14 @@ class AvoidBand:
             raise ValueError(f"avoid '{self.name}': margin must be > 0")
 
 
+def is_band_centre(f_hz: float) -> bool:
+    """Whether ``f_hz`` is (within 2 %) a one-third-octave band centre."""
+    if not (math.isfinite(f_hz) and f_hz > 0):
+        return False
+    b = criteria.third_octave_bands(f_hz, f_hz)
+    return abs(f_hz - b.centres_hz[0]) <= BAND_MATCH_RTOL * b.centres_hz[0]
+
+
 @dataclass(frozen=True)
 class GroundCheck:
     """Ground-borne vibration of a body point against a criterion curve.
@@ -265,6 +273,14 @@ class GroundCheck:
         if self.method not in criteria.BAND_METHODS:
             valid = ", ".join(criteria.BAND_METHODS)
             raise ValueError(f"{where}: unknown method {self.method!r} ({valid})")
+        for f in bands:
+            if not is_band_centre(float(f)):
+                raise ValueError(
+                    f"{_g(float(f))} Hz is not a one-third-octave band centre "
+                    "(1, 1.25, 1.6, 2, 2.5, 3.15, 4, 5, 6.3, 8, 10 ... Hz)"
+                )
+        if np.unique(bands).size != bands.size:
+            raise ValueError("a band centre is given twice")
         object.__setattr__(self, "r", r)
         object.__setattr__(self, "bands_hz", bands)
         object.__setattr__(self, "ground_rms", levels)
@@ -914,11 +930,6 @@ def ground_response(
     upper = np.empty_like(exact)
     for i, f in enumerate(check.bands_hz):
         b = criteria.third_octave_bands(float(f), float(f))
-        if abs(f - b.centres_hz[0]) > BAND_MATCH_RTOL * b.centres_hz[0]:
-            raise ValueError(
-                f"ground check '{check.point}': {_g(float(f))} Hz is not a "
-                "one-third-octave band centre"
-            )
         exact[i], nominal[i] = b.centres_hz[0], b.nominal_hz[0]
         lower[i], upper[i] = b.lower_hz[0], b.upper_hz[0]
     f_lo, f_hi = criteria.curve_range_hz(check.criterion)

@@ -114,6 +114,9 @@ def guard_output(
             )
     if out.is_dir():
         raise UsageError(f"{option} {output} is a directory")
+    parent = out.resolve().parent if out.is_symlink() else out.parent
+    if not out.exists() and not parent.is_dir():
+        raise UsageError(f"{option} {output}: directory {parent} does not exist")
 
 
 def emit(
@@ -536,6 +539,10 @@ def check(
     }
     guard_output(output, inputs)
     guard_output(junit_file, inputs, "--junit")
+    if output is not None and junit_file is not None:
+        same = Path(output).resolve() == Path(junit_file).resolve()
+        if same:
+            raise UsageError(f"--output and --junit are the same file ({output})")
     emit(writers[fmt](), output, inputs)
     if junit_file is not None:
         emit(report.junit_xml(results, title, source), junit_file, inputs, "--junit")

@@ -74,6 +74,13 @@ def read_spectrum_csv(path: Path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
                 raise InputError(
                     [f"{name}:{line}:{col}: must be {what} (got '{cell.strip()}')"]
                 )
+            if j == 0 and not checks.is_band_centre(v):
+                raise InputError(
+                    [
+                        f"{name}:{line}:{col}: {cell.strip()} Hz is not a "
+                        "one-third-octave band centre (1, 1.25, 1.6, 2, 2.5, 3.15, 4 ... Hz)"
+                    ]
+                )
             if j == 0:
                 bands.append(v)
             else:
@@ -102,6 +109,21 @@ def _ground(
         level = criteria.criterion_velocity_rms(g.curve, bands)
         return bands, {a: level for a in g.axes}
     if g.bands is not None:
+        for key, level in g.bands.items():
+            missing = [a for a in g.axes if a not in level.model_fields_set]
+            if missing:
+                raise FieldError(
+                    (*loc, "bands", key),
+                    f"no ground level for axis {', '.join(missing)} "
+                    f"(axes: {', '.join(g.axes)}); give it, 0 included, or "
+                    "leave the axis out of 'axes'",
+                )
+            if not checks.is_band_centre(float(key)):
+                raise FieldError(
+                    (*loc, "bands", key),
+                    f"{key} Hz is not a one-third-octave band centre "
+                    "(1, 1.25, 1.6, 2, 2.5, 3.15, 4 ... Hz)",
+                )
         pairs = sorted((float(k), v) for k, v in g.bands.items())
         bands = np.array([p[0] for p in pairs])
         return bands, {a: np.array([getattr(p[1], a) for p in pairs]) for a in g.axes}
@@ -112,7 +134,14 @@ def _ground(
         what = "is a directory" if path.is_dir() else "not found"
         raise FieldError((*loc, "spectrum"), f"spectrum file {path} {what}")
     bands, levels = read_spectrum_csv(path)
-    return bands, {a: levels.get(a, np.zeros_like(bands)) for a in g.axes}
+    missing = [a for a in g.axes if a not in levels]
+    if missing:
+        raise FieldError(
+            (*loc, "spectrum"),
+            f"spectrum file {path} has no column for axis {', '.join(missing)} "
+            f"(axes: {', '.join(g.axes)})",
+        )
+    return bands, {a: levels[a] for a in g.axes}
 
 
 def to_checks(limits: Any, system: System, base_dir: Path, base: Loc) -> checks.Limits:

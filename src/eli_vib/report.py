@@ -86,9 +86,17 @@ def replace_atomic(path: str | Path, write: Callable[[Path], object]) -> None:
     format from it work), gets the permissions a new file would get (or
     those of the file it replaces) and is removed if anything fails.
     """
+    import stat
     import tempfile
 
     target = Path(path)
+    if target.exists() and not stat.S_ISREG(target.stat().st_mode):
+        # A device or a pipe (/dev/null, /dev/stdout): write into it; it cannot
+        # be replaced, and must not be.
+        write(target)
+        return
+    if target.is_symlink():  # write where the link points, keep the link
+        target = target.resolve()
     directory = target.parent if str(target.parent) else Path(".")
     fd, name = tempfile.mkstemp(
         prefix=f".{target.stem}.", suffix=f".tmp{target.suffix}", dir=directory
