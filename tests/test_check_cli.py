@@ -1021,7 +1021,9 @@ def test_band_that_is_not_a_third_octave_centre_is_an_error(tmp_path, capsys):
     lim.write_text(SPECTRUM_LIMITS % "site.csv")
     code, _, err = run(["check", f, "--limits", lim], capsys)
     assert code == 2
-    assert err.startswith(f"{tmp_path / 'site.csv'}:2:1: 1.3 Hz is not a one-third-octave band centre")
+    assert err.startswith(
+        f"{tmp_path / 'site.csv'}:2:1: 1.3 Hz is not a one-third-octave band centre"
+    )
 
 
 def test_missing_spectrum_file_exit_2_one_line(tmp_path, capsys):

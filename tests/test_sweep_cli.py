@@ -869,7 +869,14 @@ BAD_FLAGS = [
         ["--torque", "Mx", "--from", "0"],
         "error: a --log grid needs --from > 0 (or use --linear)",
     ),
-    (["--torque", "Mx", "--points", "1"], "error: --points must be at least 2 (got 1)"),
+    (
+        ["--torque", "Mx", "--points", "1"],
+        "error: --points must be from 2 to 200000 (got 1)",
+    ),
+    (
+        ["--torque", "Mx", "--points", "200001"],
+        "error: --points must be from 2 to 200000 (got 200001)",
+    ),
     (
         ["--torque", "Mx", "--amplitude", "nan"],
         "error: --amplitude must be a finite number (got nan)",

@@ -103,7 +103,14 @@ def analyse(system: System) -> ModalResult:
     if system.symmetric is not None:
         from eli_vib.closed_form import from_system
 
-        closed = from_system(system)
+        try:
+            closed = from_system(system)
+        except (ArithmeticError, ValueError):
+            closed = None
+            warnings.append(
+                "the paper's closed forms could not be evaluated for these "
+                "magnitudes (out of floating-point range); numeric results only"
+            )
         if closed is not None:
             paper = _paper_names(modes, groups)
     return ModalResult(

@@ -1138,10 +1138,16 @@ def _human_checks(
             continue
         passed = value <= limit
         word = "within" if passed else "above"
+        # Annex C of ISO 2631-1 is a comfort scale for Wk/Wd-weighted values;
+        # a Wm (ISO 2631-2, buildings) value is not read on it.
+        scale = (
+            "ISO 2631-2 building vibration"
+            if check.weighting == "Wm"
+            else f"ISO 2631-1 Annex C: {criteria.comfort_reaction(value)}"
+        )
         detail = (
             f"{what} = {_g(value)} m/s² at {_g(check.frequency_hz)} Hz is {word} "
-            f"the {_g(limit)} m/s² limit (ISO 2631-1 Annex C: "
-            f"{criteria.comfort_reaction(value)})"
+            f"the {_g(limit)} m/s² limit ({scale})"
         )
         out.append(
             CheckResult(

@@ -21,6 +21,8 @@ from eli_vib.errors import EliVibError, InputError, UsageError
 DEFAULT_FILE = "eli-vib.yaml"
 """Platform file picked up from the current directory."""
 EXAMPLE_SOURCE = "built-in example"
+MAX_POINTS = 200_000
+"""Largest sweep grid: 200,000 points already make a 100 MB JSON file."""
 
 
 def _warn(message: str) -> None:
@@ -32,7 +34,9 @@ def resolve_platform(
 ) -> tuple[str, str | None]:
     """Which platform to use: (label for reports, file path or None for example)."""
     if path is not None:
-        return path, path
+        from eli_vib.files import display_name
+
+        return display_name(path), path
     if Path(DEFAULT_FILE).is_file():
         _warn(f"using {DEFAULT_FILE} from the current directory")
         return DEFAULT_FILE, DEFAULT_FILE
@@ -82,7 +86,7 @@ def load_system(path: str | None) -> tuple[str, Any]:
     if system is None:
         from eli_vib import loader, model
 
-        name = EXAMPLE_SOURCE if file is None else file
+        name = EXAMPLE_SOURCE if file is None else files.display_name(file)
         doc = loader.parse_yaml(files.decode(raw, name), name)
         system = to_system(doc, loader.validate(model.Platform, doc))
         cache.put(raw, system)
@@ -176,7 +180,9 @@ def cli() -> None:
 @format_option
 @output_option
 @click.option(
-    "--matrices", is_flag=True, help="Also show the mass and stiffness matrices."
+    "--matrices",
+    is_flag=True,
+    help="Also show the mass and stiffness matrices (and damping, if any).",
 )
 def modal(platform: str | None, fmt: str, output: str | None, matrices: bool) -> None:
     """Natural frequencies and mode shapes of PLATFORM (a YAML file).
@@ -361,8 +367,8 @@ def sweep(
         raise UsageError(f"need 0 <= --from < --to (got {f_from:g} and {f_to:g})")
     if log and f_from <= 0:
         raise UsageError("a --log grid needs --from > 0 (or use --linear)")
-    if points < 2:
-        raise UsageError(f"--points must be at least 2 (got {points})")
+    if not 2 <= points <= MAX_POINTS:
+        raise UsageError(f"--points must be from 2 to {MAX_POINTS} (got {points})")
     if plot_file is not None and not plot_file.lower().endswith((".png", ".svg")):
         raise UsageError(f"--plot {plot_file}: the file name must end in .png or .svg")
 
@@ -558,13 +564,25 @@ def example() -> None:
 
 
 @cli.command()
-def schema() -> None:
+@click.option(
+    "--limits",
+    "limits_file",
+    is_flag=True,
+    help="Schema of a separate --limits file instead of a platform file.",
+)
+def schema(limits_file: bool) -> None:
     """Print the JSON Schema of the platform YAML (for editors' language servers)."""
     import json
 
     from eli_vib.model import json_schema
 
-    sys.stdout.write(json.dumps(json_schema(), indent=2) + "\n")
+    sys.stdout.write(json.dumps(json_schema(limits_file), indent=2) + "\n")
+
+
+def np_errors() -> type[Exception]:
+    """Numpy's LinAlgError, without importing numpy before it is needed."""
+    mod = sys.modules.get("numpy.linalg")
+    return mod.LinAlgError if mod is not None else ArithmeticError
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -583,6 +601,13 @@ def run(command: Callable[..., Any], argv: list[str] | None = None) -> int:
     except EliVibError as exc:
         click.echo(f"error: {exc}", err=True)
         return exc.exit_code
+    except (ArithmeticError, np_errors()) as exc:
+        # Only absurd magnitudes in the input get here (e.g. a mass of 1e-300).
+        click.echo(
+            f"error: numerical problem ({exc}); check the magnitudes in the input",
+            err=True,
+        )
+        return 2
     except click.exceptions.Exit as exc:
         return int(exc.exit_code or 0)
     except click.ClickException as exc:

@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 from eli_vib.errors import InputError
+
+STDIN = "<stdin>"
+"""Name of the standard input in messages (the path ``-``)."""
 
 MAX_FILE_BYTES = 2 * 1024 * 1024
 """Largest input file accepted [bytes]."""
@@ -18,6 +22,13 @@ def read_bytes(path: str | Path) -> bytes:
     InputError
         Missing file, directory, permission, too large.
     """
+    if str(path) == "-":
+        raw = sys.stdin.buffer.read(MAX_FILE_BYTES + 1)
+        if len(raw) > MAX_FILE_BYTES:
+            raise InputError(
+                [f"{STDIN}: input is over the {MAX_FILE_BYTES} byte limit"]
+            )
+        return raw
     p = Path(path)
     name = str(path)
     try:
@@ -41,7 +52,12 @@ def read_bytes(path: str | Path) -> bytes:
     return raw
 
 
-def decode(raw: bytes, name: str) -> str:
+def display_name(path: str | Path) -> str:
+    """Name of an input in messages: ``<stdin>`` for ``-``."""
+    return STDIN if str(path) == "-" else str(path)
+
+
+def decode(raw: bytes, name: str, what: str = "YAML text") -> str:
     """Decode UTF-8 text, refusing binary data.
 
     Raises
@@ -66,7 +82,7 @@ def decode(raw: bytes, name: str) -> str:
 
 def read_text(path: str | Path) -> str:
     """Read an input file as UTF-8 text, refusing what is not a sane text file."""
-    return decode(read_bytes(path), str(path))
+    return decode(read_bytes(path), display_name(path))
 
 
 def _line_col(raw: bytes, offset: int) -> tuple[int, int]:

@@ -15,7 +15,7 @@ import numpy as np
 
 from eli_vib import checks, criteria
 from eli_vib.errors import FieldError, InputError
-from eli_vib.files import read_text
+from eli_vib.files import decode, read_bytes
 from eli_vib.system import System
 
 Loc = tuple[str | int, ...]
@@ -33,7 +33,7 @@ def read_spectrum_csv(path: Path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         With ``file:line:col`` of the bad cell.
     """
     name = str(path)
-    text = read_text(path)
+    text = decode(read_bytes(path), name, "CSV text")
     rows = [
         (i + 1, row)
         for i, row in enumerate(csv.reader(io.StringIO(text)))
@@ -78,7 +78,8 @@ def read_spectrum_csv(path: Path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
                 raise InputError(
                     [
                         f"{name}:{line}:{col}: {cell.strip()} Hz is not a "
-                        "one-third-octave band centre (1, 1.25, 1.6, 2, 2.5, 3.15, 4 ... Hz)"
+                        "one-third-octave band centre "
+                        "(1, 1.25, 1.6, 2, 2.5, 3.15, 4 ... Hz)"
                     ]
                 )
             if j == 0:

@@ -21,7 +21,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from eli_vib.errors import FieldError, InputError, format_path
-from eli_vib.files import MAX_FILE_BYTES, read_text
+from eli_vib.files import MAX_FILE_BYTES, display_name, read_text
 
 __all__ = [
     "MAX_FILE_BYTES",
@@ -199,7 +199,7 @@ def _to_python(node: yaml.Node, loc: Loc, doc: Document, ctor: Any, depth: int) 
 
 def load_document(path: str | Path) -> Document:
     """Read and parse a YAML file into a :class:`Document`."""
-    return parse_yaml(read_text(path), str(path))
+    return parse_yaml(read_text(path), display_name(path))
 
 
 # --- validation -------------------------------------------------------------

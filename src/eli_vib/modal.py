@@ -20,7 +20,8 @@ ENERGY_SNAP = 1e-12
 """Energy fractions this close to 0 or 1 are taken as exactly 0 or 1."""
 
 RIGID_TOL = 1e-10
-"""Eigenvalues below this fraction of the largest one are rigid-body modes."""
+"""Eigenvalues below this fraction of the largest one of their decoupled DOF
+group are rigid-body modes."""
 
 
 @dataclass(frozen=True)
@@ -126,15 +127,19 @@ def solve_modes(m: np.ndarray, k: np.ndarray) -> Modes:
     """
     n = m.shape[0]
     lam = np.empty(n)
+    scale = np.empty(n)  # largest eigenvalue of each mode's DOF group
     shapes = np.zeros((n, n))
     col = 0
     for g in dof_groups(m, k):
         w, v = _eig_block(m[np.ix_(g, g)], k[np.ix_(g, g)])
         lam[col : col + len(g)] = w
+        scale[col : col + len(g)] = max(w.max(), 0.0)
         shapes[np.ix_(g, range(col, col + len(g)))] = v
         col += len(g)
-    top = lam.max()
-    rigid = lam <= RIGID_TOL * top if top > 0 else np.ones(n, dtype=bool)
+    # Round-off in a block is relative to that block's largest eigenvalue, so
+    # "free" is judged within the block: a stiff rotation elsewhere (a tiny
+    # inertia) does not turn a restrained translation into a free mode.
+    rigid = (lam <= RIGID_TOL * scale) | (scale <= 0)
     lam = np.where(rigid, 0.0, lam)
     order = np.lexsort((np.arange(n), lam))
     lam, shapes, rigid = lam[order], shapes[:, order], rigid[order]

@@ -15,6 +15,11 @@ from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_val
 from eli_vib.errors import FieldError
 from eli_vib.system import SymmetricLayout, System
 
+MIN_INERTIA = 1e-30
+"""Smallest mass [kg] or moment of inertia [kg m^2] accepted."""
+MAX_MATRIX = 1e30
+"""Largest stiffness or damping matrix entry accepted (SI)."""
+
 REALISABILITY_RTOL = 1e-6
 """Relative slack allowed in the triangle inequality of principal moments."""
 
@@ -154,7 +159,13 @@ class Body(Strict):
                 "give exactly one of 'radii_of_gyration' and 'inertia'"
                 + (" (got both)" if self.inertia is not None else " (got neither)")
             )
-        problem = realisability_problem(self.tensor())
+        try:
+            tensor = self.tensor()
+        except OverflowError:
+            tensor = np.full((3, 3), np.inf)
+        if not np.all(np.isfinite(tensor)):
+            raise ValueError("the inertia is too large to represent (mass x radius^2)")
+        problem = realisability_problem(tensor)
         if problem:
             raise ValueError(problem)
         return self
@@ -219,8 +230,24 @@ SupportsField = Annotated[
     Discriminator(_supports_kind),
 ]
 
-UNION_TAGS = frozenset({"symmetric", "list", "name", "xyz"})
+UNION_TAGS = frozenset({"symmetric", "list", "name", "xyz", "one"})
 """Tags pydantic inserts in error locations of tagged unions."""
+
+
+def _one_or_list(value: Any) -> str:
+    return "list" if isinstance(value, list) else "one"
+
+
+def one_or_list(item: Any) -> Any:
+    """Type of a value given either once or as a list of such values.
+
+    A discriminated union (by whether the input is a list), so that an error
+    names one field path instead of one line per member of the union.
+    """
+    return Annotated[
+        Annotated[item, Tag("one")] | Annotated[list[item], Tag("list")],
+        Discriminator(_one_or_list),
+    ]
 
 
 def _point_kind(value: Any) -> str:
@@ -240,6 +267,8 @@ _SHORTHAND = ("force", "torque", "base")
 
 class Excitation(Strict):
     """A harmonic load or ground motion, at the swept (or given) frequency."""
+
+    model_config = ConfigDict(json_schema_extra=lambda s: _excitation_schema(s))
 
     kind: Literal["force", "torque", "base"]
     """``force`` [N] at a point, ``torque`` [N m] on the body, or ``base``:
@@ -316,7 +345,7 @@ class Excitation(Strict):
 class ModalDamping(Strict):
     """Damping added to the support dampers: modal ratio or structural loss."""
 
-    ratio: NonNegative | list[NonNegative] | None = None
+    ratio: one_or_list(NonNegative) | None = None  # type: ignore[valid-type]
     """Modal viscous damping ratio zeta of every mode, or one per mode in
     ascending order of frequency (six values)."""
     loss_factor: NonNegative | None = None
@@ -486,7 +515,7 @@ class ResponseLimit(Strict):
     method: Literal["band-integrated", "band-centre"] = "band-integrated"
     """How a band's response is found: mean of |T|^2 over the band (default)
     or |T| at the band centre."""
-    excitation: TimedExcitation | list[TimedExcitation] | None = None
+    excitation: one_or_list(TimedExcitation) | None = None  # type: ignore[valid-type]
     """Harmonic load(s) or floor motion(s) for a human-comfort check."""
     human: HumanLimit | None = None
     """ISO 2631 limit for the response to ``excitation``."""
@@ -613,7 +642,7 @@ def to_system(platform: Platform) -> System:
                     f"duplicate support name '{nm}' (also supports[{seen[nm]}])",
                 )
             seen[nm] = i
-    return System(
+    system = System(
         mass=body.mass,
         inertia=body.tensor(),
         positions=positions,
@@ -626,6 +655,23 @@ def to_system(platform: Platform) -> System:
         name=platform.name,
         symmetric=symmetric,
     )
+    from eli_vib.rigid_body import matrices
+
+    with np.errstate(over="ignore", invalid="ignore"):
+        m, k, c = matrices(system)
+    if np.min(np.diag(m)) < MIN_INERTIA:
+        raise FieldError(
+            ("body",),
+            f"mass and moments of inertia must be at least {MIN_INERTIA:g} "
+            "(kg, kg m^2) for the solver to be meaningful",
+        )
+    if not (np.max(np.abs(k)) <= MAX_MATRIX and np.max(np.abs(c)) <= MAX_MATRIX):
+        raise FieldError(
+            ("supports",),
+            f"stiffness or damping too large: the assembled matrices exceed "
+            f"{MAX_MATRIX:g} (SI)",
+        )
+    return system
 
 
 LiteralDof = Literal["X", "Y", "Z", "phi_x", "phi_y", "phi_z"]
@@ -666,9 +712,17 @@ def field_docs(module_path: str | None = None) -> dict[str, dict[str, str]]:
     return docs
 
 
-def json_schema() -> dict[str, Any]:
-    """JSON Schema of the input file, with every field's docstring."""
-    schema = Platform.model_json_schema()
+def json_schema(limits_file: bool = False) -> dict[str, Any]:
+    """JSON Schema of the input, with every field's docstring.
+
+    Parameters
+    ----------
+    limits_file : bool
+        Schema of a separate ``--limits`` file (the ``limits`` mapping, bare
+        or under a ``limits:`` key) instead of a platform file.
+    """
+    root: type[BaseModel] = Limits if limits_file else Platform
+    schema = root.model_json_schema()
     docs = field_docs()
     models: dict[str, type] = {}
     stack: list[type] = [Strict]
@@ -677,14 +731,64 @@ def json_schema() -> dict[str, Any]:
         for sub in stack.pop().__subclasses__():
             models[sub.__name__] = sub
             stack.append(sub)
-    definitions = [*schema.get("$defs", {}).items(), ("Platform", schema)]
+    definitions = [*schema.get("$defs", {}).items(), (root.__name__, schema)]
     for cls_name, definition in definitions:
         merged: dict[str, str] = {}  # a subclass's docstring wins over its base's
         for base in reversed(getattr(models.get(cls_name), "__mro__", ())):
             merged.update(docs.get(base.__name__, {}))
+        if definition.get("description"):
+            definition["description"] = _plain(definition["description"])
         for field_name, prop in definition.get("properties", {}).items():
             if field_name in merged:
-                prop["description"] = merged[field_name]
+                prop["description"] = _plain(merged[field_name])
+    if limits_file:
+        defs = schema.pop("$defs", {})
+        defs["Limits"] = schema
+        schema = {
+            "$defs": defs,
+            "anyOf": [
+                {"$ref": "#/$defs/Limits"},
+                {
+                    "type": "object",
+                    "properties": {"limits": {"$ref": "#/$defs/Limits"}},
+                    "required": ["limits"],
+                    "additionalProperties": False,
+                },
+            ],
+        }
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
-    schema["title"] = "eli-vib platform"
+    schema["title"] = "eli-vib limits" if limits_file else "eli-vib platform"
     return schema
+
+
+def _plain(text: str) -> str:
+    """Docstring markup to plain text: ``code`` becomes `code`."""
+    return text.replace("``", "`")
+
+
+def _excitation_schema(schema: dict[str, Any]) -> None:
+    """Describe the shorthand ``{force: Fz, at: pump}`` in the JSON Schema."""
+    props = schema.setdefault("properties", {})
+    props["force"] = {
+        "enum": ["Fx", "Fy", "Fz", "x", "y", "z"],
+        "description": "Shorthand for kind: force, direction: this axis.",
+    }
+    props["torque"] = {
+        "enum": ["Mx", "My", "Mz", "x", "y", "z"],
+        "description": "Shorthand for kind: torque, direction: this axis.",
+    }
+    props["base"] = {
+        "enum": list(BASE_DIRECTIONS),
+        "description": "Shorthand for kind: base, direction: this DOF.",
+    }
+    if "point" in props:
+        props["at"] = {**props["point"], "description": "Shorthand for point."}
+    required = [r for r in schema.pop("required", []) if r not in ("kind", "direction")]
+    if required:
+        schema["required"] = required
+    schema["anyOf"] = [
+        {"required": ["kind", "direction"]},
+        {"required": ["force"]},
+        {"required": ["torque"]},
+        {"required": ["base"]},
+    ]

@@ -27,9 +27,6 @@ if TYPE_CHECKING:
     from eli_vib.checks import CheckResult
     from eli_vib.sweep import SweepResult
 
-DOF_SYMBOLS = ("X", "Y", "Z", "φx", "φy", "φz")
-"""Short DOF names for table headers."""
-
 
 # --- plumbing -------------------------------------------------------------
 
@@ -133,7 +130,10 @@ def render(draw: Callable[[Console], None], *, color: bool | None = None) -> str
         markup=False,
     )
     draw(console)
-    return buf.getvalue()
+    text = buf.getvalue()
+    if not tty:  # a pipe or a file: no padding to the console width
+        text = "\n".join(line.rstrip() for line in text.split("\n"))
+    return text
 
 
 def _heading(console: Console, title: str, source: str) -> None:
@@ -251,11 +251,10 @@ def modal_table(
         table.add_column("f [Hz]", justify="right")
         table.add_column("ω [rad/s]", justify="right")
         table.add_column("label")
-        for s in DOF_SYMBOLS:
+        for s in DOF_NAMES:
             table.add_column(f"{s} %", justify="right")
         if closed is not None:
-            table.add_column("paper", justify="left")
-            table.add_column("closed form [rad/s]", justify="right")
+            table.add_column("paper [rad/s]", justify="left")
             table.add_column("rel. diff", justify="right")
         for j in range(len(modes.omega)):
             row = [
@@ -268,11 +267,13 @@ def modal_table(
             if closed is not None:
                 pn = result.paper_names[j]
                 p = closed.get(pn) if pn else None
-                if pn and p is not None:
-                    diff = abs(modes.omega[j] - p) / p if p else 0.0
-                    row += [pn, f"{p:.4f}", f"{diff:.1e}"]
+                if pn and p is not None and p > 0:
+                    diff = abs(modes.omega[j] - p) / p
+                    row += [f"{pn} = {p:.4f}", f"{diff:.1e}"]
+                elif pn and p is not None:
+                    row += [f"{pn} = 0", "—"]
                 else:
-                    row += ["—", "—", "—"]
+                    row += ["—", "—"]
             table.add_row(*row)
         console.print(table)
         if len(result.groups) == 1:
@@ -293,7 +294,8 @@ def modal_table(
                     f"{n} = {fmt(v)} {'m' if i < 3 else 'rad'}"
                     for i, (n, v) in enumerate(zip(DOF_NAMES, q, strict=True))
                     if abs(v) > 1e-12 * max(np.abs(q).max(), 1e-300)
-                )
+                ),
+                soft_wrap=True,
             )
             console.print(_support_table(result))
         if matrices:
@@ -459,35 +461,68 @@ def sweep_csv(result: SweepResult) -> str:
 SPARK = "▁▂▃▄▅▆▇█"
 
 
-def sparkline(freq_hz: np.ndarray, amp: np.ndarray, width: int = 48) -> str:
-    """Log-amplitude sparkline on a log-frequency axis."""
+def sparkline(
+    freq_hz: np.ndarray, amp: np.ndarray, width: int = 48, *, log: bool = True
+) -> str:
+    """Log-amplitude sparkline over a log (or linear) frequency axis.
+
+    Each character is the largest amplitude in its frequency bin (the value
+    at the nearest grid point for a bin without one); unbounded values are
+    full blocks.
+    """
     f = np.asarray(freq_hz, float)
     a = np.abs(np.asarray(amp))
-    lo, hi = f[f > 0].min() if np.any(f > 0) else f.min(), f.max()
+    log = log and f.min() > 0
     edges = (
-        np.geomspace(lo, hi, width + 1) if lo > 0 else np.linspace(lo, hi, width + 1)
+        np.geomspace(f.min(), f.max(), width + 1)
+        if log
+        else np.linspace(f.min(), f.max(), width + 1)
     )
-    out = []
-    vals = []
+    vals = np.empty(width)
     for j in range(width):
         sel = (f >= edges[j]) & (f <= edges[j + 1])
-        vals.append(a[sel].max() if sel.any() else np.nan)
-    v = np.array(vals)
-    finite = v[np.isfinite(v) & (v > 0)]
+        if sel.any():
+            vals[j] = a[sel].max()
+        else:
+            mid = (
+                np.sqrt(edges[j] * edges[j + 1])
+                if log
+                else 0.5 * (edges[j] + edges[j + 1])
+            )
+            vals[j] = a[int(np.argmin(np.abs(f - mid)))]
+    finite = vals[np.isfinite(vals) & (vals > 0)]
     if finite.size == 0:
         return " " * width
     top, bottom = np.log10(finite.max()), np.log10(finite.min())
     span = max(top - bottom, 1e-12)
-    for x in v:
-        if np.isnan(x):
-            out.append(" ")
-        elif np.isinf(x):
-            out.append("█")
-        elif x <= 0:
+    out = []
+    for x in vals:
+        if np.isinf(x):
+            out.append(SPARK[-1])
+        elif not x > 0:
             out.append(" ")
         else:
             out.append(SPARK[round((np.log10(x) - bottom) / span * (len(SPARK) - 1))])
     return "".join(out)
+
+
+def _drive_text(d: Any) -> str:
+    """``Fz at motor_bearing: 500 N, phase 0 deg``."""
+    if d.kind == "force":
+        unit = "N"
+    elif d.kind == "torque":
+        unit = "N m"
+    else:
+        rot = d.index >= 3
+        unit = {
+            "displacement": "rad" if rot else "m",
+            "velocity": "rad/s" if rot else "m/s",
+            "acceleration": "rad/s²" if rot else "m/s²",
+        }[d.base_input]
+    phase = float(np.degrees(np.angle(d.amplitude)))
+    return f"{d.label}: {fmt(abs(d.amplitude))} {unit}" + (
+        f", phase {phase:.4g}°" if abs(phase) > 1e-9 else ""
+    )
 
 
 def sweep_table(
@@ -502,15 +537,19 @@ def sweep_table(
     def draw(console: Console) -> None:
         _heading(console, name or Path(source).stem, source)
         console.print(
-            "excitation: "
-            + "; ".join(
-                d.label + f" amplitude {fmt(abs(d.amplitude))}" for d in result.drives
-            )
+            "excitation: " + "; ".join(_drive_text(d) for d in result.drives),
+            soft_wrap=True,
         )
         console.print(
-            f"{len(f)} frequencies from {fmt(f[0])} to {fmt(f[-1])} Hz"
-            + ("" if result.damped else "  (undamped)")
+            f"{len(f)} frequencies from {fmt(f[0])} to {fmt(f[-1])} Hz "
+            f"({'log' if result.log else 'linear'} grid)"
+            + ("" if result.damped else "; some modes undamped")
         )
+        if result.transmissibility is not None:
+            console.print(
+                "floor input: 'amplification' of a peak is its transmissibility "
+                "(response over floor motion)"
+            )
         peaks = Table(
             box=box.SIMPLE_HEAD, title="Resonance peaks", title_justify="left"
         )
@@ -537,7 +576,9 @@ def sweep_table(
             console.print("no resonance peak inside the range")
         curves = Table(
             box=box.SIMPLE_HEAD,
-            title="Amplitude over frequency (log-log)",
+            title="Amplitude over frequency ("
+            + ("log-log" if result.log else "log amplitude, linear frequency")
+            + ")",
             title_justify="left",
         )
         curves.add_column("DOF")
@@ -550,8 +591,14 @@ def sweep_table(
             if not np.any(a > 0):
                 continue
             j = int(np.nanargmax(np.where(np.isnan(a), -1, a)))
+            top, at = float(a[j]), float(f[j])
+            for p in result.peaks:  # refined peaks beat the grid
+                if p["dof"] == n and p["amplitude"] > top:
+                    top, at = p["amplitude"], p["frequency_hz"]
             unit = "m" if i < 3 else "rad"
-            curves.add_row(n, sparkline(f, a), f"{fmt(a[j])} {unit}", f"{f[j]:.4g}")
+            curves.add_row(
+                n, sparkline(f, a, log=result.log), f"{fmt(top)} {unit}", f"{at:.5g}"
+            )
         console.print(curves)
         if result.points:
             pts = Table(
@@ -592,6 +639,39 @@ def sweep_table(
 # --- check ----------------------------------------------------------------
 
 
+CHECK_UNITS = {
+    "frequency": "Hz",
+    "mode": "Hz",
+    "avoid": "1",
+    "separation": "1",
+    "decoupling": "1",
+    "static": "m",
+    "tension": "N",
+    "ground": "m/s",
+    "human": "m/s^2",
+}
+"""Unit of each check kind's value and limit ("1": a ratio or fraction)."""
+
+
+def check_quantity(kind: str, value: float | None) -> str:
+    """A check's value or limit with its unit, for tables and JUnit."""
+    if value is None:
+        return "—"
+    if kind in ("avoid", "decoupling") and math.isfinite(value):
+        return f"{100 * value:.3g} %"
+    if kind == "separation":
+        return f"{fmt(value)} x"
+    unit = CHECK_UNITS.get(kind, "").replace("^2", "²")
+    return f"{fmt(value)} {unit}".rstrip()
+
+
+def margin_text(margin: float | None) -> str:
+    """Relative margin as a percentage (3 significant figures)."""
+    if margin is None:
+        return "—"
+    return f"{100 * margin:+.3g} %" if abs(margin) >= 10 else f"{100 * margin:+.1f} %"
+
+
 def check_payload(results: Sequence[CheckResult], source: str) -> dict[str, Any]:
     """The JSON document of ``eli-vib check``.
 
@@ -613,6 +693,7 @@ def check_payload(results: Sequence[CheckResult], source: str) -> dict[str, Any]
                 "margin": r.margin,
                 "detail": r.detail,
                 "kind": r.kind,
+                "unit": CHECK_UNITS.get(r.kind, ""),
             }
             for r in results
         ],
@@ -655,9 +736,9 @@ def check_table(
             t.add_row(
                 "pass" if r.passed else "FAIL",
                 r.name,
-                fmt(r.value),
-                fmt(r.limit),
-                "—" if r.margin is None else f"{100 * r.margin:+.1f} %",
+                check_quantity(r.kind, r.value),
+                check_quantity(r.kind, r.limit),
+                margin_text(r.margin),
                 "" if r.passed else r.detail,
                 style=style,
             )
@@ -701,9 +782,12 @@ def junit_xml(results: Sequence[CheckResult], title: str, source: str) -> str:
         case = ET.SubElement(
             suite, "testcase", classname=f"eli_vib.{r.kind}", name=r.name, time="0"
         )
-        text = f"value={fmt(r.value, 6)} limit={fmt(r.limit, 6)} margin=" + (
-            "—" if r.margin is None else f"{100 * r.margin:+.2f} %"
+        unit = CHECK_UNITS.get(r.kind, "")
+        text = (
+            f"value={fmt(r.value, 6)} limit={fmt(r.limit, 6)} unit={unit} "
+            f"margin={margin_text(r.margin)}"
         )
+
         if r.passed:
             ET.SubElement(case, "system-out").text = f"{r.detail} ({text})"
         else:

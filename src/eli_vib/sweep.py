@@ -206,6 +206,8 @@ class SweepResult:
     natural_hz: np.ndarray
     drives: list[Drive]
     damped: bool
+    log: bool = True
+    """Whether the grid is logarithmic."""
     warnings: list[str] = field(default_factory=list)
 
 
@@ -307,5 +309,6 @@ def run_sweep(
         natural_hz=natural_hz,
         drives=list(drives),
         damped=damped,
+        log=log,
         warnings=warnings,
     )
