@@ -130,4 +130,4 @@ def test_check_json_and_table_carry_units(capsys):
     assert units["ground"] == "m/s" and units["human"] == "m/s^2"
     assert main(["check", str(ELI), "--limits", str(lim)]) == 0
     table = capsys.readouterr().out
-    assert " Hz " in table and " m/s " in table and " m/s² " in table
+    assert " Hz " in table and " µm/s " in table and " m/s² " in table

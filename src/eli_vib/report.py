@@ -661,6 +661,8 @@ def check_quantity(kind: str, value: float | None) -> str:
         return f"{100 * value:.3g} %"
     if kind == "separation":
         return f"{fmt(value)} x"
+    if kind == "ground" and math.isfinite(value):  # VC curves are read in µm/s
+        return f"{fmt(1e6 * value)} µm/s"
     unit = CHECK_UNITS.get(kind, "").replace("^2", "²")
     return f"{fmt(value)} {unit}".rstrip()
 
@@ -726,23 +728,30 @@ def check_table(
         _heading(console, title, source)
         t = Table(box=box.SIMPLE_HEAD, title="Design checks", title_justify="left")
         t.add_column("", no_wrap=True)
-        t.add_column("check")
+        t.add_column("check", no_wrap=True)
         t.add_column("value", justify="right")
         t.add_column("limit", justify="right")
         t.add_column("margin", justify="right")
-        t.add_column("detail (failures)")
         for r in results:
-            style = None if r.passed else "red"
             t.add_row(
                 "pass" if r.passed else "FAIL",
                 r.name,
                 check_quantity(r.kind, r.value),
                 check_quantity(r.kind, r.limit),
                 margin_text(r.margin),
-                "" if r.passed else r.detail,
-                style=style,
+                style=None if r.passed else "red",
             )
         console.print(t)
+        failed = [r for r in results if not r.passed]
+        if failed:
+            console.print("Why they fail:")
+            from rich.padding import Padding
+
+            for r in failed:  # wrapped lines keep the indent
+                console.print(
+                    Padding(f"{r.name}: {r.detail}", (0, 0, 0, 2)), style="red"
+                )
+            console.print()
         v = verdict(results)
         console.print(
             v,
