@@ -103,7 +103,14 @@ def test_frequency_min_at_boundary(factor, passed):
     assert x.limit == limit
     # margin = (value - limit) / limit; 1e-6 relative on a margin of ~1e-9.
     assert x.margin == pytest.approx((f["X"] - limit) / limit, rel=1e-6, abs=1e-15)
-    assert ("above" if passed else "below") + f" the {limit:.4g} Hz minimum" in x.detail
+    # The detail prints value and limit with enough digits to tell them apart.
+    assert ("above" if passed else "below") + " the 4.50158" in x.detail
+    value_text, limit_text = (
+        x.detail.split(" at ")[1].split(" Hz is ")[0],
+        x.detail.split(" the ")[1].split(" Hz")[0],
+    )
+    assert value_text != limit_text
+    assert float(limit_text) == pytest.approx(limit, rel=1e-8)
     # every other mode is well above
     assert all(o.passed for o in res if o is not x)
 

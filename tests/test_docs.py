@@ -54,3 +54,26 @@ def test_every_model_field_has_a_docstring():
         if not prop.get("description")
     ]
     assert missing == []
+
+
+def _yaml_block(starts: str) -> str:
+    i = README.index("```yaml\n" + starts)
+    return README[i + 8 : README.index("```", i + 8)]
+
+
+def test_readme_platform_snippet_is_valid():
+    from eli_vib import loader, model
+
+    doc = loader.parse_yaml(_yaml_block("name: Example platform"), "README")
+    model.to_system(loader.validate(model.Platform, doc))
+
+
+def test_readme_limits_snippet_runs_on_the_example(tmp_path, capsys):
+    from eli_vib.cli import main
+
+    # The snippet names ground-site.csv relative to itself: put it beside it.
+    (tmp_path / "ground-site.csv").write_text((ROOT / "configs" / "ground-site.csv").read_text())
+    limits = tmp_path / "limits.yaml"
+    limits.write_text(_yaml_block("limits:\n"))
+    code = main(["check", str(ROOT / "configs" / "eli-np-platform.yaml"), "--limits", str(limits)])
+    assert code in (0, 1)  # a verdict, not an input error

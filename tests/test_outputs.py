@@ -131,3 +131,169 @@ def test_check_json_and_table_carry_units(capsys):
     assert main(["check", str(ELI), "--limits", str(lim)]) == 0
     table = capsys.readouterr().out
     assert " Hz " in table and " µm/s " in table and " m/s² " in table
+
+
+# --- second review: sweep peaks and check reports -------------------------
+
+P1 = """\
+body: {mass: 1000, radii_of_gyration: {x: 1.0, y: 1.5, z: 1.8}}
+supports: {symmetric: {a: 1.0, b: 0.8, h: 0.3,
+  stiffness: {x: 1.0e5, y: 1.0e5, z: 2.5e5}, damping: {x: 0, y: 0, z: 790.569415}}}
+points: {p_centre: [0, 0, 0.2], corner: [1.0, 0.8, 0.2]}
+"""
+# Bounce: f_n = sqrt(4 k_z / m) / 2 pi; zeta = 4 c_z / (2 sqrt(4 k_z m)) = 0.05.
+F_N = np.sqrt(4 * 2.5e5 / 1000) / (2 * np.pi)
+ZETA = 4 * 790.569415 / (2 * np.sqrt(4 * 2.5e5 * 1000))
+
+
+@pytest.mark.parametrize("kind", ["displacement", "velocity", "acceleration"])
+def test_floor_input_peak_is_the_transmissibility_peak(kind, tmp_path, capsys):
+    f = tmp_path / "p1.yaml"
+    f.write_text(P1)
+    args = [
+        "sweep",
+        str(f),
+        "--base",
+        "Z",
+        "--base-input",
+        kind,
+        "--from",
+        "1",
+        "--to",
+        "20",
+        "--format",
+        "json",
+    ]
+    assert main(args) == 0
+    doc = json.loads(capsys.readouterr().out)
+    (peak,) = [p for p in doc["peaks"] if p["dof"] == "Z"]
+    # One-DOF base excitation: T peaks at r = sqrt(sqrt(1 + 8 zeta^2) - 1) / (2 zeta)
+    r = np.sqrt(np.sqrt(1 + 8 * ZETA**2) - 1) / (2 * ZETA)
+    t = np.sqrt((1 + (2 * ZETA * r) ** 2) / ((1 - r**2) ** 2 + (2 * ZETA * r) ** 2))
+    # Refined to 1e-6 in frequency; the amplitude at a flat top to ~1e-12.
+    assert peak["frequency_hz"] == pytest.approx(F_N * r, rel=1e-6)
+    assert peak["amplification"] == pytest.approx(t, rel=1e-9)
+    assert peak["transmissibility"] == pytest.approx(t, rel=1e-9)
+    w = 2 * np.pi * peak["frequency_hz"]
+    scale = {"displacement": 1.0, "velocity": 1 / w, "acceleration": 1 / w**2}[kind]
+    assert peak["amplitude"] == pytest.approx(t * scale, rel=1e-9)
+    assert peak["mode"] == 6  # the bounce mode is the highest here
+
+
+def test_velocity_floor_input_from_0_hz_is_refused(tmp_path, capsys):
+    f = tmp_path / "p1.yaml"
+    f.write_text(P1)
+    code = main(
+        [
+            "sweep",
+            str(f),
+            "--base",
+            "Z",
+            "--base-input",
+            "acceleration",
+            "--linear",
+            "--from",
+            "0",
+            "--to",
+            "5",
+        ]
+    )
+    assert code == 2
+    assert capsys.readouterr().err == (
+        "error: a floor velocity or acceleration input has no bounded "
+        "displacement at 0 Hz: use --from > 0\n"
+    )
+
+
+def test_peaks_are_credited_to_modes_that_move_the_dof(tmp_path, capsys):
+    f = tmp_path / "p1.yaml"
+    f.write_text(P1.replace("damping: {x: 0, y: 0,", "damping: {x: 300, y: 300,"))
+    assert (
+        main(
+            [
+                "sweep",
+                str(f),
+                "--force",
+                "Fx",
+                "--at",
+                "corner",
+                "--from",
+                "1",
+                "--to",
+                "20",
+                "--format",
+                "json",
+            ]
+        )
+        == 0
+    )
+    doc = json.loads(capsys.readouterr().out)
+    modal = json.loads(_modal_json(f, capsys))
+    moving = {
+        d: {m["index"] for m in modal["modes"] if abs(m["shape"][d]) > 1e-9}
+        for d in ("X", "Y", "Z", "phi_x", "phi_y", "phi_z")
+    }
+    for p in doc["peaks"]:
+        assert p["mode"] in moving[p["dof"]]
+
+
+def _modal_json(f, capsys):
+    assert main(["modal", str(f), "--format", "json"]) == 0
+    return capsys.readouterr().out
+
+
+def test_value_and_limit_never_print_alike_when_they_differ(tmp_path, capsys):
+    f = tmp_path / "p1.yaml"
+    f.write_text(P1 + "limits: {frequency_hz: {max: 5.0329}}\n")
+    assert main(["check", str(f)]) == 1
+    out = capsys.readouterr().out
+    line = next(x for x in out.splitlines() if x.lstrip().startswith("FAIL"))
+    assert "5.03292 Hz" in line and "5.0329 Hz" in line and "-0.000421 %" in line
+
+
+def test_duplicate_check_names_are_numbered(tmp_path, capsys):
+    f = tmp_path / "p1.yaml"
+    f.write_text(
+        P1
+        + "limits:\n  response:\n"
+        + "    - {point: corner, ground: {curve: VC-A, axes: [z]}, criterion: VC-A, axes: [z]}\n"
+        + "    - {point: corner, ground: {curve: VC-A, axes: [z]}, criterion: VC-A, axes: [z],"
+        + " method: band-centre}\n"
+    )
+    main(["check", str(f), "--format", "json"])
+    names = [c["name"] for c in json.loads(capsys.readouterr().out)["checks"]]
+    assert len(names) == len(set(names)) == 2
+    assert any(n.endswith(" #2") for n in names)
+
+
+def test_junit_is_written_for_bad_input_too(tmp_path, capsys):
+    import xml.etree.ElementTree as ET
+
+    f = tmp_path / "p1.yaml"
+    f.write_text(P1 + "limits: {frequency_hz: {min: 5, max: 1}}\n")
+    report = tmp_path / "report.xml"
+    assert main(["check", str(f), "--junit", str(report)]) == 2
+    err = capsys.readouterr().err
+    root = ET.parse(report).getroot()
+    assert root.get("errors") == "1"
+    (error,) = root.iter("error")
+    assert error.get("message") == err.strip()
+
+
+def test_total_value_factors_and_weighting_range(tmp_path, capsys):
+    f = tmp_path / "p1.yaml"
+    exc = "{force: Fz, amplitude: 300, frequency_hz: %s, at: p_centre}"
+    f.write_text(
+        P1
+        + "limits:\n  response:\n"
+        + f"    - {{point: corner, excitation: {exc % 4}, human: {{weighting: total, max_aw: 10}}}}\n"
+        + f"    - {{point: corner, excitation: {exc % 4}, human: {{weighting: total, max_aw: 10, k: {{x: 1, y: 1, z: 1}}}}}}\n"
+        + f"    - {{point: corner, excitation: {exc % 0.2}, human: {{weighting: Wk, max_aw: 10}}}}\n"
+    )
+    assert main(["check", str(f), "--format", "json"]) == 0
+    checks = json.loads(capsys.readouterr().out)["checks"]
+    a14, a1, low = (c["value"] for c in checks)
+    assert "k = 1.4, 1.4" in checks[0]["detail"] and "k = 1, 1" in checks[1]["detail"]
+    assert a14 >= a1  # larger horizontal factors can only raise a_v
+    assert "outside the weighting's nominal 0.5-80 Hz range" in checks[2]["detail"]
+    assert low >= 0

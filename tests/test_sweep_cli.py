@@ -636,11 +636,11 @@ def test_loss_factor(tmp_path, capsys):
     doc, _ = sweep_json([f, "--force", "Fz", "--points", "100"], capsys)
     (peak,) = doc["peaks"]
     # |1 / (k (1 - r^2 + i eta))| is largest at r = 1 exactly: F / (4 k_z eta);
-    # the static value is |1 / (k (1 + i eta))|, so the ratio is
-    # sqrt(1 + eta^2) / eta (flat top, 1e-9 as above)
+    # the static reference is K^-1 F = F / (4 k_z) (a loss factor describes
+    # harmonic motion only), so the ratio is 1 / eta (flat top, 1e-9 as above)
     assert peak["frequency_hz"] == pytest.approx(F_Z, rel=1e-6)
     assert peak["amplitude"] == pytest.approx(1 / (4 * KZ * eta), rel=1e-9)
-    assert peak["amplification"] == pytest.approx(math.sqrt(1 + eta**2) / eta, rel=1e-9)
+    assert peak["amplification"] == pytest.approx(1 / eta, rel=1e-9)
 
 
 @pytest.mark.parametrize(

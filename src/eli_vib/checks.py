@@ -36,7 +36,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import numpy.typing as npt
@@ -318,6 +318,8 @@ class HumanCheck:
     ground: np.ndarray | None
     weighting: str
     max_aw: float
+    k: tuple[float, float, float] = (1.4, 1.4, 1.0)
+    """Multiplying factors k_x, k_y, k_z of the vibration total value."""
 
     def __post_init__(self) -> None:
         """Validate the fields (and store arrays as float / complex)."""
@@ -451,9 +453,15 @@ def _lower_margin(value: float | None, limit: float | None) -> float | None:
     return (value - limit) / limit
 
 
-def _g(x: float) -> str:
-    """Four significant digits."""
-    return f"{x:.4g}"
+def _g(x: float, *others: float | None) -> str:
+    """Four significant digits, more if needed to tell ``x`` from ``others``."""
+    digits = 4
+    while digits < 15 and any(
+        o is not None and o != x and f"{x:.{digits}g}" == f"{o:.{digits}g}"
+        for o in others
+    ):
+        digits += 1
+    return f"{x:.{digits}g}"
 
 
 _PREFIXES = ((1e-9, "n"), (1e-6, "µ"), (1e-3, "m"), (1.0, ""), (1e3, "k"))
@@ -503,14 +511,18 @@ def _range_check(
     if lo is not None:
         m = _lower_margin(value, lo)
         bounds.append((math.inf if m is None else m, lo, True))
-        parts.append(f"{'above' if value >= lo else 'below'} the {_g(lo)} Hz minimum")
+        parts.append(
+            f"{'above' if value >= lo else 'below'} the {_g(lo, value)} Hz minimum"
+        )
     if hi is not None:
         m = _upper_margin(value, hi)
         bounds.append((math.inf if m is None else m, hi, False))
-        parts.append(f"{'below' if value <= hi else 'above'} the {_g(hi)} Hz maximum")
+        parts.append(
+            f"{'below' if value <= hi else 'above'} the {_g(hi, value)} Hz maximum"
+        )
     passed = (lo is None or value >= lo) and (hi is None or value <= hi)
     margin, limit, _ = min(bounds, key=lambda b: b[0])
-    detail = f"{subject} at {_g(value)} Hz is {' and '.join(parts)}"
+    detail = f"{subject} at {_g(value, lo, hi)} Hz is {' and '.join(parts)}"
     margin_out = None if margin == math.inf else margin
     return CheckResult(name, passed, value, limit, margin_out, detail, kind)
 
@@ -1108,7 +1120,10 @@ def human_response(
         value = float(np.max(aw("Wm", [0, 1, 2])))
     else:
         x, y = aw("Wd", [0, 1])
-        value = float(criteria.vibration_total_value(x, y, aw("Wk", [2])[0]))
+        kx, ky, kz = check.k
+        value = float(
+            criteria.vibration_total_value(x, y, aw("Wk", [2])[0], kx=kx, ky=ky, kz=kz)
+        )
     return value, np.asarray(acc, dtype=float)
 
 
@@ -1128,6 +1143,9 @@ def _human_checks(
         value, _ = human_response(result, check, damping)
         name = f"human: {check.point} ({check.weighting}, {_g(check.frequency_hz)} Hz)"
         what = _HUMAN_WHAT[check.weighting]
+        if check.weighting == "total":
+            kx, ky, kz = check.k
+            what = f"a_v (Wd x, y, k = {_g(kx)}, {_g(ky)}; Wk z, k = {_g(kz)})"
         limit = check.max_aw
         if not math.isfinite(value):
             detail = (
@@ -1149,6 +1167,14 @@ def _human_checks(
             f"{what} = {_g(value)} m/s² at {_g(check.frequency_hz)} Hz is {word} "
             f"the {_g(limit)} m/s² limit ({scale})"
         )
+        names = ("Wd", "Wk") if check.weighting == "total" else (check.weighting,)
+        lo = max(criteria.NOMINAL_RANGE_HZ[n][0] for n in names)
+        hi = min(criteria.NOMINAL_RANGE_HZ[n][1] for n in names)
+        if not lo <= check.frequency_hz <= hi:
+            detail += (
+                f"; {_g(check.frequency_hz)} Hz is outside the weighting's nominal "
+                f"{_g(lo)}-{_g(hi)} Hz range"
+            )
         out.append(
             CheckResult(
                 name,
@@ -1219,7 +1245,22 @@ def sort_for_report(results: Sequence[CheckResult]) -> list[CheckResult]:
     -------
     list of CheckResult
     """
-    return sorted(results, key=lambda r: r.passed)
+    return sorted(unique_names(results), key=lambda r: r.passed)
+
+
+def unique_names(results: Sequence[CheckResult]) -> list[CheckResult]:
+    """Make check names unique (``#2``, ``#3`` ...), as JUnit testcases must be.
+
+    Two checks of the same kind and subject (e.g. the same point against the
+    same curve by two methods) would otherwise merge in a CI report.
+    """
+    seen: dict[str, int] = {}
+    out = []
+    for r in results:
+        n = seen.get(r.name, 0) + 1
+        seen[r.name] = n
+        out.append(r if n == 1 else replace(r, name=f"{r.name} #{n}"))
+    return out
 
 
 __all__ = [

@@ -411,6 +411,13 @@ def sweep(
             "no excitation: give --torque, --force or --base, or list "
             "'excitations:' in the platform file"
         )
+    if f_from == 0 and any(
+        d.kind == "base" and d.base_input != "displacement" for d in drives
+    ):
+        raise UsageError(
+            "a floor velocity or acceleration input has no bounded displacement "
+            "at 0 Hz: use --from > 0"
+        )
     zeta, eta = damping_of(plat)
     result = sw.run_sweep(system, drives, f_from, f_to, points, log, zeta=zeta, eta=eta)
     for w in result.warnings:
@@ -526,9 +533,24 @@ def check(
     from eli_vib.checks import Damping, run_checks, sort_for_report
     from eli_vib.errors import CheckFailed
 
-    source, doc, plat = load(platform, allow_example=False)
-    system = to_system(doc, plat)
-    spec, spectra = _limits(plat, doc, system, limits_file, source)
+    try:
+        source, doc, plat = load(platform, allow_example=False)
+        system = to_system(doc, plat)
+        spec, spectra = _limits(plat, doc, system, limits_file, source)
+    except (InputError, UsageError) as exc:
+        # CI shows the JUnit report: put the input error in it too.
+        if junit_file is not None:
+            lines = exc.lines if isinstance(exc, InputError) else [str(exc)]
+            try:
+                emit(
+                    report.junit_error_xml(lines, platform or DEFAULT_FILE),
+                    junit_file,
+                    (platform, limits_file),
+                    "--junit",
+                )
+            except UsageError:
+                pass
+        raise
     inputs = (source, limits_file, *spectra)
     result = analyse(system)
     for w in result.warnings:

@@ -211,6 +211,7 @@ def to_checks(limits: Any, system: System, base_dir: Path, base: Loc) -> checks.
                 ground=None if g is None else g[0],
                 weighting=rl.human.weighting,
                 max_aw=rl.human.max_aw,
+                **({} if rl.human.k is None else {"k": tuple(rl.human.k.array())}),
             )
         )
     static = limits.static

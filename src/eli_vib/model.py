@@ -488,6 +488,15 @@ class HumanLimit(Strict):
     max_aw: Positive
     """Largest weighted RMS acceleration [m/s^2] (0.315: ISO 2631-1 'not
     uncomfortable')."""
+    k: AxisValues | None = None
+    """Multiplying factors k_x, k_y, k_z of the vibration total value
+    (``weighting: total``); default 1.4, 1.4, 1."""
+
+    @model_validator(mode="after")
+    def _k_for_total(self) -> HumanLimit:
+        if self.k is not None and self.weighting != "total":
+            raise ValueError("'k' applies to 'weighting: total' only")
+        return self
 
 
 class TimedExcitation(Excitation):

@@ -603,7 +603,7 @@ def sweep_table(
         if result.points:
             pts = Table(
                 box=box.SIMPLE_HEAD,
-                title="Points: largest amplitude",
+                title="Points: largest amplitude on the grid (value @ frequency)",
                 title_justify="left",
             )
             for col in (
@@ -612,24 +612,26 @@ def sweep_table(
                 "displacement [m]",
                 "velocity [m/s]",
                 "acceleration [m/s²]",
-                "at f [Hz]",
             ):
                 pts.add_column(
                     col, justify="left" if col in ("point", "axis") else "right"
                 )
+
+            def at_max(values: np.ndarray) -> str:
+                k = int(np.argmax(np.where(np.isnan(values), -1, values)))
+                return f"{fmt(values[k])} @ {f[k]:.4g} Hz"
+
             for pname, motion in result.points.items():
                 for j, ax in enumerate(AXES):
                     d = np.abs(motion["displacement"][:, j])
                     if not np.any(d > 0):
                         continue
-                    k = int(np.argmax(d))
                     pts.add_row(
                         pname,
                         ax,
-                        fmt(d.max()),
-                        fmt(np.abs(motion["velocity"][:, j]).max()),
-                        fmt(np.abs(motion["acceleration"][:, j]).max()),
-                        f"{f[k]:.4g}",
+                        at_max(d),
+                        at_max(np.abs(motion["velocity"][:, j])),
+                        at_max(np.abs(motion["acceleration"][:, j])),
                     )
             console.print(pts)
 
@@ -653,25 +655,38 @@ CHECK_UNITS = {
 """Unit of each check kind's value and limit ("1": a ratio or fraction)."""
 
 
-def check_quantity(kind: str, value: float | None) -> str:
+def check_quantity(kind: str, value: float | None, digits: int = 4) -> str:
     """A check's value or limit with its unit, for tables and JUnit."""
     if value is None:
         return "—"
     if kind in ("avoid", "decoupling") and math.isfinite(value):
-        return f"{100 * value:.3g} %"
+        return f"{fmt(100 * value, digits)} %"
     if kind == "separation":
-        return f"{fmt(value)} x"
+        return f"{fmt(value, digits)} x"
     if kind == "ground" and math.isfinite(value):  # VC curves are read in µm/s
-        return f"{fmt(1e6 * value)} µm/s"
+        return f"{fmt(1e6 * value, digits)} µm/s"
     unit = CHECK_UNITS.get(kind, "").replace("^2", "²")
-    return f"{fmt(value)} {unit}".rstrip()
+    return f"{fmt(value, digits)} {unit}".rstrip()
+
+
+def distinct_digits(value: float | None, limit: float | None) -> int:
+    """Significant digits (4 or more) that show a value and its limit apart."""
+    if value is None or limit is None or value == limit:
+        return 4
+    for digits in range(4, 16):
+        if fmt(value, digits) != fmt(limit, digits):
+            return digits
+    return 16
 
 
 def margin_text(margin: float | None) -> str:
-    """Relative margin as a percentage (3 significant figures)."""
+    """Relative margin as a percentage, never rounded to a misleading 0."""
     if margin is None:
         return "—"
-    return f"{100 * margin:+.3g} %" if abs(margin) >= 10 else f"{100 * margin:+.1f} %"
+    pct = 100 * margin
+    if abs(margin) >= 10 or (0 < abs(pct) < 0.05):
+        return f"{pct:+.3g} %"
+    return f"{pct:+.1f} %"
 
 
 def check_payload(results: Sequence[CheckResult], source: str) -> dict[str, Any]:
@@ -733,11 +748,12 @@ def check_table(
         t.add_column("limit", justify="right")
         t.add_column("margin", justify="right")
         for r in results:
+            digits = distinct_digits(r.value, r.limit)
             t.add_row(
                 "pass" if r.passed else "FAIL",
                 r.name,
-                check_quantity(r.kind, r.value),
-                check_quantity(r.kind, r.limit),
+                check_quantity(r.kind, r.value, digits),
+                check_quantity(r.kind, r.limit, digits),
                 margin_text(r.margin),
                 style=None if r.passed else "red",
             )
@@ -760,6 +776,38 @@ def check_table(
         )
 
     return render(draw, color=color)
+
+
+def junit_error_xml(lines: Sequence[str], source: str) -> str:
+    """JUnit XML for a check that could not run: one testcase in error."""
+    import xml.etree.ElementTree as ET
+
+    suites = ET.Element(
+        "testsuites", name="eli-vib check", tests="1", failures="0", errors="1"
+    )
+    suite = ET.SubElement(
+        suites,
+        "testsuite",
+        name=f"eli-vib check: {source}",
+        tests="1",
+        failures="0",
+        errors="1",
+        skipped="0",
+        time="0",
+    )
+    case = ET.SubElement(
+        suite, "testcase", classname="eli_vib.input", name="read the input", time="0"
+    )
+    err = ET.SubElement(
+        case, "error", message=lines[0] if lines else "bad input", type="InputError"
+    )
+    err.text = "\n".join(lines)
+    ET.indent(suites)
+    return (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        + ET.tostring(suites, encoding="unicode")
+        + "\n"
+    )
 
 
 def junit_xml(results: Sequence[CheckResult], title: str, source: str) -> str:

@@ -9,7 +9,7 @@ refined resonance peaks.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -175,6 +175,27 @@ def ground_displacement(
     return total
 
 
+def _attribute_modes(peaks: list[dict[str, Any]], modes: Any) -> None:
+    """Credit each peak to the nearest mode that moves its DOF.
+
+    A mode with no component in a DOF (decoupled from it) cannot cause a peak
+    of that DOF, however near its natural frequency is.
+    """
+    for p in peaks:
+        d = DOF_NAMES.index(p["dof"])
+        row = np.abs(modes.shapes[d])
+        moving = [
+            j
+            for j in range(row.size)
+            if not modes.rigid[j] and row[j] > 1e-9 * max(row.max(), 1e-300)
+        ]
+        if moving and p["frequency_hz"] > 0:
+            f_n = modes.frequency_hz[moving]
+            p["mode"] = (
+                int(moving[int(np.argmin(np.abs(np.log(p["frequency_hz"] / f_n))))]) + 1
+            )
+
+
 def ratio(num: np.ndarray, den: np.ndarray) -> np.ndarray:
     """``num / den`` without NaN: inf/inf (floor velocity input at 0 Hz) is inf.
 
@@ -261,11 +282,18 @@ def run_sweep(
     load = load_vector(drives)
     has_load = bool(np.any(load))
 
-    def evaluate(fq: Any) -> np.ndarray:
+    # The static reference of a peak's amplification is K^-1 f: a structural
+    # loss factor describes harmonic motion and is left out at 0 Hz.
+    static_model = response_model(m, k, c, zeta=zeta) if eta else model
+
+    def solve(fq: Any, these: Sequence[Drive], f_load: np.ndarray | None) -> np.ndarray:
         w = 2 * np.pi * np.atleast_1d(np.asarray(fq, dtype=float))
-        g = ground_displacement(drives, w)
-        out = model.response(w, load if has_load else None, g)
+        mdl = static_model if np.ndim(fq) == 0 and float(fq) == 0.0 else model
+        out = mdl.response(w, f_load, ground_displacement(these, w))
         return out[0] if np.ndim(fq) == 0 else out
+
+    def evaluate(fq: Any) -> np.ndarray:
+        return solve(fq, drives, load if has_load else None)
 
     q = evaluate(f_hz)
     # A mode is undamped when no damping term touches it (modal coordinates).
@@ -292,13 +320,28 @@ def run_sweep(
     point_trans: dict[str, np.ndarray] = {}
     motions = {name: point_motion(q, r, omega) for name, r in system.points.items()}
     if len(base) == 1 and not has_load:
-        g = ground_displacement(base, omega)
-        assert g is not None
-        gin = g[:, base[0].index]
-        trans = ratio(q, gin[:, None])
-        for name, mo in motions.items():
-            point_trans[name] = ratio(mo["displacement"], gin[:, None])
-    peaks = find_peaks(f_hz, q, evaluate, natural_hz)
+        # One floor input: the transmissibility is the response to a unit
+        # floor displacement, whatever the input is given as; its peaks are
+        # the resonances, and their amplification is the transmissibility.
+        unit = [replace(base[0], amplitude=1.0 + 0j, base_input="displacement")]
+
+        def transmissibility(fq: Any) -> np.ndarray:
+            return solve(fq, unit, None)
+
+        trans = transmissibility(f_hz)
+        for name, r in system.points.items():
+            point_trans[name] = point_motion(trans, r, omega)["displacement"]
+        peaks = find_peaks(f_hz, trans, transmissibility, natural_hz)
+        for p in peaks:
+            w_peak = np.array([2 * np.pi * p["frequency_hz"]])
+            g = ground_displacement(base, w_peak)
+            assert g is not None
+            p["transmissibility"] = p["amplitude"]
+            p["amplitude"] = p["amplitude"] * float(np.abs(g[0, base[0].index]))
+            p["static_amplitude"] = None
+    else:
+        peaks = find_peaks(f_hz, q, evaluate, natural_hz)
+    _attribute_modes(peaks, modes)
     return SweepResult(
         frequency_hz=f_hz,
         response=q,
