@@ -72,8 +72,17 @@ def test_readme_limits_snippet_runs_on_the_example(tmp_path, capsys):
     from eli_vib.cli import main
 
     # The snippet names ground-site.csv relative to itself: put it beside it.
-    (tmp_path / "ground-site.csv").write_text((ROOT / "configs" / "ground-site.csv").read_text())
+    (tmp_path / "ground-site.csv").write_text(
+        (ROOT / "configs" / "ground-site.csv").read_text()
+    )
     limits = tmp_path / "limits.yaml"
     limits.write_text(_yaml_block("limits:\n"))
-    code = main(["check", str(ROOT / "configs" / "eli-np-platform.yaml"), "--limits", str(limits)])
+    code = main(
+        [
+            "check",
+            str(ROOT / "configs" / "eli-np-platform.yaml"),
+            "--limits",
+            str(limits),
+        ]
+    )
     assert code in (0, 1)  # a verdict, not an input error
