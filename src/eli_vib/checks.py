@@ -1048,10 +1048,18 @@ def _ground_checks(
                 continue
             passed = bool(np.all(v <= resp.limit_rms))
             word = "within" if passed else "above"
+            outside = check.bands_hz.size - v.size
+            lo_hz, hi_hz = criteria.curve_range_hz(check.criterion)
+            skipped = (
+                f"; {outside} band{'s' if outside > 1 else ''} outside {crit}'s "
+                f"{_g(lo_hz)}-{_g(hi_hz)} Hz range not compared"
+                if outside
+                else ""
+            )
             detail = (
                 f"{_si(value, 'm/s')} RMS {a} velocity in the {band} is {word} "
                 f"the {_si(limit, 'm/s')} {crit} limit (worst of {v.size} bands, "
-                f"{check.method})"
+                f"{check.method}{skipped})"
             )
             out.append(
                 CheckResult(

@@ -67,7 +67,7 @@ def plot_sweep(
         raise ImportError(MISSING_MATPLOTLIB) from exc
 
     f = np.asarray(freq_hz, dtype=float)
-    fig = Figure(figsize=(8.0, 6.5), layout="constrained")
+    fig = Figure(figsize=(9.5, 6.5), layout="constrained")
     FigureCanvasAgg(fig)  # Agg backend, no pyplot global state
     ax_amp, ax_phase = fig.subplots(2, 1, sharex=True)
     drawn = False
@@ -109,8 +109,9 @@ def plot_sweep(
     ax_phase.set_yticks(np.arange(-180, 181, 90))
     for ax in (ax_amp, ax_phase):
         ax.grid(True, which="both", linewidth=0.3)
-    if drawn or label is None:
-        ax_amp.legend(loc="best", fontsize="small")
+    if drawn or label is None:  # beside the axes, where it hides no curve
+        handles, labels = ax_amp.get_legend_handles_labels()
+        fig.legend(handles, labels, loc="outside right upper", fontsize="small")
     fig.suptitle(title)
     fig.savefig(out, format=fmt)
     return out

@@ -418,6 +418,12 @@ def sweep_payload(result: SweepResult, source: str) -> dict[str, Any]:
             q: {a: jsonable(np.abs(motion[q][:, j])) for j, a in enumerate(AXES)}
             for q in ("displacement", "velocity", "acceleration")
         }
+        # Phases of the displacement (velocity and acceleration lead it by
+        # 90 and 180 degrees).
+        entry["displacement_phase_deg"] = {
+            a: _amp_phase(motion["displacement"][:, j])["phase_deg"]
+            for j, a in enumerate(AXES)
+        }
         if name in result.point_transmissibility:
             t = result.point_transmissibility[name]
             entry["transmissibility"] = {
