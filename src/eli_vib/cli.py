@@ -15,7 +15,7 @@ from typing import Any
 
 import click
 
-from eli_vib import __version__
+from eli_vib import DOF_NAMES, __version__
 from eli_vib.errors import EliVibError, InputError, UsageError
 
 DEFAULT_FILE = "eli-vib.yaml"
@@ -257,7 +257,7 @@ def _parse_at(value: str, points: dict[str, Any]) -> tuple[Any, str | None]:
 )
 @click.option(
     "--base",
-    type=click.Choice(["X", "Y", "Z", "phi_x", "phi_y", "phi_z"]),
+    type=click.Choice(list(DOF_NAMES)),
     help="Harmonic motion of the floor under all supports.",
 )
 @click.option(
@@ -389,7 +389,7 @@ def sweep(
             drives = [
                 sw.make_drive(
                     "base",
-                    ["X", "Y", "Z", "phi_x", "phi_y", "phi_z"].index(base),
+                    DOF_NAMES.index(base),
                     amplitude,
                     base_input=base_input or "displacement",
                 )
@@ -427,7 +427,7 @@ def sweep(
 
         curves = {
             f"{n} [{'m' if i < 3 else 'rad'}]": result.response[:, i]
-            for i, n in enumerate(("X", "Y", "Z", "phi_x", "phi_y", "phi_z"))
+            for i, n in enumerate(DOF_NAMES)
         }
         title = f"{system.name or source}: " + ", ".join(d.label for d in drives)
         try:

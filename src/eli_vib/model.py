@@ -683,9 +683,6 @@ def to_system(platform: Platform) -> System:
     return system
 
 
-LiteralDof = Literal["X", "Y", "Z", "phi_x", "phi_y", "phi_z"]
-
-
 def field_docs(module_path: str | None = None) -> dict[str, dict[str, str]]:
     """Attribute docstrings of the models: ``{class name: {field: text}}``.
 

@@ -124,11 +124,7 @@ def drives_from_excitations(
             r, name = points[ex.point], ex.point
         elif ex.point is not None:
             r = np.array(ex.point, dtype=float)
-        index = (
-            ["X", "Y", "Z", "phi_x", "phi_y", "phi_z"].index(ex.direction)
-            if ex.kind == "base"
-            else ex.axis_index()
-        )
+        index = DOF_NAMES.index(ex.direction) if ex.kind == "base" else ex.axis_index()
         drives.append(
             make_drive(
                 ex.kind,
