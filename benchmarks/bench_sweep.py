@@ -11,24 +11,24 @@ against the plain per-frequency 6x6 solve (``direct_response``). The loop is
 timed on 10,000 points and scaled by 10 (it is linear in the number of
 points); the output says so.
 
-Run: ``PYTHONPATH=src python benchmarks/bench_sweep.py``.
+Run: ``python benchmarks/bench_sweep.py`` (eli-vib installed).
 """
 
 from __future__ import annotations
 
+import sys
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
-from eli_vib.response import (
-    direct_response,
-    force_at_point,
-    response,
-    response_model,
-)
-from eli_vib.rigid_body import matrices
-from eli_vib.system import System
+from eli_vib.design import System
+from eli_vib.physics.frf import response, response_model
+from eli_vib.physics.rigid_body import force_at_point, matrices
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+from oracle import direct_response  # the per-frequency baseline, in tests/
 
 N_POINTS = 100_000
 """Frequencies of the fast sweep."""

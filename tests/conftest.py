@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from eli_vib.rigid_body import rotation_matrix
-from eli_vib.system import System
+from eli_vib.design import System
+from eli_vib.physics.rigid_body import rotation_matrix
 
 # The validated-file cache of `eli-vib modal` goes to a private directory, so
 # that tests neither read a user's cache nor leave entries in it.

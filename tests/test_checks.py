@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -11,12 +12,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import integrate
 
-from eli_vib import criteria
-from eli_vib.analysis import analyse
+from eli_vib import STANDARD_GRAVITY
+from eli_vib.analysis.modal import analyse
 from eli_vib.checks import (
     AvoidBand,
     CheckResult,
-    Damping,
     GroundCheck,
     HumanCheck,
     Limits,
@@ -25,7 +25,14 @@ from eli_vib.checks import (
     run_checks,
     sort_for_report,
 )
-from eli_vib.rigid_body import STANDARD_GRAVITY
+from eli_vib.design import Damping
+from eli_vib.physics import criteria
+
+
+def with_damping(result, damping):
+    """The same modal result with other damping (a fresh response model)."""
+    return dataclasses.replace(result, damping=damping)
+
 
 CORNERS = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=float)
 M = 1000.0
@@ -463,14 +470,17 @@ def test_ground_band_integrated_resolves_a_light_resonance():
     ref, (fl, fu, c) = reference_band_rms(fn, kz, ZETA, 10.0, level)
     chk = ground_check(10.0, level, method="band-integrated")
     damping = Damping(zeta=ZETA)
-    got = ground_response(r, chk, damping).velocity_rms[0, 0]
+    got = ground_response(with_damping(r, damping), chk).velocity_rms[0, 0]
     # 2e-5: trapezoid error of the resonance-aware pieces (~5e-6 at 64
     # points per piece) against adaptive quadrature (1e-12).
     assert got == pytest.approx(ref, rel=2e-5)
     # ... and it converges at second order: twice the points, a quarter of
     # the error (3.5x allows for the log spacing not being exactly uniform).
     errs = [
-        abs(ground_response(r, chk, damping, n_sub=n).velocity_rms[0, 0] - ref)
+        abs(
+            ground_response(with_damping(r, damping), chk, n_sub=n).velocity_rms[0, 0]
+            - ref
+        )
         for n in (32, 64, 127)
     ]
     assert errs[0] > 3.5 * errs[1] > 3.5**2 * errs[2]
@@ -493,7 +503,7 @@ def test_ground_band_integrated_with_structural_damping():
     fn, eta = 10.2, 2e-3
     r, kz = light_zeta_system(fn)
     chk = ground_check(10.0, 1e-7, method="band-integrated")
-    got = ground_response(r, chk, Damping(eta=eta)).velocity_rms[0, 0]
+    got = ground_response(with_damping(r, Damping(eta=eta)), chk).velocity_rms[0, 0]
     b = criteria.third_octave_bands(10.0, 10.0)
     fl, fu = float(b.lower_hz[0]), float(b.upper_hz[0])
     ks = 4 * kz * (1 + 1j * eta)
@@ -575,7 +585,7 @@ def test_ground_axes_add_incoherently():
 
     def v(axes):
         chk = ground_check(bands, 1e-6, axes=axes, method="band-integrated", r=point)
-        return ground_response(r, chk, damping).velocity_rms[0]
+        return ground_response(with_damping(r, damping), chk).velocity_rms[0]
 
     vx, vz, both = v(("x",)), v(("z",)), v(("x", "z"))
     assert np.all(vx > 0) and np.all(vz > 0)

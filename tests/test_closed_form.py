@@ -17,7 +17,8 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from eli_vib import DOF_NAMES
-from eli_vib.closed_form import (
+from eli_vib.design import SymmetricLayout, System
+from eli_vib.physics.closed_form import (
     LOADS,
     MODAL_KEYS,
     from_system,
@@ -25,9 +26,8 @@ from eli_vib.closed_form import (
     symmetric_modal,
     symmetric_stiffness,
 )
-from eli_vib.modal import solve_modes
-from eli_vib.rigid_body import matrices, rotation_matrix
-from eli_vib.system import SymmetricLayout, System
+from eli_vib.physics.modal import solve_modes
+from eli_vib.physics.rigid_body import matrices, rotation_matrix
 
 # The closed forms are exact; on these platforms the numeric solver agrees to
 # better than 1e-11 (sampled worst case over 20 000 platforms: 8e-13 for the

@@ -14,7 +14,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy import integrate, signal
 
-from eli_vib import criteria as c
+from eli_vib.physics import criteria as c
 
 UM = 1e-6  # µm/s -> m/s
 

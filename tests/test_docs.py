@@ -44,9 +44,9 @@ def test_readme_gives_the_two_setup_commands():
 
 
 def test_every_model_field_has_a_docstring():
-    from eli_vib import model
+    from eli_vib.config.schema import json_schema
 
-    schema = model.json_schema()
+    schema = json_schema()
     missing = [
         f"{name}.{field}"
         for name, definition in [*schema["$defs"].items(), ("Platform", schema)]
@@ -62,10 +62,10 @@ def _yaml_block(starts: str) -> str:
 
 
 def test_readme_platform_snippet_is_valid():
-    from eli_vib import loader, model
+    from eli_vib.config import build, loader, models
 
     doc = loader.parse_yaml(_yaml_block("name: Example platform"), "README")
-    model.to_system(loader.validate(model.Platform, doc))
+    build.to_system(loader.validate(models.Platform, doc))
 
 
 def test_readme_limits_snippet_runs_on_the_example(tmp_path, capsys):

@@ -7,19 +7,19 @@ from pathlib import Path
 
 import pytest
 
-from eli_vib import loader, model
-from eli_vib.errors import InputError
+from eli_vib.config import build, loader, models
+from eli_vib.errors import FieldError, InputError
 
 CORPUS = Path(__file__).parent / "bad_inputs"
 EXPECTED = json.loads((CORPUS / "expected.json").read_text(encoding="utf-8"))
 
 
-def load(path: Path | str) -> model.Platform:
+def load(path: Path | str) -> models.Platform:
     doc = loader.load_document(path)
-    platform = loader.validate(model.Platform, doc)
+    platform = loader.validate(models.Platform, doc)
     try:
-        model.to_system(platform)
-    except model.FieldError as exc:
+        build.to_system(platform)
+    except FieldError as exc:
         raise loader.field_error(doc, exc) from None
     return platform
 
@@ -52,7 +52,7 @@ def test_yaml12_floats_are_numbers(tmp_path):
     )
     p = load(f)
     assert p.body.mass == 1000.0
-    assert isinstance(p.supports, model.SymmetricBlock)
+    assert isinstance(p.supports, models.SymmetricBlock)
     assert p.supports.symmetric.stiffness.z == 4e5
 
 

@@ -9,9 +9,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from eli_vib import DOF_NAMES
-from eli_vib.analysis import analyse
-from eli_vib.modal import dof_groups, solve_modes
-from eli_vib.rigid_body import matrices, rotation_matrix, static_deflection
+from eli_vib.analysis.modal import analyse
+from eli_vib.config.build import load_design
+from eli_vib.physics.modal import dof_groups, solve_modes
+from eli_vib.physics.rigid_body import matrices, rotation_matrix, static_deflection
 
 CORNERS = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=float)
 
@@ -69,10 +70,7 @@ def test_rao_bounce_pitch_car():
 
 
 def test_symmetric_groups_match_the_paper(configs):
-    from eli_vib import loader, model
-
-    doc = loader.load_document(configs / "eli-np-platform.yaml")
-    s = model.to_system(loader.validate(model.Platform, doc))
+    s = load_design(str(configs / "eli-np-platform.yaml")).system
     m, k, _ = matrices(s)
     assert dof_groups(m, k) == [[0, 4], [1, 3], [2], [5]]
 

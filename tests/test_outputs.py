@@ -12,8 +12,8 @@ import pytest
 from conftest import make_system
 
 from eli_vib.cli import main
-from eli_vib.modal import solve_modes
-from eli_vib.rigid_body import matrices
+from eli_vib.physics.modal import solve_modes
+from eli_vib.physics.rigid_body import matrices
 
 ROOT = Path(__file__).resolve().parent.parent
 ELI = ROOT / "configs" / "eli-np-platform.yaml"
@@ -82,7 +82,7 @@ def test_piped_tables_have_no_trailing_spaces(capsys):
 @pytest.mark.parametrize("limits_file", [False, True])
 def test_schemas_are_valid_and_accept_the_examples(limits_file, capsys):
     jsonschema = pytest.importorskip("jsonschema")
-    from eli_vib import loader
+    from eli_vib.config import loader
 
     assert main(["schema", *(["--limits"] if limits_file else [])]) == 0
     schema = json.loads(capsys.readouterr().out)

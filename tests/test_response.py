@@ -9,22 +9,21 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from oracle import direct_response
 
 from eli_vib import DOF_NAMES
-from eli_vib.modal import solve_modes
-from eli_vib.response import (
+from eli_vib.design import System
+from eli_vib.physics.frf import receptance, response, response_model
+from eli_vib.physics.modal import solve_modes
+from eli_vib.physics.peaks import find_peaks, frequency_grid
+from eli_vib.physics.rigid_body import (
     base_input_to_displacement,
-    direct_response,
-    find_peaks,
     force_at_point,
-    frequency_grid,
+    matrices,
     point_motion,
-    receptance,
-    response,
-    response_model,
+    point_transform,
+    rotation_matrix,
 )
-from eli_vib.rigid_body import matrices, point_transform, rotation_matrix
-from eli_vib.system import System
 
 # ---------------------------------------------------------------------------
 # test platforms
@@ -368,21 +367,19 @@ def test_peak_refinement_recovers_one_dof_peak(zeta: float) -> None:
 
     peaks = find_peaks(grid, q, evaluate, natural_hz)
     fn = np.sqrt(k_total / mass) / (2 * np.pi)
-    assert [p["dof"] for p in peaks] == ["Z"]  # other DOFs are exactly 0
+    assert [p.dof for p in peaks] == ["Z"]  # other DOFs are exactly 0
     peak = peaks[0]
     # Refinement targets rtol = 1e-6 on the frequency; the amplitude is flat
     # at the maximum so it is exact to ~1e-12.
-    assert peak["frequency_hz"] == pytest.approx(
-        fn * np.sqrt(1 - 2 * zeta**2), rel=1e-6
-    )
+    assert peak.frequency_hz == pytest.approx(fn * np.sqrt(1 - 2 * zeta**2), rel=1e-6)
     expected = 1 / (2 * zeta * np.sqrt(1 - zeta**2)) / k_total
-    assert peak["amplitude"] == pytest.approx(expected, rel=1e-6)
-    assert peak["static_amplitude"] == pytest.approx(1 / k_total, rel=1e-12)
-    assert peak["amplification"] == pytest.approx(expected * k_total, rel=1e-6)
-    nearest = np.argmin(np.abs(natural_hz - peak["frequency_hz"]))
-    assert peak["mode"] == nearest + 1
+    assert peak.amplitude == pytest.approx(expected, rel=1e-6)
+    assert peak.static_amplitude == pytest.approx(1 / k_total, rel=1e-12)
+    assert peak.amplification == pytest.approx(expected * k_total, rel=1e-6)
+    nearest = np.argmin(np.abs(natural_hz - peak.frequency_hz))
+    assert peak.mode == nearest + 1
     if zeta < 0.1:  # a lightly damped peak sits next to its own mode
-        assert natural_hz[peak["mode"] - 1] == pytest.approx(fn, rel=1e-12)
+        assert natural_hz[peak.mode - 1] == pytest.approx(fn, rel=1e-12)
 
 
 def test_undamped_peaks_are_infinite_at_natural_frequencies() -> None:
@@ -397,18 +394,18 @@ def test_undamped_peaks_are_infinite_at_natural_frequencies() -> None:
     peaks = find_peaks(
         grid, q, lambda f: model.response(2 * np.pi * f, LOAD), natural_hz
     )
-    infinite = [p for p in peaks if p["amplitude"] == np.inf]
-    assert {p["mode"] for p in infinite} == set(range(1, 7))  # all excited
+    infinite = [p for p in peaks if p.amplitude == np.inf]
+    assert {p.mode for p in infinite} == set(range(1, 7))  # all excited
     for p in infinite:
-        assert p["frequency_hz"] == natural_hz[p["mode"] - 1]
-        assert p["amplification"] == np.inf  # static response is finite
+        assert p.frequency_hz == natural_hz[p.mode - 1]
+        assert p.amplification == np.inf  # static response is finite
     # Any finite peak is a genuine local maximum between resonances (two
     # modes of opposite sign can make a bump below the first resonance).
     for p in peaks:
-        if p["amplitude"] < np.inf:
-            j = DOF_NAMES.index(p["dof"])
-            for f in p["frequency_hz"] * np.array([1 - 1e-4, 1 + 1e-4]):
-                assert abs(model.response(2 * np.pi * f, LOAD)[j]) < p["amplitude"]
+        if p.amplitude < np.inf:
+            j = DOF_NAMES.index(p.dof)
+            for f in p.frequency_hz * np.array([1 - 1e-4, 1 + 1e-4]):
+                assert abs(model.response(2 * np.pi * f, LOAD)[j]) < p.amplitude
 
 
 # ---------------------------------------------------------------------------
@@ -563,8 +560,10 @@ def test_find_peaks_skips_zero_dofs_and_grid_ends() -> None:
     amp[:, 0] = [5.0, 4.0, 3.0, 2.0, 1.0]  # falling: maximum at the grid end
     amp[:, 1] = 1e-30  # round-off
     amp[:, 2] = [1.0, 2.0, 3.0, 2.0, 1.0]
-    peaks = find_peaks(f, amp, lambda x: amp[2], [2.0])
-    assert [p["dof"] for p in peaks] == [DOF_NAMES[2]]
+    peaks = find_peaks(
+        f, amp, lambda x: np.broadcast_to(amp[2], (*np.shape(x), 6)), [2.0]
+    )
+    assert [p.dof for p in peaks] == [DOF_NAMES[2]]
 
 
 # ---------------------------------------------------------------------------
@@ -576,7 +575,7 @@ def test_find_peaks_skips_zero_dofs_and_grid_ends() -> None:
     ("suffix", "magic"), [(".png", b"\x89PNG"), (".svg", b"<?xml")]
 )
 def test_plot_sweep_writes_file(tmp_path, suffix: str, magic: bytes) -> None:
-    from eli_vib.plot import plot_sweep
+    from eli_vib.report.plot import plot_sweep
 
     m, k, _ = matrices(REALISTIC)
     model = response_model(m, k)
@@ -590,14 +589,14 @@ def test_plot_sweep_writes_file(tmp_path, suffix: str, magic: bytes) -> None:
 
 
 def test_plot_sweep_rejects_other_suffix(tmp_path) -> None:
-    from eli_vib.plot import plot_sweep
+    from eli_vib.report.plot import plot_sweep
 
     with pytest.raises(ValueError, match=r"\.png or \.svg"):
         plot_sweep(tmp_path / "x.pdf", [1.0, 2.0], {}, [], "t")
 
 
 def test_plot_sweep_without_matplotlib(tmp_path, monkeypatch) -> None:
-    from eli_vib.plot import plot_sweep
+    from eli_vib.report.plot import plot_sweep
 
     real_import = builtins.__import__
 

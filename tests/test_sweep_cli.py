@@ -23,7 +23,7 @@ import numpy as np
 import pytest
 
 from eli_vib.cli import main
-from eli_vib.closed_form import symmetric_forced, symmetric_modal
+from eli_vib.physics.closed_form import symmetric_forced, symmetric_modal
 
 ELI = Path(__file__).resolve().parent.parent / "configs" / "eli-np-platform.yaml"
 DOFS = ("X", "Y", "Z", "phi_x", "phi_y", "phi_z")

@@ -1,11 +1,18 @@
-"""Reading input files safely (no YAML, no pydantic: cheap to import)."""
+"""Files in and out: bounded reads, UTF-8 decoding, guarded atomic writes.
+
+No YAML and no pydantic here, so that every command can import it cheaply.
+"""
 
 from __future__ import annotations
 
+import os
+import stat
 import sys
+import tempfile
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from eli_vib.errors import InputError
+from eli_vib.errors import InputError, UsageError
 
 STDIN = "<stdin>"
 """Name of the standard input in messages (the path ``-``)."""
@@ -90,3 +97,98 @@ def _line_col(raw: bytes, offset: int) -> tuple[int, int]:
     line = before.count(b"\n") + 1
     col = offset - (before.rfind(b"\n") + 1) + 1
     return line, col
+
+
+# --- writing outputs ------------------------------------------------------
+
+
+def guard_output(
+    output: str | None, inputs: Sequence[str | None], option: str = "--output"
+) -> None:
+    """Refuse an output path that is one of the inputs, or a directory.
+
+    Raises
+    ------
+    UsageError
+        ``output`` is the same file as an input, a directory, or in a
+        directory that does not exist.
+    """
+    if output is None:
+        return
+    out = Path(output)
+    for src in inputs:
+        if src and out.exists() and Path(src).exists() and os.path.samefile(out, src):
+            raise UsageError(
+                f"{option} {output} is an input file; refusing to overwrite it"
+            )
+    if out.is_dir():
+        raise UsageError(f"{option} {output} is a directory")
+    parent = out.resolve().parent if out.is_symlink() else out.parent
+    if not out.exists() and not parent.is_dir():
+        raise UsageError(f"{option} {output}: directory {parent} does not exist")
+
+
+def write_output(
+    text: str,
+    output: str | None,
+    inputs: Sequence[str | None] = (),
+    option: str = "--output",
+) -> None:
+    """Print ``text``, or write it atomically to ``output`` after the guard."""
+    if output is None:
+        sys.stdout.write(text)
+        return
+    guard_output(output, inputs, option)
+    try:
+        write_atomic(output, text)
+    except OSError as exc:
+        raise UsageError(f"cannot write {output}: {exc.strerror}") from None
+
+
+def write_atomic(path: str | Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file and a rename.
+
+    A reader never sees a half-written file, and a failure leaves any
+    previous file untouched.
+    """
+
+    def write(tmp: Path) -> None:
+        with tmp.open("w", encoding="utf-8", newline="") as fh:
+            fh.write(text)
+
+    replace_atomic(path, write)
+
+
+def replace_atomic(path: str | Path, write: Callable[[Path], object]) -> None:
+    """Let ``write`` fill a temporary file beside ``path``, then rename it.
+
+    The temporary file keeps the suffix of ``path`` (so writers that pick a
+    format from it work), gets the permissions a new file would get (or
+    those of the file it replaces) and is removed if anything fails.
+    """
+    target = Path(path)
+    if target.exists() and not stat.S_ISREG(target.stat().st_mode):
+        # A device or a pipe (/dev/null, /dev/stdout): write into it; it cannot
+        # be replaced, and must not be.
+        write(target)
+        return
+    if target.is_symlink():  # write where the link points, keep the link
+        target = target.resolve()
+    directory = target.parent if str(target.parent) else Path(".")
+    fd, name = tempfile.mkstemp(
+        prefix=f".{target.stem}.", suffix=f".tmp{target.suffix}", dir=directory
+    )
+    os.close(fd)
+    tmp = Path(name)
+    try:
+        write(tmp)
+        if target.exists():
+            os.chmod(tmp, target.stat().st_mode & 0o777)
+        else:
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, target)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise

@@ -710,3 +710,26 @@ def comfort_reaction(a_w: float) -> str:
         if value >= lower:
             reaction = label
     return reaction
+
+
+BAND_MATCH_RTOL = 0.02
+"""A given band frequency is accepted as a nominal third-octave centre when it
+lies within this relative distance of the band's exact centre (adjacent
+centres are 26 % apart; nominal labels differ from exact ones by < 1 %)."""
+
+
+def is_band_centre(f_hz: float) -> bool:
+    """Whether ``f_hz`` is (within 2 %) a one-third-octave band centre."""
+    if not (math.isfinite(f_hz) and f_hz > 0):
+        return False
+    b = third_octave_bands(f_hz, f_hz)
+    return abs(f_hz - b.centres_hz[0]) <= BAND_MATCH_RTOL * b.centres_hz[0]
+
+
+BAND_CENTRES_HINT = "(1, 1.25, 1.6, 2, 2.5, 3.15, 4 ... Hz)"
+"""How the one-third-octave band centres are shown in messages."""
+
+
+def not_band_centre(value: str) -> str:
+    """The one message for a frequency that is not a band centre [Hz]."""
+    return f"{value} Hz is not a one-third-octave band centre {BAND_CENTRES_HINT}"

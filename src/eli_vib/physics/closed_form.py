@@ -29,8 +29,8 @@ import math
 import numpy as np
 
 from eli_vib import DOF_NAMES
-from eli_vib.rigid_body import matrices
-from eli_vib.system import System
+from eli_vib.design import System
+from eli_vib.physics.rigid_body import matrices
 
 MODAL_KEYS: tuple[str, ...] = (
     "p_X",

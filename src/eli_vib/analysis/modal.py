@@ -1,19 +1,26 @@
-"""Modal analysis of a platform: the library call behind ``eli-vib modal``."""
+"""Modal analysis of a design: the library call behind ``eli-vib modal``.
+
+The :class:`ModalResult` is also what every check reads; it builds the
+harmonic response model once, on first use, and shares it.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
-from eli_vib.modal import Modes, dof_groups, solve_modes
-from eli_vib.rigid_body import (
-    STANDARD_GRAVITY,
+from eli_vib import STANDARD_GRAVITY
+from eli_vib.design import NO_DAMPING, Damping, Design, System
+from eli_vib.physics.closed_form import from_system
+from eli_vib.physics.frf import ResponseModel, response_model
+from eli_vib.physics.modal import Modes, dof_groups, solve_modes
+from eli_vib.physics.rigid_body import (
     matrices,
     static_deflection,
     support_reactions,
 )
-from eli_vib.system import System
 
 TENSION_TOL = 1e-9
 """Reactions below -TENSION_TOL x (weight) count as tension."""
@@ -47,15 +54,35 @@ class ModalResult:
     paper_names: tuple[str | None, ...]
     """For each numeric mode, the paper's pulsation it matches (p1 ... p6)."""
     warnings: list[str] = field(default_factory=list)
+    damping: Damping = NO_DAMPING
+    """Modal or structural damping besides the support dampers."""
+
+    @cached_property
+    def response_model(self) -> ResponseModel:
+        """Harmonic response model (support dampers plus ``damping``), built once."""
+        return response_model(
+            self.mass_matrix,
+            self.stiffness_matrix,
+            self.damping_matrix,
+            zeta=self.damping.zeta,
+            eta=self.damping.eta,
+        )
 
 
-def analyse(system: System) -> ModalResult:
+def modal(design: Design) -> ModalResult:
+    """Modal analysis of a design (see :func:`analyse`)."""
+    return analyse(design.system, design.damping)
+
+
+def analyse(system: System, damping: Damping = NO_DAMPING) -> ModalResult:
     """Modes, DOF groups, static state and closed forms of a platform.
 
     Parameters
     ----------
     system : System
         Solver-ready platform.
+    damping : Damping, optional
+        Damping besides the support dampers (used by the response model).
 
     Returns
     -------
@@ -101,8 +128,6 @@ def analyse(system: System) -> ModalResult:
     closed = None
     paper: list[str | None] = [None] * 6
     if system.symmetric is not None:
-        from eli_vib.closed_form import from_system
-
         try:
             closed = from_system(system)
         except (ArithmeticError, ValueError):
@@ -125,6 +150,7 @@ def analyse(system: System) -> ModalResult:
         closed_form=closed,
         paper_names=tuple(paper),
         warnings=warnings,
+        damping=damping,
     )
 
 

@@ -1,4 +1,4 @@
-"""Harmonic steady-state response of the rigid body on elastic supports.
+"""Frequency response of the rigid body on elastic supports: the modal response model.
 
 Equations (e^{i omega t} time dependence, amplitudes are complex):
 
@@ -40,19 +40,24 @@ References
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from eli_vib import DOF_NAMES
-from eli_vib.modal import dof_groups, solve_modes
-from eli_vib.rigid_body import point_transform
-
-FloatArray = NDArray[np.floating[Any]]
-ComplexArray = NDArray[np.complexfloating[Any, Any]]
+from eli_vib.physics.arrays import (
+    ComplexArray,
+    FloatArray,
+    as_input,
+    as_omega,
+    complex_inf,
+    safe_div,
+    safe_matmul,
+    safe_matvec,
+    safe_mul,
+    safe_sum,
+)
+from eli_vib.physics.modal import dof_groups, solve_modes
 
 COUPLING_TOL = 1e-10
 """Modes j, k count as coupled by damping when |D_jk| > tol sqrt(D_jj D_kk)."""
@@ -74,94 +79,8 @@ Above it (near-defective, e.g. a critically damped coupled mode) the group
 falls back to solving its small complex system per frequency (vectorised).
 """
 
-ZERO_DOF = 1e-10
-"""find_peaks ignores a DOF whose amplitude never exceeds this fraction of
-the largest amplitude of all DOFs (identically zero up to round-off)."""
-
 CHUNK = 16384
 """Frequencies evaluated per block by the vectorised paths (cache size)."""
-
-GROUND_KINDS = ("displacement", "velocity", "acceleration")
-"""Kinds of floor input accepted by :func:`base_input_to_displacement`."""
-
-
-# --------------------------------------------------------------------------
-# nan-free arithmetic with infinities (used only where infinities occur)
-# --------------------------------------------------------------------------
-
-
-def _complex_inf(direction: ArrayLike) -> ComplexArray:
-    """Complex infinity pointing along ``direction`` (+inf where it is 0)."""
-    d = np.asarray(direction, dtype=complex)
-    re = np.where(d.real > 0, np.inf, np.where(d.real < 0, -np.inf, 0.0))
-    im = np.where(d.imag > 0, np.inf, np.where(d.imag < 0, -np.inf, 0.0))
-    re = np.where((d.real == 0) & (d.imag == 0), np.inf, re)
-    out = np.empty(d.shape, dtype=complex)
-    out.real = re
-    out.imag = im
-    return out
-
-
-def _direction(x: ComplexArray) -> ComplexArray:
-    """``x`` where finite, else the signs of its infinite parts."""
-    inf_re, inf_im = np.isinf(x.real), np.isinf(x.imag)
-    re = np.where(inf_re, np.sign(x.real), np.where(inf_im, 0.0, x.real))
-    im = np.where(inf_im, np.sign(x.imag), np.where(inf_re, 0.0, x.imag))
-    return re + 1j * im
-
-
-def _safe_mul(a: ArrayLike, b: ArrayLike) -> ComplexArray:
-    """Elementwise product with ``0 * inf = 0`` and directed infinities."""
-    a = np.asarray(a, dtype=complex)
-    b = np.asarray(b, dtype=complex)
-    with np.errstate(all="ignore"):
-        p = a * b
-    zero = (a == 0) | (b == 0)
-    inf = ~(np.isfinite(a) & np.isfinite(b)) & ~zero
-    if np.any(inf):
-        p = np.where(inf, _complex_inf(_direction(a) * _direction(b)), p)
-    return np.where(zero, 0j, p)
-
-
-def _safe_div(a: ArrayLike, b: ArrayLike) -> ComplexArray:
-    """Elementwise ``a / b`` with ``x / 0 = inf`` (directed), ``0 / 0 = 0``."""
-    a = np.asarray(a, dtype=complex)
-    b = np.asarray(b, dtype=complex)
-    a_inf, b_inf = ~np.isfinite(a), ~np.isfinite(b)
-    with np.errstate(all="ignore"):
-        q = a / np.where(b == 0, 1.0, b)
-        q = np.where(a_inf & ~b_inf & (b != 0), _complex_inf(_direction(a) / b), q)
-        q = np.where(b_inf & ~a_inf, 0j, q)
-        q = np.where(b_inf & a_inf, _complex_inf(_direction(a) / _direction(b)), q)
-    q = np.where((b == 0) & (a != 0), _complex_inf(_direction(a)), q)
-    return np.where(a == 0, 0j, q)
-
-
-def _safe_sum(p: ComplexArray, axis: int) -> ComplexArray:
-    """Sum where infinities add by direction; opposite ones give +inf."""
-    inf = ~np.isfinite(p)
-    total = np.sum(np.where(inf, 0j, p), axis=axis)
-    if not np.any(inf):
-        return total
-    direction = np.sum(np.where(inf, _direction(p), 0j), axis=axis)
-    return np.where(np.any(inf, axis=axis), _complex_inf(direction), total)
-
-
-def _safe_matmul(a: ArrayLike, b: ArrayLike) -> ComplexArray:
-    """Multiply small 2-D arrays without nan from ``0 * inf``."""
-    a = np.asarray(a, dtype=complex)
-    b = np.asarray(b, dtype=complex)
-    return _safe_sum(_safe_mul(a[:, :, None], b[None, :, :]), axis=1)
-
-
-def _safe_matvec(a: ArrayLike, x: ArrayLike) -> ComplexArray:
-    """Multiply a 2-D ``a`` by a 1-D ``x`` without nan from ``0 * inf``."""
-    return _safe_matmul(a, np.asarray(x, dtype=complex)[:, None])[:, 0]
-
-
-# --------------------------------------------------------------------------
-# the modal model
-# --------------------------------------------------------------------------
 
 
 @dataclass(frozen=True)
@@ -358,24 +277,24 @@ class ResponseModel:
         n = self.kstar.size
         if omega == 0.0:
             # Static: Z(0) = diag(K*) in modal coordinates.
-            return np.diag(_safe_div(1.0, self.kstar))
+            return np.diag(safe_div(1.0, self.kstar))
         h = np.zeros((n, n), dtype=complex)
         j = self.single
         if j.size:
             d = self._single_denominator(np.array([omega]))[:, 0]
-            h[j, j] = _safe_div(1.0, d)
+            h[j, j] = safe_div(1.0, d)
         if self.poles.size:
-            coeff = _safe_div(1.0, 1j * omega - self.poles)
+            coeff = safe_div(1.0, 1j * omega - self.poles)
             residues = self.right[:, None, :] * self.left.T[None, :, :]
-            hp = _safe_sum(_safe_mul(residues, coeff[None, None, :]), axis=-1)
-            h = _safe_sum(np.stack([h, hp]), axis=0)
+            hp = safe_sum(safe_mul(residues, coeff[None, None, :]), axis=-1)
+            h = safe_sum(np.stack([h, hp]), axis=0)
         for g in self.solved:
             idx = np.ix_(g.index, g.index)
             z = self._group_matrix(g, np.array([omega]))[0]
             try:
                 h[idx] = np.linalg.solve(z, np.eye(g.index.size))
             except np.linalg.LinAlgError:
-                h[idx] = _complex_inf(np.ones((g.index.size,) * 2))
+                h[idx] = complex_inf(np.ones((g.index.size,) * 2))
         return h
 
     def _careful(
@@ -383,16 +302,16 @@ class ResponseModel:
     ) -> ComplexArray:
         """Physical response at one frequency; inputs may hold infinities."""
         hm = self._modal_receptance_at(omega)
-        fm = _safe_matvec(self.shapes.T, load)
-        a = _safe_matvec(self.shapes.T @ self.mass, ground)
+        fm = safe_matvec(self.shapes.T, load)
+        a = safe_matvec(self.shapes.T @ self.mass, ground)
         if omega == 0.0:
             # Static limit: the body follows the floor, also along free
             # directions (where any position is an equilibrium).
             tm = np.eye(self.kstar.size, dtype=complex)
         else:
-            tm = _safe_matmul(hm, np.diag(self.kstar) + 1j * omega * self.damping)
-        p = _safe_sum(np.stack([_safe_matvec(hm, fm), _safe_matvec(tm, a)]), axis=0)
-        return _safe_matvec(self.shapes, p)
+            tm = safe_matmul(hm, np.diag(self.kstar) + 1j * omega * self.damping)
+        p = safe_sum(np.stack([safe_matvec(hm, fm), safe_matvec(tm, a)]), axis=0)
+        return safe_matvec(self.shapes, p)
 
     # ---- public evaluation ------------------------------------------------
 
@@ -409,7 +328,7 @@ class ResponseModel:
         ndarray, shape (n_freq, 6, 6) (or (6, 6) for a scalar), complex
             Displacement per unit generalised force [m/N, rad/(N m), ...].
         """
-        w, scalar = _as_omega(omega)
+        w, scalar = as_omega(omega)
         with np.errstate(all="ignore"):
             h = self._fast_receptance(w)
         bad = w == 0
@@ -417,7 +336,7 @@ class ResponseModel:
             bad |= ~np.isfinite(h).all(axis=(1, 2))
         for i in np.flatnonzero(bad):
             hm = self._modal_receptance_at(float(w[i]))
-            h[i] = _safe_matmul(_safe_matmul(self.shapes, hm), self.shapes.T)
+            h[i] = safe_matmul(safe_matmul(self.shapes, hm), self.shapes.T)
         return h[0] if scalar else h
 
     def response(
@@ -442,9 +361,9 @@ class ResponseModel:
         ndarray, shape (n_freq, 6) (or (6,) for a scalar), complex
             Displacement amplitude ``Q`` [m, rad].
         """
-        w, scalar = _as_omega(omega)
-        f = _as_input(load, w.size, "load")
-        g = _as_input(ground, w.size, "ground")
+        w, scalar = as_omega(omega)
+        f = as_input(load, w.size, "load")
+        g = as_input(ground, w.size, "ground")
         finite_in: NDArray[np.bool_] = np.asarray(
             np.isfinite(f).all(axis=1) & np.isfinite(g).all(axis=1), dtype=bool
         )
@@ -481,30 +400,6 @@ def _solve_rows(z: ComplexArray, b: ComplexArray) -> ComplexArray:
             except np.linalg.LinAlgError:
                 x[i] = np.nan
     return x[..., 0] if vec else x
-
-
-def _as_omega(omega: ArrayLike) -> tuple[FloatArray, bool]:
-    """Validate angular frequencies; returns a 1-D array and a scalar flag."""
-    w = np.asarray(omega, dtype=float)
-    if w.ndim > 1:
-        raise ValueError("omega must be a scalar or a 1-D array [rad/s]")
-    if not np.all(np.isfinite(w)):
-        raise ValueError("omega must be finite [rad/s]")
-    return np.atleast_1d(w), w.ndim == 0
-
-
-def _as_input(value: ArrayLike | None, n_freq: int, name: str) -> ComplexArray:
-    """Validate a (6,) or (n_freq, 6) input; returns shape (1 or n_freq, 6)."""
-    if value is None:
-        return np.zeros((1, 6), dtype=complex)
-    v = np.asarray(value, dtype=complex)
-    if v.shape == (6,):
-        v = v[None, :]
-    if v.ndim != 2 or v.shape[1] != 6 or v.shape[0] not in (1, n_freq):
-        raise ValueError(f"{name} must have shape (6,) or (n_freq, 6)")
-    if np.any(np.isnan(v)):
-        raise ValueError(f"{name} contains nan")
-    return v
 
 
 def _state_space_group(
@@ -716,396 +611,3 @@ def response(
     """
     model = response_model(m, k, c, zeta=zeta, eta=eta)
     return model.response(omega, load, ground)
-
-
-def direct_response(
-    m: ArrayLike,
-    k: ArrayLike,
-    c: ArrayLike | None,
-    omega: ArrayLike,
-    load: ArrayLike | None,
-    *,
-    zeta: ArrayLike | None = None,
-    eta: float | None = None,
-    ground: ArrayLike | None = None,
-) -> ComplexArray:
-    """Compute :func:`response` by a 6x6 complex solve per frequency.
-
-    A plain loop, kept as the baseline of the benchmark and as an independent
-    check: it never uses the modal damping matrix or the state space.
-
-    Parameters
-    ----------
-    m, k, c, omega, load, zeta, eta, ground
-        As for :func:`response`; ``load`` and ``ground`` must be finite.
-
-    Returns
-    -------
-    ndarray, shape (n_freq, 6) (or (6,) for a scalar omega), complex
-        Displacement amplitude [m, rad]. Where the dynamic stiffness is
-        exactly singular every DOF is set to complex inf.
-    """
-    mm = np.asarray(m, dtype=float)
-    kk = np.asarray(k, dtype=float)
-    cc = np.zeros((6, 6)) if c is None else np.asarray(c, dtype=float)
-    w, scalar = _as_omega(omega)
-    f = _as_input(load, w.size, "load")
-    g = _as_input(ground, w.size, "ground")
-    if not (np.all(np.isfinite(f)) and np.all(np.isfinite(g))):
-        raise ValueError("direct_response needs finite load and ground")
-    if zeta is not None:
-        modes = solve_modes(mm, kk)
-        z = np.broadcast_to(np.asarray(zeta, dtype=float), modes.omega.shape)
-        z = np.where(modes.rigid, 0.0, z)
-        mphi = mm @ modes.shapes
-        cc = cc + mphi @ np.diag(2.0 * z * modes.omega) @ mphi.T
-    kstar = kk * (1.0 + 1j * (0.0 if eta is None else float(eta)))
-    out = np.empty((w.size, 6), dtype=complex)
-    for i, wi in enumerate(w):
-        zs = kstar + 1j * wi * cc
-        rhs = f[i if f.shape[0] > 1 else 0] + zs @ g[i if g.shape[0] > 1 else 0]
-        try:
-            out[i] = np.linalg.solve(zs - wi * wi * mm, rhs)
-        except np.linalg.LinAlgError:
-            out[i] = _complex_inf(np.ones(6))
-    return out[0] if scalar else out
-
-
-# --------------------------------------------------------------------------
-# helpers: loads, floor input, point motion
-# --------------------------------------------------------------------------
-
-
-def force_at_point(r: ArrayLike, force_xyz: ArrayLike) -> ComplexArray:
-    """Generalised force of a force applied at a body point.
-
-    Parameters
-    ----------
-    r : array_like, shape (..., 3)
-        Point of application relative to the CM [m].
-    force_xyz : array_like, shape (..., 3)
-        Force amplitude in body axes [N], may be complex.
-
-    Returns
-    -------
-    ndarray, shape (..., 6), complex
-        ``[F, r x F]`` [N, N m] (equals ``G(r)^T F``).
-    """
-    rr = np.asarray(r, dtype=float)
-    ff = np.asarray(force_xyz, dtype=complex)
-    if rr.shape[-1:] != (3,) or ff.shape[-1:] != (3,):
-        raise ValueError("r and force_xyz must have 3 components")
-    ff, rr = np.broadcast_arrays(ff, rr)
-    return np.concatenate([ff, np.cross(rr, ff)], axis=-1)
-
-
-def base_input_to_displacement(
-    value: ArrayLike, omega: ArrayLike, kind: str
-) -> ComplexArray:
-    """Convert a floor velocity or acceleration amplitude to displacement.
-
-    Parameters
-    ----------
-    value : array_like, shape (6,) or (n_freq, 6)
-        Floor motion amplitude: [m, rad], [m/s, rad/s] or [m/s^2, rad/s^2].
-    omega : array_like, shape (n_freq,) or scalar
-        Angular frequencies [rad/s].
-    kind : {"displacement", "velocity", "acceleration"}
-        What ``value`` is.
-
-    Returns
-    -------
-    ndarray, shape (n_freq, 6) (or (6,) for a scalar omega), complex
-        Floor displacement amplitude [m, rad]: ``value``, ``value / (i
-        omega)`` or ``value / (-omega^2)``. At ``omega = 0`` a non-zero
-        velocity or acceleration gives complex inf (a steady velocity or
-        acceleration has no bounded displacement); zero stays zero.
-    """
-    if kind not in GROUND_KINDS:
-        raise ValueError(f"kind must be one of {', '.join(GROUND_KINDS)}")
-    w, scalar = _as_omega(omega)
-    v = _as_input(value, w.size, "value")
-    v = np.broadcast_to(v, (w.size, 6))
-    if kind == "displacement":
-        out = np.array(v, dtype=complex)
-    else:
-        factor = 1j * w if kind == "velocity" else -(w**2) + 0j
-        out = _safe_div(v, factor[:, None])
-    return out[0] if scalar else out
-
-
-def point_motion(
-    q: ArrayLike, r: ArrayLike, omega: ArrayLike
-) -> dict[str, ComplexArray]:
-    """Displacement, velocity and acceleration of a body point.
-
-    Parameters
-    ----------
-    q : array_like, shape (n_freq, 6) (or (6,) for a scalar omega)
-        Displacement amplitude of the body [m, rad].
-    r : array_like, shape (3,)
-        Point relative to the CM [m].
-    omega : array_like, shape (n_freq,) or scalar
-        Angular frequencies [rad/s].
-
-    Returns
-    -------
-    dict of str to ndarray, shape (n_freq, 3) (or (3,)), complex
-        ``"displacement"`` ``u = G(r) q`` [m], ``"velocity"`` ``i omega u``
-        [m/s], ``"acceleration"`` ``-omega^2 u`` [m/s^2].
-
-    Notes
-    -----
-    Infinite displacements stay infinite and a zero displacement gives zero
-    velocity and acceleration. An infinite displacement at ``omega = 0``
-    (a static load on a free mode, a floor velocity or acceleration at
-    0 Hz) has an indeterminate velocity and acceleration; they are returned
-    as inf, which errs on the safe side. Start such sweeps above 0 Hz.
-    """
-    w, scalar = _as_omega(omega)
-    qq = np.asarray(q, dtype=complex).reshape(-1, 6)
-    if qq.shape != (w.size, 6):
-        raise ValueError("q must have shape (n_freq, 6) matching omega")
-    g = point_transform(np.asarray(r, dtype=float))
-    with np.errstate(all="ignore"):
-        u = qq @ g.T
-    for i in np.flatnonzero(~np.isfinite(qq).all(axis=1)):
-        u[i] = _safe_matvec(g, qq[i])
-    out = {
-        "displacement": u,
-        "velocity": _safe_mul(u, 1j * w[:, None]),
-        "acceleration": _safe_mul(u, -(w[:, None] ** 2) + 0j),
-    }
-    unknown = ~np.isfinite(u) & (w[:, None] == 0)
-    if np.any(unknown):
-        for key in ("velocity", "acceleration"):
-            out[key] = np.where(unknown, _complex_inf(1.0), out[key])
-    return {key: v[0] for key, v in out.items()} if scalar else out
-
-
-# --------------------------------------------------------------------------
-# frequency grid and peaks
-# --------------------------------------------------------------------------
-
-
-def frequency_grid(
-    f_from_hz: float,
-    f_to_hz: float,
-    points: int,
-    log: bool,
-    natural_hz: ArrayLike = (),
-) -> FloatArray:
-    """Frequency grid with every natural frequency in range inserted.
-
-    Parameters
-    ----------
-    f_from_hz, f_to_hz : float
-        Range [Hz], ``f_from_hz < f_to_hz`` (``f_from_hz > 0`` for a log grid).
-    points : int
-        Number of grid points before insertion (>= 2).
-    log : bool
-        Logarithmic (geometric) spacing if True, else linear.
-    natural_hz : array_like
-        Natural frequencies [Hz]; those within the closed range are added.
-
-    Returns
-    -------
-    ndarray
-        Sorted, unique frequencies [Hz].
-    """
-    lo, hi = float(f_from_hz), float(f_to_hz)
-    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
-        raise ValueError("need finite f_from_hz < f_to_hz")
-    if int(points) < 2:
-        raise ValueError("points must be at least 2")
-    if log:
-        if lo <= 0:
-            raise ValueError("a logarithmic grid needs f_from_hz > 0")
-        grid = np.geomspace(lo, hi, int(points))
-    else:
-        if lo < 0:
-            raise ValueError("f_from_hz must be >= 0")
-        grid = np.linspace(lo, hi, int(points))
-    grid[0], grid[-1] = lo, hi
-    nat = np.asarray(natural_hz, dtype=float).ravel()
-    nat = nat[np.isfinite(nat) & (nat >= lo) & (nat <= hi)]
-    return np.unique(np.concatenate([grid, nat]))
-
-
-def _golden_max(
-    fun: Callable[[float], float], lo: float, hi: float, tol: float
-) -> tuple[float, float]:
-    """Maximise ``fun`` on ``[lo, hi]`` by golden-section search.
-
-    Returns the best abscissa and value; stops when the bracket is narrower
-    than ``tol`` (absolute, in the search variable).
-    """
-    inv_phi = (np.sqrt(5.0) - 1.0) / 2.0
-    a, b = lo, hi
-    c = b - inv_phi * (b - a)
-    d = a + inv_phi * (b - a)
-    fc, fd = fun(c), fun(d)
-    best = (c, fc) if fc >= fd else (d, fd)
-    while b - a > tol:
-        if fc >= fd:
-            b, d, fd = d, c, fc
-            c = b - inv_phi * (b - a)
-            fc = fun(c)
-            if fc > best[1]:
-                best = (c, fc)
-        else:
-            a, c, fc = c, d, fd
-            d = a + inv_phi * (b - a)
-            fd = fun(d)
-            if fd > best[1]:
-                best = (d, fd)
-    return best
-
-
-def _evaluate_one(evaluate: Callable[[float], Any], f_hz: float) -> ComplexArray:
-    """Call the user's evaluator for one frequency; returns shape (6,)."""
-    return np.reshape(np.asarray(evaluate(f_hz), dtype=complex), (-1, 6))[0]
-
-
-def _refine_peak(
-    evaluate: Callable[[float], Any], dof: int, lo: float, hi: float, rtol: float
-) -> tuple[float, float]:
-    """Maximise ``|evaluate(f)[dof]|`` on ``[lo, hi]`` [Hz].
-
-    Searches ``log f`` (relative accuracy ``rtol / 10``) when ``lo > 0``,
-    else ``f`` itself (accuracy ``rtol / 10 * hi``).
-    """
-    if lo > 0:
-
-        def amplitude_log(x: float) -> float:
-            return float(abs(_evaluate_one(evaluate, float(np.exp(x)))[dof]))
-
-        x, v = _golden_max(
-            amplitude_log, float(np.log(lo)), float(np.log(hi)), rtol / 10
-        )
-        return float(np.exp(x)), v
-
-    def amplitude(f: float) -> float:
-        return float(abs(_evaluate_one(evaluate, f)[dof]))
-
-    return _golden_max(amplitude, lo, hi, rtol / 10 * hi)
-
-
-def find_peaks(
-    freq_hz: ArrayLike,
-    amplitude_by_dof: ArrayLike,
-    evaluate: Callable[[float], Any],
-    natural_hz: ArrayLike,
-    rtol: float = 1e-6,
-) -> list[dict[str, Any]]:
-    """Resonance peaks of each DOF, refined between grid points.
-
-    Parameters
-    ----------
-    freq_hz : array_like, shape (n_freq,)
-        Ascending frequency grid [Hz].
-    amplitude_by_dof : array_like, shape (n_freq, 6)
-        Response on the grid (complex or its modulus) [m, rad, or any unit
-        per DOF]; columns in ``DOF_NAMES`` order.
-    evaluate : callable
-        ``evaluate(f_hz) -> (6,)`` complex response at one frequency [Hz],
-        the same quantity as ``amplitude_by_dof``; ``evaluate(0.0)`` gives
-        the static response.
-    natural_hz : array_like
-        Natural frequencies [Hz] in mode order (for ``"mode"``).
-    rtol : float
-        Relative accuracy of the refined peak frequency.
-
-    Returns
-    -------
-    list of dict
-        One per peak, sorted by frequency then DOF: ``"frequency_hz"``
-        [Hz], ``"dof"`` (name from ``DOF_NAMES``), ``"amplitude"`` (modulus,
-        inf for an undamped peak), ``"static_amplitude"`` (modulus at 0 Hz),
-        ``"amplification"`` (ratio of the two, None when the static response
-        is infinite or 0, i.e. below 1e-12 of the peak; inf for an undamped
-        peak), ``"mode"`` (1-based index of the nearest natural
-        frequency, None without natural frequencies).
-
-    Notes
-    -----
-    A peak is a grid point above its left and not below its right neighbour
-    (grid ends are not peaks). It is refined by golden-section search on
-    ``log f`` over the two neighbouring intervals to a bracket narrower than
-    ``rtol / 10``; since ``|Q|`` is flat at its maximum, the amplitude is
-    then exact to about ``rtol^2``. A DOF never above ``ZERO_DOF`` times the
-    largest amplitude is skipped. Infinite grid values are peaks as they
-    are; a natural frequency inside a bracket where ``evaluate`` is
-    infinite is reported as an undamped peak.
-    """
-    f = np.asarray(freq_hz, dtype=float)
-    amp = np.abs(np.asarray(amplitude_by_dof))
-    if amp.shape != (f.size, 6):
-        raise ValueError("amplitude_by_dof must have shape (n_freq, 6)")
-    if f.size > 1 and np.any(np.diff(f) <= 0):
-        raise ValueError("freq_hz must be strictly ascending")
-    nat = np.asarray(natural_hz, dtype=float).ravel()
-    finite_amp = amp[np.isfinite(amp)]
-    scale = float(finite_amp.max()) if finite_amp.size else 0.0
-    static = np.abs(_evaluate_one(evaluate, 0.0))
-    peaks: list[dict[str, Any]] = []
-
-    def record(f_peak: float, dof: int, value: float) -> None:
-        st = float(static[dof])
-        # a static response below 1e-12 of a finite peak is round-off: "0"
-        negligible = np.isfinite(value) and st <= 1e-12 * value
-        usable = np.isfinite(st) and st > 0 and not negligible
-        peaks.append(
-            {
-                "frequency_hz": float(f_peak),
-                "dof": DOF_NAMES[dof],
-                "amplitude": float(value),
-                "static_amplitude": st,
-                "amplification": float(value / st) if usable else None,
-                "mode": int(np.argmin(np.abs(nat - f_peak))) + 1 if nat.size else None,
-            }
-        )
-
-    for dof in range(6):
-        col = amp[:, dof]
-        inf = ~np.isfinite(col)
-        if not inf.any() and float(col.max(initial=0.0)) <= ZERO_DOF * scale:
-            continue
-        for i_inf in np.flatnonzero(inf):
-            record(float(f[i_inf]), dof, np.inf)
-        for i in range(1, f.size - 1):
-            if inf[i - 1] or inf[i] or inf[i + 1]:
-                continue
-            if not (col[i] > col[i - 1] and col[i] >= col[i + 1]):
-                continue
-            lo, hi = f[i - 1], f[i + 1]
-            inside = nat[(nat > lo) & (nat < hi)]
-            undamped = [
-                fn
-                for fn in inside
-                if not np.isfinite(_evaluate_one(evaluate, float(fn))[dof])
-            ]
-            if undamped:
-                record(float(undamped[0]), dof, np.inf)
-                continue
-            f_peak, v = _refine_peak(evaluate, dof, float(lo), float(hi), rtol)
-            if col[i] > v:  # the grid point itself is the best seen
-                f_peak, v = float(f[i]), float(col[i])
-            record(f_peak, dof, v)
-    peaks.sort(key=lambda p: (p["frequency_hz"], DOF_NAMES.index(p["dof"])))
-    return peaks
-
-
-__all__ = [
-    "GROUND_KINDS",
-    "ResponseModel",
-    "base_input_to_displacement",
-    "direct_response",
-    "find_peaks",
-    "force_at_point",
-    "frequency_grid",
-    "point_motion",
-    "receptance",
-    "response",
-    "response_model",
-]

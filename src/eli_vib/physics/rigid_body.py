@@ -1,4 +1,4 @@
-"""Mass, stiffness and damping matrices of a rigid body on elastic supports.
+"""Rigid-body kinematics and statics: M, K, C, static state, point motion, loads.
 
 Coordinates: origin at the centre of mass (CM), z up, generalised coordinates
 ``q = [X, Y, Z, phi_x, phi_y, phi_z]`` (translations [m] and small rotations
@@ -9,12 +9,21 @@ with stiffness ``k`` along its own axes (columns of ``R``) stores the energy
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
+from numpy.typing import ArrayLike
 
-from eli_vib.system import System
-
-STANDARD_GRAVITY = 9.80665
-"""Standard acceleration of gravity [m/s^2]."""
+from eli_vib.design import BASE_INPUTS, Drive, System
+from eli_vib.physics.arrays import (
+    ComplexArray,
+    as_input,
+    as_omega,
+    complex_inf,
+    safe_div,
+    safe_matvec,
+    safe_mul,
+)
 
 
 def skew(r: np.ndarray) -> np.ndarray:
@@ -175,6 +184,38 @@ def matrices(system: System) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return m, k, c
 
 
+REALISABILITY_RTOL = 1e-6
+"""Relative slack allowed in the triangle inequality of principal moments."""
+
+
+def inertia_problem(tensor: np.ndarray) -> str | None:
+    """Say why an inertia tensor is not that of a real body, or None if it is.
+
+    Parameters
+    ----------
+    tensor : ndarray, shape (3, 3)
+        Inertia tensor about the centre of mass [kg m^2].
+
+    Returns
+    -------
+    str or None
+    """
+    principal = np.linalg.eigvalsh(tensor)
+    if principal[0] <= 0:
+        return (
+            "inertia tensor is not positive definite "
+            f"(principal moments {', '.join(f'{p:.6g}' for p in principal)})"
+        )
+    i1, i2, i3 = principal
+    if i1 + i2 < i3 * (1 - REALISABILITY_RTOL):
+        return (
+            "inertia tensor is not physically realisable: principal moments "
+            f"{i1:.6g}, {i2:.6g}, {i3:.6g} break the triangle inequality "
+            "(the two smaller must sum to at least the largest)"
+        )
+    return None
+
+
 def static_deflection(
     k: np.ndarray, load: np.ndarray, free_tol: float = 1e-9
 ) -> np.ndarray:
@@ -236,3 +277,162 @@ def support_reactions(system: System, q: np.ndarray) -> np.ndarray:
     u = point_transform(system.positions) @ q  # (n, 3) body axes
     u_local = np.einsum("nji,nj->ni", system.rotations, u)
     return -system.k * u_local + 0.0  # + 0.0 turns -0.0 into 0.0
+
+
+def force_at_point(r: ArrayLike, force_xyz: ArrayLike) -> ComplexArray:
+    """Generalised force of a force applied at a body point.
+
+    Parameters
+    ----------
+    r : array_like, shape (..., 3)
+        Point of application relative to the CM [m].
+    force_xyz : array_like, shape (..., 3)
+        Force amplitude in body axes [N], may be complex.
+
+    Returns
+    -------
+    ndarray, shape (..., 6), complex
+        ``[F, r x F]`` [N, N m] (equals ``G(r)^T F``).
+    """
+    rr = np.asarray(r, dtype=float)
+    ff = np.asarray(force_xyz, dtype=complex)
+    if rr.shape[-1:] != (3,) or ff.shape[-1:] != (3,):
+        raise ValueError("r and force_xyz must have 3 components")
+    ff, rr = np.broadcast_arrays(ff, rr)
+    return np.concatenate([ff, np.cross(rr, ff)], axis=-1)
+
+
+def base_input_to_displacement(
+    value: ArrayLike, omega: ArrayLike, kind: str
+) -> ComplexArray:
+    """Convert a floor velocity or acceleration amplitude to displacement.
+
+    Parameters
+    ----------
+    value : array_like, shape (6,) or (n_freq, 6)
+        Floor motion amplitude: [m, rad], [m/s, rad/s] or [m/s^2, rad/s^2].
+    omega : array_like, shape (n_freq,) or scalar
+        Angular frequencies [rad/s].
+    kind : {"displacement", "velocity", "acceleration"}
+        What ``value`` is.
+
+    Returns
+    -------
+    ndarray, shape (n_freq, 6) (or (6,) for a scalar omega), complex
+        Floor displacement amplitude [m, rad]: ``value``, ``value / (i
+        omega)`` or ``value / (-omega^2)``. At ``omega = 0`` a non-zero
+        velocity or acceleration gives complex inf (a steady velocity or
+        acceleration has no bounded displacement); zero stays zero.
+    """
+    if kind not in BASE_INPUTS:
+        raise ValueError(f"kind must be one of {', '.join(BASE_INPUTS)}")
+    w, scalar = as_omega(omega)
+    v = as_input(value, w.size, "value")
+    v = np.broadcast_to(v, (w.size, 6))
+    if kind == "displacement":
+        out = np.array(v, dtype=complex)
+    else:
+        factor = 1j * w if kind == "velocity" else -(w**2) + 0j
+        out = safe_div(v, factor[:, None])
+    return out[0] if scalar else out
+
+
+def point_motion(
+    q: ArrayLike, r: ArrayLike, omega: ArrayLike
+) -> dict[str, ComplexArray]:
+    """Displacement, velocity and acceleration of a body point.
+
+    Parameters
+    ----------
+    q : array_like, shape (n_freq, 6) (or (6,) for a scalar omega)
+        Displacement amplitude of the body [m, rad].
+    r : array_like, shape (3,)
+        Point relative to the CM [m].
+    omega : array_like, shape (n_freq,) or scalar
+        Angular frequencies [rad/s].
+
+    Returns
+    -------
+    dict of str to ndarray, shape (n_freq, 3) (or (3,)), complex
+        ``"displacement"`` ``u = G(r) q`` [m], ``"velocity"`` ``i omega u``
+        [m/s], ``"acceleration"`` ``-omega^2 u`` [m/s^2].
+
+    Notes
+    -----
+    Infinite displacements stay infinite and a zero displacement gives zero
+    velocity and acceleration. An infinite displacement at ``omega = 0``
+    (a static load on a free mode, a floor velocity or acceleration at
+    0 Hz) has an indeterminate velocity and acceleration; they are returned
+    as inf, which errs on the safe side. Start such sweeps above 0 Hz.
+    """
+    w, scalar = as_omega(omega)
+    qq = np.asarray(q, dtype=complex).reshape(-1, 6)
+    if qq.shape != (w.size, 6):
+        raise ValueError("q must have shape (n_freq, 6) matching omega")
+    g = point_transform(np.asarray(r, dtype=float))
+    with np.errstate(all="ignore"):
+        u = qq @ g.T
+    for i in np.flatnonzero(~np.isfinite(qq).all(axis=1)):
+        u[i] = safe_matvec(g, qq[i])
+    out = {
+        "displacement": u,
+        "velocity": safe_mul(u, 1j * w[:, None]),
+        "acceleration": safe_mul(u, -(w[:, None] ** 2) + 0j),
+    }
+    unknown = ~np.isfinite(u) & (w[:, None] == 0)
+    if np.any(unknown):
+        for key in ("velocity", "acceleration"):
+            out[key] = np.where(unknown, complex_inf(1.0), out[key])
+    return {key: v[0] for key, v in out.items()} if scalar else out
+
+
+def load_vector(drives: Sequence[Drive]) -> ComplexArray:
+    """Generalised load at the CM of the forces and torques among ``drives``.
+
+    Parameters
+    ----------
+    drives : sequence of Drive
+        Excitations; floor motions are ignored here.
+
+    Returns
+    -------
+    ndarray, shape (6,), complex
+        ``[F, M]`` [N, N m].
+    """
+    f = np.zeros(6, dtype=complex)
+    for d in drives:
+        if d.kind == "force":
+            vec = np.zeros(3, dtype=complex)
+            vec[d.index] = d.amplitude
+            f += force_at_point(np.zeros(3) if d.r is None else d.r, vec)
+        elif d.kind == "torque":
+            f[3 + d.index] += d.amplitude
+    return f
+
+
+def ground_displacement(
+    drives: Sequence[Drive], omega: np.ndarray
+) -> ComplexArray | None:
+    """Floor displacement amplitude of the floor motions among ``drives``.
+
+    Parameters
+    ----------
+    drives : sequence of Drive
+        Excitations; forces and torques are ignored here.
+    omega : ndarray, shape (n_freq,)
+        Angular frequencies [rad/s].
+
+    Returns
+    -------
+    ndarray, shape (n_freq, 6), complex, or None
+        Floor displacement [m, rad]; None without a floor motion.
+    """
+    base = [d for d in drives if d.kind == "base"]
+    if not base:
+        return None
+    total = np.zeros((np.size(omega), 6), dtype=complex)
+    for d in base:
+        vec = np.zeros(6, dtype=complex)
+        vec[d.index] = d.amplitude
+        total = total + base_input_to_displacement(vec, omega, d.base_input)
+    return total

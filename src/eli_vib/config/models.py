@@ -1,8 +1,10 @@
-"""Pydantic models of the platform YAML, and their conversion to arrays.
+"""Pydantic models of the input files: fields, docstrings and validation rules only.
 
 Every field carries a docstring: they become the descriptions of the JSON
-Schema (``eli-vib schema``). Solvers never see these objects: ``to_system``
-turns a validated ``Platform`` into a plain :class:`eli_vib.system.System`.
+Schema (``eli-vib schema``, :mod:`eli_vib.config.schema`). This is the only
+module that defines pydantic models; nothing outside :mod:`eli_vib.config`
+sees them: :mod:`eli_vib.config.build` turns them into a plain
+:class:`~eli_vib.design.Design`.
 """
 
 from __future__ import annotations
@@ -12,16 +14,8 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_validator
 
-from eli_vib.errors import FieldError
-from eli_vib.system import SymmetricLayout, System
-
-MIN_INERTIA = 1e-30
-"""Smallest mass [kg] or moment of inertia [kg m^2] accepted."""
-MAX_MATRIX = 1e30
-"""Largest stiffness or damping matrix entry accepted (SI)."""
-
-REALISABILITY_RTOL = 1e-6
-"""Relative slack allowed in the triangle inequality of principal moments."""
+from eli_vib.physics.criteria import curve_names
+from eli_vib.physics.rigid_body import inertia_problem
 
 FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
@@ -112,34 +106,6 @@ class Inertia(Strict):
         )
 
 
-def realisability_problem(tensor: np.ndarray) -> str | None:
-    """Say why an inertia tensor is not that of a real body, or None if it is.
-
-    Parameters
-    ----------
-    tensor : ndarray, shape (3, 3)
-        Inertia tensor about the centre of mass [kg m^2].
-
-    Returns
-    -------
-    str or None
-    """
-    principal = np.linalg.eigvalsh(tensor)
-    if principal[0] <= 0:
-        return (
-            "inertia tensor is not positive definite "
-            f"(principal moments {', '.join(f'{p:.6g}' for p in principal)})"
-        )
-    i1, i2, i3 = principal
-    if i1 + i2 < i3 * (1 - REALISABILITY_RTOL):
-        return (
-            "inertia tensor is not physically realisable: principal moments "
-            f"{i1:.6g}, {i2:.6g}, {i3:.6g} break the triangle inequality "
-            "(the two smaller must sum to at least the largest)"
-        )
-    return None
-
-
 class Body(Strict):
     """The rigid body: its mass and its inertia about the centre of mass."""
 
@@ -165,7 +131,7 @@ class Body(Strict):
             tensor = np.full((3, 3), np.inf)
         if not np.all(np.isfinite(tensor)):
             raise ValueError("the inertia is too large to represent (mass x radius^2)")
-        problem = realisability_problem(tensor)
+        problem = inertia_problem(tensor)
         if problem:
             raise ValueError(problem)
         return self
@@ -472,8 +438,6 @@ class GroundInput(Strict):
 
 
 def _check_curve(name: str) -> None:
-    from eli_vib.criteria import curve_names
-
     if name not in curve_names():
         raise ValueError(f"unknown curve '{name}' (valid: {', '.join(curve_names())})")
 
@@ -598,178 +562,6 @@ class Platform(Strict):
     excitation is given on the command line."""
     limits: Limits | None = None
     """Design limits for ``eli-vib check``."""
-
-
-def to_system(platform: Platform) -> System:
-    """Convert a validated platform into solver-ready arrays.
-
-    Parameters
-    ----------
-    platform : Platform
-        Validated input.
-
-    Returns
-    -------
-    System
-
-    Raises
-    ------
-    FieldError
-        For problems that need more than one field to see.
-    """
-    from eli_vib.rigid_body import rotation_matrix
-
-    body = platform.body
-    symmetric = None
-    if isinstance(platform.supports, SymmetricBlock):
-        s = platform.supports.symmetric
-        signs = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=float)
-        positions = np.column_stack(
-            [signs[:, 0] * s.a, signs[:, 1] * s.b, np.full(4, -s.h)]
-        )
-        rotations = np.tile(np.eye(3), (4, 1, 1))
-        k = np.tile(s.stiffness.array(), (4, 1))
-        c = np.tile(s.damping.array(), (4, 1))
-        kr = np.zeros((4, 3))
-        names: tuple[str, ...] = ("+a+b", "-a+b", "-a-b", "+a-b")
-        symmetric = SymmetricLayout(
-            a=s.a, b=s.b, h=s.h, k=s.stiffness.array(), c=s.damping.array()
-        )
-    else:
-        sup = platform.supports
-        positions = np.array([x.position for x in sup], dtype=float)
-        rotations = rotation_matrix(np.array([x.orientation for x in sup]))
-        k = np.array([x.stiffness.array() for x in sup])
-        kr = np.array([x.rotational_stiffness.array() for x in sup])
-        c = np.array([x.damping.array() for x in sup])
-        names = tuple(x.name or f"support-{i + 1}" for i, x in enumerate(sup))
-        seen: dict[str, int] = {}
-        for i, nm in enumerate(names):
-            if nm in seen:
-                raise FieldError(
-                    ("supports", i, "name"),
-                    f"duplicate support name '{nm}' (also supports[{seen[nm]}])",
-                )
-            seen[nm] = i
-    system = System(
-        mass=body.mass,
-        inertia=body.tensor(),
-        positions=positions,
-        rotations=rotations,
-        k=k,
-        kr=kr,
-        c=c,
-        support_names=names,
-        points={n: np.array(p, dtype=float) for n, p in platform.points.items()},
-        name=platform.name,
-        symmetric=symmetric,
-    )
-    from eli_vib.rigid_body import matrices
-
-    with np.errstate(over="ignore", invalid="ignore"):
-        m, k, c = matrices(system)
-    if np.min(np.diag(m)) < MIN_INERTIA:
-        raise FieldError(
-            ("body",),
-            f"mass and moments of inertia must be at least {MIN_INERTIA:g} "
-            "(kg, kg m^2) for the solver to be meaningful",
-        )
-    if not (np.max(np.abs(k)) <= MAX_MATRIX and np.max(np.abs(c)) <= MAX_MATRIX):
-        raise FieldError(
-            ("supports",),
-            f"stiffness or damping too large: the assembled matrices exceed "
-            f"{MAX_MATRIX:g} (SI)",
-        )
-    return system
-
-
-def field_docs(module_path: str | None = None) -> dict[str, dict[str, str]]:
-    """Attribute docstrings of the models: ``{class name: {field: text}}``.
-
-    Parameters
-    ----------
-    module_path : str, optional
-        Source file to read; defaults to this module.
-    """
-    import ast
-    import inspect
-    import itertools
-    import sys
-
-    source = (
-        open(module_path, encoding="utf-8").read()
-        if module_path
-        else inspect.getsource(sys.modules[__name__])
-    )
-    docs: dict[str, dict[str, str]] = {}
-    for node in ast.walk(ast.parse(source)):
-        if not isinstance(node, ast.ClassDef):
-            continue
-        for stmt, nxt in itertools.pairwise(node.body):
-            if (
-                isinstance(stmt, ast.AnnAssign)
-                and isinstance(stmt.target, ast.Name)
-                and isinstance(nxt, ast.Expr)
-                and isinstance(nxt.value, ast.Constant)
-                and isinstance(nxt.value.value, str)
-            ):
-                text = inspect.cleandoc(nxt.value.value)
-                docs.setdefault(node.name, {})[stmt.target.id] = text
-    return docs
-
-
-def json_schema(limits_file: bool = False) -> dict[str, Any]:
-    """JSON Schema of the input, with every field's docstring.
-
-    Parameters
-    ----------
-    limits_file : bool
-        Schema of a separate ``--limits`` file (the ``limits`` mapping, bare
-        or under a ``limits:`` key) instead of a platform file.
-    """
-    root: type[BaseModel] = Limits if limits_file else Platform
-    schema = root.model_json_schema()
-    docs = field_docs()
-    models: dict[str, type] = {}
-    stack: list[type] = [Strict]
-    while stack:
-        sub: type
-        for sub in stack.pop().__subclasses__():
-            models[sub.__name__] = sub
-            stack.append(sub)
-    definitions = [*schema.get("$defs", {}).items(), (root.__name__, schema)]
-    for cls_name, definition in definitions:
-        merged: dict[str, str] = {}  # a subclass's docstring wins over its base's
-        for base in reversed(getattr(models.get(cls_name), "__mro__", ())):
-            merged.update(docs.get(base.__name__, {}))
-        if definition.get("description"):
-            definition["description"] = _plain(definition["description"])
-        for field_name, prop in definition.get("properties", {}).items():
-            if field_name in merged:
-                prop["description"] = _plain(merged[field_name])
-    if limits_file:
-        defs = schema.pop("$defs", {})
-        defs["Limits"] = schema
-        schema = {
-            "$defs": defs,
-            "anyOf": [
-                {"$ref": "#/$defs/Limits"},
-                {
-                    "type": "object",
-                    "properties": {"limits": {"$ref": "#/$defs/Limits"}},
-                    "required": ["limits"],
-                    "additionalProperties": False,
-                },
-            ],
-        }
-    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
-    schema["title"] = "eli-vib limits" if limits_file else "eli-vib platform"
-    return schema
-
-
-def _plain(text: str) -> str:
-    """Docstring markup to plain text: ``code`` becomes `code`."""
-    return text.replace("``", "`")
 
 
 def _excitation_schema(schema: dict[str, Any]) -> None:

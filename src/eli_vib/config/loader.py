@@ -1,4 +1,4 @@
-"""Safe YAML loading with a line and column for every error.
+"""YAML text to validated models, with a line and column for every error.
 
 The file is read with hard limits (size, text, UTF-8), composed into YAML
 nodes (which keep their positions), checked for alias bombs and duplicate
@@ -20,6 +20,7 @@ from typing import Any, TypeVar
 import yaml
 from pydantic import BaseModel, ValidationError
 
+from eli_vib.config.models import UNION_TAGS
 from eli_vib.errors import FieldError, InputError, format_path
 from eli_vib.files import MAX_FILE_BYTES, display_name, read_text
 
@@ -242,8 +243,6 @@ def _unique(lines: list[str]) -> list[str]:
 
 def _is_tag(model: type[BaseModel], loc: tuple[Any, ...], i: int) -> bool:
     """Tell whether ``loc[i]`` is a tag pydantic put in for a tagged union."""
-    from eli_vib.model import UNION_TAGS
-
     if i == 0 or not isinstance(loc[i], str) or loc[i] not in UNION_TAGS:
         return False
     ann = _annotation_at(model, tuple(loc[:i]))
@@ -369,8 +368,6 @@ def _annotation_at(model: type[BaseModel], loc: Loc) -> Any:
 def _step(ann: Any, part: str | int) -> Any:
     ann = _unwrap(ann)
     if _is_union(ann):
-        from eli_vib.model import UNION_TAGS
-
         members = typing.get_args(ann)
         if isinstance(part, str) and part in UNION_TAGS:
             for m in members:

@@ -1,0 +1,1 @@
+"""Analyses of a :class:`~eli_vib.design.Design`: one function per command."""

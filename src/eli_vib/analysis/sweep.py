@@ -1,0 +1,201 @@
+"""Harmonic sweep of a design: the library call behind ``eli-vib sweep``.
+
+Turns excitations (forces, torques, floor motions) into the generalised load
+and floor displacement at each frequency, evaluates the shared response model
+(:mod:`eli_vib.physics.frf`) over the grid, and collects point motions,
+transmissibility and refined resonance peaks.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from eli_vib.analysis.modal import ModalResult, analyse
+from eli_vib.design import Design, Drive
+from eli_vib.physics.frf import response_model
+from eli_vib.physics.peaks import Peak, find_peaks, frequency_grid
+from eli_vib.physics.rigid_body import ground_displacement, load_vector, point_motion
+
+MAX_POINTS = 200_000
+"""Largest sweep grid: 200,000 points already make a 100 MB JSON file."""
+
+
+@dataclass(frozen=True)
+class Grid:
+    """Frequency grid of a sweep (validated by :mod:`eli_vib.config.build`).
+
+    Attributes
+    ----------
+    f_from_hz, f_to_hz : float
+        Range [Hz].
+    points : int
+        Grid points before the natural frequencies are inserted.
+    log : bool
+        Logarithmic (else linear) spacing.
+    """
+
+    f_from_hz: float = 0.1
+    f_to_hz: float = 100.0
+    points: int = 1000
+    log: bool = True
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Response of a platform over a frequency grid."""
+
+    frequency_hz: np.ndarray
+    response: np.ndarray
+    """Complex displacement amplitude of the six DOF (n_freq, 6) [m, rad]."""
+    transmissibility: np.ndarray | None
+    """Response over the floor input (single floor drive only), (n_freq, 6)."""
+    points: dict[str, dict[str, np.ndarray]]
+    """Per point: displacement, velocity, acceleration (n_freq, 3) complex."""
+    point_transmissibility: dict[str, np.ndarray]
+    """Per point: displacement over the floor displacement (n_freq, 3)."""
+    peaks: list[Peak]
+    natural_hz: np.ndarray
+    drives: list[Drive]
+    damped: bool
+    log: bool = True
+    """Whether the grid is logarithmic."""
+    warnings: list[str] = field(default_factory=list)
+
+
+def sweep(
+    design: Design,
+    drives: Sequence[Drive],
+    grid: Grid,
+    modal_result: ModalResult | None = None,
+) -> SweepResult:
+    """Sweep the harmonic response of a design.
+
+    Parameters
+    ----------
+    design : Design
+        Platform and damping.
+    drives : sequence of Drive
+        Excitations, all at the swept frequency.
+    grid : Grid
+        Frequency grid.
+    modal_result : ModalResult, optional
+        The design's modal analysis, if already done (its response model is
+        reused).
+
+    Returns
+    -------
+    SweepResult
+    """
+    result = modal_result or analyse(design.system, design.damping)
+    modes = result.modes
+    model = result.response_model
+    damping = design.damping
+    natural_hz = modes.frequency_hz
+    f_hz = frequency_grid(
+        grid.f_from_hz, grid.f_to_hz, grid.points, grid.log, natural_hz[~modes.rigid]
+    )
+    omega = 2 * np.pi * f_hz
+    load = load_vector(drives)
+    has_load = bool(np.any(load))
+
+    # The static reference of a peak's amplification is K^-1 f: a structural
+    # loss factor describes harmonic motion and is left out at 0 Hz.
+    static_model = (
+        response_model(
+            result.mass_matrix,
+            result.stiffness_matrix,
+            result.damping_matrix,
+            zeta=damping.zeta,
+        )
+        if damping.eta
+        else model
+    )
+
+    def solve(fq: Any, these: Sequence[Drive], f_load: np.ndarray | None) -> np.ndarray:
+        w = 2 * np.pi * np.atleast_1d(np.asarray(fq, dtype=float))
+        mdl = static_model if np.ndim(fq) == 0 and float(fq) == 0.0 else model
+        out = mdl.response(w, f_load, ground_displacement(these, w))
+        return out[0] if np.ndim(fq) == 0 else out
+
+    def evaluate(fq: Any) -> np.ndarray:
+        return solve(fq, drives, load if has_load else None)
+
+    q = evaluate(f_hz)
+    # A mode is undamped when no damping term touches it (modal coordinates).
+    undamped = [
+        j
+        for j in range(6)
+        if not modes.rigid[j] and not damping.eta and not np.any(model.damping[j])
+    ]
+    damped = not undamped
+    warnings = []
+    if undamped and len(undamped) == int(np.sum(~modes.rigid)):
+        warnings.append(
+            "no damping given: the response at a natural frequency is unbounded "
+            "and reported as inf"
+        )
+    elif undamped:
+        names = ", ".join(f"{j + 1} ({modes.labels[j]})" for j in undamped)
+        warnings.append(
+            f"no damping acts on mode{'s' if len(undamped) > 1 else ''} {names}: "
+            "the response at a natural frequency is unbounded and reported as inf"
+        )
+    system = design.system
+    base = [d for d in drives if d.kind == "base"]
+    trans = None
+    point_trans: dict[str, np.ndarray] = {}
+    motions = {name: point_motion(q, r, omega) for name, r in system.points.items()}
+    peaks: list[Peak]
+    if len(base) == 1 and not has_load:
+        # One floor input: the transmissibility is the response to a unit
+        # floor displacement, whatever the input is given as; its peaks are
+        # the resonances, and their amplification is the transmissibility.
+        unit = [replace(base[0], amplitude=1.0 + 0j, base_input="displacement")]
+
+        def transmissibility(fq: Any) -> np.ndarray:
+            return solve(fq, unit, None)
+
+        trans = transmissibility(f_hz)
+        for name, r in system.points.items():
+            point_trans[name] = point_motion(trans, r, omega)["displacement"]
+        t_peaks = find_peaks(
+            f_hz,
+            trans,
+            transmissibility,
+            natural_hz,
+            shapes=modes.shapes,
+            rigid=modes.rigid,
+        )
+        w_peak = 2 * np.pi * np.array([p.frequency_hz for p in t_peaks])
+        g = ground_displacement(base, w_peak)
+        floor = np.abs(g[:, base[0].index]) if g is not None else np.ones(0)
+        peaks = [
+            replace(
+                p,
+                amplitude=p.amplitude * float(floor[i]),
+                static_amplitude=None,
+                transmissibility=p.amplitude,
+            )
+            for i, p in enumerate(t_peaks)
+        ]
+    else:
+        peaks = find_peaks(
+            f_hz, q, evaluate, natural_hz, shapes=modes.shapes, rigid=modes.rigid
+        )
+    return SweepResult(
+        frequency_hz=f_hz,
+        response=q,
+        transmissibility=trans,
+        points=motions,
+        point_transmissibility=point_trans,
+        peaks=peaks,
+        natural_hz=natural_hz,
+        drives=list(drives),
+        damped=damped,
+        log=grid.log,
+        warnings=warnings,
+    )

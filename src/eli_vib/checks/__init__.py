@@ -1,0 +1,120 @@
+"""Design checks: verdicts of a modal result against limits, no physics.
+
+Each check compares one measured quantity with one limit and returns a
+:class:`CheckResult`; :func:`run_checks` runs every limit that is set.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import replace
+
+from eli_vib.analysis.modal import ModalResult
+from eli_vib.checks.modal import (
+    avoid_checks,
+    decoupling_checks,
+    frequency_checks,
+    mode_checks,
+    separation_checks,
+)
+from eli_vib.checks.specs import (
+    HUMAN_WEIGHTINGS,
+    KINDS,
+    AvoidBand,
+    CheckResult,
+    GroundCheck,
+    HumanCheck,
+    Limits,
+    ModeLimit,
+)
+from eli_vib.checks.static import deflection_check, tension_checks
+from eli_vib.checks.vibration import (
+    GroundResponse,
+    ground_checks,
+    ground_response,
+    human_checks,
+    human_response,
+)
+
+
+def run_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
+    """Evaluate every set limit against a modal result.
+
+    One result per check instance: per non-rigid mode for the frequency
+    band; per :class:`ModeLimit`; per (avoid band, non-rigid mode); per
+    adjacent pair of non-rigid modes for separation; per non-rigid mode for
+    decoupling; one for the static deflection; per support for tension (one
+    overall when there is no static equilibrium); per (ground check, point
+    axis); per human check. Results come in that order.
+
+    Parameters
+    ----------
+    result : ModalResult
+        Modal analysis (:func:`eli_vib.analysis.modal.analyse`); the
+        vibration checks share its response model (support dampers plus the
+        damping it was made with).
+    limits : Limits
+        Design limits; unset ones are not checked.
+
+    Returns
+    -------
+    list of CheckResult
+    """
+    return [
+        *frequency_checks(result, limits),
+        *mode_checks(result, limits),
+        *avoid_checks(result, limits),
+        *separation_checks(result, limits),
+        *decoupling_checks(result, limits),
+        *deflection_check(result, limits),
+        *tension_checks(result, limits),
+        *ground_checks(result, limits),
+        *human_checks(result, limits),
+    ]
+
+
+def sort_for_report(results: Sequence[CheckResult]) -> list[CheckResult]:
+    """Failures first, each group in its original order (stable).
+
+    Parameters
+    ----------
+    results : sequence of CheckResult
+        As returned by :func:`run_checks`.
+
+    Returns
+    -------
+    list of CheckResult
+    """
+    return sorted(unique_names(results), key=lambda r: r.passed)
+
+
+def unique_names(results: Sequence[CheckResult]) -> list[CheckResult]:
+    """Make check names unique (``#2``, ``#3`` ...), as JUnit testcases must be.
+
+    Two checks of the same kind and subject (e.g. the same point against the
+    same curve by two methods) would otherwise merge in a CI report.
+    """
+    seen: dict[str, int] = {}
+    out = []
+    for r in results:
+        n = seen.get(r.name, 0) + 1
+        seen[r.name] = n
+        out.append(r if n == 1 else replace(r, name=f"{r.name} #{n}"))
+    return out
+
+
+__all__ = [
+    "HUMAN_WEIGHTINGS",
+    "KINDS",
+    "AvoidBand",
+    "CheckResult",
+    "GroundCheck",
+    "GroundResponse",
+    "HumanCheck",
+    "Limits",
+    "ModeLimit",
+    "ground_response",
+    "human_response",
+    "run_checks",
+    "sort_for_report",
+]

@@ -1,0 +1,229 @@
+"""Frequency checks: band, modes, avoided frequencies, separation, decoupling."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+
+from eli_vib import DOF_NAMES
+from eli_vib.analysis.modal import ModalResult
+from eli_vib.checks.common import (
+    elastic,
+    lower_margin,
+    mode_name,
+    num,
+    pct,
+    upper_margin,
+)
+from eli_vib.checks.specs import CheckResult, Limits, ModeLimit
+
+
+def _range_check(
+    name: str,
+    kind: str,
+    subject: str,
+    value: float,
+    lo: float | None,
+    hi: float | None,
+) -> CheckResult:
+    """Compare a frequency with a lower and/or upper bound [Hz].
+
+    With both bounds set, the reported limit is the one with the smaller
+    margin (the binding one).
+    """
+    # (margin, limit, lower?) per bound; a bound without a margin (limit 0)
+    # is reported only when it is the only one.
+    bounds: list[tuple[float, float, bool]] = []
+    parts = []
+    if lo is not None:
+        m = lower_margin(value, lo)
+        bounds.append((math.inf if m is None else m, lo, True))
+        parts.append(
+            f"{'above' if value >= lo else 'below'} the {num(lo, value)} Hz minimum"
+        )
+    if hi is not None:
+        m = upper_margin(value, hi)
+        bounds.append((math.inf if m is None else m, hi, False))
+        parts.append(
+            f"{'below' if value <= hi else 'above'} the {num(hi, value)} Hz maximum"
+        )
+    passed = (lo is None or value >= lo) and (hi is None or value <= hi)
+    margin, limit, _ = min(bounds, key=lambda b: b[0])
+    detail = f"{subject} at {num(value, lo, hi)} Hz is {' and '.join(parts)}"
+    margin_out = None if margin == math.inf else margin
+    return CheckResult(name, passed, value, limit, margin_out, detail, kind)
+
+
+def frequency_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
+    """Every non-rigid mode inside the ``frequency_hz`` band."""
+    lo, hi = limits.frequency_min_hz, limits.frequency_max_hz
+    if lo is None and hi is None:
+        return []
+    f = result.modes.frequency_hz
+    return [
+        _range_check(
+            f"frequency: {mode_name(result, j)}",
+            "frequency",
+            mode_name(result, j),
+            float(f[j]),
+            lo,
+            hi,
+        )
+        for j in elastic(result)
+    ]
+
+
+def _select_mode(result: ModalResult, ml: ModeLimit) -> tuple[int | None, str]:
+    """Resolve a ModeLimit to a 0-based mode index, or None and why not."""
+    labels = result.modes.labels
+    n = len(labels)
+    if ml.mode is not None:
+        if ml.mode > n:
+            return None, f"mode {ml.mode} does not exist: the platform has {n} modes"
+        return ml.mode - 1, ""
+    assert ml.label is not None
+    exact = [j for j, lab in enumerate(labels) if lab == ml.label]
+    wanted = {part.strip() for part in ml.label.split("+")}
+    same_set = [j for j, lab in enumerate(labels) if set(lab.split("+")) == wanted]
+    found = exact or same_set
+    if len(found) == 1:
+        return found[0], ""
+    known = ", ".join(f"{j + 1} ({lab})" for j, lab in enumerate(labels))
+    if not found:
+        return None, f"no mode is labelled '{ml.label}' (modes: {known})"
+    listing = ", ".join(str(j + 1) for j in found)
+    return None, (
+        f"label '{ml.label}' matches modes {listing}: select the mode by index"
+    )
+
+
+def mode_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
+    """Each selected mode inside its own band."""
+    out = []
+    f = result.modes.frequency_hz
+    for ml in limits.modes:
+        j, why = _select_mode(result, ml)
+        if ml.mode is not None:
+            name = f"mode: mode {ml.mode}"
+            if j is not None:
+                name += f" ({result.modes.labels[j]})"
+        else:
+            name = f"mode: {ml.label}"
+            if j is not None:
+                name += f" (mode {j + 1})"
+        if j is None:
+            out.append(CheckResult(name, False, None, None, None, why, "mode"))
+            continue
+        if result.modes.rigid[j]:
+            limit = ml.min_hz if ml.min_hz is not None else ml.max_hz
+            out.append(
+                CheckResult(
+                    name,
+                    False,
+                    0.0,
+                    limit,
+                    None,
+                    f"{mode_name(result, j)} is a free (rigid-body) mode at 0 Hz: "
+                    "the supports do not restrain it",
+                    "mode",
+                )
+            )
+            continue
+        out.append(
+            _range_check(
+                name, "mode", mode_name(result, j), float(f[j]), ml.min_hz, ml.max_hz
+            )
+        )
+    return out
+
+
+def avoid_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
+    """No non-rigid mode inside the band around an excitation frequency."""
+    out = []
+    f = result.modes.frequency_hz
+    for band in limits.avoid:
+        fa, m = band.frequency_hz, band.margin
+        for j in elastic(result):
+            distance = abs(float(f[j]) - fa) / fa
+            passed = distance >= m
+            where = "outside" if passed else "inside"
+            detail = (
+                f"{mode_name(result, j)} at {num(float(f[j]))} Hz is "
+                f"{pct(distance)} from {band.name} {num(fa)} Hz, {where} the "
+                f"±{pct(m)} band"
+            )
+            out.append(
+                CheckResult(
+                    f"avoid: {band.name} {num(fa)} Hz, {mode_name(result, j)}",
+                    passed,
+                    distance,
+                    m,
+                    lower_margin(distance, m),
+                    detail,
+                    "avoid",
+                )
+            )
+    return out
+
+
+def separation_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
+    """Consecutive non-rigid modes at least ``min_ratio`` apart."""
+    ratio = limits.separation_min_ratio
+    if ratio is None:
+        return []
+    f = result.modes.frequency_hz
+    el = elastic(result)
+    out = []
+    for i, j in itertools.pairwise(el):
+        value = float(f[j] / f[i])
+        passed = value >= ratio
+        word = "at least" if passed else "below"
+        detail = (
+            f"{mode_name(result, j)} at {num(float(f[j]))} Hz is {num(value)} x "
+            f"{mode_name(result, i)} at {num(float(f[i]))} Hz, {word} the "
+            f"{num(ratio)} x minimum"
+        )
+        out.append(
+            CheckResult(
+                f"separation: modes {i + 1}-{j + 1}",
+                passed,
+                value,
+                ratio,
+                lower_margin(value, ratio),
+                detail,
+                "separation",
+            )
+        )
+    return out
+
+
+def decoupling_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
+    """The dominant DOF of each non-rigid mode holds enough of its energy."""
+    share = limits.decoupling_min_energy
+    if share is None:
+        return []
+    out = []
+    for j in elastic(result):
+        e = np.asarray(result.modes.energy[j], dtype=float)
+        d = int(np.argmax(e))
+        value = float(e[d])
+        passed = value >= share
+        word = "at least" if passed else "below"
+        detail = (
+            f"{mode_name(result, j)}: its dominant DOF {DOF_NAMES[d]} holds "
+            f"{pct(value)} of the kinetic energy, {word} the {pct(share)} minimum"
+        )
+        out.append(
+            CheckResult(
+                f"decoupling: {mode_name(result, j)}",
+                passed,
+                value,
+                share,
+                lower_margin(value, share),
+                detail,
+                "decoupling",
+            )
+        )
+    return out

@@ -1,0 +1,331 @@
+"""What the checks compare against, and what they report: plain frozen dataclasses.
+
+:mod:`eli_vib.config.build` makes the limits from the validated input; the
+check modules turn a modal result and these limits into
+:class:`CheckResult` objects; the writers report them. SI units throughout.
+
+Conventions
+-----------
+* A value equal to its limit passes (upper limits: ``value <= limit``,
+  lower limits: ``value >= limit``).
+* ``margin`` is relative and positive when passing: ``(limit - value) /
+  limit`` for upper limits, ``(value - limit) / limit`` for lower limits;
+  None when the limit is 0 or the value is not finite.
+* Free (rigid-body) modes are skipped by every frequency-based check
+  (frequency, avoid, separation, decoupling); a :class:`ModeLimit` that
+  selects one fails.
+* An undamped resonance that the input excites gives an unbounded response:
+  the check fails with value ``inf``.
+
+See ``docs/checks.md``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from eli_vib import AXES
+from eli_vib.physics import criteria
+
+KINDS: tuple[str, ...] = (
+    "frequency",
+    "mode",
+    "avoid",
+    "separation",
+    "decoupling",
+    "static",
+    "tension",
+    "ground",
+    "human",
+)
+"""Valid :attr:`CheckResult.kind` values, in report order."""
+
+
+HUMAN_WEIGHTINGS: tuple[str, ...] = ("Wk", "Wd", "Wm", "total")
+"""Valid :attr:`HumanCheck.weighting` values."""
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """Outcome of one check instance.
+
+    Attributes
+    ----------
+    name : str
+        Identifies the instance, e.g. ``"frequency: mode 3 (Z)"``,
+        ``"avoid: cooling pump 24.5 Hz, mode 3 (Z)"``,
+        ``"ground: laser_head z (VC-E)"``.
+    passed : bool
+        True when the limit is met.
+    value : float or None
+        Measured quantity (Hz, ratio, m, N, m/s, m/s^2 ...); None when it
+        could not be measured (e.g. no static equilibrium).
+    limit : float or None
+        The limit ``value`` is compared with, same unit.
+    margin : float or None
+        Relative margin, positive when passing: ``(limit - value) / limit``
+        for upper limits, ``(value - limit) / limit`` for lower limits; None
+        when the limit is 0 or the value is not finite.
+    detail : str
+        One sentence with units.
+    kind : str
+        One of :data:`KINDS`.
+    """
+
+    name: str
+    passed: bool
+    value: float | None
+    limit: float | None
+    margin: float | None
+    detail: str
+    kind: str
+
+    def __post_init__(self) -> None:
+        """Store plain ``bool`` and ``float`` (not numpy scalars)."""
+        if self.kind not in KINDS:
+            raise ValueError(f"unknown check kind {self.kind!r}")
+        object.__setattr__(self, "passed", bool(self.passed))
+        for what in ("value", "limit", "margin"):
+            v = getattr(self, what)
+            if v is not None:
+                object.__setattr__(self, what, float(v))
+
+
+@dataclass(frozen=True)
+class ModeLimit:
+    """Frequency band of a particular mode.
+
+    Attributes
+    ----------
+    mode : int or None
+        1-based mode index (ascending frequency, as reported by ``modal``).
+    label : str or None
+        Mode label, e.g. ``"Z"`` or ``"X+phi_y"``: an exact label match
+        first, else the same set of DOF in any order (spaces around ``+``
+        ignored); a label matching several modes fails. Exactly one of
+        ``mode`` and ``label`` is set.
+    min_hz, max_hz : float or None
+        Lowest and highest admissible natural frequency [Hz]; at least one.
+    """
+
+    mode: int | None
+    label: str | None
+    min_hz: float | None
+    max_hz: float | None
+
+    def __post_init__(self) -> None:
+        """Validate the fields."""
+        if (self.mode is None) == (self.label is None):
+            raise ValueError("ModeLimit needs exactly one of mode and label")
+        if self.mode is not None and self.mode < 1:
+            raise ValueError(f"ModeLimit mode is 1-based, got {self.mode}")
+        if self.min_hz is None and self.max_hz is None:
+            raise ValueError("ModeLimit needs min_hz and/or max_hz")
+
+
+@dataclass(frozen=True)
+class AvoidBand:
+    """A frequency no natural frequency may come close to.
+
+    Attributes
+    ----------
+    name : str
+        What excites it, e.g. ``"cooling pump"``.
+    frequency_hz : float
+        Excitation frequency [Hz], > 0.
+    margin : float
+        Relative half-width of the forbidden band [-], > 0: no mode in
+        ``frequency_hz * (1 +- margin)`` (open band: a mode exactly on its
+        edge passes).
+    """
+
+    name: str
+    frequency_hz: float
+    margin: float
+
+    def __post_init__(self) -> None:
+        """Validate the fields."""
+        if not (math.isfinite(self.frequency_hz) and self.frequency_hz > 0):
+            raise ValueError(f"avoid '{self.name}': frequency_hz must be > 0")
+        if not (math.isfinite(self.margin) and self.margin > 0):
+            raise ValueError(f"avoid '{self.name}': margin must be > 0")
+
+
+@dataclass(frozen=True)
+class GroundCheck:
+    """Ground-borne vibration of a body point against a criterion curve.
+
+    Attributes
+    ----------
+    point : str
+        Point name (for the report).
+    r : ndarray, shape (3,)
+        Point position relative to the CM [m].
+    ground_axes : tuple of str
+        Floor translation directions excited, a subset of ``("x", "y", "z")``;
+        they are taken as incoherent.
+    bands_hz : ndarray, shape (n_bands,)
+        Nominal one-third-octave band centres where the ground level is
+        given [Hz].
+    ground_rms : dict of str to ndarray, shape (n_bands,)
+        Per ground axis: floor RMS velocity in each band [m/s].
+    criterion : str
+        Curve name from :data:`eli_vib.criteria.CURVES`, e.g. ``"VC-E"``.
+    point_axes : tuple of str
+        Point velocity directions, each checked separately.
+    method : str
+        ``"band-integrated"`` (default) or ``"band-centre"``.
+    """
+
+    point: str
+    r: np.ndarray
+    ground_axes: tuple[str, ...]
+    bands_hz: np.ndarray
+    ground_rms: dict[str, np.ndarray]
+    criterion: str
+    point_axes: tuple[str, ...] = AXES
+    method: str = "band-integrated"
+
+    def __post_init__(self) -> None:
+        """Validate the fields (and store arrays as float / complex)."""
+        where = f"ground check '{self.point}'"
+        r = np.asarray(self.r, dtype=float)
+        if r.shape != (3,) or not np.all(np.isfinite(r)):
+            raise ValueError(f"{where}: r must be 3 finite coordinates [m]")
+        for what, axes in (
+            ("ground_axes", self.ground_axes),
+            ("point_axes", self.point_axes),
+        ):
+            if not axes or len(set(axes)) != len(axes) or not set(axes) <= set(AXES):
+                raise ValueError(
+                    f"{where}: {what} must be distinct axes out of x, y, z"
+                )
+        bands = np.asarray(self.bands_hz, dtype=float)
+        if bands.ndim != 1 or bands.size == 0:
+            raise ValueError(f"{where}: bands_hz must be a non-empty 1-D array")
+        if not np.all(np.isfinite(bands)) or np.any(bands <= 0):
+            raise ValueError(f"{where}: bands_hz must be finite and > 0")
+        levels: dict[str, np.ndarray] = {}
+        for g in self.ground_axes:
+            if g not in self.ground_rms:
+                raise ValueError(f"{where}: no ground_rms for ground axis {g}")
+            v = np.asarray(self.ground_rms[g], dtype=float)
+            if v.shape != bands.shape:
+                raise ValueError(f"{where}: ground_rms[{g!r}] needs one value per band")
+            if not np.all(np.isfinite(v)) or np.any(v < 0):
+                raise ValueError(f"{where}: ground_rms must be finite and >= 0")
+            levels[g] = v
+        criteria.get_curve(self.criterion)  # raises for an unknown name
+        if self.method not in criteria.BAND_METHODS:
+            valid = ", ".join(criteria.BAND_METHODS)
+            raise ValueError(f"{where}: unknown method {self.method!r} ({valid})")
+        for f in bands:
+            if not criteria.is_band_centre(float(f)):
+                raise ValueError(criteria.not_band_centre(f"{float(f):.4g}"))
+        if np.unique(bands).size != bands.size:
+            raise ValueError("a band centre is given twice")
+        object.__setattr__(self, "r", r)
+        object.__setattr__(self, "bands_hz", bands)
+        object.__setattr__(self, "ground_rms", levels)
+
+
+@dataclass(frozen=True)
+class HumanCheck:
+    """ISO 2631 weighted acceleration of a body point under a harmonic input.
+
+    Attributes
+    ----------
+    point : str
+        Point name (for the report).
+    r : ndarray, shape (3,)
+        Point position relative to the CM [m].
+    frequency_hz : float
+        Excitation frequency [Hz], > 0.
+    load : ndarray, shape (6,), complex, or None
+        Generalised force amplitude at the CM [N, N m] (already summed from
+        forces at points).
+    ground : ndarray, shape (6,), complex, or None
+        Floor displacement amplitude [m, rad].
+    weighting : str
+        ``"Wk"`` (z axis), ``"Wd"`` (worst of x, y), ``"Wm"`` (worst of x,
+        y, z) or ``"total"`` (vibration total value ``a_v`` with Wd on x, y,
+        k = 1.4, and Wk on z, k = 1).
+    max_aw : float
+        Largest admissible weighted RMS acceleration [m/s^2].
+    """
+
+    point: str
+    r: np.ndarray
+    frequency_hz: float
+    load: np.ndarray | None
+    ground: np.ndarray | None
+    weighting: str
+    max_aw: float
+    k: tuple[float, float, float] = (1.4, 1.4, 1.0)
+    """Multiplying factors k_x, k_y, k_z of the vibration total value."""
+
+    def __post_init__(self) -> None:
+        """Validate the fields (and store arrays as float / complex)."""
+        where = f"human check '{self.point}'"
+        r = np.asarray(self.r, dtype=float)
+        if r.shape != (3,) or not np.all(np.isfinite(r)):
+            raise ValueError(f"{where}: r must be 3 finite coordinates [m]")
+        if not (math.isfinite(self.frequency_hz) and self.frequency_hz > 0):
+            raise ValueError(f"{where}: frequency_hz must be > 0")
+        if self.weighting not in HUMAN_WEIGHTINGS:
+            valid = ", ".join(HUMAN_WEIGHTINGS)
+            raise ValueError(f"{where}: unknown weighting {self.weighting!r} ({valid})")
+        if not (math.isfinite(self.max_aw) and self.max_aw >= 0):
+            raise ValueError(f"{where}: max_aw must be finite and >= 0")
+        for what in ("load", "ground"):
+            v = getattr(self, what)
+            if v is None:
+                continue
+            a = np.asarray(v, dtype=complex)
+            if a.shape != (6,) or not np.all(np.isfinite(a)):
+                raise ValueError(f"{where}: {what} must be 6 finite amplitudes")
+            object.__setattr__(self, what, a)
+        object.__setattr__(self, "r", r)
+
+
+@dataclass(frozen=True)
+class Limits:
+    """All design limits of a platform; unset limits are not checked.
+
+    Attributes
+    ----------
+    frequency_min_hz, frequency_max_hz : float or None
+        Band every non-rigid mode must lie in [Hz].
+    modes : tuple of ModeLimit
+        Bands of particular modes.
+    avoid : tuple of AvoidBand
+        Excitation frequencies to keep away from.
+    separation_min_ratio : float or None
+        Each non-rigid mode's frequency >= this ratio x the one below [-].
+    decoupling_min_energy : float or None
+        Each non-rigid mode's dominant DOF holds >= this kinetic-energy
+        fraction [-].
+    max_deflection : float or None
+        Largest static displacement magnitude ``|u|`` under gravity at any
+        support point or the CM [m].
+    no_tension : bool
+        No support in tension under gravity (local z reaction < 0).
+    ground : tuple of GroundCheck
+        Ground-borne vibration checks.
+    human : tuple of HumanCheck
+        Human comfort checks.
+    """
+
+    frequency_min_hz: float | None = None
+    frequency_max_hz: float | None = None
+    modes: tuple[ModeLimit, ...] = ()
+    avoid: tuple[AvoidBand, ...] = ()
+    separation_min_ratio: float | None = None
+    decoupling_min_energy: float | None = None
+    max_deflection: float | None = None
+    no_tension: bool = False
+    ground: tuple[GroundCheck, ...] = ()
+    human: tuple[HumanCheck, ...] = ()

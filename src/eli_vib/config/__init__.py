@@ -1,0 +1,1 @@
+"""Input files: YAML with positions, pydantic models, the one conversion to a Design."""

@@ -1,0 +1,610 @@
+"""The one conversion: input files and flags to a Design, drives and limits.
+
+Everything the user wrote is checked here, and every problem becomes an
+:class:`~eli_vib.errors.InputError` positioned ``file:line:col: path:
+message`` (or a :class:`~eli_vib.errors.UsageError` for flags). Past this
+module no pydantic object exists: analyses get a
+:class:`~eli_vib.design.Design`, drives, a grid and check limits.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from importlib.resources import files as package_files
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from eli_vib import DOF_NAMES, checks
+from eli_vib.analysis.sweep import MAX_POINTS, Grid
+from eli_vib.config import loader, models
+from eli_vib.config.loader import Document
+from eli_vib.config.spectrum import read_spectrum_csv
+from eli_vib.design import Damping, Design, Drive, SymmetricLayout, System, make_drive
+from eli_vib.errors import FieldError, InputError, UsageError
+from eli_vib.files import decode, display_name, read_bytes
+from eli_vib.physics import criteria
+from eli_vib.physics.rigid_body import (
+    ground_displacement,
+    load_vector,
+    matrices,
+    rotation_matrix,
+)
+
+Loc = tuple[str | int, ...]
+Note = Callable[[str], None]
+
+DEFAULT_FILE = "eli-vib.yaml"
+"""Platform file picked up from the current directory."""
+EXAMPLE_SOURCE = "built-in example"
+"""Source label of the built-in example platform."""
+
+MIN_INERTIA = 1e-30
+"""Smallest mass [kg] or moment of inertia [kg m^2] accepted."""
+MAX_MATRIX = 1e30
+"""Largest stiffness or damping matrix entry accepted (SI)."""
+
+
+def _silent(message: str) -> None:
+    """Default ``note``: drop the message."""
+
+
+# --- reading the platform file ---------------------------------------------
+
+
+def example_text() -> str:
+    """The built-in example platform YAML."""
+    return (
+        package_files("eli_vib")
+        .joinpath("data/example.yaml")
+        .read_text(encoding="utf-8")
+    )
+
+
+def resolve_platform(
+    path: str | None, *, allow_example: bool, note: Note = _silent
+) -> tuple[str, str | None]:
+    """Which platform to use: (label for reports, file path or None for the example).
+
+    Without a path: ``./eli-vib.yaml``, else (when allowed) the built-in
+    example; ``note`` is told which.
+    """
+    if path is not None:
+        return display_name(path), path
+    if Path(DEFAULT_FILE).is_file():
+        note(f"using {DEFAULT_FILE} from the current directory")
+        return DEFAULT_FILE, DEFAULT_FILE
+    if not allow_example:
+        raise UsageError(
+            f"no platform file given and no {DEFAULT_FILE} in the current directory"
+        )
+    note(
+        f"no platform file given and no {DEFAULT_FILE} here: using the built-in "
+        "example platform ('eli-vib example' prints it)"
+    )
+    return EXAMPLE_SOURCE, None
+
+
+@dataclass(frozen=True)
+class PlatformInput:
+    """A platform file read and validated, with its positions for later errors."""
+
+    source: str
+    """Label for reports."""
+    path: str | None
+    """File read (None: the built-in example)."""
+    doc: Document
+    platform: models.Platform
+
+
+def read_platform(
+    path: str | None, *, allow_example: bool = True, note: Note = _silent
+) -> PlatformInput:
+    """Read, parse and validate a platform file (or the built-in example)."""
+    source, file = resolve_platform(path, allow_example=allow_example, note=note)
+    if file is None:
+        text = example_text()
+    else:
+        text = decode(read_bytes(file), display_name(file))
+    doc = loader.parse_yaml(text, source)
+    return PlatformInput(source, file, doc, loader.validate(models.Platform, doc))
+
+
+def _positioned(doc: Document, base: Loc = ()) -> Callable[[FieldError], InputError]:
+    def convert(exc: FieldError) -> InputError:
+        return loader.field_error(doc, exc, base)
+
+    return convert
+
+
+# --- platform -> Design -----------------------------------------------------
+
+
+def to_system(platform: models.Platform) -> System:
+    """Convert a validated platform into solver-ready arrays.
+
+    Raises
+    ------
+    FieldError
+        For problems that need more than one field to see.
+    """
+    body = platform.body
+    symmetric = None
+    if isinstance(platform.supports, models.SymmetricBlock):
+        s = platform.supports.symmetric
+        signs = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=float)
+        positions = np.column_stack(
+            [signs[:, 0] * s.a, signs[:, 1] * s.b, np.full(4, -s.h)]
+        )
+        rotations = np.tile(np.eye(3), (4, 1, 1))
+        k = np.tile(s.stiffness.array(), (4, 1))
+        c = np.tile(s.damping.array(), (4, 1))
+        kr = np.zeros((4, 3))
+        names: tuple[str, ...] = ("+a+b", "-a+b", "-a-b", "+a-b")
+        symmetric = SymmetricLayout(
+            a=s.a, b=s.b, h=s.h, k=s.stiffness.array(), c=s.damping.array()
+        )
+    else:
+        sup = platform.supports
+        positions = np.array([x.position for x in sup], dtype=float)
+        rotations = rotation_matrix(np.array([x.orientation for x in sup]))
+        k = np.array([x.stiffness.array() for x in sup])
+        kr = np.array([x.rotational_stiffness.array() for x in sup])
+        c = np.array([x.damping.array() for x in sup])
+        names = tuple(x.name or f"support-{i + 1}" for i, x in enumerate(sup))
+        seen: dict[str, int] = {}
+        for i, nm in enumerate(names):
+            if nm in seen:
+                raise FieldError(
+                    ("supports", i, "name"),
+                    f"duplicate support name '{nm}' (also supports[{seen[nm]}])",
+                )
+            seen[nm] = i
+    system = System(
+        mass=body.mass,
+        inertia=body.tensor(),
+        positions=positions,
+        rotations=rotations,
+        k=k,
+        kr=kr,
+        c=c,
+        support_names=names,
+        points={n: np.array(p, dtype=float) for n, p in platform.points.items()},
+        name=platform.name,
+        symmetric=symmetric,
+    )
+    with np.errstate(over="ignore", invalid="ignore"):
+        m, k, c = matrices(system)
+    if np.min(np.diag(m)) < MIN_INERTIA:
+        raise FieldError(
+            ("body",),
+            f"mass and moments of inertia must be at least {MIN_INERTIA:g} "
+            "(kg, kg m^2) for the solver to be meaningful",
+        )
+    if not (np.max(np.abs(k)) <= MAX_MATRIX and np.max(np.abs(c)) <= MAX_MATRIX):
+        raise FieldError(
+            ("supports",),
+            f"stiffness or damping too large: the assembled matrices exceed "
+            f"{MAX_MATRIX:g} (SI)",
+        )
+    return system
+
+
+def to_damping(platform: models.Platform) -> Damping:
+    """Modal damping ratio(s) or loss factor from the platform's ``damping``."""
+    d = platform.damping
+    if d is None:
+        return Damping()
+    zeta: float | np.ndarray | None = d.ratio
+    if isinstance(d.ratio, list):
+        zeta = np.array(d.ratio, dtype=float)
+    return Damping(zeta=zeta, eta=d.loss_factor)
+
+
+def unknown_point(name: str, points: dict[str, Any]) -> str:
+    """The one message for a point name that the platform does not define."""
+    known = ", ".join(points) or "none defined"
+    return f"unknown point '{name}' (points: {known})"
+
+
+def to_drives(
+    excitations: Sequence[models.Excitation],
+    points: dict[str, np.ndarray],
+    base: Loc = (),
+) -> list[Drive]:
+    """Drives from validated excitations.
+
+    Raises
+    ------
+    FieldError
+        For a point name that is not among the platform's points.
+    """
+    drives = []
+    for i, ex in enumerate(excitations):
+        r = None
+        name = None
+        if isinstance(ex.point, str):
+            if ex.point not in points:
+                raise FieldError((*base, i, "point"), unknown_point(ex.point, points))
+            r, name = points[ex.point], ex.point
+        elif ex.point is not None:
+            r = np.array(ex.point, dtype=float)
+        index = DOF_NAMES.index(ex.direction) if ex.kind == "base" else ex.axis_index()
+        drives.append(
+            make_drive(
+                ex.kind,
+                index,
+                ex.amplitude,
+                ex.phase,
+                r=r,
+                point_name=name,
+                base_input=ex.base_input,
+            )
+        )
+    return drives
+
+
+def to_design(inp: PlatformInput) -> Design:
+    """The Design of a validated platform file, errors positioned in it."""
+    try:
+        system = to_system(inp.platform)
+        drives = to_drives(inp.platform.excitations, system.points, ("excitations",))
+    except FieldError as exc:
+        raise _positioned(inp.doc)(exc) from None
+    return Design(
+        source=inp.source,
+        system=system,
+        damping=to_damping(inp.platform),
+        excitations=tuple(drives),
+    )
+
+
+def load_design(
+    path: str | None, *, allow_example: bool = True, note: Note = _silent
+) -> Design:
+    """Read a platform file (or the built-in example) into a Design."""
+    return to_design(read_platform(path, allow_example=allow_example, note=note))
+
+
+# --- sweep: command-line excitation and grid -------------------------------
+
+
+@dataclass(frozen=True)
+class SweepOptions:
+    """The command-line options of ``eli-vib sweep``, as given."""
+
+    torque: str | None = None
+    force: str | None = None
+    at: str | None = None
+    base: str | None = None
+    base_input: str | None = None
+    amplitude: float = 1.0
+    f_from_hz: float = 0.1
+    f_to_hz: float = 100.0
+    points: int = 1000
+    log: bool = True
+
+
+def parse_at(
+    value: str, points: dict[str, np.ndarray]
+) -> tuple[np.ndarray, str | None]:
+    """``--at``: a point name or ``x,y,z`` [m]; returns the point and its name."""
+    if value in points:
+        return points[value], value
+    parts = value.split(",")
+    if len(parts) == 3:
+        try:
+            r = np.array([float(p) for p in parts])
+        except ValueError:
+            r = None
+        if r is not None and np.all(np.isfinite(r)):
+            return r, None
+    known = ", ".join(points) or "none defined"
+    raise UsageError(
+        f"--at {value}: not a point name or x,y,z in metres (points: {known})"
+    )
+
+
+def check_sweep_options(opt: SweepOptions) -> list[str]:
+    """Check the flags that need no platform; returns the excitation flags given."""
+    flags = [
+        n
+        for n, v in (
+            ("--torque", opt.torque),
+            ("--force", opt.force),
+            ("--base", opt.base),
+        )
+        if v
+    ]
+    if len(flags) > 1:
+        raise UsageError(
+            f"give one of --torque, --force and --base (got {' and '.join(flags)})"
+        )
+    if opt.at is not None and opt.force is None:
+        raise UsageError("--at goes with --force")
+    if opt.base_input is not None and opt.base is None:
+        raise UsageError("--base-input goes with --base")
+    if not math.isfinite(opt.amplitude):
+        raise UsageError(f"--amplitude must be a finite number (got {opt.amplitude})")
+    lo, hi = opt.f_from_hz, opt.f_to_hz
+    if not (math.isfinite(lo) and math.isfinite(hi)) or lo < 0 or lo >= hi:
+        raise UsageError(f"need 0 <= --from < --to (got {lo:g} and {hi:g})")
+    if opt.log and lo <= 0:
+        raise UsageError("a --log grid needs --from > 0 (or use --linear)")
+    if not 2 <= opt.points <= MAX_POINTS:
+        raise UsageError(f"--points must be from 2 to {MAX_POINTS} (got {opt.points})")
+    return flags
+
+
+def sweep_drives(
+    design: Design, opt: SweepOptions, *, note: Note = _silent
+) -> list[Drive]:
+    """The drives of a sweep: the command line's, else the file's excitations."""
+    flags = check_sweep_options(opt)
+    if opt.torque:
+        drives = [make_drive("torque", "xyz".index(opt.torque[1]), opt.amplitude)]
+    elif opt.force:
+        r, name = (
+            (None, None) if opt.at is None else parse_at(opt.at, design.system.points)
+        )
+        drives = [
+            make_drive(
+                "force", "xyz".index(opt.force[1]), opt.amplitude, r=r, point_name=name
+            )
+        ]
+    elif opt.base:
+        drives = [
+            make_drive(
+                "base",
+                DOF_NAMES.index(opt.base),
+                opt.amplitude,
+                base_input=opt.base_input or "displacement",
+            )
+        ]
+    elif design.excitations:
+        drives = list(design.excitations)
+    else:
+        raise UsageError(
+            "no excitation: give --torque, --force or --base, or list "
+            "'excitations:' in the platform file"
+        )
+    if flags and design.excitations:
+        note("note: the command-line excitation replaces the file's excitations:")
+    if opt.f_from_hz == 0 and any(
+        d.kind == "base" and d.base_input != "displacement" for d in drives
+    ):
+        raise UsageError(
+            "a floor velocity or acceleration input has no bounded displacement "
+            "at 0 Hz: use --from > 0"
+        )
+    return drives
+
+
+def sweep_grid(opt: SweepOptions) -> Grid:
+    """The frequency grid of the sweep options (checked)."""
+    check_sweep_options(opt)
+    return Grid(opt.f_from_hz, opt.f_to_hz, opt.points, opt.log)
+
+
+# --- limits -> check specs --------------------------------------------------
+
+
+@dataclass(frozen=True)
+class CheckInput:
+    """What ``eli-vib check`` runs: a design, its limits and every file read."""
+
+    design: Design
+    limits: checks.Limits
+    inputs: tuple[str, ...]
+    """Files the run read (the output guard keeps them from being overwritten)."""
+
+
+def read_limits(
+    inp: PlatformInput, system: System, limits_file: str | None
+) -> tuple[checks.Limits, tuple[str, ...]]:
+    """The check's limits, from ``--limits FILE`` or the platform's ``limits:``.
+
+    Returns the limits and the spectrum files they read.
+    """
+    if limits_file is not None:
+        ldoc = loader.load_document(limits_file)
+        base: Loc = ()
+        if isinstance(ldoc.data, dict) and set(ldoc.data) == {"limits"}:
+            base = ("limits",)
+        spec = loader.validate(models.Limits, ldoc, base)
+        where, src_doc, base_dir = limits_file, ldoc, Path(limits_file).parent
+    else:
+        if inp.platform.limits is None:
+            raise UsageError(
+                f"{inp.source}: no limits to check: add a 'limits:' section "
+                "or give --limits FILE"
+            )
+        spec, where, src_doc = inp.platform.limits, inp.source, inp.doc
+        base, base_dir = ("limits",), Path(inp.source).parent
+    if spec.is_empty():
+        raise UsageError(f"{where}: the limits ask for no check at all")
+    spectra = tuple(
+        str(base_dir / r.ground.spectrum)
+        for r in spec.response
+        if r.ground is not None and r.ground.spectrum is not None
+    )
+    try:
+        return to_limits(spec, system, base_dir, base), spectra
+    except FieldError as exc:
+        raise _positioned(src_doc)(exc) from None
+
+
+def load_check(
+    path: str | None, limits_file: str | None, *, note: Note = _silent
+) -> CheckInput:
+    """Read a platform and its limits for ``eli-vib check``."""
+    inp = read_platform(path, allow_example=False, note=note)
+    design = to_design(inp)
+    limits, spectra = read_limits(inp, design.system, limits_file)
+    inputs = tuple(p for p in (inp.path, limits_file, *spectra) if p)
+    return CheckInput(design, limits, inputs)
+
+
+def _point(system: System, name: str, loc: Loc) -> np.ndarray:
+    if name not in system.points:
+        raise FieldError(loc, unknown_point(name, system.points))
+    return system.points[name]
+
+
+def _ground(
+    g: models.GroundInput, base_dir: Path, loc: Loc
+) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Band centres [Hz] and RMS ground velocity per axis [m/s]."""
+    if g.curve is not None:
+        lo, hi = criteria.curve_range_hz(g.curve)
+        bands = criteria.third_octave_bands(lo, hi).nominal_hz
+        level = criteria.criterion_velocity_rms(g.curve, bands)
+        return bands, {a: level for a in g.axes}
+    if g.bands is not None:
+        for key, given in g.bands.items():
+            missing = [a for a in g.axes if a not in given.model_fields_set]
+            if missing:
+                raise FieldError(
+                    (*loc, "bands", key),
+                    f"no ground level for axis {', '.join(missing)} "
+                    f"(axes: {', '.join(g.axes)}); give it, 0 included, or "
+                    "leave the axis out of 'axes'",
+                )
+            if not criteria.is_band_centre(float(key)):
+                raise FieldError(
+                    (*loc, "bands", key),
+                    criteria.not_band_centre(key),
+                )
+        pairs = sorted((float(k), v) for k, v in g.bands.items())
+        bands = np.array([p[0] for p in pairs])
+        return bands, {a: np.array([getattr(p[1], a) for p in pairs]) for a in g.axes}
+    assert g.spectrum is not None
+    path = Path(g.spectrum)
+    if not path.is_absolute():
+        path = base_dir / path
+    if not path.is_file():
+        what = "is a directory" if path.is_dir() else "not found"
+        raise FieldError((*loc, "spectrum"), f"spectrum file {path} {what}")
+    bands, levels = read_spectrum_csv(path)
+    missing = [a for a in g.axes if a not in levels]
+    if missing:
+        raise FieldError(
+            (*loc, "spectrum"),
+            f"spectrum file {path} has no column for axis {', '.join(missing)} "
+            f"(axes: {', '.join(g.axes)})",
+        )
+    return bands, {a: levels[a] for a in g.axes}
+
+
+def to_limits(
+    limits: models.Limits, system: System, base_dir: Path, base: Loc
+) -> checks.Limits:
+    """Convert validated limits into :class:`eli_vib.checks.Limits`.
+
+    Parameters
+    ----------
+    limits : eli_vib.config.models.Limits
+        Validated input.
+    system : System
+        The platform (for named points).
+    base_dir : Path
+        Directory that relative spectrum files are read from.
+    base : tuple
+        Location of the ``limits`` mapping in its file (for errors).
+
+    Raises
+    ------
+    FieldError
+        For unknown points or excitations that do not fit together.
+    """
+    f = limits.frequency_hz
+    ground: list[checks.GroundCheck] = []
+    human: list[checks.HumanCheck] = []
+    for i, rl in enumerate(limits.response):
+        loc = (*base, "response", i)
+        r = _point(system, rl.point, (*loc, "point"))
+        if rl.ground is not None:
+            bands, levels = _ground(rl.ground, base_dir, (*loc, "ground"))
+            assert rl.criterion is not None
+            try:
+                ground.append(
+                    checks.GroundCheck(
+                        point=rl.point,
+                        r=r,
+                        ground_axes=tuple(rl.ground.axes),
+                        bands_hz=bands,
+                        ground_rms=levels,
+                        criterion=rl.criterion,
+                        point_axes=tuple(rl.axes),
+                        method=rl.method,
+                    )
+                )
+            except ValueError as exc:
+                raise FieldError((*loc, "ground"), str(exc)) from None
+            continue
+        assert rl.excitation is not None and rl.human is not None
+        exc_list = rl.excitation if isinstance(rl.excitation, list) else [rl.excitation]
+        freqs = {e.frequency_hz for e in exc_list}
+        if len(freqs) != 1:
+            raise FieldError(
+                (*loc, "excitation"),
+                "all excitations of one comfort check must share frequency_hz "
+                "(use one check per frequency)",
+            )
+        freq = freqs.pop()
+        drives = to_drives(exc_list, system.points, (*loc, "excitation"))
+        load = load_vector(drives)
+        g = ground_displacement(drives, np.array([2 * np.pi * freq]))
+        human.append(
+            checks.HumanCheck(
+                point=rl.point,
+                r=r,
+                frequency_hz=freq,
+                load=load if np.any(load) else None,
+                ground=None if g is None else g[0],
+                weighting=rl.human.weighting,
+                max_aw=rl.human.max_aw,
+                **({} if rl.human.k is None else {"k": tuple(rl.human.k.array())}),
+            )
+        )
+    static = limits.static
+    return checks.Limits(
+        frequency_min_hz=None if f is None else f.min,
+        frequency_max_hz=None if f is None else f.max,
+        modes=tuple(
+            checks.ModeLimit(mode=m.mode, label=m.label, min_hz=m.min, max_hz=m.max)
+            for m in limits.modes
+        ),
+        avoid=tuple(
+            checks.AvoidBand(name=a.name, frequency_hz=a.frequency_hz, margin=a.margin)
+            for a in limits.avoid
+        ),
+        separation_min_ratio=None
+        if limits.separation is None
+        else limits.separation.min_ratio,
+        decoupling_min_energy=None
+        if limits.decoupling is None
+        else limits.decoupling.min_energy,
+        max_deflection=None if static is None else static.max_deflection,
+        no_tension=False if static is None else static.no_tension,
+        ground=tuple(ground),
+        human=tuple(human),
+    )
+
+
+__all__ = [
+    "DEFAULT_FILE",
+    "EXAMPLE_SOURCE",
+    "CheckInput",
+    "PlatformInput",
+    "SweepOptions",
+    "load_check",
+    "load_design",
+    "read_platform",
+    "sweep_drives",
+    "sweep_grid",
+    "to_design",
+]

@@ -1,0 +1,198 @@
+"""Solver-ready data of a design: plain numpy arrays and dataclasses, no pydantic.
+
+:mod:`eli_vib.config.build` makes these from the validated input; physics,
+analyses, checks and writers read them. SI units throughout.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from eli_vib import AXES, DOF_NAMES
+
+
+@dataclass(frozen=True)
+class SymmetricLayout:
+    """The paper's layout: four identical supports at (+-a, +-b, -h) [m]."""
+
+    a: float
+    b: float
+    h: float
+    k: np.ndarray
+    """Stiffness of each support along x, y, z [N/m], shape (3,)."""
+    c: np.ndarray
+    """Viscous damping of each support along x, y, z [N s/m], shape (3,)."""
+
+
+@dataclass(frozen=True)
+class System:
+    """A rigid body on elastic supports, as arrays.
+
+    Attributes
+    ----------
+    mass : float
+        Mass of the body [kg].
+    inertia : ndarray, shape (3, 3)
+        Inertia tensor about the centre of mass [kg m^2], tensor convention
+        (off-diagonal J_xy = -integral of x y dm).
+    positions : ndarray, shape (n, 3)
+        Support points relative to the centre of mass [m].
+    rotations : ndarray, shape (n, 3, 3)
+        Columns are each support's own x, y, z axes in body axes.
+    k, kr, c : ndarray, shape (n, 3)
+        Translational stiffness [N/m], rotational stiffness [N m/rad] and
+        viscous damping [N s/m] along each support's own axes.
+    """
+
+    mass: float
+    inertia: np.ndarray
+    positions: np.ndarray
+    rotations: np.ndarray
+    k: np.ndarray
+    kr: np.ndarray
+    c: np.ndarray
+    support_names: tuple[str, ...]
+    points: dict[str, np.ndarray] = field(default_factory=dict)
+    name: str | None = None
+    symmetric: SymmetricLayout | None = None
+
+
+@dataclass(frozen=True)
+class Damping:
+    """Damping added to the support dampers (modal ratio or structural loss).
+
+    Attributes
+    ----------
+    zeta : float or ndarray or None
+        Modal viscous damping ratio [-], one value or one per mode
+        (ascending frequency); free modes get none.
+    eta : float or None
+        Structural loss factor [-]: ``K -> K (1 + i eta)``.
+    """
+
+    zeta: float | np.ndarray | None = None
+    eta: float | None = None
+
+
+NO_DAMPING = Damping()
+"""No damping beyond the support dampers."""
+
+DRIVE_KINDS = ("force", "torque", "base")
+"""Kinds of :class:`Drive`."""
+
+BASE_INPUTS = ("displacement", "velocity", "acceleration")
+"""What the amplitude of a floor motion gives."""
+
+
+@dataclass(frozen=True)
+class Drive:
+    """One solver-ready harmonic excitation.
+
+    Attributes
+    ----------
+    kind : str
+        ``force`` [N], ``torque`` [N m] or ``base`` (floor motion).
+    index : int
+        Axis 0-2 of a force or torque; DOF 0-5 of a floor motion.
+    amplitude : complex
+        Complex amplitude (phase included) in SI.
+    r : ndarray or None
+        Point of a force, from the CM [m]; None for the CM.
+    base_input : str
+        ``displacement``, ``velocity`` or ``acceleration`` (floor motion).
+    label : str
+        Short description for reports (``Fz at pump``).
+    """
+
+    kind: str
+    index: int
+    amplitude: complex
+    r: np.ndarray | None = None
+    base_input: str = "displacement"
+    label: str = ""
+
+    @property
+    def direction(self) -> str:
+        """``Fx`` ... ``Mz`` for a force or torque, a DOF name for the floor."""
+        if self.kind == "base":
+            return DOF_NAMES[self.index]
+        return ("F" if self.kind == "force" else "M") + AXES[self.index]
+
+
+def unit_phasor(phase_deg: float) -> complex:
+    """``exp(i phase)``, exact at multiples of 90 degrees (so 0 and 180 cancel)."""
+    quarter, rest = divmod(float(phase_deg), 90.0)
+    if rest == 0.0:
+        return (1 + 0j, 1j, -1 + 0j, -1j)[int(quarter) % 4]
+    return complex(np.exp(1j * np.radians(phase_deg)))
+
+
+def make_drive(
+    kind: str,
+    index: int,
+    amplitude: float = 1.0,
+    phase_deg: float = 0.0,
+    *,
+    r: np.ndarray | None = None,
+    point_name: str | None = None,
+    base_input: str = "displacement",
+) -> Drive:
+    """Build a :class:`Drive` with its label.
+
+    Parameters
+    ----------
+    kind : {"force", "torque", "base"}
+        What the drive is.
+    index : int
+        Axis 0-2 (force, torque) or DOF 0-5 (floor motion).
+    amplitude : float
+        Amplitude in SI [N, N m, m, m/s, m/s^2, rad ...].
+    phase_deg : float
+        Phase [deg].
+    r : ndarray, optional
+        Point of a force from the CM [m].
+    point_name : str, optional
+        Name of that point, for the label.
+    base_input : str
+        What ``amplitude`` of a floor motion gives.
+    """
+    if kind == "base":
+        label = f"floor {DOF_NAMES[index]} {base_input}"
+    else:
+        name = ("F" if kind == "force" else "M") + AXES[index]
+        where = point_name or (
+            None if r is None else "[" + ", ".join(f"{v:g}" for v in r) + "]"
+        )
+        label = name + (f" at {where}" if where else " at the CM")
+    amp = amplitude * unit_phasor(phase_deg)
+    return Drive(kind, index, amp, r, base_input, label)
+
+
+@dataclass(frozen=True)
+class Design:
+    """Everything an analysis needs about one platform file.
+
+    Attributes
+    ----------
+    source : str
+        Where the design came from, for reports (a path, ``<stdin>`` or
+        ``built-in example``).
+    system : System
+        Body and supports.
+    damping : Damping
+        Modal or structural damping besides the support dampers.
+    excitations : tuple of Drive
+        The file's ``excitations:`` (applied together by ``sweep``).
+    """
+
+    source: str
+    system: System
+    damping: Damping = NO_DAMPING
+    excitations: tuple[Drive, ...] = ()
+
+    @property
+    def title(self) -> str:
+        """The platform's name, else the source."""
+        return self.system.name or self.source

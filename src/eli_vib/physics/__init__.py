@@ -1,0 +1,1 @@
+"""Pure, vectorised numpy physics: arrays (or small dataclasses) in, arrays out."""

@@ -1,0 +1,1 @@
+"""Output writers: one module per command, plus the shared rendering."""

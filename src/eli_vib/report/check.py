@@ -1,0 +1,228 @@
+"""Writers of ``eli-vib check``: JSON document, table and JUnit XML."""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+from eli_vib import __version__
+from eli_vib.checks import CheckResult
+from eli_vib.report.common import fmt, heading, render
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+CHECK_UNITS = {
+    "frequency": "Hz",
+    "mode": "Hz",
+    "avoid": "1",
+    "separation": "1",
+    "decoupling": "1",
+    "static": "m",
+    "tension": "N",
+    "ground": "m/s",
+    "human": "m/s^2",
+}
+"""Unit of each check kind's value and limit ("1": a ratio or fraction)."""
+
+
+def check_quantity(kind: str, value: float | None, digits: int = 4) -> str:
+    """A check's value or limit with its unit, for tables and JUnit."""
+    if value is None:
+        return "—"
+    if kind in ("avoid", "decoupling") and math.isfinite(value):
+        return f"{fmt(100 * value, digits)} %"
+    if kind == "separation":
+        return f"{fmt(value, digits)} x"
+    if kind == "ground" and math.isfinite(value):  # VC curves are read in µm/s
+        return f"{fmt(1e6 * value, digits)} µm/s"
+    unit = CHECK_UNITS.get(kind, "").replace("^2", "²")
+    return f"{fmt(value, digits)} {unit}".rstrip()
+
+
+def distinct_digits(value: float | None, limit: float | None) -> int:
+    """Significant digits (4 or more) that show a value and its limit apart."""
+    if value is None or limit is None or value == limit:
+        return 4
+    for digits in range(4, 16):
+        if fmt(value, digits) != fmt(limit, digits):
+            return digits
+    return 16
+
+
+def margin_text(margin: float | None) -> str:
+    """Relative margin as a percentage, never rounded to a misleading 0."""
+    if margin is None:
+        return "—"
+    pct = 100 * margin
+    if abs(margin) >= 10 or (0 < abs(pct) < 0.05):
+        return f"{pct:+.3g} %"
+    return f"{pct:+.1f} %"
+
+
+def check_payload(results: Sequence[CheckResult], source: str) -> dict[str, Any]:
+    """The JSON document of ``eli-vib check``.
+
+    Keys (contract): ``passed`` and ``checks[{name, passed, value, limit,
+    margin, detail}]``; also ``kind`` per check and a ``summary``.
+    """
+    failed = sum(not r.passed for r in results)
+    return {
+        "passed": failed == 0,
+        "source": source,
+        "eli_vib_version": __version__,
+        "summary": {"checks": len(results), "failed": failed},
+        "checks": [
+            {
+                "name": r.name,
+                "passed": r.passed,
+                "value": r.value,
+                "limit": r.limit,
+                "margin": r.margin,
+                "detail": r.detail,
+                "kind": r.kind,
+                "unit": CHECK_UNITS.get(r.kind, ""),
+            }
+            for r in results
+        ],
+    }
+
+
+def verdict(results: Sequence[CheckResult]) -> str:
+    """One-line verdict."""
+    failed = [r for r in results if not r.passed]
+    if not failed:
+        return f"PASS: all {len(results)} checks pass"
+    return (
+        f"FAIL: {len(failed)} of {len(results)} checks failed; first: "
+        f"{failed[0].name}: {failed[0].detail}"
+    )
+
+
+def check_table(
+    results: Sequence[CheckResult],
+    title: str,
+    source: str,
+    *,
+    color: bool | None = None,
+) -> str:
+    """Human-readable report of ``eli-vib check``: failures first, in red."""
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.padding import Padding
+    from rich.table import Table
+
+    def draw(console: Console) -> None:
+        heading(console, title, source)
+        t = Table(box=box.SIMPLE_HEAD, title="Design checks", title_justify="left")
+        t.add_column("", no_wrap=True)
+        t.add_column("check", no_wrap=True)
+        t.add_column("value", justify="right")
+        t.add_column("limit", justify="right")
+        t.add_column("margin", justify="right")
+        for r in results:
+            digits = distinct_digits(r.value, r.limit)
+            t.add_row(
+                "pass" if r.passed else "FAIL",
+                r.name,
+                check_quantity(r.kind, r.value, digits),
+                check_quantity(r.kind, r.limit, digits),
+                margin_text(r.margin),
+                style=None if r.passed else "red",
+            )
+        console.print(t)
+        failed = [r for r in results if not r.passed]
+        if failed:
+            console.print("Why they fail:")
+            for r in failed:  # wrapped lines keep the indent
+                console.print(
+                    Padding(f"{r.name}: {r.detail}", (0, 0, 0, 2)), style="red"
+                )
+            console.print()
+        v = verdict(results)
+        console.print(
+            v,
+            style="bold green" if v.startswith("PASS") else "bold red",
+            soft_wrap=True,
+        )
+
+    return render(draw, color=color)
+
+
+def junit_error_xml(lines: Sequence[str], source: str) -> str:
+    """JUnit XML for a check that could not run: one testcase in error."""
+    suites = ET.Element(
+        "testsuites", name="eli-vib check", tests="1", failures="0", errors="1"
+    )
+    suite = ET.SubElement(
+        suites,
+        "testsuite",
+        name=f"eli-vib check: {source}",
+        tests="1",
+        failures="0",
+        errors="1",
+        skipped="0",
+        time="0",
+    )
+    case = ET.SubElement(
+        suite, "testcase", classname="eli_vib.input", name="read the input", time="0"
+    )
+    err = ET.SubElement(
+        case, "error", message=lines[0] if lines else "bad input", type="InputError"
+    )
+    err.text = "\n".join(lines)
+    ET.indent(suites)
+    return (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        + ET.tostring(suites, encoding="unicode")
+        + "\n"
+    )
+
+
+def junit_xml(results: Sequence[CheckResult], title: str, source: str) -> str:
+    """JUnit XML: one testcase per check, failures with their message."""
+    failed = sum(not r.passed for r in results)
+    suites = ET.Element(
+        "testsuites",
+        name="eli-vib check",
+        tests=str(len(results)),
+        failures=str(failed),
+        errors="0",
+    )
+    suite = ET.SubElement(
+        suites,
+        "testsuite",
+        name=f"eli-vib check: {title}",
+        tests=str(len(results)),
+        failures=str(failed),
+        errors="0",
+        skipped="0",
+        time="0",
+    )
+    props = ET.SubElement(suite, "properties")
+    ET.SubElement(props, "property", name="source", value=source)
+    ET.SubElement(props, "property", name="eli_vib_version", value=__version__)
+    for r in results:
+        case = ET.SubElement(
+            suite, "testcase", classname=f"eli_vib.{r.kind}", name=r.name, time="0"
+        )
+        unit = CHECK_UNITS.get(r.kind, "")
+        text = (
+            f"value={fmt(r.value, 6)} limit={fmt(r.limit, 6)} unit={unit} "
+            f"margin={margin_text(r.margin)}"
+        )
+
+        if r.passed:
+            ET.SubElement(case, "system-out").text = f"{r.detail} ({text})"
+        else:
+            fail = ET.SubElement(
+                case, "failure", message=r.detail, type="DesignCheckFailed"
+            )
+            fail.text = text
+    ET.indent(suites)
+    return (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        + ET.tostring(suites, encoding="unicode")
+        + "\n"
+    )

@@ -1,0 +1,91 @@
+"""Shared rendering of the writers: strict JSON, rich tables to text, numbers."""
+
+from __future__ import annotations
+
+import io
+import json
+import math
+import shutil
+import sys
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+
+def finite_or_none(value: float) -> float | str | None:
+    """JSON-safe number: +-inf become the strings "inf"/"-inf", NaN null."""
+    if math.isnan(value):
+        return None
+    if math.isinf(value):
+        return "inf" if value > 0 else "-inf"
+    return float(value)
+
+
+def jsonable(obj: Any) -> Any:
+    """Convert numpy arrays and non-finite floats for strict JSON."""
+    if isinstance(obj, dict):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return jsonable(obj.tolist())
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, (int, np.integer)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        return finite_or_none(float(obj))
+    return obj
+
+
+def to_json(payload: dict[str, Any]) -> str:
+    """Serialise a payload as strict JSON (no NaN or Infinity literals)."""
+    return json.dumps(jsonable(payload), indent=2, allow_nan=False) + "\n"
+
+
+def render(draw: Callable[[Console], None], *, color: bool | None = None) -> str:
+    """Render rich output to text; colour only for a terminal."""
+    # deferred: rich costs tens of ms at start-up and JSON/CSV output needs none
+    from rich.console import Console
+
+    tty = sys.stdout.isatty() if color is None else color
+    buf = io.StringIO()
+    width = None if tty else 120
+    console = Console(
+        file=buf,
+        force_terminal=tty,
+        color_system="auto" if tty else None,
+        width=width or terminal_width(),
+        highlight=False,
+        markup=False,
+    )
+    draw(console)
+    text = buf.getvalue()
+    if not tty:  # a pipe or a file: no padding to the console width
+        text = "\n".join(line.rstrip() for line in text.split("\n"))
+    return text
+
+
+def heading(console: Console, title: str, source: str) -> None:
+    """Bold title, then the source in brackets."""
+    from rich.text import Text  # deferred with rich (see render)
+
+    console.print(Text.assemble((title, "bold"), f"  ({source})"))
+
+
+def terminal_width() -> int:
+    """Width of the terminal, at least 100 columns."""
+    return max(shutil.get_terminal_size((120, 24)).columns, 100)
+
+
+def fmt(value: float | None, digits: int = 4) -> str:
+    """Compact number for tables (``digits`` significant figures)."""
+    if value is None:
+        return "—"
+    if not math.isfinite(value):
+        return "inf" if value > 0 else ("-inf" if value < 0 else "nan")
+    return f"{value:.{digits}g}"

@@ -1,0 +1,221 @@
+"""Writers of ``eli-vib modal``: the JSON document and the table."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from eli_vib import DOF_NAMES, STANDARD_GRAVITY, __version__
+from eli_vib.analysis.modal import ModalResult
+from eli_vib.report.common import fmt, heading, render
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+
+def modal_payload(result: ModalResult, source: str) -> dict[str, Any]:
+    """The JSON document of ``eli-vib modal``.
+
+    Keys (contract): ``name, source, modes[{index, frequency_hz, omega_rad_s,
+    label, shape, energy, effective_mass}], groups, mass_matrix,
+    stiffness_matrix`` and, for the symmetric layout, ``closed_form``.
+    """
+    sysm = result.system
+    modes = result.modes
+    out: dict[str, Any] = {
+        "name": sysm.name,
+        "source": source,
+        "eli_vib_version": __version__,
+        "units": "SI: m, kg, s, N, rad; frequency_hz in Hz, omega in rad/s",
+        "modes": [],
+        "groups": [[DOF_NAMES[i] for i in g] for g in result.groups],
+        "mass_matrix": result.mass_matrix,
+        "stiffness_matrix": result.stiffness_matrix,
+        "damping_matrix": result.damping_matrix,
+        "static": _static_payload(result),
+        "warnings": result.warnings,
+    }
+    for j in range(len(modes.omega)):
+        out["modes"].append(
+            {
+                "index": j + 1,
+                "frequency_hz": float(modes.frequency_hz[j]),
+                "omega_rad_s": float(modes.omega[j]),
+                "label": modes.labels[j],
+                "rigid_body": bool(modes.rigid[j]),
+                "shape": dict(zip(DOF_NAMES, modes.shapes[:, j], strict=True)),
+                "energy": dict(zip(DOF_NAMES, modes.energy[j], strict=True)),
+                "effective_mass": dict(
+                    zip(DOF_NAMES, modes.effective_mass[j], strict=True)
+                ),
+                "paper": result.paper_names[j],
+            }
+        )
+    if result.closed_form is not None:
+        out["closed_form"] = result.closed_form
+    return out
+
+
+def _static_payload(result: ModalResult) -> dict[str, Any] | None:
+    if result.static_deflection is None or result.reactions is None:
+        return None
+    return {
+        "deflection": dict(zip(DOF_NAMES, result.static_deflection, strict=True)),
+        "supports": [
+            {
+                "name": n,
+                "reaction": dict(zip("xyz", r, strict=True)),
+                "tension": bool(r[2] < 0),
+            }
+            for n, r in zip(result.system.support_names, result.reactions, strict=True)
+        ],
+    }
+
+
+def modal_table(
+    result: ModalResult,
+    source: str,
+    *,
+    matrices: bool = False,
+    color: bool | None = None,
+) -> str:
+    """Human-readable report of ``eli-vib modal``."""
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table
+
+    sysm = result.system
+    modes = result.modes
+    closed = result.closed_form
+
+    def draw(console: Console) -> None:
+        title = sysm.name or Path(source).stem
+        layout = (
+            f"symmetric layout a={fmt(sysm.symmetric.a)} b={fmt(sysm.symmetric.b)} "
+            f"h={fmt(sysm.symmetric.h)} m"
+            if sysm.symmetric is not None
+            else f"{len(sysm.support_names)} supports"
+        )
+        heading(console, title, source)
+        console.print(f"mass {fmt(sysm.mass)} kg, {layout}")
+        table = Table(
+            box=box.SIMPLE_HEAD, title="Rigid-body modes", title_justify="left"
+        )
+        table.add_column("mode", justify="right")
+        table.add_column("f [Hz]", justify="right")
+        table.add_column("ω [rad/s]", justify="right")
+        table.add_column("label")
+        for s in DOF_NAMES:
+            table.add_column(f"{s} %", justify="right")
+        if closed is not None:
+            table.add_column("paper [rad/s]", justify="left")
+            table.add_column("rel. diff", justify="right")
+        for j in range(len(modes.omega)):
+            row = [
+                str(j + 1),
+                f"{modes.frequency_hz[j]:.4f}",
+                f"{modes.omega[j]:.4f}",
+                modes.labels[j] + (" (free)" if modes.rigid[j] else ""),
+                *(_pct(e) for e in modes.energy[j]),
+            ]
+            if closed is not None:
+                pn = result.paper_names[j]
+                p = closed.get(pn) if pn else None
+                if pn and p is not None and p > 0:
+                    diff = abs(modes.omega[j] - p) / p
+                    row += [f"{pn} = {p:.4f}", f"{diff:.1e}"]
+                elif pn and p is not None:
+                    row += [f"{pn} = 0", "—"]
+                else:
+                    row += ["—", "—"]
+            table.add_row(*row)
+        console.print(table)
+        if len(result.groups) == 1:
+            console.print("DOF groups: none decouple; all six DOF are coupled")
+        else:
+            console.print(
+                "decoupled DOF groups: "
+                + "  ".join(
+                    "(" + ", ".join(DOF_NAMES[i] for i in g) + ")"
+                    for g in result.groups
+                )
+            )
+        if result.static_deflection is not None and result.reactions is not None:
+            q = result.static_deflection
+            console.print(
+                "static deflection under gravity: "
+                + ", ".join(
+                    f"{n} = {fmt(v)} {'m' if i < 3 else 'rad'}"
+                    for i, (n, v) in enumerate(zip(DOF_NAMES, q, strict=True))
+                    if abs(v) > 1e-12 * max(np.abs(q).max(), 1e-300)
+                ),
+                soft_wrap=True,
+            )
+            console.print(_support_table(result))
+        if matrices:
+            console.print(
+                _matrix_table("Mass matrix M [kg, kg m^2]", result.mass_matrix)
+            )
+            console.print(
+                _matrix_table(
+                    "Stiffness matrix K [N/m, N/rad, N m/rad]", result.stiffness_matrix
+                )
+            )
+            if np.any(result.damping_matrix):
+                console.print(
+                    _matrix_table(
+                        "Damping matrix C [N s/m, ...]", result.damping_matrix
+                    )
+                )
+
+    return render(draw, color=color)
+
+
+def _support_table(result: ModalResult) -> Any:
+    """Static reaction of each support under gravity, along its own axes."""
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table
+
+    assert result.reactions is not None
+    t = Table(
+        box=box.SIMPLE_HEAD,
+        title="Support loads under gravity (own axes; z > 0: compression)",
+        title_justify="left",
+    )
+    for col in ("support", "position [m]", "Fx [N]", "Fy [N]", "Fz [N]", ""):
+        t.add_column(col, justify="left" if col in ("support", "") else "right")
+    weight = result.system.mass * STANDARD_GRAVITY
+    for name, pos, r in zip(
+        result.system.support_names,
+        result.system.positions,
+        result.reactions,
+        strict=True,
+    ):
+        clean = np.where(np.abs(r) < 1e-12 * weight, 0.0, r)
+        t.add_row(
+            name,
+            ", ".join(f"{v:g}" for v in pos),
+            *(fmt(v) for v in clean),
+            "TENSION" if r[2] < 0 else "",
+            style="red" if r[2] < 0 else None,
+        )
+    return t
+
+
+def _pct(e: float) -> str:
+    v = 100.0 * e
+    return "0" if abs(v) < 0.05 else f"{v:.1f}"
+
+
+def _matrix_table(title: str, a: np.ndarray) -> Any:
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table
+
+    t = Table(box=box.SIMPLE_HEAD, title=title, title_justify="left")
+    t.add_column("")
+    for s in DOF_NAMES:
+        t.add_column(s, justify="right")
+    for i, s in enumerate(DOF_NAMES):
+        t.add_row(s, *(f"{v:.4g}" if v else "0" for v in a[i]))
+    return t

@@ -1,0 +1,315 @@
+"""Writers of ``eli-vib sweep``: JSON document, CSV and table."""
+
+from __future__ import annotations
+
+import csv
+import io
+from dataclasses import asdict
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from eli_vib import AXES, DOF_NAMES, __version__
+from eli_vib.analysis.sweep import SweepResult
+from eli_vib.design import Drive
+from eli_vib.physics.peaks import Peak
+from eli_vib.report.common import fmt, heading, jsonable, render
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+
+def drive_payload(d: Drive) -> dict[str, Any]:
+    """JSON description of one drive."""
+    out: dict[str, Any] = {
+        "kind": d.kind,
+        "direction": d.direction,
+        "amplitude": abs(d.amplitude),
+        "phase_deg": float(np.degrees(np.angle(d.amplitude))),
+        "label": d.label,
+    }
+    if d.kind == "base":
+        out["base_input"] = d.base_input
+    if d.r is not None:
+        out["point"] = [float(v) for v in d.r]
+    return out
+
+
+def peak_payload(p: Peak) -> dict[str, Any]:
+    """JSON description of one peak (``transmissibility`` for a floor input only)."""
+    out = asdict(p)
+    if p.transmissibility is None:
+        del out["transmissibility"]
+    return out
+
+
+def _amp_phase(z: np.ndarray) -> dict[str, list[Any]]:
+    """Amplitude and phase [deg] lists; inf stays "inf", its phase is null."""
+    amp = np.abs(z)
+    with np.errstate(invalid="ignore"):
+        phase = np.degrees(np.angle(z))
+    phase = np.where(np.isfinite(amp), phase, np.nan)
+    return {"amplitude": jsonable(amp), "phase_deg": jsonable(phase)}
+
+
+def sweep_payload(result: SweepResult, source: str) -> dict[str, Any]:
+    """The JSON document of ``eli-vib sweep``.
+
+    Keys (contract): ``excitation, frequency_hz, response{DOF: {amplitude,
+    phase_deg}}, points{NAME: {displacement, velocity, acceleration: {x, y,
+    z}}}, peaks[{frequency_hz, dof, amplitude, mode}]``. Unbounded values
+    (undamped resonance) are the string ``"inf"``; their phase is ``null``.
+    """
+    out: dict[str, Any] = {
+        "source": source,
+        "eli_vib_version": __version__,
+        "units": "SI: displacement m or rad, velocity m/s, acceleration m/s^2; "
+        "phases in degrees relative to the excitation",
+        "excitation": {
+            "drives": [drive_payload(d) for d in result.drives],
+            "damped": result.damped,
+        },
+        "natural_frequency_hz": result.natural_hz,
+        "frequency_hz": result.frequency_hz,
+        "response": {
+            n: _amp_phase(result.response[:, i]) for i, n in enumerate(DOF_NAMES)
+        },
+        "points": {},
+        "peaks": [peak_payload(p) for p in result.peaks],
+        "warnings": result.warnings,
+    }
+    if len(result.drives) == 1:
+        out["excitation"].update(drive_payload(result.drives[0]))
+    if result.transmissibility is not None:
+        out["transmissibility"] = {
+            n: _amp_phase(result.transmissibility[:, i])
+            for i, n in enumerate(DOF_NAMES)
+        }
+    for name, motion in result.points.items():
+        entry: dict[str, Any] = {
+            q: {a: jsonable(np.abs(motion[q][:, j])) for j, a in enumerate(AXES)}
+            for q in ("displacement", "velocity", "acceleration")
+        }
+        # Phases of the displacement (velocity and acceleration lead it by
+        # 90 and 180 degrees).
+        entry["displacement_phase_deg"] = {
+            a: _amp_phase(motion["displacement"][:, j])["phase_deg"]
+            for j, a in enumerate(AXES)
+        }
+        if name in result.point_transmissibility:
+            t = result.point_transmissibility[name]
+            entry["transmissibility"] = {
+                a: jsonable(np.abs(t[:, j])) for j, a in enumerate(AXES)
+            }
+        out["points"][name] = entry
+    return out
+
+
+def sweep_csv(result: SweepResult) -> str:
+    """One row per frequency: DOF amplitude and phase, then point amplitudes."""
+    header = ["frequency_hz"]
+    cols: list[np.ndarray] = [result.frequency_hz]
+    for i, n in enumerate(DOF_NAMES):
+        z = result.response[:, i]
+        header += [f"{n}_amplitude", f"{n}_phase_deg"]
+        with np.errstate(invalid="ignore"):
+            ph = np.where(np.isfinite(np.abs(z)), np.degrees(np.angle(z)), np.nan)
+        cols += [np.abs(z), ph]
+    for name, motion in result.points.items():
+        for q in ("displacement", "velocity", "acceleration"):
+            for j, a in enumerate(AXES):
+                header.append(f"{name}_{q}_{a}")
+                cols.append(np.abs(motion[q][:, j]))
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(header)
+    table = np.column_stack(cols)
+    for row in table:
+        w.writerow(
+            [
+                "" if np.isnan(v) else ("inf" if np.isinf(v) else f"{v:.10g}")
+                for v in row
+            ]
+        )
+    return buf.getvalue()
+
+
+SPARK = "▁▂▃▄▅▆▇█"
+
+
+def sparkline(
+    freq_hz: np.ndarray, amp: np.ndarray, width: int = 48, *, log: bool = True
+) -> str:
+    """Log-amplitude sparkline over a log (or linear) frequency axis.
+
+    Each character is the largest amplitude in its frequency bin (the value
+    at the nearest grid point for a bin without one); unbounded values are
+    full blocks.
+    """
+    f = np.asarray(freq_hz, float)
+    a = np.abs(np.asarray(amp))
+    log = log and f.min() > 0
+    edges = (
+        np.geomspace(f.min(), f.max(), width + 1)
+        if log
+        else np.linspace(f.min(), f.max(), width + 1)
+    )
+    vals = np.empty(width)
+    for j in range(width):
+        sel = (f >= edges[j]) & (f <= edges[j + 1])
+        if sel.any():
+            vals[j] = a[sel].max()
+        else:
+            mid = (
+                np.sqrt(edges[j] * edges[j + 1])
+                if log
+                else 0.5 * (edges[j] + edges[j + 1])
+            )
+            vals[j] = a[int(np.argmin(np.abs(f - mid)))]
+    finite = vals[np.isfinite(vals) & (vals > 0)]
+    if finite.size == 0:
+        return " " * width
+    top, bottom = np.log10(finite.max()), np.log10(finite.min())
+    span = max(top - bottom, 1e-12)
+    out = []
+    for x in vals:
+        if np.isinf(x):
+            out.append(SPARK[-1])
+        elif not x > 0:
+            out.append(" ")
+        else:
+            out.append(SPARK[round((np.log10(x) - bottom) / span * (len(SPARK) - 1))])
+    return "".join(out)
+
+
+def _drive_text(d: Drive) -> str:
+    """``Fz at motor_bearing: 500 N, phase 0 deg``."""
+    if d.kind == "force":
+        unit = "N"
+    elif d.kind == "torque":
+        unit = "N m"
+    else:
+        rot = d.index >= 3
+        unit = {
+            "displacement": "rad" if rot else "m",
+            "velocity": "rad/s" if rot else "m/s",
+            "acceleration": "rad/s²" if rot else "m/s²",
+        }[d.base_input]
+    phase = float(np.degrees(np.angle(d.amplitude)))
+    return f"{d.label}: {fmt(abs(d.amplitude))} {unit}" + (
+        f", phase {phase:.4g}°" if abs(phase) > 1e-9 else ""
+    )
+
+
+def sweep_table(
+    result: SweepResult, source: str, name: str | None, *, color: bool | None = None
+) -> str:
+    """Human-readable report of ``eli-vib sweep``: peaks and curve shapes."""
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table
+
+    f = result.frequency_hz
+
+    def draw(console: Console) -> None:
+        heading(console, name or Path(source).stem, source)
+        console.print(
+            "excitation: " + "; ".join(_drive_text(d) for d in result.drives),
+            soft_wrap=True,
+        )
+        console.print(
+            f"{len(f)} frequencies from {fmt(f[0])} to {fmt(f[-1])} Hz "
+            f"({'log' if result.log else 'linear'} grid)"
+            + ("" if result.damped else "; some modes undamped")
+        )
+        if result.transmissibility is not None:
+            console.print(
+                "floor input: 'amplification' of a peak is its transmissibility "
+                "(response over floor motion)"
+            )
+        peaks = Table(
+            box=box.SIMPLE_HEAD, title="Resonance peaks", title_justify="left"
+        )
+        for col, just in (
+            ("f [Hz]", "right"),
+            ("DOF", "left"),
+            ("amplitude", "right"),
+            ("amplification", "right"),
+            ("mode", "right"),
+        ):
+            peaks.add_column(col, justify=just)  # type: ignore[arg-type]
+        for p in result.peaks:
+            unit = "m" if p.dof in ("X", "Y", "Z") else "rad"
+            peaks.add_row(
+                f"{p.frequency_hz:.5g}",
+                p.dof,
+                f"{fmt(p.amplitude)} {unit}",
+                fmt(p.amplification),
+                "—" if p.mode is None else str(p.mode),
+            )
+        if result.peaks:
+            console.print(peaks)
+        else:
+            console.print("no resonance peak inside the range")
+        curves = Table(
+            box=box.SIMPLE_HEAD,
+            title="Amplitude over frequency ("
+            + ("log-log" if result.log else "log amplitude, linear frequency")
+            + ")",
+            title_justify="left",
+        )
+        curves.add_column("DOF")
+        curves.add_column(f"{fmt(f[0])} Hz … {fmt(f[-1])} Hz")
+        curves.add_column("max", justify="right")
+        curves.add_column("at f [Hz]", justify="right")
+        amp = np.abs(result.response)
+        for i, n in enumerate(DOF_NAMES):
+            a = amp[:, i]
+            if not np.any(a > 0):
+                continue
+            j = int(np.nanargmax(np.where(np.isnan(a), -1, a)))
+            top, at = float(a[j]), float(f[j])
+            for p in result.peaks:  # refined peaks beat the grid
+                if p.dof == n and p.amplitude > top:
+                    top, at = p.amplitude, p.frequency_hz
+            unit = "m" if i < 3 else "rad"
+            curves.add_row(
+                n, sparkline(f, a, log=result.log), f"{fmt(top)} {unit}", f"{at:.5g}"
+            )
+        console.print(curves)
+        if result.points:
+            pts = Table(
+                box=box.SIMPLE_HEAD,
+                title="Points: largest amplitude on the grid (value @ frequency)",
+                title_justify="left",
+            )
+            for col in (
+                "point",
+                "axis",
+                "displacement [m]",
+                "velocity [m/s]",
+                "acceleration [m/s²]",
+            ):
+                pts.add_column(
+                    col, justify="left" if col in ("point", "axis") else "right"
+                )
+
+            def at_max(values: np.ndarray) -> str:
+                k = int(np.argmax(np.where(np.isnan(values), -1, values)))
+                return f"{fmt(values[k])} @ {f[k]:.4g} Hz"
+
+            for pname, motion in result.points.items():
+                for j, ax in enumerate(AXES):
+                    d = np.abs(motion["displacement"][:, j])
+                    if not np.any(d > 0):
+                        continue
+                    pts.add_row(
+                        pname,
+                        ax,
+                        at_max(d),
+                        at_max(np.abs(motion["velocity"][:, j])),
+                        at_max(np.abs(motion["acceleration"][:, j])),
+                    )
+            console.print(pts)
+
+    return render(draw, color=color)
