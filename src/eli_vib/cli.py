@@ -8,6 +8,7 @@ This module is the one place that maps errors to exit codes:
 from __future__ import annotations
 
 import json
+import os
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -18,6 +19,11 @@ import click
 from eli_vib import DOF_NAMES, __version__
 from eli_vib.errors import CheckFailed, EliVibError, InputError, UsageError
 from eli_vib.files import guard_output, replace_atomic, write_output
+
+# The arrays are 6 x 6 or n x 6: BLAS worker threads only add start-up time
+# and, on a busy CI runner, contention. A user's own setting wins.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
 # The library below is imported inside the commands that need it: `--help`,
 # `--version`, `example` and `schema` stay fast and never load the solver.
@@ -279,7 +285,8 @@ def check(
     """
     from eli_vib.analysis.modal import modal as run_modal
     from eli_vib.checks import run_checks, sort_for_report
-    from eli_vib.config.build import DEFAULT_FILE, load_check
+    from eli_vib.config.build import DEFAULT_FILE
+    from eli_vib.config.limits import load_check
     from eli_vib.report import check as report
     from eli_vib.report.common import to_json
 

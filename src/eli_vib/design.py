@@ -171,6 +171,26 @@ def make_drive(
 
 
 @dataclass(frozen=True)
+class Grid:
+    """Frequency grid of a sweep (checked by :mod:`eli_vib.config.build`).
+
+    Attributes
+    ----------
+    f_from_hz, f_to_hz : float
+        Range [Hz].
+    points : int
+        Grid points before the natural frequencies are inserted.
+    log : bool
+        Logarithmic (else linear) spacing.
+    """
+
+    f_from_hz: float = 0.1
+    f_to_hz: float = 100.0
+    points: int = 1000
+    log: bool = True
+
+
+@dataclass(frozen=True)
 class Design:
     """Everything an analysis needs about one platform file.
 

@@ -15,33 +15,16 @@ from typing import Any
 import numpy as np
 
 from eli_vib.analysis.modal import ModalResult, analyse
-from eli_vib.design import Design, Drive
+from eli_vib.design import Design, Drive, Grid
+from eli_vib.physics.arrays import safe_mul
 from eli_vib.physics.frf import response_model
 from eli_vib.physics.peaks import Peak, find_peaks, frequency_grid
-from eli_vib.physics.rigid_body import ground_displacement, load_vector, point_motion
-
-MAX_POINTS = 200_000
-"""Largest sweep grid: 200,000 points already make a 100 MB JSON file."""
-
-
-@dataclass(frozen=True)
-class Grid:
-    """Frequency grid of a sweep (validated by :mod:`eli_vib.config.build`).
-
-    Attributes
-    ----------
-    f_from_hz, f_to_hz : float
-        Range [Hz].
-    points : int
-        Grid points before the natural frequencies are inserted.
-    log : bool
-        Logarithmic (else linear) spacing.
-    """
-
-    f_from_hz: float = 0.1
-    f_to_hz: float = 100.0
-    points: int = 1000
-    log: bool = True
+from eli_vib.physics.rigid_body import (
+    ground_displacement,
+    load_vector,
+    point_displacement,
+    point_motion,
+)
 
 
 @dataclass(frozen=True)
@@ -124,7 +107,24 @@ def sweep(
     def evaluate(fq: Any) -> np.ndarray:
         return solve(fq, drives, load if has_load else None)
 
-    q = evaluate(f_hz)
+    base = [d for d in drives if d.kind == "base"]
+    single_floor = len(base) == 1 and not has_load
+    if single_floor:
+        # One floor input: the response is the transmissibility (response to
+        # a unit floor displacement) times the floor displacement, so the
+        # response model is evaluated once.
+        unit = [replace(base[0], amplitude=1.0 + 0j, base_input="displacement")]
+
+        def transmissibility(fq: Any) -> np.ndarray:
+            return solve(fq, unit, None)
+
+        trans = np.asarray(transmissibility(f_hz), dtype=complex)
+        floor = ground_displacement(base, omega)
+        assert floor is not None
+        q = safe_mul(trans, floor[:, base[0].index][:, None])
+    else:
+        trans = None
+        q = np.asarray(evaluate(f_hz), dtype=complex)
     # A mode is undamped when no damping term touches it (modal coordinates).
     undamped = [
         j
@@ -145,23 +145,14 @@ def sweep(
             "the response at a natural frequency is unbounded and reported as inf"
         )
     system = design.system
-    base = [d for d in drives if d.kind == "base"]
-    trans = None
     point_trans: dict[str, np.ndarray] = {}
     motions = {name: point_motion(q, r, omega) for name, r in system.points.items()}
     peaks: list[Peak]
-    if len(base) == 1 and not has_load:
-        # One floor input: the transmissibility is the response to a unit
-        # floor displacement, whatever the input is given as; its peaks are
-        # the resonances, and their amplification is the transmissibility.
-        unit = [replace(base[0], amplitude=1.0 + 0j, base_input="displacement")]
-
-        def transmissibility(fq: Any) -> np.ndarray:
-            return solve(fq, unit, None)
-
-        trans = transmissibility(f_hz)
+    if trans is not None:
+        # The peaks of the transmissibility are the resonances, and their
+        # amplification is the transmissibility.
         for name, r in system.points.items():
-            point_trans[name] = point_motion(trans, r, omega)["displacement"]
+            point_trans[name] = point_displacement(trans, r)
         t_peaks = find_peaks(
             f_hz,
             trans,
@@ -171,12 +162,13 @@ def sweep(
             rigid=modes.rigid,
         )
         w_peak = 2 * np.pi * np.array([p.frequency_hz for p in t_peaks])
-        g = ground_displacement(base, w_peak)
-        floor = np.abs(g[:, base[0].index]) if g is not None else np.ones(0)
+        g_peak = ground_displacement(base, w_peak)
+        assert g_peak is not None
+        at_peak = np.abs(g_peak[:, base[0].index])
         peaks = [
             replace(
                 p,
-                amplitude=p.amplitude * float(floor[i]),
+                amplitude=p.amplitude * float(at_peak[i]),
                 static_amplitude=None,
                 transmissibility=p.amplitude,
             )

@@ -36,6 +36,9 @@ class Strict(BaseModel):
         strict=True,
         allow_inf_nan=False,
         frozen=True,
+        # Validators are built on first use, so a command builds only the
+        # models it validates (``modal`` never builds the limits).
+        defer_build=True,
     )
 
 
@@ -543,8 +546,12 @@ class Limits(Strict):
         )
 
 
-class Platform(Strict):
-    """A rigid platform on elastic supports: the whole input file."""
+class PlatformCore(Strict):
+    """A platform file as ``modal`` and ``sweep`` read it: ``limits`` unchecked.
+
+    ``limits:`` is validated by ``eli-vib check`` (as :class:`Platform`),
+    which alone uses it; the other commands skip building its models.
+    """
 
     name: str | None = None
     """Name of the platform, shown in reports."""
@@ -560,6 +567,13 @@ class Platform(Strict):
     excitations: list[Excitation] = []
     """Loads and floor motions that ``eli-vib sweep`` applies together when no
     excitation is given on the command line."""
+    limits: Any = None
+    """Design limits for ``eli-vib check`` (validated by ``check`` only)."""
+
+
+class Platform(PlatformCore):
+    """A rigid platform on elastic supports: the whole input file."""
+
     limits: Limits | None = None
     """Design limits for ``eli-vib check``."""
 

@@ -368,8 +368,10 @@ class ResponseModel:
             np.isfinite(f).all(axis=1) & np.isfinite(g).all(axis=1), dtype=bool
         )
         with np.errstate(all="ignore"):
-            fm = np.where(finite_in[:, None], f, 0.0) @ self.shapes
-            a = np.where(finite_in[:, None], g, 0.0) @ (self.mass @ self.shapes)
+            # Inputs the same at every frequency stay one row (shape (1, 6)):
+            # the fast path then needs no per-frequency modal force.
+            fm = np.where(np.isfinite(f), f, 0.0) @ self.shapes
+            a = np.where(np.isfinite(g), g, 0.0) @ (self.mass @ self.shapes)
             # Modal force of Eq. (R2): Phi^T (F + (K* + i omega C) Q_g)
             # = fm + K* a + i omega D a, with a = Phi^T M Q_g.
             q = self._fast(w, fm + self.kstar * a, (a @ self.damping.T) + 0j)

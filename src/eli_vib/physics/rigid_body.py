@@ -337,6 +337,32 @@ def base_input_to_displacement(
     return out[0] if scalar else out
 
 
+def point_displacement(q: ArrayLike, r: ArrayLike) -> ComplexArray:
+    """Displacement ``u = G(r) q`` of a body point, infinities kept (never nan).
+
+    Parameters
+    ----------
+    q : array_like, shape (n_freq, 6)
+        Displacement amplitude of the body [m, rad].
+    r : array_like, shape (3,)
+        Point relative to the CM [m].
+
+    Returns
+    -------
+    ndarray, shape (n_freq, 3), complex
+        Displacement of the point [m].
+    """
+    qq = np.asarray(q, dtype=complex).reshape(-1, 6)
+    g = point_transform(np.asarray(r, dtype=float))
+    with np.errstate(all="ignore"):
+        u = qq @ g.T
+        finite = bool(np.isfinite(qq.sum()))  # one pass; inf - inf is nan, too
+    if not finite:  # rare: an undamped resonance on the grid
+        for i in np.flatnonzero(~np.isfinite(qq).all(axis=1)):
+            u[i] = safe_matvec(g, qq[i])
+    return np.asarray(u, dtype=complex)
+
+
 def point_motion(
     q: ArrayLike, r: ArrayLike, omega: ArrayLike
 ) -> dict[str, ComplexArray]:
@@ -369,18 +395,18 @@ def point_motion(
     qq = np.asarray(q, dtype=complex).reshape(-1, 6)
     if qq.shape != (w.size, 6):
         raise ValueError("q must have shape (n_freq, 6) matching omega")
-    g = point_transform(np.asarray(r, dtype=float))
+    u = point_displacement(qq, r)
     with np.errstate(all="ignore"):
-        u = qq @ g.T
-    for i in np.flatnonzero(~np.isfinite(qq).all(axis=1)):
-        u[i] = safe_matvec(g, qq[i])
-    out = {
-        "displacement": u,
-        "velocity": safe_mul(u, 1j * w[:, None]),
-        "acceleration": safe_mul(u, -(w[:, None] ** 2) + 0j),
-    }
-    unknown = ~np.isfinite(u) & (w[:, None] == 0)
-    if np.any(unknown):
+        infinite = not np.isfinite(u.sum())
+    if infinite:  # 0 * inf and inf * i omega need care
+        velocity = safe_mul(u, 1j * w[:, None])
+        acceleration = safe_mul(u, -(w[:, None] ** 2) + 0j)
+    else:
+        velocity = u * (1j * w[:, None])
+        acceleration = u * -(w[:, None] ** 2)
+    out = {"displacement": u, "velocity": velocity, "acceleration": acceleration}
+    unknown = (~np.isfinite(u) & (w[:, None] == 0)) if infinite else None
+    if unknown is not None and np.any(unknown):
         for key in ("velocity", "acceleration"):
             out[key] = np.where(unknown, complex_inf(1.0), out[key])
     return {key: v[0] for key, v in out.items()} if scalar else out

@@ -1,0 +1,234 @@
+"""Limits of ``eli-vib check``: validated input to the specs of :mod:`eli_vib.checks`.
+
+From ``--limits FILE`` or the platform's ``limits:``; every problem is
+positioned in the file it came from. Only ``check`` imports this module.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from eli_vib import checks
+from eli_vib.config import loader, models
+from eli_vib.config.build import (
+    Loc,
+    Note,
+    PlatformInput,
+    positioned,
+    read_platform,
+    silent,
+    to_design,
+    to_drives,
+    unknown_point,
+)
+from eli_vib.config.spectrum import read_spectrum_csv
+from eli_vib.design import Design, System
+from eli_vib.errors import FieldError, UsageError
+from eli_vib.physics import criteria
+from eli_vib.physics.rigid_body import ground_displacement, load_vector
+
+
+@dataclass(frozen=True)
+class CheckInput:
+    """What ``eli-vib check`` runs: a design, its limits and every file read."""
+
+    design: Design
+    limits: checks.Limits
+    inputs: tuple[str, ...]
+    """Files the run read (the output guard keeps them from being overwritten)."""
+
+
+def read_limits(
+    inp: PlatformInput, system: System, limits_file: str | None
+) -> tuple[checks.Limits, tuple[str, ...]]:
+    """The check's limits, from ``--limits FILE`` or the platform's ``limits:``.
+
+    Returns the limits and the spectrum files they read.
+    """
+    if limits_file is not None:
+        ldoc = loader.load_document(limits_file)
+        base: Loc = ()
+        if isinstance(ldoc.data, dict) and set(ldoc.data) == {"limits"}:
+            base = ("limits",)
+        spec = loader.validate(models.Limits, ldoc, base)
+        where, src_doc, base_dir = limits_file, ldoc, Path(limits_file).parent
+    else:
+        if inp.platform.limits is None:
+            raise UsageError(
+                f"{inp.source}: no limits to check: add a 'limits:' section "
+                "or give --limits FILE"
+            )
+        spec, where, src_doc = inp.platform.limits, inp.source, inp.doc
+        base, base_dir = ("limits",), Path(inp.source).parent
+    if spec.is_empty():
+        raise UsageError(f"{where}: the limits ask for no check at all")
+    spectra = tuple(
+        str(base_dir / r.ground.spectrum)
+        for r in spec.response
+        if r.ground is not None and r.ground.spectrum is not None
+    )
+    try:
+        return to_limits(spec, system, base_dir, base), spectra
+    except FieldError as exc:
+        raise positioned(src_doc)(exc) from None
+
+
+def load_check(
+    path: str | None, limits_file: str | None, *, note: Note = silent
+) -> CheckInput:
+    """Read a platform and its limits for ``eli-vib check``."""
+    inp = read_platform(path, allow_example=False, note=note, model=models.Platform)
+    design = to_design(inp)
+    limits, spectra = read_limits(inp, design.system, limits_file)
+    inputs = tuple(p for p in (inp.path, limits_file, *spectra) if p)
+    return CheckInput(design, limits, inputs)
+
+
+def _point(system: System, name: str, loc: Loc) -> np.ndarray:
+    if name not in system.points:
+        raise FieldError(loc, unknown_point(name, system.points))
+    return system.points[name]
+
+
+def _ground(
+    g: models.GroundInput, base_dir: Path, loc: Loc
+) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Band centres [Hz] and RMS ground velocity per axis [m/s]."""
+    if g.curve is not None:
+        lo, hi = criteria.curve_range_hz(g.curve)
+        bands = criteria.third_octave_bands(lo, hi).nominal_hz
+        level = criteria.criterion_velocity_rms(g.curve, bands)
+        return bands, {a: level for a in g.axes}
+    if g.bands is not None:
+        for key, given in g.bands.items():
+            missing = [a for a in g.axes if a not in given.model_fields_set]
+            if missing:
+                raise FieldError(
+                    (*loc, "bands", key),
+                    f"no ground level for axis {', '.join(missing)} "
+                    f"(axes: {', '.join(g.axes)}); give it, 0 included, or "
+                    "leave the axis out of 'axes'",
+                )
+            if not criteria.is_band_centre(float(key)):
+                raise FieldError(
+                    (*loc, "bands", key),
+                    criteria.not_band_centre(key),
+                )
+        pairs = sorted((float(k), v) for k, v in g.bands.items())
+        bands = np.array([p[0] for p in pairs])
+        return bands, {a: np.array([getattr(p[1], a) for p in pairs]) for a in g.axes}
+    assert g.spectrum is not None
+    path = Path(g.spectrum)
+    if not path.is_absolute():
+        path = base_dir / path
+    if not path.is_file():
+        what = "is a directory" if path.is_dir() else "not found"
+        raise FieldError((*loc, "spectrum"), f"spectrum file {path} {what}")
+    bands, levels = read_spectrum_csv(path)
+    missing = [a for a in g.axes if a not in levels]
+    if missing:
+        raise FieldError(
+            (*loc, "spectrum"),
+            f"spectrum file {path} has no column for axis {', '.join(missing)} "
+            f"(axes: {', '.join(g.axes)})",
+        )
+    return bands, {a: levels[a] for a in g.axes}
+
+
+def to_limits(
+    limits: models.Limits, system: System, base_dir: Path, base: Loc
+) -> checks.Limits:
+    """Convert validated limits into :class:`eli_vib.checks.Limits`.
+
+    Parameters
+    ----------
+    limits : eli_vib.config.models.Limits
+        Validated input.
+    system : System
+        The platform (for named points).
+    base_dir : Path
+        Directory that relative spectrum files are read from.
+    base : tuple
+        Location of the ``limits`` mapping in its file (for errors).
+
+    Raises
+    ------
+    FieldError
+        For unknown points or excitations that do not fit together.
+    """
+    f = limits.frequency_hz
+    ground: list[checks.GroundCheck] = []
+    human: list[checks.HumanCheck] = []
+    for i, rl in enumerate(limits.response):
+        loc = (*base, "response", i)
+        r = _point(system, rl.point, (*loc, "point"))
+        if rl.ground is not None:
+            bands, levels = _ground(rl.ground, base_dir, (*loc, "ground"))
+            assert rl.criterion is not None
+            try:
+                ground.append(
+                    checks.GroundCheck(
+                        point=rl.point,
+                        r=r,
+                        ground_axes=tuple(rl.ground.axes),
+                        bands_hz=bands,
+                        ground_rms=levels,
+                        criterion=rl.criterion,
+                        point_axes=tuple(rl.axes),
+                        method=rl.method,
+                    )
+                )
+            except ValueError as exc:
+                raise FieldError((*loc, "ground"), str(exc)) from None
+            continue
+        assert rl.excitation is not None and rl.human is not None
+        exc_list = rl.excitation if isinstance(rl.excitation, list) else [rl.excitation]
+        freqs = {e.frequency_hz for e in exc_list}
+        if len(freqs) != 1:
+            raise FieldError(
+                (*loc, "excitation"),
+                "all excitations of one comfort check must share frequency_hz "
+                "(use one check per frequency)",
+            )
+        freq = freqs.pop()
+        drives = to_drives(exc_list, system.points, (*loc, "excitation"))
+        load = load_vector(drives)
+        g = ground_displacement(drives, np.array([2 * np.pi * freq]))
+        human.append(
+            checks.HumanCheck(
+                point=rl.point,
+                r=r,
+                frequency_hz=freq,
+                load=load if np.any(load) else None,
+                ground=None if g is None else g[0],
+                weighting=rl.human.weighting,
+                max_aw=rl.human.max_aw,
+                **({} if rl.human.k is None else {"k": tuple(rl.human.k.array())}),
+            )
+        )
+    static = limits.static
+    return checks.Limits(
+        frequency_min_hz=None if f is None else f.min,
+        frequency_max_hz=None if f is None else f.max,
+        modes=tuple(
+            checks.ModeLimit(mode=m.mode, label=m.label, min_hz=m.min, max_hz=m.max)
+            for m in limits.modes
+        ),
+        avoid=tuple(
+            checks.AvoidBand(name=a.name, frequency_hz=a.frequency_hz, margin=a.margin)
+            for a in limits.avoid
+        ),
+        separation_min_ratio=None
+        if limits.separation is None
+        else limits.separation.min_ratio,
+        decoupling_min_energy=None
+        if limits.decoupling is None
+        else limits.decoupling.min_energy,
+        max_deflection=None if static is None else static.max_deflection,
+        no_tension=False if static is None else static.no_tension,
+        ground=tuple(ground),
+        human=tuple(human),
+    )
