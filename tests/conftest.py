@@ -1,19 +1,13 @@
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from eli_vib.cli import main
 from eli_vib.design import System
 from eli_vib.physics.rigid_body import rotation_matrix
-
-# The validated-file cache of `eli-vib modal` goes to a private directory, so
-# that tests neither read a user's cache nor leave entries in it.
-os.environ["ELI_VIB_CACHE_DIR"] = tempfile.mkdtemp(prefix="eli-vib-test-cache-")
-os.environ.pop("ELI_VIB_NO_CACHE", None)
 
 ROOT = Path(__file__).resolve().parent.parent
 CONFIGS = ROOT / "configs"
@@ -47,6 +41,13 @@ def make_system(
         c=np.zeros((n, 3)) if c is None else np.broadcast_to(c, (n, 3)).copy(),
         support_names=tuple(f"s{i}" for i in range(n)),
     )
+
+
+def run_cli(args, capsys) -> tuple[int, str, str]:
+    """Run ``eli-vib ARGS`` in process: (exit code, stdout, stderr)."""
+    code = main([str(a) for a in args])
+    out, err = capsys.readouterr()
+    return code, out, err
 
 
 @pytest.fixture

@@ -18,8 +18,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
-
-from eli_vib.cli import main
+from conftest import run_cli as run
 
 CONFIGS = Path(__file__).resolve().parent.parent / "configs"
 ELI = CONFIGS / "eli-np-platform.yaml"
@@ -45,12 +44,6 @@ CURVES = (
     "VC-A, VC-B, VC-C, VC-D, VC-E, VC-F, VC-G, NIST-A, workshop, office, "
     "residential-day, operating-theatre"
 )
-
-
-def run(args, capsys):
-    code = main([str(a) for a in args])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def run_json(args, capsys):

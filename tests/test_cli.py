@@ -9,17 +9,11 @@ import sys
 from pathlib import Path
 
 import pytest
+from conftest import run_cli as run
 
 from eli_vib import __version__
-from eli_vib.cli import main
 
 ELI = Path(__file__).resolve().parent.parent / "configs" / "eli-np-platform.yaml"
-
-
-def run(args, capsys):
-    code = main(list(args))
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def test_modal_json_contract(capsys):

@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import run_cli as run
 
-from eli_vib.cli import main
 from eli_vib.physics.closed_form import symmetric_forced, symmetric_modal
 
 ELI = Path(__file__).resolve().parent.parent / "configs" / "eli-np-platform.yaml"
@@ -64,12 +64,6 @@ def write(tmp_path: Path, text: str, name: str = "p.yaml") -> Path:
     f = tmp_path / name
     f.write_text(text)
     return f
-
-
-def run(args, capsys):
-    code = main([str(a) for a in args])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def _no_nan(token: str):

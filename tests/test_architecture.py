@@ -1,0 +1,141 @@
+"""The layout of docs/architecture.md holds: one-way imports, pydantic in config only."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+PACKAGE = Path(__file__).resolve().parent.parent / "src" / "eli_vib"
+
+# What each layer may import from eli_vib (besides itself), as in
+# docs/architecture.md. "eli_vib" is the package's own conventions module.
+ALLOWED = {
+    "errors": set(),
+    "files": {"eli_vib", "errors"},
+    "design": {"eli_vib"},
+    "physics": {"eli_vib", "design"},
+    "analysis": {"eli_vib", "design", "physics"},
+    "checks": {"eli_vib", "design", "physics", "analysis"},
+    "config": {"eli_vib", "errors", "files", "design", "physics", "checks"},
+    "report": {"eli_vib", "errors", "files", "design", "physics", "analysis", "checks"},
+    "cli": {
+        "eli_vib",
+        "errors",
+        "files",
+        "design",
+        "physics",
+        "analysis",
+        "checks",
+        "config",
+        "report",
+    },
+}
+
+# Function-level imports allowed outside cli.py: heavy optional imports that a
+# command may not need (see the comment beside each).
+DEFERRED_OK = {"rich", "matplotlib"}
+
+
+def modules() -> list[Path]:
+    return sorted(p for p in PACKAGE.rglob("*.py"))
+
+
+def name_of(path: Path) -> str:
+    rel = path.relative_to(PACKAGE.parent).with_suffix("")
+    parts = list(rel.parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def layer(module: str) -> str:
+    parts = module.split(".")
+    return "eli_vib" if len(parts) == 1 else parts[1]
+
+
+def imports(path: Path, *, top_level_only: bool) -> list[tuple[str, int]]:
+    """Imported module names with their line, resolved to ``eli_vib.*``."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    nodes = tree.body if top_level_only else list(ast.walk(tree))
+    out = []
+    for node in nodes:
+        if isinstance(node, ast.Import):
+            out += [(a.name, node.lineno) for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            out.append((node.module, node.lineno))
+            if node.module == "eli_vib":  # from eli_vib import checks
+                out += [
+                    (f"eli_vib.{a.name}", node.lineno)
+                    for a in node.names
+                    if (PACKAGE / a.name).is_dir()
+                    or (PACKAGE / f"{a.name}.py").exists()
+                ]
+    return out
+
+
+@pytest.mark.parametrize("path", modules(), ids=name_of)
+def test_module_opens_with_a_one_line_docstring(path):
+    doc = ast.get_docstring(ast.parse(path.read_text(encoding="utf-8")))
+    assert doc, f"{name_of(path)} has no module docstring"
+    first = doc.splitlines()[0]
+    assert first.endswith(".") and len(first) <= 88
+
+
+@pytest.mark.parametrize("path", modules(), ids=name_of)
+def test_imports_go_one_way(path):
+    me = name_of(path)
+    allowed = ALLOWED.get(layer(me), set()) | {layer(me)}
+    for target, line in imports(path, top_level_only=False):
+        if target.startswith("eli_vib"):
+            assert layer(target) in allowed, f"{me}:{line} imports {target}"
+
+
+@pytest.mark.parametrize("path", modules(), ids=name_of)
+def test_pydantic_only_in_config(path):
+    if layer(name_of(path)) == "config":
+        return
+    for target, line in imports(path, top_level_only=False):
+        assert not target.startswith("pydantic"), f"{name_of(path)}:{line}"
+
+
+@pytest.mark.parametrize("path", modules(), ids=name_of)
+def test_imports_are_at_the_top(path):
+    me = name_of(path)
+    if me == "eli_vib.cli":  # commands load the library they need (documented)
+        return
+    top = set(imports(path, top_level_only=True))
+    for target, line in imports(path, top_level_only=False):
+        if (target, line) in top:
+            continue
+        # TYPE_CHECKING blocks and deliberately deferred heavy imports
+        source = path.read_text(encoding="utf-8").splitlines()
+        guarded = any(
+            "TYPE_CHECKING" in source[i] for i in range(max(0, line - 3), line)
+        )
+        assert guarded or target.split(".")[0] in DEFERRED_OK, f"{me}:{line} {target}"
+
+
+def test_no_import_cycles():
+    graph: dict[str, set[str]] = {}
+    for path in modules():
+        me = name_of(path)
+        graph[me] = {
+            t
+            for t, _ in imports(path, top_level_only=True)
+            if t.startswith("eli_vib.") and t != me
+        }
+    state: dict[str, int] = {}
+
+    def visit(node: str, stack: list[str]) -> None:
+        if state.get(node) == 2:
+            return
+        assert state.get(node) != 1, "import cycle: " + " -> ".join([*stack, node])
+        state[node] = 1
+        for nxt in graph.get(node, ()):
+            visit(nxt, [*stack, node])
+        state[node] = 2
+
+    for node in graph:
+        visit(node, [])
