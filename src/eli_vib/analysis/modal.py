@@ -15,10 +15,17 @@ from eli_vib import STANDARD_GRAVITY
 from eli_vib.design import NO_DAMPING, Damping, Design, System
 from eli_vib.physics.closed_form import from_system
 from eli_vib.physics.frf import ResponseModel, response_model
-from eli_vib.physics.modal import Modes, dof_groups, solve_modes
+from eli_vib.physics.modal import (
+    CLUSTER_RTOL,
+    Constraints,
+    Modes,
+    dof_groups,
+    solve_modes,
+)
 from eli_vib.physics.rigid_body import (
     matrices,
     static_deflection,
+    support_constraints,
     support_reactions,
 )
 
@@ -56,6 +63,8 @@ class ModalResult:
     warnings: list[str] = field(default_factory=list)
     damping: Damping = NO_DAMPING
     """Modal or structural damping besides the support dampers."""
+    constraints: Constraints | None = None
+    """The supports as constraint rows (free directions, by geometry)."""
 
     @cached_property
     def response_model(self) -> ResponseModel:
@@ -66,6 +75,7 @@ class ModalResult:
             self.damping_matrix,
             zeta=self.damping.zeta,
             eta=self.damping.eta,
+            constraints=self.constraints,
         )
 
 
@@ -89,7 +99,8 @@ def analyse(system: System, damping: Damping = NO_DAMPING) -> ModalResult:
     ModalResult
     """
     m, k, c = matrices(system)
-    modes = solve_modes(m, k)
+    constraints = support_constraints(system)
+    modes = solve_modes(m, k, constraints)
     groups = dof_groups(m, k)
     warnings: list[str] = []
 
@@ -103,13 +114,28 @@ def analyse(system: System, damping: Damping = NO_DAMPING) -> ModalResult:
             f"{'s' if free.size > 1 else ''}"
         )
 
+    for cluster in modes.repeated:
+        listing = ", ".join(f"{j + 1} ({modes.labels[j]})" for j in cluster)
+        f_hz = float(np.mean(modes.frequency_hz[list(cluster)]))
+        warnings.append(
+            f"modes {listing} have (nearly) repeated frequencies ({f_hz:.6g} Hz, "
+            f"within {CLUSTER_RTOL:g} relative): any combination of them is a "
+            "mode; the shapes reported are the ones aligned with the DOF axes"
+        )
+
     weight = system.mass * STANDARD_GRAVITY
     gravity = np.zeros(6)
     gravity[2] = -weight
     q0: np.ndarray | None
     reactions: np.ndarray | None
     try:
-        q0 = static_deflection(k, gravity)
+        q0 = static_deflection(
+            k,
+            gravity,
+            free=modes.shapes[:, modes.rigid],
+            mass=m,
+            length=constraints.length,
+        )
         reactions = support_reactions(system, q0)
     except ValueError:
         q0 = reactions = None
@@ -151,6 +177,7 @@ def analyse(system: System, damping: Damping = NO_DAMPING) -> ModalResult:
         paper_names=tuple(paper),
         warnings=warnings,
         damping=damping,
+        constraints=constraints,
     )
 
 

@@ -57,7 +57,7 @@ from eli_vib.physics.arrays import (
     safe_mul,
     safe_sum,
 )
-from eli_vib.physics.modal import dof_groups, solve_modes
+from eli_vib.physics.modal import Constraints, dof_groups, solve_modes
 
 COUPLING_TOL = 1e-10
 """Modes j, k count as coupled by damping when |D_jk| > tol sqrt(D_jj D_kk)."""
@@ -451,6 +451,7 @@ def response_model(
     *,
     zeta: ArrayLike | None = None,
     eta: float | None = None,
+    constraints: Constraints | None = None,
 ) -> ResponseModel:
     """Prepare the modal model used by :func:`receptance` and :func:`response`.
 
@@ -465,6 +466,9 @@ def response_model(
         ascending frequency order; free modes get none.
     eta : float, optional
         Structural loss factor [-]: ``K -> K (1 + i eta)``.
+    constraints : Constraints, optional
+        The supports that make ``k``: free modes are then decided by geometry
+        (see :func:`eli_vib.physics.modal.solve_modes`).
 
     Returns
     -------
@@ -479,7 +483,9 @@ def response_model(
     loss = 0.0 if eta is None else float(eta)
     if not np.isfinite(loss) or loss < 0:
         raise ValueError("eta must be a finite loss factor >= 0")
-    modes = solve_modes(mm, kk)
+    # Exact eigenvectors (no cluster alignment): modal superposition needs
+    # Phi^T K Phi diagonal.
+    modes = solve_modes(mm, kk, constraints, align=False)
     n = modes.omega.size
     z = np.zeros(n) if zeta is None else np.asarray(zeta, dtype=float)
     if z.shape not in ((), (n,)):

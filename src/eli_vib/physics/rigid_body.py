@@ -24,6 +24,7 @@ from eli_vib.physics.arrays import (
     safe_matvec,
     safe_mul,
 )
+from eli_vib.physics.modal import Constraints
 
 
 def skew(r: np.ndarray) -> np.ndarray:
@@ -217,13 +218,19 @@ def inertia_problem(tensor: np.ndarray) -> str | None:
 
 
 def static_deflection(
-    k: np.ndarray, load: np.ndarray, free_tol: float = 1e-9
+    k: np.ndarray,
+    load: np.ndarray,
+    free_tol: float = 1e-9,
+    *,
+    free: np.ndarray | None = None,
+    mass: np.ndarray | None = None,
+    length: float = 1.0,
 ) -> np.ndarray:
     """Static displacement ``q`` solving ``K q = load``.
 
     Where ``K`` is singular (a direction the supports leave free), the load must
     have no component along the free directions; the free part of ``q`` is set
-    to zero (minimum-norm solution).
+    to zero.
 
     Parameters
     ----------
@@ -232,7 +239,17 @@ def static_deflection(
     load : ndarray, shape (6,)
         Generalised static load [N, N m].
     free_tol : float
-        Relative eigenvalue threshold below which a direction counts as free.
+        Without ``free``: relative eigenvalue threshold below which a
+        direction counts as free (minimum-norm solution).
+    free : ndarray, shape (6, n_free), optional
+        The free directions, decided by geometry (the free mode shapes of
+        :func:`eli_vib.physics.modal.solve_modes`); the solution then has no
+        mass-weighted component along them. Needs ``mass``.
+    mass : ndarray, shape (6, 6), optional
+        Mass matrix (with ``free``).
+    length : float
+        Length scale of the layout [m], to compare moments with forces when
+        checking that the load does not push along a free direction.
 
     Returns
     -------
@@ -243,6 +260,8 @@ def static_deflection(
     ValueError
         If the load pushes along a free direction (no static equilibrium).
     """
+    if free is not None:
+        return _static_restrained(k, load, free, mass, length)
     # Scale to unit diagonal so mixed units (N/m and N m/rad) do not bias the
     # rank decision.
     d = np.sqrt(np.where(np.diag(k) > 0, np.diag(k), 1.0))
@@ -255,6 +274,55 @@ def static_deflection(
         raise ValueError("the load acts along a direction the supports leave free")
     xs = v[:, keep] @ ((v[:, keep].T @ fs) / w[keep])
     return xs / d
+
+
+def _static_restrained(
+    k: np.ndarray,
+    load: np.ndarray,
+    free: np.ndarray,
+    mass: np.ndarray | None,
+    length: float,
+) -> np.ndarray:
+    """``K q = load`` on the mass-orthogonal complement of the free directions."""
+    f = np.asarray(load, dtype=float)
+    scale = np.array([1.0, 1.0, 1.0, length, length, length])  # q = y / scale
+    if free.shape[1]:
+        # Work of the load along each free direction against its largest
+        # possible value (in coordinates where rotations are lengths).
+        work = np.abs(free.T @ f)
+        bound = np.linalg.norm(free * scale[:, None], axis=0) * np.linalg.norm(
+            f / scale
+        )
+        if np.any(work > 1e-9 * np.maximum(bound, 1e-300)):
+            raise ValueError("the load acts along a direction the supports leave free")
+        m = np.eye(6) if mass is None else mass
+        _, _, vt = np.linalg.svd(free.T @ m, full_matrices=True)
+        t = vt[free.shape[1] :].T
+    else:
+        t = np.eye(6)
+    kr = t.T @ k @ t
+    d = np.sqrt(np.abs(np.diag(kr)))
+    d = np.where(d > 0, d, 1.0)
+    y = np.linalg.solve(kr / np.outer(d, d), (t.T @ f) / d) / d
+    return np.asarray(t @ y)
+
+
+def support_constraints(system: System) -> Constraints:
+    """The supports of a platform as constraint rows (``K = sum w b b^T``).
+
+    One row per support axis with a positive translational stiffness
+    (``R_a^T G(r)``) and per axis with a positive rotational stiffness
+    (``[0, R_a^T]``); see :class:`eli_vib.physics.modal.Constraints`.
+    """
+    g = point_transform(system.positions)  # (n, 3, 6)
+    trans = np.einsum("nja,njk->nak", system.rotations, g)  # (n, 3 axes, 6)
+    rot = np.zeros_like(trans)
+    rot[:, :, 3:] = np.transpose(system.rotations, (0, 2, 1))
+    rows = np.concatenate([trans.reshape(-1, 6), rot.reshape(-1, 6)])
+    weights = np.concatenate([system.k.reshape(-1), system.kr.reshape(-1)])
+    keep = weights > 0
+    radius = float(np.max(np.linalg.norm(system.positions, axis=1), initial=0.0))
+    return Constraints(rows[keep], weights[keep], radius if radius > 0 else 1.0)
 
 
 def support_reactions(system: System, q: np.ndarray) -> np.ndarray:

@@ -35,6 +35,7 @@ def modal_payload(result: ModalResult, source: str) -> dict[str, Any]:
         "stiffness_matrix": result.stiffness_matrix,
         "damping_matrix": result.damping_matrix,
         "static": _static_payload(result),
+        "repeated_modes": [[j + 1 for j in c] for c in modes.repeated],
         "warnings": result.warnings,
     }
     for j in range(len(modes.omega)):
