@@ -109,3 +109,95 @@ def test_free_directions_are_not_an_error(tmp_path):
         "supports: {symmetric: {a: 1, b: 1, h: 0, stiffness: {x: 0, y: 0, z: 1.0e4}}}\n"
     )
     load(f)
+
+
+# --- YAML 1.2 core schema: numbers as engineers read them ---------------------
+
+PLATFORM = """body:
+  mass: {mass}
+  radii_of_gyration: {{x: 1, y: 1, z: 1}}
+supports:
+  symmetric: {{a: 1, b: 1, h: 0.2, stiffness: {{x: 1e5, y: 1e5, z: 1e5}}}}
+"""
+
+
+@pytest.mark.parametrize(
+    ("text", "value"),
+    [
+        ("0750", 750),
+        ("090", 90),
+        ("2e5", 2e5),
+        ("3E+2", 300.0),
+        ("1.", 1.0),
+        (".5", 0.5),
+    ],
+)
+def test_numbers_read_as_yaml_1_2(tmp_path, text, value):
+    f = tmp_path / "p.yaml"
+    f.write_text(PLATFORM.format(mass=text))
+    assert load(f).body.mass == value
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("2:30:00", "must be a number (got '2:30:00')"),  # YAML 1.1 sexagesimal
+        ("1_000", "must be a number (got '1_000')"),
+        ("yes", "must be a number (got 'yes')"),
+        ("0o10", "write numbers in decimal (got '0o10')"),
+        ("0x1F", "write numbers in decimal (got '0x1F')"),
+        ("!!int 0.2", "!!int must be a whole number (got '0.2')"),
+        ("!!float z", "!!float must be a number (got 'z')"),
+        (
+            "!!timestamp 2001-12-14",
+            "the YAML tag !!timestamp is not accepted: write plain numbers, text, "
+            "true/false or null",
+        ),
+        (".nan", "must be a finite number (got .nan)"),
+    ],
+)
+def test_yaml_1_1_forms_and_tags_are_refused_with_a_position(tmp_path, text, message):
+    f = tmp_path / "p.yaml"
+    f.write_text(PLATFORM.format(mass=text))
+    with pytest.raises(InputError) as exc:
+        load(f)
+    assert exc.value.lines == [f"{f}:2:9: body.mass: {message}"]
+
+
+def test_booleans_are_true_and_false_only(tmp_path):
+    f = tmp_path / "l.yaml"
+    f.write_text("static: {no_tension: on}\n")
+    doc = loader.load_document(f)
+    with pytest.raises(InputError) as exc:
+        loader.validate(models.Limits, doc)
+    assert exc.value.lines == [
+        f"{f}:1:22: static.no_tension: must be true or false (got 'on')"
+    ]
+
+
+def test_merge_keys_share_a_definition_and_explicit_keys_win(tmp_path):
+    f = tmp_path / "p.yaml"
+    f.write_text(
+        """body: {mass: 100, radii_of_gyration: {x: 1, y: 1, z: 1}}
+iso: &iso {stiffness: {x: 1e4, y: 1e4, z: 2e4}, position: [0, 0, 0]}
+supports:
+  - {<<: *iso, position: [1, 1, -0.1]}
+  - {<<: *iso, position: [-1, 1, -0.1]}
+  - {<<: [*iso], position: [0, -1, -0.1], stiffness: {x: 1, y: 1, z: 1}}
+"""
+    )
+    doc = loader.load_document(f)
+    supports = doc.data["supports"]
+    assert supports[0]["position"] == [1, 1, -0.1]  # explicit key overrides
+    assert supports[1]["stiffness"] == {"x": 1e4, "y": 1e4, "z": 2e4}
+    assert supports[2]["stiffness"] == {"x": 1, "y": 1, "z": 1}
+
+
+def test_a_merge_key_needs_a_mapping(tmp_path):
+    f = tmp_path / "p.yaml"
+    f.write_text("body:\n  <<: 5\n")
+    with pytest.raises(InputError) as exc:
+        loader.load_document(f)
+    assert exc.value.lines == [
+        f"{f}:2:7: body: a merge key << needs a mapping or a list of mappings"
+    ]

@@ -41,20 +41,75 @@ MAX_DEPTH = 64
 Model = TypeVar("Model", bound=BaseModel)
 Loc = tuple[str | int, ...]
 
-# YAML 1.1 (PyYAML) reads 1e5 and -3e5 as strings; YAML 1.2 and engineers
-# read them as numbers.
-_FLOAT_12 = re.compile(
-    r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)(?:[eE][-+]?[0-9]+)?$"
+# Scalars follow the YAML 1.2 core schema, as engineers read them: 0750 is
+# 750 (not octal 488), 1e5 is a number, `yes`, `on`, `1_000` and `2:30:00`
+# are text (and so refused where a number or true/false is expected).
+_TAG = "tag:yaml.org,2002:"
+_CORE = (
+    ("bool", r"^(?:true|True|TRUE|false|False|FALSE)$", "tTfF"),
+    ("null", r"^(?:~|null|Null|NULL|)$", ["~", "n", "N", ""]),
+    ("int", r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$", "-+0123456789"),
+    (
+        "float",
+        r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+        r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$",
+        "-+0123456789.",
+    ),
+    ("merge", r"^<<$", "<"),
 )
+_DECIMAL_INT = re.compile(r"^[-+]?[0-9]+$")
+_FLOAT = re.compile(_CORE[3][1])
+_TRUE = ("true", "True", "TRUE")
+_FALSE = ("false", "False", "FALSE")
 
 
 class _Loader(yaml.CSafeLoader if hasattr(yaml, "CSafeLoader") else yaml.SafeLoader):  # type: ignore[misc]
-    """Safe loader that also reads YAML 1.2 floats such as ``2e5``."""
+    """Safe loader whose plain scalars resolve by the YAML 1.2 core schema."""
+
+    yaml_implicit_resolvers: dict[Any, Any] = {}  # noqa: RUF012 (PyYAML's API)
 
 
-_Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float", _FLOAT_12, list("-+0123456789.")
-)
+for _name, _pattern, _first in _CORE:
+    _Loader.add_implicit_resolver(_TAG + _name, re.compile(_pattern), list(_first))
+
+
+def _tag_name(tag: str) -> str:
+    return "!!" + tag[len(_TAG) :] if tag.startswith(_TAG) else tag
+
+
+def _scalar(node: yaml.ScalarNode) -> Any:
+    """The value of a scalar node, by its (resolved or explicit) tag.
+
+    Raises
+    ------
+    ValueError
+        A value its tag does not allow, or a tag that is not accepted.
+    """
+    tag, text = node.tag, str(node.value)
+    if tag == _TAG + "str":
+        return text
+    if tag == _TAG + "null":
+        if text in ("~", "null", "Null", "NULL", ""):
+            return None
+        raise ValueError(f"!!null must be empty or null (got '{text}')")
+    if tag == _TAG + "bool":
+        if text in _TRUE or text in _FALSE:
+            return text in _TRUE
+        raise ValueError(f"!!bool must be true or false (got '{text}')")
+    if tag == _TAG + "int":
+        if _DECIMAL_INT.match(text):
+            return int(text)
+        if text[:2] in ("0o", "0x"):
+            raise ValueError(f"write numbers in decimal (got '{text}')")
+        raise ValueError(f"!!int must be a whole number (got '{text}')")
+    if tag == _TAG + "float":
+        if _FLOAT.match(text):
+            return float(text.lower().replace(".inf", "inf").replace(".nan", "nan"))
+        raise ValueError(f"!!float must be a number (got '{text}')")
+    raise ValueError(
+        f"the YAML tag {_tag_name(tag)} is not accepted: write plain numbers, "
+        "text, true/false or null"
+    )
 
 
 @dataclass
@@ -124,7 +179,7 @@ def parse_yaml(text: str, filename: str) -> Document:
     if root is None:
         raise InputError([f"{filename}:1:1: file is empty"])
     _check_size(root, doc)
-    doc.data = _to_python(root, (), doc, _Loader(""), 0)
+    doc.data = _to_python(root, (), doc, 0)
     return doc
 
 
@@ -167,35 +222,78 @@ def _children(node: yaml.Node) -> Iterator[yaml.Node]:
         yield from node.value
 
 
-def _to_python(node: yaml.Node, loc: Loc, doc: Document, ctor: Any, depth: int) -> Any:
+def _to_python(node: yaml.Node, loc: Loc, doc: Document, depth: int) -> Any:
     doc.nodes.setdefault(loc, node)
     if depth > MAX_DEPTH:
         raise InputError([doc.error(loc, f"nesting deeper than {MAX_DEPTH} levels")])
     if isinstance(node, yaml.MappingNode):
-        ctor.flatten_mapping(node)  # resolve merge keys (<<)
+        if node.tag != _TAG + "map":
+            raise InputError([doc.error_at(node, loc, _bad_tag(node))])
         out: dict[str, Any] = {}
+        merged: dict[str, yaml.Node] = {}
         for key_node, value_node in node.value:
             if not isinstance(key_node, yaml.ScalarNode):
                 raise InputError(
                     [doc.error_at(key_node, loc, "keys must be plain names")]
                 )
+            if key_node.tag == _TAG + "merge":
+                for k, v in _merge_pairs(value_node, loc, doc):
+                    merged.setdefault(k, v)  # the first mapping merged wins
+                continue
             key = str(key_node.value)
             if key in out:
                 first = doc.keys[(*loc, key)].start_mark.line + 1
                 msg = f"duplicate key (first at line {first})"
                 raise InputError([doc.error_at(key_node, (*loc, key), msg)])
             doc.keys[(*loc, key)] = key_node
-            out[key] = _to_python(value_node, (*loc, key), doc, ctor, depth + 1)
+            out[key] = _to_python(value_node, (*loc, key), doc, depth + 1)
+        for key, value_node in merged.items():  # explicit keys override merged
+            if key not in out:
+                out[key] = _to_python(value_node, (*loc, key), doc, depth + 1)
         return out
     if isinstance(node, yaml.SequenceNode):
+        if node.tag != _TAG + "seq":
+            raise InputError([doc.error_at(node, loc, _bad_tag(node))])
         return [
-            _to_python(child, (*loc, i), doc, ctor, depth + 1)
+            _to_python(child, (*loc, i), doc, depth + 1)
             for i, child in enumerate(node.value)
         ]
     try:
-        return ctor.construct_object(node)
-    except yaml.YAMLError as exc:
-        raise InputError([doc.error(loc, f"bad value: {exc}")]) from None
+        return _scalar(node)
+    except ValueError as exc:
+        raise InputError([doc.error(loc, str(exc))]) from None
+
+
+def _bad_tag(node: yaml.Node) -> str:
+    return (
+        f"the YAML tag {_tag_name(node.tag)} is not accepted: write plain numbers, "
+        "text, true/false or null"
+    )
+
+
+def _merge_pairs(
+    value: yaml.Node, loc: Loc, doc: Document
+) -> list[tuple[str, yaml.Node]]:
+    """Key/value nodes that ``<<: *anchor`` (or a list of anchors) merges in."""
+    sources = value.value if isinstance(value, yaml.SequenceNode) else [value]
+    pairs: list[tuple[str, yaml.Node]] = []
+    for src in sources:
+        if not isinstance(src, yaml.MappingNode):
+            raise InputError(
+                [
+                    doc.error_at(
+                        src, loc, "a merge key << needs a mapping or a list of mappings"
+                    )
+                ]
+            )
+        for k, v in src.value:
+            if not isinstance(k, yaml.ScalarNode):
+                raise InputError([doc.error_at(k, loc, "keys must be plain names")])
+            if k.tag == _TAG + "merge":
+                pairs += _merge_pairs(v, loc, doc)
+            else:
+                pairs.append((str(k.value), v))
+    return pairs
 
 
 def load_document(path: str | Path) -> Document:
