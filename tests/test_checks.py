@@ -629,7 +629,7 @@ def test_ground_check_rejects_a_non_band_frequency():
 # --------------------------------------------------------------------------
 
 
-def human(weighting, f_hz, load, max_aw, r=None):
+def human(weighting, f_hz, load, max_aw, r=None, purpose="comfort"):
     return HumanCheck(
         point="seat",
         r=np.zeros(3) if r is None else np.asarray(r, dtype=float),
@@ -638,6 +638,7 @@ def human(weighting, f_hz, load, max_aw, r=None):
         ground=None,
         weighting=weighting,
         max_aw=max_aw,
+        purpose=purpose,
     )
 
 
@@ -664,13 +665,20 @@ def test_human_total_value_and_wd_for_a_horizontal_force():
     amp_x = w**2 * abs(fx_amp / (4 * KX - M * w**2 + 1j * w * 4 * 300.0))
     awx = float(criteria.weighting_magnitude("Wd", f)) * amp_x / math.sqrt(2)
     load = [fx_amp, 0, 0, 0, 0, 0]
-    res = run_checks(
-        r, Limits(human=(human("Wd", f, load, 10.0), human("total", f, load, 10.0)))
+    checks = (
+        human("Wd", f, load, 10.0),
+        human("total", f, load, 10.0),
+        human("total", f, load, 10.0, purpose="health"),
     )
+    res = run_checks(r, Limits(human=checks))
     # Point at the CM of the decoupled layout: Fx moves only X.
     assert res[0].value == pytest.approx(awx, rel=1e-10)  # rounding only
-    # a_v = 1.4 a_wx (ISO 2631-1 seated comfort factor on x).
-    assert res[1].value == pytest.approx(1.4 * awx, rel=1e-10)
+    # Comfort: a_v = a_wx (ISO 2631-1 8.2.3, k = 1 on a seat surface) ...
+    assert res[1].value == pytest.approx(awx, rel=1e-10)
+    assert "Annex C" in res[1].detail
+    # ... health: a_v = 1.4 a_wx (7.2.3), not read on the comfort scale.
+    assert res[2].value == pytest.approx(1.4 * awx, rel=1e-10)
+    assert "health" in res[2].detail and "Annex C" not in res[2].detail
 
 
 def test_human_undamped_resonance_is_unbounded():

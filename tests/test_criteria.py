@@ -500,10 +500,11 @@ def test_weighted_rms_multi_single_and_errors() -> None:
 
 
 def test_vibration_total_value() -> None:
-    # Exact arithmetic on the ISO factors 1.4, 1.4, 1 (rounding only).
+    # Defaults k = 1, 1, 1 (ISO 2631-1 8.2.3, comfort); health factors 1.4,
+    # 1.4, 1 (7.2.3) given explicitly (rounding only).
     assert c.vibration_total_value(0.0, 0.0, 0.3) == pytest.approx(0.3)
-    assert c.vibration_total_value(0.1, 0.0, 0.0) == pytest.approx(0.14)
-    assert c.vibration_total_value(0.1, 0.2, 0.3) == pytest.approx(
+    assert c.vibration_total_value(0.1, 0.0, 0.0) == pytest.approx(0.1)
+    assert c.vibration_total_value(0.1, 0.2, 0.3, kx=1.4, ky=1.4) == pytest.approx(
         math.sqrt(0.14**2 + 0.28**2 + 0.3**2)
     )
     assert c.vibration_total_value(1.0, 1.0, 1.0, kx=1, ky=1, kz=1) == pytest.approx(

@@ -286,7 +286,7 @@ def test_total_value_factors_and_weighting_range(tmp_path, capsys):
     f.write_text(
         P1
         + "limits:\n  response:\n"
-        + f"    - {{point: corner, excitation: {exc % 4}, human: {{weighting: total, max_aw: 10}}}}\n"
+        + f"    - {{point: corner, excitation: {exc % 4}, human: {{weighting: total, max_aw: 10, purpose: health}}}}\n"
         + f"    - {{point: corner, excitation: {exc % 4}, human: {{weighting: total, max_aw: 10, k: {{x: 1, y: 1, z: 1}}}}}}\n"
         + f"    - {{point: corner, excitation: {exc % 0.2}, human: {{weighting: Wk, max_aw: 10}}}}\n"
     )

@@ -304,11 +304,12 @@ def check(
         raise
     design = job.design
     result = run_modal(design)
-    _warnings(result.warnings)
+    warnings = [*result.warnings, *job.warnings]
+    _warnings(warnings)
     results = sort_for_report(run_checks(result, job.limits))
     title = design.system.name or Path(design.source).stem
     writers: dict[str, Callable[[], str]] = {
-        "json": lambda: to_json(report.check_payload(results, design.source)),
+        "json": lambda: to_json(report.check_payload(results, design.source, warnings)),
         "junit": lambda: report.junit_xml(results, title, design.source),
         "table": lambda: report.check_table(
             results, title, design.source, color=False if output else None

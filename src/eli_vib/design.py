@@ -205,12 +205,16 @@ class Design:
         Modal or structural damping besides the support dampers.
     excitations : tuple of Drive
         The file's ``excitations:`` (applied together by ``sweep``).
+    warnings : tuple of str
+        Doubts about the input (positioned in the file); they never change
+        an exit code.
     """
 
     source: str
     system: System
     damping: Damping = NO_DAMPING
     excitations: tuple[Drive, ...] = ()
+    warnings: tuple[str, ...] = ()
 
     @property
     def title(self) -> str:

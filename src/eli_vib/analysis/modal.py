@@ -6,7 +6,7 @@ harmonic response model once, on first use, and shares it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 import numpy as np
@@ -31,6 +31,14 @@ from eli_vib.physics.rigid_body import (
 
 TENSION_TOL = 1e-9
 """Reactions below -TENSION_TOL x (weight) count as tension."""
+
+SMALL_TILT = 0.01
+"""Static tilt under gravity beyond which small rotations no longer hold [rad]."""
+SMALL_SAG = 0.10
+"""Static sag, as a fraction of the CM height above the supports, beyond which
+the linear model is doubtful [-]."""
+LARGE_SAG = 1.0
+"""Static sag that suggests stiffnesses typed in N/mm instead of N/m [m]."""
 
 # The paper's pulsations by DOF group: (X, phi_y) -> p1, p2; (Y, phi_x) ->
 # p3, p4; Z -> p5; phi_z -> p6.
@@ -80,8 +88,9 @@ class ModalResult:
 
 
 def modal(design: Design) -> ModalResult:
-    """Modal analysis of a design (see :func:`analyse`)."""
-    return analyse(design.system, design.damping)
+    """Modal analysis of a design (see :func:`analyse`), with its input warnings."""
+    result = analyse(design.system, design.damping)
+    return replace(result, warnings=[*design.warnings, *result.warnings])
 
 
 def analyse(system: System, damping: Damping = NO_DAMPING) -> ModalResult:
@@ -143,6 +152,9 @@ def analyse(system: System, damping: Damping = NO_DAMPING) -> ModalResult:
             "no static equilibrium under gravity: the supports leave the body "
             "free to fall; static deflection and support loads are not reported"
         )
+    if q0 is not None:
+        warnings += _static_warnings(system, q0)
+    warnings += _damping_warnings(modes, c)
     if reactions is not None:
         for name, r in zip(system.support_names, reactions, strict=True):
             if r[2] < -TENSION_TOL * weight:
@@ -179,6 +191,48 @@ def analyse(system: System, damping: Damping = NO_DAMPING) -> ModalResult:
         damping=damping,
         constraints=constraints,
     )
+
+
+def _static_warnings(system: System, q0: np.ndarray) -> list[str]:
+    """Where the static state leaves the model's small-displacement assumption."""
+    out = []
+    tilt = float(np.max(np.abs(q0[3:5])))
+    if tilt > SMALL_TILT:
+        out.append(
+            f"the static tilt under gravity, {tilt:.3g} rad, is beyond small "
+            f"rotations ({SMALL_TILT:g} rad): the linear model does not hold; check "
+            "the stiffnesses and the support positions"
+        )
+    sag = -float(q0[2])
+    height = -float(np.min(system.positions[:, 2], initial=0.0))
+    if sag > LARGE_SAG:
+        out.append(
+            f"the static sag under gravity is {sag:.3g} m: are the stiffnesses in "
+            "N/m (not N/mm)?"
+        )
+    elif height > 0 and sag > SMALL_SAG * height:
+        out.append(
+            f"the static sag under gravity, {sag:.3g} m, is more than "
+            f"{100 * SMALL_SAG:g} % of the {height:.3g} m height of the centre of "
+            "mass above the supports: the linear model is doubtful"
+        )
+    return out
+
+
+def _damping_warnings(modes: Modes, c: np.ndarray) -> list[str]:
+    """Support dampers that overdamp every mode (units typed wrong?)."""
+    live = ~modes.rigid & (modes.omega > 0)
+    if not np.any(c) or not np.any(live):
+        return []
+    phi = modes.shapes[:, live]
+    zeta = np.diag(phi.T @ c @ phi) / (2.0 * modes.omega[live])
+    if np.all(zeta >= 1.0):
+        return [
+            f"the support dampers give a damping ratio of at least 1 in every mode "
+            f"(lowest {float(np.min(zeta)):.3g}): every mode is overdamped; check "
+            "that support damping is in N s/m"
+        ]
+    return []
 
 
 def _paper_names(modes: Modes, groups: list[list[int]]) -> list[str | None]:

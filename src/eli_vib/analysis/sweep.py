@@ -132,7 +132,7 @@ def sweep(
         if not modes.rigid[j] and not damping.eta and not np.any(model.damping[j])
     ]
     damped = not undamped
-    warnings = []
+    warnings = list(design.warnings)
     if undamped and len(undamped) == int(np.sum(~modes.rigid)):
         warnings.append(
             "no damping given: the response at a natural frequency is unbounded "

@@ -45,6 +45,13 @@ KINDS: tuple[str, ...] = (
 
 
 HUMAN_WEIGHTINGS: tuple[str, ...] = ("Wk", "Wd", "Wm", "total")
+
+HUMAN_FACTORS: dict[str, tuple[float, float, float]] = {
+    "comfort": (1.0, 1.0, 1.0),
+    "health": (1.4, 1.4, 1.0),
+}
+"""Multiplying factors k_x, k_y, k_z of the vibration total value for a
+seated person: ISO 2631-1 clause 8.2.3 (comfort) and 7.2.3 (health)."""
 """Valid :attr:`HumanCheck.weighting` values."""
 
 
@@ -251,10 +258,13 @@ class HumanCheck:
         Floor displacement amplitude [m, rad].
     weighting : str
         ``"Wk"`` (z axis), ``"Wd"`` (worst of x, y), ``"Wm"`` (worst of x,
-        y, z) or ``"total"`` (vibration total value ``a_v`` with Wd on x, y,
-        k = 1.4, and Wk on z, k = 1).
+        y, z) or ``"total"`` (vibration total value ``a_v`` with Wd on x, y
+        and Wk on z, factors ``k``).
     max_aw : float
         Largest admissible weighted RMS acceleration [m/s^2].
+    purpose : str
+        ``"comfort"`` (ISO 2631-1 clause 8: k = 1, 1, 1, Annex C comfort
+        scale) or ``"health"`` (clause 7: k = 1.4, 1.4, 1).
     """
 
     point: str
@@ -264,8 +274,15 @@ class HumanCheck:
     ground: np.ndarray | None
     weighting: str
     max_aw: float
-    k: tuple[float, float, float] = (1.4, 1.4, 1.0)
-    """Multiplying factors k_x, k_y, k_z of the vibration total value."""
+    k: tuple[float, float, float] | None = None
+    """Multiplying factors k_x, k_y, k_z of the vibration total value; None:
+    those of ``purpose``."""
+    purpose: str = "comfort"
+
+    @property
+    def factors(self) -> tuple[float, float, float]:
+        """The factors k used: given, else those of the purpose."""
+        return self.k if self.k is not None else HUMAN_FACTORS[self.purpose]
 
     def __post_init__(self) -> None:
         """Validate the fields (and store arrays as float / complex)."""
@@ -278,6 +295,8 @@ class HumanCheck:
         if self.weighting not in HUMAN_WEIGHTINGS:
             valid = ", ".join(HUMAN_WEIGHTINGS)
             raise ValueError(f"{where}: unknown weighting {self.weighting!r} ({valid})")
+        if self.purpose not in HUMAN_FACTORS:
+            raise ValueError(f"{where}: purpose must be comfort or health")
         if not (math.isfinite(self.max_aw) and self.max_aw >= 0):
             raise ValueError(f"{where}: max_aw must be finite and >= 0")
         for what in ("load", "ground"):

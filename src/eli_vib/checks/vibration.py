@@ -125,7 +125,7 @@ def human_response(result: ModalResult, check: HumanCheck) -> tuple[float, Float
         check.load,
         check.ground,
         check.weighting,
-        check.k,
+        check.factors,
     )
 
 
@@ -200,7 +200,7 @@ _HUMAN_WHAT = {
     "Wk": "a_w (Wk, z)",
     "Wd": "a_w (Wd, worst of x, y)",
     "Wm": "a_w (Wm, worst of x, y, z)",
-    "total": "a_v (Wd x, y k = 1.4; Wk z)",
+    "total": "a_v",
 }
 
 
@@ -212,7 +212,7 @@ def human_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
         name = f"human: {check.point} ({check.weighting}, {num(check.frequency_hz)} Hz)"
         what = _HUMAN_WHAT[check.weighting]
         if check.weighting == "total":
-            kx, ky, kz = check.k
+            kx, ky, kz = check.factors
             what = f"a_v (Wd x, y, k = {num(kx)}, {num(ky)}; Wk z, k = {num(kz)})"
         limit = check.max_aw
         if not math.isfinite(value):
@@ -225,12 +225,14 @@ def human_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
         passed = value <= limit
         word = "within" if passed else "above"
         # Annex C of ISO 2631-1 is a comfort scale for Wk/Wd-weighted values;
-        # a Wm (ISO 2631-2, buildings) value is not read on it.
-        scale = (
-            "ISO 2631-2 building vibration"
-            if check.weighting == "Wm"
-            else f"ISO 2631-1 Annex C: {criteria.comfort_reaction(value)}"
-        )
+        # a Wm (ISO 2631-2, buildings) value, or one judged for health, is not
+        # read on it.
+        if check.weighting == "Wm":
+            scale = "ISO 2631-2 building vibration"
+        elif check.purpose == "health":
+            scale = "ISO 2631-1 clause 7, health"
+        else:
+            scale = f"ISO 2631-1 Annex C: {criteria.comfort_reaction(value)}"
         detail = (
             f"{what} = {num(value)} m/s² at {num(check.frequency_hz)} Hz is {word} "
             f"the {num(limit)} m/s² limit ({scale})"

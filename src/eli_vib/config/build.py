@@ -273,7 +273,48 @@ def to_design(inp: PlatformInput) -> Design:
         system=system,
         damping=to_damping(inp.platform),
         excitations=tuple(drives),
+        warnings=tuple(_damping_doubts(inp)),
     )
+
+
+HIGH_DAMPING_RATIO = 0.3
+"""A modal damping ratio above this is unusual for isolators: warned."""
+HIGH_LOSS_FACTOR = 1.0
+"""A structural loss factor above this is unusual: warned."""
+
+
+def _damping_doubts(inp: PlatformInput) -> list[str]:
+    """Positioned warnings for damping values that look typed wrong."""
+    d = inp.platform.damping
+    if d is None:
+        return []
+    out = []
+    ratios = d.ratio if isinstance(d.ratio, list) else [d.ratio]
+    for i, z in enumerate(ratios):
+        if z is not None and z > HIGH_DAMPING_RATIO:
+            loc: Loc = (
+                ("damping", "ratio", i)
+                if isinstance(d.ratio, list)
+                else (
+                    "damping",
+                    "ratio",
+                )
+            )
+            out.append(
+                inp.doc.error(
+                    loc,
+                    f"a damping ratio of {z:g} ({100 * z:g} % of critical) is "
+                    "unusually high for supports; 0.05 means 5 %",
+                )
+            )
+    if d.loss_factor is not None and d.loss_factor > HIGH_LOSS_FACTOR:
+        out.append(
+            inp.doc.error(
+                ("damping", "loss_factor"),
+                f"a loss factor of {d.loss_factor:g} is unusually high; 0.1 means 10 %",
+            )
+        )
+    return out
 
 
 def load_design(

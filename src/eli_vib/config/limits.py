@@ -39,6 +39,26 @@ class CheckInput:
     limits: checks.Limits
     inputs: tuple[str, ...]
     """Files the run read (the output guard keeps them from being overwritten)."""
+    warnings: tuple[str, ...] = ()
+    """Doubts about the limits (the design's own are in ``design.warnings``)."""
+
+
+HIGH_GROUND_RMS = 1e-2
+"""A floor RMS velocity above this [m/s] (10 mm/s) is far above any site
+where sensitive equipment stands: warned (typed in µm/s?)."""
+
+
+def _ground_doubts(limits: checks.Limits) -> list[str]:
+    out = []
+    for g in limits.ground:
+        top = max(float(np.max(v, initial=0.0)) for v in g.ground_rms.values())
+        if top > HIGH_GROUND_RMS:
+            out.append(
+                f"ground check at '{g.point}': a floor RMS velocity of {top:.3g} m/s "
+                f"({1e3 * top:.3g} mm/s) is far above any site for sensitive "
+                "equipment; levels are in m/s (1 µm/s is 1e-6)"
+            )
+    return out
 
 
 def read_limits(
@@ -84,7 +104,7 @@ def load_check(
     design = to_design(inp)
     limits, spectra = read_limits(inp, design.system, limits_file)
     inputs = tuple(p for p in (inp.path, limits_file, *spectra) if p)
-    return CheckInput(design, limits, inputs)
+    return CheckInput(design, limits, inputs, tuple(_ground_doubts(limits)))
 
 
 def _point(system: System, name: str, loc: Loc) -> np.ndarray:
@@ -206,7 +226,8 @@ def to_limits(
                 ground=None if g is None else g[0],
                 weighting=rl.human.weighting,
                 max_aw=rl.human.max_aw,
-                **({} if rl.human.k is None else {"k": tuple(rl.human.k.array())}),
+                k=None if rl.human.k is None else tuple(rl.human.k.array()),
+                purpose=rl.human.purpose,
             )
         )
     static = limits.static

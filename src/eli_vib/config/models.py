@@ -12,7 +12,15 @@ from __future__ import annotations
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_validator
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Discriminator,
+    Field,
+    Tag,
+    model_validator,
+)
 
 from eli_vib.physics.criteria import curve_names
 from eli_vib.physics.rigid_body import inertia_problem
@@ -21,6 +29,32 @@ FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 Vec3 = Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]
+
+MAX_DAMPING_RATIO = 1.0
+"""A modal damping ratio must be below this (critical damping)."""
+MAX_LOSS_FACTOR = 2.0
+"""A structural loss factor must be at most this."""
+
+
+def _ratio_below_one(value: float) -> float:
+    if value >= MAX_DAMPING_RATIO:
+        raise ValueError(
+            f"must be below 1 (got {value:g}): a ratio, not percent: 0.05 for 5 %"
+        )
+    return value
+
+
+def _loss_factor_bound(value: float) -> float:
+    if value > MAX_LOSS_FACTOR:
+        raise ValueError(
+            f"must be at most {MAX_LOSS_FACTOR:g} (got {value:g}): a factor, not "
+            "percent: 0.1 for 10 %"
+        )
+    return value
+
+
+DampingRatio = Annotated[NonNegative, AfterValidator(_ratio_below_one)]
+LossFactor = Annotated[NonNegative, AfterValidator(_loss_factor_bound)]
 
 
 class Strict(BaseModel):
@@ -314,11 +348,13 @@ class Excitation(Strict):
 class ModalDamping(Strict):
     """Damping added to the support dampers: modal ratio or structural loss."""
 
-    ratio: one_or_list(NonNegative) | None = None  # type: ignore[valid-type]
-    """Modal viscous damping ratio zeta of every mode, or one per mode in
-    ascending order of frequency (six values)."""
-    loss_factor: NonNegative | None = None
-    """Structural loss factor eta: the stiffness becomes K (1 + i eta)."""
+    ratio: one_or_list(DampingRatio) | None = None  # type: ignore[valid-type]
+    """Modal viscous damping ratio zeta (below 1; 0.05 is 5 % of critical) of
+    every mode, or one per mode in ascending order of frequency (six
+    values)."""
+    loss_factor: LossFactor | None = None
+    """Structural loss factor eta (at most 2; 0.1 for 10 %): the stiffness
+    becomes K (1 + i eta)."""
 
     @model_validator(mode="after")
     def _one(self) -> ModalDamping:
@@ -451,13 +487,18 @@ class HumanLimit(Strict):
     weighting: Literal["Wk", "Wd", "Wm", "total"]
     """``Wk`` (vertical, z), ``Wd`` (horizontal: worst of x, y), ``Wm``
     (buildings, ISO 2631-2: worst of x, y, z) or ``total`` (vibration total
-    value: Wd on x and y with k = 1.4, Wk on z)."""
+    value: Wd on x and y, Wk on z, with the factors k of ``purpose``)."""
+    purpose: Literal["comfort", "health"] = "comfort"
+    """What the value is judged for: ``comfort`` (ISO 2631-1 clause 8, k = 1,
+    1, 1, read on the Annex C comfort scale) or ``health`` (clause 7, k =
+    1.4, 1.4, 1)."""
     max_aw: Positive
     """Largest weighted RMS acceleration [m/s^2] (0.315: ISO 2631-1 'not
     uncomfortable')."""
     k: AxisValues | None = None
     """Multiplying factors k_x, k_y, k_z of the vibration total value
-    (``weighting: total``); default 1.4, 1.4, 1."""
+    (``weighting: total``); default by ``purpose``: 1, 1, 1 for comfort,
+    1.4, 1.4, 1 for health."""
 
     @model_validator(mode="after")
     def _k_for_total(self) -> HumanLimit:

@@ -31,7 +31,7 @@ def weighted_acceleration(
     load: np.ndarray | None,
     ground: np.ndarray | None,
     weighting: str,
-    k: tuple[float, float, float] = (1.4, 1.4, 1.0),
+    k: tuple[float, float, float] = (1.0, 1.0, 1.0),
 ) -> tuple[float, FloatArray]:
     """Weighted RMS acceleration of a point under a harmonic input.
 
@@ -56,7 +56,9 @@ def weighted_acceleration(
         vibration total value ``sqrt((k_x a_wx)² + (k_y a_wy)² + (k_z
         a_wz)²)`` with Wd on x, y and Wk on z.
     k : tuple of float
-        Multiplying factors k_x, k_y, k_z of the vibration total value.
+        Multiplying factors k_x, k_y, k_z of the vibration total value: 1, 1,
+        1 for comfort (ISO 2631-1 clause 8.2.3), 1.4, 1.4, 1 for health
+        (clause 7.2.3).
 
     Returns
     -------

@@ -639,15 +639,16 @@ def vibration_total_value(
     awx: npt.ArrayLike,
     awy: npt.ArrayLike,
     awz: npt.ArrayLike,
-    kx: float = 1.4,
-    ky: float = 1.4,
+    kx: float = 1.0,
+    ky: float = 1.0,
     kz: float = 1.0,
 ) -> FloatArray:
     """Vibration total value of weighted RMS accelerations [m/s²].
 
     ``a_v = sqrt((kx awx)² + (ky awy)² + (kz awz)²)``; the defaults
-    ``k = 1.4, 1.4, 1`` are those for a seated person's comfort (ISO 2631-1,
-    module reference [4]).
+    ``k = 1, 1, 1`` are those for the comfort of a seated person (ISO 2631-1
+    clause 8.2.3, module reference [4]); for health (clause 7.2.3) use
+    ``kx = ky = 1.4``.
 
     Parameters
     ----------

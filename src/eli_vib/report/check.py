@@ -62,11 +62,14 @@ def margin_text(margin: float | None) -> str:
     return f"{pct:+.1f} %"
 
 
-def check_payload(results: Sequence[CheckResult], source: str) -> dict[str, Any]:
+def check_payload(
+    results: Sequence[CheckResult], source: str, warnings: Sequence[str] = ()
+) -> dict[str, Any]:
     """The JSON document of ``eli-vib check``.
 
     Keys (contract): ``passed`` and ``checks[{name, passed, value, limit,
-    margin, detail}]``; also ``kind`` per check and a ``summary``.
+    margin, detail}]``; also ``kind`` and ``unit`` per check, a ``summary``
+    and the ``warnings`` printed on stderr.
     """
     failed = sum(not r.passed for r in results)
     return {
@@ -87,6 +90,7 @@ def check_payload(results: Sequence[CheckResult], source: str) -> dict[str, Any]
             }
             for r in results
         ],
+        "warnings": list(warnings),
     }
 
 
