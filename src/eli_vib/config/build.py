@@ -384,9 +384,18 @@ def check_sweep_options(opt: SweepOptions) -> list[str]:
         raise UsageError("--base-input goes with --base")
     if not math.isfinite(opt.amplitude):
         raise UsageError(f"--amplitude must be a finite number (got {opt.amplitude})")
+    if abs(opt.amplitude) > models.MAX_AMPLITUDE:
+        raise UsageError(
+            f"--amplitude must be at most {models.MAX_AMPLITUDE:g} in size "
+            f"(got {opt.amplitude:g})"
+        )
     lo, hi = opt.f_from_hz, opt.f_to_hz
     if not (math.isfinite(lo) and math.isfinite(hi)) or lo < 0 or lo >= hi:
         raise UsageError(f"need 0 <= --from < --to (got {lo:g} and {hi:g})")
+    if hi > models.MAX_FREQUENCY_HZ:
+        raise UsageError(
+            f"--to must be at most {models.MAX_FREQUENCY_HZ:g} Hz (got {hi:g})"
+        )
     if opt.log and lo <= 0:
         raise UsageError("a --log grid needs --from > 0 (or use --linear)")
     if not 2 <= opt.points <= MAX_POINTS:

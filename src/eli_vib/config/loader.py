@@ -434,6 +434,8 @@ def _length_message(ctx: dict[str, Any], value: Any, bound: str) -> str:
 
 
 def _num(value: Any) -> str:
+    if isinstance(value, (int, float)) and abs(value) >= 1e6:
+        return f"{value:g}"
     if isinstance(value, float) and value.is_integer():
         return str(int(value))
     return str(value)

@@ -30,6 +30,42 @@ NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 Vec3 = Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]
 
+# Magnitudes far beyond any platform, refused so that no product of inputs
+# (k r^2, m omega^2, weight / k) can overflow and give inf or nan results.
+MAX_LENGTH = 1e6
+"""Largest coordinate, spacing or radius [m]."""
+MAX_MASS = 1e12
+"""Largest mass [kg]."""
+MAX_COEFFICIENT = 1e18
+"""Largest stiffness [N/m, N m/rad] or damping [N s/m] of one support."""
+MIN_STIFFNESS = 1e-6
+"""Smallest non-zero stiffness [N/m, N m/rad]: below it is 0 in practice."""
+MAX_AMPLITUDE = 1e15
+"""Largest excitation amplitude (N, N m, m, m/s, m/s^2)."""
+MAX_FREQUENCY_HZ = 1e6
+"""Largest frequency in a limit [Hz]."""
+
+
+def _zero_or_not_tiny(value: float) -> float:
+    if 0 < value < MIN_STIFFNESS:
+        raise ValueError(
+            f"must be 0 or at least {MIN_STIFFNESS:g} (got {value:g}): a smaller "
+            "stiffness makes the static deflection overflow"
+        )
+    return value
+
+
+Length = Annotated[float, Field(ge=-MAX_LENGTH, le=MAX_LENGTH, allow_inf_nan=False)]
+PositiveLength = Annotated[float, Field(gt=0, le=MAX_LENGTH, allow_inf_nan=False)]
+NonNegativeLength = Annotated[float, Field(ge=0, le=MAX_LENGTH, allow_inf_nan=False)]
+Point = Annotated[list[Length], Field(min_length=3, max_length=3)]
+Coefficient = Annotated[float, Field(ge=0, le=MAX_COEFFICIENT, allow_inf_nan=False)]
+StiffnessValue = Annotated[Coefficient, AfterValidator(_zero_or_not_tiny)]
+Amplitude = Annotated[
+    float, Field(ge=-MAX_AMPLITUDE, le=MAX_AMPLITUDE, allow_inf_nan=False)
+]
+FrequencyHz = Annotated[float, Field(gt=0, le=MAX_FREQUENCY_HZ, allow_inf_nan=False)]
+
 MAX_DAMPING_RATIO = 1.0
 """A modal damping ratio must be below this (critical damping)."""
 MAX_LOSS_FACTOR = 2.0
@@ -79,11 +115,11 @@ class Strict(BaseModel):
 class AxisValues(Strict):
     """Non-negative values along (or about) x, y and z."""
 
-    x: NonNegative = 0.0
+    x: Coefficient = 0.0
     """Value along (or about) the x axis."""
-    y: NonNegative = 0.0
+    y: Coefficient = 0.0
     """Value along (or about) the y axis."""
-    z: NonNegative = 0.0
+    z: Coefficient = 0.0
     """Value along (or about) the z axis."""
 
     def array(self) -> np.ndarray:
@@ -94,22 +130,33 @@ class AxisValues(Strict):
 class Stiffness(AxisValues):
     """Translational stiffness along each axis [N/m]; all three are required."""
 
-    x: NonNegative
+    x: StiffnessValue
     """Stiffness along x [N/m]."""
-    y: NonNegative
+    y: StiffnessValue
     """Stiffness along y [N/m]."""
-    z: NonNegative
+    z: StiffnessValue
     """Stiffness along z [N/m]."""
+
+
+class RotationalStiffness(AxisValues):
+    """Rotational stiffness about each axis [N m/rad]; 0 when omitted."""
+
+    x: StiffnessValue = 0.0
+    """Rotational stiffness about x [N m/rad]."""
+    y: StiffnessValue = 0.0
+    """Rotational stiffness about y [N m/rad]."""
+    z: StiffnessValue = 0.0
+    """Rotational stiffness about z [N m/rad]."""
 
 
 class Radii(Strict):
     """Radii of gyration about axes through the centre of mass [m]."""
 
-    x: Positive
+    x: PositiveLength
     """Radius of gyration about x [m]: J_xx = m i_x^2."""
-    y: Positive
+    y: PositiveLength
     """Radius of gyration about y [m]: J_yy = m i_y^2."""
-    z: Positive
+    z: PositiveLength
     """Radius of gyration about z [m]: J_zz = m i_z^2."""
 
 
@@ -146,7 +193,7 @@ class Inertia(Strict):
 class Body(Strict):
     """The rigid body: its mass and its inertia about the centre of mass."""
 
-    mass: Positive
+    mass: Annotated[float, Field(gt=0, le=MAX_MASS, allow_inf_nan=False)]
     """Mass of the body [kg]."""
     radii_of_gyration: Radii | None = None
     """Radii of gyration about the body axes [m] (principal axes); give this or
@@ -185,11 +232,11 @@ class Body(Strict):
 class SymmetricSupports(Strict):
     """The paper's layout: four identical supports at (+-a, +-b, -h)."""
 
-    a: NonNegative
+    a: NonNegativeLength
     """Half spacing along x: supports at x = +-a [m]."""
-    b: NonNegative
+    b: NonNegativeLength
     """Half spacing along y: supports at y = +-b [m]."""
-    h: FiniteFloat
+    h: Length
     """Height of the centre of mass above the support plane: supports at
     z = -h [m]."""
     stiffness: Stiffness
@@ -210,11 +257,11 @@ class Support(Strict):
 
     name: str | None = None
     """Name used in reports; defaults to ``support-N``."""
-    position: Vec3
+    position: Point
     """Support point relative to the centre of mass [m]."""
     stiffness: Stiffness
     """Stiffness along the support's own axes [N/m]."""
-    rotational_stiffness: AxisValues = AxisValues()
+    rotational_stiffness: RotationalStiffness = RotationalStiffness()
     """Rotational stiffness about the support's own axes [N m/rad]."""
     damping: AxisValues = AxisValues()
     """Viscous damping along the support's own axes [N s/m]."""
@@ -258,7 +305,7 @@ def _point_kind(value: Any) -> str:
 
 
 PointRef = Annotated[
-    Annotated[str, Tag("name")] | Annotated[Vec3, Tag("xyz")],
+    Annotated[str, Tag("name")] | Annotated[Point, Tag("xyz")],
     Discriminator(_point_kind),
 ]
 """A point: a name from ``points`` or ``[x, y, z]`` from the CM [m]."""
@@ -279,7 +326,7 @@ class Excitation(Strict):
     direction: str
     """Axis ``x``, ``y`` or ``z`` (also ``Fz``, ``Mx`` ...) for a force or torque;
     DOF ``X``, ``Y``, ``Z``, ``phi_x``, ``phi_y`` or ``phi_z`` for the floor."""
-    amplitude: FiniteFloat = 1.0
+    amplitude: Amplitude = 1.0
     """Amplitude in SI: N, N m, or for the floor m (rad), m/s (rad/s) or m/s^2
     (rad/s^2) according to ``base_input``."""
     phase: FiniteFloat = 0.0
@@ -373,9 +420,9 @@ Axis = Literal["x", "y", "z"]
 class FrequencyBounds(Strict):
     """Band that every mode (except rigid-body modes) must lie in [Hz]."""
 
-    min: Positive | None = None
+    min: FrequencyHz | None = None
     """Lowest allowed natural frequency [Hz]."""
-    max: Positive | None = None
+    max: FrequencyHz | None = None
     """Highest allowed natural frequency [Hz]."""
 
     @model_validator(mode="after")
@@ -407,7 +454,7 @@ class AvoidFrequency(Strict):
 
     name: str
     """What runs at this frequency (shown in reports)."""
-    frequency_hz: Positive
+    frequency_hz: FrequencyHz
     """Excitation frequency [Hz]."""
     margin: Annotated[float, Field(gt=0, lt=1, allow_inf_nan=False)] = 0.1
     """No mode within this relative distance: 0.2 keeps modes out of +-20 %."""
@@ -510,7 +557,7 @@ class HumanLimit(Strict):
 class TimedExcitation(Excitation):
     """An excitation at one frequency, for a human-comfort check."""
 
-    frequency_hz: Positive
+    frequency_hz: FrequencyHz
     """Frequency of the excitation [Hz]."""
 
 
@@ -601,7 +648,7 @@ class PlatformCore(Strict):
     supports: SupportsField
     """Either ``{symmetric: {...}}`` (the paper's four-support layout) or a
     list of supports."""
-    points: dict[str, Vec3] = {}
+    points: dict[str, Point] = {}
     """Named points on the body, relative to the centre of mass [m]."""
     damping: ModalDamping | None = None
     """Damping besides the support dampers: a modal ratio or a loss factor."""
