@@ -755,27 +755,35 @@ def test_platform_without_limits_is_an_error(tmp_path, capsys):
     code, out, err = run(["check", f], capsys)
     assert code == 2 and out == ""
     assert err == (
-        f"error: {f}: no limits to check: add a 'limits:' section or give --limits FILE\n"
+        f"{f}:1:1: no limits to check: add a 'limits:' section or give --limits FILE\n"
     )
 
 
 @pytest.mark.parametrize(
-    "text", ["limits: {}\n", "{}\n", "static: {no_tension: false}\n", "modes: []\n"]
+    ("text", "where"),
+    [
+        ("limits: {}\n", "1:9: limits"),
+        ("{}\n", "1:1"),
+        ("static: {no_tension: false}\n", "1:1"),
+        ("modes: []\n", "1:1"),
+    ],
 )
-def test_limits_asking_for_nothing_is_an_error(tmp_path, capsys, text):
+def test_limits_asking_for_nothing_is_an_error(tmp_path, capsys, text, where):
     f = write(tmp_path, platform())
     lim = tmp_path / "l.yaml"
     lim.write_text(text)
     code, out, err = run(["check", f, "--limits", lim], capsys)
     assert code == 2 and out == ""
-    assert err == f"error: {lim}: the limits ask for no check at all\n"
+    assert err == f"{lim}:{where}: the limits ask for no check at all\n"
 
 
 def test_empty_limits_section_in_platform_is_an_error(tmp_path, capsys):
     f = write(tmp_path, platform(limits={}))
     code, out, err = run(["check", f], capsys)
     assert code == 2 and out == ""
-    assert err == f"error: {f}: the limits ask for no check at all\n"
+    assert err.startswith(f"{f}:") and err.endswith(
+        ": limits: the limits ask for no check at all\n"
+    )
 
 
 @pytest.mark.parametrize("extra", [[], ["--limits", LIMITS_PASS]])

@@ -29,8 +29,35 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 # `--version`, `example` and `schema` stay fast and never load the solver.
 
 
+MAX_MESSAGE = 500
+"""Longest line of a message printed (longer ones end in "...")."""
+MAX_LINES = 20
+"""Most lines of one error printed (then "... and N more")."""
+
+
+def printable(message: str) -> str:
+    """One line fit for a terminal: control characters escaped, length capped.
+
+    A file can hold any character; echoed raw, an escape sequence would
+    reach the user's terminal.
+    """
+    out = "".join(
+        ch if ch.isprintable() else ch.encode("unicode_escape").decode("ascii")
+        for ch in message
+    )
+    return out if len(out) <= MAX_MESSAGE else out[: MAX_MESSAGE - 3] + "..."
+
+
+def _echo(lines: list[str]) -> None:
+    shown = lines if len(lines) <= MAX_LINES else lines[: MAX_LINES - 1]
+    for line in shown:
+        click.echo(printable(line), err=True)
+    if len(shown) < len(lines):
+        click.echo(f"... and {len(lines) - len(shown)} more", err=True)
+
+
 def _warn(message: str) -> None:
-    click.echo(message, err=True)
+    click.echo(printable(message), err=True)
 
 
 def _warnings(warnings: list[str]) -> None:
@@ -361,18 +388,14 @@ def run(command: Callable[..., Any], argv: list[str] | None = None) -> int:
     try:
         command.main(args=argv, prog_name="eli-vib", standalone_mode=False)  # type: ignore[attr-defined]
     except InputError as exc:
-        for line in exc.lines:
-            click.echo(line, err=True)
+        _echo(exc.lines)
         return exc.exit_code
     except EliVibError as exc:
-        click.echo(f"error: {exc}", err=True)
+        _echo([f"error: {exc}"])
         return exc.exit_code
     except (ArithmeticError, _linalg_error()) as exc:
         # Only absurd magnitudes in the input get here (e.g. a mass of 1e-300).
-        click.echo(
-            f"error: numerical problem ({exc}); check the magnitudes in the input",
-            err=True,
-        )
+        _echo([f"error: numerical problem ({exc}); check the magnitudes in the input"])
         return 2
     except click.exceptions.Exit as exc:
         return int(exc.exit_code or 0)
@@ -387,10 +410,12 @@ def run(command: Callable[..., Any], argv: list[str] | None = None) -> int:
     except BrokenPipeError:
         return 0
     except Exception as exc:  # a crash is never a verdict: exit 2, not 1
-        click.echo(
-            f"internal error: {type(exc).__name__}: {exc}; please report it with "
-            "the input that caused it",
-            err=True,
+        text = " ".join(str(exc).split())  # one line
+        _echo(
+            [
+                f"internal error: {type(exc).__name__}: {text}; please report it "
+                "with the input that caused it"
+            ]
         )
         return 2
     return 0

@@ -26,7 +26,7 @@ from eli_vib.config.build import (
 )
 from eli_vib.config.spectrum import read_spectrum_csv
 from eli_vib.design import Design, System
-from eli_vib.errors import FieldError, UsageError
+from eli_vib.errors import FieldError, InputError
 from eli_vib.physics import criteria
 from eli_vib.physics.rigid_body import ground_displacement, load_vector
 
@@ -74,17 +74,19 @@ def read_limits(
         if isinstance(ldoc.data, dict) and set(ldoc.data) == {"limits"}:
             base = ("limits",)
         spec = loader.validate(models.Limits, ldoc, base)
-        where, src_doc, base_dir = limits_file, ldoc, Path(limits_file).parent
+        src_doc, base_dir = ldoc, Path(limits_file).parent
     else:
         if inp.platform.limits is None:
-            raise UsageError(
-                f"{inp.source}: no limits to check: add a 'limits:' section "
-                "or give --limits FILE"
+            raise InputError(
+                [
+                    f"{inp.source}:1:1: no limits to check: add a 'limits:' section "
+                    "or give --limits FILE"
+                ]
             )
-        spec, where, src_doc = inp.platform.limits, inp.source, inp.doc
+        spec, src_doc = inp.platform.limits, inp.doc
         base, base_dir = ("limits",), Path(inp.source).parent
     if spec.is_empty():
-        raise UsageError(f"{where}: the limits ask for no check at all")
+        raise InputError([src_doc.error(base, "the limits ask for no check at all")])
     spectra = tuple(
         str(base_dir / r.ground.spectrum)
         for r in spec.response
@@ -144,8 +146,14 @@ def _ground(
     path = Path(g.spectrum)
     if not path.is_absolute():
         path = base_dir / path
-    if not path.is_file():
-        what = "is a directory" if path.is_dir() else "not found"
+    try:
+        found, folder = path.is_file(), path.is_dir()
+    except (OSError, ValueError) as exc:  # a name too long, a NUL byte
+        raise FieldError(
+            (*loc, "spectrum"), f"spectrum file name cannot be used ({exc})"
+        ) from None
+    if not found:
+        what = "is a directory" if folder else "not found"
         raise FieldError((*loc, "spectrum"), f"spectrum file {path} {what}")
     bands, levels = read_spectrum_csv(path)
     missing = [a for a in g.axes if a not in levels]

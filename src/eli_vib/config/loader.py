@@ -166,11 +166,23 @@ def parse_yaml(text: str, filename: str) -> Document:
         root = loader.get_single_node()
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
-        where = f"{mark.line + 1}:{mark.column + 1}:" if mark else "1:1:"
+        line, col = _clamp(text, mark.line, mark.column) if mark else (1, 1)
         problem = exc.problem or exc.context or "invalid YAML"
-        raise InputError([f"{filename}:{where} invalid YAML: {problem}"]) from None
+        if "'\\t'" in problem or "\t" in problem:
+            problem = "a tab character: indent YAML with spaces, not tabs"
+        raise InputError(
+            [f"{filename}:{line}:{col}: invalid YAML: {problem}"]
+        ) from None
+    except yaml.reader.ReaderError as exc:
+        line, col = _clamp(text, *_line_col(text, exc.position))
+        char = exc.character
+        code = ord(char) if isinstance(char, str) and char else char
+        what = f"character U+{code:04X}" if isinstance(code, int) else "a character"
+        message = f"invalid YAML: {what} is not allowed in YAML text"
+        raise InputError([f"{filename}:{line}:{col}: {message}"]) from None
     except yaml.YAMLError as exc:
-        raise InputError([f"{filename}:1:1: invalid YAML: {exc}"]) from None
+        problem = str(exc).splitlines()[0] if str(exc) else "invalid YAML"
+        raise InputError([f"{filename}:1:1: invalid YAML: {problem}"]) from None
     except RecursionError:
         raise InputError([f"{filename}:1:1: invalid YAML: nesting too deep"]) from None
     finally:
@@ -181,6 +193,26 @@ def parse_yaml(text: str, filename: str) -> Document:
     _check_size(root, doc)
     doc.data = _to_python(root, (), doc, 0)
     return doc
+
+
+def _line_col(text: str, offset: int) -> tuple[int, int]:
+    """0-based line and column of a character offset."""
+    before = text[:offset]
+    return before.count("\n"), offset - (before.rfind("\n") + 1)
+
+
+def _clamp(text: str, line: int, col: int) -> tuple[int, int]:
+    """1-based line and column, kept inside the text.
+
+    A file may end without a final newline; libyaml then reports an error
+    at its end on the line after the last one: that becomes the end of the
+    last line.
+    """
+    lines = text.split("\n")
+    if line >= len(lines):
+        line = len(lines) - 1
+        col = len(lines[line])
+    return line + 1, col + 1
 
 
 def _check_size(root: yaml.Node, doc: Document) -> None:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import csv
-import io
 from pathlib import Path
 
 import numpy as np
@@ -26,11 +25,16 @@ def read_spectrum_csv(path: Path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """
     name = str(path)
     text = decode(read_bytes(path), name, "CSV text")
-    rows = [
-        (i + 1, row)
-        for i, row in enumerate(csv.reader(io.StringIO(text)))
-        if row and not row[0].lstrip().startswith("#")
-    ]
+    rows = []
+    # One physical line is one row (a stray CR or a quote cannot make a row
+    # span lines), so every message has the line it is about.
+    for i, text_line in enumerate(text.splitlines()):
+        try:
+            row = next(csv.reader([text_line]), [])
+        except csv.Error as exc:
+            raise InputError([f"{name}:{i + 1}:1: not a CSV row ({exc})"]) from None
+        if row and not row[0].lstrip().startswith("#"):
+            rows.append((i + 1, row))
     if not rows:
         raise InputError([f"{name}:1:1: empty spectrum file"])
     line, header = rows[0]
