@@ -124,8 +124,8 @@ supports:
 @pytest.mark.parametrize(
     ("text", "value"),
     [
-        ("0750", 750),
-        ("090", 90),
+        ("750", 750),
+        ("05.5", 5.5),  # a float: no octal reading anywhere
         ("2e5", 2e5),
         ("3E+2", 300.0),
         ("1.", 1.0),
@@ -144,6 +144,14 @@ def test_numbers_read_as_yaml_1_2(tmp_path, text, value):
         ("2:30:00", "must be a number (got '2:30:00')"),  # YAML 1.1 sexagesimal
         ("1_000", "must be a number (got '1_000')"),
         ("yes", "must be a number (got 'yes')"),
+        (
+            "0750",
+            "write 750, not 0750: some YAML readers take a leading zero as an octal number",
+        ),
+        (
+            "090",
+            "write 90, not 090: some YAML readers take a leading zero as an octal number",
+        ),
         ("0o10", "write numbers in decimal (got '0o10')"),
         ("0x1F", "write numbers in decimal (got '0x1F')"),
         ("!!int 0.2", "!!int must be a whole number (got '0.2')"),

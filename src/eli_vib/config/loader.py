@@ -58,6 +58,8 @@ _CORE = (
     ("merge", r"^<<$", "<"),
 )
 _DECIMAL_INT = re.compile(r"^[-+]?[0-9]+$")
+MAX_INT_DIGITS = 300
+"""Longest whole number accepted (a longer one cannot be a float either)."""
 _FLOAT = re.compile(_CORE[3][1])
 _TRUE = ("true", "True", "TRUE")
 _FALSE = ("false", "False", "FALSE")
@@ -98,6 +100,16 @@ def _scalar(node: yaml.ScalarNode) -> Any:
         raise ValueError(f"!!bool must be true or false (got '{text}')")
     if tag == _TAG + "int":
         if _DECIMAL_INT.match(text):
+            digits = text.lstrip("+-")
+            if len(digits) > 1 and digits[0] == "0":
+                plain = text[0] + digits.lstrip("0") if text[0] in "+-" else ""
+                plain = (plain or digits.lstrip("0")) or "0"
+                raise ValueError(
+                    f"write {plain}, not {text}: some YAML readers take a leading "
+                    "zero as an octal number"
+                )
+            if len(digits) > MAX_INT_DIGITS:
+                raise ValueError(f"a whole number of {len(digits)} digits is too long")
             return int(text)
         if text[:2] in ("0o", "0x"):
             raise ValueError(f"write numbers in decimal (got '{text}')")
