@@ -143,13 +143,29 @@ def test_frequency_limit_of_zero_has_no_margin():
     assert all(x.passed and x.margin is None and x.limit == 0.0 for x in res)
 
 
-def test_free_modes_are_skipped_and_a_mode_limit_on_one_fails():
+def test_free_modes_fail_the_frequency_band_unless_allowed():
+    # Vertical springs only: X, Y and phi_z are free (0 Hz rigid-body modes):
+    # the platform can slide away, and a design gate must say so.
+    r = analyse(plane_system(k=(0.0, 0.0, KZ)))
+    res = run_checks(r, Limits(frequency_min_hz=1.0))
+    free = [x for x in res if not x.passed]
+    assert len(free) == 3 and len(res) == 6
+    assert {x.detail.split(":")[0] for x in free} == {
+        "free in X",
+        "free in Y",
+        "free in phi_z",
+    }
+    assert all(x.value == 0.0 and x.margin is None for x in free)
+
+
+def test_free_modes_are_skipped_when_allowed_and_a_mode_limit_on_one_fails():
     # Vertical springs only: X, Y and phi_z are free (0 Hz rigid-body modes).
     r = analyse(plane_system(k=(0.0, 0.0, KZ)))
     assert r.modes.rigid.sum() == 3
     res = run_checks(
         r,
         Limits(
+            frequency_allow_free=True,
             frequency_min_hz=1.0,
             separation_min_ratio=1.0,
             decoupling_min_energy=0.5,

@@ -29,6 +29,13 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 # `--version`, `example` and `schema` stay fast and never load the solver.
 
 
+def run_modal(design: Any) -> Any:
+    """The modal analysis of a design (imported on first use)."""
+    from eli_vib.analysis.modal import modal
+
+    return modal(design)
+
+
 MAX_MESSAGE = 500
 """Longest line of a message printed (longer ones end in "...")."""
 MAX_LINES = 20
@@ -112,7 +119,6 @@ def modal(platform: str | None, fmt: str, output: str | None, matrices: bool) ->
 
     Without PLATFORM, uses ./eli-vib.yaml, else the built-in example.
     """
-    from eli_vib.analysis.modal import modal as run_modal
     from eli_vib.config.build import load_design
     from eli_vib.report import modal as report
     from eli_vib.report.common import to_json
@@ -274,13 +280,13 @@ def _plot_sweep(
 
 
 @cli.command()
-@platform_argument
+@click.argument("platforms", nargs=-1, type=click.Path(dir_okay=True))
 @click.option(
     "--limits",
     "limits_file",
     type=click.Path(dir_okay=False),
     default=None,
-    help="YAML file of limits (instead of the platform's 'limits:').",
+    help="YAML file of limits (instead of each platform's 'limits:').",
 )
 @click.option(
     "--format",
@@ -299,61 +305,108 @@ def _plot_sweep(
     help="Also write a JUnit XML report to FILE (for CI).",
 )
 def check(
-    platform: str | None,
+    platforms: tuple[str, ...],
     limits_file: str | None,
     fmt: str,
     output: str | None,
     junit_file: str | None,
 ) -> None:
-    """Check PLATFORM against frequency limits and vibration criteria.
+    """Check PLATFORMS against frequency limits and vibration criteria.
 
-    Exit code 0 when every check passes, 1 when any fails, 2 for bad input.
-    Without PLATFORM, uses ./eli-vib.yaml; never the built-in example.
+    Exit code 0 when every check of every file passes, 1 when any fails, 2
+    when any file is bad input (the others are still checked and reported).
+    Without PLATFORMS, uses ./eli-vib.yaml; never the built-in example.
     """
-    from eli_vib.analysis.modal import modal as run_modal
-    from eli_vib.checks import run_checks, sort_for_report
+    from eli_vib.checks import limit_problems, run_checks, sort_for_report
     from eli_vib.config.build import DEFAULT_FILE
     from eli_vib.config.limits import load_check
     from eli_vib.report import check as report
+
+    files: list[str | None] = list(platforms) or [None]
+    reports: list[report.FileReport] = []
+    inputs: list[str | None] = [limits_file, *platforms]
+    for path in files:
+        try:
+            job = load_check(path, limits_file, note=_warn)
+            result = run_modal(job.design)
+            problems = limit_problems(result, job.limits)
+            if problems:
+                raise InputError(problems)
+        except (InputError, UsageError) as exc:
+            lines = exc.lines if isinstance(exc, InputError) else [f"error: {exc}"]
+            reports.append(report.FileReport(path or DEFAULT_FILE, "", None, lines))
+            continue
+        inputs += job.inputs
+        warnings = [*result.warnings, *job.warnings]
+        _warnings(warnings)
+        design = job.design
+        results = sort_for_report(run_checks(result, job.limits))
+        title = design.system.name or Path(design.source).stem
+        reports.append(
+            report.FileReport(design.source, title, results, warnings=warnings)
+        )
+    _write_check(reports, fmt, output, junit_file, tuple(inputs))
+    bad = [r for r in reports if r.results is None]
+    if bad:
+        if len(files) == 1 and bad[0].errors[0].startswith("error: "):
+            raise UsageError(bad[0].errors[0].removeprefix("error: "))
+        raise InputError([line for r in bad for line in r.errors])
+    failed = [r for r in reports if r.status == "FAIL"]
+    if failed:
+        if len(files) == 1:
+            results = failed[0].results or []
+            n = sum(not x.passed for x in results)
+            raise CheckFailed(f"{n} of {len(results)} checks failed")
+        raise CheckFailed(
+            f"{len(failed)} of {len(reports)} platforms fail their checks"
+        )
+
+
+def _write_check(
+    reports: list[Any],
+    fmt: str,
+    output: str | None,
+    junit_file: str | None,
+    inputs: tuple[str | None, ...],
+) -> None:
+    """Write the outputs of ``check`` (one file: the one-file documents)."""
+    from eli_vib.report import check as report
     from eli_vib.report.common import to_json
 
-    try:
-        job = load_check(platform, limits_file, note=_warn)
-    except (InputError, UsageError) as exc:
-        # CI shows the JUnit report: put the input error in it too.
-        if junit_file is not None:
-            lines = exc.lines if isinstance(exc, InputError) else [str(exc)]
-            xml = report.junit_error_xml(lines, platform or DEFAULT_FILE)
-            try:
-                write_output(xml, junit_file, (platform, limits_file), "--junit")
-            except UsageError:
-                pass
-        raise
-    design = job.design
-    result = run_modal(design)
-    warnings = [*result.warnings, *job.warnings]
-    _warnings(warnings)
-    results = sort_for_report(run_checks(result, job.limits))
-    title = design.system.name or Path(design.source).stem
+    color = False if output else None
+    ok = [r for r in reports if r.results is not None]
+    single = len(reports) == 1
     writers: dict[str, Callable[[], str]] = {
-        "json": lambda: to_json(report.check_payload(results, design.source, warnings)),
-        "junit": lambda: report.junit_xml(results, title, design.source),
-        "table": lambda: report.check_table(
-            results, title, design.source, color=False if output else None
+        "json": lambda: to_json(
+            report.check_payload(ok[0].results, ok[0].source, ok[0].warnings)
+            if single
+            else report.files_payload(reports)
+        ),
+        "junit": lambda: report.junit_files_xml(reports),
+        "table": lambda: (
+            report.check_table(ok[0].results, ok[0].title, ok[0].source, color=color)
+            if single
+            else report.files_table(reports, color=color)
         ),
     }
-    guard_output(output, job.inputs)
-    guard_output(junit_file, job.inputs, "--junit")
+    if junit_file is not None:
+        guard_output(junit_file, inputs, "--junit")
+    if single and not ok:  # bad input: only the JUnit report says so
+        if junit_file is not None:
+            try:
+                write_output(
+                    report.junit_files_xml(reports), junit_file, inputs, "--junit"
+                )
+            except UsageError:
+                pass
+        return
+    guard_output(output, inputs)
     if output is not None and junit_file is not None:
         if Path(output).resolve() == Path(junit_file).resolve():
             raise UsageError(f"--output and --junit are the same file ({output})")
-    write_output(writers[fmt](), output, job.inputs)
+    write_output(writers[fmt](), output, inputs)
     if junit_file is not None:
-        junit = report.junit_xml(results, title, design.source)
-        write_output(junit, junit_file, job.inputs, "--junit")
-    failed = sum(not r.passed for r in results)
-    if failed:
-        raise CheckFailed(f"{failed} of {len(results)} checks failed")
+        write_output(report.junit_files_xml(reports), junit_file, inputs, "--junit")
 
 
 @cli.command()

@@ -15,6 +15,7 @@ from eli_vib.checks.modal import (
     decoupling_checks,
     frequency_checks,
     mode_checks,
+    mode_problems,
     separation_checks,
 )
 from eli_vib.checks.specs import (
@@ -26,6 +27,7 @@ from eli_vib.checks.specs import (
     HumanCheck,
     Limits,
     ModeLimit,
+    ModePair,
 )
 from eli_vib.checks.static import deflection_check, tension_checks
 from eli_vib.checks.vibration import (
@@ -35,6 +37,15 @@ from eli_vib.checks.vibration import (
     human_checks,
     human_response,
 )
+
+
+def limit_problems(result: ModalResult, limits: Limits) -> list[str]:
+    """Limits that do not fit this design (a label no mode has, mode 7 of six).
+
+    These are input mistakes, to be reported as such (exit code 2), not
+    failed checks; each message starts with where the limit was written.
+    """
+    return mode_problems(result, limits)
 
 
 def run_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
@@ -113,8 +124,10 @@ __all__ = [
     "HumanCheck",
     "Limits",
     "ModeLimit",
+    "ModePair",
     "ground_response",
     "human_response",
+    "limit_problems",
     "run_checks",
     "sort_for_report",
 ]

@@ -62,7 +62,24 @@ def frequency_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
     if lo is None and hi is None:
         return []
     f = result.modes.frequency_hz
-    return [
+    out = []
+    if not limits.frequency_allow_free:
+        for j in np.flatnonzero(result.modes.rigid):
+            name = mode_name(result, int(j))
+            out.append(
+                CheckResult(
+                    f"frequency: {name}",
+                    False,
+                    0.0,
+                    lo if lo is not None else hi,
+                    None,
+                    f"free in {result.modes.labels[j]}: {name} is a 0 Hz rigid-body "
+                    "mode, the supports do not restrain it (allow_free: true "
+                    "accepts it)",
+                    "frequency",
+                )
+            )
+    out += [
         _range_check(
             f"frequency: {mode_name(result, j)}",
             "frequency",
@@ -73,30 +90,59 @@ def frequency_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
         )
         for j in elastic(result)
     ]
+    return out
 
 
-def _select_mode(result: ModalResult, ml: ModeLimit) -> tuple[int | None, str]:
-    """Resolve a ModeLimit to a 0-based mode index, or None and why not."""
+def select_mode(result: ModalResult, ref: int | str) -> tuple[int | None, str]:
+    """A mode by 1-based index or by label: its 0-based index, or None and why.
+
+    A label matches exactly first, else the same set of DOF in any order
+    (``X+phi_y`` is ``phi_y+X``: labels order DOFs by energy, which can swap
+    as a design changes slightly).
+    """
     labels = result.modes.labels
     n = len(labels)
-    if ml.mode is not None:
-        if ml.mode > n:
-            return None, f"mode {ml.mode} does not exist: the platform has {n} modes"
-        return ml.mode - 1, ""
-    assert ml.label is not None
-    exact = [j for j, lab in enumerate(labels) if lab == ml.label]
-    wanted = {part.strip() for part in ml.label.split("+")}
+    if isinstance(ref, int):
+        if ref > n:
+            return None, f"mode {ref} does not exist: the platform has {n} modes"
+        return ref - 1, ""
+    exact = [j for j, lab in enumerate(labels) if lab == ref]
+    wanted = {part.strip() for part in ref.split("+")}
     same_set = [j for j, lab in enumerate(labels) if set(lab.split("+")) == wanted]
     found = exact or same_set
     if len(found) == 1:
         return found[0], ""
     known = ", ".join(f"{j + 1} ({lab})" for j, lab in enumerate(labels))
     if not found:
-        return None, f"no mode is labelled '{ml.label}' (modes: {known})"
+        return None, f"no mode is labelled '{ref}' (modes: {known})"
     listing = ", ".join(str(j + 1) for j in found)
-    return None, (
-        f"label '{ml.label}' matches modes {listing}: select the mode by index"
-    )
+    return None, f"label '{ref}' matches modes {listing}: select the mode by index"
+
+
+def _select_mode(result: ModalResult, ml: ModeLimit) -> tuple[int | None, str]:
+    """Resolve a ModeLimit to a 0-based mode index, or None and why not."""
+    ref = ml.mode if ml.mode is not None else ml.label
+    assert ref is not None
+    return select_mode(result, ref)
+
+
+def mode_problems(result: ModalResult, limits: Limits) -> list[str]:
+    """Mode limits that name no mode of this design: input mistakes, not verdicts.
+
+    Returns one message per problem, prefixed with where the limit was
+    written.
+    """
+    out = []
+    for ml in limits.modes:
+        j, why = _select_mode(result, ml)
+        if j is None:
+            out.append(f"{ml.origin}: {why}" if ml.origin else why)
+    for pair in limits.separations:
+        for ref in pair.modes:
+            j, why = select_mode(result, ref)
+            if j is None:
+                out.append(f"{pair.origin}: {why}" if pair.origin else why)
+    return out
 
 
 def mode_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
@@ -171,11 +217,11 @@ def avoid_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
 def separation_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
     """Consecutive non-rigid modes at least ``min_ratio`` apart."""
     ratio = limits.separation_min_ratio
+    out = _pair_separation_checks(result, limits)
     if ratio is None:
-        return []
+        return out
     f = result.modes.frequency_hz
     el = elastic(result)
-    out = []
     for i, j in itertools.pairwise(el):
         value = float(f[j] / f[i])
         passed = value >= ratio
@@ -192,6 +238,55 @@ def separation_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
                 value,
                 ratio,
                 lower_margin(value, ratio),
+                detail,
+                "separation",
+            )
+        )
+    return out
+
+
+def _pair_separation_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
+    """Named pairs of modes at least ``min_ratio`` apart."""
+    f = result.modes.frequency_hz
+    out = []
+    for pair in limits.separations:
+        picked = [select_mode(result, ref) for ref in pair.modes]
+        names = " / ".join(str(ref) for ref in pair.modes)
+        name = f"separation: {names}"
+        if any(j is None for j, _ in picked):
+            why = "; ".join(w for j, w in picked if j is None)
+            out.append(
+                CheckResult(name, False, None, pair.min_ratio, None, why, "separation")
+            )
+            continue
+        lo_j, hi_j = sorted(
+            (int(j) for j, _ in picked if j is not None), key=lambda j: (f[j], j)
+        )
+        if result.modes.rigid[lo_j] or lo_j == hi_j:
+            why = (
+                f"{mode_name(result, lo_j)} is a free 0 Hz mode"
+                if result.modes.rigid[lo_j]
+                else f"both name {mode_name(result, lo_j)}"
+            )
+            out.append(
+                CheckResult(name, False, None, pair.min_ratio, None, why, "separation")
+            )
+            continue
+        value = float(f[hi_j] / f[lo_j])
+        passed = value >= pair.min_ratio
+        word = "at least" if passed else "below"
+        detail = (
+            f"{mode_name(result, hi_j)} at {num(float(f[hi_j]))} Hz is {num(value)} x "
+            f"{mode_name(result, lo_j)} at {num(float(f[lo_j]))} Hz, {word} the "
+            f"{num(pair.min_ratio)} x minimum"
+        )
+        out.append(
+            CheckResult(
+                name,
+                passed,
+                value,
+                pair.min_ratio,
+                lower_margin(value, pair.min_ratio),
                 detail,
                 "separation",
             )

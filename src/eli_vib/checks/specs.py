@@ -116,12 +116,16 @@ class ModeLimit:
         ``mode`` and ``label`` is set.
     min_hz, max_hz : float or None
         Lowest and highest admissible natural frequency [Hz]; at least one.
+    origin : str
+        Where the limit was written (``file:line:col: limits.modes[0]``), for
+        the message when it names no mode of the design.
     """
 
     mode: int | None
     label: str | None
     min_hz: float | None
     max_hz: float | None
+    origin: str = ""
 
     def __post_init__(self) -> None:
         """Validate the fields."""
@@ -131,6 +135,25 @@ class ModeLimit:
             raise ValueError(f"ModeLimit mode is 1-based, got {self.mode}")
         if self.min_hz is None and self.max_hz is None:
             raise ValueError("ModeLimit needs min_hz and/or max_hz")
+
+
+@dataclass(frozen=True)
+class ModePair:
+    """Two modes, by 1-based index or label, kept a frequency ratio apart.
+
+    Attributes
+    ----------
+    modes : tuple of (int or str)
+        The two modes.
+    min_ratio : float
+        The higher frequency at least this factor above the lower [-], >= 1.
+    origin : str
+        Where the limit was written, for messages.
+    """
+
+    modes: tuple[int | str, int | str]
+    min_ratio: float
+    origin: str = ""
 
 
 @dataclass(frozen=True)
@@ -195,6 +218,8 @@ class GroundCheck:
     criterion: str
     point_axes: tuple[str, ...] = AXES
     method: str = "band-integrated"
+    origin: str = ""
+    """Where the check was written, for messages."""
 
     def __post_init__(self) -> None:
         """Validate the fields (and store arrays as float / complex)."""
@@ -317,13 +342,17 @@ class Limits:
     Attributes
     ----------
     frequency_min_hz, frequency_max_hz : float or None
-        Band every non-rigid mode must lie in [Hz].
+        Band every mode must lie in [Hz].
+    frequency_allow_free : bool
+        Let free (rigid-body) modes pass the band (by default they fail it).
     modes : tuple of ModeLimit
         Bands of particular modes.
     avoid : tuple of AvoidBand
         Excitation frequencies to keep away from.
     separation_min_ratio : float or None
         Each non-rigid mode's frequency >= this ratio x the one below [-].
+    separations : tuple of ModePair
+        Pairs of named modes to keep apart.
     decoupling_min_energy : float or None
         Each non-rigid mode's dominant DOF holds >= this kinetic-energy
         fraction [-].
@@ -340,9 +369,11 @@ class Limits:
 
     frequency_min_hz: float | None = None
     frequency_max_hz: float | None = None
+    frequency_allow_free: bool = False
     modes: tuple[ModeLimit, ...] = ()
     avoid: tuple[AvoidBand, ...] = ()
     separation_min_ratio: float | None = None
+    separations: tuple[ModePair, ...] = ()
     decoupling_min_energy: float | None = None
     max_deflection: float | None = None
     no_tension: bool = False

@@ -6,6 +6,7 @@ positioned in the file it came from. Only ``check`` imports this module.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -93,7 +94,7 @@ def read_limits(
         if r.ground is not None and r.ground.spectrum is not None
     )
     try:
-        return to_limits(spec, system, base_dir, base), spectra
+        return to_limits(spec, system, base_dir, base, src_doc.where), spectra
     except FieldError as exc:
         raise positioned(src_doc)(exc) from None
 
@@ -167,7 +168,11 @@ def _ground(
 
 
 def to_limits(
-    limits: models.Limits, system: System, base_dir: Path, base: Loc
+    limits: models.Limits,
+    system: System,
+    base_dir: Path,
+    base: Loc,
+    where: Callable[[Loc], str] | None = None,
 ) -> checks.Limits:
     """Convert validated limits into :class:`eli_vib.checks.Limits`.
 
@@ -181,12 +186,32 @@ def to_limits(
         Directory that relative spectrum files are read from.
     base : tuple
         Location of the ``limits`` mapping in its file (for errors).
+    where : callable, optional
+        ``file:line:col: path`` of a location, kept with the limits whose
+        problems only the modal result can show.
 
     Raises
     ------
     FieldError
         For unknown points or excitations that do not fit together.
     """
+
+    def origin(loc: Loc) -> str:
+        return where(loc) if where is not None else ""
+
+    sep = limits.separation
+    separations = [] if sep is None else sep if isinstance(sep, list) else [sep]
+
+    def sep_loc(i: int) -> Loc:
+        return (
+            (*base, "separation", i) if isinstance(sep, list) else (*base, "separation")
+        )
+
+    if sum(s.modes is None for s in separations) > 1:
+        raise FieldError(
+            (*base, "separation"),
+            "give one entry without 'modes' (consecutive modes) at most",
+        )
     f = limits.frequency_hz
     ground: list[checks.GroundCheck] = []
     human: list[checks.HumanCheck] = []
@@ -211,6 +236,17 @@ def to_limits(
                 )
             except ValueError as exc:
                 raise FieldError((*loc, "ground"), str(exc)) from None
+            lo, hi = criteria.curve_range_hz(rl.criterion)
+            nominal = [
+                criteria.third_octave_bands(float(b), float(b)).nominal_hz[0]
+                for b in bands
+            ]
+            if not any(lo * (1 - 1e-9) <= n <= hi * (1 + 1e-9) for n in nominal):
+                raise FieldError(
+                    (*loc, "ground"),
+                    f"no ground band lies inside the {rl.criterion} range "
+                    f"{lo:g}-{hi:g} Hz",
+                )
             continue
         assert rl.excitation is not None and rl.human is not None
         exc_list = rl.excitation if isinstance(rl.excitation, list) else [rl.excitation]
@@ -242,17 +278,33 @@ def to_limits(
     return checks.Limits(
         frequency_min_hz=None if f is None else f.min,
         frequency_max_hz=None if f is None else f.max,
+        frequency_allow_free=f is not None and f.allow_free,
         modes=tuple(
-            checks.ModeLimit(mode=m.mode, label=m.label, min_hz=m.min, max_hz=m.max)
-            for m in limits.modes
+            checks.ModeLimit(
+                mode=m.mode,
+                label=m.label,
+                min_hz=m.min,
+                max_hz=m.max,
+                origin=origin((*base, "modes", i, "mode" if m.mode else "label")),
+            )
+            for i, m in enumerate(limits.modes)
         ),
         avoid=tuple(
             checks.AvoidBand(name=a.name, frequency_hz=a.frequency_hz, margin=a.margin)
             for a in limits.avoid
         ),
-        separation_min_ratio=None
-        if limits.separation is None
-        else limits.separation.min_ratio,
+        separation_min_ratio=next(
+            (s.min_ratio for s in separations if s.modes is None), None
+        ),
+        separations=tuple(
+            checks.ModePair(
+                modes=(s.modes[0], s.modes[1]),
+                min_ratio=s.min_ratio,
+                origin=origin((*sep_loc(i), "modes")),
+            )
+            for i, s in enumerate(separations)
+            if s.modes is not None
+        ),
         decoupling_min_energy=None
         if limits.decoupling is None
         else limits.decoupling.min_energy,

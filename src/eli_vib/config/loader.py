@@ -152,6 +152,12 @@ class Document:
         prefix = f"{self.filename}:{m.line + 1}:{m.column + 1}: "
         return prefix + (f"{where}: " if where else "") + message
 
+    def where(self, loc: Loc) -> str:
+        """``file:line:col: field.path`` of ``loc``, to prefix a later message."""
+        line, col = self.position(loc)
+        path = format_path(loc)
+        return f"{self.filename}:{line}:{col}" + (f": {path}" if path else "")
+
     def error(
         self, loc: Loc, message: str, *, at: Loc | None = None, key: bool = False
     ) -> str:

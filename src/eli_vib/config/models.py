@@ -280,7 +280,7 @@ SupportsField = Annotated[
     Discriminator(_supports_kind),
 ]
 
-UNION_TAGS = frozenset({"symmetric", "list", "name", "xyz", "one"})
+UNION_TAGS = frozenset({"symmetric", "list", "name", "xyz", "one", "index", "label"})
 """Tags pydantic inserts in error locations of tagged unions."""
 
 
@@ -460,11 +460,29 @@ class AvoidFrequency(Strict):
     """No mode within this relative distance: 0.2 keeps modes out of +-20 %."""
 
 
+class FrequencyBand(FrequencyBounds):
+    """Band that every mode must lie in [Hz]; a free direction fails it."""
+
+    allow_free: bool = False
+    """Let free (rigid-body, 0 Hz) modes pass: by default a platform that the
+    supports leave free in some direction fails the band."""
+
+
+ModeRef = Annotated[
+    Annotated[int, Field(ge=1), Tag("index")] | Annotated[str, Tag("label")],
+    Discriminator(lambda v: "label" if isinstance(v, str) else "index"),
+]
+"""A mode by its 1-based index or its label (``Z``, ``X+phi_y``)."""
+
+
 class Separation(Strict):
-    """Spacing between consecutive modes."""
+    """Spacing between consecutive modes, or between two named modes."""
 
     min_ratio: Annotated[float, Field(ge=1, allow_inf_nan=False)]
-    """Each mode at least this factor above the one below (1.05: 5 %)."""
+    """The higher mode at least this factor above the lower (1.05: 5 %)."""
+    modes: Annotated[list[ModeRef], Field(min_length=2, max_length=2)] | None = None
+    """Two modes (index or label) to keep apart; without it, every pair of
+    consecutive modes."""
 
 
 class Decoupling(Strict):
@@ -606,14 +624,16 @@ class ResponseLimit(Strict):
 class Limits(Strict):
     """Design limits that ``eli-vib check`` turns into pass/fail checks."""
 
-    frequency_hz: FrequencyBounds | None = None
-    """Band for every mode that is not a rigid-body mode [Hz]."""
+    frequency_hz: FrequencyBand | None = None
+    """Band for every mode [Hz]; a free direction fails it unless
+    ``allow_free``."""
     modes: list[ModeLimit] = []
     """Bands for particular modes."""
     avoid: list[AvoidFrequency] = []
     """Excitation frequencies to stay clear of."""
-    separation: Separation | None = None
-    """Least ratio between consecutive natural frequencies."""
+    separation: one_or_list(Separation) | None = None  # type: ignore[valid-type]
+    """Least ratio between consecutive natural frequencies, or (a list)
+    between named modes: ``[{modes: [Z, phi_x], min_ratio: 1.2}]``."""
     decoupling: Decoupling | None = None
     """Least energy fraction of each mode's dominant DOF."""
     static: StaticLimits | None = None

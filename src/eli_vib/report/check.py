@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from eli_vib import __version__
@@ -154,13 +155,142 @@ def check_table(
     return render(draw, color=color)
 
 
+@dataclass(frozen=True)
+class FileReport:
+    """The outcome of ``check`` for one platform file.
+
+    Attributes
+    ----------
+    source : str
+        The file, as given.
+    title : str
+        The platform's name (or the file's stem).
+    results : list of CheckResult or None
+        The checks, failures first; None when the file is bad input.
+    errors : list of str
+        The input errors (positioned lines) of a bad file.
+    warnings : list of str
+        Warnings printed for the file.
+    """
+
+    source: str
+    title: str
+    results: list[CheckResult] | None = None
+    errors: list[str] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
+
+    @property
+    def status(self) -> str:
+        """``PASS``, ``FAIL`` or ``ERROR`` (bad input)."""
+        if self.results is None:
+            return "ERROR"
+        return "FAIL" if any(not r.passed for r in self.results) else "PASS"
+
+
+def files_payload(reports: Sequence[FileReport]) -> dict[str, Any]:
+    """The JSON document of ``eli-vib check`` with several platform files.
+
+    ``{"passed", "summary": {"files", "failed", "errors"}, "files": [...]}``:
+    each entry is the one-file document (:func:`check_payload`), or
+    ``{"source", "error": [lines]}`` for a file that is bad input.
+    """
+    files: list[dict[str, Any]] = []
+    for r in reports:
+        if r.results is None:
+            files.append({"source": r.source, "passed": None, "error": r.errors})
+        else:
+            files.append(check_payload(r.results, r.source, r.warnings))
+    return {
+        "passed": all(r.status == "PASS" for r in reports),
+        "eli_vib_version": __version__,
+        "summary": {
+            "files": len(reports),
+            "failed": sum(r.status == "FAIL" for r in reports),
+            "errors": sum(r.status == "ERROR" for r in reports),
+        },
+        "files": files,
+    }
+
+
+def files_table(reports: Sequence[FileReport], *, color: bool | None = None) -> str:
+    """Each file's check table, then one summary row per file."""
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table
+
+    parts = [
+        check_table(r.results, r.title, r.source, color=color)
+        for r in reports
+        if r.results is not None
+    ]
+
+    def draw(console: Console) -> None:
+        t = Table(box=box.SIMPLE_HEAD, title="Summary", title_justify="left")
+        for col in ("", "platform", "checks", "failed"):
+            t.add_column(
+                col, justify="right" if col in ("checks", "failed") else "left"
+            )
+        for r in reports:
+            checks = "—" if r.results is None else str(len(r.results))
+            failed = (
+                "—" if r.results is None else str(sum(not x.passed for x in r.results))
+            )
+            t.add_row(
+                r.status,
+                r.source,
+                checks,
+                failed,
+                style=None if r.status == "PASS" else "red",
+            )
+        console.print(t)
+        bad = [r for r in reports if r.status != "PASS"]
+        console.print(
+            f"{len(reports) - len(bad)} of {len(reports)} platforms pass",
+            style="bold green" if not bad else "bold red",
+        )
+
+    return "\n".join([*parts, render(draw, color=color)])
+
+
+def junit_files_xml(reports: Sequence[FileReport]) -> str:
+    """JUnit XML with one testsuite per platform file (errors for bad input)."""
+    suites = ET.Element("testsuites", name="eli-vib check")
+    tests = failures = errors = 0
+    for r in reports:
+        if r.results is None:
+            _error_suite(suites, r.errors, r.source)
+            tests, errors = tests + 1, errors + 1
+        else:
+            _suite(suites, r.results, r.title, r.source)
+            tests += len(r.results)
+            failures += sum(not x.passed for x in r.results)
+    suites.set("tests", str(tests))
+    suites.set("failures", str(failures))
+    suites.set("errors", str(errors))
+    return _xml(suites)
+
+
 def junit_error_xml(lines: Sequence[str], source: str) -> str:
     """JUnit XML for a check that could not run: one testcase in error."""
-    suites = ET.Element(
-        "testsuites", name="eli-vib check", tests="1", failures="0", errors="1"
+    return junit_files_xml([FileReport(source, source, None, list(lines))])
+
+
+def junit_xml(results: Sequence[CheckResult], title: str, source: str) -> str:
+    """JUnit XML: one testcase per check, failures with their message."""
+    return junit_files_xml([FileReport(source, title, list(results))])
+
+
+def _xml(root: ET.Element) -> str:
+    ET.indent(root)
+    return (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        + ET.tostring(root, encoding="unicode")
+        + "\n"
     )
+
+
+def _error_suite(parent: ET.Element, lines: Sequence[str], source: str) -> None:
     suite = ET.SubElement(
-        suites,
+        parent,
         "testsuite",
         name=f"eli-vib check: {source}",
         tests="1",
@@ -176,26 +306,14 @@ def junit_error_xml(lines: Sequence[str], source: str) -> str:
         case, "error", message=lines[0] if lines else "bad input", type="InputError"
     )
     err.text = "\n".join(lines)
-    ET.indent(suites)
-    return (
-        '<?xml version="1.0" encoding="UTF-8"?>\n'
-        + ET.tostring(suites, encoding="unicode")
-        + "\n"
-    )
 
 
-def junit_xml(results: Sequence[CheckResult], title: str, source: str) -> str:
-    """JUnit XML: one testcase per check, failures with their message."""
+def _suite(
+    parent: ET.Element, results: Sequence[CheckResult], title: str, source: str
+) -> None:
     failed = sum(not r.passed for r in results)
-    suites = ET.Element(
-        "testsuites",
-        name="eli-vib check",
-        tests=str(len(results)),
-        failures=str(failed),
-        errors="0",
-    )
     suite = ET.SubElement(
-        suites,
+        parent,
         "testsuite",
         name=f"eli-vib check: {title}",
         tests=str(len(results)),
@@ -216,7 +334,6 @@ def junit_xml(results: Sequence[CheckResult], title: str, source: str) -> str:
             f"value={fmt(r.value, 6)} limit={fmt(r.limit, 6)} unit={unit} "
             f"margin={margin_text(r.margin)}"
         )
-
         if r.passed:
             ET.SubElement(case, "system-out").text = f"{r.detail} ({text})"
         else:
@@ -224,9 +341,3 @@ def junit_xml(results: Sequence[CheckResult], title: str, source: str) -> str:
                 case, "failure", message=r.detail, type="DesignCheckFailed"
             )
             fail.text = text
-    ET.indent(suites)
-    return (
-        '<?xml version="1.0" encoding="UTF-8"?>\n'
-        + ET.tostring(suites, encoding="unicode")
-        + "\n"
-    )
