@@ -84,7 +84,9 @@ def test_alias_bomb_is_refused_fast(tmp_path):
     f = tmp_path / "bomb.yaml"
     f.write_text("\n".join(lines) + "\n")
     t0 = time.perf_counter()
-    with pytest.raises(InputError, match="alias bomb"):
+    with pytest.raises(
+        InputError, match="YAML aliases expand to more than the limit of 200,000 values"
+    ):
         load(f)
     assert time.perf_counter() - t0 < 5.0  # generous: it takes milliseconds
 

@@ -114,7 +114,15 @@ def cli() -> None:
     is_flag=True,
     help="Also show the mass and stiffness matrices (and damping, if any).",
 )
-def modal(platform: str | None, fmt: str, output: str | None, matrices: bool) -> None:
+@click.option(
+    "--all",
+    "all_rows",
+    is_flag=True,
+    help="Show every row of long tables (by default the first and last 10).",
+)
+def modal(
+    platform: str | None, fmt: str, output: str | None, matrices: bool, all_rows: bool
+) -> None:
     """Natural frequencies and mode shapes of PLATFORM (a YAML file).
 
     Without PLATFORM, uses ./eli-vib.yaml, else the built-in example.
@@ -130,7 +138,9 @@ def modal(platform: str | None, fmt: str, output: str | None, matrices: bool) ->
         text = to_json(report.modal_payload(result, design.source))
     else:
         color = False if output else None
-        text = report.modal_table(result, design.source, matrices=matrices, color=color)
+        text = report.modal_table(
+            result, design.source, matrices=matrices, color=color, all_rows=all_rows
+        )
     write_output(text, output, (platform,))
 
 
@@ -304,12 +314,19 @@ def _plot_sweep(
     default=None,
     help="Also write a JUnit XML report to FILE (for CI).",
 )
+@click.option(
+    "--all",
+    "all_rows",
+    is_flag=True,
+    help="Show every check in the table (by default long lists are summarised).",
+)
 def check(
     platforms: tuple[str, ...],
     limits_file: str | None,
     fmt: str,
     output: str | None,
     junit_file: str | None,
+    all_rows: bool,
 ) -> None:
     """Check PLATFORMS against frequency limits and vibration criteria.
 
@@ -345,7 +362,7 @@ def check(
         reports.append(
             report.FileReport(design.source, title, results, warnings=warnings)
         )
-    _write_check(reports, fmt, output, junit_file, tuple(inputs))
+    _write_check(reports, fmt, output, junit_file, tuple(inputs), all_rows)
     bad = [r for r in reports if r.results is None]
     if bad:
         if len(files) == 1 and bad[0].errors[0].startswith("error: "):
@@ -368,6 +385,7 @@ def _write_check(
     output: str | None,
     junit_file: str | None,
     inputs: tuple[str | None, ...],
+    all_rows: bool = False,
 ) -> None:
     """Write the outputs of ``check`` (one file: the one-file documents)."""
     from eli_vib.report import check as report
@@ -384,9 +402,11 @@ def _write_check(
         ),
         "junit": lambda: report.junit_files_xml(reports),
         "table": lambda: (
-            report.check_table(ok[0].results, ok[0].title, ok[0].source, color=color)
+            report.check_table(
+                ok[0].results, ok[0].title, ok[0].source, color=color, all_rows=all_rows
+            )
             if single
-            else report.files_table(reports, color=color)
+            else report.files_table(reports, color=color, all_rows=all_rows)
         ),
     }
     if junit_file is not None:

@@ -234,13 +234,15 @@ def _clamp(text: str, line: int, col: int) -> tuple[int, int]:
 
 
 def _check_size(root: yaml.Node, doc: Document) -> None:
-    """Refuse alias bombs and recursive aliases before expanding anything."""
+    """Refuse alias bombs, recursive aliases and huge documents before expanding."""
     sizes: dict[int, int] = {}
     active: set[int] = set()
+    reused = [False]  # an alias: a node reached twice
 
     def size(node: yaml.Node) -> int:
         key = id(node)
         if key in sizes:
+            reused[0] = True
             return sizes[key]
         if key in active:
             raise InputError([doc.error_at(node, (), "recursive YAML alias")])
@@ -249,8 +251,10 @@ def _check_size(root: yaml.Node, doc: Document) -> None:
         for child in _children(node):
             total += size(child)
             if total > MAX_NODES:
+                what = "YAML aliases expand to" if reused[0] else "the file holds"
                 msg = (
-                    f"YAML aliases expand to more than {MAX_NODES} values (alias bomb?)"
+                    f"{what} more than the limit of {MAX_NODES:,} values (a "
+                    f"platform of about {MAX_NODES // 10:,} supports)"
                 )
                 raise InputError([doc.error_at(node, (), msg)])
         active.discard(key)

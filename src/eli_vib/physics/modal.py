@@ -186,7 +186,10 @@ def free_directions(
     if rows.shape[0] == 0:
         basis = np.eye(g.size)
     else:
-        _, sv, vt = np.linalg.svd(rows, full_matrices=True)
+        # Only V is needed: full U would be n_rows x n_rows (10,000 supports:
+        # 30,000 rows, 7 GB); with n_rows >= n the economy V is complete.
+        full = rows.shape[0] < rows.shape[1]
+        _, sv, vt = np.linalg.svd(rows, full_matrices=full)
         rank = int(np.sum(sv > tol * sv[0]))
         basis = vt[rank:].T
     return np.asarray(scale[:, None] * basis)

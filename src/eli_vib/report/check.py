@@ -10,7 +10,10 @@ from typing import TYPE_CHECKING, Any
 
 from eli_vib import __version__
 from eli_vib.checks import CheckResult
-from eli_vib.report.common import fmt, heading, render
+from eli_vib.report.common import fmt, heading, render, shown_rows
+
+CHECK_ROWS = 50
+"""Failing (and passing) checks shown at each end of a long check table."""
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -112,8 +115,13 @@ def check_table(
     source: str,
     *,
     color: bool | None = None,
+    all_rows: bool = False,
 ) -> str:
-    """Human-readable report of ``eli-vib check``: failures first, in red."""
+    """Human-readable report of ``eli-vib check``: failures first, in red.
+
+    Long lists are summarised (the first and last rows of the failures and
+    of the passes) unless ``all_rows``.
+    """
     from rich import box  # deferred with rich (see report.common.render)
     from rich.padding import Padding
     from rich.table import Table
@@ -126,21 +134,31 @@ def check_table(
         t.add_column("value", justify="right")
         t.add_column("limit", justify="right")
         t.add_column("margin", justify="right")
-        for r in results:
-            digits = distinct_digits(r.value, r.limit)
-            t.add_row(
-                "pass" if r.passed else "FAIL",
-                r.name,
-                check_quantity(r.kind, r.value, digits),
-                check_quantity(r.kind, r.limit, digits),
-                margin_text(r.margin),
-                style=None if r.passed else "red",
-            )
-        console.print(t)
         failed = [r for r in results if not r.passed]
+        for group in (failed, [r for r in results if r.passed]):
+            rows, hidden = shown_rows(len(group), all_rows, CHECK_ROWS)
+            for i in rows:
+                if hidden and i == len(group) - CHECK_ROWS:
+                    word = "passing" if group[0].passed else "failing"
+                    t.add_row("", f"... {hidden:,} more {word} checks (--all)")
+                r = group[i]
+                digits = distinct_digits(r.value, r.limit)
+                t.add_row(
+                    "pass" if r.passed else "FAIL",
+                    r.name,
+                    check_quantity(r.kind, r.value, digits),
+                    check_quantity(r.kind, r.limit, digits),
+                    margin_text(r.margin),
+                    style=None if r.passed else "red",
+                )
+        console.print(t)
         if failed:
             console.print("Why they fail:")
-            for r in failed:  # wrapped lines keep the indent
+            rows, hidden = shown_rows(len(failed), all_rows, CHECK_ROWS)
+            for i in rows:  # wrapped lines keep the indent
+                if hidden and i == len(failed) - CHECK_ROWS:
+                    console.print(f"  ... {hidden:,} more (--all)", style="red")
+                r = failed[i]
                 console.print(
                     Padding(f"{r.name}: {r.detail}", (0, 0, 0, 2)), style="red"
                 )
@@ -212,13 +230,15 @@ def files_payload(reports: Sequence[FileReport]) -> dict[str, Any]:
     }
 
 
-def files_table(reports: Sequence[FileReport], *, color: bool | None = None) -> str:
+def files_table(
+    reports: Sequence[FileReport], *, color: bool | None = None, all_rows: bool = False
+) -> str:
     """Each file's check table, then one summary row per file."""
     from rich import box  # deferred with rich (see report.common.render)
     from rich.table import Table
 
     parts = [
-        check_table(r.results, r.title, r.source, color=color)
+        check_table(r.results, r.title, r.source, color=color, all_rows=all_rows)
         for r in reports
         if r.results is not None
     ]

@@ -82,6 +82,23 @@ def terminal_width() -> int:
     return max(shutil.get_terminal_size((120, 24)).columns, 100)
 
 
+SUMMARY_ROWS = 10
+"""Rows shown at each end of a long table (``--all`` shows every row)."""
+
+
+def shown_rows(
+    n: int, all_rows: bool, keep: int = SUMMARY_ROWS
+) -> tuple[list[int], int]:
+    """Indices of the rows a table shows, and how many it leaves out.
+
+    A table of more than ``2 * keep`` rows shows its first and last ``keep``
+    unless ``all_rows``.
+    """
+    if all_rows or n <= 2 * keep:
+        return list(range(n)), 0
+    return [*range(keep), *range(n - keep, n)], n - 2 * keep
+
+
 def fmt(value: float | None, digits: int = 4) -> str:
     """Compact number for tables (``digits`` significant figures)."""
     if value is None:

@@ -9,7 +9,7 @@ import numpy as np
 
 from eli_vib import DOF_NAMES, STANDARD_GRAVITY, __version__
 from eli_vib.analysis.modal import ModalResult
-from eli_vib.report.common import fmt, heading, render
+from eli_vib.report.common import SUMMARY_ROWS, fmt, heading, render, shown_rows
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -81,6 +81,7 @@ def modal_table(
     *,
     matrices: bool = False,
     color: bool | None = None,
+    all_rows: bool = False,
 ) -> str:
     """Human-readable report of ``eli-vib modal``."""
     from rich import box  # deferred with rich (see report.common.render)
@@ -115,8 +116,8 @@ def modal_table(
         for j in range(len(modes.omega)):
             row = [
                 str(j + 1),
-                f"{modes.frequency_hz[j]:.4f}",
-                f"{modes.omega[j]:.4f}",
+                _freq(float(modes.frequency_hz[j])),
+                _freq(float(modes.omega[j])),
                 modes.labels[j] + (" (free)" if modes.rigid[j] else ""),
                 *(_pct(e) for e in modes.energy[j]),
             ]
@@ -153,7 +154,7 @@ def modal_table(
                 ),
                 soft_wrap=True,
             )
-            console.print(_support_table(result))
+            console.print(_support_table(result, all_rows))
         if matrices:
             console.print(
                 _matrix_table("Mass matrix M [kg, kg m^2]", result.mass_matrix)
@@ -173,7 +174,7 @@ def modal_table(
     return render(draw, color=color)
 
 
-def _support_table(result: ModalResult) -> Any:
+def _support_table(result: ModalResult, all_rows: bool = False) -> Any:
     """Static reaction of each support under gravity, along its own axes."""
     from rich import box  # deferred with rich (see report.common.render)
     from rich.table import Table
@@ -187,12 +188,20 @@ def _support_table(result: ModalResult) -> Any:
     for col in ("support", "position [m]", "Fx [N]", "Fy [N]", "Fz [N]", ""):
         t.add_column(col, justify="left" if col in ("support", "") else "right")
     weight = result.system.mass * STANDARD_GRAVITY
-    for name, pos, r in zip(
-        result.system.support_names,
-        result.system.positions,
-        result.reactions,
-        strict=True,
-    ):
+    sysm = result.system
+    rows, hidden = shown_rows(len(sysm.support_names), all_rows)
+    for i in rows:
+        name, pos, r = sysm.support_names[i], sysm.positions[i], result.reactions[i]
+        if hidden and i == len(sysm.support_names) - SUMMARY_ROWS:
+            tension = int(np.sum(result.reactions[SUMMARY_ROWS:-SUMMARY_ROWS, 2] < 0))
+            t.add_row(
+                f"... {hidden:,} more",
+                "(--all shows every support)",
+                "",
+                "",
+                "",
+                f"{tension:,} in TENSION" if tension else "",
+            )
         clean = np.where(np.abs(r) < 1e-12 * weight, 0.0, r)
         t.add_row(
             name,
@@ -202,6 +211,14 @@ def _support_table(result: ModalResult) -> Any:
             style="red" if r[2] < 0 else None,
         )
     return t
+
+
+def _freq(value: float) -> str:
+    """Four decimals, or four significant digits below 0.1.
+
+    A slow mode that is not free then never reads as a bare 0.0000.
+    """
+    return f"{value:.4g}" if 0 < value < 0.1 else f"{value:.4f}"
 
 
 def _pct(e: float) -> str:
