@@ -227,6 +227,8 @@ def _clamp(text: str, line: int, col: int) -> tuple[int, int]:
     last line.
     """
     lines = text.split("\n")
+    if lines[-1] == "" and len(lines) > 1:
+        lines.pop()  # the empty "line" after a final newline is no line
     if line >= len(lines):
         line = len(lines) - 1
         col = len(lines[line])

@@ -1,0 +1,1465 @@
+#!/usr/bin/env python
+"""Property-based mutation fuzzer for the eli-vib command line.
+
+Takes the bundled platform and limits files (``configs/*.yaml``) and the
+built-in example as seeds, mutates them at the YAML node level and at the byte
+level, runs ``eli-vib modal | sweep | check`` *in process* through the only
+public entry point, ``eli_vib.cli.main(argv) -> int``, and checks the result
+against oracles that the README promises:
+
+* the exit code is 0, 1 or 2, no exception escapes ``main`` and no traceback
+  is printed;
+* exit 1 only when a design check failed (``check``: the last stderr line is
+  ``error: N of M checks failed`` and the JSON verdict agrees);
+* on exit 2 every stderr line that reports a problem with an input file is
+  positioned, ``FILE:LINE:COL: ...``; ``error: ...`` lines are accepted only
+  for real usage problems;
+* ``--format json`` output (exit 0/1) parses with :func:`json.loads` and holds
+  no ``NaN``/``Infinity`` literals (unbounded is the string ``"inf"``);
+* stderr holds no raw control characters other than newline.
+
+Usage (not collected by pytest: the file is not named ``test_*``)::
+
+    python tests/fuzz_mutations.py --examples 3000 [--seed S]
+
+``tests/test_fuzz.py`` drives the same strategies with hypothesis.
+
+The module relies on nothing in eli-vib but ``eli_vib.cli.main``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import copy
+import io
+import itertools
+import json
+import math
+import os
+import random
+import re
+import shutil
+import signal
+import sys
+import tempfile
+import time
+import traceback
+import warnings
+from collections import Counter
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+CONFIGS = ROOT / "configs"
+CSV_NAME = "ground-site.csv"
+CASE_TIMEOUT_S = 20.0
+SWEEP_POINTS = "120"  # fewer than the default 1000: same code paths, faster
+
+# --- seeds --------------------------------------------------------------------
+
+# Two seeds built from README snippets, so that mutations reach the file's own
+# excitations (``sweep`` without a flag) and embedded ``limits:`` with every
+# kind of check (VC curve, inline bands, CSV spectrum, human comfort).
+EXCITATIONS_SNIPPET = """\
+excitations:
+  - {kind: force, direction: z, amplitude: 500, phase: 0, point: motor_bearing}
+  - {kind: torque, direction: x, amplitude: 40, phase: 90}
+  - {kind: base, direction: Z, amplitude: 1.0e-3, base_input: acceleration}
+"""
+LIMITS_SNIPPET = """\
+limits:
+  frequency_hz: {min: 0.8, max: 3.0}
+  modes:
+    - {mode: 1, min: 0.8}
+    - {label: Z, max: 2.0}
+  avoid:
+    - {name: cooling pump, frequency_hz: 24.5, margin: 0.2}
+  separation: {min_ratio: 1.001}
+  decoupling: {min_energy: 0.8}
+  static: {max_deflection: 0.13, no_tension: true}
+  response:
+    - point: laser_head
+      ground: {curve: VC-A, axes: [x, y, z]}
+      criterion: VC-B
+      axes: [x, y, z]
+    - point: laser_head
+      ground:
+        bands: {4: {x: 2.0e-6, y: 2.0e-6, z: 5.0e-6}, 5: {x: 2.5e-6, y: 2.5e-6, z: 6.0e-6}}
+      criterion: VC-D
+    - point: laser_head
+      ground: {spectrum: ground-site.csv}
+      criterion: VC-C
+      method: band-centre
+    - point: operator_floor
+      excitation: {force: Fz, amplitude: 2000, frequency_hz: 24.5, at: gamma_source}
+      human: {weighting: Wk, max_aw: 0.315}
+    - point: operator_floor
+      excitation: {force: Fz, amplitude: 2000, frequency_hz: 24.5, at: gamma_source}
+      human: {weighting: total, max_aw: 0.315}
+"""
+
+
+@dataclass(frozen=True)
+class Seeds:
+    platforms: dict[str, str]  # name -> YAML text
+    limits: dict[str, str]
+    with_excitations: tuple[str, ...]
+    with_limits: tuple[str, ...]
+    csv: bytes
+
+
+_SEEDS: Seeds | None = None
+
+
+def example_text() -> str:
+    """The built-in example, as ``eli-vib example`` prints it."""
+    from eli_vib.cli import main
+
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
+        code = main(["example"])
+    if code != 0 or not out.getvalue().strip():
+        raise RuntimeError("eli-vib example failed")
+    return out.getvalue()
+
+
+def seeds() -> Seeds:
+    """Every ``configs/*.yaml`` file, the built-in example and two README seeds."""
+    global _SEEDS
+    if _SEEDS is None:
+        platforms: dict[str, str] = {}
+        limits: dict[str, str] = {}
+        for p in sorted(CONFIGS.glob("*.yaml")):
+            text = p.read_text(encoding="utf-8")
+            (limits if p.name.startswith("limits-") else platforms)[p.name] = text
+        platforms["builtin-example.yaml"] = example_text()
+        machine = platforms.get("machine-on-mounts.yaml")
+        eli = platforms.get("eli-np-platform.yaml", platforms["builtin-example.yaml"])
+        if machine is not None:
+            platforms["readme-excitations.yaml"] = (
+                machine.rstrip("\n") + "\n" + EXCITATIONS_SNIPPET
+            )
+        platforms["readme-limits.yaml"] = eli.rstrip("\n") + "\n" + LIMITS_SNIPPET
+        with_exc = tuple(n for n, t in platforms.items() if "\nexcitations:" in t)
+        with_lim = tuple(n for n, t in platforms.items() if "\nlimits:" in t)
+        _SEEDS = Seeds(
+            platforms, limits, with_exc, with_lim, (CONFIGS / CSV_NAME).read_bytes()
+        )
+    return _SEEDS
+
+
+# --- a source of choices: hypothesis or random ------------------------------
+
+
+class Draw:
+    """Where the mutators get their choices from."""
+
+    def int(self, lo: int, hi: int) -> int:  # inclusive
+        raise NotImplementedError
+
+    def choice(self, seq: Sequence[Any]) -> Any:
+        return seq[self.int(0, len(seq) - 1)]
+
+    def chance(self, percent: int) -> bool:
+        return self.int(0, 99) < percent
+
+
+class RandomDraw(Draw):
+    def __init__(self, rng: random.Random) -> None:
+        self.rng = rng
+
+    def int(self, lo: int, hi: int) -> int:
+        return self.rng.randint(lo, hi)
+
+
+class HypothesisDraw(Draw):
+    def __init__(self, draw: Callable[[Any], Any]) -> None:
+        self.draw = draw
+
+    def int(self, lo: int, hi: int) -> int:
+        from hypothesis import strategies as st
+
+        return self.draw(st.integers(lo, hi))
+
+
+# --- YAML node-level mutations ----------------------------------------------
+
+STR = "tag:yaml.org,2002:str"
+MAP = "tag:yaml.org,2002:map"
+SEQ = "tag:yaml.org,2002:seq"
+_RESOLVER = yaml.resolver.Resolver()
+_NUMBER = re.compile(r"^[-+]?(\d[\d_]*\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+
+EXTREME_NUMBERS = [
+    "0", "-1", "1e-320", "4.9e-324", "2.2e-308", "1e300", "1e308", "1.8e308",
+    "-1e300", "-0.0", "-0", ".nan", ".NaN", ".inf", "-.inf", "+.inf", "1e999",
+    "123456789012345678901234567890", "-99999999999999999999999999999999999",
+    "9" * 400, "1e-30", "1e30", "1e-15", "0.000000001", "-1e-320",
+]  # fmt: skip
+YAML11_FORMS = [
+    "0750", "090", "0o10", "0x1F", "-0x1F", "0b101", "2:30:00", "1:20", "1_000",
+    "1_0.5", "yes", "no", "on", "off", "y", "n", "Yes", "NO", "True", "FALSE",
+    "~", "null", "Null", "", "1.", ".5", "+12", "1e5", "1E+5", "1.0e-3", "=",
+    "2001-12-14", "2001-12-14t21:59:43.10-05:00", "0.", "+.5", "-.5e3",
+]  # fmt: skip
+TAGGED = [
+    ("int", "0.2"), ("int", "z"), ("float", "z"), ("float", "1e5"), ("bool", "maybe"),
+    ("bool", "yes"), ("null", "x"), ("timestamp", "x"), ("timestamp", "2001-12-14"),
+    ("binary", "aGVsbG8="), ("binary", "not base64!"), ("str", "5"),
+    ("python/object:os.system", "ls"), ("python/name:os.system", ""),
+    ("python/object/apply:os.system", "ls"), ("python/tuple", "x"), ("merge", "<<"),
+    ("value", "="), ("set", "x"), ("omap", "x"), ("int", "9" * 5000),
+]  # fmt: skip
+COLLECTION_TAGS = [
+    "set",
+    "omap",
+    "pairs",
+    "python/tuple",
+    "python/object/apply:os.system",
+]
+CONTROL_STRINGS = [
+    "\x1b[31mred\x1b[0m", "a\tb", "a\rb", "a\x00b", "bell\x07", "back\x08space",
+    "two\nlines", "a\u2028b", "a\x85b", "\u202eevil", "zero\u200bwidth", "\x7fdel",
+    "tab\tand\x0bvt", "\x1b]0;title\x07", "ünïcødé", "\ufeffbom",
+]  # fmt: skip
+RAW_INJECTIONS = [
+    "*undefined_alias", "&dangling", "!!python/object/apply:os.system [echo]",
+    "{", "[1, 2", '"unterminated', "a: b: c", "'it''s", "!<tag:yaml.org,2002:int> 5",
+    "\t5", "5\t# tab before comment", "@reserved", "`backtick", "%", "? complex",
+    "!local 5", "!!str", "!!map {}", "!!seq []", "- 1", "[1, [2, [3]]]", "{a: 1, a: 2}",
+    "[&x 1, *x]", "!!float", "|\n  block", "*", "&",
+]  # fmt: skip
+
+
+def plain(value: str) -> yaml.ScalarNode:
+    """A scalar written plain when YAML allows (tag as a YAML 1.1 reader sees it)."""
+    tag = _RESOLVER.resolve(yaml.ScalarNode, value, (True, False))
+    return yaml.ScalarNode(tag, value)
+
+
+def quoted(value: str) -> yaml.ScalarNode:
+    return yaml.ScalarNode(STR, value, style='"')
+
+
+def tagged(tag: str, value: str) -> yaml.ScalarNode:
+    return yaml.ScalarNode("tag:yaml.org,2002:" + tag, value)
+
+
+@dataclass
+class Slot:
+    """Where a node sits: in a mapping (key or value of pair i) or a sequence."""
+
+    parent: yaml.Node | None
+    index: int
+    role: str  # "root", "key", "value", "item"
+    node: yaml.Node
+    depth: int
+
+
+class Tree:
+    """A composed YAML document and the raw text to put in for placeholders."""
+
+    def __init__(self, text: str) -> None:
+        self.root = yaml.compose(text, Loader=yaml.SafeLoader)
+        if self.root is None:
+            self.root = yaml.MappingNode(MAP, [])
+        self.raw: dict[str, str] = {}
+
+    def slots(self) -> list[Slot]:
+        out: list[Slot] = []
+        seen: set[int] = set()
+
+        def walk(node: yaml.Node, slot: Slot) -> None:
+            out.append(slot)
+            if id(node) in seen:  # an alias: do not descend twice
+                return
+            seen.add(id(node))
+            if isinstance(node, yaml.MappingNode):
+                for i, (k, v) in enumerate(node.value):
+                    walk(k, Slot(node, i, "key", k, slot.depth + 1))
+                    walk(v, Slot(node, i, "value", v, slot.depth + 1))
+            elif isinstance(node, yaml.SequenceNode):
+                for i, v in enumerate(node.value):
+                    walk(v, Slot(node, i, "item", v, slot.depth + 1))
+
+        walk(self.root, Slot(None, 0, "root", self.root, 0))
+        return out
+
+    def replace(self, slot: Slot, new: yaml.Node) -> None:
+        if slot.role == "root":
+            self.root = new
+        elif slot.role == "item":
+            slot.parent.value[slot.index] = new
+        else:
+            k, v = slot.parent.value[slot.index]
+            slot.parent.value[slot.index] = (new, v) if slot.role == "key" else (k, new)
+
+    def raw_node(self, text: str) -> yaml.ScalarNode:
+        """A placeholder scalar that becomes ``text`` verbatim in the output."""
+        token = f"FUZZRAW{len(self.raw)}X"
+        self.raw[token] = text
+        return yaml.ScalarNode(STR, token)
+
+    def dump(self) -> str:
+        text = yaml.serialize(
+            self.root, Dumper=yaml.SafeDumper, allow_unicode=True, width=1 << 20
+        )
+        for token, raw in self.raw.items():
+            text = text.replace(token, raw)
+        return text
+
+
+def _pick(d: Draw, slots: list[Slot], pred: Callable[[Slot], bool]) -> Slot | None:
+    cands = [s for s in slots if pred(s)]
+    return d.choice(cands) if cands else None
+
+
+def _is_scalar_value(s: Slot) -> bool:
+    return isinstance(s.node, yaml.ScalarNode) and s.role in ("value", "item")
+
+
+def _is_number(s: Slot) -> bool:
+    return _is_scalar_value(s) and bool(_NUMBER.match(s.node.value))
+
+
+def _is_mapping(s: Slot) -> bool:
+    return isinstance(s.node, yaml.MappingNode)
+
+
+def _is_value(s: Slot) -> bool:
+    return s.role in ("value", "item")
+
+
+def m_delete_key(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    s = _pick(d, slots, lambda s: _is_mapping(s) and len(s.node.value) > 0)
+    if s is None:
+        return "delete_key: none"
+    i = d.int(0, len(s.node.value) - 1)
+    key = s.node.value[i][0]
+    del s.node.value[i]
+    return f"delete_key {getattr(key, 'value', '?')!r}"
+
+
+def m_duplicate_key(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    s = _pick(d, slots, lambda s: _is_mapping(s) and len(s.node.value) > 0)
+    if s is None:
+        return "duplicate_key: none"
+    i = d.int(0, len(s.node.value) - 1)
+    k, v = s.node.value[i]
+    new_v = copy.deepcopy(v) if d.chance(50) else plain(d.choice(EXTREME_NUMBERS))
+    at = d.choice([i + 1, len(s.node.value), 0])
+    s.node.value.insert(at, (copy.deepcopy(k), new_v))
+    return f"duplicate_key {getattr(k, 'value', '?')!r}"
+
+
+def _swap_value(d: Draw, node: yaml.Node) -> tuple[yaml.Node, str]:
+    text = node.value if isinstance(node, yaml.ScalarNode) else "x"
+    options: list[tuple[str, Callable[[], yaml.Node]]] = [
+        ("string", lambda: quoted(text)),
+        ("word", lambda: plain("heavy")),
+        ("list", lambda: yaml.SequenceNode(SEQ, [plain(text), plain(text)])),
+        ("empty-list", lambda: yaml.SequenceNode(SEQ, [], flow_style=True)),
+        ("mapping", lambda: yaml.MappingNode(MAP, [(plain("x"), plain(text))])),
+        ("empty-mapping", lambda: yaml.MappingNode(MAP, [], flow_style=True)),
+        ("null", lambda: plain("null")),
+        ("empty", lambda: plain("")),
+        ("bool", lambda: plain(d.choice(["true", "false"]))),
+        ("number", lambda: plain(d.choice(["1", "0.5", "3"]))),
+    ]
+    name, make = d.choice(options)
+    return make(), name
+
+
+def m_type_swap(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    s = _pick(d, slots, _is_value)
+    if s is None:
+        return "type_swap: none"
+    new, name = _swap_value(d, s.node)
+    t.replace(s, new)
+    return f"type_swap -> {name}"
+
+
+def m_extreme_number(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    s = _pick(d, slots, _is_number) or _pick(d, slots, _is_scalar_value)
+    if s is None:
+        return "extreme: none"
+    value = d.choice(EXTREME_NUMBERS)
+    if d.chance(15) and s.node.value.strip("-+"):
+        value = "-" + s.node.value.lstrip("-+")  # negate the original
+    t.replace(s, plain(value))
+    return f"extreme {s.node.value!r} -> {value[:20]!r}"
+
+
+def m_tag(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    s = _pick(d, slots, _is_value)
+    if s is None:
+        return "tag: none"
+    if isinstance(s.node, yaml.ScalarNode):
+        if d.chance(40):  # the original value, another tag
+            tag = d.choice(
+                ["int", "float", "str", "bool", "null", "timestamp", "binary"]
+            )
+            value = s.node.value
+        else:
+            tag, value = d.choice(TAGGED)
+        if d.chance(70) and re.fullmatch(r"[\w.+<=-]*", value):  # plain: !!int 0.2
+            t.replace(s, t.raw_node(f"!!{tag} {value}".rstrip()))
+        else:  # the emitter quotes it: !!int '0.2'
+            t.replace(s, tagged(tag, value))
+        return f"tag !!{tag} {value[:20]!r}"
+    tag = d.choice(COLLECTION_TAGS)
+    new = copy.copy(s.node)
+    new.tag = "tag:yaml.org,2002:" + tag
+    t.replace(s, new)
+    return f"tag !!{tag} on a collection"
+
+
+def m_alias(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    s = _pick(d, slots, _is_value)
+    if s is None:
+        return "alias: none"
+    shallower = [x.node for x in slots if _is_mapping(x) and x.depth < s.depth]
+    if shallower and d.chance(20):  # may be an ancestor: a recursive alias
+        t.replace(s, d.choice(shallower))
+        return "alias -> shallower mapping (maybe recursive)"
+    target = d.choice([x.node for x in slots if x.role != "key"] or [t.root])
+    t.replace(s, target)
+    return f"alias -> {type(target).__name__}"
+
+
+def m_merge(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    s = _pick(d, slots, _is_mapping)
+    if s is None:
+        return "merge: none"
+    others = [x.node for x in slots if x.role != "key" and x.node is not s.node]
+    scalars = [n for n in others if isinstance(n, yaml.ScalarNode)] or [plain("5")]
+    seqs = [n for n in others if isinstance(n, yaml.SequenceNode)]
+    maps = [n for n in others if isinstance(n, yaml.MappingNode)]
+    options: list[tuple[str, Callable[[], yaml.Node]]] = [
+        ("scalar", lambda: plain(d.choice(["5", "x", "1e5"]))),
+        ("null", lambda: plain("null")),
+        ("list-of-scalars", lambda: yaml.SequenceNode(SEQ, [plain("1"), plain("2")])),
+        ("alias-scalar", lambda: d.choice(scalars)),
+        ("empty-map", lambda: yaml.MappingNode(MAP, [], flow_style=True)),
+    ]
+    if seqs:
+        options.append(("alias-sequence", lambda: d.choice(seqs)))
+    if maps:
+        options.append(("alias-mapping", lambda: d.choice(maps)))
+        options.append(
+            (
+                "list[map,scalar]",
+                lambda: yaml.SequenceNode(SEQ, [d.choice(maps), plain("3")]),
+            )
+        )
+    name, make = d.choice(options)
+    pair = (yaml.ScalarNode("tag:yaml.org,2002:merge", "<<"), make())
+    s.node.value.insert(d.choice([0, len(s.node.value)]), pair)
+    return f"merge << {name}"
+
+
+def m_yaml11(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    s = _pick(d, slots, _is_scalar_value)
+    if s is None:
+        return "yaml11: none"
+    form = d.choice(YAML11_FORMS)
+    t.replace(s, plain(form))
+    return f"yaml11 {form!r}"
+
+
+def m_long(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    s = _pick(d, slots, lambda s: isinstance(s.node, yaml.ScalarNode))
+    if s is None:
+        return "long: none"
+    n = d.choice([300, 5000, 100_000])
+    value = d.choice(["x" * n, "9" * n, "1." + "0" * n + "1", "a " * (n // 2)])
+    t.replace(s, plain(value))
+    return f"long {s.role} len={len(value)} {value[:3]!r}..."
+
+
+def m_control(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    s = _pick(d, slots, lambda s: isinstance(s.node, yaml.ScalarNode))
+    if s is None:
+        return "control: none"
+    value = d.choice(CONTROL_STRINGS)
+    if d.chance(50):
+        value = s.node.value + value
+    t.replace(s, quoted(value))
+    return f"control {s.role} {value[:20]!r}"
+
+
+def m_rename_key(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    s = _pick(
+        d, slots, lambda s: s.role == "key" and isinstance(s.node, yaml.ScalarNode)
+    )
+    if s is None:
+        return "rename_key: none"
+    old = s.node.value
+    options: list[tuple[str, Callable[[], yaml.Node]]] = [
+        ("typo", lambda: plain(old[:-1] if len(old) > 1 else old + "x")),
+        ("upper", lambda: plain(old.upper())),
+        ("int", lambda: plain("1")),
+        ("null", lambda: plain("null")),
+        ("bool", lambda: plain("yes")),
+        ("float", lambda: plain("1.5")),
+        (
+            "sequence",
+            lambda: yaml.SequenceNode(SEQ, [plain("a"), plain("b")], flow_style=True),
+        ),
+        (
+            "mapping",
+            lambda: yaml.MappingNode(MAP, [(plain("a"), plain("1"))], flow_style=True),
+        ),
+        ("merge-literal", lambda: quoted("<<")),
+    ]
+    name, make = d.choice(options)
+    t.replace(s, make())
+    return f"rename_key {old!r} -> {name}"
+
+
+def m_add_key(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    s = _pick(d, slots, _is_mapping)
+    if s is None:
+        return "add_key: none"
+    key = d.choice(
+        ["extra", "name", "mass", "points", "limits", "excitations", "x", "z"]
+    )
+    s.node.value.append((plain(key), plain(d.choice(["1", "x", "null", "[1]"]))))
+    return f"add_key {key!r}"
+
+
+def m_sequence(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    s = _pick(d, slots, lambda s: isinstance(s.node, yaml.SequenceNode))
+    if s is None:
+        return "sequence: none"
+    seq = s.node.value
+    op = d.choice(["delete", "duplicate", "empty", "append"])
+    if op == "delete" and seq:
+        del seq[d.int(0, len(seq) - 1)]
+    elif op == "duplicate" and seq:
+        i = d.int(0, len(seq) - 1)
+        seq.insert(i, copy.deepcopy(seq[i]))
+    elif op == "empty":
+        seq.clear()
+    else:
+        seq.append(plain(d.choice(["0", "1e300", "x"])))
+    return f"sequence {op}"
+
+
+def m_raw(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    s = _pick(d, slots, _is_value)
+    if s is None:
+        return "raw: none"
+    text = d.choice(RAW_INJECTIONS)
+    t.replace(s, t.raw_node(text))
+    return f"raw {text!r}"
+
+
+SCALES = [0.0, -1.0, 1e-12, 1e-6, 1e-3, 0.5, 0.999, 1.001, 2.0, 1e3, 1e6, 1e12, 1e100]
+
+
+def m_scale_number(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    """A plausible edge: the original number times 0, -1, 1e-6, 1e12 ..."""
+    s = _pick(d, slots, _is_number)
+    if s is None:
+        return "scale: none"
+    try:
+        x = float(s.node.value.replace("_", ""))
+    except ValueError:
+        return "scale: not a float"
+    k = d.choice(SCALES)
+    t.replace(s, plain(repr(x * k)))
+    return f"scale {s.node.value!r} x {k:g}"
+
+
+GENTLE_MUTATIONS: list[Callable[[Tree, Draw, list[Slot]], str]] = [
+    m_scale_number, m_scale_number, m_scale_number, m_extreme_number, m_yaml11,
+    m_delete_key, m_sequence, m_duplicate_key,
+]  # fmt: skip
+NODE_MUTATIONS: list[Callable[[Tree, Draw, list[Slot]], str]] = [
+    m_scale_number,
+    m_delete_key, m_duplicate_key, m_type_swap, m_extreme_number, m_extreme_number,
+    m_tag, m_alias, m_merge, m_yaml11, m_long, m_control, m_rename_key, m_add_key,
+    m_sequence, m_raw,
+]  # fmt: skip
+
+
+def mutate_nodes(
+    text: str, d: Draw, n: int, pool: Sequence[Callable[..., str]] = NODE_MUTATIONS
+) -> tuple[str, list[str]]:
+    """Apply ``n`` node-level mutations to YAML text; return text and a log."""
+    tree = Tree(text)
+    log = []
+    for _ in range(n):
+        log.append(d.choice(pool)(tree, d, tree.slots()))
+    return tree.dump(), log
+
+
+# --- byte-level mutations -----------------------------------------------------
+
+BAD_UTF8 = [
+    b"\xff",
+    b"\xc3",
+    b"\xc0\xaf",
+    b"\xed\xa0\x80",
+    b"\xf4\x90\x80\x80",
+    b"\x80",
+]
+CONTROL_BYTES = [
+    b"\x07",
+    b"\x1b",
+    b"\x0c",
+    b"\x7f",
+    b"\x08",
+    b"\r",
+    "\u2028".encode(),
+    "\u0085".encode(),
+]
+
+
+def _line_spans(data: bytes) -> list[tuple[int, int]]:
+    spans, start = [], 0
+    for i, b in enumerate(data):
+        if b == 10:
+            spans.append((start, i + 1))
+            start = i + 1
+    if start < len(data):
+        spans.append((start, len(data)))
+    return spans or [(0, 0)]
+
+
+def mutate_bytes(data: bytes, d: Draw) -> tuple[bytes, str]:
+    """One byte-level mutation."""
+    op = d.choice(
+        ["truncate", "flip", "bom", "bom-middle", "utf16", "crlf", "cr", "nul",
+         "bad-utf8", "tab-indent", "tab", "control", "delete-line", "dup-line",
+         "swap-lines"]
+    )  # fmt: skip
+    pos = d.int(0, len(data))
+    spans = _line_spans(data)
+    if op == "truncate":
+        return data[:pos], f"truncate at {pos}"
+    if op == "flip" and data:
+        p = min(pos, len(data) - 1)
+        x = d.int(1, 255)
+        return data[:p] + bytes([data[p] ^ x]) + data[
+            p + 1 :
+        ], f"flip byte {p} ^ {x:#x}"
+    if op == "bom":
+        return b"\xef\xbb\xbf" + data, "BOM at start"
+    if op == "bom-middle":
+        return data[:pos] + b"\xef\xbb\xbf" + data[pos:], f"BOM at {pos}"
+    if op == "utf16":
+        text = data.decode("utf-8", "replace")
+        return text.encode(d.choice(["utf-16", "utf-16-le"])), "UTF-16"
+    if op == "crlf":
+        return data.replace(b"\r\n", b"\n").replace(b"\n", b"\r\n"), "CRLF"
+    if op == "cr":
+        return data.replace(b"\n", b"\r"), "CR only"
+    if op == "nul":
+        return data[:pos] + b"\x00" + data[pos:], f"NUL at {pos}"
+    if op == "bad-utf8":
+        bad = d.choice(BAD_UTF8)
+        return data[:pos] + bad + data[pos:], f"invalid UTF-8 {bad!r} at {pos}"
+    if op == "tab-indent":
+        a, b = d.choice(spans)
+        line = data[a:b]
+        stripped = line.lstrip(b" ")
+        if len(stripped) == len(line):
+            return data[:a] + b"\t" + data[a:], "tab at line start"
+        return data[:a] + b"\t" + stripped + data[b:], "tab indentation"
+    if op == "tab":
+        return data[:pos] + b"\t" + data[pos:], f"tab at {pos}"
+    if op == "control":
+        c = d.choice(CONTROL_BYTES)
+        return data[:pos] + c + data[pos:], f"control {c!r} at {pos}"
+    if op == "delete-line":
+        a, b = d.choice(spans)
+        return data[:a] + data[b:], "delete a line"
+    if op == "dup-line":
+        a, b = d.choice(spans)
+        line = data[a:b] if data[a:b].endswith(b"\n") else data[a:b] + b"\n"
+        return data[:a] + line + data[a:], "duplicate a line"
+    if op == "swap-lines" and len(spans) > 1:
+        i = d.int(0, len(spans) - 2)
+        (a, b), (c, e) = spans[i], spans[i + 1]
+        one, two = data[a:b], data[c:e]
+        if not two.endswith(b"\n"):
+            two, one = two + b"\n", one.rstrip(b"\n")
+        return data[:a] + two + one + data[e:], "swap two lines"
+    return data, f"{op}: no-op"
+
+
+def mutate(text: str, d: Draw) -> tuple[bytes, list[str], bytes]:
+    """Node-level then byte-level mutations of one YAML file (at least one).
+
+    A third of the cases are gentle (one or two number-ish changes, no byte
+    damage), so that many files still validate and reach the solver and the
+    checks, where a wrong verdict would hide. Also returns the text to
+    compare with for a diff: the seed, re-serialised if nodes were mutated.
+    """
+    gentle = d.chance(35)
+    n_node = d.int(1, 2) if gentle else d.int(0, 3)
+    n_byte = 0 if gentle else d.int(0 if n_node else 1, 2)
+    log: list[str] = ["gentle"] if gentle else []
+    baseline = text.encode()
+    if n_node:
+        baseline = Tree(text).dump().encode()
+        text, more = mutate_nodes(
+            text, d, n_node, GENTLE_MUTATIONS if gentle else NODE_MUTATIONS
+        )
+        log += more
+    data = text.encode("utf-8", "surrogatepass")
+    for _ in range(n_byte):
+        data, what = mutate_bytes(data, d)
+        log.append(what)
+    return data, log, baseline
+
+
+# --- cases ----------------------------------------------------------------------
+
+
+@dataclass
+class Case:
+    """One run: the command line (``{dir}`` is the temp dir) and the files."""
+
+    command: str  # modal | sweep-force | sweep-own | check
+    argv: list[str]
+    files: dict[str, bytes]
+    mutated: str  # which file was mutated
+    log: list[str] = field(default_factory=list)
+    original: bytes = b""  # the mutated file before mutation (the seed)
+
+    def shell(self) -> str:
+        return "eli-vib " + " ".join(a.replace("{dir}/", "") for a in self.argv)
+
+
+PLATFORM = "platform.yaml"
+LIMITS = "limits.yaml"
+
+
+def make_case(d: Draw) -> Case:
+    """Draw a command, its seed files and a mutation of one of them."""
+    s = seeds()
+    command = d.choice(["modal", "sweep-force", "sweep-own", "check", "check"])
+    if command == "sweep-own" and not s.with_excitations:
+        command = "sweep-force"
+    p = "{dir}/" + PLATFORM
+    files: dict[str, bytes] = {}
+    if command == "modal":
+        seed = d.choice(sorted(s.platforms))
+        argv = ["modal", p, "--format", "json"]
+    elif command == "sweep-force":
+        seed = d.choice(sorted(s.platforms))
+        argv = [
+            "sweep",
+            p,
+            "--force",
+            "Fz",
+            "--format",
+            "json",
+            "--points",
+            SWEEP_POINTS,
+        ]
+    elif command == "sweep-own":
+        seed = d.choice(s.with_excitations)
+        argv = ["sweep", p, "--format", "json", "--points", SWEEP_POINTS]
+    else:
+        embedded = bool(s.with_limits) and d.chance(30)
+        if embedded:
+            seed = d.choice(s.with_limits)
+            argv = ["check", p, "--format", "json"]
+        else:
+            seed = d.choice([n for n in sorted(s.platforms) if n not in s.with_limits])
+            lim = d.choice(sorted(s.limits))
+            files[LIMITS] = s.limits[lim].encode()
+            argv = ["check", p, "--limits", "{dir}/" + LIMITS, "--format", "json"]
+    files[PLATFORM] = s.platforms[seed].encode()
+    originals = dict(files)
+    targets = [PLATFORM] + ([LIMITS] if LIMITS in files else [])
+    target = d.choice(targets)
+    if command == "check" and d.chance(5):
+        target = CSV_NAME
+        files[CSV_NAME] = originals[CSV_NAME] = s.csv
+    if target == CSV_NAME:
+        data = s.csv
+        log = []
+        for _ in range(d.int(1, 2)):
+            data, what = mutate_bytes(data, d)
+            log.append(what)
+        files[CSV_NAME] = data
+        seed_name = CSV_NAME
+    else:
+        data, log, originals[target] = mutate(files[target].decode(), d)
+        files[target] = data
+        seed_name = seed if target == PLATFORM else lim
+    return Case(
+        command, argv, files, target, [f"seed {seed_name}", *log], originals[target]
+    )
+
+
+def cases():  # -> hypothesis SearchStrategy[Case]
+    """Hypothesis strategy of mutated CLI runs."""
+    from hypothesis import strategies as st
+
+    @st.composite
+    def _cases(draw: Callable[[Any], Any]) -> Case:
+        return make_case(HypothesisDraw(draw))
+
+    return _cases()
+
+
+# --- running --------------------------------------------------------------------
+
+
+class CaseTimeout(BaseException):
+    """Raised by the alarm: not an Exception, so the CLI cannot swallow it."""
+
+
+@dataclass
+class Outcome:
+    code: int | None
+    stdout: str
+    stderr: str
+    exception: str | None = None  # "Type: message" of an exception escaping main
+    traceback: str | None = None
+    where: str | None = None  # innermost eli_vib frame of that exception
+    timed_out: bool = False
+    seconds: float = 0.0
+    py_warnings: list[str] = field(default_factory=list)
+    workdir: str = ""
+    line_counts: dict[str, int] = field(default_factory=dict)
+
+
+def _innermost_project_frame(tb: Any) -> str:
+    frames = traceback.extract_tb(tb)
+    mine = [f for f in frames if "eli_vib" in f.filename] or frames
+    if not mine:
+        return "?"
+    f = mine[-1]
+    return f"{Path(f.filename).stem}.{f.name}"
+
+
+def _count_lines(data: bytes) -> int:
+    text = data.decode("utf-8", "replace")
+    yaml_breaks = len(re.findall(r"\r\n|[\r\n\x85\u2028\u2029]", text))
+    return max(data.count(b"\n"), yaml_breaks) + 1
+
+
+def run_case(argv: Sequence[str], files: dict[str, bytes]) -> Outcome:
+    """Run ``eli_vib.cli.main(argv)`` in process on ``files`` in a temp dir.
+
+    ``{dir}`` in ``argv`` is replaced by the temp dir, which also holds a copy
+    of ``configs/ground-site.csv`` unless ``files`` gives one.
+    """
+    from eli_vib.cli import main
+
+    work = tempfile.mkdtemp(prefix="eli-vib-fuzz-")
+    saved_env = os.environ.get("ELI_VIB_NO_CACHE")
+    os.environ["ELI_VIB_NO_CACHE"] = "1"
+    out, err = io.StringIO(), io.StringIO()
+    outcome = Outcome(None, "", "", workdir=work)
+    try:
+        if CSV_NAME not in files:
+            shutil.copy(CONFIGS / CSV_NAME, Path(work) / CSV_NAME)
+        for name, data in files.items():
+            (Path(work) / name).write_bytes(data)
+            outcome.line_counts[name] = _count_lines(data)
+        args = [a.replace("{dir}", work) for a in argv]
+        use_alarm = hasattr(signal, "setitimer") and _main_thread()
+        old = None
+        if use_alarm:
+            old = signal.signal(signal.SIGALRM, _on_alarm)
+            signal.setitimer(signal.ITIMER_REAL, CASE_TIMEOUT_S)
+        t0 = time.perf_counter()
+        try:
+            with (
+                contextlib.redirect_stdout(out),
+                contextlib.redirect_stderr(err),
+                warnings.catch_warnings(record=True) as caught,
+            ):
+                warnings.simplefilter("always")
+                try:
+                    outcome.code = main(args)
+                except CaseTimeout:
+                    outcome.timed_out = True
+                except BaseException as exc:
+                    if isinstance(exc, KeyboardInterrupt) and _STOP["stop"]:
+                        raise
+                    outcome.exception = f"{type(exc).__name__}: {exc}"[:500]
+                    outcome.traceback = traceback.format_exc()
+                    outcome.where = _innermost_project_frame(exc.__traceback__)
+        finally:
+            if use_alarm:
+                signal.setitimer(signal.ITIMER_REAL, 0)
+                signal.signal(signal.SIGALRM, old)
+        outcome.seconds = time.perf_counter() - t0
+        outcome.py_warnings = [
+            f"{w.category.__name__}: {w.message} ({Path(w.filename).name}:{w.lineno})"
+            for w in caught
+        ]
+    finally:
+        if saved_env is None:
+            os.environ.pop("ELI_VIB_NO_CACHE", None)
+        else:
+            os.environ["ELI_VIB_NO_CACHE"] = saved_env
+        shutil.rmtree(work, ignore_errors=True)
+    outcome.stdout, outcome.stderr = out.getvalue(), err.getvalue()
+    return outcome
+
+
+_STOP = {"stop": False}
+
+
+def _main_thread() -> bool:
+    import threading
+
+    return threading.current_thread() is threading.main_thread()
+
+
+def _on_alarm(signum: int, frame: Any) -> None:
+    raise CaseTimeout()
+
+
+def execute(case: Case) -> Outcome:
+    return run_case(case.argv, case.files)
+
+
+# --- oracles ----------------------------------------------------------------------
+
+# Usage problems that a well-formed command line can still meet because of the
+# file's content but that are about the command (no excitation to sweep).
+USAGE_ERRORS = [
+    re.compile(r"^error: no excitation: give --torque, --force or --base"),
+    re.compile(
+        r"^error: --(output|junit|plot|at|from|to|points|amplitude|base-input)\b"
+    ),
+]
+CHECKS_FAILED = re.compile(r"^error: (\d+) of (\d+) checks failed$")
+CONTROL = re.compile(r"[\x00-\x09\x0b-\x1f\x7f\x80-\x9f]")
+TRACEBACK = "Traceback (most recent call last)"
+
+SEVERITY = {
+    "wrong-verdict": 1,
+    "exit1-without-check-failure": 1,
+    "bad-exit-code": 1,
+    "nonfinite-result-accepted": 1,
+    "timeout": 1,
+    "wrong-result": 1,
+    "yaml11-number-read-silently": 1,
+    "false-duplicate-key": 1,
+    "exception-escaped": 2,
+    "internal-error": 2,
+    "traceback-in-output": 2,
+    "json-invalid": 2,
+    "json-nan-infinity-literal": 2,
+    "position-out-of-range": 4,
+    "unpositioned-content-error": 3,
+    "unpositioned-file-message": 3,
+    "unprefixed-stderr-line": 3,
+    "error-with-exit-0": 3,
+    "stderr-control-chars": 4,
+    "python-warning": 4,
+    "stdout-on-error": 4,
+}
+
+
+def _strip_dir(text: str, outcome: Outcome) -> str:
+    return text.replace(outcome.workdir + os.sep, "").replace(outcome.workdir, "")
+
+
+def _json_constants(text: str) -> tuple[Any, list[str]]:
+    found: list[str] = []
+
+    def const(name: str) -> float:
+        found.append(name)
+        return float(name.replace("Infinity", "inf"))
+
+    return json.loads(text, parse_constant=const), found
+
+
+def _finite_number(x: Any) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def _semantic(case: Case, code: int, data: Any, stderr_lines: list[str]) -> list[str]:
+    """Checks of the JSON content: verdict consistent, results finite."""
+    v: list[str] = []
+    if case.command == "check":
+        if not isinstance(data, dict) or not isinstance(data.get("checks"), list):
+            return ["wrong-verdict: check JSON without a 'checks' list"]
+        checks = data["checks"]
+        n_failed = sum(1 for c in checks if not c.get("passed"))
+        if data.get("passed") is not (code == 0):
+            v.append(f"wrong-verdict: exit {code} but JSON passed={data.get('passed')}")
+        if (n_failed == 0) != (code == 0):
+            v.append(f"wrong-verdict: exit {code} with {n_failed} failed checks")
+        if not checks:
+            v.append("wrong-verdict: no checks at all but a verdict")
+        summary = data.get("summary") or {}
+        if summary.get("failed") not in (None, n_failed):
+            v.append("wrong-verdict: summary.failed disagrees with the checks")
+        if code == 1:
+            last = stderr_lines[-1] if stderr_lines else ""
+            m = CHECKS_FAILED.match(last)
+            if not m:
+                v.append(f"exit1-without-check-failure: last stderr line {last[:80]!r}")
+            elif (int(m[1]), int(m[2])) != (n_failed, len(checks)):
+                v.append(
+                    "wrong-verdict: 'N of M checks failed' disagrees with the JSON"
+                )
+        for c in checks:
+            # "inf" may pass only where larger is better and unbounded is
+            # real: a mode infinitely far (relatively) from an avoid frequency.
+            unbounded_ok = c.get("kind") in ("avoid", "separation")
+            if c.get("passed") and not (
+                _finite_number(c.get("value"))
+                or (unbounded_ok and c.get("value") == "inf")
+            ):
+                v.append(
+                    f"nonfinite-result-accepted: check {c.get('kind')} passes with "
+                    f"value {c.get('value')!r}"
+                )
+            margin = c.get("margin")
+            if _finite_number(margin) and (
+                (c.get("passed") and margin < 0) or (not c.get("passed") and margin > 0)
+            ):
+                v.append(
+                    f"wrong-verdict: check {c.get('kind')} passed={c.get('passed')} "
+                    f"with margin {margin:+.3g}"
+                )
+    elif case.command == "modal":
+        modes = data.get("modes") if isinstance(data, dict) else None
+        if not isinstance(modes, list) or len(modes) != 6:
+            v.append("nonfinite-result-accepted: modal JSON without 6 modes")
+        else:
+            for m in modes:
+                f = m.get("frequency_hz")
+                if not (_finite_number(f) and f >= 0):
+                    v.append(f"nonfinite-result-accepted: modal frequency_hz {f!r}")
+                    break
+                shape = m.get("shape") or {}
+                if not all(_finite_number(x) for x in shape.values()):
+                    v.append("nonfinite-result-accepted: modal shape not finite")
+                    break
+            freqs = [m.get("frequency_hz") for m in modes]
+            # Inside a cluster of nearly repeated modes (closer than 1e-5) the
+            # modes are listed in DOF order, documented: allow that.
+            if all(_finite_number(f) for f in freqs) and any(
+                b < a * (1 - 1e-5) for a, b in itertools.pairwise(freqs)
+            ):
+                v.append("wrong-result: modal frequencies not in ascending order")
+    else:
+        nat = data.get("natural_frequency_hz") if isinstance(data, dict) else None
+        if not isinstance(nat, list) or not all(
+            _finite_number(x) and x >= 0 for x in nat
+        ):
+            v.append("nonfinite-result-accepted: sweep natural_frequency_hz not finite")
+        grid = data.get("frequency_hz") if isinstance(data, dict) else None
+        if isinstance(grid, list) and (
+            not all(_finite_number(f) for f in grid) or grid != sorted(grid)
+        ):
+            v.append("wrong-result: sweep frequency grid not finite and ascending")
+        for _dof, r in (data.get("response") or {}).items():
+            amps = r.get("amplitude", []) if isinstance(r, dict) else []
+            if any(not (_finite_number(a) or a == "inf") for a in amps):
+                bad = next(a for a in amps if not (_finite_number(a) or a == "inf"))
+                v.append(f"nonfinite-result-accepted: sweep amplitude {bad!r}")
+                break
+    return v
+
+
+# Plain scalars that YAML 1.1 (PyYAML) reads as numbers but YAML 1.2, which
+# the README promises ("read as YAML 1.2 numbers"), reads otherwise: 0750 is
+# 488 in 1.1 and 750 in 1.2; 1:20 (sexagesimal 80), 0b11 and 1_000 are strings
+# in 1.2.
+YAML11_ONLY_NUMBER = re.compile(
+    r"^[-+]?(0[0-7_]+|0b[01_]+|[0-9][0-9_]*(:[0-5]?[0-9])+(\.[0-9_]*)?"
+    r"|[0-9][0-9_]*_[0-9_]*(\.[0-9_]*)?([eE][-+]?[0-9]+)?)$"
+)
+
+
+def _compose(data: bytes) -> yaml.Node | None:
+    try:
+        text = data.decode("utf-8").removeprefix("\ufeff")
+        return yaml.compose(text, Loader=yaml.SafeLoader)
+    except (yaml.YAMLError, UnicodeDecodeError, RecursionError, ValueError):
+        return None
+
+
+def _walk(node: yaml.Node) -> list[yaml.Node]:
+    out, stack, seen = [], [node], set()
+    while stack:
+        n = stack.pop()
+        if id(n) in seen:
+            continue
+        seen.add(id(n))
+        out.append(n)
+        if isinstance(n, yaml.MappingNode):
+            for k, v in n.value:
+                stack += [k, v]
+        elif isinstance(n, yaml.SequenceNode):
+            stack += n.value
+    return out
+
+
+TEXT_KEYS = frozenset(
+    {"name", "label", "point", "at", "criterion", "spectrum", "direction", "kind",
+     "force", "torque", "base", "weighting", "method", "purpose", "base_input",
+     "axes", "modes"}
+)  # fmt: skip
+"""Keys whose values are text (a YAML 1.1 number form there is just text)."""
+
+
+def _numeric_candidates(root: yaml.Node) -> list[yaml.Node]:
+    """Scalar nodes that are not values of text keys (or inside them)."""
+    out: list[yaml.Node] = []
+    seen: set[int] = set()
+
+    def visit(node: yaml.Node) -> None:
+        if id(node) in seen:
+            return
+        seen.add(id(node))
+        if isinstance(node, yaml.MappingNode):
+            for k, val in node.value:
+                if isinstance(k, yaml.ScalarNode) and k.value in TEXT_KEYS:
+                    continue
+                visit(val)
+        elif isinstance(node, yaml.SequenceNode):
+            for child in node.value:
+                visit(child)
+        elif isinstance(node, yaml.ScalarNode):
+            out.append(node)
+
+    visit(root)
+    return out
+
+
+def _yaml_differential(case: Case, outcome: Outcome, lines: list[str]) -> list[str]:
+    """What a reference reading of the YAML says that the CLI got wrong."""
+    v: list[str] = []
+    for name, data in case.files.items():
+        if not name.endswith(".yaml"):
+            continue
+        dup_claim = any(name in ln and "duplicate key" in ln for ln in lines)
+        if outcome.code not in (0, 1) and not dup_claim:
+            continue
+        root = _compose(data)
+        if root is None:
+            continue
+        nodes = _walk(root)
+        if outcome.code in (0, 1):
+            for n in _numeric_candidates(root):
+                if (
+                    isinstance(n, yaml.ScalarNode)
+                    and n.style is None
+                    and n.tag.endswith((":int", ":float"))
+                    and YAML11_ONLY_NUMBER.match(n.value)
+                ):
+                    form = (
+                        "sexagesimal" if ":" in n.value
+                        else "binary" if "b" in n.value
+                        else "underscore" if "_" in n.value
+                        else "octal"
+                    )  # fmt: skip
+                    v.append(
+                        f"yaml11-number-read-silently: {form} {n.value!r} accepted as "
+                        f"a YAML 1.1 number ({name}:{n.start_mark.line + 1})"
+                    )
+                    break
+        if dup_claim:
+            explicit_dup = False
+            for n in nodes:
+                if isinstance(n, yaml.MappingNode):
+                    keys = [
+                        str(k.value)
+                        for k, _ in n.value
+                        if isinstance(k, yaml.ScalarNode)
+                        and k.tag != "tag:yaml.org,2002:merge"
+                    ]
+                    explicit_dup |= len(keys) != len(set(keys))
+            if not explicit_dup:
+                v.append(
+                    "false-duplicate-key: 'duplicate key' reported but no mapping "
+                    "has a key twice (a key given explicitly beside a merge '<<')"
+                )
+    return v
+
+
+def check_outcome(case: Case, outcome: Outcome) -> list[str]:
+    """Oracle: the list of violations ("kind: detail") of one run."""
+    v: list[str] = []
+    code = outcome.code
+    stderr = _strip_dir(outcome.stderr, outcome)
+    stdout = outcome.stdout
+    lines = [ln for ln in stderr.split("\n") if ln.strip()]
+    names = [*sorted(case.files), CSV_NAME]
+    if outcome.timed_out:
+        return [f"timeout: no result after {CASE_TIMEOUT_S:g} s"]
+    if outcome.exception is not None:
+        v.append(
+            f"exception-escaped: {outcome.exception.split(':')[0]} @ {outcome.where}"
+        )
+    elif code not in (0, 1, 2):
+        v.append(f"bad-exit-code: {code!r}")
+    if TRACEBACK in stdout or TRACEBACK in stderr:
+        v.append("traceback-in-output: " + (outcome.where or "?"))
+    if CONTROL.search(stderr):
+        chars = sorted({repr(c) for c in CONTROL.findall(stderr)})
+        v.append(f"stderr-control-chars: {' '.join(chars[:4])}")
+    for w in outcome.py_warnings[:1]:
+        v.append(f"python-warning: {w}")
+    if code == 1 and case.command != "check":
+        v.append("exit1-without-check-failure: exit 1 from " + case.command)
+    if code == 0 and any(ln.startswith("error:") for ln in lines):
+        v.append(
+            "error-with-exit-0: " + next(ln for ln in lines if ln.startswith("error:"))
+        )
+    if code == 2:
+        if stdout.strip():
+            v.append("stdout-on-error: " + stdout.strip()[:60])
+        pos = re.compile(
+            r"^(?P<f>" + "|".join(re.escape(n) for n in names) + r"):(\d+):(\d+): "
+        )
+        filemsg = re.compile(r"^(?:" + "|".join(re.escape(n) for n in names) + r"): ")
+        for ln in lines:
+            m = pos.match(ln)
+            if m:
+                line, col = int(m[2]), int(m[3])
+                limit = outcome.line_counts.get(m["f"])
+                if line < 1 or col < 1 or (limit is not None and line > limit):
+                    v.append(
+                        f"position-out-of-range: {m['f']}:{line}:{col} ({limit} lines)"
+                    )
+                continue
+            if ln.startswith(("warning:", "note:")):
+                continue
+            if ln.startswith("internal error:"):  # a crash that main caught
+                v.append("internal-error: " + ln.removeprefix("internal error: ")[:200])
+                continue
+            if ln.startswith("error:"):
+                if any(r.match(ln) for r in USAGE_ERRORS):
+                    continue
+                v.append("unpositioned-content-error: " + ln[:200])
+            elif filemsg.match(ln):
+                v.append("unpositioned-file-message: " + ln[:200])
+            else:
+                v.append("unprefixed-stderr-line: " + ln[:200])
+    v.extend(_yaml_differential(case, outcome, lines))
+    if code in (0, 1) and outcome.exception is None:
+        try:
+            data, consts = _json_constants(stdout)
+        except ValueError as exc:
+            v.append(f"json-invalid: {str(exc)[:80]}")
+        else:
+            if consts:
+                v.append(f"json-nan-infinity-literal: {', '.join(sorted(set(consts)))}")
+            v.extend(_semantic(case, code, data, lines))
+    return v
+
+
+def signature(violation: str) -> str:
+    """Group violations: numbers, quoted text and long runs normalised away."""
+    kind, _, detail = violation.partition(": ")
+    if kind in ("exception-escaped", "traceback-in-output", "timeout"):
+        return violation
+    if kind == "internal-error":  # the exception type and the gist of its message
+        exc_type, _, msg = detail.partition(": ")
+        msg = re.sub(r"'[^']*'|\"[^\"]*\"|[-+]?\d[\d.e+-]*", "_", msg)
+        return f"{kind}: {exc_type}: {msg[:40]}"
+    s = re.sub(r"'[^']*'|\"[^\"]*\"", "S", detail)
+    s = re.sub(r"\(got [^)]*\)", "(got V)", s)
+    s = re.sub(r"[-+]?\d[\d.e+-]*", "N", s)
+    s = re.sub(r"(\w)\1{8,}", r"\1…", s)
+    s = re.sub(r"^(platform|limits)\.yaml\b", "FILE", s)
+    if kind == "python-warning":
+        s = re.sub(r"\(.*\)$", "", s)
+    s = re.sub(r"\((valid|did you mean)[^)]*\)?.*", "(valid: …)", s)
+    if kind in ("unprefixed-stderr-line", "stderr-control-chars"):
+        s = s[:50]
+    return f"{kind}: {s[:160]}"
+
+
+# --- the runner -------------------------------------------------------------------
+
+
+def _minimise(case: Case, sig: str, budget: int = 250) -> Case:
+    """Delete lines of the mutated file while the same signature shows (ddmin)."""
+    name = case.mutated
+    lines = case.files[name].splitlines(keepends=True)
+    runs = 0
+
+    def still(candidate: list[bytes]) -> bool:
+        nonlocal runs
+        runs += 1
+        files = dict(case.files)
+        files[name] = b"".join(candidate)
+        c = Case(case.command, case.argv, files, name, case.log, case.original)
+        return sig in {signature(x) for x in check_outcome(c, execute(c))}
+
+    n = 2
+    while len(lines) >= 2 and runs < budget:
+        chunk = max(1, len(lines) // n)
+        reduced = False
+        for i in range(0, len(lines), chunk):
+            if runs >= budget:
+                break
+            cand = lines[:i] + lines[i + chunk :]
+            if cand and still(cand):
+                lines, n, reduced = cand, max(n - 1, 2), True
+                break
+        if not reduced:
+            if chunk == 1:
+                break
+            n = min(len(lines), n * 2)
+    files = dict(case.files)
+    files[name] = b"".join(lines)
+    return Case(case.command, case.argv, files, name, case.log, case.original)
+
+
+def _show(raw: bytes) -> str:
+    try:
+        text = raw.decode("utf-8").rstrip("\n")
+        if CONTROL.search(text.replace("\t", "")) or "\r" in text:
+            text = repr(text)[1:-1]
+    except UnicodeDecodeError:
+        text = repr(raw.rstrip(b"\n"))
+    return text
+
+
+def reproducer(case: Case, max_lines: int = 14, width: int = 110) -> str:
+    """The mutated file, or for a long one only its lines not in the seed."""
+    import difflib
+
+    lines = case.files[case.mutated].splitlines(keepends=True)
+    if len(lines) <= max_lines or not case.original:
+        return shorten(case.files[case.mutated], max_lines, width)
+    old = [_show(x) for x in case.original.splitlines(keepends=True)]
+    new = [_show(x) for x in lines]
+    changed = []
+    matcher = difflib.SequenceMatcher(None, old, new, autojunk=False)
+    for op, _, _, j1, j2 in matcher.get_opcodes():
+        if op in ("replace", "insert"):
+            changed += [f"{j + 1:>4}: {new[j]}" for j in range(j1, j2)]
+    if len(changed) > max_lines:
+        changed = [*changed[:max_lines], f"... ({len(changed) - max_lines} more)"]
+    out = [ln if len(ln) <= width else ln[: width - 1] + "…" for ln in changed]
+    head = f"    (lines changed from the seed; {len(lines)} lines in all)"
+    return head + "".join("\n    | " + ln for ln in out)
+
+
+def shorten(data: bytes, max_lines: int = 14, width: int = 110) -> str:
+    out = []
+    for raw in data.splitlines(keepends=True)[:max_lines]:
+        text = _show(raw)
+        out.append(text if len(text) <= width else text[: width - 1] + "…")
+    if len(data.splitlines()) > max_lines:
+        out.append(f"... ({len(data.splitlines()) - max_lines} more lines)")
+    return "\n".join("    | " + ln for ln in out)
+
+
+def run(examples: int, seed: int, minimise: bool = True, quiet: bool = False) -> int:
+    rng = random.Random(seed)
+    d = RandomDraw(rng)
+    by_code: Counter[str] = Counter()
+    by_command: Counter[str] = Counter()
+    by_kind: Counter[str] = Counter()
+    sigs: dict[str, tuple[int, Case, Outcome, str]] = {}
+    sig_counts: Counter[str] = Counter()
+    t0 = time.time()
+    slowest = (0.0, "")
+
+    def stop(signum: int, frame: Any) -> None:
+        _STOP["stop"] = True
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, stop)
+    done = 0
+    try:
+        for i in range(examples):
+            case = make_case(d)
+            outcome = execute(case)
+            done += 1
+            violations = check_outcome(case, outcome)
+            code = (
+                "timeout" if outcome.timed_out
+                else "exception" if outcome.exception else f"exit {outcome.code}"
+            )  # fmt: skip
+            by_code[code] += 1
+            by_command[f"{case.command} {code}"] += 1
+            if outcome.seconds > slowest[0]:
+                slowest = (outcome.seconds, case.shell())
+            for kind in {x.split(":")[0] for x in violations}:
+                by_kind[kind] += 1
+            for x in violations:
+                sig = signature(x)
+                sig_counts[sig] += 1
+                size = sum(len(b) for b in case.files.values())
+                if sig not in sigs or size < sigs[sig][0]:
+                    sigs[sig] = (size, case, outcome, x)
+            if not quiet and (i + 1) % 250 == 0:
+                print(
+                    f"... {i + 1}/{examples} cases, {len(sigs)} signatures, "
+                    f"{time.time() - t0:.0f} s",
+                    file=sys.stderr,
+                    flush=True,
+                )
+    except KeyboardInterrupt:
+        print(f"interrupted after {done} cases", file=sys.stderr)
+    elapsed = time.time() - t0
+    print(f"eli-vib mutation fuzzer: {done} cases, seed {seed}, {elapsed:.0f} s")
+    print(f"slowest case {slowest[0]:.2f} s")
+    print("\nOutcomes:")
+    for k, n in sorted(by_code.items()):
+        print(f"  {k:<12} {n}")
+    print("\nBy command:")
+    for k, n in sorted(by_command.items()):
+        print(f"  {k:<24} {n}")
+    print("\nCases with a violation, by kind:")
+    for k, n in sorted(
+        by_kind.items(), key=lambda kv: (SEVERITY.get(kv[0], 9), -kv[1])
+    ):
+        print(f"  [{SEVERITY.get(k, 9)}] {k:<30} {n}")
+    print(f"\n{len(sigs)} distinct violation signatures (severity, count, signature):")
+    order = sorted(
+        sigs, key=lambda s: (SEVERITY.get(s.split(":")[0], 9), -sig_counts[s])
+    )
+    for n, sig in enumerate(order, 1):
+        _, case, outcome, example = sigs[sig]
+        if minimise:
+            case = _minimise(case, sig)
+            outcome = execute(case)
+        print(
+            f"\n#{n} [{SEVERITY.get(sig.split(':')[0], 9)}] x{sig_counts[sig]}  {sig}"
+        )
+        print(f"  example: {example[:220]}")
+        print(
+            f"  command: {case.shell()}   (mutated {case.mutated}; {'; '.join(case.log)[:200]})"
+        )
+        print(
+            f"  exit {outcome.code}; stderr: {_strip_dir(outcome.stderr, outcome).strip()[:300]!r}"
+        )
+        if outcome.exception:
+            print(f"  exception: {outcome.exception[:200]} (in {outcome.where})")
+        print(reproducer(case))
+    return 1 if sigs else 0
+
+
+def main_cli(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--examples", type=int, default=500)
+    ap.add_argument("--seed", type=int, default=None)
+    ap.add_argument("--no-minimise", action="store_true", help="skip line reduction")
+    ap.add_argument("--quiet", action="store_true")
+    args = ap.parse_args(argv)
+    seed = args.seed if args.seed is not None else random.randrange(1 << 30)
+    return run(args.examples, seed, minimise=not args.no_minimise, quiet=args.quiet)
+
+
+if __name__ == "__main__":
+    sys.exit(main_cli())
