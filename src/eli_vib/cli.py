@@ -18,7 +18,7 @@ import click
 
 from eli_vib import DOF_NAMES, __version__
 from eli_vib.errors import CheckFailed, EliVibError, InputError, UsageError
-from eli_vib.files import guard_output, replace_atomic, write_output
+from eli_vib.files import guard_output, new_run, replace_atomic, write_output
 
 # The arrays are 6 x 6 or n x 6: BLAS worker threads only add start-up time
 # and, on a busy CI runner, contention. A user's own setting wins.
@@ -60,7 +60,7 @@ def _echo(lines: list[str]) -> None:
     for line in shown:
         click.echo(printable(line), err=True)
     if len(shown) < len(lines):
-        click.echo(f"... and {len(lines) - len(shown)} more", err=True)
+        click.echo(f"... and {len(lines) - len(shown):,} more", err=True)
 
 
 def _warn(message: str) -> None:
@@ -220,6 +220,14 @@ def modal(
 )
 @output_option
 @click.option(
+    "--max-output",
+    "max_output",
+    default="1G",
+    show_default=True,
+    metavar="SIZE",
+    help="Refuse, before computing, an output larger than SIZE (bytes, or 500M, 2G).",
+)
+@click.option(
     "--plot",
     "plot_file",
     type=click.Path(dir_okay=False),
@@ -231,6 +239,7 @@ def sweep(
     fmt: str,
     output: str | None,
     plot_file: str | None,
+    max_output: str,
     **options: Any,
 ) -> None:
     """Forced and ground-borne harmonic response of PLATFORM over frequency.
@@ -248,8 +257,20 @@ def sweep(
     grid = sweep_grid(opt)
     if plot_file is not None and not plot_file.lower().endswith((".png", ".svg")):
         raise UsageError(f"--plot {plot_file}: the file name must end in .png or .svg")
+    limit = parse_size(max_output)
     design = load_design(platform, note=_warn)
+    # Both outputs are checked before anything is computed or written.
+    guard_output(output, (platform,))
+    guard_output(plot_file, (platform,), "--plot")
     drives = sweep_drives(design, opt, note=_warn)
+    floor = len(drives) == 1 and drives[0].kind == "base"
+    n_freq = grid.points + 6  # the natural frequencies are added
+    size = report.estimated_bytes(fmt, n_freq, len(design.system.points), floor)
+    if size > limit:
+        raise UsageError(
+            f"the {fmt} output would be about {size / 1e6:,.0f} MB, more than "
+            f"--max-output {max_output}: use fewer --points (or raise --max-output)"
+        )
     result = run_sweep(design, drives, grid)
     _warnings(result.warnings)
     if plot_file is not None:
@@ -262,6 +283,21 @@ def sweep(
         ),
     }
     write_output(writers[fmt](), output, (platform,))
+
+
+def parse_size(text: str) -> int:
+    """``--max-output``: bytes, or a number with k, M, G (powers of 1024)."""
+    units = {"k": 1024, "m": 1024**2, "g": 1024**3}
+    t = text.strip().lower().removesuffix("b").removesuffix("i")
+    factor = units.get(t[-1:], 1)
+    number = t[:-1] if t[-1:] in units else t
+    try:
+        value = float(number) * factor
+    except ValueError:
+        value = float("nan")
+    if not value > 0 or value == float("inf"):
+        raise UsageError(f"--max-output {text}: not a size (bytes, or 500M, 2G)")
+    return int(value)
 
 
 def _plot_sweep(
@@ -409,21 +445,21 @@ def _write_check(
             else report.files_table(reports, color=color, all_rows=all_rows)
         ),
     }
-    if junit_file is not None:
-        guard_output(junit_file, inputs, "--junit")
+    if output is not None and junit_file is not None:
+        if Path(output).resolve() == Path(junit_file).resolve():
+            raise UsageError(f"--output and --junit are the same file ({output})")
     if single and not ok:  # bad input: only the JUnit report says so
         if junit_file is not None:
-            try:
+            try:  # the input error is the message; a refused report is not
                 write_output(
                     report.junit_files_xml(reports), junit_file, inputs, "--junit"
                 )
             except UsageError:
                 pass
         return
+    if junit_file is not None:
+        guard_output(junit_file, inputs, "--junit")
     guard_output(output, inputs)
-    if output is not None and junit_file is not None:
-        if Path(output).resolve() == Path(junit_file).resolve():
-            raise UsageError(f"--output and --junit are the same file ({output})")
     write_output(writers[fmt](), output, inputs)
     if junit_file is not None:
         write_output(report.junit_files_xml(reports), junit_file, inputs, "--junit")
@@ -458,6 +494,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def run(command: Callable[..., Any], argv: list[str] | None = None) -> int:
     """Run a click command with eli-vib's error handling; return the exit code."""
+    new_run()
     try:
         command.main(args=argv, prog_name="eli-vib", standalone_mode=False)  # type: ignore[attr-defined]
     except InputError as exc:

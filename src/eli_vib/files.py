@@ -20,6 +20,26 @@ STDIN = "<stdin>"
 MAX_FILE_BYTES = 2 * 1024 * 1024
 """Largest input file accepted [bytes]."""
 
+_read: dict[tuple[int, int], str] = {}
+"""Every file this run read, by (device, inode): outputs must not replace them."""
+_written: dict[str, str] = {}
+"""Every output this run wrote or will write (resolved path -> option)."""
+
+
+def new_run() -> None:
+    """Forget the files of a previous run (the CLI calls this per command)."""
+    _read.clear()
+    _written.clear()
+
+
+def _remember(fd: int, name: str) -> None:
+    try:
+        st = os.fstat(fd)
+    except OSError:
+        return
+    if stat.S_ISREG(st.st_mode):
+        _read[(st.st_dev, st.st_ino)] = name
+
 
 def read_bytes(path: str | Path) -> bytes:
     """Read at most :data:`MAX_FILE_BYTES` of a regular file.
@@ -30,6 +50,10 @@ def read_bytes(path: str | Path) -> bytes:
         Missing file, directory, permission, too large.
     """
     if str(path) == "-":
+        try:
+            _remember(sys.stdin.fileno(), STDIN)
+        except (OSError, ValueError):  # no real stdin (a test harness)
+            pass
         raw = sys.stdin.buffer.read(MAX_FILE_BYTES + 1)
         if len(raw) > MAX_FILE_BYTES:
             raise InputError(
@@ -47,6 +71,7 @@ def read_bytes(path: str | Path) -> bytes:
                 [f"{name}: file is {size} bytes, over the {MAX_FILE_BYTES} byte limit"]
             )
         with p.open("rb") as fh:  # bounded: a special file may not report its size
+            _remember(fh.fileno(), name)
             raw = fh.read(MAX_FILE_BYTES + 1)
     except FileNotFoundError:
         raise InputError([f"{name}: file not found"]) from None
@@ -116,13 +141,28 @@ def guard_output(
     if output is None:
         return
     out = Path(output)
+    if output.endswith(("/", os.sep)) or out.is_dir():
+        raise UsageError(f"{option} {output} is a directory")
     for src in inputs:
         if src and out.exists() and Path(src).exists() and os.path.samefile(out, src):
             raise UsageError(
                 f"{option} {output} is an input file; refusing to overwrite it"
             )
-    if out.is_dir():
-        raise UsageError(f"{option} {output} is a directory")
+    try:
+        st = out.stat()  # follows a link to what would be replaced
+    except OSError:
+        st = None
+    if st is not None and (st.st_dev, st.st_ino) in _read:
+        raise UsageError(
+            f"{option} {output} is an input file "
+            f"({_read[(st.st_dev, st.st_ino)]}); refusing to overwrite it"
+        )
+    target = str(out.resolve())
+    if _written.get(target, option) != option:
+        raise UsageError(
+            f"{option} {output} is also the {_written[target]} file; give two files"
+        )
+    _written[target] = option
     parent = out.resolve().parent if out.is_symlink() else out.parent
     if not out.exists() and not parent.is_dir():
         raise UsageError(f"{option} {output}: directory {parent} does not exist")

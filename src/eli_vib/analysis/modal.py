@@ -75,6 +75,11 @@ class ModalResult:
     """The supports as constraint rows (free directions, by geometry)."""
 
     @cached_property
+    def ground_cache(self) -> dict[tuple[int, bytes], np.ndarray]:
+        """Responses to unit floor motion, shared by the ground checks."""
+        return {}
+
+    @cached_property
     def response_model(self) -> ResponseModel:
         """Harmonic response model (support dampers plus ``damping``), built once."""
         return response_model(

@@ -107,6 +107,7 @@ def ground_response(
         [AXES.index(a) for a in check.point_axes],
         check.method,
         n_sub,
+        result.ground_cache,
     )
     return GroundResponse(
         nominal, bands.velocity_rms, limit, bands.undamped_mode, bands.undamped_hz

@@ -25,7 +25,7 @@ import numpy.typing as npt
 
 from eli_vib.physics.criteria import band_response_rms
 from eli_vib.physics.frf import ResponseModel
-from eli_vib.physics.rigid_body import point_motion, point_transform
+from eli_vib.physics.rigid_body import point_displacement, point_transform
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -78,6 +78,7 @@ def band_velocity_rms(
     point_axes: Sequence[int],
     method: str = "band-integrated",
     n_sub: int = GROUND_N_SUB,
+    cache: ResponseCache | None = None,
 ) -> BandVelocity:
     """RMS velocity of a point per one-third-octave band under ground input.
 
@@ -114,6 +115,9 @@ def band_velocity_rms(
         How a band's response is found.
     n_sub : int
         Trapezoid points per piece (band-integrated), >= 2.
+    cache : dict, optional
+        Responses already computed for this model (shared by the checks of
+        one analysis: the same bands cost one evaluation per ground axis).
 
     Returns
     -------
@@ -126,7 +130,7 @@ def band_velocity_rms(
     v2 = np.zeros((n_axes, n_bands))
     for g, level in ground_rms.items():
         for ia, a in enumerate(point_axes):
-            t2 = _transmissibility_sq(model, r, g, a)
+            t2 = _transmissibility_sq(model, r, g, a, cache)
             with np.errstate(invalid="ignore", over="ignore"):
                 if method == "band-centre":
                     v = band_response_rms(t2, exact, lower, upper, level, "band-centre")
@@ -249,17 +253,31 @@ def _band_mean_t2_rms(
     return np.asarray(ground_rms * np.sqrt(mean_t2), dtype=float)
 
 
+ResponseCache = dict[tuple[int, bytes], np.ndarray]
+"""Body response to a unit floor translation, by (ground axis, frequencies):
+the same for every point, axis and check of one response model."""
+
+
 def _transmissibility_sq(
-    model: ResponseModel, r: FloatArray, ground_axis: int, point_axis: int
+    model: ResponseModel,
+    r: FloatArray,
+    ground_axis: int,
+    point_axis: int,
+    cache: ResponseCache | None = None,
 ) -> Callable[[FloatArray], FloatArray]:
     """``|T_ag(f)|²``: point motion along ``a`` per unit floor motion along ``g``."""
     unit = np.zeros(6)
     unit[ground_axis] = 1.0
+    store: ResponseCache = {} if cache is None else cache
 
     def t2(f_hz: FloatArray) -> FloatArray:
-        w = 2.0 * np.pi * np.asarray(f_hz, dtype=float)
-        q = model.response(w, ground=unit)
-        u = point_motion(q, r, w)["displacement"][:, point_axis]
-        return np.asarray(np.abs(u) ** 2, dtype=float)
+        f = np.ascontiguousarray(f_hz, dtype=float)
+        key = (ground_axis, f.tobytes())
+        q = store.get(key)
+        if q is None:
+            q = model.response(2.0 * np.pi * f.ravel(), ground=unit)
+            store[key] = q
+        u = point_displacement(q, r)[:, point_axis]
+        return np.asarray(np.abs(u) ** 2, dtype=float).reshape(f.shape)
 
     return t2

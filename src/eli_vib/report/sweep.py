@@ -20,6 +20,34 @@ if TYPE_CHECKING:
     from rich.console import Console
 
 
+JSON_BYTES_PER_NUMBER = 20
+"""Bytes one number takes in the indented JSON document (measured: 18.7)."""
+CSV_BYTES_PER_NUMBER = 14
+"""Bytes one number takes in the CSV (ten significant digits and a comma)."""
+
+
+def estimated_bytes(fmt: str, n_freq: int, n_points: int, floor: bool) -> int:
+    """Size of a sweep's output before it is computed [bytes].
+
+    Parameters
+    ----------
+    fmt : {"json", "csv", "table"}
+        Output format.
+    n_freq : int
+        Frequencies of the grid.
+    n_points : int
+        Named points of the platform.
+    floor : bool
+        A single floor input (the JSON also holds transmissibilities).
+    """
+    if fmt == "json":
+        per_freq = 1 + 12 + 12 * floor + n_points * (9 + 3 + 3 * floor)
+        return JSON_BYTES_PER_NUMBER * per_freq * n_freq
+    if fmt == "csv":
+        return CSV_BYTES_PER_NUMBER * (1 + 12 + 9 * n_points) * n_freq
+    return 10_000 + 500 * n_points
+
+
 def drive_payload(d: Drive) -> dict[str, Any]:
     """JSON description of one drive."""
     out: dict[str, Any] = {
