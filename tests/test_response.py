@@ -610,4 +610,7 @@ def test_plot_sweep_without_matplotlib(tmp_path, monkeypatch) -> None:
     monkeypatch.setattr(builtins, "__import__", no_matplotlib)
     with pytest.raises(ImportError) as info:
         plot_sweep(tmp_path / "x.png", [1.0, 2.0], {}, [], "t")
-    assert str(info.value) == "plotting needs matplotlib: pip install 'eli-vib[plot]'"
+    assert str(info.value) == (
+        "plotting needs matplotlib: pip install matplotlib (or, from the eli-vib "
+        "source folder, pip install '.[plot]')"
+    )

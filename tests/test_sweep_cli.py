@@ -788,7 +788,10 @@ def test_plot_without_matplotlib(tmp_path, capsys, monkeypatch):
         ["sweep", f, "--base", "Z", "--points", "20", "--plot", png], capsys
     )
     assert code == 2 and out == ""
-    assert err == "error: plotting needs matplotlib: pip install 'eli-vib[plot]'\n"
+    assert (
+        err
+        == "error: plotting needs matplotlib: pip install matplotlib (or, from the eli-vib source folder, pip install '.[plot]')\n"
+    )
     assert sorted(p.name for p in tmp_path.iterdir()) == ["p.yaml"]  # no temp left
 
 

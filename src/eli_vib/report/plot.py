@@ -8,7 +8,10 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike
 
-MISSING_MATPLOTLIB = "plotting needs matplotlib: pip install 'eli-vib[plot]'"
+MISSING_MATPLOTLIB = (
+    "plotting needs matplotlib: pip install matplotlib (or, from the eli-vib "
+    "source folder, pip install '.[plot]')"
+)
 """Message of the ImportError raised when matplotlib is not installed."""
 
 FORMATS = {".png": "png", ".svg": "svg"}
@@ -61,6 +64,7 @@ def plot_sweep(
     if fmt is None:
         raise ValueError(f"plot file must end in .png or .svg, got {out.name!r}")
     try:
+        # deferred: matplotlib is optional and slow to import
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
     except ImportError as exc:
