@@ -11,7 +11,8 @@ of interleaved runs so that machine load hits every command alike:
    ``eli-vib modal`` on the same file (target: ratio <= 1.5).
 
 Then the in-process sweep kernel against a per-frequency numpy loop
-(``bench_sweep.py``).
+(``bench_sweep.py``) and the load cases of ``bench_load.py`` (100 ground
+checks, 10,000 avoid entries, a 200,000-point JSON sweep, whole process).
 """
 
 from __future__ import annotations
@@ -82,12 +83,13 @@ def main() -> None:
         f"  eli-vib sweep ... --base Z --points 1e5   {1000 * t['sweep']:7.1f} ms"
         f"   ratio to modal {t['sweep'] / t['modal']:5.2f}  (target <= 1.5)"
     )
-    try:
-        import bench_sweep
-    except ImportError:
-        return
+    import bench_load
+    import bench_sweep
+
     print("sweep kernel (100,000 frequencies, 6 DOF, in-process compute)")
     bench_sweep.main()
+    print("load: small files asking for much work (whole process, median of 3)")
+    bench_load.main()
 
 
 if __name__ == "__main__":
