@@ -35,7 +35,7 @@ ALLOWED = {
 
 # Function-level imports allowed outside cli.py: heavy optional imports that a
 # command may not need (see the comment beside each).
-DEFERRED_OK = {"rich", "matplotlib"}
+DEFERRED_OK = {"rich", "matplotlib", "difflib"}  # difflib: only misspelt keys
 
 
 def modules() -> list[Path]:

@@ -8,7 +8,6 @@ from __future__ import annotations
 import os
 import stat
 import sys
-import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -199,6 +198,24 @@ def write_atomic(path: str | Path, text: str) -> None:
     replace_atomic(path, write)
 
 
+def _exclusive_temp(directory: Path, target: Path) -> Path:
+    """Create a new empty file beside ``target`` (never an existing one).
+
+    ``O_CREAT | O_EXCL`` with an unpredictable name, as ``tempfile.mkstemp``
+    does, without importing ``tempfile`` on every command's start-up.
+    """
+    for _ in range(100):
+        name = f".{target.stem}.{os.urandom(6).hex()}.tmp{target.suffix}"
+        path = directory / name
+        try:
+            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o600)
+        except FileExistsError:
+            continue
+        os.close(fd)
+        return path
+    raise FileExistsError(f"no free temporary name in {directory}")
+
+
 def replace_atomic(path: str | Path, write: Callable[[Path], object]) -> None:
     """Let ``write`` fill a temporary file beside ``path``, then rename it.
 
@@ -215,11 +232,7 @@ def replace_atomic(path: str | Path, write: Callable[[Path], object]) -> None:
     if target.is_symlink():  # write where the link points, keep the link
         target = target.resolve()
     directory = target.parent if str(target.parent) else Path(".")
-    fd, name = tempfile.mkstemp(
-        prefix=f".{target.stem}.", suffix=f".tmp{target.suffix}", dir=directory
-    )
-    os.close(fd)
-    tmp = Path(name)
+    tmp = _exclusive_temp(directory, target)
     try:
         write(tmp)
         if target.exists():

@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from importlib.resources import files as package_files
 from pathlib import Path
 from typing import Any
 
@@ -40,6 +39,9 @@ from eli_vib.physics.rigid_body import (
 Loc = tuple[str | int, ...]
 Note = Callable[[str], None]
 
+EXAMPLE_FILE = Path(__file__).resolve().parent.parent / "data" / "example.yaml"
+"""The built-in example platform (package data)."""
+
 DEFAULT_FILE = "eli-vib.yaml"
 """Platform file picked up from the current directory."""
 EXAMPLE_SOURCE = "built-in example"
@@ -63,11 +65,7 @@ def silent(message: str) -> None:
 
 def example_text() -> str:
     """The built-in example platform YAML."""
-    return (
-        package_files("eli_vib")
-        .joinpath("data/example.yaml")
-        .read_text(encoding="utf-8")
-    )
+    return EXAMPLE_FILE.read_text(encoding="utf-8")
 
 
 def resolve_platform(

@@ -8,7 +8,6 @@ Every problem becomes one line ``file:line:col: field.path: message``.
 
 from __future__ import annotations
 
-import difflib
 import re
 import types
 import typing
@@ -443,6 +442,8 @@ def _error_line(
     if kind == "extra_forbidden":
         key = str(loc[-1])
         valid = _valid_keys(model, model_loc[:-1])
+        import difflib  # deferred: only a misspelt key needs it
+
         hint = difflib.get_close_matches(key, valid, n=1, cutoff=0.6)
         msg = f"unknown key '{key}'"
         if hint:

@@ -241,7 +241,7 @@ class SymmetricSupports(Strict):
     z = -h [m]."""
     stiffness: Stiffness
     """Stiffness of each of the four supports along x, y, z [N/m]."""
-    damping: AxisValues = AxisValues()
+    damping: AxisValues = Field(default_factory=AxisValues)
     """Viscous damping of each support along x, y, z [N s/m]."""
 
 
@@ -261,9 +261,11 @@ class Support(Strict):
     """Support point relative to the centre of mass [m]."""
     stiffness: Stiffness
     """Stiffness along the support's own axes [N/m]."""
-    rotational_stiffness: RotationalStiffness = RotationalStiffness()
+    rotational_stiffness: RotationalStiffness = Field(
+        default_factory=RotationalStiffness
+    )
     """Rotational stiffness about the support's own axes [N m/rad]."""
-    damping: AxisValues = AxisValues()
+    damping: AxisValues = Field(default_factory=AxisValues)
     """Viscous damping along the support's own axes [N s/m]."""
     orientation: Vec3 = [0.0, 0.0, 0.0]
     """Support axes as the body axes rotated about body x, then body y, then

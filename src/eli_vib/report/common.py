@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import io
 import math
-import shutil
+import os
 import sys
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
@@ -93,7 +93,15 @@ def heading(console: Console, title: str, source: str) -> None:
 
 def terminal_width() -> int:
     """Width of the terminal, at least 100 columns."""
-    return max(shutil.get_terminal_size((120, 24)).columns, 100)
+    # As shutil.get_terminal_size, without importing shutil: $COLUMNS first.
+    env = os.environ.get("COLUMNS", "")
+    if env.isdigit() and int(env) > 0:
+        return max(int(env), 100)
+    try:
+        columns = os.get_terminal_size(sys.__stdout__.fileno()).columns
+    except (OSError, ValueError, AttributeError):
+        columns = 120
+    return max(columns, 100)
 
 
 SUMMARY_ROWS = 10
