@@ -98,7 +98,7 @@ def terminal_width() -> int:
     if env.isdigit() and int(env) > 0:
         return max(int(env), 100)
     try:
-        columns = os.get_terminal_size(sys.__stdout__.fileno()).columns
+        columns = os.get_terminal_size(sys.stdout.fileno()).columns
     except (OSError, ValueError, AttributeError):
         columns = 120
     return max(columns, 100)
