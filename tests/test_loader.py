@@ -211,3 +211,23 @@ def test_a_merge_key_needs_a_mapping(tmp_path):
     assert exc.value.lines == [
         f"{f}:2:7: body: a merge key << needs a mapping or a list of mappings"
     ]
+
+
+def test_a_tab_says_tab(tmp_path):
+    f = tmp_path / "p.yaml"
+    f.write_text("body:\n\tmass: 1\n")
+    with pytest.raises(InputError) as exc:
+        loader.load_document(f)
+    assert exc.value.lines == [
+        f"{f}:2:1: invalid YAML: a tab character: indent YAML with spaces, not tabs"
+    ]
+
+
+def test_a_control_character_is_named_with_its_position(tmp_path):
+    f = tmp_path / "p.yaml"
+    f.write_text("body: {mass: 1\x07}\n")
+    with pytest.raises(InputError) as exc:
+        loader.load_document(f)
+    assert exc.value.lines == [
+        f"{f}:1:15: invalid YAML: character U+0007 is not allowed in YAML text"
+    ]

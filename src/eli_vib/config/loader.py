@@ -185,7 +185,8 @@ def parse_yaml(text: str, filename: str) -> Document:
         mark = exc.problem_mark or exc.context_mark
         line, col = _clamp(text, mark.line, mark.column) if mark else (1, 1)
         problem = exc.problem or exc.context or "invalid YAML"
-        if "'\\t'" in problem or "\t" in problem:
+        at_tab = mark is not None and text[mark.index : mark.index + 1] == "\t"
+        if at_tab or "'\\t'" in problem or "\t" in problem:
             problem = "a tab character: indent YAML with spaces, not tabs"
         raise InputError(
             [f"{filename}:{line}:{col}: invalid YAML: {problem}"]

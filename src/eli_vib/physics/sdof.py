@@ -1,0 +1,588 @@
+"""Damped single-DOF oscillators under ground acceleration, and response spectra.
+
+An oscillator of natural period ``T`` [s] (``omega = 2 pi / T`` [rad/s]) and
+damping ratio ``zeta`` [-] on moving ground obeys, for its displacement ``u``
+relative to the ground,
+
+    u'' + 2 zeta omega u' + omega^2 u = -a_g(t),                      (1)
+
+and its absolute acceleration is ``u'' + a_g = -(2 zeta omega u' + omega^2 u)``.
+A record gives ``a_g`` at the instants ``t_k = k dt``; between them it is taken
+as linear (first-order hold). For that input, the response at ``t_{k+1}``
+follows from the state at ``t_k`` and the two samples ``a_k, a_{k+1}`` exactly:
+this is the recursion of Nigam and Jennings [1]_, in the form of Chopra [2]_
+(Sec. 5.2, Table 5.2.1). Here it is written in the oscillator's complex modal
+coordinate ``eta`` (a diagonalisation of the same two-state recursion, so it
+is the same exact map with better-conditioned coefficients): with
+``lambda = -zeta omega + i omega_d``, ``omega_d = omega sqrt(1 - zeta^2)``,
+
+    eta' = lambda eta + beta a_g(t),   beta = i / (2 omega_d),        (2)
+    u = 2 Re(eta),  u' = 2 Re(lambda eta),  u'' + a_g = 2 Re(lambda^2 eta),
+
+and over a step ``h`` with ``z = lambda h`` the exact first-order-hold map is
+
+    eta_{k+1} = e^z eta_k + beta h (psi_0(z) a_k + psi_1(z) a_{k+1}),  (3)
+    psi_1(z) = (e^z - 1 - z) / z^2,   psi_0(z) = ((z - 1) e^z + 1) / z^2,
+
+(``psi_1 = int_0^1 e^{z(1-s)} s ds``, ``psi_0 = int_0^1 e^{z(1-s)} (1-s) ds``).
+Eq. (3) is a first-order linear filter of the samples, run by
+:func:`scipy.signal.lfilter` at C speed: one call per oscillator, no Python
+loop over time steps. The oscillator starts at rest at the first sample.
+
+Spectra (Chopra [2]_, Sec. 6.4-6.6): ``SD = max |u|`` [m], ``PSV = omega SD``
+[m/s], ``PSA = omega^2 SD`` [m/s^2]; at ``T = 0`` the oscillator is rigid, so
+``SD = 0`` and ``PSA = PGA``. Peaks are read at the record's samples and, for
+periods shorter than :data:`STEPS_PER_PERIOD` record steps, at sub-steps of the
+same piecewise-linear input (exact too), so that a peak between two samples is
+not missed by more than ``1 - cos(pi / STEPS_PER_PERIOD)`` (5 %).
+
+References
+----------
+.. [1] N. C. Nigam and P. C. Jennings, "Calculation of response spectra from
+   strong-motion earthquake records", Bull. Seismol. Soc. Am. 59(2),
+   909-922 (1969).
+.. [2] A. K. Chopra, *Dynamics of Structures*, 5th ed., Pearson (2017):
+   Sec. 5.2 (interpolation of excitation), Sec. 6.4-6.6 (response spectra of
+   the 1940 El Centro ground motion).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+from scipy.signal import lfilter
+
+from eli_vib import STANDARD_GRAVITY
+
+FloatArray = npt.NDArray[np.float64]
+
+STEPS_PER_PERIOD = 10
+"""Fewest steps per oscillator period at which peaks are read [-]; shorter
+periods are sub-stepped (up to :data:`MAX_SUBSTEPS` per record step)."""
+
+MAX_SUBSTEPS = 16
+"""Most sub-steps per record step for reading the peaks of short periods [-]."""
+
+MAX_HISTORY_BYTES = 2 * 1024**3
+"""Largest set of response histories :func:`sdof_response` builds [bytes]."""
+
+_SERIES_RADIUS = 0.5
+"""``|z|`` below which ``psi_0, psi_1`` are summed as series (no cancellation)."""
+_SERIES_TERMS = 20
+"""Series terms: ``0.5**20 / 22!`` is far below round-off."""
+
+
+@dataclass(frozen=True)
+class SdofHistories:
+    """Response histories of a set of oscillators at the record's samples.
+
+    Attributes
+    ----------
+    displacement_m : ndarray, shape (n_damping, n_periods, n_steps)
+        Displacement relative to the ground ``u`` [m].
+    velocity_m_s : ndarray, shape (n_damping, n_periods, n_steps)
+        Relative velocity ``u'`` [m/s].
+    acceleration_m_s2 : ndarray, shape (n_damping, n_periods, n_steps)
+        Absolute acceleration ``u'' + a_g`` [m/s^2].
+    """
+
+    displacement_m: FloatArray
+    velocity_m_s: FloatArray
+    acceleration_m_s2: FloatArray
+
+
+@dataclass(frozen=True)
+class SdofPeaks:
+    """Peak responses of a set of oscillators, shape (n_damping, n_periods).
+
+    Attributes
+    ----------
+    sd_m : ndarray
+        Peak relative displacement ``max |u|`` [m].
+    sv_m_s : ndarray
+        Peak relative velocity ``max |u'|`` [m/s].
+    sa_m_s2 : ndarray
+        Peak absolute acceleration ``max |u'' + a_g|`` [m/s^2].
+    """
+
+    sd_m: FloatArray
+    sv_m_s: FloatArray
+    sa_m_s2: FloatArray
+
+
+@dataclass(frozen=True)
+class GroundPeaks:
+    """Peak ground motion of a record (exact for the piecewise-linear input).
+
+    Attributes
+    ----------
+    pga_m_s2 : float
+        Peak ground acceleration [m/s^2].
+    pgv_m_s : float
+        Peak ground velocity [m/s].
+    pgd_m : float
+        Peak ground displacement [m] (no baseline correction).
+    """
+
+    pga_m_s2: float
+    pgv_m_s: float
+    pgd_m: float
+
+
+@dataclass(frozen=True)
+class Spectrum:
+    """Elastic response spectrum of a record.
+
+    Arrays of ordinates have shape (n_damping, n_periods): one row per
+    damping ratio.
+
+    Attributes
+    ----------
+    periods_s : ndarray, shape (n_periods,)
+        Natural periods [s] (0 is the rigid oscillator).
+    damping : ndarray, shape (n_damping,)
+        Damping ratios [-].
+    sd_m : ndarray
+        Deformation spectrum ``SD = max |u|`` [m].
+    psv_m_s : ndarray
+        Pseudo-velocity ``PSV = omega SD`` [m/s].
+    psa_m_s2 : ndarray
+        Pseudo-acceleration ``PSA = omega^2 SD`` [m/s^2]; ``PGA`` at ``T = 0``.
+    sv_m_s : ndarray
+        Peak relative velocity ``max |u'|`` [m/s].
+    sa_m_s2 : ndarray
+        Peak absolute acceleration ``max |u'' + a_g|`` [m/s^2].
+    pga_m_s2, pgv_m_s, pgd_m : float
+        Peak ground acceleration [m/s^2], velocity [m/s], displacement [m].
+    """
+
+    periods_s: FloatArray
+    damping: FloatArray
+    sd_m: FloatArray
+    psv_m_s: FloatArray
+    psa_m_s2: FloatArray
+    sv_m_s: FloatArray
+    sa_m_s2: FloatArray
+    pga_m_s2: float
+    pgv_m_s: float
+    pgd_m: float
+
+    @property
+    def psa_g(self) -> FloatArray:
+        """Pseudo-acceleration in units of standard gravity [g]."""
+        return self.psa_m_s2 / STANDARD_GRAVITY
+
+    @property
+    def pga_g(self) -> float:
+        """Peak ground acceleration in units of standard gravity [g]."""
+        return self.pga_m_s2 / STANDARD_GRAVITY
+
+
+# --- checked inputs ---------------------------------------------------------
+
+
+def _record(acc_m_s2: npt.ArrayLike, dt_s: float) -> FloatArray:
+    acc = np.asarray(acc_m_s2, dtype=np.float64)
+    if acc.ndim != 1 or acc.size < 1:
+        raise ValueError("the acceleration must be a 1-D array of at least 1 sample")
+    if not np.all(np.isfinite(acc)):
+        raise ValueError("the acceleration holds NaN or infinite values")
+    if not (math.isfinite(dt_s) and dt_s > 0):
+        raise ValueError(f"the time step must be finite and > 0 (got {dt_s})")
+    return acc
+
+
+def _periods(periods_s: npt.ArrayLike) -> FloatArray:
+    t = np.atleast_1d(np.asarray(periods_s, dtype=np.float64))
+    if t.ndim != 1 or not np.all(np.isfinite(t)) or np.any(t < 0):
+        raise ValueError("periods must be a 1-D array of finite values >= 0 [s]")
+    return t
+
+
+def _dampings(damping: npt.ArrayLike) -> FloatArray:
+    z = np.atleast_1d(np.asarray(damping, dtype=np.float64))
+    if z.ndim != 1 or not np.all((z >= 0) & (z < 1)):
+        raise ValueError("damping ratios must be a 1-D array of values in [0, 1)")
+    return z
+
+
+# --- the exact first-order-hold map ----------------------------------------
+
+
+def foh_weights(z: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """Weights ``psi_0(z), psi_1(z)`` of the samples in Eq. (3).
+
+    Parameters
+    ----------
+    z : array_like of complex
+        ``lambda h``: pole times step [-].
+
+    Returns
+    -------
+    psi_0, psi_1 : ndarray of complex
+        ``((z - 1) e^z + 1) / z^2`` and ``(e^z - 1 - z) / z^2``; both 1/2 at
+        ``z = 0``. Summed as series for small ``|z|``, where the closed forms
+        cancel.
+    """
+    z = np.asarray(z, dtype=np.complex128)
+    small = np.abs(z) < _SERIES_RADIUS
+    zs = np.where(small, z, 0.0)
+    # Series: psi_1 = sum z^n / (n+2)!, psi_0 = sum (n+1) z^n / (n+2)!.
+    psi0_s = np.zeros_like(z)
+    psi1_s = np.zeros_like(z)
+    power = np.ones_like(z)
+    for n in range(_SERIES_TERMS):
+        c = 1.0 / math.factorial(n + 2)
+        psi1_s += c * power
+        psi0_s += (n + 1) * c * power
+        power = power * zs
+    zl = np.where(small, 1.0, z)
+    with np.errstate(over="ignore", invalid="ignore"):
+        e = np.exp(zl)
+        psi1_l = (np.expm1(zl) - zl) / zl**2
+        psi0_l = ((zl - 1.0) * e + 1.0) / zl**2
+    return np.where(small, psi0_s, psi0_l), np.where(small, psi1_s, psi1_l)
+
+
+@dataclass(frozen=True)
+class _Filters:
+    """Eq. (3) for each oscillator, flattened (n_damping * n_periods)."""
+
+    lam: np.ndarray
+    """Pole ``lambda`` [rad/s] (complex)."""
+    pole: np.ndarray
+    """``e^{lambda h}`` (complex)."""
+    b_prev: np.ndarray
+    """Weight of ``a_k``: ``beta h psi_0`` (complex) [s^2]."""
+    b_next: np.ndarray
+    """Weight of ``a_{k+1}``: ``beta h psi_1`` (complex) [s^2]."""
+
+
+def _filters(omega: np.ndarray, zeta: np.ndarray, h: float | np.ndarray) -> _Filters:
+    omega_d = omega * np.sqrt(1.0 - zeta**2)
+    lam = -zeta * omega + 1j * omega_d  # Eq. (2)
+    z = lam * h
+    psi0, psi1 = foh_weights(z)
+    beta = 0.5j / omega_d
+    return _Filters(
+        lam=lam, pole=np.exp(z), b_prev=beta * h * psi0, b_next=beta * h * psi1
+    )
+
+
+def _modal_history(acc: FloatArray, f: _Filters, j: int) -> np.ndarray:
+    """``eta_k`` of oscillator ``j`` by Eq. (3), starting at rest (``eta_0 = 0``)."""
+    b = np.array([f.b_next[j], f.b_prev[j]])
+    a = np.array([1.0, -f.pole[j]])
+    # lfilter gives eta_n = b0 a_n + b1 a_{n-1} + pole eta_{n-1}, which is
+    # Eq. (3) shifted by one sample; its initial state -b0 a_0 makes eta_0 = 0.
+    zi = np.array([-f.b_next[j] * acc[0]])
+    eta, _ = lfilter(b, a, acc, zi=zi)
+    return np.asarray(eta)
+
+
+def _responses(lam: complex) -> np.ndarray:
+    """Matrix taking ``(Re eta, Im eta)`` to ``(u, u', u'' + a_g)``, Eq. (2)."""
+    lam2 = lam * lam
+    return 2.0 * np.array(
+        [[1.0, lam.real, lam2.real], [0.0, -lam.imag, -lam2.imag]]
+    )
+
+
+def _grid(periods_s: FloatArray, damping: FloatArray) -> tuple[np.ndarray, ...]:
+    """Flattened ``omega, zeta`` over (damping, period), and the rigid mask."""
+    zeta = np.repeat(damping, len(periods_s))
+    period = np.tile(periods_s, len(damping))
+    rigid = period == 0
+    with np.errstate(divide="ignore"):
+        omega = np.where(rigid, np.inf, 2.0 * np.pi / np.where(rigid, 1.0, period))
+    return omega, zeta, period, rigid
+
+
+def sdof_response(
+    acc_m_s2: npt.ArrayLike,
+    dt_s: float,
+    periods_s: npt.ArrayLike,
+    damping: npt.ArrayLike,
+) -> SdofHistories:
+    """Response histories of damped oscillators to a ground acceleration record.
+
+    Exact for the piecewise-linear interpolation of the record (Eq. (3),
+    Nigam and Jennings [1]_); the oscillators start at rest.
+
+    Parameters
+    ----------
+    acc_m_s2 : array_like, shape (n_steps,)
+        Ground acceleration at ``t_k = k dt_s`` [m/s^2].
+    dt_s : float
+        Time step of the record [s].
+    periods_s : array_like, shape (n_periods,)
+        Natural periods [s], >= 0; a period of 0 is a rigid oscillator
+        (``u = 0``, absolute acceleration = ground acceleration).
+    damping : array_like, shape (n_damping,)
+        Damping ratios [-], in [0, 1).
+
+    Returns
+    -------
+    SdofHistories
+        Relative displacement [m], relative velocity [m/s] and absolute
+        acceleration [m/s^2], each of shape (n_damping, n_periods, n_steps):
+        ``3 * 8 * n_damping * n_periods * n_steps`` bytes; for spectra use
+        :func:`sdof_peaks`, which keeps one history at a time.
+
+    Raises
+    ------
+    ValueError
+        Bad inputs, or histories over :data:`MAX_HISTORY_BYTES`.
+    """
+    acc = _record(acc_m_s2, dt_s)
+    periods = _periods(periods_s)
+    zetas = _dampings(damping)
+    shape = (len(zetas), len(periods), len(acc))
+    nbytes = 3 * 8 * math.prod(shape)
+    if nbytes > MAX_HISTORY_BYTES:
+        raise ValueError(
+            f"histories of {shape[0]} x {shape[1]} oscillators x {shape[2]} steps "
+            f"need {nbytes / 1e9:.1f} GB: use sdof_peaks for peak values"
+        )
+    omega, zeta, _, rigid = _grid(periods, zetas)
+    out = np.empty((3, shape[0] * shape[1], shape[2]))
+    f = _filters(np.where(rigid, 1.0, omega), zeta, dt_s)
+    for j in range(len(omega)):
+        if rigid[j]:
+            out[0, j] = 0.0
+            out[1, j] = 0.0
+            out[2, j] = acc
+            continue
+        eta = _modal_history(acc, f, j)
+        out[:, j] = (eta.view(np.float64).reshape(-1, 2) @ _responses(f.lam[j])).T
+    u, v, a = out.reshape(3, *shape)
+    return SdofHistories(displacement_m=u, velocity_m_s=v, acceleration_m_s2=a)
+
+
+def substeps(periods_s: npt.ArrayLike, dt_s: float) -> np.ndarray:
+    """Sub-steps per record step at which the peaks of each period are read.
+
+    ``ceil(STEPS_PER_PERIOD * dt / T)``, from 1 to :data:`MAX_SUBSTEPS`
+    (1 for ``T = 0``).
+    """
+    t = np.asarray(periods_s, dtype=np.float64)
+    with np.errstate(divide="ignore"):
+        m = np.ceil(STEPS_PER_PERIOD * dt_s / np.where(t > 0, t, np.inf))
+    return np.clip(m, 1, MAX_SUBSTEPS).astype(np.intp)
+
+
+def refine(acc: FloatArray, m: int) -> FloatArray:
+    """The piecewise-linear record at ``m`` sub-steps per step (same input)."""
+    if m == 1:
+        return acc
+    s = np.arange(m) / m
+    fine = (acc[:-1, None] + np.diff(acc)[:, None] * s).ravel()
+    return np.append(fine, acc[-1])
+
+
+def sdof_peaks(
+    acc_m_s2: npt.ArrayLike,
+    dt_s: float,
+    periods_s: npt.ArrayLike,
+    damping: npt.ArrayLike,
+    *,
+    sub_step: bool = True,
+) -> SdofPeaks:
+    """Peak responses of damped oscillators, keeping one history at a time.
+
+    Same exact recursion as :func:`sdof_response`; memory grows with the
+    record, not with the number of oscillators.
+
+    Parameters
+    ----------
+    acc_m_s2 : array_like, shape (n_steps,)
+        Ground acceleration at ``t_k = k dt_s`` [m/s^2].
+    dt_s : float
+        Time step of the record [s].
+    periods_s : array_like, shape (n_periods,)
+        Natural periods [s], >= 0.
+    damping : array_like, shape (n_damping,)
+        Damping ratios [-], in [0, 1).
+    sub_step : bool, optional
+        Read the peaks of periods shorter than ``STEPS_PER_PERIOD * dt_s`` at
+        :func:`substeps` sub-steps of the same piecewise-linear input (the
+        response at the record's samples is unchanged). False reads them at
+        the record's samples only.
+
+    Returns
+    -------
+    SdofPeaks
+        ``max |u|`` [m], ``max |u'|`` [m/s], ``max |u'' + a_g|`` [m/s^2], each
+        of shape (n_damping, n_periods).
+    """
+    acc = _record(acc_m_s2, dt_s)
+    periods = _periods(periods_s)
+    zetas = _dampings(damping)
+    omega, zeta, period, rigid = _grid(periods, zetas)
+    m_all = substeps(period, dt_s) if sub_step else np.ones(len(period), np.intp)
+    peaks = np.zeros((len(omega), 3))
+    peaks[rigid, 2] = np.max(np.abs(acc))
+    for m in np.unique(m_all[~rigid]):
+        fine = refine(acc, int(m))
+        group = np.flatnonzero((m_all == m) & ~rigid)
+        f = _filters(omega[group], zeta[group], dt_s / m)
+        for i, j in enumerate(group):
+            eta = _modal_history(fine, f, i)
+            # (u, u', u'' + a_g) as rows: contiguous, so the reduction is fast
+            resp = _responses(f.lam[i]).T @ eta.view(np.float64).reshape(-1, 2).T
+            peaks[j] = np.max(np.abs(resp), axis=1)
+    shape = (len(zetas), len(periods))
+    return SdofPeaks(
+        sd_m=peaks[:, 0].reshape(shape),
+        sv_m_s=peaks[:, 1].reshape(shape),
+        sa_m_s2=peaks[:, 2].reshape(shape),
+    )
+
+
+# --- ground motion ----------------------------------------------------------
+
+
+def integrate_record(
+    acc_m_s2: npt.ArrayLike, dt_s: float
+) -> tuple[FloatArray, FloatArray]:
+    """Ground velocity and displacement at the samples, from rest at ``t = 0``.
+
+    Exact integration of the piecewise-linear acceleration:
+    ``v_{k+1} = v_k + h (a_k + a_{k+1}) / 2`` and
+    ``d_{k+1} = d_k + h v_k + h^2 (2 a_k + a_{k+1}) / 6``.
+
+    Parameters
+    ----------
+    acc_m_s2 : array_like, shape (n_steps,)
+        Ground acceleration at ``t_k = k dt_s`` [m/s^2].
+    dt_s : float
+        Time step [s].
+
+    Returns
+    -------
+    velocity_m_s, displacement_m : ndarray, shape (n_steps,)
+        Ground velocity [m/s] and displacement [m] (no baseline correction).
+    """
+    a = _record(acc_m_s2, dt_s)
+    h = dt_s
+    v = np.concatenate(([0.0], np.cumsum(0.5 * h * (a[:-1] + a[1:]))))
+    d = np.concatenate(
+        ([0.0], np.cumsum(h * v[:-1] + h * h * (2.0 * a[:-1] + a[1:]) / 6.0))
+    )
+    return v, d
+
+
+def ground_peaks(acc_m_s2: npt.ArrayLike, dt_s: float) -> GroundPeaks:
+    """PGA, PGV and PGD of a record, exact for its piecewise-linear input.
+
+    The velocity is quadratic and the displacement cubic within a step, so
+    their peaks may fall between samples (where the acceleration or the
+    velocity crosses zero); those are found in closed form.
+
+    Parameters
+    ----------
+    acc_m_s2 : array_like, shape (n_steps,)
+        Ground acceleration at ``t_k = k dt_s`` [m/s^2].
+    dt_s : float
+        Time step [s].
+
+    Returns
+    -------
+    GroundPeaks
+        PGA [m/s^2], PGV [m/s] and PGD [m] (no baseline correction).
+    """
+    a = _record(acc_m_s2, dt_s)
+    v, d = integrate_record(a, dt_s)
+    h = dt_s
+    pga = float(np.max(np.abs(a)))
+    pgv = float(np.max(np.abs(v)))
+    pgd = float(np.max(np.abs(d)))
+    if len(a) < 2:
+        return GroundPeaks(pga, pgv, pgd)
+    a0, a1, v0, d0 = a[:-1], a[1:], v[:-1], d[:-1]
+    # v(s) = v0 + h (a0 s + (a1 - a0) s^2 / 2), s in (0, 1): extreme where
+    # a changes sign, at s = a0 / (a0 - a1), v = v0 + h a0 s / 2.
+    cross = a0 * a1 < 0
+    if np.any(cross):
+        s = a0[cross] / (a0[cross] - a1[cross])
+        pgv = max(pgv, float(np.max(np.abs(v0[cross] + 0.5 * h * a0[cross] * s))))
+    # d(s) = d0 + h v0 s + h^2 (a0 s^2 / 2 + (a1 - a0) s^3 / 6): extreme
+    # where v(s) = 0, the roots of alpha s^2 + beta s + gamma.
+    alpha, beta, gamma = 0.5 * h * (a1 - a0), h * a0, v0
+    disc = beta * beta - 4.0 * alpha * gamma
+    ok = disc >= 0
+    if np.any(ok):
+        al, be, ga = alpha[ok], beta[ok], gamma[ok]
+        q = -0.5 * (be + np.copysign(np.sqrt(disc[ok]), be))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            roots = np.stack([q / al, ga / q])  # stable pair of roots
+        roots = np.where(np.isfinite(roots) & (roots > 0) & (roots < 1), roots, 0.0)
+        dd = (
+            d0[ok]
+            + h * v0[ok] * roots
+            + h * h * (a0[ok] * roots**2 / 2 + (a1[ok] - a0[ok]) * roots**3 / 6)
+        )
+        pgd = max(pgd, float(np.max(np.abs(dd))))
+    return GroundPeaks(pga, pgv, pgd)
+
+
+# --- spectrum ---------------------------------------------------------------
+
+
+def response_spectrum(
+    acc_m_s2: npt.ArrayLike,
+    dt_s: float,
+    periods_s: npt.ArrayLike,
+    damping: npt.ArrayLike,
+    *,
+    sub_step: bool = True,
+) -> Spectrum:
+    """Elastic response spectrum of a ground acceleration record.
+
+    ``SD = max |u|``, ``PSV = omega SD``, ``PSA = omega^2 SD`` (Chopra [2]_,
+    Sec. 6.6, Eqs. (6.6.1)-(6.6.2) in its notation ``D, V, A``), from the
+    exact response of :func:`sdof_peaks`; at ``T = 0``: ``SD = PSV = 0`` and
+    ``PSA = PGA``.
+
+    Parameters
+    ----------
+    acc_m_s2 : array_like, shape (n_steps,)
+        Ground acceleration at ``t_k = k dt_s`` [m/s^2].
+    dt_s : float
+        Time step of the record [s].
+    periods_s : array_like, shape (n_periods,)
+        Natural periods [s], >= 0.
+    damping : array_like, shape (n_damping,)
+        Damping ratios [-], in [0, 1).
+    sub_step : bool, optional
+        See :func:`sdof_peaks`.
+
+    Returns
+    -------
+    Spectrum
+        Ordinates of shape (n_damping, n_periods) and the peak ground motion.
+    """
+    acc = _record(acc_m_s2, dt_s)
+    periods = _periods(periods_s)
+    zetas = _dampings(damping)
+    peaks = sdof_peaks(acc, dt_s, periods, zetas, sub_step=sub_step)
+    ground = ground_peaks(acc, dt_s)
+    rigid = periods == 0
+    omega = 2.0 * np.pi / np.where(rigid, 1.0, periods)
+    psv = np.where(rigid, 0.0, omega * peaks.sd_m)
+    psa = np.where(rigid, ground.pga_m_s2, omega**2 * peaks.sd_m)
+    return Spectrum(
+        periods_s=periods,
+        damping=zetas,
+        sd_m=peaks.sd_m,
+        psv_m_s=psv,
+        psa_m_s2=psa,
+        sv_m_s=peaks.sv_m_s,
+        sa_m_s2=peaks.sa_m_s2,
+        pga_m_s2=ground.pga_m_s2,
+        pgv_m_s=ground.pgv_m_s,
+        pgd_m=ground.pgd_m,
+    )
