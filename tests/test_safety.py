@@ -115,3 +115,27 @@ def test_ten_thousand_errors_print_a_few_lines(tmp_path, capsys):
     assert code == 2 and len(lines) == 20
     assert lines[-1] == "... and 9,981 more"
     assert lines[0] == f"{limits}:2:41: avoid[0].margin: must be < 1 (got 5)"
+
+
+def test_a_crash_is_never_a_verdict(capsys, monkeypatch):
+    def boom(design):
+        raise RuntimeError("simulated\nfailure")
+
+    monkeypatch.setattr("eli_vib.analysis.modal.modal", boom)
+    code, out, err = run_cli(["modal", ELI], capsys)
+    assert code == 2 and out == ""  # 1 would read as "design failed" in CI
+    assert err == (
+        "internal error: RuntimeError: simulated failure; please report it with the "
+        "input that caused it\n"
+    )
+
+
+def test_control_characters_from_the_file_are_escaped(tmp_path, capsys):
+    f = tmp_path / "p.yaml"
+    f.write_text(
+        'body: {mass: 1, radii_of_gyration: {x: 1, y: 1, z: 1}, "a\\x1b]0;t\\x07": 1}\n'
+    )
+    code, _, err = run_cli(["modal", f], capsys)
+    assert code == 2
+    assert "\x1b" not in err and "\x07" not in err
+    assert "unknown key 'a\\x1b]0;t\\x07'" in err
