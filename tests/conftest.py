@@ -1,5 +1,7 @@
 from __future__ import annotations
 
+import os
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -8,6 +10,11 @@ import pytest
 from eli_vib.cli import main
 from eli_vib.design import System
 from eli_vib.physics.rigid_body import rotation_matrix
+
+# The cache of converted inputs goes to a private folder, so that tests
+# neither read a user's cache nor leave entries in it.
+os.environ["ELI_VIB_CACHE_DIR"] = tempfile.mkdtemp(prefix="eli-vib-test-cache-")
+os.environ.pop("ELI_VIB_NO_CACHE", None)
 
 ROOT = Path(__file__).resolve().parent.parent
 CONFIGS = ROOT / "configs"

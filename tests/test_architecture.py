@@ -36,6 +36,8 @@ ALLOWED = {
 # Function-level imports allowed outside cli.py: heavy optional imports that a
 # command may not need (see the comment beside each).
 DEFERRED_OK = {"rich", "matplotlib", "difflib"}  # difflib: only misspelt keys
+# PyYAML and pydantic (through these modules) stay off the path of a cached file.
+DEFERRED_MODULES = {"eli_vib.config.loader", "eli_vib.config.models", "eli_vib.config"}
 
 
 def modules() -> list[Path]:
@@ -114,7 +116,8 @@ def test_imports_are_at_the_top(path):
         guarded = any(
             "TYPE_CHECKING" in source[i] for i in range(max(0, line - 3), line)
         )
-        assert guarded or target.split(".")[0] in DEFERRED_OK, f"{me}:{line} {target}"
+        deferred = target.split(".")[0] in DEFERRED_OK or target in DEFERRED_MODULES
+        assert guarded or deferred, f"{me}:{line} {target}"
 
 
 def test_no_import_cycles():

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from eli_vib import AXES, DOF_NAMES
@@ -37,7 +37,7 @@ from eli_vib.report.check import (
 )
 from eli_vib.report.common import to_json
 from eli_vib.report.modal import modal_payload, modal_table
-from eli_vib.report.sweep import sweep_csv, sweep_payload, sweep_table
+from eli_vib.report.sweep import sparkline, sweep_csv, sweep_payload, sweep_table
 
 ROOT = Path(__file__).resolve().parent.parent
 ELI = str(ROOT / "configs" / "eli-np-platform.yaml")
@@ -482,3 +482,58 @@ def test_guard_output_lets_other_paths_through(tmp_path):
     guard_output(str(tmp_path / "new.json"), [str(source)])
     with pytest.raises(UsageError, match="is a directory"):
         guard_output(str(tmp_path), [str(source)])
+
+
+def _sparkline_by_loop(freq_hz, amp, width=48, log=True):
+    """The per-bin loop the vectorised sparkline replaced (the oracle)."""
+    spark = "▁▂▃▄▅▆▇█"
+    f = np.asarray(freq_hz, float)
+    a = np.abs(np.asarray(amp))
+    log = log and f.min() > 0
+    edges = (
+        np.geomspace(f.min(), f.max(), width + 1)
+        if log
+        else np.linspace(f.min(), f.max(), width + 1)
+    )
+    vals = np.empty(width)
+    for j in range(width):
+        sel = (f >= edges[j]) & (f <= edges[j + 1])
+        if sel.any():
+            vals[j] = a[sel].max()
+        else:
+            mid = (
+                np.sqrt(edges[j] * edges[j + 1])
+                if log
+                else 0.5 * (edges[j] + edges[j + 1])
+            )
+            vals[j] = a[int(np.argmin(np.abs(f - mid)))]
+    finite = vals[np.isfinite(vals) & (vals > 0)]
+    if finite.size == 0:
+        return " " * width
+    top, bottom = np.log10(finite.max()), np.log10(finite.min())
+    span = max(top - bottom, 1e-12)
+    return "".join(
+        spark[-1]
+        if np.isinf(x)
+        else " "
+        if not x > 0
+        else spark[round((np.log10(x) - bottom) / span * (len(spark) - 1))]
+        for x in vals
+    )
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    n=st.integers(2, 400),
+    log=st.booleans(),
+    seed=st.integers(0, 2**32 - 1),
+    grid=st.booleans(),
+    with_inf=st.booleans(),
+)
+def test_sparkline_matches_the_per_bin_loop(n, log, seed, grid, with_inf):
+    rng = np.random.default_rng(seed)
+    f = np.geomspace(0.1, 100.0, n) if grid else np.unique(rng.uniform(0.1, 100.0, n))
+    a = rng.lognormal(0.0, 2.0, f.size)
+    if with_inf:
+        a[rng.integers(0, f.size)] = np.inf
+    assert sparkline(f, a, log=log) == _sparkline_by_loop(f, a, log=log)

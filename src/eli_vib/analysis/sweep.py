@@ -8,7 +8,7 @@ transmissibility and refined resonance peaks.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -27,6 +27,38 @@ from eli_vib.physics.rigid_body import (
 )
 
 
+class PointMotion(Mapping[str, np.ndarray]):
+    """Displacement, velocity and acceleration of a point over the grid.
+
+    A read-only mapping with the keys of
+    :func:`eli_vib.physics.rigid_body.point_motion` (complex, shape
+    (n_freq, 3), [m], [m/s], [m/s^2]); each is computed on first use, so a
+    writer that needs only displacements pays only for those.
+    """
+
+    KEYS = ("displacement", "velocity", "acceleration")
+
+    def __init__(self, q: np.ndarray, r: np.ndarray, omega: np.ndarray) -> None:
+        self._q, self._r, self._omega = q, r, omega
+        self._values: dict[str, np.ndarray] = {}
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        if key not in self.KEYS:
+            raise KeyError(key)
+        if key not in self._values:
+            if key == "displacement":
+                self._values[key] = point_displacement(self._q, self._r)
+            else:
+                self._values.update(point_motion(self._q, self._r, self._omega))
+        return self._values[key]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.KEYS)
+
+    def __len__(self) -> int:
+        return len(self.KEYS)
+
+
 @dataclass(frozen=True)
 class SweepResult:
     """Response of a platform over a frequency grid."""
@@ -36,7 +68,7 @@ class SweepResult:
     """Complex displacement amplitude of the six DOF (n_freq, 6) [m, rad]."""
     transmissibility: np.ndarray | None
     """Response over the floor input (single floor drive only), (n_freq, 6)."""
-    points: dict[str, dict[str, np.ndarray]]
+    points: dict[str, PointMotion]
     """Per point: displacement, velocity, acceleration (n_freq, 3) complex."""
     point_transmissibility: dict[str, np.ndarray]
     """Per point: displacement over the floor displacement (n_freq, 3)."""
@@ -146,7 +178,7 @@ def sweep(
         )
     system = design.system
     point_trans: dict[str, np.ndarray] = {}
-    motions = {name: point_motion(q, r, omega) for name, r in system.points.items()}
+    motions = {name: PointMotion(q, r, omega) for name, r in system.points.items()}
     peaks: list[Peak]
     if trans is not None:
         # The peaks of the transmissibility are the resonances, and their

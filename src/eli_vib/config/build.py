@@ -13,13 +13,13 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from eli_vib import DOF_NAMES
-from eli_vib.config import loader, models
-from eli_vib.config.loader import Document
+from eli_vib.config import cache
+from eli_vib.config.bounds import MAX_AMPLITUDE, MAX_FREQUENCY_HZ
 from eli_vib.design import (
     Damping,
     Design,
@@ -31,6 +31,10 @@ from eli_vib.design import (
 )
 from eli_vib.errors import FieldError, InputError, UsageError
 from eli_vib.files import decode, display_name, read_bytes
+
+if TYPE_CHECKING:
+    from eli_vib.config import models
+    from eli_vib.config.loader import Document
 from eli_vib.physics.rigid_body import (
     matrices,
     rotation_matrix,
@@ -109,25 +113,37 @@ def read_platform(
     *,
     allow_example: bool = True,
     note: Note = silent,
-    model: type[models.PlatformCore] = models.PlatformCore,
+    full: bool = False,
 ) -> PlatformInput:
     """Read, parse and validate a platform file (or the built-in example).
 
-    ``model`` is :class:`~eli_vib.config.models.PlatformCore` (``limits:``
-    left unchecked) or :class:`~eli_vib.config.models.Platform` (all).
+    With ``full``, ``limits:`` is validated too (:class:`Platform`); else it is
+    left unchecked (:class:`PlatformCore`).
     """
     source, file = resolve_platform(path, allow_example=allow_example, note=note)
-    if file is None:
-        text = example_text()
-    else:
-        text = decode(read_bytes(file), display_name(file))
-    doc = loader.parse_yaml(text, source)
+    return parse_platform(source, file, platform_bytes(file), full=full)
+
+
+def platform_bytes(file: str | None) -> bytes:
+    """The bytes of a platform file (None: the built-in example)."""
+    return EXAMPLE_FILE.read_bytes() if file is None else read_bytes(file)
+
+
+def parse_platform(
+    source: str, file: str | None, raw: bytes, *, full: bool = False
+) -> PlatformInput:
+    """Parse and validate the bytes of a platform file."""
+    # deferred: PyYAML and pydantic stay off the path of a cached file
+    from eli_vib.config import loader, models
+
+    doc = loader.parse_yaml(decode(raw, source), source)
+    model = models.Platform if full else models.PlatformCore
     return PlatformInput(source, file, doc, loader.validate(model, doc))
 
 
 def positioned(doc: Document, base: Loc = ()) -> Callable[[FieldError], InputError]:
     def convert(exc: FieldError) -> InputError:
-        return loader.field_error(doc, exc, base)
+        return InputError([doc.error((*base, *exc.path), exc.message)])
 
     return convert
 
@@ -145,7 +161,7 @@ def to_system(platform: models.PlatformCore) -> System:
     """
     body = platform.body
     symmetric = None
-    if isinstance(platform.supports, models.SymmetricBlock):
+    if not isinstance(platform.supports, list):  # {symmetric: {...}}
         s = platform.supports.symmetric
         signs = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=float)
         positions = np.column_stack(
@@ -318,8 +334,23 @@ def _damping_doubts(inp: PlatformInput) -> list[str]:
 def load_design(
     path: str | None, *, allow_example: bool = True, note: Note = silent
 ) -> Design:
-    """Read a platform file (or the built-in example) into a Design."""
-    return to_design(read_platform(path, allow_example=allow_example, note=note))
+    """Read a platform file (or the built-in example) into a Design.
+
+    A file that converted before comes from the cache
+    (:mod:`eli_vib.config.cache`), without YAML or pydantic.
+    """
+    source, file = resolve_platform(path, allow_example=allow_example, note=note)
+    raw = platform_bytes(file)
+    k = cache.key(b"design", source.encode(), raw)
+    hit = cache.get(k, note)
+    if hit is not None:
+        try:
+            return cache.check_design(cache.decode(hit.get("design")))
+        except cache.Invalid:
+            pass
+    design = to_design(parse_platform(source, file, raw))
+    cache.put(k, {"design": cache.encode(design)}, note)
+    return design
 
 
 # --- sweep: command-line excitation and grid -------------------------------
@@ -382,18 +413,16 @@ def check_sweep_options(opt: SweepOptions) -> list[str]:
         raise UsageError("--base-input goes with --base")
     if not math.isfinite(opt.amplitude):
         raise UsageError(f"--amplitude must be a finite number (got {opt.amplitude})")
-    if abs(opt.amplitude) > models.MAX_AMPLITUDE:
+    if abs(opt.amplitude) > MAX_AMPLITUDE:
         raise UsageError(
-            f"--amplitude must be at most {models.MAX_AMPLITUDE:g} in size "
+            f"--amplitude must be at most {MAX_AMPLITUDE:g} in size "
             f"(got {opt.amplitude:g})"
         )
     lo, hi = opt.f_from_hz, opt.f_to_hz
     if not (math.isfinite(lo) and math.isfinite(hi)) or lo < 0 or lo >= hi:
         raise UsageError(f"need 0 <= --from < --to (got {lo:g} and {hi:g})")
-    if hi > models.MAX_FREQUENCY_HZ:
-        raise UsageError(
-            f"--to must be at most {models.MAX_FREQUENCY_HZ:g} Hz (got {hi:g})"
-        )
+    if hi > MAX_FREQUENCY_HZ:
+        raise UsageError(f"--to must be at most {MAX_FREQUENCY_HZ:g} Hz (got {hi:g})")
     if opt.log and lo <= 0:
         raise UsageError("a --log grid needs --from > 0 (or use --linear)")
     if not 2 <= opt.points <= MAX_POINTS:

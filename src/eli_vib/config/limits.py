@@ -6,20 +6,24 @@ positioned in the file it came from. Only ``check`` imports this module.
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from eli_vib import checks
-from eli_vib.config import loader, models
+from eli_vib.config import cache
 from eli_vib.config.build import (
     Loc,
     Note,
     PlatformInput,
+    parse_platform,
+    platform_bytes,
     positioned,
-    read_platform,
+    resolve_platform,
     silent,
     to_design,
     to_drives,
@@ -28,6 +32,10 @@ from eli_vib.config.build import (
 from eli_vib.config.spectrum import read_spectrum_csv
 from eli_vib.design import Design, System
 from eli_vib.errors import FieldError, InputError
+from eli_vib.files import decode, read_bytes
+
+if TYPE_CHECKING:
+    from eli_vib.config import models
 from eli_vib.physics import criteria
 from eli_vib.physics.rigid_body import ground_displacement, load_vector
 
@@ -63,14 +71,21 @@ def _ground_doubts(limits: checks.Limits) -> list[str]:
 
 
 def read_limits(
-    inp: PlatformInput, system: System, limits_file: str | None
+    inp: PlatformInput,
+    system: System,
+    limits_file: str | None,
+    limits_raw: bytes | None = None,
 ) -> tuple[checks.Limits, tuple[str, ...]]:
     """The check's limits, from ``--limits FILE`` or the platform's ``limits:``.
 
     Returns the limits and the spectrum files they read.
     """
+    # deferred: PyYAML and pydantic stay off the path of a cached check
+    from eli_vib.config import loader, models
+
     if limits_file is not None:
-        ldoc = loader.load_document(limits_file)
+        raw = read_bytes(limits_file) if limits_raw is None else limits_raw
+        ldoc = loader.parse_yaml(decode(raw, limits_file), limits_file)
         base: Loc = ()
         if isinstance(ldoc.data, dict) and set(ldoc.data) == {"limits"}:
             base = ("limits",)
@@ -102,12 +117,55 @@ def read_limits(
 def load_check(
     path: str | None, limits_file: str | None, *, note: Note = silent
 ) -> CheckInput:
-    """Read a platform and its limits for ``eli-vib check``."""
-    inp = read_platform(path, allow_example=False, note=note, model=models.Platform)
+    """Read a platform and its limits for ``eli-vib check``.
+
+    Inputs that converted before come from the cache (the spectrum files they
+    read are read again and must be unchanged).
+    """
+    source, file = resolve_platform(path, allow_example=False, note=note)
+    raw = platform_bytes(file)
+    limits_raw = b"" if limits_file is None else read_bytes(limits_file)
+    k = cache.key(
+        b"check", source.encode(), raw, (limits_file or "").encode(), limits_raw
+    )
+    hit = _cached_check(k, note)
+    if hit is not None:
+        return hit
+    inp = parse_platform(source, file, raw, full=True)
     design = to_design(inp)
-    limits, spectra = read_limits(inp, design.system, limits_file)
+    limits, spectra = read_limits(inp, design.system, limits_file, limits_raw)
     inputs = tuple(p for p in (inp.path, limits_file, *spectra) if p)
-    return CheckInput(design, limits, inputs, tuple(_ground_doubts(limits)))
+    job = CheckInput(design, limits, inputs, tuple(_ground_doubts(limits)))
+    digests = [[p, hashlib.sha256(read_bytes(p)).hexdigest()] for p in spectra]
+    payload = {
+        "design": cache.encode(design),
+        "limits": cache.encode(limits),
+        "inputs": list(inputs),
+        "warnings": list(job.warnings),
+        "spectra": digests,
+    }
+    cache.put(k, payload, note)
+    return job
+
+
+def _cached_check(k: str, note: Note) -> CheckInput | None:
+    """The cached check inputs under ``k``, if every spectrum is unchanged."""
+    hit = cache.get(k, note)
+    if hit is None:
+        return None
+    try:
+        for path, digest in hit["spectra"]:
+            if hashlib.sha256(read_bytes(str(path))).hexdigest() != digest:
+                return None
+        design = cache.check_design(cache.decode(hit["design"]))
+        limits = cache.decode(hit["limits"])
+        if not isinstance(limits, checks.Limits):
+            return None
+        inputs = tuple(str(p) for p in hit["inputs"])
+        warnings = tuple(str(w) for w in hit["warnings"])
+    except (cache.Invalid, KeyError, TypeError, ValueError, InputError):
+        return None
+    return CheckInput(design, limits, inputs, warnings)
 
 
 def _point(system: System, name: str, loc: Loc) -> np.ndarray:

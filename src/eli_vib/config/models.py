@@ -22,6 +22,14 @@ from pydantic import (
     model_validator,
 )
 
+from eli_vib.config.bounds import (
+    MAX_AMPLITUDE,
+    MAX_COEFFICIENT,
+    MAX_FREQUENCY_HZ,
+    MAX_LENGTH,
+    MAX_MASS,
+    MIN_STIFFNESS,
+)
 from eli_vib.physics.criteria import curve_names
 from eli_vib.physics.rigid_body import inertia_problem
 
@@ -29,21 +37,6 @@ FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 Vec3 = Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]
-
-# Magnitudes far beyond any platform, refused so that no product of inputs
-# (k r^2, m omega^2, weight / k) can overflow and give inf or nan results.
-MAX_LENGTH = 1e6
-"""Largest coordinate, spacing or radius [m]."""
-MAX_MASS = 1e12
-"""Largest mass [kg]."""
-MAX_COEFFICIENT = 1e18
-"""Largest stiffness [N/m, N m/rad] or damping [N s/m] of one support."""
-MIN_STIFFNESS = 1e-6
-"""Smallest non-zero stiffness [N/m, N m/rad]: below it is 0 in practice."""
-MAX_AMPLITUDE = 1e15
-"""Largest excitation amplitude (N, N m, m, m/s, m/s^2)."""
-MAX_FREQUENCY_HZ = 1e6
-"""Largest frequency in a limit [Hz]."""
 
 
 def _zero_or_not_tiny(value: float) -> float:

@@ -286,9 +286,7 @@ def _modal_history(acc: FloatArray, f: _Filters, j: int) -> np.ndarray:
 def _responses(lam: complex) -> np.ndarray:
     """Matrix taking ``(Re eta, Im eta)`` to ``(u, u', u'' + a_g)``, Eq. (2)."""
     lam2 = lam * lam
-    return 2.0 * np.array(
-        [[1.0, lam.real, lam2.real], [0.0, -lam.imag, -lam2.imag]]
-    )
+    return 2.0 * np.array([[1.0, lam.real, lam2.real], [0.0, -lam.imag, -lam2.imag]])
 
 
 def _grid(periods_s: FloatArray, damping: FloatArray) -> tuple[np.ndarray, ...]:

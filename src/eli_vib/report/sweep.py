@@ -183,18 +183,32 @@ def sparkline(
         if log
         else np.linspace(f.min(), f.max(), width + 1)
     )
+    # Largest amplitude in each bin (bins are closed on both sides, as the
+    # masks f >= lo & f <= hi were), all bins at once.
+    lo_i = np.searchsorted(f, edges[:-1], side="left")
+    hi_i = np.searchsorted(f, edges[1:], side="right")
+    has = hi_i > lo_i
+    nan_free = np.where(np.isnan(a), -np.inf, a)
     vals = np.empty(width)
-    for j in range(width):
-        sel = (f >= edges[j]) & (f <= edges[j + 1])
-        if sel.any():
-            vals[j] = a[sel].max()
-        else:
-            mid = (
-                np.sqrt(edges[j] * edges[j + 1])
-                if log
-                else 0.5 * (edges[j] + edges[j + 1])
-            )
-            vals[j] = a[int(np.argmin(np.abs(f - mid)))]
+    if has.any():
+        starts = lo_i[has]
+        peak = np.maximum.reduceat(nan_free, starts)
+        # reduceat runs to the next start; clip each bin at its own end
+        ends = hi_i[has]
+        for k in np.flatnonzero(ends != np.append(starts[1:], f.size)):
+            peak[k] = nan_free[starts[k] : ends[k]].max()
+        vals[has] = peak
+    empty = np.flatnonzero(~has)
+    if empty.size:  # the value at the grid point nearest the bin's middle
+        mid = (
+            np.sqrt(edges[empty] * edges[empty + 1])
+            if log
+            else 0.5 * (edges[empty] + edges[empty + 1])
+        )
+        nearest = np.clip(np.searchsorted(f, mid), 1, f.size - 1)
+        left_closer = np.abs(f[nearest - 1] - mid) <= np.abs(f[nearest] - mid)
+        vals[empty] = a[np.where(left_closer, nearest - 1, nearest)]
+    vals = np.where(vals == -np.inf, np.nan, vals)
     finite = vals[np.isfinite(vals) & (vals > 0)]
     if finite.size == 0:
         return " " * width

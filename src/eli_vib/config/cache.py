@@ -1,0 +1,318 @@
+"""A cache of converted input files, so that a file seen before skips YAML and pydantic.
+
+Validating a file needs PyYAML and pydantic, whose import and model building
+cost more than the whole modal analysis. A file that converted once is stored
+as its solver-ready :class:`~eli_vib.design.Design` (and, for ``check``, its
+:class:`~eli_vib.checks.Limits`), keyed by the SHA-256 of the input bytes,
+the name they were given by, and every source and data file of the installed
+eli-vib package (found by walking the package, not from a list: an upgrade
+or an edit never reuses a stale entry). Only inputs that converted are
+stored: a bad file is read, and reported, every time.
+
+The cache trusts nothing it reads:
+
+* its folder (``$ELI_VIB_CACHE_DIR``, else ``$XDG_CACHE_HOME/eli-vib``, else
+  ``~/.cache/eli-vib``; ``ELI_VIB_NO_CACHE=1`` turns it off) is created
+  private (0700) and used only if it is a real directory owned by the user
+  and writable by nobody else; otherwise eli-vib runs without it and says so
+  once;
+* entries are opened without following links, only as regular files, and
+  read up to :data:`MAX_ENTRY_BYTES`;
+* each entry carries a digest of its content under its key, so that an entry
+  edited by hand, or copied from another key, is not used;
+* every decoded array is checked for shape and finiteness and the cheap
+  invariants are recomputed (inertia realisable, rotations orthonormal,
+  stiffness non-negative); anything odd is a miss;
+* new entries are written to a temporary file created exclusively in the
+  folder, then renamed; clean-up removes only files named as entries are.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import re
+import stat
+from collections.abc import Callable
+from dataclasses import fields, is_dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import eli_vib
+from eli_vib import checks
+from eli_vib.design import Damping, Design, Drive, SymmetricLayout, System
+from eli_vib.physics.rigid_body import inertia_problem
+
+FORMAT = 2
+"""Version of the entry layout."""
+MAX_ENTRY_BYTES = 8 * 1024 * 1024
+"""Largest entry read [bytes]."""
+MAX_ENTRIES = 256
+"""Entries kept; the oldest are removed beyond this."""
+ENTRY_NAME = re.compile(r"^[0-9a-f]{64}\.json$")
+"""Names of entries: the clean-up touches nothing else."""
+
+Warn = Callable[[str], None]
+
+_package_digest: bytes | None = None
+_warned = False
+
+
+def package_digest() -> bytes:
+    """SHA-256 of every source and data file of the installed package."""
+    global _package_digest
+    if _package_digest is None:
+        root = Path(eli_vib.__file__).resolve().parent
+        h = hashlib.sha256(f"eli-vib {eli_vib.__version__} {FORMAT}\n".encode())
+        for path in sorted(root.rglob("*")):
+            if path.is_file() and path.suffix in (".py", ".yaml", ".json", ".typed"):
+                h.update(str(path.relative_to(root)).encode() + b"\0")
+                h.update(path.read_bytes() + b"\0")
+        _package_digest = h.digest()
+    return _package_digest
+
+
+def key(*parts: bytes) -> str:
+    """Cache key of the input parts (bytes and names), with the package digest."""
+    h = hashlib.sha256(package_digest())
+    for part in parts:
+        h.update(len(part).to_bytes(8, "little") + part)
+    return h.hexdigest()
+
+
+def folder(warn: Warn | None = None) -> Path | None:
+    """The cache folder, created private; None when off or not safe to use."""
+    if os.environ.get("ELI_VIB_NO_CACHE", "") not in ("", "0"):
+        return None
+    if os.environ.get("ELI_VIB_CACHE_DIR"):
+        path = Path(os.environ["ELI_VIB_CACHE_DIR"])
+    else:
+        base = os.environ.get("XDG_CACHE_HOME") or os.path.join(Path.home(), ".cache")
+        path = Path(base) / "eli-vib"
+    try:
+        path.mkdir(mode=0o700, parents=True, exist_ok=True)
+        st = os.lstat(path)
+    except OSError:
+        return None
+    problem = None
+    if not stat.S_ISDIR(st.st_mode):
+        problem = "is not a directory (a link?)"
+    elif hasattr(os, "getuid") and st.st_uid != os.getuid():
+        problem = "is owned by another user"
+    elif st.st_mode & 0o022:
+        problem = "is writable by other users"
+    if problem is not None:
+        _warn_once(warn, f"the cache folder {path} {problem}: running without it")
+        return None
+    return path
+
+
+def _warn_once(warn: Warn | None, message: str) -> None:
+    global _warned
+    if warn is not None and not _warned:
+        _warned = True
+        warn(f"warning: {message}")
+
+
+def _digest(k: str, body: str) -> str:
+    return hashlib.sha256((k + "\0" + body).encode()).hexdigest()
+
+
+def get(k: str, warn: Warn | None = None) -> dict[str, Any] | None:
+    """The payload stored under ``k``, or None (missing, unsafe, or altered)."""
+    where = folder(warn)
+    if where is None:
+        return None
+    flags = os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_NONBLOCK", 0)
+    try:
+        fd = os.open(where / f"{k}.json", flags)
+    except OSError:
+        return None
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode) or st.st_size > MAX_ENTRY_BYTES:
+            return None
+        with os.fdopen(fd, "rb", closefd=False) as fh:
+            raw = fh.read(MAX_ENTRY_BYTES + 1)
+    except OSError:
+        return None
+    finally:
+        os.close(fd)
+    try:
+        entry = json.loads(raw.decode("utf-8"))
+        body = entry["body"]
+        if entry.get("key") != k or entry.get("digest") != _digest(k, body):
+            return None
+        payload = json.loads(body)
+    except (ValueError, TypeError, KeyError, AttributeError):
+        return None
+    return payload if isinstance(payload, dict) else None
+
+
+def put(k: str, payload: dict[str, Any], warn: Warn | None = None) -> None:
+    """Store a payload under ``k``; any failure is ignored (it is a cache)."""
+    where = folder(warn)
+    if where is None:
+        return
+    body = json.dumps(payload, allow_nan=False, separators=(",", ":"))
+    text = json.dumps({"key": k, "digest": _digest(k, body), "body": body})
+    tmp = where / f".{k}.{os.urandom(6).hex()}.tmp"
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0)
+    try:
+        fd = os.open(tmp, flags, 0o600)
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, where / f"{k}.json")  # replaces a planted link itself
+    except (OSError, ValueError):
+        try:
+            tmp.unlink()
+        except OSError:
+            pass
+        return
+    _clean(where)
+
+
+def _clean(where: Path) -> None:
+    """Keep the newest MAX_ENTRIES entries; touch only entry-named files."""
+    try:
+        entries = [
+            (e.stat(follow_symlinks=False).st_mtime, e.path)
+            for e in os.scandir(where)
+            if ENTRY_NAME.match(e.name) and e.is_file(follow_symlinks=False)
+        ]
+    except OSError:
+        return
+    entries.sort()
+    for _, path in entries[:-MAX_ENTRIES]:
+        try:
+            os.unlink(path)
+        except OSError:
+            pass
+
+
+# --- encoding: plain JSON, decoded through an allow-list of classes ------------
+
+
+class Invalid(ValueError):
+    """An entry that does not decode into valid solver data."""
+
+
+_CLASSES: dict[str, type] = {
+    cls.__name__: cls
+    for cls in (
+        System,
+        SymmetricLayout,
+        Damping,
+        Drive,
+        Design,
+        checks.Limits,
+        checks.ModeLimit,
+        checks.ModePair,
+        checks.AvoidBand,
+        checks.GroundCheck,
+        checks.HumanCheck,
+    )
+}
+
+
+def encode(obj: Any) -> Any:
+    """JSON-ready form of the solver data (dataclasses, arrays, complex)."""
+    if is_dataclass(obj) and not isinstance(obj, type):
+        return {
+            "__class__": type(obj).__name__,
+            **{f.name: encode(getattr(obj, f.name)) for f in fields(obj)},
+        }
+    if isinstance(obj, np.ndarray):
+        kind = "c" if np.iscomplexobj(obj) else "f"
+        flat = obj.astype(complex if kind == "c" else float).ravel()
+        data = (
+            [[z.real, z.imag] for z in flat.tolist()] if kind == "c" else flat.tolist()
+        )
+        return {"__array__": kind, "shape": list(obj.shape), "data": data}
+    if isinstance(obj, complex):
+        return {"__complex__": [obj.real, obj.imag]}
+    if isinstance(obj, dict):
+        return {"__dict__": [[k, encode(v)] for k, v in obj.items()]}
+    if isinstance(obj, tuple):
+        return {"__tuple__": [encode(v) for v in obj]}
+    if isinstance(obj, list):
+        return [encode(v) for v in obj]
+    if isinstance(obj, (np.floating, np.integer)):
+        return obj.item()
+    if obj is None or isinstance(obj, (bool, int, float, str)):
+        return obj
+    raise TypeError(f"cannot cache a {type(obj).__name__}")
+
+
+def decode(data: Any) -> Any:
+    """Rebuild what :func:`encode` made; raises :class:`Invalid` on anything odd."""
+    if isinstance(data, list):
+        return [decode(v) for v in data]
+    if not isinstance(data, dict):
+        if data is None or isinstance(data, (bool, int, float, str)):
+            return data
+        raise Invalid("unexpected value")
+    if "__array__" in data:
+        return _array(data)
+    if "__complex__" in data:
+        re_, im = data["__complex__"]
+        return complex(float(re_), float(im))
+    if "__tuple__" in data:
+        return tuple(decode(v) for v in data["__tuple__"])
+    if "__dict__" in data:
+        return {str(k): decode(v) for k, v in data["__dict__"]}
+    cls = _CLASSES.get(str(data.get("__class__")))
+    if cls is None:
+        raise Invalid("unknown class")
+    kwargs = {k: decode(v) for k, v in data.items() if k != "__class__"}
+    try:
+        return cls(**kwargs)
+    except (TypeError, ValueError) as exc:  # the dataclasses validate themselves
+        raise Invalid(str(exc)) from None
+
+
+def _array(data: dict[str, Any]) -> np.ndarray:
+    shape = tuple(int(n) for n in data["shape"])
+    if data["__array__"] == "c":
+        pairs = np.asarray(data["data"], dtype=float).reshape(-1, 2)
+        arr = (pairs[:, 0] + 1j * pairs[:, 1]).reshape(shape)
+    else:
+        arr = np.asarray(data["data"], dtype=float).reshape(shape)
+    if not np.all(np.isfinite(arr)):
+        raise Invalid("non-finite array")
+    return arr
+
+
+def check_design(design: Any) -> Design:
+    """Recompute the cheap invariants of a decoded Design (else :class:`Invalid`)."""
+    if not isinstance(design, Design) or not isinstance(design.system, System):
+        raise Invalid("not a design")
+    s = design.system
+    n = len(s.support_names)
+    shapes = {
+        "positions": (n, 3),
+        "rotations": (n, 3, 3),
+        "k": (n, 3),
+        "kr": (n, 3),
+        "c": (n, 3),
+    }
+    for name, shape in shapes.items():
+        value = getattr(s, name)
+        if not isinstance(value, np.ndarray) or value.shape != shape:
+            raise Invalid(f"{name} has the wrong shape")
+    if n == 0 or not (np.isfinite(s.mass) and s.mass > 0):
+        raise Invalid("no supports or a bad mass")
+    if np.any(s.k < 0) or np.any(s.kr < 0) or np.any(s.c < 0):
+        raise Invalid("negative coefficients")
+    if s.inertia.shape != (3, 3) or inertia_problem(s.inertia) is not None:
+        raise Invalid("inertia not realisable")
+    eye = np.einsum("nji,njk->nik", s.rotations, s.rotations)
+    if not np.allclose(eye, np.eye(3), atol=1e-9):
+        raise Invalid("rotations not orthonormal")
+    for p in s.points.values():
+        if not isinstance(p, np.ndarray) or p.shape != (3,):
+            raise Invalid("bad point")
+    return design

@@ -1,0 +1,617 @@
+"""Ground-acceleration records from PEER ``.AT2`` or CSV files, every error positioned.
+
+Also the options of ``eli-vib spectrum``: ``--periods`` and ``--damping``.
+
+Two formats:
+
+* PEER NGA ``.AT2``, as downloaded from the NGA-West2 database: four header
+  lines (line 3 names the quantity and its units, ``ACCELERATION TIME SERIES
+  IN UNITS OF G``; line 4 ``NPTS=   5378, DT=   .0100 SEC,``), then the values,
+  several a line in Fortran ``E`` format. The older layout of line 4,
+  ``5378   .0100   NPTS, DT``, is read too.
+* CSV with a header row: time [s], then acceleration. The unit is ``g`` or
+  ``m/s2`` from the ``units`` argument or from the column name (``acc (g)``,
+  ``acc [m/s2]``, ``acc_g``), m/s^2 when neither says; the two must agree.
+  ``#`` starts a comment line.
+
+Every record is returned in SI (g = :data:`eli_vib.STANDARD_GRAVITY`) on a
+uniform time grid; a CSV with non-uniform steps is refused unless resampling
+is asked for.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+
+from eli_vib import STANDARD_GRAVITY
+from eli_vib.errors import InputError, UsageError
+from eli_vib.files import decode, display_name, read_bytes
+
+FloatArray = npt.NDArray[np.float64]
+
+UNIT_FACTORS: dict[str, float] = {"g": STANDARD_GRAVITY, "m/s2": 1.0, "cm/s2": 0.01}
+"""SI factor of each accepted acceleration unit [m/s^2 per unit]."""
+
+_UNIT_ALIASES = {
+    "g": "g",
+    "m/s2": "m/s2",
+    "m/s^2": "m/s2",
+    "m/s²": "m/s2",
+    "m/s/s": "m/s2",
+    "m/sec/sec": "m/s2",
+    "m/sec2": "m/s2",
+    "m/sec^2": "m/s2",
+    "m_s2": "m/s2",
+    "ms-2": "m/s2",
+    "cm/s2": "cm/s2",
+    "cm/s^2": "cm/s2",
+    "cm/s²": "cm/s2",
+    "cm/s/s": "cm/s2",
+    "cm/sec/sec": "cm/s2",
+    "cm/sec2": "cm/s2",
+    "cm/sec^2": "cm/s2",
+    "cm_s2": "cm/s2",
+    "gal": "cm/s2",
+}
+
+UNIFORM_RTOL = 0.01
+"""A CSV's sample times may stray from the uniform grid ``t_0 + k dt`` by this
+fraction of a step (the rounding of printed times) [-]."""
+
+MAX_RESAMPLED = 1_000_000
+"""Most samples of a resampled record."""
+
+MAX_PERIODS = 2000
+"""Most periods of one spectrum."""
+MAX_DAMPINGS = 10
+"""Most damping ratios of one spectrum."""
+DEFAULT_PERIODS = "0.02:10:200"
+"""Default ``--periods``: 200 log-spaced periods from 0.02 to 10 s."""
+DEFAULT_DAMPING = "0.05"
+"""Default ``--damping``: 5 % of critical."""
+
+_AT2_KEYED = re.compile(
+    r"NPTS\s*=\s*(?P<npts>\S+?)\s*,?\s*DT\s*=\s*(?P<dt>[^\s,]+)", re.IGNORECASE
+)
+_AT2_LEGACY = re.compile(
+    r"^\s*(?P<npts>\S+)\s+(?P<dt>\S+)\s+NPTS\s*,\s*DT\b", re.IGNORECASE
+)
+_AT2_UNITS = re.compile(r"\bIN\s+UNITS\s+OF\s+(?P<unit>\S+)", re.IGNORECASE)
+_FORTRAN_NO_E = re.compile(r"^([+-]?(?:\d+\.?\d*|\.\d+))([+-]\d{1,3})$")
+_GLUED = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[EeDd][+-]?\d+|[+-]\d{2,3})?")
+_TIME_NAMES = ("time", "t", "time_s", "t_s")
+_ACC_NAMES = ("acc", "acceleration", "a", "ag", "a_g", "accel")
+_UNIT_IN_NAME = re.compile(r"^(?P<base>.*?)\s*[\(\[](?P<unit>[^\)\]]*)[\)\]]\s*$")
+
+
+@dataclass(frozen=True)
+class Record:
+    """A ground-acceleration record on a uniform time grid, in SI.
+
+    Attributes
+    ----------
+    name : str
+        What the record is: the ``.AT2`` title line (event, station,
+        component), else the file name without its suffix.
+    dt_s : float
+        Time step [s].
+    acceleration_m_s2 : ndarray, shape (npts,)
+        Ground acceleration at ``t_k = k dt_s`` [m/s^2].
+    source_units : str
+        Unit of the file's values: ``"g"``, ``"m/s2"`` or ``"cm/s2"``.
+    """
+
+    name: str
+    dt_s: float
+    acceleration_m_s2: FloatArray
+    source_units: str
+
+    @property
+    def time_s(self) -> FloatArray:
+        """Sample times from the first sample, ``k dt_s`` [s]."""
+        return np.arange(self.npts, dtype=np.float64) * np.float64(self.dt_s)
+
+    @property
+    def npts(self) -> int:
+        """Number of samples."""
+        return len(self.acceleration_m_s2)
+
+    @property
+    def duration_s(self) -> float:
+        """Time from the first to the last sample [s]."""
+        return (self.npts - 1) * self.dt_s
+
+
+# --- units -----------------------------------------------------------------
+
+
+def unit_name(text: str) -> str | None:
+    """Canonical unit (``g``, ``m/s2``, ``cm/s2``) of a unit text, else None."""
+    key = text.strip().lower().replace(" ", "")
+    return _UNIT_ALIASES.get(key)
+
+
+def _units_option(units: str | None) -> str | None:
+    if units is None:
+        return None
+    unit = unit_name(units)
+    if unit is None:
+        raise UsageError(f"--units {units}: expected g or m/s2")
+    return unit
+
+
+def _conflict(where: str, file_unit: str, option: str) -> InputError:
+    return InputError(
+        [
+            f"{where}: the file says {file_unit} but --units says {option}; "
+            "ambiguous, so refused (drop --units or fix the file)"
+        ]
+    )
+
+
+# --- reading ---------------------------------------------------------------
+
+
+def read_record(
+    path: str | Path,
+    *,
+    units: str | None = None,
+    resample: bool | float = False,
+    fmt: str = "auto",
+) -> Record:
+    """Read a ground-acceleration record (PEER ``.AT2`` or CSV).
+
+    Parameters
+    ----------
+    path : str or Path
+        The file; ``-`` is standard input.
+    units : {"g", "m/s2"}, optional
+        Unit of the values (``--units``). A file that names its unit must
+        agree; a CSV that does not is read in m/s^2 unless this says g.
+    resample : bool or float, optional
+        A CSV with non-uniform time steps is refused unless this is true: then
+        it is interpolated linearly onto a uniform grid, of this step [s] if a
+        number, else of the median step. A uniform CSV is resampled only to a
+        given step. Ignored for ``.AT2`` files, which are uniform.
+    fmt : {"auto", "at2", "csv"}, optional
+        File format; ``auto`` goes by the suffix (``.at2``, ``.csv``), else
+        by the content (a PEER header has ``NPTS`` on its 4th line).
+
+    Returns
+    -------
+    Record
+        In SI, on a uniform grid.
+
+    Raises
+    ------
+    InputError
+        ``file:line:col: message`` for every problem with the file.
+    UsageError
+        A bad ``units``, ``resample`` or ``fmt`` argument.
+    """
+    option = _units_option(units)
+    if fmt not in ("auto", "at2", "csv"):
+        raise UsageError(f"unknown record format {fmt!r} (expected at2 or csv)")
+    step = _resample_option(resample)
+    name = display_name(path)
+    if str(path) != "-" and Path(path).is_dir():
+        raise InputError([f"{name}: is a directory, not a record file"])
+    text = decode(read_bytes(path), name, "record text")
+    lines = text.splitlines()
+    if not any(line.strip() for line in lines):
+        raise InputError([f"{name}:1:1: empty record file"])
+    stem = "stdin" if str(path) == "-" else Path(path).stem
+    if fmt == "auto":
+        suffix = Path(str(path)).suffix.lower()
+        if suffix == ".at2":
+            fmt = "at2"
+        elif suffix == ".csv":
+            fmt = "csv"
+        else:
+            fmt = "at2" if len(lines) >= 4 and "NPTS" in lines[3].upper() else "csv"
+    if fmt == "at2":
+        return _read_at2(lines, name, stem, option)
+    return _read_csv(lines, name, stem, option, step)
+
+
+def _resample_option(resample: bool | float) -> float | bool:
+    if isinstance(resample, bool):
+        return resample
+    step = float(resample)
+    if not (math.isfinite(step) and step > 0):
+        raise UsageError(f"--resample {resample}: the time step must be > 0 [s]")
+    return step
+
+
+def read_at2(path: str | Path, *, units: str | None = None) -> Record:
+    """Read a PEER NGA ``.AT2`` record (see :func:`read_record`)."""
+    return read_record(path, units=units, fmt="at2")
+
+
+def read_csv_record(
+    path: str | Path, *, units: str | None = None, resample: bool | float = False
+) -> Record:
+    """Read a CSV record ``time, acceleration`` (see :func:`read_record`)."""
+    return read_record(path, units=units, resample=resample, fmt="csv")
+
+
+def _number(token: str) -> float:
+    """A Fortran-formatted number: ``.998E-03``, ``1.0D-03``, ``1.234-105``."""
+    try:
+        return float(token)
+    except ValueError:
+        pass
+    t = token.replace("D", "E").replace("d", "e")
+    m = _FORTRAN_NO_E.match(t)
+    if m:
+        t = f"{m.group(1)}E{m.group(2)}"
+    return float(t)  # ValueError for what is not a number
+
+
+def _values(
+    lines: list[str], first: int, name: str
+) -> tuple[FloatArray, list[tuple[int, int]]]:
+    """Every number from line ``first`` (0-based) on, with its (line, col)."""
+    values: list[float] = []
+    where: list[tuple[int, int]] = []
+    for i in range(first, len(lines)):
+        for m in re.finditer(r"\S+", lines[i]):
+            token = m.group()
+            try:
+                values.append(_number(token))
+                where.append((i + 1, m.start() + 1))
+                continue
+            except ValueError:
+                pass
+            # Fortran fields that fill their width run together: -.1E-03-.2E-03
+            parts = list(_GLUED.finditer(token))
+            if parts and "".join(p.group() for p in parts) == token:
+                for p in parts:
+                    values.append(_number(p.group()))
+                    where.append((i + 1, m.start() + p.start() + 1))
+                continue
+            raise InputError(
+                [f"{name}:{i + 1}:{m.start() + 1}: not a number: '{token}'"]
+            )
+    return np.array(values, dtype=np.float64), where
+
+
+def _read_at2(lines: list[str], name: str, stem: str, option: str | None) -> Record:
+    if len(lines) < 4:
+        raise InputError(
+            [
+                f"{name}:{len(lines)}:1: a PEER .AT2 file has 4 header lines "
+                f"(got {len(lines)} lines)"
+            ]
+        )
+    quantity = lines[2]
+    upper = quantity.upper()
+    for other, suffix in (("VELOCITY", ".VT2"), ("DISPLACEMENT", ".DT2")):
+        if other in upper and "ACCELERATION" not in upper:
+            raise InputError(
+                [
+                    f"{name}:3:1: this is a {other.lower()} time series "
+                    f"({suffix}), not an acceleration record"
+                ]
+            )
+    file_unit = None
+    m = _AT2_UNITS.search(quantity)
+    if m:
+        file_unit = unit_name(m.group("unit").rstrip(".,"))
+        if file_unit is None:
+            raise InputError(
+                [
+                    f"{name}:3:{m.start('unit') + 1}: unknown units "
+                    f"'{m.group('unit')}' (expected G, CM/S/S or M/S/S)"
+                ]
+            )
+    if m and file_unit is not None and option is not None and file_unit != option:
+        raise _conflict(f"{name}:3:{m.start('unit') + 1}", file_unit, option)
+    unit = file_unit or option
+    if unit is None:
+        raise InputError(
+            [
+                f"{name}:3:1: no units on the 3rd header line (expected "
+                "'ACCELERATION TIME SERIES IN UNITS OF G'); give --units"
+            ]
+        )
+    header = lines[3]
+    hm = _AT2_KEYED.search(header) or _AT2_LEGACY.search(header)
+    if hm is None:
+        raise InputError(
+            [
+                f"{name}:4:1: expected 'NPTS= n, DT= dt SEC' on the 4th header "
+                "line of a PEER .AT2 file"
+            ]
+        )
+    npts_text, dt_text = hm.group("npts").rstrip(","), hm.group("dt").rstrip(",")
+    npts_col, dt_col = hm.start("npts") + 1, hm.start("dt") + 1
+    if not re.fullmatch(r"\d+", npts_text):
+        raise InputError(
+            [f"{name}:4:{npts_col}: NPTS must be a whole number (got '{npts_text}')"]
+        )
+    try:
+        dt = _number(dt_text)
+    except ValueError:
+        dt = math.nan
+    if not (math.isfinite(dt) and dt > 0):
+        raise InputError(
+            [f"{name}:4:{dt_col}: DT must be a number > 0 [s] (got '{dt_text}')"]
+        )
+    npts = int(npts_text)
+    values, where = _values(lines, 4, name)
+    if len(values) != npts:
+        raise InputError(
+            [
+                f"{name}:4:{npts_col}: NPTS={npts} but the file holds "
+                f"{len(values)} values"
+            ]
+        )
+    _finite(values, where, name)
+    if npts < 2:
+        raise InputError([f"{name}:4:{npts_col}: a record needs at least 2 samples"])
+    title = lines[1].strip()
+    return Record(
+        name=title or stem,
+        dt_s=dt,
+        acceleration_m_s2=values * UNIT_FACTORS[unit],
+        source_units=unit,
+    )
+
+
+def _finite(values: FloatArray, where: list[tuple[int, int]], name: str) -> None:
+    bad = np.flatnonzero(~np.isfinite(values))
+    if len(bad):
+        line, col = where[bad[0]]
+        raise InputError(
+            [f"{name}:{line}:{col}: not a finite number ({values[bad[0]]})"]
+        )
+
+
+def _column(cell: str) -> tuple[str, str | None]:
+    """Base name and unit of a column name: ``acc (g)`` -> (``acc``, ``g``)."""
+    text = cell.strip()
+    m = _UNIT_IN_NAME.match(text)
+    if m:
+        return m.group("base").strip().lower(), m.group("unit").strip()
+    low = text.lower()
+    for unit_text in ("_m_s2", "_cm_s2", "_g", "_gal"):
+        if low.endswith(unit_text):
+            return low[: -len(unit_text)], unit_text[1:]
+    return low, None
+
+
+def _cols(row: list[str]) -> list[int]:
+    """1-based column of each cell of a CSV row (cells joined by commas)."""
+    out, pos = [], 1
+    for cell in row:
+        out.append(pos + len(cell) - len(cell.lstrip()))
+        pos += len(cell) + 1
+    return out
+
+
+def _read_csv(
+    lines: list[str],
+    name: str,
+    stem: str,
+    option: str | None,
+    resample: bool | float,
+) -> Record:
+    rows: list[tuple[int, list[str]]] = []
+    # One physical line is one row, so that every message has its line.
+    for i, text_line in enumerate(lines):
+        if not text_line.strip() or text_line.lstrip().startswith("#"):
+            continue
+        try:
+            row = next(csv.reader([text_line]), [])
+        except csv.Error as exc:
+            raise InputError([f"{name}:{i + 1}:1: not a CSV row ({exc})"]) from None
+        rows.append((i + 1, row))
+    if not rows:
+        raise InputError([f"{name}:1:1: no header row (expected time,acc)"])
+    line, header = rows[0]
+    cols = _cols(header)
+    if len(header) != 2:
+        raise InputError(
+            [
+                f"{name}:{line}:1: expected a header of 2 columns, time and "
+                f"acceleration (got {len(header)}: "
+                f"{', '.join(h.strip() for h in header)})"
+            ]
+        )
+    t_base, t_unit = _column(header[0])
+    if t_base not in _TIME_NAMES or (t_unit is not None and t_unit.lower() != "s"):
+        raise InputError(
+            [
+                f"{name}:{line}:{cols[0]}: the first column must be the time in "
+                f"seconds, named 'time' or 'time (s)', in a header row "
+                f"(got '{header[0].strip()}')"
+            ]
+        )
+    a_base, a_unit_text = _column(header[1])
+    if a_base not in _ACC_NAMES:
+        raise InputError(
+            [
+                f"{name}:{line}:{cols[1]}: the second column must be the "
+                "acceleration, named 'acc', 'acc (g)' or 'acc (m/s2)' "
+                f"(got '{header[1].strip()}')"
+            ]
+        )
+    file_unit = None
+    if a_unit_text is not None:
+        file_unit = unit_name(a_unit_text)
+        if file_unit is None:
+            raise InputError(
+                [
+                    f"{name}:{line}:{cols[1]}: unknown unit '{a_unit_text}' in "
+                    f"'{header[1].strip()}' (expected g or m/s2)"
+                ]
+            )
+    if file_unit is not None and option is not None and file_unit != option:
+        raise _conflict(f"{name}:{line}:{cols[1]}", file_unit, option)
+    unit = file_unit or option or "m/s2"
+    data = rows[1:]
+    if len(data) < 2:
+        raise InputError(
+            [f"{name}:{line}:1: a record needs at least 2 samples (got {len(data)})"]
+        )
+    table = np.empty((len(data), 2))
+    for k, (ln, row) in enumerate(data):
+        if len(row) != 2:
+            raise InputError(
+                [
+                    f"{name}:{ln}:1: expected 2 values, time and acceleration "
+                    f"(got {len(row)})"
+                ]
+            )
+        for j, (cell, col) in enumerate(zip(row, _cols(row), strict=True)):
+            try:
+                v = float(cell)
+            except ValueError:
+                v = math.nan
+                what = "not a number"
+            else:
+                what = "not a finite number"
+            if not math.isfinite(v):
+                raise InputError([f"{name}:{ln}:{col}: {what}: '{cell.strip()}'"])
+            table[k, j] = v
+    t, acc = table[:, 0], table[:, 1]
+    steps = np.diff(t)
+    if np.any(steps <= 0):
+        k = int(np.flatnonzero(steps <= 0)[0]) + 1
+        ln, row = data[k]
+        raise InputError(
+            [
+                f"{name}:{ln}:{_cols(row)[0]}: the time must increase "
+                f"({row[0].strip()} after {data[k - 1][1][0].strip()})"
+            ]
+        )
+    dt = (t[-1] - t[0]) / (len(t) - 1)
+    off = np.abs(t - (t[0] + dt * np.arange(len(t))))
+    uniform = bool(np.all(off <= UNIFORM_RTOL * dt))
+    if not uniform and resample is False:
+        k = int(np.flatnonzero(off > UNIFORM_RTOL * dt)[0])
+        ln, row = data[k]
+        raise InputError(
+            [
+                f"{name}:{ln}:{_cols(row)[0]}: non-uniform time step "
+                f"({steps[k - 1]:g} s before this sample, {dt:g} s on average); "
+                "give --resample to interpolate onto a uniform grid"
+            ]
+        )
+    si = acc * UNIT_FACTORS[unit]
+    if not uniform or not isinstance(resample, bool):
+        step = float(np.median(steps)) if isinstance(resample, bool) else resample
+        n = math.floor((t[-1] - t[0]) / step * (1 + 1e-12)) + 1
+        if not 2 <= n <= MAX_RESAMPLED:
+            raise InputError(
+                [
+                    f"{name}:{data[0][0]}:1: resampling at {step:g} s gives {n} "
+                    f"samples (need 2 to {MAX_RESAMPLED:,})"
+                ]
+            )
+        grid = t[0] + step * np.arange(n)
+        si = np.interp(grid, t, si)
+        dt = step
+    return Record(name=stem, dt_s=float(dt), acceleration_m_s2=si, source_units=unit)
+
+
+# --- options ---------------------------------------------------------------
+
+
+def _float(text: str, option: str, whole: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise UsageError(
+            f"{option} {whole}: '{text.strip()}' is not a number"
+        ) from None
+    if not math.isfinite(v):
+        raise UsageError(f"{option} {whole}: '{text.strip()}' is not a finite number")
+    return v
+
+
+def parse_periods(text: str, option: str = "--periods") -> FloatArray:
+    """Periods of a spectrum from ``START:STOP:N`` or a list ``T1,T2,...`` [s].
+
+    ``0.02:10:200`` gives 200 log-spaced periods from 0.02 to 10 s (both
+    included); ``0.5,1,2`` gives those periods, sorted, each once. A listed
+    period may be 0 (the rigid oscillator: PSA = PGA).
+
+    Raises
+    ------
+    UsageError
+        Text that is neither form, periods < 0, a range with START <= 0 or
+        STOP <= START, N < 2, more than :data:`MAX_PERIODS` periods.
+    """
+    whole = text.strip()
+    if not whole:
+        raise UsageError(f"{option}: empty (expected START:STOP:N or T1,T2,...)")
+    if ":" in whole:
+        parts = whole.split(":")
+        if len(parts) != 3:
+            raise UsageError(
+                f"{option} {whole}: expected START:STOP:N, e.g. 0.02:10:200 "
+                "(N log-spaced periods from START to STOP seconds)"
+            )
+        start = _float(parts[0], option, whole)
+        stop = _float(parts[1], option, whole)
+        try:
+            n = int(parts[2])
+        except ValueError:
+            raise UsageError(
+                f"{option} {whole}: N must be a whole number (got '{parts[2].strip()}')"
+            ) from None
+        if start <= 0:
+            raise UsageError(
+                f"{option} {whole}: log-spaced periods need START > 0 "
+                "(list 0 explicitly, e.g. 0,0.1,1, for the rigid oscillator)"
+            )
+        if stop <= start:
+            raise UsageError(f"{option} {whole}: STOP must be above START")
+        if not 2 <= n <= MAX_PERIODS:
+            raise UsageError(f"{option} {whole}: N must be from 2 to {MAX_PERIODS}")
+        return np.geomspace(start, stop, n)
+    values = [_float(p, option, whole) for p in whole.split(",")]
+    if any(v < 0 for v in values):
+        raise UsageError(f"{option} {whole}: periods must be >= 0 [s]")
+    periods = np.unique(np.array(values, dtype=np.float64))
+    if len(periods) > MAX_PERIODS:
+        raise UsageError(f"{option} {whole}: at most {MAX_PERIODS} periods")
+    return periods
+
+
+def parse_damping(text: str, option: str = "--damping") -> FloatArray:
+    """Damping ratios from ``0.02,0.05`` or ``2%,5%`` [-], sorted, each once.
+
+    Raises
+    ------
+    UsageError
+        Not numbers, ratios outside [0, 1), more than :data:`MAX_DAMPINGS`.
+    """
+    whole = text.strip()
+    if not whole:
+        raise UsageError(f"{option}: empty (expected ratios such as 0.02,0.05)")
+    values = []
+    for part in whole.split(","):
+        p = part.strip()
+        pct = p.endswith("%")
+        v = _float(p[:-1] if pct else p, option, whole)
+        v = v / 100 if pct else v
+        if not 0 <= v < 1:
+            hint = f"; for {v:g} % write {v / 100:g} or {v:g}%" if 1 <= v < 100 else ""
+            raise UsageError(
+                f"{option} {whole}: a damping ratio must be in [0, 1) (got {p}{hint})"
+            )
+        values.append(v)
+    ratios = np.unique(np.array(values, dtype=np.float64))
+    if len(ratios) > MAX_DAMPINGS:
+        raise UsageError(f"{option} {whole}: at most {MAX_DAMPINGS} damping ratios")
+    return ratios

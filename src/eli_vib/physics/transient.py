@@ -1,0 +1,1085 @@
+"""Time-domain response of the rigid body on elastic supports: exact modal recursions.
+
+Equation of motion, in the coordinates ``x = q - u_g`` of the body relative
+to a rigid floor motion ``u_g`` (same DOF about the CM, see
+:func:`eli_vib.physics.frf.response`)::
+
+    M q'' + C (q' - u_g') + K (q - u_g) = f
+    =>  M x'' + C x' + K x = f - M a_g                              (T1)
+
+with ``C`` the support dampers plus the modal viscous damping
+``M Phi diag(2 zeta_j omega_j) Phi^T M``, ``f(t)`` the generalised load at
+the CM [N, N m] and ``a_g(t) = u_g''`` the floor acceleration [m/s^2,
+rad/s^2]. Both histories are sampled at ``t_k = k dt`` and taken as linear
+between samples (first-order hold, FOH).
+
+Method (exact for (T1) with FOH inputs, no time-step error):
+
+* undamped modes ``Phi`` (``Phi^T M Phi = I``, ``Phi^T K Phi = Omega^2``),
+  the same as the harmonic model's (:func:`eli_vib.physics.frf.response_model`);
+  modal coordinates ``eta`` satisfy ``eta'' + D eta' + Omega^2 eta = Phi^T
+  (f - M a_g)`` with ``D = Phi^T C Phi``;
+* modes that ``D`` leaves uncoupled are one-DOF groups, modes coupled by
+  ``D`` (non-classical damping) one group; each group is written in first
+  order, ``s = [eta, eta' / w0]``, ``s' = A s + B g(t)``;
+* ``A`` is eigen-decomposed once, ``A = V diag(lambda) V^-1``; each complex
+  mode ``z_r`` obeys ``z_r' = lambda_r z_r + b_r(t)`` and, for ``b_r``
+  linear over a step ``h``, exactly::
+
+      z_{k+1} = e^{lambda h} z_k + h (phi_1 - phi_2) b_k + h phi_2 b_{k+1}  (T2)
+
+  with ``phi_1(x) = (e^x - 1) / x`` and ``phi_2(x) = (e^x - 1 - x) / x^2``
+  at ``x = lambda h`` [1]_. A real system has conjugate poles, so only one
+  of each pair is run (``s = 2 Re(...)``). (T2) is a first-order IIR
+  filter: it runs in ``scipy.signal.lfilter``, never a Python loop over
+  time;
+* where ``V`` is ill-conditioned (a free undamped mode: ``lambda = 0``
+  twice; a critically damped mode) the group is brought to complex Schur
+  form ``A = U T U^H`` instead, discretised exactly with the matrix
+  exponential of the augmented matrix [2]_, and its triangular recursion is
+  run row by row, each row again one ``lfilter``. Free (rigid-body) modes
+  are thus integrated exactly (the double integral of the FOH force).
+
+The recursion has no drift: an undamped mode's ``|e^{i omega h}| = 1`` to
+round-off. The absolute acceleration comes from the equation of motion,
+``q'' = x'' + a_g = Phi (Phi^T f - D eta' - Omega^2 eta)``, not from
+differences.
+
+Memory: the histories kept by :func:`simulate` (``history=True``) take
+``8 (n_steps + 1) (18 + 6 n_points + 6 n_supports)`` bytes (displacement,
+velocity and acceleration of the six DOF; displacement and acceleration of
+each point along x, y, z; stroke and force of each support along its own
+axes): 480 MB for 1e6 steps, 3 points and 4 supports. With
+``history=False`` only the peaks and RMS values are kept and the work is
+done in blocks of ``chunk`` steps: about ``16 chunk (18 + 6 n_points +
+6 n_supports)`` bytes of temporaries (30 MB at the default), whatever the
+number of steps. The caller's input arrays are read, never copied whole.
+
+References
+----------
+.. [1] M. Hochbruck and A. Ostermann, "Exponential integrators", Acta
+   Numerica 19, 2010 (the phi functions).
+.. [2] C. F. Van Loan, "Computing integrals involving the matrix
+   exponential", IEEE Trans. Automatic Control 23(3), 1978.
+.. [3] A. K. Chopra, Dynamics of Structures, 4th ed., 2012, ch. 4-5
+   (Duhamel's integral, exact piecewise-linear excitation).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from typing import Any, NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy.linalg import expm, schur
+from scipy.signal import lfilter
+
+from eli_vib import AXES, DOF_NAMES
+from eli_vib.design import System
+from eli_vib.physics.arrays import ComplexArray, FloatArray
+from eli_vib.physics.closed_form import symmetric_modal
+from eli_vib.physics.frf import COUPLING_TOL, response_model
+from eli_vib.physics.modal import Constraints, dof_groups
+from eli_vib.physics.rigid_body import point_transform
+
+LOSS_FACTOR_MESSAGE = (
+    "a structural loss factor (damping: loss_factor) has no time-domain "
+    "meaning: it describes harmonic motion only; give a modal damping ratio "
+    "(damping: ratio) for a time-domain simulation"
+)
+"""Why :func:`transient_model` refuses a loss factor."""
+
+EIGEN_COND = 1e4
+"""Largest condition number of a group's eigenvectors used by (T2).
+
+The eigenvector route loses about ``cond * 1e-16`` relative; above this the
+group goes through the Schur form, which is exact also for defective
+(free, critically damped) modes but costs O(n^2) per step, not O(n).
+"""
+
+CHUNK = 32768
+"""Time steps done per block (memory of ``history=False``; cache size)."""
+
+PHI_SERIES = 2.0
+"""Below this ``|lambda h|`` the phi functions are summed as power series."""
+
+PHI_TERMS = 30
+"""Terms of those series: ``2^30 / 32! < 1e-26``."""
+
+
+# ---- the model, built once (independent of the time step) ----------------
+
+
+@dataclass(frozen=True)
+class _Eigen:
+    """A mode group diagonalised in first-order form (route (T2)).
+
+    Only one pole of each conjugate pair is kept (``weight`` 2), real poles
+    have ``weight`` 1.
+    """
+
+    index: np.ndarray
+    """Mode indices of the group."""
+    poles: ComplexArray
+    """Kept eigenvalues ``lambda_r`` [rad/s]."""
+    weight: FloatArray
+    """2 for a pole standing for its conjugate pair, 1 for a real pole."""
+    left: ComplexArray
+    """``(V^-1)[r, bottom] / w0``: modal force to ``z_r'``, shape (n_pol, g)."""
+    start: ComplexArray
+    """``V^-1[r, :]``: scaled state ``[eta, eta'/w0]`` to ``z_r``, (n_pol, 2g)."""
+    top: ComplexArray
+    """``V[:g, r]``: ``z`` to ``eta``, shape (g, n_pol)."""
+    bottom: ComplexArray
+    """``w0 V[g:, r]``: ``z`` to ``eta'``, shape (g, n_pol)."""
+    w0: float
+    """Time scale of the scaled state ``[eta, eta' / w0]`` [rad/s]."""
+
+
+@dataclass(frozen=True)
+class _Schur:
+    """A mode group in complex Schur form ``A = U T U^H`` (defective-safe)."""
+
+    index: np.ndarray
+    """Mode indices of the group."""
+    t: ComplexArray
+    """Upper triangular ``T`` [rad/s], shape (2g, 2g)."""
+    u: ComplexArray
+    """Unitary ``U``, shape (2g, 2g)."""
+    b: ComplexArray
+    """``U^H [0; I / w0]``: modal force to ``z'``, shape (2g, g)."""
+    w0: float
+    """Time scale of the scaled state ``[eta, eta' / w0]`` [rad/s]."""
+
+
+@dataclass(frozen=True)
+class TransientModel:
+    """Modes, modal damping and the decomposed mode groups of a platform.
+
+    Build it with :func:`transient_model`; it does not depend on the time
+    step, so build it once and simulate many times.
+
+    Attributes
+    ----------
+    mass : ndarray, shape (6, 6)
+        Mass matrix [kg, kg m^2].
+    shapes : ndarray, shape (6, 6)
+        Mass-normalised undamped mode shapes (columns), as in
+        :class:`eli_vib.physics.frf.ResponseModel`.
+    omega_n : ndarray, shape (6,)
+        Undamped natural angular frequencies [rad/s] (0 for free modes).
+    rigid : ndarray of bool, shape (6,)
+        Free (rigid-body) modes.
+    damping : ndarray, shape (6, 6)
+        Modal viscous damping ``Phi^T C Phi + diag(2 zeta_j omega_j)`` [1/s].
+    groups : tuple
+        The mode groups, each decomposed once (internal).
+    """
+
+    mass: FloatArray
+    shapes: FloatArray
+    omega_n: FloatArray
+    rigid: np.ndarray
+    damping: FloatArray
+    groups: tuple[_Eigen | _Schur, ...]
+
+    @property
+    def classical(self) -> bool:
+        """True when damping leaves every mode uncoupled (modal superposition)."""
+        return all(g.index.size == 1 for g in self.groups)
+
+    @property
+    def damping_matrix(self) -> FloatArray:
+        """Total viscous damping ``C`` of Eq. (T1) in DOF coordinates [N s/m ...].
+
+        ``M Phi D Phi^T M`` (``Phi^-1 = Phi^T M``): the support dampers plus
+        the modal damping ratios.
+        """
+        left = self.mass @ self.shapes
+        return np.asarray(left @ self.damping @ left.T)
+
+    @property
+    def schur_groups(self) -> int:
+        """Number of groups run through the Schur form (ill-conditioned)."""
+        return sum(isinstance(g, _Schur) for g in self.groups)
+
+
+def _decompose(
+    index: np.ndarray, omega2: FloatArray, damping: FloatArray
+) -> _Eigen | _Schur:
+    """First-order form of one mode group, eigen-decomposed or in Schur form.
+
+    ``s = [eta, eta' / w0]``, ``s' = A s + [0; g / w0]`` with
+    ``A = [[0, w0 I], [-Omega^2 / w0, -D]]``; ``w0`` (the group's largest
+    natural frequency, else its largest damping, else 1 rad/s) makes the
+    two halves of ``s`` of similar size, which keeps ``V`` well conditioned.
+    """
+    g = index.size
+    dg = damping[np.ix_(index, index)]
+    w2 = omega2[index]
+    w0 = float(np.sqrt(np.max(w2)))
+    if w0 == 0.0:
+        w0 = float(np.max(np.abs(np.diag(dg)))) or 1.0
+    a = np.zeros((2 * g, 2 * g))
+    a[:g, g:] = w0 * np.eye(g)
+    a[g:, :g] = -np.diag(w2) / w0
+    a[g:, g:] = -dg
+    lam, v = np.linalg.eig(a)
+    if not np.any(dg):
+        # Undamped: the poles are +-i omega exactly (no spurious growth).
+        lam = 1j * lam.imag
+    with np.errstate(all="ignore"):
+        cond = float(np.linalg.cond(v))
+    if np.isfinite(cond) and cond <= EIGEN_COND:
+        w = np.linalg.inv(v)
+        keep = lam.imag >= 0.0
+        # A real eigenvalue of a real matrix has a real eigenvector; a
+        # complex one comes with its conjugate, which is left out.
+        weight = np.where(lam.imag[keep] > 0.0, 2.0, 1.0)
+        return _Eigen(
+            index=index,
+            poles=np.asarray(lam[keep], dtype=complex),
+            weight=weight,
+            left=np.asarray(w[keep][:, g:] / w0, dtype=complex),
+            start=np.asarray(w[keep], dtype=complex),
+            top=np.asarray(v[:g, keep], dtype=complex),
+            bottom=np.asarray(w0 * v[g:, keep], dtype=complex),
+            w0=w0,
+        )
+    t, u = schur(a.astype(complex), output="complex")
+    bmat = np.zeros((2 * g, g))
+    bmat[g:] = np.eye(g) / w0
+    return _Schur(
+        index=index,
+        t=np.asarray(t, dtype=complex),
+        u=np.asarray(u, dtype=complex),
+        b=np.asarray(u.conj().T @ bmat, dtype=complex),
+        w0=w0,
+    )
+
+
+def transient_model(
+    m: ArrayLike,
+    k: ArrayLike,
+    c: ArrayLike | None = None,
+    *,
+    zeta: ArrayLike | None = None,
+    eta: float | None = None,
+    constraints: Constraints | None = None,
+) -> TransientModel:
+    """Prepare the time-domain model of :func:`simulate`.
+
+    Parameters
+    ----------
+    m, k : array_like, shape (6, 6)
+        Mass [kg, kg m^2] and stiffness [N/m, N m/rad] matrices.
+    c : array_like, shape (6, 6), optional
+        Support viscous damping matrix [N s/m, N m s/rad].
+    zeta : float or array_like, shape (6,), optional
+        Modal viscous damping ratio [-], one value or one per mode in
+        ascending frequency order; free modes get none.
+    eta : float, optional
+        Structural loss factor [-]: refused unless 0 (see below).
+    constraints : Constraints, optional
+        The supports that make ``k`` (free modes decided by geometry, see
+        :func:`eli_vib.physics.modal.solve_modes`).
+
+    Returns
+    -------
+    TransientModel
+
+    Raises
+    ------
+    ValueError
+        For a non-zero loss factor (:data:`LOSS_FACTOR_MESSAGE`: ``K (1 + i
+        eta)`` is defined for harmonic motion only, it is not a causal
+        time-domain model), and for the invalid matrices or damping ratios
+        that :func:`eli_vib.physics.frf.response_model` refuses.
+    """
+    if eta is not None and float(eta) != 0.0:
+        raise ValueError(LOSS_FACTOR_MESSAGE)
+    # The harmonic model's modes and modal damping, so that the time and
+    # frequency domains share one model (same modes, same D, same cleaning).
+    base = response_model(m, k, c, zeta=zeta, constraints=constraints)
+    d = np.asarray(base.damping, dtype=float)
+    omega2 = np.asarray(base.omega_n, dtype=float) ** 2
+    groups = tuple(
+        _decompose(np.array(grp, dtype=np.intp), omega2, d)
+        for grp in dof_groups(d, d.T, tol=COUPLING_TOL)
+    )
+    return TransientModel(
+        mass=np.asarray(base.mass, dtype=float),
+        shapes=np.asarray(base.shapes, dtype=float),
+        omega_n=np.asarray(base.omega_n, dtype=float),
+        rigid=np.asarray(base.rigid, dtype=bool),
+        damping=d,
+        groups=groups,
+    )
+
+
+# ---- exact first-order-hold steps ---------------------------------------
+
+
+def phi_functions(x: ArrayLike) -> tuple[ComplexArray, ComplexArray]:
+    """``phi_1(x) = (e^x - 1)/x`` and ``phi_2(x) = (e^x - 1 - x)/x^2``.
+
+    Power series below ``|x| = PHI_SERIES`` (no cancellation, exact at 0),
+    the closed forms above.
+
+    Parameters
+    ----------
+    x : array_like, complex
+        ``lambda h`` [-].
+
+    Returns
+    -------
+    phi1, phi2 : ndarray, complex, shaped like ``x``
+    """
+    xx = np.atleast_1d(np.asarray(x, dtype=complex))
+    phi1 = np.empty_like(xx)
+    phi2 = np.empty_like(xx)
+    small = np.abs(xx) < PHI_SERIES
+    xs = xx[small]
+    # phi_1 = sum x^n / (n + 1)!, phi_2 = sum x^n / (n + 2)!
+    s1 = np.zeros_like(xs)
+    s2 = np.zeros_like(xs)
+    t1 = np.ones_like(xs)
+    t2 = np.full_like(xs, 0.5)
+    for n in range(PHI_TERMS):
+        s1 += t1
+        s2 += t2
+        t1 = t1 * xs / (n + 2)
+        t2 = t2 * xs / (n + 3)
+    phi1[small] = s1
+    phi2[small] = s2
+    xl = xx[~small]
+    with np.errstate(over="ignore", invalid="ignore"):
+        ex = np.exp(xl)
+    phi1[~small] = (ex - 1.0) / xl
+    phi2[~small] = (ex - 1.0 - xl) / (xl * xl)
+    shape = np.shape(x)
+    return phi1.reshape(shape), phi2.reshape(shape)
+
+
+class _PoleStep:
+    """Route (T2) for all diagonalised groups at once, over a time step ``h``.
+
+    The inputs are mapped straight from the load and the floor acceleration
+    to the complex modes, and the complex modes straight to the outputs
+    ``[x; x'; q'' - M^-1 f]`` (18 rows), each by one real matrix product.
+    """
+
+    def __init__(
+        self,
+        model: TransientModel,
+        groups: list[_Eigen],
+        h: float,
+        eta0: FloatArray,
+        deta0: FloatArray,
+    ) -> None:
+        phi, d = model.shapes, model.damping
+        omega2 = model.omega_n**2
+        npol = sum(g.poles.size for g in groups)
+        left = np.zeros((npol, 6), dtype=complex)
+        top = np.zeros((6, npol), dtype=complex)
+        bottom = np.zeros((6, npol), dtype=complex)
+        poles = np.zeros(npol, dtype=complex)
+        z0 = np.zeros(npol, dtype=complex)
+        r = 0
+        for g in groups:
+            sl = slice(r, r + g.poles.size)
+            i = g.index
+            poles[sl] = g.poles
+            left[sl, i] = g.left
+            top[i, sl] = g.top * g.weight
+            bottom[i, sl] = g.bottom * g.weight
+            z0[sl] = g.start @ np.concatenate([eta0[i], deta0[i] / g.w0])
+            r += g.poles.size
+        x = poles * h
+        p1, p2 = phi_functions(x)
+        self.size = npol
+        self.mu = np.exp(x)
+        # (T2): z_{k+1} = mu z_k + beta0 b_k + beta1 b_{k+1}
+        self.beta1 = h * p2
+        self.beta0 = h * (p1 - p2)
+        self.z0 = z0
+        self.state: list[ComplexArray] | None = None
+        # b = left Phi^T (f - M a_g), as [Re b; Im b] = inputs @ [f; a_g].
+        to_f = left @ phi.T
+        to_g = -(left @ (model.mass @ phi).T)
+        self.inputs = np.block([[to_f.real, to_g.real], [to_f.imag, to_g.imag]])
+        # Outputs Re(R z) = [Re R, -Im R] @ [Re z; Im z]: x = Phi eta,
+        # x' = Phi eta', and q'' - M^-1 f = -Phi (D eta' + Omega^2 eta).
+        rx = phi @ top
+        rv = phi @ bottom
+        ra = -phi @ (d @ bottom + omega2[:, None] * top)
+        out = np.vstack([rx, rv, ra])
+        self.outputs = np.hstack([out.real, -out.imag])
+
+    def advance(self, inputs: FloatArray) -> FloatArray:
+        """Outputs (18, n) for the stacked inputs ``[f; a_g]`` (12, n)."""
+        npol = self.size
+        bri = self.inputs @ inputs
+        b = bri[:npol] + 1j * bri[npol:]  # b_r(t_k), shape (n_pol, n)
+        z = np.empty_like(b)
+        first = self.state is None
+        state: list[ComplexArray] = []
+        for r in range(npol):
+            # lfilter's transposed direct form: y[k] = beta1 x[k] + zi,
+            # then zi = beta0 x[k] + mu y[k]. At sample 0, y[0] = z0.
+            zi = (
+                np.array([self.z0[r] - self.beta1[r] * b[r, 0]])
+                if first
+                else self.state[r]  # type: ignore[index]
+            )
+            z[r], zf = lfilter(
+                [self.beta1[r], self.beta0[r]], [1.0, -self.mu[r]], b[r], zi=zi
+            )
+            state.append(zf)
+        self.state = state
+        return np.asarray(self.outputs @ np.concatenate([z.real, z.imag]))
+
+
+class _SchurStep:
+    """Exact FOH recursion of a group in Schur form, one row at a time."""
+
+    def __init__(
+        self,
+        model: TransientModel,
+        grp: _Schur,
+        h: float,
+        eta0: FloatArray,
+        deta0: FloatArray,
+    ) -> None:
+        n, m = grp.t.shape[0], grp.b.shape[1]
+        i = grp.index
+        # Van Loan [2]: expm([[T h, B h, 0], [0, 0, I], [0, 0, 0]]) holds
+        # Phi = e^{T h}, P1 = int_0^h e^{T s} ds B and
+        # P2 = int_0^h e^{T (h - s)} B s / h ds.
+        big = np.zeros((n + 2 * m, n + 2 * m), dtype=complex)
+        big[:n, :n] = grp.t * h
+        big[:n, n : n + m] = grp.b * h
+        big[n : n + m, n + m :] = np.eye(m)
+        e = expm(big)
+        self.grp = grp
+        self.phi = np.triu(e[:n, :n])
+        p1, p2 = e[:n, n : n + m], e[:n, n + m :]
+        self.gamma1 = p2  # acts on u_{k+1}
+        self.gamma0 = p1 - p2  # acts on u_k
+        s0 = np.concatenate([eta0[i], deta0[i] / grp.w0])
+        self.z_prev: ComplexArray = grp.u.conj().T @ s0
+        self.u_prev: FloatArray | None = None
+        # Modal force of the group's modes from [f; a_g].
+        phi_g = model.shapes[:, i]
+        self.inputs = np.hstack([phi_g.T, -(model.mass @ phi_g).T])
+        # [eta_G; eta'_G] to [x; x'; q'' - M^-1 f], as in _PoleStep.
+        phi, d = model.shapes, model.damping
+        zero = np.zeros_like(phi_g)
+        self.outputs = np.block(
+            [
+                [phi_g, zero],
+                [zero, phi_g],
+                [-phi_g * model.omega_n[i] ** 2, -phi @ d[:, i]],
+            ]
+        )
+
+    def advance(self, inputs: FloatArray) -> FloatArray:
+        """Outputs (18, n) for the stacked inputs ``[f; a_g]`` (12, n)."""
+        grp = self.grp
+        u = self.inputs @ inputs  # modal forces of the group, (g, n)
+        n = self.phi.shape[0]
+        first = self.u_prev is None
+        ext = u if first else np.hstack([self.u_prev[:, None], u])  # type: ignore[index]
+        steps = ext.shape[1] - 1
+        z = np.empty((n, steps + 1), dtype=complex)
+        z[:, 0] = self.z_prev
+        if steps:
+            force = self.gamma1 @ ext[:, 1:] + self.gamma0 @ ext[:, :-1]
+            for i in range(n - 1, -1, -1):
+                # z_i[k+1] = Phi_ii z_i[k] + sum_{j>i} Phi_ij z_j[k] + force_i[k]:
+                # rows j > i are done, so each row is one scalar recursion.
+                w = force[i] + self.phi[i, i + 1 :] @ z[i + 1 :, :-1]
+                z[i, 1:], _ = lfilter(
+                    [1.0], [1.0, -self.phi[i, i]], w, zi=[self.phi[i, i] * z[i, 0]]
+                )
+        self.z_prev = z[:, -1].copy()
+        self.u_prev = u[:, -1].copy()
+        if not first:
+            z = z[:, 1:]
+        g = grp.b.shape[1]
+        s = grp.u @ z
+        state = np.concatenate([s[:g].real, grp.w0 * s[g:].real])
+        return np.asarray(self.outputs @ state)
+
+
+# ---- inputs ----------------------------------------------------------------
+
+
+class _History:
+    """An input history read in blocks; columns may differ in length (zero after)."""
+
+    def __init__(self, value: object, name: str) -> None:
+        self.name = name
+        self.columns: dict[int, FloatArray] = {}
+        if value is None:
+            return
+        if isinstance(value, Mapping):
+            for key, col in value.items():
+                j = _dof_index(key, name)
+                arr = np.asarray(col, dtype=float)
+                if arr.ndim != 1:
+                    raise ValueError(f"{name}[{key!r}] must be a 1-D history")
+                self.columns[j] = arr
+        else:
+            arr = np.asarray(value, dtype=float)
+            if arr.ndim != 2 or arr.shape[1] not in (3, 6):
+                raise ValueError(
+                    f"{name} must have shape (n_samples, 3) or (n_samples, 6), "
+                    f"got {arr.shape}"
+                )
+            self.columns = {j: arr[:, j] for j in range(arr.shape[1])}
+        for j, col in self.columns.items():
+            if not np.all(np.isfinite(col)):
+                raise ValueError(f"{name} {DOF_NAMES[j]} has non-finite samples")
+
+    @property
+    def length(self) -> int:
+        """Number of samples of the longest column (0 without input)."""
+        return max((c.size for c in self.columns.values()), default=0)
+
+    @property
+    def active(self) -> bool:
+        """Whether any column may be non-zero."""
+        return bool(self.columns)
+
+    def block(self, k0: int, k1: int) -> FloatArray:
+        """Samples ``k0 .. k1 - 1`` as shape (6, k1 - k0), zero past each column."""
+        out = np.zeros((6, k1 - k0))
+        for j, col in self.columns.items():
+            end = min(k1, col.size)
+            if end > k0:
+                out[j, : end - k0] = col[k0:end]
+        return out
+
+
+def _dof_index(key: object, name: str) -> int:
+    """DOF index of a history's key: a DOF name (``"Z"``) or 0-5."""
+    if isinstance(key, str) and key in DOF_NAMES:
+        return DOF_NAMES.index(key)
+    if isinstance(key, (int, np.integer)) and 0 <= int(key) < 6:
+        return int(key)
+    raise ValueError(
+        f"{name}: unknown DOF {key!r} (use one of {', '.join(DOF_NAMES)} or 0-5)"
+    )
+
+
+# ---- outputs ---------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Series:
+    """One output quantity: its history (optional), peaks and RMS per component.
+
+    Attributes
+    ----------
+    history : ndarray, shape (n_steps + 1, *shape), or None
+        The samples at ``t_k = k dt``; None when not kept (``history=False``).
+    peak : ndarray, shape ``shape``
+        Largest ``|value|`` over the samples.
+    time_s : ndarray, shape ``shape``
+        Time of that peak [s] (first sample where it occurs).
+    rms : ndarray, shape ``shape``
+        Root mean square over the duration ``n_steps dt`` (trapezoidal rule
+        on the samples; the value itself at ``n_steps = 0``).
+    """
+
+    history: FloatArray | None
+    peak: FloatArray
+    time_s: FloatArray
+    rms: FloatArray
+
+
+class Channel(NamedTuple):
+    """One scalar series of a :class:`TransientResult`, for writers."""
+
+    quantity: str
+    """``displacement``, ``velocity``, ``acceleration``, ``point_displacement``,
+    ``point_acceleration``, ``support_stroke`` or ``support_force``."""
+    item: str
+    """Point or support name; ``""`` for the body's DOF."""
+    component: str
+    """DOF name (``X`` ... ``phi_z``) or axis (``x``, ``y``, ``z``)."""
+    peak: float
+    time_s: float
+    rms: float
+    history: FloatArray | None
+    """The samples (a view), or None when not kept."""
+
+
+@dataclass(frozen=True)
+class TransientResult:
+    """Response histories, peaks and RMS values of :func:`simulate`.
+
+    Attributes
+    ----------
+    dt : float
+        Time step [s].
+    n_steps : int
+        Number of steps; the samples are at ``t_k = k dt``, ``k = 0 ..
+        n_steps``.
+    displacement : Series
+        Displacement of the body relative to the floor, ``x = q - u_g``,
+        shape (6,) per sample [m, rad] (DOF order ``X ... phi_z``).
+    velocity : Series
+        Relative velocity ``x'`` [m/s, rad/s].
+    acceleration : Series
+        Absolute acceleration ``q'' = x'' + a_g`` [m/s^2, rad/s^2].
+    point_displacement : dict of str to Series
+        Per point, relative displacement ``G(r) x`` along body x, y, z [m].
+    point_acceleration : dict of str to Series
+        Per point, absolute acceleration ``G(r) q''`` along x, y, z [m/s^2].
+    support_names : tuple of str
+        Names of the supports (empty without ``supports``).
+    support_stroke : Series or None
+        Deformation of each support along its own axes,
+        ``R_i^T G(r_i) x``, shape (n_supports, 3) per sample [m].
+    support_force : Series or None
+        Force each support carries along its own axes, ``k stroke + c
+        stroke'`` [N]: positive when the body pulls the support's top along
+        the support's +axis (tension of an upright spring), the opposite
+        sign of :func:`eli_vib.physics.rigid_body.support_reactions`. It is
+        the dynamic part (about static equilibrium); modal damping ratios
+        and rotational stiffness are not in it.
+    """
+
+    dt: float
+    n_steps: int
+    displacement: Series
+    velocity: Series
+    acceleration: Series
+    point_displacement: dict[str, Series] = field(default_factory=dict)
+    point_acceleration: dict[str, Series] = field(default_factory=dict)
+    support_names: tuple[str, ...] = ()
+    support_stroke: Series | None = None
+    support_force: Series | None = None
+
+    @property
+    def time_s(self) -> FloatArray:
+        """Sample times ``k dt`` [s], shape (n_steps + 1,) (made on request)."""
+        return np.arange(self.n_steps + 1) * self.dt
+
+    @property
+    def duration_s(self) -> float:
+        """``n_steps dt`` [s]."""
+        return self.n_steps * self.dt
+
+    def channels(self) -> Iterator[Channel]:
+        """Every scalar series in report order: DOF, points, supports.
+
+        Yields
+        ------
+        Channel
+        """
+        for quantity in ("displacement", "velocity", "acceleration"):
+            s: Series = getattr(self, quantity)
+            for j, dof in enumerate(DOF_NAMES):
+                yield _channel(quantity, "", dof, s, (j,))
+        for quantity, table in (
+            ("point_displacement", self.point_displacement),
+            ("point_acceleration", self.point_acceleration),
+        ):
+            for name, s in table.items():
+                for j, axis in enumerate(AXES):
+                    yield _channel(quantity, name, axis, s, (j,))
+        for quantity, sup in (
+            ("support_stroke", self.support_stroke),
+            ("support_force", self.support_force),
+        ):
+            if sup is None:
+                continue
+            for i, name in enumerate(self.support_names):
+                for j, axis in enumerate(AXES):
+                    yield _channel(quantity, name, axis, sup, (i, j))
+
+
+def _channel(
+    quantity: str, item: str, component: str, s: Series, at: tuple[int, ...]
+) -> Channel:
+    """One component of a :class:`Series` as a :class:`Channel`."""
+    index: tuple[Any, ...] = (slice(None), *at)
+    hist = None if s.history is None else s.history[index]
+    return Channel(
+        quantity,
+        item,
+        component,
+        float(s.peak[at]),
+        float(s.time_s[at]),
+        float(s.rms[at]),
+        hist,
+    )
+
+
+class _Collector:
+    """Running peaks and trapezoidal sums of squares, and the history if kept.
+
+    Blocks come component-major, shape (*shape, n): reductions run along
+    the contiguous time axis. A kept history is stored the same way and
+    handed out as a time-major view, shape (n_samples, *shape).
+    """
+
+    def __init__(self, shape: tuple[int, ...], n_samples: int, keep: bool) -> None:
+        self.store = np.empty((*shape, n_samples)) if keep else None
+        self.peak = np.full(shape, -1.0)
+        self.at = np.zeros(shape, dtype=np.intp)
+        self.sumsq = np.zeros(shape)
+        self.first = np.zeros(shape)
+        self.last = np.zeros(shape)
+
+    def add(self, k0: int, block: FloatArray) -> None:
+        """Take samples ``k0 .. k0 + n - 1`` of a block shaped (*shape, n)."""
+        if self.store is not None:
+            self.store[..., k0 : k0 + block.shape[-1]] = block
+        mag = np.abs(block)
+        i = np.argmax(mag, axis=-1)
+        top = np.take_along_axis(mag, i[..., None], axis=-1)[..., 0]
+        better = top > self.peak
+        self.peak = np.where(better, top, self.peak)
+        self.at = np.where(better, i + k0, self.at)
+        self.sumsq += np.einsum("...k,...k->...", block, block)
+        if k0 == 0:
+            self.first = block[..., 0].copy()
+        self.last = block[..., -1].copy()
+
+    def series(self, n_steps: int, dt: float) -> Series:
+        """The finished :class:`Series`."""
+        if n_steps == 0:
+            rms = np.abs(self.first)
+        else:
+            # Trapezoidal rule: the end samples weigh 1/2.
+            total = self.sumsq - 0.5 * (self.first**2 + self.last**2)
+            rms = np.sqrt(np.maximum(total, 0.0) / n_steps)
+        history = None if self.store is None else np.moveaxis(self.store, -1, 0)
+        return Series(history=history, peak=self.peak, time_s=self.at * dt, rms=rms)
+
+
+# ---- the simulation ----------------------------------------------------------
+
+
+def simulate(
+    model: TransientModel,
+    dt: float,
+    n_steps: int | None = None,
+    *,
+    x0: ArrayLike | None = None,
+    v0: ArrayLike | None = None,
+    ground_acceleration: ArrayLike | Mapping[str | int, ArrayLike] | None = None,
+    load: ArrayLike | Mapping[str | int, ArrayLike] | None = None,
+    points: Mapping[str, ArrayLike] | None = None,
+    supports: System | None = None,
+    history: bool = True,
+    chunk: int = CHUNK,
+) -> TransientResult:
+    """Response of the platform to initial conditions, floor motion and loads.
+
+    Solves Eq. (T1), ``M x'' + C x' + K x = f - M a_g``, exactly for inputs
+    linear between samples (see the module notes).
+
+    Parameters
+    ----------
+    model : TransientModel
+        From :func:`transient_model`.
+    dt : float
+        Time step of the inputs and outputs [s].
+    n_steps : int, optional
+        Number of steps (samples ``0 .. n_steps``). Default: the longest
+        input history's length minus one. Inputs shorter than ``n_steps +
+        1`` are zero after their last sample (a history that does not end at
+        zero ramps to zero over the next step).
+    x0, v0 : array_like, shape (6,), optional
+        Displacement [m, rad] and velocity [m/s, rad/s] at ``t = 0``,
+        relative to the floor and to static equilibrium (the floor starts at
+        rest, so they are also the absolute ones). Default zero.
+    ground_acceleration : array_like or mapping, optional
+        Rigid floor acceleration ``a_g(t_k)`` about the CM: shape
+        (n_samples, 3) (translations X, Y, Z [m/s^2]) or (n_samples, 6)
+        (with rotations [rad/s^2]), or a mapping from DOF name (``"X"`` ...
+        ``"phi_z"``) or index to 1-D histories, which may differ in length.
+    load : array_like or mapping, optional
+        Generalised load ``f(t_k)`` at the CM [N, N m], shape (n_samples, 6)
+        or a mapping as above. A force at a point becomes ``[F, r x F]``
+        with :func:`eli_vib.physics.rigid_body.force_at_point`.
+    points : mapping of str to array_like, shape (3,), optional
+        Named body points relative to the CM [m] (``System.points``).
+    supports : System, optional
+        The platform whose supports' strokes and forces are reported (its
+        ``positions``, ``rotations``, ``k``, ``c``, ``support_names``).
+    history : bool
+        Keep every sample (True) or only peaks and RMS values (False); see
+        the module notes for the memory of each.
+    chunk : int
+        Steps per block.
+
+    Returns
+    -------
+    TransientResult
+
+    Raises
+    ------
+    ValueError
+        For a time step that is not finite and positive, a negative
+        ``n_steps``, histories longer than ``n_steps + 1`` or with
+        non-finite samples, a missing ``n_steps`` without any history, or
+        initial conditions of the wrong shape.
+    """
+    h = float(dt)
+    if not (math.isfinite(h) and h > 0.0):
+        raise ValueError(f"dt must be finite and positive, got {dt!r}")
+    ground = _History(ground_acceleration, "ground_acceleration")
+    force = _History(load, "load")
+    longest = max(ground.length, force.length)
+    if n_steps is None:
+        if longest == 0:
+            raise ValueError("n_steps is needed when no input history is given")
+        n_steps = longest - 1
+    n = int(n_steps)
+    if n < 0:
+        raise ValueError(f"n_steps must be >= 0, got {n_steps!r}")
+    if longest > n + 1:
+        raise ValueError(
+            f"an input history has {longest} samples, more than n_steps + 1 = {n + 1}"
+        )
+    size = int(chunk)
+    if size < 1:
+        raise ValueError("chunk must be >= 1")
+    mphi = model.mass @ model.shapes  # Phi^T M x gives the modal coordinates
+    eta0 = mphi.T @ _initial(x0, "x0")
+    deta0 = mphi.T @ _initial(v0, "v0")
+    eigen = [g for g in model.groups if isinstance(g, _Eigen)]
+    steps: list[_PoleStep | _SchurStep] = []
+    if eigen:
+        steps.append(_PoleStep(model, eigen, h, eta0, deta0))
+    steps += [
+        _SchurStep(model, g, h, eta0, deta0)
+        for g in model.groups
+        if isinstance(g, _Schur)
+    ]
+    # q'' = M^-1 f + (the part the modes give): M^-1 = Phi Phi^T.
+    inverse_mass = model.shapes @ model.shapes.T
+
+    pts = {
+        name: point_transform(np.asarray(r, dtype=float))
+        for name, r in (points or {}).items()
+    }
+    names: tuple[str, ...] = ()
+    rows = np.zeros((0, 6))
+    ks = cs = np.zeros((0, 1))
+    if supports is not None:
+        g_sup = point_transform(supports.positions)  # (n_s, 3, 6)
+        rows = np.einsum("nja,njk->nak", supports.rotations, g_sup).reshape(-1, 6)
+        ks = np.asarray(supports.k, dtype=float).reshape(-1, 1)
+        cs = np.asarray(supports.c, dtype=float).reshape(-1, 1)
+        names = tuple(supports.support_names)
+    total = n + 1
+    n_sup = len(names)
+    disp, vel, acc = (_Collector((6,), total, history) for _ in range(3))
+    p_disp = {name: _Collector((3,), total, history) for name in pts}
+    p_acc = {name: _Collector((3,), total, history) for name in pts}
+    stroke_c = _Collector((n_sup, 3), total, history) if supports is not None else None
+    force_c = _Collector((n_sup, 3), total, history) if supports is not None else None
+
+    for k0 in range(0, total, size):
+        k1 = min(k0 + size, total)
+        width = k1 - k0
+        f = force.block(k0, k1)
+        inputs = np.concatenate([f, ground.block(k0, k1)])  # [f; a_g], (12, n)
+        out = np.zeros((18, width))
+        for step in steps:
+            out += step.advance(inputs)
+        x, v, a = out[:6], out[6:12], out[12:]
+        # Absolute acceleration from Eq. (T1), never by differences:
+        # q'' = x'' + a_g = M^-1 f - Phi (D eta' + Omega^2 eta); a_g cancels.
+        if force.active:
+            a += inverse_mass @ f
+        disp.add(k0, x)
+        vel.add(k0, v)
+        acc.add(k0, a)
+        for name, gmat in pts.items():
+            p_disp[name].add(k0, gmat @ x)
+            p_acc[name].add(k0, gmat @ a)
+        if stroke_c is not None and force_c is not None:
+            stroke = rows @ x  # R_i^T G(r_i) x, (3 n_s, n), own axes
+            carried = ks * stroke + cs * (rows @ v)
+            stroke_c.add(k0, stroke.reshape(n_sup, 3, width))
+            force_c.add(k0, carried.reshape(n_sup, 3, width))
+    return TransientResult(
+        dt=h,
+        n_steps=n,
+        displacement=disp.series(n, h),
+        velocity=vel.series(n, h),
+        acceleration=acc.series(n, h),
+        point_displacement={k: c.series(n, h) for k, c in p_disp.items()},
+        point_acceleration={k: c.series(n, h) for k, c in p_acc.items()},
+        support_names=names,
+        support_stroke=None if stroke_c is None else stroke_c.series(n, h),
+        support_force=None if force_c is None else force_c.series(n, h),
+    )
+
+
+def _initial(value: ArrayLike | None, name: str) -> FloatArray:
+    """An initial condition as a finite (6,) array (zero by default)."""
+    if value is None:
+        return np.zeros(6)
+    arr = np.asarray(value, dtype=float)
+    if arr.shape != (6,) or not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be 6 finite values (X ... phi_z)")
+    return arr
+
+
+# ---- the paper's free vibration (symmetric layout) ---------------------------
+
+
+@dataclass(frozen=True)
+class FreeVibration:
+    """The paper's free-vibration laws, eqs. (38)-(41), fitted to initial conditions.
+
+    Mode ``i`` (``p1, p2`` of ``(X, phi_y)``, ``p3, p4`` of ``(Y, phi_x)``,
+    ``p5`` of ``Z``, ``p6`` of ``phi_z``) moves as ``shape[:, i] C_i
+    sin(p_i t + theta_i)``:
+
+    * eq. (38): ``X = C1 sin(p1 t + theta1) + C2 sin(p2 t + theta2)``,
+      ``phi_y = mu1 C1 sin(p1 t + theta1) + mu2 C2 sin(p2 t + theta2)``;
+    * eq. (39): ``Y = C3 sin(p3 t + theta3) + C4 sin(p4 t + theta4)``,
+      ``phi_x = mu3 C3 sin(...) + mu4 C4 sin(...)``;
+    * eqs. (40), (41) with their lost phases restored (errata E6):
+      ``Z = C5 sin(p5 t + theta5)``, ``phi_z = C6 sin(p6 t + theta6)``.
+
+    with the corrected ratios ``mu1 ... mu4`` (errata E3, E4). Where a pair
+    decouples (``h = 0``) the rotational mode's ratio is undefined and its
+    shape is the unit rotation (``C`` is then its rotation amplitude).
+
+    Attributes
+    ----------
+    pulsation : ndarray, shape (6,)
+        ``p1 ... p6`` [rad/s].
+    amplitude : ndarray, shape (6,)
+        ``C1 ... C6`` [m, or rad for a pure rotation]; nan for a free mode
+        (``p = 0``, which drifts as ``a + b t`` instead).
+    phase : ndarray, shape (6,)
+        ``theta1 ... theta6`` [rad]; nan for a free mode.
+    shape : ndarray, shape (6, 6)
+        Column ``i``: the motion of mode ``i`` per unit ``C_i`` in DOF order
+        (``[1, mu]`` on its pair).
+    start : ndarray, shape (6,)
+        ``C_i sin(theta_i)``: each mode's part of the initial displacement.
+    rate : ndarray, shape (6,)
+        ``C_i p_i cos(theta_i)``: each mode's part of the initial velocity.
+    """
+
+    pulsation: FloatArray
+    amplitude: FloatArray
+    phase: FloatArray
+    shape: FloatArray
+    start: FloatArray
+    rate: FloatArray
+
+    def displacement(self, t: ArrayLike) -> FloatArray:
+        """``q(t)`` [m, rad], shape (n_t, 6), eqs. (38)-(41)."""
+        tt = np.atleast_1d(np.asarray(t, dtype=float))[:, None]
+        p = self.pulsation[None, :]
+        # a cos(p t) + b sin(p t) / p == C sin(p t + theta); sinc keeps p = 0.
+        modal = self.start * np.cos(p * tt) + self.rate * tt * np.sinc(p * tt / np.pi)
+        return np.asarray(modal @ self.shape.T)
+
+    def velocity(self, t: ArrayLike) -> FloatArray:
+        """``q'(t)`` [m/s, rad/s], shape (n_t, 6)."""
+        tt = np.atleast_1d(np.asarray(t, dtype=float))[:, None]
+        p = self.pulsation[None, :]
+        modal = -self.start * p * np.sin(p * tt) + self.rate * np.cos(p * tt)
+        return np.asarray(modal @ self.shape.T)
+
+
+# (DOF pair, paper modes, their ratio keys) of eqs. (38) and (39).
+_FREE_PAIRS = (((0, 4), (0, 1), ("mu1", "mu2")), ((1, 3), (2, 3), ("mu3", "mu4")))
+
+
+def free_vibration_closed_form(
+    q0: ArrayLike,
+    v0: ArrayLike,
+    mass: float,
+    jx: float,
+    jy: float,
+    jz: float,
+    a: float,
+    b: float,
+    h: float,
+    kx: float,
+    ky: float,
+    kz: float,
+) -> FreeVibration:
+    """Undamped free vibration of the paper's symmetric platform, eqs. (38)-(41).
+
+    The constants ``C_i, theta_i`` of the paper's laws are fitted to the
+    initial displacement and velocity; pulsations and ratios are those of
+    :func:`eli_vib.physics.closed_form.symmetric_modal` (errata applied).
+
+    Parameters
+    ----------
+    q0, v0 : array_like, shape (6,)
+        Displacement [m, rad] and velocity [m/s, rad/s] at ``t = 0`` about
+        static equilibrium, DOF order ``X ... phi_z``.
+    mass, jx, jy, jz, a, b, h, kx, ky, kz : float
+        The platform, as in :func:`eli_vib.physics.closed_form.symmetric_modal`
+        [kg, kg m^2, m, N/m].
+
+    Returns
+    -------
+    FreeVibration
+
+    Raises
+    ------
+    ValueError
+        For parameters outside the domain of ``symmetric_modal`` or initial
+        conditions that are not 6 finite values.
+
+    References
+    ----------
+    .. [1] The support-vibrations paper, section 2.2, eqs. (38)-(41), and
+       ``docs/paper-errata.md`` (E3, E4, E6).
+    """
+    x0 = _initial(q0, "q0")
+    xd0 = _initial(v0, "v0")
+    r = symmetric_modal(mass, jx, jy, jz, a, b, h, kx, ky, kz)
+    p = np.array([float(r[f"p{i}"] or 0.0) for i in range(1, 7)])
+    shape = np.zeros((6, 6))
+    for (tr, rot), modes, keys in _FREE_PAIRS:
+        ratios = [r[key] for key in keys]
+        for mode, mu in zip(modes, ratios, strict=True):
+            if mu is None:
+                # Ratio undefined: a pure rotation (both None: any basis of
+                # the repeated pulsation; take the unit translation first).
+                both = all(m is None for m in ratios)
+                first = mode == modes[0]
+                shape[tr if both and first else rot, mode] = 1.0
+            else:
+                shape[tr, mode] = 1.0  # eq. (38)/(39): [1, mu]
+                shape[rot, mode] = float(mu)
+    shape[2, 4] = 1.0  # eq. (40): Z, errata E6
+    shape[5, 5] = 1.0  # eq. (41): phi_z, errata E6
+    # Each mode's share of the initial state: q0 = shape @ start.
+    start = np.linalg.solve(shape, x0)
+    rate = np.linalg.solve(shape, xd0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        free = p == 0.0
+        amplitude = np.where(free, np.nan, np.hypot(start, rate / p))
+        phase = np.where(free, np.nan, np.arctan2(start, rate / p))
+    return FreeVibration(
+        pulsation=p,
+        amplitude=amplitude,
+        phase=phase,
+        shape=shape,
+        start=start,
+        rate=rate,
+    )
