@@ -61,16 +61,25 @@ _package_digest: bytes | None = None
 _warned = False
 
 
+def package_files() -> list[Path]:
+    """Every source and data file of the installed package (walked, not listed)."""
+    root = Path(eli_vib.__file__).resolve().parent
+    return sorted(
+        p
+        for p in root.rglob("*")
+        if p.is_file() and p.suffix in (".py", ".yaml", ".json", ".typed")
+    )
+
+
 def package_digest() -> bytes:
     """SHA-256 of every source and data file of the installed package."""
     global _package_digest
     if _package_digest is None:
         root = Path(eli_vib.__file__).resolve().parent
         h = hashlib.sha256(f"eli-vib {eli_vib.__version__} {FORMAT}\n".encode())
-        for path in sorted(root.rglob("*")):
-            if path.is_file() and path.suffix in (".py", ".yaml", ".json", ".typed"):
-                h.update(str(path.relative_to(root)).encode() + b"\0")
-                h.update(path.read_bytes() + b"\0")
+        for path in package_files():
+            h.update(str(path.relative_to(root)).encode() + b"\0")
+            h.update(path.read_bytes() + b"\0")
         _package_digest = h.digest()
     return _package_digest
 

@@ -379,6 +379,7 @@ class _PoleStep:
         h: float,
         eta0: FloatArray,
         deta0: FloatArray,
+        slots: np.ndarray,
     ) -> None:
         phi, d = model.shapes, model.damping
         omega2 = model.omega_n**2
@@ -410,7 +411,8 @@ class _PoleStep:
         # b = left Phi^T (f - M a_g), as [Re b; Im b] = inputs @ [f; a_g].
         to_f = left @ phi.T
         to_g = -(left @ (model.mass @ phi).T)
-        self.inputs = np.block([[to_f.real, to_g.real], [to_f.imag, to_g.imag]])
+        both = np.hstack([to_f, to_g])[:, slots]  # the given input columns
+        self.inputs = np.vstack([both.real, both.imag])
         # Outputs Re(R z) = [Re R, -Im R] @ [Re z; Im z]: x = Phi eta,
         # x' = Phi eta', and q'' - M^-1 f = -Phi (D eta' + Omega^2 eta).
         rx = phi @ top
@@ -420,7 +422,7 @@ class _PoleStep:
         self.outputs = np.hstack([out.real, -out.imag])
 
     def advance(self, inputs: FloatArray) -> FloatArray:
-        """Outputs (18, n) for the stacked inputs ``[f; a_g]`` (12, n)."""
+        """Outputs (18, n) for the given columns of ``[f; a_g]``."""
         npol = self.size
         bri = self.inputs @ inputs
         b = bri[:npol] + 1j * bri[npol:]  # b_r(t_k), shape (n_pol, n)
@@ -453,6 +455,7 @@ class _SchurStep:
         h: float,
         eta0: FloatArray,
         deta0: FloatArray,
+        slots: np.ndarray,
     ) -> None:
         n, m = grp.t.shape[0], grp.b.shape[1]
         i = grp.index
@@ -474,7 +477,7 @@ class _SchurStep:
         self.u_prev: FloatArray | None = None
         # Modal force of the group's modes from [f; a_g].
         phi_g = model.shapes[:, i]
-        self.inputs = np.hstack([phi_g.T, -(model.mass @ phi_g).T])
+        self.inputs = np.hstack([phi_g.T, -(model.mass @ phi_g).T])[:, slots]
         # [eta_G; eta'_G] to [x; x'; q'' - M^-1 f], as in _PoleStep.
         phi, d = model.shapes, model.damping
         zero = np.zeros_like(phi_g)
@@ -487,7 +490,7 @@ class _SchurStep:
         )
 
     def advance(self, inputs: FloatArray) -> FloatArray:
-        """Outputs (18, n) for the stacked inputs ``[f; a_g]`` (12, n)."""
+        """Outputs (18, n) for the given columns of ``[f; a_g]``."""
         grp = self.grp
         u = self.inputs @ inputs  # modal forces of the group, (g, n)
         n = self.phi.shape[0]
@@ -550,18 +553,31 @@ class _History:
         """Number of samples of the longest column (0 without input)."""
         return max((c.size for c in self.columns.values()), default=0)
 
-    @property
-    def active(self) -> bool:
-        """Whether any column may be non-zero."""
-        return bool(self.columns)
+
+class _Inputs:
+    """The load and floor histories, read in blocks of their given columns only.
+
+    Slots 0-5 are the load's DOF, 6-11 the floor acceleration's; a block
+    holds the given columns only (zero past each column's end).
+    """
+
+    def __init__(self, load: _History, ground: _History) -> None:
+        self.columns = [*load.columns.values(), *ground.columns.values()]
+        self.slots = np.array(
+            [*load.columns, *(6 + j for j in ground.columns)], dtype=np.intp
+        )
+        self.n_load = len(load.columns)
 
     def block(self, k0: int, k1: int) -> FloatArray:
-        """Samples ``k0 .. k1 - 1`` as shape (6, k1 - k0), zero past each column."""
-        out = np.zeros((6, k1 - k0))
-        for j, col in self.columns.items():
+        """Samples ``k0 .. k1 - 1``, shape (n_columns, k1 - k0)."""
+        out = np.empty((len(self.columns), k1 - k0))
+        for row, col in zip(out, self.columns, strict=True):
             end = min(k1, col.size)
             if end > k0:
-                out[j, : end - k0] = col[k0:end]
+                row[: end - k0] = col[k0:end]
+                row[end - k0 :] = 0.0
+            else:
+                row[:] = 0.0
         return out
 
 
@@ -742,12 +758,13 @@ class _Collector:
         """Take samples ``k0 .. k0 + n - 1`` of a block shaped (*shape, n)."""
         if self.store is not None:
             self.store[..., k0 : k0 + block.shape[-1]] = block
-        mag = np.abs(block)
-        i = np.argmax(mag, axis=-1)
-        top = np.take_along_axis(mag, i[..., None], axis=-1)[..., 0]
+        top = np.maximum(block.max(axis=-1), -block.min(axis=-1))
         better = top > self.peak
-        self.peak = np.where(better, top, self.peak)
-        self.at = np.where(better, i + k0, self.at)
+        if np.any(better):
+            # The time of a new peak: rare once the response has built up.
+            i = np.argmax(np.abs(block[better]), axis=-1)
+            self.at[better] = i + k0
+            self.peak[better] = top[better]
         self.sumsq += np.einsum("...k,...k->...", block, block)
         if k0 == 0:
             self.first = block[..., 0].copy()
@@ -839,6 +856,7 @@ def simulate(
         raise ValueError(f"dt must be finite and positive, got {dt!r}")
     ground = _History(ground_acceleration, "ground_acceleration")
     force = _History(load, "load")
+    given = _Inputs(force, ground)
     longest = max(ground.length, force.length)
     if n_steps is None:
         if longest == 0:
@@ -860,14 +878,14 @@ def simulate(
     eigen = [g for g in model.groups if isinstance(g, _Eigen)]
     steps: list[_PoleStep | _SchurStep] = []
     if eigen:
-        steps.append(_PoleStep(model, eigen, h, eta0, deta0))
+        steps.append(_PoleStep(model, eigen, h, eta0, deta0, given.slots))
     steps += [
-        _SchurStep(model, g, h, eta0, deta0)
+        _SchurStep(model, g, h, eta0, deta0, given.slots)
         for g in model.groups
         if isinstance(g, _Schur)
     ]
     # q'' = M^-1 f + (the part the modes give): M^-1 = Phi Phi^T.
-    inverse_mass = model.shapes @ model.shapes.T
+    inverse_mass = (model.shapes @ model.shapes.T)[:, given.slots[: given.n_load]]
 
     pts = {
         name: point_transform(np.asarray(r, dtype=float))
@@ -893,16 +911,15 @@ def simulate(
     for k0 in range(0, total, size):
         k1 = min(k0 + size, total)
         width = k1 - k0
-        f = force.block(k0, k1)
-        inputs = np.concatenate([f, ground.block(k0, k1)])  # [f; a_g], (12, n)
-        out = np.zeros((18, width))
-        for step in steps:
+        inputs = given.block(k0, k1)
+        out = steps[0].advance(inputs)
+        for step in steps[1:]:
             out += step.advance(inputs)
         x, v, a = out[:6], out[6:12], out[12:]
         # Absolute acceleration from Eq. (T1), never by differences:
         # q'' = x'' + a_g = M^-1 f - Phi (D eta' + Omega^2 eta); a_g cancels.
-        if force.active:
-            a += inverse_mass @ f
+        if given.n_load:
+            a += inverse_mass @ inputs[: given.n_load]
         disp.add(k0, x)
         vel.add(k0, v)
         acc.add(k0, a)

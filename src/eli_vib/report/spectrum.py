@@ -19,6 +19,8 @@ if TYPE_CHECKING:
 
 TABLE_ROWS = 40
 """Most period rows of the table (every k-th period, unless ``all_rows``)."""
+WIDE_DAMPINGS = 3
+"""Up to this many damping ratios the table shows SD beside PSA; beyond, PSA."""
 
 
 def _pct(zeta: float) -> str:
@@ -127,7 +129,13 @@ def spectrum_table(
     color: bool | None = None,
     all_rows: bool = False,
 ) -> str:
-    """Human-readable report of ``eli-vib spectrum``: a period table and peaks."""
+    """Human-readable report of ``eli-vib spectrum``: a period table and peaks.
+
+    Every k-th period (at most :data:`TABLE_ROWS`, plus the last and the
+    peaks; all with ``all_rows``): SD [m] and PSA [g] per damping ratio (PSA
+    only beyond :data:`WIDE_DAMPINGS` ratios), then the peak PSA and its
+    period per damping ratio. PSV and the rest are in the JSON and CSV.
+    """
     from rich import box  # deferred with rich (see report.common.render)
     from rich.table import Table
 
@@ -156,25 +164,25 @@ def spectrum_table(
             if k > 1
             else f"{len(periods)} periods"
         )
+        quantities = ("SD", "PSA") if len(s.damping) <= WIDE_DAMPINGS else ("PSA",)
         title = (
             f"Response spectrum: {shown}, {fmt(periods[0])} to {fmt(periods[-1])} s; "
-            "SD [m], PSV [m/s], PSA [g] at each damping ratio"
+            + ("SD [m] and " if "SD" in quantities else "")
+            + "PSA [g] at each damping ratio"
         )
         table = Table(box=box.SIMPLE_HEAD, title=title, title_justify="left")
         table.add_column("T [s]", justify="right")
         for zeta in s.damping:
             z = _pct(float(zeta)).replace(" ", "")
-            for q in ("SD", "PSV", "PSA"):
+            for q in quantities:
                 table.add_column(f"{q} {z}", justify="right", no_wrap=True)
-        table.add_column("")
+        table.add_column("", no_wrap=True)
         for j in rows:
             cells = [fmt(float(periods[j]))]
             for i in range(len(s.damping)):
-                cells += [
-                    fmt(float(s.sd_m[i, j])),
-                    fmt(float(s.psv_m_s[i, j])),
-                    fmt(float(s.psa_g[i, j])),
-                ]
+                if "SD" in quantities:
+                    cells.append(fmt(float(s.sd_m[i, j])))
+                cells.append(fmt(float(s.psa_g[i, j])))
             cells.append(f"peak {', '.join(peak_at[j])}" if j in peak_at else "")
             table.add_row(*cells)
         console.print(table)
