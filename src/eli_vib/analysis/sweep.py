@@ -27,6 +27,25 @@ from eli_vib.physics.rigid_body import (
 )
 
 
+class _Lazy(Mapping[str, np.ndarray]):
+    """A mapping whose values are computed on first use."""
+
+    def __init__(self, args: dict[str, Any], make: Any) -> None:
+        self._args, self._make = args, make
+        self._values: dict[str, np.ndarray] = {}
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        if key not in self._values:
+            self._values[key] = self._make(self._args[key])
+        return self._values[key]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._args)
+
+    def __len__(self) -> int:
+        return len(self._args)
+
+
 class PointMotion(Mapping[str, np.ndarray]):
     """Displacement, velocity and acceleration of a point over the grid.
 
@@ -70,7 +89,7 @@ class SweepResult:
     """Response over the floor input (single floor drive only), (n_freq, 6)."""
     points: dict[str, PointMotion]
     """Per point: displacement, velocity, acceleration (n_freq, 3) complex."""
-    point_transmissibility: dict[str, np.ndarray]
+    point_transmissibility: Mapping[str, np.ndarray]
     """Per point: displacement over the floor displacement (n_freq, 3)."""
     peaks: list[Peak]
     natural_hz: np.ndarray
@@ -177,14 +196,16 @@ def sweep(
             "the response at a natural frequency is unbounded and reported as inf"
         )
     system = design.system
-    point_trans: dict[str, np.ndarray] = {}
+    point_trans: Mapping[str, np.ndarray] = {}
     motions = {name: PointMotion(q, r, omega) for name, r in system.points.items()}
     peaks: list[Peak]
     if trans is not None:
         # The peaks of the transmissibility are the resonances, and their
         # amplification is the transmissibility.
-        for name, r in system.points.items():
-            point_trans[name] = point_displacement(trans, r)
+        point_trans = _Lazy(
+            {name: (trans, r) for name, r in system.points.items()},
+            lambda qr: point_displacement(*qr),
+        )
         t_peaks = find_peaks(
             f_hz,
             trans,

@@ -203,7 +203,13 @@ def read_record(
     name = display_name(path)
     if str(path) != "-" and Path(path).is_dir():
         raise InputError([f"{name}: is a directory, not a record file"])
-    text = decode(read_bytes(path), name, "record text")
+    raw = read_bytes(path)
+    if b"\x00" in raw:  # (decode would call it "not YAML text")
+        at = raw.index(b"\x00")
+        line = raw.count(b"\n", 0, at) + 1
+        col = at - (raw.rfind(b"\n", 0, at) + 1) + 1
+        raise InputError([f"{name}:{line}:{col}: binary file (NUL byte), not a record"])
+    text = decode(raw, name, "record text")
     lines = text.splitlines()
     if not any(line.strip() for line in lines):
         raise InputError([f"{name}:1:1: empty record file"])
@@ -354,7 +360,7 @@ def _read_at2(lines: list[str], name: str, stem: str, option: str | None) -> Rec
                 f"{len(values)} values"
             ]
         )
-    _finite(values, where, name)
+    _finite(values, where, lines, name)
     if npts < 2:
         raise InputError([f"{name}:4:{npts_col}: a record needs at least 2 samples"])
     title = lines[1].strip()
@@ -366,13 +372,14 @@ def _read_at2(lines: list[str], name: str, stem: str, option: str | None) -> Rec
     )
 
 
-def _finite(values: FloatArray, where: list[tuple[int, int]], name: str) -> None:
+def _finite(
+    values: FloatArray, where: list[tuple[int, int]], lines: list[str], name: str
+) -> None:
     bad = np.flatnonzero(~np.isfinite(values))
     if len(bad):
         line, col = where[bad[0]]
-        raise InputError(
-            [f"{name}:{line}:{col}: not a finite number ({values[bad[0]]})"]
-        )
+        token = lines[line - 1][col - 1 :].split()[0]
+        raise InputError([f"{name}:{line}:{col}: not a finite number: '{token}'"])
 
 
 def _column(cell: str) -> tuple[str, str | None]:
@@ -497,12 +504,16 @@ def _read_csv(
     off = np.abs(t - (t[0] + dt * np.arange(len(t))))
     uniform = bool(np.all(off <= UNIFORM_RTOL * dt))
     if not uniform and resample is False:
-        k = int(np.flatnonzero(off > UNIFORM_RTOL * dt)[0])
+        median = float(np.median(steps))
+        # The first step off the median by more than the rounding of two
+        # printed times; else (a slow drift) the sample farthest off the grid.
+        off_steps = np.flatnonzero(np.abs(steps - median) > 2 * UNIFORM_RTOL * median)
+        k = int(off_steps[0]) + 1 if len(off_steps) else int(np.argmax(off))
         ln, row = data[k]
         raise InputError(
             [
                 f"{name}:{ln}:{_cols(row)[0]}: non-uniform time step "
-                f"({steps[k - 1]:g} s before this sample, {dt:g} s on average); "
+                f"({steps[k - 1]:g} s before this sample, median {median:g} s); "
                 "give --resample to interpolate onto a uniform grid"
             ]
         )

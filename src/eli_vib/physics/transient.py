@@ -751,8 +751,8 @@ class _Collector:
         self.peak = np.full(shape, -1.0)
         self.at = np.zeros(shape, dtype=np.intp)
         self.sumsq = np.zeros(shape)
-        self.first = np.zeros(shape)
-        self.last = np.zeros(shape)
+        self.first: FloatArray = np.zeros(shape)
+        self.last: FloatArray = np.zeros(shape)
 
     def add(self, k0: int, block: FloatArray) -> None:
         """Take samples ``k0 .. k0 + n - 1`` of a block shaped (*shape, n)."""

@@ -340,18 +340,19 @@ def sweep_table(
                 k = int(np.argmax(np.where(np.isnan(values), -1, values)))
                 return f"{fmt(values[k])} @ {f[k]:.4g} Hz"
 
+            w = 2.0 * np.pi * f
             for pname, motion in result.points.items():
+                u = motion["displacement"]
+                finite = bool(np.isfinite(u).all())
                 for j, ax in enumerate(AXES):
-                    d = np.abs(motion["displacement"][:, j])
+                    d = np.abs(u[:, j])
                     if not np.any(d > 0):
                         continue
-                    pts.add_row(
-                        pname,
-                        ax,
-                        at_max(d),
-                        at_max(np.abs(motion["velocity"][:, j])),
-                        at_max(np.abs(motion["acceleration"][:, j])),
-                    )
+                    # |v| = omega |u|, |a| = omega^2 |u|; with infinities the
+                    # point's own velocity and acceleration (inf * 0 care)
+                    v = w * d if finite else np.abs(motion["velocity"][:, j])
+                    acc = w * w * d if finite else np.abs(motion["acceleration"][:, j])
+                    pts.add_row(pname, ax, at_max(d), at_max(v), at_max(acc))
             console.print(pts)
 
     return render(draw, color=color)

@@ -1,0 +1,181 @@
+"""Time-domain simulation of a design: the library call behind ``eli-vib simulate``.
+
+Builds the time-domain model of the platform (its modes, support dampers and
+modal damping ratios; :mod:`eli_vib.physics.transient`) and runs it under
+initial conditions, floor acceleration records and load histories sampled at
+one time step, with the warnings a user needs to read the result.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from eli_vib.analysis.modal import ModalResult, analyse
+from eli_vib.design import Design
+from eli_vib.physics import transient
+from eli_vib.physics.transient import TransientModel, TransientResult, transient_model
+
+SAMPLES_PER_PERIOD = 10
+"""Fewest samples per period of the highest mode before a warning."""
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """Response of a platform in time, with what a report needs beside it."""
+
+    response: TransientResult
+    """Histories (optional), peaks and RMS values; see ``TransientResult``."""
+    natural_hz: np.ndarray
+    """Undamped natural frequencies [Hz] (0 for free modes)."""
+    classical: bool
+    """Whether damping leaves the modes uncoupled (else complex modes)."""
+    warnings: list[str] = field(default_factory=list)
+
+
+def model_of(design: Design, modal_result: ModalResult | None = None) -> TransientModel:
+    """The time-domain model of a design (support dampers plus modal damping).
+
+    Parameters
+    ----------
+    design : Design
+        Platform and damping.
+    modal_result : ModalResult, optional
+        The design's modal analysis, if already done.
+
+    Returns
+    -------
+    TransientModel
+
+    Raises
+    ------
+    ValueError
+        For a structural loss factor (``damping: loss_factor``), which has no
+        time-domain meaning: the message says to give a damping ratio.
+    """
+    result = modal_result or analyse(design.system, design.damping)
+    return transient_model(
+        result.mass_matrix,
+        result.stiffness_matrix,
+        result.damping_matrix,
+        zeta=design.damping.zeta,
+        eta=design.damping.eta,
+        constraints=result.constraints,
+    )
+
+
+def simulate(
+    design: Design,
+    dt: float,
+    n_steps: int | None = None,
+    *,
+    ground_acceleration: ArrayLike | Mapping[str | int, ArrayLike] | None = None,
+    load: ArrayLike | Mapping[str | int, ArrayLike] | None = None,
+    x0: ArrayLike | None = None,
+    v0: ArrayLike | None = None,
+    history: bool = True,
+    model: TransientModel | None = None,
+    modal_result: ModalResult | None = None,
+) -> SimulationResult:
+    """Simulate a design in time (see :func:`eli_vib.physics.transient.simulate`).
+
+    Every named point of the design and every support is reported.
+
+    Parameters
+    ----------
+    design : Design
+        Platform and damping (a loss factor is refused).
+    dt : float
+        Time step of the inputs and outputs [s].
+    n_steps : int, optional
+        Number of steps; default from the longest input history.
+    ground_acceleration : array_like or mapping, optional
+        Floor acceleration about the CM, shape (n, 3) [m/s^2] or (n, 6)
+        [m/s^2, rad/s^2], or a mapping from DOF name to 1-D histories.
+    load : array_like or mapping, optional
+        Generalised load at the CM [N, N m], shape (n, 6) or a mapping.
+    x0, v0 : array_like, shape (6,), optional
+        Initial displacement [m, rad] and velocity [m/s, rad/s] about static
+        equilibrium.
+    history : bool
+        Keep every sample (True) or only peaks and RMS values (False).
+    model : TransientModel, optional
+        The design's time-domain model (:func:`model_of`), to reuse it over
+        several runs.
+    modal_result : ModalResult, optional
+        The design's modal analysis, if already done.
+
+    Returns
+    -------
+    SimulationResult
+
+    Raises
+    ------
+    ValueError
+        For a loss factor, and for the bad inputs that the physics refuses
+        (time step, lengths, shapes, non-finite samples).
+    """
+    result = modal_result or analyse(design.system, design.damping)
+    mdl = model or model_of(design, result)
+    response = transient.simulate(
+        mdl,
+        dt,
+        n_steps,
+        x0=x0,
+        v0=v0,
+        ground_acceleration=ground_acceleration,
+        load=load,
+        points=design.system.points,
+        supports=design.system,
+        history=history,
+    )
+    modes = result.modes
+    warnings = list(design.warnings)
+    warnings += _step_warnings(mdl, modes.labels, float(dt))
+    free = np.flatnonzero(mdl.rigid)
+    if free.size:
+        names = ", ".join(f"{j + 1} ({modes.labels[j]})" for j in free)
+        warnings.append(
+            f"the supports leave mode{'s' if free.size > 1 else ''} {names} free: "
+            "a load or floor acceleration along a free direction moves the body "
+            "away from the floor without bound"
+        )
+    undamped = [
+        j
+        for j in range(mdl.omega_n.size)
+        if not mdl.rigid[j] and not np.any(mdl.damping[j])
+    ]
+    if undamped:
+        names = ", ".join(f"{j + 1} ({modes.labels[j]})" for j in undamped)
+        warnings.append(
+            f"no damping acts on mode{'s' if len(undamped) > 1 else ''} {names}: "
+            "its vibration never decays"
+        )
+    return SimulationResult(
+        response=response,
+        natural_hz=mdl.omega_n / (2.0 * np.pi),
+        classical=mdl.classical,
+        warnings=warnings,
+    )
+
+
+def _step_warnings(
+    model: TransientModel, labels: tuple[str, ...], dt: float
+) -> list[str]:
+    """A time step too coarse to see the highest mode's peaks."""
+    if not np.any(model.omega_n > 0):
+        return []
+    j = int(np.argmax(model.omega_n))
+    f_hz = float(model.omega_n[j] / (2.0 * np.pi))
+    per_period = 1.0 / (f_hz * dt)
+    if per_period >= SAMPLES_PER_PERIOD:
+        return []
+    return [
+        f"dt = {dt:.4g} s gives {per_period:.3g} samples per period of mode "
+        f"{j + 1} ({labels[j]}, {f_hz:.4g} Hz): the response is exact at the "
+        "samples for inputs linear between them, but peaks between samples are "
+        f"missed; use dt <= {1.0 / (SAMPLES_PER_PERIOD * f_hz):.3g} s"
+    ]
