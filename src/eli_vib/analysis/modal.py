@@ -249,7 +249,10 @@ def _paper_names(modes: Modes, groups: list[list[int]]) -> list[str | None]:
             for j in range(len(modes.omega))
             if np.sum(modes.energy[j, list(dofs)]) > 0.5
         ]
-        if len(in_group) == len(pnames) and (list(dofs) in groups or len(dofs) == 1):
+        # The pair must be a decoupled group, or split into single DOFs (h = 0).
+        touching = [g for g in groups if set(g) & set(dofs)]
+        closed = all(set(g) <= set(dofs) for g in touching)
+        if len(in_group) == len(pnames) and closed:
             for j, pn in zip(
                 sorted(in_group, key=lambda j: modes.omega[j]), pnames, strict=True
             ):

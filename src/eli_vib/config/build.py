@@ -164,9 +164,10 @@ def to_system(platform: models.PlatformCore) -> System:
     if not isinstance(platform.supports, list):  # {symmetric: {...}}
         s = platform.supports.symmetric
         signs = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=float)
-        positions = np.column_stack(
-            [signs[:, 0] * s.a, signs[:, 1] * s.b, np.full(4, -s.h)]
-        )
+        positions = (
+            np.column_stack([signs[:, 0] * s.a, signs[:, 1] * s.b, np.full(4, -s.h)])
+            + 0.0
+        )  # -0.0 (h = 0) reads as "-0" in tables
         rotations = np.tile(np.eye(3), (4, 1, 1))
         k = np.tile(s.stiffness.array(), (4, 1))
         c = np.tile(s.damping.array(), (4, 1))

@@ -34,7 +34,9 @@ Spectra (Chopra [2]_, Sec. 6.4-6.6): ``SD = max |u|`` [m], ``PSV = omega SD``
 ``SD = 0`` and ``PSA = PGA``. Peaks are read at the record's samples and, for
 periods shorter than :data:`STEPS_PER_PERIOD` record steps, at sub-steps of the
 same piecewise-linear input (exact too), so that a peak between two samples is
-not missed by more than ``1 - cos(pi / STEPS_PER_PERIOD)`` (5 %).
+not missed by more than ``1 - cos(pi / STEPS_PER_PERIOD)`` (5 %) down to
+``T = STEPS_PER_PERIOD dt / MAX_SUBSTEPS``; below, the oscillator follows the
+ground (PSA -> PGA, reached at a sample).
 
 References
 ----------
@@ -541,7 +543,7 @@ def response_spectrum(
     """Elastic response spectrum of a ground acceleration record.
 
     ``SD = max |u|``, ``PSV = omega SD``, ``PSA = omega^2 SD`` (Chopra [2]_,
-    Sec. 6.6, Eqs. (6.6.1)-(6.6.2) in its notation ``D, V, A``), from the
+    Sec. 6.5, its ``D, V, A``), from the
     exact response of :func:`sdof_peaks`; at ``T = 0``: ``SD = PSV = 0`` and
     ``PSA = PGA``.
 
