@@ -101,7 +101,8 @@ def cli() -> None:
 
     From a short YAML description: the six rigid-body modes (modal), the
     forced and ground-borne response (sweep) and a pass/fail verdict against
-    frequency limits and vibration criteria (check). SI units throughout.
+    frequency limits and vibration criteria (check); the response spectrum of
+    an earthquake record (spectrum). SI units throughout.
     """
 
 
@@ -463,6 +464,101 @@ def _write_check(
     write_output(writers[fmt](), output, inputs)
     if junit_file is not None:
         write_output(report.junit_files_xml(reports), junit_file, inputs, "--junit")
+
+
+@cli.command()
+@click.argument("record", type=click.Path(dir_okay=False))
+@click.option(
+    "--damping",
+    default="0.05",
+    show_default=True,
+    help="Damping ratios, comma-separated (0.02,0.05 or 2%,5%).",
+)
+@click.option(
+    "--periods",
+    default="0.02:10:200",
+    show_default=True,
+    help="START:STOP:N (N log-spaced periods) or a comma-separated list [s].",
+)
+@click.option(
+    "--units",
+    type=click.Choice(["g", "m/s2"]),
+    default=None,
+    help="Unit of the record's values (a PEER .AT2 file says g itself; a CSV "
+    "whose header does not say is read as m/s2, with a warning).",
+)
+@click.option(
+    "--resample",
+    default=None,
+    metavar="auto|DT",
+    help="Interpolate a CSV with uneven time steps onto its median step (auto) "
+    "or onto DT [s].",
+)
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["table", "json", "csv"]),
+    default="table",
+    show_default=True,
+    help="Output format.",
+)
+@output_option
+@click.option("--all", "all_rows", is_flag=True, help="Show every period in the table.")
+def spectrum(
+    record: str,
+    damping: str,
+    periods: str,
+    units: str | None,
+    resample: str | None,
+    fmt: str,
+    output: str | None,
+    all_rows: bool,
+) -> None:
+    """Elastic response spectrum (SD, PSV, PSA) of a ground-acceleration RECORD.
+
+    RECORD is a PEER NGA .AT2 file (values in g) or a CSV of time [s] and
+    acceleration; each oscillator's response is exact for the record's
+    piecewise-linear acceleration.
+    """
+    from eli_vib.analysis.spectrum import spectrum as run_spectrum
+    from eli_vib.config.records import parse_damping, parse_periods, read_record
+    from eli_vib.report import spectrum as report
+    from eli_vib.report.common import to_json
+
+    step: bool | float = False
+    if resample is not None:
+        step = True if resample == "auto" else _positive(resample, "--resample")
+    zetas, grid = parse_damping(damping), parse_periods(periods)
+    rec = read_record(record, units=units, resample=step)
+    if rec.units_assumed:
+        _warn(
+            f"warning: {record}: the file does not say its unit: read in m/s2 "
+            f"(peak {float(abs(rec.acceleration_m_s2).max()):.4g} m/s2); give "
+            "--units g if the values are in g"
+        )
+    result = run_spectrum(rec, grid, zetas)
+    _warnings(result.warnings)
+    source = record if record != "-" else "<stdin>"
+    color = False if output else None
+    writers: dict[str, Callable[[], str]] = {
+        "json": lambda: to_json(report.spectrum_payload(result, source)),
+        "csv": lambda: report.spectrum_csv(result),
+        "table": lambda: report.spectrum_table(
+            result, source, color=color, all_rows=all_rows
+        ),
+    }
+    write_output(writers[fmt](), output, (record,))
+
+
+def _positive(text: str, option: str) -> float:
+    """A positive finite number given to ``option``."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not (value > 0 and value < float("inf")):
+        raise UsageError(f"{option} {text}: not auto or a positive time step [s]")
+    return value
 
 
 @cli.command()

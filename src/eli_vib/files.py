@@ -98,9 +98,7 @@ def decode(raw: bytes, name: str, what: str = "YAML text") -> str:
     """
     if b"\x00" in raw:
         line, col = _line_col(raw, raw.index(b"\x00"))
-        raise InputError(
-            [f"{name}:{line}:{col}: binary file (NUL byte), not YAML text"]
-        )
+        raise InputError([f"{name}:{line}:{col}: binary file (NUL byte), not {what}"])
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:

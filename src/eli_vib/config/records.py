@@ -106,12 +106,16 @@ class Record:
         Ground acceleration at ``t_k = k dt_s`` [m/s^2].
     source_units : str
         Unit of the file's values: ``"g"``, ``"m/s2"`` or ``"cm/s2"``.
+    units_assumed : bool
+        True when neither the file nor ``units`` said the unit (a CSV read
+        as m/s^2 by default): the caller should say so.
     """
 
     name: str
     dt_s: float
     acceleration_m_s2: FloatArray
     source_units: str
+    units_assumed: bool = False
 
     @property
     def time_s(self) -> FloatArray:
@@ -464,6 +468,7 @@ def _read_csv(
     if file_unit is not None and option is not None and file_unit != option:
         raise _conflict(f"{name}:{line}:{cols[1]}", file_unit, option)
     unit = file_unit or option or "m/s2"
+    assumed = file_unit is None and option is None
     data = rows[1:]
     if len(data) < 2:
         raise InputError(
@@ -531,7 +536,13 @@ def _read_csv(
         grid = t[0] + step * np.arange(n)
         si = np.interp(grid, t, si)
         dt = step
-    return Record(name=stem, dt_s=float(dt), acceleration_m_s2=si, source_units=unit)
+    return Record(
+        name=stem,
+        dt_s=float(dt),
+        acceleration_m_s2=si,
+        source_units=unit,
+        units_assumed=assumed,
+    )
 
 
 # --- options ---------------------------------------------------------------

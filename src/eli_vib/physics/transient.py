@@ -304,12 +304,16 @@ def transient_model(
     # The harmonic model's modes and modal damping, so that the time and
     # frequency domains share one model (same modes, same D, same cleaning).
     base = response_model(m, k, c, zeta=zeta, constraints=constraints)
-    d = np.asarray(base.damping, dtype=float)
+    full = np.asarray(base.damping, dtype=float)
     omega2 = np.asarray(base.omega_n, dtype=float) ** 2
-    groups = tuple(
-        _decompose(np.array(grp, dtype=np.intp), omega2, d)
-        for grp in dof_groups(d, d.T, tol=COUPLING_TOL)
-    )
+    # Groups as in the harmonic model; couplings below COUPLING_TOL are
+    # dropped from D as well, so that the recursion and the acceleration of
+    # Eq. (T1) use one and the same D.
+    found = [np.array(g, dtype=np.intp) for g in dof_groups(full, full.T, COUPLING_TOL)]
+    d = np.zeros_like(full)
+    for index in found:
+        d[np.ix_(index, index)] = full[np.ix_(index, index)]
+    groups = tuple(_decompose(index, omega2, d) for index in found)
     return TransientModel(
         mass=np.asarray(base.mass, dtype=float),
         shapes=np.asarray(base.shapes, dtype=float),
@@ -427,21 +431,19 @@ class _PoleStep:
         bri = self.inputs @ inputs
         b = bri[:npol] + 1j * bri[npol:]  # b_r(t_k), shape (n_pol, n)
         z = np.empty_like(b)
-        first = self.state is None
-        state: list[ComplexArray] = []
+        if self.state is None:
+            # lfilter's transposed direct form: y[k] = beta1 x[k] + zi, then
+            # zi = beta0 x[k] + mu y[k]. Sample 0 must be y[0] = z0.
+            self.state = [
+                np.array([self.z0[r] - self.beta1[r] * b[r, 0]]) for r in range(npol)
+            ]
         for r in range(npol):
-            # lfilter's transposed direct form: y[k] = beta1 x[k] + zi,
-            # then zi = beta0 x[k] + mu y[k]. At sample 0, y[0] = z0.
-            zi = (
-                np.array([self.z0[r] - self.beta1[r] * b[r, 0]])
-                if first
-                else self.state[r]  # type: ignore[index]
+            z[r], self.state[r] = lfilter(
+                [self.beta1[r], self.beta0[r]],
+                [1.0, -self.mu[r]],
+                b[r],
+                zi=self.state[r],
             )
-            z[r], zf = lfilter(
-                [self.beta1[r], self.beta0[r]], [1.0, -self.mu[r]], b[r], zi=zi
-            )
-            state.append(zf)
-        self.state = state
         return np.asarray(self.outputs @ np.concatenate([z.real, z.imag]))
 
 
@@ -495,7 +497,7 @@ class _SchurStep:
         u = self.inputs @ inputs  # modal forces of the group, (g, n)
         n = self.phi.shape[0]
         first = self.u_prev is None
-        ext = u if first else np.hstack([self.u_prev[:, None], u])  # type: ignore[index]
+        ext = u if self.u_prev is None else np.hstack([self.u_prev[:, None], u])
         steps = ext.shape[1] - 1
         z = np.empty((n, steps + 1), dtype=complex)
         z[:, 0] = self.z_prev
