@@ -1116,7 +1116,7 @@ TEXT_KEYS = frozenset(
 """Keys whose values are text (a YAML 1.1 number form there is just text)."""
 
 
-def _numeric_candidates(root: yaml.Node) -> list[yaml.Node]:
+def _numeric_candidates(root: yaml.Node, skip: tuple[str, ...] = ()) -> list[yaml.Node]:
     """Scalar nodes that are not values of text keys (or inside them)."""
     out: list[yaml.Node] = []
     seen: set[int] = set()
@@ -1127,7 +1127,9 @@ def _numeric_candidates(root: yaml.Node) -> list[yaml.Node]:
         seen.add(id(node))
         if isinstance(node, yaml.MappingNode):
             for k, val in node.value:
-                if isinstance(k, yaml.ScalarNode) and k.value in TEXT_KEYS:
+                if isinstance(k, yaml.ScalarNode) and (
+                    k.value in TEXT_KEYS or k.value in skip
+                ):
                     continue
                 visit(val)
         elif isinstance(node, yaml.SequenceNode):
@@ -1154,7 +1156,9 @@ def _yaml_differential(case: Case, outcome: Outcome, lines: list[str]) -> list[s
             continue
         nodes = _walk(root)
         if outcome.code in (0, 1):
-            for n in _numeric_candidates(root):
+            # modal and sweep do not read `limits:` (documented): skip it there.
+            skip = () if case.command == "check" else ("limits",)
+            for n in _numeric_candidates(root, skip):
                 if (
                     isinstance(n, yaml.ScalarNode)
                     and n.style is None

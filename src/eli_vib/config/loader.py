@@ -131,6 +131,15 @@ class Document:
     data: Any
     nodes: dict[Loc, yaml.Node] = field(default_factory=dict)
     keys: dict[Loc, yaml.Node] = field(default_factory=dict)
+    text: str = ""
+    """The YAML text (to keep positions inside it)."""
+
+    def _mark(self, node: yaml.Node) -> tuple[int, int]:
+        """1-based line and column of a node, inside the text."""
+        m = node.start_mark
+        if not self.text:
+            return m.line + 1, m.column + 1
+        return _clamp(self.text, m.line, m.column)
 
     def position(self, loc: Loc, *, key: bool = False) -> tuple[int, int]:
         """Line and column (1-based) of ``loc``, or of its nearest ancestor."""
@@ -138,7 +147,7 @@ class Document:
         while True:
             node = (self.keys.get(loc) if key else None) or self.nodes.get(loc)
             if node is not None:
-                return node.start_mark.line + 1, node.start_mark.column + 1
+                return self._mark(node)
             if not loc:
                 return 1, 1
             loc = loc[:-1]
@@ -146,9 +155,9 @@ class Document:
 
     def error_at(self, node: yaml.Node, loc: Loc, message: str) -> str:
         """Format one error line for the field ``loc``, positioned at ``node``."""
-        m = node.start_mark
+        line, col = self._mark(node)
         where = format_path(loc)
-        prefix = f"{self.filename}:{m.line + 1}:{m.column + 1}: "
+        prefix = f"{self.filename}:{line}:{col}: "
         return prefix + (f"{where}: " if where else "") + message
 
     def where(self, loc: Loc) -> str:
@@ -205,7 +214,7 @@ def parse_yaml(text: str, filename: str) -> Document:
         raise InputError([f"{filename}:1:1: invalid YAML: nesting too deep"]) from None
     finally:
         loader.dispose()
-    doc = Document(filename, None)
+    doc = Document(filename, None, text=text)
     if root is None:
         raise InputError([f"{filename}:1:1: file is empty"])
     _check_size(root, doc)

@@ -52,7 +52,7 @@ each point along x, y, z; stroke and force of each support along its own
 axes): 480 MB for 1e6 steps, 3 points and 4 supports. With
 ``history=False`` only the peaks and RMS values are kept and the work is
 done in blocks of ``chunk`` steps: about ``16 chunk (18 + 6 n_points +
-6 n_supports)`` bytes of temporaries (30 MB at the default), whatever the
+6 n_supports)`` bytes of temporaries (16 MB at the default), whatever the
 number of steps. The caller's input arrays are read, never copied whole.
 
 References
@@ -100,7 +100,7 @@ group goes through the Schur form, which is exact also for defective
 (free, critically damped) modes but costs O(n^2) per step, not O(n).
 """
 
-CHUNK = 32768
+CHUNK = 16384
 """Time steps done per block (memory of ``history=False``; cache size)."""
 
 PHI_SERIES = 2.0
@@ -429,22 +429,26 @@ class _PoleStep:
         """Outputs (18, n) for the given columns of ``[f; a_g]``."""
         npol = self.size
         bri = self.inputs @ inputs
-        b = bri[:npol] + 1j * bri[npol:]  # b_r(t_k), shape (n_pol, n)
-        z = np.empty_like(b)
+        b = np.empty((npol, bri.shape[1]), dtype=complex)  # b_r(t_k)
+        b.real = bri[:npol]
+        b.imag = bri[npol:]
         if self.state is None:
             # lfilter's transposed direct form: y[k] = beta1 x[k] + zi, then
             # zi = beta0 x[k] + mu y[k]. Sample 0 must be y[0] = z0.
             self.state = [
                 np.array([self.z0[r] - self.beta1[r] * b[r, 0]]) for r in range(npol)
             ]
+        z = bri  # reused for [Re z; Im z]
         for r in range(npol):
-            z[r], self.state[r] = lfilter(
+            zr, self.state[r] = lfilter(
                 [self.beta1[r], self.beta0[r]],
                 [1.0, -self.mu[r]],
                 b[r],
                 zi=self.state[r],
             )
-        return np.asarray(self.outputs @ np.concatenate([z.real, z.imag]))
+            z[r] = zr.real
+            z[npol + r] = zr.imag
+        return np.asarray(self.outputs @ z)
 
 
 class _SchurStep:
