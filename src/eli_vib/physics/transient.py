@@ -52,7 +52,7 @@ each point along x, y, z; stroke and force of each support along its own
 axes): 480 MB for 1e6 steps, 3 points and 4 supports. With
 ``history=False`` only the peaks and RMS values are kept and the work is
 done in blocks of ``chunk`` steps: about ``16 chunk (18 + 6 n_points +
-6 n_supports)`` bytes of temporaries (16 MB at the default), whatever the
+6 n_supports)`` bytes of temporaries (4 MB at the default), whatever the
 number of steps. The caller's input arrays are read, never copied whole.
 
 References
@@ -100,8 +100,12 @@ group goes through the Schur form, which is exact also for defective
 (free, critically damped) modes but costs O(n^2) per step, not O(n).
 """
 
-CHUNK = 16384
-"""Time steps done per block (memory of ``history=False``; cache size)."""
+CHUNK = 4096
+"""Time steps done per block (memory of ``history=False``; cache size).
+
+Blocks this small also keep the small matrix products of a block from
+being split over BLAS threads, which costs more than it gains (4x slower
+1e6-step runs with 16384 on a busy two-core machine)."""
 
 PHI_SERIES = 2.0
 """Below this ``|lambda h|`` the phi functions are summed as power series."""
