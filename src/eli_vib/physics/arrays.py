@@ -43,6 +43,8 @@ def safe_mul(a: ArrayLike, b: ArrayLike) -> ComplexArray:
     b = np.asarray(b, dtype=complex)
     with np.errstate(all="ignore"):
         p = a * b
+        if np.isfinite(a).all() and np.isfinite(b).all():  # the usual case
+            return p
     zero = (a == 0) | (b == 0)
     inf = ~(np.isfinite(a) & np.isfinite(b)) & ~zero
     if np.any(inf):
@@ -105,6 +107,8 @@ def as_input(value: ArrayLike | None, n_freq: int, name: str) -> ComplexArray:
         v = v[None, :]
     if v.ndim != 2 or v.shape[1] != 6 or v.shape[0] not in (1, n_freq):
         raise ValueError(f"{name} must have shape (6,) or (n_freq, 6)")
+    if v.shape[0] > 1 and v.strides[0] == 0:  # one row broadcast to every frequency
+        v = v[:1]
     if np.any(np.isnan(v)):
         raise ValueError(f"{name} contains nan")
     return v

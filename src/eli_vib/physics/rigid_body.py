@@ -524,6 +524,12 @@ def ground_displacement(
     base = [d for d in drives if d.kind == "base"]
     if not base:
         return None
+    if all(d.base_input == "displacement" for d in base):
+        # The same at every frequency: one row, broadcast (read-only).
+        vec = np.zeros(6, dtype=complex)
+        for d in base:
+            vec[d.index] += d.amplitude
+        return np.broadcast_to(vec, (np.size(omega), 6))
     total = np.zeros((np.size(omega), 6), dtype=complex)
     for d in base:
         vec = np.zeros(6, dtype=complex)
