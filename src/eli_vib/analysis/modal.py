@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 
@@ -75,7 +76,7 @@ class ModalResult:
     """The supports as constraint rows (free directions, by geometry)."""
 
     @cached_property
-    def ground_cache(self) -> dict[tuple[int, bytes], np.ndarray]:
+    def ground_cache(self) -> dict[tuple[Any, ...], Any]:
         """Responses to unit floor motion, shared by the ground checks."""
         return {}
 

@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -128,16 +129,27 @@ def band_velocity_rms(
     natural = np.asarray(model.omega_n / (2.0 * np.pi), dtype=float)
     gamma = _half_widths_hz(model)
     v2 = np.zeros((n_axes, n_bands))
+    store: ResponseCache = {} if cache is None else cache
+    pieces: Pieces | None = None
+    if method != "band-centre":
+        # The pieces depend on the bands and the modes only: cut them once for
+        # every axis pair (and every check of the same bands).
+        key = ("pieces", lower.tobytes(), upper.tobytes())
+        cached = store.get(key)
+        if cached is None:
+            pieces = _pieces(lower, upper, natural, gamma)
+            store[key] = pieces
+        else:
+            pieces = cached
     for g, level in ground_rms.items():
         for ia, a in enumerate(point_axes):
-            t2 = _transmissibility_sq(model, r, g, a, cache)
+            t2 = _transmissibility_sq(model, r, g, a, store)
             with np.errstate(invalid="ignore", over="ignore"):
                 if method == "band-centre":
                     v = band_response_rms(t2, exact, lower, upper, level, "band-centre")
                 else:
-                    v = _band_mean_t2_rms(
-                        t2, lower, upper, natural, gamma, level, n_sub
-                    )
+                    assert pieces is not None
+                    v = _band_mean_t2_rms(t2, lower, upper, pieces, level, n_sub)
             # A zero ground level gives zero response, even where |T| is
             # infinite (0 * inf would be nan).
             v = np.where(level > 0, v, 0.0)
@@ -220,21 +232,16 @@ def _breakpoints(
     return e[(e >= lower) & (e <= upper)]
 
 
-def _band_mean_t2_rms(
-    t2: Callable[[FloatArray], npt.ArrayLike],
+Pieces = tuple[FloatArray, FloatArray, npt.NDArray[np.intp]]
+
+
+def _pieces(
     lower: FloatArray,
     upper: FloatArray,
     natural_hz: FloatArray,
     gamma_hz: FloatArray,
-    ground_rms: FloatArray,
-    n_sub: int,
-) -> FloatArray:
-    """Band-integrated response per band with resonance-aware pieces.
-
-    The mean of ``|T|²`` over a band is the width-weighted mean over its
-    pieces; each piece goes through :func:`band_response_rms`
-    (trapezoid on ``n_sub`` log-spaced points) with unit ground level.
-    """
+) -> Pieces:
+    """Edges (lo, hi) of the pieces of every band, and the band of each."""
     lo_list, hi_list, owner = [], [], []
     for b, (fl, fu) in enumerate(zip(lower, upper, strict=True)):
         e = _breakpoints(float(fl), float(fu), natural_hz, gamma_hz)
@@ -242,9 +249,25 @@ def _band_mean_t2_rms(
         lo_list.append(e[:-1][keep])
         hi_list.append(e[1:][keep])
         owner.append(np.full(int(keep.sum()), b))
-    lo = np.concatenate(lo_list)
-    hi = np.concatenate(hi_list)
-    who = np.concatenate(owner)
+    return np.concatenate(lo_list), np.concatenate(hi_list), np.concatenate(owner)
+
+
+def _band_mean_t2_rms(
+    t2: Callable[[FloatArray], npt.ArrayLike],
+    lower: FloatArray,
+    upper: FloatArray,
+    pieces: Pieces,
+    ground_rms: FloatArray,
+    n_sub: int,
+) -> FloatArray:
+    """Band-integrated response per band with resonance-aware pieces.
+
+    The mean of ``|T|²`` over a band is the width-weighted mean over its
+    pieces (:func:`_pieces`); each piece goes through
+    :func:`band_response_rms` (trapezoid on ``n_sub`` log-spaced points)
+    with unit ground level.
+    """
+    lo, hi, who = pieces
     piece = band_response_rms(
         t2, np.sqrt(lo * hi), lo, hi, np.ones_like(lo), "band-integrated", n_sub
     )
@@ -253,7 +276,7 @@ def _band_mean_t2_rms(
     return np.asarray(ground_rms * np.sqrt(mean_t2), dtype=float)
 
 
-ResponseCache = dict[tuple[int, bytes], np.ndarray]
+ResponseCache = dict[tuple[Any, ...], Any]
 """Body response to a unit floor translation, by (ground axis, frequencies):
 the same for every point, axis and check of one response model."""
 
@@ -272,12 +295,18 @@ def _transmissibility_sq(
 
     def t2(f_hz: FloatArray) -> FloatArray:
         f = np.ascontiguousarray(f_hz, dtype=float)
-        key = (ground_axis, f.tobytes())
+        fkey = f.tobytes()
+        key = (ground_axis, fkey)
         q = store.get(key)
         if q is None:
             q = model.response(2.0 * np.pi * f.ravel(), ground=unit)
             store[key] = q
-        u = point_displacement(q, r)[:, point_axis]
-        return np.asarray(np.abs(u) ** 2, dtype=float).reshape(f.shape)
+        # the point's motion, once for its three axes
+        ukey = ("u", ground_axis, fkey, np.asarray(r, dtype=float).tobytes())
+        u = store.get(ukey)
+        if u is None:
+            u = np.abs(point_displacement(q, r)) ** 2
+            store[ukey] = u
+        return np.asarray(u[:, point_axis], dtype=float).reshape(f.shape)
 
     return t2
