@@ -11,8 +11,10 @@ of interleaved runs so that machine load hits every command alike:
    ``eli-vib modal`` on the same file (target: ratio <= 1.5).
 
 Then the in-process sweep kernel against a per-frequency numpy loop
-(``bench_sweep.py``) and the load cases of ``bench_load.py`` (100 ground
-checks, 10,000 avoid entries, a 200,000-point JSON sweep, whole process).
+(``bench_sweep.py``), the load cases of ``bench_load.py`` (100 ground
+checks, 10,000 avoid entries, a 200,000-point JSON sweep, whole process), the
+response spectrum (``bench_spectrum.py``) and 1,000,000 time steps against
+``solve_ivp`` (``bench_transient.py``).
 """
 
 from __future__ import annotations
@@ -84,12 +86,18 @@ def main() -> None:
         f"   ratio to modal {t['sweep'] / t['modal']:5.2f}  (target <= 1.5)"
     )
     import bench_load
+    import bench_spectrum
     import bench_sweep
+    import bench_transient
 
     print("sweep kernel (100,000 frequencies, 6 DOF, in-process compute)")
     bench_sweep.main()
     print("load: small files asking for much work (whole process, median of 3)")
     bench_load.main()
+    print("response spectrum (in-process compute)")
+    bench_spectrum.main()
+    print("transient: 1,000,000 time steps (in-process compute, about 15 s)")
+    bench_transient.main()
 
 
 if __name__ == "__main__":

@@ -1,0 +1,107 @@
+"""Benchmark of the response spectrum behind ``eli-vib spectrum``.
+
+Times 200 periods x 3 damping ratios of the first 5,000 samples of the El
+Centro 1940 record (``tests/data``), against the same spectrum by a plain
+per-step Python loop of the exact recursion (Chopra, Table 5.2.1) timed on 2
+periods and scaled: the baseline measured in the same run. Target (issue
+10): <= 0.1 s.
+
+Run: ``python benchmarks/bench_spectrum.py`` (eli-vib installed).
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from eli_vib.config.records import read_record
+from eli_vib.physics.sdof import response_spectrum
+
+RECORD = Path(__file__).resolve().parent.parent / "tests" / "data"
+RECORD = RECORD / "RSN6_IMPVALL.I_I-ELC180-hor1.AT2"
+
+
+def loop_peak(acc: np.ndarray, dt: float, period: float, zeta: float) -> float:
+    """Peak deformation by the textbook recursion, one step at a time."""
+    w = 2 * np.pi / period
+    wd = w * np.sqrt(1 - zeta**2)
+    e = np.exp(-zeta * w * dt)
+    s, c = np.sin(wd * dt), np.cos(wd * dt)
+    a = e * (zeta / np.sqrt(1 - zeta**2) * s + c)
+    b = e * s / wd
+    cc = (
+        1
+        / (w * w)
+        * (
+            2 * zeta / (w * dt)
+            + e
+            * (
+                ((1 - 2 * zeta**2) / (wd * dt) - zeta / np.sqrt(1 - zeta**2)) * s
+                - (1 + 2 * zeta / (w * dt)) * c
+            )
+        )
+    )
+    d = (
+        1
+        / (w * w)
+        * (
+            1
+            - 2 * zeta / (w * dt)
+            + e * ((2 * zeta**2 - 1) / (wd * dt) * s + 2 * zeta / (w * dt) * c)
+        )
+    )
+    a2 = -e * (w / np.sqrt(1 - zeta**2) * s)
+    b2 = e * (c - zeta / np.sqrt(1 - zeta**2) * s)
+    c2 = (
+        1
+        / (w * w)
+        * (
+            -1 / dt
+            + e
+            * (
+                (w / np.sqrt(1 - zeta**2) + zeta / (dt * np.sqrt(1 - zeta**2))) * s
+                + c / dt
+            )
+        )
+    )
+    d2 = 1 / (w * w * dt) * (1 - e * (zeta / np.sqrt(1 - zeta**2) * s + c))
+    p = -acc
+    u = v = peak = 0.0
+    for i in range(len(p) - 1):
+        u, v = (
+            a * u + b * v + cc * p[i] + d * p[i + 1],
+            a2 * u + b2 * v + c2 * p[i] + d2 * p[i + 1],
+        )
+        peak = max(peak, abs(u))
+    return peak
+
+
+def main() -> None:
+    """Print the timing against the loop baseline."""
+    rec = read_record(RECORD)
+    acc, dt = rec.acceleration_m_s2[:5000], rec.dt_s
+    periods = np.geomspace(0.02, 10.0, 200)
+    dampings = np.array([0.02, 0.05, 0.10])
+    response_spectrum(acc, dt, periods, dampings)  # warm up
+    best = min(
+        _time(lambda: response_spectrum(acc, dt, periods, dampings)) for _ in range(5)
+    )
+    t_loop = _time(lambda: [loop_peak(acc, dt, 1.0, z) for z in (0.02, 0.05)])
+    scaled = t_loop / 2 * periods.size * dampings.size
+    print(
+        f"  200 periods x 3 dampings, 5,000 samples: {1e3 * best:6.1f} ms "
+        f"(target <= 100 ms); per-step loop {scaled:6.1f} s (2 oscillators "
+        f"timed, scaled): ratio {scaled / best:,.0f}"
+    )
+
+
+def _time(fun: object) -> float:
+    t0 = time.perf_counter()
+    fun()  # type: ignore[operator]
+    return time.perf_counter() - t0
+
+
+if __name__ == "__main__":
+    main()
