@@ -160,3 +160,72 @@ def test_ground_bands_outside_the_criterion_are_an_input_error(tmp_path, capsys)
         err
         == f"{f}:7:43: limits.response[0].ground: no ground band lies inside the VC-E range 1-80 Hz\n"
     )
+
+
+def test_limits_given_beside_the_platforms_own_are_said(tmp_path, capsys):
+    f = platform(tmp_path, "  static: {max_deflection: 0.001}\n")
+    lim = tmp_path / "l.yaml"
+    lim.write_text("frequency_hz: {min: 0.5}\n")
+    code, out, err = run_cli(["check", f, "--limits", lim, "--format", "json"], capsys)
+    assert code == 0
+    expected = f"{f}:5:1: limits: not checked: --limits {lim} replaces the platform's own limits"
+    assert f"warning: {expected}\n" in err
+    assert expected in json.loads(out)["warnings"]
+
+
+def test_a_deflection_limit_in_millimetres_is_warned(tmp_path, capsys):
+    f = platform(tmp_path, "  static: {max_deflection: 50}\n")
+    code, _, err = run_cli(["check", f], capsys)
+    assert code == 0
+    assert "a largest static deflection of 50 m is far beyond any platform's" in err
+
+
+def test_warnings_of_several_files_name_their_file(tmp_path, capsys):
+    a = platform(tmp_path, "  static: {max_deflection: 50}\n", name="a")
+    b = platform(tmp_path, "  frequency_hz: {min: 0.5}\n", name="b")
+    code, _, err = run_cli(["check", a, b], capsys)
+    assert code == 0
+    assert f"warning: {a}: a largest static deflection of 50 m" in err
+
+
+def test_every_unknown_point_of_the_limits_is_reported_at_once(tmp_path, capsys):
+    f = platform(
+        tmp_path,
+        "  response:\n"
+        "    - {point: nowhere, ground: {curve: VC-A}, criterion: VC-C}\n"
+        "    - {point: elsewhere, ground: {curve: VC-A}, criterion: VC-C}\n",
+    )
+    code, _, err = run_cli(["check", f], capsys)
+    assert code == 2
+    lines = err.splitlines()
+    assert len(lines) == 2
+    assert (
+        "unknown point 'nowhere'" in lines[0]
+        and "unknown point 'elsewhere'" in lines[1]
+    )
+
+
+def test_a_misspelt_limits_key_gets_a_suggestion(tmp_path, capsys):
+    f = platform(tmp_path, "  frequency_hz: {min: 0.5}\n")
+    lim = tmp_path / "l.yaml"
+    lim.write_text("limts:\n  frequency_hz: {min: 0.5}\n")
+    code, _, err = run_cli(["check", f, "--limits", lim], capsys)
+    assert code == 2
+    assert err == f"{lim}:1:1: unknown key 'limts' (did you mean 'limits'?)\n"
+
+
+def test_a_damping_in_percent_gets_the_ratio_to_write(tmp_path, capsys):
+    f = platform(tmp_path, "  frequency_hz: {min: 0.5}\n")
+    f.write_text(f.read_text() + "damping: {ratio: 5%}\n")
+    code, _, err = run_cli(["modal", f], capsys)
+    assert code == 2
+    assert err.endswith(
+        "damping.ratio: must be a number (got '5%'): write 0.05 for 5%\n"
+    )
+
+
+def test_an_empty_point_name_is_refused(tmp_path, capsys):
+    f = platform(tmp_path, "  frequency_hz: {min: 0.5}\n")
+    f.write_text(f.read_text() + 'points: {"": [0, 0, 0]}\n')
+    code, _, err = run_cli(["modal", f], capsys)
+    assert code == 2 and "points" in err

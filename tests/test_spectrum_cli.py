@@ -84,3 +84,13 @@ def test_a_bad_record_is_a_positioned_input_error(tmp_path, capsys):
     code, out, err = run_cli(["spectrum", f], capsys)
     assert code == 2 and out == ""
     assert err.startswith(f"{f}:4:")
+
+
+def test_the_units_warning_is_in_the_json_too(tmp_path, capsys):
+    f = tmp_path / "r.csv"
+    f.write_text("time,acc\n0,0\n0.01,0.2\n0.02,-0.1\n0.03,0\n")
+    code, out, _ = run_cli(
+        ["spectrum", f, "--periods", "0.5", "--format", "json"], capsys
+    )
+    assert code == 0
+    assert any("does not say its unit" in w for w in json.loads(out)["warnings"])

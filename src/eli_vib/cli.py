@@ -392,6 +392,13 @@ def check(
             continue
         inputs += job.inputs
         warnings = [*result.warnings, *job.warnings]
+        if len(files) > 1:  # say which file each warning is about
+            warnings = [
+                w
+                if w.startswith(f"{job.design.source}:")
+                else f"{job.design.source}: {w}"
+                for w in warnings
+            ]
         _warnings(warnings)
         design = job.design
         results = sort_for_report(run_checks(result, job.limits))
@@ -530,13 +537,14 @@ def spectrum(
         step = True if resample == "auto" else _positive(resample, "--resample")
     zetas, grid = parse_damping(damping), parse_periods(periods)
     rec = read_record(record, units=units, resample=step)
-    if rec.units_assumed:
-        _warn(
-            f"warning: {record}: the file does not say its unit: read in m/s2 "
-            f"(peak {float(abs(rec.acceleration_m_s2).max()):.4g} m/s2); give "
-            "--units g if the values are in g"
-        )
     result = run_spectrum(rec, grid, zetas)
+    if rec.units_assumed:
+        result.warnings.insert(
+            0,
+            f"{record}: the file does not say its unit: read in m/s2 (peak "
+            f"{float(abs(rec.acceleration_m_s2).max()):.4g} m/s2); give --units g "
+            "if the values are in g",
+        )
     _warnings(result.warnings)
     source = record if record != "-" else "<stdin>"
     color = False if output else None

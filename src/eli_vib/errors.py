@@ -44,6 +44,14 @@ class FieldError(ValueError):
         super().__init__(f"{format_path(path)}: {message}")
 
 
+class FieldErrors(ValueError):
+    """Several :class:`FieldError` found in one pass (all are reported)."""
+
+    def __init__(self, errors: Sequence[FieldError]) -> None:
+        self.errors = list(errors)
+        super().__init__("; ".join(str(e) for e in self.errors))
+
+
 class UsageError(EliVibError):
     """Bad command-line usage."""
 

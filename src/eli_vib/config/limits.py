@@ -10,7 +10,7 @@ import hashlib
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -31,7 +31,7 @@ from eli_vib.config.build import (
 )
 from eli_vib.config.spectrum import read_spectrum_csv
 from eli_vib.design import Design, System
-from eli_vib.errors import FieldError, InputError
+from eli_vib.errors import FieldError, FieldErrors, InputError
 from eli_vib.files import decode, read_bytes
 
 if TYPE_CHECKING:
@@ -57,8 +57,19 @@ HIGH_GROUND_RMS = 1e-2
 where sensitive equipment stands: warned (typed in µm/s?)."""
 
 
-def _ground_doubts(limits: checks.Limits) -> list[str]:
+HIGH_DEFLECTION = 1.0
+"""A largest static deflection above this [m] is not a platform's: warned."""
+
+
+def _limit_doubts(limits: checks.Limits) -> list[str]:
+    """Limits that look typed in the wrong unit (warned, never refused)."""
     out = []
+    if limits.max_deflection is not None and limits.max_deflection > HIGH_DEFLECTION:
+        d = limits.max_deflection
+        out.append(
+            f"a largest static deflection of {d:g} m is far beyond any platform's; "
+            f"limits are in m ({d:g} mm is {d / 1000:g})"
+        )
     for g in limits.ground:
         top = max(float(np.max(v, initial=0.0)) for v in g.ground_rms.values())
         if top > HIGH_GROUND_RMS:
@@ -86,6 +97,7 @@ def read_limits(
     if limits_file is not None:
         raw = read_bytes(limits_file) if limits_raw is None else limits_raw
         ldoc = loader.parse_yaml(decode(raw, limits_file), limits_file)
+        _misspelt_limits_key(ldoc, set(models.Limits.model_fields))
         base: Loc = ()
         if isinstance(ldoc.data, dict) and set(ldoc.data) == {"limits"}:
             base = ("limits",)
@@ -112,6 +124,31 @@ def read_limits(
         return to_limits(spec, system, base_dir, base, src_doc.where), spectra
     except FieldError as exc:
         raise positioned(src_doc)(exc) from None
+    except FieldErrors as group:
+        lines = [line for e in group.errors for line in positioned(src_doc)(e).lines]
+        raise InputError(lines) from None
+
+
+def _misspelt_limits_key(ldoc: Any, valid: set[str]) -> None:
+    """A limits file whose top key is a misspelt ``limits`` (``limts:``)."""
+    import difflib  # deferred: only a misspelt key needs it
+
+    if not isinstance(ldoc.data, dict):
+        return
+    for key in ldoc.data:
+        if key in valid or key == "limits":
+            continue
+        if difflib.get_close_matches(key, ["limits"], n=1, cutoff=0.7):
+            raise InputError(
+                [
+                    ldoc.error(
+                        (),
+                        f"unknown key '{key}' (did you mean 'limits'?)",
+                        at=(key,),
+                        key=True,
+                    )
+                ]
+            )
 
 
 def load_check(
@@ -135,7 +172,18 @@ def load_check(
     design = to_design(inp)
     limits, spectra = read_limits(inp, design.system, limits_file, limits_raw)
     inputs = tuple(p for p in (inp.path, limits_file, *spectra) if p)
-    job = CheckInput(design, limits, inputs, tuple(_ground_doubts(limits)))
+    doubts = _limit_doubts(limits)
+    if limits_file is not None and inp.platform.limits is not None:
+        doubts.insert(
+            0,
+            inp.doc.error(
+                ("limits",),
+                f"not checked: --limits {limits_file} replaces the platform's own "
+                "limits",
+                key=True,
+            ),
+        )
+    job = CheckInput(design, limits, inputs, tuple(doubts))
     digests = [[p, hashlib.sha256(read_bytes(p)).hexdigest()] for p in spectra]
     payload = {
         "design": cache.encode(design),
@@ -273,65 +321,14 @@ def to_limits(
     f = limits.frequency_hz
     ground: list[checks.GroundCheck] = []
     human: list[checks.HumanCheck] = []
+    problems: list[FieldError] = []
     for i, rl in enumerate(limits.response):
-        loc = (*base, "response", i)
-        r = _point(system, rl.point, (*loc, "point"))
-        if rl.ground is not None:
-            bands, levels = _ground(rl.ground, base_dir, (*loc, "ground"))
-            assert rl.criterion is not None
-            try:
-                ground.append(
-                    checks.GroundCheck(
-                        point=rl.point,
-                        r=r,
-                        ground_axes=tuple(rl.ground.axes),
-                        bands_hz=bands,
-                        ground_rms=levels,
-                        criterion=rl.criterion,
-                        point_axes=tuple(rl.axes),
-                        method=rl.method,
-                    )
-                )
-            except ValueError as exc:
-                raise FieldError((*loc, "ground"), str(exc)) from None
-            lo, hi = criteria.curve_range_hz(rl.criterion)
-            nominal = [
-                criteria.third_octave_bands(float(b), float(b)).nominal_hz[0]
-                for b in bands
-            ]
-            if not any(lo * (1 - 1e-9) <= n <= hi * (1 + 1e-9) for n in nominal):
-                raise FieldError(
-                    (*loc, "ground"),
-                    f"no ground band lies inside the {rl.criterion} range "
-                    f"{lo:g}-{hi:g} Hz",
-                )
-            continue
-        assert rl.excitation is not None and rl.human is not None
-        exc_list = rl.excitation if isinstance(rl.excitation, list) else [rl.excitation]
-        freqs = {e.frequency_hz for e in exc_list}
-        if len(freqs) != 1:
-            raise FieldError(
-                (*loc, "excitation"),
-                "all excitations of one comfort check must share frequency_hz "
-                "(use one check per frequency)",
-            )
-        freq = freqs.pop()
-        drives = to_drives(exc_list, system.points, (*loc, "excitation"))
-        load = load_vector(drives)
-        g = ground_displacement(drives, np.array([2 * np.pi * freq]))
-        human.append(
-            checks.HumanCheck(
-                point=rl.point,
-                r=r,
-                frequency_hz=freq,
-                load=load if np.any(load) else None,
-                ground=None if g is None else g[0],
-                weighting=rl.human.weighting,
-                max_aw=rl.human.max_aw,
-                k=None if rl.human.k is None else tuple(rl.human.k.array()),
-                purpose=rl.human.purpose,
-            )
-        )
+        try:
+            _response_check(rl, (*base, "response", i), system, base_dir, ground, human)
+        except FieldError as exc:  # every entry is checked: all are reported
+            problems.append(exc)
+    if problems:
+        raise FieldErrors(problems)
     static = limits.static
     return checks.Limits(
         frequency_min_hz=None if f is None else f.min,
@@ -370,4 +367,70 @@ def to_limits(
         no_tension=False if static is None else static.no_tension,
         ground=tuple(ground),
         human=tuple(human),
+    )
+
+
+def _response_check(
+    rl: models.ResponseLimit,
+    loc: Loc,
+    system: System,
+    base_dir: Path,
+    ground: list[checks.GroundCheck],
+    human: list[checks.HumanCheck],
+) -> None:
+    """Convert one ``response`` entry, appending it to ``ground`` or ``human``."""
+    r = _point(system, rl.point, (*loc, "point"))
+    if rl.ground is not None:
+        bands, levels = _ground(rl.ground, base_dir, (*loc, "ground"))
+        assert rl.criterion is not None
+        try:
+            ground.append(
+                checks.GroundCheck(
+                    point=rl.point,
+                    r=r,
+                    ground_axes=tuple(rl.ground.axes),
+                    bands_hz=bands,
+                    ground_rms=levels,
+                    criterion=rl.criterion,
+                    point_axes=tuple(rl.axes),
+                    method=rl.method,
+                )
+            )
+        except ValueError as exc:
+            raise FieldError((*loc, "ground"), str(exc)) from None
+        lo, hi = criteria.curve_range_hz(rl.criterion)
+        nominal = [
+            criteria.third_octave_bands(float(b), float(b)).nominal_hz[0] for b in bands
+        ]
+        if not any(lo * (1 - 1e-9) <= n <= hi * (1 + 1e-9) for n in nominal):
+            raise FieldError(
+                (*loc, "ground"),
+                f"no ground band lies inside the {rl.criterion} range {lo:g}-{hi:g} Hz",
+            )
+        return
+    assert rl.excitation is not None and rl.human is not None
+    exc_list = rl.excitation if isinstance(rl.excitation, list) else [rl.excitation]
+    freqs = {e.frequency_hz for e in exc_list}
+    if len(freqs) != 1:
+        raise FieldError(
+            (*loc, "excitation"),
+            "all excitations of one comfort check must share frequency_hz "
+            "(use one check per frequency)",
+        )
+    freq = freqs.pop()
+    drives = to_drives(exc_list, system.points, (*loc, "excitation"))
+    load = load_vector(drives)
+    g = ground_displacement(drives, np.array([2 * np.pi * freq]))
+    human.append(
+        checks.HumanCheck(
+            point=rl.point,
+            r=r,
+            frequency_hz=freq,
+            load=load if np.any(load) else None,
+            ground=None if g is None else g[0],
+            weighting=rl.human.weighting,
+            max_aw=rl.human.max_aw,
+            k=None if rl.human.k is None else tuple(rl.human.k.array()),
+            purpose=rl.human.purpose,
+        )
     )

@@ -469,7 +469,7 @@ def _error_line(
         "less_than_equal": lambda: f"must be <= {_num(ctx.get('le'))} (got {got})",
         "less_than": lambda: f"must be < {_num(ctx.get('lt'))} (got {got})",
         "finite_number": lambda: f"must be a finite number (got {got})",
-        "float_type": lambda: f"must be a number (got {got})",
+        "float_type": lambda: f"must be a number (got {got})" + _percent_hint(value),
         "int_type": lambda: f"must be a whole number (got {got})",
         "float_parsing": lambda: f"must be a number (got {got})",
         "string_type": lambda: f"must be a string (got {got}; quote it)",
@@ -491,6 +491,16 @@ def _error_line(
         msg = str(err["msg"])
         msg = msg[0].lower() + msg[1:] if msg else kind
     return doc.error(loc, msg)
+
+
+def _percent_hint(value: Any) -> str:
+    """For a number typed with a percent sign: how to write it."""
+    if isinstance(value, str) and value.strip().endswith("%"):
+        try:
+            return f": write {float(value.strip()[:-1]) / 100:g} for {value.strip()}"
+        except ValueError:
+            return ""
+    return ""
 
 
 def _length_message(ctx: dict[str, Any], value: Any, bound: str) -> str:

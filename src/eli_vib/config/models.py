@@ -663,7 +663,7 @@ class PlatformCore(Strict):
     supports: SupportsField
     """Either ``{symmetric: {...}}`` (the paper's four-support layout) or a
     list of supports."""
-    points: dict[str, Point] = {}
+    points: dict[Annotated[str, Field(min_length=1)], Point] = {}
     """Named points on the body, relative to the centre of mass [m]."""
     damping: ModalDamping | None = None
     """Damping besides the support dampers: a modal ratio or a loss factor."""

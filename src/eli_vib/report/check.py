@@ -102,7 +102,11 @@ def verdict(results: Sequence[CheckResult]) -> str:
     """One-line verdict."""
     failed = [r for r in results if not r.passed]
     if not failed:
-        return f"PASS: all {len(results)} checks pass"
+        return (
+            "PASS: the check passes"
+            if len(results) == 1
+            else f"PASS: all {len(results)} checks pass"
+        )
     return (
         f"FAIL: {len(failed)} of {len(results)} checks failed; first: "
         f"{failed[0].name}: {failed[0].detail}"

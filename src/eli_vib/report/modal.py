@@ -97,7 +97,8 @@ def modal_table(
             f"symmetric layout a={fmt(sysm.symmetric.a)} b={fmt(sysm.symmetric.b)} "
             f"h={fmt(sysm.symmetric.h)} m"
             if sysm.symmetric is not None
-            else f"{len(sysm.support_names)} supports"
+            else f"{len(sysm.support_names)} support"
+            + ("s" if len(sysm.support_names) != 1 else "")
         )
         heading(console, title, source)
         console.print(f"mass {fmt(sysm.mass)} kg, {layout}")

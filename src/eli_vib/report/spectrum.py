@@ -162,7 +162,7 @@ def spectrum_table(
         shown = (
             f"every {_ordinal(k)} of {len(periods)} periods"
             if k > 1
-            else f"{len(periods)} periods"
+            else f"{len(periods)} period{'s' if len(periods) != 1 else ''}"
         )
         quantities = ("SD", "PSA") if len(s.damping) <= WIDE_DAMPINGS else ("PSA",)
         title = (
