@@ -98,7 +98,7 @@ def test_a_sweep_larger_than_max_output_is_refused_before_computing(capsys):
     # 200,006 frequencies x (1 + 12 + 12 + 3 points x 15) numbers x 20 bytes
     assert err == (
         "error: the json output would be about 280 MB, more than --max-output 10M: "
-        "use fewer --points (or raise --max-output)\n"
+        "use fewer --points or named points (or raise --max-output)\n"
     )
 
 

@@ -270,7 +270,8 @@ def sweep(
     if size > limit:
         raise UsageError(
             f"the {fmt} output would be about {size / 1e6:,.0f} MB, more than "
-            f"--max-output {max_output}: use fewer --points (or raise --max-output)"
+            f"--max-output {max_output}: use fewer --points or named points (or raise "
+            "--max-output)"
         )
     result = run_sweep(design, drives, grid)
     _warnings(result.warnings)
