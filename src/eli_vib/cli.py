@@ -101,8 +101,9 @@ def cli() -> None:
 
     From a short YAML description: the six rigid-body modes (modal), the
     forced and ground-borne response (sweep) and a pass/fail verdict against
-    frequency limits and vibration criteria (check); the response spectrum of
-    an earthquake record (spectrum). SI units throughout.
+    frequency limits and vibration criteria (check); the response in time to
+    ground records and pulses (simulate) and the response spectrum of an
+    earthquake record (spectrum). SI units throughout.
     """
 
 
@@ -472,6 +473,141 @@ def _write_check(
     write_output(writers[fmt](), output, inputs)
     if junit_file is not None:
         write_output(report.junit_files_xml(reports), junit_file, inputs, "--junit")
+
+
+@cli.command()
+@platform_argument
+@click.option(
+    "--ground",
+    "grounds",
+    multiple=True,
+    type=click.Path(dir_okay=False),
+    metavar="RECORD",
+    help="Floor acceleration record (.AT2 or CSV); repeat for several axes.",
+)
+@click.option(
+    "--ground-axis",
+    "axes",
+    multiple=True,
+    type=click.Choice(list(DOF_NAMES)),
+    help="Axis of each --ground, in order  [default: X].",
+)
+@click.option(
+    "--scale", "scales", multiple=True, type=float, help="Factor of each --ground."
+)
+@click.option(
+    "--units",
+    type=click.Choice(["g", "m/s2"]),
+    default=None,
+    help="Unit of the records' values (a PEER .AT2 file says g itself).",
+)
+@click.option(
+    "--pulse",
+    type=click.Choice(["half-sine", "rectangular", "triangular"]),
+    help="A force or torque pulse (with --force, --amplitude, --pulse-duration).",
+)
+@click.option(
+    "--force",
+    type=click.Choice(["Fx", "Fy", "Fz", "Mx", "My", "Mz"]),
+    help="What the pulse is.",
+)
+@click.option("--at", metavar="x,y,z|POINT", help="Where a pulse force acts.")
+@click.option(
+    "--amplitude", type=float, default=1.0, show_default=True, help="[N or N m]."
+)
+@click.option("--pulse-duration", type=float, help="Length of the pulse [s].")
+@click.option(
+    "--initial",
+    multiple=True,
+    metavar="DOF=VALUE",
+    help="Initial displacement about static equilibrium [m, rad] (repeatable).",
+)
+@click.option(
+    "--initial-velocity",
+    multiple=True,
+    metavar="DOF=VALUE",
+    help="Initial velocity [m/s, rad/s] (repeatable).",
+)
+@click.option(
+    "--duration",
+    type=float,
+    help="Length of the run [s]  [default: the record plus five periods of the "
+    "slowest mode].",
+)
+@click.option(
+    "--dt",
+    type=float,
+    help="Time step [s]  [default: the record's, else 1/20 of the shortest period].",
+)
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["table", "json", "csv"]),
+    default="table",
+    show_default=True,
+    help="Output format (csv: one column per series).",
+)
+@click.option(
+    "--history", is_flag=True, help="Put every time history in the JSON (large)."
+)
+@output_option
+def simulate(
+    platform: str | None,
+    fmt: str,
+    history: bool,
+    output: str | None,
+    **options: Any,
+) -> None:
+    """Response of PLATFORM in time: ground records, pulses, free vibration.
+
+    Exact for the linear model with piecewise-linear inputs (modal and
+    complex-mode recursions). Peaks, their times and RMS of every DOF, named
+    point and support (stroke and force). Without PLATFORM, uses
+    ./eli-vib.yaml, else the built-in example.
+    """
+    from eli_vib.analysis.simulate import simulate as run_simulate
+    from eli_vib.config.build import load_design
+    from eli_vib.config.simulate import build
+    from eli_vib.report import simulate as report
+    from eli_vib.report.common import to_json
+
+    design = load_design(platform, note=_warn)
+    result = run_modal(design)
+    guard_output(output, (platform, *options["grounds"]))
+    job = build(
+        design,
+        result.modes.frequency_hz,
+        pulse_duration_s=options.pop("pulse_duration"),
+        duration_s=options.pop("duration"),
+        dt_s=options.pop("dt"),
+        note=_warn,
+        **options,
+    )
+    keep = history or fmt == "csv"
+    try:
+        sim = run_simulate(
+            design,
+            job.dt_s,
+            job.n_steps,
+            ground_acceleration=job.ground or None,
+            load=job.load,
+            x0=job.x0,
+            v0=job.v0,
+            history=keep,
+            modal_result=result,
+        )
+    except ValueError as exc:  # e.g. a loss factor, which has no time domain
+        raise UsageError(str(exc)) from None
+    _warnings(sim.warnings)
+    source = design.source
+    writers: dict[str, Callable[[], str]] = {
+        "json": lambda: to_json(report.simulate_payload(sim, source, history=history)),
+        "csv": lambda: report.simulate_csv(sim),
+        "table": lambda: report.simulate_table(
+            sim, source, design.title, color=False if output else None
+        ),
+    }
+    write_output(writers[fmt](), output, (platform, *options["grounds"]))
 
 
 @cli.command()

@@ -1,0 +1,178 @@
+"""Writers of ``eli-vib simulate``: the JSON document, the summary table and CSV."""
+
+from __future__ import annotations
+
+import csv
+import io
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from eli_vib import AXES, DOF_NAMES, __version__
+from eli_vib.analysis.simulate import SimulationResult
+from eli_vib.physics.transient import Series
+from eli_vib.report.common import fmt, heading, render
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+
+def _peaks(s: Series, names: tuple[str, ...], index: tuple[int, ...] = ()) -> dict:
+    peak, time, rms = (np.asarray(a) for a in (s.peak, s.time_s, s.rms))
+    for i in index:
+        peak, time, rms = peak[i], time[i], rms[i]
+    return {
+        n: {"value": float(peak[j]), "time_s": float(time[j]), "rms": float(rms[j])}
+        for j, n in enumerate(names)
+    }
+
+
+def _history(s: Series, names: tuple[str, ...], index: tuple[int, ...] = ()) -> dict:
+    assert s.history is not None
+    h = np.asarray(s.history)
+    for i in index:  # one support: (n, n_supports, 3) -> (n, 3)
+        h = h[:, i]
+    return {n: h[:, j] for j, n in enumerate(names)}
+
+
+def simulate_payload(
+    result: SimulationResult, source: str, *, history: bool = False
+) -> dict[str, Any]:
+    """The JSON document of ``eli-vib simulate``.
+
+    Keys (contract): ``time_s``; ``peaks`` with ``relative_displacement``
+    and ``absolute_acceleration`` per DOF, ``points`` per name and axis, and
+    ``supports`` per name with ``deformation`` and ``force`` per own axis,
+    each ``{"value", "time_s", "rms"}``; ``history``, the same tree with
+    arrays, only when asked for.
+    """
+    r = result.response
+    tree = {
+        "relative_displacement": (r.displacement, DOF_NAMES),
+        "absolute_acceleration": (r.acceleration, DOF_NAMES),
+    }
+    peaks: dict[str, Any] = {k: _peaks(s, names) for k, (s, names) in tree.items()}
+    peaks["points"] = {
+        name: {
+            "relative_displacement": _peaks(r.point_displacement[name], AXES),
+            "absolute_acceleration": _peaks(r.point_acceleration[name], AXES),
+        }
+        for name in r.point_displacement
+    }
+    peaks["supports"] = {}
+    if r.support_stroke is not None and r.support_force is not None:
+        peaks["supports"] = {
+            name: {
+                "deformation": _peaks(r.support_stroke, AXES, (i,)),
+                "force": _peaks(r.support_force, AXES, (i,)),
+            }
+            for i, name in enumerate(r.support_names)
+        }
+    out: dict[str, Any] = {
+        "source": source,
+        "eli_vib_version": __version__,
+        "units": "SI: m, rad, m/s^2, rad/s^2, N; relative to the floor where "
+        "relative, about static equilibrium",
+        "dt_s": r.dt,
+        "n_steps": r.n_steps,
+        "duration_s": r.duration_s,
+        "natural_frequency_hz": result.natural_hz,
+        "classical_damping": result.classical,
+        "peaks": peaks,
+        "warnings": result.warnings,
+    }
+    out["time_s"] = r.time_s if history else [0.0, r.duration_s]
+    if history:
+        hist: dict[str, Any] = {k: _history(s, names) for k, (s, names) in tree.items()}
+        hist["points"] = {
+            name: {
+                "relative_displacement": _history(r.point_displacement[name], AXES),
+                "absolute_acceleration": _history(r.point_acceleration[name], AXES),
+            }
+            for name in r.point_displacement
+        }
+        hist["supports"] = {}
+        if r.support_stroke is not None and r.support_force is not None:
+            hist["supports"] = {
+                name: {
+                    "deformation": _history(r.support_stroke, AXES, (i,)),
+                    "force": _history(r.support_force, AXES, (i,)),
+                }
+                for i, name in enumerate(r.support_names)
+            }
+        out["history"] = hist
+    return out
+
+
+_LABELS = {
+    "displacement": ("relative displacement", ("m", "rad")),
+    "velocity": ("relative velocity", ("m/s", "rad/s")),
+    "acceleration": ("absolute acceleration", ("m/s²", "rad/s²")),
+    "point_displacement": ("relative displacement", ("m",)),
+    "point_acceleration": ("absolute acceleration", ("m/s²",)),
+    "support_stroke": ("deformation (stroke)", ("m",)),
+    "support_force": ("force", ("N",)),
+}
+
+
+def _unit(quantity: str, component: str) -> str:
+    units = _LABELS[quantity][1]
+    return units[1] if len(units) > 1 and component.startswith("phi") else units[0]
+
+
+def simulate_table(
+    result: SimulationResult, source: str, title: str, *, color: bool | None = None
+) -> str:
+    """Summary of ``eli-vib simulate``: peak, its time and RMS of each series."""
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table
+
+    r = result.response
+
+    def draw(console: Console) -> None:
+        heading(console, title, source)
+        console.print(
+            f"{r.n_steps:,} steps of {fmt(r.dt)} s ({fmt(r.duration_s)} s), "
+            + ("classical damping" if result.classical else "complex modes")
+        )
+        t = Table(box=box.SIMPLE_HEAD, title="Peaks and RMS", title_justify="left")
+        for col in ("series", "of", "", "peak", "at t [s]", "RMS"):
+            t.add_column(
+                col, justify="right" if col in ("peak", "at t [s]", "RMS") else "left"
+            )
+        for ch in r.channels():
+            if ch.quantity == "velocity" or (ch.peak == 0 and ch.rms == 0):
+                continue
+            unit = _unit(ch.quantity, ch.component)
+            t.add_row(
+                _LABELS[ch.quantity][0],
+                ch.item or "body",
+                ch.component,
+                f"{fmt(ch.peak)} {unit}",
+                f"{ch.time_s:.4g}",
+                f"{fmt(ch.rms)} {unit}",
+            )
+        console.print(t)
+
+    return render(draw, color=color)
+
+
+def simulate_csv(result: SimulationResult) -> str:
+    """One row per time step, one column per series (needs the histories)."""
+    r = result.response
+    header = ["time_s"]
+    cols: list[np.ndarray] = [r.time_s]
+    for ch in r.channels():
+        if ch.history is None:
+            continue
+        header.append("_".join(p for p in (ch.quantity, ch.item, ch.component) if p))
+        cols.append(ch.history)
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(header)
+    for row in np.column_stack(cols):
+        w.writerow([f"{v:.10g}" for v in row])
+    return buf.getvalue()
+
+
+__all__ = ["simulate_csv", "simulate_payload", "simulate_table"]
