@@ -635,3 +635,25 @@ def test_simulate_design_reports_points_supports_and_warnings():
     assert not any("samples per period" in w for w in fine.warnings)
     bare = Design("test", symmetric(0.3))
     assert any("never decays" in w for w in simulate_design(bare, 1e-3, 10).warnings)
+
+
+def test_the_numpy_recursion_matches_lfilter():
+    # The short-run path (no scipy.signal import) against lfilter itself,
+    # over the range of poles a platform gives: undamped, light, heavy,
+    # overdamped. 1e-11: both accumulate round-off over 20,000 samples
+    # (n eps, about 4e-12 for either).
+    from scipy.signal import lfilter
+
+    from eli_vib.physics.recursion import first_order_filter
+
+    rng = np.random.default_rng(7)
+    for radius in (1.0, 1 - 1e-9, 0.9999, 0.99, 0.5, 1e-3, 1e-12, 0.0):
+        for n in (1, 2, 255, 256, 257, 20_000):
+            mu = radius * np.exp(1j * rng.uniform(-np.pi, np.pi))
+            b0, b1, zi = (complex(*rng.standard_normal(2)) for _ in range(3))
+            x = rng.standard_normal(n)
+            want, zf = lfilter([b0, b1], [1.0, -mu], x, zi=[zi])
+            got, zf2 = first_order_filter(b0, b1, mu, x, zi)
+            scale = max(float(np.max(np.abs(want))), 1e-300)
+            assert np.max(np.abs(got - want)) <= 1e-11 * scale
+            assert abs(zf2 - zf[0]) <= 1e-11 * scale

@@ -68,14 +68,12 @@ References
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.linalg import expm, schur
-from scipy.signal import lfilter
 
 from eli_vib import AXES, DOF_NAMES
 from eli_vib.design import System
@@ -83,6 +81,7 @@ from eli_vib.physics.arrays import ComplexArray, FloatArray
 from eli_vib.physics.closed_form import symmetric_modal
 from eli_vib.physics.frf import COUPLING_TOL, response_model
 from eli_vib.physics.modal import Constraints, dof_groups
+from eli_vib.physics.recursion import first_order_filter
 from eli_vib.physics.rigid_body import point_transform
 
 LOSS_FACTOR_MESSAGE = (
@@ -253,6 +252,8 @@ def _decompose(
             bottom=np.asarray(w0 * v[g:, keep], dtype=complex),
             w0=w0,
         )
+    from scipy.linalg import schur  # deferred: only ill-conditioned groups need it
+
     t, u = schur(a.astype(complex), output="complex")
     bmat = np.zeros((2 * g, g))
     bmat[g:] = np.eye(g) / w0
@@ -372,6 +373,31 @@ def phi_functions(x: ArrayLike) -> tuple[ComplexArray, ComplexArray]:
     return phi1.reshape(shape), phi2.reshape(shape)
 
 
+Filter = Callable[[complex, complex, complex, np.ndarray, complex], tuple[Any, complex]]
+"""``(b0, b1, mu, x, zi) -> (y, zf)``: a first-order recursion (lfilter's)."""
+
+LONG_RUN = 2_500_000
+"""Samples x complex modes above which :func:`scipy.signal.lfilter` runs the
+recursions: it is about 3x faster than the numpy scan, but importing
+``scipy.signal`` takes about 0.5 s, more than a short run."""
+
+
+def filter_for(samples: int) -> Filter:
+    """The first-order recursion for a run of this size (see :data:`LONG_RUN`)."""
+    if samples <= LONG_RUN:
+        return first_order_filter
+    # deferred: scipy.signal costs about 0.5 s to import, worth it for long runs
+    from scipy.signal import lfilter
+
+    def run(
+        b0: complex, b1: complex, mu: complex, x: np.ndarray, zi: complex
+    ) -> tuple[Any, complex]:
+        y, zf = lfilter([b0, b1], [1.0, -mu], x, zi=[zi])
+        return y, complex(zf[0])
+
+    return run
+
+
 class _PoleStep:
     """Route (T2) for all diagonalised groups at once, over a time step ``h``.
 
@@ -415,7 +441,8 @@ class _PoleStep:
         self.beta1 = h * p2
         self.beta0 = h * (p1 - p2)
         self.z0 = z0
-        self.state: list[ComplexArray] | None = None
+        self.state: list[complex] | None = None
+        self.filt: Filter = first_order_filter
         # b = left Phi^T (f - M a_g), as [Re b; Im b] = inputs @ [f; a_g].
         to_f = left @ phi.T
         to_g = -(left @ (model.mass @ phi).T)
@@ -440,15 +467,12 @@ class _PoleStep:
             # lfilter's transposed direct form: y[k] = beta1 x[k] + zi, then
             # zi = beta0 x[k] + mu y[k]. Sample 0 must be y[0] = z0.
             self.state = [
-                np.array([self.z0[r] - self.beta1[r] * b[r, 0]]) for r in range(npol)
+                complex(self.z0[r] - self.beta1[r] * b[r, 0]) for r in range(npol)
             ]
         z = bri  # reused for [Re z; Im z]
         for r in range(npol):
-            zr, self.state[r] = lfilter(
-                [self.beta1[r], self.beta0[r]],
-                [1.0, -self.mu[r]],
-                b[r],
-                zi=self.state[r],
+            zr, self.state[r] = self.filt(
+                self.beta1[r], self.beta0[r], self.mu[r], b[r], self.state[r]
             )
             z[r] = zr.real
             z[npol + r] = zr.imag
@@ -476,6 +500,8 @@ class _SchurStep:
         big[:n, :n] = grp.t * h
         big[:n, n : n + m] = grp.b * h
         big[n : n + m, n + m :] = np.eye(m)
+        from scipy.linalg import expm  # deferred: only ill-conditioned groups
+
         e = expm(big)
         self.grp = grp
         self.phi = np.triu(e[:n, :n])
@@ -484,6 +510,7 @@ class _SchurStep:
         self.gamma0 = p1 - p2  # acts on u_k
         s0 = np.concatenate([eta0[i], deta0[i] / grp.w0])
         self.z_prev: ComplexArray = grp.u.conj().T @ s0
+        self.filt: Filter = first_order_filter
         self.u_prev: FloatArray | None = None
         # Modal force of the group's modes from [f; a_g].
         phi_g = model.shapes[:, i]
@@ -515,8 +542,8 @@ class _SchurStep:
                 # z_i[k+1] = Phi_ii z_i[k] + sum_{j>i} Phi_ij z_j[k] + force_i[k]:
                 # rows j > i are done, so each row is one scalar recursion.
                 w = force[i] + self.phi[i, i + 1 :] @ z[i + 1 :, :-1]
-                z[i, 1:], _ = lfilter(
-                    [1.0], [1.0, -self.phi[i, i]], w, zi=[self.phi[i, i] * z[i, 0]]
+                z[i, 1:], _ = self.filt(
+                    1.0, 0.0, self.phi[i, i], w, self.phi[i, i] * z[i, 0]
                 )
         self.z_prev = z[:, -1].copy()
         self.u_prev = u[:, -1].copy()
@@ -886,6 +913,7 @@ def simulate(
     eta0 = mphi.T @ _initial(x0, "x0")
     deta0 = mphi.T @ _initial(v0, "v0")
     eigen = [g for g in model.groups if isinstance(g, _Eigen)]
+    filt = filter_for((n + 1) * 2 * model.shapes.shape[0])
     steps: list[_PoleStep | _SchurStep] = []
     if eigen:
         steps.append(_PoleStep(model, eigen, h, eta0, deta0, given.slots))
@@ -894,6 +922,8 @@ def simulate(
         for g in model.groups
         if isinstance(g, _Schur)
     ]
+    for step in steps:
+        step.filt = filt
     # q'' = M^-1 f + (the part the modes give): M^-1 = Phi Phi^T.
     inverse_mass = (model.shapes @ model.shapes.T)[:, given.slots[: given.n_load]]
 
