@@ -9,6 +9,8 @@ of interleaved runs so that machine load hits every command alike:
    ``python -c "import numpy"`` (target: ratio <= 2.5).
 2. ``eli-vib sweep ... --base Z --points 100000`` (table output) against
    ``eli-vib modal`` on the same file (target: ratio <= 1.5).
+3. ``eli-vib simulate ... --ground`` the El Centro ``.AT2`` record against
+   ``eli-vib modal`` (target: ratio <= 2).
 
 Then the in-process sweep kernel against a per-frequency numpy loop
 (``bench_sweep.py``), the load cases of ``bench_load.py`` (100 ground
@@ -56,6 +58,13 @@ def whole_process(repeats: int) -> dict[str, float]:
         "modal": [*tool, "modal", PLATFORM],
         "sweep": [*tool, "sweep", PLATFORM, "--base", "Z", "--points", "100000"],
         "help": [*tool, "--help"],
+        "simulate": [
+            *tool,
+            "simulate",
+            PLATFORM,
+            "--ground",
+            str(ROOT / "tests" / "data" / "RSN6_IMPVALL.I_I-ELC180-hor1.AT2"),
+        ],
     }
     for cmd in commands.values():  # warm the OS file cache and .pyc files
         _wall(cmd)
@@ -84,6 +93,10 @@ def main() -> None:
     print(
         f"  eli-vib sweep ... --base Z --points 1e5   {1000 * t['sweep']:7.1f} ms"
         f"   ratio to modal {t['sweep'] / t['modal']:5.2f}  (target <= 1.5)"
+    )
+    print(
+        f"  eli-vib simulate ... --ground El Centro     {1000 * t['simulate']:7.1f} ms"
+        f"   ratio to modal {t['simulate'] / t['modal']:5.2f}  (target <= 2)"
     )
     import bench_load
     import bench_spectrum
