@@ -116,3 +116,42 @@ limits:
     expected = "ground check at 'table': a floor RMS velocity of 5 m/s (5e+03 mm/s)"
     assert expected in err
     assert any(expected in w for w in json.loads(out)["warnings"])
+
+
+def test_a_slow_mode_is_printed_with_significant_digits(tmp_path, capsys):
+    # kz = 1e-3 N/m per support under 1000 kg: a 0.16 mHz bounce, not free.
+    f = platform(tmp_path, kx="1.0e5", kz="1.0e-3")
+    code, out, _ = run_cli(["modal", f], capsys)
+    assert code == 0
+    fz = (4 * 1e-3 / 1000) ** 0.5 / (2 * 3.141592653589793)
+    assert f"{fz:.4g}" in out  # 0.0001592, never a bare 0.0000
+    assert "(free)" not in out
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("mass: 1e300", "body.mass: must be <= 1e+12 (got 1e300)"),
+        ("mass: 1000\n  radii_of_gyration: {x: 1e200, y: 1, z: 1}", "must be <= 1e+06"),
+    ],
+)
+def test_magnitudes_that_overflow_are_refused(tmp_path, capsys, text, message):
+    f = tmp_path / "p.yaml"
+    f.write_text(
+        "body:\n  "
+        + text
+        + ("" if "radii" in text else "\n  radii_of_gyration: {x: 1, y: 1, z: 1}")
+        + "\nsupports:\n  symmetric: {a: 1, b: 1, h: 0.2, stiffness: {x: 1e5, y: 1e5, z: 1e5}}\n"
+    )
+    code, _, err = run_cli(["modal", f], capsys)
+    assert code == 2 and message in err
+
+
+def test_a_denormal_stiffness_is_refused(tmp_path, capsys):
+    f = platform(tmp_path, kz="1e-320")
+    code, _, err = run_cli(["modal", f], capsys)
+    assert code == 2
+    assert (
+        "must be 0 or at least 1e-06 (got 9.99989e-321)" in err
+        or "must be 0 or at least 1e-06" in err
+    )

@@ -16,7 +16,7 @@ import numpy.typing as npt
 
 from eli_vib import AXES
 from eli_vib.analysis.modal import ModalResult
-from eli_vib.checks.common import num, si, upper_margin
+from eli_vib.checks.common import num, upper_margin
 from eli_vib.checks.specs import CheckResult, GroundCheck, HumanCheck, Limits
 from eli_vib.physics import criteria
 from eli_vib.physics.comfort import weighted_acceleration
@@ -130,6 +130,11 @@ def human_response(result: ModalResult, check: HumanCheck) -> tuple[float, Float
     )
 
 
+def um_s(value: float) -> str:
+    """A velocity in µm/s, the unit VC curves are read in (as in the table)."""
+    return f"{1e6 * value:.4g} µm/s"
+
+
 def ground_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
     """Each point axis below its criterion curve in every band it defines."""
     out = []
@@ -179,8 +184,8 @@ def ground_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
                 else ""
             )
             detail = (
-                f"{si(value, 'm/s')} RMS {a} velocity in the {band} is {word} "
-                f"the {si(limit, 'm/s')} {crit} limit (worst of {v.size} bands, "
+                f"{um_s(value)} RMS {a} velocity in the {band} is {word} "
+                f"the {um_s(limit)} {crit} limit (worst of {v.size} bands, "
                 f"{check.method}{skipped})"
             )
             out.append(
