@@ -335,3 +335,39 @@ def test_passing_the_modal_result_changes_nothing(drive):
         np.testing.assert_array_equal(given.points["p"][q], own.points["p"][q])
     assert given.peaks == own.peaks
     assert given.warnings == own.warnings
+
+
+def test_support_stroke_and_force_against_the_one_dof_closed_form():
+    # Four identical springs and dampers at h = 0: Z is one DOF. A force F at
+    # the CM gives Z = F / (4k - w^2 m + 4 i w c); each support's stroke
+    # along its own z is Z and it passes (k + i w c) Z to the floor. A floor
+    # displacement A: the stroke is Z - A.
+    from conftest import make_system
+
+    from eli_vib.analysis.sweep import sweep
+    from eli_vib.design import Design, Grid, make_drive
+
+    m, kz, cz = 1000.0, 2.5e5, 800.0
+    pos = np.array(
+        [[sx * 1.0, sy * 0.6, 0.0] for sx, sy in ((1, 1), (-1, 1), (-1, -1), (1, -1))]
+    )
+    system = make_system(
+        m, np.diag([300.0, 400.0, 500.0]), pos, [1e5, 1e5, kz], c=[0.0, 0.0, cz]
+    )
+    design = Design("one-dof", system)
+    grid = Grid(0.5, 20.0, 200, True)
+    for drive in (make_drive("force", 2, 100.0), make_drive("base", 2, 1e-3)):
+        result = sweep(design, [drive], grid)
+        w = 2 * np.pi * result.frequency_hz
+        dyn = kz + 1j * w * cz
+        if drive.kind == "force":
+            z = 100.0 / (4 * kz - w**2 * m + 4j * w * cz)
+            stroke = z
+        else:
+            z = 1e-3 * 4 * dyn / (4 * kz - w**2 * m + 4j * w * cz)
+            stroke = z - 1e-3
+        for name in system.support_names:
+            s = result.supports[name]
+            # 1e-10: round-off of the modal evaluation against the closed form
+            np.testing.assert_allclose(s["deformation"][:, 2], stroke, rtol=1e-10)
+            np.testing.assert_allclose(s["force"][:, 2], dyn * stroke, rtol=1e-10)

@@ -1022,3 +1022,21 @@ def test_bad_point_list_is_one_line(tmp_path, capsys):
     assert code == 2
     assert err.count("\n") == 1
     assert err.startswith(f"{f}:16:12: excitations[0].point: ")
+
+
+def test_supports_in_the_json_only_when_asked(capsys):
+    from conftest import run_cli as _run
+
+    cfg = Path(__file__).resolve().parent.parent / "configs" / "machine-on-mounts.yaml"
+    args = ["sweep", cfg, "--force", "Fz", "--points", "50", "--format", "json"]
+    code, out, _ = _run(args, capsys)
+    assert code == 0 and "supports" not in json.loads(out)
+    code, out, _ = _run([*args, "--supports"], capsys)
+    doc = json.loads(out)
+    assert code == 0
+    assert set(doc["supports"]["front-left"]) == {"deformation", "force"}
+    assert set(doc["supports"]["front-left"]["force"]["z"]) == {
+        "amplitude",
+        "phase_deg",
+    }
+    assert list(doc["response"]) == ["X", "Y", "Z", "phi_x", "phi_y", "phi_z"]

@@ -222,6 +222,12 @@ def modal(
 )
 @output_option
 @click.option(
+    "--supports",
+    "with_supports",
+    is_flag=True,
+    help="Put each support's stroke and force (own axes) into the JSON.",
+)
+@click.option(
     "--max-output",
     "max_output",
     default="1G",
@@ -242,6 +248,7 @@ def sweep(
     output: str | None,
     plot_file: str | None,
     max_output: str,
+    with_supports: bool,
     **options: Any,
 ) -> None:
     """Forced and ground-borne harmonic response of PLATFORM over frequency.
@@ -267,7 +274,13 @@ def sweep(
     drives = sweep_drives(design, opt, note=_warn)
     floor = len(drives) == 1 and drives[0].kind == "base"
     n_freq = grid.points + 6  # the natural frequencies are added
-    size = report.estimated_bytes(fmt, n_freq, len(design.system.points), floor)
+    size = report.estimated_bytes(
+        fmt,
+        n_freq,
+        len(design.system.points),
+        floor,
+        len(design.system.support_names) if with_supports else 0,
+    )
     if size > limit:
         raise UsageError(
             f"the {fmt} output would be about {size / 1e6:,.0f} MB, more than "
@@ -279,7 +292,9 @@ def sweep(
     if plot_file is not None:
         _plot_sweep(plot_file, result, design.title, (platform, output))
     writers: dict[str, Callable[[], str]] = {
-        "json": lambda: to_json(report.sweep_payload(result, design.source)),
+        "json": lambda: to_json(
+            report.sweep_payload(result, design.source, supports=with_supports)
+        ),
         "csv": lambda: report.sweep_csv(result),
         "table": lambda: report.sweep_table(
             result, design.source, design.system.name, color=False if output else None

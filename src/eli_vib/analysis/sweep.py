@@ -24,17 +24,19 @@ from eli_vib.physics.rigid_body import (
     load_vector,
     point_displacement,
     point_motion,
+    support_force,
+    support_stroke,
 )
 
 
-class _Lazy(Mapping[str, np.ndarray]):
+class _Lazy(Mapping[str, Any]):
     """A mapping whose values are computed on first use."""
 
     def __init__(self, args: dict[str, Any], make: Any) -> None:
         self._args, self._make = args, make
-        self._values: dict[str, np.ndarray] = {}
+        self._values: dict[str, Any] = {}
 
-    def __getitem__(self, key: str) -> np.ndarray:
+    def __getitem__(self, key: str) -> Any:
         if key not in self._values:
             self._values[key] = self._make(self._args[key])
         return self._values[key]
@@ -98,6 +100,9 @@ class SweepResult:
     log: bool = True
     """Whether the grid is logarithmic."""
     warnings: list[str] = field(default_factory=list)
+    supports: Mapping[str, Mapping[str, np.ndarray]] = field(default_factory=dict)
+    """Per support: ``deformation`` (stroke) and ``force`` into the floor along
+    its own axes, (n_freq, 3) complex [m], [N]; computed on use."""
 
 
 def sweep(
@@ -196,6 +201,18 @@ def sweep(
             "the response at a natural frequency is unbounded and reported as inf"
         )
     system = design.system
+    floor = ground_displacement(drives, omega)
+    relative = q if floor is None else q - floor
+    eta = float(damping.eta or 0.0)
+
+    def support_response(i: int) -> dict[str, np.ndarray]:
+        stroke = support_stroke(relative, system.positions[i], system.rotations[i])
+        force = support_force(stroke, system.k[i], system.c[i], omega, eta)
+        return {"deformation": stroke, "force": force}
+
+    supports = _Lazy(
+        {name: i for i, name in enumerate(system.support_names)}, support_response
+    )
     point_trans: Mapping[str, np.ndarray] = {}
     motions = {name: PointMotion(q, r, omega) for name, r in system.points.items()}
     peaks: list[Peak]
@@ -236,6 +253,7 @@ def sweep(
         response=q,
         transmissibility=trans,
         points=motions,
+        supports=supports,
         point_transmissibility=point_trans,
         peaks=peaks,
         natural_hz=natural_hz,

@@ -431,6 +431,68 @@ def point_displacement(q: ArrayLike, r: ArrayLike) -> ComplexArray:
     return np.asarray(u, dtype=complex)
 
 
+def support_stroke(
+    q_rel: ArrayLike, position: ArrayLike, rotation: ArrayLike
+) -> ComplexArray:
+    """Deformation of one support along its own axes, ``R^T G(r) (q - q_g)``.
+
+    Parameters
+    ----------
+    q_rel : array_like, shape (n_freq, 6)
+        Displacement of the body relative to the floor [m, rad].
+    position : array_like, shape (3,)
+        The support point from the CM [m].
+    rotation : array_like, shape (3, 3)
+        The support's axes (columns) in body axes.
+
+    Returns
+    -------
+    ndarray, shape (n_freq, 3), complex
+        Stroke along the support's own x, y, z [m].
+    """
+    u = point_displacement(q_rel, position)  # body axes
+    r = np.asarray(rotation, dtype=float)
+    with np.errstate(all="ignore"):
+        local = u @ r
+    if not np.isfinite(u).all():  # an undamped resonance on the grid
+        for i in np.flatnonzero(~np.isfinite(u).all(axis=1)):
+            local[i] = safe_matvec(r.T, u[i])
+    return np.asarray(local, dtype=complex)
+
+
+def support_force(
+    stroke: ArrayLike,
+    stiffness: ArrayLike,
+    damping: ArrayLike,
+    omega: ArrayLike,
+    eta: float = 0.0,
+) -> ComplexArray:
+    """Force a support passes to the floor, ``(k (1 + i eta) + i omega c) stroke``.
+
+    Parameters
+    ----------
+    stroke : array_like, shape (n_freq, 3)
+        Deformation along the support's own axes [m].
+    stiffness, damping : array_like, shape (3,)
+        The support's stiffness [N/m] and viscous damping [N s/m], own axes.
+    omega : array_like, shape (n_freq,)
+        Angular frequencies [rad/s].
+    eta : float
+        Structural loss factor of the supports [-].
+
+    Returns
+    -------
+    ndarray, shape (n_freq, 3), complex
+        Force along the support's own axes [N] (modal damping ratios are not
+        a support's force and are left out).
+    """
+    w, _ = as_omega(omega)
+    k = np.asarray(stiffness, dtype=float)[None, :]
+    c = np.asarray(damping, dtype=float)[None, :]
+    dynamic = k * (1.0 + 1j * eta) + 1j * w[:, None] * c
+    return safe_mul(np.asarray(stroke, dtype=complex), dynamic)
+
+
 def point_motion(
     q: ArrayLike, r: ArrayLike, omega: ArrayLike
 ) -> dict[str, ComplexArray]:

@@ -14,7 +14,14 @@ from eli_vib import AXES, DOF_NAMES, __version__
 from eli_vib.analysis.sweep import SweepResult
 from eli_vib.design import Drive
 from eli_vib.physics.peaks import Peak
-from eli_vib.report.common import fmt, heading, jsonable, render
+from eli_vib.report.common import (
+    SUMMARY_ROWS,
+    fmt,
+    heading,
+    jsonable,
+    render,
+    shown_rows,
+)
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -26,7 +33,9 @@ CSV_BYTES_PER_NUMBER = 14
 """Bytes one number takes in the CSV (ten significant digits and a comma)."""
 
 
-def estimated_bytes(fmt: str, n_freq: int, n_points: int, floor: bool) -> int:
+def estimated_bytes(
+    fmt: str, n_freq: int, n_points: int, floor: bool, n_supports: int = 0
+) -> int:
     """Size of a sweep's output before it is computed [bytes].
 
     Parameters
@@ -39,9 +48,12 @@ def estimated_bytes(fmt: str, n_freq: int, n_points: int, floor: bool) -> int:
         Named points of the platform.
     floor : bool
         A single floor input (the JSON also holds transmissibilities).
+    n_supports : int
+        Supports of the platform (the JSON holds their stroke and force).
     """
     if fmt == "json":
         per_freq = 1 + 12 + 12 * floor + n_points * (9 + 3 + 3 * floor)
+        per_freq += 12 * n_supports  # stroke and force, amplitude and phase
         return JSON_BYTES_PER_NUMBER * per_freq * n_freq
     if fmt == "csv":
         return CSV_BYTES_PER_NUMBER * (1 + 12 + 9 * n_points) * n_freq
@@ -81,13 +93,19 @@ def _amp_phase(z: np.ndarray) -> dict[str, list[Any]]:
     return {"amplitude": jsonable(amp), "phase_deg": jsonable(phase)}
 
 
-def sweep_payload(result: SweepResult, source: str) -> dict[str, Any]:
+def sweep_payload(
+    result: SweepResult, source: str, *, supports: bool = False
+) -> dict[str, Any]:
     """The JSON document of ``eli-vib sweep``.
 
     Keys (contract): ``excitation, frequency_hz, response{DOF: {amplitude,
     phase_deg}}, points{NAME: {displacement, velocity, acceleration: {x, y,
-    z}}}, peaks[{frequency_hz, dof, amplitude, mode}]``. Unbounded values
-    (undamped resonance) are the string ``"inf"``; their phase is ``null``.
+    z}}}, peaks[{frequency_hz, dof, amplitude, mode}]``; and
+    with ``supports``, ``supports.NAME.deformation|force.x|y|z: {amplitude,
+    phase_deg}``, each support's stroke and force into the floor along its
+    own axes (12 series per support: opt-in, as they can be most of the
+    document). Unbounded values (undamped resonance) are the string
+    ``"inf"``; their phase is ``null``.
     """
     out: dict[str, Any] = {
         "source": source,
@@ -131,6 +149,17 @@ def sweep_payload(result: SweepResult, source: str) -> dict[str, Any]:
                 a: jsonable(np.abs(t[:, j])) for j, a in enumerate(AXES)
             }
         out["points"][name] = entry
+    if not supports:
+        return out
+    # Issue 10 asked for response.supports; the keys of "response" are the six
+    # DOF (the sweep contract), so the supports go beside it, under "supports".
+    out["supports"] = {
+        name: {
+            q: {a: _amp_phase(values[q][:, j]) for j, a in enumerate(AXES)}
+            for q in ("deformation", "force")
+        }
+        for name, values in result.supports.items()
+    }
     return out
 
 
@@ -354,5 +383,30 @@ def sweep_table(
                     acc = w * w * d if finite else np.abs(motion["acceleration"][:, j])
                     pts.add_row(pname, ax, at_max(d), at_max(v), at_max(acc))
             console.print(pts)
+        if result.supports:
+            sup = Table(
+                box=box.SIMPLE_HEAD,
+                title="Supports: largest stroke and force into the floor on the grid "
+                "(own axes)",
+                title_justify="left",
+            )
+            for col in ("support", "axis", "stroke [m]", "force [N]"):
+                sup.add_column(
+                    col, justify="left" if col in ("support", "axis") else "right"
+                )
+            names = list(result.supports)
+            rows, hidden = shown_rows(len(names), False)
+            for i in rows:
+                if hidden and i == len(names) - SUMMARY_ROWS:
+                    sup.add_row(f"... {hidden:,} more", "", "", "")
+                values = result.supports[names[i]]
+                for j, ax in enumerate(AXES):
+                    d = np.abs(values["deformation"][:, j])
+                    if not np.any(d > 0):
+                        continue
+                    sup.add_row(
+                        names[i], ax, at_max(d), at_max(np.abs(values["force"][:, j]))
+                    )
+            console.print(sup)
 
     return render(draw, color=color)
