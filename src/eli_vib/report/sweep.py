@@ -386,11 +386,10 @@ def sweep_table(
         if result.supports:
             sup = Table(
                 box=box.SIMPLE_HEAD,
-                title="Supports: largest stroke and force into the floor on the grid "
-                "(own axes)",
+                title="Supports: largest on the grid (own axes)",
                 title_justify="left",
             )
-            for col in ("support", "axis", "stroke [m]", "force [N]"):
+            for col in ("support", "axis", "stroke [m]", "force to floor [N]"):
                 sup.add_column(
                     col, justify="left" if col in ("support", "axis") else "right"
                 )
