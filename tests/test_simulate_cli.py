@@ -142,3 +142,17 @@ def test_a_loss_factor_is_refused_with_the_reason(tmp_path, capsys):
     f.write_text(ONE_DOF.format(kz="1e6").replace("ratio: 0.05", "loss_factor: 0.1"))
     code, _, err = run_cli(["simulate", f, "--initial", "Z=0.01"], capsys)
     assert code == 2 and "damping ratio" in err
+
+
+def test_plots_of_simulate_and_spectrum(tmp_path, capsys):
+    pytest.importorskip("matplotlib")
+    png = tmp_path / "sim.png"
+    code, _, err = run_cli(["simulate", ELI, "--ground", AT2, "--plot", png], capsys)
+    assert code == 0, err
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    svg = tmp_path / "spec.svg"
+    code, _, err = run_cli(["spectrum", AT2, "--plot", svg], capsys)
+    assert code == 0, err
+    assert b"<svg" in svg.read_bytes()[:400]
+    code, _, err = run_cli(["spectrum", AT2, "--plot", tmp_path / "x.pdf"], capsys)
+    assert code == 2 and "must end in .png or .svg" in err

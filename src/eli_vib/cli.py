@@ -318,6 +318,16 @@ def parse_size(text: str) -> int:
     return int(value)
 
 
+def _draw(plot_file: str, draw: Callable[[Path], object]) -> None:
+    """Write a plot atomically; a missing matplotlib is a usage error."""
+    try:
+        replace_atomic(plot_file, draw)
+    except ImportError as exc:
+        raise UsageError(str(exc)) from None
+    except OSError as exc:
+        raise UsageError(f"cannot write {plot_file}: {exc.strerror}") from None
+
+
 def _plot_sweep(
     plot_file: str, result: Any, title: str, inputs: tuple[str | None, ...]
 ) -> None:
@@ -566,11 +576,20 @@ def _write_check(
     "--history", is_flag=True, help="Put every time history in the JSON (large)."
 )
 @output_option
+@click.option(
+    "--plot",
+    "plot_file",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Draw the six DOF's relative displacement to FILE.png or FILE.svg "
+    "(needs eli-vib[plot]).",
+)
 def simulate(
     platform: str | None,
     fmt: str,
     history: bool,
     output: str | None,
+    plot_file: str | None,
     **options: Any,
 ) -> None:
     """Response of PLATFORM in time: ground records, pulses, free vibration.
@@ -586,9 +605,12 @@ def simulate(
     from eli_vib.report import simulate as report
     from eli_vib.report.common import to_json
 
+    if plot_file is not None and not plot_file.lower().endswith((".png", ".svg")):
+        raise UsageError(f"--plot {plot_file}: the file name must end in .png or .svg")
     design = load_design(platform, note=_warn)
     result = run_modal(design)
     guard_output(output, (platform, *options["grounds"]))
+    guard_output(plot_file, (platform, *options["grounds"]), "--plot")
     job = build(
         design,
         result.modes.frequency_hz,
@@ -598,7 +620,7 @@ def simulate(
         note=_warn,
         **options,
     )
-    keep = history or fmt == "csv"
+    keep = history or fmt == "csv" or plot_file is not None
     try:
         sim = run_simulate(
             design,
@@ -615,6 +637,24 @@ def simulate(
         raise UsageError(str(exc)) from None
     _warnings(sim.warnings)
     source = design.source
+    if plot_file is not None:
+        import numpy as np
+
+        from eli_vib.report.plot import plot_histories
+
+        disp = sim.response.displacement.history
+        assert disp is not None
+        curves = {  # the DOF that move (a panel of zeros says nothing)
+            f"{n} [{'m' if i < 3 else 'rad'}]": disp[:, i]
+            for i, n in enumerate(DOF_NAMES)
+            if bool(np.any(disp[:, i]))
+        } or {"X [m]": disp[:, 0]}
+        _draw(
+            plot_file,
+            lambda tmp: plot_histories(
+                tmp, sim.response.time_s, curves, f"{design.title}: relative motion"
+            ),
+        )
     writers: dict[str, Callable[[], str]] = {
         "json": lambda: to_json(report.simulate_payload(sim, source, history=history)),
         "csv": lambda: report.simulate_csv(sim),
@@ -663,6 +703,13 @@ def simulate(
 )
 @output_option
 @click.option("--all", "all_rows", is_flag=True, help="Show every period in the table.")
+@click.option(
+    "--plot",
+    "plot_file",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Draw PSA and SD to FILE.png or FILE.svg (needs eli-vib[plot]).",
+)
 def spectrum(
     record: str,
     damping: str,
@@ -672,6 +719,7 @@ def spectrum(
     fmt: str,
     output: str | None,
     all_rows: bool,
+    plot_file: str | None,
 ) -> None:
     """Elastic response spectrum (SD, PSV, PSA) of a ground-acceleration RECORD.
 
@@ -684,6 +732,8 @@ def spectrum(
     from eli_vib.report import spectrum as report
     from eli_vib.report.common import to_json
 
+    if plot_file is not None and not plot_file.lower().endswith((".png", ".svg")):
+        raise UsageError(f"--plot {plot_file}: the file name must end in .png or .svg")
     step: bool | float = False
     if resample is not None:
         step = True if resample == "auto" else _positive(resample, "--resample")
@@ -699,6 +749,18 @@ def spectrum(
         )
     _warnings(result.warnings)
     source = record if record != "-" else "<stdin>"
+    guard_output(output, (record,))
+    guard_output(plot_file, (record,), "--plot")
+    if plot_file is not None:
+        from eli_vib.report.plot import plot_spectrum
+
+        s = result.spectrum
+        _draw(
+            plot_file,
+            lambda tmp: plot_spectrum(
+                tmp, s.periods_s, s.damping, s.psa_g, s.sd_m, result.name or source
+            ),
+        )
     color = False if output else None
     writers: dict[str, Callable[[], str]] = {
         "json": lambda: to_json(report.spectrum_payload(result, source)),

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -116,6 +117,107 @@ def plot_sweep(
     if drawn or label is None:  # beside the axes, where it hides no curve
         handles, labels = ax_amp.get_legend_handles_labels()
         fig.legend(handles, labels, loc="outside right upper", fontsize="small")
+    fig.suptitle(title)
+    fig.savefig(out, format=fmt)
+    return out
+
+
+def _figure(path: str | Path) -> tuple[Path, str, Any, Any]:
+    """An Agg figure for ``path`` (PNG or SVG), or ImportError/ValueError."""
+    out = Path(path)
+    fmt = FORMATS.get(out.suffix.lower())
+    if fmt is None:
+        raise ValueError(f"plot file must end in .png or .svg, got {out.name!r}")
+    try:
+        # deferred: matplotlib is optional and slow to import
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+    except ImportError as exc:
+        raise ImportError(MISSING_MATPLOTLIB) from exc
+    fig = Figure(figsize=(9.5, 6.0), layout="constrained")
+    FigureCanvasAgg(fig)
+    return out, fmt, fig, None
+
+
+def plot_spectrum(
+    path: str | Path,
+    periods_s: ArrayLike,
+    damping: ArrayLike,
+    psa_g: ArrayLike,
+    sd_m: ArrayLike,
+    title: str,
+) -> Path:
+    """Draw PSA [g] and SD [m] against period, one line per damping ratio.
+
+    Parameters
+    ----------
+    path : str or Path
+        ``.png`` or ``.svg`` file.
+    periods_s : array_like, shape (n_periods,)
+        Periods [s].
+    damping : array_like, shape (n_damping,)
+        Damping ratios [-].
+    psa_g, sd_m : array_like, shape (n_damping, n_periods)
+        Pseudo-acceleration [g] and deformation [m].
+    title : str
+        Figure title.
+
+    Returns
+    -------
+    Path
+    """
+    out, fmt, fig, _ = _figure(path)
+    t = np.asarray(periods_s, dtype=float)
+    ax_a, ax_d = fig.subplots(2, 1, sharex=True)
+    zetas = np.asarray(damping, dtype=float).ravel()
+    for zeta, a, d in zip(zetas, np.asarray(psa_g), np.asarray(sd_m), strict=True):
+        label = f"ζ = {100 * float(zeta):g} %"
+        ax_a.plot(t, a, label=label)
+        ax_d.plot(t, d, label=label)
+    ax_a.set_ylabel("PSA [g]")
+    ax_d.set_ylabel("SD [m]")
+    ax_d.set_xlabel("period [s]")
+    if t.size and t.min() > 0:
+        ax_a.set_xscale("log")
+    for ax in (ax_a, ax_d):
+        ax.grid(True, which="both", linewidth=0.3)
+    ax_a.legend(fontsize="small")
+    fig.suptitle(title)
+    fig.savefig(out, format=fmt)
+    return out
+
+
+def plot_histories(
+    path: str | Path,
+    time_s: ArrayLike,
+    curves: Mapping[str, ArrayLike],
+    title: str,
+) -> Path:
+    """Draw time histories, one panel per curve (name with its unit).
+
+    Parameters
+    ----------
+    path : str or Path
+        ``.png`` or ``.svg`` file.
+    time_s : array_like, shape (n,)
+        Sample times [s].
+    curves : mapping of str to array_like, shape (n,)
+        Histories to draw, e.g. ``{"Z [m]": z}``.
+    title : str
+        Figure title.
+
+    Returns
+    -------
+    Path
+    """
+    out, fmt, fig, _ = _figure(path)
+    t = np.asarray(time_s, dtype=float)
+    axes = fig.subplots(max(len(curves), 1), 1, sharex=True, squeeze=False)[:, 0]
+    for ax, (name, values) in zip(axes, curves.items(), strict=False):
+        ax.plot(t, np.asarray(values, dtype=float), linewidth=0.8)
+        ax.set_ylabel(name, fontsize="small")
+        ax.grid(True, linewidth=0.3)
+    axes[-1].set_xlabel("time [s]")
     fig.suptitle(title)
     fig.savefig(out, format=fmt)
     return out
