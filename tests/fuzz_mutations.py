@@ -58,6 +58,13 @@ ROOT = Path(__file__).resolve().parent.parent
 CONFIGS = ROOT / "configs"
 CSV_NAME = "ground-site.csv"
 CASE_TIMEOUT_S = 20.0
+SIMULATE_SECTION = """
+simulate:
+  initial: {displacement: {Z: 0.001, phi_x: 1.0e-4}, velocity: {Y: 0.01}}
+  pulse: {shape: half-sine, force: Fx, amplitude: 1000, duration: 0.05}
+  duration: 0.5
+"""
+"""Appended to the platform of a ``simulate`` case (a short run)."""
 SWEEP_POINTS = "120"  # fewer than the default 1000: same code paths, faster
 
 # --- seeds --------------------------------------------------------------------
@@ -728,7 +735,7 @@ def mutate(text: str, d: Draw) -> tuple[bytes, list[str], bytes]:
 class Case:
     """One run: the command line (``{dir}`` is the temp dir) and the files."""
 
-    command: str  # modal | sweep-force | sweep-own | check
+    command: str  # modal | sweep-force | sweep-own | check | simulate
     argv: list[str]
     files: dict[str, bytes]
     mutated: str  # which file was mutated
@@ -746,7 +753,9 @@ LIMITS = "limits.yaml"
 def make_case(d: Draw) -> Case:
     """Draw a command, its seed files and a mutation of one of them."""
     s = seeds()
-    command = d.choice(["modal", "sweep-force", "sweep-own", "check", "check"])
+    command = d.choice(
+        ["modal", "sweep-force", "sweep-own", "check", "check", "simulate"]
+    )
     if command == "sweep-own" and not s.with_excitations:
         command = "sweep-force"
     p = "{dir}/" + PLATFORM
@@ -769,6 +778,9 @@ def make_case(d: Draw) -> Case:
     elif command == "sweep-own":
         seed = d.choice(s.with_excitations)
         argv = ["sweep", p, "--format", "json", "--points", SWEEP_POINTS]
+    elif command == "simulate":
+        seed = d.choice(sorted(s.platforms))
+        argv = ["simulate", p, "--format", "json"]
     else:
         embedded = bool(s.with_limits) and d.chance(30)
         if embedded:
@@ -780,6 +792,8 @@ def make_case(d: Draw) -> Case:
             files[LIMITS] = s.limits[lim].encode()
             argv = ["check", p, "--limits", "{dir}/" + LIMITS, "--format", "json"]
     files[PLATFORM] = s.platforms[seed].encode()
+    if command == "simulate":  # the section goes in first, to be mutated too
+        files[PLATFORM] += SIMULATE_SECTION.encode()
     originals = dict(files)
     targets = [PLATFORM] + ([LIMITS] if LIMITS in files else [])
     target = d.choice(targets)
@@ -936,6 +950,8 @@ def execute(case: Case) -> Outcome:
 # file's content but that are about the command (no excitation to sweep).
 USAGE_ERRORS = [
     re.compile(r"^error: no excitation: give --torque, --force or --base"),
+    # a mutation that cut the simulate: section leaves nothing to run
+    re.compile(r"^error: nothing moves the platform: give --ground"),
     re.compile(
         r"^error: --(output|junit|plot|at|from|to|points|amplitude|base-input)\b"
     ),
@@ -1054,6 +1070,13 @@ def _semantic(case: Case, code: int, data: Any, stderr_lines: list[str]) -> list
                 b < a * (1 - 1e-5) for a, b in itertools.pairwise(freqs)
             ):
                 v.append("wrong-result: modal frequencies not in ascending order")
+    elif case.command == "simulate":
+        peaks = data.get("peaks") if isinstance(data, dict) else None
+        series = (peaks or {}).get("relative_displacement")
+        if not isinstance(series, dict) or len(series) != 6:
+            v.append("nonfinite-result-accepted: simulate JSON without 6 DOF peaks")
+        elif not all(_finite_number(p.get("value")) for p in series.values()):
+            v.append("nonfinite-result-accepted: simulate peak not finite")
     else:
         nat = data.get("natural_frequency_hz") if isinstance(data, dict) else None
         if not isinstance(nat, list) or not all(

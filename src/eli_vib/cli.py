@@ -601,25 +601,25 @@ def simulate(
     """
     from eli_vib.analysis.simulate import simulate as run_simulate
     from eli_vib.config.build import load_design
-    from eli_vib.config.simulate import build
+    from eli_vib.config.simulate import build, from_flags
     from eli_vib.report import simulate as report
     from eli_vib.report.common import to_json
 
     if plot_file is not None and not plot_file.lower().endswith((".png", ".svg")):
         raise UsageError(f"--plot {plot_file}: the file name must end in .png or .svg")
     design = load_design(platform, note=_warn)
-    result = run_modal(design)
-    guard_output(output, (platform, *options["grounds"]))
-    guard_output(plot_file, (platform, *options["grounds"]), "--plot")
-    job = build(
+    spec = from_flags(
         design,
-        result.modes.frequency_hz,
         pulse_duration_s=options.pop("pulse_duration"),
         duration_s=options.pop("duration"),
         dt_s=options.pop("dt"),
-        note=_warn,
         **options,
-    )
+    ).over(design.simulate)
+    inputs = (platform, *(g.file for g in spec.ground))
+    guard_output(output, inputs)
+    guard_output(plot_file, inputs, "--plot")
+    result = run_modal(design)
+    job = build(design, result.modes.frequency_hz, spec, note=_warn)
     keep = history or fmt == "csv" or plot_file is not None
     try:
         sim = run_simulate(
@@ -662,7 +662,7 @@ def simulate(
             sim, source, design.title, color=False if output else None
         ),
     }
-    write_output(writers[fmt](), output, (platform, *options["grounds"]))
+    write_output(writers[fmt](), output, inputs)
 
 
 @cli.command()

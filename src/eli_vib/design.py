@@ -7,6 +7,7 @@ analyses, checks and writers read them. SI units throughout.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -191,6 +192,76 @@ class Grid:
 
 
 @dataclass(frozen=True)
+class GroundRecord:
+    """A floor acceleration record of a run: file, DOF, factor, unit."""
+
+    file: str
+    axis: str = "X"
+    scale: float = 1.0
+    units: str | None = None
+
+
+@dataclass(frozen=True)
+class Pulse:
+    """A load pulse: ``shape`` of ``force`` (``Fx`` ... ``Mz``) [N, N m, s].
+
+    ``r`` is the point of a force from the CM [m] (None: the CM).
+    """
+
+    shape: str
+    force: str
+    amplitude: float
+    duration_s: float
+    r: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class SimulateSpec:
+    """What moves the platform in ``eli-vib simulate`` and for how long.
+
+    The platform file's ``simulate:`` section and the command-line flags
+    each give one; :meth:`over` lays the flags over the file's.
+    """
+
+    ground: tuple[GroundRecord, ...] = ()
+    pulse: Pulse | None = None
+    x0: np.ndarray | None = None
+    """Initial displacement per DOF [m, rad], shape (6,)."""
+    v0: np.ndarray | None = None
+    """Initial velocity per DOF [m/s, rad/s], shape (6,)."""
+    duration_s: float | None = None
+    dt_s: float | None = None
+    origin: dict[str, str] = field(default_factory=dict)
+    """``file:line:col: field`` of each entry the platform file gave, for
+    errors found later (a step count out of range)."""
+
+    def over(self, base: SimulateSpec | None) -> SimulateSpec:
+        """Each entry of ``self`` that is given, else that of ``base``."""
+        if base is None:
+            return self
+
+        origin = dict(self.origin)
+
+        def pick(name: str) -> Any:
+            mine = getattr(self, name)
+            if mine is not None and not (name == "ground" and not mine):
+                return mine
+            if name in base.origin:
+                origin[name] = base.origin[name]
+            return getattr(base, name)
+
+        return SimulateSpec(
+            ground=pick("ground"),
+            pulse=pick("pulse"),
+            x0=pick("x0"),
+            v0=pick("v0"),
+            duration_s=pick("duration_s"),
+            dt_s=pick("dt_s"),
+            origin=origin,
+        )
+
+
+@dataclass(frozen=True)
 class Design:
     """Everything an analysis needs about one platform file.
 
@@ -208,6 +279,8 @@ class Design:
     warnings : tuple of str
         Doubts about the input (positioned in the file); they never change
         an exit code.
+    simulate : SimulateSpec, optional
+        The file's ``simulate:`` section (defaults of ``eli-vib simulate``).
     """
 
     source: str
@@ -215,6 +288,7 @@ class Design:
     damping: Damping = NO_DAMPING
     excitations: tuple[Drive, ...] = ()
     warnings: tuple[str, ...] = ()
+    simulate: SimulateSpec | None = None
 
     @property
     def title(self) -> str:

@@ -10,7 +10,7 @@ module no pydantic object exists: analyses get a
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -25,6 +25,9 @@ from eli_vib.design import (
     Design,
     Drive,
     Grid,
+    GroundRecord,
+    Pulse,
+    SimulateSpec,
     SymmetricLayout,
     System,
     make_drive,
@@ -281,6 +284,9 @@ def to_design(inp: PlatformInput) -> Design:
     try:
         system = to_system(inp.platform)
         drives = to_drives(inp.platform.excitations, system.points, ("excitations",))
+        spec = to_simulate(
+            inp.platform.simulate, system.points, inp.path, inp.doc.where
+        )
     except FieldError as exc:
         raise positioned(inp.doc)(exc) from None
     return Design(
@@ -289,6 +295,82 @@ def to_design(inp: PlatformInput) -> Design:
         damping=to_damping(inp.platform),
         excitations=tuple(drives),
         warnings=tuple(_damping_doubts(inp)),
+        simulate=spec,
+    )
+
+
+def _dof_vector(values: Iterable[tuple[str, float]]) -> np.ndarray | None:
+    out = np.zeros(6)
+    given = False
+    for name, value in values:
+        given = True
+        out[DOF_NAMES.index(name)] = value
+    return out if given else None
+
+
+def to_simulate(
+    section: models.SimulateSection | None,
+    points: dict[str, np.ndarray],
+    path: str | None,
+    where: Callable[[Loc], str] = lambda loc: "",
+) -> SimulateSpec | None:
+    """The ``simulate:`` section as a :class:`SimulateSpec`.
+
+    Record files are taken from the platform file's folder when relative.
+
+    Raises
+    ------
+    FieldError
+        For an unknown point, a record file that is not there or an axis
+        given twice.
+    """
+    if section is None:
+        return None
+    base = ("simulate",)
+    folder = Path(path).parent if path not in (None, "-") else Path()
+    ground = []
+    for i, g in enumerate(section.ground):
+        file = Path(g.file).expanduser()
+        file = file if file.is_absolute() or g.file == "-" else folder / file
+        if g.file == "-":
+            raise FieldError((*base, "ground", i, "file"), "a record file, not '-'")
+        if not file.is_file():
+            raise FieldError(
+                (*base, "ground", i, "file"), f"no such record file: {file}"
+            )
+        if any(other.axis == g.axis for other in section.ground[:i]):
+            raise FieldError(
+                (*base, "ground", i, "axis"), f"axis {g.axis} has a record already"
+            )
+        ground.append(GroundRecord(str(file), g.axis, g.scale, g.units))
+    pulse = None
+    if section.pulse is not None:
+        p = section.pulse
+        r = None
+        if isinstance(p.at, str):
+            if p.at not in points:
+                raise FieldError((*base, "pulse", "at"), unknown_point(p.at, points))
+            r = points[p.at]
+        elif p.at is not None:
+            r = np.array(p.at, dtype=float)
+        if r is not None and p.force.startswith("M"):
+            raise FieldError(
+                (*base, "pulse", "at"), "a torque has no point: drop 'at' or use F"
+            )
+        pulse = Pulse(p.shape, p.force, p.amplitude, p.duration, r)
+    initial = section.initial
+    return SimulateSpec(
+        ground=tuple(ground),
+        pulse=pulse,
+        x0=None if initial is None else _dof_vector(initial.displacement.items()),
+        v0=None if initial is None else _dof_vector(initial.velocity.items()),
+        duration_s=section.duration,
+        dt_s=section.dt,
+        origin={
+            f"{name}_s": where((*base, name))
+            for name in ("duration", "dt")
+            if getattr(section, name) is not None
+        },
     )
 
 
@@ -350,7 +432,8 @@ def load_design(
         except cache.Invalid:
             pass
     design = to_design(parse_platform(source, file, raw))
-    cache.put(k, {"design": cache.encode(design)}, note)
+    if design.simulate is None:  # its record paths depend on where the file is
+        cache.put(k, {"design": cache.encode(design)}, note)
     return design
 
 

@@ -649,6 +649,68 @@ class Limits(Strict):
         )
 
 
+DofName = Literal["X", "Y", "Z", "phi_x", "phi_y", "phi_z"]
+Seconds = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+
+
+class InitialConditions(Strict):
+    """Initial state of ``eli-vib simulate``, about the static equilibrium."""
+
+    displacement: dict[DofName, Amplitude] = {}
+    """Per DOF [m, rad], e.g. ``{Z: 0.01, phi_x: 1.0e-3}``."""
+    velocity: dict[DofName, Amplitude] = {}
+    """Per DOF [m/s, rad/s]."""
+
+
+class GroundRecordInput(Strict):
+    """A floor acceleration record for ``eli-vib simulate``."""
+
+    file: Annotated[str, Field(min_length=1)]
+    """PEER ``.AT2`` or CSV (time, acceleration); a relative path is taken
+    from the platform file's folder."""
+    axis: DofName = "X"
+    """The DOF the record moves the floor along."""
+    scale: Annotated[float, Field(allow_inf_nan=False, ge=-1e6, le=1e6)] = 1.0
+    """Factor on the record's values."""
+    units: Literal["g", "m/s2"] | None = None
+    """Unit of the values (an ``.AT2`` file says g itself; a CSV is read in
+    m/s^2 unless its header or this says g)."""
+
+
+class PulseInput(Strict):
+    """A force or torque pulse for ``eli-vib simulate``."""
+
+    shape: Literal["half-sine", "rectangular", "triangular"]
+    """Shape of the pulse in time."""
+    force: Literal["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
+    """What the pulse is: a force [N] along an axis or a torque [N m]."""
+    amplitude: Amplitude = 1.0
+    """Peak value [N or N m]."""
+    duration: Seconds
+    """Length of the pulse [s]."""
+    at: PointRef | None = None
+    """Where a force acts: a name from ``points`` or ``[x, y, z]`` [m]; the
+    CM when omitted."""
+
+
+class SimulateSection(Strict):
+    """Defaults of ``eli-vib simulate``; its flags override each entry."""
+
+    initial: InitialConditions | None = None
+    """Initial displacement and velocity (``--initial``,
+    ``--initial-velocity``)."""
+    ground: list[GroundRecordInput] = []
+    """Floor acceleration records, one per axis (``--ground``)."""
+    pulse: PulseInput | None = None
+    """A load pulse (``--pulse``)."""
+    duration: Seconds | None = None
+    """Length of the run [s]; default the record plus five periods of the
+    slowest mode (``--duration``)."""
+    dt: Seconds | None = None
+    """Time step [s]; default the record's, else 1/20 of the shortest period
+    (``--dt``)."""
+
+
 class PlatformCore(Strict):
     """A platform file as ``modal`` and ``sweep`` read it: ``limits`` unchecked.
 
@@ -670,6 +732,8 @@ class PlatformCore(Strict):
     excitations: list[Excitation] = []
     """Loads and floor motions that ``eli-vib sweep`` applies together when no
     excitation is given on the command line."""
+    simulate: SimulateSection | None = None
+    """Defaults of ``eli-vib simulate`` (records, pulse, initial state)."""
     limits: Any = None
     """Design limits for ``eli-vib check`` (validated by ``check`` only)."""
 

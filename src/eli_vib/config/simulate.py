@@ -18,9 +18,9 @@ import numpy as np
 
 from eli_vib import DOF_NAMES
 from eli_vib.config.bounds import MAX_AMPLITUDE
-from eli_vib.config.records import Record, read_record
-from eli_vib.design import Design
-from eli_vib.errors import UsageError
+from eli_vib.config.records import read_record
+from eli_vib.design import Design, GroundRecord, Pulse, SimulateSpec
+from eli_vib.errors import InputError, UsageError
 from eli_vib.physics.rigid_body import force_at_point
 
 Note = Callable[[str], None]
@@ -68,8 +68,11 @@ def parse_dof_values(values: Sequence[str], option: str) -> np.ndarray | None:
             value = float(number)
         except ValueError:
             value = math.nan
-        if not math.isfinite(value):
-            raise UsageError(f"{option} {text}: the value must be a finite number")
+        if not (math.isfinite(value) and abs(value) <= MAX_AMPLITUDE):
+            raise UsageError(
+                f"{option} {text}: the value must be finite and at most "
+                f"{MAX_AMPLITUDE:g} in size"
+            )
         out[DOF_NAMES.index(name.strip())] = value
     return out
 
@@ -89,9 +92,8 @@ def pulse_history(
     return np.where(inside, amplitude * shape, 0.0)
 
 
-def build(
+def from_flags(
     design: Design,
-    natural_hz: np.ndarray,
     *,
     grounds: Sequence[str] = (),
     axes: Sequence[str] = (),
@@ -106,9 +108,11 @@ def build(
     initial_velocity: Sequence[str] = (),
     duration_s: float | None = None,
     dt_s: float | None = None,
-    note: Note = lambda _: None,
-) -> SimulateInput:
-    """Check the options and turn them into the arrays of a run."""
+) -> SimulateSpec:
+    """Check the command-line options and gather them into a spec.
+
+    Lay it over the platform file's with :meth:`SimulateSpec.over`.
+    """
     if len(axes) > len(grounds) or len(scales) > len(grounds):
         raise UsageError(
             "give --ground-axis and --scale after the --ground they go with"
@@ -119,6 +123,8 @@ def build(
         raise UsageError("--pulse needs --pulse-duration (seconds)")
     if at is not None and force is None:
         raise UsageError("--at goes with --force")
+    if at is not None and force is not None and force.startswith("M"):
+        raise UsageError(f"--at: a torque ({force}) has no point")
     for name, value in (
         ("--duration", duration_s),
         ("--dt", dt_s),
@@ -130,48 +136,79 @@ def build(
             )
     if not (math.isfinite(amplitude) and abs(amplitude) <= MAX_AMPLITUDE):
         raise UsageError(f"--amplitude must be finite and at most {MAX_AMPLITUDE:g}")
-    x0 = parse_dof_values(initial, "--initial")
-    v0 = parse_dof_values(initial_velocity, "--initial-velocity")
-    records: list[tuple[Record, str, float]] = []
+    ground = []
     for i, path in enumerate(grounds):
-        axis = axes[i] if i < len(axes) else "X"
         scale = scales[i] if i < len(scales) else 1.0
         if not math.isfinite(scale):
             raise UsageError(f"--scale must be a finite number (got {scale})")
-        records.append((read_record(path, units=units), axis, scale))
-    if len({axis for _, axis, _ in records}) != len(records):
+        ground.append(
+            GroundRecord(path, axes[i] if i < len(axes) else "X", scale, units)
+        )
+    if len({g.axis for g in ground}) != len(ground):
         raise UsageError("each --ground-axis may be given once")
-    if not records and pulse is None and x0 is None and v0 is None:
+    load = None
+    if pulse is not None and force is not None:
+        assert pulse_duration_s is not None
+        r = None if at is None else _point(design, at)
+        load = Pulse(pulse, force, amplitude, pulse_duration_s, r)
+    return SimulateSpec(
+        ground=tuple(ground),
+        pulse=load,
+        x0=parse_dof_values(initial, "--initial"),
+        v0=parse_dof_values(initial_velocity, "--initial-velocity"),
+        duration_s=duration_s,
+        dt_s=dt_s,
+    )
+
+
+def build(
+    design: Design,
+    natural_hz: np.ndarray,
+    spec: SimulateSpec,
+    note: Note = lambda _: None,
+) -> SimulateInput:
+    """Read the records of ``spec`` and turn it into the arrays of a run."""
+    records = [
+        (read_record(g.file, units=g.units), g.axis, g.scale) for g in spec.ground
+    ]
+    pulse = spec.pulse
+    if not records and pulse is None and spec.x0 is None and spec.v0 is None:
         raise UsageError(
             "nothing moves the platform: give --ground RECORD, --pulse with "
-            "--force, or --initial / --initial-velocity"
+            "--force, or --initial / --initial-velocity (or a simulate: "
+            "section in the platform file)"
         )
     live = natural_hz[natural_hz > 0]
     slowest = float(live.min()) if live.size else 1.0
     fastest = float(live.max()) if live.size else 1.0
+    dt_s = spec.dt_s
     if dt_s is None:
         steps = {r.dt_s for r, _, _ in records}
         dt_s = min(steps) if steps else 1.0 / (STEPS_PER_PERIOD * fastest)
-        if pulse_duration_s is not None and not steps:  # resolve the pulse too
-            dt_s = min(dt_s, pulse_duration_s / STEPS_PER_PERIOD)
+        if pulse is not None and not steps:  # resolve the pulse too
+            dt_s = min(dt_s, pulse.duration_s / STEPS_PER_PERIOD)
         if len(steps) > 1:
             note(
                 f"note: the records have different time steps "
                 f"({', '.join(f'{s:g}' for s in sorted(steps))} s): all are "
                 f"resampled onto {dt_s:g} s"
             )
-    assert dt_s is not None
     length = max((r.duration_s for r, _, _ in records), default=0.0)
-    if pulse_duration_s is not None:
-        length = max(length, pulse_duration_s)
+    if pulse is not None:
+        length = max(length, pulse.duration_s)
+    duration_s = spec.duration_s
     if duration_s is None:
         duration_s = length + FREE_PERIODS / slowest
     n_steps = math.ceil(duration_s / dt_s - 1e-9)
     if not 1 <= n_steps <= MAX_STEPS:
-        raise UsageError(
+        message = (
             f"{duration_s:g} s at {dt_s:g} s is {n_steps:,} steps (1 to "
             f"{MAX_STEPS:,}): give a larger --dt or a shorter --duration"
         )
+        where = spec.origin.get("dt_s") or spec.origin.get("duration_s")
+        if where:  # a value of the platform file: say where it is
+            raise InputError([f"{where}: {message.replace('--', '')}"])
+        raise UsageError(message)
     t = np.arange(n_steps + 1) * dt_s
     ground: dict[str | int, np.ndarray] = {}
     for rec, axis, scale in records:
@@ -182,25 +219,24 @@ def build(
             a = a[: n_steps + 1]
         ground[axis] = a
     load = None
-    if pulse is not None and force is not None:
-        assert pulse_duration_s is not None
-        history = pulse_history(pulse, amplitude, pulse_duration_s, t)
+    if pulse is not None:
+        history = pulse_history(pulse.shape, pulse.amplitude, pulse.duration_s, t)
         vec: np.ndarray = np.zeros(6)
-        if force.startswith("F"):
-            r = np.zeros(3) if at is None else _point(design, at)
+        if pulse.force.startswith("F"):
+            r = np.zeros(3) if pulse.r is None else pulse.r
             f3 = np.zeros(3)
-            f3["xyz".index(force[1])] = 1.0
+            f3["xyz".index(pulse.force[1])] = 1.0
             vec = np.asarray(force_at_point(r, f3).real, dtype=float)
         else:
-            vec[3 + "xyz".index(force[1])] = 1.0
+            vec[3 + "xyz".index(pulse.force[1])] = 1.0
         load = history[:, None] * vec[None, :]
     return SimulateInput(
         dt_s=float(dt_s),
         n_steps=n_steps,
         ground=ground,
         load=load,
-        x0=x0,
-        v0=v0,
+        x0=spec.x0,
+        v0=spec.v0,
         records=tuple(r.name for r, _, _ in records),
     )
 
