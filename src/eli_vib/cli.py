@@ -603,7 +603,7 @@ def simulate(
     from eli_vib.config.build import load_design
     from eli_vib.config.simulate import build, from_flags
     from eli_vib.report import simulate as report
-    from eli_vib.report.common import to_json
+    from eli_vib.report.common import LateProgress, to_json
 
     if plot_file is not None and not plot_file.lower().endswith((".png", ".svg")):
         raise UsageError(f"--plot {plot_file}: the file name must end in .png or .svg")
@@ -621,6 +621,7 @@ def simulate(
     result = run_modal(design)
     job = build(design, result.modes.frequency_hz, spec, note=_warn)
     keep = history or fmt == "csv" or plot_file is not None
+    bar = LateProgress(f"simulating {job.n_steps:,} steps")
     try:
         sim = run_simulate(
             design,
@@ -632,9 +633,12 @@ def simulate(
             v0=job.v0,
             history=keep,
             modal_result=result,
+            progress=bar,
         )
     except ValueError as exc:  # e.g. a loss factor, which has no time domain
         raise UsageError(str(exc)) from None
+    finally:
+        bar.close()
     _warnings(sim.warnings)
     source = design.source
     if plot_file is not None:

@@ -8,7 +8,7 @@ one time step, with the warnings a user needs to read the result.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -45,6 +45,8 @@ def model_of(design: Design, modal_result: ModalResult | None = None) -> Transie
         Platform and damping.
     modal_result : ModalResult, optional
         The design's modal analysis, if already done.
+    progress : callable, optional
+        Called with (samples done, total) as the run goes.
 
     Returns
     -------
@@ -79,6 +81,7 @@ def simulate(
     history: bool = True,
     model: TransientModel | None = None,
     modal_result: ModalResult | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> SimulationResult:
     """Simulate a design in time (see :func:`eli_vib.physics.transient.simulate`).
 
@@ -131,6 +134,7 @@ def simulate(
         points=design.system.points,
         supports=design.system,
         history=history,
+        progress=progress,
     )
     modes = result.modes
     warnings = list(design.warnings)

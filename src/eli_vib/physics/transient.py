@@ -835,6 +835,7 @@ def simulate(
     supports: System | None = None,
     history: bool = True,
     chunk: int = CHUNK,
+    progress: Callable[[int, int], None] | None = None,
 ) -> TransientResult:
     """Response of the platform to initial conditions, floor motion and loads.
 
@@ -875,6 +876,9 @@ def simulate(
         the module notes for the memory of each.
     chunk : int
         Steps per block.
+    progress : callable, optional
+        Called after each block with the samples done and the total (for a
+        progress bar); it must not raise.
 
     Returns
     -------
@@ -971,6 +975,8 @@ def simulate(
             carried = ks * stroke + cs * (rows @ v)
             stroke_c.add(k0, stroke.reshape(n_sup, 3, width))
             force_c.add(k0, carried.reshape(n_sup, 3, width))
+        if progress is not None:
+            progress(k1, total)
     return TransientResult(
         dt=h,
         n_steps=n,

@@ -128,3 +128,49 @@ def fmt(value: float | None, digits: int = 4) -> str:
     if not math.isfinite(value):
         return "inf" if value > 0 else ("-inf" if value < 0 else "nan")
     return f"{value:.{digits}g}"
+
+
+class LateProgress:
+    """A progress bar on stderr for runs that turn out long.
+
+    Call it with (done, total) as the work goes; the bar appears only once
+    ``after_s`` seconds have passed and only on a terminal (never in a log or
+    a pipe), and :meth:`close` removes it. rich's progress module is imported
+    only when the bar appears.
+    """
+
+    def __init__(
+        self, label: str, after_s: float = 1.0, console: Console | None = None
+    ) -> None:
+        import time
+
+        self._clock = time.monotonic
+        self._start = self._clock()
+        self.label = label
+        self.after_s = after_s
+        self.console = console
+        self.bar: Any = None
+        self._task: Any = None
+
+    def __call__(self, done: int, total: int) -> None:
+        """Report ``done`` of ``total`` (the bar starts late, or never)."""
+        if self.bar is None:
+            if self._clock() - self._start < self.after_s or done >= total:
+                return
+            from rich.console import Console
+            from rich.progress import Progress
+
+            console = self.console or Console(stderr=True)
+            if not console.is_terminal:
+                self.after_s = math.inf  # never: check the clock only
+                return
+            self.bar = Progress(console=console, transient=True)
+            self.bar.start()
+            self._task = self.bar.add_task(self.label, total=total)
+        self.bar.update(self._task, completed=done)
+
+    def close(self) -> None:
+        """Remove the bar (if it appeared)."""
+        if self.bar is not None:
+            self.bar.stop()
+            self.bar = None
