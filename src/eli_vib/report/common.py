@@ -6,6 +6,7 @@ import io
 import math
 import os
 import sys
+import time
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
@@ -142,8 +143,6 @@ class LateProgress:
     def __init__(
         self, label: str, after_s: float = 1.0, console: Console | None = None
     ) -> None:
-        import time
-
         self._clock = time.monotonic
         self._start = self._clock()
         self.label = label
