@@ -182,11 +182,18 @@ def test_one_axis_twice_is_refused(tmp_path, capsys):
 
 
 def test_other_commands_accept_and_ignore_the_section(tmp_path, capsys):
+    # Even a record that is not there: only simulate reads it (a CI gate on
+    # the frequencies must not fail over a record kept elsewhere).
     f = tmp_path / "p.yaml"
-    f.write_text(PLATFORM + "simulate:\n  initial: {displacement: {Z: 0.01}}\n")
+    f.write_text(
+        PLATFORM + "simulate:\n  initial: {displacement: {Z: 0.01}}\n"
+        "  ground: [{file: elsewhere.AT2}]\n"
+    )
     plain = tmp_path / "plain.yaml"
     plain.write_text(PLATFORM)
     runs = [run_cli(["modal", p, "--format", "json"], capsys) for p in (f, plain)]
     assert runs[0][0] == runs[1][0] == 0
     a, b = (json.loads(r[1]) for r in runs)
     assert a["modes"] == b["modes"]
+    code, _, err = run_cli(["simulate", f], capsys)
+    assert code == 2 and ":8:19: simulate.ground[0].file: no such record" in err

@@ -232,8 +232,9 @@ class SimulateSpec:
     duration_s: float | None = None
     dt_s: float | None = None
     origin: dict[str, str] = field(default_factory=dict)
-    """``file:line:col: field`` of each entry the platform file gave, for
-    errors found later (a step count out of range)."""
+    """``file:line:col: field`` of each entry the platform file gave (by
+    field name, and by ``record:FILE`` for the records), for errors found later: a
+    step count out of range, a missing record."""
 
     def over(self, base: SimulateSpec | None) -> SimulateSpec:
         """Each entry of ``self`` that is given, else that of ``base``."""
@@ -248,6 +249,10 @@ class SimulateSpec:
                 return mine
             if name in base.origin:
                 origin[name] = base.origin[name]
+            if name == "ground":
+                origin.update(
+                    (k, v) for k, v in base.origin.items() if k.startswith("record:")
+                )
             return getattr(base, name)
 
         return SimulateSpec(

@@ -321,8 +321,8 @@ def to_simulate(
     Raises
     ------
     FieldError
-        For an unknown point, a record file that is not there or an axis
-        given twice.
+        For an unknown point or an axis given twice (a missing record file is
+        found by ``simulate`` alone, which reads it).
     """
     if section is None:
         return None
@@ -334,10 +334,6 @@ def to_simulate(
         file = file if file.is_absolute() or g.file == "-" else folder / file
         if g.file == "-":
             raise FieldError((*base, "ground", i, "file"), "a record file, not '-'")
-        if not file.is_file():
-            raise FieldError(
-                (*base, "ground", i, "file"), f"no such record file: {file}"
-            )
         if any(other.axis == g.axis for other in section.ground[:i]):
             raise FieldError(
                 (*base, "ground", i, "axis"), f"axis {g.axis} has a record already"
@@ -367,9 +363,16 @@ def to_simulate(
         duration_s=section.duration,
         dt_s=section.dt,
         origin={
-            f"{name}_s": where((*base, name))
-            for name in ("duration", "dt")
-            if getattr(section, name) is not None
+            **{
+                f"{name}_s": where((*base, name))
+                for name in ("duration", "dt")
+                if getattr(section, name) is not None
+            },
+            # read by simulate alone: a missing record fails only there
+            **{
+                f"record:{g.file}": where((*base, "ground", i, "file"))
+                for i, g in enumerate(ground)
+            },
         },
     )
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -168,6 +169,10 @@ def build(
     note: Note = lambda _: None,
 ) -> SimulateInput:
     """Read the records of ``spec`` and turn it into the arrays of a run."""
+    for g in spec.ground:
+        where = spec.origin.get(f"record:{g.file}")
+        if where and not Path(g.file).is_file():  # say where the file names it
+            raise InputError([f"{where}: no such record file: {g.file}"])
     records = [
         (read_record(g.file, units=g.units), g.axis, g.scale) for g in spec.ground
     ]
