@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import csv
 import io
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from eli_vib import AXES, DOF_NAMES, __version__
 from eli_vib.analysis.simulate import SimulationResult
-from eli_vib.physics.transient import Series
+from eli_vib.physics.transient import Series, TransientResult
 from eli_vib.report.common import fmt, heading, render
 
 if TYPE_CHECKING:
@@ -47,27 +48,6 @@ def simulate_payload(
     arrays, only when asked for.
     """
     r = result.response
-    tree = {
-        "relative_displacement": (r.displacement, DOF_NAMES),
-        "absolute_acceleration": (r.acceleration, DOF_NAMES),
-    }
-    peaks: dict[str, Any] = {k: _peaks(s, names) for k, (s, names) in tree.items()}
-    peaks["points"] = {
-        name: {
-            "relative_displacement": _peaks(r.point_displacement[name], AXES),
-            "absolute_acceleration": _peaks(r.point_acceleration[name], AXES),
-        }
-        for name in r.point_displacement
-    }
-    peaks["supports"] = {}
-    if r.support_stroke is not None and r.support_force is not None:
-        peaks["supports"] = {
-            name: {
-                "deformation": _peaks(r.support_stroke, AXES, (i,)),
-                "force": _peaks(r.support_force, AXES, (i,)),
-            }
-            for i, name in enumerate(r.support_names)
-        }
     out: dict[str, Any] = {
         "source": source,
         "eli_vib_version": __version__,
@@ -78,30 +58,38 @@ def simulate_payload(
         "duration_s": r.duration_s,
         "natural_frequency_hz": result.natural_hz,
         "classical_damping": result.classical,
-        "peaks": peaks,
+        "peaks": _tree(r, _peaks),
         "warnings": result.warnings,
     }
     out["time_s"] = r.time_s if history else [0.0, r.duration_s]
     if history:
-        hist: dict[str, Any] = {k: _history(s, names) for k, (s, names) in tree.items()}
-        hist["points"] = {
+        out["history"] = _tree(r, _history)
+    return out
+
+
+def _tree(r: TransientResult, leaf: Callable[..., dict]) -> dict[str, Any]:
+    """The contract's tree of series, each turned into ``leaf(series, names)``."""
+    tree: dict[str, Any] = {
+        "relative_displacement": leaf(r.displacement, DOF_NAMES),
+        "absolute_acceleration": leaf(r.acceleration, DOF_NAMES),
+        "points": {
             name: {
-                "relative_displacement": _history(r.point_displacement[name], AXES),
-                "absolute_acceleration": _history(r.point_acceleration[name], AXES),
+                "relative_displacement": leaf(r.point_displacement[name], AXES),
+                "absolute_acceleration": leaf(r.point_acceleration[name], AXES),
             }
             for name in r.point_displacement
-        }
-        hist["supports"] = {}
-        if r.support_stroke is not None and r.support_force is not None:
-            hist["supports"] = {
-                name: {
-                    "deformation": _history(r.support_stroke, AXES, (i,)),
-                    "force": _history(r.support_force, AXES, (i,)),
-                }
-                for i, name in enumerate(r.support_names)
+        },
+        "supports": {},
+    }
+    if r.support_stroke is not None and r.support_force is not None:
+        tree["supports"] = {
+            name: {
+                "deformation": leaf(r.support_stroke, AXES, (i,)),
+                "force": leaf(r.support_force, AXES, (i,)),
             }
-        out["history"] = hist
-    return out
+            for i, name in enumerate(r.support_names)
+        }
+    return tree
 
 
 _LABELS = {
