@@ -242,6 +242,23 @@ def unknown_point(name: str, points: dict[str, Any]) -> str:
     return f"unknown point '{name}' (points: {known})"
 
 
+def point_of(
+    ref: str | list[float] | None, points: dict[str, np.ndarray], loc: Loc
+) -> np.ndarray | None:
+    """The position [m] of a point reference: a name from ``points`` or x, y, z.
+
+    Raises
+    ------
+    FieldError
+        At ``loc``, for a name that the platform does not define.
+    """
+    if isinstance(ref, str):
+        if ref not in points:
+            raise FieldError(loc, unknown_point(ref, points))
+        return points[ref]
+    return None if ref is None else np.array(ref, dtype=float)
+
+
 def to_drives(
     excitations: Sequence[models.Excitation],
     points: dict[str, np.ndarray],
@@ -256,14 +273,8 @@ def to_drives(
     """
     drives = []
     for i, ex in enumerate(excitations):
-        r = None
-        name = None
-        if isinstance(ex.point, str):
-            if ex.point not in points:
-                raise FieldError((*base, i, "point"), unknown_point(ex.point, points))
-            r, name = points[ex.point], ex.point
-        elif ex.point is not None:
-            r = np.array(ex.point, dtype=float)
+        r = point_of(ex.point, points, (*base, i, "point"))
+        name = ex.point if isinstance(ex.point, str) else None
         index = DOF_NAMES.index(ex.direction) if ex.kind == "base" else ex.axis_index()
         drives.append(
             make_drive(
@@ -342,13 +353,7 @@ def to_simulate(
     pulse = None
     if section.pulse is not None:
         p = section.pulse
-        r = None
-        if isinstance(p.at, str):
-            if p.at not in points:
-                raise FieldError((*base, "pulse", "at"), unknown_point(p.at, points))
-            r = points[p.at]
-        elif p.at is not None:
-            r = np.array(p.at, dtype=float)
+        r = point_of(p.at, points, (*base, "pulse", "at"))
         if r is not None and p.force.startswith("M"):
             raise FieldError(
                 (*base, "pulse", "at"), "a torque has no point: drop 'at' or use F"
