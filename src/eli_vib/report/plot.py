@@ -60,20 +60,8 @@ def plot_sweep(
     Points that are zero, infinite (undamped resonance) or at 0 Hz cannot be
     drawn on log axes and are left as gaps.
     """
-    out = Path(path)
-    fmt = FORMATS.get(out.suffix.lower())
-    if fmt is None:
-        raise ValueError(f"plot file must end in .png or .svg, got {out.name!r}")
-    try:
-        # deferred: matplotlib is optional and slow to import
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
-    except ImportError as exc:
-        raise ImportError(MISSING_MATPLOTLIB) from exc
-
+    out, fmt, fig = _figure(path, height=6.5)
     f = np.asarray(freq_hz, dtype=float)
-    fig = Figure(figsize=(9.5, 6.5), layout="constrained")
-    FigureCanvasAgg(fig)  # Agg backend, no pyplot global state
     ax_amp, ax_phase = fig.subplots(2, 1, sharex=True)
     drawn = False
     for name, values in response_by_name.items():
@@ -122,7 +110,7 @@ def plot_sweep(
     return out
 
 
-def _figure(path: str | Path) -> tuple[Path, str, Any, Any]:
+def _figure(path: str | Path, height: float = 6.0) -> tuple[Path, str, Any]:
     """An Agg figure for ``path`` (PNG or SVG), or ImportError/ValueError."""
     out = Path(path)
     fmt = FORMATS.get(out.suffix.lower())
@@ -134,9 +122,9 @@ def _figure(path: str | Path) -> tuple[Path, str, Any, Any]:
         from matplotlib.figure import Figure
     except ImportError as exc:
         raise ImportError(MISSING_MATPLOTLIB) from exc
-    fig = Figure(figsize=(9.5, 6.0), layout="constrained")
-    FigureCanvasAgg(fig)
-    return out, fmt, fig, None
+    fig = Figure(figsize=(9.5, height), layout="constrained")
+    FigureCanvasAgg(fig)  # Agg backend, no pyplot global state
+    return out, fmt, fig
 
 
 def plot_spectrum(
@@ -166,7 +154,7 @@ def plot_spectrum(
     -------
     Path
     """
-    out, fmt, fig, _ = _figure(path)
+    out, fmt, fig = _figure(path)
     t = np.asarray(periods_s, dtype=float)
     ax_a, ax_d = fig.subplots(2, 1, sharex=True)
     zetas = np.asarray(damping, dtype=float).ravel()
@@ -210,7 +198,7 @@ def plot_histories(
     -------
     Path
     """
-    out, fmt, fig, _ = _figure(path)
+    out, fmt, fig = _figure(path)
     t = np.asarray(time_s, dtype=float)
     axes = fig.subplots(max(len(curves), 1), 1, sharex=True, squeeze=False)[:, 0]
     for ax, (name, values) in zip(axes, curves.items(), strict=False):
