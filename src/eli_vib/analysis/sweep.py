@@ -25,7 +25,7 @@ from eli_vib.physics.rigid_body import (
     point_displacement,
     point_motion,
     support_force,
-    support_stroke,
+    support_strokes,
 )
 
 
@@ -205,8 +205,14 @@ def sweep(
     relative = q if floor is None else q - floor
     eta = float(damping.eta or 0.0)
 
+    strokes: list[np.ndarray] = []  # of all supports, made on first use
+
     def support_response(i: int) -> dict[str, np.ndarray]:
-        stroke = support_stroke(relative, system.positions[i], system.rotations[i])
+        if not strokes:
+            strokes.append(
+                support_strokes(relative, system.positions, system.rotations)
+            )
+        stroke = strokes[0][:, i]
         force = support_force(stroke, system.k[i], system.c[i], omega, eta)
         return {"deformation": stroke, "force": force}
 

@@ -460,6 +460,38 @@ def support_stroke(
     return np.asarray(local, dtype=complex)
 
 
+def support_strokes(
+    q_rel: ArrayLike, positions: ArrayLike, rotations: ArrayLike
+) -> ComplexArray:
+    """:func:`support_stroke` of every support in one product.
+
+    Parameters
+    ----------
+    q_rel : array_like, shape (n_freq, 6)
+        Displacement of the body relative to the floor [m, rad].
+    positions : array_like, shape (n, 3)
+        Support points from the CM [m].
+    rotations : array_like, shape (n, 3, 3)
+        Each support's axes (columns) in body axes.
+
+    Returns
+    -------
+    ndarray, shape (n_freq, n, 3), complex
+        Stroke of each support along its own x, y, z [m].
+    """
+    qq = np.asarray(q_rel, dtype=complex).reshape(-1, 6)
+    pos = np.asarray(positions, dtype=float).reshape(-1, 3)
+    rot = np.asarray(rotations, dtype=float).reshape(-1, 3, 3)
+    if not np.isfinite(qq).all():  # an undamped resonance: keep inf, never nan
+        return np.stack(
+            [support_stroke(qq, p, r) for p, r in zip(pos, rot, strict=True)], axis=1
+        )
+    rows = np.einsum("nja,njk->nak", rot, point_transform(pos))  # R^T G(r)
+    return np.asarray(
+        (qq @ rows.reshape(-1, 6).T).reshape(len(qq), len(pos), 3), dtype=complex
+    )
+
+
 def support_force(
     stroke: ArrayLike,
     stiffness: ArrayLike,
