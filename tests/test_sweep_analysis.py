@@ -371,3 +371,27 @@ def test_support_stroke_and_force_against_the_one_dof_closed_form():
             # 1e-10: round-off of the modal evaluation against the closed form
             np.testing.assert_allclose(s["deformation"][:, 2], stroke, rtol=1e-10)
             np.testing.assert_allclose(s["force"][:, 2], dyn * stroke, rtol=1e-10)
+
+
+@pytest.mark.parametrize("damping", [C, None])
+def test_support_amplitudes_are_the_magnitudes_of_the_complex_route(damping):
+    # The summary table reads |stroke| and |force| of all supports at once in
+    # real arithmetic; they must be the magnitudes of the complex values the
+    # JSON writes, also with an undamped resonance on the grid (inf strokes).
+    system = coupled_system() if damping is not None else flat_system(c=None)
+    design = Design("amp", system, Damping(eta=0.02 if damping is not None else None))
+    # the grid starts on the bounce mode, which Fz drives (undamped: inf)
+    bounce = (
+        float(analyse(system).modes.frequency_hz[2]) if damping is not None else F_N
+    )
+    grid = Grid(bounce, bounce * 3, 50, True)
+    result = sweep(design, [make_drive("force", 2, 100.0)], grid)
+    assert result.supports is not None
+    stroke, force = result.supports.amplitudes()
+    for i, name in enumerate(system.support_names):
+        s = result.supports[name]
+        # 1e-12: |a| |b| against |a b|, a few ulps of round-off
+        np.testing.assert_allclose(stroke[:, i], np.abs(s["deformation"]), rtol=1e-12)
+        np.testing.assert_allclose(force[:, i], np.abs(s["force"]), rtol=1e-12)
+    if damping is None:
+        assert np.isinf(stroke[0]).any() and not np.isnan(force).any()

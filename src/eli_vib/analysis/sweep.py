@@ -25,6 +25,7 @@ from eli_vib.physics.rigid_body import (
     point_displacement,
     point_motion,
     support_force,
+    support_force_amplitude,
     support_strokes,
 )
 
@@ -80,6 +81,53 @@ class PointMotion(Mapping[str, np.ndarray]):
         return len(self.KEYS)
 
 
+class SupportResponse(Mapping[str, Mapping[str, np.ndarray]]):
+    """Stroke and floor force of every support over the grid, made on use.
+
+    A read-only mapping: ``NAME -> {"deformation", "force"}``, complex
+    (n_freq, 3) along the support's own axes [m], [N]. :meth:`amplitudes`
+    gives the magnitudes of all supports at once in real arithmetic, which
+    is what a summary table needs (a third of the complex route's cost).
+    """
+
+    def __init__(
+        self, relative: np.ndarray, system: Any, omega: np.ndarray, eta: float
+    ) -> None:
+        self._relative, self._system = relative, system
+        self._omega, self._eta = omega, eta
+        self._index = {name: i for i, name in enumerate(system.support_names)}
+        self._strokes: np.ndarray | None = None
+        self._values: dict[str, dict[str, np.ndarray]] = {}
+
+    def _all_strokes(self) -> np.ndarray:
+        if self._strokes is None:
+            s = self._system
+            self._strokes = support_strokes(self._relative, s.positions, s.rotations)
+        return self._strokes
+
+    def __getitem__(self, name: str) -> Mapping[str, np.ndarray]:
+        i = self._index[name]
+        if name not in self._values:
+            stroke = self._all_strokes()[:, i]
+            s = self._system
+            force = support_force(stroke, s.k[i], s.c[i], self._omega, self._eta)
+            self._values[name] = {"deformation": stroke, "force": force}
+        return self._values[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._index)
+
+    def __len__(self) -> int:
+        return len(self._index)
+
+    def amplitudes(self) -> tuple[np.ndarray, np.ndarray]:
+        """``|stroke|`` [m] and ``|force|`` [N] of all supports, (n_freq, n, 3)."""
+        stroke = np.abs(self._all_strokes())
+        s = self._system
+        force = support_force_amplitude(stroke, s.k, s.c, self._omega, self._eta)
+        return stroke, force
+
+
 @dataclass(frozen=True)
 class SweepResult:
     """Response of a platform over a frequency grid."""
@@ -100,7 +148,7 @@ class SweepResult:
     log: bool = True
     """Whether the grid is logarithmic."""
     warnings: list[str] = field(default_factory=list)
-    supports: Mapping[str, Mapping[str, np.ndarray]] = field(default_factory=dict)
+    supports: SupportResponse | None = None
     """Per support: ``deformation`` (stroke) and ``force`` into the floor along
     its own axes, (n_freq, 3) complex [m], [N]; computed on use."""
 
@@ -205,20 +253,7 @@ def sweep(
     relative = q if floor is None else q - floor
     eta = float(damping.eta or 0.0)
 
-    strokes: list[np.ndarray] = []  # of all supports, made on first use
-
-    def support_response(i: int) -> dict[str, np.ndarray]:
-        if not strokes:
-            strokes.append(
-                support_strokes(relative, system.positions, system.rotations)
-            )
-        stroke = strokes[0][:, i]
-        force = support_force(stroke, system.k[i], system.c[i], omega, eta)
-        return {"deformation": stroke, "force": force}
-
-    supports = _Lazy(
-        {name: i for i, name in enumerate(system.support_names)}, support_response
-    )
+    supports = SupportResponse(relative, system, omega, eta)
     point_trans: Mapping[str, np.ndarray] = {}
     motions = {name: PointMotion(q, r, omega) for name, r in system.points.items()}
     peaks: list[Peak]

@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike
 from eli_vib.design import BASE_INPUTS, Drive, System
 from eli_vib.physics.arrays import (
     ComplexArray,
+    FloatArray,
     as_input,
     as_omega,
     complex_inf,
@@ -487,9 +488,11 @@ def support_strokes(
             [support_stroke(qq, p, r) for p, r in zip(pos, rot, strict=True)], axis=1
         )
     rows = np.einsum("nja,njk->nak", rot, point_transform(pos))  # R^T G(r)
-    return np.asarray(
-        (qq @ rows.reshape(-1, 6).T).reshape(len(qq), len(pos), 3), dtype=complex
-    )
+    # DOF that never move add exact zeros: leave them out of the product (a
+    # floor input along Z on a symmetric layout moves one DOF of six)
+    moving = np.flatnonzero(np.any(qq != 0, axis=0))
+    product = qq[:, moving] @ rows.reshape(-1, 6)[:, moving].T
+    return np.asarray(product.reshape(len(qq), len(pos), 3), dtype=complex)
 
 
 def support_force(
@@ -523,6 +526,58 @@ def support_force(
     c = np.asarray(damping, dtype=float)[None, :]
     dynamic = k * (1.0 + 1j * eta) + 1j * w[:, None] * c
     return safe_mul(np.asarray(stroke, dtype=complex), dynamic)
+
+
+def support_force_amplitude(
+    stroke: ArrayLike,
+    stiffness: ArrayLike,
+    damping: ArrayLike,
+    omega: ArrayLike,
+    eta: float = 0.0,
+) -> FloatArray:
+    """``|force|`` of :func:`support_force` from ``|stroke|``, all supports at once.
+
+    ``|k (1 + i eta) + i omega c| = hypot(k, k eta + omega c)``, so the
+    magnitude needs no complex arithmetic.
+
+    Parameters
+    ----------
+    stroke : array_like, shape (n_freq, n, 3)
+        Stroke amplitude of each support along its own axes [m] (may be inf).
+    stiffness, damping : array_like, shape (n, 3)
+        Stiffness [N/m] and viscous damping [N s/m] of each support.
+    omega : array_like, shape (n_freq,)
+        Angular frequencies [rad/s].
+    eta : float
+        Structural loss factor of the supports [-].
+
+    Returns
+    -------
+    ndarray, shape (n_freq, n, 3)
+        Force amplitude along each support's own axes [N]; an axis with no
+        stiffness and no damping carries none, even at an infinite stroke.
+    """
+    w, _ = as_omega(omega)
+    a = np.asarray(stroke, dtype=float)
+    force = np.zeros_like(a)
+    # axes that never move carry no force: only the moving ones are computed
+    moving = np.any(a != 0, axis=0)
+    a = a[:, moving]
+    k = np.asarray(stiffness, dtype=float)[moving][None]
+    c = np.asarray(damping, dtype=float)[moving][None]
+    # sqrt(k^2 + (k eta + w c)^2) in place: a third of np.hypot's time, and
+    # bounded stiffness and damping (config.bounds) cannot overflow the squares
+    gain = w[:, None] * c
+    gain += k * eta
+    gain *= gain
+    gain += k * k
+    np.sqrt(gain, out=gain)
+    with np.errstate(invalid="ignore"):
+        moved = a * gain
+    if not np.isfinite(a).all():
+        moved = np.where(gain == 0, 0.0, moved)
+    force[:, moving] = moved
+    return force
 
 
 def point_motion(

@@ -149,7 +149,7 @@ def sweep_payload(
                 a: jsonable(np.abs(t[:, j])) for j, a in enumerate(AXES)
             }
         out["points"][name] = entry
-    if not supports:
+    if not supports or result.supports is None:
         return out
     # Issue 10 asked for response.supports; the keys of "response" are the six
     # DOF (the sweep contract), so the supports go beside it, under "supports".
@@ -394,18 +394,16 @@ def sweep_table(
                     col, justify="left" if col in ("support", "axis") else "right"
                 )
             names = list(result.supports)
+            stroke, force = result.supports.amplitudes()
             rows, hidden = shown_rows(len(names), False)
             for i in rows:
                 if hidden and i == len(names) - SUMMARY_ROWS:
                     sup.add_row(f"... {hidden:,} more", "", "", "")
-                values = result.supports[names[i]]
                 for j, ax in enumerate(AXES):
-                    d = np.abs(values["deformation"][:, j])
+                    d = stroke[:, i, j]
                     if not np.any(d > 0):
                         continue
-                    sup.add_row(
-                        names[i], ax, at_max(d), at_max(np.abs(values["force"][:, j]))
-                    )
+                    sup.add_row(names[i], ax, at_max(d), at_max(force[:, i, j]))
             console.print(sup)
 
     return render(draw, color=color)
