@@ -10,6 +10,7 @@ Run: ``python benchmarks/bench_load.py`` (eli-vib installed).
 
 from __future__ import annotations
 
+import os
 import shutil
 import statistics
 import subprocess
@@ -19,13 +20,19 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
 CONFIGS = ROOT / "configs"
 
 
 def _wall(cmd: list[str], cwd: Path) -> float:
     t0 = time.perf_counter()
     subprocess.run(
-        cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False
+        cmd,
+        cwd=cwd,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        check=False,
+        env=ENV,  # from .pyc files, as installed (see run.py)
     )
     return time.perf_counter() - t0
 

@@ -21,6 +21,7 @@ response spectrum (``bench_spectrum.py``) and 1,000,000 time steps against
 
 from __future__ import annotations
 
+import os
 import shutil
 import statistics
 import subprocess
@@ -34,10 +35,21 @@ sys.path.insert(0, str(HERE))
 PLATFORM = str(ROOT / "configs" / "eli-np-platform.yaml")
 
 
+# An installed eli-vib runs from .pyc files (pip compiles them at install),
+# as numpy, the baseline, does. PYTHONDONTWRITEBYTECODE (set on some machines,
+# this one included) would make every run compile eli-vib's sources again,
+# about 50 ms that no user pays, so the commands run without it.
+ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
 def _wall(cmd: list[str]) -> float:
     t0 = time.perf_counter()
     subprocess.run(
-        cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+        cmd,
+        check=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        env=ENV,
     )
     return time.perf_counter() - t0
 

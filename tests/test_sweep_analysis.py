@@ -387,11 +387,15 @@ def test_support_amplitudes_are_the_magnitudes_of_the_complex_route(damping):
     grid = Grid(bounce, bounce * 3, 50, True)
     result = sweep(design, [make_drive("force", 2, 100.0)], grid)
     assert result.supports is not None
-    stroke, force = result.supports.amplitudes()
+    top, at, f_top, _ = result.supports.largest()
     for i, name in enumerate(system.support_names):
         s = result.supports[name]
+        stroke, force = np.abs(s["deformation"]), np.abs(s["force"])
         # 1e-12: |a| |b| against |a b|, a few ulps of round-off
-        np.testing.assert_allclose(stroke[:, i], np.abs(s["deformation"]), rtol=1e-12)
-        np.testing.assert_allclose(force[:, i], np.abs(s["force"]), rtol=1e-12)
-    if damping is None:
-        assert np.isinf(stroke[0]).any() and not np.isnan(force).any()
+        np.testing.assert_allclose(top[i], stroke.max(axis=0), rtol=1e-12)
+        np.testing.assert_allclose(f_top[i], force.max(axis=0), rtol=1e-12)
+        moving = stroke.max(axis=0) > 0
+        np.testing.assert_array_equal(at[i][moving], stroke.argmax(axis=0)[moving])
+        assert not np.isnan(f_top).any()
+        if damping is None:  # the grid starts on the undamped bounce mode
+            assert np.isinf(top[i, 2]) and np.isinf(f_top[i, 2])

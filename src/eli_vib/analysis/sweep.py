@@ -26,7 +26,7 @@ from eli_vib.physics.rigid_body import (
     point_motion,
     support_force,
     support_force_amplitude,
-    support_strokes,
+    support_stroke_rows,
 )
 
 
@@ -85,9 +85,9 @@ class SupportResponse(Mapping[str, Mapping[str, np.ndarray]]):
     """Stroke and floor force of every support over the grid, made on use.
 
     A read-only mapping: ``NAME -> {"deformation", "force"}``, complex
-    (n_freq, 3) along the support's own axes [m], [N]. :meth:`amplitudes`
-    gives the magnitudes of all supports at once in real arithmetic, which
-    is what a summary table needs (a third of the complex route's cost).
+    (n_freq, 3) along the support's own axes [m], [N]. :meth:`largest`
+    gives the summary a table needs in real arithmetic, from the axes that
+    move only (on a symmetric layout under a vertical input, a third).
     """
 
     def __init__(
@@ -96,19 +96,22 @@ class SupportResponse(Mapping[str, Mapping[str, np.ndarray]]):
         self._relative, self._system = relative, system
         self._omega, self._eta = omega, eta
         self._index = {name: i for i, name in enumerate(system.support_names)}
-        self._strokes: np.ndarray | None = None
+        self._rows: tuple[np.ndarray, np.ndarray] | None = None
         self._values: dict[str, dict[str, np.ndarray]] = {}
 
-    def _all_strokes(self) -> np.ndarray:
-        if self._strokes is None:
+    def _strokes(self) -> tuple[np.ndarray, np.ndarray]:
+        if self._rows is None:
             s = self._system
-            self._strokes = support_strokes(self._relative, s.positions, s.rotations)
-        return self._strokes
+            self._rows = support_stroke_rows(self._relative, s.positions, s.rotations)
+        return self._rows
 
     def __getitem__(self, name: str) -> Mapping[str, np.ndarray]:
         i = self._index[name]
         if name not in self._values:
-            stroke = self._all_strokes()[:, i]
+            live, values = self._strokes()
+            stroke = np.zeros((len(self._omega), 3), dtype=complex)
+            mine = np.flatnonzero((live >= 3 * i) & (live < 3 * i + 3))
+            stroke[:, live[mine] - 3 * i] = values[mine].T
             s = self._system
             force = support_force(stroke, s.k[i], s.c[i], self._omega, self._eta)
             self._values[name] = {"deformation": stroke, "force": force}
@@ -120,12 +123,33 @@ class SupportResponse(Mapping[str, Mapping[str, np.ndarray]]):
     def __len__(self) -> int:
         return len(self._index)
 
-    def amplitudes(self) -> tuple[np.ndarray, np.ndarray]:
-        """``|stroke|`` [m] and ``|force|`` [N] of all supports, (n_freq, n, 3)."""
-        stroke = np.abs(self._all_strokes())
+    def largest(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Largest ``|stroke|`` and ``|force|`` on the grid and where.
+
+        Returns
+        -------
+        stroke, i_stroke, force, i_force : ndarray, shape (n, 3)
+            The largest amplitudes [m], [N] of each support and axis (0 on
+            an axis that never moves), and the grid indices of the
+            frequencies where they occur (the first one on a tie).
+        """
+        live, values = self._strokes()
+        amp = np.abs(values)
         s = self._system
-        force = support_force_amplitude(stroke, s.k, s.c, self._omega, self._eta)
-        return stroke, force
+        k, c = s.k.reshape(-1)[live], s.c.reshape(-1)[live]
+        force = support_force_amplitude(amp, k, c, self._omega, self._eta)
+        out = [np.zeros(3 * len(self._index)) for _ in range(2)]
+        at = [np.zeros(3 * len(self._index), dtype=int) for _ in range(2)]
+        for top, where, a in zip(out, at, (amp, force), strict=True):
+            where[live] = a.argmax(axis=1)
+            top[live] = np.take_along_axis(a, where[live][:, None], 1)[:, 0]
+        n = len(self._index)
+        return (
+            out[0].reshape(n, 3),
+            at[0].reshape(n, 3),
+            out[1].reshape(n, 3),
+            at[1].reshape(n, 3),
+        )
 
 
 @dataclass(frozen=True)

@@ -29,6 +29,15 @@ def complex_inf(direction: ArrayLike) -> ComplexArray:
     return out
 
 
+def sorted_unique(x: ArrayLike) -> FloatArray:
+    """``np.unique`` of a real 1-D array, sorted (no nan in ``x``).
+
+    np.unique's first call imports numpy.ma (~10-15 ms of a CLI's start-up).
+    """
+    v = np.sort(np.asarray(x, dtype=float).ravel())
+    return v[np.concatenate([[True], v[1:] != v[:-1]])] if v.size else v
+
+
 def direction(x: ComplexArray) -> ComplexArray:
     """``x`` where finite, else the signs of its infinite parts."""
     inf_re, inf_im = np.isinf(x.real), np.isinf(x.imag)

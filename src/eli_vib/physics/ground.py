@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from eli_vib.physics.arrays import sorted_unique
 from eli_vib.physics.criteria import band_response_rms
 from eli_vib.physics.frf import ResponseModel
 from eli_vib.physics.rigid_body import point_displacement, point_transform
@@ -228,7 +229,7 @@ def _breakpoints(
         n_double = max(0, math.ceil(math.log2(far / base))) if far > base else 0
         tail = base * 2.0 ** np.arange(1, n_double + 1)
         edges += [fn - tail, fn + tail]
-    e = np.unique(np.concatenate(edges))
+    e = sorted_unique(np.concatenate(edges))
     return e[(e >= lower) & (e <= upper)]
 
 

@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from eli_vib import DOF_NAMES
-from eli_vib.physics.arrays import FloatArray
+from eli_vib.physics.arrays import FloatArray, sorted_unique
 
 ZERO_DOF = 1e-10
 """find_peaks ignores a DOF whose amplitude never exceeds this fraction of
@@ -108,7 +108,7 @@ def frequency_grid(
     grid[0], grid[-1] = lo, hi
     nat = np.asarray(natural_hz, dtype=float).ravel()
     nat = nat[np.isfinite(nat) & (nat >= lo) & (nat <= hi)]
-    return np.unique(np.concatenate([grid, nat]))
+    return sorted_unique(np.concatenate([grid, nat]))
 
 
 def _golden_max(
@@ -258,7 +258,7 @@ def find_peaks(
     # (undamped) is the peak.
     undamped_at = np.full(idx.size, np.nan)
     inside_any = [nat[(nat > a) & (nat < b)] for a, b in zip(lo, hi, strict=True)]
-    candidates = np.unique(np.concatenate([np.zeros(0), *inside_any]))
+    candidates = sorted_unique(np.concatenate([np.zeros(0), *inside_any]))
     if candidates.size:
         values = np.abs(np.reshape(evaluate(candidates), (-1, 6)))
         unbounded = {fn: ~np.isfinite(values[k]) for k, fn in enumerate(candidates)}

@@ -424,8 +424,12 @@ def point_displacement(q: ArrayLike, r: ArrayLike) -> ComplexArray:
     qq = np.asarray(q, dtype=complex).reshape(-1, 6)
     g = point_transform(np.asarray(r, dtype=float))
     with np.errstate(all="ignore"):
-        u = qq @ g.T
         finite = bool(np.isfinite(qq.sum()))  # one pass; inf - inf is nan, too
+        if finite:  # DOF that never move add exact zeros: leave them out
+            moving = np.flatnonzero(np.any(qq != 0, axis=0))
+            u = qq[:, moving] @ g[:, moving].T
+        else:
+            u = qq @ g.T
     if not finite:  # rare: an undamped resonance on the grid
         for i in np.flatnonzero(~np.isfinite(qq).all(axis=1)):
             u[i] = safe_matvec(g, qq[i])
@@ -461,10 +465,10 @@ def support_stroke(
     return np.asarray(local, dtype=complex)
 
 
-def support_strokes(
+def support_stroke_rows(
     q_rel: ArrayLike, positions: ArrayLike, rotations: ArrayLike
-) -> ComplexArray:
-    """:func:`support_stroke` of every support in one product.
+) -> tuple[np.ndarray, ComplexArray]:
+    """The strokes of all supports that move, one row per support axis.
 
     Parameters
     ----------
@@ -477,22 +481,27 @@ def support_strokes(
 
     Returns
     -------
-    ndarray, shape (n_freq, n, 3), complex
-        Stroke of each support along its own x, y, z [m].
+    rows : ndarray of int, shape (m,)
+        Which support axes move, as ``3 * support + axis``; every other
+        axis has a stroke of exactly zero at every frequency.
+    strokes : ndarray, shape (m, n_freq), complex
+        Their strokes along the support's own axes [m], contiguous over
+        frequency (:func:`support_stroke` is one support's, transposed).
     """
     qq = np.asarray(q_rel, dtype=complex).reshape(-1, 6)
     pos = np.asarray(positions, dtype=float).reshape(-1, 3)
     rot = np.asarray(rotations, dtype=float).reshape(-1, 3, 3)
     if not np.isfinite(qq).all():  # an undamped resonance: keep inf, never nan
-        return np.stack(
-            [support_stroke(qq, p, r) for p, r in zip(pos, rot, strict=True)], axis=1
-        )
-    rows = np.einsum("nja,njk->nak", rot, point_transform(pos))  # R^T G(r)
-    # DOF that never move add exact zeros: leave them out of the product (a
-    # floor input along Z on a symmetric layout moves one DOF of six)
+        each = [support_stroke(qq, p, r).T for p, r in zip(pos, rot, strict=True)]
+        return np.arange(3 * len(pos)), np.concatenate(each).astype(complex)
+    g = np.einsum("nja,njk->nak", rot, point_transform(pos)).reshape(-1, 6)
+    # DOF that never move and axes they do not reach add exact zeros: leave
+    # them out (a floor input along Z on a symmetric layout moves one DOF of
+    # six and one axis of three)
     moving = np.flatnonzero(np.any(qq != 0, axis=0))
-    product = qq[:, moving] @ rows.reshape(-1, 6)[:, moving].T
-    return np.asarray(product.reshape(len(qq), len(pos), 3), dtype=complex)
+    live = np.flatnonzero(np.any(g[:, moving] != 0, axis=1))
+    values = g[np.ix_(live, moving)] @ qq[:, moving].T
+    return live, np.asarray(values, dtype=complex)
 
 
 def support_force(
@@ -535,17 +544,18 @@ def support_force_amplitude(
     omega: ArrayLike,
     eta: float = 0.0,
 ) -> FloatArray:
-    """``|force|`` of :func:`support_force` from ``|stroke|``, all supports at once.
+    """``|force|`` of :func:`support_force` from ``|stroke|``, row by row.
 
     ``|k (1 + i eta) + i omega c| = hypot(k, k eta + omega c)``, so the
     magnitude needs no complex arithmetic.
 
     Parameters
     ----------
-    stroke : array_like, shape (n_freq, n, 3)
-        Stroke amplitude of each support along its own axes [m] (may be inf).
-    stiffness, damping : array_like, shape (n, 3)
-        Stiffness [N/m] and viscous damping [N s/m] of each support.
+    stroke : array_like, shape (m, n_freq)
+        Stroke amplitudes of support axes [m] (may be inf), one row each as
+        :func:`support_stroke_rows` gives them.
+    stiffness, damping : array_like, shape (m,)
+        Stiffness [N/m] and viscous damping [N s/m] of those axes.
     omega : array_like, shape (n_freq,)
         Angular frequencies [rad/s].
     eta : float
@@ -553,31 +563,26 @@ def support_force_amplitude(
 
     Returns
     -------
-    ndarray, shape (n_freq, n, 3)
-        Force amplitude along each support's own axes [N]; an axis with no
-        stiffness and no damping carries none, even at an infinite stroke.
+    ndarray, shape (m, n_freq)
+        Force amplitude along each axis [N]; an axis with no stiffness and
+        no damping carries none, even at an infinite stroke.
     """
     w, _ = as_omega(omega)
     a = np.asarray(stroke, dtype=float)
-    force = np.zeros_like(a)
-    # axes that never move carry no force: only the moving ones are computed
-    moving = np.any(a != 0, axis=0)
-    a = a[:, moving]
-    k = np.asarray(stiffness, dtype=float)[moving][None]
-    c = np.asarray(damping, dtype=float)[moving][None]
+    k = np.asarray(stiffness, dtype=float).reshape(-1, 1)
+    c = np.asarray(damping, dtype=float).reshape(-1, 1)
     # sqrt(k^2 + (k eta + w c)^2) in place: a third of np.hypot's time, and
     # bounded stiffness and damping (config.bounds) cannot overflow the squares
-    gain = w[:, None] * c
+    gain = c * w[None, :]
     gain += k * eta
     gain *= gain
     gain += k * k
     np.sqrt(gain, out=gain)
     with np.errstate(invalid="ignore"):
-        moved = a * gain
+        gain *= a
     if not np.isfinite(a).all():
-        moved = np.where(gain == 0, 0.0, moved)
-    force[:, moving] = moved
-    return force
+        gain = np.where((k == 0) & (c == 0), 0.0, gain)
+    return np.asarray(gain, dtype=float)
 
 
 def point_motion(

@@ -394,16 +394,20 @@ def sweep_table(
                     col, justify="left" if col in ("support", "axis") else "right"
                 )
             names = list(result.supports)
-            stroke, force = result.supports.amplitudes()
+            stroke, i_stroke, force, i_force = result.supports.largest()
             rows, hidden = shown_rows(len(names), False)
             for i in rows:
                 if hidden and i == len(names) - SUMMARY_ROWS:
                     sup.add_row(f"... {hidden:,} more", "", "", "")
                 for j, ax in enumerate(AXES):
-                    d = stroke[:, i, j]
-                    if not np.any(d > 0):
+                    if not stroke[i, j] > 0:
                         continue
-                    sup.add_row(names[i], ax, at_max(d), at_max(force[:, i, j]))
+                    sup.add_row(
+                        names[i],
+                        ax,
+                        f"{fmt(stroke[i, j])} @ {f[i_stroke[i, j]]:.4g} Hz",
+                        f"{fmt(force[i, j])} @ {f[i_force[i, j]]:.4g} Hz",
+                    )
             console.print(sup)
 
     return render(draw, color=color)
