@@ -230,7 +230,7 @@ def _breakpoints(
         tail = base * 2.0 ** np.arange(1, n_double + 1)
         edges += [fn - tail, fn + tail]
     e = sorted_unique(np.concatenate(edges))
-    return e[(e >= lower) & (e <= upper)]
+    return np.asarray(e[(e >= lower) & (e <= upper)], dtype=np.float64)
 
 
 Pieces = tuple[FloatArray, FloatArray, npt.NDArray[np.intp]]
