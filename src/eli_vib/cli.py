@@ -670,6 +670,119 @@ def simulate(
 
 
 @cli.command()
+@platform_argument
+@click.option(
+    "--code",
+    type=click.Choice(["EC8", "P100", "CSV", "record"], case_sensitive=False),
+    help="Design spectrum: EN 1998-1, P100-1/2013, a CSV table (period, Sa) or "
+    "the response spectrum of a ground record (with --spectrum-file)  "
+    "[default: the file's seismic: section, else EC8].",
+)
+@click.option(
+    "--type", "spectrum_type", type=click.Choice(["1", "2"]), help="EC8 spectrum type."
+)
+@click.option(
+    "--ground",
+    type=click.Choice(["A", "B", "C", "D", "E"], case_sensitive=False),
+    help="EC8 ground type.",
+)
+@click.option(
+    "--ag",
+    metavar="ACC",
+    help="Design ground acceleration on type A ground: m/s^2 (2.94) or g (0.3g).",
+)
+@click.option("--importance", type=float, help="Importance factor gamma_I [-].")
+@click.option("--soil-factor", type=float, help="Soil factor S instead of the code's.")
+@click.option("--tb", type=float, help="Corner period TB [s] instead of the code's.")
+@click.option("--tc", type=float, help="Corner period TC [s] (P100: 0.7, 1.0 or 1.6).")
+@click.option("--td", type=float, help="Corner period TD [s] instead of the code's.")
+@click.option(
+    "--spectrum-file",
+    type=click.Path(dir_okay=False),
+    help="The CSV spectrum (--code CSV) or the ground record (--code record).",
+)
+@click.option(
+    "--units",
+    type=click.Choice(["g", "m/s2"]),
+    default=None,
+    help="Unit of the file's accelerations when its header does not say.",
+)
+@click.option(
+    "--direction",
+    "directions",
+    multiple=True,
+    type=click.Choice(["X", "Y", "Z"]),
+    help="A loaded direction (repeatable)  [default: X, Y, Z].",
+)
+@click.option(
+    "--combination",
+    type=click.Choice(["SRSS", "CQC"], case_sensitive=False),
+    help="Modal combination  [default: CQC].",
+)
+@click.option(
+    "--directional",
+    type=click.Choice(["SRSS", "100-30"], case_sensitive=False),
+    help="Combination of the directions  [default: SRSS].",
+)
+@click.option(
+    "--damping",
+    type=float,
+    help="Damping ratio of every mode for the spectra  [default: the platform's, "
+    "else 0.05].",
+)
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["table", "json", "csv"]),
+    default="table",
+    show_default=True,
+    help="Output format.",
+)
+@output_option
+def seismic(platform: str | None, fmt: str, output: str | None, **options: Any) -> None:
+    """Design-code response-spectrum analysis of PLATFORM.
+
+    Per mode: period, damping, participation, effective mass and spectral
+    value; combined peaks (SRSS or CQC, directions by SRSS or 100-30) of every
+    DOF, named point and support (stroke and force), and the base shear.
+    Without PLATFORM, uses ./eli-vib.yaml, else the built-in example.
+    """
+    from eli_vib.analysis.seismic import seismic as run_seismic
+    from eli_vib.config.build import load_design
+    from eli_vib.config.seismic import from_flags, resolve
+    from eli_vib.report import seismic as report
+    from eli_vib.report.common import to_json
+
+    design = load_design(platform, note=_warn)
+    kind = options.pop("spectrum_type")
+    spec = from_flags(
+        spectrum_type=None if kind is None else int(kind),
+        file=options.pop("spectrum_file"),
+        tb_s=options.pop("tb"),
+        tc_s=options.pop("tc"),
+        td_s=options.pop("td"),
+        **options,
+    ).over(design.seismic)
+    inputs = (platform, spec.file)
+    guard_output(output, inputs)
+    case = resolve(spec)
+    result = run_modal(design)
+    try:
+        quake = run_seismic(result, design.damping, case)
+    except ValueError as exc:  # a period outside a spectrum table
+        raise UsageError(str(exc)) from None
+    _warnings(quake.warnings)
+    writers: dict[str, Callable[[], str]] = {
+        "json": lambda: to_json(report.seismic_payload(quake, design.source)),
+        "csv": lambda: report.seismic_csv(quake),
+        "table": lambda: report.seismic_table(
+            quake, design.source, design.title, color=False if output else None
+        ),
+    }
+    write_output(writers[fmt](), output, inputs)
+
+
+@cli.command()
 @click.argument("record", type=click.Path(dir_okay=False))
 @click.option(
     "--damping",

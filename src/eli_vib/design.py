@@ -6,8 +6,9 @@ analyses, checks and writers read them. SI units throughout.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -266,6 +267,152 @@ class SimulateSpec:
         )
 
 
+SEISMIC_DIRECTIONS = ("X", "Y", "Z")
+"""Floor translations a design spectrum can load."""
+
+
+class SpectrumLike(Protocol):
+    """A design spectrum: ``Sa(T, zeta)`` [m/s^2]."""
+
+    def sa(self, period_s: Any, zeta: Any = ...) -> Any:
+        """Spectral acceleration at each period and damping [m/s^2]."""
+        ...
+
+
+@dataclass(frozen=True)
+class SeismicCase:
+    """A resolved seismic load case: one spectrum per loaded direction.
+
+    Attributes
+    ----------
+    spectra : mapping of {"X", "Y", "Z"} to SpectrumLike
+        The spectrum of each loaded direction.
+    description : dict
+        What the spectrum is, for reports (code, parameters, sources).
+    combination : {"SRSS", "CQC"}
+    directional : {"SRSS", "100-30"}
+    damping : float, optional
+        One damping ratio for every mode (overrides the platform's).
+    """
+
+    spectra: Mapping[str, SpectrumLike]
+    description: dict[str, object]
+    combination: str = "CQC"
+    directional: str = "SRSS"
+    damping: float | None = None
+
+
+SEISMIC_FIELDS = (
+    "code",
+    "spectrum_type",
+    "ground_type",
+    "ag_m_s2",
+    "importance",
+    "soil_factor",
+    "tb_s",
+    "tc_s",
+    "td_s",
+    "file",
+    "units",
+    "directions",
+    "combination",
+    "directional",
+    "damping",
+)
+
+
+@dataclass(frozen=True)
+class SeismicSpec:
+    """The design spectrum and rules of ``eli-vib seismic``, as given.
+
+    The platform file's ``seismic:`` section and the command-line flags each
+    give one; :meth:`over` lays the flags over the file's. ``None`` means
+    not given (the command's default applies).
+
+    Attributes
+    ----------
+    code : {"EC8", "P100", "CSV", "RECORD"}
+        Where the spectrum comes from: EN 1998-1, P100-1/2013, a table of
+        (T, Sa) or the response spectrum of a ground record.
+    spectrum_type : {1, 2}
+        EN 1998-1 spectrum type.
+    ground_type : {"A", "B", "C", "D", "E"}
+        EN 1998-1 ground type.
+    ag_m_s2 : float
+        Design ground acceleration on type A ground [m/s^2] (before the
+        importance factor).
+    importance : float
+        Importance factor gamma_I [-] (1 unless given).
+    soil_factor, tb_s, tc_s, td_s : float
+        Overrides of the code's S and corner periods [s] (horizontal).
+    file : str
+        The CSV spectrum or the record (``code`` CSV or RECORD).
+    units : {"g", "m/s2"}
+        Unit of the file's accelerations when its header does not say.
+    directions : tuple of {"X", "Y", "Z"}
+        Loaded directions of floor motion.
+    combination : {"SRSS", "CQC"}
+        Modal combination.
+    directional : {"SRSS", "100-30"}
+        Combination of the directions.
+    damping : float
+        Damping ratio of every mode for the spectrum [-] (overrides the
+        platform's).
+    """
+
+    code: str | None = None
+    spectrum_type: int | None = None
+    ground_type: str | None = None
+    ag_m_s2: float | None = None
+    importance: float | None = None
+    soil_factor: float | None = None
+    tb_s: float | None = None
+    tc_s: float | None = None
+    td_s: float | None = None
+    file: str | None = None
+    units: str | None = None
+    directions: tuple[str, ...] | None = None
+    combination: str | None = None
+    directional: str | None = None
+    damping: float | None = None
+    origin: dict[str, str] = field(default_factory=dict)
+    """``file:line:col: field`` of each entry the platform file gave, by
+    field name, for errors found later."""
+
+    def over(self, base: SeismicSpec | None) -> SeismicSpec:
+        """Each entry of ``self`` that is given, else that of ``base``."""
+        if base is None:
+            return self
+        values: dict[str, Any] = {}
+        origin = dict(self.origin)
+        for name in SEISMIC_FIELDS:
+            mine = getattr(self, name)
+            if mine is not None:
+                values[name] = mine
+                origin.pop(name, None)
+            else:
+                values[name] = getattr(base, name)
+                if name in base.origin:
+                    origin[name] = base.origin[name]
+        if self.code is not None and self.code != base.code:
+            # another spectrum on the command line: the file's parameters of
+            # its own spectrum do not carry over to it
+            for name in (
+                "spectrum_type",
+                "ground_type",
+                "soil_factor",
+                "tb_s",
+                "tc_s",
+                "td_s",
+                "file",
+                "units",
+            ):
+                if getattr(self, name) is None:
+                    values[name] = None
+                    origin.pop(name, None)
+        return SeismicSpec(**values, origin=origin)
+
+
 @dataclass(frozen=True)
 class Design:
     """Everything an analysis needs about one platform file.
@@ -286,6 +433,9 @@ class Design:
         an exit code.
     simulate : SimulateSpec, optional
         The file's ``simulate:`` section (defaults of ``eli-vib simulate``).
+    seismic : SeismicSpec, optional
+        The file's ``seismic:`` section (defaults of ``eli-vib seismic`` and
+        the case of ``limits.seismic``).
     """
 
     source: str
@@ -294,6 +444,7 @@ class Design:
     excitations: tuple[Drive, ...] = ()
     warnings: tuple[str, ...] = ()
     simulate: SimulateSpec | None = None
+    seismic: SeismicSpec | None = None
 
     @property
     def title(self) -> str:

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from eli_vib import DOF_NAMES
+from eli_vib import DOF_NAMES, STANDARD_GRAVITY
 from eli_vib.config import cache
 from eli_vib.config.bounds import MAX_AMPLITUDE, MAX_FREQUENCY_HZ
 from eli_vib.design import (
@@ -27,6 +27,7 @@ from eli_vib.design import (
     Grid,
     GroundRecord,
     Pulse,
+    SeismicSpec,
     SimulateSpec,
     SymmetricLayout,
     System,
@@ -298,6 +299,7 @@ def to_design(inp: PlatformInput) -> Design:
         spec = to_simulate(
             inp.platform.simulate, system.points, inp.path, inp.doc.where
         )
+        quake = to_seismic(inp.platform.seismic, inp.path, inp.doc.where)
     except FieldError as exc:
         raise positioned(inp.doc)(exc) from None
     return Design(
@@ -305,9 +307,93 @@ def to_design(inp: PlatformInput) -> Design:
         system=system,
         damping=to_damping(inp.platform),
         excitations=tuple(drives),
-        warnings=tuple(_damping_doubts(inp)),
+        warnings=tuple([*_damping_doubts(inp), *_seismic_doubts(inp)]),
         simulate=spec,
+        seismic=quake,
     )
+
+
+def to_seismic(
+    section: models.SeismicSection | None,
+    path: str | None,
+    where: Callable[[Loc], str] = lambda loc: "",
+) -> SeismicSpec | None:
+    """The ``seismic:`` section as a :class:`SeismicSpec`.
+
+    A spectrum or record file is taken from the platform file's folder when
+    relative (it is read by ``seismic`` and ``check`` only).
+    """
+    if section is None:
+        return None
+    sp = section.spectrum
+    base: Loc = ("seismic", "spectrum")
+    file = None
+    if sp.file is not None:
+        if sp.file == "-":
+            raise FieldError((*base, "file"), "a spectrum or record file, not '-'")
+        folder = Path(path).parent if path not in (None, "-") else Path()
+        f = Path(sp.file).expanduser()
+        file = str(f if f.is_absolute() else folder / f)
+    values = {
+        "code": sp.code.upper(),
+        "spectrum_type": sp.type,
+        "ground_type": sp.ground,
+        "ag_m_s2": sp.ag,
+        "importance": sp.importance,
+        "soil_factor": sp.S,
+        "tb_s": sp.TB,
+        "tc_s": sp.TC,
+        "td_s": sp.TD,
+        "file": file,
+        "units": sp.units,
+    }
+    keys = {
+        "spectrum_type": "type",
+        "ground_type": "ground",
+        "ag_m_s2": "ag",
+        "soil_factor": "S",
+        "tb_s": "TB",
+        "tc_s": "TC",
+        "td_s": "TD",
+    }
+    origin = {
+        name: where((*base, keys.get(name, name)))
+        for name, value in values.items()
+        if value is not None
+    }
+    origin["code"] = where((*base,))
+    rules = {
+        "directions": None if section.directions is None else tuple(section.directions),
+        "combination": section.combination,
+        "directional": section.directional,
+        "damping": section.damping,
+    }
+    origin.update(
+        {name: where(("seismic", name)) for name, v in rules.items() if v is not None}
+    )
+    return SeismicSpec(**values, **rules, origin=origin)  # type: ignore[arg-type]
+
+
+LOW_AG_M_S2 = 1.0
+"""A design ground acceleration below this [m/s^2] (0.1 g) is warned: g typed
+as m/s^2?"""
+
+
+def _seismic_doubts(inp: PlatformInput) -> list[str]:
+    """A positioned warning for an ``ag`` that may be in g."""
+    section = inp.platform.seismic
+    if section is None or section.spectrum.ag is None:
+        return []
+    ag = section.spectrum.ag
+    if ag >= LOW_AG_M_S2:
+        return []
+    return [
+        inp.doc.error(
+            ("seismic", "spectrum", "ag"),
+            f"ag = {ag:g} m/s^2 is {ag / STANDARD_GRAVITY:.3g} g; if {ag:g} g is "
+            f"meant, write {ag:g}g (ag is in m/s^2)",
+        )
+    ]
 
 
 def _dof_vector(values: Iterable[tuple[str, float]]) -> np.ndarray | None:
@@ -440,7 +526,10 @@ def load_design(
         except cache.Invalid:
             pass
     design = to_design(parse_platform(source, file, raw))
-    if design.simulate is None:  # its record paths depend on where the file is
+    if design.simulate is None and (
+        design.seismic is None or design.seismic.file is None
+    ):
+        # record and spectrum paths depend on where the file is
         cache.put(k, {"design": cache.encode(design)}, note)
     return design
 

@@ -43,7 +43,14 @@ import numpy as np
 
 import eli_vib
 from eli_vib import checks
-from eli_vib.design import Damping, Design, Drive, SymmetricLayout, System
+from eli_vib.design import (
+    Damping,
+    Design,
+    Drive,
+    SeismicSpec,
+    SymmetricLayout,
+    System,
+)
 from eli_vib.physics.rigid_body import inertia_problem
 
 FORMAT = 2
@@ -217,6 +224,7 @@ _CLASSES: dict[str, type] = {
         Damping,
         Drive,
         Design,
+        SeismicSpec,
         checks.Limits,
         checks.ModeLimit,
         checks.ModePair,

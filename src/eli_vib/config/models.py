@@ -15,6 +15,7 @@ import numpy as np
 from pydantic import (
     AfterValidator,
     BaseModel,
+    BeforeValidator,
     ConfigDict,
     Discriminator,
     Field,
@@ -711,6 +712,126 @@ class SimulateSection(Strict):
     (``--dt``)."""
 
 
+MAX_AG_M_S2 = 20.0
+"""Largest design ground acceleration [m/s^2] (about 2 g): a larger number is
+cm/s^2 (gal) or a typo, and is refused."""
+
+
+def _acceleration(value: Any) -> Any:
+    """A number in m/s^2, or text with a unit: ``0.3g``, ``2.94 m/s2``."""
+    if isinstance(value, str):
+        text = value.strip().lower().replace(" ", "")
+        for unit, factor in (("m/s2", 1.0), ("m/s^2", 1.0), ("g", 9.80665)):
+            if text.endswith(unit):
+                try:
+                    number = float(text[: -len(unit)])
+                except ValueError:
+                    break
+                return number * factor
+        raise ValueError(
+            f"write the acceleration in m/s^2 (2.94) or with a unit (0.3g), "
+            f"not '{value}'"
+        )
+    return value
+
+
+def _ag_bound(value: float) -> float:
+    if value > MAX_AG_M_S2:
+        raise ValueError(
+            f"must be at most {MAX_AG_M_S2:g} m/s^2 (got {value:g}): ag is in m/s^2; "
+            f"{value:g} cm/s^2 (gal) is {value / 100:g} m/s^2"
+        )
+    return value
+
+
+GroundAcceleration = Annotated[
+    float,
+    BeforeValidator(_acceleration),
+    Field(gt=0, allow_inf_nan=False),
+    AfterValidator(_ag_bound),
+]
+CornerPeriod = Annotated[float, Field(gt=0, le=100, allow_inf_nan=False)]
+
+
+class SeismicSpectrumInput(Strict):
+    """A design spectrum: a code's elastic spectrum, a table or a record."""
+
+    code: Literal["EC8", "P100", "CSV", "record"] = "EC8"
+    """``EC8`` (EN 1998-1 elastic spectra), ``P100`` (P100-1/2013), ``CSV``
+    (a table of period and Sa in ``file``) or ``record`` (the exact
+    response spectrum of the ground record in ``file``)."""
+    type: Literal[1, 2] | None = None
+    """EN 1998-1 spectrum type: 1 (default) or 2 (surface-wave magnitude up
+    to 5.5)."""
+    ground: Literal["A", "B", "C", "D", "E"] | None = None
+    """EN 1998-1 ground type (Table 3.1)."""
+    ag: GroundAcceleration | None = None
+    """Design ground acceleration on type A ground [m/s^2], or with a unit
+    (``0.3g``); the importance factor multiplies it."""
+    importance: Annotated[float, Field(gt=0, le=5, allow_inf_nan=False)] | None = None
+    """Importance factor gamma_I [-] (1 unless given)."""
+    S: Annotated[float, Field(gt=0, le=10, allow_inf_nan=False)] | None = None
+    """Soil factor [-], instead of the code's."""
+    TB: CornerPeriod | None = None
+    """Corner period TB [s], instead of the code's."""
+    TC: CornerPeriod | None = None
+    """Corner period TC [s], instead of the code's (P100: the site's
+    control period, 0.7, 1.0 or 1.6 s; TB and TD follow from it)."""
+    TD: CornerPeriod | None = None
+    """Corner period TD [s], instead of the code's."""
+    file: Annotated[str, Field(min_length=1)] | None = None
+    """The CSV spectrum (``period``, ``sa`` columns) or the record (``.AT2``
+    or CSV of time and acceleration); relative to the platform file."""
+    units: Literal["g", "m/s2"] | None = None
+    """Unit of the file's accelerations when its header does not say."""
+
+    @model_validator(mode="after")
+    def _fits_code(self) -> SeismicSpectrumInput:
+        code_only = {"type": "EC8", "ground": "EC8", "S": "EC8"}
+        for name, code in code_only.items():
+            if getattr(self, name) is not None and self.code != code:
+                raise ValueError(f"'{name}' applies to code {code} only")
+        file_codes = ("CSV", "record")
+        if (self.file is not None) != (self.code in file_codes):
+            raise ValueError("'file' goes with code CSV or record (and they need it)")
+        if self.units is not None and self.code not in file_codes:
+            raise ValueError("'units' applies to code CSV or record only")
+        if self.code in file_codes:
+            for name in ("ag", "importance", "TB", "TC", "TD"):
+                if getattr(self, name) is not None:
+                    raise ValueError(f"'{name}' does not apply to code {self.code}")
+        return self
+
+
+class SeismicSection(Strict):
+    """Defaults of ``eli-vib seismic`` and the case of ``limits.seismic``."""
+
+    spectrum: SeismicSpectrumInput
+    """The design spectrum (``--code``, ``--type``, ``--ground``, ``--ag``)."""
+    directions: (
+        Annotated[list[Literal["X", "Y", "Z"]], Field(min_length=1, max_length=3)]
+        | None
+    ) = None
+    """Loaded directions of floor motion (``--direction``); default X, Y, Z."""
+    combination: Literal["SRSS", "CQC"] | None = None
+    """Modal combination (``--combination``); default CQC."""
+    directional: Literal["SRSS", "100-30"] | None = None
+    """Combination of the directions (``--directional``); default SRSS."""
+    damping: Annotated[float, Field(ge=0, allow_inf_nan=False)] | None = None
+    """Damping ratio of every mode for the spectra [-] (``--damping``);
+    default the platform's damping, 5 % where it gives none."""
+
+    @model_validator(mode="after")
+    def _distinct(self) -> SeismicSection:
+        if self.directions is not None and len(set(self.directions)) != len(
+            self.directions
+        ):
+            raise ValueError("each direction may be given once")
+        if self.damping is not None:
+            _ratio_below_one(self.damping)
+        return self
+
+
 class PlatformCore(Strict):
     """A platform file as ``modal`` and ``sweep`` read it: ``limits`` unchecked.
 
@@ -734,6 +855,9 @@ class PlatformCore(Strict):
     excitation is given on the command line."""
     simulate: SimulateSection | None = None
     """Defaults of ``eli-vib simulate`` (records, pulse, initial state)."""
+    seismic: SeismicSection | None = None
+    """The design spectrum and rules of ``eli-vib seismic`` (and of
+    ``limits.seismic``)."""
     limits: Any = None
     """Design limits for ``eli-vib check`` (validated by ``check`` only)."""
 

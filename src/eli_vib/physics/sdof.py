@@ -586,3 +586,27 @@ def response_spectrum(
         pgv_m_s=ground.pgv_m_s,
         pgd_m=ground.pgd_m,
     )
+
+
+@dataclass(frozen=True)
+class RecordSpectrum:
+    """The exact response spectrum of a ground record, at any (T, zeta).
+
+    ``Sa = omega^2 SD`` (pseudo-acceleration) from
+    :func:`eli_vib.physics.sdof.sdof_peaks`, so no damping correction is
+    needed: each mode's own damping is used.
+    """
+
+    acceleration_m_s2: np.ndarray
+    dt_s: float
+
+    def sa(self, period_s: npt.ArrayLike, zeta: npt.ArrayLike = 0.05) -> np.ndarray:
+        """Pseudo-spectral acceleration [m/s^2] of each (period, damping) pair."""
+        t = np.atleast_1d(np.asarray(period_s, dtype=float))
+        z = np.broadcast_to(np.asarray(zeta, dtype=float), t.shape)
+        out = np.zeros(t.shape)
+        for i, (ti, zi) in enumerate(zip(t, z, strict=True)):
+            peaks = sdof_peaks(self.acceleration_m_s2, self.dt_s, [ti], [zi])
+            w = 2.0 * np.pi / ti if ti > 0 else 0.0
+            out[i] = w * w * float(peaks.sd_m[0, 0]) if ti > 0 else peaks.sa_m_s2[0, 0]
+        return out
