@@ -28,3 +28,12 @@ points:
   laser_head: [12.0, -6.0, 4.5]      # on the top surface (z = +3 m) plus a 1.5 m bench
   gamma_source: [-25.0, 10.0, 4.0]
   operator_floor: [38.0, 22.0, 3.0]  # a corner of the top surface
+# The design earthquake of the site: the Romanian code P100-1/2013 for
+# Bucharest-Magurele (ag = 0.30 g for a 225-year mean return interval, control
+# period TC = 1.6 s from the code's zonation maps; see docs/seismic.md).
+#   eli-vib seismic configs/eli-np-platform.yaml
+seismic:
+  spectrum: {code: P100, ag: 0.30g, TC: 1.6}
+  directions: [X, Y, Z]
+  combination: CQC
+  directional: SRSS

@@ -17,3 +17,8 @@ limits:
     - point: operator_floor
       excitation: {force: Fz, amplitude: 2000, frequency_hz: 24.5, at: gamma_source}
       human: {weighting: Wk, max_aw: 0.315}    # ISO 2631-1: not uncomfortable
+  support_force:                               # what the pump puts into the floor
+    - {max: 500.0, band: [20.0, 30.0], excitation: {force: Fz, amplitude: 2000, at: gamma_source}}
+  seismic:                                     # the platform's seismic: case (P100)
+    stroke: {max: 0.20}                        # isolator travel [m]
+    acceleration: {at: laser_head, max_g: 1.0}

@@ -207,9 +207,10 @@ def test_shipped_pass_limits(capsys):
     assert doc["passed"] is True
     assert all(c["passed"] for c in doc["checks"])
     # Instances: 6 frequency + 1 mode + 2 avoid x 6 modes + 5 separations
-    # + 6 decoupling + 1 static + 4 tension + 3 ground axes + 1 human.
-    assert len(doc["checks"]) == 6 + 1 + 12 + 5 + 6 + 1 + 4 + 3 + 1
-    assert doc["summary"] == {"checks": 39, "failed": 0}
+    # + 6 decoupling + 1 static + 4 tension + 3 ground axes + 1 human
+    # + 1 support force + 2 seismic (stroke, acceleration).
+    assert len(doc["checks"]) == 6 + 1 + 12 + 5 + 6 + 1 + 4 + 3 + 1 + 1 + 2
+    assert doc["summary"] == {"checks": 42, "failed": 0}
     checks = by_name(doc)
     z = next(j for j, m in enumerate(ELI_MODES) if m[1] == "Z")
     f_z = math.sqrt(4 * ELI_K[2] / ELI_M) / (2 * math.pi)
@@ -261,6 +262,15 @@ def test_shipped_fail_limits_fail_exactly_where_the_physics_says(capsys):
     # spring-mounted body follows the ground below its first mode (|T| ~ 1)
     # and amplifies it near its modes, so every axis is ~16x over.
     expected |= {f"ground: laser_head {a} (VC-E)" for a in "xyz"}
+    # Seismic stroke <= 0.10 m under the P100 case (ag = 0.3 g, TC = 1.6 s):
+    # the X mode (f_X = sqrt(4 kx / m) / 2 pi to within its slight phi_y
+    # coupling) is on the 2.5 ag plateau (TB = 0.32 s < T < TC), with the
+    # dampers' ratio 4 cx / (2 omega m) < 5 % (eta > 1): its spectral
+    # displacement alone is 2.5 ag / omega^2 = 0.12 m > 0.10 m.
+    w_x = math.sqrt(4 * ELI_K[0] / ELI_M)
+    sd_x = 2.5 * 0.30 * G / w_x**2
+    assert sd_x > 0.10
+    expected.add("seismic: support stroke (any axis)")
     assert expected == {
         "mode: Z (mode 3)",
         "avoid: vacuum pump 1.5 Hz, mode 3 (Z)",
@@ -270,6 +280,7 @@ def test_shipped_fail_limits_fail_exactly_where_the_physics_says(capsys):
         "ground: laser_head x (VC-E)",
         "ground: laser_head y (VC-E)",
         "ground: laser_head z (VC-E)",
+        "seismic: support stroke (any axis)",
     }  # the physics, spelt out
     assert failed_names(doc) == expected
     checks = by_name(doc)
@@ -288,7 +299,11 @@ def test_shipped_fail_limits_fail_exactly_where_the_physics_says(capsys):
     assert checks["ground: laser_head z (VC-E)"]["limit"] == pytest.approx(
         3.12e-6, rel=RTOL
     )
-    assert err == "error: 8 of 26 checks failed\n"
+    # the stroke is the X mode's spectral displacement to within the small
+    # phi_y coupling and the other modes' share (SRSS/CQC adds, 5 %)
+    stroke = checks["seismic: support stroke (any axis)"]["value"]
+    assert stroke == pytest.approx(sd_x, rel=0.05)
+    assert err == "error: 9 of 27 checks failed\n"
 
 
 def test_platform_limits_section_is_used_without_limits_flag(tmp_path, capsys):
@@ -297,7 +312,7 @@ def test_platform_limits_section_is_used_without_limits_flag(tmp_path, capsys):
     f.write_text(text)
     shutil.copy(CONFIGS / "ground-site.csv", tmp_path)
     code, doc, _ = run_json(["check", f], capsys)
-    assert code == 1 and len(failed_names(doc)) == 8
+    assert code == 1 and len(failed_names(doc)) == 9
     # --limits wins over the file's own limits.
     code, doc, _ = run_json(["check", f, "--limits", LIMITS_PASS], capsys)
     assert code == 0 and doc["passed"] is True
@@ -663,15 +678,15 @@ def test_junit_file_written_besides_stdout(tmp_path, capsys):
     doc = json.loads(out, parse_constant=_no_constant)  # stdout still JSON
     _, suite = junit_of(target.read_text())
     assert len(suite.findall("testcase")) == len(doc["checks"])
-    assert int(suite.get("failures")) == 8
+    assert int(suite.get("failures")) == 9
     assert [p.name for p in tmp_path.iterdir()] == ["report.xml"]  # no temp left
     # table on stdout + junit file
     code, out, _ = run(
         ["check", ELI, "--limits", LIMITS_PASS, "--junit", target], capsys
     )
-    assert code == 0 and "PASS: all 39 checks pass" in out
+    assert code == 0 and "PASS: all 42 checks pass" in out
     _, suite = junit_of(target.read_text())
-    assert suite.get("failures") == "0" and len(suite.findall("testcase")) == 39
+    assert suite.get("failures") == "0" and len(suite.findall("testcase")) == 42
 
 
 def test_junit_file_is_replaced_atomically(tmp_path, capsys, monkeypatch):
@@ -705,18 +720,18 @@ def test_table_failures_first_and_verdict(capsys):
     code, out, _ = run(["check", ELI, "--limits", LIMITS_FAIL], capsys)
     assert code == 1
     rows = table_rows(out)
-    assert rows == ["FAIL"] * 8 + ["pass"] * 18
+    assert rows == ["FAIL"] * 9 + ["pass"] * 18
     first = doc["checks"][0]
     last = out.rstrip("\n").splitlines()[-1]
     assert (
         last
-        == f"FAIL: 8 of 26 checks failed; first: {first['name']}: {first['detail']}"
+        == f"FAIL: 9 of 27 checks failed; first: {first['name']}: {first['detail']}"
     )
     assert first["name"] == "mode: Z (mode 3)"
     code, out, _ = run(["check", ELI, "--limits", LIMITS_PASS], capsys)
     assert code == 0
-    assert table_rows(out) == ["pass"] * 39
-    assert out.rstrip("\n").splitlines()[-1] == "PASS: all 39 checks pass"
+    assert table_rows(out) == ["pass"] * 42
+    assert out.rstrip("\n").splitlines()[-1] == "PASS: all 42 checks pass"
 
 
 def test_table_output_file_has_no_colour_codes(tmp_path, capsys, monkeypatch):
@@ -727,7 +742,7 @@ def test_table_output_file_has_no_colour_codes(tmp_path, capsys, monkeypatch):
     )
     assert code == 1 and out == ""
     text = target.read_text()
-    assert "\x1b[" not in text and "FAIL: 8 of 26 checks failed" in text
+    assert "\x1b[" not in text and "FAIL: 9 of 27 checks failed" in text
 
 
 def test_table_verdict_is_one_line_even_when_long(tmp_path, capsys):
@@ -1140,4 +1155,4 @@ def test_output_file_written_and_exit_code_kept(tmp_path, capsys):
     )
     assert code == 1 and out == ""
     doc = json.loads(target.read_text(), parse_constant=_no_constant)
-    assert doc["passed"] is False and doc["summary"]["failed"] == 8
+    assert doc["passed"] is False and doc["summary"]["failed"] == 9

@@ -413,6 +413,22 @@ def check(
             problems = limit_problems(result, job.limits)
             if problems:
                 raise InputError(problems)
+            case = None
+            if job.limits.seismic is not None and job.design.seismic is not None:
+                from eli_vib.config.seismic import resolve
+
+                case = resolve(job.design.seismic)
+                if job.design.seismic.file is not None:
+                    inputs.append(job.design.seismic.file)
+            try:
+                checked = run_checks(result, job.limits, case)
+            except ValueError as exc:  # a mode outside a seismic spectrum table
+                where = (
+                    job.design.seismic.origin.get("file", "")
+                    if job.design.seismic
+                    else ""
+                )
+                raise UsageError(f"{where + ': ' if where else ''}{exc}") from None
         except (InputError, UsageError) as exc:
             lines = exc.lines if isinstance(exc, InputError) else [f"error: {exc}"]
             reports.append(report.FileReport(path or DEFAULT_FILE, "", None, lines))
@@ -428,7 +444,7 @@ def check(
             ]
         _warnings(warnings)
         design = job.design
-        results = sort_for_report(run_checks(result, job.limits))
+        results = sort_for_report(checked)
         title = design.system.name or Path(design.source).stem
         reports.append(
             report.FileReport(design.source, title, results, warnings=warnings)

@@ -396,17 +396,13 @@ class SeismicSpec:
                     origin[name] = base.origin[name]
         if self.code is not None and self.code != base.code:
             # another spectrum on the command line: the file's parameters of
-            # its own spectrum do not carry over to it
-            for name in (
-                "spectrum_type",
-                "ground_type",
-                "soil_factor",
-                "tb_s",
-                "tc_s",
-                "td_s",
-                "file",
-                "units",
-            ):
+            # its own spectrum do not carry over to it (ag and the importance
+            # factor do, between the two codes, as properties of the site)
+            dropped = ["spectrum_type", "ground_type", "soil_factor", "tb_s"]
+            dropped += ["tc_s", "td_s", "file", "units"]
+            if self.code in ("CSV", "RECORD"):
+                dropped += ["ag_m_s2", "importance"]
+            for name in dropped:
                 if getattr(self, name) is None:
                     values[name] = None
                     origin.pop(name, None)

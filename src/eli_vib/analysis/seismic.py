@@ -172,6 +172,8 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
     c_rows = system.c.reshape(-1)
 
     live = ~rigid
+    length = modal.constraints.length if modal.constraints is not None else 1.0
+    length = float(length) if length and np.isfinite(length) else 1.0
     rho = (
         cqc_correlation(omega[live], zeta_s[live])
         if case.combination == "CQC"
@@ -192,19 +194,25 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
             q = np.where(gamma[:, i] == 0, 0.0, gamma[:, i] * s_d)
         sa[d], sd[d], qpk[d] = s_a, s_d, q
         shapes = modes.shapes  # (6, n): column j is phi_j
-        with np.errstate(invalid="ignore"):
-            u_modal = (b @ shapes).T * q[:, None]  # (n, rows)
-            a_modal = (b @ shapes).T * (gamma[:, i] * s_a)[:, None]
-        u_modal = np.where(np.isnan(u_modal), 0.0, u_modal)
+        b_phi = (b @ shapes).T  # (n, rows)
+        u_modal = b_phi * np.where(free_moved, 0.0, q)[:, None]
+        a_modal = b_phi * (gamma[:, i] * s_a)[:, None]
         rho_d = rho
-        if rho is not None and np.any(free_moved):
-            rho_d = None  # an unbounded mode: the combination is inf either way
         u_modal_live = u_modal[live]
         comb_u = combine_modes(u_modal_live, rho_d)
         if np.any(free_moved):
-            comb_u = np.where(
-                np.any(np.abs(u_modal[free_moved]) > 0, axis=0), np.inf, comb_u
-            )
+            # what a free mode the floor moves really moves (not its round-off:
+            # a component below 1e-9 of its row's scale is none) is unbounded
+            phi = shapes[:, free_moved]
+            size = np.maximum(
+                np.max(np.abs(phi[:3]), axis=0),
+                length * np.max(np.abs(phi[3:]), axis=0),
+            )  # each free mode's largest motion [m], rotations at the layout's length
+            row_scale = np.ones(b.shape[0])
+            row_scale[3:6] = 1.0 / length  # the rotation rows are in rad
+            tol = 1e-9 * size[:, None] * row_scale[None, :]
+            moved = np.abs(b_phi[free_moved]) > tol
+            comb_u = np.where(np.any(moved, axis=0), np.inf, comb_u)
         comb_a = combine_modes(a_modal[live], rho_d)
         stroke_modal = u_modal_live[:, sl_sup]
         elastic = combine_modes(stroke_modal * k_rows, rho_d)

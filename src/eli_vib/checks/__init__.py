@@ -10,6 +10,7 @@ from collections.abc import Sequence
 from dataclasses import replace
 
 from eli_vib.analysis.modal import ModalResult
+from eli_vib.checks.forces import support_force_checks
 from eli_vib.checks.modal import (
     avoid_checks,
     decoupling_checks,
@@ -18,6 +19,7 @@ from eli_vib.checks.modal import (
     mode_problems,
     separation_checks,
 )
+from eli_vib.checks.seismic import seismic_checks, seismic_result
 from eli_vib.checks.specs import (
     HUMAN_WEIGHTINGS,
     KINDS,
@@ -28,6 +30,9 @@ from eli_vib.checks.specs import (
     Limits,
     ModeLimit,
     ModePair,
+    SeismicLimits,
+    SeismicPointCheck,
+    SupportForceCheck,
 )
 from eli_vib.checks.static import deflection_check, tension_checks
 from eli_vib.checks.vibration import (
@@ -37,6 +42,7 @@ from eli_vib.checks.vibration import (
     human_checks,
     human_response,
 )
+from eli_vib.design import SeismicCase
 
 
 def limit_problems(result: ModalResult, limits: Limits) -> list[str]:
@@ -48,7 +54,9 @@ def limit_problems(result: ModalResult, limits: Limits) -> list[str]:
     return mode_problems(result, limits)
 
 
-def run_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
+def run_checks(
+    result: ModalResult, limits: Limits, seismic_case: SeismicCase | None = None
+) -> list[CheckResult]:
     """Evaluate every set limit against a modal result.
 
     One result per check instance: per non-rigid mode for the frequency
@@ -66,6 +74,8 @@ def run_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
         damping it was made with).
     limits : Limits
         Design limits; unset ones are not checked.
+    seismic_case : SeismicCase, optional
+        The platform's seismic case (needed when ``limits.seismic`` is set).
 
     Returns
     -------
@@ -81,6 +91,8 @@ def run_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
         *tension_checks(result, limits),
         *ground_checks(result, limits),
         *human_checks(result, limits),
+        *support_force_checks(result, limits),
+        *seismic_checks(result, limits, seismic_result(result, limits, seismic_case)),
     ]
 
 
@@ -125,6 +137,9 @@ __all__ = [
     "Limits",
     "ModeLimit",
     "ModePair",
+    "SeismicLimits",
+    "SeismicPointCheck",
+    "SupportForceCheck",
     "ground_response",
     "human_response",
     "limit_problems",

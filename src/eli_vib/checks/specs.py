@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from eli_vib import AXES
+from eli_vib.design import Drive
 from eli_vib.physics import criteria
 
 KINDS: tuple[str, ...] = (
@@ -40,6 +41,11 @@ KINDS: tuple[str, ...] = (
     "tension",
     "ground",
     "human",
+    "support_force",
+    "seismic_stroke",
+    "seismic_force",
+    "seismic_displacement",
+    "seismic_acceleration",
 )
 """Valid :attr:`CheckResult.kind` values, in report order."""
 
@@ -336,6 +342,85 @@ class HumanCheck:
 
 
 @dataclass(frozen=True)
+class SupportForceCheck:
+    """The force the supports pass to the floor under harmonic excitation.
+
+    Attributes
+    ----------
+    drives : tuple of Drive
+        The loads and floor motions, applied together.
+    f_from_hz, f_to_hz : float
+        The frequency, or the band, checked [Hz] (equal for one frequency).
+    max_n : float
+        Largest admissible force amplitude [N].
+    support : str or None
+        Only this support (name); None: every support.
+    axis : str or None
+        Only this own axis; None: the largest of x, y, z.
+    """
+
+    drives: tuple[Drive, ...]
+    f_from_hz: float
+    f_to_hz: float
+    max_n: float
+    support: str | None = None
+    axis: str | None = None
+
+    def __post_init__(self) -> None:
+        """Validate the fields."""
+        if not (0 < self.f_from_hz <= self.f_to_hz < math.inf):
+            raise ValueError("support force check: need 0 < f_from_hz <= f_to_hz")
+        if not self.drives:
+            raise ValueError("support force check: no excitation")
+        if self.axis is not None and self.axis not in AXES:
+            raise ValueError(f"support force check: unknown axis {self.axis!r}")
+
+
+@dataclass(frozen=True)
+class SeismicPointCheck:
+    """Peak relative displacement or absolute acceleration of a named point.
+
+    Attributes
+    ----------
+    point : str
+        Point name.
+    quantity : {"displacement", "acceleration"}
+    max_value : float
+        Largest admissible value [m] or [m/s^2].
+    axis : str or None
+        Only this axis; None: the largest of x, y, z.
+    in_g : bool
+        The limit was written in g (reports say it in g too).
+    """
+
+    point: str
+    quantity: str
+    max_value: float
+    axis: str | None = None
+    in_g: bool = False
+
+
+@dataclass(frozen=True)
+class SeismicLimits:
+    """Limits on the combined peaks of the seismic case.
+
+    Attributes
+    ----------
+    max_stroke : float or None
+        Largest support deformation [m] (along ``stroke_axis``, or any).
+    max_force : float or None
+        Largest support force [N] (along ``force_axis``, or any).
+    points : tuple of SeismicPointCheck
+    """
+
+    max_stroke: float | None = None
+    stroke_axis: str | None = None
+    max_force: float | None = None
+    force_axis: str | None = None
+    points: tuple[SeismicPointCheck, ...] = ()
+
+
+@dataclass(frozen=True)
 class Limits:
     """All design limits of a platform; unset limits are not checked.
 
@@ -365,6 +450,11 @@ class Limits:
         Ground-borne vibration checks.
     human : tuple of HumanCheck
         Human comfort checks.
+    support_force : tuple of SupportForceCheck
+        Dynamic support forces under harmonic excitation.
+    seismic : SeismicLimits or None
+        Peaks of the seismic case (evaluated with the platform's seismic
+        section).
     """
 
     frequency_min_hz: float | None = None
@@ -379,3 +469,5 @@ class Limits:
     no_tension: bool = False
     ground: tuple[GroundCheck, ...] = ()
     human: tuple[HumanCheck, ...] = ()
+    support_force: tuple[SupportForceCheck, ...] = ()
+    seismic: SeismicLimits | None = None

@@ -231,6 +231,9 @@ _CLASSES: dict[str, type] = {
         checks.AvoidBand,
         checks.GroundCheck,
         checks.HumanCheck,
+        checks.SupportForceCheck,
+        checks.SeismicLimits,
+        checks.SeismicPointCheck,
     )
 }
 

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from eli_vib import checks
+from eli_vib import STANDARD_GRAVITY, checks
 from eli_vib.config import cache
 from eli_vib.config.build import (
     Loc,
@@ -30,7 +30,7 @@ from eli_vib.config.build import (
     unknown_point,
 )
 from eli_vib.config.spectrum import read_spectrum_csv
-from eli_vib.design import Design, System
+from eli_vib.design import Design, Drive, System
 from eli_vib.errors import FieldError, FieldErrors, InputError
 from eli_vib.files import decode, read_bytes
 
@@ -86,6 +86,7 @@ def read_limits(
     system: System,
     limits_file: str | None,
     limits_raw: bytes | None = None,
+    excitations: tuple[Drive, ...] = (),
 ) -> tuple[checks.Limits, tuple[str, ...]]:
     """The check's limits, from ``--limits FILE`` or the platform's ``limits:``.
 
@@ -115,13 +116,26 @@ def read_limits(
         base, base_dir = ("limits",), Path(inp.source).parent
     if spec.is_empty():
         raise InputError([src_doc.error(base, "the limits ask for no check at all")])
+    if spec.seismic is not None and inp.platform.seismic is None:
+        raise InputError(
+            [
+                src_doc.error(
+                    (*base, "seismic"),
+                    "seismic limits need the platform's seismic: section (the "
+                    "design spectrum: code, ground, ag)",
+                )
+            ]
+        )
     spectra = tuple(
         str(base_dir / r.ground.spectrum)
         for r in spec.response
         if r.ground is not None and r.ground.spectrum is not None
     )
     try:
-        return to_limits(spec, system, base_dir, base, src_doc.where), spectra
+        limits = to_limits(
+            spec, system, base_dir, base, src_doc.where, excitations=excitations
+        )
+        return limits, spectra
     except FieldError as exc:
         raise positioned(src_doc)(exc) from None
     except FieldErrors as group:
@@ -170,7 +184,9 @@ def load_check(
         return hit
     inp = parse_platform(source, file, raw, full=True)
     design = to_design(inp)
-    limits, spectra = read_limits(inp, design.system, limits_file, limits_raw)
+    limits, spectra = read_limits(
+        inp, design.system, limits_file, limits_raw, design.excitations
+    )
     inputs = tuple(p for p in (inp.path, limits_file, *spectra) if p)
     doubts = _limit_doubts(limits)
     if limits_file is not None and inp.platform.limits is not None:
@@ -279,6 +295,7 @@ def to_limits(
     base_dir: Path,
     base: Loc,
     where: Callable[[Loc], str] | None = None,
+    excitations: tuple[Drive, ...] = (),
 ) -> checks.Limits:
     """Convert validated limits into :class:`eli_vib.checks.Limits`.
 
@@ -295,6 +312,8 @@ def to_limits(
     where : callable, optional
         ``file:line:col: path`` of a location, kept with the limits whose
         problems only the modal result can show.
+    excitations : tuple of Drive
+        The platform's ``excitations:`` (the default of a support force limit).
 
     Raises
     ------
@@ -330,6 +349,37 @@ def to_limits(
     if problems:
         raise FieldErrors(problems)
     static = limits.static
+    forces = []
+    for i, fl in enumerate(limits.support_force):
+        loc = (*base, "support_force", i)
+        if fl.support is not None and fl.support not in system.support_names:
+            known = ", ".join(system.support_names[:10])
+            raise FieldError(
+                (*loc, "support"), f"no support '{fl.support}' (supports: {known})"
+            )
+        if fl.excitation is not None:
+            ex = fl.excitation if isinstance(fl.excitation, list) else [fl.excitation]
+            drives = tuple(to_drives(ex, system.points, (*loc, "excitation")))
+        else:
+            drives = excitations
+        if not drives:
+            raise FieldError(
+                loc,
+                "no excitation: give 'excitation' here or 'excitations:' in the "
+                "platform file",
+            )
+        lo, hi = (fl.at_hz, fl.at_hz) if fl.band is None else fl.band
+        assert lo is not None and hi is not None
+        forces.append(
+            checks.SupportForceCheck(
+                drives=drives,
+                f_from_hz=lo,
+                f_to_hz=hi,
+                max_n=fl.max,
+                support=fl.support,
+                axis=fl.axis,
+            )
+        )
     return checks.Limits(
         frequency_min_hz=None if f is None else f.min,
         frequency_max_hz=None if f is None else f.max,
@@ -367,6 +417,36 @@ def to_limits(
         no_tension=False if static is None else static.no_tension,
         ground=tuple(ground),
         human=tuple(human),
+        support_force=tuple(forces),
+        seismic=_seismic_limits(limits.seismic, system, (*base, "seismic")),
+    )
+
+
+def _seismic_limits(
+    spec: models.SeismicLimits | None, system: System, loc: Loc
+) -> checks.SeismicLimits | None:
+    if spec is None:
+        return None
+    points = []
+    for quantity in ("displacement", "acceleration"):
+        entries = getattr(spec, quantity)
+        if entries is None:
+            continue
+        listed = isinstance(entries, list)
+        for i, e in enumerate(entries if listed else [entries]):
+            where = (*loc, quantity, i) if listed else (*loc, quantity)
+            _point(system, e.at, (*where, "at"))
+            in_g = e.max_g is not None
+            value = e.max_g * STANDARD_GRAVITY if in_g else e.max
+            points.append(
+                checks.SeismicPointCheck(e.at, quantity, float(value), e.axis, in_g)
+            )
+    return checks.SeismicLimits(
+        max_stroke=None if spec.stroke is None else spec.stroke.max,
+        stroke_axis=None if spec.stroke is None else spec.stroke.axis,
+        max_force=None if spec.force is None else spec.force.max,
+        force_axis=None if spec.force is None else spec.force.axis,
+        points=tuple(points),
     )
 
 

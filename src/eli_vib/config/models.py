@@ -20,6 +20,7 @@ from pydantic import (
     Discriminator,
     Field,
     Tag,
+    WithJsonSchema,
     model_validator,
 )
 
@@ -617,6 +618,95 @@ class ResponseLimit(Strict):
         return self
 
 
+class SupportForceLimit(Strict):
+    """Largest dynamic force a support passes to the floor, under harmonic input."""
+
+    max: Positive
+    """Largest force amplitude along any checked axis of any checked support [N]."""
+    at_hz: FrequencyHz | None = None
+    """At this excitation frequency [Hz]."""
+    band: Annotated[list[FrequencyHz], Field(min_length=2, max_length=2)] | None = None
+    """Or the largest over this band ``[from, to]`` [Hz] (resonances in it
+    included)."""
+    support: str | None = None
+    """Only this support (by name); default every support."""
+    axis: Axis | None = None
+    """Only this axis of the support's own axes; default the largest of x, y, z."""
+    excitation: one_or_list(Excitation) | None = None  # type: ignore[valid-type]
+    """The load(s) or floor motion(s); default the platform's ``excitations``."""
+
+    @model_validator(mode="after")
+    def _where(self) -> SupportForceLimit:
+        if (self.at_hz is None) == (self.band is None):
+            raise ValueError("give exactly one of 'at_hz' and 'band'")
+        if self.band is not None and not self.band[0] < self.band[1]:
+            raise ValueError("'band' must be [from, to] with from < to")
+        return self
+
+
+class SeismicStrokeLimit(Strict):
+    """Largest support deformation in the seismic case."""
+
+    max: Positive
+    """Largest deformation (stroke) of any support along its checked axes [m]."""
+    axis: Axis | None = None
+    """Only this axis of the supports' own axes; default the largest of x, y, z."""
+
+
+class SeismicForceLimit(Strict):
+    """Largest support force in the seismic case."""
+
+    max: Positive
+    """Largest force of any support along its checked axes [N]."""
+    axis: Axis | None = None
+    """Only this axis of the supports' own axes; default the largest of x, y, z."""
+
+
+class SeismicPointLimit(Strict):
+    """Largest motion of a named point in the seismic case."""
+
+    at: str
+    """Name of the point (from ``points``)."""
+    max: Positive | None = None
+    """Largest value along any checked axis: displacement [m] or
+    acceleration [m/s^2]."""
+    max_g: Positive | None = None
+    """Largest acceleration in g (acceleration limits only)."""
+    axis: Axis | None = None
+    """Only this axis; default the largest of x, y, z."""
+
+    @model_validator(mode="after")
+    def _one(self) -> SeismicPointLimit:
+        if (self.max is None) == (self.max_g is None):
+            raise ValueError("give exactly one of 'max' and 'max_g'")
+        return self
+
+
+class SeismicLimits(Strict):
+    """Limits of the seismic case (the platform's ``seismic:`` section)."""
+
+    stroke: SeismicStrokeLimit | None = None
+    """Support deformation."""
+    force: SeismicForceLimit | None = None
+    """Support force."""
+    displacement: one_or_list(SeismicPointLimit) | None = None  # type: ignore[valid-type]
+    """Relative displacement of named points [m] (``max`` only)."""
+    acceleration: one_or_list(SeismicPointLimit) | None = None  # type: ignore[valid-type]
+    """Absolute acceleration of named points (``max`` [m/s^2] or ``max_g``)."""
+
+    @model_validator(mode="after")
+    def _some(self) -> SeismicLimits:
+        if not (self.stroke or self.force or self.displacement or self.acceleration):
+            raise ValueError(
+                "give at least one of 'stroke', 'force', 'displacement', 'acceleration'"
+            )
+        entries = self.displacement or []
+        for d in entries if isinstance(entries, list) else [entries]:
+            if d.max_g is not None:
+                raise ValueError("a displacement limit is 'max' in m, not 'max_g'")
+        return self
+
+
 class Limits(Strict):
     """Design limits that ``eli-vib check`` turns into pass/fail checks."""
 
@@ -636,6 +726,11 @@ class Limits(Strict):
     """Static deflection and support tension under gravity."""
     response: list[ResponseLimit] = []
     """Vibration of named points."""
+    support_force: list[SupportForceLimit] = []
+    """Dynamic force the supports pass to the floor (harmonic excitations)."""
+    seismic: SeismicLimits | None = None
+    """Peaks of the seismic case (response-spectrum analysis with the
+    platform's ``seismic:`` section)."""
 
     def is_empty(self) -> bool:
         """True when no check at all is asked for."""
@@ -646,6 +741,8 @@ class Limits(Strict):
             or self.separation
             or self.decoupling
             or self.response
+            or self.support_force
+            or self.seismic
             or (self.static and (self.static.max_deflection or self.static.no_tension))
         )
 
@@ -749,6 +846,17 @@ GroundAcceleration = Annotated[
     BeforeValidator(_acceleration),
     Field(gt=0, allow_inf_nan=False),
     AfterValidator(_ag_bound),
+    WithJsonSchema(
+        {
+            "anyOf": [
+                {"type": "number", "exclusiveMinimum": 0, "maximum": 20},
+                {
+                    "type": "string",
+                    "pattern": r"^\s*[0-9.eE+-]+\s*(g|m/s2|m/s\^2)\s*$",
+                },
+            ]
+        }
+    ),
 ]
 CornerPeriod = Annotated[float, Field(gt=0, le=100, allow_inf_nan=False)]
 

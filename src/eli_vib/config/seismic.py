@@ -90,13 +90,8 @@ def from_flags(
 
     Lay it over the platform file's with :meth:`SeismicSpec.over`.
     """
-    if file is not None and code is None:
-        code = "RECORD" if Path(file).suffix.lower() == ".at2" else None
-        if code is None:
-            raise UsageError(
-                "--spectrum-file needs --code CSV (a table of period, Sa) or "
-                "--code record (a ground record)"
-            )
+    if file is not None and code is None and Path(file).suffix.lower() == ".at2":
+        code = "RECORD"  # a PEER record says what it is
     if code is not None:
         code = code.upper()
     for name, value in (
@@ -151,7 +146,12 @@ def resolve(spec: SeismicSpec) -> SeismicCase:
     description: dict[str, object] = {"code": code if code != "RECORD" else "record"}
     if code in ("EC8", "P100"):
         if spec.file is not None:
-            _fail(spec, "file", f"code {code} takes no file (CSV or record do)")
+            _fail(
+                spec,
+                "file",
+                f"code {code} takes no spectrum file: give --code CSV (a table of "
+                "period, Sa) or --code record (a ground record) with it",
+            )
         if spec.ag_m_s2 is None:
             raise UsageError(
                 "no design ground acceleration: give --ag (m/s^2, or 0.3g), or "
@@ -170,7 +170,16 @@ def resolve(spec: SeismicSpec) -> SeismicCase:
         if "Z" in directions:
             description["vertical"] = _params(vertical)
     else:
-        for name in ("spectrum_type", "ground_type", "soil_factor", "ag_m_s2"):
+        for name in (
+            "spectrum_type",
+            "ground_type",
+            "soil_factor",
+            "ag_m_s2",
+            "importance",
+            "tb_s",
+            "tc_s",
+            "td_s",
+        ):
             if getattr(spec, name) is not None:
                 _fail(spec, name, f"{_flag(name)} does not apply to code {code}")
         if spec.file is None:
@@ -207,6 +216,7 @@ def _flag(name: str) -> str:
         "ground_type": "--ground",
         "soil_factor": "--soil-factor",
         "ag_m_s2": "--ag",
+        "importance": "--importance",
         "tb_s": "--tb",
         "tc_s": "--tc",
         "td_s": "--td",

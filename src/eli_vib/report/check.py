@@ -28,6 +28,11 @@ CHECK_UNITS = {
     "tension": "N",
     "ground": "m/s",
     "human": "m/s^2",
+    "support_force": "N",
+    "seismic_stroke": "m",
+    "seismic_force": "N",
+    "seismic_displacement": "m",
+    "seismic_acceleration": "m/s^2",
 }
 """Unit of each check kind's value and limit ("1": a ratio or fraction)."""
 

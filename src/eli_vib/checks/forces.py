@@ -1,0 +1,123 @@
+"""Dynamic support forces under harmonic excitation: verdicts on the floor loads."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from eli_vib import AXES
+from eli_vib.analysis.modal import ModalResult
+from eli_vib.checks.common import num, upper_margin
+from eli_vib.checks.specs import CheckResult, Limits, SupportForceCheck
+from eli_vib.physics.peaks import frequency_grid
+from eli_vib.physics.rigid_body import (
+    ground_displacement,
+    load_vector,
+    support_force_amplitude,
+    support_stroke_rows,
+)
+
+BAND_POINTS = 2001
+"""Log-spaced frequencies of a band (natural frequencies in it added)."""
+REFINE_POINTS = 201
+"""Frequencies of the second, finer pass between the neighbours of the
+first pass's largest force."""
+
+
+def _forces(
+    result: ModalResult, check: SupportForceCheck, f_hz: np.ndarray
+) -> np.ndarray:
+    """Force amplitude of every support axis (3 n, n_freq) [N]."""
+    system = result.system
+    omega = 2.0 * np.pi * f_hz
+    drives = list(check.drives)
+    load = load_vector(drives)
+    floor = ground_displacement(drives, omega)
+    q = result.response_model.response(omega, load, floor)
+    relative = q if floor is None else q - floor
+    rows, strokes = support_stroke_rows(relative, system.positions, system.rotations)
+    eta = float(result.damping.eta or 0.0)
+    out = np.zeros((3 * len(system.support_names), len(f_hz)))
+    out[rows] = support_force_amplitude(
+        np.abs(strokes),
+        system.k.reshape(-1)[rows],
+        system.c.reshape(-1)[rows],
+        omega,
+        eta,
+    )
+    return out
+
+
+def _selected(result: ModalResult, check: SupportForceCheck) -> np.ndarray:
+    """Rows (3 support + axis) the check looks at."""
+    names = list(result.system.support_names)
+    supports = (
+        range(len(names)) if check.support is None else [names.index(check.support)]
+    )
+    axes = range(3) if check.axis is None else [AXES.index(check.axis)]
+    return np.array([3 * i + a for i in supports for a in axes], dtype=int)
+
+
+def support_force_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
+    """Largest force a (checked) support passes to the floor, at f or over a band.
+
+    Over a band the force is read on a log grid with the natural frequencies
+    inserted, then again on a fine grid between the neighbours of the
+    largest value.
+    """
+    out = []
+    names = list(result.system.support_names)
+    for check in limits.support_force:
+        rows = _selected(result, check)
+        lo, hi = check.f_from_hz, check.f_to_hz
+        if lo == hi:
+            f = np.array([lo])
+        else:
+            f = frequency_grid(lo, hi, BAND_POINTS, True, result.modes.frequency_hz)
+        force = _forces(result, check, f)[rows]
+        k = int(np.argmax(np.max(force, axis=0)))
+        if lo != hi and math.isfinite(float(force[:, k].max())):
+            fine = np.geomspace(
+                f[max(k - 1, 0)], f[min(k + 1, len(f) - 1)], REFINE_POINTS
+            )
+            fine_force = _forces(result, check, fine)[rows]
+            kk = int(np.argmax(np.max(fine_force, axis=0)))
+            if fine_force[:, kk].max() > force[:, k].max():
+                f, force, k = fine, fine_force, kk
+        r = int(np.argmax(force[:, k]))
+        value = float(force[r, k])
+        row = int(rows[r])
+        at = f"support '{names[row // 3]}' {AXES[row % 3]}"
+        where = (
+            f"at {num(lo)} Hz"
+            if lo == hi
+            else f"over {num(lo)}-{num(hi)} Hz (largest at {num(float(f[k]))} Hz)"
+        )
+        subject = check.support or "supports"
+        if check.axis is not None:
+            subject += f" {check.axis}"
+        span = f"{num(lo)} Hz" if lo == hi else f"{num(lo)}-{num(hi)} Hz"
+        name = f"support force: {subject} ({span})"
+        limit = check.max_n
+        passed = value <= limit
+        if math.isinf(value):
+            detail = f"undamped resonance {where}: the force on the floor is unbounded"
+        else:
+            word = "within" if passed else "above"
+            detail = (
+                f"largest force to the floor {num(value, limit)} N at {at} {where} "
+                f"is {word} the {num(limit, value)} N limit"
+            )
+        out.append(
+            CheckResult(
+                name,
+                passed,
+                value,
+                limit,
+                upper_margin(value, limit),
+                detail,
+                "support_force",
+            )
+        )
+    return out
