@@ -633,13 +633,12 @@ def hinged_system() -> System:
     return make_system(2400.0, inertia, positions, np.array([3e5, 3.5e5, 1.2e6]))
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: a free mode's round-off components (~1e-19) times its infinite "
-    "SD give inf: supports that do not deform in the free mode and DOF it does "
-    "not move (phi_z) are reported unbounded",
-)
 def test_what_the_free_mode_does_not_move_stays_finite():
+    """Only what a free mode really moves is unbounded, not its round-off.
+
+    (At commit 13da522 a free mode's ~1e-19 components times its infinite SD
+    made phi_z and every support stroke inf.)
+    """
     modal = analyse(hinged_system())
     assert modal.modes.rigid.sum() == 1
     j = int(np.flatnonzero(modal.modes.rigid)[0])
@@ -662,13 +661,12 @@ def test_what_the_free_mode_does_not_move_stays_finite():
         assert np.all(np.isfinite(s["deformation"]))
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: when a loaded direction moves a free mode, seismic() drops the "
-    "CQC correlation (rho_d = None) for every quantity of that direction, so the "
-    "finite ones (base shear, accelerations) silently come out by SRSS",
-)
 def test_cqc_is_kept_for_finite_quantities_beside_a_free_mode():
+    """CQC asked, CQC given, for the finite quantities beside a free mode.
+
+    (At commit 13da522 a free mode in the loaded direction switched every
+    quantity of that direction to SRSS: base shear y 432 N instead of 353 N.)
+    """
     modal = analyse(hinged_system())
     spec = ec8(2.94, 1, "C")
     r = seismic(modal, Damping(), SeismicCase({"X": spec}, {}, "CQC"))
