@@ -412,9 +412,16 @@ def test_flat_z_is_one_dof_under_a_flat_table_spectrum():
     # Nothing else moves (the bound is round-off against the Z motion).
     others = np.delete(r.relative_displacement, Z)
     assert np.max(np.abs(others)) <= 1e-12 * z_peak
-    # Base force on the floor: K u = m omega^2 SD = m Sa.
-    assert r.base_shear_n[2] == pytest.approx(MASS * sa, rel=1e-12)
+    # Base force on the floor: the springs K u = m omega^2 SD = m Sa and the
+    # dampers C u' = 2 zeta_c m omega^2 SD (zeta_c the dampers' own ratio of
+    # the bounce, whatever ratio the spectrum is read at), a quarter period
+    # apart: m Sa sqrt(1 + (2 zeta_c)^2).
+    base = MASS * sa * math.hypot(1.0, 2.0 * ZETA_Z)
+    assert r.base_shear_n[2] == pytest.approx(base, rel=1e-12)
     assert np.max(np.abs(r.base_shear_n[:2])) <= 1e-12 * MASS * sa
+    # The four supports' z forces add up to it (they are in phase in bounce).
+    total = sum(s["force"][2] for s in r.supports.values())
+    assert total == pytest.approx(base, rel=1e-12)
     # Each support: z stroke = Z; spring k u and damper c omega u a quarter
     # period apart: force = sqrt(kz^2 + (omega cz)^2) u.
     force = math.hypot(K[2], OMEGA_Z * C[2]) * z_peak
@@ -442,7 +449,9 @@ def test_flat_z_under_a_code_plateau_with_the_dampers_own_damping():
     sa = 2.5 * 2.0 * eta_hand(ZETA_Z)
     assert r.relative_displacement[Z] == pytest.approx(sa / OMEGA_Z**2, rel=1e-12)
     assert r.absolute_acceleration[Z] == pytest.approx(sa, rel=1e-12)
-    assert r.base_shear_n[2] == pytest.approx(MASS * sa, rel=1e-12)
+    # springs and dampers on the floor (see the test above)
+    base = MASS * sa * math.hypot(1.0, 2.0 * ZETA_Z)
+    assert r.base_shear_n[2] == pytest.approx(base, rel=1e-12)
 
 
 def test_table_spectrum_is_corrected_by_the_eta_ratio_to_the_mode_damping():
@@ -604,12 +613,6 @@ def test_a_free_direction_loaded_is_unbounded_never_finite(combination):
     assert not any("unbounded" in w for w in rz.warnings)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: a support with no spring and no damper along a free direction "
-    "is reported to pass an infinite force (force set to inf wherever the stroke "
-    "is inf), while the base shear along it is 0",
-)
 def test_no_spring_and_no_damper_pass_no_force_along_a_free_direction():
     modal = analyse(flat_system(k=np.array([0.0, 1.4e5, 2.5e5]), c=None))
     r = seismic(modal, Damping(), SeismicCase({"X": ec8(2.94, 1, "C")}, {}, "SRSS"))
@@ -788,7 +791,9 @@ def test_cli_json_contract_and_the_x_peak_by_hand(flat_yaml, capsys):
     x = doc["peaks"]["relative_displacement"]["X"]["value"]
     # rtol: a decoupled mode; Y and Z add exact zeros to X in the SRSS.
     assert x == pytest.approx(sa / OMEGA_X**2, rel=1e-12)
-    assert doc["base_shear_n"]["x"] == pytest.approx(MASS * sa, rel=1e-12)
+    # springs and dampers on the floor: m Sa sqrt(1 + (2 zeta_x)^2)
+    base = MASS * sa * math.hypot(1.0, 2.0 * ZETA_X)
+    assert doc["base_shear_n"]["x"] == pytest.approx(base, rel=1e-12)
 
 
 def test_cli_ag_in_g_equals_m_s2(flat_yaml, capsys):

@@ -17,6 +17,7 @@ import numpy as np
 from eli_vib.analysis.modal import ModalResult
 from eli_vib.design import SEISMIC_DIRECTIONS as DIRECTIONS
 from eli_vib.design import Damping, SeismicCase
+from eli_vib.physics.code_spectra import EC8_CODE_RANGE_S
 from eli_vib.physics.rigid_body import point_transform
 from eli_vib.physics.rsa import (
     combine_directions,
@@ -54,9 +55,11 @@ class SeismicResult:
     effective_mass_fraction: np.ndarray
     """Effective mass over the body's mass (n_modes, 3) [-]."""
     sa_m_s2: dict[str, np.ndarray]
-    """Spectral acceleration of each mode, per loaded direction [m/s^2]."""
+    """Spectral acceleration of each mode, per loaded direction [m/s^2]; nan
+    where the direction does not load the mode (the spectrum is not read)."""
     sd_m: dict[str, np.ndarray]
-    """Spectral displacement ``Sa / omega^2`` of each mode [m]."""
+    """Spectral displacement ``Sa / omega^2`` of each mode [m] (nan as above,
+    inf for a free mode the direction moves)."""
     modal_peak: dict[str, np.ndarray]
     """Peak modal coordinate ``Gamma SD`` of each mode [m sqrt(kg)]."""
     relative_displacement: np.ndarray
@@ -68,7 +71,8 @@ class SeismicResult:
     supports: dict[str, dict[str, np.ndarray]]
     """Per support: ``deformation`` [m] and ``force`` [N] (3,), own axes."""
     base_shear_n: np.ndarray
-    """Combined peak force of all supports on the floor along x, y, z [N]."""
+    """Combined peak force of all supports on the floor along x, y, z [N]
+    (springs and dampers)."""
     warnings: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
 
@@ -168,7 +172,8 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
     sl_pts = slice(6, 6 + 3 * n_pts)
     sl_sup = slice(6 + 3 * n_pts, 6 + 3 * n_pts + 3 * n_sup)
     k_rows = system.k.reshape(-1)
-    d_rows = system.k.reshape(-1) * float(damping.eta or 0.0)
+    eta = float(damping.eta or 0.0)
+    d_rows = system.k.reshape(-1) * eta
     c_rows = system.c.reshape(-1)
 
     live = ~rigid
@@ -183,26 +188,32 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
     sd: dict[str, np.ndarray] = {}
     qpk: dict[str, np.ndarray] = {}
     per_dir_u, per_dir_a, per_dir_f, per_dir_base = [], [], [], []
+    shapes = modes.shapes  # (6, n): column j is phi_j
+    b_phi = (b @ shapes).T  # (n, rows): each mode's unit contribution to each row
+    # the support axes that pass a force at all (a spring, a loss or a damper)
+    carries = (k_rows > 0) | (c_rows > 0)
+    beyond = False
     for d in directions:
         i = DIRECTIONS.index(d)
-        s_a = np.zeros(len(omega))
-        s_a[live] = case.spectra[d].sa(period[live], zeta_s[live])
-        s_d = np.where(live, s_a / np.where(live, omega, 1.0) ** 2, 0.0)
-        free_moved = rigid & (np.abs(gamma[:, i]) > 1e-9 * scale)
-        s_d = np.where(free_moved, np.inf, s_d)
-        with np.errstate(invalid="ignore"):
-            q = np.where(gamma[:, i] == 0, 0.0, gamma[:, i] * s_d)
-        sa[d], sd[d], qpk[d] = s_a, s_d, q
-        shapes = modes.shapes  # (6, n): column j is phi_j
-        b_phi = (b @ shapes).T  # (n, rows)
-        u_modal = b_phi * np.where(free_moved, 0.0, q)[:, None]
-        a_modal = b_phi * (gamma[:, i] * s_a)[:, None]
-        rho_d = rho
-        u_modal_live = u_modal[live]
-        comb_u = combine_modes(u_modal_live, rho_d)
+        loaded = np.abs(gamma[:, i]) > 1e-9 * scale  # modes this direction moves
+        read = live & loaded
+        s_a = np.full(len(omega), np.nan)  # not read: the mode is not loaded
+        s_a[read] = case.spectra[d].sa(period[read], zeta_s[read])
+        beyond = beyond or bool(np.any(period[read] > EC8_CODE_RANGE_S))
+        used = np.where(read, s_a, 0.0)
+        s_d = np.where(read, used / np.where(live, omega, 1.0) ** 2, 0.0)
+        free_moved = rigid & loaded
+        q = np.where(read, gamma[:, i] * s_d, 0.0)
+        sa[d] = s_a
+        sd[d] = np.where(free_moved, np.inf, np.where(read, s_d, np.nan))
+        qpk[d] = np.where(free_moved, np.inf, q)
+        u_modal = b_phi * q[:, None]
+        a_modal = b_phi * (gamma[:, i] * used)[:, None]
+        comb_u = combine_modes(u_modal[live], rho)
+        unbounded = np.zeros(b.shape[0], dtype=bool)
         if np.any(free_moved):
             # what a free mode the floor moves really moves (not its round-off:
-            # a component below 1e-9 of its row's scale is none) is unbounded
+            # a component below 1e-9 of its largest motion is none) is unbounded
             phi = shapes[:, free_moved]
             size = np.maximum(
                 np.max(np.abs(phi[:3]), axis=0),
@@ -211,23 +222,40 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
             row_scale = np.ones(b.shape[0])
             row_scale[3:6] = 1.0 / length  # the rotation rows are in rad
             tol = 1e-9 * size[:, None] * row_scale[None, :]
-            moved = np.abs(b_phi[free_moved]) > tol
-            comb_u = np.where(np.any(moved, axis=0), np.inf, comb_u)
-        comb_a = combine_modes(a_modal[live], rho_d)
-        stroke_modal = u_modal_live[:, sl_sup]
-        elastic = combine_modes(stroke_modal * k_rows, rho_d)
+            unbounded = np.any(np.abs(b_phi[free_moved]) > tol, axis=0)
+            comb_u = np.where(unbounded, np.inf, comb_u)
+        comb_a = combine_modes(a_modal[live], rho)
+        # support forces: the spring part and the dissipative part (loss
+        # factor and dampers), a quarter period apart in each mode
+        stroke_modal = u_modal[live][:, sl_sup]
+        w_live = omega[live][:, None]
+        elastic = combine_modes(stroke_modal * k_rows, rho)
         dissipative = combine_modes(
-            stroke_modal * (d_rows[None, :] + omega[live][:, None] * c_rows[None, :]),
-            rho_d,
+            stroke_modal * (d_rows[None, :] + w_live * c_rows[None, :]), rho
         )
         force = np.hypot(elastic, dissipative)
-        force = np.where(np.isinf(comb_u[sl_sup]), np.inf, force)
-        base_modal = (modal.stiffness_matrix @ (shapes[:, live] * q[live]))[:3].T
-        base = combine_modes(base_modal, rho_d)
+        force = np.where(unbounded[sl_sup] & carries, np.inf, force)
+        # base shear: the same two parts of all supports' forces on the floor
+        u_live = shapes[:, live] * q[live]  # (6, n_live) modal displacements
+        k_mat = modal.stiffness_matrix
+        base_el = combine_modes((k_mat @ u_live)[:3].T, rho)
+        lossy = eta * k_mat @ u_live + modal.damping_matrix @ (u_live * omega[live])
+        base_diss = combine_modes(lossy[:3].T, rho)
+        base = np.hypot(base_el, base_diss)
         per_dir_u.append(comb_u)
         per_dir_a.append(comb_a)
         per_dir_f.append(force)
         per_dir_base.append(base)
+    if beyond and case.description.get("code") in ("EC8", "P100"):
+        warnings.append(
+            f"a loaded mode has a period beyond {EC8_CODE_RANGE_S:g} s, where the "
+            "code's elastic spectrum ends; its last branch (1/T^2) is continued"
+        )
+    if "Z" in directions and case.description.get("code") in ("CSV", "record"):
+        notes.append(
+            "the same spectrum loads X, Y and Z (a horizontal spectrum applied "
+            "vertically too); choose the directions with --direction"
+        )
 
     rule = case.directional
     u_all = combine_directions(np.array(per_dir_u), rule)
@@ -258,9 +286,9 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
             )
         )
     notes.append(
-        "support force: the spring part and the damper part of each mode "
-        "(a quarter period apart) are combined over the modes separately, "
-        "then by square root of the sum of squares"
+        "support forces and base shear: the spring part and the damper part "
+        "of each mode (a quarter period apart) are combined over the modes "
+        "separately, then by the square root of the sum of squares"
     )
     return SeismicResult(
         directions=directions,

@@ -51,6 +51,7 @@ def seismic_payload(result: SeismicResult, source: str) -> dict[str, Any]:
                     d: float(r.effective_mass_fraction[j, i])
                     for i, d in enumerate(DIRECTIONS)
                 },
+                # null where the direction does not load the mode
                 "sa_m_s2": {d: float(r.sa_m_s2[d][j]) for d in r.directions},
                 "sd_m": {d: float(r.sd_m[d][j]) for d in r.directions},
             }
@@ -155,7 +156,10 @@ def seismic_table(
                 f"{100 * r.effective_mass_fraction[j, i]:.1f} %"
                 for i in range(len(DIRECTIONS))
             ]
-            row += ["—" if r.rigid[j] else fmt(r.sa_m_s2[d][j]) for d in r.directions]
+            row += [
+                "—" if not np.isfinite(r.sa_m_s2[d][j]) else fmt(r.sa_m_s2[d][j])
+                for d in r.directions
+            ]
             modes.add_row(*row)
         live = ~r.rigid
         total = [
