@@ -65,6 +65,14 @@ simulate:
   duration: 0.5
 """
 """Appended to the platform of a ``simulate`` case (a short run)."""
+SEISMIC_SECTION = """
+seismic:
+  spectrum: {code: EC8, type: 1, ground: C, ag: 2.94}
+  directions: [X, Y, Z]
+  combination: CQC
+  directional: SRSS
+"""
+"""Appended to the platform of a ``seismic`` case that has no section."""
 SWEEP_POINTS = "120"  # fewer than the default 1000: same code paths, faster
 
 # --- seeds --------------------------------------------------------------------
@@ -108,6 +116,12 @@ limits:
     - point: operator_floor
       excitation: {force: Fz, amplitude: 2000, frequency_hz: 24.5, at: gamma_source}
       human: {weighting: total, max_aw: 0.315}
+  support_force:
+    - {max: 500.0, band: [20.0, 30.0], excitation: {force: Fz, amplitude: 2000, at: gamma_source}}
+  seismic:
+    stroke: {max: 0.2}
+    displacement: {at: laser_head, max: 0.2}
+    acceleration: {at: laser_head, max_g: 1.0}
 """
 
 
@@ -735,7 +749,7 @@ def mutate(text: str, d: Draw) -> tuple[bytes, list[str], bytes]:
 class Case:
     """One run: the command line (``{dir}`` is the temp dir) and the files."""
 
-    command: str  # modal | sweep-force | sweep-own | check | simulate
+    command: str  # modal | sweep-force | sweep-own | check | simulate | seismic
     argv: list[str]
     files: dict[str, bytes]
     mutated: str  # which file was mutated
@@ -754,7 +768,7 @@ def make_case(d: Draw) -> Case:
     """Draw a command, its seed files and a mutation of one of them."""
     s = seeds()
     command = d.choice(
-        ["modal", "sweep-force", "sweep-own", "check", "check", "simulate"]
+        ["modal", "sweep-force", "sweep-own", "check", "check", "simulate", "seismic"]
     )
     if command == "sweep-own" and not s.with_excitations:
         command = "sweep-force"
@@ -781,6 +795,9 @@ def make_case(d: Draw) -> Case:
     elif command == "simulate":
         seed = d.choice(sorted(s.platforms))
         argv = ["simulate", p, "--format", "json"]
+    elif command == "seismic":
+        seed = d.choice(sorted(s.platforms))
+        argv = ["seismic", p, "--format", "json"]
     else:
         embedded = bool(s.with_limits) and d.chance(30)
         if embedded:
@@ -794,6 +811,8 @@ def make_case(d: Draw) -> Case:
     files[PLATFORM] = s.platforms[seed].encode()
     if command == "simulate":  # the section goes in first, to be mutated too
         files[PLATFORM] += SIMULATE_SECTION.encode()
+    if command == "seismic" and b"\nseismic:" not in files[PLATFORM]:
+        files[PLATFORM] += SEISMIC_SECTION.encode()
     originals = dict(files)
     targets = [PLATFORM] + ([LIMITS] if LIMITS in files else [])
     target = d.choice(targets)
@@ -952,6 +971,10 @@ USAGE_ERRORS = [
     re.compile(r"^error: no excitation: give --torque, --force or --base"),
     # a mutation that cut the simulate: section leaves nothing to run
     re.compile(r"^error: nothing moves the platform: give --ground"),
+    # a mutation that cut the seismic spectrum's ag or ground type
+    re.compile(r"^error: no design ground acceleration: give --ag"),
+    re.compile(r"^error: EC8 needs a ground type"),
+    re.compile(r"^error: code (CSV|RECORD) needs a file"),
     re.compile(
         r"^error: --(output|junit|plot|at|from|to|points|amplitude|base-input)\b"
     ),
@@ -1070,6 +1093,16 @@ def _semantic(case: Case, code: int, data: Any, stderr_lines: list[str]) -> list
                 b < a * (1 - 1e-5) for a, b in itertools.pairwise(freqs)
             ):
                 v.append("wrong-result: modal frequencies not in ascending order")
+    elif case.command == "seismic":
+        peaks = data.get("peaks") if isinstance(data, dict) else None
+        series = (peaks or {}).get("relative_displacement")
+        if not isinstance(series, dict) or len(series) != 6:
+            v.append("nonfinite-result-accepted: seismic JSON without 6 DOF peaks")
+        else:
+            values = [p.get("value") for p in series.values()]
+            # a free mode the floor moves is unbounded: "inf", never NaN/null
+            if not all(x == "inf" or (_finite_number(x) and x >= 0) for x in values):
+                v.append("nonfinite-result-accepted: seismic peak not a number")
     elif case.command == "simulate":
         peaks = data.get("peaks") if isinstance(data, dict) else None
         series = (peaks or {}).get("relative_displacement")
