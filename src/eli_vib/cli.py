@@ -699,7 +699,7 @@ def simulate(
 )
 @click.option(
     "--ground",
-    type=click.Choice(["A", "B", "C", "D", "E"], case_sensitive=False),
+    type=click.Choice(["A", "B", "C", "D", "E"]),
     help="EC8 ground type.",
 )
 @click.option(
