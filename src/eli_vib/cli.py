@@ -799,6 +799,196 @@ def seismic(platform: str | None, fmt: str, output: str | None, **options: Any) 
 
 
 @cli.command()
+@platform_argument
+@click.option(
+    "--vary",
+    multiple=True,
+    metavar="PATH=START:STOP:N",
+    help="Vary a number of the platform file (up to three: a full grid), e.g. "
+    "supports[*].stiffness.z=1e5:3e5:21.",
+)
+@click.option("--log", is_flag=True, help="Log-spaced --vary values.")
+@click.option(
+    "--tolerance",
+    "tolerances",
+    multiple=True,
+    metavar="PATH=±10%|normal:5%|normal:SIGMA",
+    help="Sample a number within its tolerance (repeatable); [*] samples each "
+    "support on its own.",
+)
+@click.option(
+    "--samples", type=int, default=10_000, show_default=True, help="Tolerance samples."
+)
+@click.option("--seed", type=int, default=None, help="Seed of the sampling.")
+@click.option(
+    "--sampling",
+    type=click.Choice(["sobol", "lhs", "random"]),
+    default="sobol",
+    show_default=True,
+    help="Sobol (scrambled), Latin hypercube or plain random samples.",
+)
+@click.option(
+    "--limits",
+    "limits_file",
+    type=click.Path(dir_okay=False),
+    help="Limits each case is checked against (default: the platform's limits:).",
+)
+@click.option(
+    "--on-invalid",
+    type=click.Choice(["stop", "skip"]),
+    default="stop",
+    show_default=True,
+    help="A case whose values make no platform (a negative stiffness): stop "
+    "(exit 2) or skip it.",
+)
+@click.option("--force", is_flag=True, help="Allow more than 10,000,000 cases.")
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["table", "json", "csv"]),
+    default="table",
+    show_default=True,
+    help="Output format (csv: one row per case of a --vary study).",
+)
+@output_option
+@click.option(
+    "--plot",
+    "plot_file",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Frequencies against one parameter, the pass/fail map of two, or the "
+    "histograms of a tolerance study, to FILE.png or FILE.svg (needs eli-vib[plot]).",
+)
+@click.option(
+    "--scheduler",
+    metavar="tcp://HOST:PORT",
+    help="Run the chunks on a Dask cluster (needs eli-vib[dask]).",
+)
+@click.option(
+    "--workers",
+    type=int,
+    help="Start a local Dask cluster of N workers (eli-vib[dask]).",
+)
+def study(
+    platform: str | None,
+    fmt: str,
+    output: str | None,
+    plot_file: str | None,
+    on_invalid: str,
+    scheduler: str | None,
+    workers: int | None,
+    **options: Any,
+) -> None:
+    """Parameter grids and tolerance studies of PLATFORM, many designs at once.
+
+    Every case gets its six natural frequencies and, with limits, its verdict
+    and its worst margin (frequency, mode, avoid, separation, decoupling and
+    static checks). Without PLATFORM, uses ./eli-vib.yaml, else the built-in
+    example.
+    """
+    from eli_vib.analysis.study import evaluate, summarise
+    from eli_vib.checks.batch import make_verdicts, needs_shapes
+    from eli_vib.config.study import build_study, screen
+    from eli_vib.report import study as report
+    from eli_vib.report.common import LateProgress, to_json
+
+    if plot_file is not None and not plot_file.lower().endswith((".png", ".svg")):
+        raise UsageError(f"--plot {plot_file}: the file name must end in .png or .svg")
+    job = build_study(
+        platform,
+        vary=options["vary"],
+        log=options["log"],
+        tolerances=options["tolerances"],
+        n_samples=options["samples"],
+        sampling=options["sampling"],
+        seed=options["seed"],
+        limits_file=options["limits_file"],
+        force=options["force"],
+        note=_warn,
+    )
+    inputs = (platform, *job.inputs)
+    guard_output(output, inputs)
+    guard_output(plot_file, inputs, "--plot")
+    verdicts = None
+    shapes = False
+    if job.limits is not None:
+        verdicts = make_verdicts(job.limits, job.base.system.support_names)
+        shapes = needs_shapes(job.limits)
+    bar = LateProgress(f"evaluating {len(job.values):,} cases")
+    runner = None
+    if scheduler is not None or workers is not None:
+        from eli_vib.config.distributed import dask_runner
+
+        runner = dask_runner(scheduler, workers)
+    try:
+        if runner is not None:
+            result = runner(job, verdicts, shapes, bar)
+        else:
+            result = evaluate(
+                job.base,
+                job.params,
+                job.values,
+                verdicts=verdicts,
+                needs_shapes=shapes,
+                screen=screen,
+                progress=bar,
+            )
+    finally:
+        bar.close()
+    if job.not_evaluated:
+        text = (
+            f"not evaluated in a study (they need a full analysis per design; "
+            f"use eli-vib check): {', '.join(job.not_evaluated)}"
+        )
+        _warn(f"warning: {text}")
+        result.notes.append(text)
+    if result.invalid:
+        first = result.invalid[0]
+        row = result.values[first.case]
+        values = ", ".join(
+            f"{p.path} = {x:g}" for p, x in zip(job.params, row, strict=False)
+        )
+        count = int((~result.valid).sum())
+        if on_invalid == "stop":
+            raise UsageError(
+                f"case {first.case + 1} ({values}) makes no platform: {first.reason} "
+                f"({count:,} such cases; --on-invalid skip leaves them out)"
+            )
+        _warn(
+            f"warning: {count:,} invalid cases skipped; the first: case "
+            f"{first.case + 1} ({values}): {first.reason}"
+        )
+    source = job.inp.source
+    title = job.inp.platform.name or Path(source).stem
+    if plot_file is not None:
+        from eli_vib.report.plot import plot_study
+
+        _draw(plot_file, lambda tmp: plot_study(tmp, result, job.limits, title))
+    writers: dict[str, Callable[[], str]]
+    if job.tolerance:
+        summary = summarise(result)
+        sampling, seed = options["sampling"], options["seed"]
+        writers = {
+            "json": lambda: to_json(
+                report.tolerance_payload(result, summary, source, sampling, seed)
+            ),
+            "csv": lambda: report.grid_csv(result),
+            "table": lambda: report.tolerance_table(
+                result, summary, source, title, color=False if output else None
+            ),
+        }
+    else:
+        writers = {
+            "json": lambda: to_json(report.grid_payload(result, source)),
+            "csv": lambda: report.grid_csv(result),
+            "table": lambda: report.grid_table(
+                result, source, title, color=False if output else None
+            ),
+        }
+    write_output(writers[fmt](), output, inputs)
+
+
+@cli.command()
 @click.argument("record", type=click.Path(dir_okay=False))
 @click.option(
     "--damping",

@@ -267,6 +267,95 @@ class SimulateSpec:
         )
 
 
+STUDY_TARGETS = (
+    "mass",
+    "radius",
+    "inertia",
+    "a",
+    "b",
+    "h",
+    "k",
+    "kr",
+    "position",
+    "orientation",
+)
+"""What a study parameter sets (see :class:`StudyParameter`)."""
+
+
+@dataclass(frozen=True)
+class StudyParameter:
+    """A number of the platform file that a study varies.
+
+    Attributes
+    ----------
+    path : str
+        As written: ``supports[*].stiffness.z``, ``body.mass`` ...
+    target : str
+        One of :data:`STUDY_TARGETS`: the body's ``mass``, a
+        ``radius`` of gyration (``component`` 0-2), an ``inertia`` entry
+        (``component`` 0-5: xx, yy, zz, xy, xz, yz), the symmetric layout's
+        ``a``, ``b``, ``h``, a support's stiffness ``k`` or rotational
+        stiffness ``kr`` (``component`` the own axis), ``position``
+        (``component`` the coordinate) or ``orientation`` angle [deg].
+    supports : tuple of int
+        The supports it sets (all four for the symmetric layout's
+        stiffness); empty for the body and a, b, h.
+    component : int
+        Axis, coordinate or inertia entry.
+    base : tuple of float
+        The file's value for each of ``supports`` (one value otherwise).
+    each : bool
+        ``[*]`` (or the symmetric stiffness): a tolerance samples each
+        support on its own; a ``--vary`` sets them all to the same value.
+    """
+
+    path: str
+    target: str
+    supports: tuple[int, ...] = ()
+    component: int = 0
+    base: tuple[float, ...] = (0.0,)
+    each: bool = False
+
+    @property
+    def width(self) -> int:
+        """Sampled dimensions: one per support for a ``[*]`` tolerance."""
+        return len(self.supports) if self.each else 1
+
+
+@dataclass(frozen=True)
+class StudyBase:
+    """The design a study varies, as the kernel needs it.
+
+    Attributes
+    ----------
+    system : System
+        The platform as given.
+    radii : ndarray, shape (3,), or None
+        Radii of gyration when the file gives them (the inertia then follows
+        the mass); None for a full inertia tensor.
+    orientation_deg : ndarray, shape (n, 3), or None
+        The supports' orientation angles (for ``orientation`` parameters).
+    """
+
+    system: System
+    radii: np.ndarray | None = None
+    orientation_deg: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class CaseArrays:
+    """Stacked inputs of N cases."""
+
+    mass: np.ndarray  # (N,)
+    inertia: np.ndarray  # (N, 3, 3)
+    positions: np.ndarray  # (N, n, 3)
+    rotations: np.ndarray  # (N, n, 3, 3) or (n, 3, 3)
+    k: np.ndarray  # (N, n, 3)
+    kr: np.ndarray  # (N, n, 3)
+    symmetric: tuple[np.ndarray, ...] | None = None
+    """(a, b, h, kx, ky, kz) per case when the closed forms apply."""
+
+
 SEISMIC_DIRECTIONS = ("X", "Y", "Z")
 """Floor translations a design spectrum can load."""
 

@@ -1,0 +1,350 @@
+"""Many variants of one design: the library calls behind ``eli-vib study`` and ``tune``.
+
+A study varies numbers of the platform file (:class:`~eli_vib.design.StudyParameter`)
+and evaluates every case with the batched kernel of
+:mod:`eli_vib.physics.batch`: the parameters become stacked arrays (mass,
+inertia, support positions, axes and stiffness), the arrays natural
+frequencies (and mode shapes where a check needs them), and the frequencies
+verdicts (:mod:`eli_vib.checks.batch`). Cases are evaluated in chunks of
+:data:`CHUNK` so memory stays bounded; each chunk's result depends only on
+its own values, so any chunking (and any worker) gives the same numbers.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from eli_vib.design import CaseArrays, StudyBase, StudyParameter, System
+from eli_vib.physics.batch import (
+    stacked_matrices,
+    stacked_modes,
+    symmetric_frequencies,
+)
+from eli_vib.physics.rigid_body import rotation_matrix
+
+CHUNK = 65_536
+"""Cases evaluated at once (about 60 MB of work arrays for five supports)."""
+INERTIA_ENTRIES = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
+"""``inertia`` components: xx, yy, zz, xy, xz, yz."""
+
+
+@dataclass(frozen=True)
+class Invalid:
+    """A case whose values make no platform."""
+
+    case: int
+    reason: str
+
+
+def widths(params: Sequence[StudyParameter]) -> list[int]:
+    """Columns of the value matrix each parameter takes."""
+    return [p.width for p in params]
+
+
+def case_arrays(
+    base: StudyBase, params: Sequence[StudyParameter], values: np.ndarray
+) -> CaseArrays:
+    """The stacked inputs of the cases ``values`` (N, sum of widths)."""
+    s = base.system
+    v = np.asarray(values, dtype=float)
+    n_cases = v.shape[0]
+    mass = np.full(n_cases, s.mass)
+    radii = None if base.radii is None else np.tile(base.radii, (n_cases, 1))
+    inertia = np.tile(s.inertia, (n_cases, 1, 1))
+    positions = np.tile(s.positions, (n_cases, 1, 1))
+    k = np.tile(s.k, (n_cases, 1, 1))
+    kr = np.tile(s.kr, (n_cases, 1, 1))
+    angles = None
+    sym = s.symmetric
+    a = b = h = None
+    if sym is not None:
+        a, b, h = (np.full(n_cases, x) for x in (sym.a, sym.b, sym.h))
+    col = 0
+    for p in params:
+        w = p.width
+        vals = v[:, col : col + w]
+        col += w
+        one = vals[:, 0]
+        if p.target == "mass":
+            mass = one.copy()
+        elif p.target == "radius":
+            assert radii is not None
+            radii[:, p.component] = one
+        elif p.target == "inertia":
+            i, j = INERTIA_ENTRIES[p.component]
+            inertia[:, i, j] = inertia[:, j, i] = one
+        elif p.target in ("a", "b", "h"):
+            {"a": a, "b": b, "h": h}[p.target][:] = one  # type: ignore[index]
+        elif p.target in ("k", "kr", "position"):
+            arr = {"k": k, "kr": kr, "position": positions}[p.target]
+            idx = list(p.supports)
+            arr[:, idx, p.component] = vals if p.each else one[:, None]
+        elif p.target == "orientation":
+            if angles is None:
+                assert base.orientation_deg is not None
+                angles = np.tile(base.orientation_deg, (n_cases, 1, 1))
+            idx = list(p.supports)
+            angles[:, idx, p.component] = vals if p.each else one[:, None]
+    if radii is not None:
+        inertia = mass[:, None, None] * (radii[:, :, None] ** 2 * np.eye(3))
+    if sym is not None:
+        assert a is not None and b is not None and h is not None
+        signs = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=float)
+        positions = np.empty((n_cases, 4, 3))
+        positions[:, :, 0] = signs[:, 0] * a[:, None]
+        positions[:, :, 1] = signs[:, 1] * b[:, None]
+        positions[:, :, 2] = -h[:, None]
+    rotations = s.rotations if angles is None else rotation_matrix(angles)
+    symmetric = None
+    diagonal = np.all(inertia[:, [0, 0, 1], [1, 2, 2]] == 0.0)
+    if sym is not None and diagonal and angles is None and not np.any(kr):
+        assert a is not None and b is not None and h is not None
+        symmetric = (a, b, h, k[:, 0, 0], k[:, 0, 1], k[:, 0, 2])
+    return CaseArrays(mass, inertia, positions, rotations, k, kr, symmetric)
+
+
+def natural_frequencies(
+    arrays: CaseArrays, *, shapes: bool = False
+) -> tuple[np.ndarray, np.ndarray | None, np.ndarray, np.ndarray]:
+    """Frequencies (N, 6) [Hz], shapes (N, 6, 6) or None, and M, K stacks.
+
+    The symmetric closed forms when they apply and no shapes are needed;
+    else the stacked eigen-solution.
+    """
+    if arrays.symmetric is not None and not shapes:
+        a, b, h, kx, ky, kz = arrays.symmetric
+        jd = np.diagonal(arrays.inertia, axis1=1, axis2=2)
+        f = symmetric_frequencies(
+            arrays.mass, jd[:, 0], jd[:, 1], jd[:, 2], a, b, h, kx, ky, kz
+        )
+        return f, None, np.empty(0), np.empty(0)
+    mm, kk = stacked_matrices(
+        arrays.mass,
+        arrays.inertia,
+        arrays.positions,
+        arrays.rotations,
+        arrays.k,
+        arrays.kr,
+    )
+    f, phi = stacked_modes(mm, kk, shapes=shapes)
+    return f, phi, mm, kk
+
+
+@dataclass
+class StudyResult:
+    """Frequencies and verdicts of every case of a study."""
+
+    params: list[StudyParameter]
+    values: np.ndarray
+    """(N, columns) the values of each case."""
+    frequency_hz: np.ndarray
+    """(N, 6), nan for an invalid (skipped) case."""
+    valid: np.ndarray
+    """(N,) bool."""
+    check_names: list[str] = field(default_factory=list)
+    passed: np.ndarray | None = None
+    """(N, n_checks) bool, the verdict of each check in each case."""
+    margin: np.ndarray | None = None
+    """(N, n_checks) relative margin, nan where a check has none."""
+    invalid: list[Invalid] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def case_passed(self) -> np.ndarray | None:
+        """(N,) every check passed (False for an invalid case)."""
+        if self.passed is None:
+            return None
+        return self.valid & np.all(self.passed, axis=1)
+
+    @property
+    def worst_margin(self) -> np.ndarray | None:
+        """(N,) the smallest margin of each case.
+
+        -inf where a failed check has no margin, nan where no check has one.
+        """
+        if self.margin is None or self.passed is None:
+            return None
+        m = np.where(np.isnan(self.margin), np.inf, self.margin)
+        m = np.where(~self.passed & np.isnan(self.margin), -np.inf, m)
+        worst = m.min(axis=1) if m.shape[1] else np.full(len(m), np.nan)
+        return np.where(np.isinf(worst) & (worst > 0), np.nan, worst)
+
+
+Screen = Callable[[CaseArrays], tuple[np.ndarray, dict[int, str]]]
+"""``arrays -> (code per case, reason per code)``: 0 for a valid case."""
+
+Verdicts = Callable[
+    [CaseArrays, np.ndarray, np.ndarray | None, np.ndarray, np.ndarray],
+    tuple[list[str], np.ndarray, np.ndarray],
+]
+
+
+def evaluate(
+    base: StudyBase,
+    params: Sequence[StudyParameter],
+    values: np.ndarray,
+    *,
+    verdicts: Verdicts | None = None,
+    needs_shapes: bool = False,
+    screen: Screen | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    chunk: int = CHUNK,
+) -> StudyResult:
+    """Frequencies (and verdicts) of every case, chunk by chunk.
+
+    Parameters
+    ----------
+    base : StudyBase
+    params : sequence of StudyParameter
+    values : ndarray, shape (N, columns)
+        The parameter values of each case.
+    verdicts : callable, optional
+        ``(arrays, f, shapes, M, K) -> (names, passed, margin)`` for a chunk
+        (:func:`eli_vib.checks.batch.make_verdicts`).
+    needs_shapes : bool
+        Whether ``verdicts`` reads the mode shapes.
+    screen : callable, optional
+        Which cases make a platform at all (``config.study.screen``); the
+        others are left out (nan frequencies) and listed.
+    progress : callable, optional
+        Called with (cases done, cases) after each chunk.
+    """
+    v = np.asarray(values, dtype=float)
+    n_cases = v.shape[0]
+    freq = np.full((n_cases, 6), np.nan)
+    valid = np.ones(n_cases, dtype=bool)
+    names: list[str] = []
+    passed = margin = None
+    bad: list[Invalid] = []
+    for start in range(0, n_cases, chunk):
+        stop = min(start + chunk, n_cases)
+        arrays = case_arrays(base, params, v[start:stop])
+        if screen is not None:
+            code, reasons = screen(arrays)
+        else:
+            code, reasons = np.zeros(stop - start, dtype=np.int8), {}
+        ok = code == 0
+        for i in np.flatnonzero(~ok)[: max(0, 100 - len(bad))]:
+            bad.append(Invalid(start + int(i), reasons[int(code[i])]))
+        valid[start:stop] = ok
+        if not ok.all():  # evaluate the valid ones only
+            arrays = _subset(arrays, ok)
+        if ok.any():
+            f, phi, mm, kk = natural_frequencies(arrays, shapes=needs_shapes)
+            freq[start:stop][ok] = f
+            if verdicts is not None:
+                nm, ps, mg = verdicts(arrays, f, phi, mm, kk)
+                if passed is None:
+                    names = nm
+                    passed = np.zeros((n_cases, len(nm)), dtype=bool)
+                    margin = np.full((n_cases, len(nm)), np.nan)
+                assert margin is not None
+                passed[start:stop][ok] = ps
+                margin[start:stop][ok] = mg
+        if progress is not None:
+            progress(stop, n_cases)
+    if verdicts is not None and passed is None:  # no valid case at all
+        names, passed, margin = [], np.zeros((n_cases, 0), bool), np.zeros((n_cases, 0))
+    return StudyResult(list(params), v, freq, valid, names, passed, margin, bad)
+
+
+def _subset(arrays: CaseArrays, ok: np.ndarray) -> CaseArrays:
+    rot = arrays.rotations[ok] if arrays.rotations.ndim == 4 else arrays.rotations
+    sym = None if arrays.symmetric is None else tuple(x[ok] for x in arrays.symmetric)
+    return CaseArrays(
+        arrays.mass[ok],
+        arrays.inertia[ok],
+        arrays.positions[ok],
+        rot,
+        arrays.k[ok],
+        arrays.kr[ok],
+        sym,
+    )
+
+
+def case_system(
+    base: StudyBase, params: Sequence[StudyParameter], row: np.ndarray
+) -> System:
+    """The System of one case (for the full check of a few cases)."""
+    from dataclasses import replace
+
+    a = case_arrays(base, params, np.asarray(row, dtype=float)[None, :])
+    rot = a.rotations[0] if a.rotations.ndim == 4 else a.rotations
+    sym = base.system.symmetric
+    if sym is not None and a.symmetric is not None:
+        sa, sb, sh, kx, ky, kz = (float(x[0]) for x in a.symmetric)
+        sym = replace(sym, a=sa, b=sb, h=sh, k=np.array([kx, ky, kz]))
+    elif sym is not None:
+        sym = None  # the closed forms no longer apply (e.g. a product of inertia)
+    return replace(
+        base.system,
+        mass=float(a.mass[0]),
+        inertia=a.inertia[0],
+        positions=a.positions[0],
+        rotations=rot,
+        k=a.k[0],
+        kr=a.kr[0],
+        symmetric=sym,
+    )
+
+
+PERCENTILES = (1, 5, 50, 95, 99)
+Z95 = 1.959963984540054
+"""Two-sided 95 % normal quantile (Wilson interval)."""
+
+
+def wilson(failures: int, n: int) -> tuple[float, float]:
+    """95 % Wilson score interval of a probability from ``failures`` of ``n``."""
+    if n == 0:
+        return (0.0, 1.0)
+    p = failures / n
+    z2 = Z95 * Z95
+    centre = (p + z2 / (2 * n)) / (1 + z2 / n)
+    half = Z95 * np.sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n)
+    return (max(0.0, float(centre - half)), min(1.0, float(centre + half)))
+
+
+@dataclass(frozen=True)
+class ToleranceSummary:
+    """Statistics of a tolerance study over its valid samples."""
+
+    samples: int
+    valid: int
+    mean: np.ndarray
+    std: np.ndarray
+    percentiles: dict[int, np.ndarray]
+    failure_probability: dict[str, float]
+    """``any`` and each check's name."""
+    interval: dict[str, tuple[float, float]]
+    """95 % Wilson interval of each probability."""
+
+
+def summarise(result: StudyResult) -> ToleranceSummary:
+    """Mean, standard deviation and percentiles per mode; failure probabilities."""
+    ok = result.valid
+    f = result.frequency_hz[ok]
+    n = int(ok.sum())
+    pct = {
+        q: np.percentile(f, q, axis=0) if n else np.full(6, np.nan) for q in PERCENTILES
+    }
+    prob: dict[str, float] = {}
+    ci: dict[str, tuple[float, float]] = {}
+    if result.passed is not None and n:
+        passed = result.passed[ok]
+        fails = int(np.sum(~passed.all(axis=1)))
+        prob["any"], ci["any"] = fails / n, wilson(fails, n)
+        for c, name in enumerate(result.check_names):
+            k = int(np.sum(~passed[:, c]))
+            prob[name], ci[name] = k / n, wilson(k, n)
+    return ToleranceSummary(
+        samples=len(ok),
+        valid=n,
+        mean=f.mean(axis=0) if n else np.full(6, np.nan),
+        std=f.std(axis=0, ddof=1) if n > 1 else np.full(6, np.nan),
+        percentiles=pct,
+        failure_probability=prob,
+        interval=ci,
+    )

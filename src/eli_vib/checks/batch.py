@@ -1,0 +1,278 @@
+"""The frequency and static checks of many designs at once (studies, tuning).
+
+The same verdicts and margins as :mod:`eli_vib.checks.modal` and
+:mod:`eli_vib.checks.static`, on arrays: ``passed`` and ``margin`` of shape
+(N, n_checks), one column per check instance. The names carry the mode
+index only (a mode's label can change from case to case): ``frequency: mode
+3``, ``mode: Z``, ``avoid: pump 24.5 Hz, mode 2``, ``separation: modes 1-2``,
+``decoupling: mode 4``, ``static: max deflection``, ``tension: support
++a+b``. Checks of the response (ground, comfort, support force, seismic)
+need a full analysis per case: :func:`unsupported` names them.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from eli_vib import DOF_NAMES, STANDARD_GRAVITY
+from eli_vib.analysis.modal import TENSION_TOL
+from eli_vib.checks.common import num
+from eli_vib.checks.specs import Limits
+from eli_vib.design import CaseArrays
+from eli_vib.physics.rigid_body import point_transform
+
+LABEL_SHARE = 0.10
+"""A DOF with at least this kinetic-energy share is in a mode's label."""
+
+
+def unsupported(limits: Limits) -> list[str]:
+    """The kinds of limits a study cannot evaluate on arrays."""
+    out = []
+    if limits.ground:
+        out.append("response (ground vibration)")
+    if limits.human:
+        out.append("response (human comfort)")
+    if limits.support_force:
+        out.append("support_force")
+    if limits.seismic is not None:
+        out.append("seismic")
+    return out
+
+
+def needs_shapes(limits: Limits) -> bool:
+    """Whether the verdicts read mode shapes (labels, decoupling)."""
+    labels = any(m.label is not None for m in limits.modes) or any(
+        isinstance(r, str) for p in limits.separations for r in p.modes
+    )
+    return labels or limits.decoupling_min_energy is not None
+
+
+@dataclass
+class _Columns:
+    names: list[str]
+    passed: list[np.ndarray]
+    margin: list[np.ndarray]
+
+    def add(self, name: str, passed: np.ndarray, margin: np.ndarray) -> None:
+        self.names.append(name)
+        self.passed.append(np.asarray(passed, dtype=bool))
+        self.margin.append(np.asarray(margin, dtype=float))
+
+
+def _lower(value: np.ndarray, limit: float) -> np.ndarray:
+    return (value - limit) / limit if limit else np.full_like(value, np.nan)
+
+
+def _upper(value: np.ndarray, limit: float) -> np.ndarray:
+    return (limit - value) / limit if limit else np.full_like(value, np.nan)
+
+
+def _range(
+    f: np.ndarray, lo: float | None, hi: float | None
+) -> tuple[np.ndarray, np.ndarray]:
+    passed = np.ones(f.shape, dtype=bool)
+    margin = np.full(f.shape, np.inf)
+    if lo is not None:
+        passed &= f >= lo
+        margin = np.minimum(margin, _lower(f, lo))
+    if hi is not None:
+        passed &= f <= hi
+        margin = np.minimum(margin, _upper(f, hi))
+    return passed, np.where(np.isinf(margin), np.nan, margin)
+
+
+def energies(mm: np.ndarray, phi: np.ndarray) -> np.ndarray:
+    """Kinetic-energy share (N, mode, DOF) of mass-normalised shapes."""
+    e = phi * (mm @ phi)  # (N, DOF, mode)
+    return np.swapaxes(e, 1, 2)
+
+
+def select(e: np.ndarray, ref: int | str) -> np.ndarray:
+    """Per case: the 0-based mode a reference names, -1 where none or several.
+
+    A label matches exactly first (its DOFs hold >= 10 % each, largest first
+    in the label's order), else the same set of DOFs in any order, as
+    :func:`eli_vib.checks.modal.select_mode`.
+    """
+    n = e.shape[0]
+    if isinstance(ref, int):
+        return np.full(n, ref - 1 if ref <= 6 else -1)
+    parts = [p.strip() for p in ref.split("+")]
+    idx = [DOF_NAMES.index(p) for p in parts if p in DOF_NAMES]
+    if len(idx) != len(parts):
+        return np.full(n, -1)
+    wanted = np.zeros(6, dtype=bool)
+    wanted[idx] = True
+    member = e >= LABEL_SHARE  # (N, mode, DOF)
+    same = np.all(member == wanted, axis=-1)
+    ordered = same.copy()
+    for a, b in itertools.pairwise(idx):
+        ordered &= e[..., a] > e[..., b]
+    out = np.full(n, -1)
+    for mask in (same, ordered):  # exact wins where it is unique
+        unique = mask.sum(axis=1) == 1
+        out = np.where(unique, np.argmax(mask, axis=1), out)
+        if mask is same:
+            out = np.where(~unique, -1, out)
+    return out
+
+
+def make_verdicts(
+    limits: Limits, support_names: tuple[str, ...]
+) -> Callable[
+    [CaseArrays, np.ndarray, np.ndarray | None, np.ndarray, np.ndarray],
+    tuple[list[str], np.ndarray, np.ndarray],
+]:
+    """The verdicts of ``limits`` for chunks of cases (see the module doc)."""
+
+    def verdicts(
+        arrays: CaseArrays,
+        f: np.ndarray,
+        phi: np.ndarray | None,
+        mm: np.ndarray,
+        kk: np.ndarray,
+    ) -> tuple[list[str], np.ndarray, np.ndarray]:
+        n = f.shape[0]
+        cols = _Columns([], [], [])
+        rigid = f <= 0.0
+        nan = np.full(n, np.nan)
+        e = None if phi is None else energies(mm, phi)
+        lo, hi = limits.frequency_min_hz, limits.frequency_max_hz
+        if lo is not None or hi is not None:
+            for j in range(6):
+                ok, mg = _range(f[:, j], lo, hi)
+                if limits.frequency_allow_free:
+                    ok, mg = ok | rigid[:, j], np.where(rigid[:, j], np.nan, mg)
+                else:
+                    ok, mg = ok & ~rigid[:, j], np.where(rigid[:, j], np.nan, mg)
+                cols.add(f"frequency: mode {j + 1}", ok, mg)
+        for ml in limits.modes:
+            ref = ml.mode if ml.mode is not None else ml.label
+            assert ref is not None
+            name = (
+                f"mode: mode {ml.mode}" if ml.mode is not None else f"mode: {ml.label}"
+            )
+            if isinstance(ref, str):
+                assert e is not None
+                sel = select(e, ref)
+            else:
+                sel = select(np.zeros((n, 6, 6)), ref)
+            picked = np.take_along_axis(f, np.maximum(sel, 0)[:, None], 1)[:, 0]
+            ok, mg = _range(picked, ml.min_hz, ml.max_hz)
+            gone = (sel < 0) | (picked <= 0)
+            cols.add(name, ok & ~gone, np.where(gone, np.nan, mg))
+        for band in limits.avoid:
+            fa, m = band.frequency_hz, band.margin
+            for j in range(6):
+                d = np.abs(f[:, j] - fa) / fa
+                cols.add(
+                    f"avoid: {band.name} {num(fa)} Hz, mode {j + 1}",
+                    (d >= m) | rigid[:, j],
+                    np.where(rigid[:, j], np.nan, _lower(d, m)),
+                )
+        ratio = limits.separation_min_ratio
+        if ratio is not None:
+            for j in range(5):
+                skip = rigid[:, j]
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    value = f[:, j + 1] / np.where(skip, 1.0, f[:, j])
+                cols.add(
+                    f"separation: modes {j + 1}-{j + 2}",
+                    (value >= ratio) | skip,
+                    np.where(skip, np.nan, _lower(value, ratio)),
+                )
+        for pair in limits.separations:
+            picks = []
+            for ref in pair.modes:
+                if isinstance(ref, str):
+                    assert e is not None
+                    picks.append(select(e, ref))
+                else:
+                    picks.append(select(np.zeros((n, 6, 6)), ref))
+            fa_ = np.take_along_axis(f, np.maximum(picks[0], 0)[:, None], 1)[:, 0]
+            fb_ = np.take_along_axis(f, np.maximum(picks[1], 0)[:, None], 1)[:, 0]
+            low, high = np.minimum(fa_, fb_), np.maximum(fa_, fb_)
+            gone = (picks[0] < 0) | (picks[1] < 0) | (picks[0] == picks[1]) | (low <= 0)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                value = high / np.where(gone, 1.0, low)
+            names = " / ".join(str(r) for r in pair.modes)
+            cols.add(
+                f"separation: {names}",
+                (value >= pair.min_ratio) & ~gone,
+                np.where(gone, np.nan, _lower(value, pair.min_ratio)),
+            )
+        share = limits.decoupling_min_energy
+        if share is not None:
+            assert e is not None
+            top = e.max(axis=2)
+            for j in range(6):
+                cols.add(
+                    f"decoupling: mode {j + 1}",
+                    (top[:, j] >= share) | rigid[:, j],
+                    np.where(rigid[:, j], np.nan, _lower(top[:, j], share)),
+                )
+        if limits.max_deflection is not None or limits.no_tension:
+            q, ok = static_deflection(arrays, kk)
+            if limits.max_deflection is not None:
+                lim = limits.max_deflection
+                pts = np.concatenate(
+                    [np.zeros((n, 1, 3)), arrays.positions], axis=1
+                )  # the CM and the support points
+                u = np.einsum("Npij,Nj->Npi", point_transform(pts), q)
+                value = np.linalg.norm(u, axis=2).max(axis=1)
+                cols.add(
+                    "static: max deflection",
+                    ok & (value <= lim),
+                    np.where(ok, _upper(value, lim), np.nan),
+                )
+            if limits.no_tension:
+                weight = arrays.mass * STANDARD_GRAVITY
+                g = point_transform(arrays.positions)  # (N, n, 3, 6)
+                u = np.einsum("Nnij,Nj->Nni", g, q)
+                rot = np.broadcast_to(arrays.rotations, (*arrays.positions.shape, 3))
+                local = np.einsum("Nnji,Nnj->Nni", rot, u)
+                reaction = -arrays.k[..., 2] * local[..., 2]
+                for i, s in enumerate(support_names):
+                    cols.add(
+                        f"tension: support {s}",
+                        ok & (reaction[:, i] >= -TENSION_TOL * weight),
+                        nan,
+                    )
+        if not cols.names:
+            return [], np.zeros((n, 0), bool), np.zeros((n, 0))
+        return cols.names, np.stack(cols.passed, 1), np.stack(cols.margin, 1)
+
+    return verdicts
+
+
+def static_deflection(
+    arrays: CaseArrays, kk: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """``K q = -m g e_z`` of every case: q (N, 6) and whether it has an equilibrium.
+
+    As :func:`eli_vib.physics.rigid_body.static_deflection` without given
+    free directions: K scaled to a unit diagonal, directions below 1e-9 of
+    its largest eigenvalue are free, and a load along one means no
+    equilibrium.
+    """
+    n = kk.shape[0]
+    load = np.zeros((n, 6))
+    load[:, 2] = -arrays.mass * STANDARD_GRAVITY
+    diag = np.diagonal(kk, axis1=1, axis2=2)
+    d = np.sqrt(np.where(diag > 0, diag, 1.0))
+    ks = kk / (d[:, :, None] * d[:, None, :])
+    w, v = np.linalg.eigh(ks)
+    keep = w > 1e-9 * np.maximum(w.max(axis=1, keepdims=True), 0.0)
+    fs = load / d
+    proj = np.einsum("Nij,Ni->Nj", v, fs)  # components along the eigenvectors
+    scale = np.abs(fs).max(axis=1, keepdims=True)
+    along_free = np.abs(np.where(keep, 0.0, proj)) > 1e-9 * np.maximum(scale, 1e-300)
+    ok = ~along_free.any(axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        coef = np.where(keep, proj / np.where(keep, w, 1.0), 0.0)
+    q = np.einsum("Nij,Nj->Ni", v, coef) / d
+    return q, ok

@@ -1,0 +1,435 @@
+"""Inputs of ``eli-vib study`` and ``eli-vib tune``: parameter paths, grids, samples.
+
+A parameter is a number of the platform file named by its path, spelt as
+error messages spell it: ``body.mass``, ``supports.symmetric.stiffness.z``,
+``supports[2].position[0]``, ``supports[*].stiffness.z`` (every support).
+:func:`resolve_path` checks it against the file and makes a
+:class:`~eli_vib.design.StudyParameter`; :func:`grid` and :func:`samples`
+make the value matrix of the cases; :func:`screen` says which cases are no
+platform at all. Every problem is a :class:`~eli_vib.errors.UsageError`.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from eli_vib.config.bounds import MAX_COEFFICIENT, MAX_LENGTH, MAX_MASS
+from eli_vib.config.build import PlatformInput, to_system
+from eli_vib.design import CaseArrays, StudyBase, StudyParameter
+from eli_vib.errors import UsageError
+
+MAX_PARAMETERS = 3
+"""Most ``--vary`` of one study (a full grid)."""
+MAX_CASES = 10_000_000
+"""Most cases without ``--force``."""
+SAMPLINGS = ("sobol", "lhs", "random")
+AXIS = {"x": 0, "y": 1, "z": 2}
+INERTIA = {"xx": 0, "yy": 1, "zz": 2, "xy": 3, "xz": 4, "yz": 5}
+_TOKEN = re.compile(r"^(?P<name>[A-Za-z_]+)(?P<index>(\[(\d+|\*)\])*)$")
+_INDEX = re.compile(r"\[(\d+|\*)\]")
+REALISABILITY_RTOL = 1e-6
+
+
+def _tokens(path: str, option: str) -> list[str | int]:
+    """``supports[2].position[0]`` -> ``["supports", 2, "position", 0]``."""
+    out: list[str | int] = []
+    for part in path.strip().split("."):
+        m = _TOKEN.match(part)
+        if not m:
+            raise UsageError(
+                f"{option} {path}: not a path like supports[0].stiffness.z"
+            )
+        out.append(m.group("name"))
+        for idx in _INDEX.findall(m.group("index")):
+            out.append("*" if idx == "*" else int(idx))
+    return out
+
+
+def valid_paths(inp: PlatformInput) -> list[str]:
+    """Every path this platform file lets a study vary."""
+    p = inp.platform
+    out = ["body.mass"]
+    if p.body.radii_of_gyration is not None:
+        out += [f"body.radii_of_gyration.{a}" for a in AXIS]
+    else:
+        out += [f"body.inertia.{e}" for e in INERTIA]
+    if not isinstance(p.supports, list):
+        out += [f"supports.symmetric.{n}" for n in ("a", "b", "h")]
+        out += [f"supports.symmetric.stiffness.{a}" for a in AXIS]
+        return out
+    for ref in ["*", *range(len(p.supports))]:
+        s = f"supports[{ref}]"
+        out += [f"{s}.stiffness.{a}" for a in AXIS]
+        out += [f"{s}.rotational_stiffness.{a}" for a in AXIS]
+        out += [f"{s}.position[{j}]" for j in range(3)]
+        out += [f"{s}.orientation[{j}]" for j in range(3)]
+    return out
+
+
+def _unknown(inp: PlatformInput, path: str, option: str, why: str = "") -> UsageError:
+    import difflib  # deferred: only a misspelt path needs it
+
+    paths = valid_paths(inp)
+    close = difflib.get_close_matches(path.strip(), paths, n=1, cutoff=0.5)
+    hint = f" (did you mean {close[0]}?)" if close else ""
+    text = why or "not a number of this platform file that a study can vary"
+    return UsageError(f"{option} {path}: {text}{hint}; e.g. {', '.join(paths[:4])}")
+
+
+def resolve_path(inp: PlatformInput, path: str, option: str) -> StudyParameter:
+    """The parameter a path names, checked against the platform file."""
+    t = _tokens(path, option)
+    p = inp.platform
+    body = p.body
+    text = path.strip()
+    if t[:1] == ["body"]:
+        if t == ["body", "mass"]:
+            return StudyParameter(text, "mass", base=(body.mass,))
+        if len(t) == 3 and t[1] == "radii_of_gyration" and t[2] in AXIS:
+            if body.radii_of_gyration is None:
+                raise _unknown(
+                    inp, path, option, "the file gives body.inertia, not radii"
+                )
+            r = body.radii_of_gyration
+            return StudyParameter(
+                text, "radius", component=AXIS[str(t[2])], base=(getattr(r, str(t[2])),)
+            )
+        if len(t) == 3 and t[1] == "inertia" and t[2] in INERTIA:
+            if body.inertia is None:
+                raise _unknown(inp, path, option, "the file gives radii_of_gyration")
+            return StudyParameter(
+                text,
+                "inertia",
+                component=INERTIA[str(t[2])],
+                base=(getattr(body.inertia, str(t[2])),),
+            )
+        raise _unknown(inp, path, option)
+    if t[:1] != ["supports"]:
+        why = (
+            "damping does not move the natural frequencies a study reports"
+            if "damping" in t
+            else ""
+        )
+        raise _unknown(inp, path, option, why)
+    if "damping" in t:
+        raise _unknown(
+            inp, path, option, "damping does not move the natural frequencies"
+        )
+    if not isinstance(p.supports, list):
+        s = p.supports.symmetric
+        if len(t) == 3 and t[1] == "symmetric" and t[2] in ("a", "b", "h"):
+            name = str(t[2])
+            return StudyParameter(text, name, base=(float(getattr(s, name)),))
+        if len(t) == 4 and t[1:3] == ["symmetric", "stiffness"] and t[3] in AXIS:
+            value = float(getattr(s.stiffness, str(t[3])))
+            return StudyParameter(
+                text, "k", (0, 1, 2, 3), AXIS[str(t[3])], (value,) * 4, each=False
+            )
+        raise _unknown(inp, path, option)
+    sup = p.supports
+    if len(t) < 3 or not (t[1] == "*" or isinstance(t[1], int)):
+        raise _unknown(inp, path, option)
+    which = list(range(len(sup))) if t[1] == "*" else [int(t[1])]
+    if t[1] != "*" and not 0 <= int(t[1]) < len(sup):
+        raise _unknown(inp, path, option, f"there are {len(sup)} supports (0-based)")
+    field_name, rest = t[2], t[3:]
+    each = t[1] == "*"
+    if field_name in ("stiffness", "rotational_stiffness") and len(rest) == 1:
+        if rest[0] not in AXIS:
+            raise _unknown(inp, path, option)
+        axis = str(rest[0])
+        base = tuple(
+            float(getattr(getattr(sup[i], str(field_name)), axis)) for i in which
+        )
+        target = "k" if field_name == "stiffness" else "kr"
+        return StudyParameter(text, target, tuple(which), AXIS[axis], base, each)
+    if field_name in ("position", "orientation") and len(rest) == 1:
+        j = rest[0]
+        if not isinstance(j, int) or not 0 <= j < 3:
+            raise _unknown(inp, path, option)
+        base = tuple(float(getattr(sup[i], str(field_name))[j]) for i in which)
+        return StudyParameter(text, str(field_name), tuple(which), j, base, each)
+    raise _unknown(inp, path, option)
+
+
+def study_base(inp: PlatformInput) -> StudyBase:
+    """What the cases vary from: the system, radii, support angles."""
+    p = inp.platform
+    r = p.body.radii_of_gyration
+    radii = None if r is None else np.array([r.x, r.y, r.z])
+    angles = None
+    if isinstance(p.supports, list):
+        angles = np.array([s.orientation for s in p.supports], dtype=float)
+    return StudyBase(to_system(p), radii, angles)
+
+
+# --- grids and samples --------------------------------------------------------
+
+
+def _number(text: str, what: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value):
+        raise UsageError(f"{what}: '{text}' is not a finite number")
+    return value
+
+
+@dataclass(frozen=True)
+class Vary:
+    """One ``--vary PATH=START:STOP:N``."""
+
+    path: str
+    values: np.ndarray
+
+
+def parse_vary(text: str, log: bool) -> tuple[str, np.ndarray]:
+    """``PATH=START:STOP:N`` -> (path, N values), linear or log-spaced."""
+    path, sep, spec = text.partition("=")
+    what = f"--vary {text}"
+    parts = spec.split(":")
+    if not sep or len(parts) != 3:
+        raise UsageError(f"{what}: write PATH=START:STOP:N")
+    start, stop = _number(parts[0], what), _number(parts[1], what)
+    try:
+        n = int(parts[2])
+    except ValueError:
+        raise UsageError(
+            f"{what}: N must be a whole number (got '{parts[2]}')"
+        ) from None
+    if n < 2:
+        raise UsageError(f"{what}: N must be at least 2 (got {n})")
+    if not start < stop:
+        raise UsageError(f"{what}: START must be below STOP (got {start:g}, {stop:g})")
+    if log and start <= 0:
+        raise UsageError(f"{what}: --log needs START > 0")
+    values = np.geomspace(start, stop, n) if log else np.linspace(start, stop, n)
+    return path.strip(), values
+
+
+def grid(axes: Sequence[np.ndarray], *, force: bool = False) -> np.ndarray:
+    """The full grid of up to three axes: (N, len(axes)), the first slowest."""
+    if len(axes) > MAX_PARAMETERS:
+        raise UsageError(f"at most {MAX_PARAMETERS} --vary (a full grid of them)")
+    n = math.prod(len(a) for a in axes)
+    if n > MAX_CASES and not force:
+        raise UsageError(
+            f"the grid has {n:,} cases, more than {MAX_CASES:,}: give --force to run it"
+        )
+    mesh = np.meshgrid(*axes, indexing="ij")
+    return np.stack([m.ravel() for m in mesh], axis=1)
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """One ``--tolerance PATH=±10%`` (or ``normal:5%``, ``normal:SIGMA``)."""
+
+    path: str
+    kind: str  # "uniform" | "normal"
+    size: float
+    relative: bool
+
+
+_TOL = re.compile(
+    r"^(?:(?P<pm>±|\+-|\+/-)|(?P<kind>uniform|normal):)\s*(?P<size>[0-9.eE+-]+)\s*(?P<pct>%)?$"
+)
+
+
+def parse_tolerance(text: str) -> Tolerance:
+    """``PATH=±10%``, ``PATH=+-10%``, ``PATH=normal:5%`` or ``PATH=normal:2e4``."""
+    path, sep, spec = text.partition("=")
+    what = f"--tolerance {text}"
+    m = _TOL.match(spec.strip())
+    if not sep or not m:
+        raise UsageError(
+            f"{what}: write PATH=±10% (uniform), PATH=normal:5% (sigma as a "
+            "fraction) or PATH=normal:SIGMA (SI units)"
+        )
+    kind = "normal" if m.group("kind") == "normal" else "uniform"
+    size = _number(m.group("size"), what)
+    relative = m.group("pct") is not None
+    if relative:
+        size /= 100.0
+    elif kind == "uniform":
+        raise UsageError(f"{what}: a ± tolerance is in percent (±10%)")
+    if not size > 0:
+        raise UsageError(f"{what}: the tolerance must be positive")
+    if kind == "uniform" and size >= 1:
+        raise UsageError(f"{what}: ±{100 * size:g}% would reach zero or below")
+    return Tolerance(path.strip(), kind, size, relative)
+
+
+def unit_samples(n: int, d: int, sampling: str, seed: int | None) -> np.ndarray:
+    """``n`` points of the unit cube in ``d`` dimensions (reproducible by seed)."""
+    if sampling == "random":
+        return np.random.default_rng(seed).random((n, d))
+    from scipy.stats import qmc  # deferred: only tolerance studies sample
+
+    engine: Any
+    if sampling == "sobol":
+        engine = qmc.Sobol(d, scramble=True, seed=seed)
+    else:
+        engine = qmc.LatinHypercube(d, seed=seed)
+    import warnings
+
+    with warnings.catch_warnings():  # Sobol's balance wants 2^m points: fine
+        warnings.simplefilter("ignore")
+        return np.asarray(engine.random(n))
+
+
+def samples(
+    params: Sequence[StudyParameter],
+    tolerances: Sequence[Tolerance],
+    n: int,
+    sampling: str,
+    seed: int | None,
+) -> np.ndarray:
+    """The value matrix of a tolerance study: (n, columns)."""
+    from scipy.special import ndtri  # deferred with scipy
+
+    d = sum(p.width for p in params)
+    u = unit_samples(n, d, sampling, seed)
+    u = np.clip(u, 1e-12, 1.0 - 1e-12)
+    cols = []
+    c = 0
+    for p, t in zip(params, tolerances, strict=True):
+        for w in range(p.width):
+            base = p.base[w] if p.each else p.base[0]
+            x = u[:, c]
+            c += 1
+            if t.kind == "uniform":
+                cols.append(base * (1.0 + t.size * (2.0 * x - 1.0)))
+            elif t.relative:
+                cols.append(base * (1.0 + t.size * ndtri(x)))
+            else:
+                cols.append(base + t.size * ndtri(x))
+    return np.column_stack(cols)
+
+
+# --- which cases make a platform ---------------------------------------------
+
+
+def screen(arrays: CaseArrays) -> tuple[np.ndarray, dict[int, str]]:
+    """Per case 0 if the values make a platform, else the code of the problem."""
+    n = arrays.mass.shape[0]
+    code = np.zeros(n, dtype=np.int8)
+
+    def flag(bad: np.ndarray, c: int) -> None:
+        code[(code == 0) & bad] = c
+
+    m = arrays.mass
+    flag(~np.isfinite(m) | (m <= 0) | (m > MAX_MASS), 1)
+    for arr in (arrays.k, arrays.kr):
+        bad = ~np.isfinite(arr) | (arr < 0) | (arr > MAX_COEFFICIENT)
+        flag(bad.reshape(n, -1).any(axis=1), 2)
+    pos = arrays.positions
+    flag((~np.isfinite(pos) | (np.abs(pos) > MAX_LENGTH)).reshape(n, -1).any(1), 3)
+    if arrays.symmetric is not None:
+        flag((arrays.symmetric[0] < 0) | (arrays.symmetric[1] < 0), 3)
+    j = arrays.inertia
+    finite = np.isfinite(j).reshape(n, -1).all(axis=1)
+    flag(~finite, 4)
+    p = np.linalg.eigvalsh(np.where(finite[:, None, None], j, np.eye(3)))
+    slack = REALISABILITY_RTOL * np.abs(p).max(axis=1, keepdims=True)
+    total = p.sum(axis=1, keepdims=True)
+    flag((p <= 0).any(axis=1) | (p > total - p + slack).any(axis=1), 4)
+    return code, REASONS
+
+
+REASONS = {
+    1: "the mass must be positive (and at most 1e12 kg)",
+    2: "a stiffness must be >= 0 (and at most 1e18)",
+    3: "a length is negative or beyond 1e6 m",
+    4: "the inertia is not that of a real body (positive principal moments, "
+    "each at most the sum of the other two)",
+}
+
+
+# --- a whole study from the command line ------------------------------------
+
+
+@dataclass
+class StudyJob:
+    """What ``eli-vib study`` runs."""
+
+    inp: PlatformInput
+    base: StudyBase
+    params: list[StudyParameter]
+    values: np.ndarray
+    tolerance: bool
+    limits: Any = None  # checks.Limits or None
+    not_evaluated: tuple[str, ...] = ()
+    inputs: tuple[str, ...] = ()
+
+
+def build_study(
+    platform: str | None,
+    *,
+    vary: Sequence[str] = (),
+    log: bool = False,
+    tolerances: Sequence[str] = (),
+    n_samples: int = 10_000,
+    sampling: str = "sobol",
+    seed: int | None = None,
+    limits_file: str | None = None,
+    force: bool = False,
+    note: Any = None,
+) -> StudyJob:
+    """Read the platform (and limits) and make the cases of a study."""
+    from eli_vib.checks.batch import unsupported
+    from eli_vib.config.build import read_platform
+    from eli_vib.config.limits import read_limits
+
+    if bool(vary) == bool(tolerances):
+        raise UsageError(
+            "give --vary PATH=START:STOP:N (a parameter study) or --tolerance "
+            "PATH=±10% (a tolerance study), not both"
+            if vary
+            else "nothing to study: give --vary PATH=START:STOP:N or --tolerance "
+            "PATH=±10%"
+        )
+    kwargs = {} if note is None else {"note": note}
+    inp = read_platform(platform, full=True, **kwargs)
+    base = study_base(inp)
+    if vary:
+        parsed = [parse_vary(text, log) for text in vary]
+        params = [resolve_path(inp, path, "--vary") for path, _ in parsed]
+        values = grid([v for _, v in parsed], force=force)
+        tol = False
+    else:
+        if not 1 <= n_samples <= MAX_CASES or (n_samples > MAX_CASES and not force):
+            raise UsageError(
+                f"--samples must be 1 to {MAX_CASES:,} (got {n_samples:,}; more "
+                "with --force)"
+            )
+        specs = [parse_tolerance(text) for text in tolerances]
+        params = [resolve_path(inp, t.path, "--tolerance") for t in specs]
+        for p, t in zip(params, specs, strict=True):
+            if t.relative and not any(p.base):
+                raise UsageError(
+                    f"--tolerance {t.path}: the file's value is 0, so a relative "
+                    "tolerance is 0; give an absolute normal:SIGMA"
+                )
+        if sampling not in SAMPLINGS:
+            raise UsageError(f"--sampling {sampling}: one of {', '.join(SAMPLINGS)}")
+        values = samples(params, specs, n_samples, sampling, seed)
+        tol = True
+    seen = [p.path for p in params]
+    if len(set(seen)) != len(seen):
+        raise UsageError("each parameter may be given once")
+    limits = None
+    inputs: list[str] = [inp.path] if inp.path else []
+    skipped: tuple[str, ...] = ()
+    if limits_file is not None or inp.platform.limits is not None:
+        limits, spectra = read_limits(inp, base.system, limits_file)
+        inputs += [limits_file] if limits_file else []
+        inputs += list(spectra)
+        skipped = tuple(unsupported(limits))
+    return StudyJob(inp, base, params, values, tol, limits, skipped, tuple(inputs))

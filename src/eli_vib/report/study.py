@@ -1,0 +1,267 @@
+"""Writers of ``eli-vib study``: parameter grids and tolerance statistics."""
+
+from __future__ import annotations
+
+import csv
+import io
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from eli_vib import __version__
+from eli_vib.analysis.study import PERCENTILES, StudyResult, ToleranceSummary
+from eli_vib.report.common import fmt, heading, render, shown_rows
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+TABLE_ROWS = 40
+"""A grid of more cases is summarised (first and last cases and the best)."""
+
+
+def _columns(result: StudyResult) -> list[tuple[str, int]]:
+    """(path, column) of each value column: a [*] tolerance has one per support."""
+    out = []
+    c = 0
+    for p in result.params:
+        if p.each:
+            for i in p.supports:
+                out.append((p.path.replace("[*]", f"[{i}]"), c))
+                c += 1
+        else:
+            out.append((p.path, c))
+            c += 1
+    return out
+
+
+def _verdict(
+    result: StudyResult, i: int
+) -> tuple[bool | None, float | None, list[str]]:
+    passed = result.case_passed
+    if passed is None:
+        return None, None, []
+    if not result.valid[i]:
+        return False, None, ["invalid case"]
+    worst = result.worst_margin
+    assert worst is not None and result.passed is not None
+    w = float(worst[i])
+    failed = [n for c, n in enumerate(result.check_names) if not result.passed[i, c]]
+    return bool(passed[i]), (None if np.isnan(w) else w), failed
+
+
+def grid_payload(result: StudyResult, source: str) -> dict[str, Any]:
+    """The JSON of a parameter study (contract of issue 11).
+
+    ``{"parameters": [{"path", "values"}], "cases": [{"values": {path: v},
+    "frequency_hz": [6], "passed": bool|null, "worst_margin": m|null,
+    "failed": [names]}]}``; ``frequency_hz`` is null for an invalid case.
+    """
+    cases = []
+    cols = _columns(result)
+    for i in range(len(result.values)):
+        passed, worst, failed = _verdict(result, i)
+        cases.append(
+            {
+                "values": {p: float(result.values[i, c]) for p, c in cols},
+                "frequency_hz": result.frequency_hz[i] if result.valid[i] else None,
+                "passed": passed,
+                "worst_margin": worst,
+                "failed": failed,
+            }
+        )
+    return {
+        "source": source,
+        "eli_vib_version": __version__,
+        "parameters": [
+            {"path": p.path, "values": np.unique(result.values[:, c])}
+            for p, (_, c) in zip(result.params, cols, strict=False)
+        ],
+        "checks": result.check_names,
+        "cases": cases,
+        "invalid": [{"case": b.case, "reason": b.reason} for b in result.invalid],
+        "notes": result.notes,
+    }
+
+
+def grid_csv(result: StudyResult) -> str:
+    """One row per case: values, six frequencies, passed, worst margin."""
+    cols = _columns(result)
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    header = [p for p, _ in cols] + [f"f{j + 1}_hz" for j in range(6)]
+    if result.passed is not None:
+        header += ["passed", "worst_margin"]
+    w.writerow(header)
+    worst = result.worst_margin
+    passed = result.case_passed
+    for i in range(len(result.values)):
+        row = [f"{result.values[i, c]:.10g}" for _, c in cols]
+        row += [f"{x:.10g}" if result.valid[i] else "" for x in result.frequency_hz[i]]
+        if passed is not None and worst is not None:
+            row += [
+                str(bool(passed[i])).lower(),
+                "" if np.isnan(worst[i]) else f"{worst[i]:.6g}",
+            ]
+        w.writerow(row)
+    return buf.getvalue()
+
+
+def grid_table(
+    result: StudyResult, source: str, title: str, *, color: bool | None = None
+) -> str:
+    """One row per case (a summary for large grids)."""
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table
+
+    r = result
+    cols = _columns(r)
+
+    def draw(console: Console) -> None:
+        heading(console, title, source)
+        n = len(r.values)
+        passed = r.case_passed
+        line = f"{n:,} cases"
+        if passed is not None:
+            line += f", {int(passed.sum()):,} pass every check"
+        if not r.valid.all():
+            line += f", {int((~r.valid).sum()):,} invalid (skipped)"
+        console.print(line)
+        t = Table(box=box.SIMPLE_HEAD)
+        for p, _ in cols:
+            t.add_column(p, justify="right")
+        for j in range(6):
+            t.add_column(f"f{j + 1} [Hz]", justify="right")
+        if passed is not None:
+            t.add_column("verdict")
+            t.add_column("worst margin", justify="right")
+        rows, hidden = shown_rows(n, False)
+        if n > TABLE_ROWS:
+            rows = [*range(TABLE_ROWS // 2), *range(n - TABLE_ROWS // 2, n)]
+            hidden = n - TABLE_ROWS
+        for i in rows:
+            if hidden and i == n - TABLE_ROWS // 2:
+                t.add_row(f"... {hidden:,} more", *[""] * (len(cols) + 5))
+            row = [fmt(float(r.values[i, c])) for _, c in cols]
+            row += [f"{x:.4g}" if r.valid[i] else "—" for x in r.frequency_hz[i]]
+            if passed is not None:
+                ok, worst, _ = _verdict(r, i)
+                row += [
+                    "pass" if ok else "FAIL",
+                    "—" if worst is None else f"{100 * worst:+.1f} %",
+                ]
+            t.add_row(*row)
+        console.print(t)
+        if passed is not None and n:
+            margins = r.worst_margin
+            assert margins is not None
+            best = (
+                int(np.nanargmax(np.where(r.valid, margins, np.nan)))
+                if np.any(r.valid & ~np.isnan(margins))
+                else None
+            )
+            if best is not None:
+                values = ", ".join(
+                    f"{p} = {fmt(float(r.values[best, c]))}" for p, c in cols
+                )
+                console.print(
+                    f"largest worst-case margin {100 * margins[best]:+.1f} % at "
+                    f"{values}"
+                )
+        for b in r.invalid[:5]:
+            console.print(f"invalid: case {b.case + 1}: {b.reason}")
+        for note in r.notes:
+            console.print(f"note: {note}", soft_wrap=True)
+
+    return render(draw, color=color)
+
+
+def tolerance_payload(
+    result: StudyResult,
+    summary: ToleranceSummary,
+    source: str,
+    sampling: str,
+    seed: int | None,
+) -> dict[str, Any]:
+    """The JSON of a tolerance study (contract of issue 11)."""
+    fq = {"mean": summary.mean, "std": summary.std}
+    fq.update({f"p{q:02d}": summary.percentiles[q] for q in PERCENTILES})
+    return {
+        "source": source,
+        "eli_vib_version": __version__,
+        "samples": summary.samples,
+        "valid_samples": summary.valid,
+        "sampling": sampling,
+        "seed": seed,
+        "parameters": [p.path for p in result.params],
+        "frequency_hz": fq,
+        "failure_probability": summary.failure_probability,
+        "failure_probability_ci95": {k: list(v) for k, v in summary.interval.items()},
+        "invalid": [{"case": b.case, "reason": b.reason} for b in result.invalid],
+        "notes": result.notes,
+    }
+
+
+def tolerance_table(
+    result: StudyResult,
+    summary: ToleranceSummary,
+    source: str,
+    title: str,
+    *,
+    color: bool | None = None,
+) -> str:
+    """Per mode statistics and the failure probabilities."""
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table
+
+    s = summary
+
+    def draw(console: Console) -> None:
+        heading(console, title, source)
+        console.print(
+            f"{s.samples:,} samples of {', '.join(p.path for p in result.params)}"
+            + (
+                f" ({s.samples - s.valid:,} invalid, skipped)"
+                if s.valid < s.samples
+                else ""
+            )
+        )
+        t = Table(
+            box=box.SIMPLE_HEAD, title="Natural frequencies [Hz]", title_justify="left"
+        )
+        for c in ("mode", "mean", "std", *(f"p{q}" for q in PERCENTILES)):
+            t.add_column(c, justify="right")
+        for j in range(6):
+            t.add_row(
+                str(j + 1),
+                f"{s.mean[j]:.4g}",
+                f"{s.std[j]:.3g}",
+                *(f"{s.percentiles[q][j]:.4g}" for q in PERCENTILES),
+            )
+        console.print(t)
+        if s.failure_probability:
+            p = Table(
+                box=box.SIMPLE_HEAD,
+                title="Probability of failing",
+                title_justify="left",
+            )
+            for c in ("check", "probability", "95 % interval"):
+                p.add_column(c, justify="left" if c == "check" else "right")
+            items = sorted(
+                ((k, v) for k, v in s.failure_probability.items() if k != "any"),
+                key=lambda kv: -kv[1],
+            )
+            shown = [("any", s.failure_probability["any"])] + [
+                kv for kv in items if kv[1] > 0
+            ]
+            for k, v in shown[:30]:
+                lo, hi = s.interval[k]
+                p.add_row(
+                    "any check" if k == "any" else k,
+                    f"{100 * v:.3g} %",
+                    f"{100 * lo:.3g} - {100 * hi:.3g} %",
+                )
+            console.print(p)
+        for note in result.notes:
+            console.print(f"note: {note}", soft_wrap=True)
+
+    return render(draw, color=color)
