@@ -963,7 +963,12 @@ def study(
     if plot_file is not None:
         from eli_vib.report.plot import plot_study
 
-        _draw(plot_file, lambda tmp: plot_study(tmp, result, job.limits, title))
+        _draw(
+            plot_file,
+            lambda tmp: plot_study(
+                tmp, result, job.limits, title, histogram=job.tolerance
+            ),
+        )
     writers: dict[str, Callable[[], str]]
     if job.tolerance:
         summary = summarise(result)

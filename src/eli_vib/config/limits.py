@@ -87,10 +87,14 @@ def read_limits(
     limits_file: str | None,
     limits_raw: bytes | None = None,
     excitations: tuple[Drive, ...] = (),
+    *,
+    seismic_case: bool = True,
 ) -> tuple[checks.Limits, tuple[str, ...]]:
     """The check's limits, from ``--limits FILE`` or the platform's ``limits:``.
 
-    Returns the limits and the spectrum files they read.
+    Returns the limits and the spectrum files they read. With
+    ``seismic_case`` (``check``), seismic limits need the platform's
+    ``seismic:`` section.
     """
     # deferred: PyYAML and pydantic stay off the path of a cached check
     from eli_vib.config import loader, models
@@ -116,7 +120,7 @@ def read_limits(
         base, base_dir = ("limits",), Path(inp.source).parent
     if spec.is_empty():
         raise InputError([src_doc.error(base, "the limits ask for no check at all")])
-    if spec.seismic is not None and inp.platform.seismic is None:
+    if seismic_case and spec.seismic is not None and inp.platform.seismic is None:
         raise InputError(
             [
                 src_doc.error(

@@ -82,8 +82,14 @@ def _unknown(inp: PlatformInput, path: str, option: str, why: str = "") -> Usage
     return UsageError(f"{option} {path}: {text}{hint}; e.g. {', '.join(paths[:4])}")
 
 
-def resolve_path(inp: PlatformInput, path: str, option: str) -> StudyParameter:
-    """The parameter a path names, checked against the platform file."""
+def resolve_path(
+    inp: PlatformInput, path: str, option: str, *, each: bool = False
+) -> StudyParameter:
+    """The parameter a path names, checked against the platform file.
+
+    ``each``: a ``[*]`` path takes one value per support (a tolerance: each
+    isolator its own deviation); else one value for them all (``--vary``).
+    """
     t = _tokens(path, option)
     p = inp.platform
     body = p.body
@@ -139,7 +145,7 @@ def resolve_path(inp: PlatformInput, path: str, option: str) -> StudyParameter:
     if t[1] != "*" and not 0 <= int(t[1]) < len(sup):
         raise _unknown(inp, path, option, f"there are {len(sup)} supports (0-based)")
     field_name, rest = t[2], t[3:]
-    each = t[1] == "*"
+    each = each and t[1] == "*"
     if field_name in ("stiffness", "rotational_stiffness") and len(rest) == 1:
         if rest[0] not in AXIS:
             raise _unknown(inp, path, option)
@@ -410,7 +416,9 @@ def build_study(
                 "with --force)"
             )
         specs = [parse_tolerance(text) for text in tolerances]
-        params = [resolve_path(inp, t.path, "--tolerance") for t in specs]
+        params = [
+            resolve_path(inp, t.path, "--tolerance", each=True) for t in specs
+        ]
         for p, t in zip(params, specs, strict=True):
             if t.relative and not any(p.base):
                 raise UsageError(
@@ -428,7 +436,9 @@ def build_study(
     inputs: list[str] = [inp.path] if inp.path else []
     skipped: tuple[str, ...] = ()
     if limits_file is not None or inp.platform.limits is not None:
-        limits, spectra = read_limits(inp, base.system, limits_file)
+        limits, spectra = read_limits(
+            inp, base.system, limits_file, seismic_case=False
+        )
         inputs += [limits_file] if limits_file else []
         inputs += list(spectra)
         skipped = tuple(unsupported(limits))

@@ -209,3 +209,74 @@ def plot_histories(
     fig.suptitle(title)
     fig.savefig(out, format=fmt)
     return out
+
+
+def plot_study(
+    path: str | Path, result: Any, limits: Any, title: str, *, histogram: bool = False
+) -> Path:
+    """Draw a study: frequencies against one parameter, or a pass/fail map.
+
+    One varied parameter: the six frequencies against it (the limits' band
+    shaded); two: the pass/fail map; a tolerance study: the histograms of
+    the six frequencies.
+
+    Parameters
+    ----------
+    path : str or Path
+        ``.png`` or ``.svg`` file.
+    result : eli_vib.analysis.study.StudyResult
+        The cases.
+    limits : eli_vib.checks.Limits or None
+        Limits of the study: the ``frequency_hz`` band is shaded.
+    title : str
+        Figure title.
+    histogram : bool
+        A tolerance study: histograms of the frequencies.
+    """
+    out, fmt, fig = _figure(path)
+    v = np.asarray(result.values, dtype=float)
+    f = np.asarray(result.frequency_hz, dtype=float)
+    ok = np.asarray(result.valid, dtype=bool)
+    lo = None if limits is None else limits.frequency_min_hz
+    hi = None if limits is None else limits.frequency_max_hz
+    grid_1 = not histogram and v.shape[1] == 1
+    passed = result.case_passed
+    if grid_1:
+        ax = fig.subplots()
+        x = v[:, 0]
+        for j in range(6):
+            ax.plot(x[ok], f[ok, j], marker=".", label=f"mode {j + 1}")
+        if lo is not None or hi is not None:
+            top = float(np.nanmax(f)) * 1.1 if np.any(ok) else 1.0
+            if lo is not None:
+                ax.axhspan(0, lo, color="red", alpha=0.08)
+            if hi is not None:
+                ax.axhspan(hi, max(top, hi * 1.1), color="red", alpha=0.08)
+        ax.set_xlabel(result.params[0].path)
+        ax.set_ylabel("natural frequency [Hz]")
+        ax.legend(fontsize="small")
+        ax.grid(True, linewidth=0.3)
+    elif (
+        not histogram
+        and v.shape[1] == 2
+        and passed is not None
+        and len(result.params) == 2
+    ):
+        ax = fig.subplots()
+        colours = np.where(passed, "tab:green", "tab:red")
+        ax.scatter(v[:, 0], v[:, 1], c=colours, s=12)
+        ax.set_xlabel(result.params[0].path)
+        ax.set_ylabel(result.params[1].path)
+        ax.set_title("pass (green) / fail (red)", fontsize="small")
+    else:
+        axes = fig.subplots(2, 3).ravel()
+        for j, ax in enumerate(axes):
+            ax.hist(f[ok, j], bins=60)
+            ax.set_xlabel(f"f{j + 1} [Hz]")
+            if lo is not None:
+                ax.axvline(lo, color="red", linestyle="--")
+            if hi is not None:
+                ax.axvline(hi, color="red", linestyle="--")
+    fig.suptitle(title)
+    fig.savefig(out, format=fmt)
+    return out
