@@ -122,8 +122,19 @@ def cli() -> None:
     is_flag=True,
     help="Show every row of long tables (by default the first and last 10).",
 )
+@click.option(
+    "--sensitivity",
+    is_flag=True,
+    help="Also the analytic derivative of each frequency with respect to every "
+    "numeric input, and its elasticity (p/f) df/dp.",
+)
 def modal(
-    platform: str | None, fmt: str, output: str | None, matrices: bool, all_rows: bool
+    platform: str | None,
+    fmt: str,
+    output: str | None,
+    matrices: bool,
+    all_rows: bool,
+    sensitivity: bool,
 ) -> None:
     """Natural frequencies and mode shapes of PLATFORM (a YAML file).
 
@@ -136,13 +147,29 @@ def modal(
     design = load_design(platform, note=_warn)
     result = run_modal(design)
     _warnings(result.warnings)
+    sens = None
+    if sensitivity:
+        from eli_vib.analysis.sensitivity import sensitivity as run_sensitivity
+        from eli_vib.config.build import read_platform
+        from eli_vib.config.study import sensitivity_parameters, study_base
+
+        inp = read_platform(platform)
+        sens = run_sensitivity(
+            result, sensitivity_parameters(inp), study_base(inp).radii
+        )
+        _warnings([f"sensitivity: {u}" for u in sens.undefined])
     if fmt == "json":
-        text = to_json(report.modal_payload(result, design.source))
+        payload = report.modal_payload(result, design.source)
+        if sens is not None:
+            payload["sensitivity"] = report.sensitivity_payload(sens)
+        text = to_json(payload)
     else:
         color = False if output else None
         text = report.modal_table(
             result, design.source, matrices=matrices, color=color, all_rows=all_rows
         )
+        if sens is not None:
+            text += report.sensitivity_table(result, sens, color=color)
     write_output(text, output, (platform,))
 
 

@@ -416,9 +416,7 @@ def build_study(
                 "with --force)"
             )
         specs = [parse_tolerance(text) for text in tolerances]
-        params = [
-            resolve_path(inp, t.path, "--tolerance", each=True) for t in specs
-        ]
+        params = [resolve_path(inp, t.path, "--tolerance", each=True) for t in specs]
         for p, t in zip(params, specs, strict=True):
             if t.relative and not any(p.base):
                 raise UsageError(
@@ -436,10 +434,22 @@ def build_study(
     inputs: list[str] = [inp.path] if inp.path else []
     skipped: tuple[str, ...] = ()
     if limits_file is not None or inp.platform.limits is not None:
-        limits, spectra = read_limits(
-            inp, base.system, limits_file, seismic_case=False
-        )
+        limits, spectra = read_limits(inp, base.system, limits_file, seismic_case=False)
         inputs += [limits_file] if limits_file else []
         inputs += list(spectra)
         skipped = tuple(unsupported(limits))
     return StudyJob(inp, base, params, values, tol, limits, skipped, tuple(inputs))
+
+
+def sensitivity_parameters(inp: PlatformInput) -> list[StudyParameter]:
+    """Every numeric input of the file with an analytic sensitivity.
+
+    The body's mass and radii (or inertia entries), each support's stiffness
+    and rotational stiffness per axis and position (a, b, h and the three
+    stiffnesses of the symmetric layout); not the orientation angles.
+    """
+    return [
+        resolve_path(inp, path, "--sensitivity")
+        for path in valid_paths(inp)
+        if "[*]" not in path and "orientation" not in path
+    ]

@@ -9,6 +9,7 @@ import numpy as np
 
 from eli_vib import DOF_NAMES, STANDARD_GRAVITY, __version__
 from eli_vib.analysis.modal import ModalResult
+from eli_vib.analysis.sensitivity import Sensitivity
 from eli_vib.report.common import SUMMARY_ROWS, fmt, heading, render, shown_rows
 
 if TYPE_CHECKING:
@@ -238,3 +239,67 @@ def _matrix_table(title: str, a: np.ndarray) -> Any:
     for i, s in enumerate(DOF_NAMES):
         t.add_row(s, *(f"{v:.4g}" if v else "0" for v in a[i]))
     return t
+
+
+SENSITIVITY_TOP = 3
+"""Most influential inputs shown per mode."""
+
+
+def sensitivity_payload(sens: Sensitivity) -> list[dict[str, Any]]:
+    """``[{"parameter": path, "value", "dfrequency_dp": [6], "elasticity": [6]}]``.
+
+    An undefined derivative (free mode, repeated frequencies) is null.
+    """
+    return [
+        {
+            "parameter": p,
+            "value": float(sens.values[i]),
+            "dfrequency_dp": sens.dfrequency_dp[i],
+            "elasticity": sens.elasticity[i],
+        }
+        for i, p in enumerate(sens.parameters)
+    ]
+
+
+def sensitivity_table(
+    result: ModalResult, sens: Sensitivity, *, color: bool | None = None
+) -> str:
+    """Per mode, the inputs with the largest elasticity ``(p/f) df/dp``."""
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table
+
+    def draw(console: Console) -> None:
+        t = Table(
+            box=box.SIMPLE_HEAD,
+            title="Sensitivity: the inputs that move each frequency most "
+            "(elasticity (p/f) df/dp: % per %)",
+            title_justify="left",
+        )
+        for c in ("mode", "f [Hz]", "input", "elasticity", "df/dp [Hz per unit]"):
+            t.add_column(c, justify="left" if c in ("mode", "input") else "right")
+        e = np.nan_to_num(np.abs(sens.elasticity), nan=-1.0)
+        for j in range(6):
+            label = f"{j + 1} ({result.modes.labels[j]})"
+            if np.all(np.isnan(sens.elasticity[:, j])):
+                t.add_row(
+                    label,
+                    _freq(float(result.modes.frequency_hz[j])),
+                    "—",
+                    "undefined",
+                    "",
+                )
+                continue
+            order = np.argsort(-e[:, j])[:SENSITIVITY_TOP]
+            for k, i in enumerate(order):
+                t.add_row(
+                    label if k == 0 else "",
+                    _freq(float(result.modes.frequency_hz[j])) if k == 0 else "",
+                    sens.parameters[i],
+                    f"{sens.elasticity[i, j]:+.3f}",
+                    f"{sens.dfrequency_dp[i, j]:.4g}",
+                )
+        console.print(t)
+        for u in sens.undefined:
+            console.print(f"note: {u}")
+
+    return render(draw, color=color)

@@ -1,0 +1,147 @@
+"""Analytic sensitivities of the natural frequencies: ``eli-vib modal --sensitivity``.
+
+For mass-normalised modes (``phi^T M phi = 1``) and ``K phi = omega^2 M phi``,
+
+    d omega^2 / dp = phi^T (dK/dp - omega^2 dM/dp) phi,
+    df / dp = phi^T (dK/dp - omega^2 dM/dp) phi / (4 pi omega)
+
+(Fox and Kapoor, 1968), and the elasticity ``(p / f) df/dp`` (the percent
+change of the frequency per percent of the parameter). The derivative
+matrices of each input are exact: a support's stiffness enters ``K`` as
+``w b b^T``, its position through ``G(r) = [I, -[r]x]`` (linear in r), the
+mass and inertia through ``M``. A free mode has no frequency to move, and
+the frequencies of a cluster of repeated modes are not differentiable (their
+derivative depends on the direction of the change): both are reported as
+undefined (nan).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from eli_vib.analysis.modal import ModalResult
+from eli_vib.design import StudyParameter, System
+from eli_vib.physics.rigid_body import point_transform, skew
+
+INERTIA_ENTRIES = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
+SYMMETRIC_SIGNS = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=float)
+
+
+@dataclass(frozen=True)
+class Sensitivity:
+    """Derivatives of the six frequencies with respect to each input."""
+
+    parameters: list[str]
+    values: np.ndarray
+    """(P,) the inputs' values."""
+    dfrequency_dp: np.ndarray
+    """(P, 6) [Hz per unit of the input]; nan where undefined."""
+    elasticity: np.ndarray
+    """(P, 6) ``(p / f) df/dp`` [-]; nan where undefined."""
+    undefined: list[str] = field(default_factory=list)
+    """Why some modes have no derivative."""
+
+
+def _support_stiffness(
+    system: System, i: int, axis: int, rotational: bool
+) -> np.ndarray:
+    """``dK`` of one support's stiffness along one of its own axes."""
+    e = system.rotations[i][:, axis]  # the support's axis in body axes
+    b = np.zeros(6)
+    if rotational:
+        b[3:] = e
+    else:
+        b = point_transform(system.positions[i]).T @ e
+    return np.outer(b, b)
+
+
+def _support_position(system: System, i: int, coord: int) -> np.ndarray:
+    """``dK`` of one coordinate of one support's position."""
+    g = point_transform(system.positions[i])  # (3, 6)
+    dg = np.zeros((3, 6))
+    unit = np.zeros(3)
+    unit[coord] = 1.0
+    dg[:, 3:] = -skew(unit)
+    rot = system.rotations[i]
+    s = rot @ np.diag(system.k[i]) @ rot.T
+    half = dg.T @ s @ g
+    return half + half.T
+
+
+def derivative_matrices(
+    system: System, p: StudyParameter, radii: np.ndarray | None
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(dM/dp, dK/dp)`` of one input (6 x 6 each)."""
+    dm = np.zeros((6, 6))
+    dk = np.zeros((6, 6))
+    if p.target == "mass":
+        dm[:3, :3] = np.eye(3)
+        if radii is not None:  # the inertia follows the mass: J = m r^2
+            dm[3:, 3:] = np.diag(radii**2)
+    elif p.target == "radius":
+        assert radii is not None
+        dm[3 + p.component, 3 + p.component] = 2.0 * system.mass * radii[p.component]
+    elif p.target == "inertia":
+        a, b = INERTIA_ENTRIES[p.component]
+        dm[3 + a, 3 + b] = dm[3 + b, 3 + a] = 1.0
+    elif p.target in ("k", "kr"):
+        for i in p.supports:
+            dk += _support_stiffness(system, i, p.component, p.target == "kr")
+    elif p.target == "position":
+        for i in p.supports:
+            dk += _support_position(system, i, p.component)
+    elif p.target in ("a", "b"):
+        col = 0 if p.target == "a" else 1
+        for i in range(4):
+            dk += SYMMETRIC_SIGNS[i, col] * _support_position(system, i, col)
+    elif p.target == "h":  # z = -h at every support
+        for i in range(4):
+            dk -= _support_position(system, i, 2)
+    elif p.target == "orientation":
+        raise ValueError("orientation has no analytic sensitivity here")
+    return dm, dk
+
+
+def sensitivity(
+    modal: ModalResult,
+    params: Sequence[StudyParameter],
+    radii: np.ndarray | None = None,
+) -> Sensitivity:
+    """df/dp and the elasticity of every natural frequency for each input."""
+    modes = modal.modes
+    phi = modes.shapes
+    omega = modes.omega
+    f = modes.frequency_hz
+    bad = np.asarray(modes.rigid, dtype=bool) | ~(omega > 0)
+    undefined = []
+    if bad.any():
+        undefined.append(
+            "free modes ("
+            + ", ".join(str(j + 1) for j in np.flatnonzero(bad))
+            + ") have no frequency to move"
+        )
+    for cluster in modes.repeated:
+        bad[list(cluster)] = True
+        undefined.append(
+            f"modes {', '.join(str(j + 1) for j in cluster)} have (nearly) repeated "
+            "frequencies: their derivatives depend on the direction of the change "
+            "and are not defined"
+        )
+    out = np.zeros((len(params), 6))
+    values = np.zeros(len(params))
+    for n, p in enumerate(params):
+        dm, dk = derivative_matrices(modal.system, p, radii)
+        quad = np.einsum("ij,ik,kj->j", phi, dk, phi) - omega**2 * np.einsum(
+            "ij,ik,kj->j", phi, dm, phi
+        )
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out[n] = np.where(
+                bad, np.nan, quad / (4.0 * np.pi * np.where(bad, 1.0, omega))
+            )
+        values[n] = p.base[0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        elasticity = values[:, None] / np.where(bad, np.nan, f)[None, :] * out
+    return Sensitivity([p.path for p in params], values, out, elasticity, undefined)
