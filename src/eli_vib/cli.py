@@ -1021,6 +1021,134 @@ def study(
 
 
 @cli.command()
+@platform_argument
+@click.option(
+    "--limits",
+    "limits_file",
+    type=click.Path(dir_okay=False),
+    help="The limits to meet (default: the platform's limits:).",
+)
+@click.option(
+    "--free",
+    "free",
+    multiple=True,
+    required=True,
+    metavar="PATH=LO:HI",
+    help="A number of the platform file to choose inside [LO, HI] (repeatable).",
+)
+@click.option(
+    "--seed", type=int, default=0, show_default=True, help="Seed of the search."
+)
+@click.option(
+    "--output",
+    "-o",
+    "tuned_file",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Write the platform file with only the tuned numbers changed (comments, "
+    "order and layout kept).",
+)
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["table", "json"]),
+    default="table",
+    show_default=True,
+    help="Output format (on stdout).",
+)
+def tune(
+    platform: str | None,
+    limits_file: str | None,
+    free: tuple[str, ...],
+    seed: int,
+    tuned_file: str | None,
+    fmt: str,
+) -> None:
+    """Values of PLATFORM's numbers that pass every check with the largest margin.
+
+    Differential evolution (seeded, reproducible) over the --free bounds on
+    the worst-case margin of the frequency, mode, avoid, separation,
+    decoupling and static checks; every check of the limits is then run on
+    the tuned design. Exit 1 when no values inside the bounds pass.
+    """
+    from eli_vib.analysis.modal import analyse
+    from eli_vib.analysis.study import case_system
+    from eli_vib.analysis.tune import tune as run_tune
+    from eli_vib.checks import run_checks
+    from eli_vib.checks.batch import make_verdicts, needs_shapes, unsupported
+    from eli_vib.config.build import load_design, read_platform
+    from eli_vib.config.limits import read_limits
+    from eli_vib.config.study import parse_free, rewrite, screen, study_base
+    from eli_vib.report import study as report
+    from eli_vib.report.common import to_json
+
+    inp = read_platform(platform, full=True, note=_warn)
+    design = load_design(platform)
+    base = study_base(inp)
+    parsed = [parse_free(inp, text) for text in free]
+    params = [p for p, _, _ in parsed]
+    if len({p.path for p in params}) != len(params):
+        raise UsageError("each --free parameter may be given once")
+    bounds = [(lo, hi) for _, lo, hi in parsed]
+    if limits_file is None and inp.platform.limits is None:
+        raise UsageError("no limits to meet: give --limits FILE or a limits: section")
+    limits, spectra = read_limits(
+        inp, base.system, limits_file, excitations=design.excitations
+    )
+    inputs = (platform, limits_file, *spectra)
+    guard_output(tuned_file, inputs)
+    skipped = unsupported(limits)
+    if skipped:
+        _warn(
+            "warning: the search uses the frequency and static checks; "
+            f"{', '.join(skipped)} are checked on the tuned design only"
+        )
+    case = None
+    if limits.seismic is not None and design.seismic is not None:
+        from eli_vib.config.seismic import resolve
+
+        case = resolve(design.seismic)
+    found = run_tune(
+        base,
+        params,
+        bounds,
+        make_verdicts(limits, base.system.support_names),
+        needs_shapes=needs_shapes(limits),
+        screen=screen,
+        seed=seed,
+    )
+    tuned = case_system(base, params, found.values)
+    before = run_checks(analyse(base.system, design.damping), limits, case)
+    after = run_checks(analyse(tuned, design.damping), limits, case)
+    payload = report.tune_payload(
+        params,
+        [p.base[0] for p in params],
+        [float(v) for v in found.values],
+        bounds,
+        before,
+        after,
+        inp.source,
+        found.evaluations,
+    )
+    title = inp.platform.name or Path(inp.source).stem
+    text = (
+        to_json(payload)
+        if fmt == "json"
+        else report.tune_table(payload, title, color=None)
+    )
+    write_output(text, None, inputs)
+    if tuned_file is not None:
+        write_output(rewrite(inp, params, list(found.values)), tuned_file, inputs)
+    if not payload["passed"]:
+        failing = [c for c in after if not c.passed]
+        worst = min(failing, key=lambda c: -1e300 if c.margin is None else c.margin)
+        raise CheckFailed(
+            f"no values inside the bounds meet every check; {worst.name} cannot be "
+            f"met (best: {worst.detail})"
+        )
+
+
+@cli.command()
 @click.argument("record", type=click.Path(dir_okay=False))
 @click.option(
     "--damping",

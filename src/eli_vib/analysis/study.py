@@ -13,7 +13,7 @@ its own values, so any chunking (and any worker) gives the same numbers.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -269,8 +269,6 @@ def case_system(
     base: StudyBase, params: Sequence[StudyParameter], row: np.ndarray
 ) -> System:
     """The System of one case (for the full check of a few cases)."""
-    from dataclasses import replace
-
     a = case_arrays(base, params, np.asarray(row, dtype=float)[None, :])
     rot = a.rotations[0] if a.rotations.ndim == 4 else a.rotations
     sym = base.system.symmetric

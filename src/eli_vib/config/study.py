@@ -453,3 +453,76 @@ def sensitivity_parameters(inp: PlatformInput) -> list[StudyParameter]:
         for path in valid_paths(inp)
         if "[*]" not in path and "orientation" not in path
     ]
+
+
+# --- tune: free parameters and the rewritten file ----------------------------
+
+
+def parse_free(inp: PlatformInput, text: str) -> tuple[StudyParameter, float, float]:
+    """``--free PATH=LO:HI`` -> (parameter, lo, hi)."""
+    path, sep, spec = text.partition("=")
+    what = f"--free {text}"
+    parts = spec.split(":")
+    if not sep or len(parts) != 2:
+        raise UsageError(f"{what}: write PATH=LO:HI")
+    lo, hi = _number(parts[0], what), _number(parts[1], what)
+    if not lo < hi:
+        raise UsageError(f"{what}: LO must be below HI (got {lo:g}, {hi:g})")
+    return resolve_path(inp, path, "--free"), lo, hi
+
+
+_FIELD = {"k": "stiffness", "kr": "rotational_stiffness", "position": "position",
+          "orientation": "orientation"}  # fmt: skip
+_INERTIA_NAMES = ("xx", "yy", "zz", "xy", "xz", "yz")
+
+
+def value_locations(inp: PlatformInput, p: StudyParameter) -> list[tuple[Any, ...]]:
+    """Where each number a parameter sets is written in the file."""
+    axis = "xyz"[p.component] if p.target in ("k", "kr", "radius") else None
+    if p.target == "mass":
+        return [("body", "mass")]
+    if p.target == "radius":
+        return [("body", "radii_of_gyration", axis)]
+    if p.target == "inertia":
+        return [("body", "inertia", _INERTIA_NAMES[p.component])]
+    if p.target in ("a", "b", "h"):
+        return [("supports", "symmetric", p.target)]
+    if not isinstance(inp.platform.supports, list):  # the symmetric stiffness
+        return [("supports", "symmetric", "stiffness", axis)]
+    key: Any = axis if p.target in ("k", "kr") else p.component
+    return [("supports", i, _FIELD[p.target], key) for i in p.supports]
+
+
+def rewrite(
+    inp: PlatformInput, params: Sequence[StudyParameter], values: Sequence[float]
+) -> str:
+    """The platform file's text with only the tuned numbers changed.
+
+    Comments, order and layout are kept: each number is replaced where it is
+    written. A number the file does not write (a default), or writes once
+    for several places (a YAML anchor), is refused.
+    """
+    doc = inp.doc
+    text = doc.text
+    users: dict[int, int] = {}
+    for node in doc.nodes.values():
+        users[id(node)] = users.get(id(node), 0) + 1
+    edits = []
+    for p, v in zip(params, values, strict=True):
+        for loc in value_locations(inp, p):
+            node = doc.nodes.get(loc)
+            where = ".".join(str(x) for x in loc)
+            if node is None:
+                raise UsageError(
+                    f"--output: {p.path}: the file does not write {where} (a "
+                    "default); write it in the file to tune it"
+                )
+            if users.get(id(node), 0) > 1:
+                raise UsageError(
+                    f"--output: {p.path}: {where} is a YAML anchor used in several "
+                    "places; write it out to tune it"
+                )
+            edits.append((node.start_mark.index, node.end_mark.index, f"{v:.6g}"))
+    for start, end, new in sorted(edits, reverse=True):
+        text = text[:start] + new + text[end:]
+    return text

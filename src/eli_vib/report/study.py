@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import io
+import re
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -263,5 +264,115 @@ def tolerance_table(
             console.print(p)
         for note in result.notes:
             console.print(f"note: {note}", soft_wrap=True)
+
+    return render(draw, color=color)
+
+
+def tune_payload(
+    params: Any,
+    before: list[float],
+    after: list[float],
+    bounds: list[tuple[float, float]],
+    checks_before: Any,
+    checks_after: Any,
+    source: str,
+    evaluations: int,
+) -> dict[str, Any]:
+    """The JSON of ``eli-vib tune``: the free values and every check before/after."""
+    # a mode's label can change with the values: match checks without it
+    after_by_name = {_key(c.name): c for c in checks_after}
+    rows = []
+    for c in checks_before:
+        a = after_by_name.get(_key(c.name))
+        rows.append(
+            {
+                "name": _key(c.name),
+                "before": {"passed": c.passed, "value": c.value, "margin": c.margin},
+                "after": None
+                if a is None
+                else {"passed": a.passed, "value": a.value, "margin": a.margin},
+            }
+        )
+    names_before = {_key(c.name) for c in checks_before}
+    for c in checks_after:
+        if _key(c.name) not in names_before:
+            rows.append(
+                {
+                    "name": _key(c.name),
+                    "before": None,
+                    "after": {"passed": c.passed, "value": c.value, "margin": c.margin},
+                }
+            )
+    return {
+        "source": source,
+        "eli_vib_version": __version__,
+        "free": [
+            {"path": p.path, "before": b, "after": a, "bounds": list(bd)}
+            for p, b, a, bd in zip(params, before, after, bounds, strict=True)
+        ],
+        "passed": all(c.passed for c in checks_after),
+        "worst_margin_before": _worst(checks_before),
+        "worst_margin_after": _worst(checks_after),
+        "evaluations": evaluations,
+        "checks": rows,
+    }
+
+
+def _key(name: str) -> str:
+    """A check's name without the mode labels in it (``mode 3 (Z)`` -> ``mode 3``)."""
+    return re.sub(r" \((?!mode )[^)]*\)", "", name)
+
+
+def _worst(checks: Any) -> float | None:
+    margins = [c.margin for c in checks if c.margin is not None]
+    return min(margins) if margins else None
+
+
+def tune_table(
+    payload: dict[str, Any], title: str, *, color: bool | None = None
+) -> str:
+    """The tuned values and every check's margin before and after."""
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table
+
+    def draw(console: Console) -> None:
+        heading(console, title, payload["source"])
+        t = Table(box=box.SIMPLE_HEAD, title="Tuned values", title_justify="left")
+        for c in ("parameter", "before", "after", "bounds"):
+            t.add_column(c, justify="left" if c == "parameter" else "right")
+        for f in payload["free"]:
+            lo, hi = f["bounds"]
+            t.add_row(
+                f["path"], fmt(f["before"]), fmt(f["after"]), f"{fmt(lo)} … {fmt(hi)}"
+            )
+        console.print(t)
+        ct = Table(box=box.SIMPLE_HEAD, title="Checks (margin)", title_justify="left")
+        for col in ("check", "before", "after"):
+            ct.add_column(col, justify="left" if col == "check" else "right")
+
+        def cell(v: dict[str, Any] | None) -> str:
+            if v is None:
+                return "—"
+            m = v["margin"]
+            word = "pass" if v["passed"] else "FAIL"
+            return word if m is None else f"{word} {100 * m:+.1f} %"
+
+        for row in payload["checks"]:
+            ct.add_row(row["name"], cell(row["before"]), cell(row["after"]))
+        console.print(ct)
+        wb, wa = payload["worst_margin_before"], payload["worst_margin_after"]
+        console.print(
+            "worst margin: "
+            + ("—" if wb is None else f"{100 * wb:+.2f} %")
+            + " before, "
+            + ("—" if wa is None else f"{100 * wa:+.2f} %")
+            + f" after ({payload['evaluations']:,} designs evaluated)"
+        )
+        console.print(
+            "PASS: the tuned design meets every check"
+            if payload["passed"]
+            else "FAIL: no values inside the bounds meet every check (the best "
+            "found is above)"
+        )
 
     return render(draw, color=color)
