@@ -13,14 +13,17 @@ from __future__ import annotations
 
 import math
 import re
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from eli_vib.checks.batch import unsupported
 from eli_vib.config.bounds import MAX_COEFFICIENT, MAX_LENGTH, MAX_MASS
-from eli_vib.config.build import PlatformInput, to_system
+from eli_vib.config.build import PlatformInput, read_platform, to_system
+from eli_vib.config.limits import read_limits
 from eli_vib.design import CaseArrays, StudyBase, StudyParameter
 from eli_vib.errors import UsageError
 
@@ -283,8 +286,6 @@ def unit_samples(n: int, d: int, sampling: str, seed: int | None) -> np.ndarray:
         engine = qmc.Sobol(d, scramble=True, seed=seed)
     else:
         engine = qmc.LatinHypercube(d, seed=seed)
-    import warnings
-
     with warnings.catch_warnings():  # Sobol's balance wants 2^m points: fine
         warnings.simplefilter("ignore")
         return np.asarray(engine.random(n))
@@ -389,10 +390,6 @@ def build_study(
     note: Any = None,
 ) -> StudyJob:
     """Read the platform (and limits) and make the cases of a study."""
-    from eli_vib.checks.batch import unsupported
-    from eli_vib.config.build import read_platform
-    from eli_vib.config.limits import read_limits
-
     if bool(vary) == bool(tolerances):
         raise UsageError(
             "give --vary PATH=START:STOP:N (a parameter study) or --tolerance "
