@@ -959,6 +959,7 @@ def study(
                 needs_shapes=shapes,
                 screen=screen,
                 progress=bar,
+                keep=not job.tolerance,
             )
     finally:
         bar.close()

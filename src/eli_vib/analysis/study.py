@@ -12,7 +12,10 @@ its own values, so any chunking (and any worker) gives the same numbers.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import os
+from collections import deque
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -25,6 +28,8 @@ from eli_vib.physics.batch import (
 )
 from eli_vib.physics.rigid_body import rotation_matrix
 
+THREADS = min(4, os.cpu_count() or 1)
+"""Chunks evaluated at the same time in one process."""
 CHUNK = 65_536
 """Cases evaluated at once (about 60 MB of work arrays for five supports)."""
 INERTIA_ENTRIES = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
@@ -53,10 +58,28 @@ def case_arrays(
     n_cases = v.shape[0]
     mass = np.full(n_cases, s.mass)
     radii = None if base.radii is None else np.tile(base.radii, (n_cases, 1))
-    inertia = np.tile(s.inertia, (n_cases, 1, 1))
-    positions = np.tile(s.positions, (n_cases, 1, 1))
-    k = np.tile(s.k, (n_cases, 1, 1))
-    kr = np.tile(s.kr, (n_cases, 1, 1))
+    targets = {p.target for p in params}
+    # arrays no parameter sets stay broadcast views of the file's (no copy)
+    inertia = (
+        np.tile(s.inertia, (n_cases, 1, 1))
+        if "inertia" in targets
+        else np.broadcast_to(s.inertia, (n_cases, 3, 3))
+    )
+    positions = (
+        np.tile(s.positions, (n_cases, 1, 1))
+        if "position" in targets
+        else np.broadcast_to(s.positions, (n_cases, *s.positions.shape))
+    )
+    k = (
+        np.tile(s.k, (n_cases, 1, 1))
+        if "k" in targets
+        else np.broadcast_to(s.k, (n_cases, *s.k.shape))
+    )
+    kr = (
+        np.tile(s.kr, (n_cases, 1, 1))
+        if "kr" in targets
+        else np.broadcast_to(s.kr, (n_cases, *s.kr.shape))
+    )
     angles = None
     sym = s.symmetric
     a = b = h = None
@@ -146,31 +169,37 @@ class StudyResult:
     """(N,) bool."""
     check_names: list[str] = field(default_factory=list)
     passed: np.ndarray | None = None
-    """(N, n_checks) bool, the verdict of each check in each case."""
+    """(N, n_checks) bool, the verdict of each check in each case (kept only
+    when asked for: a tolerance study needs the counts alone)."""
     margin: np.ndarray | None = None
-    """(N, n_checks) relative margin, nan where a check has none."""
+    """(N, n_checks) relative margin, nan where a check has none (as above)."""
     invalid: list[Invalid] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
+    all_passed: np.ndarray | None = None
+    """(N,) every check passed (False for an invalid case); None: no limits."""
+    worst: np.ndarray | None = None
+    """(N,) the smallest margin of each case: -inf where a failed check has
+    no margin, nan where no check has one (or the case is invalid)."""
+    fail_counts: np.ndarray | None = None
+    """(n_checks,) valid cases failing each check."""
 
     @property
     def case_passed(self) -> np.ndarray | None:
         """(N,) every check passed (False for an invalid case)."""
-        if self.passed is None:
-            return None
-        return self.valid & np.all(self.passed, axis=1)
+        return self.all_passed
 
     @property
     def worst_margin(self) -> np.ndarray | None:
-        """(N,) the smallest margin of each case.
+        """(N,) the smallest margin of each case (see ``worst``)."""
+        return self.worst
 
-        -inf where a failed check has no margin, nan where no check has one.
-        """
-        if self.margin is None or self.passed is None:
-            return None
-        m = np.where(np.isnan(self.margin), np.inf, self.margin)
-        m = np.where(~self.passed & np.isnan(self.margin), -np.inf, m)
-        worst = m.min(axis=1) if m.shape[1] else np.full(len(m), np.nan)
-        return np.where(np.isinf(worst) & (worst > 0), np.nan, worst)
+
+def _worst(passed: np.ndarray, margin: np.ndarray) -> np.ndarray:
+    """The smallest margin per row: -inf for a failure without a margin."""
+    m = np.where(np.isnan(margin), np.inf, margin)
+    m = np.where(~passed & np.isnan(margin), -np.inf, m)
+    worst = m.min(axis=1) if m.shape[1] else np.full(len(m), np.nan)
+    return np.where(np.isposinf(worst), np.nan, worst)
 
 
 Screen = Callable[[CaseArrays], tuple[np.ndarray, dict[int, str]]]
@@ -192,6 +221,8 @@ def evaluate(
     screen: Screen | None = None,
     progress: Callable[[int, int], None] | None = None,
     chunk: int = CHUNK,
+    keep: bool = True,
+    threads: int = THREADS,
 ) -> StudyResult:
     """Frequencies (and verdicts) of every case, chunk by chunk.
 
@@ -211,44 +242,150 @@ def evaluate(
         others are left out (nan frequencies) and listed.
     progress : callable, optional
         Called with (cases done, cases) after each chunk.
+    chunk : int
+        Cases evaluated at once.
+    keep : bool
+        Keep every check's verdict and margin of every case (a grid lists
+        them); else the counts, each case's verdict and worst margin only.
+        (Without limits a case has no verdict either way.)
+    threads : int
+        Chunks evaluated at the same time (numpy releases the GIL).
     """
     v = np.asarray(values, dtype=float)
-    n_cases = v.shape[0]
+    starts = list(range(0, v.shape[0], chunk))
+
+    def one(start: int) -> Chunk:
+        return evaluate_chunk(
+            base, params, v[start : start + chunk], verdicts, needs_shapes, screen
+        )
+
+    if threads > 1 and len(starts) > 1:  # numpy releases the GIL: chunks overlap
+        with ThreadPoolExecutor(threads) as pool:
+            return merge(
+                params,
+                v,
+                starts,
+                _bounded(pool, one, starts, 2 * threads),
+                keep=keep,
+                progress=progress,
+            )
+    return merge(params, v, starts, map(one, starts), keep=keep, progress=progress)
+
+
+def _bounded(
+    pool: ThreadPoolExecutor,
+    fn: Callable[[int], Chunk],
+    items: Sequence[int],
+    ahead: int,
+) -> Iterator[Chunk]:
+    """``map(fn, items)`` on the pool, in order, at most ``ahead`` in flight.
+
+    Memory stays that of a few chunks.
+    """
+    pending: deque[Future[Chunk]] = deque()
+    for item in items:
+        pending.append(pool.submit(fn, item))
+        if len(pending) >= ahead:
+            yield pending.popleft().result()
+    while pending:
+        yield pending.popleft().result()
+
+
+@dataclass(frozen=True)
+class Chunk:
+    """What :func:`evaluate_chunk` gives for some cases."""
+
+    code: np.ndarray
+    """(n,) 0 for a valid case, else the screen's code."""
+    reasons: dict[int, str]
+    frequency_hz: np.ndarray
+    """(n_valid, 6)."""
+    names: list[str] | None = None
+    passed: np.ndarray | None = None
+    """(n_valid, n_checks)."""
+    margin: np.ndarray | None = None
+
+
+def evaluate_chunk(
+    base: StudyBase,
+    params: Sequence[StudyParameter],
+    values: np.ndarray,
+    verdicts: Verdicts | None = None,
+    needs_shapes: bool = False,
+    screen: Screen | None = None,
+) -> Chunk:
+    """One chunk of cases: a pure function of its values (any worker runs it)."""
+    arrays = case_arrays(base, params, values)
+    if screen is not None:
+        code, reasons = screen(arrays)
+    else:
+        code, reasons = np.zeros(len(values), dtype=np.int8), {}
+    ok = code == 0
+    if not ok.all():  # evaluate the valid ones only
+        arrays = _subset(arrays, ok)
+    if not ok.any():
+        return Chunk(code, reasons, np.zeros((0, 6)))
+    f, phi, mm, kk = natural_frequencies(arrays, shapes=needs_shapes)
+    if verdicts is None:
+        return Chunk(code, reasons, f)
+    names, ps, mg = verdicts(arrays, f, phi, mm, kk)
+    return Chunk(code, reasons, f, names, ps, mg)
+
+
+def merge(
+    params: Sequence[StudyParameter],
+    values: np.ndarray,
+    starts: Sequence[int],
+    chunks: Iterable[Chunk],
+    *,
+    keep: bool = True,
+    progress: Callable[[int, int], None] | None = None,
+) -> StudyResult:
+    """The study of chunks evaluated anywhere, in the order of ``starts``."""
+    n_cases = values.shape[0]
     freq = np.full((n_cases, 6), np.nan)
     valid = np.ones(n_cases, dtype=bool)
     names: list[str] = []
-    passed = margin = None
+    passed = margin = all_passed = worst = counts = None
     bad: list[Invalid] = []
-    for start in range(0, n_cases, chunk):
-        stop = min(start + chunk, n_cases)
-        arrays = case_arrays(base, params, v[start:stop])
-        if screen is not None:
-            code, reasons = screen(arrays)
-        else:
-            code, reasons = np.zeros(stop - start, dtype=np.int8), {}
-        ok = code == 0
+    for start, c in zip(starts, chunks, strict=True):
+        stop = start + len(c.code)
+        ok = c.code == 0
         for i in np.flatnonzero(~ok)[: max(0, 100 - len(bad))]:
-            bad.append(Invalid(start + int(i), reasons[int(code[i])]))
+            bad.append(Invalid(start + int(i), c.reasons[int(c.code[i])]))
         valid[start:stop] = ok
-        if not ok.all():  # evaluate the valid ones only
-            arrays = _subset(arrays, ok)
-        if ok.any():
-            f, phi, mm, kk = natural_frequencies(arrays, shapes=needs_shapes)
-            freq[start:stop][ok] = f
-            if verdicts is not None:
-                nm, ps, mg = verdicts(arrays, f, phi, mm, kk)
-                if passed is None:
-                    names = nm
-                    passed = np.zeros((n_cases, len(nm)), dtype=bool)
-                    margin = np.full((n_cases, len(nm)), np.nan)
-                assert margin is not None
-                passed[start:stop][ok] = ps
-                margin[start:stop][ok] = mg
+        freq[start:stop][ok] = c.frequency_hz
+        if c.passed is not None and c.margin is not None and c.names is not None:
+            if counts is None:
+                names = c.names
+                counts = np.zeros(len(names), dtype=np.int64)
+                all_passed = np.zeros(n_cases, dtype=bool)
+                worst = np.full(n_cases, np.nan)
+                if keep:
+                    passed = np.zeros((n_cases, len(names)), dtype=bool)
+                    margin = np.full((n_cases, len(names)), np.nan)
+            assert all_passed is not None and worst is not None
+            counts += np.sum(~c.passed, axis=0)
+            all_passed[start:stop][ok] = c.passed.all(axis=1)
+            worst[start:stop][ok] = _worst(c.passed, c.margin)
+            if passed is not None and margin is not None:
+                passed[start:stop][ok] = c.passed
+                margin[start:stop][ok] = c.margin
         if progress is not None:
             progress(stop, n_cases)
-    if verdicts is not None and passed is None:  # no valid case at all
-        names, passed, margin = [], np.zeros((n_cases, 0), bool), np.zeros((n_cases, 0))
-    return StudyResult(list(params), v, freq, valid, names, passed, margin, bad)
+    return StudyResult(
+        list(params),
+        values,
+        freq,
+        valid,
+        names,
+        passed,
+        margin,
+        bad,
+        all_passed=all_passed,
+        worst=worst,
+        fail_counts=counts,
+    )
 
 
 def _subset(arrays: CaseArrays, ok: np.ndarray) -> CaseArrays:
@@ -325,18 +462,18 @@ def summarise(result: StudyResult) -> ToleranceSummary:
     ok = result.valid
     f = result.frequency_hz[ok]
     n = int(ok.sum())
-    pct = {
-        q: np.percentile(f, q, axis=0) if n else np.full(6, np.nan) for q in PERCENTILES
-    }
+    if n:  # one partition for all five percentiles
+        table = np.percentile(f, list(PERCENTILES), axis=0)
+        pct = {q: table[k] for k, q in enumerate(PERCENTILES)}
+    else:
+        pct = {q: np.full(6, np.nan) for q in PERCENTILES}
     prob: dict[str, float] = {}
     ci: dict[str, tuple[float, float]] = {}
-    if result.passed is not None and n:
-        passed = result.passed[ok]
-        fails = int(np.sum(~passed.all(axis=1)))
+    if result.fail_counts is not None and result.all_passed is not None and n:
+        fails = int(np.sum(~result.all_passed[ok]))
         prob["any"], ci["any"] = fails / n, wilson(fails, n)
-        for c, name in enumerate(result.check_names):
-            k = int(np.sum(~passed[:, c]))
-            prob[name], ci[name] = k / n, wilson(k, n)
+        for name, k in zip(result.check_names, result.fail_counts, strict=True):
+            prob[name], ci[name] = int(k) / n, wilson(int(k), n)
     return ToleranceSummary(
         samples=len(ok),
         valid=n,

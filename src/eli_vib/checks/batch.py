@@ -23,7 +23,6 @@ from eli_vib.analysis.modal import TENSION_TOL
 from eli_vib.checks.common import num
 from eli_vib.checks.specs import Limits
 from eli_vib.design import CaseArrays
-from eli_vib.physics.rigid_body import point_transform
 
 LABEL_SHARE = 0.10
 """A DOF with at least this kinetic-energy share is in a mode's label."""
@@ -217,13 +216,15 @@ def make_verdicts(
                 )
         if limits.max_deflection is not None or limits.no_tension:
             q, ok = static_deflection(arrays, kk)
+            # u = X + phi x r at the CM and every support (no G matrices)
+            pts = arrays.positions  # (N, n, 3)
+            u_sup = q[:, None, :3] + np.cross(q[:, None, 3:], pts)
             if limits.max_deflection is not None:
                 lim = limits.max_deflection
-                pts = np.concatenate(
-                    [np.zeros((n, 1, 3)), arrays.positions], axis=1
-                )  # the CM and the support points
-                u = np.einsum("Npij,Nj->Npi", point_transform(pts), q)
-                value = np.linalg.norm(u, axis=2).max(axis=1)
+                value = np.maximum(
+                    np.linalg.norm(q[:, :3], axis=1),
+                    np.sqrt(np.einsum("Nni,Nni->Nn", u_sup, u_sup)).max(axis=1),
+                )
                 cols.add(
                     "static: max deflection",
                     ok & (value <= lim),
@@ -231,11 +232,12 @@ def make_verdicts(
                 )
             if limits.no_tension:
                 weight = arrays.mass * STANDARD_GRAVITY
-                g = point_transform(arrays.positions)  # (N, n, 3, 6)
-                u = np.einsum("Nnij,Nj->Nni", g, q)
-                rot = np.broadcast_to(arrays.rotations, (*arrays.positions.shape, 3))
-                local = np.einsum("Nnji,Nnj->Nni", rot, u)
-                reaction = -arrays.k[..., 2] * local[..., 2]
+                rot = arrays.rotations
+                if rot.ndim == 3:  # the same axes in every case
+                    local_z = np.einsum("ni,Nni->Nn", rot[:, :, 2], u_sup)
+                else:
+                    local_z = np.einsum("Nni,Nni->Nn", rot[..., 2], u_sup)
+                reaction = -arrays.k[..., 2] * local_z
                 for i, s in enumerate(support_names):
                     cols.add(
                         f"tension: support {s}",
@@ -254,11 +256,20 @@ def static_deflection(
 ) -> tuple[np.ndarray, np.ndarray]:
     """``K q = -m g e_z`` of every case: q (N, 6) and whether it has an equilibrium.
 
-    As :func:`eli_vib.physics.rigid_body.static_deflection` without given
-    free directions: K scaled to a unit diagonal, directions below 1e-9 of
+    The symmetric layout drops by ``m g / (4 kz)`` without turning (the
+    closed form). Otherwise as :func:`eli_vib.physics.rigid_body.static_deflection`
+    without given free directions: K scaled to a unit diagonal, directions below 1e-9 of
     its largest eigenvalue are free, and a load along one means no
     equilibrium.
     """
+    if arrays.symmetric is not None:  # four identical supports: a pure drop
+        kz = arrays.symmetric[5]
+        q = np.zeros((len(kz), 6))
+        with np.errstate(divide="ignore"):
+            q[:, 2] = np.where(
+                kz > 0, -arrays.mass * STANDARD_GRAVITY / (4.0 * kz), 0.0
+            )
+        return q, kz > 0
     n = kk.shape[0]
     load = np.zeros((n, 6))
     load[:, 2] = -arrays.mass * STANDARD_GRAVITY

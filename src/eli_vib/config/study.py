@@ -331,19 +331,28 @@ def screen(arrays: CaseArrays) -> tuple[np.ndarray, dict[int, str]]:
     def flag(bad: np.ndarray, c: int) -> None:
         code[(code == 0) & bad] = c
 
+    def rows(arr: np.ndarray) -> np.ndarray:
+        """``arr``, or its first row where every case shares it (a view)."""
+        return arr[:1] if arr.strides[0] == 0 else arr
+
     m = arrays.mass
     flag(~np.isfinite(m) | (m <= 0) | (m > MAX_MASS), 1)
-    for arr in (arrays.k, arrays.kr):
+    for arr in (rows(arrays.k), rows(arrays.kr)):
         bad = ~np.isfinite(arr) | (arr < 0) | (arr > MAX_COEFFICIENT)
-        flag(bad.reshape(n, -1).any(axis=1), 2)
-    pos = arrays.positions
-    flag((~np.isfinite(pos) | (np.abs(pos) > MAX_LENGTH)).reshape(n, -1).any(1), 3)
+        flag(bad.reshape(len(arr), -1).any(axis=1), 2)
+    pos = rows(arrays.positions)
+    far = ~np.isfinite(pos) | (np.abs(pos) > MAX_LENGTH)
+    flag(far.reshape(len(pos), -1).any(axis=1), 3)
     if arrays.symmetric is not None:
         flag((arrays.symmetric[0] < 0) | (arrays.symmetric[1] < 0), 3)
     j = arrays.inertia
     finite = np.isfinite(j).reshape(n, -1).all(axis=1)
     flag(~finite, 4)
-    p = np.linalg.eigvalsh(np.where(finite[:, None, None], j, np.eye(3)))
+    diagonal = not np.any(j[:, [0, 0, 1], [1, 2, 2]])
+    if diagonal:  # radii of gyration: the principal moments are the diagonal
+        p = np.diagonal(np.where(finite[:, None, None], j, np.eye(3)), axis1=1, axis2=2)
+    else:
+        p = np.linalg.eigvalsh(np.where(finite[:, None, None], j, np.eye(3)))
     slack = REALISABILITY_RTOL * np.abs(p).max(axis=1, keepdims=True)
     total = p.sum(axis=1, keepdims=True)
     flag((p <= 0).any(axis=1) | (p > total - p + slack).any(axis=1), 4)
