@@ -35,8 +35,15 @@ ALLOWED = {
 
 # Function-level imports allowed outside cli.py: heavy optional imports that a
 # command may not need (see the comment beside each).
-DEFERRED_OK = {"rich", "matplotlib", "difflib", "scipy"}  # difflib: misspelt keys;
-# scipy: only long time-domain runs and ill-conditioned groups need it
+DEFERRED_OK = {
+    "rich",
+    "matplotlib",
+    "difflib",
+    "scipy",
+    "dask",
+}  # difflib: misspelt keys;
+# scipy: only long time-domain runs and ill-conditioned groups need it;
+# dask: only a study run on a cluster (--scheduler, --workers) needs it
 # PyYAML and pydantic (through these modules) stay off the path of a cached file.
 DEFERRED_MODULES = {"eli_vib.config.loader", "eli_vib.config.models", "eli_vib.config"}
 

@@ -13,8 +13,6 @@ verdicts of a study (:mod:`eli_vib.analysis.study`,
 - the distributions a tolerance study samples (uniform, normal), with
   tolerances derived from the sample size;
 - hand values of the Wilson score interval.
-
-Tests marked ``xfail(strict=True)`` expose bugs (see each reason).
 """
 
 # Expected messages are kept as whole strings, so that they can be grepped
@@ -679,15 +677,6 @@ supports:
 """
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: on a square table (a = b, equal x/y radii, kx = ky) the pairs "
-    "(X, phi_y) and (Y, phi_x) are exactly repeated; analyse aligns the shapes of a "
-    "cluster with the DOF axes, the stacked eigh returns an arbitrary basis of it, "
-    "so the study's decoupling shares (and verdicts) differ from eli-vib check: "
-    "e.g. kz = 6e5: check gives mode 1 share 0.978 (passes min_energy 0.95), the "
-    "study 0.90 (fails)",
-)
 def test_decoupling_of_repeated_modes_matches_the_full_check(tmp_path):
     path = tmp_path / "square.yaml"
     path.write_text(SQUARE)
@@ -824,10 +813,12 @@ def test_uniform_and_normal_samples_follow_their_distributions():
     # mean of U(+-10%): sigma = 0.1/sqrt(3) -> SE = 4.5e-4 relative
     se_mean = 0.1 / math.sqrt(3) / math.sqrt(N_SOBOL)
     np.testing.assert_allclose(k.mean(axis=0) / base_k, 1.0, atol=5 * se_mean)
+    # std of U(+-10%) is 0.1/sqrt(3); the SE of a sample std is
+    # sigma sqrt((kurtosis - 1) / 4n), kurtosis 1.8 for a uniform; 5 SE
     np.testing.assert_allclose(
         k.std(axis=0) / base_k,
         0.1 / math.sqrt(3),
-        rtol=5 / math.sqrt(2 * N_SOBOL) * 1.2,
+        rtol=5 * math.sqrt(0.8 / (4 * N_SOBOL)),
     )
     # [*]: one independent column per support (SE of a correlation 1/sqrt(n))
     corr = np.corrcoef(k, rowvar=False)
@@ -962,8 +953,8 @@ def test_summarise_of_no_valid_case():
 
 def test_wilson_interval_hand_values():
     # Wilson (1927) score interval, z = 1.96: 0/100 -> [0, 3.70 %],
-    # 50/100 -> [40.38 %, 59.62 %], 100/100 -> [96.30 %, 1]; 4 decimals as
-    # tabulated (e.g. Newcombe 1998, Table I style calculations)
+    # 50/100 -> [40.38 %, 59.62 %], 100/100 -> [96.30 %, 1], worked by hand to
+    # 4 decimals (5e-5 is that rounding)
     assert wilson(0, 100) == pytest.approx((0.0, 0.0370), abs=5e-5)
     assert wilson(50, 100) == pytest.approx((0.4038, 0.5962), abs=5e-5)
     assert wilson(100, 100) == pytest.approx((0.9630, 1.0), abs=5e-5)
@@ -1229,7 +1220,7 @@ def test_invalid_cases_are_skipped_on_request(platform, spec, n_cases, capsys):
         capsys,
     )
     assert code == 0, err
-    assert "warning: 1 invalid cases skipped; the first: case 1" in err
+    assert "warning: 1 invalid case skipped; the first: case 1" in err
     cases = json.loads(out)["cases"]
     assert len(cases) == n_cases
     assert cases[0]["frequency_hz"] is None
@@ -1241,13 +1232,6 @@ def test_invalid_cases_are_skipped_on_request(platform, spec, n_cases, capsys):
     assert zeros == (3 if platform == ELI else 0)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: the invalid-case message zips parameters with value columns, so "
-    "after a [*] tolerance (one column per support) each later parameter is "
-    "named with a support's value: 'body.mass = -1.03966e+06' is "
-    "supports[1].stiffness.z; the message should name each column",
-)
 def test_invalid_case_message_names_the_right_values(capsys):
     args = [
         "study",
@@ -1272,13 +1256,6 @@ def test_invalid_case_message_names_the_right_values(capsys):
     assert f"body.mass = {mass:g}" in err, err
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=UsageError,
-    reason="BUG: build_study rejects --samples above MAX_CASES even with --force "
-    "(the test 'not 1 <= n <= MAX_CASES' is true for any n > MAX_CASES), though "
-    "its message says 'more with --force'",
-)
 def test_force_allows_more_samples(monkeypatch):
     import eli_vib.config.study as config_study
 

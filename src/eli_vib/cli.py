@@ -913,7 +913,7 @@ def study(
     static checks). Without PLATFORM, uses ./eli-vib.yaml, else the built-in
     example.
     """
-    from eli_vib.analysis.study import evaluate, summarise
+    from eli_vib.analysis.study import column_names, evaluate, summarise
     from eli_vib.checks.batch import make_verdicts, needs_shapes
     from eli_vib.config.study import build_study, screen
     from eli_vib.report import study as report
@@ -942,25 +942,28 @@ def study(
         verdicts = make_verdicts(job.limits, job.base.system.support_names)
         shapes = needs_shapes(job.limits)
     bar = LateProgress(f"evaluating {len(job.values):,} cases")
-    runner = None
-    if scheduler is not None or workers is not None:
-        from eli_vib.config.distributed import dask_runner
-
-        runner = dask_runner(scheduler, workers)
+    run: dict[str, Any] = {
+        "verdicts": verdicts,
+        "needs_shapes": shapes,
+        "screen": screen,
+        "progress": bar,
+        "keep": not job.tolerance,
+    }
     try:
-        if runner is not None:
-            result = runner(job, verdicts, shapes, bar)
+        if scheduler is not None or workers is not None:
+            from eli_vib.analysis.distributed import client, evaluate_on
+
+            if workers is not None and workers < 1:
+                raise UsageError("--workers must be at least 1")
+            try:
+                with client(scheduler, workers) as c:
+                    result = evaluate_on(c, job.base, job.params, job.values, **run)
+            except ImportError as exc:
+                raise UsageError(str(exc)) from None
+            except OSError as exc:  # no scheduler there
+                raise UsageError(f"--scheduler {scheduler}: {exc}") from None
         else:
-            result = evaluate(
-                job.base,
-                job.params,
-                job.values,
-                verdicts=verdicts,
-                needs_shapes=shapes,
-                screen=screen,
-                progress=bar,
-                keep=not job.tolerance,
-            )
+            result = evaluate(job.base, job.params, job.values, **run)
     finally:
         bar.close()
     if job.not_evaluated:
@@ -974,17 +977,19 @@ def study(
         first = result.invalid[0]
         row = result.values[first.case]
         values = ", ".join(
-            f"{p.path} = {x:g}" for p, x in zip(job.params, row, strict=False)
+            f"{name} = {x:g}"
+            for name, x in zip(column_names(job.params), row, strict=True)
         )
         count = int((~result.valid).sum())
+        many = "such cases" if count > 1 else "such case"
         if on_invalid == "stop":
             raise UsageError(
                 f"case {first.case + 1} ({values}) makes no platform: {first.reason} "
-                f"({count:,} such cases; --on-invalid skip leaves them out)"
+                f"({count:,} {many}; --on-invalid skip leaves them out)"
             )
         _warn(
-            f"warning: {count:,} invalid cases skipped; the first: case "
-            f"{first.case + 1} ({values}): {first.reason}"
+            f"warning: {count:,} invalid case{'s' if count > 1 else ''} skipped; "
+            f"the first: case {first.case + 1} ({values}): {first.reason}"
         )
     source = job.inp.source
     title = job.inp.platform.name or Path(source).stem

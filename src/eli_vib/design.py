@@ -305,8 +305,10 @@ class StudyParameter:
     base : tuple of float
         The file's value for each of ``supports`` (one value otherwise).
     each : bool
-        ``[*]`` (or the symmetric stiffness): a tolerance samples each
-        support on its own; a ``--vary`` sets them all to the same value.
+        A ``[*]`` tolerance: each support sampled on its own (one column
+        per support). ``--vary`` with ``[*]`` and the symmetric layout's
+        stiffness (four identical supports by definition) set every
+        support to the same value.
     """
 
     path: str

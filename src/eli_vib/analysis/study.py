@@ -26,7 +26,8 @@ from eli_vib.physics.batch import (
     stacked_modes,
     symmetric_frequencies,
 )
-from eli_vib.physics.rigid_body import rotation_matrix
+from eli_vib.physics.modal import CLUSTER_RTOL, solve_modes
+from eli_vib.physics.rigid_body import rotation_matrix, support_constraints
 
 THREADS = min(4, os.cpu_count() or 1)
 """Chunks evaluated at the same time in one process."""
@@ -34,6 +35,17 @@ CHUNK = 65_536
 """Cases evaluated at once (about 60 MB of work arrays for five supports)."""
 INERTIA_ENTRIES = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
 """``inertia`` components: xx, yy, zz, xy, xz, yz."""
+
+
+def column_names(params: Sequence[StudyParameter]) -> list[str]:
+    """The name of each value column: a ``[*]`` tolerance has one per support."""
+    out = []
+    for p in params:
+        if p.each:
+            out += [p.path.replace("[*]", f"[{i}]") for i in p.supports]
+        else:
+            out.append(p.path)
+    return out
 
 
 @dataclass(frozen=True)
@@ -153,7 +165,41 @@ def natural_frequencies(
         arrays.kr,
     )
     f, phi = stacked_modes(mm, kk, shapes=shapes)
+    if phi is not None:
+        _align_repeated(arrays, f, phi, mm, kk)
     return f, phi, mm, kk
+
+
+def _align_repeated(
+    arrays: CaseArrays, f: np.ndarray, phi: np.ndarray, mm: np.ndarray, kk: np.ndarray
+) -> None:
+    """Shapes of (nearly) repeated modes as the single-design solver gives them.
+
+    Inside a cluster any combination of the shapes is a mode; a stacked
+    eigen-solver returns an arbitrary one, the single-design solver the one
+    best aligned with the DOF axes (labels and decoupling read that). The
+    few cases with a cluster are solved again one by one, in place.
+    """
+    live = f[:, 1:] > 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        close = (f[:, 1:] - f[:, :-1]) <= CLUSTER_RTOL * f[:, 1:]
+    tied = np.flatnonzero(np.any(live & close, axis=1))
+    n = arrays.positions.shape[1]
+    for i in tied:
+        rot = arrays.rotations[i] if arrays.rotations.ndim == 4 else arrays.rotations
+        one = System(
+            mass=float(arrays.mass[i]),
+            inertia=np.asarray(arrays.inertia[i]),
+            positions=np.asarray(arrays.positions[i]),
+            rotations=np.asarray(rot),
+            k=np.asarray(arrays.k[i]),
+            kr=np.asarray(arrays.kr[i]),
+            c=np.zeros((n, 3)),
+            support_names=("",) * n,
+        )
+        modes = solve_modes(mm[i], kk[i], support_constraints(one))
+        f[i] = modes.frequency_hz
+        phi[i] = modes.shapes
 
 
 @dataclass

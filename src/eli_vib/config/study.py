@@ -119,17 +119,13 @@ def resolve_path(
                 base=(getattr(body.inertia, str(t[2])),),
             )
         raise _unknown(inp, path, option)
-    if t[:1] != ["supports"]:
-        why = (
-            "damping does not move the natural frequencies a study reports"
-            if "damping" in t
-            else ""
-        )
-        raise _unknown(inp, path, option, why)
     if "damping" in t:
-        raise _unknown(
-            inp, path, option, "damping does not move the natural frequencies"
+        raise UsageError(
+            f"{option} {path}: damping does not move the natural frequencies a "
+            "study reports"
         )
+    if t[:1] != ["supports"]:
+        raise _unknown(inp, path, option)
     if not isinstance(p.supports, list):
         s = p.supports.symmetric
         if len(t) == 3 and t[1] == "symmetric" and t[2] in ("a", "b", "h"):
@@ -416,7 +412,7 @@ def build_study(
         values = grid([v for _, v in parsed], force=force)
         tol = False
     else:
-        if not 1 <= n_samples <= MAX_CASES or (n_samples > MAX_CASES and not force):
+        if n_samples < 1 or (n_samples > MAX_CASES and not force):
             raise UsageError(
                 f"--samples must be 1 to {MAX_CASES:,} (got {n_samples:,}; more "
                 "with --force)"

@@ -10,7 +10,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from eli_vib import __version__
-from eli_vib.analysis.study import PERCENTILES, StudyResult, ToleranceSummary
+from eli_vib.analysis.study import (
+    PERCENTILES,
+    StudyResult,
+    ToleranceSummary,
+    column_names,
+)
 from eli_vib.report.common import fmt, heading, render, shown_rows
 
 if TYPE_CHECKING:
@@ -22,17 +27,7 @@ TABLE_ROWS = 40
 
 def _columns(result: StudyResult) -> list[tuple[str, int]]:
     """(path, column) of each value column: a [*] tolerance has one per support."""
-    out = []
-    c = 0
-    for p in result.params:
-        if p.each:
-            for i in p.supports:
-                out.append((p.path.replace("[*]", f"[{i}]"), c))
-                c += 1
-        else:
-            out.append((p.path, c))
-            c += 1
-    return out
+    return [(name, c) for c, name in enumerate(column_names(result.params))]
 
 
 def _verdict(
