@@ -112,6 +112,7 @@ def main() -> None:
     )
     import bench_load
     import bench_spectrum
+    import bench_study
     import bench_sweep
     import bench_transient
 
@@ -123,6 +124,8 @@ def main() -> None:
     bench_spectrum.main()
     print("transient: 1,000,000 time steps (in-process compute, about 15 s)")
     bench_transient.main()
+    print("design studies: batched kernel (in-process) and whole studies")
+    bench_study.main()
 
 
 if __name__ == "__main__":

@@ -20,7 +20,6 @@ import numpy as np
 import numpy.typing as npt
 
 from eli_vib.physics.arrays import FloatArray
-from eli_vib.physics.rigid_body import skew
 
 FREE_RTOL = 1e-10
 """An eigenvalue below this fraction of the design's largest is a free mode."""
@@ -158,31 +157,27 @@ def stacked_matrices(
     n_cases = m.size
     pos = np.asarray(positions, dtype=float)
     rot = np.broadcast_to(np.asarray(rotations, dtype=float), (*pos.shape, 3))
+    pos = np.broadcast_to(pos, rot.shape[:-1])
     kk = np.asarray(k, dtype=float)
     mm = np.zeros((n_cases, 6, 6))
     mm[:, 0, 0] = mm[:, 1, 1] = mm[:, 2, 2] = m
     mm[:, 3:, 3:] = np.asarray(inertia, dtype=float)
-    # with G = [I, -X], X = [r]x and S = R diag(k) R^T: K_tt = sum S,
-    # K_tr = -sum S X, K_rr = sum X^T S X (blocks: twice as fast as G^T S G)
-    x = skew(pos)  # (N, n, 3, 3)
-    kmat = np.zeros((n_cases, 6, 6))
-    if np.array_equal(rot, np.broadcast_to(np.eye(3), rot.shape)):
-        sx = kk[..., :, None] * x  # diag(k) X
-        idx = np.arange(3)
-        kmat[:, idx, idx] = kk.sum(axis=1)
-    else:
-        local = (rot * kk[..., None, :]) @ np.swapaxes(rot, -1, -2)
-        sx = local @ x
-        kmat[:, :3, :3] = local.sum(axis=1)
-    ktr = -sx.sum(axis=1)
-    kmat[:, :3, 3:] = ktr
-    kmat[:, 3:, :3] = np.swapaxes(ktr, -1, -2)
-    kmat[:, 3:, 3:] = np.einsum("Nnji,Nnjk->Nik", x, sx)
+    # K = sum over support axes of k b b^T with b = G(r)^T e = [e, r x e], e
+    # the axis in body axes: one (6 x 3n) @ (3n x 6) product per design (five
+    # times faster than G^T S G with 3 x 3 blocks)
+    e = np.swapaxes(rot, -1, -2)  # (N, n, axis, 3): e[..., a, :] = R[:, a]
+    b = np.empty((*e.shape[:-1], 6))
+    b[..., :3] = e
+    b[..., 3:] = np.cross(pos[..., None, :], e)
+    bf = b.reshape(n_cases, -1, 6)
+    w = kk.reshape(n_cases, -1)
+    kmat = np.swapaxes(bf * w[..., None], 1, 2) @ bf
     if kr is not None:
         krr = np.asarray(kr, dtype=float)
-        if np.any(krr):
-            loc_r = (rot * krr[..., None, :]) @ np.swapaxes(rot, -1, -2)
-            kmat[:, 3:, 3:] += loc_r.sum(axis=1)
+        if np.any(krr):  # rotational springs: b = [0, e]
+            er = e.reshape(n_cases, -1, 3)
+            wr = np.broadcast_to(krr, kk.shape).reshape(n_cases, -1)
+            kmat[:, 3:, 3:] += np.swapaxes(er * wr[..., None], 1, 2) @ er
     kmat = 0.5 * (kmat + np.swapaxes(kmat, -1, -2))
     return mm, kmat
 
