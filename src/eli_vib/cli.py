@@ -972,7 +972,7 @@ def study(
             f"use eli-vib check): {', '.join(job.not_evaluated)}"
         )
         _warn(f"warning: {text}")
-        result.notes.append(text)
+        result.not_evaluated = list(job.not_evaluated)
     if result.invalid:
         first = result.invalid[0]
         row = result.values[first.case]

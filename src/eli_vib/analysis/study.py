@@ -228,6 +228,8 @@ class StudyResult:
     no margin, nan where no check has one (or the case is invalid)."""
     fail_counts: np.ndarray | None = None
     """(n_checks,) valid cases failing each check."""
+    not_evaluated: list[str] = field(default_factory=list)
+    """Kinds of limits the study did not evaluate (a full analysis each)."""
 
     @property
     def case_passed(self) -> np.ndarray | None:

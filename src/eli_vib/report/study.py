@@ -75,6 +75,7 @@ def grid_payload(result: StudyResult, source: str) -> dict[str, Any]:
         "checks": result.check_names,
         "cases": cases,
         "invalid": [{"case": b.case, "reason": b.reason} for b in result.invalid],
+        "not_evaluated": result.not_evaluated,
         "notes": result.notes,
     }
 
@@ -193,6 +194,7 @@ def tolerance_payload(
         "failure_probability": summary.failure_probability,
         "failure_probability_ci95": {k: list(v) for k, v in summary.interval.items()},
         "invalid": [{"case": b.case, "reason": b.reason} for b in result.invalid],
+        "not_evaluated": result.not_evaluated,
         "notes": result.notes,
     }
 
