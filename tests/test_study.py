@@ -1345,7 +1345,7 @@ def test_grid_json_with_limits_has_verdicts(capsys):
     # the response and seismic limits are not evaluated, and the user is told
     assert "not evaluated in a study" in err
     data = json.loads(out)
-    assert data["notes"] and "response (ground vibration)" in data["notes"][0]
+    assert "response (ground vibration)" in data["not_evaluated"]
     for c in data["cases"]:
         assert isinstance(c["passed"], bool)
         assert isinstance(c["worst_margin"], float)
