@@ -1079,6 +1079,7 @@ def tune(
     """
     from eli_vib.analysis.modal import analyse
     from eli_vib.analysis.study import case_system
+    from eli_vib.analysis.tune import PENALTY
     from eli_vib.analysis.tune import tune as run_tune
     from eli_vib.checks import run_checks
     from eli_vib.checks.batch import make_verdicts, needs_shapes, unsupported
@@ -1123,6 +1124,11 @@ def tune(
         screen=screen,
         seed=seed,
     )
+    if found.worst_margin <= -PENALTY:
+        raise UsageError(
+            "no values inside the --free bounds make a platform (a negative "
+            "stiffness or mass, an impossible inertia): narrow the bounds"
+        )
     tuned = case_system(base, params, found.values)
     before = run_checks(analyse(base.system, design.damping), limits, case)
     after = run_checks(analyse(tuned, design.damping), limits, case)

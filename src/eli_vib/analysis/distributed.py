@@ -91,4 +91,12 @@ def evaluate_on(
         for s in starts
     ]
     results = (f.result() for f in futures)
-    return merge(params, v, starts, results, keep=keep, progress=progress)
+    return merge(
+        params,
+        v,
+        starts,
+        results,
+        keep=keep,
+        progress=progress,
+        checked=verdicts is not None,
+    )

@@ -316,8 +316,17 @@ def evaluate(
                 _bounded(pool, one, starts, 2 * threads),
                 keep=keep,
                 progress=progress,
+                checked=verdicts is not None,
             )
-    return merge(params, v, starts, map(one, starts), keep=keep, progress=progress)
+    return merge(
+        params,
+        v,
+        starts,
+        map(one, starts),
+        keep=keep,
+        progress=progress,
+        checked=verdicts is not None,
+    )
 
 
 def _bounded(
@@ -337,6 +346,11 @@ def _bounded(
             yield pending.popleft().result()
     while pending:
         yield pending.popleft().result()
+
+
+OUT_OF_RANGE = 99
+"""Code of a case whose solution leaves the floating-point range."""
+OUT_OF_RANGE_REASON = "its numbers leave the floating-point range (magnitudes?)"
 
 
 @dataclass(frozen=True)
@@ -362,21 +376,41 @@ def evaluate_chunk(
     needs_shapes: bool = False,
     screen: Screen | None = None,
 ) -> Chunk:
-    """One chunk of cases: a pure function of its values (any worker runs it)."""
-    arrays = case_arrays(base, params, values)
-    if screen is not None:
-        code, reasons = screen(arrays)
-    else:
-        code, reasons = np.zeros(len(values), dtype=np.int8), {}
-    ok = code == 0
-    if not ok.all():  # evaluate the valid ones only
-        arrays = _subset(arrays, ok)
-    if not ok.any():
-        return Chunk(code, reasons, np.zeros((0, 6)))
-    f, phi, mm, kk = natural_frequencies(arrays, shapes=needs_shapes)
-    if verdicts is None:
-        return Chunk(code, reasons, f)
-    names, ps, mg = verdicts(arrays, f, phi, mm, kk)
+    """One chunk of cases: a pure function of its values (any worker runs it).
+
+    Values that make no platform are screened out first; a case whose
+    numbers still leave the floating-point range (frequencies not finite) is
+    left out too, with the code :data:`OUT_OF_RANGE`.
+    """
+    # extreme values of screened-out cases may overflow: they are dropped
+    with np.errstate(all="ignore"):
+        arrays = case_arrays(base, params, values)
+        if screen is not None:
+            code, reasons = screen(arrays)
+        else:
+            code, reasons = np.zeros(len(values), dtype=np.int8), {}
+        code = np.array(code, dtype=np.int8)
+        reasons = {**reasons, OUT_OF_RANGE: OUT_OF_RANGE_REASON}
+        ok = code == 0
+        if not ok.all():  # evaluate the valid ones only
+            arrays = _subset(arrays, ok)
+        if not ok.any():
+            return Chunk(code, reasons, np.zeros((0, 6)))
+        f, phi, mm, kk = natural_frequencies(arrays, shapes=needs_shapes)
+        finite = np.isfinite(f).all(axis=1)
+        if phi is not None:
+            finite &= np.isfinite(phi).reshape(len(f), -1).all(axis=1)
+        if not finite.all():
+            code[np.flatnonzero(ok)[~finite]] = OUT_OF_RANGE
+            ok = code == 0
+            arrays = _subset(arrays, finite)
+            f = f[finite]
+            phi = None if phi is None else phi[finite]
+            mm = mm[finite] if mm.size else mm
+            kk = kk[finite] if kk.size else kk
+        if verdicts is None or not finite.any():
+            return Chunk(code, reasons, f)
+        names, ps, mg = verdicts(arrays, f, phi, mm, kk)
     return Chunk(code, reasons, f, names, ps, mg)
 
 
@@ -388,13 +422,21 @@ def merge(
     *,
     keep: bool = True,
     progress: Callable[[int, int], None] | None = None,
+    checked: bool = False,
 ) -> StudyResult:
-    """The study of chunks evaluated anywhere, in the order of ``starts``."""
+    """The study of chunks evaluated anywhere, in the order of ``starts``.
+
+    ``checked``: the chunks had verdicts to give (a study with limits, even
+    if no case turns out valid).
+    """
     n_cases = values.shape[0]
     freq = np.full((n_cases, 6), np.nan)
     valid = np.ones(n_cases, dtype=bool)
     names: list[str] = []
     passed = margin = all_passed = worst = counts = None
+    if checked:
+        all_passed = np.zeros(n_cases, dtype=bool)
+        worst = np.full(n_cases, np.nan)
     bad: list[Invalid] = []
     for start, c in zip(starts, chunks, strict=True):
         stop = start + len(c.code)
@@ -407,8 +449,9 @@ def merge(
             if counts is None:
                 names = c.names
                 counts = np.zeros(len(names), dtype=np.int64)
-                all_passed = np.zeros(n_cases, dtype=bool)
-                worst = np.full(n_cases, np.nan)
+                if all_passed is None or worst is None:
+                    all_passed = np.zeros(n_cases, dtype=bool)
+                    worst = np.full(n_cases, np.nan)
                 if keep:
                     passed = np.zeros((n_cases, len(names)), dtype=bool)
                     margin = np.full((n_cases, len(names)), np.nan)
@@ -421,6 +464,10 @@ def merge(
                 margin[start:stop][ok] = c.margin
         if progress is not None:
             progress(stop, n_cases)
+    if checked and counts is None:  # no valid case: no check ran
+        counts = np.zeros(0, dtype=np.int64)
+        if keep:
+            passed, margin = np.zeros((n_cases, 0), bool), np.zeros((n_cases, 0))
     return StudyResult(
         list(params),
         values,
