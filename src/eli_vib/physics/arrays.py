@@ -52,7 +52,9 @@ def safe_mul(a: ArrayLike, b: ArrayLike) -> ComplexArray:
     b = np.asarray(b, dtype=complex)
     with np.errstate(all="ignore"):
         p = a * b
-        if np.isfinite(a).all() and np.isfinite(b).all():  # the usual case
+        # the usual case: a finite product had no infinity (inf * x is inf,
+        # inf * 0 nan) and no nan in it, so one pass over p decides
+        if np.isfinite(p).all():
             return p
     zero = (a == 0) | (b == 0)
     inf = ~(np.isfinite(a) & np.isfinite(b)) & ~zero

@@ -229,14 +229,15 @@ def find_peaks(
     if f.size > 1 and np.any(np.diff(f) <= 0):
         raise ValueError("freq_hz must be strictly ascending")
     nat = np.asarray(natural_hz, dtype=float).ravel()
-    finite_amp = amp[np.isfinite(amp)]
-    scale = float(finite_amp.max()) if finite_amp.size else 0.0
     static = np.abs(np.reshape(np.asarray(evaluate(0.0), dtype=complex), (-1, 6))[0])
 
     if f.size == 0:
         return []
     inf = ~np.isfinite(amp)
-    finite_max = np.max(np.where(inf, 0.0, amp), axis=0)
+    # one pass over the amplitudes when none is infinite (the usual case)
+    any_inf = bool(inf.any())
+    finite_max = np.max(np.where(inf, 0.0, amp) if any_inf else amp, axis=0)
+    scale = float(finite_max.max())
     live = inf.any(axis=0) | (finite_max > ZERO_DOF * scale)
     found: list[tuple[float, int, float]] = []  # (frequency, dof, amplitude)
     for i_f, dof in zip(*np.nonzero(inf & live), strict=True):
@@ -245,9 +246,10 @@ def find_peaks(
     # Interior local maxima with finite neighbours, all DOFs at once.
     if f.size >= 3:
         mid, left, right = amp[1:-1], amp[:-2], amp[2:]
-        ok = ~(inf[1:-1] | inf[:-2] | inf[2:])
         with np.errstate(invalid="ignore"):
-            is_peak = ok & (mid > left) & (mid >= right) & live[None, :]
+            is_peak = (mid > left) & (mid >= right) & live[None, :]
+        if any_inf:  # a peak has finite neighbours
+            is_peak &= ~(inf[1:-1] | inf[:-2] | inf[2:])
         rows, dofs = np.nonzero(is_peak)
     else:
         rows = dofs = np.zeros(0, dtype=np.intp)
