@@ -232,7 +232,8 @@ def tolerance_table(
             t.add_row(
                 str(j + 1),
                 f"{s.mean[j]:.4g}",
-                f"{s.std[j]:.3g}",
+                # round-off of a mode no sampled input moves reads as 0
+                f"{s.std[j]:.3g}" if s.std[j] > 1e-12 * abs(s.mean[j]) else "0",
                 *(f"{s.percentiles[q][j]:.4g}" for q in PERCENTILES),
             )
         console.print(t)
