@@ -1087,7 +1087,7 @@ def tune(
     from eli_vib.config.limits import read_limits
     from eli_vib.config.study import parse_free, rewrite, screen, study_base
     from eli_vib.report import study as report
-    from eli_vib.report.common import to_json
+    from eli_vib.report.common import LateProgress, to_json
 
     inp = read_platform(platform, full=True, note=_warn)
     design = load_design(platform)
@@ -1115,15 +1115,20 @@ def tune(
         from eli_vib.config.seismic import resolve
 
         case = resolve(design.seismic)
-    found = run_tune(
-        base,
-        params,
-        bounds,
-        make_verdicts(limits, base.system.support_names),
-        needs_shapes=needs_shapes(limits),
-        screen=screen,
-        seed=seed,
-    )
+    bar = LateProgress("tuning (generations)")
+    try:
+        found = run_tune(
+            base,
+            params,
+            bounds,
+            make_verdicts(limits, base.system.support_names),
+            needs_shapes=needs_shapes(limits),
+            screen=screen,
+            seed=seed,
+            progress=bar,
+        )
+    finally:
+        bar.close()
     if found.worst_margin <= -PENALTY:
         raise UsageError(
             "no values inside the --free bounds make a platform (a negative "

@@ -10,7 +10,7 @@ count as the worst possible.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -68,8 +68,13 @@ def tune(
     screen: Screen | None = None,
     seed: int | None = 0,
     maxiter: int = 300,
+    progress: Callable[[int, int], None] | None = None,
 ) -> TuneResult:
-    """Maximise the worst-case margin over the box ``bounds``."""
+    """Maximise the worst-case margin over the box ``bounds``.
+
+    ``progress`` is called with (generation, most generations) as the
+    search goes.
+    """
     from scipy.optimize import differential_evolution  # deferred: tune only
 
     count = [0]
@@ -80,6 +85,14 @@ def tune(
             cases = cases.T
         count[0] += cases.shape[0]
         return -worst_margins(base, params, cases, verdicts, needs_shapes, screen)
+
+    generation = [0]
+
+    def step(*_: object, **__: object) -> bool:
+        generation[0] += 1
+        if progress is not None:
+            progress(generation[0], maxiter)
+        return False  # go on
 
     res = differential_evolution(
         objective,
@@ -92,6 +105,7 @@ def tune(
         tol=1e-8,
         atol=1e-10,
         init="sobol",
+        callback=step,
     )
     best = np.asarray(res.x, dtype=float)
     final = worst_margins(base, params, best[None, :], verdicts, needs_shapes, screen)

@@ -366,7 +366,9 @@ def sweep_table(
                 )
 
             def at_max(values: np.ndarray) -> str:
-                k = int(np.argmax(np.where(np.isnan(values), -1, values)))
+                k = int(np.argmax(values))  # amplitudes are NaN-free by design
+                if np.isnan(values[k]):  # but never report a nan as the peak
+                    k = int(np.argmax(np.where(np.isnan(values), -1, values)))
                 return f"{fmt(values[k])} @ {f[k]:.4g} Hz"
 
             w = 2.0 * np.pi * f
