@@ -913,8 +913,22 @@ def study(
     static checks). Without PLATFORM, uses ./eli-vib.yaml, else the built-in
     example.
     """
-    from eli_vib.analysis.study import column_names, evaluate, summarise
-    from eli_vib.checks.batch import make_verdicts, needs_shapes
+    from dataclasses import replace
+
+    from eli_vib.analysis.study import (
+        add_checks,
+        case_system,
+        column_names,
+        evaluate,
+        summarise,
+    )
+    from eli_vib.checks.batch import (
+        FULL_CHECK_MAX,
+        full_checks,
+        make_verdicts,
+        needs_shapes,
+    )
+    from eli_vib.config.build import load_design
     from eli_vib.config.study import build_study, screen
     from eli_vib.report import study as report
     from eli_vib.report.common import LateProgress, to_json
@@ -966,10 +980,32 @@ def study(
             result = evaluate(job.base, job.params, job.values, **run)
     finally:
         bar.close()
+    if job.not_evaluated and len(job.values) <= FULL_CHECK_MAX:
+        # few cases: the response limits too, each with a full analysis
+        design = load_design(platform)
+        case = None
+        if job.limits.seismic is not None and design.seismic is not None:
+            from eli_vib.config.seismic import resolve
+
+            case = resolve(design.seismic)
+        systems = [
+            case_system(job.base, job.params, row) if ok else None
+            for row, ok in zip(job.values, result.valid, strict=True)
+        ]
+        if job.limits.seismic is not None and case is None:
+            job.not_evaluated = ("seismic (the platform has no seismic: section)",)
+            job.limits = replace(job.limits, seismic=None)
+        else:
+            job.not_evaluated = ()
+        names, passed_full, margin_full = full_checks(
+            systems, job.limits, design.damping, case
+        )
+        add_checks(result, names, passed_full, margin_full)
     if job.not_evaluated:
         text = (
-            f"not evaluated in a study (they need a full analysis per design; "
-            f"use eli-vib check): {', '.join(job.not_evaluated)}"
+            f"not evaluated in a study of more than {FULL_CHECK_MAX:,} cases (they "
+            f"need a full analysis per design; use eli-vib check): "
+            f"{', '.join(job.not_evaluated)}"
         )
         _warn(f"warning: {text}")
         result.not_evaluated = list(job.not_evaluated)

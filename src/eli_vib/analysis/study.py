@@ -242,6 +242,22 @@ class StudyResult:
         return self.worst
 
 
+def add_checks(
+    result: StudyResult, names: list[str], passed: np.ndarray, margin: np.ndarray
+) -> None:
+    """Add check columns (n_cases, k) to a result, with its verdicts and counts."""
+    valid = result.valid
+    n = len(valid)
+    old_p = result.passed if result.passed is not None else np.zeros((n, 0), bool)
+    old_m = result.margin if result.margin is not None else np.zeros((n, 0))
+    result.check_names = [*result.check_names, *names]
+    result.passed = np.concatenate([old_p, passed], axis=1)
+    result.margin = np.concatenate([old_m, margin], axis=1)
+    result.all_passed = valid & result.passed.all(axis=1)
+    result.worst = np.where(valid, _worst(result.passed, result.margin), np.nan)
+    result.fail_counts = np.sum(~result.passed[valid], axis=0)
+
+
 def _worst(passed: np.ndarray, margin: np.ndarray) -> np.ndarray:
     """The smallest margin per row: -inf for a failure without a margin."""
     m = np.where(np.isnan(margin), np.inf, margin)

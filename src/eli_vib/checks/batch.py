@@ -15,14 +15,16 @@ from __future__ import annotations
 import itertools
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from eli_vib import DOF_NAMES, STANDARD_GRAVITY
-from eli_vib.analysis.modal import TENSION_TOL
+from eli_vib.analysis.modal import TENSION_TOL, analyse
+from eli_vib.checks import run_checks
 from eli_vib.checks.common import num
 from eli_vib.checks.specs import Limits
-from eli_vib.design import CaseArrays
+from eli_vib.design import CaseArrays, Damping, SeismicCase
 
 LABEL_SHARE = 0.10
 """A DOF with at least this kinetic-energy share is in a mode's label."""
@@ -287,3 +289,55 @@ def static_deflection(
         coef = np.where(keep, proj / np.where(keep, w, 1.0), 0.0)
     q = np.einsum("Nij,Nj->Ni", v, coef) / d
     return q, ok
+
+
+FULL_CHECK_MAX = 1000
+"""Most cases of a study whose response limits are checked case by case."""
+
+
+def response_only(limits: Limits) -> Limits:
+    """The limits a study cannot evaluate on arrays, alone (see :func:`unsupported`)."""
+    return Limits(
+        ground=limits.ground,
+        human=limits.human,
+        support_force=limits.support_force,
+        seismic=limits.seismic,
+    )
+
+
+def full_checks(
+    systems: list[Any],
+    limits: Limits,
+    damping: Damping,
+    seismic_case: SeismicCase | None,
+) -> tuple[list[str], np.ndarray, np.ndarray]:
+    """The response limits of a few cases, each with a full analysis.
+
+    ``systems`` holds the System of each case (None for an invalid one);
+    returns the check names and (n, n_checks) passed and margin (nan where
+    none), as the batched verdicts do.
+    """
+    only = response_only(limits)
+    names: list[str] = []
+    rows: list[list[Any] | None] = []
+    for system in systems:
+        if system is None:
+            rows.append(None)
+            continue
+        results = run_checks(analyse(system, damping), only, seismic_case)
+        if not names:
+            names = [r.name for r in results]
+        rows.append(results)
+    passed = np.zeros((len(systems), len(names)), dtype=bool)
+    margin = np.full((len(systems), len(names)), np.nan)
+    for i, row in enumerate(rows):
+        if row is None:
+            continue
+        by_name = {r.name: r for r in row}
+        for c, name in enumerate(names):
+            r = by_name.get(name)
+            if r is None:
+                continue
+            passed[i, c] = r.passed
+            margin[i, c] = np.nan if r.margin is None else r.margin
+    return names, passed, margin
