@@ -49,8 +49,9 @@ from eli_vib.analysis.study import (
 from eli_vib.checks import AvoidBand, Limits, ModeLimit, ModePair, run_checks
 from eli_vib.checks.batch import make_verdicts, needs_shapes
 from eli_vib.checks.batch import static_deflection as batch_static_deflection
-from eli_vib.config.build import read_platform
+from eli_vib.config.build import load_design, read_platform
 from eli_vib.config.limits import read_limits
+from eli_vib.config.seismic import resolve
 from eli_vib.config.study import (
     build_study,
     grid,
@@ -598,16 +599,18 @@ def test_verdicts_of_limits_files_through_the_cli_equal_the_full_check(capsys):
         assert code == 0, err
         data = json.loads(out)
         limits, _ = read_limits(inp, base.system, str(path), seismic_case=False)
-        limits = replace(limits, ground=(), human=(), support_force=(), seismic=None)
+        # a study of 15 cases checks the response limits too (ground, comfort,
+        # support force, seismic) with a full analysis of each case
+        quake = resolve(load_design(str(ELI)).seismic)
         assert len(data["cases"]) == 15
         for case in data["cases"]:
             row = np.array([case["values"][p.path] for p in params])
-            checks = [
-                c
-                for c in run_checks(analyse(case_system(base, params, row)), limits)
-                if c.kind in STUDY_KINDS
-            ]
-            failed = sorted(LABEL.sub("", c.name) for c in checks if not c.passed)
+            checks = run_checks(analyse(case_system(base, params, row)), limits, quake)
+            failed = sorted(
+                LABEL.sub("", c.name) if c.kind in STUDY_KINDS else c.name
+                for c in checks
+                if not c.passed
+            )
             assert sorted(case["failed"]) == failed
             assert case["passed"] == (not failed)
             ref = reference_worst(checks)
@@ -1342,10 +1345,11 @@ def test_grid_json_with_limits_has_verdicts(capsys):
         capsys,
     )
     assert code == 0, err
-    # the response and seismic limits are not evaluated, and the user is told
-    assert "not evaluated in a study" in err
+    # three cases: the response and seismic limits are evaluated too
+    assert "not evaluated" not in err
     data = json.loads(out)
-    assert "response (ground vibration)" in data["not_evaluated"]
+    assert data["not_evaluated"] == []
+    assert "ground: laser_head z (VC-C)" in data["checks"]
     for c in data["cases"]:
         assert isinstance(c["passed"], bool)
         assert isinstance(c["worst_margin"], float)

@@ -961,7 +961,10 @@ def study(
         "needs_shapes": shapes,
         "screen": screen,
         "progress": bar,
-        "keep": not job.tolerance,
+        # a tolerance study keeps counts only, unless its response limits are
+        # to be added case by case (a small one)
+        "keep": not job.tolerance
+        or bool(job.not_evaluated and len(job.values) <= FULL_CHECK_MAX),
     }
     try:
         if scheduler is not None or workers is not None:
