@@ -846,7 +846,13 @@ def seismic(platform: str | None, fmt: str, output: str | None, **options: Any) 
 @click.option(
     "--samples", type=int, default=10_000, show_default=True, help="Tolerance samples."
 )
-@click.option("--seed", type=int, default=None, help="Seed of the sampling.")
+@click.option(
+    "--seed",
+    type=int,
+    default=0,
+    show_default=True,
+    help="Seed of the sampling (the same seed, the same samples).",
+)
 @click.option(
     "--sampling",
     type=click.Choice(["sobol", "lhs", "random"]),
@@ -910,8 +916,9 @@ def study(
 
     Every case gets its six natural frequencies and, with limits, its verdict
     and its worst margin (frequency, mode, avoid, separation, decoupling and
-    static checks). Without PLATFORM, uses ./eli-vib.yaml, else the built-in
-    example.
+    static checks; up to 1,000 cases, the response, support force and
+    seismic checks too). Without PLATFORM, uses ./eli-vib.yaml, else the
+    built-in example.
     """
     from dataclasses import replace
 
