@@ -27,8 +27,9 @@ def seismic_payload(result: SeismicResult, source: str) -> dict[str, Any]:
     Keys: ``spectrum`` (what it is and its parameters), ``directions``,
     ``combination``, ``directional``; ``modes`` (per mode: ``frequency_hz``,
     ``period_s``, ``damping``, ``participation`` and
-    ``effective_mass_fraction`` per X, Y, Z, ``sa_m_s2`` and ``sd_m`` per
-    loaded direction); ``effective_mass_fraction`` summed per direction;
+    ``effective_mass_fraction`` per X, Y, Z, ``sa_m_s2``, ``sd_m`` and
+    ``modal_peak`` (``Gamma SD``) per loaded direction);
+    ``effective_mass_fraction`` summed per direction;
     ``peaks`` as in ``eli-vib simulate`` (``relative_displacement`` and
     ``absolute_acceleration`` per DOF, ``points`` per name and axis,
     ``supports`` per name with ``deformation`` and ``force`` per own axis,
@@ -54,6 +55,8 @@ def seismic_payload(result: SeismicResult, source: str) -> dict[str, Any]:
                 # null where the direction does not load the mode
                 "sa_m_s2": {d: float(r.sa_m_s2[d][j]) for d in r.directions},
                 "sd_m": {d: float(r.sd_m[d][j]) for d in r.directions},
+                # the mode's peak coordinate Gamma SD [m sqrt(kg)]
+                "modal_peak": {d: float(r.modal_peak[d][j]) for d in r.directions},
             }
         )
     live = ~r.rigid
