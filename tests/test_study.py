@@ -1185,7 +1185,7 @@ BAD = [
     ),
     (
         [ELI, "--vary", "body.mass=1e7:2e7:3", "--vary", "body.mass=1e7:2e7:3"],
-        "error: each parameter may be given once",
+        "error: --vary body.mass: sets a number that body.mass sets too",
     ),
     (
         [ELI, "--vary", "supports.symmetric.stiffness.z=-1e9:1e9:3"],

@@ -144,20 +144,24 @@ def modal(
     from eli_vib.report import modal as report
     from eli_vib.report.common import to_json
 
-    design = load_design(platform, note=_warn)
-    result = run_modal(design)
-    _warnings(result.warnings)
     sens = None
-    if sensitivity:
+    if sensitivity:  # the inputs by path: the file itself, read once
         from eli_vib.analysis.sensitivity import sensitivity as run_sensitivity
-        from eli_vib.config.build import read_platform
+        from eli_vib.config.build import read_platform, to_design
         from eli_vib.config.study import sensitivity_parameters, study_base
 
-        inp = read_platform(platform)
+        inp = read_platform(platform, note=_warn)
+        design = to_design(inp)
+        result = run_modal(design)
+        _warnings(result.warnings)
         sens = run_sensitivity(
             result, sensitivity_parameters(inp), study_base(inp).radii
         )
         _warnings([f"sensitivity: {u}" for u in sens.undefined])
+    else:
+        design = load_design(platform, note=_warn)
+        result = run_modal(design)
+        _warnings(result.warnings)
     if fmt == "json":
         payload = report.modal_payload(result, design.source)
         if sens is not None:
@@ -935,7 +939,7 @@ def study(
         make_verdicts,
         needs_shapes,
     )
-    from eli_vib.config.build import load_design
+    from eli_vib.config.build import to_design
     from eli_vib.config.study import build_study, screen
     from eli_vib.report import study as report
     from eli_vib.report.common import LateProgress, to_json
@@ -992,7 +996,7 @@ def study(
         bar.close()
     if job.not_evaluated and len(job.values) <= FULL_CHECK_MAX:
         # few cases: the response limits too, each with a full analysis
-        design = load_design(platform)
+        design = to_design(job.inp)  # the file as read (standard input once)
         case = None
         if job.limits.seismic is not None and design.seismic is not None:
             from eli_vib.config.seismic import resolve
@@ -1007,9 +1011,12 @@ def study(
             job.limits = replace(job.limits, seismic=None)
         else:
             job.not_evaluated = ()
-        names, passed_full, margin_full = full_checks(
-            systems, job.limits, design.damping, case
-        )
+        try:
+            names, passed_full, margin_full = full_checks(
+                systems, job.limits, design.damping, case
+            )
+        except ValueError as exc:  # a mode outside a seismic spectrum table
+            raise UsageError(str(exc)) from None
         add_checks(result, names, passed_full, margin_full)
     if job.not_evaluated:
         text = (
@@ -1123,25 +1130,34 @@ def tune(
     decoupling and static checks; every check of the limits is then run on
     the tuned design. Exit 1 when no values inside the bounds pass.
     """
+    import numpy as np
+
     from eli_vib.analysis.modal import analyse
     from eli_vib.analysis.study import case_system
-    from eli_vib.analysis.tune import PENALTY
+    from eli_vib.analysis.tune import INVALID
     from eli_vib.analysis.tune import tune as run_tune
     from eli_vib.checks import run_checks
     from eli_vib.checks.batch import make_verdicts, needs_shapes, unsupported
-    from eli_vib.config.build import load_design, read_platform
+    from eli_vib.config.build import read_platform, to_design
     from eli_vib.config.limits import read_limits
-    from eli_vib.config.study import parse_free, rewrite, screen, study_base
+    from eli_vib.config.study import (
+        check_overlap,
+        parse_free,
+        rewrite,
+        screen,
+        study_base,
+    )
     from eli_vib.report import study as report
     from eli_vib.report.common import LateProgress, to_json
 
     inp = read_platform(platform, full=True, note=_warn)
-    design = load_design(platform)
+    design = to_design(inp)  # the file as read (standard input once)
     base = study_base(inp)
     parsed = [parse_free(inp, text) for text in free]
     params = [p for p, _, _ in parsed]
-    if len({p.path for p in params}) != len(params):
-        raise UsageError("each --free parameter may be given once")
+    check_overlap(params, "--free")
+    if tuned_file is not None:  # refuse an unwritable number before the search
+        rewrite(inp, params, [p.base[0] for p in params])
     bounds = [(lo, hi) for _, lo, hi in parsed]
     if limits_file is None and inp.platform.limits is None:
         raise UsageError("no limits to meet: give --limits FILE or a limits: section")
@@ -1175,18 +1191,24 @@ def tune(
         )
     finally:
         bar.close()
-    if found.worst_margin <= -PENALTY:
+    if found.worst_margin <= -INVALID:
         raise UsageError(
             "no values inside the --free bounds make a platform (a negative "
             "stiffness or mass, an impossible inertia): narrow the bounds"
         )
-    tuned = case_system(base, params, found.values)
-    before = run_checks(analyse(base.system, design.damping), limits, case)
-    after = run_checks(analyse(tuned, design.damping), limits, case)
+    # the numbers as --output writes them (six digits): the design checked
+    # is then exactly the file written
+    chosen = [float(f"{v:.6g}") for v in found.values]
+    tuned = case_system(base, params, np.array(chosen))
+    try:
+        before = run_checks(analyse(base.system, design.damping), limits, case)
+        after = run_checks(analyse(tuned, design.damping), limits, case)
+    except ValueError as exc:  # a mode outside a seismic spectrum table
+        raise UsageError(str(exc)) from None
     payload = report.tune_payload(
         params,
-        [p.base[0] for p in params],
-        [float(v) for v in found.values],
+        [p.base for p in params],
+        chosen,
         bounds,
         before,
         after,
@@ -1201,7 +1223,7 @@ def tune(
     )
     write_output(text, None, inputs)
     if tuned_file is not None:
-        write_output(rewrite(inp, params, list(found.values)), tuned_file, inputs)
+        write_output(rewrite(inp, params, chosen), tuned_file, inputs)
     if not payload["passed"]:
         failing = [c for c in after if not c.passed]
         worst = min(failing, key=lambda c: -1e300 if c.margin is None else c.margin)

@@ -242,6 +242,10 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
         lossy = eta * k_mat @ u_live + modal.damping_matrix @ (u_live * omega[live])
         base_diss = combine_modes(lossy[:3].T, rho)
         base = np.hypot(base_el, base_diss)
+        if np.any(np.isinf(force)):  # an unbounded support force reaches the floor
+            inf_rows = np.flatnonzero(np.isinf(force))
+            axes = system.rotations[inf_rows // 3, :, inf_rows % 3]  # body axes
+            base = np.where(np.any(np.abs(axes) > 1e-12, axis=0), np.inf, base)
         per_dir_u.append(comb_u)
         per_dir_a.append(comb_a)
         per_dir_f.append(force)
@@ -251,7 +255,11 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
             f"a loaded mode has a period beyond {EC8_CODE_RANGE_S:g} s, where the "
             "code's elastic spectrum ends; its last branch (1/T^2) is continued"
         )
-    if "Z" in directions and case.description.get("code") in ("CSV", "record"):
+    if (
+        "Z" in directions
+        and len(directions) > 1
+        and case.description.get("code") in ("CSV", "record")
+    ):
         notes.append(
             "the same spectrum loads X, Y and Z (a horizontal spectrum applied "
             "vertically too); choose the directions with --direction"

@@ -19,7 +19,10 @@ from eli_vib.analysis.study import Screen, Verdicts, evaluate
 from eli_vib.design import StudyBase, StudyParameter
 
 PENALTY = 1e6
-"""Objective of a case that makes no platform or fails without a margin."""
+"""Worst margin of a case that fails a check without a margin (a free
+mode, tension, no equilibrium)."""
+INVALID = 1e9
+"""Worst margin of a case whose values make no platform."""
 
 
 @dataclass(frozen=True)
@@ -42,7 +45,11 @@ def worst_margins(
     needs_shapes: bool,
     screen: Screen | None,
 ) -> np.ndarray:
-    """(N,) the worst margin of each case; -PENALTY for an invalid case."""
+    """(N,) the worst margin of each case.
+
+    -PENALTY for a failure without a margin, -INVALID for values that make
+    no platform.
+    """
     result = evaluate(
         base,
         params,
@@ -55,7 +62,7 @@ def worst_margins(
     assert worst is not None
     w = np.where(np.isnan(worst), 0.0, worst)
     w = np.where(np.isneginf(w), -PENALTY, w)
-    return np.where(result.valid, w, -PENALTY)
+    return np.where(result.valid, w, -INVALID)
 
 
 def tune(

@@ -58,6 +58,8 @@ def _largest(
     for item, values in per_item.items():
         for a in axes:
             v = float(values[quantity][a])
+            if np.isnan(v):  # never let an undefined peak pass: unbounded
+                v = np.inf
             if v > best:
                 best, where, which = v, item, AXES[a]
     return best, where, which

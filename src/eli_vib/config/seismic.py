@@ -293,11 +293,22 @@ def _p100(
             "TB and TD too",
         )
     else:
-        base = CodeSpectrum(ag, 1.0, spec.tb_s, tc, spec.td_s, 2.5)
+        try:
+            base = CodeSpectrum(ag, 1.0, spec.tb_s, tc, spec.td_s, 2.5)
+        except ValueError as exc:  # corner periods out of order
+            _fail(spec, "tb_s", str(exc))
+        vertical = p100(ag, 1.6, vertical=True)  # replaced below by TD's
+    if spec.td_s is not None or tc not in P100_CORNERS:
+        # the vertical spectrum's TDv is the TD in force (3.1.2), its TCv
+        # and TBv follow TC
         ratio, tb_over, tc_over, beta0v = P100_VERTICAL
-        vertical = CodeSpectrum(
-            ratio * ag, 1.0, tb_over * tc_over * tc, tc_over * tc, spec.td_s, beta0v
-        )
+        td = spec.td_s if spec.td_s is not None else base.td_s
+        try:
+            vertical = CodeSpectrum(
+                ratio * ag, 1.0, tb_over * tc_over * tc, tc_over * tc, td, beta0v
+            )
+        except ValueError as exc:
+            _fail(spec, "td_s", f"vertical spectrum: {exc}")
     description.update(
         {
             "TC_s": tc,

@@ -22,7 +22,7 @@ import numpy as np
 
 from eli_vib.checks.batch import unsupported
 from eli_vib.config.bounds import MAX_COEFFICIENT, MAX_LENGTH, MAX_MASS
-from eli_vib.config.build import PlatformInput, read_platform, to_system
+from eli_vib.config.build import MIN_INERTIA, PlatformInput, read_platform, to_system
 from eli_vib.config.limits import read_limits
 from eli_vib.design import CaseArrays, StudyBase, StudyParameter
 from eli_vib.errors import UsageError
@@ -174,6 +174,20 @@ def study_base(inp: PlatformInput) -> StudyBase:
     return StudyBase(to_system(p), radii, angles)
 
 
+def check_overlap(params: Sequence[StudyParameter], option: str) -> None:
+    """Refuse two parameters that set the same number (the last would win)."""
+    seen: dict[tuple[str, int, int], str] = {}
+    for p in params:
+        for key in [(p.target, i, p.component) for i in p.supports or (-1,)]:
+            other = seen.get(key)
+            if other is not None:
+                raise UsageError(
+                    f"{option} {p.path}: sets a number that {other} sets too; give "
+                    "each number once"
+                )
+            seen[key] = p.path
+
+
 # --- grids and samples --------------------------------------------------------
 
 
@@ -213,6 +227,8 @@ def parse_vary(text: str, log: bool) -> tuple[str, np.ndarray]:
         raise UsageError(f"{what}: N must be at least 2 (got {n})")
     if not start < stop:
         raise UsageError(f"{what}: START must be below STOP (got {start:g}, {stop:g})")
+    if not math.isfinite(stop - start):
+        raise UsageError(f"{what}: the range from START to STOP is too wide")
     if log and start <= 0:
         raise UsageError(f"{what}: --log needs START > 0")
     values = np.geomspace(start, stop, n) if log else np.linspace(start, stop, n)
@@ -332,7 +348,11 @@ def screen(arrays: CaseArrays) -> tuple[np.ndarray, dict[int, str]]:
         return arr[:1] if arr.strides[0] == 0 else arr
 
     m = arrays.mass
-    flag(~np.isfinite(m) | (m <= 0) | (m > MAX_MASS), 1)
+    flag(~np.isfinite(m) | (m < MIN_INERTIA) | (m > MAX_MASS), 1)
+    rot = (
+        rows(arrays.rotations) if arrays.rotations.ndim == 4 else arrays.rotations[None]
+    )
+    flag(~np.isfinite(rot).reshape(len(rot), -1).all(axis=1), 5)
     for arr in (rows(arrays.k), rows(arrays.kr)):
         bad = ~np.isfinite(arr) | (arr < 0) | (arr > MAX_COEFFICIENT)
         flag(bad.reshape(len(arr), -1).any(axis=1), 2)
@@ -351,12 +371,13 @@ def screen(arrays: CaseArrays) -> tuple[np.ndarray, dict[int, str]]:
         p = np.linalg.eigvalsh(np.where(finite[:, None, None], j, np.eye(3)))
     slack = REALISABILITY_RTOL * np.abs(p).max(axis=1, keepdims=True)
     total = p.sum(axis=1, keepdims=True)
-    flag((p <= 0).any(axis=1) | (p > total - p + slack).any(axis=1), 4)
+    flag((p < MIN_INERTIA).any(axis=1) | (p > total - p + slack).any(axis=1), 4)
     return code, REASONS
 
 
 REASONS = {
-    1: "the mass must be positive (and at most 1e12 kg)",
+    1: "the mass must be at least 1e-30 kg and at most 1e12 kg",
+    5: "an orientation angle is not a finite number",
     2: "a stiffness must be >= 0 (and at most 1e18)",
     3: "a length is negative or beyond 1e6 m",
     4: "the inertia is not that of a real body (positive principal moments, "
@@ -429,9 +450,7 @@ def build_study(
             raise UsageError(f"--sampling {sampling}: one of {', '.join(SAMPLINGS)}")
         values = samples(params, specs, n_samples, sampling, seed)
         tol = True
-    seen = [p.path for p in params]
-    if len(set(seen)) != len(seen):
-        raise UsageError("each parameter may be given once")
+    check_overlap(params, "--vary" if vary else "--tolerance")
     limits = None
     inputs: list[str] = [inp.path] if inp.path else []
     skipped: tuple[str, ...] = ()

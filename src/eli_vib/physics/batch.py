@@ -21,8 +21,11 @@ import numpy.typing as npt
 
 from eli_vib.physics.arrays import FloatArray
 
-FREE_RTOL = 1e-10
-"""An eigenvalue below this fraction of the design's largest is a free mode."""
+FREE_RTOL = 1e-13
+"""An eigenvalue below this fraction of the design's largest is a free mode:
+a few hundred times the round-off of ``eigh`` (about 1e-16 of the largest), so
+a very soft but restrained direction (kx = 1e-6 beside kz = 1e5) stays a mode,
+as in the single-design solver, which decides by the supports' geometry."""
 
 
 def symmetric_frequencies(

@@ -133,8 +133,8 @@ def combine_directions(peaks: npt.ArrayLike, rule: str = "SRSS") -> FloatArray:
         return np.asarray(np.sqrt(np.sum(e * e, axis=0)), dtype=float)
     if rule != "100-30":
         raise ValueError(f"unknown directional rule {rule!r}")
-    total = np.sum(e, axis=0)
     best = np.zeros(e.shape[1:])
     for d in range(e.shape[0]):
-        best = np.maximum(best, e[d] + 0.3 * (total - e[d]))
+        others = np.sum(np.delete(e, d, axis=0), axis=0)  # no inf - inf
+        best = np.maximum(best, e[d] + 0.3 * others)
     return np.asarray(best, dtype=float)

@@ -103,6 +103,14 @@ def grid_csv(result: StudyResult) -> str:
     return buf.getvalue()
 
 
+def _margin_text(m: float | None) -> str:
+    if m is None:
+        return "—"
+    if np.isneginf(m):
+        return "fails (no margin)"
+    return f"{100 * m:+.1f} %"
+
+
 def grid_table(
     result: StudyResult, source: str, title: str, *, color: bool | None = None
 ) -> str:
@@ -141,11 +149,8 @@ def grid_table(
             row = [fmt(float(r.values[i, c])) for _, c in cols]
             row += [f"{x:.4g}" if r.valid[i] else "—" for x in r.frequency_hz[i]]
             if passed is not None:
-                ok, worst, _ = _verdict(r, i)
-                row += [
-                    "pass" if ok else "FAIL",
-                    "—" if worst is None else f"{100 * worst:+.1f} %",
-                ]
+                ok, w_i, _ = _verdict(r, i)
+                row += ["pass" if ok else "FAIL", _margin_text(w_i)]
             t.add_row(*row)
         console.print(t)
         if passed is not None and n:
@@ -160,10 +165,8 @@ def grid_table(
                 values = ", ".join(
                     f"{p} = {fmt(float(r.values[best, c]))}" for p, c in cols
                 )
-                console.print(
-                    f"largest worst-case margin {100 * margins[best]:+.1f} % at "
-                    f"{values}"
-                )
+                top = _margin_text(float(margins[best]))
+                console.print(f"largest worst-case margin {top} at {values}")
         for b in r.invalid[:5]:
             console.print(f"invalid: case {b.case + 1}: {b.reason}")
         for note in r.notes:
@@ -268,7 +271,7 @@ def tolerance_table(
 
 def tune_payload(
     params: Any,
-    before: list[float],
+    before: list[tuple[float, ...]],
     after: list[float],
     bounds: list[tuple[float, float]],
     checks_before: Any,
@@ -305,7 +308,13 @@ def tune_payload(
         "source": source,
         "eli_vib_version": __version__,
         "free": [
-            {"path": p.path, "before": b, "after": a, "bounds": list(bd)}
+            {
+                "path": p.path,
+                # one value, or each support's where a [*] path differs
+                "before": b[0] if len(set(b)) == 1 else list(b),
+                "after": a,
+                "bounds": list(bd),
+            }
             for p, b, a, bd in zip(params, before, after, bounds, strict=True)
         ],
         "passed": all(c.passed for c in checks_after),
@@ -318,7 +327,7 @@ def tune_payload(
 
 def _key(name: str) -> str:
     """A check's name without the mode labels in it (``mode 3 (Z)`` -> ``mode 3``)."""
-    return re.sub(r" \((?!mode )[^)]*\)", "", name)
+    return re.sub(r"(mode \d+) \([^()]*\)", r"\1", name)
 
 
 def _worst(checks: Any) -> float | None:
@@ -340,9 +349,11 @@ def tune_table(
             t.add_column(c, justify="left" if c == "parameter" else "right")
         for f in payload["free"]:
             lo, hi = f["bounds"]
-            t.add_row(
-                f["path"], fmt(f["before"]), fmt(f["after"]), f"{fmt(lo)} … {fmt(hi)}"
+            b = f["before"]
+            was = (
+                fmt(b) if not isinstance(b, list) else f"{fmt(min(b))} … {fmt(max(b))}"
             )
+            t.add_row(f["path"], was, fmt(f["after"]), f"{fmt(lo)} … {fmt(hi)}")
         console.print(t)
         ct = Table(box=box.SIMPLE_HEAD, title="Checks (margin)", title_justify="left")
         for col in ("check", "before", "after"):
