@@ -171,6 +171,8 @@ def seismic_table(
         ]
         modes.add_row("sum", "", "", "", "", *total, *[""] * len(r.directions))
         console.print(modes)
+        if any(np.isnan(r.sa_m_s2[d]).any() for d in r.directions):
+            console.print("Sa —: the direction does not move that mode (not read)")
 
         peaks = Table(box=box.SIMPLE_HEAD, title="Combined peaks", title_justify="left")
         for c in ("of", "", "relative displacement", "absolute acceleration"):
