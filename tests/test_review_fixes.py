@@ -234,3 +234,27 @@ def test_extreme_ranges_are_one_line(capsys, vary):
     code, _, err = run_cli(["study", MACHINE, "--vary", vary], capsys)
     assert code == 2 and _one_line(err), err
     assert "Warning" not in err and "internal error" not in err
+
+
+def test_a_record_spectrum_for_design_reads_peaks_finely():
+    # Peaks read at N points per period are at most 1 - cos(pi / N) low: the
+    # design value reads 50 (<= 0.2 %), the spectrum command 10 (<= 4.9 %).
+    # The finer reading includes every coarse sample, so it is never lower,
+    # and a reading at 400 points bounds how far each is from the true peak.
+    import numpy as np
+
+    from eli_vib.config.records import read_record
+    from eli_vib.physics.sdof import RecordSpectrum, sdof_peaks
+
+    rec = read_record(ROOT / "tests" / "data" / "RSN6_IMPVALL.I_I-ELC180-hor1.AT2")
+    design = RecordSpectrum(rec.acceleration_m_s2, rec.dt_s)
+    for period in (0.06, 0.128, 0.3):
+        w2 = (2 * np.pi / period) ** 2
+        coarse = sdof_peaks(rec.acceleration_m_s2, rec.dt_s, [period], [0.05])
+        fine = sdof_peaks(
+            rec.acceleration_m_s2, rec.dt_s, [period], [0.05], steps_per_period=400
+        )
+        sa = float(design.sa([period], 0.05)[0])
+        assert sa >= w2 * float(coarse.sd_m[0, 0]) * (1 - 1e-12)
+        # 1 - cos(pi / 50) = 0.2 % below the (finer) truth at most
+        assert sa >= w2 * float(fine.sd_m[0, 0]) * (1 - 2e-3)

@@ -362,15 +362,17 @@ def sdof_response(
     return SdofHistories(displacement_m=u, velocity_m_s=v, acceleration_m_s2=a)
 
 
-def substeps(periods_s: npt.ArrayLike, dt_s: float) -> np.ndarray:
+def substeps(
+    periods_s: npt.ArrayLike, dt_s: float, steps_per_period: int = STEPS_PER_PERIOD
+) -> np.ndarray:
     """Sub-steps per record step at which the peaks of each period are read.
 
-    ``ceil(STEPS_PER_PERIOD * dt / T)``, from 1 to :data:`MAX_SUBSTEPS`
+    ``ceil(steps_per_period * dt / T)``, from 1 to :data:`MAX_SUBSTEPS`
     (1 for ``T = 0``).
     """
     t = np.asarray(periods_s, dtype=np.float64)
     with np.errstate(divide="ignore"):
-        m = np.ceil(STEPS_PER_PERIOD * dt_s / np.where(t > 0, t, np.inf))
+        m = np.ceil(steps_per_period * dt_s / np.where(t > 0, t, np.inf))
     return np.clip(m, 1, MAX_SUBSTEPS).astype(np.intp)
 
 
@@ -390,6 +392,7 @@ def sdof_peaks(
     damping: npt.ArrayLike,
     *,
     sub_step: bool = True,
+    steps_per_period: int = STEPS_PER_PERIOD,
 ) -> SdofPeaks:
     """Peak responses of damped oscillators, keeping one history at a time.
 
@@ -411,6 +414,9 @@ def sdof_peaks(
         :func:`substeps` sub-steps of the same piecewise-linear input (the
         response at the record's samples is unchanged). False reads them at
         the record's samples only.
+    steps_per_period : int
+        Fewest sub-steps per oscillator period at which peaks are read (a
+        peak read at N points per period is at most ``1 - cos(pi / N)`` low).
 
     Returns
     -------
@@ -422,7 +428,11 @@ def sdof_peaks(
     periods = _periods(periods_s)
     zetas = _dampings(damping)
     omega, zeta, period, rigid = _grid(periods, zetas)
-    m_all = substeps(period, dt_s) if sub_step else np.ones(len(period), np.intp)
+    m_all = (
+        substeps(period, dt_s, steps_per_period)
+        if sub_step
+        else np.ones(len(period), np.intp)
+    )
     peaks = np.zeros((len(omega), 3))
     peaks[rigid, 2] = np.max(np.abs(acc))
     for m in np.unique(m_all[~rigid]):
@@ -606,7 +616,11 @@ class RecordSpectrum:
         z = np.broadcast_to(np.asarray(zeta, dtype=float), t.shape)
         out = np.zeros(t.shape)
         for i, (ti, zi) in enumerate(zip(t, z, strict=True)):
-            peaks = sdof_peaks(self.acceleration_m_s2, self.dt_s, [ti], [zi])
+            # 50 points per period: a peak at most 0.2 % low (1 - cos(pi/50)),
+            # for a design value (the spectrum command reads at 10)
+            peaks = sdof_peaks(
+                self.acceleration_m_s2, self.dt_s, [ti], [zi], steps_per_period=50
+            )
             w = 2.0 * np.pi / ti if ti > 0 else 0.0
             out[i] = w * w * float(peaks.sd_m[0, 0]) if ti > 0 else peaks.sa_m_s2[0, 0]
         return out
