@@ -57,7 +57,7 @@ def test_a_local_cluster_gives_the_in_process_numbers(local_client):
     np.testing.assert_array_equal(here.passed, there.passed)
     np.testing.assert_array_equal(here.margin, there.margin)
     assert here.check_names == there.check_names
-    assert 0 < int(np.sum(~here.all_passed)) < 3000  # the check can fail
+    assert 0 < int(np.sum(~here.case_passed)) < 3000  # the check can fail
 
 
 def test_cli_workers_equal_the_in_process_json(capsys):

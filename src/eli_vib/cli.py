@@ -1130,8 +1130,6 @@ def tune(
     decoupling and static checks; every check of the limits is then run on
     the tuned design. Exit 1 when no values inside the bounds pass.
     """
-    import numpy as np
-
     from eli_vib.analysis.modal import analyse
     from eli_vib.analysis.study import case_system
     from eli_vib.analysis.tune import INVALID
@@ -1199,7 +1197,7 @@ def tune(
     # the numbers as --output writes them (six digits): the design checked
     # is then exactly the file written
     chosen = [float(f"{v:.6g}") for v in found.values]
-    tuned = case_system(base, params, np.array(chosen))
+    tuned = case_system(base, params, chosen)
     try:
         before = run_checks(analyse(base.system, design.damping), limits, case)
         after = run_checks(analyse(tuned, design.damping), limits, case)

@@ -19,6 +19,7 @@ from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+import numpy.typing as npt
 
 from eli_vib.design import CaseArrays, StudyBase, StudyParameter, System
 from eli_vib.physics.batch import (
@@ -221,25 +222,15 @@ class StudyResult:
     """(N, n_checks) relative margin, nan where a check has none (as above)."""
     invalid: list[Invalid] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
-    all_passed: np.ndarray | None = None
+    case_passed: np.ndarray | None = None
     """(N,) every check passed (False for an invalid case); None: no limits."""
-    worst: np.ndarray | None = None
+    worst_margin: np.ndarray | None = None
     """(N,) the smallest margin of each case: -inf where a failed check has
     no margin, nan where no check has one (or the case is invalid)."""
     fail_counts: np.ndarray | None = None
     """(n_checks,) valid cases failing each check."""
     not_evaluated: list[str] = field(default_factory=list)
     """Kinds of limits the study did not evaluate (a full analysis each)."""
-
-    @property
-    def case_passed(self) -> np.ndarray | None:
-        """(N,) every check passed (False for an invalid case)."""
-        return self.all_passed
-
-    @property
-    def worst_margin(self) -> np.ndarray | None:
-        """(N,) the smallest margin of each case (see ``worst``)."""
-        return self.worst
 
 
 def add_checks(
@@ -253,8 +244,8 @@ def add_checks(
     result.check_names = [*result.check_names, *names]
     result.passed = np.concatenate([old_p, passed], axis=1)
     result.margin = np.concatenate([old_m, margin], axis=1)
-    result.all_passed = valid & result.passed.all(axis=1)
-    result.worst = np.where(valid, _worst(result.passed, result.margin), np.nan)
+    result.case_passed = valid & result.passed.all(axis=1)
+    result.worst_margin = np.where(valid, _worst(result.passed, result.margin), np.nan)
     result.fail_counts = np.sum(~result.passed[valid], axis=0)
 
 
@@ -323,26 +314,22 @@ def evaluate(
             base, params, v[start : start + chunk], verdicts, needs_shapes, screen
         )
 
-    if threads > 1 and len(starts) > 1:  # numpy releases the GIL: chunks overlap
-        with ThreadPoolExecutor(threads) as pool:
-            return merge(
-                params,
-                v,
-                starts,
-                _bounded(pool, one, starts, 2 * threads),
-                keep=keep,
-                progress=progress,
-                checked=verdicts is not None,
-            )
-    return merge(
-        params,
-        v,
-        starts,
-        map(one, starts),
-        keep=keep,
-        progress=progress,
-        checked=verdicts is not None,
-    )
+    with ThreadPoolExecutor(max(1, threads)) as pool:
+        # numpy releases the GIL: on threads the chunks overlap
+        chunks = (
+            _bounded(pool, one, starts, 2 * threads)
+            if threads > 1 and len(starts) > 1
+            else map(one, starts)
+        )
+        return merge(
+            params,
+            v,
+            starts,
+            chunks,
+            keep=keep,
+            progress=progress,
+            checked=verdicts is not None,
+        )
 
 
 def _bounded(
@@ -450,9 +437,12 @@ def merge(
     valid = np.ones(n_cases, dtype=bool)
     names: list[str] = []
     passed = margin = all_passed = worst = counts = None
-    if checked:
+    if checked:  # a study with limits, even if no case turns out valid
         all_passed = np.zeros(n_cases, dtype=bool)
         worst = np.full(n_cases, np.nan)
+        counts = np.zeros(0, dtype=np.int64)
+        if keep:
+            passed, margin = np.zeros((n_cases, 0), bool), np.zeros((n_cases, 0))
     bad: list[Invalid] = []
     for start, c in zip(starts, chunks, strict=True):
         stop = start + len(c.code)
@@ -462,16 +452,13 @@ def merge(
         valid[start:stop] = ok
         freq[start:stop][ok] = c.frequency_hz
         if c.passed is not None and c.margin is not None and c.names is not None:
-            if counts is None:
+            assert all_passed is not None and worst is not None and counts is not None
+            if not names:  # the first chunk with verdicts names the checks
                 names = c.names
                 counts = np.zeros(len(names), dtype=np.int64)
-                if all_passed is None or worst is None:
-                    all_passed = np.zeros(n_cases, dtype=bool)
-                    worst = np.full(n_cases, np.nan)
                 if keep:
                     passed = np.zeros((n_cases, len(names)), dtype=bool)
                     margin = np.full((n_cases, len(names)), np.nan)
-            assert all_passed is not None and worst is not None
             counts += np.sum(~c.passed, axis=0)
             all_passed[start:stop][ok] = c.passed.all(axis=1)
             worst[start:stop][ok] = _worst(c.passed, c.margin)
@@ -480,10 +467,6 @@ def merge(
                 margin[start:stop][ok] = c.margin
         if progress is not None:
             progress(stop, n_cases)
-    if checked and counts is None:  # no valid case: no check ran
-        counts = np.zeros(0, dtype=np.int64)
-        if keep:
-            passed, margin = np.zeros((n_cases, 0), bool), np.zeros((n_cases, 0))
     return StudyResult(
         list(params),
         values,
@@ -493,8 +476,8 @@ def merge(
         passed,
         margin,
         bad,
-        all_passed=all_passed,
-        worst=worst,
+        case_passed=all_passed,
+        worst_margin=worst,
         fail_counts=counts,
     )
 
@@ -514,7 +497,7 @@ def _subset(arrays: CaseArrays, ok: np.ndarray) -> CaseArrays:
 
 
 def case_system(
-    base: StudyBase, params: Sequence[StudyParameter], row: np.ndarray
+    base: StudyBase, params: Sequence[StudyParameter], row: npt.ArrayLike
 ) -> System:
     """The System of one case (for the full check of a few cases)."""
     a = case_arrays(base, params, np.asarray(row, dtype=float)[None, :])
@@ -580,8 +563,8 @@ def summarise(result: StudyResult) -> ToleranceSummary:
         pct = {q: np.full(6, np.nan) for q in PERCENTILES}
     prob: dict[str, float] = {}
     ci: dict[str, tuple[float, float]] = {}
-    if result.fail_counts is not None and result.all_passed is not None and n:
-        fails = int(np.sum(~result.all_passed[ok]))
+    if result.fail_counts is not None and result.case_passed is not None and n:
+        fails = int(np.sum(~result.case_passed[ok]))
         prob["any"], ci["any"] = fails / n, wilson(fails, n)
         for name, k in zip(result.check_names, result.fail_counts, strict=True):
             prob[name], ci[name] = int(k) / n, wilson(int(k), n)
