@@ -432,6 +432,7 @@ def check(
     from eli_vib.checks import limit_problems, run_checks, sort_for_report
     from eli_vib.config.build import DEFAULT_FILE
     from eli_vib.config.limits import load_check
+    from eli_vib.config.seismic import limits_case
     from eli_vib.report import check as report
 
     files: list[str | None] = list(platforms) or [None]
@@ -444,13 +445,10 @@ def check(
             problems = limit_problems(result, job.limits)
             if problems:
                 raise InputError(problems)
-            case = None
-            if job.limits.seismic is not None and job.design.seismic is not None:
-                from eli_vib.config.seismic import resolve
-
-                case = resolve(job.design.seismic)
-                if job.design.seismic.file is not None:
-                    inputs.append(job.design.seismic.file)
+            case = limits_case(job.design, job.limits)
+            quake = job.design.seismic
+            if case is not None and quake is not None and quake.file is not None:
+                inputs.append(quake.file)
             try:
                 checked = run_checks(result, job.limits, case)
             except ValueError as exc:  # a mode outside a seismic spectrum table
@@ -940,6 +938,7 @@ def study(
         needs_shapes,
     )
     from eli_vib.config.build import to_design
+    from eli_vib.config.seismic import limits_case
     from eli_vib.config.study import build_study, screen
     from eli_vib.report import study as report
     from eli_vib.report.common import LateProgress, to_json
@@ -997,11 +996,7 @@ def study(
     if job.not_evaluated and len(job.values) <= FULL_CHECK_MAX:
         # few cases: the response limits too, each with a full analysis
         design = to_design(job.inp)  # the file as read (standard input once)
-        case = None
-        if job.limits.seismic is not None and design.seismic is not None:
-            from eli_vib.config.seismic import resolve
-
-            case = resolve(design.seismic)
+        case = limits_case(design, job.limits)
         systems = [
             case_system(job.base, job.params, row) if ok else None
             for row, ok in zip(job.values, result.valid, strict=True)
@@ -1138,6 +1133,7 @@ def tune(
     from eli_vib.checks.batch import make_verdicts, needs_shapes, unsupported
     from eli_vib.config.build import read_platform, to_design
     from eli_vib.config.limits import read_limits
+    from eli_vib.config.seismic import limits_case
     from eli_vib.config.study import (
         check_overlap,
         parse_free,
@@ -1170,11 +1166,7 @@ def tune(
             "warning: the search uses the frequency and static checks; "
             f"{', '.join(skipped)} are checked on the tuned design only"
         )
-    case = None
-    if limits.seismic is not None and design.seismic is not None:
-        from eli_vib.config.seismic import resolve
-
-        case = resolve(design.seismic)
+    case = limits_case(design, limits)
     bar = LateProgress("tuning (generations)")
     try:
         found = run_tune(

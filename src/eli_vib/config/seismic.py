@@ -19,9 +19,10 @@ from typing import NoReturn
 import numpy as np
 
 from eli_vib import STANDARD_GRAVITY
+from eli_vib.checks.specs import Limits
 from eli_vib.config.records import _cols, _column, _conflict, read_record, unit_name
 from eli_vib.design import SEISMIC_DIRECTIONS as DIRECTIONS
-from eli_vib.design import SeismicCase, SeismicSpec, SpectrumLike
+from eli_vib.design import Design, SeismicCase, SeismicSpec, SpectrumLike
 from eli_vib.errors import InputError, UsageError
 from eli_vib.files import decode, read_bytes
 from eli_vib.physics.code_spectra import (
@@ -208,6 +209,18 @@ def resolve(spec: SeismicSpec) -> SeismicCase:
         directional=spec.directional or "SRSS",
         damping=spec.damping,
     )
+
+
+def limits_case(design: Design, limits: Limits) -> SeismicCase | None:
+    """The case ``limits.seismic`` is checked with: the platform's, resolved.
+
+    None when the limits set no seismic check or the platform has no
+    ``seismic:`` section (``check`` refuses that combination when it reads
+    the limits).
+    """
+    if limits.seismic is None or design.seismic is None:
+        return None
+    return resolve(design.seismic)
 
 
 def _flag(name: str) -> str:
