@@ -55,7 +55,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy.signal import lfilter
 
 from eli_vib import STANDARD_GRAVITY
 
@@ -276,6 +275,10 @@ def _filters(omega: np.ndarray, zeta: np.ndarray, h: float | np.ndarray) -> _Fil
 
 def _modal_history(acc: FloatArray, f: _Filters, j: int) -> np.ndarray:
     """``eta_k`` of oscillator ``j`` by Eq. (3), starting at rest (``eta_0 = 0``)."""
+    # deferred: scipy costs 0.7 s of start-up, and `check` imports this module
+    # for seismic limits that may never read a record
+    from scipy.signal import lfilter
+
     b = np.array([f.b_next[j], f.b_prev[j]])
     a = np.array([1.0, -f.pole[j]])
     # lfilter gives eta_n = b0 a_n + b1 a_{n-1} + pole eta_{n-1}, which is
