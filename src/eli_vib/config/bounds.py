@@ -14,3 +14,6 @@ MAX_AMPLITUDE = 1e15
 """Largest excitation amplitude (N, N m, m, m/s, m/s^2)."""
 MAX_FREQUENCY_HZ = 1e6
 """Largest frequency in a limit [Hz]."""
+MAX_AG_M_S2 = 20.0
+"""Largest design ground acceleration [m/s^2] (about 2 g): a larger number is
+cm/s^2 (gal) or a typo, and is refused."""

@@ -25,6 +25,7 @@ from pydantic import (
 )
 
 from eli_vib.config.bounds import (
+    MAX_AG_M_S2,
     MAX_AMPLITUDE,
     MAX_COEFFICIENT,
     MAX_FREQUENCY_HZ,
@@ -32,6 +33,7 @@ from eli_vib.config.bounds import (
     MAX_MASS,
     MIN_STIFFNESS,
 )
+from eli_vib.config.records import acceleration_value
 from eli_vib.physics.criteria import curve_names
 from eli_vib.physics.rigid_body import inertia_problem
 
@@ -809,26 +811,16 @@ class SimulateSection(Strict):
     (``--dt``)."""
 
 
-MAX_AG_M_S2 = 20.0
-"""Largest design ground acceleration [m/s^2] (about 2 g): a larger number is
-cm/s^2 (gal) or a typo, and is refused."""
-
-
 def _acceleration(value: Any) -> Any:
     """A number in m/s^2, or text with a unit: ``0.3g``, ``2.94 m/s2``."""
     if isinstance(value, str):
-        text = value.strip().lower().replace(" ", "")
-        for unit, factor in (("m/s2", 1.0), ("m/s^2", 1.0), ("g", 9.80665)):
-            if text.endswith(unit):
-                try:
-                    number = float(text[: -len(unit)])
-                except ValueError:
-                    break
-                return number * factor
-        raise ValueError(
-            f"write the acceleration in m/s^2 (2.94) or with a unit (0.3g), "
-            f"not '{value}'"
-        )
+        number = acceleration_value(value)
+        if np.isnan(number):
+            raise ValueError(
+                f"write the acceleration in m/s^2 (2.94) or with a unit (0.3g), "
+                f"not '{value}'"
+            )
+        return number
     return value
 
 

@@ -142,6 +142,27 @@ def unit_name(text: str) -> str | None:
     return _UNIT_ALIASES.get(key)
 
 
+_NUMBER_AND_UNIT = re.compile(r"^\s*([-+0-9.eE]+)\s*(.*?)\s*$")
+
+
+def acceleration_value(text: str, units: tuple[str, ...] = ("g", "m/s2")) -> float:
+    """An acceleration written with or without its unit, in m/s^2 (nan if not).
+
+    ``2.94`` and ``2.94 m/s2`` are m/s^2, ``0.3g`` is g: the unit names of
+    :func:`unit_name`, of those in ``units``.
+    """
+    m = _NUMBER_AND_UNIT.match(text)
+    if not m:
+        return math.nan
+    unit = unit_name(m.group(2)) if m.group(2) else "m/s2"
+    if unit not in units:
+        return math.nan
+    try:
+        return float(m.group(1)) * UNIT_FACTORS[unit]
+    except ValueError:
+        return math.nan
+
+
 def _units_option(units: str | None) -> str | None:
     if units is None:
         return None

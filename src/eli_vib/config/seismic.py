@@ -20,7 +20,15 @@ import numpy as np
 
 from eli_vib import STANDARD_GRAVITY
 from eli_vib.checks.specs import Limits
-from eli_vib.config.records import _cols, _column, _conflict, read_record, unit_name
+from eli_vib.config.bounds import MAX_AG_M_S2
+from eli_vib.config.records import (
+    _cols,
+    _column,
+    _conflict,
+    acceleration_value,
+    read_record,
+    unit_name,
+)
 from eli_vib.design import SEISMIC_DIRECTIONS as DIRECTIONS
 from eli_vib.design import Design, SeismicCase, SeismicSpec, SpectrumLike
 from eli_vib.errors import InputError, UsageError
@@ -37,8 +45,6 @@ from eli_vib.physics.code_spectra import (
 from eli_vib.physics.sdof import RecordSpectrum
 
 CODES = ("EC8", "P100", "CSV", "RECORD")
-MAX_AG_M_S2 = 20.0
-"""Largest design ground acceleration [m/s^2] (about 2 g)."""
 MAX_TABLE_ROWS = 100_000
 """Most rows of a CSV spectrum."""
 _PERIOD_NAMES = ("period", "t", "period_s", "periods")
@@ -47,16 +53,7 @@ _SA_NAMES = ("sa", "psa", "se", "acc", "acceleration")
 
 def parse_ag(text: str) -> float:
     """``--ag 2.94`` (m/s^2) or ``--ag 0.3g``."""
-    raw = text.strip().lower().replace(" ", "")
-    factor = 1.0
-    for unit, f in (("m/s2", 1.0), ("m/s^2", 1.0), ("g", STANDARD_GRAVITY)):
-        if raw.endswith(unit):
-            raw, factor = raw[: -len(unit)], f
-            break
-    try:
-        value = float(raw) * factor
-    except ValueError:
-        value = math.nan
+    value = acceleration_value(text)
     if not (math.isfinite(value) and value > 0):
         raise UsageError(
             f"--ag {text}: write a positive acceleration in m/s^2 (2.94) or in g (0.3g)"
