@@ -17,7 +17,7 @@ import numpy as np
 from eli_vib.analysis.modal import ModalResult
 from eli_vib.design import SEISMIC_DIRECTIONS as DIRECTIONS
 from eli_vib.design import Damping, SeismicCase
-from eli_vib.physics.code_spectra import EC8_CODE_RANGE_S
+from eli_vib.physics.code_spectra import EC8_CODE_RANGE_S, beyond_code_range
 from eli_vib.physics.rigid_body import point_transform
 from eli_vib.physics.rsa import (
     combine_directions,
@@ -199,7 +199,7 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
         read = live & loaded
         s_a = np.full(len(omega), np.nan)  # not read: the mode is not loaded
         s_a[read] = case.spectra[d].sa(period[read], zeta_s[read])
-        beyond = beyond or bool(np.any(period[read] > EC8_CODE_RANGE_S))
+        beyond = beyond or bool(np.any(beyond_code_range(period[read])))
         used = np.where(read, s_a, 0.0)
         s_d = np.where(read, used / np.where(live, omega, 1.0) ** 2, 0.0)
         free_moved = rigid & loaded

@@ -80,28 +80,23 @@ def seismic_checks(
     assert quake is not None
     out = []
     case = f"{quake.description.get('code')} seismic case"
-    if spec.max_stroke is not None:
-        v, s, a = _largest(quake.supports, "deformation", spec.stroke_axis)
+    supports = (
+        ("stroke", "deformation", spec.max_stroke, spec.stroke_axis, "m"),
+        ("force", "force", spec.max_force, spec.force_axis, "N"),
+    )
+    for what, quantity, limit, axis, unit in supports:
+        if limit is None:
+            continue
+        v, s, a = _largest(quake.supports, quantity, axis)
+        word = "deformation" if what == "stroke" else "force"
         out.append(
             _result(
-                "seismic: support stroke " + (spec.stroke_axis or "(any axis)"),
+                f"seismic: support {what} " + (axis or "(any axis)"),
                 v,
-                spec.max_stroke,
-                f"largest support deformation ({case}) at '{s}' {a}",
-                "m",
-                "seismic_stroke",
-            )
-        )
-    if spec.max_force is not None:
-        v, s, a = _largest(quake.supports, "force", spec.force_axis)
-        out.append(
-            _result(
-                "seismic: support force " + (spec.force_axis or "(any axis)"),
-                v,
-                spec.max_force,
-                f"largest support force ({case}) at '{s}' {a}",
-                "N",
-                "seismic_force",
+                limit,
+                f"largest support {word} ({case}) at '{s}' {a}",
+                unit,
+                f"seismic_{what}",
             )
         )
     for p in spec.points:

@@ -201,14 +201,6 @@ def _number(text: str, what: str) -> float:
     return value
 
 
-@dataclass(frozen=True)
-class Vary:
-    """One ``--vary PATH=START:STOP:N``."""
-
-    path: str
-    values: np.ndarray
-
-
 def parse_vary(text: str, log: bool) -> tuple[str, np.ndarray]:
     """``PATH=START:STOP:N`` -> (path, N values), linear or log-spaced."""
     path, sep, spec = text.partition("=")
