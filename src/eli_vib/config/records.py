@@ -429,15 +429,13 @@ def _cols(row: list[str]) -> list[int]:
     return out
 
 
-def _read_csv(
-    lines: list[str],
-    name: str,
-    stem: str,
-    option: str | None,
-    resample: bool | float,
-) -> Record:
+def csv_rows(lines: list[str], name: str) -> list[tuple[int, list[str]]]:
+    """The (1-based line, cells) of each CSV row; blank and ``#`` lines skipped.
+
+    One physical line is one row (a stray quote cannot make a row span
+    lines), so that every message has its line.
+    """
     rows: list[tuple[int, list[str]]] = []
-    # One physical line is one row, so that every message has its line.
     for i, text_line in enumerate(lines):
         if not text_line.strip() or text_line.lstrip().startswith("#"):
             continue
@@ -446,6 +444,17 @@ def _read_csv(
         except csv.Error as exc:
             raise InputError([f"{name}:{i + 1}:1: not a CSV row ({exc})"]) from None
         rows.append((i + 1, row))
+    return rows
+
+
+def _read_csv(
+    lines: list[str],
+    name: str,
+    stem: str,
+    option: str | None,
+    resample: bool | float,
+) -> Record:
+    rows = csv_rows(lines, name)
     if not rows:
         raise InputError([f"{name}:1:1: no header row (expected time,acc)"])
     line, header = rows[0]

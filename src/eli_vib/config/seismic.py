@@ -10,7 +10,6 @@ spectra built, a CSV spectrum or a record read). Every problem is a
 
 from __future__ import annotations
 
-import csv
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -26,6 +25,7 @@ from eli_vib.config.records import (
     _column,
     _conflict,
     acceleration_value,
+    csv_rows,
     read_record,
     unit_name,
 )
@@ -344,19 +344,12 @@ def read_spectrum_table(path: str | Path, *, units: str | None = None) -> TableS
     """
     name = str(path)
     text = decode(read_bytes(path), name, "CSV text")
-    rows: list[tuple[int, list[str]]] = []
-    for i, raw in enumerate(text.splitlines()):
-        if not raw.strip() or raw.lstrip().startswith("#"):
-            continue
-        try:
-            row = next(csv.reader([raw]), [])
-        except csv.Error as exc:
-            raise InputError([f"{name}:{i + 1}:1: not a CSV row ({exc})"]) from None
-        rows.append((i + 1, row))
-        if len(rows) > MAX_TABLE_ROWS + 1:
-            raise InputError(
-                [f"{name}:{i + 1}:1: more than {MAX_TABLE_ROWS:,} rows in a spectrum"]
-            )
+    rows = csv_rows(text.splitlines(), name)
+    if len(rows) > MAX_TABLE_ROWS + 1:
+        line = rows[MAX_TABLE_ROWS + 1][0]
+        raise InputError(
+            [f"{name}:{line}:1: more than {MAX_TABLE_ROWS:,} rows in a spectrum"]
+        )
     if not rows:
         raise InputError([f"{name}:1:1: empty: expected a header 'period, sa'"])
     line, header = rows[0]
