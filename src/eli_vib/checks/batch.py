@@ -92,16 +92,18 @@ def energies(mm: np.ndarray, phi: np.ndarray) -> np.ndarray:
     return np.swapaxes(e, 1, 2)
 
 
-def select(e: np.ndarray, ref: int | str) -> np.ndarray:
+def select(e: np.ndarray | None, ref: int | str, n: int) -> np.ndarray:
     """Per case: the 0-based mode a reference names, -1 where none or several.
 
-    A label matches exactly first (its DOFs hold >= 10 % each, largest first
-    in the label's order), else the same set of DOFs in any order, as
-    :func:`eli_vib.checks.modal.select_mode`.
+    An index needs no shapes (``e`` may be None). A label matches exactly
+    first (its DOFs hold >= 10 % each, largest first in the label's order),
+    else the same set of DOFs in any order, as
+    :func:`eli_vib.checks.modal.select_mode`; ``e`` is then the energies of
+    :func:`energies`.
     """
-    n = e.shape[0]
     if isinstance(ref, int):
         return np.full(n, ref - 1 if ref <= 6 else -1)
+    assert e is not None, "a label needs the mode shapes"
     parts = [p.strip() for p in ref.split("+")]
     idx = [DOF_NAMES.index(p) for p in parts if p in DOF_NAMES]
     if len(idx) != len(parts):
@@ -157,11 +159,7 @@ def make_verdicts(
             name = (
                 f"mode: mode {ml.mode}" if ml.mode is not None else f"mode: {ml.label}"
             )
-            if isinstance(ref, str):
-                assert e is not None
-                sel = select(e, ref)
-            else:
-                sel = select(np.zeros((n, 6, 6)), ref)
+            sel = select(e, ref, n)
             picked = np.take_along_axis(f, np.maximum(sel, 0)[:, None], 1)[:, 0]
             ok, mg = _range(picked, ml.min_hz, ml.max_hz)
             gone = (sel < 0) | (picked <= 0)
@@ -187,13 +185,7 @@ def make_verdicts(
                     np.where(skip, np.nan, _lower(value, ratio)),
                 )
         for pair in limits.separations:
-            picks = []
-            for ref in pair.modes:
-                if isinstance(ref, str):
-                    assert e is not None
-                    picks.append(select(e, ref))
-                else:
-                    picks.append(select(np.zeros((n, 6, 6)), ref))
+            picks = [select(e, ref, n) for ref in pair.modes]
             fa_ = np.take_along_axis(f, np.maximum(picks[0], 0)[:, None], 1)[:, 0]
             fb_ = np.take_along_axis(f, np.maximum(picks[1], 0)[:, None], 1)[:, 0]
             low, high = np.minimum(fa_, fb_), np.maximum(fa_, fb_)
