@@ -52,6 +52,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -273,12 +274,19 @@ def _filters(omega: np.ndarray, zeta: np.ndarray, h: float | np.ndarray) -> _Fil
     )
 
 
-def _modal_history(acc: FloatArray, f: _Filters, j: int) -> np.ndarray:
-    """``eta_k`` of oscillator ``j`` by Eq. (3), starting at rest (``eta_0 = 0``)."""
-    # deferred: scipy costs 0.7 s of start-up, and `check` imports this module
-    # for seismic limits that may never read a record
+def _lfilter() -> Any:
+    """``scipy.signal.lfilter``, imported on first use.
+
+    Deferred: scipy costs 0.7 s of start-up, and ``check`` imports this
+    module for seismic limits that may never read a record.
+    """
     from scipy.signal import lfilter
 
+    return lfilter
+
+
+def _modal_history(acc: FloatArray, f: _Filters, j: int, lfilter: Any) -> np.ndarray:
+    """``eta_k`` of oscillator ``j`` by Eq. (3), starting at rest (``eta_0 = 0``)."""
     b = np.array([f.b_next[j], f.b_prev[j]])
     a = np.array([1.0, -f.pole[j]])
     # lfilter gives eta_n = b0 a_n + b1 a_{n-1} + pole eta_{n-1}, which is
@@ -353,13 +361,14 @@ def sdof_response(
     omega, zeta, _, rigid = _grid(periods, zetas)
     out = np.empty((3, shape[0] * shape[1], shape[2]))
     f = _filters(np.where(rigid, 1.0, omega), zeta, dt_s)
+    lfilter = _lfilter()
     for j in range(len(omega)):
         if rigid[j]:
             out[0, j] = 0.0
             out[1, j] = 0.0
             out[2, j] = acc
             continue
-        eta = _modal_history(acc, f, j)
+        eta = _modal_history(acc, f, j, lfilter)
         out[:, j] = (eta.view(np.float64).reshape(-1, 2) @ _responses(f.lam[j])).T
     u, v, a = out.reshape(3, *shape)
     return SdofHistories(displacement_m=u, velocity_m_s=v, acceleration_m_s2=a)
@@ -438,12 +447,13 @@ def sdof_peaks(
     )
     peaks = np.zeros((len(omega), 3))
     peaks[rigid, 2] = np.max(np.abs(acc))
+    lfilter = _lfilter()
     for m in np.unique(m_all[~rigid]):
         fine = refine(acc, int(m))
         group = np.flatnonzero((m_all == m) & ~rigid)
         f = _filters(omega[group], zeta[group], dt_s / m)
         for i, j in enumerate(group):
-            eta = _modal_history(fine, f, i)
+            eta = _modal_history(fine, f, i, lfilter)
             # (u, u', u'' + a_g) as rows: contiguous, so the reduction is fast
             resp = _responses(f.lam[i]).T @ eta.view(np.float64).reshape(-1, 2).T
             peaks[j] = np.max(np.abs(resp), axis=1)
