@@ -128,7 +128,7 @@ def modal_table(
                 p = closed.get(pn) if pn else None
                 if pn and p is not None and p > 0:
                     diff = abs(modes.omega[j] - p) / p
-                    row += [f"{pn} = {p:.4f}", f"{diff:.1e}"]
+                    row += [f"{pn} = {p:.4f}", _agreement(diff)]
                 elif pn and p is not None:
                     row += [f"{pn} = 0", "—"]
                 else:
@@ -215,6 +215,20 @@ def _support_table(result: ModalResult, all_rows: bool = False) -> Any:
     return t
 
 
+AGREEMENT = 1e-12
+"""Relative difference below which numeric and closed form are said to agree.
+
+Both sides carry round-off of a few 1e-16 that depends on the BLAS and CPU:
+below this class the table says ``< 1e-12`` and never shows those last bits
+(the JSON keeps the raw ``closed_form`` values).
+"""
+
+
+def _agreement(diff: float) -> str:
+    """The table's "rel. diff": a class below `AGREEMENT`, else two digits."""
+    return f"< {AGREEMENT:.0e}" if diff < AGREEMENT else f"{diff:.1e}"
+
+
 def _freq(value: float) -> str:
     """Four decimals, or four significant digits below 0.1.
 
@@ -243,6 +257,13 @@ def _matrix_table(title: str, a: np.ndarray) -> Any:
 
 SENSITIVITY_TOP = 3
 """Most influential inputs shown per mode."""
+
+SENSITIVITY_SHOWN = 5e-4
+"""Smallest elasticity listed: below it the table would read ``+0.000``.
+
+An input that does not move a mode (an exact zero, or round-off of 1e-17)
+is not listed, so no row depends on the last bits of floating point.
+"""
 
 
 def sensitivity_payload(sens: Sensitivity) -> list[dict[str, Any]]:
@@ -289,8 +310,13 @@ def sensitivity_table(
                     "",
                 )
                 continue
-            order = np.argsort(-e[:, j])[:SENSITIVITY_TOP]
-            for k, i in enumerate(order):
+            # Ranked on 9 decimals with a stable sort: elasticities equal but for
+            # round-off (-0.5 and 0.49999999999999994) keep the file's order on
+            # any CPU and BLAS (numpy's default argsort breaks ties by CPU).
+            rank = -np.round(e[:, j], 9)
+            order = np.argsort(rank, kind="stable")[:SENSITIVITY_TOP]
+            shown = [i for i in order if e[i, j] >= SENSITIVITY_SHOWN]
+            for k, i in enumerate(shown or order[:1]):
                 t.add_row(
                     label if k == 0 else "",
                     _freq(float(result.modes.frequency_hz[j])) if k == 0 else "",
