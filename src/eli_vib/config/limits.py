@@ -252,6 +252,7 @@ def _ground(
         level = criteria.criterion_velocity_rms(g.curve, bands)
         return bands, {a: level for a in g.axes}
     if g.bands is not None:
+        seen: dict[float, str] = {}
         for key, given in g.bands.items():
             missing = [a for a in g.axes if a not in given.model_fields_set]
             if missing:
@@ -266,7 +267,14 @@ def _ground(
                     (*loc, "bands", key),
                     criteria.not_band_centre(key),
                 )
-        pairs = sorted((float(k), v) for k, v in g.bands.items())
+            if float(key) in seen:
+                raise FieldError(
+                    (*loc, "bands", key),
+                    f"band {float(key):g} Hz is given twice (as '{seen[float(key)]}' "
+                    f"and as '{key}'): give each band once",
+                )
+            seen[float(key)] = key
+        pairs = sorted(((float(k), v) for k, v in g.bands.items()), key=lambda p: p[0])
         bands = np.array([p[0] for p in pairs])
         return bands, {a: np.array([getattr(p[1], a) for p in pairs]) for a in g.axes}
     assert g.spectrum is not None
@@ -353,37 +361,7 @@ def to_limits(
     if problems:
         raise FieldErrors(problems)
     static = limits.static
-    forces = []
-    for i, fl in enumerate(limits.support_force):
-        loc = (*base, "support_force", i)
-        if fl.support is not None and fl.support not in system.support_names:
-            known = ", ".join(system.support_names[:10])
-            raise FieldError(
-                (*loc, "support"), f"no support '{fl.support}' (supports: {known})"
-            )
-        if fl.excitation is not None:
-            ex = fl.excitation if isinstance(fl.excitation, list) else [fl.excitation]
-            drives = tuple(to_drives(ex, system.points, (*loc, "excitation")))
-        else:
-            drives = excitations
-        if not drives:
-            raise FieldError(
-                loc,
-                "no excitation: give 'excitation' here or 'excitations:' in the "
-                "platform file",
-            )
-        lo, hi = (fl.at_hz, fl.at_hz) if fl.band is None else fl.band
-        assert lo is not None and hi is not None
-        forces.append(
-            checks.SupportForceCheck(
-                drives=drives,
-                f_from_hz=lo,
-                f_to_hz=hi,
-                max_n=fl.max,
-                support=fl.support,
-                axis=fl.axis,
-            )
-        )
+    forces = _support_forces(limits, system, base, excitations)
     return checks.Limits(
         frequency_min_hz=None if f is None else f.min,
         frequency_max_hz=None if f is None else f.max,
@@ -424,6 +402,44 @@ def to_limits(
         support_force=tuple(forces),
         seismic=_seismic_limits(limits.seismic, system, (*base, "seismic")),
     )
+
+
+def _support_forces(
+    limits: models.Limits, system: System, base: Loc, excitations: tuple[Drive, ...]
+) -> list[checks.SupportForceCheck]:
+    """The ``support_force`` entries as checks (default: the platform's drives)."""
+    forces = []
+    for i, fl in enumerate(limits.support_force):
+        loc = (*base, "support_force", i)
+        if fl.support is not None and fl.support not in system.support_names:
+            known = ", ".join(system.support_names[:10])
+            raise FieldError(
+                (*loc, "support"), f"no support '{fl.support}' (supports: {known})"
+            )
+        if fl.excitation is not None:
+            ex = fl.excitation if isinstance(fl.excitation, list) else [fl.excitation]
+            drives = tuple(to_drives(ex, system.points, (*loc, "excitation")))
+        else:
+            drives = excitations
+        if not drives:
+            raise FieldError(
+                loc,
+                "no excitation: give 'excitation' here or 'excitations:' in the "
+                "platform file",
+            )
+        lo, hi = (fl.at_hz, fl.at_hz) if fl.band is None else fl.band
+        assert lo is not None and hi is not None
+        forces.append(
+            checks.SupportForceCheck(
+                drives=drives,
+                f_from_hz=lo,
+                f_to_hz=hi,
+                max_n=fl.max,
+                support=fl.support,
+                axis=fl.axis,
+            )
+        )
+    return forces
 
 
 def _seismic_limits(
