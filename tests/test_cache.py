@@ -226,3 +226,55 @@ def test_check_is_served_and_sees_a_changed_spectrum(tmp_path, store, capsys):
     csv.write_text(csv.read_text().replace("1.4e-06", "9e-03"))  # a noisy site
     code, third, _ = run_cli(args, capsys)
     assert code == 1 and third != first
+
+
+def _deep(depth: int) -> str:
+    return "[" * depth + "]" * depth
+
+
+@pytest.mark.parametrize("where", ["entry", "body"])
+def test_an_entry_of_deeply_nested_json_is_a_miss_and_removed(
+    tmp_path, store, capsys, where
+):
+    # Issue 15: a cache entry rewritten as deeply nested JSON gave "internal
+    # error: RecursionError". Nested as the whole entry (json.loads recurses)
+    # or as a body with a valid digest (decode recurses): both a plain miss.
+    f = tmp_path / "p.yaml"
+    f.write_text(PLATE)
+    first, _ = modal_json(f, capsys)
+    (entry,) = entries(store)
+    k = entry.name.removesuffix(".json")
+    if where == "entry":
+        entry.write_text(_deep(100_000))
+    else:
+        body = json.dumps({"design": json.loads(_deep(900))})
+        entry.write_text(
+            json.dumps({"key": k, "digest": cache._digest(k, body), "body": body})
+        )
+    assert cache.get(k) is None or where == "body"
+    if where == "entry":
+        assert not entry.exists()  # ours and undecodable: removed
+        entry.write_text(_deep(100_000))
+    again, err = modal_json(f, capsys)
+    assert again == first
+    assert "internal error" not in err
+    # the bad entry was replaced by a good one
+    assert cache.get(k) is not None
+
+
+def test_decode_turns_any_failure_into_invalid():
+    # Any exception inside decoding (recursion, a class given odd fields, an
+    # array of the wrong size) is cache.Invalid, which every caller treats as
+    # a miss.
+    nested: list = []
+    for _ in range(5000):
+        nested = [nested]
+    bad = [
+        nested,
+        {"__array__": "f", "shape": [2, 2], "data": [1.0]},
+        {"__class__": "Design", "system": 3},
+        {"__complex__": [1.0]},
+    ]
+    for data in bad:
+        with pytest.raises(cache.Invalid):
+            cache.check_design(cache.decode(data))

@@ -42,7 +42,6 @@ from typing import Any
 import numpy as np
 
 import eli_vib
-from eli_vib import checks
 from eli_vib.design import (
     Damping,
     Design,
@@ -161,11 +160,28 @@ def get(k: str, warn: Warn | None = None) -> dict[str, Any] | None:
         entry = json.loads(raw.decode("utf-8"))
         body = entry["body"]
         if entry.get("key") != k or entry.get("digest") != _digest(k, body):
-            return None
+            raise Invalid("altered")
         payload = json.loads(body)
-    except (ValueError, TypeError, KeyError, AttributeError):
+        if not isinstance(payload, dict):
+            raise Invalid("not a mapping")
+    except Exception:  # any failure at all (RecursionError included) is a miss
+        discard(k)
         return None
-    return payload if isinstance(payload, dict) else None
+    return payload
+
+
+def discard(k: str) -> None:
+    """Remove the entry under ``k`` (one that did not decode), if there is one.
+
+    The name is the entry's own in the cache folder, and ``unlink`` removes a
+    link itself, never what it points to.
+    """
+    where = folder()
+    if where is not None:
+        try:
+            os.unlink(where / f"{k}.json")
+        except OSError:
+            pass
 
 
 def put(k: str, payload: dict[str, Any], warn: Warn | None = None) -> None:
@@ -218,24 +234,30 @@ class Invalid(ValueError):
 
 _CLASSES: dict[str, type] = {
     cls.__name__: cls
-    for cls in (
-        System,
-        SymmetricLayout,
-        Damping,
-        Drive,
-        Design,
-        SeismicSpec,
-        checks.Limits,
-        checks.ModeLimit,
-        checks.ModePair,
-        checks.AvoidBand,
-        checks.GroundCheck,
-        checks.HumanCheck,
-        checks.SupportForceCheck,
-        checks.SeismicLimits,
-        checks.SeismicPointCheck,
-    )
+    for cls in (System, SymmetricLayout, Damping, Drive, Design, SeismicSpec)
 }
+_CHECK_CLASSES = (
+    "Limits",
+    "ModeLimit",
+    "ModePair",
+    "AvoidBand",
+    "GroundCheck",
+    "HumanCheck",
+    "SupportForceCheck",
+    "SeismicLimits",
+    "SeismicPointCheck",
+)
+"""The limits' classes, from :mod:`eli_vib.checks` (imported only for them, so
+that a cached ``modal`` does not import the checks)."""
+
+
+def _class(name: str) -> type | None:
+    cls = _CLASSES.get(name)
+    if cls is None and name in _CHECK_CLASSES:
+        from eli_vib import checks  # deferred: only limits need it
+
+        cls = _CLASSES[name] = getattr(checks, name)
+    return cls
 
 
 def encode(obj: Any) -> Any:
@@ -268,9 +290,22 @@ def encode(obj: Any) -> Any:
 
 
 def decode(data: Any) -> Any:
-    """Rebuild what :func:`encode` made; raises :class:`Invalid` on anything odd."""
+    """Rebuild what :func:`encode` made; raises :class:`Invalid` on anything odd.
+
+    Any failure at all (deep nesting, a wrong shape, a class given odd
+    fields) is :class:`Invalid`: an entry is a miss, never an error.
+    """
+    try:
+        return _decode(data)
+    except Invalid:
+        raise
+    except Exception as exc:
+        raise Invalid(f"{type(exc).__name__}") from None
+
+
+def _decode(data: Any) -> Any:
     if isinstance(data, list):
-        return [decode(v) for v in data]
+        return [_decode(v) for v in data]
     if not isinstance(data, dict):
         if data is None or isinstance(data, (bool, int, float, str)):
             return data
@@ -281,13 +316,13 @@ def decode(data: Any) -> Any:
         re_, im = data["__complex__"]
         return complex(float(re_), float(im))
     if "__tuple__" in data:
-        return tuple(decode(v) for v in data["__tuple__"])
+        return tuple(_decode(v) for v in data["__tuple__"])
     if "__dict__" in data:
-        return {str(k): decode(v) for k, v in data["__dict__"]}
-    cls = _CLASSES.get(str(data.get("__class__")))
+        return {str(k): _decode(v) for k, v in data["__dict__"]}
+    cls = _class(str(data.get("__class__")))
     if cls is None:
         raise Invalid("unknown class")
-    kwargs = {k: decode(v) for k, v in data.items() if k != "__class__"}
+    kwargs = {k: _decode(v) for k, v in data.items() if k != "__class__"}
     try:
         return cls(**kwargs)
     except (TypeError, ValueError) as exc:  # the dataclasses validate themselves
@@ -308,6 +343,15 @@ def _array(data: dict[str, Any]) -> np.ndarray:
 
 def check_design(design: Any) -> Design:
     """Recompute the cheap invariants of a decoded Design (else :class:`Invalid`)."""
+    try:
+        return _check_design(design)
+    except Invalid:
+        raise
+    except Exception as exc:  # a field of the wrong type: a miss, never an error
+        raise Invalid(f"{type(exc).__name__}") from None
+
+
+def _check_design(design: Any) -> Design:
     if not isinstance(design, Design) or not isinstance(design.system, System):
         raise Invalid("not a design")
     s = design.system

@@ -231,7 +231,7 @@ def _cached_check(k: str, note: Note) -> CheckInput | None:
             return None
         inputs = tuple(str(p) for p in hit["inputs"])
         warnings = tuple(str(w) for w in hit["warnings"])
-    except (cache.Invalid, KeyError, TypeError, ValueError, InputError):
+    except Exception:  # an entry that fails for any reason is a miss
         return None
     return CheckInput(design, limits, inputs, warnings)
 
