@@ -1,5 +1,7 @@
 """Magnitudes of the input that eli-vib accepts (no pydantic: cheap to import)."""
 
+from eli_vib import STANDARD_GRAVITY
+
 # Magnitudes far beyond any platform, refused so that no product of inputs
 # (k r^2, m omega^2, weight / k) can overflow and give inf or nan results.
 MAX_LENGTH = 1e6
@@ -17,3 +19,17 @@ MAX_FREQUENCY_HZ = 1e6
 MAX_AG_M_S2 = 20.0
 """Largest design ground acceleration [m/s^2] (about 2 g): a larger number is
 cm/s^2 (gal) or a typo, and is refused."""
+LOW_AG_M_S2 = 1.0
+"""A design ground acceleration below this [m/s^2] (0.1 g) is warned: g typed
+as m/s^2? The same rule for the file's ``seismic.spectrum.ag`` and ``--ag``."""
+
+
+def low_ag_doubt(ag_m_s2: float) -> str | None:
+    """The doubt about a design ground acceleration below 1 m/s^2, else None."""
+    if ag_m_s2 >= LOW_AG_M_S2:
+        return None
+    ag = ag_m_s2
+    return (
+        f"ag = {ag:g} m/s^2 is {ag / STANDARD_GRAVITY:.3g} g; if {ag:g} g is "
+        f"meant, write {ag:g}g (ag is in m/s^2)"
+    )

@@ -17,9 +17,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from eli_vib import DOF_NAMES, STANDARD_GRAVITY
+from eli_vib import DOF_NAMES
 from eli_vib.config import cache
-from eli_vib.config.bounds import MAX_AMPLITUDE, MAX_FREQUENCY_HZ
+from eli_vib.config.bounds import MAX_AMPLITUDE, MAX_FREQUENCY_HZ, low_ag_doubt
 from eli_vib.design import (
     Damping,
     Design,
@@ -374,26 +374,15 @@ def to_seismic(
     return SeismicSpec(**values, **rules, origin=origin)  # type: ignore[arg-type]
 
 
-LOW_AG_M_S2 = 1.0
-"""A design ground acceleration below this [m/s^2] (0.1 g) is warned: g typed
-as m/s^2?"""
-
-
 def _seismic_doubts(inp: PlatformInput) -> list[str]:
     """A positioned warning for an ``ag`` that may be in g."""
     section = inp.platform.seismic
     if section is None or section.spectrum.ag is None:
         return []
-    ag = section.spectrum.ag
-    if ag >= LOW_AG_M_S2:
+    doubt = low_ag_doubt(section.spectrum.ag)
+    if doubt is None:
         return []
-    return [
-        inp.doc.error(
-            ("seismic", "spectrum", "ag"),
-            f"ag = {ag:g} m/s^2 is {ag / STANDARD_GRAVITY:.3g} g; if {ag:g} g is "
-            f"meant, write {ag:g}g (ag is in m/s^2)",
-        )
-    ]
+    return [inp.doc.error(("seismic", "spectrum", "ag"), doubt)]
 
 
 def _dof_vector(values: Iterable[tuple[str, float]]) -> np.ndarray | None:

@@ -19,7 +19,8 @@ import numpy as np
 
 from eli_vib import STANDARD_GRAVITY
 from eli_vib.checks.specs import Limits
-from eli_vib.config.bounds import MAX_AG_M_S2
+from eli_vib.config.bounds import MAX_AG_M_S2, low_ag_doubt
+from eli_vib.config.build import Note, silent
 from eli_vib.config.records import (
     _cols,
     _column,
@@ -51,8 +52,12 @@ _PERIOD_NAMES = ("period", "t", "period_s", "periods")
 _SA_NAMES = ("sa", "psa", "se", "acc", "acceleration")
 
 
-def parse_ag(text: str) -> float:
-    """``--ag 2.94`` (m/s^2) or ``--ag 0.3g``."""
+def parse_ag(text: str, note: Note = silent) -> float:
+    """``--ag 2.94`` (m/s^2) or ``--ag 0.3g``, in m/s^2.
+
+    Below 1 m/s^2 ``note`` is told that g may be meant, as for the file's
+    ``seismic.spectrum.ag`` (:func:`eli_vib.config.bounds.low_ag_doubt`).
+    """
     value = acceleration_value(text)
     if not (math.isfinite(value) and value > 0):
         raise UsageError(
@@ -63,6 +68,9 @@ def parse_ag(text: str) -> float:
             f"--ag {text}: at most {MAX_AG_M_S2:g} m/s^2; ag is in m/s^2 "
             f"({value:g} cm/s^2 would be {value / 100:g})"
         )
+    doubt = low_ag_doubt(value)
+    if doubt is not None:
+        note(f"warning: --ag {text.strip()}: {doubt}")
     return value
 
 
@@ -83,10 +91,12 @@ def from_flags(
     combination: str | None = None,
     directional: str | None = None,
     damping: float | None = None,
+    note: Note = silent,
 ) -> SeismicSpec:
     """Check the command-line options and gather them into a spec.
 
-    Lay it over the platform file's with :meth:`SeismicSpec.over`.
+    Lay it over the platform file's with :meth:`SeismicSpec.over`. ``note``
+    is told of doubtful values (an ``ag`` below 1 m/s^2: g meant?).
     """
     if file is not None and code is None and Path(file).suffix.lower() == ".at2":
         code = "RECORD"  # a PEER record says what it is
@@ -111,7 +121,7 @@ def from_flags(
         code=code,
         spectrum_type=spectrum_type,
         ground_type=ground.upper() if ground else None,
-        ag_m_s2=None if ag is None else parse_ag(ag),
+        ag_m_s2=None if ag is None else parse_ag(ag, note),
         importance=importance,
         soil_factor=soil_factor,
         tb_s=tb_s,
