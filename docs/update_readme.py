@@ -1,10 +1,15 @@
-"""Re-run the commands shown in README.md and refresh their output blocks.
+"""Re-run the commands shown in README.md and docs/*.md and refresh their outputs.
 
 Every fenced ``console`` block whose first line is ``$ eli-vib ...`` holds
-that command's real output (stdout, then stderr). ``tests/test_docs.py``
-checks that they still match; run this script after a change of output:
+that command's real output (stdout, then stderr), run from the project's
+root. ``tests/test_docs.py`` checks that they still match; run this script
+after a change of output:
 
-    python docs/update_readme.py
+    python docs/update_readme.py                 # README.md and every docs page
+    python docs/update_readme.py docs/modal.md   # only the files named
+
+A block whose recorded output is empty is filled in, so a new example is
+written as its command line alone.
 """
 
 from __future__ import annotations
@@ -18,11 +23,17 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
+DOCS = ROOT / "docs"
 BLOCK = re.compile(r"```console\n\$ (eli-vib [^\n]*)\n(.*?)```", re.DOTALL)
 
 
+def pages() -> list[Path]:
+    """README.md, then every Markdown page of docs/, in name order."""
+    return [README, *sorted(DOCS.glob("*.md"))]
+
+
 def run(command: str) -> str:
-    """Output of one README command, as a user sees it in a pipe."""
+    """Output of one documented command, as a user sees it in a pipe."""
     args = shlex.split(command)
     env = {k: v for k, v in os.environ.items() if k not in ("COLUMNS", "FORCE_COLOR")}
     env["NO_COLOR"] = "1"
@@ -43,11 +54,23 @@ def blocks(text: str) -> list[tuple[str, str]]:
     return [(m.group(1), m.group(2)) for m in BLOCK.finditer(text)]
 
 
-def main() -> None:
-    """Rewrite README.md with fresh outputs."""
-    text = README.read_text(encoding="utf-8")
+def refresh(path: Path) -> bool:
+    """Rewrite the console blocks of one file; True if it changed."""
+    text = path.read_text(encoding="utf-8")
     new = BLOCK.sub(lambda m: f"```console\n$ {m.group(1)}\n{run(m.group(1))}```", text)
-    README.write_text(new, encoding="utf-8")
+    if new == text:
+        return False
+    path.write_text(new, encoding="utf-8")
+    return True
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Refresh the files named on the command line, else every page."""
+    names = sys.argv[1:] if argv is None else argv
+    targets = [Path(n).resolve() for n in names] or pages()
+    for path in targets:
+        if refresh(path):
+            print(f"updated {path.relative_to(ROOT)}")
 
 
 if __name__ == "__main__":
