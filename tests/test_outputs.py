@@ -21,12 +21,34 @@ ELI = ROOT / "configs" / "eli-np-platform.yaml"
 
 def test_output_through_a_symlink_writes_the_target(tmp_path, capsys):
     real = tmp_path / "real.json"
-    real.write_text("old")
+    real.write_text("")  # an empty file: nothing to lose
     link = tmp_path / "link.json"
     link.symlink_to(real)
     assert main(["modal", str(ELI), "--format", "json", "-o", str(link)]) == 0
     assert link.is_symlink()  # the link is kept ...
     assert json.loads(real.read_text())["name"]  # ... and its target written
+    real.write_text("a user's notes\n")  # what the link points to is guarded
+    assert main(["modal", str(ELI), "--format", "json", "-o", str(link)]) == 2
+    assert real.read_text() == "a user's notes\n"
+    assert "is not an earlier eli-vib output" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("suffix", [".png", ".svg"])
+def test_plot_through_a_symlink_to_another_name(suffix, tmp_path, capsys):
+    # The temporary file took the target's suffix (".dat"): matplotlib was
+    # asked for an unknown format, an internal error. The format is the name's.
+    pytest.importorskip("matplotlib")
+    real = tmp_path / "figure.dat"
+    real.touch()
+    link = tmp_path / f"out{suffix}"
+    link.symlink_to(real)
+    args = ["sweep", str(ELI), "--base", "Z", "--points", "20", "--plot", str(link)]
+    assert main(args) == 0, capsys.readouterr().err
+    assert link.is_symlink() and link.resolve() == real
+    head = real.read_bytes()[:8]
+    assert head.startswith(b"\x89PNG" if suffix == ".png" else b"<?xml")
+    assert main(args) == 0  # an earlier plot: replaced again
+    assert {p.name for p in tmp_path.iterdir()} == {link.name, real.name}  # no temp
 
 
 def test_output_into_a_missing_directory_is_refused_first(tmp_path, capsys):

@@ -139,3 +139,136 @@ def test_control_characters_from_the_file_are_escaped(tmp_path, capsys):
     assert code == 2
     assert "\x1b" not in err and "\x07" not in err
     assert "unknown key 'a\\x1b]0;t\\x07'" in err
+
+
+# --- outputs replace only empty files and earlier outputs of their kind --------
+
+AT2 = Path(__file__).resolve().parent / "data" / "RSN6_IMPVALL.I_I-ELC180-hor1.AT2"
+
+
+def test_junit_never_replaces_a_spectrum_that_bad_limits_name(tmp_path, capsys):
+    # The typo stops the reading before ground-site.csv is read: the file is
+    # not registered as an input, yet it is the user's measured spectrum.
+    shutil.copy(CONFIGS / "ground-site.csv", tmp_path)
+    csv = tmp_path / "ground-site.csv"
+    before = csv.read_bytes()
+    limits = tmp_path / "bad.yaml"
+    limits.write_text(
+        "respons:\n"
+        "  - {point: laser_head, ground: {spectrum: ground-site.csv}, criterion: VC-C}\n"
+    )
+    code, _, err = run_cli(["check", ELI, "--limits", limits, "--junit", csv], capsys)
+    assert code == 2 and "unknown key 'respons'" in err
+    assert csv.read_bytes() == before
+    # the same run to the console says why the report was not written there
+    valid = tmp_path / "l.yaml"
+    valid.write_text("frequency_hz: {min: 0.5}\n")
+    code, _, err = run_cli(["check", ELI, "--limits", valid, "--junit", csv], capsys)
+    assert code == 2 and csv.read_bytes() == before
+    assert err == (
+        f"error: --junit {csv} exists and is not an earlier eli-vib JUnit report; "
+        "refusing to replace it (remove it first)\n"
+    )
+
+
+def test_junit_never_replaces_a_record_the_platform_names(tmp_path, capsys):
+    record = tmp_path / "quake.AT2"
+    shutil.copy(AT2, record)
+    before = record.read_bytes()
+    p = tmp_path / "p.yaml"
+    p.write_text(
+        ELI.read_text().replace(
+            "spectrum: {code: P100, ag: 0.30g, TC: 1.6}",
+            "spectrum: {code: record, file: quake.AT2}",
+        )
+        + "limits: {frequency_hz: {min: 0.5, maxx: 9}}\n"  # the typo
+    )
+    code, _, err = run_cli(["check", p, "--junit", record], capsys)
+    assert code == 2 and "maxx" in err
+    assert record.read_bytes() == before
+
+
+def test_output_never_replaces_a_user_file_that_is_no_output(tmp_path, capsys):
+    notes = tmp_path / "notes.txt"
+    notes.write_text("measured on site, 3 May\n")
+    code, out, err = run_cli(["modal", ELI, "-o", notes], capsys)
+    assert code == 2 and out == ""
+    assert err == (
+        f"error: --output {notes} exists and is not an earlier eli-vib output; "
+        "refusing to replace it (remove it first)\n"
+    )
+    assert notes.read_text() == "measured on site, 3 May\n"
+    empty = tmp_path / "empty.txt"  # an empty file holds nothing to lose
+    empty.touch()
+    assert run_cli(["modal", ELI, "-o", empty], capsys)[0] == 0
+    assert empty.read_text().startswith("ELI-NP-scale platform")
+
+
+def test_an_earlier_table_is_not_a_junit_report(tmp_path, capsys):
+    lim = CONFIGS / "limits-pass.yaml"
+    table = tmp_path / "r.txt"
+    assert run_cli(["check", ELI, "--limits", lim, "-o", table], capsys)[0] == 0
+    before = table.read_bytes()
+    code, _, err = run_cli(["check", ELI, "--limits", lim, "--junit", table], capsys)
+    assert code == 2 and "not an earlier eli-vib JUnit report" in err
+    assert table.read_bytes() == before
+
+
+SIMPLE = ["--points", "20"]
+RERUNS = [
+    (["modal", ELI], ["table", "json"]),
+    (["modal", ELI, "--sensitivity"], ["table", "json"]),
+    (["sweep", ELI, "--base", "Z", *SIMPLE], ["table", "json", "csv"]),
+    (["check", ELI, "--limits", CONFIGS / "limits-pass.yaml"], ["table", "json"]),
+    (["check", ELI, "--limits", CONFIGS / "limits-fail.yaml"], ["table", "junit"]),
+    (
+        ["check", ELI, CONFIGS / "machine-on-mounts.yaml"],  # all bad input
+        ["table", "json", "junit"],
+    ),
+    (["simulate", ELI, "--initial", "Z=0.01", "--duration", "1"], ["table", "csv"]),
+    (["simulate", ELI, "--ground", AT2], ["json"]),
+    (["spectrum", AT2, "--periods", "0.5,1"], ["table", "json", "csv"]),
+    (["seismic", ELI], ["table", "json", "csv"]),
+    (
+        ["study", ELI, "--vary", "supports.symmetric.stiffness.z=5e8:3e9:3"],
+        ["table", "json", "csv"],
+    ),
+    (
+        ["study", ELI, "--tolerance", "body.mass=±5%", "--samples", "16"],
+        ["table", "json"],
+    ),
+]
+
+
+@pytest.mark.parametrize(
+    ("args", "fmt"),
+    [(a, f) for a, formats in RERUNS for f in formats],
+    ids=lambda x: x if isinstance(x, str) else str(x[0]),
+)
+def test_every_output_may_be_replaced_by_the_next_run(args, fmt, tmp_path, capsys):
+    out = tmp_path / "out"
+    first, _, err = run_cli([*args, "--format", fmt, "-o", out], capsys)
+    assert out.stat().st_size > 0, err
+    again, _, err = run_cli([*args, "--format", fmt, "-o", out], capsys)
+    assert again == first and "refusing" not in err
+
+
+def test_tune_output_replaces_its_earlier_file_only(tmp_path, capsys):
+    lim = tmp_path / "l.yaml"
+    lim.write_text("modes:\n  - {label: Z, min: 1.4, max: 2.0}\n")
+    args = ["tune", ELI, "--limits", lim, "--free"]
+    free = "supports.symmetric.stiffness.z=5e8:3e9"
+    tuned = tmp_path / "tuned.yaml"
+    assert run_cli([*args, free, "-o", tuned], capsys)[0] == 0
+    assert run_cli([*args, free, "--seed", "3", "-o", tuned], capsys)[0] == 0
+    # another platform file (other words, not only other numbers) is kept
+    other = tmp_path / "other.yaml"
+    other.write_text(ELI.read_text().replace("illustrative", "my design"))
+    before = other.read_bytes()
+    code, _, err = run_cli([*args, free, "-o", other], capsys)
+    assert code == 2 and other.read_bytes() == before
+    assert "is not an earlier eli-vib output" in err
+    # a variant of the platform (a tune output) is no place for a table
+    code, _, err = run_cli(["modal", ELI, "-o", tuned], capsys)
+    assert code == 2 and "is not an earlier eli-vib output" in err
+    assert tuned.read_text().startswith(ELI.read_text()[:40])

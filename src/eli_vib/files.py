@@ -6,9 +6,10 @@ No YAML and no pydantic here, so that every command can import it cheaply.
 from __future__ import annotations
 
 import os
+import re
 import stat
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 
 from eli_vib.errors import InputError, UsageError
@@ -123,17 +124,144 @@ def _line_col(raw: bytes, offset: int) -> tuple[int, int]:
 
 # --- writing outputs ------------------------------------------------------
 
+_PEEK_BYTES = 64 * 1024
+"""How much of an existing file is read to tell whether it is our output."""
+
+_RULE = re.compile(r"(?m)^ *\u2500{3,} *$")
+"""The rule under a table's header row (rich ``box.SIMPLE_HEAD``)."""
+
+_CSV_HEADERS = re.compile(
+    r"frequency_hz,X_amplitude,X_phase_deg,"  # report.sweep.sweep_csv
+    r"|time_s,displacement_X,"  # report.simulate.simulate_csv
+    r"|period_s,sd_m_zeta"  # report.spectrum.spectrum_csv
+    r"|quantity,item,component,value\n"  # report.seismic.seismic_csv
+    r"|[^\n]*,f1_hz,f2_hz,f3_hz,f4_hz,f5_hz,f6_hz(,passed,worst_margin)?\n"
+    # ^ report.study.grid_csv
+)
+"""The header rows of the CSV files eli-vib writes."""
+
+_NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+
+_WHAT = {
+    "text": "eli-vib output",
+    "junit": "eli-vib JUnit report",
+    "plot": "eli-vib plot",
+}
+
+
+def _kind(option: str) -> str:
+    return {"--junit": "junit", "--plot": "plot"}.get(option, "text")
+
+
+def _peek(path: Path, limit: int = _PEEK_BYTES) -> bytes | None:
+    try:
+        with path.open("rb") as fh:
+            return fh.read(limit)
+    except OSError:
+        return None
+
+
+def _is_junit(head: bytes) -> bool:
+    return head.startswith(b"<?xml") and b'<testsuites name="eli-vib' in head[:4096]
+
+
+def _is_plot(head: bytes) -> bool:
+    """A PNG or SVG drawn by matplotlib (our plots say so in their metadata)."""
+    png = head.startswith(b"\x89PNG\r\n\x1a\n")
+    svg = head.startswith(b"<?xml") and b"<svg" in head[:4096]
+    return (png or svg) and b"Matplotlib" in head[:4096]
+
+
+def _is_text_output(head: bytes) -> bool:
+    """A table, JSON document, CSV file or JUnit report of an eli-vib writer."""
+    if _is_junit(head):
+        return True
+    text = head.decode("utf-8", errors="replace")
+    if text.startswith("{") and '\n  "eli_vib_version": ' in text:
+        return True  # every JSON document carries the version at the top level
+    if _CSV_HEADERS.match(text):
+        return True
+    first = text.split("\n", 1)[0]
+    # a table: a heading line ("title  (source)" or "Summary"), a header rule
+    return bool(first.strip()) and _RULE.search(text) is not None
+
+
+def _numbers_only(a: str, b: str) -> bool:
+    """``a`` and ``b`` differ at most in their numbers (a file ``tune`` rewrote)."""
+    return _NUMBER.sub("0", a) == _NUMBER.sub("0", b)
+
+
+def _variant_of_input(path: Path, text: object, inputs: Sequence[str | None]) -> bool:
+    """``path`` holds what ``tune --output`` writes: an input with other numbers.
+
+    With the text to be written, that text must be such a variant of the
+    file; before it exists, the file must be one of an input.
+    """
+    raw = _peek(path, MAX_FILE_BYTES + 1)
+    if raw is None or len(raw) > MAX_FILE_BYTES:
+        return False
+    old = raw.decode("utf-8", errors="replace")
+    if isinstance(text, str):
+        return _numbers_only(old, text)
+    if text is not None:  # streamed output is never a rewritten platform file
+        return False
+    for src in inputs:
+        if src and src != "-":
+            other = _peek(Path(src), MAX_FILE_BYTES + 1)
+            if other is not None and _numbers_only(
+                old, other.decode("utf-8", errors="replace")
+            ):
+                return True
+    return False
+
+
+def _refuse_foreign(
+    out: Path, output: str, option: str, inputs: Sequence[str | None], text: object
+) -> None:
+    """Refuse to replace an existing file that is not an earlier output of ours.
+
+    An input the run never read (its reading stopped at an error first) is
+    still a user's file: only an empty file or one an eli-vib writer of the
+    same kind made (recognised by its first bytes) may be replaced.
+    """
+    try:
+        st = out.stat()
+    except OSError:
+        return
+    if not stat.S_ISREG(st.st_mode) or st.st_size == 0:
+        return  # nothing there, an empty file, or a device written into
+    kind = _kind(option)
+    head = _peek(out) or b""
+    known = {"junit": _is_junit, "plot": _is_plot}.get(kind, _is_text_output)
+    if known(head) or (kind == "text" and _variant_of_input(out, text, inputs)):
+        return
+    raise UsageError(
+        f"{option} {output} exists and is not an earlier {_WHAT[kind]}; "
+        "refusing to replace it (remove it first)"
+    )
+
 
 def guard_output(
-    output: str | None, inputs: Sequence[str | None], option: str = "--output"
+    output: str | None,
+    inputs: Sequence[str | None],
+    option: str = "--output",
+    *,
+    text: object = None,
 ) -> None:
-    """Refuse an output path that is one of the inputs, or a directory.
+    """Refuse an output path that is an input, a directory or a user's file.
+
+    An existing file may be replaced only if it is empty or an earlier
+    output of the same kind (``--output``: a table, JSON, CSV or JUnit
+    report of eli-vib, or the platform file ``tune`` rewrote; ``--junit``: a
+    JUnit report of eli-vib; ``--plot``: a matplotlib PNG or SVG). ``text``
+    is what will be written, when known.
 
     Raises
     ------
     UsageError
-        ``output`` is the same file as an input, a directory, or in a
-        directory that does not exist.
+        ``output`` is the same file as an input, a directory, in a
+        directory that does not exist, the output of another option, or an
+        existing file that is not an earlier output of this kind.
     """
     if output is None:
         return
@@ -154,6 +282,7 @@ def guard_output(
             f"{option} {output} is an input file "
             f"({_read[(st.st_dev, st.st_ino)]}); refusing to overwrite it"
         )
+    _refuse_foreign(out, output, option, inputs, text)
     target = str(out.resolve())
     if _written.get(target, option) != option:
         raise UsageError(
@@ -165,25 +294,34 @@ def guard_output(
         raise UsageError(f"{option} {output}: directory {parent} does not exist")
 
 
+Text = str | Iterable[str]
+"""An output: the whole text, or its chunks in order (written as they come)."""
+
+
 def write_output(
-    text: str,
+    text: Text,
     output: str | None,
     inputs: Sequence[str | None] = (),
     option: str = "--output",
 ) -> None:
-    """Print ``text``, or write it atomically to ``output`` after the guard."""
+    """Print ``text``, or write it atomically to ``output`` after the guard.
+
+    ``text`` may be an iterable of chunks (a generator): each is written as
+    it comes, so that a large document is never held whole in memory.
+    """
     if output is None:
-        sys.stdout.write(text)
+        for chunk in [text] if isinstance(text, str) else text:
+            sys.stdout.write(chunk)
         return
-    guard_output(output, inputs, option)
+    guard_output(output, inputs, option, text=text)
     try:
         write_atomic(output, text)
     except OSError as exc:
         raise UsageError(f"cannot write {output}: {exc.strerror}") from None
 
 
-def write_atomic(path: str | Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file and a rename.
+def write_atomic(path: str | Path, text: Text) -> None:
+    """Write ``text`` (or its chunks) to ``path`` through a temporary file.
 
     A reader never sees a half-written file, and a failure leaves any
     previous file untouched.
@@ -191,19 +329,21 @@ def write_atomic(path: str | Path, text: str) -> None:
 
     def write(tmp: Path) -> None:
         with tmp.open("w", encoding="utf-8", newline="") as fh:
-            fh.write(text)
+            for chunk in [text] if isinstance(text, str) else text:
+                fh.write(chunk)
 
     replace_atomic(path, write)
 
 
-def _exclusive_temp(directory: Path, target: Path) -> Path:
+def _exclusive_temp(directory: Path, target: Path, suffix: str) -> Path:
     """Create a new empty file beside ``target`` (never an existing one).
 
     ``O_CREAT | O_EXCL`` with an unpredictable name, as ``tempfile.mkstemp``
-    does, without importing ``tempfile`` on every command's start-up.
+    does, without importing ``tempfile`` on every command's start-up. The
+    name ends in ``suffix``.
     """
     for _ in range(100):
-        name = f".{target.stem}.{os.urandom(6).hex()}.tmp{target.suffix}"
+        name = f".{target.stem}.{os.urandom(6).hex()}.tmp{suffix}"
         path = directory / name
         try:
             fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o600)
@@ -217,11 +357,14 @@ def _exclusive_temp(directory: Path, target: Path) -> Path:
 def replace_atomic(path: str | Path, write: Callable[[Path], object]) -> None:
     """Let ``write`` fill a temporary file beside ``path``, then rename it.
 
-    The temporary file keeps the suffix of ``path`` (so writers that pick a
-    format from it work), gets the permissions a new file would get (or
-    those of the file it replaces) and is removed if anything fails.
+    The temporary file keeps the suffix of ``path`` as given (so writers
+    that pick a format from it work, also through a link to a file of
+    another name), gets the permissions a new file would get (or those of
+    the file it replaces) and is removed if anything fails. A symbolic link
+    is kept: the file it points to is replaced.
     """
     target = Path(path)
+    suffix = target.suffix
     if target.exists() and not stat.S_ISREG(target.stat().st_mode):
         # A device or a pipe (/dev/null, /dev/stdout): write into it; it cannot
         # be replaced, and must not be.
@@ -230,7 +373,7 @@ def replace_atomic(path: str | Path, write: Callable[[Path], object]) -> None:
     if target.is_symlink():  # write where the link points, keep the link
         target = target.resolve()
     directory = target.parent if str(target.parent) else Path(".")
-    tmp = _exclusive_temp(directory, target)
+    tmp = _exclusive_temp(directory, target, suffix)
     try:
         write(tmp)
         if target.exists():
