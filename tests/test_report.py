@@ -30,8 +30,10 @@ from eli_vib.errors import UsageError
 from eli_vib.files import guard_output, write_atomic
 from eli_vib.report.check import (
     CHECK_UNITS,
+    FileReport,
     check_payload,
     check_table,
+    junit_files_xml,
     junit_xml,
     margin_text,
 )
@@ -409,6 +411,38 @@ def test_junit_xml_one_testcase_per_check():
         if failures:
             assert failures[0].get("message") == r.detail
     assert len(suite.findall("testcase/failure")) == len(failed)
+
+
+def test_junit_suites_of_files_with_one_name_are_told_apart():
+    results = check_results()
+    reports = [
+        FileReport("a/p.yaml", "ELI", results),
+        FileReport("b/q.yaml", "ELI", results),  # the same name: by file
+        FileReport("c/r.yaml", "other", results),  # its own name: unchanged
+        FileReport("bad.yaml", "", None, ["bad.yaml:1:1: not a mapping"]),
+    ]
+    root = ET.fromstring(junit_files_xml(reports))
+    assert [s.get("name") for s in root.findall("testsuite")] == [
+        "eli-vib check: ELI (p.yaml)",
+        "eli-vib check: ELI (q.yaml)",
+        "eli-vib check: other",
+        "eli-vib check: bad.yaml",
+    ]
+    same_name = [
+        FileReport("a/p.yaml", "ELI", results),
+        FileReport("b/p.yaml", "ELI", results),
+    ]
+    root = ET.fromstring(junit_files_xml(same_name))  # one file name: the paths
+    assert [s.get("name") for s in root.findall("testsuite")] == [
+        "eli-vib check: ELI (a/p.yaml)",
+        "eli-vib check: ELI (b/p.yaml)",
+    ]
+    twice = [FileReport("p.yaml", "ELI", results)] * 2  # one file twice: numbered
+    root = ET.fromstring(junit_files_xml(twice))
+    assert [s.get("name") for s in root.findall("testsuite")] == [
+        "eli-vib check: ELI (p.yaml)",
+        "eli-vib check: ELI (p.yaml) #2",
+    ]
 
 
 @pytest.mark.parametrize("margin", [1e-3, 4.9e-4, 1e-4, 1e-6, 1e-9, 1e-15, 5e-324])

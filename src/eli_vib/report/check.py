@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
+from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from eli_vib import __version__
@@ -284,18 +286,42 @@ def junit_files_xml(reports: Sequence[FileReport]) -> str:
     """JUnit XML with one testsuite per platform file (errors for bad input)."""
     suites = ET.Element("testsuites", name="eli-vib check")
     tests = failures = errors = 0
-    for r in reports:
+    for r, name in zip(reports, suite_names(reports), strict=True):
         if r.results is None:
-            _error_suite(suites, r.errors, r.source)
+            _error_suite(suites, r.errors, r.source, name)
             tests, errors = tests + 1, errors + 1
         else:
-            _suite(suites, r.results, r.title, r.source)
+            _suite(suites, r.results, name, r.source)
             tests += len(r.results)
             failures += sum(not x.passed for x in r.results)
     suites.set("tests", str(tests))
     suites.set("failures", str(failures))
     suites.set("errors", str(errors))
     return _xml(suites)
+
+
+def suite_names(reports: Sequence[FileReport]) -> list[str]:
+    """The name of each file's testsuite, distinct (CI tools merge equal names).
+
+    ``eli-vib check: <title>`` (the source for bad input); a title that
+    several files share gets the file's name, or its path where the names
+    are the same too, or a number where it is the same file.
+    """
+    names = [r.title if r.results is not None else r.source for r in reports]
+    shared = Counter(names)
+    for tag in (lambda r: Path(r.source).name, lambda r: r.source):
+        tagged = [
+            f"{n} ({tag(r)})" if shared[n] > 1 and r.results is not None else n
+            for n, r in zip(names, reports, strict=True)
+        ]
+        if len(set(tagged)) == len(tagged):
+            break
+    count: Counter[str] = Counter()
+    out = []
+    for n in tagged:
+        count[n] += 1
+        out.append(f"eli-vib check: {n}" + (f" #{count[n]}" if count[n] > 1 else ""))
+    return out
 
 
 def junit_error_xml(lines: Sequence[str], source: str) -> str:
@@ -317,11 +343,13 @@ def _xml(root: ET.Element) -> str:
     )
 
 
-def _error_suite(parent: ET.Element, lines: Sequence[str], source: str) -> None:
+def _error_suite(
+    parent: ET.Element, lines: Sequence[str], source: str, name: str
+) -> None:
     suite = ET.SubElement(
         parent,
         "testsuite",
-        name=f"eli-vib check: {source}",
+        name=name,
         tests="1",
         failures="0",
         errors="1",
@@ -338,13 +366,13 @@ def _error_suite(parent: ET.Element, lines: Sequence[str], source: str) -> None:
 
 
 def _suite(
-    parent: ET.Element, results: Sequence[CheckResult], title: str, source: str
+    parent: ET.Element, results: Sequence[CheckResult], name: str, source: str
 ) -> None:
     failed = sum(not r.passed for r in results)
     suite = ET.SubElement(
         parent,
         "testsuite",
-        name=f"eli-vib check: {title}",
+        name=name,
         tests=str(len(results)),
         failures=str(failed),
         errors="0",
