@@ -229,3 +229,33 @@ def test_an_empty_point_name_is_refused(tmp_path, capsys):
     f.write_text(f.read_text() + 'points: {"": [0, 0, 0]}\n')
     code, _, err = run_cli(["modal", f], capsys)
     assert code == 2 and "points" in err
+
+
+def test_two_platforms_of_one_name_get_two_junit_suites(tmp_path, capsys):
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    one = platform(tmp_path / "a", "  frequency_hz: {min: 0.5}\n", name="p")
+    two = platform(tmp_path / "b", "  frequency_hz: {min: 0.5}\n", name="p")
+    two = two.rename(two.with_name("q.yaml"))  # same name: p, another file
+    junit = tmp_path / "report.xml"
+    code, _, err = run_cli(["check", one, two, "--junit", junit], capsys)
+    assert code == 0, err
+    names = [s.get("name") for s in ET.parse(junit).getroot().iter("testsuite")]
+    assert names == ["eli-vib check: p (p.yaml)", "eli-vib check: p (q.yaml)"]
+
+
+def test_converted_limits_are_echoed_as_written(tmp_path, capsys):
+    # VC-D is 6.25 µm/s: 6.25 * 1e-6 is 6.2499999999999995e-06 in binary.
+    f = platform(
+        tmp_path,
+        "  response:\n"
+        "    - {point: c, ground: {curve: VC-D, axes: [z]}, criterion: VC-D,"
+        " axes: [z]}\n",
+    )
+    f.write_text(f.read_text() + "points: {c: [1.0, 0.6, 0.3]}\n")
+    code, out, err = run_cli(["check", f, "--format", "json"], capsys)
+    # a floor at the criterion fails wherever the mounts amplify it (> 1)
+    assert code == 1, err
+    (ground,) = [c for c in json.loads(out)["checks"] if c["kind"] == "ground"]
+    assert ground["limit"] == 6.25e-6  # not 6.2499999999999995e-06
+    assert '"limit": 6.25e-6,' in out

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 from eli_vib import __version__
 from eli_vib.checks import CheckResult
-from eli_vib.report.common import fmt, heading, render, shown_rows
+from eli_vib.report.common import echo, fmt, heading, render, shown_rows
 
 CHECK_ROWS = 50
 """Failing (and passing) checks shown at each end of a long check table."""
@@ -93,7 +93,7 @@ def check_payload(
                 "name": r.name,
                 "passed": r.passed,
                 "value": r.value,
-                "limit": r.limit,
+                "limit": echo(r.limit),  # a converted input: 15 digits
                 "margin": r.margin,
                 "detail": r.detail,
                 "kind": r.kind,

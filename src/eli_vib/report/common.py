@@ -26,6 +26,20 @@ def finite_or_none(value: float) -> float | str | None:
     return float(value)
 
 
+def echo(value: float | None) -> float | None:
+    """A converted input number as the user would write it: 15 digits.
+
+    Unit conversions leave round-off in the last bits (6.25 µm/s is
+    ``6.25 * 1e-6 = 6.2499999999999995e-06`` m/s); rounded to 15
+    significant digits, which a double carries through a round trip, the
+    number written comes back (``6.25e-06``).
+    None and infinities are returned unchanged.
+    """
+    if value is None or not math.isfinite(value):
+        return value
+    return float(f"{value:.15g}")
+
+
 def jsonable(obj: Any) -> Any:
     """Convert numpy arrays and non-finite floats for strict JSON.
 
