@@ -60,3 +60,11 @@ class CheckFailed(EliVibError):
     """A design check failed (exit code 1)."""
 
     exit_code = 1
+
+
+class EliVibWarning(UserWarning):
+    """A doubt about the input or a result, from the Python API's default ``note``.
+
+    The command line prints the same lines on standard error; they never
+    change a result or an exit code.
+    """

@@ -29,6 +29,34 @@ MISSING_DASK = (
     "'dask[distributed]' (or, from the eli-vib source folder, pip install '.[dask]')"
 )
 
+SCHEMES = ("tcp", "tls")
+"""Protocols of a scheduler address (``tcp://HOST:PORT``, ``tls://HOST:PORT``)."""
+
+
+def scheduler_address(text: str) -> str:
+    """A scheduler address checked before any connection is tried.
+
+    ``tcp://HOST:PORT`` (or ``tls://``; ``HOST:PORT`` means tcp), the port
+    1 to 65535. A bad address is refused at once instead of after the
+    connection's time-out.
+
+    Raises
+    ------
+    ValueError
+        Not such an address (the message says what is wrong).
+    """
+    scheme, sep, rest = text.strip().partition("://")
+    if not sep:
+        scheme, rest = "tcp", text.strip()
+    if scheme.lower() not in SCHEMES:
+        raise ValueError(f"unknown protocol {scheme!r}: give tcp://HOST:PORT")
+    host, colon, port = rest.rpartition(":")
+    if not colon or not host.strip("[]") or not port.isdigit():
+        raise ValueError("not an address: give tcp://HOST:PORT")
+    if not 1 <= int(port) <= 65535:
+        raise ValueError(f"port {port} out of range (1 to 65535)")
+    return f"{scheme.lower()}://{host}:{int(port)}"
+
 
 @contextmanager
 def client(scheduler: str | None = None, workers: int | None = None) -> Iterator[Any]:
@@ -44,7 +72,7 @@ def client(scheduler: str | None = None, workers: int | None = None) -> Iterator
     except ImportError as exc:
         raise ImportError(MISSING_DASK) from exc
     if scheduler is not None:
-        with Client(scheduler, timeout="10s") as c:
+        with Client(scheduler_address(scheduler), timeout="10s") as c:
             yield c
         return
     with (

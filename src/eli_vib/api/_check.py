@@ -1,0 +1,131 @@
+"""``check``: platforms against frequency limits and vibration criteria."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from eli_vib.analysis.modal import modal as modal_analysis
+from eli_vib.api._common import Note, tell, warn
+from eli_vib.checks import limit_problems, run_checks, sort_for_report
+from eli_vib.config.build import DEFAULT_FILE
+from eli_vib.config.limits import load_check
+from eli_vib.config.seismic import limits_case
+from eli_vib.errors import EliVibError, InputError, UsageError
+from eli_vib.report.check import FileReport
+
+
+@dataclass
+class CheckRun:
+    """The result of :func:`check`: one report per platform file."""
+
+    reports: list[FileReport]
+    """Per file: its checks (failures first), or its input errors."""
+    inputs: tuple[str | None, ...]
+    """Every file read (an output must not replace them)."""
+
+    @property
+    def passed(self) -> bool:
+        """Every check of every file passes (and no file is bad input)."""
+        return all(r.status == "PASS" for r in self.reports)
+
+    @property
+    def error(self) -> EliVibError | None:
+        """The input errors of the bad files as one exception, else None."""
+        bad = [r for r in self.reports if r.results is None]
+        if not bad:
+            return None
+        if len(self.reports) == 1 and bad[0].errors[0].startswith("error: "):
+            return UsageError(bad[0].errors[0].removeprefix("error: "))
+        return InputError([line for r in bad for line in r.errors])
+
+    @property
+    def verdict(self) -> str:
+        """One line: ``N of M checks failed`` (one file) or which platforms fail."""
+        failed = [r for r in self.reports if r.status == "FAIL"]
+        if len(self.reports) == 1:
+            results = self.reports[0].results or []
+            n = sum(not x.passed for x in results)
+            return f"{n} of {len(results)} checks failed" if n else "every check passes"
+        if not failed:
+            return "every platform passes its checks"
+        return f"{len(failed)} of {len(self.reports)} platforms fail their checks"
+
+
+def check(
+    platforms: str | Path | Sequence[str | Path] | None = None,
+    *,
+    limits: str | Path | None = None,
+    note: Note = warn,
+) -> CheckRun:
+    """Check platform files against their limits (``eli-vib check``).
+
+    A bad file does not stop the others: its errors are in its report (and
+    in :attr:`CheckRun.error`); a failing design is ``passed`` False, not an
+    exception.
+
+    Parameters
+    ----------
+    platforms : str, pathlib.Path, sequence of them, or None
+        Platform files (``"-"``: standard input); None or empty:
+        ``./eli-vib.yaml`` (never the built-in example).
+    limits : str or pathlib.Path, optional
+        A YAML file of limits used instead of each platform's ``limits:``.
+    note : callable
+        Receives each warning line (prefixed by the file when there are several).
+
+    Returns
+    -------
+    CheckRun
+        ``.passed``, ``.reports`` (per file), ``.verdict``, ``.error``.
+    """
+    if platforms is None or isinstance(platforms, (str, Path)):
+        paths = [] if platforms is None else [platforms]
+    else:
+        paths = list(platforms)
+    files: list[str | None] = [str(p) for p in paths] or [None]
+    limits_file = None if limits is None else str(limits)
+    inputs: list[str | None] = [limits_file, *(f for f in files if f)]
+    reports = []
+    for path in files:
+        try:
+            reports.append(_one(path, limits_file, len(files) > 1, inputs, note))
+        except (InputError, UsageError) as exc:
+            lines = exc.lines if isinstance(exc, InputError) else [f"error: {exc}"]
+            reports.append(FileReport(path or DEFAULT_FILE, "", None, lines))
+    return CheckRun(reports, tuple(inputs))
+
+
+def _one(
+    path: str | None,
+    limits_file: str | None,
+    several: bool,
+    inputs: list[str | None],
+    note: Note,
+) -> FileReport:
+    """The report of one platform file (``inputs`` gets the files it read)."""
+    job = load_check(path, limits_file, note=note)
+    result = modal_analysis(job.design)
+    problems = limit_problems(result, job.limits)
+    if problems:
+        raise InputError(problems)
+    case = limits_case(job.design, job.limits)
+    quake = job.design.seismic
+    if case is not None and quake is not None and quake.file is not None:
+        inputs.append(quake.file)
+    try:
+        checked = run_checks(result, job.limits, case)
+    except ValueError as exc:  # a mode outside a seismic spectrum table
+        where = quake.origin.get("file", "") if quake else ""
+        raise UsageError(f"{where + ': ' if where else ''}{exc}") from None
+    inputs += job.inputs
+    warnings = [*result.warnings, *job.warnings]
+    source = job.design.source
+    if several:  # say which file each warning is about
+        warnings = [
+            w if w.startswith(f"{source}:") else f"{source}: {w}" for w in warnings
+        ]
+    tell(note, warnings)
+    title = job.design.system.name or Path(source).stem
+    return FileReport(source, title, sort_for_report(checked), warnings=warnings)

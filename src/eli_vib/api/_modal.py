@@ -1,0 +1,113 @@
+"""``load`` and ``modal``: a platform file to a Design and its six modes."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from eli_vib.analysis.modal import ModalResult
+from eli_vib.analysis.modal import modal as modal_analysis
+from eli_vib.api._common import Note, Source, path_of, tell, warn
+from eli_vib.config.build import load_design
+from eli_vib.design import Design
+from eli_vib.errors import UsageError
+
+
+def load(
+    source: Source = None, *, allow_example: bool = True, note: Note = warn
+) -> Design:
+    """Read a platform file into a :class:`~eli_vib.design.Design`.
+
+    Parameters
+    ----------
+    source : str, pathlib.Path, Design or None
+        The YAML file, ``"-"`` for standard input, None for
+        ``./eli-vib.yaml`` (else, with ``allow_example``, the built-in
+        example); a Design is returned as it is.
+    allow_example : bool
+        Whether None may fall back to the built-in example.
+    note : callable
+        Receives each line about the input (which file was used).
+
+    Returns
+    -------
+    Design
+        The solver-ready platform (SI units).
+
+    Raises
+    ------
+    InputError
+        The file is not a valid platform (each line ``file:line:col: path: message``).
+    UsageError
+        No file given and none to fall back on.
+    """
+    if isinstance(source, Design):
+        return source
+    return load_design(path_of(source), allow_example=allow_example, note=note)
+
+
+@dataclass
+class ModalRun:
+    """The result of :func:`modal`: the design, its modes and sensitivities."""
+
+    design: Design
+    """The platform analysed."""
+    result: ModalResult
+    """The modal analysis (matrices, modes, statics, closed forms)."""
+    sensitivity: object | None = None
+    """With ``sensitivity=True``: df/dp and elasticities of every frequency."""
+    warnings: list[str] = field(default_factory=list)
+    """Every warning of the analysis (also given to ``note``)."""
+
+    @property
+    def frequencies_hz(self) -> np.ndarray:
+        """The six natural frequencies, ascending [Hz]."""
+        return self.result.modes.frequency_hz
+
+    @property
+    def source(self) -> str:
+        """Where the design came from (a path, ``<stdin>``, ``built-in example``)."""
+        return self.design.source
+
+
+def modal(
+    source: Source = None, *, sensitivity: bool = False, note: Note = warn
+) -> ModalRun:
+    """Natural frequencies and mode shapes of a platform (``eli-vib modal``).
+
+    Parameters
+    ----------
+    source : str, pathlib.Path, Design or None
+        The platform (see :func:`load`).
+    sensitivity : bool
+        Also the analytic derivative of each frequency with respect to every
+        numeric input of the file (needs a file, not a Design).
+    note : callable
+        Receives each warning line.
+
+    Returns
+    -------
+    ModalRun
+        ``.frequencies_hz`` [Hz], ``.result`` (a ``ModalResult``), ``.design``.
+    """
+    if not sensitivity:
+        design = load(source, note=note)
+        result = modal_analysis(design)
+        tell(note, result.warnings)
+        return ModalRun(design, result, warnings=list(result.warnings))
+    if isinstance(source, Design):
+        raise UsageError("the sensitivities need the platform file, not a Design")
+    # the inputs by path: the file itself, read once
+    from eli_vib.analysis.sensitivity import sensitivity as derivatives
+    from eli_vib.config.build import read_platform, to_design
+    from eli_vib.config.study import sensitivity_parameters, study_base
+
+    inp = read_platform(path_of(source), note=note)
+    design = to_design(inp)
+    result = modal_analysis(design)
+    tell(note, result.warnings)
+    sens = derivatives(result, sensitivity_parameters(inp), study_base(inp).radii)
+    undefined = [f"sensitivity: {u}" for u in sens.undefined]
+    tell(note, undefined)
+    return ModalRun(design, result, sens, [*result.warnings, *undefined])

@@ -1,0 +1,194 @@
+"""``simulate``: the response of a platform in time."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from eli_vib import DOF_NAMES
+from eli_vib.analysis.modal import modal as modal_analysis
+from eli_vib.analysis.simulate import SimulationResult
+from eli_vib.analysis.simulate import simulate as time_history
+from eli_vib.api._common import (
+    Guard,
+    Note,
+    Source,
+    file_of,
+    no_guard,
+    parse_size,
+    progress_bar,
+    refuse_size,
+    tell,
+    warn,
+)
+from eli_vib.api._modal import load
+from eli_vib.config.simulate import build, from_flags
+from eli_vib.design import Design
+from eli_vib.errors import UsageError
+
+JSON_BYTES_PER_NUMBER = 20
+"""Bytes one number takes in the indented JSON document (as for ``sweep``)."""
+CSV_BYTES_PER_NUMBER = 17
+"""Bytes one number takes in the CSV (ten significant digits, sign, exponent, comma)."""
+
+
+@dataclass
+class SimulateRun:
+    """The result of :func:`simulate`."""
+
+    design: Design
+    """The platform."""
+    result: SimulationResult
+    """Peaks, their times and RMS (and histories when kept)."""
+    inputs: tuple[str | None, ...]
+    """The files read (an output must not replace them)."""
+
+    @property
+    def source(self) -> str:
+        """Where the design came from."""
+        return self.design.source
+
+    def plot(self, path: str | Path) -> None:
+        """Draw the relative displacement of the DOF that move (needs histories)."""
+        from eli_vib.report.plot import plot_histories  # matplotlib, optional
+
+        disp = self.result.response.displacement.history
+        if disp is None:
+            raise UsageError("no histories to draw: simulate with history=True")
+        curves = {  # the DOF that move (a panel of zeros says nothing)
+            f"{n} [{'m' if i < 3 else 'rad'}]": disp[:, i]
+            for i, n in enumerate(DOF_NAMES)
+            if bool(np.any(disp[:, i]))
+        } or {"X [m]": disp[:, 0]}
+        title = f"{self.design.title}: relative motion"
+        plot_histories(path, self.result.response.time_s, curves, title)
+
+
+def simulate(
+    source: Source = None,
+    *,
+    grounds: Sequence[str] = (),
+    axes: Sequence[str] = (),
+    scales: Sequence[float] = (),
+    units: str | None = None,
+    pulse: str | None = None,
+    force: str | None = None,
+    at: str | None = None,
+    amplitude: float = 1.0,
+    pulse_duration_s: float | None = None,
+    initial: Sequence[str] = (),
+    initial_velocity: Sequence[str] = (),
+    duration_s: float | None = None,
+    dt_s: float | None = None,
+    history: bool = True,
+    max_output: str | int | None = None,
+    fmt: str = "json",
+    progress: bool = False,
+    guard: Guard = no_guard,
+    note: Note = warn,
+) -> SimulateRun:
+    """Response in time to records, pulses or initial motion (``eli-vib simulate``).
+
+    Options not given come from the platform file's ``simulate:`` section.
+
+    Parameters
+    ----------
+    source : str, pathlib.Path, Design or None
+        The platform (see :func:`eli_vib.load`).
+    grounds : sequence of str
+        Floor acceleration records (.AT2 or CSV), one per axis.
+    axes : sequence of str
+        The DOF of each record (default ``"X"``).
+    scales : sequence of float
+        The factor of each record [-].
+    units : {"g", "m/s2"}, optional
+        Unit of the records' values when the file does not say.
+    pulse : {"half-sine", "rectangular", "triangular"}, optional
+        A force or torque pulse, with ``force``, ``amplitude`` [N, N m] and
+        ``pulse_duration_s`` [s]; ``at``: where a force acts (``"x,y,z"`` [m]
+        or a point name).
+    initial, initial_velocity : sequence of str
+        ``"DOF=VALUE"``: initial displacement [m, rad] and velocity [m/s, rad/s].
+    duration_s, dt_s : float, optional
+        Length of the run and time step [s] (default: the record plus five
+        periods of the slowest mode; the record's step).
+    history : bool
+        Keep every time history (for CSV, plots and the JSON ``history``).
+    max_output : str or int, optional
+        Refuse, before the run, a ``history`` output in format ``fmt`` larger
+        than this (bytes, or ``"500M"``, ``"2G"``).
+    fmt : {"json", "csv", "table"}
+        The output format the size is estimated for.
+    progress : bool
+        Show a progress bar on stderr when the run turns out long.
+    guard : callable
+        Called with the input files before the run.
+    note : callable
+        Receives each note and warning line.
+
+    Returns
+    -------
+    SimulateRun
+        ``.result`` is the :class:`~eli_vib.analysis.simulate.SimulationResult`.
+    """
+    if max_output is not None:
+        parse_size(max_output)  # a bad size is refused before the file is read
+    design = load(source, note=note)
+    spec = from_flags(
+        design,
+        grounds=grounds,
+        axes=axes,
+        scales=scales,
+        units=units,
+        pulse=pulse,
+        force=force,
+        at=at,
+        amplitude=amplitude,
+        pulse_duration_s=pulse_duration_s,
+        initial=initial,
+        initial_velocity=initial_velocity,
+        duration_s=duration_s,
+        dt_s=dt_s,
+    ).over(design.simulate)
+    inputs = (file_of(source), *(g.file for g in spec.ground))
+    guard(inputs)
+    modes = modal_analysis(design)
+    job = build(design, modes.modes.frequency_hz, spec, note=note)
+    if history and fmt != "table":
+        size = _history_bytes(design, job.n_steps, fmt)
+        refuse_size(size, max_output, fmt, "give a larger --dt or a shorter --duration")
+    with progress_bar(f"simulating {job.n_steps:,} steps", progress) as bar:
+        try:
+            result = time_history(
+                design,
+                job.dt_s,
+                job.n_steps,
+                ground_acceleration=job.ground or None,
+                load=job.load,
+                x0=job.x0,
+                v0=job.v0,
+                history=history,
+                modal_result=modes,
+                progress=bar,
+            )
+        except ValueError as exc:  # e.g. a loss factor, which has no time domain
+            raise UsageError(str(exc)) from None
+    tell(note, result.warnings)
+    return SimulateRun(design, result, inputs)
+
+
+def _history_bytes(design: Design, n_steps: int, fmt: str) -> int:
+    """Size of the histories in ``fmt`` before the run [bytes].
+
+    JSON: time, the six DOF's displacement and acceleration, three axes of
+    each named point and support (two quantities each); CSV also has the
+    six velocities.
+    """
+    system = design.system
+    per_step = 1 + 12 + 6 * len(system.points) + 6 * len(system.support_names)
+    if fmt == "csv":
+        return CSV_BYTES_PER_NUMBER * (per_step + 6) * (n_steps + 1)
+    return JSON_BYTES_PER_NUMBER * per_step * (n_steps + 1)

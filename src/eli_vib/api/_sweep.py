@@ -1,0 +1,141 @@
+"""``sweep``: the harmonic response of a platform over frequency."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from eli_vib import DOF_NAMES
+from eli_vib.analysis.sweep import SweepResult
+from eli_vib.analysis.sweep import sweep as sweep_analysis
+from eli_vib.api._common import (
+    Guard,
+    Note,
+    Source,
+    file_of,
+    no_guard,
+    parse_size,
+    refuse_size,
+    tell,
+    warn,
+)
+from eli_vib.api._modal import load
+from eli_vib.config.build import SweepOptions, sweep_drives, sweep_grid
+from eli_vib.design import Design
+from eli_vib.report.sweep import estimated_bytes
+
+
+@dataclass
+class SweepRun:
+    """The result of :func:`sweep`."""
+
+    design: Design
+    """The platform."""
+    result: SweepResult
+    """Response, transmissibilities, points, supports and peaks over the grid."""
+    inputs: tuple[str | None, ...]
+    """The files read (an output must not replace them)."""
+
+    @property
+    def source(self) -> str:
+        """Where the design came from."""
+        return self.design.source
+
+    def plot(self, path: str | Path) -> None:
+        """Draw amplitude and phase of the six DOF to ``path`` (.png or .svg).
+
+        Needs matplotlib (``eli-vib[plot]``).
+        """
+        from eli_vib.report.plot import plot_sweep  # matplotlib, optional
+
+        r = self.result
+        curves = {
+            f"{n} [{'m' if i < 3 else 'rad'}]": r.response[:, i]
+            for i, n in enumerate(DOF_NAMES)
+        }
+        label = f"{self.design.title}: " + ", ".join(d.label for d in r.drives)
+        plot_sweep(path, r.frequency_hz, curves, r.natural_hz, label)
+
+
+def sweep(
+    source: Source = None,
+    *,
+    torque: str | None = None,
+    force: str | None = None,
+    at: str | None = None,
+    base: str | None = None,
+    base_input: str | None = None,
+    amplitude: float = 1.0,
+    f_from_hz: float = 0.1,
+    f_to_hz: float = 100.0,
+    points: int = 1000,
+    log: bool = True,
+    supports: bool = False,
+    max_output: str | int | None = None,
+    fmt: str = "json",
+    guard: Guard = no_guard,
+    note: Note = warn,
+) -> SweepRun:
+    """Forced and ground-borne harmonic response (``eli-vib sweep``).
+
+    Parameters
+    ----------
+    source : str, pathlib.Path, Design or None
+        The platform (see :func:`eli_vib.load`).
+    torque, force, base : str, optional
+        One load: ``"Mx"``..``"Mz"`` [N m], ``"Fx"``..``"Fz"`` [N] (at the CM
+        unless ``at``), or floor motion along a DOF name; none: the file's
+        ``excitations:``.
+    at : str, optional
+        Where ``force`` acts: ``"x,y,z"`` from the CM [m] or a point name.
+    base_input : {"displacement", "velocity", "acceleration"}, optional
+        What ``amplitude`` of ``base`` gives (default displacement).
+    amplitude : float
+        Load amplitude in SI (N, N m, m, m/s, m/s^2, rad).
+    f_from_hz, f_to_hz : float
+        Frequency range [Hz].
+    points : int
+        Grid points (the natural frequencies are added).
+    log : bool
+        Logarithmic (else linear) grid.
+    supports : bool
+        Whether the output will hold each support's stroke and force (for
+        the size estimate).
+    max_output : str or int, optional
+        Refuse, before computing, an output in format ``fmt`` larger than
+        this (bytes, or ``"500M"``, ``"2G"``).
+    fmt : {"json", "csv", "table"}
+        The output format the size is estimated for.
+    guard : callable
+        Called with the input files before the analysis.
+    note : callable
+        Receives each warning line.
+
+    Returns
+    -------
+    SweepRun
+        ``.result`` is the :class:`~eli_vib.analysis.sweep.SweepResult`.
+    """
+    opt = SweepOptions(
+        torque, force, at, base, base_input, amplitude, f_from_hz, f_to_hz, points, log
+    )
+    grid = sweep_grid(opt)
+    if max_output is not None:
+        parse_size(max_output)  # a bad size is refused before the file is read
+    design = load(source, note=note)
+    inputs = (file_of(source),)
+    guard(inputs)
+    drives = sweep_drives(design, opt, note=note)
+    if max_output is not None:
+        floor = len(drives) == 1 and drives[0].kind == "base"
+        size = estimated_bytes(
+            fmt,
+            grid.points + 6,  # the natural frequencies are added
+            len(design.system.points),
+            floor,
+            len(design.system.support_names) if supports else 0,
+        )
+        refuse_size(size, max_output, fmt, "use fewer --points or named points")
+    result = sweep_analysis(design, drives, grid)
+    tell(note, result.warnings)
+    return SweepRun(design, result, inputs)
