@@ -330,8 +330,21 @@ def test_resample_only_where_asked(tmp_path):
         UsageError, match=r"^--resample -1.0: the time step must be > 0 \[s\]$"
     ):
         read_record(p, resample=-1.0)
-    assert error(p, resample=1e-9) == (
-        f"{p}:2:1: resampling at 1e-09 s gives 45000001 samples (need 2 to 1,000,000)"
+    # a step below 1e-6 s is no record's (and 5e-324 gave "cannot convert
+    # float infinity to integer"): refused with the bound
+    for tiny in (1e-9, 5e-324):
+        with pytest.raises(UsageError) as exc:
+            read_record(p, resample=tiny)
+        assert str(exc.value) == (
+            f"--resample {tiny:.3g}: the time step must be from 1e-06 to 10 s"
+        )
+    long = write(tmp_path, "long.csv", "time,acc\n0,0\n5,1\n10,0\n")
+    # 10 s at 1e-6 s is 1e7 + 1 steps (within 2e7); 100 s would be 1e8 + 1
+    assert read_record(long, resample=1e-6).npts == 10_000_001
+    longer = write(tmp_path, "longer.csv", "time,acc\n0,0\n5,1\n100,0\n")
+    assert error(longer, resample=1e-6) == (
+        f"{longer}:2:1: resampling at 1e-06 s gives 1e+08 samples "
+        "(need 2 to 20,000,000)"
     )
 
 

@@ -21,9 +21,10 @@ is asked for.
 
 from __future__ import annotations
 
-import csv
 import math
 import re
+import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -31,8 +32,20 @@ import numpy as np
 import numpy.typing as npt
 
 from eli_vib import STANDARD_GRAVITY
+from eli_vib.config.tables import (
+    MAX_SAMPLES,
+    column_of_cells,
+    csv_rows,
+    first_row,
+    head_lines,
+    is_blank,
+    numeric_table,
+    read_table_text,
+)
 from eli_vib.errors import InputError, UsageError
-from eli_vib.files import decode, display_name, read_bytes
+from eli_vib.files import display_name
+
+__all__ = ["MAX_SAMPLES", "Record", "csv_rows", "read_record"]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -65,8 +78,16 @@ UNIFORM_RTOL = 0.01
 """A CSV's sample times may stray from the uniform grid ``t_0 + k dt`` by this
 fraction of a step (the rounding of printed times) [-]."""
 
-MAX_RESAMPLED = 1_000_000
+MAX_RESAMPLED = MAX_SAMPLES
 """Most samples of a resampled record."""
+MAX_DT_S = 10.0
+"""Largest time step of a record [s]: a coarser one is no ground motion (and
+typed in ms?)."""
+MIN_DT_S = 1e-6
+"""Smallest time step of a record [s] (1 MHz sampling)."""
+MAX_RECORD_M_S2 = 1e6
+"""Largest ground acceleration of a record [m/s^2], about 100,000 g: beyond
+any earthquake or shock (a unit typed wrong), and far from overflow."""
 
 MAX_PERIODS = 2000
 """Most periods of one spectrum."""
@@ -228,15 +249,8 @@ def read_record(
     name = display_name(path)
     if str(path) != "-" and Path(path).is_dir():
         raise InputError([f"{name}: is a directory, not a record file"])
-    raw = read_bytes(path)
-    if b"\x00" in raw:  # (decode would call it "not YAML text")
-        at = raw.index(b"\x00")
-        line = raw.count(b"\n", 0, at) + 1
-        col = at - (raw.rfind(b"\n", 0, at) + 1) + 1
-        raise InputError([f"{name}:{line}:{col}: binary file (NUL byte), not a record"])
-    text = decode(raw, name, "record text")
-    lines = text.splitlines()
-    if not any(line.strip() for line in lines):
+    text = read_table_text(path, "record")
+    if is_blank(text):
         raise InputError([f"{name}:1:1: empty record file"])
     stem = "stdin" if str(path) == "-" else Path(path).stem
     if fmt == "auto":
@@ -246,10 +260,13 @@ def read_record(
         elif suffix == ".csv":
             fmt = "csv"
         else:
-            fmt = "at2" if len(lines) >= 4 and "NPTS" in lines[3].upper() else "csv"
+            head, at = head_lines(text, 4)
+            if at < 0:
+                head = text.splitlines()[:4]
+            fmt = "at2" if len(head) >= 4 and "NPTS" in head[3].upper() else "csv"
     if fmt == "at2":
-        return _read_at2(lines, name, stem, option)
-    return _read_csv(lines, name, stem, option, step)
+        return _read_at2(text, name, stem, option)
+    return _read_csv(text, name, stem, option, step)
 
 
 def _resample_option(resample: bool | float) -> float | bool:
@@ -258,6 +275,11 @@ def _resample_option(resample: bool | float) -> float | bool:
     step = float(resample)
     if not (math.isfinite(step) and step > 0):
         raise UsageError(f"--resample {resample}: the time step must be > 0 [s]")
+    if not MIN_DT_S <= step <= MAX_DT_S:
+        raise UsageError(
+            f"--resample {resample:.3g}: the time step must be from {MIN_DT_S:g} to "
+            f"{MAX_DT_S:g} s"
+        )
     return step
 
 
@@ -314,7 +336,10 @@ def _values(
     return np.array(values, dtype=np.float64), where
 
 
-def _read_at2(lines: list[str], name: str, stem: str, option: str | None) -> Record:
+def _read_at2(text: str, name: str, stem: str, option: str | None) -> Record:
+    lines, body_at = head_lines(text, 4)
+    if body_at < 0:  # an odd line break in the header: every line the slow way
+        lines = text.splitlines()
     if len(lines) < 4:
         raise InputError(
             [
@@ -322,7 +347,19 @@ def _read_at2(lines: list[str], name: str, stem: str, option: str | None) -> Rec
                 f"(got {len(lines)} lines)"
             ]
         )
-    quantity = lines[2]
+    unit = _at2_unit(lines[2], name, option)
+    npts, dt, npts_col = _at2_steps(lines[3], name)
+    values = _at2_values(text, body_at, npts, npts_col, name)
+    if npts < 2:
+        raise InputError([f"{name}:4:{npts_col}: a record needs at least 2 samples"])
+    si = values * UNIT_FACTORS[unit]
+    _bounded(si, lambda k: _at2_where(text, k, name), name)
+    title = lines[1].strip()
+    return Record(name=title or stem, dt_s=dt, acceleration_m_s2=si, source_units=unit)
+
+
+def _at2_unit(quantity: str, name: str, option: str | None) -> str:
+    """The unit of the 3rd header line (``... IN UNITS OF G``), or ``option``."""
     upper = quantity.upper()
     for other, suffix in (("VELOCITY", ".VT2"), ("DISPLACEMENT", ".DT2")):
         if other in upper and "ACCELERATION" not in upper:
@@ -353,7 +390,11 @@ def _read_at2(lines: list[str], name: str, stem: str, option: str | None) -> Rec
                 "'ACCELERATION TIME SERIES IN UNITS OF G'); give --units"
             ]
         )
-    header = lines[3]
+    return unit
+
+
+def _at2_steps(header: str, name: str) -> tuple[int, float, int]:
+    """NPTS, DT [s] and the column of NPTS on the 4th header line."""
     hm = _AT2_KEYED.search(header) or _AT2_LEGACY.search(header)
     if hm is None:
         raise InputError(
@@ -368,6 +409,13 @@ def _read_at2(lines: list[str], name: str, stem: str, option: str | None) -> Rec
         raise InputError(
             [f"{name}:4:{npts_col}: NPTS must be a whole number (got '{npts_text}')"]
         )
+    if len(npts_text) > 9 or int(npts_text) > MAX_SAMPLES:
+        raise InputError(
+            [
+                f"{name}:4:{npts_col}: NPTS = {float(npts_text):.3g} is more than "
+                f"the {MAX_SAMPLES:,} samples a record may have"
+            ]
+        )
     try:
         dt = _number(dt_text)
     except ValueError:
@@ -376,7 +424,27 @@ def _read_at2(lines: list[str], name: str, stem: str, option: str | None) -> Rec
         raise InputError(
             [f"{name}:4:{dt_col}: DT must be a number > 0 [s] (got '{dt_text}')"]
         )
-    npts = int(npts_text)
+    if not MIN_DT_S <= dt <= MAX_DT_S:
+        raise InputError([f"{name}:4:{dt_col}: {_dt_bounds(dt)}"])
+    return int(npts_text), dt, npts_col
+
+
+def _dt_bounds(dt: float) -> str:
+    return (
+        f"a time step of {dt:.3g} s is outside {MIN_DT_S:g} to {MAX_DT_S:g} s, "
+        "the range of a ground record"
+    )
+
+
+def _at2_values(
+    text: str, body_at: int, npts: int, npts_col: int, name: str
+) -> FloatArray:
+    """The NPTS values after the header: by numpy, else line by line to say where."""
+    if body_at >= 0:
+        fast = _fast_numbers(text[body_at:])
+        if fast is not None and len(fast) == npts and np.all(np.isfinite(fast)):
+            return fast
+    lines = text.splitlines()
     values, where = _values(lines, 4, name)
     if len(values) != npts:
         raise InputError(
@@ -386,15 +454,48 @@ def _read_at2(lines: list[str], name: str, stem: str, option: str | None) -> Rec
             ]
         )
     _finite(values, where, lines, name)
-    if npts < 2:
-        raise InputError([f"{name}:4:{npts_col}: a record needs at least 2 samples"])
-    title = lines[1].strip()
-    return Record(
-        name=title or stem,
-        dt_s=dt,
-        acceleration_m_s2=values * UNIT_FACTORS[unit],
-        source_units=unit,
-    )
+    return values
+
+
+def _fast_numbers(body: str) -> FloatArray | None:
+    """Every number of ``body``, white-space separated (Fortran ``D`` too).
+
+    None when numpy's parser stops short of the end.
+    """
+    if is_blank(body):  # (np.fromstring reads "  " as [-1.0])
+        return np.empty(0)
+    if "D" in body or "d" in body:
+        body = body.replace("D", "E").replace("d", "e")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # "could not be read to its end"
+        try:
+            return np.fromstring(body, sep=" ")
+        except (ValueError, DeprecationWarning):
+            return None
+
+
+def _at2_where(text: str, k: int, name: str) -> tuple[int, int, str]:
+    """Line, column and text of value ``k`` of an ``.AT2`` file (slow: errors only)."""
+    lines = text.splitlines()
+    _, where = _values(lines, 4, name)
+    line, col = where[k]
+    return line, col, lines[line - 1][col - 1 :].split()[0]
+
+
+def _bounded(
+    si: FloatArray, where: Callable[[int], tuple[int, int, str]], name: str
+) -> None:
+    """Refuse a record whose acceleration exceeds :data:`MAX_RECORD_M_S2`."""
+    big = np.flatnonzero(np.abs(si) > MAX_RECORD_M_S2)
+    if len(big):
+        line, col, token = where(int(big[0]))
+        raise InputError(
+            [
+                f"{name}:{line}:{col}: an acceleration of {abs(si[big[0]]):.3g} "
+                f"m/s^2 ('{token}') is more than the {MAX_RECORD_M_S2:g} m/s^2 "
+                "a ground record may have (a wrong unit?)"
+            ]
+        )
 
 
 def _finite(
@@ -420,51 +521,73 @@ def _column(cell: str) -> tuple[str, str | None]:
     return low, None
 
 
-def _cols(row: list[str]) -> list[int]:
-    """1-based column of each cell of a CSV row (cells joined by commas)."""
-    out, pos = [], 1
-    for cell in row:
-        out.append(pos + len(cell) - len(cell.lstrip()))
-        pos += len(cell) + 1
-    return out
-
-
-def csv_rows(lines: list[str], name: str) -> list[tuple[int, list[str]]]:
-    """The (1-based line, cells) of each CSV row; blank and ``#`` lines skipped.
-
-    One physical line is one row (a stray quote cannot make a row span
-    lines), so that every message has its line.
-    """
-    rows: list[tuple[int, list[str]]] = []
-    for i, text_line in enumerate(lines):
-        if not text_line.strip() or text_line.lstrip().startswith("#"):
-            continue
-        try:
-            row = next(csv.reader([text_line]), [])
-        except csv.Error as exc:
-            raise InputError([f"{name}:{i + 1}:1: not a CSV row ({exc})"]) from None
-        rows.append((i + 1, row))
-    return rows
+_cols = column_of_cells
 
 
 def _read_csv(
-    lines: list[str],
+    text: str,
     name: str,
     stem: str,
     option: str | None,
     resample: bool | float,
 ) -> Record:
-    rows = csv_rows(lines, name)
-    if not rows:
-        raise InputError([f"{name}:1:1: no header row (expected time,acc)"])
-    line, header = rows[0]
+    head = first_row(text, name)
+    if head is None:  # no header in the first lines, or odd line breaks
+        rows = csv_rows(text.splitlines(), name)
+        if not rows:
+            raise InputError([f"{name}:1:1: no header row (expected time,acc)"])
+        line, header, start = rows[0][0], rows[0][1], -1
+    else:
+        line, header, start = head
+    unit, assumed = _csv_unit(header, line, name, option)
+    table = None if start < 0 else numeric_table(text, start, 2)
+    if table is not None and (
+        not np.all(np.isfinite(table)) or np.any(np.diff(table[:, 0]) <= 0)
+    ):
+        table = None  # the slow reading says where
+    if table is None:
+        table = _csv_cells(csv_rows(text.splitlines(), name)[1:], line, name)
+    if len(table) < 2:
+        raise InputError(
+            [f"{name}:{line}:1: a record needs at least 2 samples (got {len(table)})"]
+        )
+    if len(table) > MAX_SAMPLES:
+        raise InputError(
+            [
+                f"{name}:{line}:1: {len(table):,} samples, more than the "
+                f"{MAX_SAMPLES:,} a record may have"
+            ]
+        )
+    t, acc = table[:, 0], table[:, 1] * UNIT_FACTORS[unit]
+
+    def where(k: int) -> tuple[int, int, str]:
+        ln, row = csv_rows(text.splitlines(), name)[1 + k]
+        return ln, _cols(row)[1], row[1].strip()
+
+    _bounded(acc, where, name)
+    dt, acc = _uniform(
+        t, acc, resample, name, lambda: csv_rows(text.splitlines(), name)
+    )
+    return Record(
+        name=stem,
+        dt_s=dt,
+        acceleration_m_s2=acc,
+        source_units=unit,
+        units_assumed=assumed,
+    )
+
+
+def _csv_unit(
+    header: list[str], line: int, name: str, option: str | None
+) -> tuple[str, bool]:
+    """The unit of the acceleration column and whether it was assumed (m/s^2)."""
     cols = _cols(header)
     if len(header) != 2:
         raise InputError(
             [
                 f"{name}:{line}:1: expected a header of 2 columns, time and "
                 f"acceleration (got {len(header)}: "
-                f"{', '.join(h.strip() for h in header)})"
+                f"{_quote(', '.join(h.strip() for h in header))})"
             ]
         )
     t_base, t_unit = _column(header[0])
@@ -473,7 +596,7 @@ def _read_csv(
             [
                 f"{name}:{line}:{cols[0]}: the first column must be the time in "
                 f"seconds, named 'time' or 'time (s)', in a header row "
-                f"(got '{header[0].strip()}')"
+                f"(got '{_quote(header[0].strip())}')"
             ]
         )
     a_base, a_unit_text = _column(header[1])
@@ -482,7 +605,7 @@ def _read_csv(
             [
                 f"{name}:{line}:{cols[1]}: the second column must be the "
                 "acceleration, named 'acc', 'acc (g)' or 'acc (m/s2)' "
-                f"(got '{header[1].strip()}')"
+                f"(got '{_quote(header[1].strip())}')"
             ]
         )
     file_unit = None
@@ -491,15 +614,26 @@ def _read_csv(
         if file_unit is None:
             raise InputError(
                 [
-                    f"{name}:{line}:{cols[1]}: unknown unit '{a_unit_text}' in "
-                    f"'{header[1].strip()}' (expected g or m/s2)"
+                    f"{name}:{line}:{cols[1]}: unknown unit '{_quote(a_unit_text)}' "
+                    f"in '{_quote(header[1].strip())}' (expected g or m/s2)"
                 ]
             )
     if file_unit is not None and option is not None and file_unit != option:
         raise _conflict(f"{name}:{line}:{cols[1]}", file_unit, option)
-    unit = file_unit or option or "m/s2"
-    assumed = file_unit is None and option is None
-    data = rows[1:]
+    return file_unit or option or "m/s2", file_unit is None and option is None
+
+
+QUOTE_CHARS = 60
+"""Most characters of a user's text quoted in a message."""
+
+
+def _quote(text: str) -> str:
+    """``text`` cut to :data:`QUOTE_CHARS` characters (``...`` marks the cut)."""
+    return text if len(text) <= QUOTE_CHARS else text[: QUOTE_CHARS - 3] + "..."
+
+
+def _csv_cells(data: list[tuple[int, list[str]]], line: int, name: str) -> FloatArray:
+    """The (time, acceleration) rows, line by line: every error positioned."""
     if len(data) < 2:
         raise InputError(
             [f"{name}:{line}:1: a record needs at least 2 samples (got {len(data)})"]
@@ -522,10 +656,11 @@ def _read_csv(
             else:
                 what = "not a finite number"
             if not math.isfinite(v):
-                raise InputError([f"{name}:{ln}:{col}: {what}: '{cell.strip()}'"])
+                raise InputError(
+                    [f"{name}:{ln}:{col}: {what}: '{_quote(cell.strip())}'"]
+                )
             table[k, j] = v
-    t, acc = table[:, 0], table[:, 1]
-    steps = np.diff(t)
+    steps = np.diff(table[:, 0])
     if np.any(steps <= 0):
         k = int(np.flatnonzero(steps <= 0)[0]) + 1
         ln, row = data[k]
@@ -535,6 +670,21 @@ def _read_csv(
                 f"({row[0].strip()} after {data[k - 1][1][0].strip()})"
             ]
         )
+    return table
+
+
+def _uniform(
+    t: FloatArray,
+    acc: FloatArray,
+    resample: bool | float,
+    name: str,
+    rows: Callable[[], list[tuple[int, list[str]]]],
+) -> tuple[float, FloatArray]:
+    """The time step and the samples on a uniform grid (resampled if asked).
+
+    ``rows`` gives the CSV rows with their lines (read only for a message).
+    """
+    steps = np.diff(t)
     dt = (t[-1] - t[0]) / (len(t) - 1)
     off = np.abs(t - (t[0] + dt * np.arange(len(t))))
     uniform = bool(np.all(off <= UNIFORM_RTOL * dt))
@@ -544,7 +694,7 @@ def _read_csv(
         # printed times; else (a slow drift) the sample farthest off the grid.
         off_steps = np.flatnonzero(np.abs(steps - median) > 2 * UNIFORM_RTOL * median)
         k = int(off_steps[0]) + 1 if len(off_steps) else int(np.argmax(off))
-        ln, row = data[k]
+        ln, row = rows()[1 + k]
         raise InputError(
             [
                 f"{name}:{ln}:{_cols(row)[0]}: non-uniform time step "
@@ -552,27 +702,24 @@ def _read_csv(
                 "give --resample to interpolate onto a uniform grid"
             ]
         )
-    si = acc * UNIT_FACTORS[unit]
-    if not uniform or not isinstance(resample, bool):
+    if uniform and isinstance(resample, bool):
+        step = float(dt)
+    else:
         step = float(np.median(steps)) if isinstance(resample, bool) else resample
         n = math.floor((t[-1] - t[0]) / step * (1 + 1e-12)) + 1
         if not 2 <= n <= MAX_RESAMPLED:
+            ln = rows()[1][0]
             raise InputError(
                 [
-                    f"{name}:{data[0][0]}:1: resampling at {step:g} s gives {n} "
-                    f"samples (need 2 to {MAX_RESAMPLED:,})"
+                    f"{name}:{ln}:1: resampling at {step:g} s gives "
+                    f"{n:.3g} samples (need 2 to {MAX_RESAMPLED:,})"
                 ]
             )
-        grid = t[0] + step * np.arange(n)
-        si = np.interp(grid, t, si)
-        dt = step
-    return Record(
-        name=stem,
-        dt_s=float(dt),
-        acceleration_m_s2=si,
-        source_units=unit,
-        units_assumed=assumed,
-    )
+        acc = np.interp(t[0] + step * np.arange(n), t, acc)
+    if not MIN_DT_S <= step <= MAX_DT_S:
+        ln = rows()[1][0]
+        raise InputError([f"{name}:{ln}:1: {_dt_bounds(step)}"])
+    return step, acc
 
 
 # --- options ---------------------------------------------------------------
