@@ -253,23 +253,28 @@ def test_foh_weights_are_the_defining_integrals(size):
 # --- El Centro (Chopra's record) -----------------------------------------------
 
 
-def solve_ivp_peaks(acc, dt, periods, zetas):
-    """Independent reference: the ODE on the linearly interpolated record."""
+def solve_ivp_peaks(acc, dt, periods, zetas, per_step=1, after_s=0.0):
+    """Independent reference: the ODE on the linearly interpolated record.
+
+    Read at ``per_step`` points per record step, and run on ``after_s``
+    past the last sample with the ground at rest.
+    """
     t = np.arange(len(acc)) * dt
     w = 2 * np.pi / np.asarray(periods, dtype=float)
     z = np.asarray(zetas, dtype=float)
 
     def rhs(time, y):
         u, v = y[: len(w)], y[len(w) :]
-        ag = np.interp(time, t, acc)
+        ag = np.interp(time, t, acc, right=0.0)
         return np.concatenate([v, -ag - 2 * z * w * v - w**2 * u])
 
+    end = t[-1] + after_s
     sol = solve_ivp(
         rhs,
-        (0.0, t[-1]),
+        (0.0, end),
         np.zeros(2 * len(w)),
         method="DOP853",
-        t_eval=t,
+        t_eval=np.linspace(0.0, end, round(end / dt * per_step) + 1),
         rtol=1e-11,
         atol=1e-14,
         max_step=dt,  # no step across more than one kink of the input
@@ -287,11 +292,33 @@ def test_elcentro_spectrum_against_an_ode_solver(elcentro):
         elcentro.dt_s,
         np.tile(periods, 2),
         np.repeat(zetas, 3),
+        per_step=40,
+        after_s=2.0,
     ).reshape(2, 3)
-    # Peaks at the same samples (T >= 25 dt: no sub-steps); solve_ivp at
-    # rtol 1e-11 on the same piecewise-linear input: 1e-8 relative.
-    np.testing.assert_allclose(s.sd_m, ref, rtol=1e-8)
-    np.testing.assert_allclose(s.psa_m_s2, (2 * np.pi / periods) ** 2 * ref, rtol=1e-8)
+    # The continuous peak, over the record and 2 s after it: solve_ivp at
+    # rtol 1e-11 on the same piecewise-linear input, read at 40 points per
+    # step (at least 1,000 per period: at most 1 - cos(pi / 1000) = 5e-6
+    # low, plus h^2 |a_g| / 8 of the ground's bend between its points,
+    # 2e-6 of SD): 2e-5. The spectrum reads the peaks between the samples,
+    # which are up to 0.5 % above the samples' own here.
+    np.testing.assert_allclose(s.sd_m, ref, rtol=2e-5)
+    np.testing.assert_allclose(s.psa_m_s2, (2 * np.pi / periods) ** 2 * ref, rtol=2e-5)
+    at_samples = sdof_peaks(
+        elcentro.acceleration_m_s2,
+        elcentro.dt_s,
+        periods,
+        zetas,
+        between_samples=False,
+        free_vibration=False,
+    )
+    samples_ref = solve_ivp_peaks(
+        elcentro.acceleration_m_s2,
+        elcentro.dt_s,
+        np.tile(periods, 2),
+        np.repeat(zetas, 3),
+    ).reshape(2, 3)
+    # the recursion at the same samples: solve_ivp's rtol 1e-11, 1e-8 relative
+    np.testing.assert_allclose(at_samples.sd_m, samples_ref, rtol=1e-8)
 
 
 def test_elcentro_deformation_as_in_chopra(elcentro):
@@ -300,13 +327,22 @@ def test_elcentro_deformation_as_in_chopra(elcentro):
     # Printed to 3 digits (+-0.005 in), from the book's own computation
     # (g = 386 in/s^2): 0.01 in, 0.2 to 0.4 %, covers both. Here: 2.674,
     # 5.966, 7.465 in.
+    # The book reads the response at the record's samples (dt = 0.02 s), so
+    # the comparison does too; the continuous peaks are 0.6 %, 0.0 % and
+    # 0.0 % above (2.687, 5.967, 7.466 in).
     periods = np.array([0.5, 1.0, 2.0])
     book = np.array([2.67, 5.97, 7.47])
-    s = response_spectrum(elcentro.acceleration_m_s2, elcentro.dt_s, periods, [0.02])
-    np.testing.assert_allclose(s.sd_m[0] / INCH, book, atol=0.01)
+    acc, dt = elcentro.acceleration_m_s2, elcentro.dt_s
+    p = sdof_peaks(acc, dt, periods, [0.02], between_samples=False)
+    np.testing.assert_allclose(p.sd_m[0] / INCH, book, atol=0.01)
+    s = response_spectrum(acc, dt, periods, [0.02])
+    # a peak between samples is at most 1 - cos(pi / 25) = 0.8 % above
+    assert np.all(s.sd_m[0] >= p.sd_m[0])
+    assert np.all(s.sd_m[0] <= p.sd_m[0] / np.cos(np.pi / 25))
     # and so PSA = w^2 D (1.09 g, 0.610 g, 0.191 g), to the same 0.4 %
     psa_book = (2 * np.pi / periods) ** 2 * book * INCH / STANDARD_GRAVITY
-    np.testing.assert_allclose(s.psa_g[0], psa_book, rtol=4e-3)
+    psa = (2 * np.pi / periods) ** 2 * p.sd_m[0] / STANDARD_GRAVITY
+    np.testing.assert_allclose(psa, psa_book, rtol=4e-3)
 
 
 def test_elcentro_pga(elcentro):
@@ -357,7 +393,15 @@ def test_peaks_are_the_maxima_of_the_histories(elcentro):
     acc, dt = elcentro.acceleration_m_s2, elcentro.dt_s
     periods, zetas = [0.0, 0.3, 1.0, 4.0], [0.0, 0.05]
     h = sdof_response(acc, dt, periods, zetas)
-    p = sdof_peaks(acc, dt, periods, zetas, sub_step=False)
+    p = sdof_peaks(
+        acc,
+        dt,
+        periods,
+        zetas,
+        sub_step=False,
+        between_samples=False,
+        free_vibration=False,
+    )
     # same recursion, same samples: identical
     np.testing.assert_array_equal(p.sd_m, np.max(np.abs(h.displacement_m), axis=-1))
     np.testing.assert_array_equal(p.sv_m_s, np.max(np.abs(h.velocity_m_s), axis=-1))
@@ -378,9 +422,14 @@ def test_sub_steps_keep_the_response_at_the_samples(elcentro):
     # The same piecewise-linear input: the response at the record's samples
     # is the same to round-off (1e-12 of the peak).
     assert np.max(np.abs(sub[::m] - coarse)) <= 1e-12 * np.max(np.abs(coarse))
-    with_sub = sdof_peaks(acc, dt, [period], [zeta]).sd_m[0, 0]
+    with_sub = sdof_peaks(
+        acc, dt, [period], [zeta], between_samples=False, free_vibration=False
+    ).sd_m[0, 0]
     assert with_sub == np.max(np.abs(sub))
     assert with_sub >= np.max(np.abs(coarse))
+    # the peaks between the sub-steps: exact values at other instants, so
+    # never lower
+    assert sdof_peaks(acc, dt, [period], [zeta]).sd_m[0, 0] >= with_sub
     assert substeps([0.0, 1e-9, 1.0], dt).tolist() == [1, MAX_SUBSTEPS, 1]
 
 

@@ -32,9 +32,13 @@ def test_json_contract_and_book_values(capsys):
     assert {"periods_s", "damping", "sd_m", "psa_m_s2", "pga_m_s2"} <= set(doc)
     assert doc["periods_s"] == [0.5, 1.0, 2.0] and doc["damping"] == [0.02]
     # Chopra, Dynamics of Structures, Fig. 6.4.1 (El Centro N-S, 2 %):
-    # D = 2.67, 5.97, 7.47 in; the book prints three digits (0.01 in).
+    # D = 2.67, 5.97, 7.47 in; the book prints three digits (0.01 in) of the
+    # peaks at the record's samples (dt = 0.02 s). The command reads the
+    # continuous peak, which is above by at most 1 - cos(pi / N) at N steps
+    # per period (0.8 % at T = 0.5 s: 2.687 in); 0.02 in covers both.
     inches = [d / 0.0254 for d in doc["sd_m"][0]]
-    assert inches == pytest.approx([2.67, 5.97, 7.47], abs=0.01)
+    assert inches == pytest.approx([2.67, 5.97, 7.47], abs=0.02)
+    assert inches[0] > 2.68  # not the samples' 2.674 in
     assert doc["pga_m_s2"] / 9.80665 == pytest.approx(0.319, abs=5e-4)  # 0.319 g
 
 

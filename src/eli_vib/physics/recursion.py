@@ -103,3 +103,63 @@ def _convolution(mu: complex, w: ComplexArray, decay: float) -> ComplexArray:
         factor *= mu
         y[m:] += factor * w[:-m]
     return y
+
+
+def scan_rows(
+    mu: ArrayLike, w: ArrayLike, out: ComplexArray | None = None
+) -> ComplexArray:
+    """``y[r, k] = w[r, k] + mu[r] y[r, k-1]`` (``y[r, -1] = 0``) for every row.
+
+    The block scan of :func:`first_order_filter` run on all rows at once
+    (a few numpy operations per block of :data:`BLOCK` samples, not per
+    row); rows whose pole decays too fast for a full block go one at a time
+    through the same 1-D scan (a truncated convolution there).
+
+    Parameters
+    ----------
+    mu : array_like, shape (n_rows,)
+        Poles, ``|mu| <= 1``.
+    w : array_like, shape (n_rows, n)
+        Inputs of each row.
+    out : ndarray, shape (n_rows, n), complex, optional
+        Where to write ``y``; may be ``w`` itself (each block is read before
+        it is written).
+
+    Returns
+    -------
+    y : ndarray, shape (n_rows, n), complex
+    """
+    poles = np.asarray(mu, dtype=complex).ravel()
+    ws = np.asarray(w, dtype=complex)
+    rows, n = ws.shape
+    y = np.empty((rows, n), dtype=complex) if out is None else out
+    if n == 0 or rows == 0:
+        return y
+    size = np.abs(poles)
+    with np.errstate(divide="ignore"):
+        decay = np.where(size < 1.0, -np.log(np.where(size > 0, size, 1e-300)), 0.0)
+    block = min(n, BLOCK)
+    full = decay * block <= MAX_GROWTH
+    if not np.all(full):
+        for r in np.flatnonzero(~full):
+            y[r] = _scan(complex(poles[r]), ws[r])
+        if np.any(full):
+            idx = np.flatnonzero(full)
+            y[idx] = scan_rows(poles[idx], ws[idx])
+        return y
+    log_mu = np.log(poles)[:, None]
+    j = np.arange(block)
+    power = np.exp(log_mu * j)  # mu^j
+    inverse = np.exp(-log_mu * j)  # mu^-j
+    carry = np.zeros(rows, dtype=complex)  # y just before the block
+    tmp = np.empty((rows, block), dtype=complex)
+    for start in range(0, n, block):
+        m = min(block, n - start)
+        t = tmp[:, :m]
+        np.multiply(ws[:, start : start + m], inverse[:, :m], out=t)
+        np.cumsum(t, axis=1, out=t)
+        t += (poles * carry)[:, None]
+        # y[start + k] = mu^k (mu carry + sum_{i<=k} mu^-i w[start + i])
+        np.multiply(power[:, :m], t, out=y[:, start : start + m])
+        carry = y[:, start + m - 1].copy()
+    return y

@@ -25,18 +25,33 @@ and over a step ``h`` with ``z = lambda h`` the exact first-order-hold map is
     psi_1(z) = (e^z - 1 - z) / z^2,   psi_0(z) = ((z - 1) e^z + 1) / z^2,
 
 (``psi_1 = int_0^1 e^{z(1-s)} s ds``, ``psi_0 = int_0^1 e^{z(1-s)} (1-s) ds``).
-Eq. (3) is a first-order linear filter of the samples, run by
-:func:`scipy.signal.lfilter` at C speed: one call per oscillator, no Python
-loop over time steps. The oscillator starts at rest at the first sample.
+Eq. (3) is a first-order linear recursion of the samples, run on blocks of
+oscillators at once by :func:`eli_vib.physics.recursion.scan_rows` (numpy,
+no Python loop over time steps, no scipy). The oscillator starts at rest at
+the first sample; after the last sample the ground is at rest (``a_g = 0``,
+as a record padded with zeros).
 
 Spectra (Chopra [2]_, Sec. 6.4-6.6): ``SD = max |u|`` [m], ``PSV = omega SD``
 [m/s], ``PSA = omega^2 SD`` [m/s^2]; at ``T = 0`` the oscillator is rigid, so
-``SD = 0`` and ``PSA = PGA``. Peaks are read at the record's samples and, for
-periods shorter than :data:`STEPS_PER_PERIOD` record steps, at sub-steps of the
-same piecewise-linear input (exact too), so that a peak between two samples is
-not missed by more than ``1 - cos(pi / STEPS_PER_PERIOD)`` (5 %) down to
-``T = STEPS_PER_PERIOD dt / MAX_SUBSTEPS``; below, the oscillator follows the
-ground (PSA -> PGA, reached at a sample).
+``SD = 0`` and ``PSA = PGA``. Each peak is that of the continuous response,
+read in three places:
+
+* at the record's samples and, for periods shorter than
+  :data:`STEPS_PER_PERIOD` record steps, at sub-steps of the same
+  piecewise-linear input (exact too), down to
+  ``T = STEPS_PER_PERIOD dt / MAX_SUBSTEPS`` (below, the oscillator follows
+  the ground: PSA -> PGA);
+* between them, where the derivative changes sign: the extremum's place by
+  a secant and a Newton step, its value by the exact map over the part of
+  the step (``_between_samples``), so a peak between two samples is no
+  longer up to ``1 - cos(pi / N)`` low at N steps per period (5 % at 10, and
+  more at long periods, where the ground's own acceleration bends the
+  response between samples), but within about 1e-5;
+* after the record, in closed form: ``x = 2 Re(c eta_N e^{lambda t})``
+  decays monotonically between extrema that shrink by
+  ``e^{-zeta omega pi / omega_d}`` each, so its largest value is at the
+  end or at the first extremum (``_after_record``): a soft oscillator whose
+  peak comes after the record is not cut short.
 
 References
 ----------
@@ -52,12 +67,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
 from eli_vib import STANDARD_GRAVITY
+from eli_vib.physics.arrays import ComplexArray
+from eli_vib.physics.recursion import scan_rows
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -67,6 +83,20 @@ periods are sub-stepped (up to :data:`MAX_SUBSTEPS` per record step)."""
 
 MAX_SUBSTEPS = 16
 """Most sub-steps per record step for reading the peaks of short periods [-]."""
+
+CANDIDATE_MARGIN = 0.01
+"""Extrema between samples whose cubic Hermite estimate is more than this
+fraction below the samples' peak are not evaluated (the estimate's error at
+10 steps per period is about ``(omega h)^4 / 384``, 4e-4) [-]."""
+
+CANDIDATE_FLOOR = 0.8
+"""Extrema between samples are looked for next to samples above this
+fraction of the samples' peak: at N >= 10 steps per period a sample within
+half a step of an extremum of a sinusoid is at least ``cos(pi / N)`` (95 %)
+of it [-]."""
+
+CHUNK_ELEMENTS = 1 << 19
+"""Oscillators x samples run at once (about 40 MB of temporaries) [-]."""
 
 MAX_HISTORY_BYTES = 2 * 1024**3
 """Largest set of response histories :func:`sdof_response` builds [bytes]."""
@@ -251,55 +281,51 @@ def foh_weights(z: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
 
 @dataclass(frozen=True)
 class _Filters:
-    """Eq. (3) for each oscillator, flattened (n_damping * n_periods)."""
+    """Eq. (3) for each of a set of oscillators (arrays of shape (n,))."""
 
-    lam: np.ndarray
-    """Pole ``lambda`` [rad/s] (complex)."""
-    pole: np.ndarray
-    """``e^{lambda h}`` (complex)."""
-    b_prev: np.ndarray
-    """Weight of ``a_k``: ``beta h psi_0`` (complex) [s^2]."""
-    b_next: np.ndarray
-    """Weight of ``a_{k+1}``: ``beta h psi_1`` (complex) [s^2]."""
+    lam: ComplexArray
+    """Pole ``lambda`` [rad/s]."""
+    beta: ComplexArray
+    """Input weight ``beta = i / (2 omega_d)`` [s], Eq. (2)."""
+    h: FloatArray
+    """Step [s]."""
+    z: ComplexArray
+    """``lambda h`` [-]."""
+    pole: ComplexArray
+    """``e^{lambda h}``."""
+    b_prev: ComplexArray
+    """Weight of ``a_k``: ``beta h psi_0`` [s^2]."""
+    b_next: ComplexArray
+    """Weight of ``a_{k+1}``: ``beta h psi_1`` [s^2]."""
+
+    def take(self, rows: np.ndarray) -> _Filters:
+        """The filters of the given rows (repeats allowed)."""
+        return _Filters(
+            lam=self.lam[rows],
+            beta=self.beta[rows],
+            h=self.h[rows],
+            z=self.z[rows],
+            pole=self.pole[rows],
+            b_prev=self.b_prev[rows],
+            b_next=self.b_next[rows],
+        )
 
 
-def _filters(omega: np.ndarray, zeta: np.ndarray, h: float | np.ndarray) -> _Filters:
+def _filters(omega: np.ndarray, zeta: np.ndarray, h: float) -> _Filters:
     omega_d = omega * np.sqrt(1.0 - zeta**2)
     lam = -zeta * omega + 1j * omega_d  # Eq. (2)
     z = lam * h
     psi0, psi1 = foh_weights(z)
     beta = 0.5j / omega_d
     return _Filters(
-        lam=lam, pole=np.exp(z), b_prev=beta * h * psi0, b_next=beta * h * psi1
+        lam=lam,
+        beta=beta,
+        h=np.full(lam.shape, float(h)),
+        z=z,
+        pole=np.exp(z),
+        b_prev=beta * h * psi0,
+        b_next=beta * h * psi1,
     )
-
-
-def _lfilter() -> Any:
-    """``scipy.signal.lfilter``, imported on first use.
-
-    Deferred: scipy costs 0.7 s of start-up, and ``check`` imports this
-    module for seismic limits that may never read a record.
-    """
-    from scipy.signal import lfilter
-
-    return lfilter
-
-
-def _modal_history(acc: FloatArray, f: _Filters, j: int, lfilter: Any) -> np.ndarray:
-    """``eta_k`` of oscillator ``j`` by Eq. (3), starting at rest (``eta_0 = 0``)."""
-    b = np.array([f.b_next[j], f.b_prev[j]])
-    a = np.array([1.0, -f.pole[j]])
-    # lfilter gives eta_n = b0 a_n + b1 a_{n-1} + pole eta_{n-1}, which is
-    # Eq. (3) shifted by one sample; its initial state -b0 a_0 makes eta_0 = 0.
-    zi = np.array([-f.b_next[j] * acc[0]])
-    eta, _ = lfilter(b, a, acc, zi=zi)
-    return np.asarray(eta)
-
-
-def _responses(lam: complex) -> np.ndarray:
-    """Matrix taking ``(Re eta, Im eta)`` to ``(u, u', u'' + a_g)``, Eq. (2)."""
-    lam2 = lam * lam
-    return 2.0 * np.array([[1.0, lam.real, lam2.real], [0.0, -lam.imag, -lam2.imag]])
 
 
 def _grid(periods_s: FloatArray, damping: FloatArray) -> tuple[np.ndarray, ...]:
@@ -360,16 +386,15 @@ def sdof_response(
         )
     omega, zeta, _, rigid = _grid(periods, zetas)
     out = np.empty((3, shape[0] * shape[1], shape[2]))
-    f = _filters(np.where(rigid, 1.0, omega), zeta, dt_s)
-    lfilter = _lfilter()
-    for j in range(len(omega)):
-        if rigid[j]:
-            out[0, j] = 0.0
-            out[1, j] = 0.0
-            out[2, j] = acc
-            continue
-        eta = _modal_history(acc, f, j, lfilter)
-        out[:, j] = (eta.view(np.float64).reshape(-1, 2) @ _responses(f.lam[j])).T
+    out[:2, rigid] = 0.0
+    out[2, rigid] = acc
+    live = np.flatnonzero(~rigid)
+    step = max(1, CHUNK_ELEMENTS // max(1, len(acc)))
+    for c0 in range(0, live.size, step):
+        rows = live[c0 : c0 + step]
+        f = _filters(omega[rows], zeta[rows], dt_s)
+        out[:, rows] = _histories(_modal_histories(acc, f), f.lam)
+    _finite(out, dt_s, acc)
     u, v, a = out.reshape(3, *shape)
     return SdofHistories(displacement_m=u, velocity_m_s=v, acceleration_m_s2=a)
 
@@ -404,12 +429,20 @@ def sdof_peaks(
     damping: npt.ArrayLike,
     *,
     sub_step: bool = True,
+    between_samples: bool = True,
+    free_vibration: bool = True,
     steps_per_period: int = STEPS_PER_PERIOD,
 ) -> SdofPeaks:
-    """Peak responses of damped oscillators, keeping one history at a time.
+    """Peak responses of damped oscillators over the record and after it.
 
-    Same exact recursion as :func:`sdof_response`; memory grows with the
-    record, not with the number of oscillators.
+    Same exact recursion as :func:`sdof_response`, run on blocks of
+    oscillators at once (numpy, no scipy); memory grows with the record, not
+    with the number of oscillators. Each peak is the largest ``|x|`` of the
+    exact continuous response: at the samples, at the extrema between
+    samples (found where ``x'`` changes sign and evaluated by the exact map)
+    and in the free vibration after the record (the ground at rest after its
+    last sample, closed form), so a soft oscillator whose peak comes after
+    the record is not cut short.
 
     Parameters
     ----------
@@ -422,47 +455,282 @@ def sdof_peaks(
     damping : array_like, shape (n_damping,)
         Damping ratios [-], in [0, 1).
     sub_step : bool, optional
-        Read the peaks of periods shorter than ``STEPS_PER_PERIOD * dt_s`` at
+        Step periods shorter than ``steps_per_period * dt_s`` at
         :func:`substeps` sub-steps of the same piecewise-linear input (the
-        response at the record's samples is unchanged). False reads them at
-        the record's samples only.
+        response at the record's samples is unchanged), so that no extremum
+        is missed between samples. False steps at the record's samples only.
+    between_samples : bool, optional
+        Include the extrema between (sub-)samples. False reads the samples
+        only (at N samples per period at most ``1 - cos(pi / N)`` low).
+    free_vibration : bool, optional
+        Include the free vibration after the record's end.
     steps_per_period : int
-        Fewest sub-steps per oscillator period at which peaks are read (a
-        peak read at N points per period is at most ``1 - cos(pi / N)`` low).
+        Fewest (sub-)steps per oscillator period.
 
     Returns
     -------
     SdofPeaks
         ``max |u|`` [m], ``max |u'|`` [m/s], ``max |u'' + a_g|`` [m/s^2], each
         of shape (n_damping, n_periods).
+
+    Raises
+    ------
+    ValueError
+        Bad inputs.
+    OverflowError
+        A response beyond double precision (absurd magnitudes of the record).
     """
     acc = _record(acc_m_s2, dt_s)
     periods = _periods(periods_s)
     zetas = _dampings(damping)
-    omega, zeta, period, rigid = _grid(periods, zetas)
-    m_all = (
-        substeps(period, dt_s, steps_per_period)
-        if sub_step
-        else np.ones(len(period), np.intp)
+    _, zeta, period, _ = _grid(periods, zetas)
+    peaks = peaks_of_pairs(
+        acc,
+        dt_s,
+        period,
+        zeta,
+        sub_step=sub_step,
+        between_samples=between_samples,
+        free_vibration=free_vibration,
+        steps_per_period=steps_per_period,
     )
-    peaks = np.zeros((len(omega), 3))
-    peaks[rigid, 2] = np.max(np.abs(acc))
-    lfilter = _lfilter()
-    for m in np.unique(m_all[~rigid]):
-        fine = refine(acc, int(m))
-        group = np.flatnonzero((m_all == m) & ~rigid)
-        f = _filters(omega[group], zeta[group], dt_s / m)
-        for i, j in enumerate(group):
-            eta = _modal_history(fine, f, i, lfilter)
-            # (u, u', u'' + a_g) as rows: contiguous, so the reduction is fast
-            resp = _responses(f.lam[i]).T @ eta.view(np.float64).reshape(-1, 2).T
-            peaks[j] = np.max(np.abs(resp), axis=1)
     shape = (len(zetas), len(periods))
     return SdofPeaks(
         sd_m=peaks[:, 0].reshape(shape),
         sv_m_s=peaks[:, 1].reshape(shape),
         sa_m_s2=peaks[:, 2].reshape(shape),
     )
+
+
+def peaks_of_pairs(
+    acc: FloatArray,
+    dt_s: float,
+    period_s: FloatArray,
+    zeta: FloatArray,
+    *,
+    sub_step: bool = True,
+    between_samples: bool = True,
+    free_vibration: bool = True,
+    steps_per_period: int = STEPS_PER_PERIOD,
+) -> FloatArray:
+    """Peaks ``(max |u|, max |u'|, max |u'' + a_g|)`` of oscillators given pairwise.
+
+    Parameters
+    ----------
+    acc : ndarray, shape (n_steps,)
+        Checked ground acceleration [m/s^2] at steps ``dt_s`` [s].
+    period_s, zeta : ndarray, shape (n,)
+        Period [s] (0: rigid) and damping ratio [-] of each oscillator.
+    sub_step, between_samples, free_vibration, steps_per_period
+        As in :func:`sdof_peaks`.
+
+    Returns
+    -------
+    ndarray, shape (n, 3)
+        The three peaks of each oscillator [m, m/s, m/s^2].
+
+    Raises
+    ------
+    OverflowError
+        A response beyond double precision (absurd magnitudes of the record).
+    """
+    rigid = period_s == 0
+    omega = 2.0 * np.pi / np.where(rigid, 1.0, period_s)
+    m_all = (
+        substeps(period_s, dt_s, steps_per_period)
+        if sub_step
+        else np.ones(len(period_s), np.intp)
+    )
+    peaks = np.zeros((len(period_s), 3))
+    peaks[rigid, 2] = np.max(np.abs(acc))
+    for m in np.unique(m_all[~rigid]):
+        fine = refine(acc, int(m))
+        group = np.flatnonzero((m_all == m) & ~rigid)
+        step = max(1, CHUNK_ELEMENTS // len(fine))
+        for c0 in range(0, group.size, step):
+            rows = group[c0 : c0 + step]
+            f = _filters(omega[rows], zeta[rows], dt_s / m)
+            peaks[rows] = _row_peaks(fine, f, between_samples, free_vibration)
+    _finite(peaks, dt_s, acc)
+    return peaks
+
+
+def _modal_histories(acc: FloatArray, f: _Filters) -> ComplexArray:
+    """``eta_k`` of each oscillator by Eq. (3), from rest (``eta_0 = 0``)."""
+    eta = np.empty((f.lam.size, acc.size), dtype=complex)
+    eta[:, 0] = 0.0
+    if acc.size > 1:
+        w = eta[:, 1:]
+        with np.errstate(over="ignore", invalid="ignore"):
+            np.multiply(f.b_prev[:, None], acc[None, :-1], out=w)
+            w += f.b_next[:, None] * acc[None, 1:]
+            scan_rows(f.pole, w, out=w)
+    return eta
+
+
+def _histories(eta: ComplexArray, lam: ComplexArray) -> FloatArray:
+    """``u, u', u'' + a_g`` (3, n_rows, n) from ``eta`` (n_rows, n), Eq. (2).
+
+    ``u = 2 Re(eta)``, ``u' = 2 Re(lambda eta)``; and, since
+    ``lambda^2 = -2 zeta omega lambda - omega^2``, each ``X_q = 2 Re(lambda^q
+    eta)`` obeys ``X_{q+2} = -2 zeta omega X_{q+1} - omega^2 X_q``, so
+    ``u'' + a_g = X_2 = -2 zeta omega u' - omega^2 u``.
+    """
+    er, ei = eta.real, eta.imag
+    out = np.empty((3, *eta.shape))
+    u, v, a = out
+    np.multiply(2.0, er, out=u)
+    np.multiply((2.0 * lam.real)[:, None], er, out=v)
+    v -= (2.0 * lam.imag)[:, None] * ei
+    np.multiply((2.0 * lam.real)[:, None], v, out=a)
+    a -= (np.abs(lam) ** 2)[:, None] * u
+    return out
+
+
+def _row_peaks(acc: FloatArray, f: _Filters, between: bool, after: bool) -> FloatArray:
+    """The three peaks (n_rows, 3) of oscillators stepped at ``f``'s step."""
+    eta = _modal_histories(acc, f)
+    lam = f.lam
+    powers = [np.ones_like(lam), lam, lam * lam]
+    out = np.empty((lam.size, 3))
+    with np.errstate(over="ignore", invalid="ignore"):
+        xs = list(_histories(eta, lam))
+        for q in range(3):
+            x = xs[q]
+            peak = np.maximum(np.max(x, axis=1), -np.min(x, axis=1))
+            if between and acc.size > 1:
+                found = _between_samples(acc, f, eta, xs, q, peak)
+                peak = np.maximum(peak, found)
+            if after:
+                peak = np.maximum(peak, _after_record(eta[:, -1], lam, powers[q]))
+            out[:, q] = peak
+    return out
+
+
+def _state_within(
+    f: _Filters, eta_k: ComplexArray, a0: FloatArray, a1: FloatArray, s: FloatArray
+) -> tuple[ComplexArray, FloatArray]:
+    """Exact ``eta`` a fraction ``s`` into a step, Eq. (3) over ``s h``.
+
+    The input over ``[t_k, t_k + s h]`` is the line from ``a_k`` to
+    ``a(s) = a_k + s (a_{k+1} - a_k)``; returns ``eta`` and ``a(s)``.
+    """
+    zs = f.z * s
+    psi0, psi1 = foh_weights(zs)
+    a_s = a0 + s * (a1 - a0)
+    eta = np.exp(zs) * eta_k + f.beta * f.h * s * (psi0 * a0 + psi1 * a_s)
+    return eta, a_s
+
+
+def _between_samples(
+    acc: FloatArray,
+    f: _Filters,
+    eta: ComplexArray,
+    xs: list[FloatArray],
+    q: int,
+    at_samples: FloatArray,
+) -> FloatArray:
+    """Largest ``|x|`` at the extrema of ``x = 2 Re(lambda^q eta)`` between samples.
+
+    ``xs`` holds ``X_0, X_1, X_2`` (``u, u', u'' + a_g``). The derivative
+    ``x' = X_{q+1} + 2 Re(lambda^q beta) a_g`` is known at the samples;
+    where it changes sign within a step next to a sample above
+    :data:`CANDIDATE_FLOOR` of the samples' peak, ``x`` has an extremum
+    there. Its place is found by the secant of ``x'`` and refined by a
+    Newton step, and ``x`` is evaluated by the exact map
+    (:func:`_state_within`), so each value is the exact response at some
+    instant: never above the true peak, and below it by about
+    ``x'(s)^2 / (2 |x''|)`` after the Newton step (second order in the
+    remaining error of the place: below 1e-5 of the peak at
+    :data:`STEPS_PER_PERIOD` steps per period). Only extrema that a cubic
+    Hermite estimate puts within :data:`CANDIDATE_MARGIN` of the samples'
+    peak are evaluated.
+    """
+    x = xs[q]
+    out = np.zeros(len(f.lam))
+    n = x.shape[1]
+    floor = CANDIDATE_FLOOR * at_samples[:, None]
+    rows, k = np.nonzero(np.abs(x) >= floor)
+    # the steps on both sides of each such sample
+    rows = np.concatenate([rows, rows])
+    k = np.concatenate([k - 1, k])
+    inside = (k >= 0) & (k < n - 1)
+    rows, k = rows[inside], k[inside]
+    lam = f.lam
+    c = lam**q
+    gain = 2.0 * (c * f.beta).real  # 0 for u (beta is imaginary)
+
+    def slope_at(j: np.ndarray) -> FloatArray:
+        if q < 2:
+            nxt = xs[q + 1][rows, j]
+        else:  # X_3 = -2 zeta omega X_2 - omega^2 X_1
+            lr = lam[rows]
+            nxt = 2.0 * lr.real * xs[2][rows, j] - np.abs(lr) ** 2 * xs[1][rows, j]
+        return np.asarray(nxt + gain[rows] * acc[j])
+
+    dd0, dd1 = slope_at(k), slope_at(k + 1)
+    cross = np.signbit(dd0) != np.signbit(dd1)
+    rows, k, dd0, dd1 = rows[cross], k[cross], dd0[cross], dd1[cross]
+    if rows.size == 0:
+        return out
+    x0, x1 = x[rows, k], x[rows, k + 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.clip(np.nan_to_num(dd0 / (dd0 - dd1)), 0.0, 1.0)
+    h = f.h[rows]
+    # cubic Hermite estimate of x at s, to skip extrema below the peak
+    s2, s3 = s * s, s * s * s
+    est = (
+        (2 * s3 - 3 * s2 + 1) * x0
+        + (s3 - 2 * s2 + s) * h * dd0
+        + (3 * s2 - 2 * s3) * x1
+        + (s3 - s2) * h * dd1
+    )
+    keep = np.abs(est) >= (1.0 - CANDIDATE_MARGIN) * at_samples[rows]
+    rows, k, s, dd0, dd1 = rows[keep], k[keep], s[keep], dd0[keep], dd1[keep]
+    if rows.size == 0:
+        return out
+    sub = f.take(rows)
+    cr, g = c[rows], gain[rows]
+    a0, a1 = acc[k], acc[k + 1]
+    best = np.zeros(rows.size)
+    for _ in range(2):
+        e, a_s = _state_within(sub, eta[rows, k], a0, a1, s)
+        best = np.maximum(best, np.abs(2.0 * (cr * e).real))
+        slope = 2.0 * (cr * sub.lam * e).real + g * a_s
+        # Newton on x' = 0, with the step's secant of x' for x''
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = np.clip(np.nan_to_num(s - slope / (dd1 - dd0)), 0.0, 1.0)
+    np.maximum.at(out, rows, best)
+    return out
+
+
+def _after_record(
+    eta_end: ComplexArray, lam: ComplexArray, c: ComplexArray
+) -> FloatArray:
+    """Exact largest ``|x|`` of the free vibration after the record's end.
+
+    After the last sample the ground is at rest (``a_g = 0``) and
+    ``x(t) = 2 Re(c eta_N e^{lambda t})``: a decaying cosine whose
+    successive extrema, a half damped period apart, fall by
+    ``e^{-zeta omega pi / omega_d}`` each and between which ``x`` is
+    monotonic. So its largest ``|x|`` for ``t >= 0`` is at ``t = 0`` (the
+    last sample) or at its first extremum, where
+    ``x' = 2 Re(c lambda eta_N e^{lambda t}) = 0``:
+    ``omega_d t1 = (pi / 2 - arg(c lambda eta_N)) mod pi``.
+    """
+    g = c * lam * eta_end
+    t1 = np.mod(0.5 * np.pi - np.angle(g), np.pi) / lam.imag
+    return np.abs(2.0 * (c * eta_end * np.exp(lam * t1)).real)
+
+
+def _finite(values: np.ndarray, dt_s: float, acc: FloatArray) -> None:
+    """Refuse a response that left double precision (never a NaN result)."""
+    if not np.all(np.isfinite(values)):
+        raise OverflowError(
+            f"the oscillators' response to this record (time step {dt_s:g} s, "
+            f"peak {float(np.max(np.abs(acc))):g} m/s^2) is beyond double "
+            "precision"
+        )
 
 
 # --- ground motion ----------------------------------------------------------
@@ -615,25 +883,39 @@ def response_spectrum(
 class RecordSpectrum:
     """The exact response spectrum of a ground record, at any (T, zeta).
 
-    ``Sa = omega^2 SD`` (pseudo-acceleration) from
-    :func:`eli_vib.physics.sdof.sdof_peaks`, so no damping correction is
-    needed: each mode's own damping is used.
+    ``Sa = omega^2 SD`` (pseudo-acceleration) and the peak absolute
+    acceleration, both from :func:`peaks_of_pairs` (peaks between samples
+    and in the free vibration after the record included, as in the
+    ``spectrum`` command), so no damping correction is needed: each mode's
+    own damping is used.
     """
 
     acceleration_m_s2: np.ndarray
     dt_s: float
 
-    def sa(self, period_s: npt.ArrayLike, zeta: npt.ArrayLike = 0.05) -> np.ndarray:
-        """Pseudo-spectral acceleration [m/s^2] of each (period, damping) pair."""
+    def _peaks(self, period_s: npt.ArrayLike, zeta: npt.ArrayLike) -> FloatArray:
         t = np.atleast_1d(np.asarray(period_s, dtype=float))
         z = np.broadcast_to(np.asarray(zeta, dtype=float), t.shape)
-        out = np.zeros(t.shape)
-        for i, (ti, zi) in enumerate(zip(t, z, strict=True)):
-            # 50 points per period: a peak at most 0.2 % low (1 - cos(pi/50)),
-            # for a design value (the spectrum command reads at 10)
-            peaks = sdof_peaks(
-                self.acceleration_m_s2, self.dt_s, [ti], [zi], steps_per_period=50
-            )
-            w = 2.0 * np.pi / ti if ti > 0 else 0.0
-            out[i] = w * w * float(peaks.sd_m[0, 0]) if ti > 0 else peaks.sa_m_s2[0, 0]
-        return out
+        acc = _record(self.acceleration_m_s2, self.dt_s)
+        return peaks_of_pairs(acc, self.dt_s, _periods(t), _dampings(z.ravel()))
+
+    def sa(self, period_s: npt.ArrayLike, zeta: npt.ArrayLike = 0.05) -> FloatArray:
+        """Pseudo-spectral acceleration [m/s^2] of each (period, damping) pair.
+
+        ``omega^2 max |u|``; the peak ground acceleration at ``T = 0``.
+        """
+        t = np.atleast_1d(np.asarray(period_s, dtype=float))
+        peaks = self._peaks(t, zeta)
+        w = 2.0 * np.pi / np.where(t > 0, t, 1.0)
+        return np.where(t > 0, w * w * peaks[:, 0], peaks[:, 2])
+
+    def sa_absolute(
+        self, period_s: npt.ArrayLike, zeta: npt.ArrayLike = 0.05
+    ) -> FloatArray:
+        """Peak absolute acceleration ``max |u'' + a_g|`` [m/s^2] of each pair.
+
+        The exact inertia force per unit mass of a damped oscillator (spring
+        and damper together), which ``omega^2 SD sqrt(1 + 4 zeta^2)``
+        only approximates (26 % low at T = 4 s, zeta = 0.3 for El Centro).
+        """
+        return self._peaks(period_s, zeta)[:, 2]
