@@ -5,7 +5,10 @@ from __future__ import annotations
 import json
 import shutil
 
+import pytest
 from conftest import CONFIGS, run_cli
+
+from eli_vib.errors import UsageError
 
 
 def _platform(tmp_path):
@@ -79,3 +82,32 @@ def test_ag_in_g_is_accepted_in_the_file(tmp_path, capsys):
     code, _, err = run_cli(["seismic", f, "--format", "json"], capsys)
     assert code == 0
     assert err == f"warning: {f}:5:40: seismic.spectrum.ag: {AG_DOUBT}\n"
+
+
+@pytest.mark.parametrize(
+    ("text", "got"),
+    [("1e-160,1", "1e-160"), ("0.5,1e5", "1e+05"), ("1e-5:1:10", "1e-05")],
+)
+def test_periods_are_bounded(text, got):
+    # Issue 15: `spectrum --periods 1e-160,1` printed nan (omega^2 overflows).
+    from eli_vib.config.records import parse_periods
+
+    with pytest.raises(UsageError) as exc:
+        parse_periods(text)
+    assert str(exc.value) == (
+        f"--periods {text}: a period must be 0 or from 0.0001 to 10000 s (got {got})"
+    )
+    # the bounds themselves and the rigid oscillator are periods
+    assert parse_periods("0,1e-4,1e4").tolist() == [0.0, 1e-4, 1e4]
+
+
+def test_spectrum_periods_flag_is_one_line(tmp_path, capsys):
+    rec = tmp_path / "r.csv"
+    rec.write_text("time,acc (g)\n0,0\n0.01,0.1\n0.02,0\n")
+    code, out, err = run_cli(["spectrum", rec, "--periods", "1e-160,1"], capsys)
+    assert code == 2
+    assert out == ""
+    assert err == (
+        "error: --periods 1e-160,1: a period must be 0 or from 0.0001 to 10000 s "
+        "(got 1e-160)\n"
+    )
