@@ -17,13 +17,22 @@ import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+import numpy as np
 import pytest
 from conftest import run_cli as run
+from oracle import assemble, direct_response, point_map
+from scipy import integrate
 
 CONFIGS = Path(__file__).resolve().parent.parent / "configs"
 ELI = CONFIGS / "eli-np-platform.yaml"
 LIMITS_PASS = CONFIGS / "limits-pass.yaml"
 LIMITS_FAIL = CONFIGS / "limits-fail.yaml"
+
+
+def echo(x):
+    """A converted limit as the JSON echoes it: 15 significant digits."""
+    return float(f"{x:.15g}")
+
 
 G = 9.80665  # standard gravity [m/s^2], exact by definition (3rd CGPM, 1901)
 
@@ -289,13 +298,16 @@ def test_shipped_fail_limits_fail_exactly_where_the_physics_says(capsys):
     for s in ("+a+b", "-a+b", "-a-b", "+a-b"):
         t = checks[f"tension: support {s}"]
         assert t["passed"] and t["value"] == pytest.approx(ELI_M * G / 4, rel=RTOL)
-    # Vertical ground only drives the bounce mode (symmetry: no moment about
-    # the CM), and the whole 1 Hz band (0.89-1.12 Hz) lies below
-    # sqrt(2) f_Z = 2.27 Hz, where |T_Z| >= 1 whatever the damping. The other
-    # ground axes only add (incoherent sum), so the z velocity is at least
-    # the VC-A ground level there: 50 um/s x 8/4 = 100 um/s (held below 4 Hz);
-    # assert the plainer 50 um/s plateau as the bound.
-    assert checks["ground: laser_head z (VC-E)"]["value"] >= 50e-6
+    # The laser head's z velocity, worst band: the floor at VC-A in x, y and
+    # z (incoherent), integrated over each band here by adaptive quadrature
+    # of the scratch oracle's transmissibility.
+    band, v_z = eli_ground_z()
+    assert band == 1.6
+    got = checks["ground: laser_head z (VC-E)"]
+    # 1e-5: the package's graded trapezoid pieces against adaptive quadrature
+    # (measured 1e-7)
+    assert got["value"] == pytest.approx(v_z, rel=1e-5)
+    assert "in the 1.6 Hz band" in got["detail"]
     assert checks["ground: laser_head z (VC-E)"]["limit"] == pytest.approx(
         3.12e-6, rel=RTOL
     )
@@ -303,7 +315,44 @@ def test_shipped_fail_limits_fail_exactly_where_the_physics_says(capsys):
     # phi_y coupling and the other modes' share (SRSS/CQC adds, 5 %)
     stroke = checks["seismic: support stroke (any axis)"]["value"]
     assert stroke == pytest.approx(sd_x, rel=0.05)
-    assert err == "error: 9 of 27 checks failed\n"
+    assert err == "FAIL: 9 of 27 checks failed\n"
+
+
+NOMINAL_HZ = (1, 1.25, 1.6, 2, 2.5, 3.15, 4, 5, 6.3, 8, 10, 12.5, 16, 20, 25, 31.5)
+NOMINAL_HZ += (40, 50, 63, 80)
+
+
+def eli_ground_z():
+    """Worst band and RMS z velocity of the ELI laser head under VC-A ground.
+
+    M, K, C assembled from the file's numbers (tests/oracle.py); |T|^2 from
+    unit floor displacement along x, y, z to the point's z displacement (the
+    ratio of velocities); v^2 = sum over axes of VC-A^2 times the band mean
+    of |T|^2 over the IEC band (1 to 80 Hz, VC-E's range).
+    """
+    a, b, h = ELI_AB_H
+    pos = [[sa * a, sb * b, -h] for sa, sb in ((1, 1), (-1, 1), (-1, -1), (1, -1))]
+    inertia = np.diag([ELI_M * r * r for r in ELI_R])
+    m, k, c = assemble(ELI_M, inertia, pos, ELI_K, c=(1.0e7, 1.0e7, 1.36e7))
+    row = point_map([12.0, -6.0, 4.5])[2]
+
+    def t2(f, axis):
+        q = direct_response(m, k, c, 2 * math.pi * f, None, ground=np.eye(6)[axis])
+        return abs(row @ q) ** 2
+
+    best = (0.0, 0.0)
+    for n, nominal in enumerate(NOMINAL_HZ):
+        fc = 10 ** (n / 10)
+        fl, fu = fc * 10**-0.05, fc * 10**0.05
+        level = 50e-6 * (8.0 / max(nominal, 4.0) if nominal < 8.0 else 1.0)
+        v2 = sum(
+            level**2
+            * integrate.quad(t2, fl, fu, args=(ax,), epsrel=1e-10, limit=200)[0]
+            / (fu - fl)
+            for ax in range(3)
+        )
+        best = max(best, (math.sqrt(v2), nominal))
+    return best[1], best[0]
 
 
 def test_platform_limits_section_is_used_without_limits_flag(tmp_path, capsys):
@@ -339,7 +388,7 @@ def test_frequency_band_boundary(tmp_path, capsys, bound, side):
     for k in range(6):
         c = by_name(doc)[f"frequency: mode {k + 1} ({LABELS[k]})"]
         assert c["value"] == pytest.approx(F[k], rel=RTOL)
-        assert c["limit"] == limit
+        assert c["limit"] == echo(limit)
     c = by_name(doc)[name]
     # margin = (value - limit)/limit for a minimum, (limit - value)/limit for a
     # maximum: -+1e-6 here. The value's ~1e-14 error becomes ~1e-8 relative in
@@ -359,7 +408,7 @@ def test_mode_limit_boundary(tmp_path, capsys, select, bound, side):
     assert [c["name"] for c in doc["checks"]] == [name]
     c = doc["checks"][0]
     assert c["passed"] is (side < 0) and c["kind"] == "mode"
-    assert c["value"] == pytest.approx(F_Z, rel=RTOL) and c["limit"] == limit
+    assert c["value"] == pytest.approx(F_Z, rel=RTOL) and c["limit"] == echo(limit)
 
 
 @pytest.mark.parametrize("side", SIDES)
@@ -379,7 +428,9 @@ def test_avoid_boundary(tmp_path, capsys, side):
     c = by_name(doc)[name]
     # distance = |f - fa| / fa loses a factor f/(f - fa) ~ 33 of relative
     # accuracy: still ~1e-13, inside RTOL.
-    assert c["value"] == pytest.approx(distance, rel=RTOL) and c["limit"] == margin
+    assert c["value"] == pytest.approx(distance, rel=RTOL) and c["limit"] == echo(
+        margin
+    )
     for k in range(6):
         d = abs(F[k] - fa) / fa
         assert by_name(doc)[f"avoid: pump {fa:.4g} Hz, mode {k + 1} ({LABELS[k]})"][
@@ -438,7 +489,7 @@ def test_static_deflection_boundary(tmp_path, capsys, side):
     assert code == (1 if side > 0 else 0)
     (c,) = doc["checks"]
     assert c["name"] == "static: max deflection" and c["kind"] == "static"
-    assert c["value"] == pytest.approx(sag, rel=RTOL) and c["limit"] == limit
+    assert c["value"] == pytest.approx(sag, rel=RTOL) and c["limit"] == echo(limit)
     assert c["passed"] is (side < 0)
 
 
@@ -583,7 +634,7 @@ def test_human_boundary(tmp_path, capsys, side):
     (c,) = doc["checks"]
     assert c["name"] == "human: top (Wk, 10 Hz)" and c["kind"] == "human"
     assert c["value"] == pytest.approx(aw, rel=RTOL)
-    assert c["limit"] == limit and c["passed"] is (side < 0)
+    assert c["limit"] == echo(limit) and c["passed"] is (side < 0)
 
 
 def test_a_limit_equal_to_the_value_passes(tmp_path, capsys):
@@ -596,7 +647,7 @@ def test_a_limit_equal_to_the_value_passes(tmp_path, capsys):
     )
     assert code == 0
     (c,) = doc["checks"]
-    assert (c["value"], c["limit"], c["margin"], c["passed"]) == (v, v, 0.0, True)
+    assert (c["value"], c["limit"], c["margin"], c["passed"]) == (v, echo(v), 0.0, True)
 
 
 def test_pure_modes_meet_full_decoupling(tmp_path, capsys):
@@ -691,7 +742,11 @@ def test_junit_file_written_besides_stdout(tmp_path, capsys):
 
 def test_junit_file_is_replaced_atomically(tmp_path, capsys, monkeypatch):
     target = tmp_path / "report.xml"
-    target.write_text("previous report\n")
+    # an earlier JUnit report of eli-vib (the only kind of file --junit replaces)
+    code, _, _ = run(["check", ELI, "--limits", LIMITS_PASS, "--junit", target], capsys)
+    assert code == 0
+    previous = target.read_text()
+    assert previous.startswith("<?xml")
 
     def boom(src, dst):
         raise OSError(28, "No space left on device")
@@ -705,7 +760,7 @@ def test_junit_file_is_replaced_atomically(tmp_path, capsys, monkeypatch):
         code == 2 and err == f"error: cannot write {target}: No space left on device\n"
     )
     # The rename failed: the old file is intact and no temporary is left.
-    assert target.read_text() == "previous report\n"
+    assert target.read_text() == previous
     assert [p.name for p in tmp_path.iterdir()] == ["report.xml"]
 
 
