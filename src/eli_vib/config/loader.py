@@ -323,6 +323,7 @@ def _to_python(node: yaml.Node, loc: Loc, doc: Document, depth: int) -> Any:
             _to_python(child, (*loc, i), doc, depth + 1)
             for i, child in enumerate(node.value)
         ]
+    assert isinstance(node, yaml.ScalarNode)  # the one node kind left
     try:
         return _scalar(node)
     except ValueError as exc:

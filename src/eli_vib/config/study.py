@@ -518,8 +518,8 @@ def rewrite(
     doc = inp.doc
     text = doc.text
     users: dict[int, int] = {}
-    for node in doc.nodes.values():
-        users[id(node)] = users.get(id(node), 0) + 1
+    for each in doc.nodes.values():
+        users[id(each)] = users.get(id(each), 0) + 1
     edits = []
     for p, v in zip(params, values, strict=True):
         for loc in value_locations(inp, p):
