@@ -11,6 +11,9 @@ import numpy as np
 import pytest
 from conftest import run_cli
 
+from eli_vib.config.records import read_record
+from eli_vib.physics.sdof import sdof_peaks
+
 DATA = Path(__file__).resolve().parent / "data"
 AT2 = DATA / "RSN6_IMPVALL.I_I-ELC180-hor1.AT2"
 ELI = Path(__file__).resolve().parent.parent / "configs" / "eli-np-platform.yaml"
@@ -52,8 +55,17 @@ def test_a_single_mode_under_a_record_peaks_at_the_spectrum_value(tmp_path, caps
     sd = json.loads(out)["sd_m"][0][0]
     # The run goes on after the record (five periods of the slowest mode);
     # the peak is inside the record, where both recursions are the same to
-    # round-off (1e-9 covers the accumulation over 5,000 steps).
-    assert peak == pytest.approx(sd, rel=1e-9)
+    # round-off at the samples (1e-9 covers the accumulation over 5,000
+    # steps).
+    rec = read_record(AT2)
+    at_samples = sdof_peaks(
+        rec.acceleration_m_s2, rec.dt_s, [period], [0.05], between_samples=False
+    ).sd_m[0, 0]
+    assert peak == pytest.approx(at_samples, rel=1e-9)
+    # spectrum reads the continuous peak: above the samples' by at most
+    # 1 - cos(pi / 80) = 7.7e-4 (80 steps per period) plus the ground's bend
+    # between samples, dt^2 PGA / 8 = 3.4e-5 m (4.3e-4 of SD): 1.2e-3.
+    assert peak <= sd <= peak * (1 + 1.2e-3)
 
 
 def test_json_contract_and_history(capsys):

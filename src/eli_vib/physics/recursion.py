@@ -163,3 +163,35 @@ def scan_rows(
         np.multiply(power[:, :m], t, out=y[:, start : start + m])
         carry = y[:, start + m - 1].copy()
     return y
+
+
+def first_order_rows(
+    b0: ArrayLike, b1: ArrayLike, mu: ArrayLike, x: ArrayLike, zi: ArrayLike
+) -> tuple[ComplexArray, ComplexArray]:
+    """:func:`first_order_filter` of every row at once (its own coefficients).
+
+    Parameters
+    ----------
+    b0, b1, mu, zi : array_like, shape (n_rows,)
+        Coefficients, poles (``|mu| <= 1``) and initial states of each row.
+    x : array_like, shape (n_rows, n)
+        Input samples of each row.
+
+    Returns
+    -------
+    y : ndarray, shape (n_rows, n), complex
+    zf : ndarray, shape (n_rows,), complex
+        Final states ``b1 x[n-1] + mu y[n-1]``.
+    """
+    xs = np.asarray(x, dtype=complex)
+    c0 = np.asarray(b0, dtype=complex)[:, None]
+    c1 = np.asarray(b1, dtype=complex)
+    poles = np.asarray(mu, dtype=complex)
+    state = np.asarray(zi, dtype=complex)
+    if xs.shape[1] == 0:
+        return np.zeros(xs.shape, dtype=complex), state.copy()
+    w = c0 * xs
+    w[:, 1:] += c1[:, None] * xs[:, :-1]
+    w[:, 0] += state
+    y = scan_rows(poles, w, out=w)
+    return y, c1 * xs[:, -1] + poles * y[:, -1]

@@ -390,10 +390,11 @@ def sdof_response(
     out[2, rigid] = acc
     live = np.flatnonzero(~rigid)
     step = max(1, CHUNK_ELEMENTS // max(1, len(acc)))
-    for c0 in range(0, live.size, step):
-        rows = live[c0 : c0 + step]
-        f = _filters(omega[rows], zeta[rows], dt_s)
-        out[:, rows] = _histories(_modal_histories(acc, f), f.lam)
+    with np.errstate(all="ignore"):  # overflow is caught once, by _finite
+        for c0 in range(0, live.size, step):
+            rows = live[c0 : c0 + step]
+            f = _filters(omega[rows], zeta[rows], dt_s)
+            out[:, rows] = _histories(_modal_histories(acc, f), f.lam)
     _finite(out, dt_s, acc)
     u, v, a = out.reshape(3, *shape)
     return SdofHistories(displacement_m=u, velocity_m_s=v, acceleration_m_s2=a)
@@ -543,14 +544,16 @@ def peaks_of_pairs(
     )
     peaks = np.zeros((len(period_s), 3))
     peaks[rigid, 2] = np.max(np.abs(acc))
-    for m in np.unique(m_all[~rigid]):
-        fine = refine(acc, int(m))
-        group = np.flatnonzero((m_all == m) & ~rigid)
-        step = max(1, CHUNK_ELEMENTS // len(fine))
-        for c0 in range(0, group.size, step):
-            rows = group[c0 : c0 + step]
-            f = _filters(omega[rows], zeta[rows], dt_s / m)
-            peaks[rows] = _row_peaks(fine, f, between_samples, free_vibration)
+    # overflow of absurd magnitudes is caught once, by _finite
+    with np.errstate(all="ignore"):
+        for m in np.unique(m_all[~rigid]):
+            fine = refine(acc, int(m))
+            group = np.flatnonzero((m_all == m) & ~rigid)
+            step = max(1, CHUNK_ELEMENTS // len(fine))
+            for c0 in range(0, group.size, step):
+                rows = group[c0 : c0 + step]
+                f = _filters(omega[rows], zeta[rows], dt_s / m)
+                peaks[rows] = _row_peaks(fine, f, between_samples, free_vibration)
     _finite(peaks, dt_s, acc)
     return peaks
 
@@ -723,13 +726,23 @@ def _after_record(
     return np.abs(2.0 * (c * eta_end * np.exp(lam * t1)).real)
 
 
-def _finite(values: np.ndarray, dt_s: float, acc: FloatArray) -> None:
-    """Refuse a response that left double precision (never a NaN result)."""
+def _finite(
+    values: np.ndarray,
+    dt_s: float,
+    acc: FloatArray,
+    what: str = "oscillators' response",
+) -> None:
+    """Refuse a result that left double precision (never a NaN result).
+
+    Raises
+    ------
+    OverflowError
+        Naming the record's step and peak (the CLI's exit 2, one line).
+    """
     if not np.all(np.isfinite(values)):
         raise OverflowError(
-            f"the oscillators' response to this record (time step {dt_s:g} s, "
-            f"peak {float(np.max(np.abs(acc))):g} m/s^2) is beyond double "
-            "precision"
+            f"the {what} of this record (time step {dt_s:g} s, peak "
+            f"{float(np.max(np.abs(acc))):g} m/s^2) is beyond double precision"
         )
 
 
@@ -759,10 +772,13 @@ def integrate_record(
     """
     a = _record(acc_m_s2, dt_s)
     h = dt_s
-    v = np.concatenate(([0.0], np.cumsum(0.5 * h * (a[:-1] + a[1:]))))
-    d = np.concatenate(
-        ([0.0], np.cumsum(h * v[:-1] + h * h * (2.0 * a[:-1] + a[1:]) / 6.0))
-    )
+    with np.errstate(all="ignore"):  # overflow is caught once, by _finite
+        v = np.concatenate(([0.0], np.cumsum(0.5 * h * (a[:-1] + a[1:]))))
+        d = np.concatenate(
+            ([0.0], np.cumsum(h * v[:-1] + h * h * (2.0 * a[:-1] + a[1:]) / 6.0))
+        )
+    _finite(d, dt_s, a, "ground motion")
+    _finite(v, dt_s, a, "ground motion")
     return v, d
 
 
@@ -793,30 +809,32 @@ def ground_peaks(acc_m_s2: npt.ArrayLike, dt_s: float) -> GroundPeaks:
     pgd = float(np.max(np.abs(d)))
     if len(a) < 2:
         return GroundPeaks(pga, pgv, pgd)
-    a0, a1, v0, d0 = a[:-1], a[1:], v[:-1], d[:-1]
-    # v(s) = v0 + h (a0 s + (a1 - a0) s^2 / 2), s in (0, 1): extreme where
-    # a changes sign, at s = a0 / (a0 - a1), v = v0 + h a0 s / 2.
-    cross = a0 * a1 < 0
-    if np.any(cross):
-        s = a0[cross] / (a0[cross] - a1[cross])
-        pgv = max(pgv, float(np.max(np.abs(v0[cross] + 0.5 * h * a0[cross] * s))))
-    # d(s) = d0 + h v0 s + h^2 (a0 s^2 / 2 + (a1 - a0) s^3 / 6): extreme
-    # where v(s) = 0, the roots of alpha s^2 + beta s + gamma.
-    alpha, beta, gamma = 0.5 * h * (a1 - a0), h * a0, v0
-    disc = beta * beta - 4.0 * alpha * gamma
-    ok = disc >= 0
-    if np.any(ok):
-        al, be, ga = alpha[ok], beta[ok], gamma[ok]
-        q = -0.5 * (be + np.copysign(np.sqrt(disc[ok]), be))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            roots = np.stack([q / al, ga / q])  # stable pair of roots
-        roots = np.where(np.isfinite(roots) & (roots > 0) & (roots < 1), roots, 0.0)
-        dd = (
-            d0[ok]
-            + h * v0[ok] * roots
-            + h * h * (a0[ok] * roots**2 / 2 + (a1[ok] - a0[ok]) * roots**3 / 6)
-        )
-        pgd = max(pgd, float(np.max(np.abs(dd))))
+    with np.errstate(all="ignore"):  # overflow is caught by _finite
+        a0, a1, v0, d0 = a[:-1], a[1:], v[:-1], d[:-1]
+        # v(s) = v0 + h (a0 s + (a1 - a0) s^2 / 2), s in (0, 1): extreme where
+        # a changes sign, at s = a0 / (a0 - a1), v = v0 + h a0 s / 2.
+        cross = a0 * a1 < 0
+        if np.any(cross):
+            s = a0[cross] / (a0[cross] - a1[cross])
+            pgv = max(pgv, float(np.max(np.abs(v0[cross] + 0.5 * h * a0[cross] * s))))
+        # d(s) = d0 + h v0 s + h^2 (a0 s^2 / 2 + (a1 - a0) s^3 / 6): extreme
+        # where v(s) = 0, the roots of alpha s^2 + beta s + gamma.
+        alpha, beta, gamma = 0.5 * h * (a1 - a0), h * a0, v0
+        disc = beta * beta - 4.0 * alpha * gamma
+        ok = disc >= 0
+        if np.any(ok):
+            al, be, ga = alpha[ok], beta[ok], gamma[ok]
+            q = -0.5 * (be + np.copysign(np.sqrt(disc[ok]), be))
+            with np.errstate(divide="ignore", invalid="ignore"):
+                roots = np.stack([q / al, ga / q])  # stable pair of roots
+            roots = np.where(np.isfinite(roots) & (roots > 0) & (roots < 1), roots, 0.0)
+            dd = (
+                d0[ok]
+                + h * v0[ok] * roots
+                + h * h * (a0[ok] * roots**2 / 2 + (a1[ok] - a0[ok]) * roots**3 / 6)
+            )
+            pgd = max(pgd, float(np.max(np.abs(dd))))
+    _finite(np.array([pgv, pgd]), dt_s, a, "ground motion")
     return GroundPeaks(pga, pgv, pgd)
 
 

@@ -31,13 +31,14 @@ Method (exact for (T1) with FOH inputs, no time-step error):
   with ``phi_1(x) = (e^x - 1) / x`` and ``phi_2(x) = (e^x - 1 - x) / x^2``
   at ``x = lambda h`` [1]_. A real system has conjugate poles, so only one
   of each pair is run (``s = 2 Re(...)``). (T2) is a first-order IIR
-  filter: it runs in ``scipy.signal.lfilter``, never a Python loop over
-  time;
+  filter: it runs as a numpy block scan of all complex modes at once
+  (:mod:`eli_vib.physics.recursion`), never a Python loop over time and
+  never ``scipy.signal`` (whose import costs more than a short run);
 * where ``V`` is ill-conditioned (a free undamped mode: ``lambda = 0``
   twice; a critically damped mode) the group is brought to complex Schur
   form ``A = U T U^H`` instead, discretised exactly with the matrix
   exponential of the augmented matrix [2]_, and its triangular recursion is
-  run row by row, each row again one ``lfilter``. Free (rigid-body) modes
+  run row by row, each row again one scan. Free (rigid-body) modes
   are thus integrated exactly (the double integral of the FOH force).
 
 The recursion has no drift: an undamped mode's ``|e^{i omega h}| = 1`` to
@@ -68,21 +69,43 @@ References
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterator, Mapping
-from dataclasses import dataclass, field
-from typing import Any, NamedTuple
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from eli_vib import AXES, DOF_NAMES
+from eli_vib import DOF_NAMES
 from eli_vib.design import System
 from eli_vib.physics.arrays import ComplexArray, FloatArray
-from eli_vib.physics.closed_form import symmetric_modal
+from eli_vib.physics.free_vibration import FreeVibration, free_vibration_closed_form
+from eli_vib.physics.free_vibration import initial_condition as _initial
 from eli_vib.physics.frf import COUPLING_TOL, response_model
 from eli_vib.physics.modal import Constraints, dof_groups
-from eli_vib.physics.recursion import first_order_filter
-from eli_vib.physics.rigid_body import point_transform
+from eli_vib.physics.recursion import first_order_filter, first_order_rows
+from eli_vib.physics.transient_output import (
+    Channel,
+    Collector,
+    Outputs,
+    Series,
+    TransientResult,
+)
+
+__all__ = [
+    "CHUNK",
+    "LOSS_FACTOR_MESSAGE",
+    "Channel",
+    "Collector",
+    "FreeVibration",
+    "Series",
+    "TransientModel",
+    "TransientResult",
+    "free_vibration_closed_form",
+    "phi_functions",
+    "simulate",
+    "transient_model",
+]
 
 LOSS_FACTOR_MESSAGE = (
     "a structural loss factor (damping: loss_factor) has no time-domain "
@@ -376,27 +399,6 @@ def phi_functions(x: ArrayLike) -> tuple[ComplexArray, ComplexArray]:
 Filter = Callable[[complex, complex, complex, np.ndarray, complex], tuple[Any, complex]]
 """``(b0, b1, mu, x, zi) -> (y, zf)``: a first-order recursion (lfilter's)."""
 
-LONG_RUN = 2_500_000
-"""Samples x complex modes above which :func:`scipy.signal.lfilter` runs the
-recursions: it is about 3x faster than the numpy scan, but importing
-``scipy.signal`` takes about 0.5 s, more than a short run."""
-
-
-def filter_for(samples: int) -> Filter:
-    """The first-order recursion for a run of this size (see :data:`LONG_RUN`)."""
-    if samples <= LONG_RUN:
-        return first_order_filter
-    # deferred: scipy.signal costs about 0.5 s to import, worth it for long runs
-    from scipy.signal import lfilter
-
-    def run(
-        b0: complex, b1: complex, mu: complex, x: np.ndarray, zi: complex
-    ) -> tuple[Any, complex]:
-        y, zf = lfilter([b0, b1], [1.0, -mu], x, zi=[zi])
-        return y, complex(zf[0])
-
-    return run
-
 
 class _PoleStep:
     """Route (T2) for all diagonalised groups at once, over a time step ``h``.
@@ -441,8 +443,7 @@ class _PoleStep:
         self.beta1 = h * p2
         self.beta0 = h * (p1 - p2)
         self.z0 = z0
-        self.state: list[complex] | None = None
-        self.filt: Filter = first_order_filter
+        self.state: ComplexArray | None = None
         # b = left Phi^T (f - M a_g), as [Re b; Im b] = inputs @ [f; a_g].
         to_f = left @ phi.T
         to_g = -(left @ (model.mass @ phi).T)
@@ -466,16 +467,14 @@ class _PoleStep:
         if self.state is None:
             # lfilter's transposed direct form: y[k] = beta1 x[k] + zi, then
             # zi = beta0 x[k] + mu y[k]. Sample 0 must be y[0] = z0.
-            self.state = [
-                complex(self.z0[r] - self.beta1[r] * b[r, 0]) for r in range(npol)
-            ]
+            self.state = self.z0 - self.beta1 * b[:, 0]
+        # every complex mode at once (numpy, no scipy.signal)
+        zr, self.state = first_order_rows(
+            self.beta1, self.beta0, self.mu, b, self.state
+        )
         z = bri  # reused for [Re z; Im z]
-        for r in range(npol):
-            zr, self.state[r] = self.filt(
-                self.beta1[r], self.beta0[r], self.mu[r], b[r], self.state[r]
-            )
-            z[r] = zr.real
-            z[npol + r] = zr.imag
+        z[:npol] = zr.real
+        z[npol:] = zr.imag
         return np.asarray(self.outputs @ z)
 
 
@@ -629,196 +628,6 @@ def _dof_index(key: object, name: str) -> int:
     )
 
 
-# ---- outputs ---------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Series:
-    """One output quantity: its history (optional), peaks and RMS per component.
-
-    Attributes
-    ----------
-    history : ndarray, shape (n_steps + 1, *shape), or None
-        The samples at ``t_k = k dt``; None when not kept (``history=False``).
-    peak : ndarray, shape ``shape``
-        Largest ``|value|`` over the samples.
-    time_s : ndarray, shape ``shape``
-        Time of that peak [s] (first sample where it occurs).
-    rms : ndarray, shape ``shape``
-        Root mean square over the duration ``n_steps dt`` (trapezoidal rule
-        on the samples; the value itself at ``n_steps = 0``).
-    """
-
-    history: FloatArray | None
-    peak: FloatArray
-    time_s: FloatArray
-    rms: FloatArray
-
-
-class Channel(NamedTuple):
-    """One scalar series of a :class:`TransientResult`, for writers."""
-
-    quantity: str
-    """``displacement``, ``velocity``, ``acceleration``, ``point_displacement``,
-    ``point_acceleration``, ``support_stroke`` or ``support_force``."""
-    item: str
-    """Point or support name; ``""`` for the body's DOF."""
-    component: str
-    """DOF name (``X`` ... ``phi_z``) or axis (``x``, ``y``, ``z``)."""
-    peak: float
-    time_s: float
-    rms: float
-    history: FloatArray | None
-    """The samples (a view), or None when not kept."""
-
-
-@dataclass(frozen=True)
-class TransientResult:
-    """Response histories, peaks and RMS values of :func:`simulate`.
-
-    Attributes
-    ----------
-    dt : float
-        Time step [s].
-    n_steps : int
-        Number of steps; the samples are at ``t_k = k dt``, ``k = 0 ..
-        n_steps``.
-    displacement : Series
-        Displacement of the body relative to the floor, ``x = q - u_g``,
-        shape (6,) per sample [m, rad] (DOF order ``X ... phi_z``).
-    velocity : Series
-        Relative velocity ``x'`` [m/s, rad/s].
-    acceleration : Series
-        Absolute acceleration ``q'' = x'' + a_g`` [m/s^2, rad/s^2].
-    point_displacement : dict of str to Series
-        Per point, relative displacement ``G(r) x`` along body x, y, z [m].
-    point_acceleration : dict of str to Series
-        Per point, absolute acceleration ``G(r) q''`` along x, y, z [m/s^2].
-    support_names : tuple of str
-        Names of the supports (empty without ``supports``).
-    support_stroke : Series or None
-        Deformation of each support along its own axes,
-        ``R_i^T G(r_i) x``, shape (n_supports, 3) per sample [m].
-    support_force : Series or None
-        Force each support carries along its own axes, ``k stroke + c
-        stroke'`` [N]: positive when the body pulls the support's top along
-        the support's +axis (tension of an upright spring), the opposite
-        sign of :func:`eli_vib.physics.rigid_body.support_reactions`. It is
-        the dynamic part (about static equilibrium); modal damping ratios
-        and rotational stiffness are not in it.
-    """
-
-    dt: float
-    n_steps: int
-    displacement: Series
-    velocity: Series
-    acceleration: Series
-    point_displacement: dict[str, Series] = field(default_factory=dict)
-    point_acceleration: dict[str, Series] = field(default_factory=dict)
-    support_names: tuple[str, ...] = ()
-    support_stroke: Series | None = None
-    support_force: Series | None = None
-
-    @property
-    def time_s(self) -> FloatArray:
-        """Sample times ``k dt`` [s], shape (n_steps + 1,) (made on request)."""
-        return np.arange(self.n_steps + 1) * self.dt
-
-    @property
-    def duration_s(self) -> float:
-        """``n_steps dt`` [s]."""
-        return self.n_steps * self.dt
-
-    def channels(self) -> Iterator[Channel]:
-        """Every scalar series in report order: DOF, points, supports.
-
-        Yields
-        ------
-        Channel
-        """
-        for quantity in ("displacement", "velocity", "acceleration"):
-            s: Series = getattr(self, quantity)
-            for j, dof in enumerate(DOF_NAMES):
-                yield _channel(quantity, "", dof, s, (j,))
-        for quantity, table in (
-            ("point_displacement", self.point_displacement),
-            ("point_acceleration", self.point_acceleration),
-        ):
-            for name, s in table.items():
-                for j, axis in enumerate(AXES):
-                    yield _channel(quantity, name, axis, s, (j,))
-        for quantity, sup in (
-            ("support_stroke", self.support_stroke),
-            ("support_force", self.support_force),
-        ):
-            if sup is None:
-                continue
-            for i, name in enumerate(self.support_names):
-                for j, axis in enumerate(AXES):
-                    yield _channel(quantity, name, axis, sup, (i, j))
-
-
-def _channel(
-    quantity: str, item: str, component: str, s: Series, at: tuple[int, ...]
-) -> Channel:
-    """One component of a :class:`Series` as a :class:`Channel`."""
-    index: tuple[Any, ...] = (slice(None), *at)
-    hist = None if s.history is None else s.history[index]
-    return Channel(
-        quantity,
-        item,
-        component,
-        float(s.peak[at]),
-        float(s.time_s[at]),
-        float(s.rms[at]),
-        hist,
-    )
-
-
-class _Collector:
-    """Running peaks and trapezoidal sums of squares, and the history if kept.
-
-    Blocks come component-major, shape (*shape, n): reductions run along
-    the contiguous time axis. A kept history is stored the same way and
-    handed out as a time-major view, shape (n_samples, *shape).
-    """
-
-    def __init__(self, shape: tuple[int, ...], n_samples: int, keep: bool) -> None:
-        self.store = np.empty((*shape, n_samples)) if keep else None
-        self.peak = np.full(shape, -1.0)
-        self.at = np.zeros(shape, dtype=np.intp)
-        self.sumsq = np.zeros(shape)
-        self.first: FloatArray = np.zeros(shape)
-        self.last: FloatArray = np.zeros(shape)
-
-    def add(self, k0: int, block: FloatArray) -> None:
-        """Take samples ``k0 .. k0 + n - 1`` of a block shaped (*shape, n)."""
-        if self.store is not None:
-            self.store[..., k0 : k0 + block.shape[-1]] = block
-        top = np.maximum(block.max(axis=-1), -block.min(axis=-1))
-        better = top > self.peak
-        if np.any(better):
-            # The time of a new peak: rare once the response has built up.
-            i = np.argmax(np.abs(block[better]), axis=-1)
-            self.at[better] = i + k0
-            self.peak[better] = top[better]
-        self.sumsq += np.einsum("...k,...k->...", block, block)
-        if k0 == 0:
-            self.first = block[..., 0].copy()
-        self.last = block[..., -1].copy()
-
-    def series(self, n_steps: int, dt: float) -> Series:
-        """The finished :class:`Series`."""
-        if n_steps == 0:
-            rms = np.abs(self.first)
-        else:
-            # Trapezoidal rule: the end samples weigh 1/2.
-            total = self.sumsq - 0.5 * (self.first**2 + self.last**2)
-            rms = np.sqrt(np.maximum(total, 0.0) / n_steps)
-        history = None if self.store is None else np.moveaxis(self.store, -1, 0)
-        return Series(history=history, peak=self.peak, time_s=self.at * dt, rms=rms)
-
-
 # ---- the simulation ----------------------------------------------------------
 
 
@@ -892,6 +701,37 @@ def simulate(
         non-finite samples, a missing ``n_steps`` without any history, or
         initial conditions of the wrong shape.
     """
+    h, n, size, given = _checked_run(dt, n_steps, chunk, ground_acceleration, load)
+    steps = _steps(model, h, n, given, x0, v0)
+    # q'' = M^-1 f + (the part the modes give): M^-1 = Phi Phi^T.
+    inverse_mass = (model.shapes @ model.shapes.T)[:, given.slots[: given.n_load]]
+    outputs = Outputs(points, supports, n + 1, history)
+    total = n + 1
+    for k0 in range(0, total, size):
+        k1 = min(k0 + size, total)
+        inputs = given.block(k0, k1)
+        out = steps[0].advance(inputs)
+        for step in steps[1:]:
+            out += step.advance(inputs)
+        x, v, a = out[:6], out[6:12], out[12:]
+        # Absolute acceleration from Eq. (T1), never by differences:
+        # q'' = x'' + a_g = M^-1 f - Phi (D eta' + Omega^2 eta); a_g cancels.
+        if given.n_load:
+            a += inverse_mass @ inputs[: given.n_load]
+        outputs.add(k0, x, v, a)
+        if progress is not None:
+            progress(k1, total)
+    return outputs.result(n, h)
+
+
+def _checked_run(
+    dt: float,
+    n_steps: int | None,
+    chunk: int,
+    ground_acceleration: ArrayLike | Mapping[str | int, ArrayLike] | None,
+    load: ArrayLike | Mapping[str | int, ArrayLike] | None,
+) -> tuple[float, int, int, _Inputs]:
+    """The step, number of steps, block size and inputs of a run, checked."""
     h = float(dt)
     if not (math.isfinite(h) and h > 0.0):
         raise ValueError(f"dt must be finite and positive, got {dt!r}")
@@ -913,11 +753,22 @@ def simulate(
     size = int(chunk)
     if size < 1:
         raise ValueError("chunk must be >= 1")
+    return h, n, size, given
+
+
+def _steps(
+    model: TransientModel,
+    h: float,
+    n: int,
+    given: _Inputs,
+    x0: ArrayLike | None,
+    v0: ArrayLike | None,
+) -> list[_PoleStep | _SchurStep]:
+    """The exact steps of every group, from the initial conditions."""
     mphi = model.mass @ model.shapes  # Phi^T M x gives the modal coordinates
     eta0 = mphi.T @ _initial(x0, "x0")
     deta0 = mphi.T @ _initial(v0, "v0")
     eigen = [g for g in model.groups if isinstance(g, _Eigen)]
-    filt = filter_for((n + 1) * 2 * model.shapes.shape[0])
     steps: list[_PoleStep | _SchurStep] = []
     if eigen:
         steps.append(_PoleStep(model, eigen, h, eta0, deta0, given.slots))
@@ -926,223 +777,4 @@ def simulate(
         for g in model.groups
         if isinstance(g, _Schur)
     ]
-    for step in steps:
-        step.filt = filt
-    # q'' = M^-1 f + (the part the modes give): M^-1 = Phi Phi^T.
-    inverse_mass = (model.shapes @ model.shapes.T)[:, given.slots[: given.n_load]]
-
-    pts = {
-        name: point_transform(np.asarray(r, dtype=float))
-        for name, r in (points or {}).items()
-    }
-    names: tuple[str, ...] = ()
-    rows = np.zeros((0, 6))
-    ks = cs = np.zeros((0, 1))
-    if supports is not None:
-        g_sup = point_transform(supports.positions)  # (n_s, 3, 6)
-        rows = np.einsum("nja,njk->nak", supports.rotations, g_sup).reshape(-1, 6)
-        ks = np.asarray(supports.k, dtype=float).reshape(-1, 1)
-        cs = np.asarray(supports.c, dtype=float).reshape(-1, 1)
-        names = tuple(supports.support_names)
-    total = n + 1
-    n_sup = len(names)
-    disp, vel, acc = (_Collector((6,), total, history) for _ in range(3))
-    p_disp = {name: _Collector((3,), total, history) for name in pts}
-    p_acc = {name: _Collector((3,), total, history) for name in pts}
-    stroke_c = _Collector((n_sup, 3), total, history) if supports is not None else None
-    force_c = _Collector((n_sup, 3), total, history) if supports is not None else None
-
-    for k0 in range(0, total, size):
-        k1 = min(k0 + size, total)
-        width = k1 - k0
-        inputs = given.block(k0, k1)
-        out = steps[0].advance(inputs)
-        for step in steps[1:]:
-            out += step.advance(inputs)
-        x, v, a = out[:6], out[6:12], out[12:]
-        # Absolute acceleration from Eq. (T1), never by differences:
-        # q'' = x'' + a_g = M^-1 f - Phi (D eta' + Omega^2 eta); a_g cancels.
-        if given.n_load:
-            a += inverse_mass @ inputs[: given.n_load]
-        disp.add(k0, x)
-        vel.add(k0, v)
-        acc.add(k0, a)
-        for name, gmat in pts.items():
-            p_disp[name].add(k0, gmat @ x)
-            p_acc[name].add(k0, gmat @ a)
-        if stroke_c is not None and force_c is not None:
-            stroke = rows @ x  # R_i^T G(r_i) x, (3 n_s, n), own axes
-            carried = ks * stroke + cs * (rows @ v)
-            stroke_c.add(k0, stroke.reshape(n_sup, 3, width))
-            force_c.add(k0, carried.reshape(n_sup, 3, width))
-        if progress is not None:
-            progress(k1, total)
-    return TransientResult(
-        dt=h,
-        n_steps=n,
-        displacement=disp.series(n, h),
-        velocity=vel.series(n, h),
-        acceleration=acc.series(n, h),
-        point_displacement={k: c.series(n, h) for k, c in p_disp.items()},
-        point_acceleration={k: c.series(n, h) for k, c in p_acc.items()},
-        support_names=names,
-        support_stroke=None if stroke_c is None else stroke_c.series(n, h),
-        support_force=None if force_c is None else force_c.series(n, h),
-    )
-
-
-def _initial(value: ArrayLike | None, name: str) -> FloatArray:
-    """An initial condition as a finite (6,) array (zero by default)."""
-    if value is None:
-        return np.zeros(6)
-    arr = np.asarray(value, dtype=float)
-    if arr.shape != (6,) or not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be 6 finite values (X ... phi_z)")
-    return arr
-
-
-# ---- the paper's free vibration (symmetric layout) ---------------------------
-
-
-@dataclass(frozen=True)
-class FreeVibration:
-    """The paper's free-vibration laws, eqs. (38)-(41), fitted to initial conditions.
-
-    Mode ``i`` (``p1, p2`` of ``(X, phi_y)``, ``p3, p4`` of ``(Y, phi_x)``,
-    ``p5`` of ``Z``, ``p6`` of ``phi_z``) moves as ``shape[:, i] C_i
-    sin(p_i t + theta_i)``:
-
-    * eq. (38): ``X = C1 sin(p1 t + theta1) + C2 sin(p2 t + theta2)``,
-      ``phi_y = mu1 C1 sin(p1 t + theta1) + mu2 C2 sin(p2 t + theta2)``;
-    * eq. (39): ``Y = C3 sin(p3 t + theta3) + C4 sin(p4 t + theta4)``,
-      ``phi_x = mu3 C3 sin(...) + mu4 C4 sin(...)``;
-    * eqs. (40), (41) with their lost phases restored (errata E6):
-      ``Z = C5 sin(p5 t + theta5)``, ``phi_z = C6 sin(p6 t + theta6)``.
-
-    with the corrected ratios ``mu1 ... mu4`` (errata E3, E4). Where a pair
-    decouples (``h = 0``) the rotational mode's ratio is undefined and its
-    shape is the unit rotation (``C`` is then its rotation amplitude).
-
-    Attributes
-    ----------
-    pulsation : ndarray, shape (6,)
-        ``p1 ... p6`` [rad/s].
-    amplitude : ndarray, shape (6,)
-        ``C1 ... C6`` [m, or rad for a pure rotation]; nan for a free mode
-        (``p = 0``, which drifts as ``a + b t`` instead).
-    phase : ndarray, shape (6,)
-        ``theta1 ... theta6`` [rad]; nan for a free mode.
-    shape : ndarray, shape (6, 6)
-        Column ``i``: the motion of mode ``i`` per unit ``C_i`` in DOF order
-        (``[1, mu]`` on its pair).
-    start : ndarray, shape (6,)
-        ``C_i sin(theta_i)``: each mode's part of the initial displacement.
-    rate : ndarray, shape (6,)
-        ``C_i p_i cos(theta_i)``: each mode's part of the initial velocity.
-    """
-
-    pulsation: FloatArray
-    amplitude: FloatArray
-    phase: FloatArray
-    shape: FloatArray
-    start: FloatArray
-    rate: FloatArray
-
-    def displacement(self, t: ArrayLike) -> FloatArray:
-        """``q(t)`` [m, rad], shape (n_t, 6), eqs. (38)-(41)."""
-        tt = np.atleast_1d(np.asarray(t, dtype=float))[:, None]
-        p = self.pulsation[None, :]
-        # a cos(p t) + b sin(p t) / p == C sin(p t + theta); sinc keeps p = 0.
-        modal = self.start * np.cos(p * tt) + self.rate * tt * np.sinc(p * tt / np.pi)
-        return np.asarray(modal @ self.shape.T)
-
-    def velocity(self, t: ArrayLike) -> FloatArray:
-        """``q'(t)`` [m/s, rad/s], shape (n_t, 6)."""
-        tt = np.atleast_1d(np.asarray(t, dtype=float))[:, None]
-        p = self.pulsation[None, :]
-        modal = -self.start * p * np.sin(p * tt) + self.rate * np.cos(p * tt)
-        return np.asarray(modal @ self.shape.T)
-
-
-# (DOF pair, paper modes, their ratio keys) of eqs. (38) and (39).
-_FREE_PAIRS = (((0, 4), (0, 1), ("mu1", "mu2")), ((1, 3), (2, 3), ("mu3", "mu4")))
-
-
-def free_vibration_closed_form(
-    q0: ArrayLike,
-    v0: ArrayLike,
-    mass: float,
-    jx: float,
-    jy: float,
-    jz: float,
-    a: float,
-    b: float,
-    h: float,
-    kx: float,
-    ky: float,
-    kz: float,
-) -> FreeVibration:
-    """Undamped free vibration of the paper's symmetric platform, eqs. (38)-(41).
-
-    The constants ``C_i, theta_i`` of the paper's laws are fitted to the
-    initial displacement and velocity; pulsations and ratios are those of
-    :func:`eli_vib.physics.closed_form.symmetric_modal` (errata applied).
-
-    Parameters
-    ----------
-    q0, v0 : array_like, shape (6,)
-        Displacement [m, rad] and velocity [m/s, rad/s] at ``t = 0`` about
-        static equilibrium, DOF order ``X ... phi_z``.
-    mass, jx, jy, jz, a, b, h, kx, ky, kz : float
-        The platform, as in :func:`eli_vib.physics.closed_form.symmetric_modal`
-        [kg, kg m^2, m, N/m].
-
-    Returns
-    -------
-    FreeVibration
-
-    Raises
-    ------
-    ValueError
-        For parameters outside the domain of ``symmetric_modal`` or initial
-        conditions that are not 6 finite values.
-
-    References
-    ----------
-    .. [1] The support-vibrations paper, section 2.2, eqs. (38)-(41), and
-       ``docs/paper-errata.md`` (E3, E4, E6).
-    """
-    x0 = _initial(q0, "q0")
-    xd0 = _initial(v0, "v0")
-    r = symmetric_modal(mass, jx, jy, jz, a, b, h, kx, ky, kz)
-    p = np.array([float(r[f"p{i}"] or 0.0) for i in range(1, 7)])
-    shape = np.zeros((6, 6))
-    for (tr, rot), modes, keys in _FREE_PAIRS:
-        ratios = [r[key] for key in keys]
-        for mode, mu in zip(modes, ratios, strict=True):
-            if mu is None:
-                # Ratio undefined: a pure rotation (both None: any basis of
-                # the repeated pulsation; take the unit translation first).
-                both = all(m is None for m in ratios)
-                first = mode == modes[0]
-                shape[tr if both and first else rot, mode] = 1.0
-            else:
-                shape[tr, mode] = 1.0  # eq. (38)/(39): [1, mu]
-                shape[rot, mode] = float(mu)
-    shape[2, 4] = 1.0  # eq. (40): Z, errata E6
-    shape[5, 5] = 1.0  # eq. (41): phi_z, errata E6
-    # Each mode's share of the initial state: q0 = shape @ start.
-    start = np.linalg.solve(shape, x0)
-    rate = np.linalg.solve(shape, xd0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        free = p == 0.0
-        amplitude = np.where(free, np.nan, np.hypot(start, rate / p))
-        phase = np.where(free, np.nan, np.arctan2(start, rate / p))
-    return FreeVibration(
-        pulsation=p,
-        amplitude=amplitude,
-        phase=phase,
-        shape=shape,
-        start=start,
-        rate=rate,
-    )
+    return steps
