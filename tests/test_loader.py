@@ -37,10 +37,37 @@ def test_bad_input_message(name):
 
 
 def test_examples_load(configs):
-    for path in configs.glob("*.yaml"):
+    import yaml  # a second reader of the same files, for the expected values
+
+    def num(x):  # PyYAML reads YAML 1.1: 8.0e8 is a string there
+        return float(x)
+
+    seen = 0
+    for path in sorted(configs.glob("*.yaml")):
         if "limits" in path.name:
             continue
-        load(path)
+        raw = yaml.safe_load(path.read_text(encoding="utf-8"))
+        system = build.to_system(load(path))
+        assert system.mass == num(raw["body"]["mass"])
+        sup = raw["supports"]
+        if isinstance(sup, dict):  # the paper's symmetric layout: four corners
+            s = sup["symmetric"]
+            want = {
+                (sx * num(s["a"]), sy * num(s["b"]), -num(s["h"]))
+                for sx in (1, -1)
+                for sy in (1, -1)
+            }
+            assert {tuple(p) for p in system.positions.tolist()} == want
+            assert system.k.tolist() == [[num(s["stiffness"][a]) for a in "xyz"]] * 4
+        else:
+            assert system.positions.tolist() == [
+                [num(v) for v in x["position"]] for x in sup
+            ]
+            assert system.k.tolist() == [
+                [num(x["stiffness"][a]) for a in "xyz"] for x in sup
+            ]
+        seen += 1
+    assert seen == 2  # eli-np-platform.yaml, machine-on-mounts.yaml
 
 
 def test_yaml12_floats_are_numbers(tmp_path):
@@ -110,7 +137,10 @@ def test_free_directions_are_not_an_error(tmp_path):
         "body: {mass: 10, radii_of_gyration: {x: 1, y: 1, z: 1}}\n"
         "supports: {symmetric: {a: 1, b: 1, h: 0, stiffness: {x: 0, y: 0, z: 1.0e4}}}\n"
     )
-    load(f)
+    system = build.to_system(load(f))
+    # loaded as written: no error, no stiffness invented for the free X, Y
+    assert system.k.tolist() == [[0.0, 0.0, 1.0e4]] * 4
+    assert system.mass == 10.0
 
 
 # --- YAML 1.2 core schema: numbers as engineers read them ---------------------
