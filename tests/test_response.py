@@ -493,9 +493,16 @@ def test_infinite_floor_input_at_zero_frequency() -> None:
     motion = point_motion(q, [40.0, 15.0, -3.5], w)
     for value in motion.values():
         assert not np.any(np.isnan(value))
-    # At 2 rad/s (well below the 6 rad/s modes) the point follows the floor:
-    # acceleration close to the input, not exactly (dynamic amplification).
-    assert abs(motion["acceleration"][1, 2]) == pytest.approx(1.0, rel=0.2)
+    # At 2 rad/s the symmetric layout under a vertical floor moves in the
+    # bounce only: the point's acceleration is the floor's times the one-DOF
+    # transmissibility (4 kz + i w 4 cz) / (4 kz - m w^2 + i w 4 cz).
+    kz, cz, w2 = 4 * 1.2e9, 4 * 1e7, 2.0
+    t = (kz + 1j * w2 * cz) / (kz - 5.4e7 * w2**2 + 1j * w2 * cz)
+    # 1e-12: modal superposition vs the closed form, round-off only
+    assert motion["acceleration"][1, 2] == pytest.approx(t, rel=1e-12)
+    assert abs(t) > 1.01  # amplified, not the floor's own 1 m/s^2
+    # no rocking: x and y of the point stay at rest (exact symmetry)
+    assert np.all(motion["acceleration"][1, :2] == 0)
 
 
 # ---------------------------------------------------------------------------
