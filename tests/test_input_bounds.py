@@ -111,3 +111,89 @@ def test_spectrum_periods_flag_is_one_line(tmp_path, capsys):
         "error: --periods 1e-160,1: a period must be 0 or from 0.0001 to 10000 s "
         "(got 1e-160)\n"
     )
+
+
+@pytest.fixture
+def record(tmp_path):
+    rec = tmp_path / "r.csv"
+    rec.write_text("time,acc (g)\n0,0\n0.01,0.1\n0.02,0\n")
+    return rec
+
+
+@pytest.mark.parametrize("scale", ["1e200", "-2e6"])
+def test_the_scale_flag_is_bounded_as_the_file_is(tmp_path, capsys, record, scale):
+    # Issue 15: the file caps a record's scale at 1e6, the flag took 1e200
+    # (nan results).
+    f = _platform(tmp_path)
+    code, out, err = run_cli(
+        ["simulate", f, "--ground", record, "--scale", scale], capsys
+    )
+    assert code == 2 and out == ""
+    assert err == (
+        f"error: --scale {float(scale)!r}: a record's factor must be finite and at "
+        "most 1e+06 in size (as the file's scale)\n"
+    )
+
+
+def test_a_tiny_dt_is_refused_with_a_short_step_count(tmp_path, capsys):
+    # Issue 15: the count had 400 digits. 4.12 s (the default duration of the
+    # example: five periods of its slowest mode) at 1e-300 s.
+    f = _platform(tmp_path)
+    code, _, err = run_cli(
+        ["simulate", f, "--initial", "Z=0.01", "--dt", "1e-300"], capsys
+    )
+    assert code == 2
+    assert err.startswith("error: ") and err.count("\n") == 1
+    assert err.endswith(
+        " s at 1e-300 s is 4.12e+300 steps (1 to 20,000,000): give a larger --dt "
+        "or a shorter --duration\n"
+    )
+    assert len(err) < 140
+
+
+def test_resample_of_a_denormal_step_is_one_line(capsys, record):
+    # Issue 15: a raw RuntimeWarning and "cannot convert float infinity to
+    # integer".
+    code, out, err = run_cli(["spectrum", record, "--resample", "5e-324"], capsys)
+    assert code == 2 and out == ""
+    assert err == "error: --resample 5e-324: the time step must be from 1e-06 to 10 s\n"
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (
+            ["--code", "EC8", "--ground", "A", "--ag", "2", "--td", "0.3"],
+            "--td 0.3: corner periods must be 0 < TB <= TC <= TD (got 0.15, 0.4, 0.3 s)",
+        ),
+        (
+            ["--code", "P100", "--ag", "2", "--tc", "1.2", "--tb", "1.5", "--td", "2"],
+            "--tb 1.5, --tc 1.2, --td 2: corner periods must be 0 < TB <= TC <= TD "
+            "(got 1.5, 1.2, 2 s)",
+        ),
+        (
+            ["--code", "P100", "--ag", "2", "--td", "0.5"],
+            "--td 0.5: vertical spectrum: corner periods must be 0 < TB <= TC <= TD "
+            "(got 0.072, 0.72, 0.5 s)",
+        ),
+    ],
+)
+def test_corner_period_errors_name_the_flags(tmp_path, capsys, args, message):
+    # EC8 type 1 ground A: TB 0.15, TC 0.4 s; P100 TC 1.6 s: TCv = 0.45 TC
+    # = 0.72 s, TBv = 0.1 TCv = 0.072 s (the issue: --td was not named).
+    f = _platform(tmp_path)
+    code, _, err = run_cli(["seismic", f, *args], capsys)
+    assert code == 2
+    assert err == f"error: {message}\n"
+
+
+def test_a_csv_given_as_limits_is_quoted_short(tmp_path, capsys):
+    # Issue 15: the whole CSV was quoted in one line.
+    f = _platform(tmp_path)
+    lim = tmp_path / "ground-site.csv"
+    code, _, err = run_cli(["check", f, "--limits", lim], capsys)
+    assert code == 2
+    assert err == (
+        f"{lim}:2:1: the top level must be a mapping (got "
+        "'band_hz,x,y,z 1,2.1e-07,2.1e-07,3e-07 1.25,2.1e-07,2.1e-0...')\n"
+    )

@@ -336,7 +336,7 @@ def test_resample_only_where_asked(tmp_path):
         with pytest.raises(UsageError) as exc:
             read_record(p, resample=tiny)
         assert str(exc.value) == (
-            f"--resample {tiny:.3g}: the time step must be from 1e-06 to 10 s"
+            f"--resample {tiny!r}: the time step must be from 1e-06 to 10 s"
         )
     long = write(tmp_path, "long.csv", "time,acc\n0,0\n5,1\n10,0\n")
     # 10 s at 1e-6 s is 1e7 + 1 steps (within 2e7); 100 s would be 1e8 + 1

@@ -16,6 +16,9 @@ MAX_AMPLITUDE = 1e15
 """Largest excitation amplitude (N, N m, m, m/s, m/s^2)."""
 MAX_FREQUENCY_HZ = 1e6
 """Largest frequency in a limit [Hz]."""
+MAX_RECORD_SCALE = 1e6
+"""Largest factor on a ground record, in size (the file's ``scale`` and
+``--scale`` alike) [-]."""
 MAX_AG_M_S2 = 20.0
 """Largest design ground acceleration [m/s^2] (about 2 g): a larger number is
 cm/s^2 (gal) or a typo, and is refused."""
@@ -33,3 +36,12 @@ def low_ag_doubt(ag_m_s2: float) -> str | None:
         f"ag = {ag:g} m/s^2 is {ag / STANDARD_GRAVITY:.3g} g; if {ag:g} g is "
         f"meant, write {ag:g}g (ag is in m/s^2)"
     )
+
+
+QUOTE_CHARS = 60
+"""Most characters of a user's text quoted in a message."""
+
+
+def quote(text: str) -> str:
+    """``text`` cut to :data:`QUOTE_CHARS` characters (``...`` marks the cut)."""
+    return text if len(text) <= QUOTE_CHARS else text[: QUOTE_CHARS - 3] + "..."

@@ -19,6 +19,7 @@ from typing import Any, TypeVar
 import yaml
 from pydantic import BaseModel, ValidationError
 
+from eli_vib.config.bounds import quote
 from eli_vib.config.models import UNION_TAGS
 from eli_vib.errors import FieldError, InputError, format_path
 from eli_vib.files import MAX_FILE_BYTES, display_name, read_text
@@ -428,8 +429,8 @@ def _kind(value: Any) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, str):
-        return repr(value)
-    return str(value)
+        return repr(quote(value))
+    return quote(str(value))
 
 
 def _source(doc: Document, loc: Loc, value: Any) -> str:
@@ -437,8 +438,8 @@ def _source(doc: Document, loc: Loc, value: Any) -> str:
     node = doc.nodes.get(loc)
     if isinstance(node, yaml.ScalarNode) and not isinstance(value, (dict, list)):
         if isinstance(value, str):
-            return repr(node.value)
-        return str(node.value) if node.value != "" else "nothing"
+            return repr(quote(node.value))
+        return quote(str(node.value)) if node.value != "" else "nothing"
     return _kind(value)
 
 

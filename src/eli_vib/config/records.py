@@ -33,6 +33,7 @@ import numpy as np
 import numpy.typing as npt
 
 from eli_vib import STANDARD_GRAVITY
+from eli_vib.config.bounds import quote
 from eli_vib.config.spectrum_options import (
     DEFAULT_DAMPING,
     DEFAULT_PERIODS,
@@ -289,7 +290,7 @@ def _resample_option(resample: bool | float) -> float | bool:
         raise UsageError(f"--resample {resample}: the time step must be > 0 [s]")
     if not MIN_DT_S <= step <= MAX_DT_S:
         raise UsageError(
-            f"--resample {resample:.3g}: the time step must be from {MIN_DT_S:g} to "
+            f"--resample {step!r}: the time step must be from {MIN_DT_S:g} to "
             f"{MAX_DT_S:g} s"
         )
     return step
@@ -343,7 +344,7 @@ def _values(
                     where.append((i + 1, m.start() + p.start() + 1))
                 continue
             raise InputError(
-                [f"{name}:{i + 1}:{m.start() + 1}: not a number: '{token}'"]
+                [f"{name}:{i + 1}:{m.start() + 1}: not a number: '{quote(token)}'"]
             )
     return np.array(values, dtype=np.float64), where
 
@@ -504,7 +505,7 @@ def _bounded(
         raise InputError(
             [
                 f"{name}:{line}:{col}: an acceleration of {abs(si[big[0]]):.3g} "
-                f"m/s^2 ('{token}') is more than the {MAX_RECORD_M_S2:g} m/s^2 "
+                f"m/s^2 ('{quote(token)}') is more than the {MAX_RECORD_M_S2:g} m/s^2 "
                 "a ground record may have (a wrong unit?)"
             ]
         )
@@ -517,7 +518,9 @@ def _finite(
     if len(bad):
         line, col = where[bad[0]]
         token = lines[line - 1][col - 1 :].split()[0]
-        raise InputError([f"{name}:{line}:{col}: not a finite number: '{token}'"])
+        raise InputError(
+            [f"{name}:{line}:{col}: not a finite number: '{quote(token)}'"]
+        )
 
 
 def _column(cell: str) -> tuple[str, str | None]:
@@ -599,7 +602,7 @@ def _csv_unit(
             [
                 f"{name}:{line}:1: expected a header of 2 columns, time and "
                 f"acceleration (got {len(header)}: "
-                f"{_quote(', '.join(h.strip() for h in header))})"
+                f"{quote(', '.join(h.strip() for h in header))})"
             ]
         )
     t_base, t_unit = _column(header[0])
@@ -608,7 +611,7 @@ def _csv_unit(
             [
                 f"{name}:{line}:{cols[0]}: the first column must be the time in "
                 f"seconds, named 'time' or 'time (s)', in a header row "
-                f"(got '{_quote(header[0].strip())}')"
+                f"(got '{quote(header[0].strip())}')"
             ]
         )
     a_base, a_unit_text = _column(header[1])
@@ -617,7 +620,7 @@ def _csv_unit(
             [
                 f"{name}:{line}:{cols[1]}: the second column must be the "
                 "acceleration, named 'acc', 'acc (g)' or 'acc (m/s2)' "
-                f"(got '{_quote(header[1].strip())}')"
+                f"(got '{quote(header[1].strip())}')"
             ]
         )
     file_unit = None
@@ -626,22 +629,13 @@ def _csv_unit(
         if file_unit is None:
             raise InputError(
                 [
-                    f"{name}:{line}:{cols[1]}: unknown unit '{_quote(a_unit_text)}' "
-                    f"in '{_quote(header[1].strip())}' (expected g or m/s2)"
+                    f"{name}:{line}:{cols[1]}: unknown unit '{quote(a_unit_text)}' "
+                    f"in '{quote(header[1].strip())}' (expected g or m/s2)"
                 ]
             )
     if file_unit is not None and option is not None and file_unit != option:
         raise _conflict(f"{name}:{line}:{cols[1]}", file_unit, option)
     return file_unit or option or "m/s2", file_unit is None and option is None
-
-
-QUOTE_CHARS = 60
-"""Most characters of a user's text quoted in a message."""
-
-
-def _quote(text: str) -> str:
-    """``text`` cut to :data:`QUOTE_CHARS` characters (``...`` marks the cut)."""
-    return text if len(text) <= QUOTE_CHARS else text[: QUOTE_CHARS - 3] + "..."
 
 
 def _csv_cells(data: list[tuple[int, list[str]]], line: int, name: str) -> FloatArray:
@@ -669,7 +663,7 @@ def _csv_cells(data: list[tuple[int, list[str]]], line: int, name: str) -> Float
                 what = "not a finite number"
             if not math.isfinite(v):
                 raise InputError(
-                    [f"{name}:{ln}:{col}: {what}: '{_quote(cell.strip())}'"]
+                    [f"{name}:{ln}:{col}: {what}: '{quote(cell.strip())}'"]
                 )
             table[k, j] = v
     steps = np.diff(table[:, 0])

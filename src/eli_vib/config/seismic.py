@@ -266,8 +266,17 @@ def _corners(spec: SeismicSpec, s: CodeSpectrum) -> CodeSpectrum:
             s.beta0,
         )
     except ValueError as exc:  # corner periods out of order
-        names = [n for n in ("tb_s", "tc_s", "td_s") if getattr(spec, n) is not None]
-        _fail(spec, names[0] if names else "code", str(exc))
+        _corner_error(spec, str(exc))
+
+
+def _corner_error(spec: SeismicSpec, message: str) -> NoReturn:
+    """Corner periods out of order: positioned in the file, or naming the flags."""
+    names = [n for n in ("tb_s", "tc_s", "td_s") if getattr(spec, n) is not None]
+    flags = [n for n in names if n not in spec.origin]
+    if flags:
+        given = ", ".join(f"{_flag(n)} {getattr(spec, n):g}" for n in flags)
+        raise UsageError(f"{given}: {message}")
+    _fail(spec, names[0] if names else "code", message)
 
 
 def _ec8(
@@ -316,7 +325,7 @@ def _p100(
         try:
             base = CodeSpectrum(ag, 1.0, spec.tb_s, tc, spec.td_s, 2.5)
         except ValueError as exc:  # corner periods out of order
-            _fail(spec, "tb_s", str(exc))
+            _corner_error(spec, str(exc))
         vertical = p100(ag, 1.6, vertical=True)  # replaced below by TD's
     if spec.td_s is not None or tc not in P100_CORNERS:
         # the vertical spectrum's TDv is the TD in force (3.1.2), its TCv
@@ -328,7 +337,7 @@ def _p100(
                 ratio * ag, 1.0, tb_over * tc_over * tc, tc_over * tc, td, beta0v
             )
         except ValueError as exc:
-            _fail(spec, "td_s", f"vertical spectrum: {exc}")
+            _corner_error(spec, f"vertical spectrum: {exc}")
     description.update(
         {
             "TC_s": tc,

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from eli_vib import DOF_NAMES
-from eli_vib.config.bounds import MAX_AMPLITUDE
+from eli_vib.config.bounds import MAX_AMPLITUDE, MAX_RECORD_SCALE
 from eli_vib.config.records import read_record
 from eli_vib.design import Design, GroundRecord, Pulse, SimulateSpec
 from eli_vib.errors import InputError, UsageError
@@ -140,8 +140,11 @@ def from_flags(
     ground = []
     for i, path in enumerate(grounds):
         scale = scales[i] if i < len(scales) else 1.0
-        if not math.isfinite(scale):
-            raise UsageError(f"--scale must be a finite number (got {scale})")
+        if not (math.isfinite(scale) and abs(scale) <= MAX_RECORD_SCALE):
+            raise UsageError(
+                f"--scale {scale!r}: a record's factor must be finite and at most "
+                f"{MAX_RECORD_SCALE:g} in size (as the file's scale)"
+            )
         ground.append(
             GroundRecord(path, axes[i] if i < len(axes) else "X", scale, units)
         )
@@ -204,16 +207,17 @@ def build(
     duration_s = spec.duration_s
     if duration_s is None:
         duration_s = length + FREE_PERIODS / slowest
-    n_steps = math.ceil(duration_s / dt_s - 1e-9)
-    if not 1 <= n_steps <= MAX_STEPS:
+    steps = duration_s / dt_s - 1e-9  # (a float: 1e300 steps has 300 digits)
+    if not 1 <= math.ceil(min(steps, 2.0 * MAX_STEPS)) <= MAX_STEPS:
         message = (
-            f"{duration_s:g} s at {dt_s:g} s is {n_steps:,} steps (1 to "
+            f"{duration_s:g} s at {dt_s:g} s is {steps:.3g} steps (1 to "
             f"{MAX_STEPS:,}): give a larger --dt or a shorter --duration"
         )
         where = spec.origin.get("dt_s") or spec.origin.get("duration_s")
         if where:  # a value of the platform file: say where it is
             raise InputError([f"{where}: {message.replace('--', '')}"])
         raise UsageError(message)
+    n_steps = math.ceil(steps)
     t = np.arange(n_steps + 1) * dt_s
     ground: dict[str | int, np.ndarray] = {}
     for rec, axis, scale in records:
