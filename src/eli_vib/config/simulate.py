@@ -207,17 +207,17 @@ def build(
     duration_s = spec.duration_s
     if duration_s is None:
         duration_s = length + FREE_PERIODS / slowest
-    steps = duration_s / dt_s - 1e-9  # (a float: 1e300 steps has 300 digits)
-    if not 1 <= math.ceil(min(steps, 2.0 * MAX_STEPS)) <= MAX_STEPS:
+    count = duration_s / dt_s - 1e-9  # (a float: 1e300 steps has 300 digits)
+    if not 1 <= math.ceil(min(count, 2.0 * MAX_STEPS)) <= MAX_STEPS:
         message = (
-            f"{duration_s:g} s at {dt_s:g} s is {steps:.3g} steps (1 to "
+            f"{duration_s:g} s at {dt_s:g} s is {count:.3g} steps (1 to "
             f"{MAX_STEPS:,}): give a larger --dt or a shorter --duration"
         )
         where = spec.origin.get("dt_s") or spec.origin.get("duration_s")
         if where:  # a value of the platform file: say where it is
             raise InputError([f"{where}: {message.replace('--', '')}"])
         raise UsageError(message)
-    n_steps = math.ceil(steps)
+    n_steps = math.ceil(count)
     t = np.arange(n_steps + 1) * dt_s
     ground: dict[str | int, np.ndarray] = {}
     for rec, axis, scale in records:
