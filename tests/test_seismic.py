@@ -1024,3 +1024,44 @@ def test_record_spectrum_on_the_decoupled_x_mode(flat_yaml, capsys):
     assert 0.3 * G < psa < 2.0 * G
     spectrum = RecordSpectrum(acc, rec.dt_s)
     assert float(spectrum.sa(T_X, ZETA_X)[0]) == pytest.approx(psa, rel=1e-9)
+    # An independent time integration, written here: the X mode is the
+    # oscillator u'' + 2 zeta w u' + w^2 u = -a_g (Gamma^2 / m = 1 on the
+    # decoupled layout), driven by the record linear between samples.
+    peak = sdof_peak_by_expm(acc, rec.dt_s, T_X, ZETA_X)
+    # 2.5e-3: the package reads the peak at >= 50 points per period (at most
+    # 0.2 % low); the reference at 20 sub-steps per sample (~700 per period,
+    # ~1e-5 low); the rest is round-off
+    assert x == pytest.approx(peak, rel=2.5e-3)
+    # and not above it by more than the reference's own sampling error
+    # (1 - cos(pi / n) ~ 1e-5 at n ~ 700 points per period)
+    assert x <= peak * (1 + 2e-5)
+
+
+def sdof_peak_by_expm(acc, dt, period, zeta, sub=20, tail_periods=5.0):
+    """Largest |u| of u'' + 2 zeta w u' + w^2 u = -a(t), a linear between samples.
+
+    Exact stepping of the state [u, v] over a step h with a first-order
+    hold: the matrix exponential of [[A, b0, b1], [0, 0, 1 / h], [0, 0, 0]]
+    (scipy.linalg.expm), on ``sub`` sub-steps per sample, then the free
+    vibration for ``tail_periods`` periods after the record (a = 0).
+    """
+    from scipy.linalg import expm
+
+    w = 2 * math.pi / period
+    h = dt / sub
+    a_mat = np.array([[0.0, 1.0], [-(w**2), -2 * zeta * w]])
+    aug = np.zeros((4, 4))
+    aug[:2, :2] = a_mat
+    aug[1, 2] = -1.0  # forcing -a: a = a_k + (a_{k+1} - a_k) s / h
+    aug[2, 3] = 1.0 / h
+    e = expm(aug * h)
+    phi, g0, g1 = e[:2, :2], e[:2, 2], e[:2, 3]  # x1 = phi x0 + g0 a_k + g1 da
+    fine = np.interp(np.arange(len(acc) * sub) * h, np.arange(len(acc)) * dt, acc)
+    tail = int(tail_periods * period / h)
+    a = np.concatenate([fine, np.zeros(tail + 1)])
+    x = np.zeros(2)
+    peak = 0.0
+    for k in range(a.size - 1):
+        x = phi @ x + g0 * a[k] + g1 * (a[k + 1] - a[k])
+        peak = max(peak, abs(x[0]))
+    return peak
