@@ -203,3 +203,40 @@ def _outcome(p):
     except InputError as exc:
         return tuple(exc.lines)
     return (r.dt_s, r.acceleration_m_s2.tolist())
+
+
+def test_a_long_spectrum_table_is_read(tmp_path, monkeypatch):
+    # 200,000 rows (the old limit was 100,000 rows and 2 MiB)
+    from eli_vib.config import seismic
+
+    n = 200_000
+    periods = np.round(np.linspace(0.01, 10, n), 8)
+    assert np.all(np.diff(periods) > 0)
+    p = tmp_path / "sa.csv"
+    p.write_text(
+        "period,sa (m/s2)\n" + "".join(f"{t:.8f},{0.5 + t:.8f}\n" for t in periods)
+    )
+    monkeypatch.setattr(seismic, "csv_rows", _no_slow_path)  # numpy reads it
+    table = seismic.read_spectrum_table(p)
+    np.testing.assert_array_equal(table.periods_s, periods)
+
+
+@settings(max_examples=100, deadline=None)
+@given(cells=st.lists(st.tuples(NUMBER, NUMBER), min_size=0, max_size=5))
+def test_the_fast_table_path_agrees_with_the_slow_one(tmp_path_factory, cells):
+    from eli_vib.config import seismic
+
+    p = tmp_path_factory.mktemp("s") / "sa.csv"
+    p.write_text("period,sa (g)\n" + "".join(f"{t},{a}\n" for t, a in cells))
+
+    def outcome():
+        try:
+            t = seismic.read_spectrum_table(p)
+        except InputError as exc:
+            return tuple(exc.lines)
+        return (t.periods_s.tolist(), t.sa_m_s2.tolist())
+
+    fast = outcome()
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(seismic, "numeric_table", lambda *a: None)
+        assert outcome() == fast

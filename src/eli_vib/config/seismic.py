@@ -19,7 +19,7 @@ import numpy as np
 
 from eli_vib import STANDARD_GRAVITY
 from eli_vib.checks.specs import Limits
-from eli_vib.config.bounds import MAX_AG_M_S2, low_ag_doubt
+from eli_vib.config.bounds import MAX_AG_M_S2, low_ag_doubt, quote
 from eli_vib.config.build import Note, silent
 from eli_vib.config.records import (
     _cols,
@@ -30,10 +30,10 @@ from eli_vib.config.records import (
     read_record,
     unit_name,
 )
+from eli_vib.config.tables import MAX_SAMPLES, first_row, numeric_table, read_table_text
 from eli_vib.design import SEISMIC_DIRECTIONS as DIRECTIONS
 from eli_vib.design import Design, SeismicCase, SeismicSpec, SpectrumLike
 from eli_vib.errors import InputError, UsageError
-from eli_vib.files import decode, read_bytes
 from eli_vib.physics.code_spectra import (
     EC8_HORIZONTAL,
     P100_CORNERS,
@@ -46,7 +46,7 @@ from eli_vib.physics.code_spectra import (
 from eli_vib.physics.sdof import RecordSpectrum
 
 CODES = ("EC8", "P100", "CSV", "RECORD")
-MAX_TABLE_ROWS = 100_000
+MAX_TABLE_ROWS = MAX_SAMPLES
 """Most rows of a CSV spectrum."""
 _PERIOD_NAMES = ("period", "t", "period_s", "periods")
 _SA_NAMES = ("sa", "psa", "se", "acc", "acceleration")
@@ -354,7 +354,9 @@ def read_spectrum_table(path: str | Path, *, units: str | None = None) -> TableS
     The header names the columns ``period`` (or ``T``, ``period (s)``) and
     ``sa`` (or ``psa``, ``Se``), with a unit in the name (``sa (g)``,
     ``sa (m/s2)``) or ``units``; m/s^2 when neither says. Periods must
-    increase strictly. ``#`` starts a comment line.
+    increase strictly. ``#`` starts a comment line. Up to
+    :data:`MAX_TABLE_ROWS` rows, read by numpy (line by line only to say
+    where a problem is).
 
     Raises
     ------
@@ -362,16 +364,38 @@ def read_spectrum_table(path: str | Path, *, units: str | None = None) -> TableS
         With ``file:line:col`` of the bad cell.
     """
     name = str(path)
-    text = decode(read_bytes(path), name, "CSV text")
-    rows = csv_rows(text.splitlines(), name)
-    if len(rows) > MAX_TABLE_ROWS + 1:
-        line = rows[MAX_TABLE_ROWS + 1][0]
+    text = read_table_text(path, "spectrum table")
+    head = first_row(text, name)
+    if head is None:  # no header in the first lines, or odd line breaks
+        rows = csv_rows(text.splitlines(), name)
+        if not rows:
+            raise InputError([f"{name}:1:1: empty: expected a header 'period, sa'"])
+        line, header, start = rows[0][0], rows[0][1], -1
+    else:
+        line, header, start = head
+    unit = _table_unit(header, line, name, units)
+    table = None if start < 0 else numeric_table(text, start, 2)
+    if table is not None and (
+        not np.all(np.isfinite(table))
+        or np.any(table < 0)
+        or np.any(np.diff(table[:, 0]) <= 0)
+    ):
+        table = None  # the slow reading says where
+    if table is None:
+        table = _table_cells(csv_rows(text.splitlines(), name)[1:], name)
+    if len(table) > MAX_TABLE_ROWS:
         raise InputError(
             [f"{name}:{line}:1: more than {MAX_TABLE_ROWS:,} rows in a spectrum"]
         )
-    if not rows:
-        raise InputError([f"{name}:1:1: empty: expected a header 'period, sa'"])
-    line, header = rows[0]
+    if len(table) < 2:
+        last = csv_rows(text.splitlines(), name)[-1][0]
+        raise InputError([f"{name}:{last}:1: a spectrum needs at least 2 rows"])
+    factor = {"g": STANDARD_GRAVITY, "cm/s2": 0.01}.get(unit, 1.0)
+    return TableSpectrum(table[:, 0].copy(), table[:, 1] * factor, 0.05)
+
+
+def _table_unit(header: list[str], line: int, name: str, units: str | None) -> str:
+    """The unit of a spectrum table's Sa column (m/s^2 when nothing says)."""
     cols = _cols(header)
     if len(header) != 2:
         raise InputError(
@@ -385,7 +409,8 @@ def read_spectrum_table(path: str | Path, *, units: str | None = None) -> TableS
         raise InputError(
             [
                 f"{name}:{line}:{cols[0]}: the first column must be the period in "
-                f"seconds, named 'period' or 'period (s)' (got '{header[0].strip()}')"
+                "seconds, named 'period' or 'period (s)' "
+                f"(got '{quote(header[0].strip())}')"
             ]
         )
     a_base, a_unit = _column(header[1])
@@ -394,7 +419,7 @@ def read_spectrum_table(path: str | Path, *, units: str | None = None) -> TableS
             [
                 f"{name}:{line}:{cols[1]}: the second column must be the spectral "
                 f"acceleration, named 'sa', 'sa (g)' or 'sa (m/s2)' "
-                f"(got '{header[1].strip()}')"
+                f"(got '{quote(header[1].strip())}')"
             ]
         )
     file_unit = None
@@ -402,14 +427,23 @@ def read_spectrum_table(path: str | Path, *, units: str | None = None) -> TableS
         file_unit = unit_name(a_unit)
         if file_unit is None:
             raise InputError(
-                [f"{name}:{line}:{cols[1]}: unknown unit '{a_unit}' (g or m/s2)"]
+                [f"{name}:{line}:{cols[1]}: unknown unit '{quote(a_unit)}' (g or m/s2)"]
             )
     if file_unit is not None and units is not None and file_unit != units:
         raise _conflict(f"{name}:{line}:{cols[1]}", file_unit, units)
-    unit = file_unit or units or "m/s2"
+    return file_unit or units or "m/s2"
+
+
+def _table_cells(data: list[tuple[int, list[str]]], name: str) -> np.ndarray:
+    """The (period, Sa) rows, line by line: every error positioned."""
+    if len(data) > MAX_TABLE_ROWS:
+        line = data[MAX_TABLE_ROWS][0]
+        raise InputError(
+            [f"{name}:{line}:1: more than {MAX_TABLE_ROWS:,} rows in a spectrum"]
+        )
     periods: list[float] = []
     values: list[float] = []
-    for line, row in rows[1:]:
+    for line, row in data:
         cols = _cols(row)
         if len(row) != 2:
             raise InputError(
@@ -423,7 +457,10 @@ def read_spectrum_table(path: str | Path, *, units: str | None = None) -> TableS
                 v = math.nan
             if not math.isfinite(v) or v < 0:
                 raise InputError(
-                    [f"{name}:{line}:{col}: not a finite number >= 0: '{cell.strip()}'"]
+                    [
+                        f"{name}:{line}:{col}: not a finite number >= 0: "
+                        f"'{quote(cell.strip())}'"
+                    ]
                 )
             numbers.append(v)
         if periods and numbers[0] <= periods[-1]:
@@ -435,8 +472,4 @@ def read_spectrum_table(path: str | Path, *, units: str | None = None) -> TableS
             )
         periods.append(numbers[0])
         values.append(numbers[1])
-    if len(periods) < 2:
-        raise InputError([f"{name}:{line}:1: a spectrum needs at least 2 rows"])
-    factor = {"g": STANDARD_GRAVITY, "cm/s2": 0.01}.get(unit, 1.0)
-    sa = np.asarray(values, dtype=float) * factor
-    return TableSpectrum(np.asarray(periods, dtype=float), sa, 0.05)
+    return np.column_stack([periods, values]) if periods else np.empty((0, 2))
