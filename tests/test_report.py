@@ -367,7 +367,12 @@ def test_check_json_contract():
     for c, r in zip(doc["checks"], results, strict=True):
         assert CHECK_KEYS <= c.keys()
         assert (c["name"], c["passed"], c["kind"]) == (r.name, r.passed, r.kind)
-        assert (c["value"], c["limit"], c["margin"]) == (r.value, r.limit, r.margin)
+        assert (c["value"], c["margin"]) == (r.value, r.margin)
+        # the limit is echoed to 15 significant digits (a converted input's
+        # round-off dropped): at most half a unit in the 15th digit away
+        assert c["limit"] == (
+            r.limit if r.limit is None else pytest.approx(r.limit, rel=5e-15)
+        )
         assert c["detail"] == r.detail
         assert c["unit"] == CHECK_UNITS[r.kind]
     assert {c["kind"] for c in doc["checks"]} >= {"frequency", "avoid", "ground"}

@@ -399,3 +399,106 @@ def test_support_amplitudes_are_the_magnitudes_of_the_complex_route(damping):
         assert not np.isnan(f_top).any()
         if damping is None:  # the grid starts on the undamped bounce mode
             assert np.isinf(top[i, 2]) and np.isinf(f_top[i, 2])
+
+
+# --- a peak row is a resonance, not a shoulder -----------------------------
+
+
+def _two_modes(f_hz, a1=-1.0, a2=8.0, f1=3.8, f2=7.4, zeta=0.02):
+    """One DOF driven through two modes of opposite sign (modal superposition).
+
+    With these weights the curve rises from its static value to a shoulder
+    near 2.35 Hz (4 % above static), falls to an anti-resonance near 3.59 Hz,
+    then has the two resonances near 3.83 and 7.40 Hz.
+    """
+    f = np.asarray(f_hz, dtype=float)
+    x1, x2 = f / f1, f / f2
+    z = a1 / (1 - x1**2 + 2j * zeta * x1) + a2 / (1 - x2**2 + 2j * zeta * x2)
+    out = np.zeros((*np.shape(f), 6), dtype=complex)
+    out[..., Z] = z
+    return out
+
+
+def test_a_shoulder_below_the_first_mode_is_no_resonance_peak():
+    from eli_vib.physics.peaks import find_peaks, frequency_grid
+
+    nat = np.array([3.8, 7.4])
+    f = frequency_grid(0.5, 20.0, 400, True, nat)
+    amp = np.abs(_two_modes(f)[:, Z])
+    # the shoulder is an interior local maximum of the grid (what was listed)
+    inner = (amp[1:-1] > amp[:-2]) & (amp[1:-1] >= amp[2:])
+    assert np.any(inner & (f[1:-1] < 3.0))
+    peaks = find_peaks(f, _two_modes(f), _two_modes, nat)
+    assert [(p.dof, p.mode) for p in peaks] == [("Z", 1), ("Z", 2)]
+    # each within a few damping bandwidths of its own mode (zeta = 0.02: the
+    # neighbour shifts it, by less than 2 zeta)
+    for p in peaks:
+        assert p.frequency_hz == pytest.approx(nat[p.mode - 1], rel=2 * 0.02)
+
+
+def test_a_hump_above_the_last_mode_is_no_resonance_peak():
+    from eli_vib.physics.peaks import find_peaks, frequency_grid
+
+    # The mirror image: a small negative weight on the upper mode gives an
+    # anti-resonance near 8.06 Hz after it and a hump near 9.23 Hz above
+    # every natural frequency.
+    def drive(f_hz):
+        return _two_modes(f_hz, a1=1.0, a2=-0.05)
+
+    nat = np.array([3.8, 7.4])
+    f = frequency_grid(0.5, 40.0, 600, True, nat)
+    amp = np.abs(drive(f)[:, Z])
+    inner = (amp[1:-1] > amp[:-2]) & (amp[1:-1] >= amp[2:])
+    assert np.any(inner & (f[1:-1] > 9.0) & (f[1:-1] < 9.5))  # the hump
+    peaks = find_peaks(f, drive(f), drive, nat)
+    assert [p.mode for p in peaks] == [1, 2]
+    for p in peaks:  # zeta = 0.02; the other mode shifts a peak by < 2 zeta
+        assert p.frequency_hz == pytest.approx(nat[p.mode - 1], rel=2 * 0.02)
+
+
+SIX_MOUNTS = """\
+name: Machine on six mounts
+body:
+  mass: 2400.0
+  inertia: {xx: 820.0, yy: 1540.0, zz: 1790.0, xy: -65.0, xz: 110.0, yz: 24.0}
+supports:
+  - {name: fl, position: [0.95, 0.60, -0.45], stiffness: {x: 3.5e5, y: 3.5e5, z: 1.4e6},
+     damping: {x: 800, y: 800, z: 2500}, orientation: [0, -30, 0]}
+  - {name: fr, position: [0.95, -0.60, -0.45], stiffness: {x: 3.5e5, y: 3.5e5, z: 1.4e6},
+     damping: {x: 800, y: 800, z: 2500}, orientation: [0, -30, 0]}
+  - {name: rl, position: [-1.10, 0.55, -0.50], stiffness: {x: 3.0e5, y: 3.0e5, z: 1.2e6},
+     damping: {x: 700, y: 700, z: 2200}, orientation: [0, 30, 0]}
+  - {name: rr, position: [-1.10, -0.55, -0.50], stiffness: {x: 3.0e5, y: 3.0e5, z: 1.2e6},
+     damping: {x: 700, y: 700, z: 2200}, orientation: [0, 30, 0]}
+  - {name: cl, position: [-0.05, 0.6, -0.48], stiffness: {x: 2.0e5, y: 2.0e5, z: 9.0e5},
+     damping: {x: 500, y: 500, z: 1600}}
+  - {name: cr, position: [-0.05, -0.6, -0.48], stiffness: {x: 2.0e5, y: 2.0e5, z: 9.0e5},
+     damping: {x: 500, y: 500, z: 1600}}
+"""
+
+
+def test_six_mount_machine_lists_no_shoulder_of_mode_1(tmp_path):
+    from eli_vib.config.build import load_design
+
+    f = tmp_path / "six.yaml"
+    f.write_text(SIX_MOUNTS)
+    design = load_design(str(f))
+    drive = make_drive("force", 0, r=np.array([-1.2, -0.6, -0.5]))
+    result = sweep(design, [drive], Grid(0.1, 100.0, 500, True))
+    nat = result.natural_hz
+    assert nat[0] == pytest.approx(3.80, abs=0.01)  # the issue's mode 1
+    y = DOF_NAMES.index("Y")
+    amp = np.abs(result.response[:, y])
+    f_hz = result.frequency_hz
+    inner = np.flatnonzero((amp[1:-1] > amp[:-2]) & (amp[1:-1] >= amp[2:])) + 1
+    assert np.any(f_hz[inner] < 3.6)  # Y's shoulder near 3.5 Hz: a grid maximum
+    for p in result.peaks:
+        # between a peak and its mode's natural frequency the curve has no
+        # valley: the resonance explains the maximum
+        j = DOF_NAMES.index(p.dof)
+        a = np.abs(result.response[:, j])
+        lo, hi = sorted((p.frequency_hz, nat[p.mode - 1]))
+        between = np.flatnonzero((f_hz > lo) & (f_hz < hi))
+        valleys = [i for i in between if a[i] <= a[i - 1] and a[i] < a[i + 1]]
+        assert valleys == [], (p, f_hz[valleys])
+    assert not [p for p in result.peaks if p.dof == "Y" and p.frequency_hz < 3.6]

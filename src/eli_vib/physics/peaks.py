@@ -175,6 +175,166 @@ def _moving_modes(shapes: np.ndarray | None, rigid: np.ndarray | None) -> list:
     return out
 
 
+def _valleys(
+    f: FloatArray, amp: FloatArray, at: np.ndarray, dofs: np.ndarray
+) -> tuple[FloatArray, FloatArray]:
+    """The frequencies of the valleys around each grid peak ``at[k]`` of ``dofs[k]``.
+
+    A valley is an interior grid minimum of that DOF's amplitude; where the
+    curve has none before (after) the peak, the side is open: 0 (inf) Hz.
+
+    Returns
+    -------
+    lo, hi : ndarray
+        Frequencies [Hz] bounding the hump of each peak.
+    """
+    lo, hi = np.zeros(at.size), np.full(at.size, np.inf)
+    if f.size < 3:
+        return lo, hi
+    mid = amp[1:-1]
+    with np.errstate(invalid="ignore"):
+        is_min = (mid <= amp[:-2]) & (mid < amp[2:])
+    for d in np.unique(dofs):
+        k = np.flatnonzero(dofs == d)
+        minima = np.flatnonzero(is_min[:, d]) + 1
+        if not minima.size:
+            continue  # one hump: open on both sides
+        left = np.searchsorted(minima, at[k]) - 1  # last minimum before
+        right = np.searchsorted(minima, at[k], side="right")  # first after
+        lo[k] = np.where(left >= 0, f[minima[np.maximum(left, 0)]], 0.0)
+        ok = right < minima.size
+        hi[k] = np.where(ok, f[minima[np.minimum(right, minima.size - 1)]], np.inf)
+    return lo, hi
+
+
+def _resonance_mode(
+    f_peak: float,
+    lo: float,
+    hi: float,
+    nat: FloatArray,
+    modes: np.ndarray | None,
+) -> int | None:
+    """0-based mode of the resonance a peak is, or None (a hump, no resonance).
+
+    The natural frequency must lie in the peak's hump, between the valleys
+    around it: a local maximum that no natural frequency explains (two modes
+    of opposite sign make a shoulder below the first resonance) is none. Of
+    the ``modes`` that move the DOF, the nearest in log f; without them
+    (None), the nearest natural frequency.
+    """
+    every = np.arange(nat.size) if modes is None else modes
+    inside = every[(nat[every] >= lo) & (nat[every] <= hi)]
+    if not inside.size:
+        return None
+    if modes is None or f_peak <= 0:
+        return int(inside[int(np.argmin(np.abs(nat[inside] - f_peak)))])
+    return int(inside[int(np.argmin(np.abs(np.log(f_peak / nat[inside]))))])
+
+
+def _grid_peaks(
+    amp: FloatArray, inf: np.ndarray, live: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Interior grid maxima with finite neighbours, all DOFs at once: (rows, dofs)."""
+    if amp.shape[0] < 3:
+        empty = np.zeros(0, dtype=np.intp)
+        return empty, empty
+    mid, left, right = amp[1:-1], amp[:-2], amp[2:]
+    with np.errstate(invalid="ignore"):
+        is_peak = (mid > left) & (mid >= right) & live[None, :]
+    if inf.any():  # a peak has finite neighbours
+        is_peak &= ~(inf[1:-1] | inf[:-2] | inf[2:])
+    rows, dofs = np.nonzero(is_peak)
+    return rows + 1, dofs
+
+
+def _undamped_at(
+    lo: FloatArray,
+    hi: FloatArray,
+    dofs: np.ndarray,
+    nat: FloatArray,
+    evaluate: Evaluate,
+) -> FloatArray:
+    """A natural frequency in each bracket where the response is unbounded, or NaN."""
+    out = np.full(lo.size, np.nan)
+    inside_any = [nat[(nat > a) & (nat < b)] for a, b in zip(lo, hi, strict=True)]
+    candidates = sorted_unique(np.concatenate([np.zeros(0), *inside_any]))
+    if candidates.size:
+        values = np.abs(np.reshape(evaluate(candidates), (-1, 6)))
+        unbounded = {fn: ~np.isfinite(values[k]) for k, fn in enumerate(candidates)}
+        for k, inside in enumerate(inside_any):
+            for fn in inside:
+                if unbounded[fn][dofs[k]]:
+                    out[k] = fn
+                    break
+    return out
+
+
+def _refine(
+    f: FloatArray,
+    amp: FloatArray,
+    idx: np.ndarray,
+    dofs: np.ndarray,
+    evaluate: Evaluate,
+    rtol: float,
+) -> tuple[FloatArray, FloatArray]:
+    """Golden-section maxima between each peak's neighbours: (f_hz, value)."""
+    lo, hi = f[idx - 1], f[idx + 1]
+    log_space = lo > 0
+    x_lo = np.where(log_space, np.log(np.where(log_space, lo, 1.0)), lo)
+    x_hi = np.where(log_space, np.log(hi), hi)
+    tol = np.where(log_space, rtol / 10, rtol / 10 * hi)
+
+    def amplitude(x: FloatArray, which: np.ndarray) -> FloatArray:
+        fx = np.where(log_space[which], np.exp(x), x)
+        q = np.abs(np.reshape(evaluate(fx), (-1, 6)))
+        return np.asarray(q[np.arange(x.size), dofs[which]], dtype=float)
+
+    x_best, v_best = _golden_max(amplitude, x_lo, x_hi, tol)
+    f_best = np.where(log_space, np.exp(x_best), x_best)
+    grid_v = amp[idx, dofs]
+    use_grid = grid_v > v_best  # the grid point itself is the best seen
+    return np.where(use_grid, f[idx], f_best), np.where(use_grid, grid_v, v_best)
+
+
+def _resonances(
+    found: list[tuple[int, int, float, float]],
+    f: FloatArray,
+    amp: FloatArray,
+    nat: FloatArray,
+    static: FloatArray,
+    moving: list,
+) -> list[Peak]:
+    """The peaks that are resonances, each with its mode and amplification.
+
+    ``found`` holds (grid index, dof, frequency [Hz], amplitude) of every
+    candidate; ``moving`` the modes that may be credited for each DOF (None:
+    any mode).
+    """
+    at = np.array([x[0] for x in found], dtype=np.intp)
+    lo, hi = _valleys(f, amp, at, np.array([x[1] for x in found], dtype=np.intp))
+    peaks = []
+    for k, (_, dof, f_peak, value) in enumerate(found):
+        mode = None
+        if nat.size:
+            mode = _resonance_mode(f_peak, lo[k], hi[k], nat, moving[dof])
+            if mode is None:
+                continue  # a hump no resonance explains
+        st = float(static[dof])
+        negligible = np.isfinite(value) and st <= NEGLIGIBLE_STATIC * value
+        usable = np.isfinite(st) and st > 0 and not negligible
+        peaks.append(
+            Peak(
+                frequency_hz=float(f_peak),
+                dof=DOF_NAMES[int(dof)],
+                amplitude=float(value),
+                static_amplitude=st,
+                amplification=float(value / st) if usable else None,
+                mode=None if mode is None else mode + 1,
+            )
+        )
+    return peaks
+
+
 def find_peaks(
     freq_hz: ArrayLike,
     amplitude_by_dof: ArrayLike,
@@ -202,8 +362,8 @@ def find_peaks(
     rtol : float
         Relative accuracy of the refined peak frequency.
     shapes : ndarray, shape (6, n_modes), optional
-        Mode shapes: a peak is then credited to the nearest (in log f) mode
-        that moves its DOF, not merely the nearest natural frequency.
+        Mode shapes: a peak is then credited to a mode that moves its DOF,
+        not merely to a natural frequency.
     rigid : ndarray of bool, shape (n_modes,), optional
         Free modes, never credited with a peak.
 
@@ -214,13 +374,20 @@ def find_peaks(
 
     Notes
     -----
-    Grid ends are not peaks. Golden-section search on ``log f`` (on ``f``
-    when the lower neighbour is 0 Hz) over the two neighbouring intervals
-    narrows the bracket below ``rtol / 10``; since ``|Q|`` is flat at its
-    maximum, the amplitude is then exact to about ``rtol^2``. A DOF never
-    above ``ZERO_DOF`` times the largest amplitude is skipped. Infinite grid
-    values are peaks as they are; a natural frequency inside a bracket where
-    ``evaluate`` is infinite is an undamped peak.
+    A peak is a resonance: an interior local maximum of the grid whose hump
+    (between the grid minima on either side, open at a side without one)
+    holds a natural frequency (of a mode that moves the DOF, given
+    ``shapes``); it is credited to the nearest such mode in log f. A hump
+    that holds none (a shoulder that two modes of opposite sign make) is no
+    peak. With no natural frequencies at all every maximum is a peak
+    (``mode`` None). Grid ends are not peaks. Golden-section search on
+    ``log f`` (on ``f`` when the lower neighbour is 0 Hz) over the two
+    neighbouring intervals narrows the bracket below ``rtol / 10``; since
+    ``|Q|`` is flat at its maximum, the amplitude is then exact to about
+    ``rtol^2``. A DOF never above ``ZERO_DOF`` times the largest amplitude
+    is skipped. Infinite grid values are peaks as they are; a natural
+    frequency inside a bracket where ``evaluate`` is infinite is an undamped
+    peak.
     """
     f = np.asarray(freq_hz, dtype=float)
     amp = np.abs(np.asarray(amplitude_by_dof))
@@ -230,94 +397,32 @@ def find_peaks(
         raise ValueError("freq_hz must be strictly ascending")
     nat = np.asarray(natural_hz, dtype=float).ravel()
     static = np.abs(np.reshape(np.asarray(evaluate(0.0), dtype=complex), (-1, 6))[0])
-
     if f.size == 0:
         return []
     inf = ~np.isfinite(amp)
     # one pass over the amplitudes when none is infinite (the usual case)
-    any_inf = bool(inf.any())
-    finite_max = np.max(np.where(inf, 0.0, amp) if any_inf else amp, axis=0)
-    scale = float(finite_max.max())
-    live = inf.any(axis=0) | (finite_max > ZERO_DOF * scale)
-    found: list[tuple[float, int, float]] = []  # (frequency, dof, amplitude)
-    for i_f, dof in zip(*np.nonzero(inf & live), strict=True):
-        found.append((float(f[i_f]), int(dof), np.inf))
-
-    # Interior local maxima with finite neighbours, all DOFs at once.
-    if f.size >= 3:
-        mid, left, right = amp[1:-1], amp[:-2], amp[2:]
-        with np.errstate(invalid="ignore"):
-            is_peak = (mid > left) & (mid >= right) & live[None, :]
-        if any_inf:  # a peak has finite neighbours
-            is_peak &= ~(inf[1:-1] | inf[:-2] | inf[2:])
-        rows, dofs = np.nonzero(is_peak)
-    else:
-        rows = dofs = np.zeros(0, dtype=np.intp)
-    idx = rows + 1
-    lo, hi = f[idx - 1], f[idx + 1]
-
-    # A natural frequency inside a bracket where the response is unbounded
-    # (undamped) is the peak.
-    undamped_at = np.full(idx.size, np.nan)
-    inside_any = [nat[(nat > a) & (nat < b)] for a, b in zip(lo, hi, strict=True)]
-    candidates = sorted_unique(np.concatenate([np.zeros(0), *inside_any]))
-    if candidates.size:
-        values = np.abs(np.reshape(evaluate(candidates), (-1, 6)))
-        unbounded = {fn: ~np.isfinite(values[k]) for k, fn in enumerate(candidates)}
-        for k, inside in enumerate(inside_any):
-            for fn in inside:
-                if unbounded[fn][dofs[k]]:
-                    undamped_at[k] = fn
-                    break
-    refine = np.isnan(undamped_at)
-    for j in np.flatnonzero(~refine):
-        found.append((float(undamped_at[j]), int(dofs[j]), np.inf))
-
-    r = np.flatnonzero(refine)
-    if r.size:
-        rdof = dofs[r]
-        log_space = lo[r] > 0
-        x_lo = np.where(log_space, np.log(np.where(log_space, lo[r], 1.0)), lo[r])
-        x_hi = np.where(log_space, np.log(hi[r]), hi[r])
-        tol = np.where(log_space, rtol / 10, rtol / 10 * hi[r])
-
-        def amplitude(x: FloatArray, which: np.ndarray) -> FloatArray:
-            fx = np.where(log_space[which], np.exp(x), x)
-            q = np.abs(np.reshape(evaluate(fx), (-1, 6)))
-            return np.asarray(q[np.arange(x.size), rdof[which]], dtype=float)
-
-        x_best, v_best = _golden_max(amplitude, x_lo, x_hi, tol)
-        f_best = np.where(log_space, np.exp(x_best), x_best)
-        grid_v = amp[idx[r], rdof]
-        use_grid = grid_v > v_best  # the grid point itself is the best seen
-        f_best = np.where(use_grid, f[idx[r]], f_best)
-        v_best = np.where(use_grid, grid_v, v_best)
+    finite_max = np.max(np.where(inf, 0.0, amp) if inf.any() else amp, axis=0)
+    live = inf.any(axis=0) | (finite_max > ZERO_DOF * float(finite_max.max()))
+    # (grid index, dof, frequency, amplitude) of every peak
+    at_inf, dof_inf = np.nonzero(inf & live)
+    found = [
+        (int(i), int(d), float(f[i]), np.inf)
+        for i, d in zip(at_inf, dof_inf, strict=True)
+    ]
+    idx, dofs = _grid_peaks(amp, inf, live)
+    undamped = _undamped_at(f[idx - 1], f[idx + 1], dofs, nat, evaluate)
+    refine = np.isnan(undamped)
+    found += [
+        (int(idx[j]), int(dofs[j]), float(undamped[j]), np.inf)
+        for j in np.flatnonzero(~refine)
+    ]
+    if refine.any():
+        r = np.flatnonzero(refine)
+        f_best, v_best = _refine(f, amp, idx[r], dofs[r], evaluate, rtol)
         found += [
-            (float(fb), int(d), float(v))
-            for fb, d, v in zip(f_best, rdof, v_best, strict=True)
+            (int(idx[j]), int(dofs[j]), float(fb), float(v))
+            for j, fb, v in zip(r, f_best, v_best, strict=True)
         ]
-
-    moving = _moving_modes(shapes, rigid)
-    peaks = []
-    for f_peak, dof, value in found:
-        st = float(static[dof])
-        negligible = np.isfinite(value) and st <= NEGLIGIBLE_STATIC * value
-        usable = np.isfinite(st) and st > 0 and not negligible
-        mode: int | None = (
-            int(np.argmin(np.abs(nat - f_peak))) + 1 if nat.size else None
-        )
-        m = moving[dof]
-        if m is not None and m.size and f_peak > 0:
-            mode = int(m[int(np.argmin(np.abs(np.log(f_peak / nat[m]))))]) + 1
-        peaks.append(
-            Peak(
-                frequency_hz=float(f_peak),
-                dof=DOF_NAMES[dof],
-                amplitude=float(value),
-                static_amplitude=st,
-                amplification=float(value / st) if usable else None,
-                mode=mode,
-            )
-        )
+    peaks = _resonances(found, f, amp, nat, static, _moving_modes(shapes, rigid))
     peaks.sort(key=lambda p: (p.frequency_hz, DOF_NAMES.index(p.dof)))
     return peaks
