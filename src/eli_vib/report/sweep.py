@@ -273,13 +273,144 @@ def _drive_text(d: Drive) -> str:
     )
 
 
+def _peak_table(result: SweepResult) -> Any:
+    """The resonance peaks, one row each."""
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table
+
+    peaks = Table(box=box.SIMPLE_HEAD, title="Resonance peaks", title_justify="left")
+    for col, just in (
+        ("f [Hz]", "right"),
+        ("DOF", "left"),
+        ("amplitude", "right"),
+        ("amplification", "right"),
+        ("mode", "right"),
+    ):
+        peaks.add_column(col, justify=just)  # type: ignore[arg-type]
+    for p in result.peaks:
+        unit = "m" if p.dof in ("X", "Y", "Z") else "rad"
+        peaks.add_row(
+            f"{p.frequency_hz:.5g}",
+            p.dof,
+            f"{fmt(p.amplitude)} {unit}",
+            fmt(p.amplification),
+            "—" if p.mode is None else str(p.mode),
+        )
+    return peaks
+
+
+def _curve_table(result: SweepResult) -> Any:
+    """A sparkline of each moving DOF with its largest amplitude."""
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table
+
+    f = result.frequency_hz
+    curves = Table(
+        box=box.SIMPLE_HEAD,
+        title="Amplitude over frequency ("
+        + ("log-log" if result.log else "log amplitude, linear frequency")
+        + ")",
+        title_justify="left",
+    )
+    curves.add_column("DOF")
+    curves.add_column(f"{fmt(f[0])} Hz … {fmt(f[-1])} Hz")
+    curves.add_column("max", justify="right")
+    curves.add_column("at f [Hz]", justify="right")
+    amp = np.abs(result.response)
+    for i, n in enumerate(DOF_NAMES):
+        a = amp[:, i]
+        if not np.any(a > 0):
+            continue
+        j = int(np.nanargmax(np.where(np.isnan(a), -1, a)))
+        top, at = float(a[j]), float(f[j])
+        for p in result.peaks:  # refined peaks beat the grid
+            if p.dof == n and p.amplitude > top:
+                top, at = p.amplitude, p.frequency_hz
+        unit = "m" if i < 3 else "rad"
+        curves.add_row(
+            n, sparkline(f, a, log=result.log), f"{fmt(top)} {unit}", f"{at:.5g}"
+        )
+    return curves
+
+
+def _point_table(result: SweepResult) -> Any:
+    """Each point's largest displacement, velocity and acceleration per axis."""
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table
+
+    f = result.frequency_hz
+    pts = Table(
+        box=box.SIMPLE_HEAD,
+        title="Points: largest amplitude on the grid (value @ frequency)",
+        title_justify="left",
+    )
+    for col in (
+        "point",
+        "axis",
+        "displacement [m]",
+        "velocity [m/s]",
+        "acceleration [m/s²]",
+    ):
+        pts.add_column(col, justify="left" if col in ("point", "axis") else "right")
+
+    def at_max(values: np.ndarray) -> str:
+        k = int(np.argmax(values))  # amplitudes are NaN-free by design
+        if np.isnan(values[k]):  # but never report a nan as the peak
+            k = int(np.argmax(np.where(np.isnan(values), -1, values)))
+        return f"{fmt(values[k])} @ {f[k]:.4g} Hz"
+
+    w = 2.0 * np.pi * f
+    for pname, motion in result.points.items():
+        u = motion["displacement"]
+        finite = bool(np.isfinite(u).all())
+        for j, ax in enumerate(AXES):
+            d = np.abs(u[:, j])
+            if not np.any(d > 0):
+                continue
+            # |v| = omega |u|, |a| = omega^2 |u|; with infinities the
+            # point's own velocity and acceleration (inf * 0 care)
+            v = w * d if finite else np.abs(motion["velocity"][:, j])
+            acc = w * w * d if finite else np.abs(motion["acceleration"][:, j])
+            pts.add_row(pname, ax, at_max(d), at_max(v), at_max(acc))
+    return pts
+
+
+def _support_table(result: SweepResult) -> Any:
+    """Each support's largest stroke and force per own axis (long lists cut)."""
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table
+
+    f = result.frequency_hz
+    sup = Table(
+        box=box.SIMPLE_HEAD,
+        title="Supports: largest on the grid (own axes)",
+        title_justify="left",
+    )
+    for col in ("support", "axis", "stroke [m]", "force to floor [N]"):
+        sup.add_column(col, justify="left" if col in ("support", "axis") else "right")
+    assert result.supports is not None
+    names = list(result.supports)
+    stroke, i_stroke, force, i_force = result.supports.largest()
+    rows, hidden = shown_rows(len(names), False)
+    for i in rows:
+        if hidden and i == len(names) - SUMMARY_ROWS:
+            sup.add_row(f"... {hidden:,} more", "", "", "")
+        for j, ax in enumerate(AXES):
+            if not stroke[i, j] > 0:
+                continue
+            sup.add_row(
+                names[i],
+                ax,
+                f"{fmt(stroke[i, j])} @ {f[i_stroke[i, j]]:.4g} Hz",
+                f"{fmt(force[i, j])} @ {f[i_force[i, j]]:.4g} Hz",
+            )
+    return sup
+
+
 def sweep_table(
     result: SweepResult, source: str, name: str | None, *, color: bool | None = None
 ) -> str:
     """Human-readable report of ``eli-vib sweep``: peaks and curve shapes."""
-    from rich import box  # deferred with rich (see report.common.render)
-    from rich.table import Table
-
     f = result.frequency_hz
 
     def draw(console: Console) -> None:
@@ -298,118 +429,14 @@ def sweep_table(
                 "floor input: 'amplification' of a peak is its transmissibility "
                 "(response over floor motion)"
             )
-        peaks = Table(
-            box=box.SIMPLE_HEAD, title="Resonance peaks", title_justify="left"
-        )
-        for col, just in (
-            ("f [Hz]", "right"),
-            ("DOF", "left"),
-            ("amplitude", "right"),
-            ("amplification", "right"),
-            ("mode", "right"),
-        ):
-            peaks.add_column(col, justify=just)  # type: ignore[arg-type]
-        for p in result.peaks:
-            unit = "m" if p.dof in ("X", "Y", "Z") else "rad"
-            peaks.add_row(
-                f"{p.frequency_hz:.5g}",
-                p.dof,
-                f"{fmt(p.amplitude)} {unit}",
-                fmt(p.amplification),
-                "—" if p.mode is None else str(p.mode),
-            )
         if result.peaks:
-            console.print(peaks)
+            console.print(_peak_table(result))
         else:
             console.print("no resonance peak inside the range")
-        curves = Table(
-            box=box.SIMPLE_HEAD,
-            title="Amplitude over frequency ("
-            + ("log-log" if result.log else "log amplitude, linear frequency")
-            + ")",
-            title_justify="left",
-        )
-        curves.add_column("DOF")
-        curves.add_column(f"{fmt(f[0])} Hz … {fmt(f[-1])} Hz")
-        curves.add_column("max", justify="right")
-        curves.add_column("at f [Hz]", justify="right")
-        amp = np.abs(result.response)
-        for i, n in enumerate(DOF_NAMES):
-            a = amp[:, i]
-            if not np.any(a > 0):
-                continue
-            j = int(np.nanargmax(np.where(np.isnan(a), -1, a)))
-            top, at = float(a[j]), float(f[j])
-            for p in result.peaks:  # refined peaks beat the grid
-                if p.dof == n and p.amplitude > top:
-                    top, at = p.amplitude, p.frequency_hz
-            unit = "m" if i < 3 else "rad"
-            curves.add_row(
-                n, sparkline(f, a, log=result.log), f"{fmt(top)} {unit}", f"{at:.5g}"
-            )
-        console.print(curves)
+        console.print(_curve_table(result))
         if result.points:
-            pts = Table(
-                box=box.SIMPLE_HEAD,
-                title="Points: largest amplitude on the grid (value @ frequency)",
-                title_justify="left",
-            )
-            for col in (
-                "point",
-                "axis",
-                "displacement [m]",
-                "velocity [m/s]",
-                "acceleration [m/s²]",
-            ):
-                pts.add_column(
-                    col, justify="left" if col in ("point", "axis") else "right"
-                )
-
-            def at_max(values: np.ndarray) -> str:
-                k = int(np.argmax(values))  # amplitudes are NaN-free by design
-                if np.isnan(values[k]):  # but never report a nan as the peak
-                    k = int(np.argmax(np.where(np.isnan(values), -1, values)))
-                return f"{fmt(values[k])} @ {f[k]:.4g} Hz"
-
-            w = 2.0 * np.pi * f
-            for pname, motion in result.points.items():
-                u = motion["displacement"]
-                finite = bool(np.isfinite(u).all())
-                for j, ax in enumerate(AXES):
-                    d = np.abs(u[:, j])
-                    if not np.any(d > 0):
-                        continue
-                    # |v| = omega |u|, |a| = omega^2 |u|; with infinities the
-                    # point's own velocity and acceleration (inf * 0 care)
-                    v = w * d if finite else np.abs(motion["velocity"][:, j])
-                    acc = w * w * d if finite else np.abs(motion["acceleration"][:, j])
-                    pts.add_row(pname, ax, at_max(d), at_max(v), at_max(acc))
-            console.print(pts)
+            console.print(_point_table(result))
         if result.supports:
-            sup = Table(
-                box=box.SIMPLE_HEAD,
-                title="Supports: largest on the grid (own axes)",
-                title_justify="left",
-            )
-            for col in ("support", "axis", "stroke [m]", "force to floor [N]"):
-                sup.add_column(
-                    col, justify="left" if col in ("support", "axis") else "right"
-                )
-            names = list(result.supports)
-            stroke, i_stroke, force, i_force = result.supports.largest()
-            rows, hidden = shown_rows(len(names), False)
-            for i in rows:
-                if hidden and i == len(names) - SUMMARY_ROWS:
-                    sup.add_row(f"... {hidden:,} more", "", "", "")
-                for j, ax in enumerate(AXES):
-                    if not stroke[i, j] > 0:
-                        continue
-                    sup.add_row(
-                        names[i],
-                        ax,
-                        f"{fmt(stroke[i, j])} @ {f[i_stroke[i, j]]:.4g} Hz",
-                        f"{fmt(force[i, j])} @ {f[i_force[i, j]]:.4g} Hz",
-                    )
-            console.print(sup)
+            console.print(_support_table(result))
 
     return render(draw, color=color)
