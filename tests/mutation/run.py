@@ -34,6 +34,7 @@ import argparse
 import ast
 import os
 import random
+import re
 import shutil
 import subprocess
 import sys
@@ -71,6 +72,8 @@ class Mutant:
     old: str
     new: str
     why: str = ""
+    file: str = ""
+    """The module file changed, when not ``module`` itself."""
 
     def apply(self, text: str) -> str:
         """The module's text with this change made (exactly one occurrence)."""
@@ -132,6 +135,10 @@ HAND_SPEC = [
      "undamped resonance of mode 1 missed"),
 ]  # fmt: skip
 
+# Where code of a module may have moved to (the mutant still counts for the
+# module it was listed under).
+MOVED = {"physics/transient": ["physics/free_vibration", "physics/transient_output"]}
+
 # Survivors judged equivalent by reading the code (module, line text, new).
 EQUIVALENT: dict[tuple[str, str, str], str] = {}
 
@@ -143,12 +150,17 @@ def module_path(module: str, root: Path = PKG) -> Path:
 def hand_mutants(root: Path = PKG) -> list[Mutant]:
     out = []
     for module, marker, old, new, why in HAND_SPEC:
-        lines = module_path(module, root).read_text(encoding="utf-8").splitlines()
-        found = [i for i, line in enumerate(lines, 1) if marker in line]
-        if len(found) != 1:
-            print(f"warning: {module}: {marker!r} found {len(found)} times, skipped")
-            continue
-        out.append(Mutant(module, found[0], old, new, why))
+        for place in [module, *MOVED.get(module, [])]:  # a module split in two
+            path = module_path(place, root)
+            if not path.exists():
+                continue
+            lines = path.read_text(encoding="utf-8").splitlines()
+            found = [i for i, line in enumerate(lines, 1) if marker in line]
+            if len(found) == 1:
+                out.append(Mutant(module, found[0], old, new, why, place))
+                break
+        else:
+            print(f"warning: {module}: {marker!r} not found once, skipped")
     return out
 
 
@@ -280,6 +292,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=15)
     ap.add_argument("--timeout", type=float, default=240.0)
     ap.add_argument("--no-hand", action="store_true")
+    ap.add_argument("--pick", help="only mutants whose line or why matches this regex")
     ap.add_argument("--list", action="store_true", help="print the mutants only")
     ap.add_argument(
         "--source",
@@ -295,6 +308,8 @@ def main(argv: list[str] | None = None) -> int:
         out = [m for m in out if m.module in modules]
         for mod in modules:
             out += sample(mod, args.sample, args.seed, root)
+        if args.pick:
+            out = [m for m in out if re.search(args.pick, f"{m} # {m.why}")]
         return out
 
     mutants = build(PKG)
@@ -337,7 +352,7 @@ def main(argv: list[str] | None = None) -> int:
         score: dict[str, list[int]] = {m: [0, 0, 0, 0] for m in modules}
         survivors: list[Mutant] = []
         for i, mut in enumerate(mutants, 1):
-            target = module_path(mut.module, copy / "eli_vib")
+            target = module_path(mut.file or mut.module, copy / "eli_vib")
             original = target.read_text(encoding="utf-8")
             try:
                 target.write_text(mut.apply(original), encoding="utf-8")
