@@ -177,6 +177,66 @@ class SweepResult:
     its own axes, (n_freq, 3) complex [m], [N]; computed on use."""
 
 
+def _undamped_warnings(result: ModalResult, damping: Any) -> tuple[bool, list[str]]:
+    """Whether every mode is damped, and the warning about those that are not.
+
+    A mode is undamped when no damping term touches it (modal coordinates).
+    """
+    modes, model = result.modes, result.response_model
+    undamped = [
+        j
+        for j in range(6)
+        if not modes.rigid[j] and not damping.eta and not np.any(model.damping[j])
+    ]
+    if undamped and len(undamped) == int(np.sum(~modes.rigid)):
+        return False, [
+            "no damping given: the response at a natural frequency is unbounded "
+            "and reported as inf"
+        ]
+    if undamped:
+        names = ", ".join(f"{j + 1} ({modes.labels[j]})" for j in undamped)
+        return False, [
+            f"no damping acts on mode{'s' if len(undamped) > 1 else ''} {names}: "
+            "the response at a natural frequency is unbounded and reported as inf"
+        ]
+    return True, []
+
+
+def _floor_peaks(
+    f_hz: np.ndarray,
+    trans: np.ndarray,
+    transmissibility: Any,
+    base: Drive,
+    result: ModalResult,
+) -> list[Peak]:
+    """Peaks of one floor input: those of the transmissibility, scaled by the floor.
+
+    Their amplification is the transmissibility.
+    """
+    modes = result.modes
+    t_peaks = find_peaks(
+        f_hz,
+        trans,
+        transmissibility,
+        modes.frequency_hz,
+        shapes=modes.shapes,
+        rigid=modes.rigid,
+    )
+    w_peak = 2 * np.pi * np.array([p.frequency_hz for p in t_peaks])
+    g_peak = ground_displacement([base], w_peak)
+    assert g_peak is not None
+    at_peak = np.abs(g_peak[:, base.index])
+    return [
+        replace(
+            p,
+            amplitude=p.amplitude * float(at_peak[i]),
+            static_amplitude=None,
+            transmissibility=p.amplitude,
+        )
+        for i, p in enumerate(t_peaks)
+    ]
+
+
 def sweep(
     design: Design,
     drives: Sequence[Drive],
@@ -253,25 +313,7 @@ def sweep(
     else:
         trans = None
         q = np.asarray(evaluate(f_hz), dtype=complex)
-    # A mode is undamped when no damping term touches it (modal coordinates).
-    undamped = [
-        j
-        for j in range(6)
-        if not modes.rigid[j] and not damping.eta and not np.any(model.damping[j])
-    ]
-    damped = not undamped
-    warnings = list(design.warnings)
-    if undamped and len(undamped) == int(np.sum(~modes.rigid)):
-        warnings.append(
-            "no damping given: the response at a natural frequency is unbounded "
-            "and reported as inf"
-        )
-    elif undamped:
-        names = ", ".join(f"{j + 1} ({modes.labels[j]})" for j in undamped)
-        warnings.append(
-            f"no damping acts on mode{'s' if len(undamped) > 1 else ''} {names}: "
-            "the response at a natural frequency is unbounded and reported as inf"
-        )
+    damped, undamped_notes = _undamped_warnings(result, damping)
     system = design.system
     floor = ground_displacement(drives, omega)
     relative = q if floor is None else q - floor
@@ -282,33 +324,11 @@ def sweep(
     motions = {name: PointMotion(q, r, omega) for name, r in system.points.items()}
     peaks: list[Peak]
     if trans is not None:
-        # The peaks of the transmissibility are the resonances, and their
-        # amplification is the transmissibility.
         point_trans = _Lazy(
             {name: (trans, r) for name, r in system.points.items()},
             lambda qr: point_displacement(*qr),
         )
-        t_peaks = find_peaks(
-            f_hz,
-            trans,
-            transmissibility,
-            natural_hz,
-            shapes=modes.shapes,
-            rigid=modes.rigid,
-        )
-        w_peak = 2 * np.pi * np.array([p.frequency_hz for p in t_peaks])
-        g_peak = ground_displacement(base, w_peak)
-        assert g_peak is not None
-        at_peak = np.abs(g_peak[:, base[0].index])
-        peaks = [
-            replace(
-                p,
-                amplitude=p.amplitude * float(at_peak[i]),
-                static_amplitude=None,
-                transmissibility=p.amplitude,
-            )
-            for i, p in enumerate(t_peaks)
-        ]
+        peaks = _floor_peaks(f_hz, trans, transmissibility, base[0], result)
     else:
         peaks = find_peaks(
             f_hz, q, evaluate, natural_hz, shapes=modes.shapes, rigid=modes.rigid
@@ -325,5 +345,5 @@ def sweep(
         drives=list(drives),
         damped=damped,
         log=grid.log,
-        warnings=warnings,
+        warnings=[*design.warnings, *undamped_notes],
     )
