@@ -403,42 +403,9 @@ def symmetric_forced(
     amp = float(amplitude)
     with np.errstate(divide="ignore", invalid="ignore"):
         if load in ("Mx", "Fy"):
-            if sq["beta_1"] == 0.0:
-                # Uncoupled Y and phi_x: eqs. (10)-(11) analogues, see
-                # docs/closed-forms.md.
-                if load == "Mx":
-                    out["phi_x"] = amp / (jx * (sq["p_phi_x2"] - w2))
-                else:
-                    out["Y"] = amp / (mass * (sq["p_Y2"] - w2))
-            else:
-                # (p_3^2 - w^2)(p_4^2 - w^2), denominator of eq. (48)
-                d2 = (sq["lam3"] - w2) * (sq["lam4"] - w2)
-                if load == "Mx":
-                    # Eq. (48) of the support-vibrations paper (m i_x^2 = J_x)
-                    out["Y"] = sq["beta_2"] * amp / (mass * d2)
-                    out["phi_x"] = (sq["p_Y2"] - w2) * amp / (jx * d2)
-                else:
-                    # Fy: derived like eq. (48), docs/closed-forms.md
-                    out["Y"] = (sq["p_phi_x2"] - w2) * amp / (mass * d2)
-                    out["phi_x"] = sq["beta_2"] * amp / (mass * d2)
+            out.update(_forced_y_phi_x(load, sq, w2, amp, mass, jx))
         elif load in ("My", "Fx"):
-            if sq["alpha_1"] == 0.0:
-                # Uncoupled X and phi_y, docs/closed-forms.md
-                if load == "My":
-                    out["phi_y"] = amp / (jy * (sq["p_phi_y2"] - w2))
-                else:
-                    out["X"] = amp / (mass * (sq["p_X2"] - w2))
-            else:
-                # (p_1^2 - w^2)(p_2^2 - w^2), docs/closed-forms.md
-                d1 = (sq["lam1"] - w2) * (sq["lam2"] - w2)
-                if load == "My":
-                    # Eqs. (49)-(50) case, derived in docs/closed-forms.md
-                    out["X"] = -sq["alpha_2"] * amp / (mass * d1)
-                    out["phi_y"] = (sq["p_X2"] - w2) * amp / (jy * d1)
-                else:
-                    # Fx, derived in docs/closed-forms.md
-                    out["X"] = (sq["p_phi_y2"] - w2) * amp / (mass * d1)
-                    out["phi_y"] = -sq["alpha_2"] * amp / (mass * d1)
+            out.update(_forced_x_phi_y(load, sq, w2, amp, mass, jy))
         elif load == "Fz":
             # Eq. (10) with F_0 sin(w t) on the right, docs/closed-forms.md
             out["Z"] = amp / (mass * (sq["p_Z2"] - w2))
@@ -446,6 +413,55 @@ def symmetric_forced(
             # Mz: eq. (11) with M_0 sin(w t) on the right, docs/closed-forms.md
             out["phi_z"] = amp / (jz * (sq["p_phi_z2"] - w2))
     return out
+
+
+def _forced_y_phi_x(
+    load: str, sq: dict[str, float], w2: np.ndarray, amp: float, mass: float, jx: float
+) -> dict[str, np.ndarray]:
+    """Y and phi_x under ``Mx`` or ``Fy`` (see :func:`symmetric_forced`)."""
+    if sq["beta_1"] == 0.0:
+        # Uncoupled Y and phi_x: eqs. (10)-(11) analogues, see
+        # docs/closed-forms.md.
+        if load == "Mx":
+            return {"phi_x": amp / (jx * (sq["p_phi_x2"] - w2))}
+        return {"Y": amp / (mass * (sq["p_Y2"] - w2))}
+    # (p_3^2 - w^2)(p_4^2 - w^2), denominator of eq. (48)
+    d2 = (sq["lam3"] - w2) * (sq["lam4"] - w2)
+    if load == "Mx":
+        # Eq. (48) of the support-vibrations paper (m i_x^2 = J_x)
+        return {
+            "Y": sq["beta_2"] * amp / (mass * d2),
+            "phi_x": (sq["p_Y2"] - w2) * amp / (jx * d2),
+        }
+    # Fy: derived like eq. (48), docs/closed-forms.md
+    return {
+        "Y": (sq["p_phi_x2"] - w2) * amp / (mass * d2),
+        "phi_x": sq["beta_2"] * amp / (mass * d2),
+    }
+
+
+def _forced_x_phi_y(
+    load: str, sq: dict[str, float], w2: np.ndarray, amp: float, mass: float, jy: float
+) -> dict[str, np.ndarray]:
+    """X and phi_y under ``My`` or ``Fx`` (see :func:`symmetric_forced`)."""
+    if sq["alpha_1"] == 0.0:
+        # Uncoupled X and phi_y, docs/closed-forms.md
+        if load == "My":
+            return {"phi_y": amp / (jy * (sq["p_phi_y2"] - w2))}
+        return {"X": amp / (mass * (sq["p_X2"] - w2))}
+    # (p_1^2 - w^2)(p_2^2 - w^2), docs/closed-forms.md
+    d1 = (sq["lam1"] - w2) * (sq["lam2"] - w2)
+    if load == "My":
+        # Eqs. (49)-(50) case, derived in docs/closed-forms.md
+        return {
+            "X": -sq["alpha_2"] * amp / (mass * d1),
+            "phi_y": (sq["p_X2"] - w2) * amp / (jy * d1),
+        }
+    # Fx, derived in docs/closed-forms.md
+    return {
+        "X": (sq["p_phi_y2"] - w2) * amp / (mass * d1),
+        "phi_y": -sq["alpha_2"] * amp / (mass * d1),
+    }
 
 
 def symmetric_stiffness(
