@@ -10,8 +10,11 @@ from typing import Any
 
 from pydantic import BaseModel
 
-from eli_vib.config import models
+from eli_vib.config import models, models_base, models_limits
 from eli_vib.config.models import Limits, Platform, Strict
+
+MODEL_MODULES = (models_base, models_limits, models)
+"""The modules that define the input models (their sources are read)."""
 
 
 def field_docs(module_path: str | None = None) -> dict[str, dict[str, str]]:
@@ -20,11 +23,20 @@ def field_docs(module_path: str | None = None) -> dict[str, dict[str, str]]:
     Parameters
     ----------
     module_path : str, optional
-        Source file to read; defaults to :mod:`eli_vib.config.models`.
+        Source file to read; defaults to every module of :data:`MODEL_MODULES`.
     """
-    path = Path(module_path or inspect.getfile(models))
-    source = path.read_text(encoding="utf-8")
+    paths = (
+        [Path(module_path)]
+        if module_path
+        else [Path(inspect.getfile(m)) for m in MODEL_MODULES]
+    )
     docs: dict[str, dict[str, str]] = {}
+    for path in paths:
+        _read_docs(path.read_text(encoding="utf-8"), docs)
+    return docs
+
+
+def _read_docs(source: str, docs: dict[str, dict[str, str]]) -> None:
     for node in ast.walk(ast.parse(source)):
         if not isinstance(node, ast.ClassDef):
             continue
@@ -38,7 +50,6 @@ def field_docs(module_path: str | None = None) -> dict[str, dict[str, str]]:
             ):
                 text = inspect.cleandoc(nxt.value.value)
                 docs.setdefault(node.name, {})[stmt.target.id] = text
-    return docs
 
 
 def json_schema(limits_file: bool = False) -> dict[str, Any]:

@@ -1,0 +1,435 @@
+"""Pydantic models of the input files: the shared types and the platform's parts.
+
+The platform file's body, supports, damping and excitations, and the types
+every model uses (:mod:`eli_vib.config.models` gathers them all; the limits
+are in :mod:`eli_vib.config.models_limits`). Every field carries a
+docstring: they become the descriptions of the JSON Schema.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Discriminator,
+    Field,
+    Tag,
+    model_validator,
+)
+
+from eli_vib.config.bounds import (
+    MAX_AMPLITUDE,
+    MAX_COEFFICIENT,
+    MAX_FREQUENCY_HZ,
+    MAX_LENGTH,
+    MAX_MASS,
+    MIN_STIFFNESS,
+)
+from eli_vib.physics.rigid_body import inertia_problem
+
+FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+Vec3 = Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]
+
+
+def _zero_or_not_tiny(value: float) -> float:
+    if 0 < value < MIN_STIFFNESS:
+        raise ValueError(
+            f"must be 0 or at least {MIN_STIFFNESS:g} (got {value:g}): a smaller "
+            "stiffness makes the static deflection overflow"
+        )
+    return value
+
+
+Length = Annotated[float, Field(ge=-MAX_LENGTH, le=MAX_LENGTH, allow_inf_nan=False)]
+PositiveLength = Annotated[float, Field(gt=0, le=MAX_LENGTH, allow_inf_nan=False)]
+NonNegativeLength = Annotated[float, Field(ge=0, le=MAX_LENGTH, allow_inf_nan=False)]
+Point = Annotated[list[Length], Field(min_length=3, max_length=3)]
+Coefficient = Annotated[float, Field(ge=0, le=MAX_COEFFICIENT, allow_inf_nan=False)]
+StiffnessValue = Annotated[Coefficient, AfterValidator(_zero_or_not_tiny)]
+Amplitude = Annotated[
+    float, Field(ge=-MAX_AMPLITUDE, le=MAX_AMPLITUDE, allow_inf_nan=False)
+]
+FrequencyHz = Annotated[float, Field(gt=0, le=MAX_FREQUENCY_HZ, allow_inf_nan=False)]
+
+MAX_DAMPING_RATIO = 1.0
+"""A modal damping ratio must be below this (critical damping)."""
+MAX_LOSS_FACTOR = 2.0
+"""A structural loss factor must be at most this."""
+
+
+def _ratio_below_one(value: float) -> float:
+    if value >= MAX_DAMPING_RATIO:
+        raise ValueError(
+            f"must be below 1 (got {value:g}): a ratio, not percent: 0.05 for 5 %"
+        )
+    return value
+
+
+def _loss_factor_bound(value: float) -> float:
+    if value > MAX_LOSS_FACTOR:
+        raise ValueError(
+            f"must be at most {MAX_LOSS_FACTOR:g} (got {value:g}): a factor, not "
+            "percent: 0.1 for 10 %"
+        )
+    return value
+
+
+DampingRatio = Annotated[NonNegative, AfterValidator(_ratio_below_one)]
+LossFactor = Annotated[NonNegative, AfterValidator(_loss_factor_bound)]
+
+
+class Strict(BaseModel):
+    """Base of every input model: no unknown keys, no type coercion.
+
+    Field docstrings are read by :func:`json_schema` rather than by pydantic's
+    ``use_attribute_docstrings``, which parses the source at import time and
+    would slow every command down.
+    """
+
+    model_config = ConfigDict(
+        extra="forbid",
+        strict=True,
+        allow_inf_nan=False,
+        frozen=True,
+        # Validators are built on first use, so a command builds only the
+        # models it validates (``modal`` never builds the limits).
+        defer_build=True,
+    )
+
+
+class AxisValues(Strict):
+    """Non-negative values along (or about) x, y and z."""
+
+    x: Coefficient = 0.0
+    """Value along (or about) the x axis."""
+    y: Coefficient = 0.0
+    """Value along (or about) the y axis."""
+    z: Coefficient = 0.0
+    """Value along (or about) the z axis."""
+
+    def array(self) -> np.ndarray:
+        """Return ``[x, y, z]`` as an array."""
+        return np.array([self.x, self.y, self.z], dtype=float)
+
+
+class Stiffness(AxisValues):
+    """Translational stiffness along each axis [N/m]; all three are required."""
+
+    x: StiffnessValue
+    """Stiffness along x [N/m]."""
+    y: StiffnessValue
+    """Stiffness along y [N/m]."""
+    z: StiffnessValue
+    """Stiffness along z [N/m]."""
+
+
+class RotationalStiffness(AxisValues):
+    """Rotational stiffness about each axis [N m/rad]; 0 when omitted."""
+
+    x: StiffnessValue = 0.0
+    """Rotational stiffness about x [N m/rad]."""
+    y: StiffnessValue = 0.0
+    """Rotational stiffness about y [N m/rad]."""
+    z: StiffnessValue = 0.0
+    """Rotational stiffness about z [N m/rad]."""
+
+
+class Radii(Strict):
+    """Radii of gyration about axes through the centre of mass [m]."""
+
+    x: PositiveLength
+    """Radius of gyration about x [m]: J_xx = m i_x^2."""
+    y: PositiveLength
+    """Radius of gyration about y [m]: J_yy = m i_y^2."""
+    z: PositiveLength
+    """Radius of gyration about z [m]: J_zz = m i_z^2."""
+
+
+class Inertia(Strict):
+    """Inertia tensor about the centre of mass [kg m^2].
+
+    Products follow the tensor convention: ``xy = J_xy = -integral(x y dm)``.
+    """
+
+    xx: Positive
+    """Moment of inertia about x [kg m^2]."""
+    yy: Positive
+    """Moment of inertia about y [kg m^2]."""
+    zz: Positive
+    """Moment of inertia about z [kg m^2]."""
+    xy: FiniteFloat = 0.0
+    """Tensor element J_xy = -integral(x y dm) [kg m^2]."""
+    xz: FiniteFloat = 0.0
+    """Tensor element J_xz = -integral(x z dm) [kg m^2]."""
+    yz: FiniteFloat = 0.0
+    """Tensor element J_yz = -integral(y z dm) [kg m^2]."""
+
+    def tensor(self) -> np.ndarray:
+        """Return the 3x3 inertia tensor."""
+        return np.array(
+            [
+                [self.xx, self.xy, self.xz],
+                [self.xy, self.yy, self.yz],
+                [self.xz, self.yz, self.zz],
+            ]
+        )
+
+
+class Body(Strict):
+    """The rigid body: its mass and its inertia about the centre of mass."""
+
+    mass: Annotated[float, Field(gt=0, le=MAX_MASS, allow_inf_nan=False)]
+    """Mass of the body [kg]."""
+    radii_of_gyration: Radii | None = None
+    """Radii of gyration about the body axes [m] (principal axes); give this or
+    ``inertia``."""
+    inertia: Inertia | None = None
+    """Full inertia tensor about the centre of mass [kg m^2]; give this or
+    ``radii_of_gyration``."""
+
+    @model_validator(mode="after")
+    def _one_inertia(self) -> Body:
+        if (self.radii_of_gyration is None) == (self.inertia is None):
+            raise ValueError(
+                "give exactly one of 'radii_of_gyration' and 'inertia'"
+                + (" (got both)" if self.inertia is not None else " (got neither)")
+            )
+        try:
+            tensor = self.tensor()
+        except OverflowError:
+            tensor = np.full((3, 3), np.inf)
+        if not np.all(np.isfinite(tensor)):
+            raise ValueError("the inertia is too large to represent (mass x radius^2)")
+        problem = inertia_problem(tensor)
+        if problem:
+            raise ValueError(problem)
+        return self
+
+    def tensor(self) -> np.ndarray:
+        """Return the inertia tensor about the centre of mass [kg m^2]."""
+        if self.inertia is not None:
+            return self.inertia.tensor()
+        assert self.radii_of_gyration is not None
+        r = self.radii_of_gyration
+        return self.mass * np.diag([r.x**2, r.y**2, r.z**2])
+
+
+class SymmetricSupports(Strict):
+    """The paper's layout: four identical supports at (+-a, +-b, -h)."""
+
+    a: NonNegativeLength
+    """Half spacing along x: supports at x = +-a [m]."""
+    b: NonNegativeLength
+    """Half spacing along y: supports at y = +-b [m]."""
+    h: Length
+    """Height of the centre of mass above the support plane: supports at
+    z = -h [m]."""
+    stiffness: Stiffness
+    """Stiffness of each of the four supports along x, y, z [N/m]."""
+    damping: AxisValues = Field(default_factory=AxisValues)
+    """Viscous damping of each support along x, y, z [N s/m]."""
+
+
+class SymmetricBlock(Strict):
+    """Wrapper so that ``supports: {symmetric: {...}}`` selects the layout."""
+
+    symmetric: SymmetricSupports
+    """Four identical supports placed symmetrically about the centre of mass."""
+
+
+class Support(Strict):
+    """One elastic support (spring, mount, isolator) at a point of the body."""
+
+    name: str | None = None
+    """Name used in reports; defaults to ``support-N``."""
+    position: Point
+    """Support point relative to the centre of mass [m]."""
+    stiffness: Stiffness
+    """Stiffness along the support's own axes [N/m]."""
+    rotational_stiffness: RotationalStiffness = Field(
+        default_factory=RotationalStiffness
+    )
+    """Rotational stiffness about the support's own axes [N m/rad]."""
+    damping: AxisValues = Field(default_factory=AxisValues)
+    """Viscous damping along the support's own axes [N s/m]."""
+    orientation: Vec3 = [0.0, 0.0, 0.0]
+    """Support axes as the body axes rotated about body x, then body y, then
+    body z [deg] (R = Rz Ry Rx)."""
+
+
+def _supports_kind(value: Any) -> str:
+    return "list" if isinstance(value, list) else "symmetric"
+
+
+SupportsField = Annotated[
+    Annotated[SymmetricBlock, Tag("symmetric")]
+    | Annotated[list[Support], Field(min_length=1), Tag("list")],
+    Discriminator(_supports_kind),
+]
+
+UNION_TAGS = frozenset({"symmetric", "list", "name", "xyz", "one", "index", "label"})
+"""Tags pydantic inserts in error locations of tagged unions."""
+
+
+def _one_or_list(value: Any) -> str:
+    return "list" if isinstance(value, list) else "one"
+
+
+def one_or_list(item: Any) -> Any:
+    """Type of a value given either once or as a list of such values.
+
+    A discriminated union (by whether the input is a list), so that an error
+    names one field path instead of one line per member of the union.
+    """
+    return Annotated[
+        Annotated[item, Tag("one")] | Annotated[list[item], Tag("list")],
+        Discriminator(_one_or_list),
+    ]
+
+
+def _point_kind(value: Any) -> str:
+    return "name" if isinstance(value, str) else "xyz"
+
+
+PointRef = Annotated[
+    Annotated[str, Tag("name")] | Annotated[Point, Tag("xyz")],
+    Discriminator(_point_kind),
+]
+"""A point: a name from ``points`` or ``[x, y, z]`` from the CM [m]."""
+
+FORCE_DIRECTIONS = {"x": 0, "y": 1, "z": 2}
+BASE_DIRECTIONS = {"X": 0, "Y": 1, "Z": 2, "phi_x": 3, "phi_y": 4, "phi_z": 5}
+_SHORTHAND = ("force", "torque", "base")
+
+
+class Excitation(Strict):
+    """A harmonic load or ground motion, at the swept (or given) frequency."""
+
+    model_config = ConfigDict(json_schema_extra=lambda s: _excitation_schema(s))
+
+    kind: Literal["force", "torque", "base"]
+    """``force`` [N] at a point, ``torque`` [N m] on the body, or ``base``:
+    motion of the rigid floor under all supports."""
+    direction: str
+    """Axis ``x``, ``y`` or ``z`` (also ``Fz``, ``Mx`` ...) for a force or torque;
+    DOF ``X``, ``Y``, ``Z``, ``phi_x``, ``phi_y`` or ``phi_z`` for the floor."""
+    amplitude: Amplitude = 1.0
+    """Amplitude in SI: N, N m, or for the floor m (rad), m/s (rad/s) or m/s^2
+    (rad/s^2) according to ``base_input``."""
+    phase: FiniteFloat = 0.0
+    """Phase relative to the other excitations [deg]."""
+    point: PointRef | None = None
+    """Where a force acts: a name from ``points`` or ``[x, y, z]`` from the CM
+    [m]; the CM when omitted."""
+    base_input: Literal["displacement", "velocity", "acceleration"] = "displacement"
+    """What ``amplitude`` of a floor motion gives."""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _shorthand(cls, data: Any) -> Any:
+        """Accept the shorthand ``{force: Fz, at: pump}``.
+
+        It stands for ``{kind: force, direction: z, point: pump}``.
+        """
+        if not isinstance(data, dict):
+            return data
+        data = dict(data)
+        given = [k for k in _SHORTHAND if k in data]
+        if given and "kind" not in data and "direction" not in data:
+            kind = given[0]
+            if len(given) > 1:
+                raise ValueError(
+                    f"give one of {', '.join(_SHORTHAND)} (got {', '.join(given)})"
+                )
+            data["kind"], data["direction"] = kind, data.pop(kind)
+        if "at" in data and "point" not in data:
+            data["point"] = data.pop("at")
+        return data
+
+    @model_validator(mode="after")
+    def _check(self) -> Excitation:
+        if self.kind == "base":
+            if self.direction not in BASE_DIRECTIONS:
+                raise ValueError(
+                    "a base motion direction must be one of "
+                    f"{', '.join(BASE_DIRECTIONS)} (got '{self.direction}')"
+                )
+            if self.point is not None:
+                raise ValueError("a base motion moves the whole floor: remove 'point'")
+        else:
+            self.axis_index()  # raises on a bad direction
+            if self.kind == "torque" and self.point is not None:
+                raise ValueError(
+                    "a torque on a rigid body acts the same wherever it is applied: "
+                    "remove 'point'"
+                )
+        return self
+
+    def axis_index(self) -> int:
+        """Index 0-2 of the axis of a force or torque."""
+        prefix = "F" if self.kind == "force" else "M"
+        d = self.direction
+        if len(d) == 2 and d[0] == prefix:
+            d = d[1]
+        if d not in FORCE_DIRECTIONS:
+            raise ValueError(
+                f"a {self.kind} direction must be x, y or z (or {prefix}x, {prefix}y, "
+                f"{prefix}z) (got '{self.direction}')"
+            )
+        return FORCE_DIRECTIONS[d]
+
+
+class ModalDamping(Strict):
+    """Damping added to the support dampers: modal ratio or structural loss."""
+
+    ratio: one_or_list(DampingRatio) | None = None  # type: ignore[valid-type]
+    """Modal viscous damping ratio zeta (below 1; 0.05 is 5 % of critical) of
+    every mode, or one per mode in ascending order of frequency (six
+    values)."""
+    loss_factor: LossFactor | None = None
+    """Structural loss factor eta (at most 2; 0.1 for 10 %): the stiffness
+    becomes K (1 + i eta)."""
+
+    @model_validator(mode="after")
+    def _one(self) -> ModalDamping:
+        if (self.ratio is None) == (self.loss_factor is None):
+            raise ValueError("give exactly one of 'ratio' and 'loss_factor'")
+        if isinstance(self.ratio, list) and len(self.ratio) != 6:
+            raise ValueError(
+                f"'ratio' needs one value per mode: 6 (got {len(self.ratio)})"
+            )
+        return self
+
+
+def _excitation_schema(schema: dict[str, Any]) -> None:
+    """Describe the shorthand ``{force: Fz, at: pump}`` in the JSON Schema."""
+    props = schema.setdefault("properties", {})
+    props["force"] = {
+        "enum": ["Fx", "Fy", "Fz", "x", "y", "z"],
+        "description": "Shorthand for kind: force, direction: this axis.",
+    }
+    props["torque"] = {
+        "enum": ["Mx", "My", "Mz", "x", "y", "z"],
+        "description": "Shorthand for kind: torque, direction: this axis.",
+    }
+    props["base"] = {
+        "enum": list(BASE_DIRECTIONS),
+        "description": "Shorthand for kind: base, direction: this DOF.",
+    }
+    if "point" in props:
+        props["at"] = {**props["point"], "description": "Shorthand for point."}
+    required = [r for r in schema.pop("required", []) if r not in ("kind", "direction")]
+    if required:
+        schema["required"] = required
+    schema["anyOf"] = [
+        {"required": ["kind", "direction"]},
+        {"required": ["force"]},
+        {"required": ["torque"]},
+        {"required": ["base"]},
+    ]
