@@ -29,6 +29,7 @@ from pydantic import (
 
 from eli_vib.config.bounds import (
     MAX_AG_M_S2,
+    MAX_RECORD_SCALE,
 )
 from eli_vib.config.models_base import _SHORTHAND as _SHORTHAND
 from eli_vib.config.models_base import BASE_DIRECTIONS as BASE_DIRECTIONS
@@ -115,7 +116,10 @@ class GroundRecordInput(Strict):
     from the platform file's folder."""
     axis: DofName = "X"
     """The DOF the record moves the floor along."""
-    scale: Annotated[float, Field(allow_inf_nan=False, ge=-1e6, le=1e6)] = 1.0
+    scale: Annotated[
+        float,
+        Field(allow_inf_nan=False, ge=-MAX_RECORD_SCALE, le=MAX_RECORD_SCALE),
+    ] = 1.0
     """Factor on the record's values."""
     units: Literal["g", "m/s2"] | None = None
     """Unit of the values (an ``.AT2`` file says g itself; a CSV is read in
