@@ -16,8 +16,13 @@ import numpy as np
 
 from eli_vib.analysis.modal import ModalResult
 from eli_vib.design import SEISMIC_DIRECTIONS as DIRECTIONS
-from eli_vib.design import Damping, SeismicCase
-from eli_vib.physics.code_spectra import EC8_CODE_RANGE_S, beyond_code_range
+from eli_vib.design import Damping, SeismicCase, SpectrumLike
+from eli_vib.physics.code_spectra import (
+    EC8_CODE_RANGE_S,
+    TableSpectrum,
+    beyond_code_range,
+    damping_correction,
+)
 from eli_vib.physics.rigid_body import point_transform
 from eli_vib.physics.rsa import (
     combine_directions,
@@ -32,6 +37,10 @@ MASS_FRACTION_WARN = 0.90
 """Warn when a loaded direction's effective mass sums to less than this."""
 MAX_SPECTRUM_DAMPING = 0.99
 """Damping ratios of (over)damped modes are capped here for a spectrum."""
+HEAVY_DAMPING = 0.10
+"""Above this damping ratio the ``sqrt(1 + 4 zeta^2)`` combination of the
+spring and damper parts of a mode's force is warned as unconservative (within
+0.7 % of a time history at and below it for T <= 2 s) [-]."""
 
 
 @dataclass(frozen=True)
@@ -114,6 +123,237 @@ def mode_damping(
     return zeta, " + ".join(parts)
 
 
+@dataclass(frozen=True)
+class _Rows:
+    """The quantities' rows: 6 DOF, 3 per point, 3 per support (own axes)."""
+
+    b_phi: np.ndarray
+    """Each mode's unit contribution to each row (n_modes, rows)."""
+    points: slice
+    supports: slice
+    k: np.ndarray
+    """Stiffness of each support row [N/m]."""
+    loss: np.ndarray
+    """Loss-factor stiffness ``eta k`` of each support row [N/m]."""
+    c: np.ndarray
+    """Damper of each support row [N s/m]."""
+    eta: float
+    """The platform's loss factor [-]."""
+
+
+def _rows(modal: ModalResult, damping: Damping) -> _Rows:
+    system = modal.system
+    rows = [np.eye(6)]
+    rows += [point_transform(system.points[p]) for p in system.points]
+    g_sup = np.einsum(
+        "nja,njk->nak", system.rotations, point_transform(system.positions)
+    )
+    rows += list(g_sup)
+    b = np.concatenate(rows)
+    n_pts, n_sup = len(system.points), len(system.support_names)
+    k_rows = system.k.reshape(-1)
+    return _Rows(
+        b_phi=(b @ modal.modes.shapes).T,
+        points=slice(6, 6 + 3 * n_pts),
+        supports=slice(6 + 3 * n_pts, 6 + 3 * n_pts + 3 * n_sup),
+        k=k_rows,
+        loss=k_rows * float(damping.eta or 0.0),
+        c=system.c.reshape(-1),
+        eta=float(damping.eta or 0.0),
+    )
+
+
+@dataclass
+class _Direction:
+    """One loaded direction's spectra per mode and combined peaks."""
+
+    sa: np.ndarray
+    sd: np.ndarray
+    modal_peak: np.ndarray
+    displacement: np.ndarray
+    acceleration: np.ndarray
+    force: np.ndarray
+    base: np.ndarray
+    beyond: bool
+    warnings: list[str]
+
+
+def _warn_modes(
+    modal: ModalResult, rigid: np.ndarray, gamma: np.ndarray, directions: tuple
+) -> list[str]:
+    """Loaded directions short of mass, free modes the floor moves."""
+    eff = gamma**2 / modal.system.mass
+    scale = np.max(np.abs(gamma), initial=0.0)
+    warnings = []
+    for d in directions:
+        i = DIRECTIONS.index(d)
+        total = float(np.sum(eff[~rigid, i]))
+        if total < MASS_FRACTION_WARN:
+            warnings.append(
+                f"the modes hold {100 * total:.1f} % of the mass along {d}, "
+                f"less than {100 * MASS_FRACTION_WARN:g} %"
+            )
+        moved = np.flatnonzero(rigid & (np.abs(gamma[:, i]) > 1e-9 * scale))
+        for j in moved:
+            warnings.append(
+                f"mode {j + 1} ({modal.modes.labels[j]}) is free (0 Hz) and the "
+                f"floor moves it along {d}: its response is unbounded (inf)"
+            )
+    return warnings
+
+
+def _unbounded_rows(
+    modal: ModalResult, rows: _Rows, free_moved: np.ndarray
+) -> np.ndarray:
+    """Rows that a free mode the floor moves really moves (not its round-off)."""
+    n_rows = rows.b_phi.shape[1]
+    if not np.any(free_moved):
+        return np.zeros(n_rows, dtype=bool)
+    length = modal.constraints.length if modal.constraints is not None else 1.0
+    length = float(length) if length and np.isfinite(length) else 1.0
+    # a component below 1e-9 of the free mode's largest motion is none
+    phi = modal.modes.shapes[:, free_moved]
+    size = np.maximum(
+        np.max(np.abs(phi[:3]), axis=0),
+        length * np.max(np.abs(phi[3:]), axis=0),
+    )  # each free mode's largest motion [m], rotations at the layout's length
+    row_scale = np.ones(n_rows)
+    row_scale[3:6] = 1.0 / length  # the rotation rows are in rad
+    tol = 1e-9 * size[:, None] * row_scale[None, :]
+    return np.asarray(np.any(np.abs(rows.b_phi[free_moved]) > tol, axis=0))
+
+
+def _direction(
+    modal: ModalResult,
+    rows: _Rows,
+    spectrum: SpectrumLike,
+    i: int,
+    zeta_s: np.ndarray,
+    rigid: np.ndarray,
+    gamma: np.ndarray,
+    rho: np.ndarray | None,
+) -> _Direction:
+    """Spectral values and combined peaks of one loaded direction ``i``."""
+    omega, system = modal.modes.omega, modal.system
+    live = ~rigid
+    period = np.where(rigid, np.inf, 2.0 * np.pi / np.where(rigid, 1.0, omega))
+    scale = np.max(np.abs(gamma), initial=0.0)
+    loaded = np.abs(gamma[:, i]) > 1e-9 * scale  # modes this direction moves
+    read = live & loaded
+    s_a = np.full(len(omega), np.nan)  # not read: the mode is not loaded
+    s_a[read] = spectrum.sa(period[read], zeta_s[read])
+    used = np.where(read, s_a, 0.0)
+    s_d = np.where(read, used / np.where(live, omega, 1.0) ** 2, 0.0)
+    free_moved = rigid & loaded
+    q = np.where(read, gamma[:, i] * s_d, 0.0)
+    u_modal = rows.b_phi * q[:, None]
+    a_modal = rows.b_phi * (gamma[:, i] * used)[:, None]
+    unbounded = _unbounded_rows(modal, rows, free_moved)
+    comb_u = np.where(unbounded, np.inf, combine_modes(u_modal[live], rho))
+    # support forces: the spring part and the dissipative part (loss
+    # factor and dampers), a quarter period apart in each mode
+    stroke_modal = u_modal[live][:, rows.supports]
+    w_live = omega[live][:, None]
+    elastic = combine_modes(stroke_modal * rows.k, rho)
+    dissipative = combine_modes(
+        stroke_modal * (rows.loss[None, :] + w_live * rows.c[None, :]), rho
+    )
+    force = np.hypot(elastic, dissipative)
+    carries = (rows.k > 0) | (rows.c > 0)  # axes that pass a force at all
+    force = np.where(unbounded[rows.supports] & carries, np.inf, force)
+    base, warnings = _base_shear(
+        modal, spectrum, i, q, zeta_s, read, gamma, rho, rows.eta
+    )
+    if np.any(np.isinf(force)):  # an unbounded support force reaches the floor
+        inf_rows = np.flatnonzero(np.isinf(force))
+        axes = system.rotations[inf_rows // 3, :, inf_rows % 3]  # body axes
+        base = np.where(np.any(np.abs(axes) > 1e-12, axis=0), np.inf, base)
+    return _Direction(
+        sa=s_a,
+        sd=np.where(free_moved, np.inf, np.where(read, s_d, np.nan)),
+        modal_peak=np.where(free_moved, np.inf, q),
+        displacement=comb_u,
+        acceleration=combine_modes(a_modal[live], rho),
+        force=force,
+        base=base,
+        beyond=bool(np.any(beyond_code_range(period[read]))),
+        warnings=warnings + _table_warnings(spectrum, period, zeta_s, read),
+    )
+
+
+def _base_shear(
+    modal: ModalResult,
+    spectrum: SpectrumLike,
+    i: int,
+    q: np.ndarray,
+    zeta_s: np.ndarray,
+    read: np.ndarray,
+    gamma: np.ndarray,
+    rho: np.ndarray | None,
+    eta: float,
+) -> tuple[np.ndarray, list[str]]:
+    """Combined force of all supports on the floor along x, y, z [N].
+
+    From a record (a spectrum with ``sa_absolute``): each mode's inertia
+    force ``(M phi_j)_xyz Gamma_j max|u'' + a_g|``, exact for the mode's
+    oscillator. Otherwise the spring part ``K u_j`` and the dissipative part
+    (loss factor and dampers, ``omega_j`` times theirs) of each mode are
+    combined over the modes separately and then by SRSS: for a classically
+    damped mode ``sqrt(1 + 4 zeta^2)`` times the spring part, which is low
+    for heavy damping (warned above :data:`HEAVY_DAMPING`).
+    """
+    omega, shapes = modal.modes.omega, modal.modes.shapes
+    live = ~modal.modes.rigid & (omega > 0)
+    exact = getattr(spectrum, "sa_absolute", None)
+    if exact is not None:
+        sa_abs = np.zeros(len(omega))
+        sa_abs[read] = exact(
+            2.0 * np.pi / omega[read], zeta_s[read]
+        )  # read modes are live
+        inertia = (modal.mass_matrix @ shapes) * (gamma[:, i] * sa_abs)[None, :]
+        return combine_modes(inertia[:3, live].T, rho), []
+    u_live = shapes[:, live] * q[live]  # (6, n_live) modal displacements
+    k_mat = modal.stiffness_matrix
+    base_el = combine_modes((k_mat @ u_live)[:3].T, rho)
+    lossy = eta * k_mat @ u_live + modal.damping_matrix @ (u_live * omega[live])
+    base_diss = combine_modes(lossy[:3].T, rho)
+    warnings = []
+    heavy = read & (zeta_s > HEAVY_DAMPING)
+    if np.any(heavy) and np.any(base_diss > 0):
+        warnings.append(
+            f"modes damped above {100 * HEAVY_DAMPING:g} % "
+            f"(up to {100 * float(np.max(zeta_s[heavy])):.3g} %): the base shear "
+            "and support forces take the damper part as sqrt(1 + 4 zeta^2) of "
+            "the spring part, which is low for heavy damping (26 % at T = 4 s, "
+            "zeta = 0.3 against a time history; see docs/seismic.md); "
+            "a record spectrum (code: record) gives the exact base shear"
+        )
+    return np.hypot(base_el, base_diss), warnings
+
+
+def _table_warnings(
+    spectrum: SpectrumLike, period: np.ndarray, zeta_s: np.ndarray, read: np.ndarray
+) -> list[str]:
+    """A table scaled by eta on its rising branch is low: say for which modes."""
+    if not isinstance(spectrum, TableSpectrum):
+        return []
+    peak_t = float(spectrum.periods_s[int(np.argmax(spectrum.sa_m_s2))])
+    rising = read & (period < peak_t) & (zeta_s > spectrum.damping)
+    if not np.any(rising):
+        return []
+    ratio = damping_correction(zeta_s[rising]) / damping_correction(spectrum.damping)
+    modes = ", ".join(str(j + 1) for j in np.flatnonzero(rising))
+    return [
+        f"mode(s) {modes} damped more than the table's "
+        f"{100 * spectrum.damping:g} % are read on its rising branch (below "
+        f"its peak at {peak_t:g} s), where scaling by eta(zeta) / eta("
+        f"{100 * spectrum.damping:g} %) = {float(np.min(ratio)):.3g} lowers "
+        "the ordinate more than damping does (towards T = 0 it does nothing): "
+        f"Sa may be up to {100 * (1 - float(np.min(ratio))):.3g} % low there "
+        "(see docs/seismic.md)"
+    ]
+
+
 def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicResult:
     """Response-spectrum analysis of a platform for one load case.
 
@@ -142,115 +382,34 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
         )
     zeta_s = np.minimum(zeta, MAX_SPECTRUM_DAMPING)
     gamma = participation(modes.shapes, modal.mass_matrix)
-    eff = gamma**2 / system.mass
-    scale = np.max(np.abs(gamma), initial=0.0)
-    for d in directions:
-        i = DIRECTIONS.index(d)
-        total = float(np.sum(eff[~rigid, i]))
-        if total < MASS_FRACTION_WARN:
-            warnings.append(
-                f"the modes hold {100 * total:.1f} % of the mass along {d}, "
-                f"less than {100 * MASS_FRACTION_WARN:g} %"
-            )
-        moved = np.flatnonzero(rigid & (np.abs(gamma[:, i]) > 1e-9 * scale))
-        for j in moved:
-            warnings.append(
-                f"mode {j + 1} ({modes.labels[j]}) is free (0 Hz) and the floor "
-                f"moves it along {d}: its response is unbounded (inf)"
-            )
-
-    # rows of every quantity: 6 DOF, 3 per point, 3 per support (own axes)
-    names = list(system.points)
-    rows = [np.eye(6)]
-    rows += [point_transform(system.points[p]) for p in names]
-    g_sup = np.einsum(
-        "nja,njk->nak", system.rotations, point_transform(system.positions)
-    )
-    rows += list(g_sup)
-    b = np.concatenate(rows)
-    n_pts, n_sup = len(names), len(system.support_names)
-    sl_pts = slice(6, 6 + 3 * n_pts)
-    sl_sup = slice(6 + 3 * n_pts, 6 + 3 * n_pts + 3 * n_sup)
-    k_rows = system.k.reshape(-1)
-    eta = float(damping.eta or 0.0)
-    d_rows = system.k.reshape(-1) * eta
-    c_rows = system.c.reshape(-1)
-
+    warnings += _warn_modes(modal, rigid, gamma, directions)
+    rows = _rows(modal, damping)
     live = ~rigid
-    length = modal.constraints.length if modal.constraints is not None else 1.0
-    length = float(length) if length and np.isfinite(length) else 1.0
     rho = (
         cqc_correlation(omega[live], zeta_s[live])
         if case.combination == "CQC"
         else None
     )
-    sa: dict[str, np.ndarray] = {}
-    sd: dict[str, np.ndarray] = {}
-    qpk: dict[str, np.ndarray] = {}
-    per_dir_u, per_dir_a, per_dir_f, per_dir_base = [], [], [], []
-    shapes = modes.shapes  # (6, n): column j is phi_j
-    b_phi = (b @ shapes).T  # (n, rows): each mode's unit contribution to each row
-    # the support axes that pass a force at all (a spring, a loss or a damper)
-    carries = (k_rows > 0) | (c_rows > 0)
-    beyond = False
-    for d in directions:
-        i = DIRECTIONS.index(d)
-        loaded = np.abs(gamma[:, i]) > 1e-9 * scale  # modes this direction moves
-        read = live & loaded
-        s_a = np.full(len(omega), np.nan)  # not read: the mode is not loaded
-        s_a[read] = case.spectra[d].sa(period[read], zeta_s[read])
-        beyond = beyond or bool(np.any(beyond_code_range(period[read])))
-        used = np.where(read, s_a, 0.0)
-        s_d = np.where(read, used / np.where(live, omega, 1.0) ** 2, 0.0)
-        free_moved = rigid & loaded
-        q = np.where(read, gamma[:, i] * s_d, 0.0)
-        sa[d] = s_a
-        sd[d] = np.where(free_moved, np.inf, np.where(read, s_d, np.nan))
-        qpk[d] = np.where(free_moved, np.inf, q)
-        u_modal = b_phi * q[:, None]
-        a_modal = b_phi * (gamma[:, i] * used)[:, None]
-        comb_u = combine_modes(u_modal[live], rho)
-        unbounded = np.zeros(b.shape[0], dtype=bool)
-        if np.any(free_moved):
-            # what a free mode the floor moves really moves (not its round-off:
-            # a component below 1e-9 of its largest motion is none) is unbounded
-            phi = shapes[:, free_moved]
-            size = np.maximum(
-                np.max(np.abs(phi[:3]), axis=0),
-                length * np.max(np.abs(phi[3:]), axis=0),
-            )  # each free mode's largest motion [m], rotations at the layout's length
-            row_scale = np.ones(b.shape[0])
-            row_scale[3:6] = 1.0 / length  # the rotation rows are in rad
-            tol = 1e-9 * size[:, None] * row_scale[None, :]
-            unbounded = np.any(np.abs(b_phi[free_moved]) > tol, axis=0)
-            comb_u = np.where(unbounded, np.inf, comb_u)
-        comb_a = combine_modes(a_modal[live], rho)
-        # support forces: the spring part and the dissipative part (loss
-        # factor and dampers), a quarter period apart in each mode
-        stroke_modal = u_modal[live][:, sl_sup]
-        w_live = omega[live][:, None]
-        elastic = combine_modes(stroke_modal * k_rows, rho)
-        dissipative = combine_modes(
-            stroke_modal * (d_rows[None, :] + w_live * c_rows[None, :]), rho
-        )
-        force = np.hypot(elastic, dissipative)
-        force = np.where(unbounded[sl_sup] & carries, np.inf, force)
-        # base shear: the same two parts of all supports' forces on the floor
-        u_live = shapes[:, live] * q[live]  # (6, n_live) modal displacements
-        k_mat = modal.stiffness_matrix
-        base_el = combine_modes((k_mat @ u_live)[:3].T, rho)
-        lossy = eta * k_mat @ u_live + modal.damping_matrix @ (u_live * omega[live])
-        base_diss = combine_modes(lossy[:3].T, rho)
-        base = np.hypot(base_el, base_diss)
-        if np.any(np.isinf(force)):  # an unbounded support force reaches the floor
-            inf_rows = np.flatnonzero(np.isinf(force))
-            axes = system.rotations[inf_rows // 3, :, inf_rows % 3]  # body axes
-            base = np.where(np.any(np.abs(axes) > 1e-12, axis=0), np.inf, base)
-        per_dir_u.append(comb_u)
-        per_dir_a.append(comb_a)
-        per_dir_f.append(force)
-        per_dir_base.append(base)
-    if beyond and case.description.get("code") in ("EC8", "P100"):
+    with np.errstate(over="ignore", invalid="ignore"):  # absurd magnitudes: inf
+        per = {
+            d: _direction(
+                modal,
+                rows,
+                case.spectra[d],
+                DIRECTIONS.index(d),
+                zeta_s,
+                rigid,
+                gamma,
+                rho,
+            )
+            for d in directions
+        }
+    for w in dict.fromkeys(w for r in per.values() for w in r.warnings):
+        warnings.append(w)
+    if any(r.beyond for r in per.values()) and case.description.get("code") in (
+        "EC8",
+        "P100",
+    ):
         warnings.append(
             f"a loaded mode has a period beyond {EC8_CODE_RANGE_S:g} s, where the "
             "code's elastic spectrum ends; its last branch (1/T^2) is continued"
@@ -264,18 +423,21 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
             "the same spectrum loads X, Y and Z (a horizontal spectrum applied "
             "vertically too); choose the directions with --direction"
         )
-
     rule = case.directional
-    u_all = combine_directions(np.array(per_dir_u), rule)
-    a_all = combine_directions(np.array(per_dir_a), rule)
-    f_all = combine_directions(np.array(per_dir_f), rule)
-    base_all = combine_directions(np.array(per_dir_base), rule)
+
+    def both(attr: str) -> np.ndarray:
+        peaks = np.array([getattr(r, attr) for r in per.values()])
+        return _no_nan(combine_directions(peaks, rule), warnings)
+
+    u_all, a_all = both("displacement"), both("acceleration")
+    f_all, base_all = both("force"), both("base")
+    sl_pts, sl_sup = rows.points, rows.supports
     points = {
         p: {
             "relative_displacement": u_all[sl_pts][3 * k : 3 * k + 3],
             "absolute_acceleration": a_all[sl_pts][3 * k : 3 * k + 3],
         }
-        for k, p in enumerate(names)
+        for k, p in enumerate(system.points)
     }
     supports = {
         s: {
@@ -284,20 +446,7 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
         }
         for k, s in enumerate(system.support_names)
     }
-    if len(directions) > 1:
-        notes.append(
-            f"directions {', '.join(directions)} combined by {rule}"
-            + (
-                " (1.0 of one direction with 0.3 of the others, the worst)"
-                if rule == "100-30"
-                else ""
-            )
-        )
-    notes.append(
-        "support forces and base shear: the spring part and the damper part "
-        "of each mode (a quarter period apart) are combined over the modes "
-        "separately, then by the square root of the sum of squares"
-    )
+    notes += _notes(case, directions, rule)
     return SeismicResult(
         directions=directions,
         combination=case.combination,
@@ -310,10 +459,10 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
         rigid=rigid,
         labels=modes.labels,
         participation=gamma,
-        effective_mass_fraction=eff,
-        sa_m_s2=sa,
-        sd_m=sd,
-        modal_peak=qpk,
+        effective_mass_fraction=gamma**2 / system.mass,
+        sa_m_s2={d: r.sa for d, r in per.items()},
+        sd_m={d: r.sd for d, r in per.items()},
+        modal_peak={d: r.modal_peak for d, r in per.items()},
         relative_displacement=u_all[:6],
         absolute_acceleration=a_all[:6],
         points=points,
@@ -322,3 +471,46 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
         warnings=[*modal.warnings, *warnings],
         notes=notes,
     )
+
+
+def _no_nan(values: np.ndarray, warnings: list[str]) -> np.ndarray:
+    """An undefined peak (overflow of absurd magnitudes) is unbounded, never NaN."""
+    bad = np.isnan(values)
+    if np.any(bad):
+        text = (
+            "the response overflows double precision (check the magnitudes of "
+            "the spectrum or record and of the platform): shown as unbounded"
+        )
+        if text not in warnings:
+            warnings.append(text)
+    return np.where(bad, np.inf, values)
+
+
+def _notes(case: SeismicCase, directions: tuple[str, ...], rule: str) -> list[str]:
+    notes = []
+    if len(directions) > 1:
+        notes.append(
+            f"directions {', '.join(directions)} combined by {rule}"
+            + (
+                " (1.0 of one direction with 0.3 of the others, the worst)"
+                if rule == "100-30"
+                else ""
+            )
+        )
+    exact = all(
+        getattr(s, "sa_absolute", None) is not None for s in case.spectra.values()
+    )
+    parts = (
+        "the spring part and the damper part of each mode (a quarter period "
+        "apart) are combined over the modes separately, then by the square "
+        "root of the sum of squares"
+    )
+    if exact:
+        notes.append(
+            f"support forces: {parts}; base shear: each mode's inertia force "
+            "from the record's peak absolute acceleration (exact for the "
+            "mode's oscillator)"
+        )
+    else:
+        notes.append(f"support forces and base shear: {parts}")
+    return notes

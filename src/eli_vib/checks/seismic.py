@@ -33,11 +33,15 @@ def _result(
     unit: str,
     kind: str,
     scale: float = 1.0,
+    unbounded: str = "unbounded",
 ) -> CheckResult:
-    """A verdict; the detail gives the values times ``scale`` in ``unit``."""
+    """A verdict; the detail gives the values times ``scale`` in ``unit``.
+
+    ``unbounded`` says why an infinite value is (:func:`why_unbounded`).
+    """
     passed = value <= limit
     if math.isinf(value):
-        detail = f"{detail_of}: unbounded (a free mode the floor moves)"
+        detail = f"{detail_of}: {unbounded}"
     else:
         word = "within" if passed else "above"
         v, lim = value * scale, limit * scale
@@ -46,6 +50,25 @@ def _result(
         )
     return CheckResult(
         name, passed, value, limit, upper_margin(value, limit), detail, kind
+    )
+
+
+def why_unbounded(quake: SeismicResult) -> str:
+    """Why a combined peak is infinite: a free mode the floor moves, or overflow."""
+    free = sorted(
+        {
+            int(j)
+            for sd in quake.sd_m.values()
+            for j in np.flatnonzero(np.isinf(sd) & quake.rigid)
+        }
+    )
+    if free:
+        modes = ", ".join(f"{j + 1} ({quake.labels[j]})" for j in free)
+        word = "mode" if len(free) == 1 else "modes"
+        return f"unbounded (free {word} {modes}, which the floor moves)"
+    return (
+        "not finite: no mode is free, the response overflows double precision "
+        "(check the magnitudes of the spectrum or record and of the platform)"
     )
 
 
@@ -80,6 +103,7 @@ def seismic_checks(
     assert quake is not None
     out = []
     case = f"{quake.description.get('code')} seismic case"
+    why = why_unbounded(quake)
     supports = (
         ("stroke", "deformation", spec.max_stroke, spec.stroke_axis, "m"),
         ("force", "force", spec.max_force, spec.force_axis, "N"),
@@ -97,6 +121,7 @@ def seismic_checks(
                 f"largest support {word} ({case}) at '{s}' {a}",
                 unit,
                 f"seismic_{what}",
+                unbounded=why,
             )
         )
     for p in spec.points:
@@ -115,6 +140,7 @@ def seismic_checks(
                     f"peak displacement relative to the floor ({case}) along {a}",
                     "m",
                     "seismic_displacement",
+                    unbounded=why,
                 )
             )
             continue
@@ -127,6 +153,7 @@ def seismic_checks(
                 "g" if p.in_g else "m/s^2",
                 "seismic_acceleration",
                 1.0 / STANDARD_GRAVITY if p.in_g else 1.0,
+                unbounded=why,
             )
         )
     return out

@@ -106,6 +106,8 @@ def combine_modes(modal: npt.ArrayLike, rho: npt.ArrayLike | None = None) -> Flo
         negative; an infinite contribution gives inf).
     """
     r = np.asarray(modal, dtype=float)
+    if r.shape[0] == 0:  # no mode (all free): nothing to combine
+        return np.zeros(r.shape[1:])
     if rho is None:
         total = np.sum(r * r, axis=0)
     else:

@@ -702,6 +702,27 @@ def simulate(
         initial conditions of the wrong shape.
     """
     h, n, size, given = _checked_run(dt, n_steps, chunk, ground_acceleration, load)
+    with np.errstate(over="ignore", invalid="ignore"):
+        # absurd magnitudes: refused once, where the outputs are collected
+        return _run(
+            model, h, n, size, given, x0, v0, points, supports, history, progress
+        )
+
+
+def _run(
+    model: TransientModel,
+    h: float,
+    n: int,
+    size: int,
+    given: _Inputs,
+    x0: ArrayLike | None,
+    v0: ArrayLike | None,
+    points: Mapping[str, ArrayLike] | None,
+    supports: System | None,
+    history: bool,
+    progress: Callable[[int, int], None] | None,
+) -> TransientResult:
+    """The blocks of :func:`simulate`, its inputs checked."""
     steps = _steps(model, h, n, given, x0, v0)
     # q'' = M^-1 f + (the part the modes give): M^-1 = Phi Phi^T.
     inverse_mass = (model.shapes @ model.shapes.T)[:, given.slots[: given.n_load]]

@@ -182,7 +182,7 @@ class Collector:
 
     def add(self, k0: int, block: FloatArray) -> None:
         """Take samples ``k0 .. k0 + n - 1`` of a block shaped (*shape, n)."""
-        top = np.maximum(block.max(axis=-1), -block.min(axis=-1))
+        top = np.abs(np.maximum(block.max(axis=-1), -block.min(axis=-1)))  # no -0
         if not np.all(np.isfinite(top)):
             # never a NaN history nor a sentinel peak (-1 at t = 0)
             raise OverflowError(
