@@ -393,3 +393,35 @@ def test_free_vibration_velocity_law_beyond_t0():
     np.testing.assert_allclose(
         closed.displacement(t)[:, 2], z0 * np.cos(p5 * t), rtol=1e-12
     )
+
+
+def test_coupled_free_decay_against_the_scratch_state_space():
+    # The tilted, offset platform with its support dampers (non-classical
+    # damping): x(t) = expm(A t) x0, A = [[0, I], [-M^-1 K, -M^-1 C]] from
+    # the scratch matrices, against the package's recursion.
+    m0, k0, c0 = coupled_matrices()
+    system = coupled_system()
+    m, k, c = matrices(system)
+    x0 = np.array([2e-3, -1e-3, 5e-4, 1e-3, -2e-3, 3e-3])
+    v0 = np.array([0.0, 0.02, 0.01, -0.01, 0.0, 0.005])
+    dt, n = 2e-3, 500
+    res = simulate(
+        transient_model(m, k, c, constraints=support_constraints(system)),
+        dt,
+        n,
+        x0=x0,
+        v0=v0,
+    )
+    minv = np.linalg.inv(m0)
+    a = np.block([[np.zeros((6, 6)), np.eye(6)], [-minv @ k0, -minv @ c0]])
+    step = scipy.linalg.expm(a * dt)
+    state = np.concatenate([x0, v0])
+    want = np.empty((n + 1, 12))
+    for i in range(n + 1):
+        want[i] = state
+        state = step @ state
+    hist, vel = res.displacement.history, res.velocity.history
+    assert hist is not None and vel is not None
+    # two exact methods: round-off of 500 steps, relative to the start
+    np.testing.assert_allclose(hist, want[:, :6], rtol=0, atol=1e-11 * np.abs(x0).max())
+    np.testing.assert_allclose(vel, want[:, 6:], rtol=0, atol=1e-11 * np.abs(v0).max())
