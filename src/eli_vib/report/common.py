@@ -7,7 +7,7 @@ import math
 import os
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Iterator
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -40,6 +40,27 @@ def echo(value: float | None) -> float | None:
     return float(f"{value:.15g}")
 
 
+class LazyList:
+    """A JSON list made chunk by chunk when written (a million study cases).
+
+    ``chunks()`` gives the items in order, a list at a time; :func:`jsonable`
+    makes it a plain list, :func:`json_chunks` writes it chunk by chunk.
+    """
+
+    def __init__(self, n: int, chunks: Callable[[], Iterable[list[Any]]]) -> None:
+        self.n = n
+        self.chunks = chunks
+
+    def __len__(self) -> int:
+        """The number of items."""
+        return self.n
+
+    def __iter__(self) -> Iterator[Any]:
+        """The items, in order."""
+        for chunk in self.chunks():
+            yield from chunk
+
+
 def jsonable(obj: Any) -> Any:
     """Convert numpy arrays and non-finite floats for strict JSON.
 
@@ -49,7 +70,7 @@ def jsonable(obj: Any) -> Any:
     """
     if isinstance(obj, dict):
         return {str(k): jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
+    if isinstance(obj, (list, tuple, LazyList)):
         return [jsonable(v) for v in obj]
     if isinstance(obj, np.ndarray):
         if obj.dtype.kind == "f" and not np.isinf(obj).any():
@@ -74,6 +95,65 @@ def to_json(payload: dict[str, Any]) -> str:
     """
     options = orjson.OPT_INDENT_2 | orjson.OPT_SERIALIZE_NUMPY
     return orjson.dumps(jsonable(payload), option=options).decode("utf-8") + "\n"
+
+
+JSON_CHUNK = 65_536
+"""Array rows, or list items, that :func:`json_chunks` serialises at a time."""
+
+
+def json_chunks(payload: dict[str, Any], rows: int = JSON_CHUNK) -> Iterator[str]:
+    """The text of :func:`to_json`, in pieces, never all in memory at once.
+
+    ``"".join(json_chunks(p)) == to_json(p)``, byte for byte: large arrays
+    and lists (and :class:`LazyList`) go ``rows`` items at a time through the
+    same serialiser, re-indented to their depth.
+    """
+    yield from _chunks(payload, 0, rows)
+    yield "\n"
+
+
+_OPTIONS = orjson.OPT_INDENT_2 | orjson.OPT_SERIALIZE_NUMPY
+
+
+def _dump(obj: Any, depth: int) -> str:
+    """``obj`` (already JSON-safe) as orjson indents it at ``depth``."""
+    text = orjson.dumps(obj, option=_OPTIONS).decode("utf-8")
+    return text.replace("\n", "\n" + "  " * depth) if depth else text
+
+
+def _items(chunks: Iterable[Any], depth: int) -> Iterator[str]:
+    """The items of a list, a chunk (a JSON-safe list) at a time."""
+    pad = "  " * depth
+    first = True
+    for chunk in chunks:
+        if len(chunk) == 0:
+            continue
+        body = _dump(chunk, depth)  # "[\n<pad>  a,\n<pad>  b\n<pad>]"
+        yield ("[\n" if first else ",\n") + body[2 : -2 - len(pad)]
+        first = False
+    yield "[]" if first else "\n" + pad + "]"
+
+
+def _chunks(obj: Any, depth: int, rows: int) -> Iterator[str]:
+    pad = "  " * depth
+    if isinstance(obj, dict):
+        if not obj:
+            yield "{}"
+            return
+        yield "{"
+        for k, (key, value) in enumerate(obj.items()):
+            yield ("\n" if k == 0 else ",\n") + f"{pad}  {_dump(str(key), 0)}: "
+            yield from _chunks(value, depth + 1, rows)
+        yield "\n" + pad + "}"
+    elif isinstance(obj, LazyList):
+        yield from _items(([jsonable(v) for v in c] for c in obj.chunks()), depth)
+    elif isinstance(obj, (np.ndarray, list, tuple)) and len(obj) > rows:
+        safe = jsonable(obj) if isinstance(obj, np.ndarray) else obj
+        yield from _items(
+            (jsonable(safe[i : i + rows]) for i in range(0, len(safe), rows)), depth
+        )
+    else:
+        yield _dump(jsonable(obj), depth)
 
 
 def render(draw: Callable[[Console], None], *, color: bool | None = None) -> str:
