@@ -108,12 +108,13 @@ def spectrum(
     -------
     SpectrumResult
         The spectrum, its peaks per damping and warnings (periods the record
-        cannot resolve, periods longer than the record).
+        cannot resolve). Each peak includes the extrema between samples and
+        the free vibration after the record (the ground at rest after its
+        last sample), so periods longer than the record are not cut short.
     """
     periods = np.asarray(periods_s, dtype=np.float64)
     spec = response_spectrum(record.acceleration_m_s2, record.dt_s, periods, dampings)
     npts = len(record.acceleration_m_s2)
-    duration = (npts - 1) * record.dt_s
     warnings = []
     short = periods[(periods > 0) & (periods < NYQUIST_STEPS * record.dt_s)]
     if len(short):
@@ -121,12 +122,6 @@ def spectrum(
             f"{len(short)} period(s) below {NYQUIST_STEPS:g} dt = "
             f"{NYQUIST_STEPS * record.dt_s:g} s (the record's Nyquist limit): "
             "the record holds no motion there, PSA only tends to PGA"
-        )
-    long = periods[periods > duration]
-    if len(long):
-        warnings.append(
-            f"{len(long)} period(s) longer than the record ({duration:g} s): "
-            "the spectrum covers the record only, not the free vibration after it"
         )
     peaks = []
     for i, zeta in enumerate(spec.damping):

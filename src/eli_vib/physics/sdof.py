@@ -72,8 +72,13 @@ import numpy as np
 import numpy.typing as npt
 
 from eli_vib import STANDARD_GRAVITY
-from eli_vib.physics.arrays import ComplexArray
-from eli_vib.physics.recursion import scan_rows
+from eli_vib.physics.foh import (
+    filters,
+    histories,
+    modal_histories,
+    row_peaks,
+)
+from eli_vib.physics.foh import foh_weights as foh_weights  # re-exported
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -84,27 +89,12 @@ periods are sub-stepped (up to :data:`MAX_SUBSTEPS` per record step)."""
 MAX_SUBSTEPS = 16
 """Most sub-steps per record step for reading the peaks of short periods [-]."""
 
-CANDIDATE_MARGIN = 0.01
-"""Extrema between samples whose cubic Hermite estimate is more than this
-fraction below the samples' peak are not evaluated (the estimate's error at
-10 steps per period is about ``(omega h)^4 / 384``, 4e-4) [-]."""
-
-CANDIDATE_FLOOR = 0.8
-"""Extrema between samples are looked for next to samples above this
-fraction of the samples' peak: at N >= 10 steps per period a sample within
-half a step of an extremum of a sinusoid is at least ``cos(pi / N)`` (95 %)
-of it [-]."""
 
 CHUNK_ELEMENTS = 1 << 19
 """Oscillators x samples run at once (about 40 MB of temporaries) [-]."""
 
 MAX_HISTORY_BYTES = 2 * 1024**3
 """Largest set of response histories :func:`sdof_response` builds [bytes]."""
-
-_SERIES_RADIUS = 0.5
-"""``|z|`` below which ``psi_0, psi_1`` are summed as series (no cancellation)."""
-_SERIES_TERMS = 20
-"""Series terms: ``0.5**20 / 22!`` is far below round-off."""
 
 
 @dataclass(frozen=True)
@@ -244,90 +234,6 @@ def _dampings(damping: npt.ArrayLike) -> FloatArray:
 # --- the exact first-order-hold map ----------------------------------------
 
 
-def foh_weights(z: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-    """Weights ``psi_0(z), psi_1(z)`` of the samples in Eq. (3).
-
-    Parameters
-    ----------
-    z : array_like of complex
-        ``lambda h``: pole times step [-].
-
-    Returns
-    -------
-    psi_0, psi_1 : ndarray of complex
-        ``((z - 1) e^z + 1) / z^2`` and ``(e^z - 1 - z) / z^2``; both 1/2 at
-        ``z = 0``. Summed as series for small ``|z|``, where the closed forms
-        cancel.
-    """
-    z = np.asarray(z, dtype=np.complex128)
-    small = np.abs(z) < _SERIES_RADIUS
-    zs = np.where(small, z, 0.0)
-    # Series: psi_1 = sum z^n / (n+2)!, psi_0 = sum (n+1) z^n / (n+2)!.
-    psi0_s = np.zeros_like(z)
-    psi1_s = np.zeros_like(z)
-    power = np.ones_like(z)
-    for n in range(_SERIES_TERMS):
-        c = 1.0 / math.factorial(n + 2)
-        psi1_s += c * power
-        psi0_s += (n + 1) * c * power
-        power = power * zs
-    zl = np.where(small, 1.0, z)
-    with np.errstate(over="ignore", invalid="ignore"):
-        e = np.exp(zl)
-        psi1_l = (np.expm1(zl) - zl) / zl**2
-        psi0_l = ((zl - 1.0) * e + 1.0) / zl**2
-    return np.where(small, psi0_s, psi0_l), np.where(small, psi1_s, psi1_l)
-
-
-@dataclass(frozen=True)
-class _Filters:
-    """Eq. (3) for each of a set of oscillators (arrays of shape (n,))."""
-
-    lam: ComplexArray
-    """Pole ``lambda`` [rad/s]."""
-    beta: ComplexArray
-    """Input weight ``beta = i / (2 omega_d)`` [s], Eq. (2)."""
-    h: FloatArray
-    """Step [s]."""
-    z: ComplexArray
-    """``lambda h`` [-]."""
-    pole: ComplexArray
-    """``e^{lambda h}``."""
-    b_prev: ComplexArray
-    """Weight of ``a_k``: ``beta h psi_0`` [s^2]."""
-    b_next: ComplexArray
-    """Weight of ``a_{k+1}``: ``beta h psi_1`` [s^2]."""
-
-    def take(self, rows: np.ndarray) -> _Filters:
-        """The filters of the given rows (repeats allowed)."""
-        return _Filters(
-            lam=self.lam[rows],
-            beta=self.beta[rows],
-            h=self.h[rows],
-            z=self.z[rows],
-            pole=self.pole[rows],
-            b_prev=self.b_prev[rows],
-            b_next=self.b_next[rows],
-        )
-
-
-def _filters(omega: np.ndarray, zeta: np.ndarray, h: float) -> _Filters:
-    omega_d = omega * np.sqrt(1.0 - zeta**2)
-    lam = -zeta * omega + 1j * omega_d  # Eq. (2)
-    z = lam * h
-    psi0, psi1 = foh_weights(z)
-    beta = 0.5j / omega_d
-    return _Filters(
-        lam=lam,
-        beta=beta,
-        h=np.full(lam.shape, float(h)),
-        z=z,
-        pole=np.exp(z),
-        b_prev=beta * h * psi0,
-        b_next=beta * h * psi1,
-    )
-
-
 def _grid(periods_s: FloatArray, damping: FloatArray) -> tuple[np.ndarray, ...]:
     """Flattened ``omega, zeta`` over (damping, period), and the rigid mask."""
     zeta = np.repeat(damping, len(periods_s))
@@ -393,8 +299,8 @@ def sdof_response(
     with np.errstate(all="ignore"):  # overflow is caught once, by _finite
         for c0 in range(0, live.size, step):
             rows = live[c0 : c0 + step]
-            f = _filters(omega[rows], zeta[rows], dt_s)
-            out[:, rows] = _histories(_modal_histories(acc, f), f.lam)
+            f = filters(omega[rows], zeta[rows], dt_s)
+            out[:, rows] = histories(modal_histories(acc, f), f.lam)
     _finite(out, dt_s, acc)
     u, v, a = out.reshape(3, *shape)
     return SdofHistories(displacement_m=u, velocity_m_s=v, acceleration_m_s2=a)
@@ -552,178 +458,10 @@ def peaks_of_pairs(
             step = max(1, CHUNK_ELEMENTS // len(fine))
             for c0 in range(0, group.size, step):
                 rows = group[c0 : c0 + step]
-                f = _filters(omega[rows], zeta[rows], dt_s / m)
-                peaks[rows] = _row_peaks(fine, f, between_samples, free_vibration)
+                f = filters(omega[rows], zeta[rows], dt_s / m)
+                peaks[rows] = row_peaks(fine, f, between_samples, free_vibration)
     _finite(peaks, dt_s, acc)
     return peaks
-
-
-def _modal_histories(acc: FloatArray, f: _Filters) -> ComplexArray:
-    """``eta_k`` of each oscillator by Eq. (3), from rest (``eta_0 = 0``)."""
-    eta = np.empty((f.lam.size, acc.size), dtype=complex)
-    eta[:, 0] = 0.0
-    if acc.size > 1:
-        w = eta[:, 1:]
-        with np.errstate(over="ignore", invalid="ignore"):
-            np.multiply(f.b_prev[:, None], acc[None, :-1], out=w)
-            w += f.b_next[:, None] * acc[None, 1:]
-            scan_rows(f.pole, w, out=w)
-    return eta
-
-
-def _histories(eta: ComplexArray, lam: ComplexArray) -> FloatArray:
-    """``u, u', u'' + a_g`` (3, n_rows, n) from ``eta`` (n_rows, n), Eq. (2).
-
-    ``u = 2 Re(eta)``, ``u' = 2 Re(lambda eta)``; and, since
-    ``lambda^2 = -2 zeta omega lambda - omega^2``, each ``X_q = 2 Re(lambda^q
-    eta)`` obeys ``X_{q+2} = -2 zeta omega X_{q+1} - omega^2 X_q``, so
-    ``u'' + a_g = X_2 = -2 zeta omega u' - omega^2 u``.
-    """
-    er, ei = eta.real, eta.imag
-    out = np.empty((3, *eta.shape))
-    u, v, a = out
-    np.multiply(2.0, er, out=u)
-    np.multiply((2.0 * lam.real)[:, None], er, out=v)
-    v -= (2.0 * lam.imag)[:, None] * ei
-    np.multiply((2.0 * lam.real)[:, None], v, out=a)
-    a -= (np.abs(lam) ** 2)[:, None] * u
-    return out
-
-
-def _row_peaks(acc: FloatArray, f: _Filters, between: bool, after: bool) -> FloatArray:
-    """The three peaks (n_rows, 3) of oscillators stepped at ``f``'s step."""
-    eta = _modal_histories(acc, f)
-    lam = f.lam
-    powers = [np.ones_like(lam), lam, lam * lam]
-    out = np.empty((lam.size, 3))
-    with np.errstate(over="ignore", invalid="ignore"):
-        xs = list(_histories(eta, lam))
-        for q in range(3):
-            x = xs[q]
-            peak = np.maximum(np.max(x, axis=1), -np.min(x, axis=1))
-            if between and acc.size > 1:
-                found = _between_samples(acc, f, eta, xs, q, peak)
-                peak = np.maximum(peak, found)
-            if after:
-                peak = np.maximum(peak, _after_record(eta[:, -1], lam, powers[q]))
-            out[:, q] = peak
-    return out
-
-
-def _state_within(
-    f: _Filters, eta_k: ComplexArray, a0: FloatArray, a1: FloatArray, s: FloatArray
-) -> tuple[ComplexArray, FloatArray]:
-    """Exact ``eta`` a fraction ``s`` into a step, Eq. (3) over ``s h``.
-
-    The input over ``[t_k, t_k + s h]`` is the line from ``a_k`` to
-    ``a(s) = a_k + s (a_{k+1} - a_k)``; returns ``eta`` and ``a(s)``.
-    """
-    zs = f.z * s
-    psi0, psi1 = foh_weights(zs)
-    a_s = a0 + s * (a1 - a0)
-    eta = np.exp(zs) * eta_k + f.beta * f.h * s * (psi0 * a0 + psi1 * a_s)
-    return eta, a_s
-
-
-def _between_samples(
-    acc: FloatArray,
-    f: _Filters,
-    eta: ComplexArray,
-    xs: list[FloatArray],
-    q: int,
-    at_samples: FloatArray,
-) -> FloatArray:
-    """Largest ``|x|`` at the extrema of ``x = 2 Re(lambda^q eta)`` between samples.
-
-    ``xs`` holds ``X_0, X_1, X_2`` (``u, u', u'' + a_g``). The derivative
-    ``x' = X_{q+1} + 2 Re(lambda^q beta) a_g`` is known at the samples;
-    where it changes sign within a step next to a sample above
-    :data:`CANDIDATE_FLOOR` of the samples' peak, ``x`` has an extremum
-    there. Its place is found by the secant of ``x'`` and refined by a
-    Newton step, and ``x`` is evaluated by the exact map
-    (:func:`_state_within`), so each value is the exact response at some
-    instant: never above the true peak, and below it by about
-    ``x'(s)^2 / (2 |x''|)`` after the Newton step (second order in the
-    remaining error of the place: below 1e-5 of the peak at
-    :data:`STEPS_PER_PERIOD` steps per period). Only extrema that a cubic
-    Hermite estimate puts within :data:`CANDIDATE_MARGIN` of the samples'
-    peak are evaluated.
-    """
-    x = xs[q]
-    out = np.zeros(len(f.lam))
-    n = x.shape[1]
-    floor = CANDIDATE_FLOOR * at_samples[:, None]
-    rows, k = np.nonzero(np.abs(x) >= floor)
-    # the steps on both sides of each such sample
-    rows = np.concatenate([rows, rows])
-    k = np.concatenate([k - 1, k])
-    inside = (k >= 0) & (k < n - 1)
-    rows, k = rows[inside], k[inside]
-    lam = f.lam
-    c = lam**q
-    gain = 2.0 * (c * f.beta).real  # 0 for u (beta is imaginary)
-
-    def slope_at(j: np.ndarray) -> FloatArray:
-        if q < 2:
-            nxt = xs[q + 1][rows, j]
-        else:  # X_3 = -2 zeta omega X_2 - omega^2 X_1
-            lr = lam[rows]
-            nxt = 2.0 * lr.real * xs[2][rows, j] - np.abs(lr) ** 2 * xs[1][rows, j]
-        return np.asarray(nxt + gain[rows] * acc[j])
-
-    dd0, dd1 = slope_at(k), slope_at(k + 1)
-    cross = np.signbit(dd0) != np.signbit(dd1)
-    rows, k, dd0, dd1 = rows[cross], k[cross], dd0[cross], dd1[cross]
-    if rows.size == 0:
-        return out
-    x0, x1 = x[rows, k], x[rows, k + 1]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s = np.clip(np.nan_to_num(dd0 / (dd0 - dd1)), 0.0, 1.0)
-    h = f.h[rows]
-    # cubic Hermite estimate of x at s, to skip extrema below the peak
-    s2, s3 = s * s, s * s * s
-    est = (
-        (2 * s3 - 3 * s2 + 1) * x0
-        + (s3 - 2 * s2 + s) * h * dd0
-        + (3 * s2 - 2 * s3) * x1
-        + (s3 - s2) * h * dd1
-    )
-    keep = np.abs(est) >= (1.0 - CANDIDATE_MARGIN) * at_samples[rows]
-    rows, k, s, dd0, dd1 = rows[keep], k[keep], s[keep], dd0[keep], dd1[keep]
-    if rows.size == 0:
-        return out
-    sub = f.take(rows)
-    cr, g = c[rows], gain[rows]
-    a0, a1 = acc[k], acc[k + 1]
-    best = np.zeros(rows.size)
-    for _ in range(2):
-        e, a_s = _state_within(sub, eta[rows, k], a0, a1, s)
-        best = np.maximum(best, np.abs(2.0 * (cr * e).real))
-        slope = 2.0 * (cr * sub.lam * e).real + g * a_s
-        # Newton on x' = 0, with the step's secant of x' for x''
-        with np.errstate(divide="ignore", invalid="ignore"):
-            s = np.clip(np.nan_to_num(s - slope / (dd1 - dd0)), 0.0, 1.0)
-    np.maximum.at(out, rows, best)
-    return out
-
-
-def _after_record(
-    eta_end: ComplexArray, lam: ComplexArray, c: ComplexArray
-) -> FloatArray:
-    """Exact largest ``|x|`` of the free vibration after the record's end.
-
-    After the last sample the ground is at rest (``a_g = 0``) and
-    ``x(t) = 2 Re(c eta_N e^{lambda t})``: a decaying cosine whose
-    successive extrema, a half damped period apart, fall by
-    ``e^{-zeta omega pi / omega_d}`` each and between which ``x`` is
-    monotonic. So its largest ``|x|`` for ``t >= 0`` is at ``t = 0`` (the
-    last sample) or at its first extremum, where
-    ``x' = 2 Re(c lambda eta_N e^{lambda t}) = 0``:
-    ``omega_d t1 = (pi / 2 - arg(c lambda eta_N)) mod pi``.
-    """
-    g = c * lam * eta_end
-    t1 = np.mod(0.5 * np.pi - np.angle(g), np.pi) / lam.imag
-    return np.abs(2.0 * (c * eta_end * np.exp(lam * t1)).real)
 
 
 def _finite(

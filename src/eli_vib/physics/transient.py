@@ -71,7 +71,6 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -396,10 +395,6 @@ def phi_functions(x: ArrayLike) -> tuple[ComplexArray, ComplexArray]:
     return phi1.reshape(shape), phi2.reshape(shape)
 
 
-Filter = Callable[[complex, complex, complex, np.ndarray, complex], tuple[Any, complex]]
-"""``(b0, b1, mu, x, zi) -> (y, zf)``: a first-order recursion (lfilter's)."""
-
-
 class _PoleStep:
     """Route (T2) for all diagonalised groups at once, over a time step ``h``.
 
@@ -509,7 +504,7 @@ class _SchurStep:
         self.gamma0 = p1 - p2  # acts on u_k
         s0 = np.concatenate([eta0[i], deta0[i] / grp.w0])
         self.z_prev: ComplexArray = grp.u.conj().T @ s0
-        self.filt: Filter = first_order_filter
+        self.filt = first_order_filter  # one row of the triangular recursion
         self.u_prev: FloatArray | None = None
         # Modal force of the group's modes from [f; a_g].
         phi_g = model.shapes[:, i]
