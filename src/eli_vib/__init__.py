@@ -18,3 +18,29 @@ AXES: tuple[str, ...] = ("x", "y", "z")
 
 STANDARD_GRAVITY = 9.80665
 """Standard acceleration of gravity [m/s^2]."""
+
+API = (
+    "load",
+    "modal",
+    "sweep",
+    "check",
+    "simulate",
+    "spectrum",
+    "seismic",
+    "study",
+    "tune",
+)
+"""The Python API (:mod:`eli_vib.api`), re-exported here on first use."""
+
+
+def __getattr__(name: str) -> object:
+    """``eli_vib.modal`` and the rest of :data:`API`, imported when first used.
+
+    ``import eli_vib`` (and so ``eli-vib --help``) stays fast: the solver is
+    loaded by the first call that needs it.
+    """
+    if name in API:
+        from eli_vib import api
+
+        return getattr(api, name)
+    raise AttributeError(f"module 'eli_vib' has no attribute {name!r}")

@@ -6,14 +6,16 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from eli_vib.analysis.modal import modal as modal_analysis
+from eli_vib.analysis import modal as modal_analysis  # called as .modal: patchable
 from eli_vib.api._common import Note, tell, warn
 from eli_vib.checks import limit_problems, run_checks, sort_for_report
 from eli_vib.config.build import DEFAULT_FILE
 from eli_vib.config.limits import load_check
 from eli_vib.config.seismic import limits_case
 from eli_vib.errors import EliVibError, InputError, UsageError
+from eli_vib.report import check as report
 from eli_vib.report.check import FileReport
+from eli_vib.report.common import to_json
 
 
 @dataclass
@@ -51,6 +53,33 @@ class CheckRun:
         if not failed:
             return "every platform passes its checks"
         return f"{len(failed)} of {len(self.reports)} platforms fail their checks"
+
+    @property
+    def single(self) -> FileReport | None:
+        """The one file's report (None when several were checked)."""
+        return self.reports[0] if len(self.reports) == 1 else None
+
+    def to_json(self) -> str:
+        """The JSON document (one file: its checks; several: per file)."""
+        one = self.single
+        if one is None:
+            return to_json(report.files_payload(self.reports))
+        assert one.results is not None, "a bad file has no JSON document"
+        return to_json(report.check_payload(one.results, one.source, one.warnings))
+
+    def to_junit(self) -> str:
+        """The JUnit XML report (a testsuite per file, bad input as an error)."""
+        return report.junit_files_xml(self.reports)
+
+    def to_table(self, color: bool | None = None, all_rows: bool = False) -> str:
+        """The table of the checks (several files: a summary and each file's)."""
+        one = self.single
+        if one is None:
+            return report.files_table(self.reports, color=color, all_rows=all_rows)
+        assert one.results is not None, "a bad file has no table"
+        return report.check_table(
+            one.results, one.title, one.source, color=color, all_rows=all_rows
+        )
 
 
 def check(
@@ -106,7 +135,7 @@ def _one(
 ) -> FileReport:
     """The report of one platform file (``inputs`` gets the files it read)."""
     job = load_check(path, limits_file, note=note)
-    result = modal_analysis(job.design)
+    result = modal_analysis.modal(job.design)
     problems = limit_problems(result, job.limits)
     if problems:
         raise InputError(problems)

@@ -6,12 +6,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from eli_vib.analysis import modal as modal_analysis  # called as .modal: patchable
 from eli_vib.analysis.modal import ModalResult
-from eli_vib.analysis.modal import modal as modal_analysis
-from eli_vib.api._common import Note, Source, path_of, tell, warn
+from eli_vib.analysis.sensitivity import Sensitivity
+from eli_vib.analysis.sensitivity import sensitivity as derivatives
+from eli_vib.api._common import Note, Source, file_of, path_of, tell, warn
 from eli_vib.config.build import load_design
 from eli_vib.design import Design
 from eli_vib.errors import UsageError
+from eli_vib.report import modal as report
+from eli_vib.report.common import to_json
 
 
 def load(
@@ -55,10 +59,12 @@ class ModalRun:
     """The platform analysed."""
     result: ModalResult
     """The modal analysis (matrices, modes, statics, closed forms)."""
-    sensitivity: object | None = None
+    sensitivity: Sensitivity | None = None
     """With ``sensitivity=True``: df/dp and elasticities of every frequency."""
     warnings: list[str] = field(default_factory=list)
     """Every warning of the analysis (also given to ``note``)."""
+    inputs: tuple[str | None, ...] = ()
+    """The files read (an output must not replace them)."""
 
     @property
     def frequencies_hz(self) -> np.ndarray:
@@ -69,6 +75,24 @@ class ModalRun:
     def source(self) -> str:
         """Where the design came from (a path, ``<stdin>``, ``built-in example``)."""
         return self.design.source
+
+    def to_json(self) -> str:
+        """The JSON document of ``eli-vib modal --format json``."""
+        payload = report.modal_payload(self.result, self.source)
+        if self.sensitivity is not None:
+            payload["sensitivity"] = report.sensitivity_payload(self.sensitivity)
+        return to_json(payload)
+
+    def to_table(
+        self, color: bool | None = None, matrices: bool = False, all_rows: bool = False
+    ) -> str:
+        """The tables of ``eli-vib modal`` (``color`` None: rich decides)."""
+        text = report.modal_table(
+            self.result, self.source, matrices=matrices, color=color, all_rows=all_rows
+        )
+        if self.sensitivity is not None:
+            text += report.sensitivity_table(self.result, self.sensitivity, color=color)
+        return text
 
 
 def modal(
@@ -93,21 +117,23 @@ def modal(
     """
     if not sensitivity:
         design = load(source, note=note)
-        result = modal_analysis(design)
+        result = modal_analysis.modal(design)
         tell(note, result.warnings)
-        return ModalRun(design, result, warnings=list(result.warnings))
+        warnings = list(result.warnings)
+        return ModalRun(design, result, None, warnings, (file_of(source),))
     if isinstance(source, Design):
         raise UsageError("the sensitivities need the platform file, not a Design")
-    # the inputs by path: the file itself, read once
-    from eli_vib.analysis.sensitivity import sensitivity as derivatives
+    # the inputs by path: the file itself, read once (config.study, and the
+    # limits and batch checks it imports, only for --sensitivity)
     from eli_vib.config.build import read_platform, to_design
     from eli_vib.config.study import sensitivity_parameters, study_base
 
     inp = read_platform(path_of(source), note=note)
     design = to_design(inp)
-    result = modal_analysis(design)
+    result = modal_analysis.modal(design)
     tell(note, result.warnings)
     sens = derivatives(result, sensitivity_parameters(inp), study_base(inp).radii)
     undefined = [f"sensitivity: {u}" for u in sens.undefined]
     tell(note, undefined)
-    return ModalRun(design, result, sens, [*result.warnings, *undefined])
+    warnings = [*result.warnings, *undefined]
+    return ModalRun(design, result, sens, warnings, (file_of(source),))

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from eli_vib.analysis.modal import modal as modal_analysis
+from eli_vib.analysis import modal as modal_analysis  # called as .modal: patchable
 from eli_vib.analysis.seismic import SeismicResult
 from eli_vib.analysis.seismic import seismic as spectrum_analysis
 from eli_vib.api._common import Guard, Note, Source, file_of, no_guard, tell, warn
@@ -13,6 +13,8 @@ from eli_vib.api._modal import load
 from eli_vib.config.seismic import from_flags, resolve
 from eli_vib.design import Design
 from eli_vib.errors import UsageError
+from eli_vib.report import seismic as report
+from eli_vib.report.common import to_json
 
 
 @dataclass
@@ -30,6 +32,19 @@ class SeismicRun:
     def source(self) -> str:
         """Where the design came from."""
         return self.design.source
+
+    def to_json(self) -> str:
+        """The JSON document of ``eli-vib seismic --format json``."""
+        return to_json(report.seismic_payload(self.result, self.source))
+
+    def to_csv(self) -> str:
+        """The per-mode table as CSV."""
+        return report.seismic_csv(self.result)
+
+    def to_table(self, color: bool | None = None) -> str:
+        """The tables of ``eli-vib seismic``."""
+        title = self.design.title
+        return report.seismic_table(self.result, self.source, title, color=color)
 
 
 def seismic(
@@ -119,7 +134,7 @@ def seismic(
     inputs = (file_of(source), spec.file)
     guard(inputs)
     case = resolve(spec)
-    modes = modal_analysis(design)
+    modes = modal_analysis.modal(design)
     try:
         result = spectrum_analysis(modes, design.damping, case)
     except ValueError as exc:  # a period outside a spectrum table

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from eli_vib import DOF_NAMES
-from eli_vib.analysis.modal import modal as modal_analysis
+from eli_vib.analysis import modal as modal_analysis  # called as .modal: patchable
 from eli_vib.analysis.simulate import SimulationResult
 from eli_vib.analysis.simulate import simulate as time_history
 from eli_vib.api._common import (
@@ -28,6 +28,8 @@ from eli_vib.api._modal import load
 from eli_vib.config.simulate import build, from_flags
 from eli_vib.design import Design
 from eli_vib.errors import UsageError
+from eli_vib.report import simulate as report
+from eli_vib.report.common import to_json
 
 JSON_BYTES_PER_NUMBER = 20
 """Bytes one number takes in the indented JSON document (as for ``sweep``)."""
@@ -50,6 +52,20 @@ class SimulateRun:
     def source(self) -> str:
         """Where the design came from."""
         return self.design.source
+
+    def to_json(self, history: bool = False) -> str:
+        """The JSON document (with ``history``, every time history too)."""
+        payload = report.simulate_payload(self.result, self.source, history=history)
+        return to_json(payload)
+
+    def to_csv(self) -> str:
+        """One row per time step, one column per series (needs the histories)."""
+        return report.simulate_csv(self.result)
+
+    def to_table(self, color: bool | None = None) -> str:
+        """The table of peaks, their times and RMS."""
+        title = self.design.title
+        return report.simulate_table(self.result, self.source, title, color=color)
 
     def plot(self, path: str | Path) -> None:
         """Draw the relative displacement of the DOF that move (needs histories)."""
@@ -155,7 +171,7 @@ def simulate(
     ).over(design.simulate)
     inputs = (file_of(source), *(g.file for g in spec.ground))
     guard(inputs)
-    modes = modal_analysis(design)
+    modes = modal_analysis.modal(design)
     job = build(design, modes.modes.frequency_hz, spec, note=note)
     if history and fmt != "table":
         size = _history_bytes(design, job.n_steps, fmt)

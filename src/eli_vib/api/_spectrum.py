@@ -10,9 +10,11 @@ import numpy as np
 
 from eli_vib.analysis.spectrum import SpectrumResult
 from eli_vib.analysis.spectrum import spectrum as response_spectrum
-from eli_vib.api._common import Note, tell, warn
+from eli_vib.api._common import Guard, Note, no_guard, tell, warn
 from eli_vib.config.records import parse_damping, parse_periods, read_record
 from eli_vib.errors import UsageError
+from eli_vib.report import spectrum as report
+from eli_vib.report.common import to_json
 
 
 @dataclass
@@ -25,6 +27,20 @@ class SpectrumRun:
     """The record, as given (``<stdin>`` for ``-``)."""
     inputs: tuple[str | None, ...]
     """The files read (an output must not replace them)."""
+
+    def to_json(self) -> str:
+        """The JSON document of ``eli-vib spectrum --format json``."""
+        return to_json(report.spectrum_payload(self.result, self.source))
+
+    def to_csv(self) -> str:
+        """One row per period (``--format csv``)."""
+        return report.spectrum_csv(self.result)
+
+    def to_table(self, color: bool | None = None, all_rows: bool = False) -> str:
+        """The table of SD and PSA per period and damping."""
+        return report.spectrum_table(
+            self.result, self.source, color=color, all_rows=all_rows
+        )
 
     def plot(self, path: str | Path) -> None:
         """Draw PSA and SD against period to ``path`` (.png or .svg; matplotlib)."""
@@ -42,6 +58,7 @@ def spectrum(
     periods: str | Sequence[float] = "0.02:10:200",
     units: str | None = None,
     resample: str | float | None = None,
+    guard: Guard = no_guard,
     note: Note = warn,
 ) -> SpectrumRun:
     """Elastic response spectrum of a record (``eli-vib spectrum``).
@@ -60,6 +77,8 @@ def spectrum(
     resample : "auto" or float, optional
         Interpolate a CSV with uneven steps onto its median step or onto
         this step [s].
+    guard : callable
+        Called with the input files once the record is read.
     note : callable
         Receives each warning line.
 
@@ -84,6 +103,7 @@ def spectrum(
             f"{peak:.4g} m/s2); give --units g if the values are in g",
         )
     tell(note, result.warnings)
+    guard((name,))
     return SpectrumRun(result, name if name != "-" else "<stdin>", (name,))
 
 

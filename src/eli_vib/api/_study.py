@@ -38,6 +38,8 @@ from eli_vib.config.limits import read_limits
 from eli_vib.config.seismic import limits_case
 from eli_vib.config.study import StudyJob, build_study, screen
 from eli_vib.errors import UsageError
+from eli_vib.report import study as report
+from eli_vib.report.common import to_json
 
 MAX_SEED = 2**32 - 1
 """Largest seed of the sampling (scipy's samplers take 32 bits)."""
@@ -81,6 +83,27 @@ class StudyRun:
     def inputs(self) -> tuple[str | None, ...]:
         """The files read (an output must not replace them)."""
         return (self.job.inp.path, *self.job.inputs)
+
+    def to_json(self) -> str:
+        """The JSON document (a grid: every case; a tolerance study: statistics)."""
+        r, source = self.result, self.source
+        if self.summary is None:
+            return to_json(report.grid_payload(r, source))
+        payload = report.tolerance_payload(
+            r, self.summary, source, self.sampling, self.seed
+        )
+        return to_json(payload)
+
+    def to_csv(self) -> str:
+        """One row per case: values, six frequencies, verdict, worst margin."""
+        return report.grid_csv(self.result)
+
+    def to_table(self, color: bool | None = None) -> str:
+        """The table of a grid, or the statistics of a tolerance study."""
+        r, source, title = self.result, self.source, self.title
+        if self.summary is None:
+            return report.grid_table(r, source, title, color=color)
+        return report.tolerance_table(r, self.summary, source, title, color=color)
 
     def plot(self, path: str | Path) -> None:
         """Frequencies against one parameter, the map of two, or the histograms."""

@@ -22,7 +22,8 @@ from eli_vib.api._common import (
 from eli_vib.api._modal import load
 from eli_vib.config.build import SweepOptions, sweep_drives, sweep_grid
 from eli_vib.design import Design
-from eli_vib.report.sweep import estimated_bytes
+from eli_vib.report import sweep as report
+from eli_vib.report.common import to_json
 
 
 @dataclass
@@ -35,11 +36,27 @@ class SweepRun:
     """Response, transmissibilities, points, supports and peaks over the grid."""
     inputs: tuple[str | None, ...]
     """The files read (an output must not replace them)."""
+    supports: bool = False
+    """Whether the JSON holds each support's stroke and force."""
 
     @property
     def source(self) -> str:
         """Where the design came from."""
         return self.design.source
+
+    def to_json(self) -> str:
+        """The JSON document of ``eli-vib sweep --format json``."""
+        payload = report.sweep_payload(self.result, self.source, supports=self.supports)
+        return to_json(payload)
+
+    def to_csv(self) -> str:
+        """One row per frequency (``--format csv``)."""
+        return report.sweep_csv(self.result)
+
+    def to_table(self, color: bool | None = None) -> str:
+        """The summary table of ``eli-vib sweep``."""
+        name = self.design.system.name
+        return report.sweep_table(self.result, self.source, name, color=color)
 
     def plot(self, path: str | Path) -> None:
         """Draw amplitude and phase of the six DOF to ``path`` (.png or .svg).
@@ -99,8 +116,7 @@ def sweep(
     log : bool
         Logarithmic (else linear) grid.
     supports : bool
-        Whether the output will hold each support's stroke and force (for
-        the size estimate).
+        Whether the JSON holds each support's stroke and force.
     max_output : str or int, optional
         Refuse, before computing, an output in format ``fmt`` larger than
         this (bytes, or ``"500M"``, ``"2G"``).
@@ -128,7 +144,7 @@ def sweep(
     drives = sweep_drives(design, opt, note=note)
     if max_output is not None:
         floor = len(drives) == 1 and drives[0].kind == "base"
-        size = estimated_bytes(
+        size = report.estimated_bytes(
             fmt,
             grid.points + 6,  # the natural frequencies are added
             len(design.system.points),
@@ -138,4 +154,4 @@ def sweep(
         refuse_size(size, max_output, fmt, "use fewer --points or named points")
     result = sweep_analysis(design, drives, grid)
     tell(note, result.warnings)
-    return SweepRun(design, result, inputs)
+    return SweepRun(design, result, inputs, supports)

@@ -21,7 +21,8 @@ from eli_vib.config.seismic import limits_case
 from eli_vib.config.study import check_overlap, parse_free, rewrite, screen, study_base
 from eli_vib.design import StudyParameter
 from eli_vib.errors import UsageError
-from eli_vib.report.study import tune_payload
+from eli_vib.report.common import to_json
+from eli_vib.report.study import tune_payload, tune_table
 
 
 @dataclass
@@ -64,6 +65,14 @@ class TuneRun:
             f"no values inside the bounds meet every check; {worst.name} cannot be "
             f"met (best: {worst.detail})"
         )
+
+    def to_json(self) -> str:
+        """The JSON document of ``eli-vib tune --format json``."""
+        return to_json(self.payload)
+
+    def to_table(self, color: bool | None = None) -> str:
+        """The table of the tuned values and the checks before and after."""
+        return tune_table(self.payload, self.title, color=color)
 
     def rewritten(self) -> str:
         """The platform file with only the tuned numbers changed (layout kept)."""

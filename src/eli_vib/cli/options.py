@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from pathlib import Path
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import click
@@ -11,16 +10,15 @@ import click
 from eli_vib.errors import UsageError
 from eli_vib.files import guard_output, replace_atomic, write_output
 
-MAX_MESSAGE = 500
-"""Longest line of a message printed (longer ones end in "...")."""
+MAX_MESSAGE = 500  # longest line of a message printed (longer ones end in "...")
+opt = click.option  # an option of a command's table
+FILE = click.Path(dir_okay=False)  # an input or output file, not a folder
+UNITS = click.Choice(["g", "m/s2"])  # a record's or spectrum's accelerations
+SEED = click.IntRange(0, 2**32 - 1)  # of the sampling or the search: 32 bits
 
 
 def printable(message: str) -> str:
-    """One line fit for a terminal: control characters escaped, length capped.
-
-    A file can hold any character; echoed raw, an escape sequence would
-    reach the user's terminal.
-    """
+    """One line fit for a terminal: control characters escaped, length capped."""
     out = "".join(
         ch if ch.isprintable() else ch.encode("unicode_escape").decode("ascii")
         for ch in message
@@ -33,67 +31,51 @@ def note(message: str) -> None:
     click.echo(printable(message), err=True)
 
 
+def params(*decorators: Callable[[Any], Any]) -> Callable[[Any], Any]:
+    """Apply a command's table of arguments and options (in the table's order)."""
+
+    def apply(function: Any) -> Any:
+        for decorate in reversed(decorators):
+            function = decorate(function)
+        return function
+
+    return apply
+
+
 def fmt_option(*choices: str, help: str = "Output format.") -> Any:
     """``--format`` among ``choices`` (the first is the default)."""
-    return click.option(
-        "--format",
-        "fmt",
-        type=click.Choice(list(choices)),
-        default=choices[0],
-        show_default=True,
-        help=help,
+    kind = click.Choice(list(choices))
+    return opt(
+        "--format", "fmt", type=kind, default=choices[0], show_default=True, help=help
     )
-
-
-output_option = click.option(
-    "--output",
-    "-o",
-    type=click.Path(dir_okay=False),
-    default=None,
-    help="Write to FILE (atomically: temporary file, then rename) instead of stdout.",
-)
-platform_argument = click.argument(
-    "platform", required=False, type=click.Path(dir_okay=True)
-)
-seed_option = click.option(
-    "--seed",
-    type=click.IntRange(0, 2**32 - 1),
-    default=0,
-    show_default=True,
-    help="Seed of the sampling (the same seed, the same samples).",
-)
-max_output_option = click.option(
-    "--max-output",
-    "max_output",
-    default="1G",
-    show_default=True,
-    metavar="SIZE",
-    help="Refuse, before computing, an output larger than SIZE (bytes, or 500M, 2G).",
-)
 
 
 def plot_option(what: str) -> Any:
     """``--plot FILE`` drawing ``what``."""
-    return click.option(
-        "--plot",
-        "plot_file",
-        type=click.Path(dir_okay=False),
-        default=None,
-        help=f"{what} to FILE.png or FILE.svg (needs eli-vib[plot]).",
-    )
+    text = f"{what} to FILE.png or FILE.svg (needs eli-vib[plot])."
+    return opt("--plot", "plot_file", type=FILE, default=None, help=text)
 
 
-def check_plot(plot_file: str | None) -> None:
-    """Refuse a ``--plot`` file whose name says no format we draw."""
-    if plot_file is not None and not plot_file.lower().endswith((".png", ".svg")):
-        raise UsageError(f"--plot {plot_file}: the file name must end in .png or .svg")
+# fmt: off
+output_option = opt("--output", "-o", type=FILE, default=None,
+    help="Write to FILE (atomically: temporary file, then rename) instead of stdout.")
+platform_argument = click.argument("platform", required=False, type=click.Path())
+max_output_option = opt("--max-output", "max_output", default="1G", show_default=True,
+    metavar="SIZE",
+    help="Refuse, before computing, an output larger than SIZE (bytes, or 500M, 2G).")
+# fmt: on
 
 
-def guards(*outputs: tuple[str | None, str]) -> Callable[[Any], None]:
-    """The API's ``guard``: refuse each (file, option) output that replaces an input."""
+def guards(
+    output: str | None, plot: str | None = None, junit: str | None = None
+) -> Callable[[Sequence[str | None]], None]:
+    """The API's ``guard`` of these outputs (a bad ``--plot`` name: refused now)."""
+    if plot is not None and not plot.lower().endswith((".png", ".svg")):
+        raise UsageError(f"--plot {plot}: the file name must end in .png or .svg")
+    outputs = (("--junit", junit), ("--output", output), ("--plot", plot))
 
-    def guard(inputs: Any) -> None:
-        for path, option in outputs:
+    def guard(inputs: Sequence[str | None]) -> None:
+        for option, path in outputs:
             guard_output(path, inputs, option)
 
     return guard
@@ -112,18 +94,12 @@ def draw(plot_file: str | None, run: Any) -> None:
         raise UsageError(f"cannot write {plot_file}: {exc.strerror}") from None
 
 
-def write(
-    writers: dict[str, Callable[[], str]], fmt: str, output: str | None, run: Any
-) -> None:
-    """The output of ``fmt`` to ``output`` (stdout if None), guarded and atomic."""
-    write_output(writers[fmt](), output, run.inputs)
+def write(run: Any, fmt: str, output: str | None, **options: dict[str, Any]) -> None:
+    """``run.to_<fmt>(**options[fmt])`` to ``output`` (stdout if None), guarded.
 
-
-def color(output: str | None) -> bool | None:
-    """No colour in a file; on stdout, rich decides."""
-    return False if output else None
-
-
-def same_file(a: str | None, b: str | None) -> bool:
-    """Whether two output options name one file."""
-    return a is not None and b is not None and Path(a).resolve() == Path(b).resolve()
+    A table written to a file gets no colour.
+    """
+    kw = dict(options.get(fmt, {}))
+    if fmt == "table":
+        kw["color"] = False if output else None
+    write_output(getattr(run, f"to_{fmt}")(**kw), output, run.inputs)
