@@ -99,3 +99,38 @@ def test_a_failing_writer_leaves_the_earlier_output(tmp_path):
 def test_chunks_to_stdout(capsys):
     write_output(iter(["a", "b\n"]), None)
     assert capsys.readouterr().out == "ab\n"
+
+
+CONFIGS = __import__("pathlib").Path(__file__).resolve().parent.parent / "configs"
+ELI = CONFIGS / "eli-np-platform.yaml"
+
+
+@pytest.fixture(scope="module")
+def grid_run():
+    from eli_vib.api import study
+
+    return study(
+        ELI,
+        vary=["supports.symmetric.stiffness.z=-1e9:3e9:7"],  # 2 cases make none
+        limits=CONFIGS / "limits-pass.yaml",  # verdict columns too
+        on_invalid="skip",
+        note=lambda _: None,
+    )
+
+
+def test_study_grid_json_and_csv_in_chunks_are_the_whole_text(grid_run, monkeypatch):
+    from eli_vib.report import study as report
+
+    monkeypatch.setattr(report, "CHUNK_CASES", 2)  # 7 cases: four chunks
+    r, source = grid_run.result, grid_run.source
+    whole = to_json(report.grid_payload(r, source))
+    assert len(list(report.grid_json(r, source))) > 4
+    assert "".join(report.grid_json(r, source)) == whole
+    assert "".join(json_chunks(report.grid_payload(r, source), rows=3)) == whole
+    pieces = list(report.grid_csv_chunks(r))
+    assert len(pieces) == 4
+    text = "".join(pieces)
+    assert text == report.grid_csv(r)
+    lines = text.splitlines()
+    assert len(lines) == 1 + 7 and lines[0].endswith(",f6_hz,passed,worst_margin")
+    assert sum(",,,,,," in line for line in lines) == 2  # no frequencies: invalid

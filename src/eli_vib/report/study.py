@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import re
+from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -16,7 +17,14 @@ from eli_vib.analysis.study import (
     ToleranceSummary,
     column_names,
 )
-from eli_vib.report.common import fmt, heading, render, shown_rows
+from eli_vib.report.common import (
+    LazyList,
+    fmt,
+    heading,
+    json_chunks,
+    render,
+    shown_rows,
+)
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -45,26 +53,39 @@ def _verdict(
     return bool(passed[i]), (None if np.isnan(w) else w), failed
 
 
+CHUNK_CASES = 10_000
+"""Cases made at a time when a grid's JSON or CSV is written."""
+
+
+def _case(result: StudyResult, cols: list[tuple[str, int]], i: int) -> dict[str, Any]:
+    passed, worst, failed = _verdict(result, i)
+    return {
+        "values": {p: float(result.values[i, c]) for p, c in cols},
+        "frequency_hz": result.frequency_hz[i] if result.valid[i] else None,
+        "passed": passed,
+        "worst_margin": worst,
+        "failed": failed,
+    }
+
+
 def grid_payload(result: StudyResult, source: str) -> dict[str, Any]:
     """The JSON of a parameter study (contract of issue 11).
 
     ``{"parameters": [{"path", "values"}], "cases": [{"values": {path: v},
     "frequency_hz": [6], "passed": bool|null, "worst_margin": m|null,
     "failed": [names]}]}``; ``frequency_hz`` is null for an invalid case.
+    ``cases`` is a :class:`~eli_vib.report.common.LazyList`: written by
+    :func:`~eli_vib.report.common.json_chunks`, it is made
+    :data:`CHUNK_CASES` cases at a time.
     """
-    cases = []
     cols = _columns(result)
-    for i in range(len(result.values)):
-        passed, worst, failed = _verdict(result, i)
-        cases.append(
-            {
-                "values": {p: float(result.values[i, c]) for p, c in cols},
-                "frequency_hz": result.frequency_hz[i] if result.valid[i] else None,
-                "passed": passed,
-                "worst_margin": worst,
-                "failed": failed,
-            }
-        )
+    n = len(result.values)
+
+    def chunks() -> Iterator[list[dict[str, Any]]]:
+        for start in range(0, n, CHUNK_CASES):
+            stop = min(start + CHUNK_CASES, n)
+            yield [_case(result, cols, i) for i in range(start, stop)]
+
     return {
         "source": source,
         "eli_vib_version": __version__,
@@ -73,15 +94,20 @@ def grid_payload(result: StudyResult, source: str) -> dict[str, Any]:
             for p, (_, c) in zip(result.params, cols, strict=False)
         ],
         "checks": result.check_names,
-        "cases": cases,
+        "cases": LazyList(n, chunks),
         "invalid": [{"case": b.case, "reason": b.reason} for b in result.invalid],
         "not_evaluated": result.not_evaluated,
         "notes": result.notes,
     }
 
 
-def grid_csv(result: StudyResult) -> str:
-    """One row per case: values, six frequencies, passed, worst margin."""
+def grid_json(result: StudyResult, source: str) -> Iterator[str]:
+    """The JSON of :func:`grid_payload`, in pieces (see ``json_chunks``)."""
+    return json_chunks(grid_payload(result, source))
+
+
+def grid_csv_chunks(result: StudyResult) -> Iterator[str]:
+    """:func:`grid_csv` in pieces of :data:`CHUNK_CASES` rows."""
     cols = _columns(result)
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
@@ -91,16 +117,29 @@ def grid_csv(result: StudyResult) -> str:
     w.writerow(header)
     worst = result.worst_margin
     passed = result.case_passed
-    for i in range(len(result.values)):
-        row = [f"{result.values[i, c]:.10g}" for _, c in cols]
-        row += [f"{x:.10g}" if result.valid[i] else "" for x in result.frequency_hz[i]]
-        if passed is not None and worst is not None:
+    n = len(result.values)
+    for start in range(0, n, CHUNK_CASES):
+        for i in range(start, min(start + CHUNK_CASES, n)):
+            row = [f"{result.values[i, c]:.10g}" for _, c in cols]
             row += [
-                str(bool(passed[i])).lower(),
-                "" if np.isnan(worst[i]) else f"{worst[i]:.6g}",
+                f"{x:.10g}" if result.valid[i] else "" for x in result.frequency_hz[i]
             ]
-        w.writerow(row)
-    return buf.getvalue()
+            if passed is not None and worst is not None:
+                row += [
+                    str(bool(passed[i])).lower(),
+                    "" if np.isnan(worst[i]) else f"{worst[i]:.6g}",
+                ]
+            w.writerow(row)
+        yield buf.getvalue()
+        buf.seek(0)
+        buf.truncate()
+    if n == 0:
+        yield buf.getvalue()
+
+
+def grid_csv(result: StudyResult) -> str:
+    """One row per case: values, six frequencies, passed, worst margin."""
+    return "".join(grid_csv_chunks(result))
 
 
 def _margin_text(m: float | None) -> str:
