@@ -749,7 +749,9 @@ def mutate(text: str, d: Draw) -> tuple[bytes, list[str], bytes]:
 class Case:
     """One run: the command line (``{dir}`` is the temp dir) and the files."""
 
-    command: str  # modal | sweep-force | sweep-own | check | simulate | seismic
+    command: (
+        str  # modal | sweep-force | sweep-own | check | simulate | seismic | spectrum
+    )
     argv: list[str]
     files: dict[str, bytes]
     mutated: str  # which file was mutated
@@ -763,13 +765,68 @@ class Case:
 PLATFORM = "platform.yaml"
 LIMITS = "limits.yaml"
 
+# Ground records for ``spectrum`` (issue 15: a huge DT or huge values printed
+# nan): 50 samples of a decaying sine, as CSV and as PEER .AT2.
+_REC_VALUES = [
+    f"{0.2 * math.exp(-0.05 * k) * math.sin(0.7 * k):.6f}" for k in range(50)
+]
+RECORD_SEEDS = {
+    "rec.csv": (
+        "time,acc (g)\n"
+        + "".join(f"{0.01 * k:.2f},{v}\n" for k, v in enumerate(_REC_VALUES))
+    ).encode(),
+    "rec.AT2": (
+        "PEER NGA STRONG MOTION DATABASE RECORD\n"
+        "Fuzz, 1/1/2000, Station, 000\n"
+        "ACCELERATION TIME SERIES IN UNITS OF G\n"
+        "NPTS=   50, DT=   .0100 SEC\n"
+        + "".join(" ".join(_REC_VALUES[i : i + 5]) + "\n" for i in range(0, 50, 5))
+    ).encode(),
+}
+RECORD_EXTREMES = [
+    "1e300", "-1e300", "1e-300", "nan", "inf", "-inf", "1e400", "1e200", "0",
+    "-0", "1e6", "1e-9", "5e-324", "1e20",
+]  # fmt: skip
+"""Numbers a record's step or values may be replaced by."""
+
+
+def mutate_record(data: bytes, d: Draw) -> tuple[bytes, list[str]]:
+    """A record with one or two numbers made extreme, or its bytes damaged."""
+    log: list[str] = []
+    for _ in range(d.int(1, 2)):
+        numbers = list(re.finditer(rb"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?", data))
+        if numbers and d.chance(70):
+            m = d.choice(numbers)
+            new = d.choice(RECORD_EXTREMES)
+            data = data[: m.start()] + new.encode() + data[m.end() :]
+            log.append(f"number {m.group().decode()!r} -> {new}")
+        else:
+            data, what = mutate_bytes(data, d)
+            log.append(what)
+    return data, log
+
 
 def make_case(d: Draw) -> Case:
     """Draw a command, its seed files and a mutation of one of them."""
     s = seeds()
     command = d.choice(
-        ["modal", "sweep-force", "sweep-own", "check", "check", "simulate", "seismic"]
-    )
+        ["modal", "sweep-force", "sweep-own", "check", "check", "simulate", "seismic",
+         "spectrum"]
+    )  # fmt: skip
+    if command == "spectrum":
+        rec = d.choice(sorted(RECORD_SEEDS))
+        data, log = mutate_record(RECORD_SEEDS[rec], d)
+        argv = [
+            "spectrum",
+            "{dir}/" + rec,
+            "--periods",
+            "0.05:2:12",
+            "--format",
+            "json",
+        ]
+        return Case(
+            "spectrum", argv, {rec: data}, rec, [f"seed {rec}", *log], RECORD_SEEDS[rec]
+        )
     if command == "sweep-own" and not s.with_excitations:
         command = "sweep-force"
     p = "{dir}/" + PLATFORM
@@ -979,7 +1036,7 @@ USAGE_ERRORS = [
         r"^error: --(output|junit|plot|at|from|to|points|amplitude|base-input)\b"
     ),
 ]
-CHECKS_FAILED = re.compile(r"^error: (\d+) of (\d+) checks failed$")
+CHECKS_FAILED = re.compile(r"^FAIL: (\d+) of (\d+) checks failed$")
 CONTROL = re.compile(r"[\x00-\x09\x0b-\x1f\x7f\x80-\x9f]")
 TRACEBACK = "Traceback (most recent call last)"
 
@@ -1103,6 +1160,15 @@ def _semantic(case: Case, code: int, data: Any, stderr_lines: list[str]) -> list
             # a free mode the floor moves is unbounded: "inf", never NaN/null
             if not all(x == "inf" or (_finite_number(x) and x >= 0) for x in values):
                 v.append("nonfinite-result-accepted: seismic peak not a number")
+    elif case.command == "spectrum":
+        for key in ("sd_m", "psv_m_s", "psa_m_s2"):
+            rows = data.get(key) if isinstance(data, dict) else None
+            if not isinstance(rows, list) or not all(
+                isinstance(r, list) and r and all(_finite_number(x) for x in r)
+                for r in rows
+            ):
+                v.append(f"nonfinite-result-accepted: spectrum {key} not finite")
+                break
     elif case.command == "simulate":
         peaks = data.get("peaks") if isinstance(data, dict) else None
         series = (peaks or {}).get("relative_displacement")
