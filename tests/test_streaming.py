@@ -134,3 +134,34 @@ def test_study_grid_json_and_csv_in_chunks_are_the_whole_text(grid_run, monkeypa
     lines = text.splitlines()
     assert len(lines) == 1 + 7 and lines[0].endswith(",f6_hz,passed,worst_margin")
     assert sum(",,,,,," in line for line in lines) == 2  # no frequencies: invalid
+
+
+def test_simulate_history_json_and_csv_in_chunks(monkeypatch):
+    from eli_vib.api import simulate
+    from eli_vib.report import simulate as report
+
+    run = simulate(
+        CONFIGS / "machine-on-mounts.yaml",
+        initial=["Z=0.01"],
+        duration_s=1.0,
+        note=lambda _: None,
+    )
+    r, source = run.result, run.source
+    monkeypatch.setattr(report, "CSV_ROWS", 7)
+    whole = to_json(report.simulate_payload(r, source, history=True))
+    assert (
+        "".join(json_chunks(report.simulate_payload(r, source, history=True), rows=5))
+        == whole
+    )
+    assert "".join(report.simulate_json(r, source, history=True)) == whole
+    pieces = list(report.simulate_csv_chunks(r))
+    assert len(pieces) == 1 + -(-len(r.response.time_s) // 7)  # header, then blocks
+    rows = "".join(pieces).splitlines()
+    assert len(rows) == 1 + len(r.response.time_s)
+    # each cell is the number at ten significant digits, as csv rows were
+    z = r.response.displacement.history[:, 2]
+    col = rows[0].split(",").index("displacement_Z")
+    assert [row.split(",")[col] for row in rows[1:]] == [f"{v:.10g}" for v in z]
+    assert [row.split(",")[0] for row in rows[1:]] == [
+        f"{t:.10g}" for t in r.response.time_s
+    ]

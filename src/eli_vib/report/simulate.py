@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import csv
 import io
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -12,7 +12,7 @@ import numpy as np
 from eli_vib import AXES, DOF_NAMES, __version__
 from eli_vib.analysis.simulate import SimulationResult
 from eli_vib.physics.transient import Series, TransientResult
-from eli_vib.report.common import fmt, heading, render
+from eli_vib.report.common import fmt, heading, json_chunks, render
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -145,8 +145,19 @@ def simulate_table(
     return render(draw, color=color)
 
 
-def simulate_csv(result: SimulationResult) -> str:
-    """One row per time step, one column per series (needs the histories)."""
+def simulate_json(
+    result: SimulationResult, source: str, *, history: bool = False
+) -> Iterator[str]:
+    """The JSON of :func:`simulate_payload`, in pieces (see ``json_chunks``)."""
+    return json_chunks(simulate_payload(result, source, history=history))
+
+
+CSV_ROWS = 20_000
+"""Time steps formatted at a time by :func:`simulate_csv_chunks`."""
+
+
+def simulate_csv_chunks(result: SimulationResult) -> Iterator[str]:
+    """:func:`simulate_csv` in pieces of :data:`CSV_ROWS` rows."""
     r = result.response
     header = ["time_s"]
     cols: list[np.ndarray] = [r.time_s]
@@ -156,11 +167,24 @@ def simulate_csv(result: SimulationResult) -> str:
         header.append("_".join(p for p in (ch.quantity, ch.item, ch.component) if p))
         cols.append(ch.history)
     buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(header)
-    for row in np.column_stack(cols):
-        w.writerow([f"{v:.10g}" for v in row])
-    return buf.getvalue()
+    csv.writer(buf, lineterminator="\n").writerow(header)
+    yield buf.getvalue()
+    line = ",".join(["%.10g"] * len(cols)) + "\n"  # as f"{v:.10g}", in C
+    n = len(cols[0])
+    for start in range(0, n, CSV_ROWS):
+        block = np.column_stack([np.asarray(c)[start : start + CSV_ROWS] for c in cols])
+        yield (line * len(block)) % tuple(block.ravel().tolist())
 
 
-__all__ = ["simulate_csv", "simulate_payload", "simulate_table"]
+def simulate_csv(result: SimulationResult) -> str:
+    """One row per time step, one column per series (needs the histories)."""
+    return "".join(simulate_csv_chunks(result))
+
+
+__all__ = [
+    "simulate_csv",
+    "simulate_csv_chunks",
+    "simulate_json",
+    "simulate_payload",
+    "simulate_table",
+]
