@@ -1,4 +1,7 @@
-"""The layout of docs/architecture.md holds: one-way imports, pydantic in config only."""
+"""The layout of docs/architecture.md holds: one-way imports, pydantic in config only.
+
+And the sizes that keep the CLI thin and every module readable.
+"""
 
 from __future__ import annotations
 
@@ -20,7 +23,7 @@ ALLOWED = {
     "checks": {"eli_vib", "design", "physics", "analysis"},
     "config": {"eli_vib", "errors", "files", "design", "physics", "checks"},
     "report": {"eli_vib", "errors", "files", "design", "physics", "analysis", "checks"},
-    "cli": {
+    "api": {
         "eli_vib",
         "errors",
         "files",
@@ -31,6 +34,8 @@ ALLOWED = {
         "config",
         "report",
     },
+    # the CLI calls the API (and config for `example` and `schema`), nothing deeper
+    "cli": {"eli_vib", "errors", "files", "api", "config"},
 }
 
 # Function-level imports allowed outside cli.py: heavy optional imports that a
@@ -45,7 +50,14 @@ DEFERRED_OK = {
 # scipy: only long time-domain runs and ill-conditioned groups need it;
 # dask: only a study run on a cluster (--scheduler, --workers) needs it
 # PyYAML and pydantic (through these modules) stay off the path of a cached file.
-DEFERRED_MODULES = {"eli_vib.config.loader", "eli_vib.config.models", "eli_vib.config"}
+# config.study (and the limits and batch checks it imports) only for
+# `modal --sensitivity`, off the path of a plain modal analysis.
+DEFERRED_MODULES = {
+    "eli_vib.config.loader",
+    "eli_vib.config.models",
+    "eli_vib.config",
+    "eli_vib.config.study",
+}
 
 
 def modules() -> list[Path]:
@@ -113,7 +125,7 @@ def test_pydantic_only_in_config(path):
 @pytest.mark.parametrize("path", modules(), ids=name_of)
 def test_imports_are_at_the_top(path):
     me = name_of(path)
-    if me == "eli_vib.cli":  # commands load the library they need (documented)
+    if layer(me) == "cli":  # commands load the library they need (documented)
         return
     top = set(imports(path, top_level_only=True))
     for target, line in imports(path, top_level_only=False):
@@ -150,3 +162,84 @@ def test_no_import_cycles():
 
     for node in graph:
         visit(node, [])
+
+
+# --- sizes -------------------------------------------------------------------
+
+CLI_LINES = 600
+"""Most lines of the whole CLI (every module of eli_vib/cli together)."""
+CLI_FUNCTION_LINES = 40
+"""Most lines of one CLI function, from ``def`` to its end."""
+MODULE_LINES = 800
+"""Most lines of any module of the package."""
+FUNCTION_LINES = 120
+"""Most lines of any function of the package."""
+
+# Today's offenders, being split (issue 15): the lead empties these lists.
+LONG_MODULES: set[str] = set()
+LONG_FUNCTIONS: set[str] = (
+    set()
+)  # "module.function", e.g. "eli_vib.physics.peaks.find_peaks"
+
+
+def functions(path: Path) -> list[tuple[str, int]]:
+    """(name, lines from def to end) of every function and method in a module."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    return [
+        (node.name, node.end_lineno - node.lineno + 1)
+        for node in ast.walk(tree)
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef))
+        and node.end_lineno is not None
+    ]
+
+
+def lines_of(path: Path) -> int:
+    return len(path.read_text(encoding="utf-8").splitlines())
+
+
+def test_the_cli_is_thin():
+    cli = [p for p in modules() if layer(name_of(p)) == "cli"]
+    assert len(cli) >= 2  # the package is there (the test reads something)
+    total = sum(lines_of(p) for p in cli)
+    assert total < CLI_LINES, f"eli_vib/cli has {total} lines"
+    for path in cli:
+        for name, n in functions(path):
+            assert n <= CLI_FUNCTION_LINES, f"{name_of(path)}.{name}: {n} lines"
+
+
+@pytest.mark.parametrize("path", modules(), ids=name_of)
+def test_no_module_is_too_long(path):
+    if name_of(path) in LONG_MODULES:
+        return
+    assert lines_of(path) <= MODULE_LINES
+
+
+@pytest.mark.parametrize("path", modules(), ids=name_of)
+def test_no_function_is_too_long(path):
+    for name, n in functions(path):
+        if f"{name_of(path)}.{name}" not in LONG_FUNCTIONS:
+            assert n <= FUNCTION_LINES, f"{name_of(path)}.{name}: {n} lines"
+
+
+def test_the_size_rules_see_a_long_function(tmp_path):
+    # the measure itself: a 130-line function is 130 lines, decorators aside
+    body = "".join(f"    x{i} = {i}\n" for i in range(128))
+    path = tmp_path / "m.py"
+    path.write_text(f"@decorator\ndef f():\n{body}    return 0\n", encoding="utf-8")
+    assert functions(path) == [("f", 130)]
+
+
+def test_the_api_is_reexported_lazily():
+    # a fresh interpreter: `import eli_vib` loads neither numpy nor the API
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, eli_vib; "
+        "print('numpy' in sys.modules, 'eli_vib.api._modal' in sys.modules); "
+        "eli_vib.modal; print('eli_vib.api._modal' in sys.modules)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout
+    assert out.split() == ["False", "False", "True"]

@@ -6,7 +6,13 @@ Conventions, stated once for the whole package:
   Hz; ``omega`` is angular frequency in rad/s.
 * Body axes: origin at the centre of mass, z up; the six degrees of freedom
   are :data:`DOF_NAMES`, in that order everywhere.
+
+The Python API (:mod:`eli_vib.api`) is re-exported here, loaded on first
+use: ``eli_vib.load``, ``eli_vib.modal``, ``eli_vib.check`` and the rest of
+:data:`API`.
 """
+
+import importlib
 
 __version__ = "0.1.0"
 
@@ -40,7 +46,5 @@ def __getattr__(name: str) -> object:
     loaded by the first call that needs it.
     """
     if name in API:
-        from eli_vib import api
-
-        return getattr(api, name)
+        return getattr(importlib.import_module("eli_vib.api"), name)
     raise AttributeError(f"module 'eli_vib' has no attribute {name!r}")

@@ -30,6 +30,7 @@ from eli_vib.design import Design
 from eli_vib.errors import UsageError
 from eli_vib.report import simulate as report
 from eli_vib.report.common import to_json
+from eli_vib.report.plot import plot_histories  # matplotlib only when drawing
 
 JSON_BYTES_PER_NUMBER = 20
 """Bytes one number takes in the indented JSON document (as for ``sweep``)."""
@@ -69,8 +70,6 @@ class SimulateRun:
 
     def plot(self, path: str | Path) -> None:
         """Draw the relative displacement of the DOF that move (needs histories)."""
-        from eli_vib.report.plot import plot_histories  # matplotlib, optional
-
         disp = self.result.response.displacement.history
         if disp is None:
             raise UsageError("no histories to draw: simulate with history=True")

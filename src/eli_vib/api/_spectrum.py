@@ -15,6 +15,7 @@ from eli_vib.config.records import parse_damping, parse_periods, read_record
 from eli_vib.errors import UsageError
 from eli_vib.report import spectrum as report
 from eli_vib.report.common import to_json
+from eli_vib.report.plot import plot_spectrum  # matplotlib only when drawing
 
 
 @dataclass
@@ -44,8 +45,6 @@ class SpectrumRun:
 
     def plot(self, path: str | Path) -> None:
         """Draw PSA and SD against period to ``path`` (.png or .svg; matplotlib)."""
-        from eli_vib.report.plot import plot_spectrum  # matplotlib, optional
-
         s = self.result.spectrum
         name = self.result.name or self.source
         plot_spectrum(path, s.periods_s, s.damping, s.psa_g, s.sd_m, name)

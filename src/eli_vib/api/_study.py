@@ -40,6 +40,7 @@ from eli_vib.config.study import StudyJob, build_study, screen
 from eli_vib.errors import UsageError
 from eli_vib.report import study as report
 from eli_vib.report.common import to_json
+from eli_vib.report.plot import plot_study  # matplotlib only when drawing
 
 MAX_SEED = 2**32 - 1
 """Largest seed of the sampling (scipy's samplers take 32 bits)."""
@@ -107,8 +108,6 @@ class StudyRun:
 
     def plot(self, path: str | Path) -> None:
         """Frequencies against one parameter, the map of two, or the histograms."""
-        from eli_vib.report.plot import plot_study  # matplotlib, optional
-
         tolerance = self.job.tolerance
         plot_study(path, self.result, self.job.limits, self.title, histogram=tolerance)
 

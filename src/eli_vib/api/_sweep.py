@@ -24,6 +24,7 @@ from eli_vib.config.build import SweepOptions, sweep_drives, sweep_grid
 from eli_vib.design import Design
 from eli_vib.report import sweep as report
 from eli_vib.report.common import to_json
+from eli_vib.report.plot import plot_sweep  # matplotlib only when drawing
 
 
 @dataclass
@@ -63,8 +64,6 @@ class SweepRun:
 
         Needs matplotlib (``eli-vib[plot]``).
         """
-        from eli_vib.report.plot import plot_sweep  # matplotlib, optional
-
         r = self.result
         curves = {
             f"{n} [{'m' if i < 3 else 'rad'}]": r.response[:, i]
