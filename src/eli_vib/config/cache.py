@@ -254,9 +254,9 @@ that a cached ``modal`` does not import the checks)."""
 def _class(name: str) -> type | None:
     cls = _CLASSES.get(name)
     if cls is None and name in _CHECK_CLASSES:
-        from eli_vib import checks  # deferred: only limits need it
+        import eli_vib.checks  # deferred: only limits need it
 
-        cls = _CLASSES[name] = getattr(checks, name)
+        cls = _CLASSES[name] = getattr(eli_vib.checks, name)
     return cls
 
 
