@@ -1,8 +1,9 @@
-"""Meta tests: the README shows today's output, every command is documented."""
+"""Meta tests: the README and docs/ show today's output, every command is documented."""
 
 from __future__ import annotations
 
 import importlib.util
+import re
 from pathlib import Path
 
 import pytest
@@ -18,17 +19,32 @@ spec = importlib.util.spec_from_file_location(
 assert spec and spec.loader
 update_readme = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(update_readme)
-BLOCKS = update_readme.blocks(README)
+PAGES = {
+    p.relative_to(ROOT).as_posix(): p.read_text(encoding="utf-8")
+    for p in update_readme.pages()
+}
+BLOCKS = [
+    (page, command, recorded)
+    for page, text in PAGES.items()
+    for command, recorded in update_readme.blocks(text)
+]
+
+COMMAND_PAGES = {"example": "input.md", "schema": "input.md"}
+"""Commands documented on a shared page; every other has docs/<command>.md."""
 
 
 def test_readme_has_console_examples():
-    assert len(BLOCKS) >= 5
+    assert len(update_readme.blocks(README)) >= 8  # one per main command
 
 
-@pytest.mark.parametrize(("command", "recorded"), BLOCKS, ids=[c for c, _ in BLOCKS])
-def test_readme_output_is_current(command, recorded):
+@pytest.mark.parametrize(
+    ("page", "command", "recorded"),
+    BLOCKS,
+    ids=[f"{p}: {c}" for p, c, _ in BLOCKS],
+)
+def test_documented_output_is_current(page, command, recorded):
     # Regenerate with `python docs/update_readme.py` after a change of output.
-    assert update_readme.run(command) == recorded
+    assert update_readme.run(command) == recorded, page
 
 
 @pytest.mark.parametrize("name", sorted(cli.commands))  # type: ignore[attr-defined]
@@ -36,6 +52,111 @@ def test_every_command_has_help_and_is_in_readme(name):
     command = cli.commands[name]  # type: ignore[attr-defined]
     assert command.help and len(command.help) > 20
     assert f"eli-vib {name}" in README
+
+
+@pytest.mark.parametrize("name", sorted(cli.commands))  # type: ignore[attr-defined]
+def test_every_command_has_a_docs_page(name):
+    page = "docs/" + COMMAND_PAGES.get(name, f"{name}.md")
+    assert page in PAGES, f"no {page}"
+    assert f"eli-vib {name}" in PAGES[page]
+    # The README links it (a tour names where the rest is).
+    assert f"]({page})" in README
+
+
+def test_every_main_command_has_a_real_example_in_the_readme():
+    shown = {c.split()[1] for c in (c for c, _ in update_readme.blocks(README))}
+    main = set(cli.commands) - set(COMMAND_PAGES)  # type: ignore[attr-defined]
+    assert main - shown == set()
+
+
+def test_readme_is_a_tour():
+    # Issue 15: at most about 400 lines; the reference lives in docs/.
+    assert README.count("\n") <= 420
+    assert "is still to come" not in README
+
+
+LINK = re.compile(r"\]\(([^)#\s]+)(?:#[^)]*)?\)")
+
+
+@pytest.mark.parametrize("page", sorted(PAGES))
+def test_relative_links_resolve(page):
+    base = (ROOT / page).parent
+    missing = [
+        target
+        for target in LINK.findall(PAGES[page])
+        if "://" not in target and not (base / target).exists()
+    ]
+    assert missing == []
+
+
+# A value of round-off size (1e-13 ... 1e-19) or a negative zero in recorded
+# output would differ between CPUs and BLAS builds (issue 15, a fresh machine).
+ROUND_OFF = re.compile(
+    r"(?<![\w.])-?\d(?:\.\d+)?e-(?:1[3-9]|[2-9]\d)\b|(?<![\w.])-0(?:\.0+)?(?![\d.e])"
+)
+
+
+@pytest.mark.parametrize(
+    ("page", "command", "recorded"),
+    BLOCKS,
+    ids=[f"{p}: {c}" for p, c, _ in BLOCKS],
+)
+def test_no_documented_output_shows_round_off(page, command, recorded):
+    assert ROUND_OFF.findall(recorded) == []
+
+
+def test_round_off_pattern():
+    # The pattern of the test above finds what it is meant to, and only that.
+    assert ROUND_OFF.findall("p3 = 7.6227       2.3e-16") == ["2.3e-16"]
+    assert ROUND_OFF.findall("phi_x -0.000 and -0 N") == ["-0.000", "-0"]
+    assert ROUND_OFF.findall("1.2e-08 -0.0974 < 1e-12 a-0 -0.5 1e-6") == []
+
+
+PYTHON_BLOCK = re.compile(r"```python\n(import eli_vib\n.*?)```", re.DOTALL)
+
+
+def test_readme_python_api_example_runs(capsys, monkeypatch):
+    import eli_vib
+
+    if not hasattr(eli_vib, "load"):
+        pytest.skip("eli_vib.load does not exist yet (the library API, issue 15)")
+    (code,) = PYTHON_BLOCK.findall(README)
+    monkeypatch.chdir(ROOT)  # the example names configs/ relative to the root
+    monkeypatch.setenv("ELI_VIB_NO_CACHE", "1")
+    exec(compile(code, "README.md", "exec"), {})
+    frequencies, passed = capsys.readouterr().out.strip().splitlines()
+    # The example's modes (docs/modal.md): 1.2132 ... 2.4266 Hz; the pass
+    # limits pass (the README's check of limits-pass.yaml).
+    assert frequencies.startswith("[") and "1.213" in frequencies
+    assert "2.426" in frequencies
+    assert passed == "True"
+
+
+def test_check_page_limits_snippet_runs_on_the_example(tmp_path, capsys):
+    import json
+
+    from eli_vib.cli import main
+
+    snippets = re.findall(r"```yaml\n(limits:\n.*?)```", PAGES["docs/check.md"], re.S)
+    assert len(snippets) == 1  # the full reference of the limits
+    (tmp_path / "ground-site.csv").write_text(
+        (ROOT / "configs" / "ground-site.csv").read_text()
+    )
+    limits = tmp_path / "limits.yaml"
+    limits.write_text(snippets[0])
+    platform = str(ROOT / "configs" / "eli-np-platform.yaml")
+    code = main(["check", platform, "--limits", str(limits), "--format", "json"])
+    doc = json.loads(capsys.readouterr().out)
+    # The reference's limits are stricter than the example meets (VC-E): a
+    # verdict of FAIL (exit 1), not an input error (2), and every kind of
+    # limit it lists gives checks (none silently ignored).
+    assert code == 1 and doc["passed"] is False
+    checks = doc["files"][0]["checks"] if "files" in doc else doc["checks"]
+    assert {c["kind"] for c in checks} == {
+        "frequency", "mode", "avoid", "separation", "decoupling", "static",
+        "tension", "ground", "human", "support_force", "seismic_stroke",
+        "seismic_force", "seismic_displacement", "seismic_acceleration",
+    }  # fmt: skip
 
 
 def test_readme_gives_the_two_setup_commands():
