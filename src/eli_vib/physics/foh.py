@@ -162,15 +162,40 @@ def row_peaks(acc: FloatArray, f: Filters, between: bool, after: bool) -> FloatA
     with np.errstate(over="ignore", invalid="ignore"):
         xs = list(histories(eta, lam))
         for q in range(3):
-            x = xs[q]
-            peak = np.maximum(np.max(x, axis=1), -np.min(x, axis=1))
+            peak, near = _sample_peaks(xs[q], CANDIDATE_FLOOR)
             if between and acc.size > 1:
-                found = _between_samples(acc, f, eta, xs, q, peak)
+                found = _between_samples(acc, f, eta, xs, q, peak, near)
                 peak = np.maximum(peak, found)
             if after:
                 peak = np.maximum(peak, _after_record(eta[:, -1], lam, powers[q]))
             out[:, q] = peak
     return out
+
+
+def _sample_peaks(
+    x: FloatArray, fraction: float
+) -> tuple[FloatArray, tuple[np.ndarray, np.ndarray]]:
+    """Largest ``|x|`` of each row, and the samples above ``fraction`` of it.
+
+    Returns
+    -------
+    peak : ndarray, shape (n_rows,)
+    (rows, k) : ndarray of int
+        Row and sample index of each sample with ``|x| >= fraction * peak``.
+    """
+    n = x.shape[1]
+    peak = np.maximum(x.max(axis=1), -x.min(axis=1))
+    floor = (fraction * peak)[:, None]
+    mask = x >= floor
+    mask |= x <= -floor
+    # the few set flags found eight at a time (a word of eight booleans)
+    flat = mask.ravel()
+    words = np.zeros(-(-flat.size // 8) * 8, dtype=bool)
+    words[: flat.size] = flat
+    hit = np.flatnonzero(words.view(np.uint64))
+    pos = (hit[:, None] * 8 + np.arange(8)).ravel()
+    pos = pos[words[pos]]
+    return peak, (pos // n, pos % n)
 
 
 def _state_within(
@@ -195,6 +220,7 @@ def _between_samples(
     xs: list[FloatArray],
     q: int,
     at_samples: FloatArray,
+    near: tuple[np.ndarray, np.ndarray],
 ) -> FloatArray:
     """Largest ``|x|`` at the extrema of ``x = 2 Re(lambda^q eta)`` between samples.
 
@@ -215,8 +241,7 @@ def _between_samples(
     x = xs[q]
     out = np.zeros(len(f.lam))
     n = x.shape[1]
-    floor = CANDIDATE_FLOOR * at_samples[:, None]
-    rows, k = np.nonzero(np.abs(x) >= floor)
+    rows, k = near
     # the steps on both sides of each such sample
     rows = np.concatenate([rows, rows])
     k = np.concatenate([k - 1, k])
