@@ -32,10 +32,12 @@ from eli_vib.report import simulate as report
 from eli_vib.report.common import to_json
 from eli_vib.report.plot import plot_histories  # matplotlib only when drawing
 
-JSON_BYTES_PER_NUMBER = 20
-"""Bytes one number takes in the indented JSON document (as for ``sweep``)."""
+JSON_BYTES_PER_NUMBER = 34
+"""Most bytes one number of a history takes in the JSON: eight spaces of
+indentation, up to 23 characters (``-2.7627807968462703e-10``), comma and
+newline (measured: 33 on the machine example, less where series are 0)."""
 CSV_BYTES_PER_NUMBER = 17
-"""Bytes one number takes in the CSV (ten significant digits, sign, exponent, comma)."""
+"""Most bytes of one number in the CSV (``.10g``: sign, ten digits, exponent, comma)."""
 
 
 @dataclass

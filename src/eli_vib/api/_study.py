@@ -239,7 +239,7 @@ def _refuse_unchecked_seismic(job: StudyJob, limits: str | Path | None) -> None:
 
 def _fewer(job: StudyJob) -> str:
     """How to make the output smaller."""
-    return "fewer --samples" if job.tolerance else "fewer --vary values"
+    return "use fewer --samples" if job.tolerance else "use fewer --vary values"
 
 
 def _output_bytes(job: StudyJob, fmt: str) -> int:
