@@ -174,3 +174,40 @@ def test_console_script_runs_without_traceback(tmp_path):
     )
     assert r.returncode == 2
     assert "Traceback" not in r.stderr and r.stderr.count("\n") == 1
+
+
+COMMANDS = [
+    "modal",
+    "sweep",
+    "check",
+    "simulate",
+    "spectrum",
+    "seismic",
+    "study",
+    "tune",
+    "example",
+    "schema",
+]
+
+
+def test_top_level_help_names_every_command_on_one_line(capsys, monkeypatch):
+    # an 80-column terminal: click cuts a long summary to fit, never wraps it
+    monkeypatch.setenv("COLUMNS", "80")
+    code, out, _ = run(["--help"], capsys)
+    assert code == 0
+    listed = out.split("Commands:\n", 1)[1].splitlines()
+    names = [line.split()[0] for line in listed if line.strip()]
+    assert sorted(names) == sorted(COMMANDS) and len(listed) == len(COMMANDS)
+    for line in listed:  # a whole sentence, not cut ("...")
+        assert line.rstrip().endswith(".") and not line.rstrip().endswith("...")
+
+
+def test_python_m_eli_vib_cli_runs_the_commands():
+    r = subprocess.run(
+        [sys.executable, "-m", "eli_vib.cli", "modal", str(ELI), "--format", "json"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert r.returncode == 0 and r.stderr == ""
+    assert len(json.loads(r.stdout)["modes"]) == 6
