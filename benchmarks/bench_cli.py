@@ -14,8 +14,11 @@ load misses absolute figures by 3-5x).
 
 ``--python PATH`` times another installation: the commands run with the
 ``eli-vib`` script beside PATH (else ``PATH -m eli_vib.cli``) and the
-baseline with PATH, so that two versions are compared on the same machine,
-each against its own baseline.
+baseline with PATH, each installation against its own baseline. Given more
+than once (``--python /tmp/venv-before/bin/python --python .venv/bin/python``)
+every installation is timed in the same run, interleaved, and the ratios of
+the later ones to the first are printed: a before/after comparison on one
+machine under one load.
 
 The commands (targets of issue 15 in brackets):
 
@@ -113,26 +116,37 @@ def wall(argv: list[str], env: dict[str, str]) -> float:
     return time.perf_counter() - t0
 
 
-def measure(python: str, repeats: int) -> dict[str, float]:
-    """Median wall time [s] of each command, runs interleaved."""
+def measure(pythons: list[str], repeats: int) -> list[dict[str, float]]:
+    """Median wall time [s] of each command of each installation, interleaved.
+
+    Every round runs every command of every installation once, so that a
+    change of load during the run hits them all alike.
+    """
     # An installed eli-vib runs from .pyc files (pip compiles them), as numpy
     # does; PYTHONDONTWRITEBYTECODE would make every run compile the sources
     # again, a cost no user pays.
     base = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     with tempfile.TemporaryDirectory(prefix="eli-vib-bench-") as cache:
-        os.chmod(cache, 0o700)  # the cache refuses a folder others can write
-        base["ELI_VIB_CACHE_DIR"] = cache
-        runs = {
-            name: (argv, {**base, **extra})
-            for name, (argv, extra) in commands(python).items()
-        }
-        for argv, env in runs.values():  # warm the OS file cache, .pyc, the cache
-            wall(argv, env)
-        times: dict[str, list[float]] = {name: [] for name in runs}
+        runs = []
+        for k, python in enumerate(pythons):
+            folder = Path(cache) / str(k)  # one cache per installation
+            folder.mkdir(mode=0o700)  # the cache refuses a folder others can write
+            env = {**base, "ELI_VIB_CACHE_DIR": str(folder)}
+            runs.append(
+                {
+                    name: (argv, {**env, **extra})
+                    for name, (argv, extra) in commands(python).items()
+                }
+            )
+        for run in runs:  # warm the OS file cache, .pyc files and the cache
+            for argv, env in run.values():
+                wall(argv, env)
+        times: list[dict[str, list[float]]] = [{n: [] for n in r} for r in runs]
         for _ in range(repeats):
-            for name, (argv, env) in runs.items():
-                times[name].append(wall(argv, env))
-    return {name: statistics.median(t) for name, t in times.items()}
+            for run, t in zip(runs, times, strict=True):
+                for name, (argv, env) in run.items():
+                    t[name].append(wall(argv, env))
+    return [{n: statistics.median(v) for n, v in t.items()} for t in times]
 
 
 def report(t: dict[str, float], python: str, repeats: int) -> str:
@@ -140,8 +154,7 @@ def report(t: dict[str, float], python: str, repeats: int) -> str:
     numpy = t["import numpy"]
     lines = [
         f"whole process, median of {repeats} interleaved runs, {python}",
-        f"machine: {machine()}",
-        f"  {'command':<26} {'median [ms]':>11} {'/ numpy':>8} {'/ modal':>8}",
+        f"  {'command':<26} {'median [ms]':>11} {'/ numpy':>8} {'/ cached':>8}",
     ]
     for name, v in t.items():
         target = TARGETS.get(name)
@@ -155,21 +168,34 @@ def report(t: dict[str, float], python: str, repeats: int) -> str:
     return "\n".join(lines)
 
 
-def main(argv: list[str] | None = None) -> dict[str, float]:
-    """Measure and print; the medians [s] are returned for benchmarks/run.py."""
+def main(argv: list[str] | None = None) -> list[dict[str, float]]:
+    """Measure and print; the medians [s] per installation are returned."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--repeats", type=int, default=11, help="runs of each")
     parser.add_argument(
         "--python",
-        default=sys.executable,
-        help="interpreter of the installation to time (default: this one)",
+        action="append",
+        help="interpreter of an installation to time (repeatable: all are "
+        "timed interleaved in one run; default: this one)",
     )
     args = parser.parse_args(argv)
     if args.repeats < 1:
         parser.error("--repeats must be at least 1")
-    t = measure(args.python, args.repeats)
-    print(report(t, args.python, args.repeats))
-    return t
+    pythons = args.python or [sys.executable]
+    results = measure(pythons, args.repeats)
+    print(f"machine: {machine()}")
+    for python, t in zip(pythons, results, strict=True):
+        print(report(t, python, args.repeats))
+    if len(results) > 1:
+        first = results[0]
+        print(f"ratio of each installation's / numpy to {pythons[0]}'s:")
+        for python, t in zip(pythons[1:], results[1:], strict=True):
+            print(f"  {python}")
+            for name in t:
+                new = t[name] / t["import numpy"]
+                old = first[name] / first["import numpy"]
+                print(f"    {name:<26} {new / old:6.2f}")
+    return results
 
 
 if __name__ == "__main__":

@@ -32,13 +32,17 @@ def main() -> None:
     """Run every benchmark and print the figures."""
     parser = argparse.ArgumentParser(description="eli-vib benchmarks")
     parser.add_argument("--quick", action="store_true", help="fewer repeats")
-    parser.add_argument("--python", help="time another installation's commands")
+    parser.add_argument(
+        "--python",
+        action="append",
+        help="time this installation's commands (repeatable: compared in one run)",
+    )
     args = parser.parse_args()
     import bench_cli
 
     cli_args = ["--repeats", "5" if args.quick else "15"]
     if args.python:
-        bench_cli.main([*cli_args, "--python", args.python])
+        bench_cli.main([*cli_args, *(a for p in args.python for a in ("--python", p))])
         return
     bench_cli.main(cli_args)
     import bench_load
