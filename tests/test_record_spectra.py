@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import make_system
+from conftest import make_system, run_cli
 from scipy.integrate import solve_ivp
 from scipy.signal import lfilter
 
@@ -147,8 +147,9 @@ def test_spectrum_reads_short_periods_between_samples(elcentro):
     # T = 0.1 s, 2 %, dt = 0.01 s: 10 samples per period. The issue: 1.996 mm
     # at the samples against 2.067 mm for the continuous solution (-3.4 %).
     acc, dt = elcentro
-    ref_u, _, ref_a, _, _ = ode_peaks(acc[:1600], dt, 0.1, 0.02, after_s=0.5)
-    s = response_spectrum(acc[:1600], dt, [0.1], [0.02])
+    # (the first 6 s hold the peak of the whole record)
+    ref_u, _, ref_a, _, _ = ode_peaks(acc[:600], dt, 0.1, 0.02, after_s=0.5)
+    s = response_spectrum(acc[:600], dt, [0.1], [0.02])
     # ODE read at 400 points per period (at most 3e-5 low, plus the ground's
     # bend between its points, dt^2 PGA / 12,800 = 2e-8 m, 1e-5 of SD): 1e-4.
     assert s.sd_m[0, 0] == pytest.approx(ref_u, rel=1e-4)
@@ -347,15 +348,19 @@ def one_dof_z(period: float, zeta: float):
 def test_record_base_shear_is_the_exact_inertia_force(elcentro):
     # T = 4 s, zeta = 0.3 (the issue: sqrt(1 + 4 zeta^2) is 26 % low here).
     # The floor's force is k u + c u' = -m (u'' + a_g) summed over the four
-    # supports: m max |u'' + a_g| by the ODE, read at 40 points per step
-    # (1e-6 of the peak at most low).
+    # supports: m max |u'' + a_g| by the ODE, read at 10 points per step
+    # (4,000 per period: 3e-7 of the peak at most low). The first 8 s hold
+    # the peak of the whole record.
     acc, dt = elcentro
+    acc = acc[:800]
     period, zeta = 4.0, 0.3
     system = one_dof_z(period, zeta)
     modal = analyse(system, Damping())
     case = SeismicCase({"Z": RecordSpectrum(acc, dt)}, {"code": "record"})
     r = seismic(modal, Damping(), case)
-    _, _, ref_a, _, _ = ode_peaks(acc, dt, period, zeta, after_s=2 * period)
+    _, _, ref_a, _, _ = ode_peaks(
+        acc, dt, period, zeta, per_step=10, after_s=2 * period
+    )
     assert r.base_shear_n[2] == pytest.approx(MASS * ref_a, rel=1e-5)
     psa = r.sa_m_s2["Z"][modal.modes.labels.index("Z")]
     approx = MASS * psa * math.sqrt(1 + 4 * zeta**2)
@@ -421,3 +426,23 @@ def test_an_overflowing_peak_is_not_blamed_on_a_free_mode():
     limits = Limits(seismic=SeismicLimits(max_stroke=0.1))
     (res,) = seismic_checks(modal, limits, r)
     assert not res.passed and "no mode is free" in res.detail
+
+
+def test_zero_stiffness_from_the_command_line(tmp_path, capsys):
+    # The fuzzer's case: every support at zero stiffness with a seismic:
+    # section was "cannot reshape array of size 0" (exit 2) from seismic and
+    # check. Now: unbounded peaks (exit 0) and a FAIL that says why (exit 1).
+    text = (ROOT / "configs" / "eli-np-platform.yaml").read_text()
+    old = "stiffness: {x: 8.0e8, y: 8.0e8, z: 1.37e9}"
+    assert old in text
+    f = tmp_path / "zero.yaml"
+    f.write_text(text.replace(old, "stiffness: {x: 0, y: 0, z: 0}"))
+    code, out, err = run_cli(["seismic", f, "--format", "json"], capsys)
+    assert code == 0, err
+    assert "reshape" not in err and "nan" not in out.lower()
+    code, out, err = run_cli(
+        ["check", f, "--limits", ROOT / "configs" / "limits-pass.yaml"], capsys
+    )
+    assert code == 1, err
+    assert "seismic: support stroke (any axis)" in out
+    assert "which the floor moves" in out
