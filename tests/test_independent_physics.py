@@ -256,7 +256,8 @@ def test_supports_collinear_to_1e_6_still_restrain_roll():
 
 def test_a_load_with_a_small_part_along_a_free_direction_is_refused():
     # kx = ky = 0 on the plane layout: X, Y and phi_z are free. A load with
-    # 1e-6 of its size along X has no static equilibrium.
+    # 1e-7 of its size along X (far above round-off, far below 1e-3 of the
+    # load in either path's scaled units) has no static equilibrium.
     pos = np.array(
         [[1.0, 0.6, -0.3], [-1.0, 0.6, -0.3], [-1.0, -0.6, -0.3], [1.0, -0.6, -0.3]]
     )
@@ -268,7 +269,7 @@ def test_a_load_with_a_small_part_along_a_free_direction_is_refused():
     good = np.array([0.0, 0.0, -9810.0, 0.0, 0.0, 0.0])
     q = static_deflection(k, good, free=free, mass=m, length=1.2)
     assert q[2] == pytest.approx(-9810.0 / 4e6, rel=1e-12)  # rounding only
-    bad = good + np.array([1e-6 * 9810.0, 0, 0, 0, 0, 0])
+    bad = good + np.array([1e-7 * 9810.0, 0, 0, 0, 0, 0])
     with pytest.raises(ValueError, match="direction the supports leave free"):
         static_deflection(k, bad, free=free, mass=m, length=1.2)
     with pytest.raises(ValueError, match="direction the supports leave free"):
