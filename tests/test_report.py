@@ -307,6 +307,20 @@ def test_sweep_csv_of_an_undamped_sweep(flat):
     assert all(math.isinf(float(row[z])) for row in at_resonance)  # csv-readable
 
 
+def test_sweep_json_and_csv_in_chunks_are_the_whole_text(flat, monkeypatch):
+    from eli_vib.report import sweep as report
+
+    result = run_sweep(flat, make_drive("force", 2, 100.0))  # undamped: inf
+    monkeypatch.setattr(report, "CSV_ROWS", 7)
+    pieces = list(report.sweep_csv_chunks(result))
+    assert len(pieces) == -(-len(result.frequency_hz) // 7)
+    assert "".join(pieces) == sweep_csv(result)
+    assert any(",inf," in x for x in pieces)  # the undamped resonance row
+    for supports in (False, True):
+        whole = to_json(sweep_payload(result, flat, supports=supports))
+        assert "".join(report.sweep_json(result, flat, supports=supports)) == whole
+
+
 def test_sweep_table_plain_text():
     drive = make_drive("base", 2, 1e-3, base_input="velocity")
     result = run_sweep(ELI, drive)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import io
+from collections.abc import Iterator
 from dataclasses import asdict
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -18,6 +19,7 @@ from eli_vib.report.common import (
     SUMMARY_ROWS,
     fmt,
     heading,
+    json_chunks,
     jsonable,
     render,
     shown_rows,
@@ -163,8 +165,19 @@ def sweep_payload(
     return out
 
 
-def sweep_csv(result: SweepResult) -> str:
-    """One row per frequency: DOF amplitude and phase, then point amplitudes."""
+def sweep_json(
+    result: SweepResult, source: str, *, supports: bool = False
+) -> Iterator[str]:
+    """The JSON of :func:`sweep_payload`, in pieces (see ``json_chunks``)."""
+    return json_chunks(sweep_payload(result, source, supports=supports))
+
+
+CSV_ROWS = 20_000
+"""Frequencies written at a time by :func:`sweep_csv_chunks`."""
+
+
+def sweep_csv_chunks(result: SweepResult) -> Iterator[str]:
+    """:func:`sweep_csv` in pieces of :data:`CSV_ROWS` rows."""
     header = ["frequency_hz"]
     cols: list[np.ndarray] = [result.frequency_hz]
     for i, n in enumerate(DOF_NAMES):
@@ -182,14 +195,22 @@ def sweep_csv(result: SweepResult) -> str:
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(header)
     table = np.column_stack(cols)
-    for row in table:
-        w.writerow(
-            [
-                "" if np.isnan(v) else ("inf" if np.isinf(v) else f"{v:.10g}")
-                for v in row
-            ]
-        )
-    return buf.getvalue()
+    for start in range(0, max(len(table), 1), CSV_ROWS):
+        for row in table[start : start + CSV_ROWS]:
+            w.writerow(
+                [
+                    "" if np.isnan(v) else ("inf" if np.isinf(v) else f"{v:.10g}")
+                    for v in row
+                ]
+            )
+        yield buf.getvalue()
+        buf.seek(0)
+        buf.truncate()
+
+
+def sweep_csv(result: SweepResult) -> str:
+    """One row per frequency: DOF amplitude and phase, then point amplitudes."""
+    return "".join(sweep_csv_chunks(result))
 
 
 SPARK = "▁▂▃▄▅▆▇█"
