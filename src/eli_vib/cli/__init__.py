@@ -18,10 +18,9 @@ from eli_vib.cli.options import printable
 from eli_vib.errors import CheckFailed, EliVibError, InputError
 from eli_vib.files import new_run
 
-# Start-up (numpy and pydantic load later, in the commands): the arrays are
-# 6 x 6 or n x 6, so BLAS threads only add time and contention; no input needs
-# a pydantic plugin, whose search reads every installed package's metadata.
-# A user's own setting wins.
+# Start-up (numpy, pydantic load later): the arrays are 6 x 6 or n x 6, so BLAS
+# threads only add time and contention; no input needs a pydantic plugin, whose
+# search reads every installed package's metadata. A user's setting wins.
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")

@@ -272,10 +272,8 @@ def check(platforms: tuple[str, ...], limits: str | None, **kw: Any) -> None:
     """
     run = api.check(list(platforms), limits=limits, note=note)
     _write_check(run, **kw)
-    if run.error is not None:
-        raise run.error
-    if not run.passed:
-        raise CheckFailed(run.verdict)
+    if not run.passed:  # bad input first (exit 2), else the verdict (exit 1)
+        raise run.error or CheckFailed(run.verdict)
 
 
 def _write_check(
