@@ -3,14 +3,19 @@
 Times 200 periods x 3 damping ratios of the first 5,000 samples of the El
 Centro 1940 record (``tests/data``), against the same spectrum by a plain
 per-step Python loop of the exact recursion (Chopra, Table 5.2.1) timed on 2
-periods and scaled: the baseline measured in the same run. Target (issue
-10): <= 0.1 s.
+periods and scaled: the baseline measured in the same run. Then the whole
+command against ``eli-vib modal`` of the example platform, each a fresh
+process, median of 5 (issue 15: <= 1.5x; it was 4.7x with scipy.signal's
+import on the path).
 
 Run: ``python benchmarks/bench_spectrum.py`` (eli-vib installed).
 """
 
 from __future__ import annotations
 
+import statistics
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -21,6 +26,7 @@ from eli_vib.physics.sdof import response_spectrum
 
 RECORD = Path(__file__).resolve().parent.parent / "tests" / "data"
 RECORD = RECORD / "RSN6_IMPVALL.I_I-ELC180-hor1.AT2"
+PLATFORM = Path(__file__).resolve().parent.parent / "configs" / "eli-np-platform.yaml"
 
 
 def loop_peak(acc: np.ndarray, dt: float, period: float, zeta: float) -> float:
@@ -95,6 +101,27 @@ def main() -> None:
         f"(target <= 100 ms); per-step loop {scaled:6.1f} s (2 oscillators "
         f"timed, scaled): ratio {scaled / best:,.0f}"
     )
+    spectrum_s, modal_s = process_times()
+    print(
+        f"  whole process, median of 5: spectrum {spectrum_s:.2f} s, modal "
+        f"{modal_s:.2f} s: ratio {spectrum_s / modal_s:.2f} (target <= 1.5)"
+    )
+
+
+def process_times(repeats: int = 5) -> tuple[float, float]:
+    """Median wall time of ``spectrum`` (3 dampings) and ``modal`` processes [s]."""
+    run = [sys.executable, "-m", "eli_vib.cli"]
+    commands = (
+        [*run, "spectrum", str(RECORD), "--damping", "0.02,0.05,0.1"],
+        [*run, "modal", str(PLATFORM)],
+    )
+    times: list[list[float]] = [[], []]
+    for _ in range(repeats):  # alternated: both see the same machine load
+        for i, argv in enumerate(commands):
+            t0 = time.perf_counter()
+            subprocess.run(argv, stdout=subprocess.DEVNULL, check=True)
+            times[i].append(time.perf_counter() - t0)
+    return statistics.median(times[0]), statistics.median(times[1])
 
 
 def _time(fun: object) -> float:

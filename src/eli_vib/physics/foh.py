@@ -16,7 +16,7 @@ import numpy as np
 import numpy.typing as npt
 
 from eli_vib.physics.arrays import ComplexArray
-from eli_vib.physics.recursion import scan_rows
+from eli_vib.physics.recursion import MAX_GROWTH, scan_rows
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -24,6 +24,10 @@ CANDIDATE_MARGIN = 0.01
 """Extrema between samples whose cubic Hermite estimate is more than this
 fraction below the samples' peak are not evaluated (the estimate's error at
 10 steps per period is about ``(omega h)^4 / 384``, 4e-4) [-]."""
+
+BLOCK_STEPS = 256
+"""Steps per block of :func:`modal_histories`: ``mu^j`` and the cumulative
+sum keep about 1e-14 of relative accuracy (as ``recursion.BLOCK``)."""
 
 CANDIDATE_FLOOR = 0.8
 """Extrema between samples are looked for next to samples above this
@@ -122,16 +126,62 @@ def filters(omega: np.ndarray, zeta: np.ndarray, h: float) -> Filters:
 
 
 def modal_histories(acc: FloatArray, f: Filters) -> ComplexArray:
-    """``eta_k`` of each oscillator by Eq. (3), from rest (``eta_0 = 0``)."""
-    eta = np.empty((f.lam.size, acc.size), dtype=complex)
+    """``eta_k`` of each oscillator by Eq. (3), from rest (``eta_0 = 0``).
+
+    The block scan of :func:`eli_vib.physics.recursion.scan_rows` with the
+    two input weights folded into its ``mu^-j`` factors, so that no array of
+    the weighted inputs is built: per block of :data:`BLOCK_STEPS` steps,
+    ``eta_{s+i+1} = mu^i (mu eta_s + sum_{l<=i} mu^-l (b_prev a_{s+l} +
+    b_next a_{s+l+1}))``. Rows whose pole decays too fast for a full block
+    (``|mu|^-j`` would overflow) take the plain scan.
+    """
+    rows, n = f.lam.size, acc.size
+    eta = np.empty((rows, n), dtype=complex)
     eta[:, 0] = 0.0
-    if acc.size > 1:
-        w = eta[:, 1:]
-        with np.errstate(over="ignore", invalid="ignore"):
-            np.multiply(f.b_prev[:, None], acc[None, :-1], out=w)
-            w += f.b_next[:, None] * acc[None, 1:]
-            scan_rows(f.pole, w, out=w)
+    steps = n - 1
+    if steps < 1 or rows == 0:
+        return eta
+    block = min(steps, BLOCK_STEPS)
+    with np.errstate(divide="ignore"):
+        decay = -np.log(np.abs(f.pole))
+    fast = decay * block > MAX_GROWTH
+    with np.errstate(over="ignore", invalid="ignore"):
+        if np.any(fast):
+            i = np.flatnonzero(fast)
+            w = f.b_prev[i, None] * acc[None, :-1] + f.b_next[i, None] * acc[None, 1:]
+            eta[i, 1:] = scan_rows(f.pole[i], w)
+        live = np.flatnonzero(~fast)
+        if live.size == rows:  # every row: write in place
+            _folded_scan(acc, f, eta[:, 1:], block)
+        elif live.size:
+            part = np.empty((live.size, steps), dtype=complex)
+            _folded_scan(acc, f.take(live), part, block)
+            eta[live, 1:] = part
     return eta
+
+
+def _folded_scan(acc: FloatArray, f: Filters, y: ComplexArray, block: int) -> None:
+    """Eq. (3) by blocks into ``y`` (rows, n - 1): ``eta_1 .. eta_{n-1}``."""
+    rows, steps = y.shape
+    log_mu = np.log(f.pole)[:, None]
+    j = np.arange(block)
+    power = np.exp(log_mu * j)  # mu^j
+    inverse = np.exp(-log_mu * j)  # mu^-j
+    w_prev = f.b_prev[:, None] * inverse
+    w_next = f.b_next[:, None] * inverse
+    tmp = np.empty((rows, block), dtype=complex)
+    tmp2 = np.empty((rows, block), dtype=complex)
+    carry = np.zeros(rows, dtype=complex)  # eta just before the block
+    for s in range(0, steps, block):
+        m = min(block, steps - s)
+        t, t2 = tmp[:, :m], tmp2[:, :m]
+        np.multiply(w_prev[:, :m], acc[s : s + m], out=t)
+        np.multiply(w_next[:, :m], acc[s + 1 : s + m + 1], out=t2)
+        t += t2
+        np.cumsum(t, axis=1, out=t)
+        t += (f.pole * carry)[:, None]
+        np.multiply(power[:, :m], t, out=y[:, s : s + m])
+        carry = y[:, s + m - 1]
 
 
 def histories(eta: ComplexArray, lam: ComplexArray) -> FloatArray:
