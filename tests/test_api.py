@@ -189,3 +189,20 @@ def test_the_api_needs_no_click():
         cwd=ROOT,
     ).stdout
     assert out.split() == ["False"]
+
+
+def test_the_examples_of_docs_api_run(monkeypatch, capsys):
+    # every ```python block of docs/api.md, in order, in one namespace
+    text = (ROOT / "docs" / "api.md").read_text(encoding="utf-8")
+    blocks = [b.split("```", 1)[0] for b in text.split("```python\n")[1:]]
+    assert len(blocks) >= 2
+    monkeypatch.chdir(ROOT)  # the examples name configs/ relative to the checkout
+    namespace: dict = {}
+    for block in blocks:
+        exec(compile(block, "docs/api.md", "exec"), namespace)
+    assert namespace["verdict"].passed is True
+    assert namespace["result"].frequencies_hz.shape == (6,)
+    # the study's table: five stiffnesses, the softest failing the static limit
+    out = capsys.readouterr().out.splitlines()
+    rows = [line for line in out if line.startswith("k_z = ")]
+    assert len(rows) == 5 and rows[0].endswith("FAIL")
