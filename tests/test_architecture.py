@@ -51,12 +51,14 @@ DEFERRED_OK = {
 # dask: only a study run on a cluster (--scheduler, --workers) needs it
 # PyYAML and pydantic (through these modules) stay off the path of a cached file.
 # config.study (and the limits and batch checks it imports) only for
-# `modal --sensitivity`, off the path of a plain modal analysis.
+# `modal --sensitivity`, off the path of a plain modal analysis; the checks in
+# config.cache only to decode cached limits (a cached `modal` never needs them).
 DEFERRED_MODULES = {
     "eli_vib.config.loader",
     "eli_vib.config.models",
     "eli_vib.config",
     "eli_vib.config.study",
+    "eli_vib.checks",
 }
 
 
