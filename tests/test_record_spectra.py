@@ -446,3 +446,15 @@ def test_zero_stiffness_from_the_command_line(tmp_path, capsys):
     assert code == 1, err
     assert "seismic: support stroke (any axis)" in out
     assert "which the floor moves" in out
+
+
+def test_a_coarse_simulate_step_is_warned_with_its_expected_error():
+    # 4 samples per period of the highest mode (1 Hz, dt = 0.25 s): a peak
+    # read at the samples is up to 1 - cos(pi / 4) = 29 % low.
+    from eli_vib.analysis.simulate import _step_warnings
+
+    w = 2 * math.pi * np.array([0.5, 0.6, 0.7, 0.8, 0.9, 1.0])
+    model = transient_model(np.eye(6), np.diag(w**2), zeta=0.02)
+    (text,) = _step_warnings(model, tuple("ABCDEF"), 0.25)
+    assert "4 samples per period of mode 6" in text and "up to 29 % low" in text
+    assert _step_warnings(model, tuple("ABCDEF"), 0.01) == []

@@ -8,6 +8,7 @@ one time step, with the warnings a user needs to read the result.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
@@ -177,9 +178,16 @@ def _step_warnings(
     per_period = 1.0 / (f_hz * dt)
     if per_period >= SAMPLES_PER_PERIOD:
         return []
+    # a sinusoid read at N points per period is up to 1 - cos(pi / N) low
+    low = (
+        f"up to {100 * (1 - math.cos(math.pi / per_period)):.2g} % low"
+        if per_period >= 2
+        else "low by any amount"
+    )
     return [
         f"dt = {dt:.4g} s gives {per_period:.3g} samples per period of mode "
         f"{j + 1} ({labels[j]}, {f_hz:.4g} Hz): the response is exact at the "
         "samples for inputs linear between them, but peaks between samples are "
-        f"missed; use dt <= {1.0 / (SAMPLES_PER_PERIOD * f_hz):.3g} s"
+        f"missed (that mode's peaks {low}); use dt <= "
+        f"{1.0 / (SAMPLES_PER_PERIOD * f_hz):.3g} s"
     ]
