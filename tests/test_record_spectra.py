@@ -14,6 +14,7 @@ recursions; the one-DOF closed forms of the flat table.
 
 from __future__ import annotations
 
+import json
 import math
 import subprocess
 import sys
@@ -56,17 +57,20 @@ def elcentro():
 def ode_peaks(acc, dt, period, zeta, per_step=40, after_s=0.0):
     """Continuous peaks (|u|, |u'|, |u'' + a_g|) by an ODE solver, read densely.
 
-    The ground is the linear interpolation of the samples, at rest after the
-    last one; read at ``per_step`` points per record step.
+    The ground is the linear interpolation of the samples, back to zero over
+    one more step and at rest after it; read at ``per_step`` points per
+    record step.
     """
-    t = np.arange(len(acc)) * dt
+    # padded with zeros: back to rest over one more step
+    t = np.arange(len(acc) + 1) * dt
+    ground = np.append(acc, 0.0)
     w = 2 * math.pi / period
 
     def rhs(time, y):
-        ag = np.interp(time, t, acc, right=0.0)
+        ag = np.interp(time, t, ground, right=0.0)
         return [y[1], -ag - 2 * zeta * w * y[1] - w * w * y[0]]
 
-    end = t[-1] + after_s
+    end = t[-2] + after_s
     grid = np.linspace(0.0, end, round(end / dt * per_step) + 1)
     sol = solve_ivp(
         rhs,
@@ -108,13 +112,13 @@ def test_a_soft_oscillator_peaks_after_the_record_ends(elcentro):
 
 
 def test_the_free_vibration_equals_a_long_zero_padded_record(elcentro):
-    # A record that ends at zero, then padded with zeros for ten periods:
-    # the same piecewise-linear input, so the same peaks (the padded one
+    # The first 3 s (ending at a non-zero sample), then padded with zeros
+    # for ten periods: the same input, so the same peaks (the padded one
     # reads the free vibration at its samples and between them). 1e-6: the
     # padded record's between-sample reading (below 1e-5, here far less).
     acc, dt = elcentro
-    cut = acc[:301].copy()
-    cut[-1] = 0.0
+    cut = acc[:301]
+    assert cut[-1] != 0.0
     periods = [0.5, 1.0, 3.1, 6.0]
     zetas = [0.0, 0.02, 0.1]
     padded = np.concatenate([cut, np.zeros(round(60.0 / dt))])
@@ -458,3 +462,58 @@ def test_a_coarse_simulate_step_is_warned_with_its_expected_error():
     (text,) = _step_warnings(model, tuple("ABCDEF"), 0.25)
     assert "4 samples per period of mode 6" in text and "up to 29 % low" in text
     assert _step_warnings(model, tuple("ABCDEF"), 0.01) == []
+
+
+SOFT = """body: {{mass: 1000, radii_of_gyration: {{x: 0.5, y: 0.6, z: 0.7}}}}
+supports:
+  symmetric: {{a: 1.0, b: 0.6, h: 0.0, stiffness: {{x: 1.0e5, y: 1.0e5, z: {kz}}}}}
+damping: {{ratio: 0.05}}
+seismic:
+  spectrum: {{code: record, file: first-3-s.csv}}
+  directions: [Z]
+"""
+
+
+def test_the_issue_soft_platform_fails_its_stroke_limit(tmp_path, capsys, elcentro):
+    # The issue's case end to end: a vertical period of 3.1 s under the first
+    # 3 s of El Centro. `check` passed a 0.10 m stroke limit at 0.058 m while
+    # `simulate` of the same record peaks after the record ends. Now the
+    # record spectrum reads the free vibration, and seismic agrees with
+    # simulate's peak for this one-mode case (within simulate's sampling of
+    # a 3.1 s mode at dt = 0.01 s: 1 - cos(pi / 310) = 5e-5).
+    acc, dt = elcentro
+    n = round(3.0 / dt) + 1
+    lines = ["time,acc (m/s2)"] + [f"{k * dt:.2f},{float(acc[k])!r}" for k in range(n)]
+    (tmp_path / "first-3-s.csv").write_text("\n".join(lines) + "\n")
+    period = 3.1
+    kz = 1000 * (2 * math.pi / period) ** 2 / 4
+    f = tmp_path / "soft.yaml"
+    f.write_text(SOFT.format(kz=f"{kz:.12g}"))
+    code, out, err = run_cli(["seismic", f, "--format", "json"], capsys)
+    assert code == 0, err
+    z = json.loads(out)["peaks"]["relative_displacement"]["Z"]["value"]
+    sd = sdof_peaks(acc[:n], dt, [period], [0.05]).sd_m[0, 0]
+    assert z == pytest.approx(sd, rel=1e-9)  # one mode, 100 % of the mass
+    code, out, err = run_cli(
+        [
+            "simulate",
+            f,
+            "--ground",
+            tmp_path / "first-3-s.csv",
+            "--ground-axis",
+            "Z",
+            "--duration",
+            "12",
+            "--format",
+            "json",
+        ],
+        capsys,
+    )
+    assert code == 0, err
+    peak = json.loads(out)["peaks"]["relative_displacement"]["Z"]
+    assert peak["time_s"] > 3.0  # after the record
+    assert peak["value"] == pytest.approx(sd, rel=1e-4)
+    limits = tmp_path / "limits.yaml"
+    limits.write_text("limits:\n  seismic:\n    stroke: {max: 0.10}\n")
+    code, out, err = run_cli(["check", f, "--limits", limits], capsys)
+    assert code == (1 if sd > 0.10 else 0), (out, err)

@@ -259,16 +259,17 @@ def solve_ivp_peaks(acc, dt, periods, zetas, per_step=1, after_s=0.0):
     Read at ``per_step`` points per record step, and run on ``after_s``
     past the last sample with the ground at rest.
     """
-    t = np.arange(len(acc)) * dt
+    t = np.arange(len(acc) + 1) * dt
+    ground = np.append(acc, 0.0)  # padded with zeros: to rest over one step
     w = 2 * np.pi / np.asarray(periods, dtype=float)
     z = np.asarray(zetas, dtype=float)
 
     def rhs(time, y):
         u, v = y[: len(w)], y[len(w) :]
-        ag = np.interp(time, t, acc, right=0.0)
+        ag = np.interp(time, t, ground, right=0.0)
         return np.concatenate([v, -ag - 2 * z * w * v - w**2 * u])
 
-    end = t[-1] + after_s
+    end = t[-2] + after_s
     sol = solve_ivp(
         rhs,
         (0.0, end),

@@ -350,7 +350,8 @@ def _after_record(
 ) -> FloatArray:
     """Exact largest ``|x|`` of the free vibration after the record's end.
 
-    After the last sample the ground is at rest (``a_g = 0``) and
+    After the last sample (zero: the caller pads a record that ends
+    elsewhere with one) the ground is at rest (``a_g = 0``) and
     ``x(t) = 2 Re(c eta_N e^{lambda t})``: a decaying cosine whose
     successive extrema, a half damped period apart, fall by
     ``e^{-zeta omega pi / omega_d}`` each and between which ``x`` is

@@ -28,8 +28,9 @@ and over a step ``h`` with ``z = lambda h`` the exact first-order-hold map is
 Eq. (3) is a first-order linear recursion of the samples, run on blocks of
 oscillators at once by :func:`eli_vib.physics.recursion.scan_rows` (numpy,
 no Python loop over time steps, no scipy). The oscillator starts at rest at
-the first sample; after the last sample the ground is at rest (``a_g = 0``,
-as a record padded with zeros).
+the first sample; after the last sample the ground acceleration returns to
+zero over one more step and stays there (a record padded with zeros, as
+``simulate`` treats a record shorter than its run).
 
 Spectra (Chopra [2]_, Sec. 6.4-6.6): ``SD = max |u|`` [m], ``PSV = omega SD``
 [m/s], ``PSA = omega^2 SD`` [m/s^2]; at ``T = 0`` the oscillator is rigid, so
@@ -370,7 +371,10 @@ def sdof_peaks(
         Include the extrema between (sub-)samples. False reads the samples
         only (at N samples per period at most ``1 - cos(pi / N)`` low).
     free_vibration : bool, optional
-        Include the free vibration after the record's end.
+        Include the motion after the record's end: the ground acceleration
+        back to zero over one more step (a record padded with zeros, as
+        ``simulate`` pads it), then at rest, the free vibration in closed
+        form.
     steps_per_period : int
         Fewest (sub-)steps per oscillator period.
 
@@ -450,6 +454,10 @@ def peaks_of_pairs(
     )
     peaks = np.zeros((len(period_s), 3))
     peaks[rigid, 2] = np.max(np.abs(acc))
+    if free_vibration and acc[-1] != 0.0:
+        # the record padded with zeros: a last step down to rest (as
+        # simulate's inputs), then the free vibration in closed form
+        acc = np.append(acc, 0.0)
     # overflow of absurd magnitudes is caught once, by _finite
     with np.errstate(all="ignore"):
         for m in np.unique(m_all[~rigid]):
