@@ -426,3 +426,50 @@ def test_coupled_free_decay_against_the_scratch_state_space():
     # two exact methods: round-off of 500 steps, relative to the start
     np.testing.assert_allclose(hist, want[:, :6], rtol=0, atol=1e-11 * np.abs(x0).max())
     np.testing.assert_allclose(vel, want[:, 6:], rtol=0, atol=1e-11 * np.abs(v0).max())
+
+
+def test_more_frequencies_than_one_block_with_a_floor_input():
+    # Above frf.CHUNK (16,384) frequencies the response is evaluated in
+    # blocks; the floor's modal force (the same at every frequency) must
+    # reach every block.
+    m0, k0, c0 = coupled_matrices()
+    w = np.linspace(1.0, 150.0, 20_001)
+    load = np.array([100.0, 0.0, 300.0, 0.0, 0.0, 5.0])
+    ground = np.array([1e-4, 0.0, 2e-4, 0.0, 1e-5, 0.0])
+    got = response_model(m0, k0, c0).response(w, load, ground)
+    pick = [0, 16_383, 16_384, 16_385, 20_000]
+    ref = direct_response(m0, k0, c0, w[pick], load, ground=ground)
+    # 1e-9 of the largest amplitude: two exact methods, round-off only
+    np.testing.assert_allclose(got[pick], ref, rtol=0, atol=1e-9 * np.abs(ref).max())
+
+
+def test_an_infinite_input_on_one_dof_leaves_the_damping_coupled_ones_exact():
+    # X and Y coupled by damping (non-classical), Z apart: an infinite load on
+    # Z (the careful path) must still give X and Y their exact response to
+    # the floor, and Z inf (never nan).
+    m = np.diag([1000.0, 1000.0, 1000.0, 300.0, 400.0, 500.0])
+    k = np.diag([4e5, 6e5, 1e6, 2e5, 3e5, 4e5])
+    c = np.diag([800.0, 900.0, 800.0, 100.0, 100.0, 100.0])
+    c[0, 1] = c[1, 0] = 600.0
+    model = response_model(m, k, c)
+    assert not model.classical
+    w = np.array([15.0, 22.0])
+    ground = np.array([1e-3, 2e-3, 0.0, 0.0, 0.0, 0.0])
+    load = np.array([0.0, 0.0, np.inf, 0.0, 0.0, 0.0])
+    got = model.response(w, load, ground)
+    ref = direct_response(m, k, c, w, None, ground=ground)
+    assert np.all(np.isinf(got[:, 2])) and not np.any(np.isnan(got))
+    # round-off of the state-space residues against a direct solve
+    np.testing.assert_allclose(got[:, :2], ref[:, :2], rtol=1e-10)
+    assert np.all(got[:, 3:] == 0)
+
+
+def test_a_table_spectrum_is_read_at_its_own_last_period():
+    from eli_vib.physics.code_spectra import TableSpectrum
+
+    table = TableSpectrum(np.array([0.0, 1.0, 4.0]), np.array([2.0, 5.0, 1.0]))
+    # at the table's own periods, its own values (damping as tabulated)
+    np.testing.assert_array_equal(table.sa([0.0, 1.0, 4.0], 0.05), [2.0, 5.0, 1.0])
+    assert float(table.sa(2.5, 0.05)) == 3.0  # linear between 1 and 4 s
+    with pytest.raises(ValueError, match="outside the spectrum's 0 to 4 s"):
+        table.sa(4.000001, 0.05)
