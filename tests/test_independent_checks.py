@@ -316,3 +316,15 @@ def test_human_value_with_a_weighting_by_hand():
     (x,) = run_checks(r, Limits(human=(chk,)))
     # 1e-10: modal superposition and the weighting cascade, rounding only
     assert x.value == pytest.approx(aw, rel=1e-10)
+
+
+@pytest.mark.parametrize("f", [0.0, -8.0, math.inf, math.nan])
+def test_a_frequency_that_is_no_band_is_not_a_band_centre(f):
+    assert criteria.is_band_centre(f) is False
+
+
+def test_band_centres_within_two_percent():
+    # 8 Hz nominal (exact 7.943): 0.7 % off; 8.2 Hz is 3.2 % off
+    assert criteria.is_band_centre(8.0) and criteria.is_band_centre(7.943)
+    assert not criteria.is_band_centre(8.2)
+    assert criteria.is_band_centre(1.0) and criteria.is_band_centre(0.8)
