@@ -206,3 +206,17 @@ def test_the_examples_of_docs_api_run(monkeypatch, capsys):
     out = capsys.readouterr().out.splitlines()
     rows = [line for line in out if line.startswith("k_z = ")]
     assert len(rows) == 5 and rows[0].endswith("FAIL")
+
+
+@pytest.mark.parametrize(
+    ("call", "command"),
+    [
+        (lambda d: eli_vib.check(d, limits=PASS), "check"),
+        (lambda d: eli_vib.study(d, vary=["body.mass=5e7:6e7:2"]), "study"),
+        (lambda d: eli_vib.tune(d, free=["body.mass=5e7:6e7"]), "tune"),
+    ],
+)
+def test_a_design_where_the_file_is_needed_is_refused(call, command):
+    # never the default file in its place: these read numbers by their place
+    with pytest.raises(UsageError, match=f"{command} reads the platform file"):
+        call(eli_vib.load(ELI))

@@ -7,11 +7,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from eli_vib.analysis import modal as modal_analysis  # called as .modal: patchable
-from eli_vib.api._common import Note, tell, warn
+from eli_vib.api._common import Note, file_only, tell, warn
 from eli_vib.checks import limit_problems, run_checks, sort_for_report
 from eli_vib.config.build import DEFAULT_FILE
 from eli_vib.config.limits import load_check
 from eli_vib.config.seismic import limits_case
+from eli_vib.design import Design
 from eli_vib.errors import EliVibError, InputError, UsageError
 from eli_vib.report import check as report
 from eli_vib.report.check import FileReport
@@ -109,11 +110,11 @@ def check(
     CheckRun
         ``.passed``, ``.reports`` (per file), ``.verdict``, ``.error``.
     """
-    if platforms is None or isinstance(platforms, (str, Path)):
+    if platforms is None or isinstance(platforms, (str, Path, Design)):
         paths = [] if platforms is None else [platforms]
     else:
         paths = list(platforms)
-    files: list[str | None] = [str(p) for p in paths] or [None]
+    files = [file_only(p, "check") for p in paths] or [None]
     limits_file = None if limits is None else str(limits)
     inputs: list[str | None] = [limits_file, *(f for f in files if f)]
     reports = []

@@ -46,6 +46,13 @@ def file_of(source: Source) -> str | None:
     return None if source is None or isinstance(source, Design) else str(source)
 
 
+def file_only(source: object, command: str) -> str | None:
+    """The path of a source that must be a file (its numbers are read by place)."""
+    if isinstance(source, Design):
+        raise UsageError(f"{command} reads the platform file itself: give its path")
+    return None if source is None else str(source)
+
+
 def parse_size(text: str | int) -> int:
     """``--max-output``: bytes, or a number with k, M, G (powers of 1024)."""
     if isinstance(text, int) and not isinstance(text, bool) and text > 0:

@@ -21,6 +21,7 @@ from eli_vib.api._common import (
     Guard,
     Note,
     file_of,
+    file_only,
     no_guard,
     parse_size,
     progress_bar,
@@ -180,7 +181,7 @@ def study(
     """
     _check_options(seed, scheduler, workers, max_output)
     job = build_study(
-        file_of(source),
+        file_only(source, "study"),
         vary=vary,
         log=log,
         tolerances=tolerances,

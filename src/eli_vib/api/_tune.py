@@ -11,7 +11,15 @@ from eli_vib.analysis.modal import analyse
 from eli_vib.analysis.study import case_system
 from eli_vib.analysis.tune import INVALID
 from eli_vib.analysis.tune import tune as search
-from eli_vib.api._common import Guard, Note, file_of, no_guard, progress_bar, warn
+from eli_vib.api._common import (
+    Guard,
+    Note,
+    file_of,
+    file_only,
+    no_guard,
+    progress_bar,
+    warn,
+)
 from eli_vib.api._study import MAX_SEED
 from eli_vib.checks import CheckResult, run_checks
 from eli_vib.checks.batch import make_verdicts, needs_shapes, unsupported
@@ -120,7 +128,7 @@ def tune(
     if not 0 <= seed <= MAX_SEED:
         raise UsageError(f"--seed {seed}: give 0 to {MAX_SEED:,}")
     limits_file = None if limits is None else str(limits)
-    inp = read_platform(file_of(source), full=True, note=note)
+    inp = read_platform(file_only(source, "tune"), full=True, note=note)
     design = to_design(inp)  # the file as read (standard input once)
     base = study_base(inp)
     parsed = [parse_free(inp, text) for text in free]
