@@ -328,3 +328,60 @@ def test_band_centres_within_two_percent():
     assert criteria.is_band_centre(8.0) and criteria.is_band_centre(7.943)
     assert not criteria.is_band_centre(8.2)
     assert criteria.is_band_centre(1.0) and criteria.is_band_centre(0.8)
+
+
+def test_bands_outside_the_criterion_are_counted_in_the_detail():
+    r = analyse(plane(c=(0.0, 0.0, 800.0)))
+
+    def check(bands):
+        return GroundCheck(
+            "head",
+            np.zeros(3),
+            ("z",),
+            np.array(bands),
+            {"z": np.full(len(bands), 1e-7)},
+            "VC-E",
+            ("z",),
+            "band-centre",
+        )
+
+    (x,) = run_checks(r, Limits(ground=(check([63.0, 80.0, 100.0]),)))
+    assert x.detail.endswith(
+        "(worst of 2 bands, band-centre; 1 band outside VC-E's 1-80 Hz range not "
+        "compared)"
+    )
+    (y,) = run_checks(r, Limits(ground=(check([8.0, 16.0]),)))
+    assert y.detail.endswith("(worst of 2 bands, band-centre)")
+    none = ground_response(r, check([100.0, 125.0]))
+    assert none.bands_hz.shape == (0,) and none.limit_rms.shape == (0,)
+    assert none.velocity_rms.shape == none.undamped_mode.shape == (1, 0)
+    assert none.undamped_hz.shape == (1, 0)
+
+
+@pytest.mark.parametrize(
+    ("weighting", "f_hz", "outside"),
+    [
+        ("Wk", 6.3, None),
+        ("Wk", 100.0, "0.5-80"),
+        ("Wm", 0.8, "1-80"),
+        ("total", 4.0, None),
+    ],
+)
+def test_the_nominal_range_note_only_outside_the_weighting_range(
+    weighting, f_hz, outside
+):
+    # ranges from the reference: Wk and Wd 0.5-80 Hz, Wm 1-80 Hz
+    r = analyse(plane(c=(300.0, 300.0, 800.0)))
+    chk = HumanCheck(
+        "seat",
+        np.zeros(3),
+        f_hz,
+        np.array([100.0, 0, 2000.0, 0, 0, 0], dtype=complex),
+        None,
+        weighting,
+        10.0,
+    )
+    (x,) = run_checks(r, Limits(human=(chk,)))
+    note = f"Hz is outside the weighting's nominal {outside} Hz range"
+    assert (note in x.detail) is (outside is not None), x.detail
+    assert ("outside the weighting" in x.detail) is (outside is not None)
