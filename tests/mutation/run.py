@@ -221,6 +221,12 @@ def generated_mutants(module: str, root: Path = PKG) -> Iterator[Mutant]:
     lines = text.splitlines()
     tree = ast.parse(text)
     skip = _skipped_lines(tree)
+    # -1 in reshape(-1, ...) and similar: numpy reads any negative size alike
+    negated = {
+        id(n.operand)
+        for n in ast.walk(tree)
+        if isinstance(n, ast.UnaryOp) and isinstance(n.op, ast.USub)
+    }
 
     def single_line(a: ast.AST, b: ast.AST) -> bool:
         return a.end_lineno == b.lineno == a.lineno and a.lineno not in skip  # type: ignore[attr-defined]
@@ -244,6 +250,7 @@ def generated_mutants(module: str, root: Path = PKG) -> Iterator[Mutant]:
         elif (
             isinstance(node, ast.Constant)
             and type(node.value) in (int, float)
+            and id(node) not in negated
             and node.lineno not in skip
             and node.lineno == node.end_lineno
         ):
