@@ -109,8 +109,8 @@ def spectrum(
     SpectrumResult
         The spectrum, its peaks per damping and warnings (periods the record
         cannot resolve). Each peak includes the extrema between samples and
-        the free vibration after the record (the ground at rest after its
-        last sample), so periods longer than the record are not cut short.
+        the free vibration after the record (the record padded with zeros),
+        so periods longer than the record are not cut short.
     """
     periods = np.asarray(periods_s, dtype=np.float64)
     spec = response_spectrum(record.acceleration_m_s2, record.dt_s, periods, dampings)
