@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import importlib.util
+import json
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from eli_vib.cli import cli
@@ -186,7 +188,15 @@ def test_readme_platform_snippet_is_valid():
     from eli_vib.config import build, loader, models
 
     doc = loader.parse_yaml(_yaml_block("name: Example platform"), "README")
-    build.to_system(loader.validate(models.Platform, doc))
+    system = build.to_system(loader.validate(models.Platform, doc))
+    # the snippet's numbers as written: 5.4e7 kg on four supports at
+    # (+-40, +-15, -3.5) m of 5e8, 5e8, 1.2e9 N/m, radii 10.3, 26.1, 27.9 m
+    assert system.mass == 5.4e7
+    corners = {(sx * 40.0, sy * 15.0, -3.5) for sx in (1, -1) for sy in (1, -1)}
+    assert {tuple(p) for p in system.positions.tolist()} == corners
+    assert system.k.tolist() == [[5.0e8, 5.0e8, 1.2e9]] * 4
+    want = [5.4e7 * r * r for r in (10.3, 26.1, 27.9)]
+    np.testing.assert_allclose(np.diag(system.inertia), want, rtol=1e-15)  # m r^2
 
 
 def test_readme_limits_snippet_runs_on_the_example(tmp_path, capsys):
@@ -204,6 +214,19 @@ def test_readme_limits_snippet_runs_on_the_example(tmp_path, capsys):
             str(ROOT / "configs" / "eli-np-platform.yaml"),
             "--limits",
             str(limits),
+            "--format",
+            "json",
         ]
     )
-    assert code in (0, 1)  # a verdict, not an input error
+    out, err = capsys.readouterr()
+    doc = json.loads(out)
+    # The example passes them all (exit 0): its six modes lie in 0.8-3 Hz,
+    # none within 20 % of 24.5 Hz, its sag m g / (4 kz) = 96.8 mm is below
+    # 0.12 m, the symmetric layout loads every support in compression, and
+    # the site floor is below VC-C at the laser head.
+    assert code == 0, err
+    assert [c["name"] for c in doc["checks"] if not c["passed"]] == []
+    assert doc["summary"] == {"checks": 20, "failed": 0}
+    sag = next(c for c in doc["checks"] if c["name"] == "static: max deflection")
+    # 1e-9: a 6x6 solve of the closed form's numbers, round-off only
+    assert sag["value"] == pytest.approx(5.41e7 * 9.80665 / (4 * 1.37e9), rel=1e-9)
