@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -64,6 +64,14 @@ class SimulateRun:
     def to_csv(self) -> str:
         """One row per time step, one column per series (needs the histories)."""
         return report.simulate_csv(self.result)
+
+    def iter_json(self, history: bool = False) -> Iterator[str]:
+        """:meth:`to_json` in pieces, made as they are written (same bytes)."""
+        return report.simulate_json(self.result, self.source, history=history)
+
+    def iter_csv(self) -> Iterator[str]:
+        """:meth:`to_csv` in pieces, made as they are written (same bytes)."""
+        return report.simulate_csv_chunks(self.result)
 
     def to_table(self, color: bool | None = None) -> str:
         """The table of peaks, their times and RMS."""

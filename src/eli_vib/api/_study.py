@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -99,6 +99,16 @@ class StudyRun:
     def to_csv(self) -> str:
         """One row per case: values, six frequencies, verdict, worst margin."""
         return report.grid_csv(self.result)
+
+    def iter_json(self) -> Iterator[str]:
+        """:meth:`to_json` in pieces, made as they are written (same bytes)."""
+        if self.summary is None:
+            return report.grid_json(self.result, self.source)
+        return iter((self.to_json(),))  # a tolerance study's statistics: small
+
+    def iter_csv(self) -> Iterator[str]:
+        """:meth:`to_csv` in pieces, made as they are written (same bytes)."""
+        return report.grid_csv_chunks(self.result)
 
     def to_table(self, color: bool | None = None) -> str:
         """The table of a grid, or the statistics of a tolerance study."""

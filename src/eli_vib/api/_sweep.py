@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -53,6 +54,14 @@ class SweepRun:
     def to_csv(self) -> str:
         """One row per frequency (``--format csv``)."""
         return report.sweep_csv(self.result)
+
+    def iter_json(self) -> Iterator[str]:
+        """:meth:`to_json` in pieces, made as they are written (same bytes)."""
+        return report.sweep_json(self.result, self.source, supports=self.supports)
+
+    def iter_csv(self) -> Iterator[str]:
+        """:meth:`to_csv` in pieces, made as they are written (same bytes)."""
+        return report.sweep_csv_chunks(self.result)
 
     def to_table(self, color: bool | None = None) -> str:
         """The summary table of ``eli-vib sweep``."""

@@ -97,9 +97,11 @@ def draw(plot_file: str | None, run: Any) -> None:
 def write(run: Any, fmt: str, output: str | None, **options: dict[str, Any]) -> None:
     """``run.to_<fmt>(**options[fmt])`` to ``output`` (stdout if None), guarded.
 
-    A table written to a file gets no colour.
+    A table written to a file gets no colour; a command whose run has
+    ``iter_<fmt>`` streams its output chunk by chunk.
     """
     kw = dict(options.get(fmt, {}))
     if fmt == "table":
         kw["color"] = False if output else None
-    write_output(getattr(run, f"to_{fmt}")(**kw), output, run.inputs)
+    make = getattr(run, f"iter_{fmt}", None) or getattr(run, f"to_{fmt}")
+    write_output(make(**kw), output, run.inputs)
