@@ -201,6 +201,13 @@ def build(
                 f"({', '.join(f'{s:g}' for s in sorted(steps))} s): all are "
                 f"resampled onto {dt_s:g} s"
             )
+    else:
+        for r, _, _ in records:
+            if not math.isclose(r.dt_s, dt_s, rel_tol=1e-9):
+                note(
+                    f"note: {r.name} (step {r.dt_s:g} s) is resampled onto "
+                    f"the time step dt = {dt_s:g} s (linear interpolation)"
+                )
     length = max((r.duration_s for r, _, _ in records), default=0.0)
     if pulse is not None:
         length = max(length, pulse.duration_s)
