@@ -166,7 +166,8 @@ def grid_table(
         passed = r.case_passed
         line = f"{n:,} cases"
         if passed is not None:
-            line += f", {int(passed.sum()):,} pass every check"
+            which = "evaluated check" if r.not_evaluated else "check"
+            line += f", {int(passed.sum()):,} pass every {which}"
         if not r.valid.all():
             line += f", {int((~r.valid).sum()):,} invalid (skipped)"
         console.print(line)
