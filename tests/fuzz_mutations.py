@@ -10,7 +10,7 @@ against oracles that the README promises:
 * the exit code is 0, 1 or 2, no exception escapes ``main`` and no traceback
   is printed;
 * exit 1 only when a design check failed (``check``: the last stderr line is
-  ``error: N of M checks failed`` and the JSON verdict agrees);
+  ``FAIL: N of M checks failed`` and the JSON verdict agrees);
 * on exit 2 every stderr line that reports a problem with an input file is
   positioned, ``FILE:LINE:COL: ...``; ``error: ...`` lines are accepted only
   for real usage problems;

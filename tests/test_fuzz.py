@@ -272,3 +272,46 @@ def test_junit_onto_an_input_never_read_is_refused(work, capsys):
     assert code == 2, err
     assert "Traceback" not in err and "internal error" not in err
     assert _snapshot(work) == before
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["seismic", "zero.yaml", "--format", "json"],
+        ["check", "zero.yaml", "--limits", "seismic-limits.yaml"],
+    ],
+)
+def test_zero_stiffness_under_a_seismic_section_is_unbounded_not_a_crash(
+    work, capsys, command
+):
+    # every support at zero stiffness: all six modes free; the floor moves the
+    # body without bound in every loaded direction (inf, and a FAIL in check)
+    text = (work / "seismic.yaml").read_text()
+    stiff = "stiffness: {x: 8.0e8, y: 8.0e8, z: 1.37e9}"
+    assert stiff in text  # the example's supports, to be zeroed
+    (work / "zero.yaml").write_text(
+        text.replace(stiff, "stiffness: {x: 0, y: 0, z: 0}")
+    )
+    (work / "seismic-limits.yaml").write_text(
+        "limits:\n  seismic:\n    stroke: {max: 0.1}\n"
+    )
+    code, out, err = run_cli(command, capsys)
+    assert "Traceback" not in err and "internal error" not in err
+    assert "reshape" not in err
+    if command[0] == "seismic":
+        assert code == 0, err
+        assert '"inf"' in out and "NaN" not in out
+    else:
+        assert code == 1, err
+        assert err.splitlines()[-1].startswith("FAIL:"), err
+
+
+@pytest.mark.parametrize(
+    ("dt", "value"),
+    [("10", "0.1"), (".01", "101936.8")],  # dt at its 10 s bound; 1e6 m/s2 = 101,937 g
+)
+def test_a_record_at_its_bounds_gives_finite_output(work, capsys, dt, value):
+    (work / "rec.AT2").write_text(AT2.format(dt=dt, v=value))
+    code, out, err = run_cli(["spectrum", "rec.AT2", "--format", "json"], capsys)
+    assert code == 0, err
+    assert "NaN" not in out and "null" not in out and "Infinity" not in out
