@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from eli_vib import DOF_NAMES
 from eli_vib.analysis.modal import analyse
 from eli_vib.config.build import load_design
-from eli_vib.physics.modal import dof_groups, solve_modes
+from eli_vib.physics.modal import CLUSTER_RTOL, dof_groups, solve_modes
 from eli_vib.physics.rigid_body import matrices, rotation_matrix, static_deflection
 
 CORNERS = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=float)
@@ -105,7 +105,13 @@ def _well_posed(s):
 def test_invariants_of_modes(s):
     m, k = _well_posed(s)
     modes = solve_modes(m, k)
-    assert np.all(modes.omega >= 0) and np.all(np.diff(modes.omega) >= 0)
+    assert np.all(modes.omega >= 0)
+    # ascending, except inside a cluster of repeated frequencies, which is
+    # ordered by dominant DOF (frequencies equal to within CLUSTER_RTOL)
+    for j in np.flatnonzero(np.diff(modes.omega) < 0):
+        assert any({j, j + 1} <= set(c) for c in modes.repeated), modes.omega
+        gap = modes.omega[j] - modes.omega[j + 1]
+        assert gap <= CLUSTER_RTOL * modes.omega[j]
     phi = modes.shapes
     # M-orthonormal and K-diagonal; 1e-8 absolute on unit-scaled products
     # allows for the conditioning of K (stiffness ratios up to ~1e4).

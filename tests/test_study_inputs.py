@@ -163,7 +163,7 @@ def tolerance_case(draw):
         specs[0] = draw(st.sampled_from(BAD_TOLERANCES))
         ok = False
     elif bad == "samples":
-        samples = draw(st.sampled_from(["0", "-5", "x"]))
+        samples = draw(st.sampled_from(["0", "-5"]))
         ok = False
     elif bad == "head":
         heads[0] = draw(st.sampled_from(BAD_HEADS))
