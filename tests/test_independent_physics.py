@@ -473,3 +473,6 @@ def test_a_table_spectrum_is_read_at_its_own_last_period():
     assert float(table.sa(2.5, 0.05)) == 3.0  # linear between 1 and 4 s
     with pytest.raises(ValueError, match="outside the spectrum's 0 to 4 s"):
         table.sa(4.000001, 0.05)
+    # the message names the period that is outside, not the last valid one
+    with pytest.raises(ValueError, match="a period of 5 s is outside"):
+        table.sa([4.0, 5.0], 0.05)
