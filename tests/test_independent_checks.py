@@ -385,3 +385,30 @@ def test_the_nominal_range_note_only_outside_the_weighting_range(
     note = f"Hz is outside the weighting's nominal {outside} Hz range"
     assert (note in x.detail) is (outside is not None), x.detail
     assert ("outside the weighting" in x.detail) is (outside is not None)
+
+
+def test_vibration_total_value_defaults_to_the_comfort_factors():
+    # ISO 2631-1 8.2.3: k = 1, 1, 1 on a seat surface; 0.3, 0.4, 1.2 -> 1.3
+    assert float(criteria.vibration_total_value(0.3, 0.4, 1.2)) == pytest.approx(
+        1.3, rel=1e-15
+    )
+    # health (7.2.3): 1.4 on x and y; sqrt(0.42^2 + 0.56^2 + 1.2^2)
+    got = float(criteria.vibration_total_value(0.3, 0.4, 1.2, 1.4, 1.4, 1.0))
+    assert got == pytest.approx(math.sqrt(0.42**2 + 0.56**2 + 1.2**2), rel=1e-15)
+
+
+def test_the_first_band_of_a_criterion_is_compared():
+    # VC-E spans the 1 to 80 Hz bands: the 1 Hz band is inside
+    r = analyse(plane(c=(0.0, 0.0, 800.0)))
+    chk = GroundCheck(
+        "head",
+        np.zeros(3),
+        ("z",),
+        np.array([1.0, 2.0]),
+        {"z": np.array([1e-7, 1e-7])},
+        "VC-E",
+        ("z",),
+        "band-centre",
+    )
+    got = ground_response(r, chk)
+    np.testing.assert_array_equal(got.bands_hz, [1.0, 2.0])

@@ -476,3 +476,36 @@ def test_a_table_spectrum_is_read_at_its_own_last_period():
     # the message names the period that is outside, not the last valid one
     with pytest.raises(ValueError, match="a period of 5 s is outside"):
         table.sa([4.0, 5.0], 0.05)
+
+
+def test_critically_damped_free_decay_with_initial_velocity():
+    # zeta = 1 in Z exactly (support dampers 2 sqrt(k m) in all): the defective
+    # pole pair goes through the Schur route; Z(t) = (z0 + (v0 + w z0) t) e^{-w t}.
+    pos = np.array(
+        [[1.0, 0.6, 0.0], [-1.0, 0.6, 0.0], [-1.0, -0.6, 0.0], [1.0, -0.6, 0.0]]
+    )
+    kz, mass = 1.0e6, 1000.0
+    c_crit = 2 * math.sqrt(4 * kz * mass) / 4
+    m, k, c = assemble(
+        mass, np.diag([300.0, 400.0, 500.0]), pos, [2e5, 3e5, kz], c=[0.0, 0.0, c_crit]
+    )
+    model = transient_model(m, k, c)
+    assert model.schur_groups == 1
+    w = math.sqrt(4 * kz / mass)
+    z0, v0 = 1e-3, -0.2
+    res = simulate(model, 1e-3, 1000, x0=[0, 0, z0, 0, 0, 0], v0=[0, 0, v0, 0, 0, 0])
+    t = res.time_s
+    want = (z0 + (v0 + w * z0) * t) * np.exp(-w * t)
+    hist = res.displacement.history
+    assert hist is not None
+    # exact recursion (expm of the augmented matrix): round-off of 1,000 steps
+    np.testing.assert_allclose(hist[:, 2], want, rtol=0, atol=1e-12 * z0)
+
+
+def test_a_history_longer_than_the_run_is_refused():
+    m, k, c = coupled_matrices()
+    model = transient_model(m, k, c)
+    res = simulate(model, 1e-2, 10, load=np.zeros((11, 6)))  # n_steps + 1: fine
+    assert res.time_s.size == 11
+    with pytest.raises(ValueError, match="12 samples, more than n_steps \\+ 1 = 11"):
+        simulate(model, 1e-2, 10, load=np.zeros((12, 6)))
