@@ -159,6 +159,17 @@ EQUIVALENT: dict[tuple[str, str, str], str] = {
         "if np.isfinite(cond) and cond <=",
         "if np.isfinite(cond) and cond <",
     ): "a condition number exactly 1e6 (both routes are exact there)",
+    (
+        "physics/frf",
+        "if not np.isfinite(cond) or cond >",
+        "if not np.isfinite(cond) or cond >=",
+    ): ("a condition number exactly 1e6 (both routes are exact there)"),
+    ("physics/rsa", "best = np.zeros(e.shape[1", "best = np.zeros(e.shape[2"): (
+        "the zeros broadcast against e[d] to the same shape either way"
+    ),
+    ("checks/vibration", "inside = (nominal >=", "inside = (nominal >"): (
+        "the comparison is guarded by 1e-9: nominal == f_lo passes both"
+    ),
     ("physics/criteria", "if exponent >= 0", "if exponent >= 1"): (
         "exponent 0: mantissa * 10**0 and mantissa / 10**0 are the same float"
     ),
