@@ -12,7 +12,12 @@ from eli_vib import DOF_NAMES
 from eli_vib.analysis.modal import analyse
 from eli_vib.config.build import load_design
 from eli_vib.physics.modal import CLUSTER_RTOL, dof_groups, solve_modes
-from eli_vib.physics.rigid_body import matrices, rotation_matrix, static_deflection
+from eli_vib.physics.rigid_body import (
+    matrices,
+    rotation_matrix,
+    static_deflection,
+    support_constraints,
+)
 
 CORNERS = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=float)
 
@@ -127,14 +132,18 @@ def test_invariants_of_modes(s):
 @settings(max_examples=60, deadline=None)
 @given(platforms(), st.floats(-180, 180), st.floats(1e-3, 1e3))
 def test_rotating_the_layout_or_scaling_changes_no_frequency(s, yaw, scale):
+    # Free directions decided by geometry (as analyse does): the decision by
+    # eigenvalue size alone is relative to a DOF group's largest, and the
+    # groups change when the layout turns (a mode at 2e-12 of the largest
+    # eigenvalue is free in one frame and not in the other).
     m, k = _well_posed(s)
-    ref = solve_modes(m, k).omega
+    ref = solve_modes(m, k, support_constraints(s)).omega
     # Rotate the whole platform (body inertia, support points, support axes)
     # about z: the physics is unchanged.
     r = rotation_matrix(np.array([0.0, 0.0, yaw]))
     turned = make_system(s.mass, r @ s.inertia @ r.T, s.positions @ r.T, s.k)
     turned = type(s)(**{**turned.__dict__, "rotations": r @ s.rotations})
-    got = solve_modes(*_well_posed(turned)).omega
+    got = solve_modes(*_well_posed(turned), support_constraints(turned)).omega
     # Relative to the highest frequency: rounding in a 6x6 eigenproblem.
     np.testing.assert_allclose(got, ref, atol=1e-9 * ref.max(), rtol=1e-8)
     # Scaling mass, inertia and stiffness together keeps every frequency.
@@ -146,7 +155,7 @@ def test_rotating_the_layout_or_scaling_changes_no_frequency(s, yaw, scale):
             "k": s.k * scale,
         }
     )
-    got = solve_modes(*_well_posed(scaled)).omega
+    got = solve_modes(*_well_posed(scaled), support_constraints(scaled)).omega
     np.testing.assert_allclose(got, ref, atol=1e-9 * ref.max(), rtol=1e-8)
 
 
