@@ -211,3 +211,24 @@ def test_python_m_eli_vib_cli_runs_the_commands():
     )
     assert r.returncode == 0 and r.stderr == ""
     assert len(json.loads(r.stdout)["modes"]) == 6
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (
+            ["study", "--samples", "x"],
+            "error: Invalid value for '--samples': 'x' is not a valid integer. "
+            "(see 'eli-vib study --help')",
+        ),
+        (["bogus"], "error: No such command 'bogus'. (see 'eli-vib --help')"),
+        (
+            ["modal", "--frmat", "json"],
+            "error: No such option '--frmat'. Did you mean '--format'? "
+            "(see 'eli-vib modal --help')",
+        ),
+    ],
+)
+def test_a_usage_error_is_one_line(capsys, args, message):
+    code, out, err = run(args, capsys)
+    assert (code, out, err) == (2, "", message + "\n")

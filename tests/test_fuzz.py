@@ -194,10 +194,10 @@ def test_a_seed_out_of_range_is_a_usage_error(work, capsys, command, seed):
     code, out, err = run_cli([*command, "--seed", seed], capsys)
     assert code == 2 and out == ""
     assert "Traceback" not in err and "internal error" not in err
-    # click's usage error: its last line names the flag and the range
-    assert err.splitlines()[-1] == (
-        f"Error: Invalid value for '--seed': {seed} is not in the range "
-        "0<=x<=4294967295."
+    # one line, as every error: the flag, its range and where help is
+    assert err == (
+        f"error: Invalid value for '--seed': {seed} is not in the range "
+        f"0<=x<=4294967295. (see 'eli-vib {command[0]} --help')\n"
     )
 
 

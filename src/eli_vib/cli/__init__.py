@@ -68,8 +68,10 @@ def exit_code(exc: Exception) -> int:
     elif isinstance(exc, click.exceptions.Abort):
         click.echo("aborted", err=True)
         return 130
-    elif isinstance(exc, click.ClickException):
-        exc.show()
+    elif isinstance(exc, click.ClickException):  # one line, as every error
+        ctx = getattr(exc, "ctx", None)
+        see = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
+        _echo([f"error: {exc.format_message()}{see}"])
     elif isinstance(exc, (ArithmeticError, _linalg_error())):
         # Only absurd magnitudes in the input get here (e.g. a mass of 1e-300).
         _echo([f"error: numerical problem ({exc}); check the magnitudes in the input"])

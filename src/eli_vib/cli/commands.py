@@ -111,12 +111,10 @@ SIMULATE = (
         help="Initial displacement about static equilibrium [m, rad] (repeatable)."),
     opt("--initial-velocity", multiple=True, metavar="DOF=VALUE",
         help="Initial velocity [m/s, rad/s] (repeatable)."),
-    opt("--duration", "duration_s", type=float,
-        help="Length of the run [s]  [default: the record plus five periods of the "
-        "slowest mode]."),
-    opt("--dt", "dt_s", type=float,
-        help="Time step [s]  [default: the record's, else 1/20 of the shortest "
-        "period]."),
+    opt("--duration", "duration_s", type=float, help="Length of the run [s]  "
+        "[default: the record plus five periods of the slowest mode]."),
+    opt("--dt", "dt_s", type=float, help="Time step [s]  [default: the record's, "
+        "else 1/20 of the shortest period]."),
     fmt_option(*CSV, help="Output format (csv: one column per series)."),
     opt("--history", is_flag=True, help="Put every time history in the JSON (large)."),
     output_option, max_output_option,

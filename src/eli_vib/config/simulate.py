@@ -202,10 +202,10 @@ def build(
                 f"resampled onto {dt_s:g} s"
             )
     else:
-        for r, _, _ in records:
-            if not math.isclose(r.dt_s, dt_s, rel_tol=1e-9):
+        for rec, _, _ in records:
+            if not math.isclose(rec.dt_s, dt_s, rel_tol=1e-9):
                 note(
-                    f"note: {r.name} (step {r.dt_s:g} s) is resampled onto "
+                    f"note: {rec.name} (step {rec.dt_s:g} s) is resampled onto "
                     f"the time step dt = {dt_s:g} s (linear interpolation)"
                 )
     length = max((r.duration_s for r, _, _ in records), default=0.0)
