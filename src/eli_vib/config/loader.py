@@ -8,10 +8,13 @@ Every problem becomes one line ``file:line:col: field.path: message``.
 
 from __future__ import annotations
 
+import importlib
+import os
 import re
+import sys
 import types
 import typing
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TypeVar
@@ -369,6 +372,42 @@ def load_document(path: str | Path) -> Document:
 
 
 # --- validation -------------------------------------------------------------
+
+_PLUGIN_LOADER = "pydantic.plugin._loader"
+_ALL_PLUGINS_OFF = ("__all__", "1", "true")
+"""Values of ``PYDANTIC_DISABLE_PLUGINS`` that turn every plugin off (pydantic's
+own test, in ``pydantic/plugin/_loader.py``)."""
+
+
+def _spare_plugin_search() -> None:
+    """Keep pydantic's plugin loader unimported while plugins are off.
+
+    pydantic imports its plugin loader when it builds the first validator, even
+    with ``PYDANTIC_DISABLE_PLUGINS`` set (the CLI sets it), and that loader
+    imports ``importlib.metadata`` (55 modules, about 30 ms: an eighth of
+    ``import numpy``, on the path of every file not seen before). In its place
+    goes a module whose ``get_plugins`` answers what the real one answers while
+    plugins are off (no plugin) and, once they are not, loads the real loader
+    and asks it: the same plugins either way.
+    """
+    if _PLUGIN_LOADER in sys.modules:
+        return
+    stub = types.ModuleType(_PLUGIN_LOADER, "eli-vib's stand-in (plugins off).")
+
+    def get_plugins() -> Iterable[Any]:
+        if os.environ.get("PYDANTIC_DISABLE_PLUGINS") in _ALL_PLUGINS_OFF:
+            return ()
+        if sys.modules.get(_PLUGIN_LOADER) is stub:
+            del sys.modules[_PLUGIN_LOADER]
+        # the real loader, imported by name only when plugins are on
+        real: Any = importlib.import_module(_PLUGIN_LOADER)
+        return real.get_plugins()
+
+    stub.get_plugins = get_plugins  # type: ignore[attr-defined]
+    sys.modules[_PLUGIN_LOADER] = stub
+
+
+_spare_plugin_search()
 
 
 def validate(model: type[Model], doc: Document, base: Loc = ()) -> Model:
