@@ -5,6 +5,9 @@ from __future__ import annotations
 import csv
 import io
 import math
+import re
+import sys
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -122,6 +125,20 @@ def table_rows(result: SpectrumResult, all_rows: bool = False) -> tuple[list[int
     return sorted(rows), k
 
 
+PIPE_WIDTH = 120
+"""Width of the text off a terminal (as :func:`eli_vib.report.common.render`)."""
+
+
+@dataclass(frozen=True)
+class _Table:
+    """A table as rich draws it with ``box.SIMPLE_HEAD`` and a left title."""
+
+    title: str
+    columns: list[tuple[str, str, bool]]
+    """Header, justification (``left``/``right``) and ``no_wrap`` of each column."""
+    rows: list[list[str]]
+
+
 def spectrum_table(
     result: SpectrumResult,
     source: str,
@@ -135,10 +152,25 @@ def spectrum_table(
     peaks; all with ``all_rows``): SD [m] and PSA [g] per damping ratio (PSA
     only beyond :data:`WIDE_DAMPINGS` ratios), then the peak PSA and its
     period per damping ratio. PSV and the rest are in the JSON and CSV.
-    """
-    from rich import box  # deferred with rich (see report.common.render)
-    from rich.table import Table
 
+    Off a terminal the text is laid out here, character for character as
+    rich lays it out (``tests/test_spectrum_table.py`` compares the two),
+    without importing rich (a tenth of a second of the command); on a
+    terminal, or where rich would wrap a cell or shrink a column, rich draws
+    it.
+    """
+    title = result.name or Path(source).stem
+    parts = _parts(result, all_rows)
+    tty = sys.stdout.isatty() if color is None else color
+    if not tty:
+        text = _plain(title, source, parts, PIPE_WIDTH)
+        if text is not None:
+            return text
+    return _rich(title, source, parts, color)
+
+
+def _parts(result: SpectrumResult, all_rows: bool) -> list[str | _Table]:
+    """The lines and tables of the report, after its heading, in order."""
     s = result.spectrum
     rows, k = table_rows(result, all_rows)
     peak_at: dict[int, list[str]] = {}
@@ -146,62 +178,166 @@ def spectrum_table(
         peak_at.setdefault(int(np.argmax(psa)), []).append(
             _pct(float(zeta)).replace(" ", "")
         )
-
-    def draw(console: Console) -> None:
-        heading(console, result.name or Path(source).stem, source)
-        console.print(
-            f"{result.npts:,} samples, dt = {fmt(result.dt_s)} s, "
-            f"{fmt(result.duration_s)} s, read in {result.source_units}"
-        )
-        console.print(
-            f"PGA {fmt(s.pga_g)} g ({fmt(s.pga_m_s2)} m/s²), "
-            f"PGV {fmt(s.pgv_m_s)} m/s, PGD {fmt(s.pgd_m)} m "
-            "(no baseline correction)"
-        )
-        periods = s.periods_s
-        shown = (
-            f"every {_ordinal(k)} of {len(periods)} periods"
-            if k > 1
-            else f"{len(periods)} period{'s' if len(periods) != 1 else ''}"
-        )
-        quantities = ("SD", "PSA") if len(s.damping) <= WIDE_DAMPINGS else ("PSA",)
-        title = (
-            f"Response spectrum: {shown}, {fmt(periods[0])} to {fmt(periods[-1])} s; "
-            + ("SD [m] and " if "SD" in quantities else "")
-            + "PSA [g] at each damping ratio"
-        )
-        table = Table(box=box.SIMPLE_HEAD, title=title, title_justify="left")
-        table.add_column("T [s]", justify="right")
-        for zeta in s.damping:
-            z = _pct(float(zeta)).replace(" ", "")
-            for q in quantities:
-                table.add_column(f"{q} {z}", justify="right", no_wrap=True)
-        table.add_column("", no_wrap=True)
-        for j in rows:
-            cells = [fmt(float(periods[j]))]
-            for i in range(len(s.damping)):
-                if "SD" in quantities:
-                    cells.append(fmt(float(s.sd_m[i, j])))
-                cells.append(fmt(float(s.psa_g[i, j])))
-            cells.append(f"peak {', '.join(peak_at[j])}" if j in peak_at else "")
-            table.add_row(*cells)
-        console.print(table)
-        if k > 1:
-            console.print("(--all shows every period)")
-        peaks = Table(
-            box=box.SIMPLE_HEAD, title="Peak pseudo-acceleration", title_justify="left"
-        )
-        for col in ("damping", "PSA [g]", "PSA [m/s²]", "at T [s]", "PSA / PGA"):
-            peaks.add_column(col, justify="right")
-        for p in result.peaks:
-            ratio = p.psa_m_s2 / s.pga_m_s2 if s.pga_m_s2 > 0 else math.inf
-            peaks.add_row(
+    periods = s.periods_s
+    shown = (
+        f"every {_ordinal(k)} of {len(periods)} periods"
+        if k > 1
+        else f"{len(periods)} period{'s' if len(periods) != 1 else ''}"
+    )
+    quantities = ("SD", "PSA") if len(s.damping) <= WIDE_DAMPINGS else ("PSA",)
+    title = (
+        f"Response spectrum: {shown}, {fmt(periods[0])} to {fmt(periods[-1])} s; "
+        + ("SD [m] and " if "SD" in quantities else "")
+        + "PSA [g] at each damping ratio"
+    )
+    columns = [("T [s]", "right", False)]
+    for zeta in s.damping:
+        z = _pct(float(zeta)).replace(" ", "")
+        columns += [(f"{q} {z}", "right", True) for q in quantities]
+    columns.append(("", "left", True))
+    cells = []
+    for j in rows:
+        row = [fmt(float(periods[j]))]
+        for i in range(len(s.damping)):
+            if "SD" in quantities:
+                row.append(fmt(float(s.sd_m[i, j])))
+            row.append(fmt(float(s.psa_g[i, j])))
+        row.append(f"peak {', '.join(peak_at[j])}" if j in peak_at else "")
+        cells.append(row)
+    peaks = []
+    for p in result.peaks:
+        ratio = p.psa_m_s2 / s.pga_m_s2 if s.pga_m_s2 > 0 else math.inf
+        peaks.append(
+            [
                 _pct(p.damping),
                 fmt(p.psa_g),
                 fmt(p.psa_m_s2),
                 fmt(p.period_s),
                 fmt(ratio, 3),
-            )
-        console.print(peaks)
+            ]
+        )
+    heads = ("damping", "PSA [g]", "PSA [m/s²]", "at T [s]", "PSA / PGA")
+    return [
+        f"{result.npts:,} samples, dt = {fmt(result.dt_s)} s, "
+        f"{fmt(result.duration_s)} s, read in {result.source_units}",
+        f"PGA {fmt(s.pga_g)} g ({fmt(s.pga_m_s2)} m/s²), "
+        f"PGV {fmt(s.pgv_m_s)} m/s, PGD {fmt(s.pgd_m)} m "
+        "(no baseline correction)",
+        _Table(title, columns, cells),
+        *(["(--all shows every period)"] if k > 1 else []),
+        _Table(
+            "Peak pseudo-acceleration",
+            [(h, "right", False) for h in heads],
+            peaks,
+        ),
+    ]
+
+
+def _rich(
+    title: str, source: str, parts: list[str | _Table], color: bool | None
+) -> str:
+    """The report drawn by rich (a terminal, or text :func:`_plain` declines)."""
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table
+
+    def draw(console: Console) -> None:
+        heading(console, title, source)
+        for part in parts:
+            if isinstance(part, str):
+                console.print(part)
+                continue
+            table = Table(box=box.SIMPLE_HEAD, title=part.title, title_justify="left")
+            for header, justify, no_wrap in part.columns:
+                table.add_column(header, justify=justify, no_wrap=no_wrap)  # type: ignore[arg-type]
+            for row in part.rows:
+                table.add_row(*row)
+            console.print(table)
 
     return render(draw, color=color)
+
+
+_PLAIN = re.compile(r"[ -~²]*")
+"""Text whose every character is one cell wide, with nothing rich would change
+(no tab, control character or emoji code of rich's own)."""
+_WORD = re.compile(r"\s*\S+\s*")
+"""A word and the white space after it (as ``rich._wrap.words``)."""
+
+
+def _plain(
+    title: str, source: str, parts: list[str | _Table], width: int
+) -> str | None:
+    """The report as rich renders it without colour at ``width``, or None.
+
+    None where rich would do more than lay text out: a character that is not
+    printable ASCII (or ``²``), a ``:name:`` it could read as an emoji, a
+    word longer than a line, a table wider than ``width``.
+    """
+    lines = _wrapped(f"{title}  ({source})", width, emoji=False)
+    if lines is None:
+        return None
+    for part in parts:
+        more = (
+            _wrapped(part, width)
+            if isinstance(part, str)
+            else _table_lines(part, width)
+        )
+        if more is None:
+            return None
+        lines += more
+    return "\n".join(lines) + "\n"
+
+
+def _wrapped(text: str, width: int, emoji: bool = True) -> list[str] | None:
+    """``text`` word-wrapped at ``width`` as rich wraps it (right ends stripped)."""
+    if not _PLAIN.fullmatch(text) or (emoji and re.search(r":\S*?:", text)):
+        return None
+    lines: list[str] = []
+    line, offset = "", 0
+    for word in _WORD.findall(text):
+        length = len(word.rstrip())
+        if width - offset >= length:
+            line, offset = line + word, offset + len(word)
+        elif length > width:
+            return None  # rich folds the word across lines
+        else:
+            lines.append(line.rstrip())
+            line, offset = word, len(word)
+    lines.append(line.rstrip())
+    return lines
+
+
+def _table_lines(table: _Table, width: int) -> list[str] | None:
+    """The lines of ``table`` as rich draws it at most ``width`` wide, or None."""
+    texts = [header for header, _, _ in table.columns]
+    if any(not _PLAIN.fullmatch(t) for row in table.rows for t in row + texts):
+        return None
+    if any(re.search(r":\S*?:", t) for row in table.rows for t in row + texts):
+        return None
+    sizes = [
+        max([len(header)] + [len(row[i]) for row in table.rows])
+        for i, header in enumerate(texts)
+    ]
+    # padding of one cell each side, a separator between columns, an edge each side
+    total = sum(sizes) + 3 * len(sizes) + 1
+    if total > width:
+        return None  # rich shrinks or wraps columns
+    title = _wrapped(table.title, total)
+    if title is None:
+        return None
+
+    def line(cells: list[str]) -> str:
+        out = []
+        for cell, size, (_, justify, _) in zip(
+            cells, sizes, table.columns, strict=True
+        ):
+            out.append(cell.rjust(size) if justify == "right" else cell.ljust(size))
+        return ("  " + "   ".join(out)).rstrip()
+
+    return [
+        *title,
+        "",  # the top edge: blank in SIMPLE_HEAD
+        line(texts),
+        " " + "─" * (total - 2),
+        *(line(row) for row in table.rows),
+        "",  # the bottom edge
+    ]
