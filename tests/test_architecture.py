@@ -53,9 +53,14 @@ DEFERRED_OK = {
 # config.study (and the limits and batch checks it imports) only for
 # `modal --sensitivity`, off the path of a plain modal analysis; the checks in
 # config.cache only to decode cached limits (a cached `modal` never needs them).
+# config.models_limits (the limit models and Platform) only where limits are
+# validated (`check`, the schema): config.models re-exports them on first use.
+# config.records in config.models only for an acceleration written with a unit.
 DEFERRED_MODULES = {
     "eli_vib.config.loader",
     "eli_vib.config.models",
+    "eli_vib.config.models_limits",
+    "eli_vib.config.records",
     "eli_vib.config",
     "eli_vib.config.study",
     "eli_vib.checks",

@@ -7,16 +7,20 @@ sees them: :mod:`eli_vib.config.build` turns them into a plain
 :class:`~eli_vib.design.Design`.
 
 The models are in three modules, under 800 lines each: the shared types and
-the platform's parts (:mod:`eli_vib.config.models_base`), the limits
-(:mod:`eli_vib.config.models_limits`) and here the ``simulate:`` and
-``seismic:`` sections and the whole file; every model is importable from here.
+the platform's parts (:mod:`eli_vib.config.models_base`), the limits and the
+whole file with them (:mod:`eli_vib.config.models_limits`, :class:`Platform`)
+and here the ``simulate:`` and ``seismic:`` sections and the file as the
+commands but ``check`` read it (:class:`PlatformCore`). Every model is
+importable from here; the limit models load on first use (module
+``__getattr__``), so that a command that validates no limits never defines
+them (start-up time).
 Ruff cannot tell that ``Strict`` is a pydantic model across modules (pydantic
 copies a mutable default per instance): hence its ``noqa: RUF012``.
 """
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
 from pydantic import (
@@ -73,27 +77,29 @@ from eli_vib.config.models_base import _ratio_below_one as _ratio_below_one
 from eli_vib.config.models_base import _supports_kind as _supports_kind
 from eli_vib.config.models_base import _zero_or_not_tiny as _zero_or_not_tiny
 from eli_vib.config.models_base import one_or_list as one_or_list
-from eli_vib.config.models_limits import AvoidFrequency as AvoidFrequency
-from eli_vib.config.models_limits import Axis as Axis
-from eli_vib.config.models_limits import Decoupling as Decoupling
-from eli_vib.config.models_limits import FrequencyBand as FrequencyBand
-from eli_vib.config.models_limits import FrequencyBounds as FrequencyBounds
-from eli_vib.config.models_limits import GroundInput as GroundInput
-from eli_vib.config.models_limits import HumanLimit as HumanLimit
-from eli_vib.config.models_limits import Limits as Limits
-from eli_vib.config.models_limits import ModeLimit as ModeLimit
-from eli_vib.config.models_limits import ModeRef as ModeRef
-from eli_vib.config.models_limits import ResponseLimit as ResponseLimit
-from eli_vib.config.models_limits import SeismicForceLimit as SeismicForceLimit
-from eli_vib.config.models_limits import SeismicLimits as SeismicLimits
-from eli_vib.config.models_limits import SeismicPointLimit as SeismicPointLimit
-from eli_vib.config.models_limits import SeismicStrokeLimit as SeismicStrokeLimit
-from eli_vib.config.models_limits import Separation as Separation
-from eli_vib.config.models_limits import StaticLimits as StaticLimits
-from eli_vib.config.models_limits import SupportForceLimit as SupportForceLimit
-from eli_vib.config.models_limits import TimedExcitation as TimedExcitation
-from eli_vib.config.models_limits import _check_curve as _check_curve
-from eli_vib.config.records import acceleration_value
+
+if TYPE_CHECKING:  # at run time from models_limits on first use (__getattr__)
+    from eli_vib.config.models_limits import AvoidFrequency as AvoidFrequency
+    from eli_vib.config.models_limits import Axis as Axis
+    from eli_vib.config.models_limits import Decoupling as Decoupling
+    from eli_vib.config.models_limits import FrequencyBand as FrequencyBand
+    from eli_vib.config.models_limits import FrequencyBounds as FrequencyBounds
+    from eli_vib.config.models_limits import GroundInput as GroundInput
+    from eli_vib.config.models_limits import HumanLimit as HumanLimit
+    from eli_vib.config.models_limits import Limits as Limits
+    from eli_vib.config.models_limits import ModeLimit as ModeLimit
+    from eli_vib.config.models_limits import ModeRef as ModeRef
+    from eli_vib.config.models_limits import Platform as Platform
+    from eli_vib.config.models_limits import ResponseLimit as ResponseLimit
+    from eli_vib.config.models_limits import SeismicForceLimit as SeismicForceLimit
+    from eli_vib.config.models_limits import SeismicLimits as SeismicLimits
+    from eli_vib.config.models_limits import SeismicPointLimit as SeismicPointLimit
+    from eli_vib.config.models_limits import SeismicStrokeLimit as SeismicStrokeLimit
+    from eli_vib.config.models_limits import Separation as Separation
+    from eli_vib.config.models_limits import StaticLimits as StaticLimits
+    from eli_vib.config.models_limits import SupportForceLimit as SupportForceLimit
+    from eli_vib.config.models_limits import TimedExcitation as TimedExcitation
+    from eli_vib.config.models_limits import _check_curve as _check_curve
 
 DofName = Literal["X", "Y", "Z", "phi_x", "phi_y", "phi_z"]
 Seconds = Annotated[float, Field(gt=0, allow_inf_nan=False)]
@@ -163,6 +169,9 @@ class SimulateSection(Strict):
 def _acceleration(value: Any) -> Any:
     """A number in m/s^2, or text with a unit: ``0.3g``, ``2.94 m/s2``."""
     if isinstance(value, str):
+        # deferred: the record readers load only for an acceleration with a unit
+        from eli_vib.config.records import acceleration_value
+
         number = acceleration_value(value)
         if np.isnan(number):
             raise ValueError(
@@ -311,8 +320,45 @@ class PlatformCore(Strict):
     """Design limits for ``eli-vib check`` (validated by ``check`` only)."""
 
 
-class Platform(PlatformCore):
-    """A rigid platform on elastic supports: the whole input file."""
+_LIMIT_MODELS = frozenset(
+    {
+        "AvoidFrequency",
+        "Axis",
+        "Decoupling",
+        "FrequencyBand",
+        "FrequencyBounds",
+        "GroundInput",
+        "HumanLimit",
+        "Limits",
+        "ModeLimit",
+        "ModeRef",
+        "ResponseLimit",
+        "SeismicForceLimit",
+        "SeismicLimits",
+        "SeismicPointLimit",
+        "SeismicStrokeLimit",
+        "Separation",
+        "StaticLimits",
+        "SupportForceLimit",
+        "TimedExcitation",
+        "_check_curve",
+        "Platform",
+    }
+)
+"""Names re-exported from :mod:`eli_vib.config.models_limits` on first use."""
 
-    limits: Limits | None = None
-    """Design limits for ``eli-vib check``."""
+
+def __getattr__(name: str) -> Any:
+    """The limit models and :class:`Platform`, imported on first use.
+
+    ``modal``, ``sweep`` and the other commands but ``check`` validate
+    :class:`PlatformCore` and never need them: off their path, the limit
+    models (and the criteria curves their validators know) are not even
+    defined.
+    """
+    if name in _LIMIT_MODELS:
+        # deferred: only `check` (and the schema) validate limits
+        import eli_vib.config.models_limits as limit_models
+
+        return getattr(limit_models, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

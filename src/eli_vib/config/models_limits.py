@@ -1,7 +1,9 @@
 """Pydantic models of the limits of ``eli-vib check`` (``--limits`` or ``limits:``).
 
 Fields, docstrings and validation rules only; :mod:`eli_vib.config.limits`
-turns them into :class:`eli_vib.checks.Limits`.
+turns them into :class:`eli_vib.checks.Limits`. :class:`Platform`, the whole
+file with its limits validated, is here too: :mod:`eli_vib.config.models`
+(which re-exports it) loads this module only when a command validates limits.
 
 Ruff cannot tell that ``Strict`` is a pydantic model across modules (pydantic
 copies a mutable default per instance): hence its ``noqa: RUF012``.
@@ -19,6 +21,7 @@ from pydantic import (
     model_validator,
 )
 
+from eli_vib.config.models import PlatformCore
 from eli_vib.config.models_base import (
     AxisValues,
     Excitation,
@@ -363,3 +366,10 @@ class Limits(Strict):
             or self.seismic
             or (self.static and (self.static.max_deflection or self.static.no_tension))
         )
+
+
+class Platform(PlatformCore):
+    """A rigid platform on elastic supports: the whole input file."""
+
+    limits: Limits | None = None
+    """Design limits for ``eli-vib check``."""
