@@ -61,6 +61,9 @@ MAX_ENTRIES = 256
 ENTRY_NAME = re.compile(r"^[0-9a-f]{64}\.json$")
 """Names of entries: the clean-up touches nothing else."""
 
+PACKAGE_SUFFIXES = (".py", ".yaml", ".json", ".typed")
+"""The package's source and data files, which make the key."""
+
 Warn = Callable[[str], None]
 
 _package_digest: bytes | None = None
@@ -70,11 +73,16 @@ _warned = False
 def package_files() -> list[Path]:
     """Every source and data file of the installed package (walked, not listed)."""
     root = Path(eli_vib.__file__).resolve().parent
-    return sorted(
-        p
-        for p in root.rglob("*")
-        if p.is_file() and p.suffix in (".py", ".yaml", ".json", ".typed")
-    )
+    found = []
+    for folder, subfolders, names in os.walk(root):
+        # compiled files only: not walked (a Path per .pyc costs a cached run ms)
+        subfolders[:] = [d for d in subfolders if d != "__pycache__"]
+        found += [
+            p
+            for p in (Path(folder, n) for n in names if n.endswith(PACKAGE_SUFFIXES))
+            if p.is_file()
+        ]
+    return sorted(found)
 
 
 def package_digest() -> bytes:

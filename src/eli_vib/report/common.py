@@ -171,6 +171,9 @@ def render(draw: Callable[[Console], None], *, color: bool | None = None) -> str
         width=width or terminal_width(),
         highlight=False,
         markup=False,
+        # text is printed as written: no ":name:" emoji codes (whose table rich
+        # would otherwise import, and search every cell for)
+        emoji=False,
     )
     draw(console)
     text = buf.getvalue()
