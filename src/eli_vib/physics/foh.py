@@ -292,9 +292,13 @@ def _between_samples(
     out = np.zeros(len(f.lam))
     n = x.shape[1]
     rows, k = near
-    # the steps on both sides of each such sample
-    rows = np.concatenate([rows, rows])
-    k = np.concatenate([k - 1, k])
+    # the steps on both sides of each such sample, each step once: the step
+    # before a sample is the step after the sample before it, when that one
+    # is near too (``near`` is in row, then sample order)
+    opens = np.ones(rows.size, dtype=bool)  # the first near sample of a run
+    opens[1:] = (rows[1:] != rows[:-1]) | (k[1:] != k[:-1] + 1)
+    rows = np.concatenate([rows[opens], rows])
+    k = np.concatenate([k[opens] - 1, k])
     inside = (k >= 0) & (k < n - 1)
     rows, k = rows[inside], k[inside]
     lam = f.lam

@@ -460,7 +460,8 @@ def peaks_of_pairs(
         acc = np.append(acc, 0.0)
     # overflow of absurd magnitudes is caught once, by _finite
     with np.errstate(all="ignore"):
-        for m in np.unique(m_all[~rigid]):
+        # sorted(set(...)), not np.unique: numpy 2.4's unique imports numpy.ma
+        for m in sorted(set(m_all[~rigid].tolist())):
             fine = refine(acc, int(m))
             group = np.flatnonzero((m_all == m) & ~rigid)
             step = max(1, CHUNK_ELEMENTS // len(fine))
