@@ -159,3 +159,15 @@ def test_pydantic_plugins_are_searched_exactly_when_they_are_on(disabled, expect
         check=True,
     ).stdout.split()
     assert out == expected
+
+
+def test_with_the_cache_off_the_package_is_not_walked(monkeypatch):
+    from eli_vib.config import cache
+
+    monkeypatch.setattr(cache, "_package_digest", None)
+    monkeypatch.setenv("ELI_VIB_NO_CACHE", "1")
+    assert cache.key(b"design", b"x") == ""
+    assert cache._package_digest is None  # no file of the package was read
+    monkeypatch.setenv("ELI_VIB_NO_CACHE", "0")  # "0" is on
+    assert len(cache.key(b"design", b"x")) == 64  # a SHA-256, in hex
+    assert cache._package_digest is not None

@@ -98,8 +98,19 @@ def package_digest() -> bytes:
     return _package_digest
 
 
+def off() -> bool:
+    """Whether the cache is turned off (``ELI_VIB_NO_CACHE`` set, not ``0``)."""
+    return os.environ.get("ELI_VIB_NO_CACHE", "") not in ("", "0")
+
+
 def key(*parts: bytes) -> str:
-    """Cache key of the input parts (bytes and names), with the package digest."""
+    """Cache key of the input parts (bytes and names), with the package digest.
+
+    With the cache off, ``""``: no entry is read or written under it, and the
+    package is not walked for nothing.
+    """
+    if off():
+        return ""
     h = hashlib.sha256(package_digest())
     for part in parts:
         h.update(len(part).to_bytes(8, "little") + part)
@@ -108,7 +119,7 @@ def key(*parts: bytes) -> str:
 
 def folder(warn: Warn | None = None) -> Path | None:
     """The cache folder, created private; None when off or not safe to use."""
-    if os.environ.get("ELI_VIB_NO_CACHE", "") not in ("", "0"):
+    if off():
         return None
     if os.environ.get("ELI_VIB_CACHE_DIR"):
         path = Path(os.environ["ELI_VIB_CACHE_DIR"])
