@@ -56,7 +56,9 @@ DEFERRED_OK = {
 # config.models_limits (the limit models and Platform) only where limits are
 # validated (`check`, the schema): config.models re-exports them on first use.
 # config.records in config.models only for an acceleration written with a unit.
+# analysis.sensitivity (the derivatives) only for `modal --sensitivity`.
 DEFERRED_MODULES = {
+    "eli_vib.analysis.sensitivity",
     "eli_vib.config.loader",
     "eli_vib.config.models",
     "eli_vib.config.models_limits",

@@ -28,6 +28,7 @@ NEVER = (
     "eli_vib.config.models_limits",
     "eli_vib.physics.criteria",
     "eli_vib.config.study",
+    "eli_vib.analysis.sensitivity",
 )
 
 

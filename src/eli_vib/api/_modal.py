@@ -3,19 +3,21 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from eli_vib.analysis import modal as modal_analysis  # called as .modal: patchable
 from eli_vib.analysis.modal import ModalResult
-from eli_vib.analysis.sensitivity import Sensitivity
-from eli_vib.analysis.sensitivity import sensitivity as derivatives
 from eli_vib.api._common import Note, Source, file_of, path_of, tell, warn
 from eli_vib.config.build import load_design, read_platform, to_design
 from eli_vib.design import Design
 from eli_vib.errors import UsageError
 from eli_vib.report import modal as report
 from eli_vib.report.common import to_json
+
+if TYPE_CHECKING:
+    from eli_vib.analysis.sensitivity import Sensitivity
 
 
 def load(
@@ -124,7 +126,9 @@ def modal(
     if isinstance(source, Design):
         raise UsageError("the sensitivities need the platform file, not a Design")
     # the inputs by path: the file itself, read once (config.study, and the
-    # limits and batch checks it imports, only for --sensitivity)
+    # limits and batch checks it imports, and the derivatives themselves only
+    # for --sensitivity)
+    from eli_vib.analysis.sensitivity import sensitivity as derivatives
     from eli_vib.config.study import sensitivity_parameters, study_base
 
     inp = read_platform(path_of(source), note=note)

@@ -9,11 +9,12 @@ import numpy as np
 
 from eli_vib import DOF_NAMES, STANDARD_GRAVITY, __version__
 from eli_vib.analysis.modal import ModalResult
-from eli_vib.analysis.sensitivity import Sensitivity
 from eli_vib.report.common import SUMMARY_ROWS, fmt, heading, render, shown_rows
 
 if TYPE_CHECKING:
     from rich.console import Console
+
+    from eli_vib.analysis.sensitivity import Sensitivity
 
 
 def modal_payload(result: ModalResult, source: str) -> dict[str, Any]:
