@@ -58,7 +58,7 @@ NAMES = [
     "a very long record name " * 6,
     "x" * 130,  # a word longer than the line: rich folds it (rich draws)
     "Düzce, 1999",  # not ASCII: rich draws
-    "12:30:00 UTC",  # the heading is a rich Text: no emoji codes read in it
+    "12:30:00 UTC :fire:",  # text printed as written: no emoji codes read
 ]
 
 

@@ -258,7 +258,7 @@ def _rich(
 
 _PLAIN = re.compile(r"[ -~²]*")
 """Text whose every character is one cell wide, with nothing rich would change
-(no tab, control character or emoji code of rich's own)."""
+(no tab or control character; ``render`` reads no emoji codes)."""
 _WORD = re.compile(r"\s*\S+\s*")
 """A word and the white space after it (as ``rich._wrap.words``)."""
 
@@ -269,10 +269,10 @@ def _plain(
     """The report as rich renders it without colour at ``width``, or None.
 
     None where rich would do more than lay text out: a character that is not
-    printable ASCII (or ``²``), a ``:name:`` it could read as an emoji, a
-    word longer than a line, a table wider than ``width``.
+    printable ASCII (or ``²``), a word longer than a line, a table wider than
+    ``width``.
     """
-    lines = _wrapped(f"{title}  ({source})", width, emoji=False)
+    lines = _wrapped(f"{title}  ({source})", width)
     if lines is None:
         return None
     for part in parts:
@@ -287,9 +287,9 @@ def _plain(
     return "\n".join(lines) + "\n"
 
 
-def _wrapped(text: str, width: int, emoji: bool = True) -> list[str] | None:
+def _wrapped(text: str, width: int) -> list[str] | None:
     """``text`` word-wrapped at ``width`` as rich wraps it (right ends stripped)."""
-    if not _PLAIN.fullmatch(text) or (emoji and re.search(r":\S*?:", text)):
+    if not _PLAIN.fullmatch(text):
         return None
     lines: list[str] = []
     line, offset = "", 0
@@ -310,8 +310,6 @@ def _table_lines(table: _Table, width: int) -> list[str] | None:
     """The lines of ``table`` as rich draws it at most ``width`` wide, or None."""
     texts = [header for header, _, _ in table.columns]
     if any(not _PLAIN.fullmatch(t) for row in table.rows for t in row + texts):
-        return None
-    if any(re.search(r":\S*?:", t) for row in table.rows for t in row + texts):
         return None
     sizes = [
         max([len(header)] + [len(row[i]) for row in table.rows])
