@@ -57,22 +57,26 @@ def foh_weights(z: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """
     z = np.asarray(z, dtype=np.complex128)
     small = np.abs(z) < _SERIES_RADIUS
-    zs = np.where(small, z, 0.0)
+    psi0 = np.empty_like(z)
+    psi1 = np.empty_like(z)
+    # each value by the one form it takes (the other is not evaluated)
+    zs = z[small]
     # Series: psi_1 = sum z^n / (n+2)!, psi_0 = sum (n+1) z^n / (n+2)!.
-    psi0_s = np.zeros_like(z)
-    psi1_s = np.zeros_like(z)
-    power = np.ones_like(z)
+    psi0_s = np.zeros_like(zs)
+    psi1_s = np.zeros_like(zs)
+    power = np.ones_like(zs)
     for n in range(_SERIES_TERMS):
         c = 1.0 / math.factorial(n + 2)
         psi1_s += c * power
         psi0_s += (n + 1) * c * power
         power = power * zs
-    zl = np.where(small, 1.0, z)
+    psi0[small], psi1[small] = psi0_s, psi1_s
+    zl = z[~small]
     with np.errstate(over="ignore", invalid="ignore"):
         e = np.exp(zl)
-        psi1_l = (np.expm1(zl) - zl) / zl**2
-        psi0_l = ((zl - 1.0) * e + 1.0) / zl**2
-    return np.where(small, psi0_s, psi0_l), np.where(small, psi1_s, psi1_l)
+        psi1[~small] = (np.expm1(zl) - zl) / zl**2
+        psi0[~small] = ((zl - 1.0) * e + 1.0) / zl**2
+    return psi0, psi1
 
 
 @dataclass(frozen=True)
@@ -233,15 +237,14 @@ def _sample_peaks(
     (rows, k) : ndarray of int
         Row and sample index of each sample with ``|x| >= fraction * peak``.
     """
-    n = x.shape[1]
-    peak = np.maximum(x.max(axis=1), -x.min(axis=1))
-    floor = (fraction * peak)[:, None]
-    mask = x >= floor
-    mask |= x <= -floor
+    rows, n = x.shape
+    size = np.abs(x)
+    peak = size.max(axis=1)
     # the few set flags found eight at a time (a word of eight booleans)
-    flat = mask.ravel()
-    words = np.zeros(-(-flat.size // 8) * 8, dtype=bool)
-    words[: flat.size] = flat
+    words = np.zeros(-(-size.size // 8) * 8, dtype=bool)
+    np.greater_equal(
+        size, (fraction * peak)[:, None], out=words[: size.size].reshape(rows, n)
+    )
     hit = np.flatnonzero(words.view(np.uint64))
     pos = (hit[:, None] * 8 + np.arange(8)).ravel()
     pos = pos[words[pos]]
