@@ -172,3 +172,24 @@ def test_with_the_cache_off_the_package_is_not_walked(monkeypatch):
     monkeypatch.setenv("ELI_VIB_NO_CACHE", "0")  # "0" is on
     assert len(cache.key(b"design", b"x")) == 64  # a SHA-256, in hex
     assert cache._package_digest is not None
+
+
+def test_any_other_name_of_the_plugin_loader_comes_from_pydantics_own():
+    # a later pydantic may ask its loader for more than get_plugins
+    probe = (
+        "import sys\n"
+        "import eli_vib.config.loader\n"
+        "stand_in = sys.modules['pydantic.plugin._loader']\n"
+        "print('importlib.metadata' in sys.modules, stand_in.PYDANTIC_ENTRY_POINT_GROUP,\n"
+        "      sys.modules['pydantic.plugin._loader'] is stand_in,\n"
+        "      'importlib.metadata' in sys.modules)\n"
+    )
+    env = {**os.environ, "PYDANTIC_DISABLE_PLUGINS": "__all__"}
+    out = subprocess.run(
+        [sys.executable, "-c", probe],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=True,
+    ).stdout.split()
+    assert out == ["False", "pydantic", "False", "True"]

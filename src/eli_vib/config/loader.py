@@ -388,22 +388,32 @@ def _spare_plugin_search() -> None:
     ``import numpy``, on the path of every file not seen before). In its place
     goes a module whose ``get_plugins`` answers what the real one answers while
     plugins are off (no plugin) and, once they are not, loads the real loader
-    and asks it: the same plugins either way.
+    and asks it: the same plugins either way. Any other name asked of it (a
+    later pydantic's) also loads the real loader, which then takes its place.
     """
     if _PLUGIN_LOADER in sys.modules:
         return
     stub = types.ModuleType(_PLUGIN_LOADER, "eli-vib's stand-in (plugins off).")
 
+    def real() -> Any:
+        """The real loader (pydantic's), in place of the stand-in from now on."""
+        if sys.modules.get(_PLUGIN_LOADER) is stub:
+            del sys.modules[_PLUGIN_LOADER]
+        # imported by name, and only when plugins are on (or asked about)
+        return importlib.import_module(_PLUGIN_LOADER)
+
     def get_plugins() -> Iterable[Any]:
         if os.environ.get("PYDANTIC_DISABLE_PLUGINS") in _ALL_PLUGINS_OFF:
             return ()
-        if sys.modules.get(_PLUGIN_LOADER) is stub:
-            del sys.modules[_PLUGIN_LOADER]
-        # the real loader, imported by name only when plugins are on
-        real: Any = importlib.import_module(_PLUGIN_LOADER)
-        return real.get_plugins()
+        return real().get_plugins()
+
+    def __getattr__(name: str) -> Any:
+        if name.startswith("__"):  # the import system's questions (__path__)
+            raise AttributeError(name)
+        return getattr(real(), name)
 
     stub.get_plugins = get_plugins  # type: ignore[attr-defined]
+    stub.__getattr__ = __getattr__  # type: ignore[method-assign]
     sys.modules[_PLUGIN_LOADER] = stub
 
 
