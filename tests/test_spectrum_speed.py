@@ -1,0 +1,66 @@
+"""The fast paths of ``eli-vib spectrum`` against their plain definitions.
+
+``physics.foh._sample_peaks`` finds the samples near each row's peak eight
+flags at a time, and ``foh_weights`` evaluates each value by its one form;
+both are checked here against the definition written out directly (the
+near samples exactly: the same exact comparisons).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from eli_vib.physics import foh
+
+
+@pytest.mark.parametrize("shape", [(1, 1), (3, 7), (5, 8), (4, 1001), (2, 17)])
+def test_sample_peaks_are_the_samples_above_the_floor(shape):
+    rng = np.random.default_rng(sum(shape))
+    x = rng.standard_normal(shape)
+    x[0, 0] = 0.0
+    if shape[1] > 3:
+        x[-1, 1] = -np.abs(x[-1]).max()  # the peak at a negative sample
+        x[-1, 2] = 0.8 * np.abs(x[-1]).max()  # a sample at the floor itself
+    peak, (rows, k) = foh._sample_peaks(x, 0.8)
+    np.testing.assert_array_equal(peak, np.abs(x).max(axis=1))
+    want_rows, want_k = np.nonzero(np.abs(x) >= 0.8 * peak[:, None])
+    np.testing.assert_array_equal(rows, want_rows)
+    np.testing.assert_array_equal(k, want_k)
+
+
+def test_a_zero_row_is_near_everywhere():
+    # floor 0: every sample of a row at rest is "near" (as the definition says)
+    peak, (rows, k) = foh._sample_peaks(np.zeros((2, 5)), 0.8)
+    np.testing.assert_array_equal(peak, [0.0, 0.0])
+    assert rows.tolist() == [0] * 5 + [1] * 5 and k.tolist() == [*range(5)] * 2
+
+
+def test_foh_weights_take_the_series_or_the_closed_form():
+    z = np.array([0.0, 0.1j, -0.3 + 0.2j, 0.49, 0.5, -0.7 + 2j, -30.0 + 5j, 1e-9])
+    psi0, psi1 = foh.foh_weights(z)
+    for zi, p0, p1 in zip(z.tolist(), psi0, psi1, strict=True):
+        if abs(zi) < 0.5:  # the series, term by term as foh_weights sums it
+            s0 = s1 = 0j
+            power = 1 + 0j
+            for n in range(20):
+                c = 1.0 / math.factorial(n + 2)
+                s1 += c * power
+                s0 += (n + 1) * c * power
+                power *= zi
+            # rel 1e-14: the same sums; numpy's vector loops may round a
+            # complex product differently (fused multiply-add): a few ulps
+            assert p0 == pytest.approx(s0, rel=1e-14)
+            assert p1 == pytest.approx(s1, rel=1e-14)
+        else:  # the closed forms of Eq. (3), in Python's own complex arithmetic
+            e = complex(math.e) ** zi
+            assert p1 == pytest.approx((e - 1 - zi) / zi**2, rel=1e-12)  # cancellation
+            assert p0 == pytest.approx(((zi - 1) * e + 1) / zi**2, rel=1e-12)
+    # and the two forms agree where they meet (both 1/2 at z = 0)
+    assert psi0[0] == psi1[0] == 0.5
+    a0, a1 = foh.foh_weights(np.array([0.5 - 1e-12, 0.5]))
+    # the closed form's cancellation at |z| = 0.5 costs a few ulps
+    assert a0[0] == pytest.approx(a0[1], rel=1e-12)
+    assert a1[0] == pytest.approx(a1[1], rel=1e-12)
