@@ -188,16 +188,20 @@ def _folded_scan(acc: FloatArray, f: Filters, y: ComplexArray, block: int) -> No
         carry = y[:, s + m - 1]
 
 
-def histories(eta: ComplexArray, lam: ComplexArray) -> FloatArray:
+def histories(
+    eta: ComplexArray, lam: ComplexArray, out: FloatArray | None = None
+) -> FloatArray:
     """``u, u', u'' + a_g`` (3, n_rows, n) from ``eta`` (n_rows, n), Eq. (2).
 
     ``u = 2 Re(eta)``, ``u' = 2 Re(lambda eta)``; and, since
     ``lambda^2 = -2 zeta omega lambda - omega^2``, each ``X_q = 2 Re(lambda^q
     eta)`` obeys ``X_{q+2} = -2 zeta omega X_{q+1} - omega^2 X_q``, so
-    ``u'' + a_g = X_2 = -2 zeta omega u' - omega^2 u``.
+    ``u'' + a_g = X_2 = -2 zeta omega u' - omega^2 u``. Written into
+    ``out`` if given.
     """
     er, ei = eta.real, eta.imag
-    out = np.empty((3, *eta.shape))
+    if out is None:
+        out = np.empty((3, *eta.shape))
     u, v, a = out
     np.multiply(2.0, er, out=u)
     np.multiply((2.0 * lam.real)[:, None], er, out=v)
@@ -214,9 +218,9 @@ def row_peaks(acc: FloatArray, f: Filters, between: bool, after: bool) -> FloatA
     powers = [np.ones_like(lam), lam, lam * lam]
     out = np.empty((lam.size, 3))
     with np.errstate(over="ignore", invalid="ignore"):
-        xs = list(histories(eta, lam))
+        xs, peaks, nears = _histories_and_peaks(eta, lam)
         for q in range(3):
-            peak, near = _sample_peaks(xs[q], CANDIDATE_FLOOR)
+            peak, near = peaks[q], nears[q]
             if between and acc.size > 1:
                 found = _between_samples(acc, f, eta, xs, q, peak, near)
                 peak = np.maximum(peak, found)
@@ -224,6 +228,39 @@ def row_peaks(acc: FloatArray, f: Filters, between: bool, after: bool) -> FloatA
                 peak = np.maximum(peak, _after_record(eta[:, -1], lam, powers[q]))
             out[:, q] = peak
     return out
+
+
+SUB_ELEMENTS = 1 << 16
+"""Oscillators x samples of :func:`_histories_and_peaks` at a time: the three
+histories of so many rows stay in a core's cache for their peaks [-]."""
+
+
+def _histories_and_peaks(
+    eta: ComplexArray, lam: ComplexArray
+) -> tuple[list[FloatArray], FloatArray, list[tuple[np.ndarray, np.ndarray]]]:
+    """:func:`histories` and, for each, :func:`_sample_peaks`, a few rows at a time.
+
+    Returns ``X_0, X_1, X_2`` (each (n_rows, n)), their peaks (3, n_rows) and
+    near samples (rows, sample index, in row then sample order): each row's
+    values are those of the whole-array calls, the rows' histories read back
+    for their peaks while still in cache.
+    """
+    rows, n = eta.shape
+    xs = np.empty((3, rows, n))
+    peaks = np.empty((3, rows))
+    parts: list[list[tuple[np.ndarray, np.ndarray]]] = [[], [], []]
+    step = max(1, SUB_ELEMENTS // max(1, n))
+    for r0 in range(0, rows, step):
+        r1 = min(rows, r0 + step)
+        histories(eta[r0:r1], lam[r0:r1], out=xs[:, r0:r1])
+        for q in range(3):
+            peaks[q, r0:r1], (r, k) = _sample_peaks(xs[q, r0:r1], CANDIDATE_FLOOR)
+            parts[q].append((r + r0, k))
+    nears = [
+        (np.concatenate([r for r, _ in p]), np.concatenate([k for _, k in p]))
+        for p in parts
+    ]
+    return list(xs), peaks, nears
 
 
 def _sample_peaks(
