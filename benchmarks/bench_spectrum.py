@@ -3,10 +3,11 @@
 Times 200 periods x 3 damping ratios of the first 5,000 samples of the El
 Centro 1940 record (``tests/data``), against the same spectrum by a plain
 per-step Python loop of the exact recursion (Chopra, Table 5.2.1) timed on 2
-periods and scaled: the baseline measured in the same run. Then the whole
-command against ``eli-vib modal`` of the example platform, each a fresh
-process, median of 5 (issue 15: <= 1.5x; it was 4.7x with scipy.signal's
-import on the path).
+periods and scaled: the baseline measured in the same run. Then the table
+writer, laid out directly (as ``eli-vib spectrum`` does off a terminal)
+against rich drawing the same text. Then the whole command against
+``eli-vib modal`` of the example platform, each a fresh process, median of 5
+(issue 15: <= 1.5x; it was 4.7x with scipy.signal's import on the path).
 
 Run: ``python benchmarks/bench_spectrum.py`` (eli-vib installed).
 """
@@ -101,11 +102,43 @@ def main() -> None:
         f"(target <= 100 ms); per-step loop {scaled:6.1f} s (2 oscillators "
         f"timed, scaled): ratio {scaled / best:,.0f}"
     )
+    table_ms, rich_ms = table_times(acc, dt, periods, dampings)
+    print(
+        f"  table of that spectrum: {table_ms:5.1f} ms laid out, "
+        f"{rich_ms:5.1f} ms by rich (the same text)"
+    )
     spectrum_s, modal_s = process_times()
     print(
         f"  whole process, median of 5: spectrum {spectrum_s:.2f} s, modal "
         f"{modal_s:.2f} s: ratio {spectrum_s / modal_s:.2f} (target <= 1.5)"
     )
+
+
+def table_times(
+    acc: np.ndarray, dt: float, periods: np.ndarray, dampings: np.ndarray
+) -> tuple[float, float]:
+    """Best of 5 of the table writer, and of rich drawing the same text [ms]."""
+    from eli_vib.analysis.spectrum import PeakPsa, SpectrumResult
+    from eli_vib.report import spectrum as report
+
+    spec = response_spectrum(acc, dt, periods, dampings)
+    peaks = [
+        PeakPsa(float(z), float(periods[np.argmax(p)]), float(p.max()))
+        for z, p in zip(spec.damping, spec.psa_m_s2, strict=True)
+    ]
+    result = SpectrumResult("El Centro", dt, acc.size, "g", spec, peaks)
+    parts = report._parts(result, False)
+    plain = report.spectrum_table(result, "r.AT2", color=False)
+    assert plain == report._rich("El Centro", "r.AT2", parts, False)
+    fast = min(
+        _time(lambda: report.spectrum_table(result, "r.AT2", color=False))
+        for _ in range(5)
+    )
+    slow = min(
+        _time(lambda: report._rich("El Centro", "r.AT2", parts, False))
+        for _ in range(5)
+    )
+    return 1e3 * fast, 1e3 * slow
 
 
 def process_times(repeats: int = 5) -> tuple[float, float]:
