@@ -64,3 +64,9 @@ def test_foh_weights_take_the_series_or_the_closed_form():
     # the closed form's cancellation at |z| = 0.5 costs a few ulps
     assert a0[0] == pytest.approx(a0[1], rel=1e-12)
     assert a1[0] == pytest.approx(a1[1], rel=1e-12)
+
+
+def test_unit_is_clip_of_nan_to_num():
+    # the place within a step: NaN (0/0 of a flat slope) to 0, then [0, 1]
+    s = np.array([np.nan, np.inf, -np.inf, -0.0, 0.0, 0.3, 1.0, 1.5, -2.0, 5e-324])
+    np.testing.assert_array_equal(foh._unit(s), np.clip(np.nan_to_num(s), 0.0, 1.0))

@@ -360,7 +360,7 @@ def _between_samples(
         return out
     x0, x1 = x[rows, k], x[rows, k + 1]
     with np.errstate(divide="ignore", invalid="ignore"):
-        s = np.clip(np.nan_to_num(dd0 / (dd0 - dd1)), 0.0, 1.0)
+        s = _unit(dd0 / (dd0 - dd1))
     h = f.h[rows]
     # cubic Hermite estimate of x at s, to skip extrema below the peak
     s2, s3 = s * s, s * s * s
@@ -384,9 +384,14 @@ def _between_samples(
         slope = 2.0 * (cr * sub.lam * e).real + g * a_s
         # Newton on x' = 0, with the step's secant of x' for x''
         with np.errstate(divide="ignore", invalid="ignore"):
-            s = np.clip(np.nan_to_num(s - slope / (dd1 - dd0)), 0.0, 1.0)
+            s = _unit(s - slope / (dd1 - dd0))
     np.maximum.at(out, rows, best)
     return out
+
+
+def _unit(s: FloatArray) -> FloatArray:
+    """``s`` clipped to [0, 1], NaN to 0 (``clip(nan_to_num(s), 0, 1)``, cheaper)."""
+    return np.fmin(np.fmax(s, 0.0), 1.0)
 
 
 def _after_record(
