@@ -88,7 +88,8 @@ def parse_periods(text: str, option: str = "--periods") -> FloatArray:
     for v in values:
         if v != 0:
             _bounded(v, option, whole)
-    periods = np.unique(np.array(values, dtype=np.float64))
+    # sorted and unique as np.unique gives them, without importing numpy.ma
+    periods = np.array(sorted(set(values)), dtype=np.float64)
     if len(periods) > MAX_PERIODS:
         raise UsageError(f"{option} {whole}: at most {MAX_PERIODS} periods")
     return periods
@@ -125,7 +126,7 @@ def parse_damping(text: str, option: str = "--damping") -> FloatArray:
                 f"{option} {whole}: a damping ratio must be in [0, 1) (got {p}{hint})"
             )
         values.append(v)
-    ratios = np.unique(np.array(values, dtype=np.float64))
+    ratios = np.array(sorted(set(values)), dtype=np.float64)
     if len(ratios) > MAX_DAMPINGS:
         raise UsageError(f"{option} {whole}: at most {MAX_DAMPINGS} damping ratios")
     return ratios
