@@ -24,6 +24,8 @@ The commands (targets of issue 15 in brackets):
 
 - ``modal`` of the example, cold: the cache off (``ELI_VIB_NO_CACHE=1``), so
   YAML and pydantic load every time [<= 2.5];
+- ``modal`` of the example, first sight: the cache on but empty (a file
+  never seen: YAML and pydantic, then the entry written);
 - ``modal`` of the example, cached: a file seen before (a private cache
   folder, ``ELI_VIB_CACHE_DIR``, warmed by the first run) [<= 1.6];
 - ``sweep`` of 100,000 points of the example (table output);
@@ -37,6 +39,7 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import shutil
 import statistics
 import subprocess
 import sys
@@ -49,7 +52,7 @@ ROOT = HERE.parent
 PLATFORM = str(ROOT / "configs" / "eli-np-platform.yaml")
 RECORD = str(ROOT / "tests" / "data" / "RSN6_IMPVALL.I_I-ELC180-hor1.AT2")
 
-TARGETS = {"modal (cold)": 2.5, "modal (cached)": 1.6}
+TARGETS = {"modal (cold)": 2.5, "modal (first sight)": 2.5, "modal (cached)": 1.6}
 """Ratio to ``import numpy`` that issue 15 asks for."""
 
 
@@ -86,6 +89,7 @@ def commands(python: str) -> dict[str, tuple[list[str], dict[str, str]]]:
     return {
         "import numpy": ([python, "-c", "import numpy"], {}),
         "modal (cold)": ([*t, "modal", PLATFORM], {"ELI_VIB_NO_CACHE": "1"}),
+        "modal (first sight)": ([*t, "modal", PLATFORM], {FRESH: "1"}),
         "modal (cached)": ([*t, "modal", PLATFORM], {}),
         "sweep 100,000 points": (
             [*t, "sweep", PLATFORM, "--base", "Z", "--points", "100000"],
@@ -107,8 +111,16 @@ def commands(python: str) -> dict[str, tuple[list[str], dict[str, str]]]:
     }
 
 
+FRESH = "ELI_VIB_BENCH_FRESH_CACHE"
+"""Set in a command's environment: its cache folder is emptied before each run."""
+
+
 def wall(argv: list[str], env: dict[str, str]) -> float:
     """Wall time [s] of one process, its output to a pipe that is discarded."""
+    if env.get(FRESH):
+        folder = Path(env["ELI_VIB_CACHE_DIR"])
+        shutil.rmtree(folder, ignore_errors=True)
+        folder.mkdir(mode=0o700)
     t0 = time.perf_counter()
     subprocess.run(
         argv, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env
@@ -132,9 +144,10 @@ def measure(pythons: list[str], repeats: int) -> list[dict[str, float]]:
             folder = Path(cache) / str(k)  # one cache per installation
             folder.mkdir(mode=0o700)  # the cache refuses a folder others can write
             env = {**base, "ELI_VIB_CACHE_DIR": str(folder)}
+            fresh = {"ELI_VIB_CACHE_DIR": str(Path(cache) / f"{k}-fresh")}
             runs.append(
                 {
-                    name: (argv, {**env, **extra})
+                    name: (argv, {**env, **extra, **(fresh if FRESH in extra else {})})
                     for name, (argv, extra) in commands(python).items()
                 }
             )
