@@ -15,6 +15,7 @@ import pytest
 
 from eli_vib.analysis.spectrum import PeakPsa, SpectrumResult
 from eli_vib.physics.sdof import Spectrum
+from eli_vib.report import plain as layout
 from eli_vib.report import spectrum as report
 
 
@@ -75,7 +76,7 @@ def test_plain_layout_is_riches(n_damping, all_rows, name):
     assert (
         report.spectrum_table(res, source, color=False, all_rows=all_rows) == expected
     )
-    plain = report._plain(title, source, parts, report.PIPE_WIDTH)
+    plain = layout.plain(title, source, parts, layout.PIPE_WIDTH)
     if plain is not None:
         assert plain == expected
 
@@ -84,18 +85,18 @@ def test_plain_is_taken_for_an_ordinary_record():
     # the point of it: the common case never falls back to rich
     res = result(3, 200, 1, "Imperial Valley-02, 5/19/1940, El Centro Array #9, 180")
     parts = report._parts(res, False)
-    assert report._plain(res.name, "r.AT2", parts, report.PIPE_WIDTH) is not None
+    assert layout.plain(res.name, "r.AT2", parts, layout.PIPE_WIDTH) is not None
     for name in NAMES[4:6]:
-        assert report._plain(name, "r.AT2", parts, report.PIPE_WIDTH) is None
+        assert layout.plain(name, "r.AT2", parts, layout.PIPE_WIDTH) is None
 
 
 def test_a_table_wider_than_the_line_is_left_to_rich():
     # ten dampings at eight-figure PSA: wider than 120 columns, rich shrinks it
     res = result(8, 40, 3, "wide")
     parts = report._parts(res, True)
-    wide = next(p for p in parts if isinstance(p, report._Table))
-    assert report._table_lines(wide, 60) is None
-    assert report._plain("wide", "r.AT2", parts, 60) is None
+    wide = next(p for p in parts if isinstance(p, layout.Table))
+    assert layout.table_lines(wide, 60) is None
+    assert layout.plain("wide", "r.AT2", parts, 60) is None
 
 
 def test_rich_not_imported_off_a_terminal():

@@ -80,8 +80,8 @@ def test_a_cold_modal_loads_pydantic_but_nothing_it_does_not_need(env):
     # the CLI turns pydantic's plugins off, so their search (importlib.metadata
     # reading every installed package) is never imported
     assert "importlib.metadata" not in mods
-    # text is printed as written: rich's emoji table is not needed
-    assert "rich._emoji_codes" not in mods
+    # off a terminal the table is laid out without rich (report.plain)
+    assert not loaded(mods, "rich")
 
 
 def test_a_cached_modal_loads_neither_yaml_nor_pydantic(env):
@@ -92,7 +92,7 @@ def test_a_cached_modal_loads_neither_yaml_nor_pydantic(env):
     for name in (*NEVER, "pydantic", "yaml", "eli_vib.config.loader"):
         assert not loaded(mods, name), name
     assert "eli_vib.config.models" not in mods
-    assert "rich._emoji_codes" not in mods
+    assert not loaded(mods, "rich")  # the table laid out by report.plain
 
 
 def test_check_still_loads_the_limit_models(env):

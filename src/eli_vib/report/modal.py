@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -9,7 +10,8 @@ import numpy as np
 
 from eli_vib import DOF_NAMES, STANDARD_GRAVITY, __version__
 from eli_vib.analysis.modal import ModalResult
-from eli_vib.report.common import SUMMARY_ROWS, fmt, heading, render, shown_rows
+from eli_vib.report.common import SUMMARY_ROWS, fmt, render, shown_rows
+from eli_vib.report.plain import PIPE_WIDTH, Part, Table, Unwrapped, draw, plain
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -85,79 +87,36 @@ def modal_table(
     color: bool | None = None,
     all_rows: bool = False,
 ) -> str:
-    """Human-readable report of ``eli-vib modal``."""
-    from rich import box  # deferred with rich (see report.common.render)
-    from rich.table import Table
+    """Human-readable report of ``eli-vib modal``.
 
-    sysm = result.system
-    modes = result.modes
-    closed = result.closed_form
+    Off a terminal and without ``matrices`` the text is laid out by
+    :mod:`eli_vib.report.plain`, character for character as rich lays it out
+    (``tests/test_modal_table.py`` compares the two), without importing rich;
+    on a terminal, with the matrices, or where rich would do more than lay
+    text out, rich draws it.
+    """
+    title = result.system.name or Path(source).stem
+    parts = _parts(result, all_rows)
+    tty = sys.stdout.isatty() if color is None else color
+    if not tty and not matrices:
+        text = plain(title, source, parts, PIPE_WIDTH)
+        if text is not None:
+            return text
+    return _rich(result, title, source, parts, matrices, color)
 
-    def draw(console: Console) -> None:
-        title = sysm.name or Path(source).stem
-        layout = (
-            f"symmetric layout a={fmt(sysm.symmetric.a)} b={fmt(sysm.symmetric.b)} "
-            f"h={fmt(sysm.symmetric.h)} m"
-            if sysm.symmetric is not None
-            else f"{len(sysm.support_names)} support"
-            + ("s" if len(sysm.support_names) != 1 else "")
-        )
-        heading(console, title, source)
-        console.print(f"mass {fmt(sysm.mass)} kg, {layout}")
-        table = Table(
-            box=box.SIMPLE_HEAD, title="Rigid-body modes", title_justify="left"
-        )
-        table.add_column("mode", justify="right")
-        table.add_column("f [Hz]", justify="right")
-        table.add_column("ω [rad/s]", justify="right")
-        table.add_column("label")
-        for s in DOF_NAMES:
-            table.add_column(f"{s} %", justify="right")
-        if closed is not None:
-            table.add_column("paper [rad/s]", justify="left")
-            table.add_column("rel. diff", justify="right")
-        for j in range(len(modes.omega)):
-            row = [
-                str(j + 1),
-                _freq(float(modes.frequency_hz[j])),
-                _freq(float(modes.omega[j])),
-                modes.labels[j] + (" (free)" if modes.rigid[j] else ""),
-                *(_pct(e) for e in modes.energy[j]),
-            ]
-            if closed is not None:
-                pn = result.paper_names[j]
-                p = closed.get(pn) if pn else None
-                if pn and p is not None and p > 0:
-                    diff = abs(modes.omega[j] - p) / p
-                    row += [f"{pn} = {p:.4f}", _agreement(diff)]
-                elif pn and p is not None:
-                    row += [f"{pn} = 0", "—"]
-                else:
-                    row += ["—", "—"]
-            table.add_row(*row)
-        console.print(table)
-        if len(result.groups) == 1:
-            console.print("DOF groups: none decouple; all six DOF are coupled")
-        else:
-            console.print(
-                "decoupled DOF groups: "
-                + "  ".join(
-                    "(" + ", ".join(DOF_NAMES[i] for i in g) + ")"
-                    for g in result.groups
-                )
-            )
-        if result.static_deflection is not None and result.reactions is not None:
-            q = result.static_deflection
-            console.print(
-                "static deflection under gravity: "
-                + ", ".join(
-                    f"{n} = {fmt(v)} {'m' if i < 3 else 'rad'}"
-                    for i, (n, v) in enumerate(zip(DOF_NAMES, q, strict=True))
-                    if abs(v) > 1e-12 * max(np.abs(q).max(), 1e-300)
-                ),
-                soft_wrap=True,
-            )
-            console.print(_support_table(result, all_rows))
+
+def _rich(
+    result: ModalResult,
+    title: str,
+    source: str,
+    parts: list[Part],
+    matrices: bool,
+    color: bool | None,
+) -> str:
+    """The report drawn by rich: a terminal, the matrices, text ``plain`` declines."""
+
+    def draw_all(console: Console) -> None:
+        draw(console, title, source, parts)
         if matrices:
             console.print(
                 _matrix_table("Mass matrix M [kg, kg m^2]", result.mass_matrix)
@@ -174,46 +133,122 @@ def modal_table(
                     )
                 )
 
-    return render(draw, color=color)
+    return render(draw_all, color=color)
 
 
-def _support_table(result: ModalResult, all_rows: bool = False) -> Any:
-    """Static reaction of each support under gravity, along its own axes."""
-    from rich import box  # deferred with rich (see report.common.render)
-    from rich.table import Table
-
-    assert result.reactions is not None
-    t = Table(
-        box=box.SIMPLE_HEAD,
-        title="Support loads under gravity (own axes; z > 0: compression)",
-        title_justify="left",
+def _parts(result: ModalResult, all_rows: bool) -> list[Part]:
+    """The lines and tables of the report, after its heading, in order."""
+    sysm = result.system
+    modes = result.modes
+    closed = result.closed_form
+    layout = (
+        f"symmetric layout a={fmt(sysm.symmetric.a)} b={fmt(sysm.symmetric.b)} "
+        f"h={fmt(sysm.symmetric.h)} m"
+        if sysm.symmetric is not None
+        else f"{len(sysm.support_names)} support"
+        + ("s" if len(sysm.support_names) != 1 else "")
     )
-    for col in ("support", "position [m]", "Fx [N]", "Fy [N]", "Fz [N]", ""):
-        t.add_column(col, justify="left" if col in ("support", "") else "right")
+    columns = [
+        ("mode", "right", False),
+        ("f [Hz]", "right", False),
+        ("ω [rad/s]", "right", False),
+        ("label", "left", False),
+        *((f"{s} %", "right", False) for s in DOF_NAMES),
+    ]
+    if closed is not None:
+        columns += [("paper [rad/s]", "left", False), ("rel. diff", "right", False)]
+    rows = []
+    for j in range(len(modes.omega)):
+        row = [
+            str(j + 1),
+            _freq(float(modes.frequency_hz[j])),
+            _freq(float(modes.omega[j])),
+            modes.labels[j] + (" (free)" if modes.rigid[j] else ""),
+            *(_pct(e) for e in modes.energy[j]),
+        ]
+        if closed is not None:
+            pn = result.paper_names[j]
+            p = closed.get(pn) if pn else None
+            if pn and p is not None and p > 0:
+                diff = abs(modes.omega[j] - p) / p
+                row += [f"{pn} = {p:.4f}", _agreement(diff)]
+            elif pn and p is not None:
+                row += [f"{pn} = 0", "—"]
+            else:
+                row += ["—", "—"]
+        rows.append(row)
+    parts: list[Part] = [
+        f"mass {fmt(sysm.mass)} kg, {layout}",
+        Table("Rigid-body modes", columns, rows),
+    ]
+    if len(result.groups) == 1:
+        parts.append("DOF groups: none decouple; all six DOF are coupled")
+    else:
+        parts.append(
+            "decoupled DOF groups: "
+            + "  ".join(
+                "(" + ", ".join(DOF_NAMES[i] for i in g) + ")" for g in result.groups
+            )
+        )
+    if result.static_deflection is not None and result.reactions is not None:
+        q = result.static_deflection
+        parts.append(
+            Unwrapped(
+                "static deflection under gravity: "
+                + ", ".join(
+                    f"{n} = {fmt(v)} {'m' if i < 3 else 'rad'}"
+                    for i, (n, v) in enumerate(zip(DOF_NAMES, q, strict=True))
+                    if abs(v) > 1e-12 * max(np.abs(q).max(), 1e-300)
+                )
+            )
+        )
+        parts.append(_support_table(result, all_rows))
+    return parts
+
+
+def _support_table(result: ModalResult, all_rows: bool = False) -> Table:
+    """Static reaction of each support under gravity, along its own axes."""
+    assert result.reactions is not None
+    columns = [
+        (col, "left" if col in ("support", "") else "right", False)
+        for col in ("support", "position [m]", "Fx [N]", "Fy [N]", "Fz [N]", "")
+    ]
     weight = result.system.mass * STANDARD_GRAVITY
     sysm = result.system
-    rows, hidden = shown_rows(len(sysm.support_names), all_rows)
-    for i in rows:
+    rows: list[list[str]] = []
+    styles: list[str | None] = []
+    shown, hidden = shown_rows(len(sysm.support_names), all_rows)
+    for i in shown:
         name, pos, r = sysm.support_names[i], sysm.positions[i], result.reactions[i]
         if hidden and i == len(sysm.support_names) - SUMMARY_ROWS:
             tension = int(np.sum(result.reactions[SUMMARY_ROWS:-SUMMARY_ROWS, 2] < 0))
-            t.add_row(
-                f"... {hidden:,} more",
-                "(--all shows every support)",
-                "",
-                "",
-                "",
-                f"{tension:,} in TENSION" if tension else "",
+            rows.append(
+                [
+                    f"... {hidden:,} more",
+                    "(--all shows every support)",
+                    "",
+                    "",
+                    "",
+                    f"{tension:,} in TENSION" if tension else "",
+                ]
             )
+            styles.append(None)
         clean = np.where(np.abs(r) < 1e-12 * weight, 0.0, r)
-        t.add_row(
-            name,
-            ", ".join(f"{v:g}" for v in pos),
-            *(fmt(v) for v in clean),
-            "TENSION" if r[2] < 0 else "",
-            style="red" if r[2] < 0 else None,
+        rows.append(
+            [
+                name,
+                ", ".join(f"{v:g}" for v in pos),
+                *(fmt(v) for v in clean),
+                "TENSION" if r[2] < 0 else "",
+            ]
         )
-    return t
+        styles.append("red" if r[2] < 0 else None)
+    return Table(
+        "Support loads under gravity (own axes; z > 0: compression)",
+        columns,
+        rows,
+        styles,
+    )
 
 
 AGREEMENT = 1e-12

@@ -5,20 +5,16 @@ from __future__ import annotations
 import csv
 import io
 import math
-import re
 import sys
-from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from eli_vib import STANDARD_GRAVITY, __version__
 from eli_vib.analysis.spectrum import SpectrumResult
-from eli_vib.report.common import fmt, heading, render
-
-if TYPE_CHECKING:
-    from rich.console import Console
+from eli_vib.report.common import fmt, render
+from eli_vib.report.plain import PIPE_WIDTH, Part, Table, draw, plain
 
 TABLE_ROWS = 40
 """Most period rows of the table (every k-th period, unless ``all_rows``)."""
@@ -125,20 +121,6 @@ def table_rows(result: SpectrumResult, all_rows: bool = False) -> tuple[list[int
     return sorted(rows), k
 
 
-PIPE_WIDTH = 120
-"""Width of the text off a terminal (as :func:`eli_vib.report.common.render`)."""
-
-
-@dataclass(frozen=True)
-class _Table:
-    """A table as rich draws it with ``box.SIMPLE_HEAD`` and a left title."""
-
-    title: str
-    columns: list[tuple[str, str, bool]]
-    """Header, justification (``left``/``right``) and ``no_wrap`` of each column."""
-    rows: list[list[str]]
-
-
 def spectrum_table(
     result: SpectrumResult,
     source: str,
@@ -163,13 +145,13 @@ def spectrum_table(
     parts = _parts(result, all_rows)
     tty = sys.stdout.isatty() if color is None else color
     if not tty:
-        text = _plain(title, source, parts, PIPE_WIDTH)
+        text = plain(title, source, parts, PIPE_WIDTH)
         if text is not None:
             return text
     return _rich(title, source, parts, color)
 
 
-def _parts(result: SpectrumResult, all_rows: bool) -> list[str | _Table]:
+def _parts(result: SpectrumResult, all_rows: bool) -> list[Part]:
     """The lines and tables of the report, after its heading, in order."""
     s = result.spectrum
     rows, k = table_rows(result, all_rows)
@@ -223,9 +205,9 @@ def _parts(result: SpectrumResult, all_rows: bool) -> list[str | _Table]:
         f"PGA {fmt(s.pga_g)} g ({fmt(s.pga_m_s2)} m/s²), "
         f"PGV {fmt(s.pgv_m_s)} m/s, PGD {fmt(s.pgd_m)} m "
         "(no baseline correction)",
-        _Table(title, columns, cells),
+        Table(title, columns, cells),
         *(["(--all shows every period)"] if k > 1 else []),
-        _Table(
+        Table(
             "Peak pseudo-acceleration",
             [(h, "right", False) for h in heads],
             peaks,
@@ -233,109 +215,6 @@ def _parts(result: SpectrumResult, all_rows: bool) -> list[str | _Table]:
     ]
 
 
-def _rich(
-    title: str, source: str, parts: list[str | _Table], color: bool | None
-) -> str:
-    """The report drawn by rich (a terminal, or text :func:`_plain` declines)."""
-    from rich import box  # deferred with rich (see report.common.render)
-    from rich.table import Table
-
-    def draw(console: Console) -> None:
-        heading(console, title, source)
-        for part in parts:
-            if isinstance(part, str):
-                console.print(part)
-                continue
-            table = Table(box=box.SIMPLE_HEAD, title=part.title, title_justify="left")
-            for header, justify, no_wrap in part.columns:
-                table.add_column(header, justify=justify, no_wrap=no_wrap)  # type: ignore[arg-type]
-            for row in part.rows:
-                table.add_row(*row)
-            console.print(table)
-
-    return render(draw, color=color)
-
-
-_PLAIN = re.compile(r"[ -~²]*")
-"""Text whose every character is one cell wide, with nothing rich would change
-(no tab or control character; ``render`` reads no emoji codes)."""
-_WORD = re.compile(r"\s*\S+\s*")
-"""A word and the white space after it (as ``rich._wrap.words``)."""
-
-
-def _plain(
-    title: str, source: str, parts: list[str | _Table], width: int
-) -> str | None:
-    """The report as rich renders it without colour at ``width``, or None.
-
-    None where rich would do more than lay text out: a character that is not
-    printable ASCII (or ``²``), a word longer than a line, a table wider than
-    ``width``.
-    """
-    lines = _wrapped(f"{title}  ({source})", width)
-    if lines is None:
-        return None
-    for part in parts:
-        more = (
-            _wrapped(part, width)
-            if isinstance(part, str)
-            else _table_lines(part, width)
-        )
-        if more is None:
-            return None
-        lines += more
-    return "\n".join(lines) + "\n"
-
-
-def _wrapped(text: str, width: int) -> list[str] | None:
-    """``text`` word-wrapped at ``width`` as rich wraps it (right ends stripped)."""
-    if not _PLAIN.fullmatch(text):
-        return None
-    lines: list[str] = []
-    line, offset = "", 0
-    for word in _WORD.findall(text):
-        length = len(word.rstrip())
-        if width - offset >= length:
-            line, offset = line + word, offset + len(word)
-        elif length > width:
-            return None  # rich folds the word across lines
-        else:
-            lines.append(line.rstrip())
-            line, offset = word, len(word)
-    lines.append(line.rstrip())
-    return lines
-
-
-def _table_lines(table: _Table, width: int) -> list[str] | None:
-    """The lines of ``table`` as rich draws it at most ``width`` wide, or None."""
-    texts = [header for header, _, _ in table.columns]
-    if any(not _PLAIN.fullmatch(t) for row in table.rows for t in row + texts):
-        return None
-    sizes = [
-        max([len(header)] + [len(row[i]) for row in table.rows])
-        for i, header in enumerate(texts)
-    ]
-    # padding of one cell each side, a separator between columns, an edge each side
-    total = sum(sizes) + 3 * len(sizes) + 1
-    if total > width:
-        return None  # rich shrinks or wraps columns
-    title = _wrapped(table.title, total)
-    if title is None:
-        return None
-
-    def line(cells: list[str]) -> str:
-        out = []
-        for cell, size, (_, justify, _) in zip(
-            cells, sizes, table.columns, strict=True
-        ):
-            out.append(cell.rjust(size) if justify == "right" else cell.ljust(size))
-        return ("  " + "   ".join(out)).rstrip()
-
-    return [
-        *title,
-        "",  # the top edge: blank in SIMPLE_HEAD
-        line(texts),
-        " " + "─" * (total - 2),
-        *(line(row) for row in table.rows),
-        "",  # the bottom edge
-    ]
+def _rich(title: str, source: str, parts: list[Part], color: bool | None) -> str:
+    """The report drawn by rich (a terminal, or text ``plain`` declines)."""
+    return render(lambda console: draw(console, title, source, parts), color=color)
