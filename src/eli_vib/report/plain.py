@@ -18,6 +18,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
+from eli_vib.report.common import heading
+
 if TYPE_CHECKING:
     from rich.console import Console
 
@@ -144,8 +146,6 @@ def draw(console: Console, title: str, source: str, parts: Sequence[Part]) -> No
     """
     from rich import box  # deferred with rich (see report.common.render)
     from rich.table import Table as RichTable
-
-    from eli_vib.report.common import heading
 
     heading(console, title, source)
     for part in parts:
