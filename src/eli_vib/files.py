@@ -41,46 +41,60 @@ def _remember(fd: int, name: str) -> None:
         _read[(st.st_dev, st.st_ino)] = name
 
 
-def read_bytes(path: str | Path) -> bytes:
-    """Read at most :data:`MAX_FILE_BYTES` of a regular file.
+def read_bytes(
+    path: str | Path,
+    *,
+    limit: int = MAX_FILE_BYTES,
+    over: str | None = None,
+    kind: str = "a YAML file",
+) -> bytes:
+    """Read at most ``limit`` bytes of a regular file (or standard input).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file, or ``-`` for standard input.
+    limit : int
+        Most bytes read [bytes] (default :data:`MAX_FILE_BYTES`, for YAML).
+    over : str, optional
+        What a larger input is said to be (default "over the LIMIT byte limit").
+    kind : str
+        What a directory given here is not, in its message.
 
     Raises
     ------
     InputError
         Missing file, directory, permission, too large.
     """
+    over = over or f"over the {limit} byte limit"
     if str(path) == "-":
         try:
             _remember(sys.stdin.fileno(), STDIN)
         except (OSError, ValueError):  # no real stdin (a test harness)
             pass
-        raw = sys.stdin.buffer.read(MAX_FILE_BYTES + 1)
-        if len(raw) > MAX_FILE_BYTES:
-            raise InputError(
-                [f"{STDIN}: input is over the {MAX_FILE_BYTES} byte limit"]
-            )
+        raw = sys.stdin.buffer.read(limit + 1)
+        if len(raw) > limit:
+            raise InputError([f"{STDIN}: input is {over}"])
         return raw
     p = Path(path)
     name = str(path)
     try:
         if p.is_dir():
-            raise InputError([f"{name}: is a directory, not a YAML file"])
+            raise InputError([f"{name}: is a directory, not {kind}"])
         size = p.stat().st_size
-        if size > MAX_FILE_BYTES:
-            raise InputError(
-                [f"{name}: file is {size} bytes, over the {MAX_FILE_BYTES} byte limit"]
-            )
+        if size > limit:
+            raise InputError([f"{name}: file is {size:,} bytes, {over}"])
         with p.open("rb") as fh:  # bounded: a special file may not report its size
             _remember(fh.fileno(), name)
-            raw = fh.read(MAX_FILE_BYTES + 1)
+            raw = fh.read(limit + 1)
     except FileNotFoundError:
         raise InputError([f"{name}: file not found"]) from None
     except PermissionError:
         raise InputError([f"{name}: permission denied"]) from None
     except OSError as exc:
         raise InputError([f"{name}: cannot read ({exc.strerror})"]) from None
-    if len(raw) > MAX_FILE_BYTES:
-        raise InputError([f"{name}: file is over the {MAX_FILE_BYTES} byte limit"])
+    if len(raw) > limit:
+        raise InputError([f"{name}: file is {over}"])
     return raw
 
 

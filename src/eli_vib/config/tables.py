@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import csv
 import io
-import sys
 import warnings
 from pathlib import Path
 
@@ -47,44 +46,19 @@ def read_table_text(path: str | Path, what: str) -> str:
         Missing, a directory, unreadable, too large, NUL bytes or not UTF-8.
     """
     name = files.display_name(path)
-    limit = (
+    over = (
         f"over the {MAX_TABLE_BYTES:,} byte limit of a {what} "
         f"(at most {MAX_SAMPLES:,} samples)"
     )
-    if str(path) == "-":
-        try:
-            files._remember(sys.stdin.fileno(), name)
-        except (OSError, ValueError):  # no real stdin (a test harness)
-            pass
-        raw = sys.stdin.buffer.read(MAX_TABLE_BYTES + 1)
-    else:
-        raw = _read_file(Path(path), name, limit)
-    if len(raw) > MAX_TABLE_BYTES:
-        raise InputError([f"{name}: input is {limit}"])
+    raw = files.read_bytes(
+        path, limit=MAX_TABLE_BYTES, over=over, kind="a record or table file"
+    )
     if b"\x00" in raw:
         at = raw.index(b"\x00")
         line = raw.count(b"\n", 0, at) + 1
         col = at - (raw.rfind(b"\n", 0, at) + 1) + 1
         raise InputError([f"{name}:{line}:{col}: binary file (NUL byte), not a {what}"])
     return files.decode(raw, name, f"{what} text")
-
-
-def _read_file(p: Path, name: str, limit: str) -> bytes:
-    try:
-        if p.is_dir():
-            raise InputError([f"{name}: is a directory, not a record or table file"])
-        size = p.stat().st_size
-        if size > MAX_TABLE_BYTES:
-            raise InputError([f"{name}: file is {size:,} bytes, {limit}"])
-        with p.open("rb") as fh:  # bounded: a special file may not report its size
-            files._remember(fh.fileno(), name)
-            return fh.read(MAX_TABLE_BYTES + 1)
-    except FileNotFoundError:
-        raise InputError([f"{name}: file not found"]) from None
-    except PermissionError:
-        raise InputError([f"{name}: permission denied"]) from None
-    except OSError as exc:
-        raise InputError([f"{name}: cannot read ({exc.strerror})"]) from None
 
 
 def is_blank(text: str) -> bool:
