@@ -46,8 +46,8 @@ from eli_vib.config.tables import (
     MAX_SAMPLES,
     column_of_cells,
     csv_rows,
-    first_row,
     head_lines,
+    header_row,
     is_blank,
     numeric_table,
     read_table_text,
@@ -546,14 +546,7 @@ def _read_csv(
     option: str | None,
     resample: bool | float,
 ) -> Record:
-    head = first_row(text, name)
-    if head is None:  # no header in the first lines, or odd line breaks
-        rows = csv_rows(text.splitlines(), name)
-        if not rows:
-            raise InputError([f"{name}:1:1: no header row (expected time,acc)"])
-        line, header, start = rows[0][0], rows[0][1], -1
-    else:
-        line, header, start = head
+    line, header, start = header_row(text, name, "no header row (expected time,acc)")
     unit, assumed = _csv_unit(header, line, name, option)
     table = None if start < 0 else numeric_table(text, start, 2)
     if table is not None and (

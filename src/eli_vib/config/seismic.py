@@ -30,7 +30,12 @@ from eli_vib.config.records import (
     read_record,
     unit_name,
 )
-from eli_vib.config.tables import MAX_SAMPLES, first_row, numeric_table, read_table_text
+from eli_vib.config.tables import (
+    MAX_SAMPLES,
+    header_row,
+    numeric_table,
+    read_table_text,
+)
 from eli_vib.design import SEISMIC_DIRECTIONS as DIRECTIONS
 from eli_vib.design import Design, SeismicCase, SeismicSpec, SpectrumLike
 from eli_vib.errors import InputError, UsageError
@@ -365,14 +370,9 @@ def read_spectrum_table(path: str | Path, *, units: str | None = None) -> TableS
     """
     name = str(path)
     text = read_table_text(path, "spectrum table")
-    head = first_row(text, name)
-    if head is None:  # no header in the first lines, or odd line breaks
-        rows = csv_rows(text.splitlines(), name)
-        if not rows:
-            raise InputError([f"{name}:1:1: empty: expected a header 'period, sa'"])
-        line, header, start = rows[0][0], rows[0][1], -1
-    else:
-        line, header, start = head
+    line, header, start = header_row(
+        text, name, "empty: expected a header 'period, sa'"
+    )
     unit = _table_unit(header, line, name, units)
     table = None if start < 0 else numeric_table(text, start, 2)
     if table is not None and (

@@ -141,6 +141,22 @@ def column_of_cells(row: list[str]) -> list[int]:
     return out
 
 
+def header_row(text: str, name: str, missing: str) -> tuple[int, list[str], int]:
+    """The header row: its 1-based line, its cells, and the offset after it.
+
+    By :func:`first_row`, else (it cannot tell) by reading every line; the
+    offset is -1 then, and the rows are for the slow reading. ``missing`` is
+    the message of a text without any row (after ``name:1:1: ``).
+    """
+    head = first_row(text, name)
+    if head is not None:
+        return head
+    rows = csv_rows(text.splitlines(), name)
+    if not rows:
+        raise InputError([f"{name}:1:1: {missing}"])
+    return rows[0][0], rows[0][1], -1
+
+
 def csv_rows(lines: list[str], name: str) -> list[tuple[int, list[str]]]:
     """The (1-based line, cells) of each CSV row; blank and ``#`` lines skipped.
 
