@@ -29,6 +29,74 @@ class SymmetricLayout:
 
 
 @dataclass(frozen=True)
+class AirSprings:
+    """The levelled air springs among a platform's supports.
+
+    Each air spring belongs to one levelling valve; the springs of one valve
+    share their air (one pressure). An air spring given no ``levelling`` has
+    a valve of its own, named after the support. Arrays are per air spring,
+    in the order of ``index``.
+
+    Attributes
+    ----------
+    index : tuple of int, length n_air
+        Which supports are air springs.
+    area : ndarray, shape (n_air,)
+        Effective area [m^2].
+    volume : ndarray, shape (n_air,)
+        Air volume (spring and reservoir) [m^3].
+    polytropic : ndarray, shape (n_air,)
+        Polytropic exponent [-] (1.4 adiabatic, 1 isothermal).
+    pendulum_length : ndarray, shape (n_air,)
+        Length of the pendulum (horizontal) stage [m]; 0 where none.
+    valve : tuple of int, length n_air
+        Index into ``valves`` of each air spring's valve.
+    valves : tuple of str
+        Valve names, in order of first appearance.
+    atmosphere_pa : float
+        Atmospheric pressure [Pa] (absolute pressure = gauge + this).
+    """
+
+    index: tuple[int, ...]
+    area: np.ndarray
+    volume: np.ndarray
+    polytropic: np.ndarray
+    pendulum_length: np.ndarray
+    valve: tuple[int, ...]
+    valves: tuple[str, ...]
+    atmosphere_pa: float = 101325.0
+
+
+@dataclass(frozen=True)
+class StiffnessTable:
+    """Frequency-dependent stiffness of an elastomer support.
+
+    The complex stiffness along each of ``axes`` is
+    ``k_static ratio(f) (1 + i loss(f))``, interpolated log-log in f and
+    held constant beyond the ends of the table.
+
+    Attributes
+    ----------
+    support : int
+        Index of the support.
+    axes : tuple of int
+        Own axes (0 x, 1 y, 2 z) the table applies to.
+    frequency_hz : ndarray, shape (m,)
+        Ascending frequencies [Hz].
+    ratio : ndarray, shape (m,)
+        Dynamic-to-static stiffness ratio [-].
+    loss : ndarray, shape (m,)
+        Loss factor [-].
+    """
+
+    support: int
+    axes: tuple[int, ...]
+    frequency_hz: np.ndarray
+    ratio: np.ndarray
+    loss: np.ndarray
+
+
+@dataclass(frozen=True)
 class System:
     """A rigid body on elastic supports, as arrays.
 
@@ -45,7 +113,20 @@ class System:
         Columns are each support's own x, y, z axes in body axes.
     k, kr, c : ndarray, shape (n, 3)
         Translational stiffness [N/m], rotational stiffness [N m/rad] and
-        viscous damping [N s/m] along each support's own axes.
+        viscous damping [N s/m] along each support's own axes (an air
+        spring's own z stiffness is 0 here: it follows from its pressure,
+        :mod:`eli_vib.physics.air`).
+    gravity_stiffness : bool
+        Include the load (geometric) stiffness of the static support forces
+        (:mod:`eli_vib.physics.gravity`); False is the paper's idealisation.
+    air : AirSprings or None
+        The levelled air springs, if any.
+    load_rating : tuple of (min, max) or None
+        Each support's rated load along its own z axis [N] (compression
+        positive): one ``(min, max)`` pair per support, None where a bound
+        is not given; None when no support has a rating.
+    dynamic : tuple of StiffnessTable
+        Frequency-dependent (elastomer) stiffness of some supports.
     """
 
     mass: float
@@ -59,6 +140,10 @@ class System:
     points: dict[str, np.ndarray] = field(default_factory=dict)
     name: str | None = None
     symmetric: SymmetricLayout | None = None
+    gravity_stiffness: bool = True
+    air: AirSprings | None = None
+    load_rating: tuple[tuple[float | None, float | None], ...] | None = None
+    dynamic: tuple[StiffnessTable, ...] = ()
 
 
 @dataclass(frozen=True)

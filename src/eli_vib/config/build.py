@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from eli_vib import DOF_NAMES
-from eli_vib.config import cache
+from eli_vib.config import cache, elastomer, isolators
 from eli_vib.config.bounds import MAX_AMPLITUDE, MAX_FREQUENCY_HZ, low_ag_doubt
 from eli_vib.design import (
     Damping,
@@ -177,6 +177,7 @@ def to_system(platform: models.PlatformCore) -> System:
         c = np.tile(s.damping.array(), (4, 1))
         kr = np.zeros((4, 3))
         names: tuple[str, ...] = ("+a+b", "-a+b", "-a-b", "+a-b")
+        air, ratings, tables = None, None, ()
         symmetric = SymmetricLayout(
             a=s.a, b=s.b, h=s.h, k=s.stiffness.array(), c=s.damping.array()
         )
@@ -184,7 +185,7 @@ def to_system(platform: models.PlatformCore) -> System:
         sup = platform.supports
         positions = np.array([x.position for x in sup], dtype=float)
         rotations = rotation_matrix(np.array([x.orientation for x in sup]))
-        k = np.array([x.stiffness.array() for x in sup])
+        k = np.array([isolators.support_stiffness(x, i) for i, x in enumerate(sup)])
         kr = np.array([x.rotational_stiffness.array() for x in sup])
         c = np.array([x.damping.array() for x in sup])
         names = tuple(x.name or f"support-{i + 1}" for i, x in enumerate(sup))
@@ -196,6 +197,9 @@ def to_system(platform: models.PlatformCore) -> System:
                     f"duplicate support name '{nm}' (also supports[{seen[nm]}])",
                 )
             seen[nm] = i
+        air = isolators.air_springs(sup, names, platform.valves, platform.atmosphere)
+        ratings = isolators.load_ratings(sup)
+        tables = elastomer.stiffness_tables(sup)
     system = System(
         mass=body.mass,
         inertia=body.tensor(),
@@ -208,6 +212,10 @@ def to_system(platform: models.PlatformCore) -> System:
         points={n: np.array(p, dtype=float) for n, p in platform.points.items()},
         name=platform.name,
         symmetric=symmetric,
+        gravity_stiffness=platform.gravity_stiffness,
+        air=air,
+        load_rating=ratings,
+        dynamic=tables,
     )
     with np.errstate(over="ignore", invalid="ignore"):
         m, k, c = matrices(system)
@@ -307,7 +315,13 @@ def to_design(inp: PlatformInput) -> Design:
         system=system,
         damping=to_damping(inp.platform),
         excitations=tuple(drives),
-        warnings=tuple([*_damping_doubts(inp), *_seismic_doubts(inp)]),
+        warnings=tuple(
+            [
+                *_damping_doubts(inp),
+                *_seismic_doubts(inp),
+                *isolators.doubts(system, inp.doc.where),
+            ]
+        ),
         simulate=spec,
         seismic=quake,
     )

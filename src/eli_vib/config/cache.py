@@ -43,10 +43,12 @@ import numpy as np
 
 import eli_vib
 from eli_vib.design import (
+    AirSprings,
     Damping,
     Design,
     Drive,
     SeismicSpec,
+    StiffnessTable,
     SymmetricLayout,
     System,
 )
@@ -253,7 +255,16 @@ class Invalid(ValueError):
 
 _CLASSES: dict[str, type] = {
     cls.__name__: cls
-    for cls in (System, SymmetricLayout, Damping, Drive, Design, SeismicSpec)
+    for cls in (
+        System,
+        SymmetricLayout,
+        AirSprings,
+        StiffnessTable,
+        Damping,
+        Drive,
+        Design,
+        SeismicSpec,
+    )
 }
 _CHECK_CLASSES = (
     "Limits",

@@ -41,16 +41,19 @@ from eli_vib.config.models_base import FORCE_DIRECTIONS as FORCE_DIRECTIONS
 from eli_vib.config.models_base import MAX_DAMPING_RATIO as MAX_DAMPING_RATIO
 from eli_vib.config.models_base import MAX_LOSS_FACTOR as MAX_LOSS_FACTOR
 from eli_vib.config.models_base import UNION_TAGS as UNION_TAGS
+from eli_vib.config.models_base import AirSpring as AirSpring
 from eli_vib.config.models_base import Amplitude as Amplitude
 from eli_vib.config.models_base import AxisValues as AxisValues
 from eli_vib.config.models_base import Body as Body
 from eli_vib.config.models_base import Coefficient as Coefficient
 from eli_vib.config.models_base import DampingRatio as DampingRatio
+from eli_vib.config.models_base import DynamicAxes as DynamicAxes
 from eli_vib.config.models_base import Excitation as Excitation
 from eli_vib.config.models_base import FiniteFloat as FiniteFloat
 from eli_vib.config.models_base import FrequencyHz as FrequencyHz
 from eli_vib.config.models_base import Inertia as Inertia
 from eli_vib.config.models_base import Length as Length
+from eli_vib.config.models_base import LoadRating as LoadRating
 from eli_vib.config.models_base import LossFactor as LossFactor
 from eli_vib.config.models_base import ModalDamping as ModalDamping
 from eli_vib.config.models_base import NonNegative as NonNegative
@@ -66,6 +69,7 @@ from eli_vib.config.models_base import StiffnessValue as StiffnessValue
 from eli_vib.config.models_base import Strict as Strict
 from eli_vib.config.models_base import Support as Support
 from eli_vib.config.models_base import SupportsField as SupportsField
+from eli_vib.config.models_base import SupportStiffness as SupportStiffness
 from eli_vib.config.models_base import SymmetricBlock as SymmetricBlock
 from eli_vib.config.models_base import SymmetricSupports as SymmetricSupports
 from eli_vib.config.models_base import Vec3 as Vec3
@@ -316,6 +320,18 @@ class PlatformCore(Strict):
     seismic: SeismicSection | None = None
     """The design spectrum and rules of ``eli-vib seismic`` (and of
     ``limits.seismic``)."""
+    gravity_stiffness: bool = True
+    """Include the load (geometric) stiffness of the weight carried by the
+    supports (it lowers the rocking modes of a platform whose centre of mass
+    is above its supports, and can make it unstable); false gives the
+    idealisation of the literature."""
+    atmosphere: Annotated[float, Field(ge=1e4, le=2e5, allow_inf_nan=False)] = 101325.0
+    """Atmospheric pressure [Pa] (air springs: absolute = gauge + this)."""
+    valves: (
+        Annotated[list[Annotated[str, Field(min_length=1)]], Field(min_length=1)] | None
+    ) = None
+    """Names of the levelling valves, to catch a misspelt ``levelling``
+    (optional)."""
     limits: Any = None
     """Design limits for ``eli-vib check`` (validated by ``check`` only)."""
 

@@ -1,0 +1,80 @@
+"""Elastomer supports from the validated input: stiffness tables per axis.
+
+Part of the one conversion to a :class:`~eli_vib.design.System`
+(:func:`eli_vib.config.build.to_system` calls it); every problem is a
+:class:`~eli_vib.errors.FieldError` with its field path.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from eli_vib.design import StiffnessTable
+from eli_vib.errors import FieldError
+
+if TYPE_CHECKING:  # the models (pydantic) are not imported on a cache hit
+    from eli_vib.config.models_base import Support
+
+MAX_LOSS_FACTOR = 2.0
+"""Largest loss factor of a stiffness table [-] (as the platform's)."""
+
+
+def stiffness_tables(supports: Sequence[Support]) -> tuple[StiffnessTable, ...]:
+    """The ``dynamic:`` tables of the supports, checked, one per axis group."""
+    out: list[StiffnessTable] = []
+    for i, sup in enumerate(supports):
+        dyn = sup.dynamic
+        if dyn is None:
+            continue
+        if isinstance(dyn, list):
+            axes = (0, 1, 2) if sup.air is None else (0, 1)
+            out.append(_table(i, axes, dyn, ("supports", i, "dynamic")))
+            continue
+        for ax, name in enumerate("xyz"):
+            rows = getattr(dyn, name)
+            if rows is None:
+                continue
+            if ax == 2 and sup.air is not None:
+                raise FieldError(
+                    ("supports", i, "dynamic", "z"),
+                    "an air spring's vertical stiffness follows from its air: "
+                    "no stiffness table along z",
+                )
+            out.append(_table(i, (ax,), rows, ("supports", i, "dynamic", name)))
+    return tuple(out)
+
+
+def _table(
+    support: int,
+    axes: tuple[int, ...],
+    rows: Sequence[Sequence[float]],
+    where: tuple[str | int, ...],
+) -> StiffnessTable:
+    arr = np.asarray(rows, dtype=float)
+    f, ratio, loss = arr[:, 0], arr[:, 1], arr[:, 2]
+    for j in range(arr.shape[0]):
+        if not f[j] > 0:
+            raise FieldError((*where, j, 0), f"frequency must be > 0 Hz (got {f[j]:g})")
+        if j and not f[j] > f[j - 1]:
+            raise FieldError(
+                (*where, j, 0),
+                f"frequencies must increase (got {f[j]:g} after {f[j - 1]:g})",
+            )
+        if not 0.1 <= ratio[j] <= 100.0:
+            raise FieldError(
+                (*where, j, 1),
+                f"stiffness ratio must be within 0.1 and 100 (got {ratio[j]:g}): "
+                "the dynamic-to-static ratio, 1.2-2 for rubber",
+            )
+        if not 0.0 <= loss[j] <= MAX_LOSS_FACTOR:
+            raise FieldError(
+                (*where, j, 2),
+                f"loss factor must be within 0 and {MAX_LOSS_FACTOR:g} "
+                f"(got {loss[j]:g}): a factor, not percent: 0.1 for 10 %",
+            )
+    return StiffnessTable(
+        support=support, axes=axes, frequency_hz=f, ratio=ratio, loss=loss
+    )
