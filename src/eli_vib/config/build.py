@@ -29,6 +29,7 @@ from eli_vib.design import (
     Pulse,
     SeismicSpec,
     SimulateSpec,
+    StiffnessTable,
     SymmetricLayout,
     System,
     make_drive,
@@ -177,7 +178,8 @@ def to_system(platform: models.PlatformCore) -> System:
         c = np.tile(s.damping.array(), (4, 1))
         kr = np.zeros((4, 3))
         names: tuple[str, ...] = ("+a+b", "-a+b", "-a-b", "+a-b")
-        air, ratings, tables = None, None, ()
+        air, ratings = None, None
+        tables: tuple[StiffnessTable, ...] = ()
         symmetric = SymmetricLayout(
             a=s.a, b=s.b, h=s.h, k=s.stiffness.array(), c=s.damping.array()
         )

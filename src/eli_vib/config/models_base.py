@@ -243,7 +243,7 @@ class SymmetricBlock(Strict):
     """Four identical supports placed symmetrically about the centre of mass."""
 
 
-class SupportStiffness(AxisValues):
+class SupportStiffness(Strict):
     """Translational stiffness along a support's own axes [N/m].
 
     All three are required, except on an air spring: there ``z`` follows

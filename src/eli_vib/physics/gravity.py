@@ -37,9 +37,7 @@ round-off of a platform exactly at its stability limit stays on the stable
 side."""
 
 
-def geometric_stiffness(
-    positions: npt.ArrayLike, forces: npt.ArrayLike
-) -> FloatArray:
+def geometric_stiffness(positions: npt.ArrayLike, forces: npt.ArrayLike) -> FloatArray:
     """Load stiffness of static support forces, ``(..., 6, 6)``.
 
     Parameters
