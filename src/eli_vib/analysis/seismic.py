@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from eli_vib.analysis.loads import LoadCase, loads_payload, symmetric_case
 from eli_vib.analysis.modal import ModalResult
 from eli_vib.design import SEISMIC_DIRECTIONS as DIRECTIONS
 from eli_vib.design import Damping, SeismicCase, SpectrumLike
@@ -84,6 +85,36 @@ class SeismicResult:
     (springs and dampers)."""
     warnings: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
+    direction_force: dict[str, np.ndarray] = field(default_factory=dict)
+    """Per loaded direction: the combined peak force of each support along
+    its own axes (n_supports, 3) [N], before the directions are combined."""
+    static_load: np.ndarray | None = None
+    """Static load of each support along its own axes (n_supports, 3) [N]
+    (``ModalResult.reactions``; None without static equilibrium)."""
+
+    def load_cases(self) -> list[LoadCase]:
+        """The dynamic support loads of the case, ``+-`` the combined peaks.
+
+        By SRSS (or one direction): one case, ``seismic``. By 100-30: one
+        case per leading direction, ``seismic, X+0.3Y+0.3Z`` (EN 1998-1
+        (4.20)-(4.22)); their largest is the combined peak.
+        """
+        forces = self.direction_force
+        if self.directional != "100-30" or len(forces) < 2:
+            force = np.array([v["force"] for v in self.supports.values()])
+            return [symmetric_case("seismic", force.reshape(-1, 3))]
+        out = []
+        for d, own in forces.items():
+            others = [e for e in forces if e != d]
+            amp = own + 0.3 * np.sum([forces[e] for e in others], axis=0)
+            name = "seismic, " + d + "".join(f"+0.3{e}" for e in others)
+            out.append(symmetric_case(name, amp))
+        return out
+
+    @property
+    def support_loads(self) -> dict[str, dict[str, float | str]]:
+        """Per support along own z: ``static``, ``min``, ``max`` total load [N]."""
+        return loads_payload(tuple(self.supports), self.static_load, self.load_cases())
 
 
 def mode_damping(
@@ -447,6 +478,7 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
         for k, s in enumerate(system.support_names)
     }
     notes += _notes(case, directions, rule)
+    n_sup = len(system.support_names)
     return SeismicResult(
         directions=directions,
         combination=case.combination,
@@ -470,6 +502,11 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
         base_shear_n=base_all,
         warnings=[*modal.warnings, *warnings],
         notes=notes,
+        direction_force={
+            d: np.where(np.isnan(r.force), np.inf, r.force).reshape(n_sup, 3)
+            for d, r in per.items()
+        },
+        static_load=None if modal.reactions is None else np.array(modal.reactions),
     )
 
 

@@ -15,6 +15,12 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
+from eli_vib.analysis.loads import (
+    LoadCase,
+    history_case,
+    loads_payload,
+    symmetric_case,
+)
 from eli_vib.analysis.modal import ModalResult, analyse
 from eli_vib.design import Design
 from eli_vib.physics import transient
@@ -35,6 +41,34 @@ class SimulationResult:
     classical: bool
     """Whether damping leaves the modes uncoupled (else complex modes)."""
     warnings: list[str] = field(default_factory=list)
+    static_load: np.ndarray | None = None
+    """Static load of each support along its own axes (n_supports, 3) [N]
+    (``ModalResult.reactions``; None without static equilibrium)."""
+
+    def load_case(self) -> LoadCase | None:
+        """The dynamic change of the support loads, ``simulate``.
+
+        The support force of the run is positive in tension (the body pulls
+        the support), a load positive in compression: the change of the load
+        is minus the force. With the history kept its extremes are those of
+        the samples; without, the bound ``+-peak`` (``bound``).
+        """
+        force = self.response.support_force
+        if force is None:
+            return None
+        if force.history is not None:
+            return history_case("simulate", -np.asarray(force.history))
+        return symmetric_case("simulate", np.asarray(force.peak))
+
+    @property
+    def support_loads(self) -> dict[str, dict[str, float | str]]:
+        """Per support along own z: ``static``, ``min``, ``max`` total load [N]."""
+        case = self.load_case()
+        return loads_payload(
+            self.response.support_names,
+            self.static_load,
+            [] if case is None else [case],
+        )
 
 
 def model_of(design: Design, modal_result: ModalResult | None = None) -> TransientModel:
@@ -164,6 +198,7 @@ def simulate(
         natural_hz=mdl.omega_n / (2.0 * np.pi),
         classical=mdl.classical,
         warnings=warnings,
+        static_load=None if result.reactions is None else np.array(result.reactions),
     )
 
 

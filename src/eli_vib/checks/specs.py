@@ -32,6 +32,7 @@ from eli_vib.design import Drive
 from eli_vib.physics import criteria
 
 KINDS: tuple[str, ...] = (
+    "stability",
     "frequency",
     "mode",
     "avoid",
@@ -46,6 +47,7 @@ KINDS: tuple[str, ...] = (
     "seismic_force",
     "seismic_displacement",
     "seismic_acceleration",
+    "support_load",
 )
 """Valid :attr:`CheckResult.kind` values, in report order."""
 
@@ -86,6 +88,9 @@ class CheckResult:
         One sentence with units.
     kind : str
         One of :data:`KINDS`.
+    case : str or None
+        The load case that governs the value (``"static"``, ``"seismic,
+        X+0.3Z"``, ``"simulate"``, ...), where a check looks at several.
     """
 
     name: str
@@ -95,6 +100,7 @@ class CheckResult:
     margin: float | None
     detail: str
     kind: str
+    case: str | None = None
 
     def __post_init__(self) -> None:
         """Store plain ``bool`` and ``float`` (not numpy scalars)."""
@@ -377,6 +383,78 @@ class SupportForceCheck:
 
 
 @dataclass(frozen=True)
+class SupportLoadCheck:
+    """Total (static + dynamic) load of the supports between two bounds.
+
+    The load is the force a support exerts on the body along one of its own
+    axes [N], positive in compression along own z (the sign of
+    :attr:`eli_vib.analysis.modal.ModalResult.reactions`): the static load
+    under gravity plus the dynamic one of each load case (the seismic case,
+    the platform's ``simulate:`` run, harmonic excitations).
+
+    Attributes
+    ----------
+    support : str or None
+        Only this support (name); None: every support.
+    axis : str
+        The support's own axis (``"z"``, the compression axis, by default).
+    min_n : float or None
+        Smallest admissible load [N]; 0 (the default) is no lift-off.
+    max_n : float or None
+        Largest admissible load [N].
+    drives : tuple of Drive
+        Harmonic loads or floor motions (applied together) of a harmonic
+        case, with ``f_from_hz`` and ``f_to_hz``; empty: none.
+    f_from_hz, f_to_hz : float or None
+        The frequency, or the band, of the harmonic case [Hz].
+    origin : str
+        Where the limit was written, for messages.
+    """
+
+    support: str | None = None
+    axis: str = "z"
+    min_n: float | None = 0.0
+    max_n: float | None = None
+    drives: tuple[Drive, ...] = ()
+    f_from_hz: float | None = None
+    f_to_hz: float | None = None
+    origin: str = ""
+
+    def __post_init__(self) -> None:
+        """Validate the fields."""
+        if self.axis not in AXES:
+            raise ValueError(f"support load check: unknown axis {self.axis!r}")
+        if self.min_n is None and self.max_n is None:
+            raise ValueError("support load check: give min_n and/or max_n")
+        if (
+            self.min_n is not None
+            and self.max_n is not None
+            and not self.min_n <= self.max_n
+        ):
+            raise ValueError("support load check: min_n is above max_n")
+        if bool(self.drives) != (self.f_from_hz is not None):
+            raise ValueError("support load check: drives need a frequency")
+        if self.f_from_hz is not None and not (
+            self.f_to_hz is not None and 0 < self.f_from_hz <= self.f_to_hz < math.inf
+        ):
+            raise ValueError("support load check: need 0 < f_from_hz <= f_to_hz")
+
+
+MIN_LOAD_FACTOR = 1.5
+"""Default least load factor of the built-in stability check [-].
+
+The load factor is the multiple of the weight at which the platform tips; it
+scales as the rocking stiffness over ``W h`` (``4 kz b^2 / (W h)`` for four
+supports at ``(+-a, +-b, -h)``). 1.5 lets the CM sit 50 % higher than
+modelled (an estimated CM, a payload added on top), or the vertical
+stiffness be a third lower (catalogue tolerances of 20-30 % and its change
+with the load), before the platform tips. The air-mount makers' rule
+(support spacing at least twice the CM height) is no fixed load factor: for
+mounts alone it is ``omega_z^2 b^2 / (g h)``, which depends on the bounce
+frequency too, so ``modal`` warns it separately."""
+
+
+@dataclass(frozen=True)
 class SeismicPointCheck:
     """Peak relative displacement or absolute acceleration of a named point.
 
@@ -455,6 +533,10 @@ class Limits:
     seismic : SeismicLimits or None
         Peaks of the seismic case (evaluated with the platform's seismic
         section).
+    support_load : tuple of SupportLoadCheck
+        Total (static + dynamic) support loads.
+    stability_min_load_factor : float
+        Least load factor of the built-in stability check [-].
     """
 
     frequency_min_hz: float | None = None
@@ -471,3 +553,5 @@ class Limits:
     human: tuple[HumanCheck, ...] = ()
     support_force: tuple[SupportForceCheck, ...] = ()
     seismic: SeismicLimits | None = None
+    support_load: tuple[SupportLoadCheck, ...] = ()
+    stability_min_load_factor: float = MIN_LOAD_FACTOR

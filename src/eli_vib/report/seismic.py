@@ -33,7 +33,11 @@ def seismic_payload(result: SeismicResult, source: str) -> dict[str, Any]:
     ``peaks`` as in ``eli-vib simulate`` (``relative_displacement`` and
     ``absolute_acceleration`` per DOF, ``points`` per name and axis,
     ``supports`` per name with ``deformation`` and ``force`` per own axis,
-    each ``{"value"}``); ``base_shear_n`` per axis.
+    each ``{"value"}``); ``base_shear_n`` per axis; ``support_loads`` per
+    support: the total load along its own z [N] (compression positive),
+    ``static``, ``min`` and ``max`` (static minus and plus the combined peak
+    force; by 100-30 the worst combination, named in ``min_case`` and
+    ``max_case``), empty without a static equilibrium.
     """
     r = result
     modes = []
@@ -88,6 +92,7 @@ def seismic_payload(result: SeismicResult, source: str) -> dict[str, Any]:
             },
         },
         "base_shear_n": {a: float(r.base_shear_n[i]) for i, a in enumerate(AXES)},
+        "support_loads": r.support_loads,
         "warnings": r.warnings,
         "notes": r.notes,
     }
@@ -202,14 +207,36 @@ def seismic_table(
             title="Supports (own axes)",
             title_justify="left",
         )
-        for c in ("support", "axis", "stroke [m]", "force [N]"):
+        loads = r.support_loads
+        cols = ["support", "axis", "stroke [m]", "force [N]"]
+        if loads:
+            cols += ["static [N]", "total min [N]", "total max [N]"]
+        for c in cols:
             sup.add_column(c, justify="left" if c in ("support", "axis") else "right")
         for name, v in r.supports.items():
             for k, a in enumerate(AXES):
-                if v["deformation"][k] == 0 and v["force"][k] == 0:
+                if v["deformation"][k] == 0 and v["force"][k] == 0 and k != 2:
                     continue
-                sup.add_row(name, a, fmt(v["deformation"][k]), fmt(v["force"][k]))
+                row = [name, a, fmt(v["deformation"][k]), fmt(v["force"][k])]
+                if loads:
+                    load = loads[name]
+                    row += (
+                        [fmt(float(load[q])) for q in ("static", "min", "max")]
+                        if k == 2
+                        else ["", "", ""]
+                    )
+                sup.add_row(*row)
         console.print(sup)
+        if loads:
+            console.print(
+                "total load: static load along own z (compression positive) "
+                "minus and plus the combined peak force"
+                + (
+                    " of the worst 100-30 combination"
+                    if r.directional == "100-30" and len(r.directions) > 1
+                    else ""
+                )
+            )
         console.print(
             "base shear (all supports on the floor): "
             + ", ".join(f"{a} {fmt(r.base_shear_n[i])} N" for i, a in enumerate(AXES))
@@ -242,6 +269,9 @@ def seismic_csv(result: SeismicResult) -> str:
                 w.writerow([f"support_{q}", name, a, f"{values[k]:.10g}"])
     for i, a in enumerate(AXES):
         w.writerow(["base_shear", "floor", a, f"{r.base_shear_n[i]:.10g}"])
+    for name, total in r.support_loads.items():
+        for q in ("static", "min", "max"):
+            w.writerow([f"support_load_{q}", name, "z", f"{float(total[q]):.10g}"])
     return buf.getvalue()
 
 

@@ -45,7 +45,11 @@ def simulate_payload(
     and ``absolute_acceleration`` per DOF, ``points`` per name and axis, and
     ``supports`` per name with ``deformation`` and ``force`` per own axis,
     each ``{"value", "time_s", "rms"}``; ``history``, the same tree with
-    arrays, only when asked for.
+    arrays, only when asked for; ``support_loads`` per support: the total
+    load along its own z [N] (compression positive), ``static``, ``min`` and
+    ``max`` (static plus the extremes of the load history; without the
+    history, static minus and plus the peak force, ``support_loads_bound``
+    true), empty without a static equilibrium.
     """
     r = result.response
     out: dict[str, Any] = {
@@ -59,6 +63,9 @@ def simulate_payload(
         "natural_frequency_hz": result.natural_hz,
         "classical_damping": result.classical,
         "peaks": _tree(r, _peaks),
+        "support_loads": _loads(result),
+        "support_loads_bound": r.support_force is not None
+        and r.support_force.history is None,
         "warnings": result.warnings,
     }
     out["time_s"] = r.time_s if history else [0.0, r.duration_s]
@@ -90,6 +97,14 @@ def _tree(r: TransientResult, leaf: Callable[..., dict]) -> dict[str, Any]:
             for i, name in enumerate(r.support_names)
         }
     return tree
+
+
+def _loads(result: SimulationResult) -> dict[str, dict[str, float]]:
+    """Per support: static, min and max total load along own z [N]."""
+    return {
+        name: {q: float(v[q]) for q in ("static", "min", "max")}
+        for name, v in result.support_loads.items()
+    }
 
 
 _LABELS = {
@@ -141,6 +156,24 @@ def simulate_table(
                 f"{fmt(ch.rms)} {unit}",
             )
         console.print(t)
+        loads = _loads(result)
+        if loads:
+            bound = r.support_force is not None and r.support_force.history is None
+            lt = Table(
+                box=box.SIMPLE_HEAD,
+                title="Support loads, own z (compression positive)",
+                title_justify="left",
+            )
+            for col in ("support", "static [N]", "total min [N]", "total max [N]"):
+                lt.add_column(col, justify="left" if col == "support" else "right")
+            for name, v in loads.items():
+                lt.add_row(name, fmt(v["static"]), fmt(v["min"]), fmt(v["max"]))
+            console.print(lt)
+            if bound:
+                console.print(
+                    "total loads without the history: static minus and plus the "
+                    "peak force (a bound); with the history, its extremes"
+                )
 
     return render(draw, color=color)
 
