@@ -1,0 +1,7 @@
+# Two levelling valves: nothing levels the table about the line between them.
+body: {mass: 800, radii_of_gyration: {x: 0.5, y: 0.6, z: 0.7}}
+supports:
+  - {position: [0.6, 0.4, -0.2], air: {area: 7.9e-3, volume: 2.1e-3}, levelling: A}
+  - {position: [0.6, -0.4, -0.2], air: {area: 7.9e-3, volume: 2.1e-3}, levelling: A}
+  - {position: [-0.6, 0.4, -0.2], air: {area: 7.9e-3, volume: 2.1e-3}, levelling: B}
+  - {position: [-0.6, -0.4, -0.2], air: {area: 7.9e-3, volume: 2.1e-3}, levelling: B}

@@ -1,0 +1,8 @@
+body: {mass: 800, radii_of_gyration: {x: 0.5, y: 0.6, z: 0.7}}
+supports:
+  - position: [0.6, 0.4, -0.2]
+    stiffness: {x: 1.0e4, y: 1.0e4, z: 5.0e4}
+    load_rating: {min: 4000, max: 200}
+  - {position: [0.6, -0.4, -0.2], stiffness: {x: 1.0e4, y: 1.0e4, z: 5.0e4}}
+  - {position: [-0.6, 0.4, -0.2], stiffness: {x: 1.0e4, y: 1.0e4, z: 5.0e4}}
+  - {position: [-0.6, -0.4, -0.2], stiffness: {x: 1.0e4, y: 1.0e4, z: 5.0e4}}

@@ -1,0 +1,785 @@
+"""Acceptance tests of issue 16 (real isolators), against the issue's text only.
+
+Every reference below is derived here by hand from the mechanics, with numpy
+(and scipy's ``brentq`` for one root), never from eli-vib's code: the
+platform goes in as a YAML file, the numbers come out of the command line's
+JSON (``modal``, ``check``, ``sweep``, ``seismic``) and exit codes, the same
+way a user meets them.
+
+Conventions of the hand derivations (SI, body axes at the centre of mass):
+
+* a support at ``r`` moves by ``u = X + phi x r``, so with ``q = (X, phi)``
+  its displacement is ``T q``, ``T = [I, -[r]x]``; the elastic stiffness is
+  ``sum T^T diag(k) T`` (supports aligned with the body axes here);
+* a constant (dead) force ``F`` applied at ``r`` does work on the
+  second-order motion of that point under a finite rotation,
+  ``R r - r = phi x r + 1/2 phi x (phi x r) + ...``; its potential
+  ``-F . (R r - r)`` has the quadratic part
+  ``-1/2 [(F . phi)(r . phi) - (F . r) |phi|^2]``, i.e. the load stiffness
+  ``K_g = -(sym(F r^T) - (F . r) I)`` on the rotations (the weight at the CM
+  adds nothing: the CM moves by X exactly). For ``F = (0, 0, P)`` at
+  ``(x, y, -h)`` that is ``-P h`` on phi_x and phi_y (the overturning term
+  ``-W h`` summed over the supports);
+* an air spring of effective area A, volume V and polytropic exponent n at
+  gauge pressure p (load / A) has ``k = n p_abs A^2 / V`` (from
+  ``p V^n = const`` and ``dV = A dz``); springs on one valve share one
+  volume, so their stiffness is ``n p_abs / sum(V) a a^T`` over their
+  vertical motions, ``a`` their areas.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import run_cli
+
+G = 9.80665  # standard gravity [m/s^2], the value the issue's W = m g uses
+ATM = 101325.0  # the issue's default atmosphere [Pa]
+
+
+# --- helpers: files in, JSON out ------------------------------------------------
+
+
+def write(tmp_path: Path, text: str, name: str = "platform.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def cli(capsys, *args) -> tuple[int, str, str]:
+    return run_cli([str(a) for a in args], capsys)
+
+
+def modal_json(capsys, path: Path) -> dict:
+    code, out, err = cli(capsys, "modal", path, "--format", "json")
+    assert code == 0, err
+    return json.loads(out)
+
+
+def freqs(doc: dict) -> np.ndarray:
+    return np.array([m["frequency_hz"] for m in doc["modes"]])
+
+
+def nearest(found: np.ndarray, want: float) -> float:
+    """Relative distance from ``want`` to the nearest of ``found``."""
+    return float(np.min(np.abs(found - want)) / abs(want))
+
+
+def hand_stiffness(positions, k, kr=None) -> np.ndarray:
+    """Elastic 6x6 of supports aligned with the body axes (module docstring)."""
+    out = np.zeros((6, 6))
+    for i, (x, y, z) in enumerate(np.asarray(positions, dtype=float)):
+        t = np.zeros((3, 6))
+        t[:, :3] = np.eye(3)
+        t[:, 3:] = [[0.0, z, -y], [-z, 0.0, x], [y, -x, 0.0]]  # -[r]x
+        out += t.T @ np.diag(np.asarray(k, dtype=float)[i]) @ t
+        if kr is not None:
+            out[3:, 3:] += np.diag(np.asarray(kr, dtype=float)[i])
+    return out
+
+
+def hand_load_stiffness(positions, forces) -> np.ndarray:
+    """K_g of dead forces on the body at their points (module docstring)."""
+    out = np.zeros((6, 6))
+    for r, f in zip(
+        np.asarray(positions, float), np.asarray(forces, float), strict=True
+    ):
+        outer = np.outer(f, r)
+        out[3:, 3:] -= 0.5 * (outer + outer.T) - np.dot(f, r) * np.eye(3)
+    return out
+
+
+def hand_frequencies(mass: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """Natural frequencies [Hz] of ``K v = w^2 M v`` (M diagonal, positive)."""
+    s = 1.0 / np.sqrt(np.diag(mass))
+    lam = np.linalg.eigvalsh(s[:, None] * k * s[None, :])
+    return np.sqrt(lam) / (2 * math.pi)
+
+
+def mass_matrix(m: float, radii) -> np.ndarray:
+    return np.diag([m, m, m, *(m * np.asarray(radii, float) ** 2)])
+
+
+def box(a: float, b: float, h: float) -> np.ndarray:
+    """The four corners (+-a, +-b, -h)."""
+    return np.array([[sx * a, sy * b, -h] for sx in (1, -1) for sy in (1, -1)])
+
+
+def symmetric_yaml(m, radii, a, b, h, k, *, extra: str = "", damping: str = "") -> str:
+    return (
+        f"body:\n  mass: {m!r}\n"
+        f"  radii_of_gyration: {{x: {radii[0]!r}, y: {radii[1]!r}, z: {radii[2]!r}}}\n"
+        "supports:\n  symmetric:\n"
+        f"    a: {a!r}\n    b: {b!r}\n    h: {h!r}\n"
+        f"    stiffness: {{x: {k[0]!r}, y: {k[1]!r}, z: {k[2]!r}}}\n"
+        + (f"    damping: {damping}\n" if damping else "")
+        + extra
+    )
+
+
+def y_phix_2x2(m, rho_x, ky_total, h, roll_k, w_h) -> np.ndarray:
+    """(Y, phi_x) of lateral springs ky_total at depth h [Hz], ascending.
+
+    u_y = Y + h phi_x at every support: K = ky [[1, h], [h, h^2]] plus the
+    roll stiffness of the vertical springs and the weight term -W h;
+    M = diag(m, m rho_x^2). The generalized 2x2 eigenproblem by hand.
+    """
+    k = np.array(
+        [[ky_total, ky_total * h], [ky_total * h, ky_total * h * h + roll_k - w_h]]
+    )
+    mm = np.diag([m, m * rho_x**2])
+    lam = np.linalg.eigvals(np.linalg.solve(mm, k)).real
+    return np.sort(np.sqrt(lam)) / (2 * math.pi)
+
+
+def stability(doc: dict) -> dict:
+    assert "stability" in doc, sorted(doc)
+    st = doc["stability"]
+    assert {"stable", "load_factor", "unstable_modes"} <= set(st), st
+    return st
+
+
+def lf_value(x) -> float:
+    return math.inf if x == "inf" else float(x)
+
+
+# --- 1. gravity (load) stiffness and stability ----------------------------------
+
+
+def test_y_phix_2x2_with_the_weight_term(tmp_path, capsys):
+    # A stable table with a high CM: the roll pair (Y, phi_x) by hand.
+    m, radii, a, b, h = 1500.0, (0.45, 0.8, 0.9), 0.9, 0.4, 0.7
+    k = (3.0e4, 2.0e4, 6.0e4)
+    doc = modal_json(capsys, write(tmp_path, symmetric_yaml(m, radii, a, b, h, k)))
+    assert doc.get("gravity_stiffness") is True  # the default, and JSON says so
+    w = m * G
+    want = y_phix_2x2(m, radii[0], 4 * k[1], h, 4 * k[2] * b * b, w * h)
+    f = freqs(doc)
+    # Both roots of a well-conditioned 2x2 (condition ~1e2): 1e-9 relative
+    # is far above round-off and far below the -W h effect (~20 %).
+    for fw in want:
+        assert nearest(f, fw) < 1e-9, (fw, f)
+    # The same pair without the weight is measurably different (the test can fail).
+    without = y_phix_2x2(m, radii[0], 4 * k[1], h, 4 * k[2] * b * b, 0.0)
+    assert nearest(f, without[0]) > 1e-2
+    st = stability(doc)
+    assert st["stable"] is True and st["unstable_modes"] == []
+    # Load factor: smallest lambda with K_e + lambda K_g singular. Roll:
+    # det = 4 ky (4 kz b^2 - lambda W h) -> 4 kz b^2 / (W h); pitch likewise
+    # with a; the smaller (b < a) governs. Yaw/translations: no K_g.
+    assert lf_value(st["load_factor"]) == pytest.approx(
+        4 * k[2] * b * b / (w * h), rel=1e-9
+    )
+
+
+@pytest.mark.parametrize("side", [+1, -1])
+def test_instability_boundary_met_to_1e9(tmp_path, capsys, side):
+    # Roll boundary 4 kz b^2 = W h; kz a relative 1e-9 above / below it.
+    m, radii, a, b, h = 1200.0, (0.5, 0.8, 0.9), 0.9, 0.3, 1.0
+    w = m * G
+    kz = w * h / (4 * b * b) * (1 + side * 1e-9)
+    doc = modal_json(
+        capsys, write(tmp_path, symmetric_yaml(m, radii, a, b, h, (2e4, 2e4, kz)))
+    )
+    st = stability(doc)
+    lam = lf_value(st["load_factor"])
+    # 4 kz b^2/(W h) = 1 +- 1e-9; the computed value is good to ~1e-14
+    # (Cholesky of a 6x6 with condition ~1e2), so 1e-11 tells the sides apart.
+    assert lam == pytest.approx(4 * kz * b * b / (w * h), rel=1e-11)
+    assert (lam > 1) is (side > 0)
+    assert st["stable"] is (side > 0)
+    if side < 0:
+        assert st["unstable_modes"], st  # which motion tips: the roll
+
+
+def _tall_table(tmp_path: Path) -> Path:
+    # The issue's table: 1,200 kg, four supports at (+-0.9, +-0.3, -1.0).
+    return write(
+        tmp_path,
+        symmetric_yaml(1200.0, (0.5, 0.8, 0.9), 0.9, 0.3, 1.0, (2e4, 2e4, 2.66e4))
+        + "limits:\n  frequency_hz: {min: 0.3}\n",
+    )
+
+
+def test_tall_table_modal_reports_instability(tmp_path, capsys):
+    doc = modal_json(capsys, _tall_table(tmp_path))
+    st = stability(doc)
+    w_h = 1200.0 * G * 1.0
+    assert st["stable"] is False
+    # 4 kz b^2 / (W h) = 9,576 / 11,768 (issue: 11,772 with g = 9.81)
+    assert lf_value(st["load_factor"]) == pytest.approx(
+        4 * 2.66e4 * 0.09 / w_h, rel=1e-9
+    )
+    assert any("phi_x" in json.dumps(u) for u in st["unstable_modes"]), st
+
+
+def test_tall_table_fails_check_and_says_what_to_change(tmp_path, capsys):
+    path = _tall_table(tmp_path)
+    code, out, err = cli(capsys, "check", path)
+    assert code == 1, (out, err)
+    text = out + err
+    assert re.search(r"stabilit", text, re.I), text
+    # What to change, by hand (lambda = 1 is the tipping point, 1.5 the
+    # default margin): the largest CM height 4 kz b^2/(lambda W), the
+    # smallest half-spacing sqrt(lambda W h/(4 kz)), the smallest kz
+    # lambda W h/(4 b^2). The message must give at least one of them
+    # (3 significant figures, as any table would print them).
+    w = 1200.0 * G
+    hints = []
+    for lam in (1.0, 1.5):
+        hints += [
+            4 * 2.66e4 * 0.09 / (lam * w),
+            math.sqrt(lam * w * 1.0 / (4 * 2.66e4)),
+            2 * math.sqrt(lam * w * 1.0 / (4 * 2.66e4)),
+            lam * w * 1.0 / (4 * 0.09),
+        ]
+    numbers = [
+        float(x)
+        for x in re.findall(r"\d[\d,]*\.?\d*(?:e[-+]?\d+)?", text.replace(",", ""))
+    ]
+    assert any(any(abs(n - h) <= 5e-3 * h for n in numbers) for h in hints), (
+        f"no CM height, spacing or stiffness that would be stable in:\n{text}"
+    )
+    code, out, _ = cli(capsys, "check", path, "--format", "json")
+    assert code == 1
+    doc = json.loads(out)
+    failed = [c for c in doc["checks"] if not c["passed"]]
+    assert any(c["name"].startswith("stability") for c in failed), failed
+    assert doc["passed"] is False
+
+
+def test_stable_but_below_the_margin_fails_min_load_factor(tmp_path, capsys):
+    # lambda = 4 kz b^2/(W h) = 1.3: stable, below the default 1.5 margin,
+    # above a required 1.2.
+    m, radii, a, b, h = 1200.0, (0.5, 0.8, 0.9), 0.9, 0.3, 1.0
+    kz = 1.3 * m * G * h / (4 * b * b)
+    base = symmetric_yaml(m, radii, a, b, h, (2e4, 2e4, kz))
+    code, out, err = cli(
+        capsys,
+        "check",
+        write(tmp_path, base + "limits:\n  frequency_hz: {min: 0.1}\n"),
+        "--format",
+        "json",
+    )
+    assert code == 1, err
+    names = [c["name"] for c in json.loads(out)["checks"] if not c["passed"]]
+    assert any(n.startswith("stability") for n in names), names
+    limits = (
+        "limits:\n  frequency_hz: {min: 0.1}\n  stability: {min_load_factor: 1.2}\n"
+    )
+    code, out, err = cli(
+        capsys, "check", write(tmp_path, base + limits, "b.yaml"), "--format", "json"
+    )
+    assert code == 0, (out, err)
+    stab = [c for c in json.loads(out)["checks"] if c["name"].startswith("stability")]
+    assert stab and stab[0]["value"] == pytest.approx(1.3, rel=1e-9)
+
+
+def test_inverted_pendulum(tmp_path, capsys):
+    # One support a height h under the CM with rotational stiffness k_t
+    # about x and y, held laterally by stiff springs. Constraint Y = -h phi_x:
+    # T = 1/2 (J + m h^2) phi'^2, V = 1/2 (k_t - W h) phi^2.
+    m, rho, h, k_t = 800.0, 0.6, 0.5, 2.0e4
+    w = m * G
+    k_lat, kz, k_yaw = 1.0e10, 1.0e7, 5.0e3  # z and yaw springs: no free modes
+    text = (
+        f"body:\n  mass: {m}\n  radii_of_gyration: {{x: {rho}, y: {rho}, z: 0.7}}\n"
+        "supports:\n"
+        f"  - {{position: [0, 0, {-h}], stiffness: {{x: {k_lat}, y: {k_lat}, z: {kz}}},\n"
+        f"     rotational_stiffness: {{x: {k_t}, y: {k_t}, z: {k_yaw}}}}}\n"
+    )
+    f = freqs(modal_json(capsys, write(tmp_path, text)))
+    limit = math.sqrt((k_t - w * h) / (m * rho**2 + m * h * h)) / (2 * math.pi)
+    # Exact 2x2 with the finite lateral spring (K = [[k, k h], [k h,
+    # k h^2 + k_t - W h]]): 1e-9 relative.
+    exact = y_phix_2x2(m, rho, k_lat, h, k_t, w * h)
+    assert nearest(f, exact[0]) < 1e-9, (exact, f)
+    # The constrained limit: the lateral spring's compliance shifts w^2 by
+    # about w^2 m / k_lat ~ 1e-7 relative; 1e-6 bounds it.
+    assert nearest(f, limit) < 1e-6, (limit, f)
+    # It appears twice (about x and about y: the same numbers).
+    assert np.sum(np.abs(f - limit) < 1e-6 * limit) == 2
+
+
+def test_hanging_body_is_a_compound_pendulum(tmp_path, capsys):
+    # Support a length L above the CM (the body hangs: tension), stiff
+    # springs. Constraint Y = L phi_x: w^2 = W L/(J + m L^2) = g L/(L^2 + rho^2).
+    m, rho, length = 50.0, 0.2, 1.5
+    k_stiff, k_yaw = 1.0e10, 1.0e2  # a small yaw spring against the free phi_z
+    text = (
+        f"body:\n  mass: {m}\n  radii_of_gyration: {{x: {rho}, y: {rho}, z: 0.3}}\n"
+        "supports:\n"
+        f"  - {{position: [0, 0, {length}], "
+        f"stiffness: {{x: {k_stiff}, y: {k_stiff}, z: {k_stiff}}},\n"
+        f"     rotational_stiffness: {{x: 0, y: 0, z: {k_yaw}}}}}\n"
+    )
+    doc = modal_json(capsys, write(tmp_path, text))
+    f = freqs(doc)
+    want = math.sqrt(G * length / (length**2 + rho**2)) / (2 * math.pi)
+    # Stiff springs: the shift is ~ w^2 m / k ~ 1e-10; 1e-7 bounds it.
+    assert np.sum(np.abs(f - want) < 1e-7 * want) == 2, (want, f)
+    # The small body limit sqrt(g/L) is 1.8 % off for rho/L = 0.13: only a sanity bound.
+    assert want == pytest.approx(math.sqrt(G / length) / (2 * math.pi), rel=0.02)
+    st = stability(doc)
+    assert st["stable"] is True  # tension stiffens: the weight never tips it
+
+
+def test_gravity_stiffness_false_is_the_paper(tmp_path, capsys):
+    # gravity_stiffness: false at the top level: the elastic stiffness only,
+    # the paper's closed forms agree with the modal solution.
+    m, radii, a, b, h = 1500.0, (0.45, 0.8, 0.9), 0.9, 0.4, 0.7
+    k = (3.0e4, 2.0e4, 6.0e4)
+    text = "gravity_stiffness: false\n" + symmetric_yaml(m, radii, a, b, h, k)
+    doc = modal_json(capsys, write(tmp_path, text))
+    assert doc.get("gravity_stiffness") is False
+    f = np.sort(freqs(doc))
+    want = hand_frequencies(
+        mass_matrix(m, radii), hand_stiffness(box(a, b, h), [k] * 4)
+    )
+    assert f == pytest.approx(want, rel=1e-9)  # round-off of a 6x6, cond ~1e2
+    cf = doc["closed_form"]
+    paper = np.sort([cf[f"p{i}"] for i in range(1, 7)]) / (2 * math.pi)
+    assert paper == pytest.approx(f, rel=1e-9)
+    # gravity on: the two rocking pairs move, the rest not (the test can fail)
+    on_text = symmetric_yaml(m, radii, a, b, h, k)
+    on = np.sort(freqs(modal_json(capsys, write(tmp_path, on_text, "on.yaml"))))
+    kg = hand_load_stiffness(box(a, b, h), [[0, 0, m * G / 4]] * 4)
+    want_on = hand_frequencies(
+        mass_matrix(m, radii), hand_stiffness(box(a, b, h), [k] * 4) + kg
+    )
+    assert on == pytest.approx(want_on, rel=1e-9)
+    assert np.max(np.abs(on - f) / f) > 1e-2
+
+
+# --- 2. air springs and levelling valves ------------------------------------------
+
+
+def air_support(name, pos, area, volume, *, valve=None, n=1.4, pend=None, lateral=None):
+    air = f"{{area: {area!r}, volume: {volume!r}, polytropic: {n!r}"
+    air += f", pendulum_length: {pend!r}}}" if pend else "}"
+    line = f"  - name: {name}\n    position: [{pos[0]!r}, {pos[1]!r}, {pos[2]!r}]\n"
+    line += f"    air: {air}\n"
+    if lateral is not None:
+        line += f"    stiffness: {{x: {lateral!r}, y: {lateral!r}}}\n"
+    if valve is not None:
+        line += f"    levelling: {valve}\n"
+    return line
+
+
+def air_table(m, radii, corners, area, volume, valves, *, lateral=2.0e4, pend=None):
+    text = (
+        f"body:\n  mass: {m!r}\n"
+        f"  radii_of_gyration: {{x: {radii[0]!r}, y: {radii[1]!r}, z: {radii[2]!r}}}\n"
+        "supports:\n"
+    )
+    for i, pos in enumerate(corners):
+        a = area[i] if isinstance(area, (list, tuple)) else area
+        text += air_support(
+            f"iso-{i + 1}", pos, a, volume, valve=valves[i], lateral=lateral, pend=pend
+        )
+    return text
+
+
+def air_bounce_hz(load, area, volume, n=1.4, atm=ATM) -> float:
+    # k = n p_abs A^2/V with p = load/A; w^2 = k/(load/g):
+    # f = sqrt(n g A p_abs/(V p_gauge))/(2 pi), the issue's formula.
+    p = load / area
+    return math.sqrt(n * G * area * (p + atm) / (volume * p)) / (2 * math.pi)
+
+
+def test_air_spring_bounce_four_valves(tmp_path, capsys):
+    m, radii = 900.0, (0.5, 0.7, 0.8)
+    corners = box(0.6, 0.45, 0.25)
+    area, volume = 7.9e-3, 2.1e-3
+    path = write(
+        tmp_path, air_table(m, radii, corners, area, volume, ["A", "B", "C", "D"])
+    )
+    code, out, err = cli(capsys, "modal", path, "--format", "json")
+    assert code == 0, err
+    doc = json.loads(out)
+    # Symmetric: each carries W/4 whatever the split rule; Z is decoupled
+    # (K_g has no Z term): w^2 = 4 k/m exactly.
+    want = air_bounce_hz(m * G / 4, area, volume)
+    assert nearest(freqs(doc), want) < 1e-9, (want, freqs(doc))
+    # More than three valves: the valves do not determine the split: warned.
+    assert re.search(r"valve", err, re.I), err
+    # A levelled air spring has no static sag: no sag warning.
+    assert not re.search(r"\bsag\b", err, re.I), err
+    assert not any(re.search(r"\bsag\b", w, re.I) for w in doc.get("warnings", []))
+
+
+def test_air_spring_doubling_payload_changes_f_only_via_atmosphere(tmp_path, capsys):
+    radii = (0.5, 0.7, 0.8)
+    corners = box(0.6, 0.45, 0.25)
+    area, volume = 7.9e-3, 2.1e-3
+    valves = ["A", "A", "B", "C"]  # three valves, two slaved: no warning needed
+    f = []
+    for m in (700.0, 1400.0):
+        path = write(
+            tmp_path, air_table(m, radii, corners, area, volume, valves), f"{m}.yaml"
+        )
+        doc = modal_json(capsys, path)
+        zmodes = [md for md in doc["modes"] if md["energy"]["Z"] > 0.999]
+        assert zmodes, doc["modes"]
+        f.append(zmodes[0]["frequency_hz"])
+    # f^2 ~ p_abs/p_gauge = 1 + atm/p_gauge: the ratio by hand, 1e-9.
+    p1 = 700.0 * G / 4 / area
+    ratio = math.sqrt((1 + ATM / (2 * p1)) / (1 + ATM / p1))
+    assert f[1] / f[0] == pytest.approx(ratio, rel=1e-9)
+    assert f[1] / f[0] != pytest.approx(1.0, rel=1e-3)  # not payload-independent
+
+
+def test_three_valve_table_loads_are_three_point_equilibrium(tmp_path, capsys):
+    # Front valves A, B (one isolator each), rear valve C slaving two
+    # isolators of unequal area; the CM is off the centre of the pattern.
+    m, radii = 1100.0, (0.5, 0.7, 0.8)
+    pos = np.array(
+        [[0.5, 0.42, -0.3], [0.5, -0.38, -0.3], [-0.7, 0.45, -0.3], [-0.7, -0.4, -0.3]]
+    )
+    area = [7.9e-3, 7.9e-3, 6.0e-3, 9.0e-3]
+    path = write(tmp_path, air_table(m, radii, pos, area, 2.1e-3, ["A", "B", "C", "C"]))
+    code, out, err = cli(capsys, "modal", path, "--format", "json")
+    assert code == 0, err
+    doc = json.loads(out)
+    w = m * G
+    # Group C acts at its area centroid; three vertical forces balance the
+    # weight and its moments about the CM: a 3x3 by hand.
+    ac = area[2] + area[3]
+    xc = (area[2] * pos[2, 0] + area[3] * pos[3, 0]) / ac
+    yc = (area[2] * pos[2, 1] + area[3] * pos[3, 1]) / ac
+    eq = np.array(
+        [[1.0, 1.0, 1.0], [pos[0, 1], pos[1, 1], yc], [pos[0, 0], pos[1, 0], xc]]
+    )
+    pa, pb, pc = np.linalg.solve(eq, [w, 0.0, 0.0])
+    # one pressure in group C: its members carry in proportion to their areas
+    want = [pa, pb, pc * area[2] / ac, pc * area[3] / ac]
+    got = [s["reaction"]["z"] for s in doc["static"]["supports"]]
+    # A 3x3 solve: 1e-9 relative of the weight.
+    assert got == pytest.approx(want, abs=1e-9 * w)
+    assert not re.search(r"\bsag\b", err, re.I), err
+
+
+def test_three_valve_table_roll_about_the_slaved_pair(tmp_path, capsys):
+    # Mirror-symmetric in y: front A at (a, b), B at (a, -b), rear pair on
+    # valve C at (-a, +-c), equal areas. The rear pair shares its air: its
+    # rank-one stiffness n p/(2V) A^2 [1 1]^T[1 1] sees z1 + z2 only, and a
+    # roll phi_x moves them by +-c phi: no roll stiffness from the rear.
+    # Roll: 2 k_A b^2 from the front, lateral pendulum stages P/L at the
+    # load points, and -W h. Y-phi_z and phi_x-phi_z decouple (sum x = 0,
+    # mirror symmetry), so (Y, phi_x) is a hand 2x2.
+    m, radii = 1000.0, (0.5, 0.7, 0.8)
+    a, b, c, h = 0.6, 0.45, 0.45, 0.2
+    area, volume, n, pend = 7.9e-3, 2.1e-3, 1.4, 0.25
+    pos = [[a, b, -h], [a, -b, -h], [-a, c, -h], [-a, -c, -h]]
+    text = air_table(
+        m, radii, pos, area, volume, ["A", "B", "C", "C"], lateral=None, pend=pend
+    )
+    doc = modal_json(capsys, write(tmp_path, text))
+    w = m * G
+    load = w / 4  # three-point equilibrium of this symmetric layout
+    k_front = n * (load / area + ATM) * area**2 / volume
+    want = y_phix_2x2(m, radii[0], 4 * load / pend, h, 2 * k_front * b * b, w * h)
+    f = freqs(doc)
+    for fw in want:
+        assert nearest(f, fw) < 1e-9, (want, f)
+    # Four separate springs (what eli-vib did before) would be stiffer in roll:
+    separate = y_phix_2x2(
+        m,
+        radii[0],
+        4 * load / pend,
+        h,
+        2 * k_front * b * b + 2 * k_front * c * c,
+        w * h,
+    )
+    assert nearest(f, separate[0]) > 1e-2
+
+
+def test_three_valve_table_all_modes_by_hand(tmp_path, capsys):
+    # The unsymmetric table of the loads test: all six frequencies from a
+    # hand 6x6 (lateral springs, front springs alone, the rear group's rank
+    # one on its members' vertical motions, K_g of the three-point loads).
+    m, radii = 1100.0, (0.5, 0.7, 0.8)
+    pos = np.array(
+        [[0.5, 0.42, -0.3], [0.5, -0.38, -0.3], [-0.7, 0.45, -0.3], [-0.7, -0.4, -0.3]]
+    )
+    area = np.array([7.9e-3, 7.9e-3, 6.0e-3, 9.0e-3])
+    volume, n, k_lat = 2.1e-3, 1.4, 2.0e4
+    text = air_table(
+        m, radii, pos, list(area), volume, ["A", "B", "C", "C"], lateral=k_lat
+    )
+    doc = modal_json(capsys, write(tmp_path, text))
+    w = m * G
+    ac = area[2] + area[3]
+    xc, yc = (area[2:] @ pos[2:, 0]) / ac, (area[2:] @ pos[2:, 1]) / ac
+    eq = np.array(
+        [[1.0, 1.0, 1.0], [pos[0, 1], pos[1, 1], yc], [pos[0, 0], pos[1, 0], xc]]
+    )
+    pa, pb, pc = np.linalg.solve(eq, [w, 0.0, 0.0])
+    loads = np.array([pa, pb, pc * area[2] / ac, pc * area[3] / ac])
+    k = hand_stiffness(pos, [[k_lat, k_lat, 0.0]] * 4)
+    tz = np.array([[0, 0, 1, y, -x, 0] for x, y, _ in pos], dtype=float)  # u_z rows
+    for i in (0, 1):  # own valves
+        kz = n * (loads[i] / area[i] + ATM) * area[i] ** 2 / volume
+        k += kz * np.outer(tz[i], tz[i])
+    p_c = pc / ac + ATM  # the rear group: one pressure, one volume 2V
+    g_row = area[2] * tz[2] + area[3] * tz[3]
+    k += n * p_c / (2 * volume) * np.outer(g_row, g_row)
+    k += hand_load_stiffness(pos, [[0.0, 0.0, p] for p in loads])
+    want = hand_frequencies(mass_matrix(m, radii), k)
+    assert np.sort(freqs(doc)) == pytest.approx(want, rel=1e-8)  # 6x6, cond ~1e3
+
+
+# --- 3. elastomer mounts --------------------------------------------------------
+
+
+ROWS = [[1.0, 1.2, 0.08], [5.0, 1.45, 0.12], [20.0, 1.7, 0.16], [100.0, 2.0, 0.2]]
+
+
+def table_at(rows, f: float, col: int) -> float:
+    """log-log interpolation of the table, constant beyond its ends (the issue)."""
+    t = np.asarray(rows, float)
+    lf = np.log(np.clip(f, t[0, 0], t[-1, 0]))
+    return float(np.exp(np.interp(lf, np.log(t[:, 0]), np.log(t[:, col]))))
+
+
+def test_elastomer_mode_solves_its_own_frequency(tmp_path, capsys):
+    from scipy.optimize import brentq
+
+    # One support at the CM: every axis is a one-DOF oscillator. Table on z
+    # only; x keeps its static stiffness.
+    m, kx, kz = 400.0, 3.0e5, 2.0e5
+    rows = json.dumps(ROWS)
+    text = (
+        f"body:\n  mass: {m}\n  radii_of_gyration: {{x: 0.5, y: 0.6, z: 0.7}}\n"
+        "supports:\n"
+        f"  - position: [0, 0, 0]\n    stiffness: {{x: {kx}, y: {1.3 * kx}, z: {kz}}}\n"
+        "    rotational_stiffness: {x: 4.0e4, y: 5.0e4, z: 6.0e4}\n"
+        f"    dynamic: {{z: {rows}}}\n"
+    )
+    doc = modal_json(capsys, write(tmp_path, text))
+    f = freqs(doc)
+
+    def residual(fz: float) -> float:  # f - sqrt(k(f)/m)/2pi, k real part
+        return fz - math.sqrt(kz * table_at(ROWS, fz, 1) / m) / (2 * math.pi)
+
+    want = brentq(residual, 0.1, 200.0, xtol=1e-14, rtol=1e-14)
+    # the issue iterates to 1e-10: 1e-8 relative leaves room.
+    assert nearest(f, want) < 1e-8, (want, f)
+    static = math.sqrt(kz / m) / (2 * math.pi)
+    assert nearest(f, static) > 0.1  # ratio ~1.4 there: the table acts
+    assert nearest(f, math.sqrt(kx / m) / (2 * math.pi)) < 1e-9  # x untouched
+
+
+def test_elastomer_sweep_is_the_direct_complex_solve(tmp_path, capsys):
+    m, kz = 400.0, 2.0e5
+    text = (
+        f"body:\n  mass: {m}\n  radii_of_gyration: {{x: 0.5, y: 0.6, z: 0.7}}\n"
+        "supports:\n"
+        f"  - position: [0, 0, 0]\n    stiffness: {{x: 3.0e5, y: 3.5e5, z: {kz}}}\n"
+        "    rotational_stiffness: {x: 4.0e4, y: 5.0e4, z: 6.0e4}\n"
+        f"    dynamic: {json.dumps(ROWS)}\n"
+    )
+    path = write(tmp_path, text)
+    code, out, err = cli(
+        capsys,
+        "sweep",
+        path,
+        "--force",
+        "Fz",
+        "--from",
+        "0.5",
+        "--to",
+        "150",
+        "--points",
+        "60",
+        "--format",
+        "json",
+    )
+    assert code == 0, err
+    doc = json.loads(out)
+    fr = np.array(doc["frequency_hz"])
+    amp = np.array(doc["response"]["Z"]["amplitude"], dtype=float)
+    # Z = F / (kz ratio(f) (1 + i eta(f)) - m w^2), F = 1 N (ends held constant).
+    want = np.array(
+        [
+            abs(
+                1.0
+                / (
+                    kz * table_at(ROWS, x, 1) * (1 + 1j * table_at(ROWS, x, 2))
+                    - m * (2 * math.pi * x) ** 2
+                )
+            )
+            for x in fr
+        ]
+    )
+    # one complex division per frequency: 1e-9 relative.
+    assert amp == pytest.approx(want, rel=1e-9)
+    # the ends of the table are exceeded (0.5 Hz, 150 Hz): warned
+    assert re.search(r"table", err, re.I), err
+
+
+# --- 4. total support loads -----------------------------------------------------
+
+
+ZETA = 0.05
+
+
+def _seismic_table(tmp_path: Path, m: float, sa: float, limits: str) -> Path:
+    # Symmetric table, dampers giving the decoupled Z mode exactly 5 %
+    # (4 c = 2 zeta sqrt(4 kz m)), a flat CSV spectrum at 5 % (no damping
+    # correction), Z loaded only: one mode participates fully.
+    kz = 2.5e5
+    c = 2 * ZETA * math.sqrt(4 * kz * m) / 4
+    (tmp_path / "flat.csv").write_text(
+        f"period (s), sa (m/s2)\n0.01, {sa!r}\n10.0, {sa!r}\n", encoding="utf-8"
+    )
+    text = symmetric_yaml(
+        m,
+        (0.6, 0.7, 0.8),
+        0.8,
+        0.6,
+        0.2,
+        (1.0e5, 1.0e5, kz),
+        damping=f"{{x: 0, y: 0, z: {c!r}}}",
+    ) + (
+        "seismic:\n  spectrum: {code: CSV, file: flat.csv}\n  directions: [Z]\n"
+        + limits
+    )
+    return write(tmp_path, text)
+
+
+def _one_dof_dynamic(m: float, sa: float) -> float:
+    # peak spring + damper force of the mode (a quarter period apart):
+    # m Sa sqrt(1 + 4 zeta^2), shared by four supports (the issue's formula).
+    return m * sa * math.sqrt(1 + 4 * ZETA**2) / 4
+
+
+def test_seismic_lift_off_fails_the_gate(tmp_path, capsys):
+    # The issue's numbers: static 10,220 N per support, seismic +-10,230 N.
+    m = 4 * 10220.0 / G
+    sa = 4 * 10230.0 / (m * math.sqrt(1 + 4 * ZETA**2))
+    assert _one_dof_dynamic(m, sa) == pytest.approx(10230.0)
+    path = _seismic_table(tmp_path, m, sa, "limits:\n  support_load:\n    - {min: 0}\n")
+    code, out, err = cli(capsys, "check", path, "--format", "json")
+    assert code == 1, (out, err)
+    doc = json.loads(out)
+    loads = [c for c in doc["checks"] if c["name"].startswith("support_load")]
+    assert loads, [c["name"] for c in doc["checks"]]
+    failed = [c for c in loads if not c["passed"]]
+    assert len(failed) == 4, loads  # every support lifts off
+    # governing total load: static - dynamic = -10 N (1e-6 N: the spectrum
+    # and the mode are exact to round-off, ~1e-12 of 1e4 N).
+    for c in failed:
+        assert c["value"] == pytest.approx(10220.0 - 10230.0, abs=1e-6)
+
+
+def test_seismic_one_dof_total_loads_by_hand(tmp_path, capsys):
+    m, sa = 1000.0, 4.0
+    static = m * G / 4
+    dyn = _one_dof_dynamic(m, sa)
+    path = _seismic_table(
+        tmp_path,
+        m,
+        sa,
+        f"limits:\n  support_load:\n    - {{min: 0, max: {static + dyn + 1.0!r}}}\n",
+    )
+    code, out, err = cli(capsys, "check", path, "--format", "json")
+    assert code == 0, (out, err)
+    loads = [
+        c for c in json.loads(out)["checks"] if c["name"].startswith("support_load")
+    ]
+    assert loads
+    values = sorted(c["value"] for c in loads)
+    # governing values are static +- dyn (compression positive), 1e-9 rel.
+    for v in values:
+        assert min(abs(v - (static - dyn)), abs(v - (static + dyn))) < 1e-9 * static
+    # the same max limit 2 N lower fails (the check can fail)
+    path = _seismic_table(
+        tmp_path,
+        m,
+        sa,
+        f"limits:\n  support_load:\n    - {{min: 0, max: {static + dyn - 1.0!r}}}\n",
+    )
+    code, out, err = cli(capsys, "check", path, "--format", "json")
+    assert code == 1, (out, err)
+    # seismic reports the total loads per support: static +- dyn
+    code, out, err = cli(capsys, "seismic", path, "--format", "json")
+    assert code == 0, err
+    text = json.dumps(json.loads(out))
+    for want in (static + dyn, static - dyn):
+        nums = [float(x) for x in re.findall(r"-?\d+\.\d+(?:e[-+]?\d+)?", text)]
+        assert any(abs(x - want) < 1e-6 for x in nums), (want, "total loads missing")
+
+
+def test_load_rating_fails_support_load_and_warns_in_modal(tmp_path, capsys):
+    # Four mechanical supports carrying W/4 = 2,451.7 N each; one rated to
+    # 2,000 N: a support_load failure in check, a warning in modal.
+    m = 1000.0
+    sup = ""
+    for i, (x, y, z) in enumerate(box(0.8, 0.6, 0.2)):
+        sup += (
+            f"  - name: s{i}\n    position: [{x}, {y}, {z}]\n"
+            "    stiffness: {x: 1.0e5, y: 1.0e5, z: 2.5e5}\n"
+        )
+        if i == 2:
+            sup += "    load_rating: {min: 200, max: 2000}\n"
+    text = (
+        f"body:\n  mass: {m}\n  radii_of_gyration: {{x: 0.6, y: 0.7, z: 0.8}}\n"
+        "supports:\n" + sup + "limits:\n  frequency_hz: {min: 0.1}\n"
+    )
+    path = write(tmp_path, text)
+    code, out, err = cli(capsys, "modal", path)
+    assert code == 0
+    assert re.search(r"s2", err) and re.search(r"rat", err, re.I), err
+    code, out, err = cli(capsys, "check", path, "--format", "json")
+    assert code == 1, (out, err)
+    failed = [c for c in json.loads(out)["checks"] if not c["passed"]]
+    assert [c["name"].startswith("support_load") for c in failed] == [True], failed
+    assert failed[0]["value"] == pytest.approx(m * G / 4, rel=1e-9)
+
+
+# --- bad input: one positioned line each, exit 2 --------------------------------
+
+
+BAD = Path(__file__).parent / "bad_inputs" / "isolators"
+BAD_CASES = {
+    # file: (field path the message must name, line of the offending field)
+    "air_tension.yaml": ("supports[", None),
+    "air_unknown_valve.yaml": ("supports[2].levelling", 14),
+    "air_and_stiffness_z.yaml": ("supports[0].stiffness.z", 5),
+    "air_two_valves.yaml": ("supports", None),
+    "levelling_without_air.yaml": ("supports[0].levelling", 6),
+    "valves_without_air.yaml": ("valves", 1),
+    "load_rating_order.yaml": ("supports[0].load_rating", 5),
+    "dynamic_bad_row.yaml": ("supports[0].dynamic", 6),
+    "stability_margin_negative.yaml": ("limits.stability.min_load_factor", 7),
+    "support_load_unknown.yaml": ("limits.support_load[0].support", 7),
+}
+
+
+@pytest.mark.parametrize("name", sorted(BAD_CASES))
+def test_bad_isolator_input_is_one_positioned_line(capsys, name):
+    path = BAD / name
+    command = "check" if "limits" in path.read_text(encoding="utf-8") else "modal"
+    code, out, err = cli(capsys, command, path)
+    assert code == 2, (code, out, err)
+    lines = [
+        ln for ln in err.splitlines() if ln.strip() and not ln.startswith("warning:")
+    ]
+    assert len(lines) == 1, err
+    field, line = BAD_CASES[name]
+    m = re.match(re.escape(str(path)) + r":(\d+):(\d+): (\S+): ", lines[0])
+    assert m, lines[0]
+    assert m[3].startswith(field), lines[0]
+    if line is not None:
+        assert int(m[1]) == line, lines[0]
+    assert "Traceback" not in err
+
+
+def test_bad_isolator_corpus_is_complete():
+    assert sorted(BAD_CASES) == sorted(p.name for p in BAD.glob("*.yaml"))
