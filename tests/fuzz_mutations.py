@@ -125,6 +125,120 @@ limits:
 """
 
 
+# Seeds of issue 16 (real isolators): an air-spring table on three levelling
+# valves (two isolators slaved), elastomer mounts with stiffness tables, and a
+# table whose centre of mass is high (near its stability limit), with the new
+# limits (support loads, stability) and a seismic section for the support
+# loads, so that mutations reach air, levelling, valves, load_rating, dynamic,
+# gravity_stiffness, atmosphere, limits.support_load and limits.stability.
+AIR_TABLE_SEED = """\
+name: optical table on air isolators
+atmosphere: 101325
+valves: [A, B, C]
+body:
+  mass: 900.0
+  radii_of_gyration: {x: 0.5, y: 0.7, z: 0.8}
+supports:
+  - name: iso-1
+    position: [0.6, 0.45, -0.25]
+    air: {area: 7.9e-3, volume: 2.1e-3, polytropic: 1.4, pendulum_length: 0.18}
+    stiffness: {x: 0, y: 0}
+    levelling: A
+    load_rating: {min: 200, max: 4000}
+  - name: iso-2
+    position: [0.6, -0.45, -0.25]
+    air: {area: 7.9e-3, volume: 2.1e-3, polytropic: 1.4, pendulum_length: 0.18}
+    levelling: B
+    load_rating: {min: 200, max: 4000}
+  - name: iso-3
+    position: [-0.6, 0.45, -0.25]
+    air: {area: 7.9e-3, volume: 2.1e-3, polytropic: 1.4, pendulum_length: 0.18}
+    levelling: C
+    damping: {x: 50, y: 50, z: 300}
+  - name: iso-4
+    position: [-0.6, -0.45, -0.25]
+    air: {area: 7.9e-3, volume: 2.1e-3, polytropic: 1.4}
+    stiffness: {x: 2.0e3, y: 2.0e3}
+    levelling: C
+    damping: {x: 50, y: 50, z: 300}
+points:
+  optics: [0.3, 0.2, 0.1]
+"""
+ELASTOMER_SEED = """\
+name: pump on rubber mounts
+gravity_stiffness: true
+body:
+  mass: 600.0
+  radii_of_gyration: {x: 0.4, y: 0.6, z: 0.65}
+supports:
+  - name: m1
+    position: [0.5, 0.35, -0.3]
+    stiffness: {x: 4.0e5, y: 4.0e5, z: 1.2e6}
+    dynamic: [[1, 1.2, 0.08], [10, 1.45, 0.12], [100, 1.8, 0.18]]
+    load_rating: {max: 3000}
+  - name: m2
+    position: [0.5, -0.35, -0.3]
+    stiffness: {x: 4.0e5, y: 4.0e5, z: 1.2e6}
+    dynamic: [[1, 1.2, 0.08], [10, 1.45, 0.12], [100, 1.8, 0.18]]
+  - name: m3
+    position: [-0.5, 0.35, -0.3]
+    stiffness: {x: 4.0e5, y: 4.0e5, z: 1.2e6}
+    dynamic:
+      z: [[2, 1.3, 0.1], [50, 1.7, 0.15]]
+      x: [[2, 1.1, 0.05], [50, 1.3, 0.07]]
+  - name: m4
+    position: [-0.5, -0.35, -0.3]
+    stiffness: {x: 4.0e5, y: 4.0e5, z: 1.2e6}
+    rotational_stiffness: {x: 0, y: 0, z: 100}
+    dynamic: {z: [[2, 1.3, 0.1], [50, 1.7, 0.15]]}
+points:
+  bearing: [0.3, 0.1, 0.25]
+"""
+TALL_TABLE_SEED = """\
+name: tall table near its stability limit
+gravity_stiffness: true
+body:
+  mass: 1200.0
+  radii_of_gyration: {x: 0.5, y: 0.8, z: 0.9}
+supports:
+  symmetric:
+    a: 0.9
+    b: 0.3
+    h: 1.0
+    stiffness: {x: 2.0e4, y: 2.0e4, z: 3.6e4}
+    damping: {x: 100, y: 100, z: 400}
+points:
+  top: [0.0, 0.0, 0.8]
+"""
+ISOLATOR_LIMITS_SNIPPET = """\
+seismic:
+  spectrum: {code: EC8, type: 1, ground: C, ag: 2.94}
+  directions: [X, Y, Z]
+limits:
+  frequency_hz: {min: 0.3, max: 30.0}
+  static: {max_deflection: 0.05, no_tension: true}
+  stability: {min_load_factor: 1.5}
+  support_load:
+    - {min: 0}
+    - {max: 5000, support: iso-1, axis: z}
+    - {max: 3500, min: 100}
+"""
+TALL_LIMITS_SNIPPET = """\
+limits:
+  frequency_hz: {min: 0.3}
+  stability: {min_load_factor: 1.2}
+"""
+ISOLATOR_SEEDS = {
+    "issue16-air-table.yaml": AIR_TABLE_SEED,
+    "issue16-air-limits.yaml": AIR_TABLE_SEED + ISOLATOR_LIMITS_SNIPPET,
+    "issue16-elastomer.yaml": ELASTOMER_SEED,
+    "issue16-elastomer-limits.yaml": ELASTOMER_SEED
+    + ISOLATOR_LIMITS_SNIPPET.replace("support: iso-1", "support: m1"),
+    "issue16-tall-table.yaml": TALL_TABLE_SEED + TALL_LIMITS_SNIPPET,
+}
+"""Platforms of issue 16 (each also reached by the targeted mutations)."""
+
+
 @dataclass(frozen=True)
 class Seeds:
     platforms: dict[str, str]  # name -> YAML text
@@ -166,6 +280,7 @@ def seeds() -> Seeds:
                 machine.rstrip("\n") + "\n" + EXCITATIONS_SNIPPET
             )
         platforms["readme-limits.yaml"] = eli.rstrip("\n") + "\n" + LIMITS_SNIPPET
+        platforms.update(ISOLATOR_SEEDS)
         with_exc = tuple(n for n, t in platforms.items() if "\nexcitations:" in t)
         with_lim = tuple(n for n, t in platforms.items() if "\nlimits:" in t)
         _SEEDS = Seeds(
@@ -598,15 +713,187 @@ def m_scale_number(t: Tree, d: Draw, slots: list[Slot]) -> str:
     return f"scale {s.node.value!r} x {k:g}"
 
 
+def _values_of(slots: list[Slot], keys: frozenset[str]) -> list[Slot]:
+    """Slots of the values of mapping keys named in ``keys``."""
+    out = []
+    for s in slots:
+        if s.role != "value" or not isinstance(s.parent, yaml.MappingNode):
+            continue
+        k = s.parent.value[s.index][0]
+        if isinstance(k, yaml.ScalarNode) and k.value in keys:
+            out.append(s)
+    return out
+
+
+ISOLATOR_KEYS = frozenset(
+    {"air", "area", "volume", "polytropic", "pendulum_length", "levelling",
+     "valves", "load_rating", "dynamic", "gravity_stiffness", "atmosphere",
+     "support_load", "stability", "min_load_factor", "min", "max", "support",
+     "axis", "stiffness"}
+)  # fmt: skip
+"""Keys of issue 16 (and the keys next to them) that m_isolator edits."""
+AIR_BLOCKS = [
+    "{area: 7.9e-3, volume: 2.1e-3}",
+    "{area: 7.9e-3, volume: 2.1e-3, polytropic: 1.0, pendulum_length: 0.3}",
+    "{area: 0, volume: 2.1e-3}", "{area: 79, volume: 2.1e-3}",
+    "{area: 7.9e-3, volume: 2100}", "{area: 7.9e-3, volume: -1}",
+    "{area: 7.9e-3, volume: 2.1e-3, polytropic: 2}", "{area: 1e-300, volume: 1e-300}",
+    "{area: 7.9e-3}", "{volume: 2.1e-3}", "{}", "[7.9e-3, 2.1e-3]", "true",
+    "{area: 7.9e-3, volume: 2.1e-3, pendulum_length: 0}",
+    "{area: 7.9e-3, volume: 2.1e-3, pendulum_length: 1e-9}",
+    "{area: 5, volume: 1e-6}",
+]  # fmt: skip
+DYNAMIC_BLOCKS = [
+    "[[1, 1.2, 0.1]]", "[[1, 1.2, 0.1], [1, 1.3, 0.1]]", "[[10, 1.2, 0.1], [1, 1.3, 0.1]]",
+    "[[0, 1.2, 0.1], [10, 1.3, 0.1]]", "[[-1, 1.2, 0.1], [10, 1.3, 0.1]]",
+    "[[1, 0, 0.1], [10, 1.3, 0.1]]", "[[1, -1, 0.1], [10, 1.3, 0.1]]",
+    "[[1, 1.2, -0.1], [10, 1.3, 5]]", "[[1, 1.2], [10, 1.3]]", "[[1, 1.2, 0.1, 9]]",
+    "[]", "[[]]", "{}", "{q: [[1, 1, 0]]}", "{z: []}", "{x: [[1, 1e300, 0.1]]}",
+    "[[1e-300, 1, 0], [1e300, 1e6, 0]]", "[[1, 1e-12, 0.0], [2, 1e12, 0.0]]",
+    "{x: [[1, 1.2, 0.1]], y: [[1, 1.2, 0.1]], z: [[1, 1.2, 0.1]]}", "[1, 1.2, 0.1]",
+    "[[.nan, 1, 0]]", "[[1, .inf, 0]]",
+]  # fmt: skip
+RATING_BLOCKS = [
+    "{min: 200, max: 4000}", "{min: 4000, max: 200}", "{min: 1e9}", "{max: 1}",
+    "{max: 0}", "{min: -5}", "{}", "{min: 100, max: 100}", "{max: 1e300}",
+    "[200, 4000]", "{min: 0, max: 2500}",
+]  # fmt: skip
+SUPPORT_LOAD_BLOCKS = [
+    "[{min: 0}]", "[{max: 1}]", "[{min: 1e9}]", "[{max: 5000, support: nowhere}]",
+    "[{max: 5000, axis: q}]", "[{max: 5000, axis: x}]", "[{min: 10, max: 5}]",
+    "[]", "{min: 0}", "[{}]", "[{max: -1}]", "[{max: .inf}]",
+    "[{min: 0, support: iso-3}, {min: 0, support: m2}]", "[{max: 5000, axis: Z}]",
+]  # fmt: skip
+STABILITY_BLOCKS = [
+    "{min_load_factor: 1.5}", "{min_load_factor: 1}", "{min_load_factor: 0.5}",
+    "{min_load_factor: 0}", "{min_load_factor: -1}", "{min_load_factor: 1e300}",
+    "{min_load_factor: .inf}", "{}", "{min_load_factor: 1e-300}", "true", "[1.5]",
+    "{factor: 2}",
+]  # fmt: skip
+
+
+VALVE_NAMES = ["A", "B", "C", "D", "a", "'A '", "''", "1", "null", "[A]", '"A\\u0000"']
+VALVE_LISTS = [
+    "[A, B, C]", "[A, B]", "[A, B, C, D]", "[A, A, B, C]", "[]", "A",
+    "[A, B, C, D, E, F]", "[null]", "['']", "{A: 1}",
+]  # fmt: skip
+GRAVITY_VALUES = ["true", "false", "yes", "0", "1", "'false'", "null", "[true]"]
+ATMOSPHERE_VALUES = [
+    "101325", "0", "-1", "1e5", "1e4", "2e5", "1e300", ".nan", "101.325", "1 atm",
+    "9999",
+]  # fmt: skip
+AIR_STIFFNESS = ["{x: 0, y: 0, z: 5e4}", "{z: 1e5}", "{x: 1e3}", "{}"]
+
+
+def _support_maps(slots: list[Slot]) -> list[yaml.MappingNode]:
+    """Mappings with a ``position`` key: the supports of a list."""
+    return [
+        s.node
+        for s in slots
+        if isinstance(s.node, yaml.MappingNode)
+        and any(
+            isinstance(k, yaml.ScalarNode) and k.value == "position"
+            for k, _ in s.node.value
+        )
+    ]
+
+
+def _set_key(node: yaml.MappingNode, key: str, value: yaml.Node, at: int) -> None:
+    """Put ``key: value`` in a mapping (any earlier ``key`` removed)."""
+    node.value = [
+        kv
+        for kv in node.value
+        if not (isinstance(kv[0], yaml.ScalarNode) and kv[0].value == key)
+    ]
+    node.value.insert(min(at, len(node.value)), (plain(key), value))
+
+
+def m_isolator(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    """A change aimed at the inputs of issue 16 (air springs, valves, tables ...)."""
+
+    def replace(keys: set[str], blocks: Sequence[str]) -> str:
+        s = _pick(d, _values_of(slots, frozenset(keys)), lambda s: True)
+        if s is None:
+            return "none"
+        block = d.choice(blocks)
+        t.replace(s, t.raw_node(block))
+        return f"{'/'.join(sorted(keys))} -> {block[:40]}"
+
+    def on_support(key: str, blocks: Sequence[str]) -> str:
+        maps = _support_maps(slots)
+        if not maps:
+            return "no supports list"
+        block = d.choice(blocks)
+        _set_key(d.choice(maps), key, t.raw_node(block), 1 << 30)
+        return f"support + {key}: {block[:40]}"
+
+    def on_top(key: str, values: Sequence[str]) -> str:
+        if not isinstance(t.root, yaml.MappingNode):
+            return "root not a mapping"
+        value = d.choice(values)
+        _set_key(t.root, key, t.raw_node(value), d.int(0, len(t.root.value)))
+        return f"top {key}: {value[:40]}"
+
+    ops: list[tuple[str, Callable[[], str]]] = [
+        ("air", lambda: replace({"air"}, AIR_BLOCKS)),
+        ("air+", lambda: on_support("air", AIR_BLOCKS)),
+        ("levelling", lambda: replace({"levelling"}, VALVE_NAMES)),
+        ("levelling+", lambda: on_support("levelling", ["A", "B", "C", "Z", "iso-1"])),
+        ("dynamic", lambda: replace({"dynamic"}, DYNAMIC_BLOCKS)),
+        ("dynamic+", lambda: on_support("dynamic", DYNAMIC_BLOCKS)),
+        ("rating", lambda: replace({"load_rating"}, RATING_BLOCKS)),
+        ("rating+", lambda: on_support("load_rating", RATING_BLOCKS)),
+        ("stiffness+", lambda: on_support("stiffness", AIR_STIFFNESS)),
+        ("valves", lambda: on_top("valves", VALVE_LISTS)),
+        ("gravity", lambda: on_top("gravity_stiffness", GRAVITY_VALUES)),
+        ("atmosphere", lambda: on_top("atmosphere", ATMOSPHERE_VALUES)),
+        ("support_load", lambda: replace({"support_load"}, SUPPORT_LOAD_BLOCKS)),
+        ("stability", lambda: replace({"stability"}, STABILITY_BLOCKS)),
+        ("number", lambda: _scale_isolator_number(t, d, slots)),
+    ]
+    for _ in range(4):  # another op where this one found nothing to change
+        name, go = d.choice(ops)
+        what = go()
+        if not what.startswith(("none", "no ")):
+            break
+    return f"isolator {name}: {what}"
+
+
+def _scale_isolator_number(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    """A number inside an issue-16 block times an edge factor."""
+    inside: list[Slot] = []
+    seen: set[int] = set()  # an alias may point back up the tree
+    for s in _values_of(slots, ISOLATOR_KEYS):
+        stack = [s]
+        while stack:
+            x = stack.pop()
+            if _is_number(x):
+                inside.append(x)
+            if id(x.node) in seen:
+                continue
+            seen.add(id(x.node))
+            stack += [y for y in slots if y.parent is x.node and _is_value(y)]
+    if not inside:
+        return "no number"
+    s = d.choice(inside)
+    try:
+        x = float(s.node.value.replace("_", ""))
+    except ValueError:
+        return "not a float"
+    k = d.choice(SCALES)
+    t.replace(s, plain(repr(x * k)))
+    return f"scale {s.node.value!r} x {k:g}"
+
+
 GENTLE_MUTATIONS: list[Callable[[Tree, Draw, list[Slot]], str]] = [
     m_scale_number, m_scale_number, m_scale_number, m_extreme_number, m_yaml11,
-    m_delete_key, m_sequence, m_duplicate_key,
+    m_delete_key, m_sequence, m_duplicate_key, m_isolator, m_isolator,
 ]  # fmt: skip
 NODE_MUTATIONS: list[Callable[[Tree, Draw, list[Slot]], str]] = [
     m_scale_number,
     m_delete_key, m_duplicate_key, m_type_swap, m_extreme_number, m_extreme_number,
     m_tag, m_alias, m_merge, m_yaml11, m_long, m_control, m_rename_key, m_add_key,
-    m_sequence, m_raw,
+    m_sequence, m_raw, m_isolator,
 ]  # fmt: skip
 
 
@@ -1083,6 +1370,48 @@ def _finite_number(x: Any) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
 
 
+STABILITY_BAND = 1e-9
+"""Load factors within this of 1 may be called either stable or not."""
+
+
+def _load_factor(x: Any) -> float | None:
+    if x == "inf":
+        return math.inf
+    return float(x) if _finite_number(x) else None
+
+
+def _stability_report(data: Any) -> list[str]:
+    """In modal JSON (issue 16): ``stability`` agrees with its own load factor."""
+    st = data.get("stability") if isinstance(data, dict) else None
+    if st is None:
+        return []
+    if not isinstance(st, dict) or not isinstance(st.get("stable"), bool):
+        return ["wrong-result: modal stability without a true/false 'stable'"]
+    lam = _load_factor(st.get("load_factor"))
+    if lam is None or lam < 0:
+        return [f"nonfinite-result-accepted: load_factor {st.get('load_factor')!r}"]
+    v = []
+    if abs(lam - 1) > STABILITY_BAND and st["stable"] is not (lam > 1):
+        v.append(f"wrong-result: stable={st['stable']} with load factor {lam:.6g}")
+    if st["stable"] and st.get("unstable_modes"):
+        v.append("wrong-result: stable but unstable_modes listed")
+    if not st["stable"] and not st.get("unstable_modes"):
+        v.append("wrong-result: unstable but no unstable_modes")
+    return v
+
+
+def _stability_verdicts(checks: list[Any]) -> list[str]:
+    """In check JSON (issue 16): a platform that tips never passes."""
+    v = []
+    for c in checks:
+        if not isinstance(c, dict) or not str(c.get("name", "")).startswith("stabil"):
+            continue
+        lam = _load_factor(c.get("value"))
+        if c.get("passed") and lam is not None and lam < 1 - STABILITY_BAND:
+            v.append(f"wrong-verdict: stability check passes at load factor {lam:.6g}")
+    return v
+
+
 def _semantic(case: Case, code: int, data: Any, stderr_lines: list[str]) -> list[str]:
     """Checks of the JSON content: verdict consistent, results finite."""
     v: list[str] = []
@@ -1112,7 +1441,7 @@ def _semantic(case: Case, code: int, data: Any, stderr_lines: list[str]) -> list
         for c in checks:
             # "inf" may pass only where larger is better and unbounded is
             # real: a mode infinitely far (relatively) from an avoid frequency.
-            unbounded_ok = c.get("kind") in ("avoid", "separation")
+            unbounded_ok = c.get("kind") in ("avoid", "separation", "stability")
             if c.get("passed") and not (
                 _finite_number(c.get("value"))
                 or (unbounded_ok and c.get("value") == "inf")
@@ -1129,7 +1458,9 @@ def _semantic(case: Case, code: int, data: Any, stderr_lines: list[str]) -> list
                     f"wrong-verdict: check {c.get('kind')} passed={c.get('passed')} "
                     f"with margin {margin:+.3g}"
                 )
+        v.extend(_stability_verdicts(checks))
     elif case.command == "modal":
+        v.extend(_stability_report(data))
         modes = data.get("modes") if isinstance(data, dict) else None
         if not isinstance(modes, list) or len(modes) != 6:
             v.append("nonfinite-result-accepted: modal JSON without 6 modes")
@@ -1233,7 +1564,7 @@ def _walk(node: yaml.Node) -> list[yaml.Node]:
 TEXT_KEYS = frozenset(
     {"name", "label", "point", "at", "criterion", "spectrum", "direction", "kind",
      "force", "torque", "base", "weighting", "method", "purpose", "base_input",
-     "axes", "modes"}
+     "axes", "modes", "levelling", "valves", "support", "axis"}
 )  # fmt: skip
 """Keys whose values are text (a YAML 1.1 number form there is just text)."""
 
