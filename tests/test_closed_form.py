@@ -9,7 +9,7 @@ degenerate cases and the printed equations the errata correct.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pytest
@@ -19,6 +19,7 @@ from hypothesis import strategies as st
 from eli_vib import DOF_NAMES
 from eli_vib.design import SymmetricLayout, System
 from eli_vib.physics.closed_form import (
+    GRAVITY_KEYS,
     LOADS,
     MODAL_KEYS,
     from_system,
@@ -137,7 +138,7 @@ def val(r: dict[str, float | None], key: str) -> float:
 @given(platforms())
 def test_modal_matches_numeric_solver(p: Platform) -> None:
     r = symmetric_modal(*p.args())
-    assert tuple(r) == MODAL_KEYS
+    assert tuple(r) == MODAL_KEYS + GRAVITY_KEYS
     m, k, _ = matrices(build(p))
     modes = solve_modes(m, k)
     # Uncoupled pulsations are the diagonal of M^-1 K (Table 1).
@@ -206,7 +207,10 @@ def test_forced_matches_linear_solve(p: Platform, u: float, load: str) -> None:
 @given(platforms())
 def test_from_system_and_stiffness(p: Platform) -> None:
     system = build(p)
-    assert from_system(system) == symmetric_modal(*p.args())
+    # from_system follows the system's gravity_stiffness (True by default)
+    assert from_system(system) == symmetric_modal(*p.args(), gravity=True)
+    paper = replace(system, gravity_stiffness=False)
+    assert from_system(paper) == symmetric_modal(*p.args())
     _, k, _ = matrices(system)
     # Assembly sums four terms per entry: agreement to a few ulps of the
     # diagonal scale; RTOL is far looser than needed.
@@ -387,7 +391,9 @@ def test_from_system_rejects_non_paper_systems() -> None:
     assert from_system(build(p, rotations=turned)) is None
     # 180 deg about z leaves every support's stiffness as it was.
     flipped = rotation_matrix(np.tile([0.0, 0.0, 180.0], (4, 1)))
-    assert from_system(build(p, rotations=flipped)) == symmetric_modal(*p.args())
+    assert from_system(build(p, rotations=flipped)) == symmetric_modal(
+        *p.args(), gravity=True
+    )
     kr = np.full((4, 3), 1e3)
     assert from_system(System(**{**base.__dict__, "kr": kr})) is None
 

@@ -13,6 +13,17 @@ convention; where a printed equation is wrong the code uses the corrected
 form and says so (``docs/paper-errata.md``). The derivations of the forced
 cases the paper leaves out are in ``docs/closed-forms.md``.
 
+With ``gravity=True`` (what :func:`from_system` passes for a platform with
+``gravity_stiffness``) the load stiffness of the weight
+(:mod:`eli_vib.physics.gravity`) enters exactly: the four supports carry
+``W/4`` each a depth ``h`` under the CM, which adds ``-W h`` (``W = m g``) to
+the rocking stiffnesses ``K[phi_x, phi_x]`` and ``K[phi_y, phi_y]`` and
+nothing else. The paper's formulas (``gravity=False``, the default of the
+functions here) are its idealisation, which leaves the weight out.
+A squared pulsation that the weight makes negative is an unstable motion:
+its pulsation is reported as 0 and its signed square (``p1_sq`` ...) is
+negative (:data:`GRAVITY_KEYS`).
+
 All functions are pure; pulsations are angular [rad/s].
 
 References
@@ -28,7 +39,7 @@ import math
 
 import numpy as np
 
-from eli_vib import DOF_NAMES
+from eli_vib import DOF_NAMES, STANDARD_GRAVITY
 from eli_vib.design import System
 from eli_vib.physics.rigid_body import matrices
 
@@ -54,7 +65,24 @@ MODAL_KEYS: tuple[str, ...] = (
     "mu3",
     "mu4",
 )
-"""Keys of :func:`symmetric_modal`'s result, in the paper's order."""
+"""Keys of :func:`symmetric_modal`'s result from the paper, in its order."""
+
+GRAVITY_KEYS: tuple[str, ...] = (
+    "weight_h",
+    "load_factor",
+    "p1_sq",
+    "p2_sq",
+    "p3_sq",
+    "p4_sq",
+    "p5_sq",
+    "p6_sq",
+)
+"""Keys :func:`symmetric_modal` adds after :data:`MODAL_KEYS`: the load
+stiffness ``W h`` taken off each rocking stiffness [N m/rad] (0 without
+gravity), the load factor ``4 kz min(a, b)^2 / (W h)`` (the multiple of the
+weight at which the platform tips; ``inf`` where the weight does not
+overturn it) and the signed squares of ``p1 ... p6`` [rad^2/s^2] (negative:
+an unstable motion, whose pulsation is reported as 0)."""
 
 LOADS: tuple[str, ...] = ("Mx", "My", "Mz", "Fx", "Fy", "Fz")
 """Harmonic loads at the CM that :func:`symmetric_forced` accepts."""
@@ -94,7 +122,9 @@ def _pair(
     Parameters
     ----------
     d11, d22 : float
-        Diagonal of ``D = A^-1 C``: the squared uncoupled pulsations [rad^2/s^2].
+        Diagonal of ``D = A^-1 C``: the squared uncoupled pulsations
+        [rad^2/s^2]; ``d11 >= 0`` (a translation), ``d22`` negative where the
+        weight overturns the rocking.
     d12, d21 : float
         Off-diagonal of ``D`` (``d12 d21 >= 0`` for this platform).
     coupling : float
@@ -105,7 +135,8 @@ def _pair(
     Returns
     -------
     lam1, lam2 : float
-        Squared pulsations, ``lam1 <= lam2`` [rad^2/s^2].
+        Squared pulsations, ``lam1 <= lam2`` [rad^2/s^2]; ``lam2 >= 0``,
+        ``lam1`` negative for an unstable motion.
     mu1, mu2 : float or None
         ``v_2 / v_1`` of each eigenvector ``[1, mu]``; ``None`` where the
         eigenvector has no first component (uncoupled rotational mode) or is
@@ -115,10 +146,19 @@ def _pair(
     # Discriminant sqrt((d11 - d22)^2 + 4 d12 d21) of eqs. (18), (29); hypot
     # avoids overflow and keeps full relative accuracy.
     root = math.hypot(delta, coupling)
-    # Larger root of eqs. (18), (29): a sum of non-negative terms.
-    lam2 = 0.5 * (d11 + d22 + root)
-    # Smaller root as (product of roots) / (larger root), eqs. (15), (26).
-    lam1 = product / lam2 if lam2 > 0.0 else 0.0
+    if d22 >= 0.0:
+        # Larger root of eqs. (18), (29): a sum of non-negative terms.
+        lam2 = 0.5 * (d11 + d22 + root)
+    else:
+        # The weight made the rocking term negative (d11 >= 0 always): the
+        # same root as d11 + (root + delta) / 2, with root + delta =
+        # coupling^2 / (root - delta), all terms non-negative (no
+        # cancellation); coupling / (root - delta) <= 1 (no overflow).
+        lam2 = d11 + 0.5 * coupling * (coupling / (root - delta))
+    # Smaller root as (product of roots) / (larger root), eqs. (15), (26);
+    # lam2 >= d11 >= 0, and lam2 = 0 only uncoupled with d11 = 0, where the
+    # other root is d22 (<= 0).
+    lam1 = product / lam2 if lam2 > 0.0 else d11 + d22
     if d12 == 0.0 or d21 == 0.0:
         # Uncoupled (h = 0 or k_x = 0): v = [1, 0] for the translation,
         # [0, 1] (ratio undefined) for the rotation.
@@ -152,15 +192,20 @@ def _squares(
     kx: float,
     ky: float,
     kz: float,
+    gravity: bool = False,
 ) -> dict[str, float | None]:
     """Squared pulsations, coupling terms and ratios (see symmetric_modal)."""
     _check(mass, jx, jy, jz, (a, b, h), (kx, ky, kz))
+    # The load stiffness of the weight: -W h on each rocking term (module doc).
+    g_h = STANDARD_GRAVITY * h if gravity else 0.0  # W h / m [m^2/s^2]
     # Table 1, uncoupled pulsations (squared) [rad^2/s^2].
     p_x2 = 4.0 * kx / mass  # Eq. (17) notation, p_X = 2 sqrt(k_x / m)
     p_y2 = 4.0 * ky / mass  # Eq. (28) notation, p_Y = 2 sqrt(k_y / m)
     p_z2 = 4.0 * kz / mass  # Eq. (35)
-    p_phix2 = 4.0 * (b * b * kz + h * h * ky) / jx  # Eq. (28) notation
-    p_phiy2 = 4.0 * (h * h * kx + a * a * kz) / jy  # Eq. (17) notation
+    # Eq. (28) notation, with gravity (4 (b^2 k_z + h^2 k_y) - W h) / J_x
+    p_phix2 = 4.0 * (b * b * kz + h * h * ky) / jx - mass * g_h / jx
+    # Eq. (17) notation, with gravity (4 (h^2 k_x + a^2 k_z) - W h) / J_y
+    p_phiy2 = 4.0 * (h * h * kx + a * a * kz) / jy - mass * g_h / jy
     p_phiz2 = 4.0 * (a * a * ky + b * b * kx) / jz  # Eq. (37)
     # Table 1, coupling terms (the paper's definitions and signs).
     alpha_1 = -4.0 * h * kx / mass
@@ -175,8 +220,9 @@ def _squares(
         alpha_2,
         # 2 sqrt(alpha_1 alpha_2), eq. (18)
         8.0 * abs(h) * kx / math.sqrt(mass * jy),
-        # p_X^2 p_phi_y^2 - alpha_1 alpha_2 = 16 a^2 k_x k_z / (m J_y), eq. (15)
-        16.0 * a * a * kx * kz / (mass * jy),
+        # p_X^2 p_phi_y^2 - alpha_1 alpha_2 = 16 a^2 k_x k_z / (m J_y), eq. (15);
+        # with gravity 4 k_x (4 a^2 k_z - W h) / (m J_y)
+        16.0 * a * a * kx * kz / (mass * jy) - 4.0 * kx * g_h / jy,
     )
     # (Y, phi_x): D_2 of eq. (24), corrected: d12 = -beta_1, d21 = -beta_2
     # (see docs/paper-errata.md).
@@ -187,8 +233,9 @@ def _squares(
         -beta_2,
         # 2 sqrt(beta_1 beta_2), eq. (29)
         8.0 * abs(h) * ky / math.sqrt(mass * jx),
-        # p_Y^2 p_phi_x^2 - beta_1 beta_2 = 16 b^2 k_y k_z / (m J_x), eq. (26)
-        16.0 * b * b * ky * kz / (mass * jx),
+        # p_Y^2 p_phi_x^2 - beta_1 beta_2 = 16 b^2 k_y k_z / (m J_x), eq. (26);
+        # with gravity 4 k_y (4 b^2 k_z - W h) / (m J_x)
+        16.0 * b * b * ky * kz / (mass * jx) - 4.0 * ky * g_h / jx,
     )
     return {
         "p_X2": p_x2,
@@ -209,7 +256,27 @@ def _squares(
         "mu2": mu2,
         "mu3": mu3,
         "mu4": mu4,
+        "weight_h": mass * g_h,
+        "load_factor": symmetric_load_factor(mass, a, b, h, kz) if gravity else None,
     }
+
+
+def symmetric_load_factor(
+    mass: float, a: float, b: float, h: float, kz: float
+) -> float:
+    """Multiple of the weight at which the symmetric platform tips over.
+
+    The smallest ``lambda > 0`` making ``K + lambda K_g`` singular: the
+    (Y, phi_x) pair's determinant ``4 k_y (4 b^2 k_z - lambda W h)`` (and the
+    (X, phi_y) one's with ``a``) vanishes at ``lambda = 4 k_z b^2 / (W h)``,
+    whatever ``k_x, k_y``, so ``4 k_z min(a, b)^2 / (W h)``; ``inf`` for
+    ``h <= 0`` (the supports at or above the CM: the weight does not
+    overturn), 0 for ``k_z = 0`` under a CM above the supports.
+    """
+    if h <= 0.0:
+        return math.inf
+    w_h = mass * STANDARD_GRAVITY * h
+    return 4.0 * kz * min(a * a, b * b) / w_h
 
 
 def symmetric_modal(
@@ -223,11 +290,15 @@ def symmetric_modal(
     kx: float,
     ky: float,
     kz: float,
+    *,
+    gravity: bool = False,
 ) -> dict[str, float | None]:
     """Eigenpulsations and eigenvector ratios of the symmetric platform.
 
     Implements section 2.2 and Table 1 of [1]_, with eqs. (21), (22), (24),
-    (32) and (33) corrected (``docs/paper-errata.md``).
+    (32) and (33) corrected (``docs/paper-errata.md``); with ``gravity`` the
+    same formulas with the load stiffness ``-W h`` in both rocking terms
+    (see the module doc).
 
     Parameters
     ----------
@@ -241,11 +312,18 @@ def symmetric_modal(
         Depth of the support plane below the CM (supports at ``z = -h``) [m].
     kx, ky, kz : float
         Stiffness of each of the four supports along x, y, z [N/m].
+    gravity : bool
+        Include the load stiffness of the weight (``W = m g``, standard
+        gravity): ``p_phi_x^2 = (4 (b^2 k_z + h^2 k_y) - W h) / J_x``,
+        ``p_phi_y^2 = (4 (h^2 k_x + a^2 k_z) - W h) / J_y`` and the pairs'
+        products ``4 k_y (4 b^2 k_z - W h) / (m J_x)``,
+        ``4 k_x (4 a^2 k_z - W h) / (m J_y)``. False (the default) is the
+        paper's idealisation.
 
     Returns
     -------
     dict of str to float or None
-        Keys :data:`MODAL_KEYS`:
+        Keys :data:`MODAL_KEYS`, then :data:`GRAVITY_KEYS`:
 
         - ``p_X, p_Y, p_Z, p_phi_x, p_phi_y, p_phi_z``: uncoupled pulsations
           [rad/s];
@@ -261,7 +339,14 @@ def symmetric_modal(
           horizontal stiffness) the pure-rotation mode has ``X = 0``
           (``Y = 0``), and if its pulsation equals the translational one
           the eigenvectors are not unique and both ratios are ``None``; the
-          pure-translation mode then has ratio ``0.0``.
+          pure-translation mode then has ratio ``0.0``;
+        - ``weight_h`` = ``W h`` [N m/rad] (0.0 without gravity),
+          ``load_factor`` (:func:`symmetric_load_factor`; None without
+          gravity), ``p1_sq ... p6_sq`` the signed squares of ``p1 ... p6``
+          [rad^2/s^2]. Where a square is negative (the weight overturns that
+          motion: unstable) the pulsation is 0 and the square says by how
+          much (``sqrt(-p_sq)`` is the rate of divergence [1/s]); the
+          uncoupled ``p_phi_x``, ``p_phi_y`` are 0 likewise.
 
     Raises
     ------
@@ -290,12 +375,16 @@ def symmetric_modal(
     >>> round(r["p_Z"], 6), r["mu1"], r["mu2"]
     (20.0, 0.0, None)
     """
-    s = _squares(mass, jx, jy, jz, a, b, h, kx, ky, kz)
+    s = _squares(mass, jx, jy, jz, a, b, h, kx, ky, kz, gravity)
 
-    def root(key: str) -> float:
+    def square(key: str) -> float:
         value = s[key]
         assert value is not None
-        return math.sqrt(value)
+        return value
+
+    def root(key: str) -> float:
+        # an unstable motion (negative square, gravity only) has no pulsation
+        return math.sqrt(max(square(key), 0.0))
 
     return {
         "p_X": root("p_X2"),  # Table 1: 2 sqrt(k_x / m)
@@ -318,6 +407,14 @@ def symmetric_modal(
         "mu2": s["mu2"],  # Eq. (22), corrected: see docs/paper-errata.md
         "mu3": s["mu3"],  # Eq. (32), corrected: see docs/paper-errata.md
         "mu4": s["mu4"],  # Eq. (33), corrected: see docs/paper-errata.md
+        "weight_h": s["weight_h"],
+        "load_factor": s["load_factor"],
+        "p1_sq": square("lam1"),
+        "p2_sq": square("lam2"),
+        "p3_sq": square("lam3"),
+        "p4_sq": square("lam4"),
+        "p5_sq": square("p_Z2"),
+        "p6_sq": square("p_phi_z2"),
     }
 
 
@@ -335,6 +432,8 @@ def symmetric_forced(
     ky: float,
     kz: float,
     amplitude: float = 1.0,
+    *,
+    gravity: bool = False,
 ) -> dict[str, np.ndarray]:
     """Undamped steady-state amplitudes under a harmonic load at the CM.
 
@@ -355,6 +454,9 @@ def symmetric_forced(
         The platform, as in :func:`symmetric_modal` [kg, kg m^2, m, N/m].
     amplitude : float
         Load amplitude ``M_0`` [N m] or ``F_0`` [N].
+    gravity : bool
+        Include the load stiffness ``-W h`` of the weight in the rocking
+        terms (as :func:`symmetric_modal`); False is the paper.
 
     Returns
     -------
@@ -396,7 +498,7 @@ def symmetric_forced(
     """
     if load not in LOADS:
         raise ValueError(f"load must be one of {', '.join(LOADS)}, got {load!r}")
-    s = _squares(mass, jx, jy, jz, a, b, h, kx, ky, kz)
+    s = _squares(mass, jx, jy, jz, a, b, h, kx, ky, kz, gravity)
     sq = {k: float(v) for k, v in s.items() if v is not None}
     w2 = np.asarray(omega, dtype=float) ** 2
     out = {name: np.zeros_like(w2) for name in DOF_NAMES}
@@ -496,6 +598,19 @@ def symmetric_stiffness(
     return k
 
 
+def symmetric_load_stiffness(mass: float, h: float) -> np.ndarray:
+    """Load stiffness of the weight on the paper's four supports, 6x6.
+
+    Each support carries ``W/4`` (``W = m g``) at ``(+-a, +-b, -h)``: the
+    general ``K_g`` of :func:`eli_vib.physics.gravity.geometric_stiffness`
+    reduces to ``-W h`` on ``phi_x`` and ``phi_y`` (``a`` and ``b`` cancel in
+    the sums) and 0 elsewhere [N m/rad].
+    """
+    k = np.zeros((6, 6))
+    k[3, 3] = k[4, 4] = -mass * STANDARD_GRAVITY * h + 0.0
+    return k
+
+
 def from_system(system: System) -> dict[str, float | None] | None:
     """Closed-form modal quantities of a platform built on the paper's layout.
 
@@ -507,15 +622,18 @@ def from_system(system: System) -> dict[str, float | None] | None:
     Returns
     -------
     dict or None
-        :func:`symmetric_modal` of the system, or ``None`` when the closed
-        forms do not apply: ``system.symmetric`` is not set, the inertia
+        :func:`symmetric_modal` of the system, with the load stiffness of
+        the weight when ``system.gravity_stiffness`` (``gravity=True``: the
+        numeric modes include it then), or ``None`` when the closed
+        forms do not apply: ``system.symmetric`` is not set, a support is an
+        air spring or has a frequency-dependent stiffness, the inertia
         tensor is not diagonal, or the assembled stiffness matrix (which
         also sees rotated support axes, rotational stiffness and any extra
         support) differs from eq. (3) of the layout, all to
         :data:`MATCH_RTOL`.
     """
     layout = system.symmetric
-    if layout is None:
+    if layout is None or system.air is not None or system.dynamic:
         return None
     j = np.asarray(system.inertia, dtype=float)
     jd = np.diag(j)
@@ -543,4 +661,5 @@ def from_system(system: System) -> dict[str, float | None] | None:
         kx,
         ky,
         kz,
+        gravity=system.gravity_stiffness,
     )
