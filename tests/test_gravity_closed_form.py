@@ -112,7 +112,7 @@ def test_the_issues_table_tips_and_says_so() -> None:
 
 def test_hand_2x2_of_y_phi_x() -> None:
     """K = [[4ky, 4ky h], [4ky h, 4ky h^2 + 4kz b^2 - W h]], M = diag(m, Jx)."""
-    m, jx, jy, jz, a, b, h, kx, ky, kz = CASES[1]
+    m, jx, _jy, _jz, a, b, h, kx, ky, kz = CASES[1]
     w = m * G
     k11, k12, k22 = 4 * ky, 4 * ky * h, 4 * ky * h * h + 4 * kz * b * b - w * h
     # det(K - lam M) = m Jx lam^2 - (m k22 + Jx k11) lam + (k11 k22 - k12^2)
