@@ -783,3 +783,44 @@ def test_bad_isolator_input_is_one_positioned_line(capsys, name):
 
 def test_bad_isolator_corpus_is_complete():
     assert sorted(BAD_CASES) == sorted(p.name for p in BAD.glob("*.yaml"))
+
+
+def test_simulate_total_loads_are_the_history_extremes(tmp_path, capsys):
+    # Free bounce from Z = +1 mm, no damping, symmetric: Z(t) = 1 mm cos(w t)
+    # (Z decoupled; the load stiffness has no Z term). Each support's
+    # compression is W/4 - kz Z(t): min W/4 - kz mm at t = 0, max W/4 + kz mm
+    # at t = T/2, a sample with dt = T/100 (cos(pi + 1e-16) = -1 to 1e-32).
+    m, kz, z0 = 1000.0, 2.5e5, 1.0e-3
+    period = 2 * math.pi / math.sqrt(4 * kz / m)
+    path = write(
+        tmp_path, symmetric_yaml(m, (0.6, 0.7, 0.8), 0.8, 0.6, 0.2, (1e5, 1e5, kz))
+    )
+    code, out, err = cli(
+        capsys,
+        "simulate",
+        path,
+        "--initial",
+        f"Z={z0!r}",
+        "--duration",
+        repr(period),
+        "--dt",
+        repr(period / 100),
+        "--history",
+        "--format",
+        "json",
+    )
+    assert code == 0, err
+    doc = json.loads(out)
+    loads = doc["support_loads"]
+    assert len(loads) == 4
+    static = m * G / 4
+    for name, v in loads.items():
+        # 1e-9 of kz z0: the exact recursion of an undamped mode (no drift)
+        assert v["static"] == pytest.approx(static, rel=1e-12)
+        assert v["min"] == pytest.approx(static - kz * z0, abs=1e-9 * kz * z0)
+        assert v["max"] == pytest.approx(static + kz * z0, abs=1e-9 * kz * z0)
+        # against the history itself: its force extremes, either sign convention
+        force = np.array(doc["history"]["supports"][name]["force"]["z"], dtype=float)
+        assert max(abs(force.max()), abs(force.min())) == pytest.approx(
+            v["max"] - static, rel=1e-12
+        )
