@@ -16,7 +16,11 @@ _NO_EQUILIBRIUM = (
 
 
 def deflection_check(result: ModalResult, limits: Limits) -> list[CheckResult]:
-    """Largest static displacement of the CM and the supports under gravity."""
+    """Largest static displacement of the CM and the supports under gravity.
+
+    Levelled air springs have no static sag (their valves hold them at their
+    design height): the limit does not apply to them, and the check says so.
+    """
     limit = limits.max_deflection
     if limit is None:
         return []
@@ -25,8 +29,11 @@ def deflection_check(result: ModalResult, limits: Limits) -> list[CheckResult]:
     if q0 is None:
         return [CheckResult(name, False, None, limit, None, _NO_EQUILIBRIUM, "static")]
     system = result.system
-    points = np.vstack([np.zeros((1, 3)), np.asarray(system.positions, float)])
-    where = ["the CM", *(f"support '{s}'" for s in system.support_names)]
+    levelled = set(() if system.air is None else system.air.index)
+    keep = [i for i in range(len(system.support_names)) if i not in levelled]
+    positions = np.asarray(system.positions, float)[keep].reshape(-1, 3)
+    points = np.vstack([np.zeros((1, 3)), positions])
+    where = ["the CM", *(f"support '{system.support_names[i]}'" for i in keep)]
     u = point_transform(points) @ np.asarray(q0, dtype=float)  # (n + 1, 3)
     mag = np.linalg.norm(u, axis=1)
     i = int(np.argmax(mag))
@@ -37,6 +44,11 @@ def deflection_check(result: ModalResult, limits: Limits) -> list[CheckResult]:
         f"largest static displacement under gravity {si(value, 'm')} at "
         f"{where[i]} is {word} the {si(limit, 'm')} limit"
     )
+    if levelled:
+        detail += (
+            "; the air springs are levelled by their valves (no static sag): "
+            "the limit does not apply to them"
+        )
     return [
         CheckResult(
             name, passed, value, limit, upper_margin(value, limit), detail, "static"

@@ -17,6 +17,7 @@ import numpy as np
 
 from eli_vib.design import AirSprings, System
 from eli_vib.errors import FieldError
+from eli_vib.physics import air as air_physics
 
 if TYPE_CHECKING:  # the models (pydantic) are not imported on a cache hit
     from eli_vib.config.models_base import Support
@@ -98,6 +99,7 @@ def air_springs(
                 f"valve{'s' if len(unused) > 1 else ''} {', '.join(unused)} "
                 "fill no air spring",
             )
+    _one_exponent(supports, index, valve_of, order)
     air = [supports[i].air for i in index]
     return AirSprings(
         index=tuple(index),
@@ -113,6 +115,26 @@ def air_springs(
     )
 
 
+def _one_exponent(
+    supports: Sequence[Support],
+    index: Sequence[int],
+    valve_of: Sequence[int],
+    order: Sequence[str],
+) -> None:
+    """The air springs of one valve share their air: one polytropic exponent."""
+    first: dict[int, int] = {}
+    for i, g in zip(index, valve_of, strict=True):
+        a, j = supports[i].air, first.setdefault(g, i)
+        b = supports[j].air
+        if a is not None and b is not None and a.polytropic != b.polytropic:
+            raise FieldError(
+                ("supports", i, "air", "polytropic"),
+                f"the air springs of valve '{order[g]}' share their air: give them "
+                f"one polytropic exponent ({a.polytropic:g} here, "
+                f"{b.polytropic:g} on supports[{j}])",
+            )
+
+
 def load_ratings(
     supports: Sequence[Support],
 ) -> tuple[tuple[float | None, float | None], ...] | None:
@@ -126,9 +148,100 @@ def load_ratings(
     return tuple(out)
 
 
+LOW_PRESSURE_PA = 0.5e5
+"""Gauge pressure below which an air spring is doubtful (area in cm^2?) [Pa]."""
+HIGH_PRESSURE_PA = 10e5
+"""Gauge pressure above which an air spring is doubtful (overloaded?) [Pa]."""
+
+
+def check_air(system: System) -> None:
+    """Refuse air springs without a levelled equilibrium.
+
+    Raises
+    ------
+    FieldError
+        An air spring that is not upright, a valve whose springs would be in
+        tension (zero or negative pressure), fewer than three valves with
+        nothing else to carry the tilt, valves whose centres are collinear.
+    """
+    air = system.air
+    if air is None:
+        return
+    try:
+        air_physics.statics(system)
+    except air_physics.AirStaticsError as exc:
+        where: tuple[str | int, ...] = ("supports",)
+        if exc.kind == "tilted" and exc.valve is not None:
+            where = ("supports", air.index[exc.valve], "orientation")
+        elif exc.kind == "tension" and exc.valve is not None:
+            first = air.index[list(air.valve).index(exc.valve)]
+            where = ("supports", first, "air")
+        raise FieldError(where, str(exc)) from None
+
+
 def doubts(system: System, where: Callable[[tuple[str | int, ...]], str]) -> list[str]:
     """Warnings about the isolators of a built system (positioned by ``where``).
 
     ``where(path)`` gives ``file:line:col: field.path`` of a field path.
+    Air springs: a gauge pressure outside 0.5-10 bar, more than three valves
+    (the split of the weight is not determined by them), mechanical supports
+    that the valves leave without static load.
     """
-    return []
+    air = system.air
+    if air is None:
+        return []
+    try:
+        state = air_physics.statics(system)
+    except air_physics.AirStaticsError:
+        return []  # refused by check_air
+    out = []
+    for j, i in enumerate(air.index):
+        p = float(state.pressure_pa[air.valve[j]])
+        if LOW_PRESSURE_PA <= p <= HIGH_PRESSURE_PA:
+            continue
+        load = p * float(air.area[j])
+        why = (
+            "is the area in m^2 (not cm^2)?"
+            if p < LOW_PRESSURE_PA
+            else "is the isolator overloaded, or the area too small?"
+        )
+        out.append(
+            f"{where(('supports', i, 'air', 'area'))}: air spring "
+            f"'{system.support_names[i]}' carries {load:.4g} N over "
+            f"{float(air.area[j]):.4g} m^2, a gauge pressure of {p / 1e5:.3g} bar, "
+            f"outside the usual {LOW_PRESSURE_PA / 1e5:g}-{HIGH_PRESSURE_PA / 1e5:g} "
+            f"bar: {why}"
+        )
+    n_v = len(air.valves)
+    if state.method == "elastic split":
+        out.append(
+            f"{where(('supports',))}: {n_v} levelling valves do not determine how "
+            "the weight is shared between them (real systems use 3): the loads "
+            "are the elastic split, each valve's air springs as one spring at "
+            "its pressure"
+        )
+    if state.method != "supports":
+        out += _unloaded(system, where)
+    return out
+
+
+def _unloaded(
+    system: System, where: Callable[[tuple[str | int, ...]], str]
+) -> list[str]:
+    """Mechanical supports that would carry weight, left unloaded by the valves."""
+    air = system.air
+    is_air = set(() if air is None else air.index)
+    out = []
+    for i, name in enumerate(system.support_names):
+        rot = system.rotations[i]
+        vertical = float(np.sum(system.k[i] * rot[2] ** 2))
+        tilt = float(np.sum(system.kr[i] * (rot[0] ** 2 + rot[1] ** 2)))
+        if i in is_air or (vertical <= 0 and tilt <= 0):
+            continue
+        out.append(
+            f"{where(('supports', i))}: support '{name}' carries no static load: "
+            "the levelling valves hold the platform at its design position, where "
+            "its spring is taken at the length the file describes (a preload set "
+            "when it is installed is not modelled)"
+        )
+    return out

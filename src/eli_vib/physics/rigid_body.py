@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from eli_vib.design import BASE_INPUTS, Drive, System
+from eli_vib.physics import air as air_springs
 from eli_vib.physics.arrays import (
     ComplexArray,
     FloatArray,
@@ -179,11 +180,28 @@ def matrices(system: System) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     -------
     M, K, C : ndarray, shape (6, 6)
         [kg, kg m^2], [N/m, N/rad, N m/rad] and [N s/m ...].
+
+    Raises
+    ------
+    eli_vib.physics.air.AirStaticsError
+        For air springs without a levelled equilibrium (their stiffness
+        follows from their pressure, hence from the static loads).
+
+    Notes
+    -----
+    Air springs (``system.air``) add each valve's shared-air stiffness
+    ``n p_abs / V b b^T`` and their pendulum stages' ``P / L``
+    (:func:`eli_vib.physics.air.stiffness`).
     """
     m = mass_matrix(system.mass, system.inertia)
-    k = support_matrix(system.positions, system.rotations, system.k, system.kr)
     c = support_matrix(system.positions, system.rotations, system.c)
-    return m, k, c
+    if system.air is None:
+        k = support_matrix(system.positions, system.rotations, system.k, system.kr)
+        return m, k, c
+    k_axes, rows, weights = air_springs.stiffness(system)
+    k = support_matrix(system.positions, system.rotations, k_axes, system.kr)
+    k += np.einsum("g,gi,gj->ij", weights, rows, rows)
+    return m, 0.5 * (k + k.T), c
 
 
 REALISABILITY_RTOL = 1e-6
@@ -313,14 +331,23 @@ def support_constraints(system: System) -> Constraints:
 
     One row per support axis with a positive translational stiffness
     (``R_a^T G(r)``) and per axis with a positive rotational stiffness
-    (``[0, R_a^T]``); see :class:`eli_vib.physics.modal.Constraints`.
+    (``[0, R_a^T]``); see :class:`eli_vib.physics.modal.Constraints`. Air
+    springs add one row per levelling valve (its members' areas times their
+    own-z rows, :func:`eli_vib.physics.air.group_rows`), weighted by its
+    ``n p_abs / V``, and their pendulum stages to the axes' stiffness.
     """
     g = point_transform(system.positions)  # (n, 3, 6)
     trans = np.einsum("nja,njk->nak", system.rotations, g)  # (n, 3 axes, 6)
     rot = np.zeros_like(trans)
     rot[:, :, 3:] = np.transpose(system.rotations, (0, 2, 1))
     rows = np.concatenate([trans.reshape(-1, 6), rot.reshape(-1, 6)])
-    weights = np.concatenate([system.k.reshape(-1), system.kr.reshape(-1)])
+    k_axes = system.k
+    extra_rows, extra_weights = np.zeros((0, 6)), np.zeros(0)
+    if system.air is not None:
+        k_axes, extra_rows, extra_weights = air_springs.stiffness(system)
+    weights = np.concatenate([k_axes.reshape(-1), system.kr.reshape(-1)])
+    rows = np.concatenate([rows, extra_rows])
+    weights = np.concatenate([weights, extra_weights])
     keep = weights > 0
     radius = float(np.max(np.linalg.norm(system.positions, axis=1), initial=0.0))
     return Constraints(rows[keep], weights[keep], radius if radius > 0 else 1.0)
@@ -342,7 +369,18 @@ def support_reactions(system: System, q: np.ndarray) -> np.ndarray:
         Reaction of each support along its own axes [N]; positive local z
         pushes the body along the support's +z axis (compression of an
         upright spring), negative means the support is in tension.
+
+    Notes
+    -----
+    With air springs ``q`` is measured from the design position: an air
+    spring pushes with its static load ``p A`` (the levelled statics,
+    :func:`eli_vib.physics.air.statics`) less the linear change of its
+    valve's shared pressure, and the pendulum stages add ``-P/L u``
+    laterally (:func:`eli_vib.physics.air.reactions_at`).
     """
+    if system.air is not None:
+        state = air_springs.statics(system)
+        return air_springs.reactions_at(system, q, state.pressure_pa)
     u = point_transform(system.positions) @ q  # (n, 3) body axes
     u_local = np.einsum("nji,nj->ni", system.rotations, u)
     return -system.k * u_local + 0.0  # + 0.0 turns -0.0 into 0.0
