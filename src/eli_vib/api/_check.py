@@ -5,18 +5,25 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from eli_vib.analysis import modal as modal_analysis  # called as .modal: patchable
+from eli_vib.analysis.modal import ModalResult
 from eli_vib.api._common import Note, file_only, tell, warn
-from eli_vib.checks import limit_problems, run_checks, sort_for_report
+from eli_vib.checks import all_checks, limit_problems, sort_for_report
+from eli_vib.checks.stability import responds
+from eli_vib.checks.support_load import wanted as loads_wanted
 from eli_vib.config.build import DEFAULT_FILE
 from eli_vib.config.limits import load_check
-from eli_vib.config.seismic import limits_case
+from eli_vib.config.seismic import limits_case, resolve
 from eli_vib.design import Design
 from eli_vib.errors import EliVibError, InputError, UsageError
 from eli_vib.report import check as report
 from eli_vib.report.check import FileReport
 from eli_vib.report.common import to_json
+
+if TYPE_CHECKING:
+    from eli_vib.analysis.simulate import SimulationResult
 
 
 @dataclass
@@ -140,12 +147,16 @@ def _one(
     problems = limit_problems(result, job.limits)
     if problems:
         raise InputError(problems)
+    loads = loads_wanted(result, job.limits) and responds(result)
     case = limits_case(job.design, job.limits)
     quake = job.design.seismic
+    if case is None and loads and quake is not None:
+        case = resolve(quake)  # the seismic case of the support loads
     if case is not None and quake is not None and quake.file is not None:
         inputs.append(quake.file)
+    simulation = _simulation(job.design, result, inputs, note) if loads else None
     try:
-        checked = run_checks(result, job.limits, case)
+        checked = all_checks(result, job.limits, case, simulation)
     except ValueError as exc:  # a mode outside a seismic spectrum table
         where = quake.origin.get("file", "") if quake else ""
         raise UsageError(f"{where + ': ' if where else ''}{exc}") from None
@@ -159,3 +170,44 @@ def _one(
     tell(note, warnings)
     title = job.design.system.name or Path(source).stem
     return FileReport(source, title, sort_for_report(checked), warnings=warnings)
+
+
+HISTORY_NUMBERS = 20_000_000
+"""Most samples (steps x support axes) of the support forces kept for the
+exact extremes of a ``simulate:`` run's loads (160 MB); beyond, the run keeps
+no history and the loads are bounded by ``+-`` the peak force."""
+
+
+def _simulation(
+    design: Design, result: ModalResult, inputs: list[str | None], note: Note
+) -> SimulationResult | None:
+    """The platform file's ``simulate:`` run, for the support loads (or None).
+
+    Its records join ``inputs``; a loss factor (no time-domain meaning) is
+    refused as ``simulate`` refuses it.
+    """
+    if design.simulate is None:
+        return None
+    # deferred: the time-domain code (about 20 ms) only for such a platform
+    from eli_vib.analysis.simulate import simulate as time_history
+    from eli_vib.config.simulate import build
+
+    spec = design.simulate
+    inputs.extend(g.file for g in spec.ground)
+    job = build(design, result.modes.frequency_hz, spec, note=note)
+    channels = 18 + 6 * len(design.system.points) + 6 * len(design.system.support_names)
+    keep = (job.n_steps + 1) * channels <= HISTORY_NUMBERS
+    try:
+        return time_history(
+            design,
+            job.dt_s,
+            job.n_steps,
+            ground_acceleration=job.ground or None,
+            load=job.load,
+            x0=job.x0,
+            v0=job.v0,
+            history=keep,
+            modal_result=result,
+        )
+    except ValueError as exc:  # e.g. a loss factor, which has no time domain
+        raise UsageError(f"the platform's simulate: section: {exc}") from None

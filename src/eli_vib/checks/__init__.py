@@ -8,8 +8,10 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 from eli_vib.analysis.modal import ModalResult
+from eli_vib.analysis.seismic import seismic
 from eli_vib.checks.forces import support_force_checks
 from eli_vib.checks.modal import (
     avoid_checks,
@@ -23,6 +25,7 @@ from eli_vib.checks.seismic import seismic_checks, seismic_result
 from eli_vib.checks.specs import (
     HUMAN_WEIGHTINGS,
     KINDS,
+    MIN_LOAD_FACTOR,
     AvoidBand,
     CheckResult,
     GroundCheck,
@@ -33,8 +36,15 @@ from eli_vib.checks.specs import (
     SeismicLimits,
     SeismicPointCheck,
     SupportForceCheck,
+    SupportLoadCheck,
 )
+from eli_vib.checks.stability import responds, stability_check
 from eli_vib.checks.static import deflection_check, tension_checks
+from eli_vib.checks.support_load import (
+    static_rating_doubts,
+    support_load_checks,
+)
+from eli_vib.checks.support_load import wanted as loads_wanted
 from eli_vib.checks.vibration import (
     GroundResponse,
     ground_checks,
@@ -43,6 +53,9 @@ from eli_vib.checks.vibration import (
     human_response,
 )
 from eli_vib.design import SeismicCase
+
+if TYPE_CHECKING:  # the time-domain code loads only when a check runs it
+    from eli_vib.analysis.simulate import SimulationResult
 
 
 def limit_problems(result: ModalResult, limits: Limits) -> list[str]:
@@ -55,7 +68,10 @@ def limit_problems(result: ModalResult, limits: Limits) -> list[str]:
 
 
 def run_checks(
-    result: ModalResult, limits: Limits, seismic_case: SeismicCase | None = None
+    result: ModalResult,
+    limits: Limits,
+    seismic_case: SeismicCase | None = None,
+    simulation: SimulationResult | None = None,
 ) -> list[CheckResult]:
     """Evaluate every set limit against a modal result.
 
@@ -64,7 +80,14 @@ def run_checks(
     adjacent pair of non-rigid modes for separation; per non-rigid mode for
     decoupling; one for the static deflection; per support for tension (one
     overall when there is no static equilibrium); per (ground check, point
-    axis); per human check. Results come in that order.
+    axis); per human check; per support force limit; per seismic limit; per
+    bound of each support load limit and load rating. Results come in that
+    order. The built-in stability check is :func:`all_checks`'s.
+
+    On a platform that is unstable under its weight (with the load stiffness
+    in its modes) the checks that need a response (ground, human, support
+    force, seismic, the dynamic cases of the support loads) are left out:
+    that response does not exist (the stability check says so).
 
     Parameters
     ----------
@@ -75,13 +98,16 @@ def run_checks(
     limits : Limits
         Design limits; unset ones are not checked.
     seismic_case : SeismicCase, optional
-        The platform's seismic case (needed when ``limits.seismic`` is set).
+        The platform's seismic case (needed when ``limits.seismic`` is set;
+        with support loads checked, their seismic case).
+    simulation : SimulationResult, optional
+        The platform's ``simulate:`` run (a case of the support loads).
 
     Returns
     -------
     list of CheckResult
     """
-    return [
+    out = [
         *frequency_checks(result, limits),
         *mode_checks(result, limits),
         *avoid_checks(result, limits),
@@ -89,10 +115,43 @@ def run_checks(
         *decoupling_checks(result, limits),
         *deflection_check(result, limits),
         *tension_checks(result, limits),
+    ]
+    loads = loads_wanted(result, limits)
+    if not responds(result):
+        if loads:
+            why = "static load only: the platform is unstable"
+            out += support_load_checks(
+                result, limits, [], dynamic=False, why_static=why
+            )
+        return out
+    quake = seismic_result(result, limits, seismic_case)
+    if quake is None and loads and seismic_case is not None:
+        quake = seismic(result, result.damping, seismic_case)
+    out += [
         *ground_checks(result, limits),
         *human_checks(result, limits),
         *support_force_checks(result, limits),
-        *seismic_checks(result, limits, seismic_result(result, limits, seismic_case)),
+        *seismic_checks(result, limits, quake if limits.seismic else None),
+    ]
+    if loads:
+        cases = [] if quake is None else quake.load_cases()
+        sim = None if simulation is None else simulation.load_case()
+        if sim is not None:
+            cases.append(sim)
+        out += support_load_checks(result, limits, cases)
+    return out
+
+
+def all_checks(
+    result: ModalResult,
+    limits: Limits,
+    seismic_case: SeismicCase | None = None,
+    simulation: SimulationResult | None = None,
+) -> list[CheckResult]:
+    """The built-in stability check, then :func:`run_checks` (what ``check`` runs)."""
+    return [
+        stability_check(result, limits),
+        *run_checks(result, limits, seismic_case, simulation),
     ]
 
 
@@ -129,6 +188,7 @@ def unique_names(results: Sequence[CheckResult]) -> list[CheckResult]:
 __all__ = [
     "HUMAN_WEIGHTINGS",
     "KINDS",
+    "MIN_LOAD_FACTOR",
     "AvoidBand",
     "CheckResult",
     "GroundCheck",
@@ -140,9 +200,13 @@ __all__ = [
     "SeismicLimits",
     "SeismicPointCheck",
     "SupportForceCheck",
+    "SupportLoadCheck",
+    "all_checks",
     "ground_response",
     "human_response",
     "limit_problems",
     "run_checks",
     "sort_for_report",
+    "stability_check",
+    "static_rating_doubts",
 ]

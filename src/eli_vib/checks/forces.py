@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -10,6 +11,7 @@ from eli_vib import AXES
 from eli_vib.analysis.modal import ModalResult
 from eli_vib.checks.common import num, upper_margin
 from eli_vib.checks.specs import CheckResult, Limits, SupportForceCheck
+from eli_vib.design import Drive
 from eli_vib.physics.peaks import frequency_grid
 from eli_vib.physics.rigid_body import (
     ground_displacement,
@@ -25,13 +27,13 @@ REFINE_POINTS = 201
 first pass's largest force."""
 
 
-def _forces(
-    result: ModalResult, check: SupportForceCheck, f_hz: np.ndarray
+def force_amplitudes(
+    result: ModalResult, drives: Sequence[Drive], f_hz: np.ndarray
 ) -> np.ndarray:
     """Force amplitude of every support axis (3 n, n_freq) [N]."""
     system = result.system
     omega = 2.0 * np.pi * f_hz
-    drives = list(check.drives)
+    drives = list(drives)
     load = load_vector(drives)
     floor = ground_displacement(drives, omega)
     q = result.response_model.response(omega, load, floor)
@@ -75,13 +77,13 @@ def support_force_checks(result: ModalResult, limits: Limits) -> list[CheckResul
             f = np.array([lo])
         else:
             f = frequency_grid(lo, hi, BAND_POINTS, True, result.modes.frequency_hz)
-        force = _forces(result, check, f)[rows]
+        force = force_amplitudes(result, check.drives, f)[rows]
         k = int(np.argmax(np.max(force, axis=0)))
         if lo != hi and math.isfinite(float(force[:, k].max())):
             fine = np.geomspace(
                 f[max(k - 1, 0)], f[min(k + 1, len(f) - 1)], REFINE_POINTS
             )
-            fine_force = _forces(result, check, fine)[rows]
+            fine_force = force_amplitudes(result, check.drives, fine)[rows]
             kk = int(np.argmax(np.max(fine_force, axis=0)))
             if fine_force[:, kk].max() > force[:, k].max():
                 f, force, k = fine, fine_force, kk
@@ -121,3 +123,25 @@ def support_force_checks(result: ModalResult, limits: Limits) -> list[CheckResul
             )
         )
     return out
+
+
+def largest_amplitudes(
+    result: ModalResult, drives: Sequence[Drive], f_from_hz: float, f_to_hz: float
+) -> np.ndarray:
+    """Largest force amplitude of every support axis over a band (n, 3) [N].
+
+    At one frequency when ``f_from_hz == f_to_hz``; over a band on the grid of
+    :func:`support_force_checks`, each row's maximum refined between the
+    neighbours of its grid maximum.
+    """
+    n = len(result.system.support_names)
+    if f_from_hz == f_to_hz:
+        return force_amplitudes(result, drives, np.array([f_from_hz])).reshape(n, 3)
+    f = frequency_grid(f_from_hz, f_to_hz, BAND_POINTS, True, result.modes.frequency_hz)
+    force = force_amplitudes(result, drives, f)
+    best = np.max(force, axis=1)
+    where = np.argmax(force, axis=1)
+    for k in np.unique(where[np.isfinite(best) & (best > 0)]):
+        fine = np.geomspace(f[max(k - 1, 0)], f[min(k + 1, len(f) - 1)], REFINE_POINTS)
+        best = np.maximum(best, np.max(force_amplitudes(result, drives, fine), axis=1))
+    return best.reshape(n, 3)

@@ -401,6 +401,10 @@ def to_limits(
         human=tuple(human),
         support_force=tuple(forces),
         seismic=_seismic_limits(limits.seismic, system, (*base, "seismic")),
+        support_load=tuple(_support_loads(limits, system, base, excitations, origin)),
+        stability_min_load_factor=checks.MIN_LOAD_FACTOR
+        if limits.stability is None
+        else limits.stability.min_load_factor,
     )
 
 
@@ -440,6 +444,60 @@ def _support_forces(
             )
         )
     return forces
+
+
+def _support_loads(
+    limits: models.Limits,
+    system: System,
+    base: Loc,
+    excitations: tuple[Drive, ...],
+    origin: Callable[[Loc], str],
+) -> list[checks.SupportLoadCheck]:
+    """The ``support_load`` entries as checks (harmonic case: the given drives)."""
+    given = limits.support_load
+    if given is None:
+        return []
+    listed = isinstance(given, list)
+    out = []
+    for i, sl in enumerate(given if listed else [given]):
+        loc = (*base, "support_load", i) if listed else (*base, "support_load")
+        if sl.support is not None and sl.support not in system.support_names:
+            known = ", ".join(system.support_names[:10])
+            raise FieldError(
+                (*loc, "support"), f"no support '{sl.support}' (supports: {known})"
+            )
+        drives: tuple[Drive, ...] = ()
+        lo = hi = None
+        if sl.at_hz is not None or sl.band is not None:
+            lo, hi = (sl.at_hz, sl.at_hz) if sl.band is None else sl.band
+            if sl.excitation is not None:
+                ex = (
+                    sl.excitation
+                    if isinstance(sl.excitation, list)
+                    else [sl.excitation]
+                )
+                drives = tuple(to_drives(ex, system.points, (*loc, "excitation")))
+            else:
+                drives = excitations
+            if not drives:
+                raise FieldError(
+                    (*loc, "at_hz" if sl.band is None else "band"),
+                    "no excitation for the harmonic case: give 'excitation' here "
+                    "or 'excitations:' in the platform file",
+                )
+        out.append(
+            checks.SupportLoadCheck(
+                support=sl.support,
+                axis=sl.axis,
+                min_n=sl.min,
+                max_n=sl.max,
+                drives=drives,
+                f_from_hz=lo,
+                f_to_hz=hi,
+                origin=origin(loc),
+            )
+        )
+    return out
 
 
 def _seismic_limits(

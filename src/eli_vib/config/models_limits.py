@@ -265,6 +265,51 @@ class SupportForceLimit(Strict):
         return self
 
 
+class SupportLoadLimit(Strict):
+    """Total (static + dynamic) load of the supports along one of their own axes."""
+
+    min: Annotated[float, Field(allow_inf_nan=False)] | None = 0.0
+    """Smallest load [N] (compression positive along own z); the default 0
+    means no lift-off; ``null`` checks no lower bound."""
+    max: Annotated[float, Field(allow_inf_nan=False)] | None = None
+    """Largest load [N] (compression positive along own z)."""
+    support: str | None = None
+    """Only this support (by name); default every support."""
+    axis: Axis = "z"
+    """The supports' own axis (default z, the compression axis)."""
+    at_hz: FrequencyHz | None = None
+    """Also the harmonic case of ``excitation`` (default the platform's
+    ``excitations``) at this frequency [Hz]: static +- the force amplitude."""
+    band: Annotated[list[FrequencyHz], Field(min_length=2, max_length=2)] | None = None
+    """Or the largest amplitude over this band ``[from, to]`` [Hz]."""
+    excitation: one_or_list(Excitation) | None = None  # type: ignore[valid-type]
+    """The load(s) or floor motion(s) of the harmonic case (with ``at_hz`` or
+    ``band``)."""
+
+    @model_validator(mode="after")
+    def _bounds(self) -> SupportLoadLimit:
+        if self.min is None and self.max is None:
+            raise ValueError("give 'min', 'max' or both")
+        if self.min is not None and self.max is not None and self.min > self.max:
+            raise ValueError(f"'min' ({self.min:g}) is above 'max' ({self.max:g})")
+        if self.at_hz is not None and self.band is not None:
+            raise ValueError("give at most one of 'at_hz' and 'band'")
+        if self.band is not None and not self.band[0] < self.band[1]:
+            raise ValueError("'band' must be [from, to] with from < to")
+        if self.excitation is not None and self.at_hz is None and self.band is None:
+            raise ValueError("an 'excitation' needs 'at_hz' or 'band'")
+        return self
+
+
+class StabilityLimit(Strict):
+    """The margin of the built-in stability check (it runs on every platform)."""
+
+    min_load_factor: Annotated[float, Field(ge=1, allow_inf_nan=False)] = 1.5
+    """Least load factor: the multiple of the weight at which the platform
+    would tip (1.5: the CM may sit 50 % higher, or the vertical stiffness be
+    a third lower, than modelled before it tips)."""
+
+
 class SeismicStrokeLimit(Strict):
     """Largest support deformation in the seismic case."""
 
@@ -352,6 +397,11 @@ class Limits(Strict):
     seismic: SeismicLimits | None = None
     """Peaks of the seismic case (response-spectrum analysis with the
     platform's ``seismic:`` section)."""
+    support_load: one_or_list(SupportLoadLimit) | None = None  # type: ignore[valid-type]
+    """Total support loads (static + seismic, ``simulate:`` and harmonic
+    cases) between ``min`` (default 0: no lift-off) and ``max`` [N]."""
+    stability: StabilityLimit | None = None
+    """The margin of the built-in stability check (default 1.5)."""
 
     def is_empty(self) -> bool:
         """True when no check at all is asked for."""
@@ -364,6 +414,8 @@ class Limits(Strict):
             or self.response
             or self.support_force
             or self.seismic
+            or self.support_load
+            or self.stability
             or (self.static and (self.static.max_deflection or self.static.no_tension))
         )
 

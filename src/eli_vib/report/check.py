@@ -21,6 +21,7 @@ if TYPE_CHECKING:
     from rich.console import Console
 
 CHECK_UNITS = {
+    "stability": "1",
     "frequency": "Hz",
     "mode": "Hz",
     "avoid": "1",
@@ -35,6 +36,7 @@ CHECK_UNITS = {
     "seismic_force": "N",
     "seismic_displacement": "m",
     "seismic_acceleration": "m/s^2",
+    "support_load": "N",
 }
 """Unit of each check kind's value and limit ("1": a ratio or fraction)."""
 
@@ -45,7 +47,7 @@ def check_quantity(kind: str, value: float | None, digits: int = 4) -> str:
         return "—"
     if kind in ("avoid", "decoupling") and math.isfinite(value):
         return f"{fmt(100 * value, digits)} %"
-    if kind == "separation":
+    if kind in ("separation", "stability"):
         return f"{fmt(value, digits)} x"
     if kind == "ground" and math.isfinite(value):  # VC curves are read in µm/s
         return f"{fmt(1e6 * value, digits)} µm/s"
@@ -79,8 +81,9 @@ def check_payload(
     """The JSON document of ``eli-vib check``.
 
     Keys (contract): ``passed`` and ``checks[{name, passed, value, limit,
-    margin, detail}]``; also ``kind`` and ``unit`` per check, a ``summary``
-    and the ``warnings`` printed on stderr.
+    margin, detail}]``; also ``kind`` and ``unit`` per check (and ``case``,
+    the load case that governs, where a check has several: the support
+    loads), a ``summary`` and the ``warnings`` printed on stderr.
     """
     failed = sum(not r.passed for r in results)
     return {
@@ -98,6 +101,7 @@ def check_payload(
                 "detail": r.detail,
                 "kind": r.kind,
                 "unit": CHECK_UNITS.get(r.kind, ""),
+                **({} if r.case is None else {"case": r.case}),
             }
             for r in results
         ],
@@ -156,7 +160,7 @@ def check_table(
                 digits = distinct_digits(r.value, r.limit)
                 t.add_row(
                     "pass" if r.passed else "FAIL",
-                    r.name,
+                    r.name if r.case is None else f"{r.name} ({r.case})",
                     check_quantity(r.kind, r.value, digits),
                     check_quantity(r.kind, r.limit, digits),
                     margin_text(r.margin),
