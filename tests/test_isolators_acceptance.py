@@ -227,9 +227,11 @@ def test_tall_table_fails_check_and_says_what_to_change(tmp_path, capsys):
     # What to change, by hand (lambda = 1 is the tipping point, 1.5 the
     # default margin): the largest CM height 4 kz b^2/(lambda W), the
     # smallest half-spacing sqrt(lambda W h/(4 kz)), the smallest kz
-    # lambda W h/(4 b^2). The message must give at least one of them
+    # lambda W h/(4 b^2), or the factors on kz (lambda/lambda_0) and on the
+    # spacing (its square root). The message must give at least one of them
     # (3 significant figures, as any table would print them).
     w = 1200.0 * G
+    lam0 = 4 * 2.66e4 * 0.09 / (w * 1.0)  # the load factor now, 0.814
     hints = []
     for lam in (1.0, 1.5):
         hints += [
@@ -237,6 +239,8 @@ def test_tall_table_fails_check_and_says_what_to_change(tmp_path, capsys):
             math.sqrt(lam * w * 1.0 / (4 * 2.66e4)),
             2 * math.sqrt(lam * w * 1.0 / (4 * 2.66e4)),
             lam * w * 1.0 / (4 * 0.09),
+            lam / lam0,  # "supports 1.23x as stiff"
+            math.sqrt(lam / lam0),  # "supports 1.11x as far apart"
         ]
     numbers = [
         float(x)
@@ -312,7 +316,7 @@ def test_hanging_body_is_a_compound_pendulum(tmp_path, capsys):
     m, rho, length = 50.0, 0.2, 1.5
     k_stiff, k_yaw = 1.0e10, 1.0e2  # a small yaw spring against the free phi_z
     text = (
-        f"body:\n  mass: {m}\n  radii_of_gyration: {{x: {rho}, y: {rho}, z: 0.3}}\n"
+        f"body:\n  mass: {m}\n  radii_of_gyration: {{x: {rho}, y: {rho}, z: 0.25}}\n"
         "supports:\n"
         f"  - {{position: [0, 0, {length}], "
         f"stiffness: {{x: {k_stiff}, y: {k_stiff}, z: {k_stiff}}},\n"
@@ -360,6 +364,7 @@ def test_gravity_stiffness_false_is_the_paper(tmp_path, capsys):
 
 
 def air_support(name, pos, area, volume, *, valve=None, n=1.4, pend=None, lateral=None):
+    pos, area, volume = [float(x) for x in pos], float(area), float(volume)
     air = f"{{area: {area!r}, volume: {volume!r}, polytropic: {n!r}"
     air += f", pendulum_length: {pend!r}}}" if pend else "}"
     line = f"  - name: {name}\n    position: [{pos[0]!r}, {pos[1]!r}, {pos[2]!r}]\n"
@@ -824,3 +829,37 @@ def test_simulate_total_loads_are_the_history_extremes(tmp_path, capsys):
         assert max(abs(force.max()), abs(force.min())) == pytest.approx(
             v["max"] - static, rel=1e-12
         )
+
+
+def test_tolerance_study_gives_the_probability_of_instability(tmp_path, capsys):
+    # lambda = 4 kz b^2/(W h) is proportional to kz: nominal 1.05, kz uniform
+    # +-10 % -> lambda uniform on [0.945, 1.155]; with the margin at 1 the
+    # stability check fails with P = (1 - 0.945)/0.21 = 0.2619.
+    m, radii, a, b, h = 1200.0, (0.5, 0.8, 0.9), 0.9, 0.3, 1.0
+    kz = 1.05 * m * G * h / (4 * b * b)
+    text = symmetric_yaml(m, radii, a, b, h, (2e4, 2e4, kz)) + (
+        "limits:\n  frequency_hz: {min: 0.01}\n  stability: {min_load_factor: 1.0}\n"
+    )
+    path = write(tmp_path, text)
+    code, out, err = cli(
+        capsys,
+        "study",
+        path,
+        "--tolerance",
+        "supports.symmetric.stiffness.z=±10%",
+        "--samples",
+        "4096",
+        "--seed",
+        "3",
+        "--format",
+        "json",
+    )
+    assert code == 0, err
+    probs = json.loads(out)["failure_probability"]
+    stab = {k: p for k, p in probs.items() if k.startswith("stability")}
+    assert stab, probs
+    # scrambled Sobol in 1D: the error of a fraction is ~1/N; 0.01 is ample
+    # and far from 0 or 1 (the test can fail both ways).
+    want = (1 - 0.945) / 0.21
+    for p in stab.values():
+        assert p == pytest.approx(want, abs=0.01)
