@@ -18,6 +18,7 @@ from eli_vib.analysis.loads import LoadCase, loads_payload, symmetric_case
 from eli_vib.analysis.modal import ModalResult
 from eli_vib.design import SEISMIC_DIRECTIONS as DIRECTIONS
 from eli_vib.design import Damping, SeismicCase, SpectrumLike
+from eli_vib.physics import air
 from eli_vib.physics.code_spectra import (
     EC8_CODE_RANGE_S,
     TableSpectrum,
@@ -162,10 +163,10 @@ class _Rows:
     """Each mode's unit contribution to each row (n_modes, rows)."""
     points: slice
     supports: slice
-    k: np.ndarray
-    """Stiffness of each support row [N/m]."""
-    loss: np.ndarray
-    """Loss-factor stiffness ``eta k`` of each support row [N/m]."""
+    f_phi: np.ndarray
+    """Each mode's unit contribution to each support row's elastic force
+    (n_modes, 3 n_supports) [N per unit modal coordinate]: ``k`` times the
+    stroke, or an air spring's share of its valve's pressure change."""
     c: np.ndarray
     """Damper of each support row [N s/m]."""
     eta: float
@@ -182,13 +183,15 @@ def _rows(modal: ModalResult, damping: Damping) -> _Rows:
     rows += list(g_sup)
     b = np.concatenate(rows)
     n_pts, n_sup = len(system.points), len(system.support_names)
-    k_rows = system.k.reshape(-1)
+    if system.air is None:
+        f_rows = system.k.reshape(-1)[:, None] * g_sup.reshape(-1, 6)
+    else:  # an air spring's force follows its valve's shared pressure
+        f_rows = air.force_rows(system).reshape(-1, 6)
     return _Rows(
         b_phi=(b @ modal.modes.shapes).T,
         points=slice(6, 6 + 3 * n_pts),
         supports=slice(6 + 3 * n_pts, 6 + 3 * n_pts + 3 * n_sup),
-        k=k_rows,
-        loss=k_rows * float(damping.eta or 0.0),
+        f_phi=(f_rows @ modal.modes.shapes).T,
         c=system.c.reshape(-1),
         eta=float(damping.eta or 0.0),
     )
@@ -285,12 +288,14 @@ def _direction(
     # factor and dampers), a quarter period apart in each mode
     stroke_modal = u_modal[live][:, rows.supports]
     w_live = omega[live][:, None]
-    elastic = combine_modes(stroke_modal * rows.k, rho)
+    spring = rows.f_phi[live] * q[live][:, None]
+    elastic = combine_modes(spring, rho)
     dissipative = combine_modes(
-        stroke_modal * (rows.loss[None, :] + w_live * rows.c[None, :]), rho
+        rows.eta * spring + stroke_modal * w_live * rows.c[None, :], rho
     )
     force = np.hypot(elastic, dissipative)
-    carries = (rows.k > 0) | (rows.c > 0)  # axes that pass a force at all
+    # axes that pass a force at all
+    carries = np.any(rows.f_phi != 0, axis=0) | (rows.c > 0)
     force = np.where(unbounded[rows.supports] & carries, np.inf, force)
     base, warnings = _base_shear(
         modal, spectrum, i, q, zeta_s, read, gamma, rho, rows.eta
