@@ -29,7 +29,14 @@ def make_system(
     orientations: np.ndarray | None = None,
     kr: np.ndarray | None = None,
     c: np.ndarray | None = None,
+    gravity: bool = False,
 ) -> System:
+    """A System from arrays.
+
+    ``gravity`` False by default: these systems test the elastic model
+    against references that leave the weight out (the paper's idealisation);
+    the load stiffness has its own tests (tests/test_gravity.py).
+    """
     positions = np.asarray(positions, dtype=float)
     n = len(positions)
     k = np.broadcast_to(np.asarray(k, dtype=float), (n, 3)).copy()
@@ -47,6 +54,7 @@ def make_system(
         kr=np.zeros((n, 3)) if kr is None else np.broadcast_to(kr, (n, 3)).copy(),
         c=np.zeros((n, 3)) if c is None else np.broadcast_to(c, (n, 3)).copy(),
         support_names=tuple(f"s{i}" for i in range(n)),
+        gravity_stiffness=gravity,
     )
 
 

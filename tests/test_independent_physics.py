@@ -101,6 +101,7 @@ def test_stiffness_and_damping_matrices_from_scratch():
 
 def test_yaml_orientation_gives_the_documented_axes_and_frequencies(tmp_path):
     lines = [
+        "gravity_stiffness: false",  # the oracle's K is the supports' alone
         "body:",
         f"  mass: {MASS}",
         "  inertia: {xx: 820.0, yy: 1540.0, zz: 1790.0, xy: -65.0, xz: 110.0, "

@@ -40,9 +40,13 @@ F_Z = math.sqrt(4 * KZ / MASS) / (2 * math.pi)  # bounce mode [Hz]
 
 
 def platform_text(*, damping: str = "", extra: str = "", points: bool = True) -> str:
-    """YAML of the small symmetric platform; ``damping`` is per support."""
+    """YAML of the small symmetric platform; ``damping`` is per support.
+
+    Without the load stiffness: the references are the paper's closed forms.
+    """
     text = (
         "name: small symmetric\n"
+        "gravity_stiffness: false\n"
         "body:\n"
         f"  mass: {MASS}\n"
         f"  radii_of_gyration: {{x: {RADII[0]}, y: {RADII[1]}, z: {RADII[2]}}}\n"

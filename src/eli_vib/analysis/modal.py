@@ -6,6 +6,7 @@ harmonic response model once, on first use, and shares it.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Any
@@ -13,14 +14,17 @@ from typing import Any
 import numpy as np
 
 from eli_vib import STANDARD_GRAVITY
+from eli_vib.analysis import stability as stab
 from eli_vib.design import NO_DAMPING, Damping, Design, System
 from eli_vib.physics.closed_form import from_system
 from eli_vib.physics.frf import ResponseModel, response_model
+from eli_vib.physics.gravity import geometric_stiffness, load_factor
 from eli_vib.physics.modal import (
     CLUSTER_RTOL,
     Constraints,
     Modes,
     dof_groups,
+    free_directions,
     solve_modes,
 )
 from eli_vib.physics.rigid_body import (
@@ -73,7 +77,15 @@ class ModalResult:
     damping: Damping = NO_DAMPING
     """Modal or structural damping besides the support dampers."""
     constraints: Constraints | None = None
-    """The supports as constraint rows (free directions, by geometry)."""
+    """The supports as constraint rows (free directions, by geometry), with
+    the load stiffness when the modes include it."""
+    elastic_stiffness: np.ndarray | None = None
+    """Stiffness of the supports alone (``stiffness_matrix`` is the total)."""
+    gravity_matrix: np.ndarray | None = None
+    """Load (geometric) stiffness of the static support forces, 6x6, whether
+    or not the modes include it (``system.gravity_stiffness``)."""
+    stability: stab.Stability | None = None
+    """Stability under the weight (None without static equilibrium)."""
 
     @cached_property
     def ground_cache(self) -> dict[tuple[Any, ...], Any]:
@@ -113,53 +125,39 @@ def analyse(system: System, damping: Damping = NO_DAMPING) -> ModalResult:
     -------
     ModalResult
     """
-    m, k, c = matrices(system)
+    m, k_e, c = matrices(system)
     constraints = support_constraints(system)
-    modes = solve_modes(m, k, constraints)
-    groups = dof_groups(m, k)
-    warnings: list[str] = []
-
-    free = np.flatnonzero(modes.rigid)
-    if free.size:
-        listing = ", ".join(f"{i + 1} ({modes.labels[i]})" for i in free)
-        warnings.append(
-            f"the supports leave {free.size} direction{'s' if free.size > 1 else ''} "
-            f"free: mode{'s' if free.size > 1 else ''} {listing} "
-            f"{'are' if free.size > 1 else 'is a'} 0 Hz rigid-body mode"
-            f"{'s' if free.size > 1 else ''}"
-        )
-
-    for cluster in modes.repeated:
-        listing = ", ".join(f"{j + 1} ({modes.labels[j]})" for j in cluster)
-        f_hz = float(np.mean(modes.frequency_hz[list(cluster)]))
-        warnings.append(
-            f"modes {listing} have (nearly) repeated frequencies ({f_hz:.6g} Hz, "
-            f"within {CLUSTER_RTOL:g} relative): any combination of them is a "
-            "mode; the shapes reported are the ones aligned with the DOF axes"
-        )
-
+    elastic = solve_modes(m, k_e, constraints)
     weight = system.mass * STANDARD_GRAVITY
-    gravity = np.zeros(6)
-    gravity[2] = -weight
+    warnings: list[str] = []
     q0: np.ndarray | None
     reactions: np.ndarray | None
     try:
-        q0 = static_deflection(
-            k,
-            gravity,
-            free=modes.shapes[:, modes.rigid],
-            mass=m,
-            length=constraints.length,
+        q0, reactions = static_state(
+            system, m, k_e, constraints, elastic.shapes[:, elastic.rigid]
         )
-        reactions = support_reactions(system, q0)
     except ValueError:
         q0 = reactions = None
+    k_g = np.zeros((6, 6)) if reactions is None else load_stiffness(system, reactions)
+    k, modes = k_e, elastic
+    if system.gravity_stiffness and np.any(k_g):
+        k = k_e + k_g
+        constraints = replace(constraints, load=k_g)
+        modes = solve_modes(m, k, constraints)
+    groups = dof_groups(m, k)
+    stability = None
+    if reactions is not None:
+        stability = assess(system, elastic, modes, k_e, k_g, m, constraints)
+    warnings += _mode_warnings(modes)
+    if q0 is None:
         warnings.append(
             "no static equilibrium under gravity: the supports leave the body "
             "free to fall; static deflection and support loads are not reported"
         )
-    if q0 is not None:
+    else:
         warnings += _static_warnings(system, q0)
+    if stability is not None:
+        warnings += _stability_warnings(system, stability)
     warnings += _damping_warnings(modes, c)
     if reactions is not None:
         for name, r in zip(system.support_names, reactions, strict=True):
@@ -196,7 +194,133 @@ def analyse(system: System, damping: Damping = NO_DAMPING) -> ModalResult:
         warnings=warnings,
         damping=damping,
         constraints=constraints,
+        elastic_stiffness=k_e,
+        gravity_matrix=k_g,
+        stability=stability,
     )
+
+
+def static_state(
+    system: System,
+    m: np.ndarray,
+    k_e: np.ndarray,
+    constraints: Constraints,
+    free: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Static displacement under gravity and the supports' reactions (own axes).
+
+    Raises
+    ------
+    ValueError
+        Without static equilibrium (the weight acts along a free direction).
+    """
+    gravity = np.zeros(6)
+    gravity[2] = -system.mass * STANDARD_GRAVITY
+    q0 = static_deflection(k_e, gravity, free=free, mass=m, length=constraints.length)
+    return q0, support_reactions(system, q0)
+
+
+def load_stiffness(system: System, reactions: np.ndarray) -> np.ndarray:
+    """Load stiffness of the static reactions (own axes) at the load points."""
+    forces = np.einsum("nij,nj->ni", system.rotations, reactions)
+    return geometric_stiffness(system.positions, forces)
+
+
+def system_load_factor(system: System) -> float:
+    """The load factor of a platform from scratch (for the advice searches)."""
+    m, k_e, _ = matrices(system)
+    constraints = support_constraints(system)
+    free = free_directions(constraints, list(range(6)))
+    try:
+        _, reactions = static_state(system, m, k_e, constraints, free)
+    except ValueError:
+        return math.nan
+    k_g = load_stiffness(system, reactions)
+    return float(load_factor(k_e, k_g, free if free.shape[1] else None))
+
+
+def assess(
+    system: System,
+    elastic: Modes,
+    modes: Modes,
+    k_e: np.ndarray,
+    k_g: np.ndarray,
+    m: np.ndarray,
+    constraints: Constraints,
+) -> stab.Stability:
+    """Stability of a platform: load factor, diverging motions, advice."""
+    free = elastic.shapes[:, elastic.rigid]
+    factor = float(load_factor(k_e, k_g, free if free.shape[1] else None))
+    total = modes
+    if not system.gravity_stiffness and factor <= 1.0:
+        # name the diverging motions even when the modes leave gravity out
+        total = solve_modes(m, k_e + k_g, replace(constraints, load=k_g))
+    unstable = stab.unstable_modes(total)
+    stable = factor > 1.0 and not unstable
+    height = spacing = None
+    if factor < stab.ADVICE_BELOW:
+        height = stab.critical_height(system, system_load_factor, factor)
+        spacing = stab.critical_spacing(system, system_load_factor, factor)
+    return stab.Stability(
+        gravity_stiffness=system.gravity_stiffness,
+        stable=stable,
+        load_factor=factor,
+        unstable_modes=unstable,
+        lowering=stab.lowering(elastic, total) if total is not elastic else 0.0,
+        stiffness_factor=1.0 / factor if factor > 0 else math.inf,
+        height_m=stab.cm_height(system),
+        critical_height_m=height,
+        spacing_m=stab.footprint_width(system.positions),
+        critical_spacing_factor=spacing,
+    )
+
+
+def _mode_warnings(modes: Modes) -> list[str]:
+    """Free modes and (nearly) repeated frequencies."""
+    warnings = []
+    free = np.flatnonzero(modes.rigid)
+    if free.size:
+        listing = ", ".join(f"{i + 1} ({modes.labels[i]})" for i in free)
+        warnings.append(
+            f"the supports leave {free.size} direction{'s' if free.size > 1 else ''} "
+            f"free: mode{'s' if free.size > 1 else ''} {listing} "
+            f"{'are' if free.size > 1 else 'is a'} 0 Hz rigid-body mode"
+            f"{'s' if free.size > 1 else ''}"
+        )
+    for cluster in modes.repeated:
+        listing = ", ".join(f"{j + 1} ({modes.labels[j]})" for j in cluster)
+        f_hz = float(np.mean(modes.frequency_hz[list(cluster)]))
+        warnings.append(
+            f"modes {listing} have (nearly) repeated frequencies ({f_hz:.6g} Hz, "
+            f"within {CLUSTER_RTOL:g} relative): any combination of them is a "
+            "mode; the shapes reported are the ones aligned with the DOF axes"
+        )
+    return warnings
+
+
+def _stability_warnings(system: System, s: stab.Stability) -> list[str]:
+    """Instability under the weight, and the air-mount spacing rule."""
+    out = []
+    if not s.stable:
+        motions = ", ".join(
+            f"mode {u.mode} ({u.label}, diverging at {u.growth_rate:.3g} 1/s)"
+            for u in s.unstable_modes
+        )
+        out.append(
+            f"the platform is statically unstable under its weight: load factor "
+            f"{s.load_factor:.3g} (it tips at {s.load_factor:.3g} x its weight)"
+            + (f"; {motions}" if motions else "")
+            + f"; it {s.advice()}"
+        )
+    h = s.height_m
+    if h is not None and s.spacing_m is not None and s.spacing_m < stab.CM_RULE * h:
+        out.append(
+            f"the narrowest support spacing, {s.spacing_m:.3g} m, is less than "
+            f"{stab.CM_RULE:g} x the {h:.3g} m height of the centre of mass above "
+            "the supports (the usual rule for air mounts): a high centre of mass "
+            "rocks and can tip; widen the supports or lower the centre of mass"
+        )
+    return out
 
 
 def _static_warnings(system: System, q0: np.ndarray) -> list[str]:

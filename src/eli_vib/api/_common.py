@@ -7,6 +7,7 @@ from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 
+from eli_vib.analysis.modal import ModalResult
 from eli_vib.design import Design
 from eli_vib.errors import EliVibWarning, UsageError
 from eli_vib.report.common import LateProgress
@@ -90,3 +91,16 @@ def progress_bar(label: str, show: bool) -> Iterator[LateProgress | None]:
         yield bar
     finally:
         bar.close()
+
+
+def refuse_unstable(result: ModalResult, command: str) -> None:
+    """Refuse a response analysis of a platform its weight tips over."""
+    st = result.stability
+    if st is None or st.stable:
+        return
+    raise UsageError(
+        f"the platform is statically unstable under its weight (load factor "
+        f"{st.load_factor:.3g}): it has no {command} response to give; it "
+        f"{st.advice()} (`eli-vib modal` says more; `gravity_stiffness: false` "
+        "analyses the idealisation that leaves the weight out)"
+    )

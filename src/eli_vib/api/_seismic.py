@@ -8,7 +8,16 @@ from dataclasses import dataclass
 from eli_vib.analysis import modal as modal_analysis  # called as .modal: patchable
 from eli_vib.analysis.seismic import SeismicResult
 from eli_vib.analysis.seismic import seismic as spectrum_analysis
-from eli_vib.api._common import Guard, Note, Source, file_of, no_guard, tell, warn
+from eli_vib.api._common import (
+    Guard,
+    Note,
+    Source,
+    file_of,
+    no_guard,
+    refuse_unstable,
+    tell,
+    warn,
+)
 from eli_vib.api._modal import load
 from eli_vib.config.seismic import from_flags, resolve
 from eli_vib.design import Design
@@ -135,6 +144,7 @@ def seismic(
     guard(inputs)
     case = resolve(spec)
     modes = modal_analysis.modal(design)
+    refuse_unstable(modes, "seismic")
     try:
         result = spectrum_analysis(modes, design.damping, case)
     except ValueError as exc:  # a period outside a spectrum table

@@ -21,6 +21,7 @@ from eli_vib.api._common import (
     parse_size,
     progress_bar,
     refuse_size,
+    refuse_unstable,
     tell,
     warn,
 )
@@ -181,6 +182,7 @@ def simulate(
     inputs = (file_of(source), *(g.file for g in spec.ground))
     guard(inputs)
     modes = modal_analysis.modal(design)
+    refuse_unstable(modes, "time-history")
     job = build(design, modes.modes.frequency_hz, spec, note=note)
     if history and fmt != "table":
         size = _history_bytes(design, job.n_steps, fmt)

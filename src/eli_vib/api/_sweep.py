@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from eli_vib import DOF_NAMES
+from eli_vib.analysis.modal import analyse
 from eli_vib.analysis.sweep import SweepResult
 from eli_vib.analysis.sweep import sweep as sweep_analysis
 from eli_vib.api._common import (
@@ -17,6 +18,7 @@ from eli_vib.api._common import (
     no_guard,
     parse_size,
     refuse_size,
+    refuse_unstable,
     tell,
     warn,
 )
@@ -160,6 +162,8 @@ def sweep(
             len(design.system.support_names) if supports else 0,
         )
         refuse_size(size, max_output, fmt, "use fewer --points or named points")
-    result = sweep_analysis(design, drives, grid)
+    modes = analyse(design.system, design.damping)
+    refuse_unstable(modes, "steady harmonic")
+    result = sweep_analysis(design, drives, grid, modes)
     tell(note, result.warnings)
     return SweepRun(design, result, inputs, supports)

@@ -64,6 +64,11 @@ class Modes:
         mode and direction; each column sums to the body's mass or inertia.
     rigid : ndarray of bool, shape (n,)
         True where the supports leave that mode free.
+    eigenvalue : ndarray, shape (n,), or None
+        ``omega^2`` [1/s^2] with its sign: negative for a motion the weight
+        overturns (then ``omega`` is 0 and ``unstable`` is True).
+    unstable : ndarray of bool, shape (n,), or None
+        True for a statically unstable motion.
     labels : tuple of str
         DOFs holding at least 10 % of each mode's energy, largest first.
     repeated : tuple of tuple of int
@@ -79,6 +84,8 @@ class Modes:
     rigid: np.ndarray
     labels: tuple[str, ...]
     repeated: tuple[tuple[int, ...], ...] = field(default=())
+    eigenvalue: np.ndarray | None = None
+    unstable: np.ndarray | None = None
 
     @property
     def frequency_hz(self) -> np.ndarray:
@@ -102,11 +109,17 @@ class Constraints:
         Length scale of the layout [m] (largest distance of a support from
         the CM, at least 1e-300), used to compare rotations with
         translations.
+    load : ndarray, shape (6, 6), or None
+        Stiffness besides the rows: the load (geometric) stiffness of the
+        static support forces (:mod:`eli_vib.physics.gravity`), indefinite.
+        A direction the rows leave free is free only if this does not act on
+        it either.
     """
 
     rows: np.ndarray
     weights: np.ndarray
     length: float
+    load: np.ndarray | None = None
 
 
 def dof_groups(m: np.ndarray, k: np.ndarray, tol: float = 1e-12) -> list[list[int]]:
@@ -192,6 +205,14 @@ def free_directions(
         _, sv, vt = np.linalg.svd(rows, full_matrices=full)
         rank = int(np.sum(sv > tol * sv[0]))
         basis = vt[rank:].T
+    load = constraints.load
+    if load is not None and basis.shape[1] and np.any(load[np.ix_(g, g)]):
+        # the load stiffness restrains (or overturns) some of these: only
+        # its null space within them is free
+        lg = load[np.ix_(g, g)] * np.outer(scale, scale)
+        w, v = np.linalg.eigh(basis.T @ lg @ basis)
+        top = float(np.max(np.abs(lg)))
+        basis = basis @ v[:, np.abs(w) <= tol * top]
     return np.asarray(scale[:, None] * basis)
 
 
@@ -224,12 +245,36 @@ def _complement(m: np.ndarray, free: np.ndarray) -> np.ndarray:
 
 
 def _stiffness_quotient(
-    v: np.ndarray, k: np.ndarray, rows: np.ndarray | None, weights: np.ndarray | None
+    v: np.ndarray,
+    k: np.ndarray,
+    rows: np.ndarray | None,
+    weights: np.ndarray | None,
+    load: np.ndarray | None = None,
 ) -> np.ndarray:
     """``v_j^T K v_j`` per column, support by support when rows are given."""
     if rows is None or weights is None:
         return np.asarray(np.einsum("ij,ik,kj->j", v, k, v))
-    return np.asarray(weights @ (rows @ v) ** 2)
+    out = weights @ (rows @ v) ** 2
+    if load is not None:
+        out = out + np.einsum("ij,ik,kj->j", v, load, v)
+    return np.asarray(out)
+
+
+UNSTABLE_RTOL = 1e-12
+"""A mode whose stiffness quotient is below ``-UNSTABLE_RTOL`` times the size
+of its elastic and load parts is unstable: a platform 1e-9 inside its
+stability limit is told apart from one 1e-9 outside."""
+
+
+def _unstable(
+    v: np.ndarray, lam: np.ndarray, constraints: Constraints
+) -> np.ndarray | None:
+    """Which of the modes ``v`` (quotients ``lam``) the load stiffness overturns."""
+    if constraints.load is None:
+        return None
+    elastic = constraints.weights @ (constraints.rows @ v) ** 2
+    load = np.einsum("ij,ik,kj->j", v, constraints.load, v)
+    return np.asarray(lam < -UNSTABLE_RTOL * (elastic + np.abs(load)))
 
 
 def align_cluster(m: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -340,6 +385,7 @@ def solve_modes(
     shapes = np.zeros((n, n))
     rows = None if constraints is None else constraints.rows
     weights = None if constraints is None else constraints.weights
+    load = None if constraints is None else constraints.load
     col = 0
     for g in dof_groups(m, k):
         mg, kg = m[np.ix_(g, g)], k[np.ix_(g, g)]
@@ -366,9 +412,9 @@ def solve_modes(
         rigid[col : col + nf] = True
         full = np.zeros((n, vr.shape[1]))
         full[g, :] = vr
+        floor = -np.inf if load is not None else 0.0  # only the load is negative
         lam[col + nf : col + len(g)] = np.maximum(
-            _stiffness_quotient(full, k, None if rows is None else rows, weights),
-            0.0,
+            _stiffness_quotient(full, k, rows, weights, load), floor
         )
         col += len(g)
     order = np.lexsort((np.arange(n), lam, ~rigid))
@@ -378,7 +424,7 @@ def solve_modes(
     if align:
         free_idx = [int(j) for j in np.flatnonzero(rigid)]
         groups_to_align: list[list[int]] = [free_idx] if len(free_idx) > 1 else []
-        found = clusters(np.where(rigid, 0.0, np.sqrt(lam)))
+        found = clusters(np.where(rigid, 0.0, np.sign(lam) * np.sqrt(np.abs(lam))))
         groups_to_align += found
         repeated = [tuple(int(j) for j in c) for c in found]
         for c in groups_to_align:
@@ -388,7 +434,7 @@ def solve_modes(
             # cluster is ordered by dominant DOF (X, Y, Z, phi_x ...), not by
             # differences below CLUSTER_RTOL: mode numbers stay put as the
             # degeneracy is broken slightly.
-            lam[c] = _stiffness_quotient(shapes[:, c], k, rows, weights)
+            lam[c] = _stiffness_quotient(shapes[:, c], k, rows, weights, load)
             lead = np.argmax(shapes[:, c] * (m @ shapes[:, c]), axis=0)
             shapes[:, c] = shapes[:, c][:, np.argsort(lead, kind="stable")]
             lam[c] = lam[c][np.argsort(lead, kind="stable")]
@@ -409,8 +455,11 @@ def solve_modes(
     # motion of DOF d about the CM, i.e. (M v)_d^2 for v^T M v = 1.
     effective = (mv**2).T
     labels = tuple(mode_label(e) for e in energy)
+    unstable = None if constraints is None else _unstable(shapes, lam, constraints)
     return Modes(
-        omega=np.sqrt(lam),
+        omega=np.sqrt(np.maximum(lam, 0.0)),
+        eigenvalue=lam if load is not None else None,
+        unstable=unstable,
         shapes=shapes,
         energy=energy,
         effective_mass=effective,

@@ -39,9 +39,14 @@ def modal_payload(result: ModalResult, source: str) -> dict[str, Any]:
         "stiffness_matrix": result.stiffness_matrix,
         "damping_matrix": result.damping_matrix,
         "static": _static_payload(result),
+        "gravity_stiffness": sysm.gravity_stiffness,
+        "stability": stability_payload(result),
+        "elastic_stiffness_matrix": result.elastic_stiffness,
+        "gravity_stiffness_matrix": result.gravity_matrix,
         "repeated_modes": [[j + 1 for j in c] for c in modes.repeated],
         "warnings": result.warnings,
     }
+    unstable = _unstable(result)
     for j in range(len(modes.omega)):
         out["modes"].append(
             {
@@ -50,6 +55,7 @@ def modal_payload(result: ModalResult, source: str) -> dict[str, Any]:
                 "omega_rad_s": float(modes.omega[j]),
                 "label": modes.labels[j],
                 "rigid_body": bool(modes.rigid[j]),
+                "unstable": bool(unstable[j]),
                 "shape": dict(zip(DOF_NAMES, modes.shapes[:, j], strict=True)),
                 "energy": dict(zip(DOF_NAMES, modes.energy[j], strict=True)),
                 "effective_mass": dict(
@@ -61,6 +67,78 @@ def modal_payload(result: ModalResult, source: str) -> dict[str, Any]:
     if result.closed_form is not None:
         out["closed_form"] = result.closed_form
     return out
+
+
+def _unstable(result: ModalResult) -> np.ndarray:
+    """Which modes diverge (none when the modes leave gravity out)."""
+    flags = result.modes.unstable
+    return np.zeros(len(result.modes.omega), bool) if flags is None else flags
+
+
+def stability_payload(result: ModalResult) -> dict[str, Any] | None:
+    """The ``stability`` object: ``{stable, load_factor, unstable_modes, ...}``.
+
+    ``load_factor`` is null when the weight only stiffens the platform (no
+    multiple of it tips the platform over).
+    """
+    st = result.stability
+    if st is None:
+        return None
+    finite = np.isfinite(st.load_factor)
+    return {
+        "stable": st.stable,
+        "load_factor": float(st.load_factor) if finite else None,
+        "unstable_modes": [
+            {
+                "mode": u.mode,
+                "label": u.label,
+                "omega_squared": u.eigenvalue,
+                "growth_rate_1_s": u.growth_rate,
+            }
+            for u in st.unstable_modes
+        ],
+        "frequency_lowering": st.lowering,
+        "stiffness_factor_at_limit": float(st.stiffness_factor) if finite else 0.0,
+        "cm_height_m": st.height_m,
+        "critical_cm_height_m": st.critical_height_m,
+        "narrowest_spacing_m": st.spacing_m,
+        "critical_spacing_factor": st.critical_spacing_factor,
+    }
+
+
+def gravity_line(result: ModalResult) -> str | None:
+    """What the load stiffness does to the modes, in one line."""
+    st = result.stability
+    if st is None:
+        return None
+    factor = (
+        f"load factor {st.load_factor:.3g} (tips at {st.load_factor:.3g} x its weight)"
+        if np.isfinite(st.load_factor)
+        else "the weight only stiffens it"
+    )
+    if not st.stable:
+        return (
+            "UNSTABLE under its weight: "
+            + factor
+            + "; "
+            + st.advice()
+            + (
+                ""
+                if st.gravity_stiffness
+                else " (the modes above leave gravity out: gravity_stiffness: false)"
+            )
+        )
+    if not st.gravity_stiffness:
+        return (
+            "gravity left out (gravity_stiffness: false): the modes are the "
+            "idealisation of the literature; " + factor
+        )
+    if st.lowering > 0:
+        return (
+            f"gravity (load stiffness of the weight on the supports) lowers the "
+            f"modes by up to {100 * st.lowering:.3g} %; " + factor
+        )
+    return "gravity (load stiffness): " + factor
 
 
 def _static_payload(result: ModalResult) -> dict[str, Any] | None:
@@ -158,11 +236,12 @@ def _parts(result: ModalResult, all_rows: bool) -> list[Part]:
     if closed is not None:
         columns += [("paper [rad/s]", "left", False), ("rel. diff", "right", False)]
     rows = []
+    unstable = _unstable(result)
     for j in range(len(modes.omega)):
         row = [
             str(j + 1),
-            _freq(float(modes.frequency_hz[j])),
-            _freq(float(modes.omega[j])),
+            "unstable" if unstable[j] else _freq(float(modes.frequency_hz[j])),
+            "—" if unstable[j] else _freq(float(modes.omega[j])),
             modes.labels[j] + (" (free)" if modes.rigid[j] else ""),
             *(_pct(e) for e in modes.energy[j]),
         ]
@@ -190,6 +269,9 @@ def _parts(result: ModalResult, all_rows: bool) -> list[Part]:
                 "(" + ", ".join(DOF_NAMES[i] for i in g) + ")" for g in result.groups
             )
         )
+    line = gravity_line(result)
+    if line is not None:
+        parts.append(line)
     if result.static_deflection is not None and result.reactions is not None:
         q = result.static_deflection
         parts.append(
