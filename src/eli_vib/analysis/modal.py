@@ -16,6 +16,7 @@ import numpy as np
 from eli_vib import STANDARD_GRAVITY
 from eli_vib.analysis import stability as stab
 from eli_vib.design import NO_DAMPING, Damping, Design, System
+from eli_vib.physics import air
 from eli_vib.physics.closed_form import from_system
 from eli_vib.physics.frf import ResponseModel, response_model
 from eli_vib.physics.gravity import geometric_stiffness, load_factor
@@ -86,6 +87,8 @@ class ModalResult:
     or not the modes include it (``system.gravity_stiffness``)."""
     stability: stab.Stability | None = None
     """Stability under the weight (None without static equilibrium)."""
+    valves: tuple[air.ValveSummary, ...] = ()
+    """The levelling valves of the air springs: members, load, pressure."""
 
     @cached_property
     def ground_cache(self) -> dict[tuple[Any, ...], Any]:
@@ -197,6 +200,9 @@ def analyse(system: System, damping: Damping = NO_DAMPING) -> ModalResult:
         elastic_stiffness=k_e,
         gravity_matrix=k_g,
         stability=stability,
+        valves=air.valve_summary(system)
+        if system.air is not None and q0 is not None
+        else (),
     )
 
 
@@ -214,6 +220,8 @@ def static_state(
     ValueError
         Without static equilibrium (the weight acts along a free direction).
     """
+    if system.air is not None:  # levelled by its valves: no sag
+        return air.levelled_statics(system)
     gravity = np.zeros(6)
     gravity[2] = -system.mass * STANDARD_GRAVITY
     q0 = static_deflection(k_e, gravity, free=free, mass=m, length=constraints.length)

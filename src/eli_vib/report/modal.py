@@ -39,6 +39,17 @@ def modal_payload(result: ModalResult, source: str) -> dict[str, Any]:
         "stiffness_matrix": result.stiffness_matrix,
         "damping_matrix": result.damping_matrix,
         "static": _static_payload(result),
+        "valves": [
+            {
+                "valve": v.valve,
+                "members": list(v.members),
+                "load_n": v.load_n,
+                "pressure_pa": v.pressure_pa,
+                "stiffness_n_m": v.stiffness_n_m,
+                "centre": v.centre,
+            }
+            for v in result.valves
+        ],
         "gravity_stiffness": sysm.gravity_stiffness,
         "stability": stability_payload(result),
         "elastic_stiffness_matrix": result.elastic_stiffness,
@@ -135,8 +146,8 @@ def gravity_line(result: ModalResult) -> str | None:
         )
     if st.lowering > 0:
         return (
-            f"gravity (load stiffness of the weight on the supports) lowers the "
-            f"modes by up to {100 * st.lowering:.3g} %; " + factor
+            f"gravity (the load stiffness) lowers the modes by up to "
+            f"{100 * st.lowering:.3g} %; " + factor
         )
     return "gravity (load stiffness): " + factor
 
@@ -274,18 +285,44 @@ def _parts(result: ModalResult, all_rows: bool) -> list[Part]:
         parts.append(line)
     if result.static_deflection is not None and result.reactions is not None:
         q = result.static_deflection
-        parts.append(
-            Unwrapped(
-                "static deflection under gravity: "
-                + ", ".join(
-                    f"{n} = {fmt(v)} {'m' if i < 3 else 'rad'}"
-                    for i, (n, v) in enumerate(zip(DOF_NAMES, q, strict=True))
-                    if abs(v) > 1e-12 * max(np.abs(q).max(), 1e-300)
-                )
-            )
+        moved = ", ".join(
+            f"{n} = {fmt(v)} {'m' if i < 3 else 'rad'}"
+            for i, (n, v) in enumerate(zip(DOF_NAMES, q, strict=True))
+            if abs(v) > 1e-12 * max(np.abs(q).max(), 1e-300)
         )
+        if not moved and result.valves:
+            moved = "none (levelled by the valves)"
+        parts.append(Unwrapped("static deflection under gravity: " + (moved or "0")))
         parts.append(_support_table(result, all_rows))
+        if result.valves:
+            parts.append(_valve_table(result))
     return parts
+
+
+def _valve_table(result: ModalResult) -> Table:
+    """Each levelling valve: its air springs, load, pressure and stiffness."""
+    columns = [
+        ("valve", "left", False),
+        ("air springs", "left", False),
+        ("load [N]", "right", False),
+        ("pressure [bar]", "right", False),
+        ("stiffness [N/m]", "right", False),
+    ]
+    rows = [
+        [
+            v.valve,
+            ", ".join(v.members),
+            fmt(v.load_n),
+            f"{v.pressure_pa / 1e5:.3g}",
+            fmt(v.stiffness_n_m),
+        ]
+        for v in result.valves
+    ]
+    return Table(
+        "Levelling valves (gauge pressure; heave stiffness of each group)",
+        columns,
+        rows,
+    )
 
 
 def _support_table(result: ModalResult, all_rows: bool = False) -> Table:
