@@ -11,7 +11,9 @@ from dataclasses import replace
 from typing import TYPE_CHECKING
 
 from eli_vib.analysis.modal import ModalResult
-from eli_vib.analysis.seismic import seismic
+from eli_vib.analysis.seismic import (
+    seismic as spectrum_analysis,
+)  # not .seismic: a submodule
 from eli_vib.checks.forces import support_force_checks
 from eli_vib.checks.modal import (
     avoid_checks,
@@ -126,7 +128,7 @@ def run_checks(
         return out
     quake = seismic_result(result, limits, seismic_case)
     if quake is None and loads and seismic_case is not None:
-        quake = seismic(result, result.damping, seismic_case)
+        quake = spectrum_analysis(result, result.damping, seismic_case)
     out += [
         *ground_checks(result, limits),
         *human_checks(result, limits),
