@@ -352,3 +352,28 @@ def test_bad_support_load_limits_are_positioned(tmp_path, capsys, limits, messag
     assert code == 2
     assert message in err and f"{path}:" in err
     assert len(err.strip().splitlines()) == 1
+
+
+def test_cli_check_runs_the_simulate_section(tmp_path, capsys):
+    """An undamped free bounce from Z = z0: load = static - kz z0 cos(w t).
+
+    Its smallest value is the first sample (t = 0, exact); its largest lies
+    within a sample of the trough, so below static + kz z0 by at most
+    1 - cos(w dt / 2) of the swing.
+    """
+    z0, dt = 1e-3, 1e-3
+    path = write(tmp_path, 1e-3, "  support_load: {max: 1.0e5}")
+    text = path.read_text(encoding="utf-8")
+    text += f"simulate:\n  initial: {{displacement: {{Z: {z0}}}}}\n  duration: 2\n  dt: {dt}\n"
+    path.write_text(text, encoding="utf-8")
+    code, out, err = run_cli(["check", str(path), "--format", "json"], capsys)
+    assert code == 0, err
+    by = {c["name"]: c for c in json.loads(out)["checks"]}
+    low, high = by["support_load: supports z, min"], by["support_load: supports z, max"]
+    swing = KZ * z0
+    assert low["case"] == high["case"] == "simulate"
+    # 1e-9: round-off of the recursion at t = 0
+    assert low["value"] == pytest.approx(10220.0 - swing, rel=1e-9)
+    w = math.sqrt(4 * KZ / (4 * 10220.0 / G))
+    assert 10220.0 + swing * math.cos(w * dt / 2) - 1e-6 <= high["value"]
+    assert high["value"] <= 10220.0 + swing + 1e-6
