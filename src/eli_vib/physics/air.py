@@ -343,6 +343,8 @@ def _with_supports(
     _, _, vt = np.linalg.svd(b, full_matrices=True)
     null = vt[b.shape[0] :].T  # (6, 6 - n_v): the motions the valves leave
     loads = np.zeros(len(system.support_names))
+    length = max(float(np.max(np.abs(system.positions), initial=0.0)), 1e-300)
+    scale = np.array([1.0, 1.0, 1.0, length, length, length])  # rotations as m
     for _ in range(MAX_ITERATIONS):
         _, km = _mechanical(system, lateral_stiffness(system, loads))
         kn = null.T @ km @ null
@@ -350,8 +352,14 @@ def _with_supports(
         d = np.sqrt(np.where(np.diag(kn) > 0, np.diag(kn), 1.0))
         w, v = np.linalg.eigh(kn / np.outer(d, d))
         keep = w > _FREE_RTOL * max(float(w.max()), 0.0)
+        # a tilt (or heave) that nothing carries: the platform is free to tilt
+        # whatever its load (the weight would tip it: no levelled state)
+        free = (null @ (v[:, ~keep] / d[:, None])) * scale[:, None]
+        norms = np.linalg.norm(free, axis=0)
+        tilt = np.linalg.norm(free[2:5], axis=0) > 1e-6 * norms
         on_free = v[:, ~keep].T @ (fn / d)
-        if np.any(np.abs(on_free) > 1e-9 * weight / float(np.mean(d))):
+        loaded = np.abs(on_free) > 1e-9 * weight / float(np.mean(d))
+        if np.any(tilt | loaded):
             n_v = len(air.valves)
             raise AirStaticsError(
                 f"{n_v} levelling valve{'s' if n_v > 1 else ''} cannot level a "
