@@ -88,7 +88,7 @@ class AirStaticsError(ValueError):
         self.valve = valve
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # arrays: no field-wise ==
 class ValveSummary:
     """One levelling valve and its air springs, for reports.
 
@@ -118,7 +118,7 @@ class ValveSummary:
     centre: np.ndarray
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # arrays: no field-wise ==
 class AirStatics:
     """The levelled static state of a platform on air springs.
 
@@ -136,6 +136,9 @@ class AirStatics:
         How the loads were found: equilibrium of three valves, the elastic
         split of more than three, or with mechanical supports carrying the
         tilt that fewer than three leave.
+
+    The arrays are read-only (one state is shared by every caller of
+    :func:`statics` for the same system).
     """
 
     q0: np.ndarray
@@ -211,13 +214,19 @@ def _check_upright(system: System) -> None:
             )
 
 
+_LAST: list[tuple[System, AirStatics]] = []
+"""The last system solved and its state: ``matrices``, ``support_constraints``
+and the modal analysis each ask for the same platform's statics."""
+
+
 def statics(system: System) -> AirStatics:
     """The levelled static state of a platform with air springs.
 
     Parameters
     ----------
     system : System
-        A platform with ``system.air``.
+        A platform with ``system.air`` (frozen: its arrays are not changed in
+        place; the state of the last system is kept and reused).
 
     Returns
     -------
@@ -228,6 +237,16 @@ def statics(system: System) -> AirStatics:
     AirStaticsError
         Without a levelled equilibrium (see its ``kind``).
     """
+    if _LAST and _LAST[0][0] is system:
+        return _LAST[0][1]
+    state = _solve(system)
+    for a in (state.q0, state.reactions, state.pressure_pa):
+        a.flags.writeable = False
+    _LAST[:] = [(system, state)]
+    return state
+
+
+def _solve(system: System) -> AirStatics:
     air = _air(system)
     _check_upright(system)
     weight = system.mass * STANDARD_GRAVITY
@@ -433,7 +452,7 @@ def levelled_statics(system: System) -> tuple[np.ndarray, np.ndarray]:
         Without a levelled equilibrium.
     """
     s = statics(system)
-    return s.q0, s.reactions
+    return s.q0.copy(), s.reactions.copy()
 
 
 def pressures(system: System) -> np.ndarray:
