@@ -65,6 +65,14 @@ def _no_constant(token):
     raise AssertionError(f"bare non-JSON token {token!r} in the output")
 
 
+def checks_of(doc):
+    """The limits' checks: the built-in stability check (on every platform,
+    tested in test_stability_check.py) left out, after it passes."""
+    builtin = [c for c in doc["checks"] if c["kind"] == "stability"]
+    assert [c["name"] for c in builtin] == ["stability: load factor"]
+    return [c for c in doc["checks"] if c["kind"] != "stability"]
+
+
 def by_name(doc):
     return {c["name"]: c for c in doc["checks"]}
 
@@ -101,11 +109,16 @@ def two_dof(m, i2, kt, kr, h):
 
 
 def symmetric_modes(m, ix, iy, iz, a, b, h, kx, ky, kz):
-    """The six (frequency [Hz], label, dominant energy fraction), ascending."""
+    """The six (frequency [Hz], label, dominant energy fraction), ascending.
+
+    The weight's load stiffness ``-W h`` (the supports' vertical preloads
+    ``W / 4`` a depth ``h`` under the CM) lowers each rocking stiffness.
+    """
     modes = []
+    w_h = m * G * h
     for (t, r), i2, kt, kr in (
-        (("X", "phi_y"), iy * iy, 4 * kx, 4 * kz * a * a),
-        (("Y", "phi_x"), ix * ix, 4 * ky, 4 * kz * b * b),
+        (("X", "phi_y"), iy * iy, 4 * kx, 4 * kz * a * a - w_h),
+        (("Y", "phi_x"), ix * ix, 4 * ky, 4 * kz * b * b - w_h),
     ):
         for w2, e in two_dof(m, i2, kt, kr, h):
             modes.append((w2, t if e >= 0.5 else r, max(e, 1 - e)))
@@ -214,12 +227,12 @@ def test_shipped_pass_limits(capsys):
     code, doc, err = run_json(["check", ELI, "--limits", LIMITS_PASS], capsys)
     assert code == 0 and err == ""
     assert doc["passed"] is True
-    assert all(c["passed"] for c in doc["checks"])
+    assert all(c["passed"] for c in checks_of(doc))
     # Instances: 6 frequency + 1 mode + 2 avoid x 6 modes + 5 separations
     # + 6 decoupling + 1 static + 4 tension + 3 ground axes + 1 human
     # + 1 support force + 2 seismic (stroke, acceleration).
-    assert len(doc["checks"]) == 6 + 1 + 12 + 5 + 6 + 1 + 4 + 3 + 1 + 1 + 2
-    assert doc["summary"] == {"checks": 42, "failed": 0}
+    assert len(checks_of(doc)) == 6 + 1 + 12 + 5 + 6 + 1 + 4 + 3 + 1 + 1 + 2
+    assert doc["summary"] == {"checks": 43, "failed": 0}  # and stability
     checks = by_name(doc)
     z = next(j for j, m in enumerate(ELI_MODES) if m[1] == "Z")
     f_z = math.sqrt(4 * ELI_K[2] / ELI_M) / (2 * math.pi)
@@ -315,7 +328,7 @@ def test_shipped_fail_limits_fail_exactly_where_the_physics_says(capsys):
     # phi_y coupling and the other modes' share (SRSS/CQC adds, 5 %)
     stroke = checks["seismic: support stroke (any axis)"]["value"]
     assert stroke == pytest.approx(sd_x, rel=0.05)
-    assert err == "FAIL: 9 of 27 checks failed\n"
+    assert err == "FAIL: 9 of 28 checks failed\n"  # 27 and stability
 
 
 NOMINAL_HZ = (1, 1.25, 1.6, 2, 2.5, 3.15, 4, 5, 6.3, 8, 10, 12.5, 16, 20, 25, 31.5)
@@ -383,8 +396,8 @@ def test_frequency_band_boundary(tmp_path, capsys, bound, side):
     name = f"frequency: mode {j + 1} ({LABELS[j]})"
     assert code == (1 if side > 0 else 0)
     assert failed_names(doc) == ({name} if side > 0 else set())
-    assert len(doc["checks"]) == 6  # one per mode
-    assert {c["kind"] for c in doc["checks"]} == {"frequency"}
+    assert len(checks_of(doc)) == 6  # one per mode
+    assert {c["kind"] for c in checks_of(doc)} == {"frequency"}
     for k in range(6):
         c = by_name(doc)[f"frequency: mode {k + 1} ({LABELS[k]})"]
         assert c["value"] == pytest.approx(F[k], rel=RTOL)
@@ -405,8 +418,8 @@ def test_mode_limit_boundary(tmp_path, capsys, select, bound, side):
     code, doc, _ = check_with(tmp_path, capsys, {"modes": [{**select, bound: limit}]})
     name = "mode: Z (mode 3)" if "label" in select else "mode: mode 3 (Z)"
     assert code == (1 if side > 0 else 0)
-    assert [c["name"] for c in doc["checks"]] == [name]
-    c = doc["checks"][0]
+    assert [c["name"] for c in checks_of(doc)] == [name]
+    c = checks_of(doc)[0]
     assert c["passed"] is (side < 0) and c["kind"] == "mode"
     assert c["value"] == pytest.approx(F_Z, rel=RTOL) and c["limit"] == echo(limit)
 
@@ -424,7 +437,7 @@ def test_avoid_boundary(tmp_path, capsys, side):
     name = f"avoid: pump {fa:.4g} Hz, mode 3 (Z)"
     assert code == (1 if side > 0 else 0)
     assert failed_names(doc) == ({name} if side > 0 else set())
-    assert len(doc["checks"]) == 6
+    assert len(checks_of(doc)) == 6
     c = by_name(doc)[name]
     # distance = |f - fa| / fa loses a factor f/(f - fa) ~ 33 of relative
     # accuracy: still ~1e-13, inside RTOL.
@@ -445,7 +458,7 @@ def test_separation_boundary(tmp_path, capsys, side):
     code, doc, _ = check_with(tmp_path, capsys, {"separation": {"min_ratio": limit}})
     assert code == (1 if side > 0 else 0)
     assert failed_names(doc) == ({"separation: modes 3-4"} if side > 0 else set())
-    assert len(doc["checks"]) == 5  # one per neighbouring pair
+    assert len(checks_of(doc)) == 5  # one per neighbouring pair
     for k in range(5):
         c = by_name(doc)[f"separation: modes {k + 1}-{k + 2}"]
         assert c["value"] == pytest.approx(F[k + 1] / F[k], rel=RTOL)
@@ -470,11 +483,11 @@ def test_decoupling_boundary(tmp_path, capsys, side):
         tmp_path, capsys, {"decoupling": {"min_energy": limit}}, h=H_COUPLED
     )
     assert code == (1 if side > 0 else 0)
-    assert len(doc["checks"]) == 6
-    values = sorted(c["value"] for c in doc["checks"])
+    assert len(checks_of(doc)) == 6
+    values = sorted(c["value"] for c in checks_of(doc))
     # energies are ratios of eigenvector components: ~1e-14.
     assert values == pytest.approx(sorted(energies), rel=RTOL)
-    failing = [c for c in doc["checks"] if not c["passed"]]
+    failing = [c for c in checks_of(doc) if not c["passed"]]
     assert len(failing) == (2 if side > 0 else 0)
     for c in failing:
         assert c["value"] == pytest.approx(worst, rel=RTOL)
@@ -487,7 +500,7 @@ def test_static_deflection_boundary(tmp_path, capsys, side):
     limit = sag * (1 - side * STEP)
     code, doc, _ = check_with(tmp_path, capsys, {"static": {"max_deflection": limit}})
     assert code == (1 if side > 0 else 0)
-    (c,) = doc["checks"]
+    (c,) = checks_of(doc)
     assert c["name"] == "static: max deflection" and c["kind"] == "static"
     assert c["value"] == pytest.approx(sag, rel=RTOL) and c["limit"] == echo(limit)
     assert c["passed"] is (side < 0)
@@ -521,7 +534,7 @@ def test_tension_boundary(tmp_path, capsys, side):
     code, doc, _ = run_json(["check", f], capsys)
     w = M * G
     assert code == (1 if side > 0 else 0)
-    assert len(doc["checks"]) == 4
+    assert len(checks_of(doc)) == 4
     c = by_name(doc)
     for n in ("near+", "near-"):
         assert c[f"tension: support {n}"]["passed"]
@@ -569,7 +582,7 @@ def test_ground_band_centre_boundary(tmp_path, capsys, side):
     level = limit * (1 + side * STEP) / t_bounce(fc)
     code, doc, _ = check_with(tmp_path, capsys, ground_limits(level), damping={"z": CZ})
     assert code == (1 if side > 0 else 0)
-    (c,) = doc["checks"]
+    (c,) = checks_of(doc)
     assert c["name"] == "ground: top z (VC-E)" and c["kind"] == "ground"
     assert c["value"] == pytest.approx(level * t_bounce(fc), rel=RTOL)
     assert c["limit"] == pytest.approx(limit, rel=1e-15)  # 3.12 * 1e-6
@@ -593,7 +606,7 @@ def test_ground_band_integrated_value(tmp_path, capsys):
     code, doc, _ = check_with(
         tmp_path, capsys, ground_limits(level, band="16", method="band-integrated")
     )
-    (c,) = doc["checks"]
+    (c,) = checks_of(doc)
     # The program's band mean is a trapezoid rule on 64 log-spaced points per
     # piece (here one piece, the band); for this smooth |T|^2 ~ u^-4 its
     # error is about (width/63)^2 / 12 * |f''/f| ~ 2e-5 in |T|^2, 1e-5 in the
@@ -607,7 +620,7 @@ def test_undamped_resonance_in_a_band_is_inf_as_a_json_string(tmp_path, capsys):
     # Nominal 6.3 Hz band: 5.62-7.08 Hz holds f_Z = 6.37 Hz, no damping.
     code, doc, _ = check_with(tmp_path, capsys, ground_limits(1e-9, band="6.3"))
     assert code == 1
-    (c,) = doc["checks"]
+    (c,) = checks_of(doc)
     assert c["value"] == "inf" and c["margin"] is None and c["passed"] is False
     assert "undamped resonance" in c["detail"]
 
@@ -631,7 +644,7 @@ def test_human_boundary(tmp_path, capsys, side):
     }
     code, doc, _ = check_with(tmp_path, capsys, limits)
     assert code == (1 if side > 0 else 0)
-    (c,) = doc["checks"]
+    (c,) = checks_of(doc)
     assert c["name"] == "human: top (Wk, 10 Hz)" and c["kind"] == "human"
     assert c["value"] == pytest.approx(aw, rel=RTOL)
     assert c["limit"] == echo(limit) and c["passed"] is (side < 0)
@@ -641,12 +654,12 @@ def test_a_limit_equal_to_the_value_passes(tmp_path, capsys):
     # checks.py: a value equal to its limit passes, with margin 0. Take the
     # program's own float for f_Z (same input, same float) as both bounds.
     _, doc, _ = check_with(tmp_path, capsys, {"modes": [{"label": "Z", "min": 1.0}]})
-    v = doc["checks"][0]["value"]
+    v = checks_of(doc)[0]["value"]
     code, doc, _ = check_with(
         tmp_path, capsys, {"modes": [{"label": "Z", "min": v, "max": v}]}
     )
     assert code == 0
-    (c,) = doc["checks"]
+    (c,) = checks_of(doc)
     assert (c["value"], c["limit"], c["margin"], c["passed"]) == (v, echo(v), 0.0, True)
 
 
@@ -654,7 +667,7 @@ def test_pure_modes_meet_full_decoupling(tmp_path, capsys):
     # With h = 0 the mass and stiffness matrices are diagonal: every mode is
     # one DOF holding all of its kinetic energy, so 1.0 >= 1.0 must pass.
     code, doc, _ = check_with(tmp_path, capsys, {"decoupling": {"min_energy": 1.0}})
-    assert all(0.0 <= c["value"] <= 1.0 for c in doc["checks"])
+    assert all(0.0 <= c["value"] <= 1.0 for c in checks_of(doc))
     assert code == 0
 
 
@@ -735,9 +748,9 @@ def test_junit_file_written_besides_stdout(tmp_path, capsys):
     code, out, _ = run(
         ["check", ELI, "--limits", LIMITS_PASS, "--junit", target], capsys
     )
-    assert code == 0 and "PASS: all 42 checks pass" in out
+    assert code == 0 and "PASS: all 43 checks pass" in out  # 42 and stability
     _, suite = junit_of(target.read_text())
-    assert suite.get("failures") == "0" and len(suite.findall("testcase")) == 42
+    assert suite.get("failures") == "0" and len(suite.findall("testcase")) == 43
 
 
 def test_junit_file_is_replaced_atomically(tmp_path, capsys, monkeypatch):
@@ -775,18 +788,18 @@ def test_table_failures_first_and_verdict(capsys):
     code, out, _ = run(["check", ELI, "--limits", LIMITS_FAIL], capsys)
     assert code == 1
     rows = table_rows(out)
-    assert rows == ["FAIL"] * 9 + ["pass"] * 18
-    first = doc["checks"][0]
+    assert rows == ["FAIL"] * 9 + ["pass"] * 19  # 18 and stability
+    first = checks_of(doc)[0]
     last = out.rstrip("\n").splitlines()[-1]
     assert (
         last
-        == f"FAIL: 9 of 27 checks failed; first: {first['name']}: {first['detail']}"
+        == f"FAIL: 9 of 28 checks failed; first: {first['name']}: {first['detail']}"
     )
     assert first["name"] == "mode: Z (mode 3)"
     code, out, _ = run(["check", ELI, "--limits", LIMITS_PASS], capsys)
     assert code == 0
-    assert table_rows(out) == ["pass"] * 42
-    assert out.rstrip("\n").splitlines()[-1] == "PASS: all 42 checks pass"
+    assert table_rows(out) == ["pass"] * 43
+    assert out.rstrip("\n").splitlines()[-1] == "PASS: all 43 checks pass"
 
 
 def test_table_output_file_has_no_colour_codes(tmp_path, capsys, monkeypatch):
@@ -797,7 +810,7 @@ def test_table_output_file_has_no_colour_codes(tmp_path, capsys, monkeypatch):
     )
     assert code == 1 and out == ""
     text = target.read_text()
-    assert "\x1b[" not in text and "FAIL: 9 of 27 checks failed" in text
+    assert "\x1b[" not in text and "FAIL: 9 of 28 checks failed" in text
 
 
 def test_table_verdict_is_one_line_even_when_long(tmp_path, capsys):
@@ -810,8 +823,8 @@ def test_table_verdict_is_one_line_even_when_long(tmp_path, capsys):
     code, doc, _ = run_json(["check", ELI, "--limits", lim], capsys)
     code, out, _ = run(["check", ELI, "--limits", lim], capsys)
     assert code == 1
-    first = doc["checks"][0]
-    verdict = f"FAIL: 3 of 3 checks failed; first: {first['name']}: {first['detail']}"
+    first = checks_of(doc)[0]
+    verdict = f"FAIL: 3 of 4 checks failed; first: {first['name']}: {first['detail']}"
     assert verdict in out.splitlines()
 
 
@@ -1068,7 +1081,7 @@ def test_spectrum_relative_to_the_limits_file(tmp_path, capsys):
     lim.write_text(SPECTRUM_LIMITS % "site.csv")
     code, doc, _ = run_json(["check", f, "--limits", lim], capsys)
     # No ground motion along x, y, so only z moves; 1 nm/s is far below VC-E.
-    assert code == 0 and len(doc["checks"]) == 3
+    assert code == 0 and len(checks_of(doc)) == 3
 
 
 def test_spectrum_without_a_checked_axis_is_an_error(tmp_path, capsys):

@@ -96,7 +96,9 @@ def test_allow_free_restores_the_old_reading(tmp_path, capsys):
     f = platform(tmp_path, "  frequency_hz: {min: 0.5, allow_free: true}\n", kx="0")
     code, out, _ = run_cli(["check", f, "--format", "json"], capsys)
     assert code == 0
-    assert len(json.loads(out)["checks"]) == 3  # Z, phi_x, phi_y
+    # Z, phi_x, phi_y and the built-in stability check
+    kinds = [c["kind"] for c in json.loads(out)["checks"]]
+    assert kinds == ["stability", "frequency", "frequency", "frequency"]
 
 
 def test_separation_between_named_modes(tmp_path, capsys):
@@ -112,8 +114,10 @@ def test_separation_between_named_modes(tmp_path, capsys):
             f"  separation: [{{modes: [Z, phi_x], min_ratio: {ratio * factor}}}]\n",
         )
         code, out, _ = run_cli(["check", f, "--format", "json"], capsys)
-        (c,) = json.loads(out)["checks"]
-        assert code == expected
+        by_kind = {c["kind"]: c for c in json.loads(out)["checks"]}
+        assert set(by_kind) == {"stability", "separation"}
+        c = by_kind["separation"]
+        assert code == expected and by_kind["stability"]["passed"]
         assert c["name"] == "separation: Z / phi_x"
         assert c["value"] == pytest.approx(ratio, rel=1e-12)  # rounding only
 
