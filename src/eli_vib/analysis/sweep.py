@@ -14,10 +14,12 @@ from typing import Any
 
 import numpy as np
 
+from eli_vib.analysis import elastomer
 from eli_vib.analysis.modal import ModalResult, analyse
 from eli_vib.design import Design, Drive, Grid
 from eli_vib.physics.arrays import safe_mul
-from eli_vib.physics.frf import response_model
+from eli_vib.physics.elastomer import support_stiffness, table_axes
+from eli_vib.physics.frf import ResponseModel, response_model
 from eli_vib.physics.peaks import Peak, find_peaks, frequency_grid
 from eli_vib.physics.rigid_body import (
     ground_displacement,
@@ -95,6 +97,8 @@ class SupportResponse(Mapping[str, Mapping[str, np.ndarray]]):
     ) -> None:
         self._relative, self._system = relative, system
         self._omega, self._eta = omega, eta
+        # support axes with a stiffness table: k ratio(f) (1 + i (loss + eta))
+        self._tabled = table_axes(system)
         self._index = {name: i for i, name in enumerate(system.support_names)}
         self._rows: tuple[np.ndarray, np.ndarray] | None = None
         self._values: dict[str, dict[str, np.ndarray]] = {}
@@ -113,7 +117,11 @@ class SupportResponse(Mapping[str, Mapping[str, np.ndarray]]):
             mine = np.flatnonzero((live >= 3 * i) & (live < 3 * i + 3))
             stroke[:, live[mine] - 3 * i] = values[mine].T
             s = self._system
-            force = support_force(stroke, s.k[i], s.c[i], self._omega, self._eta)
+            if any(3 * i <= r < 3 * i + 3 for r in self._tabled):
+                kc = support_stiffness(s, i, self._omega / (2 * np.pi), self._eta)
+                force = safe_mul(stroke, kc + 1j * self._omega[:, None] * s.c[i])
+            else:
+                force = support_force(stroke, s.k[i], s.c[i], self._omega, self._eta)
             self._values[name] = {"deformation": stroke, "force": force}
         return self._values[name]
 
@@ -138,6 +146,15 @@ class SupportResponse(Mapping[str, Mapping[str, np.ndarray]]):
         s = self._system
         k, c = s.k.reshape(-1)[live], s.c.reshape(-1)[live]
         force = support_force_amplitude(amp, k, c, self._omega, self._eta)
+        for row in np.flatnonzero(np.isin(live, self._tabled)):
+            i, axis = divmod(int(live[row]), 3)
+            kc = support_stiffness(s, i, self._omega / (2 * np.pi), self._eta)[:, axis]
+            with np.errstate(invalid="ignore"):  # 0 * inf: an axis that never moves
+                force[row] = np.where(
+                    amp[row] == 0,
+                    0.0,
+                    amp[row] * np.abs(kc + 1j * self._omega * c[row]),
+                )
         out = [np.zeros(3 * len(self._index)) for _ in range(2)]
         at = [np.zeros(3 * len(self._index), dtype=int) for _ in range(2)]
         for top, where, a in zip(out, at, (amp, force), strict=True):
@@ -177,16 +194,22 @@ class SweepResult:
     its own axes, (n_freq, 3) complex [m], [N]; computed on use."""
 
 
-def _undamped_warnings(result: ModalResult, damping: Any) -> tuple[bool, list[str]]:
+def _undamped_warnings(
+    result: ModalResult, damping: Any, model: ResponseModel
+) -> tuple[bool, list[str]]:
     """Whether every mode is damped, and the warning about those that are not.
 
-    A mode is undamped when no damping term touches it (modal coordinates).
+    A mode is undamped when no damping term touches it (modal coordinates;
+    with stiffness tables, its loss factor at its frequency is 0 too).
     """
-    modes, model = result.modes, result.response_model
+    modes = result.modes
     undamped = [
         j
         for j in range(6)
-        if not modes.rigid[j] and not damping.eta and not np.any(model.damping[j])
+        if not modes.rigid[j]
+        and not damping.eta
+        and not np.any(model.damping[j])
+        and not model.kstar[j].imag
     ]
     if undamped and len(undamped) == int(np.sum(~modes.rigid)):
         return False, [
@@ -262,8 +285,15 @@ def sweep(
     SweepResult
     """
     result = modal_result or analyse(design.system, design.damping)
+    tables = bool(design.system.dynamic)
+    if tables:
+        # elastomer mounts: the modes at their own frequencies, and the
+        # direct complex solve at each frequency (static stiffness at 0 Hz)
+        result = elastomer.ensure(result)
+        model = elastomer.response_model(result)
+    else:
+        model = result.response_model
     modes = result.modes
-    model = result.response_model
     damping = design.damping
     natural_hz = modes.frequency_hz
     f_hz = frequency_grid(
@@ -282,7 +312,7 @@ def sweep(
             result.damping_matrix,
             zeta=damping.zeta,
         )
-        if damping.eta
+        if damping.eta and not tables
         else model
     )
 
@@ -313,7 +343,7 @@ def sweep(
     else:
         trans = None
         q = np.asarray(evaluate(f_hz), dtype=complex)
-    damped, undamped_notes = _undamped_warnings(result, damping)
+    damped, undamped_notes = _undamped_warnings(result, damping, model)
     system = design.system
     floor = ground_displacement(drives, omega)
     relative = q if floor is None else q - floor
@@ -333,6 +363,8 @@ def sweep(
         peaks = find_peaks(
             f_hz, q, evaluate, natural_hz, shapes=modes.shapes, rigid=modes.rigid
         )
+    if tables:
+        undamped_notes += elastomer.table_notes(result, f_hz, "the sweep")
     return SweepResult(
         frequency_hz=f_hz,
         response=q,

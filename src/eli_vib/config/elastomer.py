@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from eli_vib.config.isolators import support_stiffness
 from eli_vib.design import StiffnessTable
 from eli_vib.errors import FieldError
 
@@ -23,14 +24,26 @@ MAX_LOSS_FACTOR = 2.0
 
 
 def stiffness_tables(supports: Sequence[Support]) -> tuple[StiffnessTable, ...]:
-    """The ``dynamic:`` tables of the supports, checked, one per axis group."""
+    """The ``dynamic:`` tables of the supports, checked, one per axis group.
+
+    A table scales a static stiffness: one along an axis with none would
+    scale nothing, and is refused (the list form applies to the axes that
+    have one).
+    """
     out: list[StiffnessTable] = []
     for i, sup in enumerate(supports):
         dyn = sup.dynamic
         if dyn is None:
             continue
+        k = support_stiffness(sup, i)
         if isinstance(dyn, list):
-            axes = (0, 1, 2) if sup.air is None else (0, 1)
+            axes = tuple(a for a in range(3) if k[a] > 0 and not (a == 2 and sup.air))
+            if not axes:
+                raise FieldError(
+                    ("supports", i, "dynamic"),
+                    "a stiffness table scales the static stiffness, and this "
+                    "support has none along x, y or z: give 'stiffness'",
+                )
             out.append(_table(i, axes, dyn, ("supports", i, "dynamic")))
             continue
         for ax, name in enumerate("xyz"):
@@ -42,6 +55,13 @@ def stiffness_tables(supports: Sequence[Support]) -> tuple[StiffnessTable, ...]:
                     ("supports", i, "dynamic", "z"),
                     "an air spring's vertical stiffness follows from its air: "
                     "no stiffness table along z",
+                )
+            if not k[ax] > 0:
+                raise FieldError(
+                    ("supports", i, "dynamic", name),
+                    f"a stiffness table scales the static stiffness, and this "
+                    f"support has none along {name}: give stiffness.{name} (the "
+                    "static stiffness the ratios are relative to)",
                 )
             out.append(_table(i, (ax,), rows, ("supports", i, "dynamic", name)))
     return tuple(out)

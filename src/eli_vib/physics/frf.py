@@ -223,7 +223,7 @@ class ResponseModel:
         q = coeff.T @ weights
         for g in self.solved:
             b = b0[:, g.index] + iw[:, None] * b1[:, g.index]
-            q += _solve_rows(self._group_matrix(g, omega), b) @ (
+            q += solve_rows(self._group_matrix(g, omega), b) @ (
                 self.shapes[:, g.index].T
             )
         return q
@@ -260,7 +260,7 @@ class ResponseModel:
                 np.eye(g.index.size, dtype=complex),
                 (omega.size, g.index.size, g.index.size),
             )
-            hg = _solve_rows(self._group_matrix(g, omega), eye)
+            hg = solve_rows(self._group_matrix(g, omega), eye)
             h += np.einsum("ij,fjl,kl->fik", phi, hg, phi).reshape(-1, 36)
         return h.reshape(-1, 6, 6)
 
@@ -385,10 +385,11 @@ class ResponseModel:
         return q[0] if scalar else q
 
 
-def _solve_rows(z: ComplexArray, b: ComplexArray) -> ComplexArray:
+def solve_rows(z: ComplexArray, b: ComplexArray) -> ComplexArray:
     """Batched ``solve(z[i], b[i])``; exactly singular rows become nan.
 
-    The nan rows are recomputed by the careful path afterwards.
+    The nan rows are recomputed by the careful path afterwards (also the
+    direct solve of :mod:`eli_vib.physics.elastomer`).
     """
     vec = b.ndim == 2
     rhs = b[..., None] if vec else b
