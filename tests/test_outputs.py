@@ -284,6 +284,7 @@ def test_duplicate_check_names_are_numbered(tmp_path, capsys):
     )
     main(["check", str(f), "--format", "json"])
     names = [c["name"] for c in json.loads(capsys.readouterr().out)["checks"]]
+    names.remove("stability: load factor")  # the built-in check, on every platform
     assert len(names) == len(set(names)) == 2
     assert any(n.endswith(" #2") for n in names)
 
@@ -314,6 +315,7 @@ def test_total_value_factors_and_weighting_range(tmp_path, capsys):
     )
     assert main(["check", str(f), "--format", "json"]) == 0
     checks = json.loads(capsys.readouterr().out)["checks"]
+    checks = [c for c in checks if c["kind"] != "stability"]  # the built-in check
     a14, a1, low = (c["value"] for c in checks)
     assert "k = 1.4, 1.4" in checks[0]["detail"] and "k = 1, 1" in checks[1]["detail"]
     assert a14 >= a1  # larger horizontal factors can only raise a_v
