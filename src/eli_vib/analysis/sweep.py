@@ -18,7 +18,11 @@ from eli_vib.analysis import elastomer
 from eli_vib.analysis.modal import ModalResult, analyse
 from eli_vib.design import Design, Drive, Grid
 from eli_vib.physics.arrays import safe_mul
-from eli_vib.physics.elastomer import support_stiffness, table_axes
+from eli_vib.physics.elastomer import (
+    force_amplitude_rows,
+    support_stiffness,
+    table_axes,
+)
 from eli_vib.physics.frf import ResponseModel, response_model
 from eli_vib.physics.peaks import Peak, find_peaks, frequency_grid
 from eli_vib.physics.rigid_body import (
@@ -27,7 +31,6 @@ from eli_vib.physics.rigid_body import (
     point_displacement,
     point_motion,
     support_force,
-    support_force_amplitude,
     support_stroke_rows,
 )
 
@@ -143,18 +146,7 @@ class SupportResponse(Mapping[str, Mapping[str, np.ndarray]]):
         """
         live, values = self._strokes()
         amp = np.abs(values)
-        s = self._system
-        k, c = s.k.reshape(-1)[live], s.c.reshape(-1)[live]
-        force = support_force_amplitude(amp, k, c, self._omega, self._eta)
-        for row in np.flatnonzero(np.isin(live, self._tabled)):
-            i, axis = divmod(int(live[row]), 3)
-            kc = support_stiffness(s, i, self._omega / (2 * np.pi), self._eta)[:, axis]
-            with np.errstate(invalid="ignore"):  # 0 * inf: an axis that never moves
-                force[row] = np.where(
-                    amp[row] == 0,
-                    0.0,
-                    amp[row] * np.abs(kc + 1j * self._omega * c[row]),
-                )
+        force = force_amplitude_rows(self._system, live, amp, self._omega, self._eta)
         out = [np.zeros(3 * len(self._index)) for _ in range(2)]
         at = [np.zeros(3 * len(self._index), dtype=int) for _ in range(2)]
         for top, where, a in zip(out, at, (amp, force), strict=True):

@@ -47,7 +47,11 @@ from eli_vib import AXES
 from eli_vib.design import StiffnessTable, System
 from eli_vib.physics.arrays import ComplexArray, FloatArray
 from eli_vib.physics.modal import Constraints, Modes, clusters, solve_modes
-from eli_vib.physics.rigid_body import point_transform, support_matrix
+from eli_vib.physics.rigid_body import (
+    point_transform,
+    support_force_amplitude,
+    support_matrix,
+)
 
 MODE_RTOL = 1e-10
 """A mode's frequency has converged when an iteration changes it by at most
@@ -600,3 +604,49 @@ def support_stiffness(
         for a in table.axes:
             k[:, a] = system.k[support, a] * factor
     return k
+
+
+def force_amplitude_rows(
+    system: System,
+    rows: ArrayLike,
+    stroke: ArrayLike,
+    omega: ArrayLike,
+    eta: float = 0.0,
+) -> FloatArray:
+    """``|force|`` of support axes from ``|stroke|``, stiffness tables included.
+
+    :func:`eli_vib.physics.rigid_body.support_force_amplitude` on the axes
+    without a table; ``|k ratio(f) (1 + i (loss(f) + eta)) + i omega c|
+    |stroke|`` on those with one (the static ``k`` at 0 Hz).
+
+    Parameters
+    ----------
+    system : System
+        The platform.
+    rows : array_like of int, shape (m,)
+        Support axes as ``3 * support + axis``
+        (:func:`eli_vib.physics.rigid_body.support_stroke_rows`).
+    stroke : array_like, shape (m, n_freq)
+        Their stroke amplitudes [m] (may be inf).
+    omega : array_like, shape (n_freq,)
+        Angular frequencies [rad/s].
+    eta : float
+        Structural loss factor [-].
+
+    Returns
+    -------
+    ndarray, shape (m, n_freq)
+        Force amplitudes [N]; an axis that never moves carries none.
+    """
+    r = np.asarray(rows, dtype=np.intp)
+    amp = np.asarray(stroke, dtype=float)
+    w = np.atleast_1d(np.asarray(omega, dtype=float))
+    k = system.k.reshape(-1)[r]
+    c = system.c.reshape(-1)[r]
+    out = np.asarray(support_force_amplitude(amp, k, c, w, eta), dtype=float)
+    for i in np.flatnonzero(np.isin(r, table_axes(system))):
+        support, axis = divmod(int(r[i]), 3)
+        kc = support_stiffness(system, support, w / (2.0 * np.pi), eta)[:, axis]
+        with np.errstate(invalid="ignore"):  # 0 * inf: an axis that never moves
+            out[i] = np.where(amp[i] == 0, 0.0, amp[i] * np.abs(kc + 1j * w * c[i]))
+    return out
