@@ -483,7 +483,6 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
         for k, s in enumerate(system.support_names)
     }
     notes += _notes(case, directions, rule)
-    n_sup = len(system.support_names)
     return SeismicResult(
         directions=directions,
         combination=case.combination,
@@ -507,12 +506,14 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
         base_shear_n=base_all,
         warnings=[*modal.warnings, *warnings],
         notes=notes,
-        direction_force={
-            d: np.where(np.isnan(r.force), np.inf, r.force).reshape(n_sup, 3)
-            for d, r in per.items()
-        },
+        direction_force={d: _by_support(r.force) for d, r in per.items()},
         static_load=None if modal.reactions is None else np.array(modal.reactions),
     )
+
+
+def _by_support(force: np.ndarray) -> np.ndarray:
+    """Support rows (3 n,) as (n, 3), an undefined peak unbounded."""
+    return np.where(np.isnan(force), np.inf, force).reshape(-1, 3)
 
 
 def _no_nan(values: np.ndarray, warnings: list[str]) -> np.ndarray:

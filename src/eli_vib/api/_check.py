@@ -5,10 +5,11 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from eli_vib.analysis import modal as modal_analysis  # called as .modal: patchable
 from eli_vib.analysis.modal import ModalResult
+from eli_vib.analysis.simulate import SimulationResult
+from eli_vib.analysis.simulate import simulate as time_history
 from eli_vib.api._common import Note, file_only, tell, warn
 from eli_vib.checks import all_checks, limit_problems, sort_for_report
 from eli_vib.checks.stability import responds
@@ -16,14 +17,12 @@ from eli_vib.checks.support_load import wanted as loads_wanted
 from eli_vib.config.build import DEFAULT_FILE
 from eli_vib.config.limits import load_check
 from eli_vib.config.seismic import limits_case, resolve
+from eli_vib.config.simulate import build
 from eli_vib.design import Design
 from eli_vib.errors import EliVibError, InputError, UsageError
 from eli_vib.report import check as report
 from eli_vib.report.check import FileReport
 from eli_vib.report.common import to_json
-
-if TYPE_CHECKING:
-    from eli_vib.analysis.simulate import SimulationResult
 
 
 @dataclass
@@ -188,10 +187,6 @@ def _simulation(
     """
     if design.simulate is None:
         return None
-    # deferred: the time-domain code (about 20 ms) only for such a platform
-    from eli_vib.analysis.simulate import simulate as time_history
-    from eli_vib.config.simulate import build
-
     spec = design.simulate
     inputs.extend(g.file for g in spec.ground)
     job = build(design, result.modes.frequency_hz, spec, note=note)
