@@ -163,6 +163,8 @@ def test_bounce_mode_solves_its_own_frequency(tmp_path):
     # the mode strains only the z tables: its loss is the table's at f plus
     # the platform's eta (Im / Re of 4 kz ratio (1 + i (loss + eta)))
     assert info.loss[j] == pytest.approx(table_at(ROWS, want)[1] + 0.02, rel=1e-9)
+    # the tables' share leaves eta out: the table's loss alone
+    assert info.table_loss[j] == pytest.approx(table_at(ROWS, want)[1], rel=1e-9)
     # no warning: every mode converged, within the table
     assert not info.notes
 
@@ -486,6 +488,17 @@ def test_equivalent_matrices_have_the_modes_at_their_own_frequencies(tmp_path):
     assert k_eq[2, 2] == pytest.approx(m * wn * wn, rel=1e-12)
     assert c_eq[2, 2] == pytest.approx(4 * c + m * info.loss[j] * wn, rel=1e-12)
     assert info.loss[j] == pytest.approx(table_at(ROWS, wn / 2 / math.pi)[1], rel=1e-9)
+    # seismic: each mode's ratio eta_j / 2, and its support forces with the
+    # stiffness at its own frequency (bounce: phi_Z = 1 / sqrt(m), every
+    # mount's z stroke)
+    omega, zeta = ae.modal_values(result)
+    assert omega[j] == pytest.approx(wn, rel=1e-15)
+    assert zeta[j] == pytest.approx(0.5 * info.loss[j], rel=1e-12)
+    rows = ae.mode_force_rows(result)
+    ratio = table_at(ROWS, wn / 2 / math.pi)[0]
+    for i in range(4):
+        assert rows[j, 3 * i + 2] == pytest.approx(kz * ratio / math.sqrt(m), rel=1e-9)
+        assert rows[j, 3 * i : 3 * i + 2] == pytest.approx([0.0, 0.0], abs=1e-6)
 
 
 # --- input ---------------------------------------------------------------------------------
@@ -506,3 +519,35 @@ def test_a_table_on_an_axis_without_stiffness_is_refused(tmp_path, capsys):
     assert f"{path}:8:" in err and "supports[0].dynamic.x:" in err, err
     assert "has none along x" in err
     assert "Traceback" not in err
+
+
+def test_the_modal_result_shares_the_exact_model(tmp_path):
+    # The frequency-domain checks (ground, human, support_force) read
+    # ModalResult.response_model: with tables it must be the direct solve.
+    from dataclasses import fields
+
+    from eli_vib.analysis.modal import ModalResult
+    from eli_vib.physics.elastomer_frf import DynamicResponseModel
+
+    if "elastomer" not in {f.name for f in fields(ModalResult)}:
+        pytest.skip("ModalResult does not yet build the elastomer model (lead)")
+    m, kz = 1000.0, 4.0e5
+    design = load(symmetric(tmp_path, ROWS, m=m, kz=kz))
+    result = analyse(design.system, design.damping)
+    assert isinstance(result.response_model, DynamicResponseModel)
+    f = np.geomspace(0.5, 150.0, 25)
+    q = result.response_model.response(2 * np.pi * f, np.array([0, 0, 1.0, 0, 0, 0]))
+    for fi, qi in zip(f, q[:, 2], strict=True):
+        ratio, loss = table_at(ROWS, fi)
+        w = 2 * math.pi * fi
+        assert qi == pytest.approx(
+            1 / (4 * kz * ratio * (1 + 1j * loss) - m * w * w), rel=1e-10
+        )
+    j = bounce(result)
+    want = brentq(
+        lambda x: x - math.sqrt(4 * kz * table_at(ROWS, x)[0] / m) / (2 * math.pi),
+        0.5,
+        200.0,
+        xtol=1e-14,
+    )
+    assert result.modes.frequency_hz[j] == pytest.approx(want, rel=1e-10)

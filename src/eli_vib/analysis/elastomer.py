@@ -25,6 +25,7 @@ from eli_vib.physics import elastomer_frf as ef
 from eli_vib.physics.arrays import FloatArray
 from eli_vib.physics.frf import ResponseModel
 from eli_vib.physics.modal import solve_modes
+from eli_vib.physics.rigid_body import point_transform
 
 MODAL_APPROXIMATION_NOTE = (
     "elastomer mounts: each mode uses its stiffness and loss factor at its own "
@@ -170,13 +171,14 @@ def table_notes(result: ModalResult, f_hz: np.ndarray, what: str) -> list[str]:
 
 
 def modal_values(result: ModalResult) -> tuple[FloatArray, FloatArray]:
-    """Each mode's angular frequency and equivalent viscous ratio.
+    """Each mode's angular frequency and the tables' equivalent viscous ratio.
 
     For ``simulate`` and ``seismic`` (modal approximation): mode ``j`` at
-    ``omega_j = 2 pi f_j`` with its shape at that frequency, and the ratio
-    ``eta_j / 2`` of its loss factor (the hysteretic and the viscous model
-    have the same resonant amplitude there), to be added to the mode's other
-    damping.
+    ``omega_j = 2 pi f_j`` with its shape at that frequency
+    (``result.modes``), and the ratio ``eta_j / 2`` of the tables' share of
+    its loss factor (the hysteretic and the viscous model have the same
+    resonant amplitude there), to be added to the mode's other damping (the
+    platform's ``zeta``, half its ``eta``, the dampers').
 
     Raises
     ------
@@ -187,7 +189,32 @@ def modal_values(result: ModalResult) -> tuple[FloatArray, FloatArray]:
     problem = modal_problem(info)
     if problem:
         raise ValueError(problem)
-    return np.asarray(modes.omega, dtype=float), np.asarray(0.5 * info.loss)
+    return np.asarray(modes.omega, dtype=float), np.asarray(0.5 * info.table_loss)
+
+
+def mode_force_rows(result: ModalResult) -> FloatArray:
+    """Each mode's elastic force per support axis per unit modal coordinate.
+
+    ``k ratio(f_j) (R^T G(r) phi_j)`` along each support's own axes: the
+    support forces of a modal (response-spectrum) analysis with each mode's
+    stiffness at its own frequency, shape (n_modes, 3 n_supports) [N].
+    (The static ``k`` on axes without a table; an air spring's own z is 0
+    here, its force follows its valve.)
+    """
+    modes, info = mode_info(result)
+    system = result.system
+    g = np.einsum("nja,njk->nak", system.rotations, point_transform(system.positions))
+    strokes = g.reshape(-1, 6) @ modes.shapes  # (3 n, n_modes)
+    out = np.empty((modes.omega.size, strokes.shape[0]))
+    for j, f in enumerate(info.frequency_hz):
+        k = np.concatenate(
+            [
+                el.support_stiffness(system, i, [f]).real[0]
+                for i in range(len(system.support_names))
+            ]
+        )
+        out[j] = k * strokes[:, j]
+    return out
 
 
 def modal_problem(info: el.DynamicModes) -> str | None:
@@ -214,7 +241,9 @@ def equivalent_matrices(result: ModalResult) -> tuple[FloatArray, FloatArray]:
     """Stiffness and viscous matrices with each mode's values, for time histories.
 
     ``K_eq = M P diag(omega_j^2) P^T M`` and ``C_eq = C + M P diag(eta_j
-    omega_j) P^T M`` with ``P`` the modes at their own frequencies,
+    omega_j) P^T M`` (``eta_j`` the tables' share of mode j's loss factor;
+    a platform loss factor is the caller's to refuse or add) with ``P`` the
+    modes at their own frequencies,
     M-orthonormalised (:func:`eli_vib.physics.elastomer.orthonormal_shapes`):
     the platform whose modes are those, each damped by its loss factor as a
     viscous ratio ``eta_j / 2``. Unstable modes keep their (negative)
@@ -237,5 +266,5 @@ def equivalent_matrices(result: ModalResult) -> tuple[FloatArray, FloatArray]:
     lam = np.where(modes.rigid, 0.0, lam)
     mp = m @ p
     k_eq = (mp * lam) @ mp.T
-    c_eq = result.damping_matrix + (mp * (info.loss * modes.omega)) @ mp.T
+    c_eq = result.damping_matrix + (mp * (info.table_loss * modes.omega)) @ mp.T
     return 0.5 * (k_eq + k_eq.T), 0.5 * (c_eq + c_eq.T)

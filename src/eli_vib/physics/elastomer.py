@@ -250,6 +250,9 @@ class DynamicModes:
         Each mode's loss factor at its frequency,
         ``phi^T Im K(f_j) phi / phi^T Re K(f_j) phi`` [-] (the tables' loss
         and ``eta``); 0 for free and unstable modes.
+    table_loss : ndarray, shape (6,)
+        The tables' share of ``loss`` (``eta`` left out): ``phi^T sum_t
+        ratio_t loss_t K_t phi / phi^T Re K(f_j) phi`` [-].
     status : tuple of str
         Per mode: ``iterated`` (the iteration converged), ``bisected`` (it
         did not; the one root of ``f = f_j(K(f))`` was bracketed),
@@ -266,6 +269,7 @@ class DynamicModes:
     static_hz: FloatArray
     frequency_hz: FloatArray
     loss: FloatArray
+    table_loss: FloatArray
     status: tuple[str, ...]
     iterations: NDArray[np.intp]
     convergence: tuple[str, ...] = field(default=())
@@ -377,7 +381,7 @@ def dynamic_modes(
     eigenvalue = None if start.eigenvalue is None else start.eigenvalue.copy()
     status, notes, convergence = ["static"] * n, [], []
     iterations = np.zeros(n, dtype=np.intp)
-    loss = np.zeros(n)
+    loss, table_loss = np.zeros(n), np.zeros(n)
     unstable = np.zeros(n, dtype=bool) if start.unstable is None else start.unstable
     for j in range(n):
         if start.rigid[j] or unstable[j] or start.omega[j] <= 0:
@@ -392,7 +396,7 @@ def dynamic_modes(
         labels[j] = modes_j.labels[j]
         if eigenvalue is not None:
             eigenvalue[j] = omega[j] ** 2
-        loss[j] = _mode_loss(system, stiff, ke, shapes[:, j], f_j, eta)
+        loss[j], table_loss[j] = _mode_loss(system, stiff, ke, shapes[:, j], f_j, eta)
         # the tables this mode strains (beyond round-off of its stiffness)
         strain = np.einsum("i,tij,j->t", shapes[:, j], stiff.parts, shapes[:, j])
         active = strain > 1e-9 * max(omega[j] ** 2, 1e-300)
@@ -413,6 +417,7 @@ def dynamic_modes(
         static_hz=start.frequency_hz.copy(),
         frequency_hz=omega / (2.0 * np.pi),
         loss=loss,
+        table_loss=table_loss,
         status=tuple(status),
         iterations=iterations,
         convergence=tuple(convergence),
@@ -428,13 +433,22 @@ def _mode_loss(
     phi: FloatArray,
     f_hz: float,
     eta: float,
-) -> float:
-    """``phi^T Im K(f) phi / phi^T Re K(f) phi`` of one mode."""
+) -> tuple[float, float]:
+    """``phi^T Im K(f) phi / phi^T Re K(f) phi`` of one mode, and its tables' share.
+
+    The share leaves ``eta`` out: ``phi^T sum_t ratio_t loss_t K_t phi`` over
+    the same denominator.
+    """
     ratio, a = coefficients(system, [f_hz], eta)
     k_re = stiff.total + np.einsum("t,tij->ij", ratio[:, 0] - 1.0, stiff.parts)
     k_im = eta * k_elastic + np.einsum("t,tij->ij", a[:, 0].imag, stiff.parts)
+    # a_t.imag = ratio (loss + eta) - eta, so ratio loss = a.imag + eta (1 - ratio)
+    r_loss = a[:, 0].imag + eta * (1.0 - ratio[:, 0])
+    k_tab = np.einsum("t,tij->ij", r_loss, stiff.parts)
     den = float(phi @ k_re @ phi)
-    return float(phi @ k_im @ phi) / den if den > 0 else 0.0
+    if not den > 0:
+        return 0.0, 0.0
+    return float(phi @ k_im @ phi) / den, float(phi @ k_tab @ phi) / den
 
 
 def _solve_mode(
