@@ -279,9 +279,11 @@ def test_bounce_sweep_with_modal_damping_is_the_one_dof_solve(tmp_path):
         assert q == pytest.approx(want, rel=1e-10), f
     # 0.5 and 150 Hz are beyond the table: warned once, naming the support
     beyond = [w for w in res.warnings if "beyond the stiffness table" in w]
-    assert len(beyond) == 4, res.warnings  # one per table (four mounts)
-    assert "support 'm1' (z), 1-100 Hz" in beyond[0]
+    assert len(beyond) == 1, res.warnings  # once: the four tables share a range
+    names = ", ".join(f"support 'm{i}' (z)" for i in range(1, 5))
+    assert f"tables of {names}, 1-100 Hz" in beyond[0]
     assert "the sweep (0.5-150 Hz)" in beyond[0]
+    assert "at 1 Hz and 100 Hz are held" in beyond[0]
     # the peak is the bounce at its own frequency, near f_n
     assert any(abs(p.frequency_hz / (wn / 2 / math.pi) - 1) < 0.01 for p in res.peaks)
 

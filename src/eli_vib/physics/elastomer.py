@@ -138,7 +138,10 @@ def outside_notes(
     what: str,
     tables: ArrayLike | None = None,
 ) -> list[str]:
-    """One note per table that frequencies in ``[f_lo, f_hi]`` leave.
+    """The tables that frequencies in ``[f_lo, f_hi]`` leave: one note per range.
+
+    Tables of one frequency range (the same rubber on several mounts) share
+    their note, which names every support.
 
     Parameters
     ----------
@@ -151,27 +154,26 @@ def outside_notes(
     tables : array_like of bool, shape (n_t,), optional
         Which tables to look at (default all).
     """
-    out = []
     use = np.ones(len(system.dynamic), bool) if tables is None else np.asarray(tables)
+    left: dict[tuple[float, float], list[str]] = {}
     for table, used_t in zip(system.dynamic, use, strict=True):
-        if not used_t:
-            continue
         lo, hi = float(table.frequency_hz[0]), float(table.frequency_hz[-1])
+        if used_t and (f_lo_hz < lo or f_hi_hz > hi):
+            left.setdefault((lo, hi), []).append(table_label(system, table))
+    span = (
+        f"{f_lo_hz:.4g} Hz" if f_lo_hz == f_hi_hz else f"{f_lo_hz:.4g}-{f_hi_hz:.4g} Hz"
+    )
+    out = []
+    for (lo, hi), labels in left.items():
         below, above = f_lo_hz < lo, f_hi_hz > hi
-        if not (below or above):
-            continue
-        span = (
-            f"{f_lo_hz:.4g} Hz"
-            if f_lo_hz == f_hi_hz
-            else f"{f_lo_hz:.4g}-{f_hi_hz:.4g} Hz"
-        )
         ends = " and ".join(
             e for e, used in ((f"{lo:.4g} Hz", below), (f"{hi:.4g} Hz", above)) if used
         )
+        many = len(labels) > 1
         out.append(
-            f"{what} ({span}) goes beyond the stiffness table of "
-            f"{table_label(system, table)}, {lo:.4g}-{hi:.4g} Hz: its values "
-            f"at {ends} are held there"
+            f"{what} ({span}) goes beyond the stiffness table{'s' if many else ''} "
+            f"of {', '.join(labels)}, {lo:.4g}-{hi:.4g} Hz: "
+            f"{'their' if many else 'its'} values at {ends} are held there"
         )
     return out
 
