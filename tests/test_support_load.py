@@ -23,6 +23,7 @@ import numpy as np
 import pytest
 from conftest import run_cli
 
+import eli_vib
 from eli_vib.analysis.modal import analyse
 from eli_vib.analysis.seismic import seismic
 from eli_vib.analysis.simulate import simulate
@@ -377,3 +378,34 @@ def test_cli_check_runs_the_simulate_section(tmp_path, capsys):
     w = math.sqrt(4 * KZ / (4 * 10220.0 / G))
     assert 10220.0 + swing * math.cos(w * dt / 2) - 1e-6 <= high["value"]
     assert high["value"] <= 10220.0 + swing + 1e-6
+
+
+def test_air_springs_loads_follow_their_valves_pressure():
+    """The optical table on air (3 valves, 4 isolators): a free bounce from Z0.
+
+    By three-point equilibrium each isolator carries W / 4 (the slaved pair
+    acts at its centre, on the CM's line); each isolator's share of the
+    bounce stiffness is ``n p_abs A^2 / V`` (a slaved pair shares 2V and
+    moves 2A: the same per isolator), ``p = W / (4 A)``. At t = 0 (velocity
+    0, no damper force) the load change is exactly ``-k z0``, and it is the
+    smallest: the damped bounce decays from there.
+    """
+    z0 = 1e-3
+    run = eli_vib.simulate(
+        Path(__file__).resolve().parent.parent / "configs" / "optical-table-air.yaml",
+        initial=[f"Z={z0}"],
+        duration_s=1.0,
+        dt_s=1e-3,
+        history=True,
+        note=lambda _: None,
+    )
+    area, volume = 8.0e-3, 2.0e-3
+    static = 1000.0 * G / 4
+    k_air = 1.4 * (static / area + 101325.0) * area**2 / volume
+    loads = run.result.support_loads
+    assert set(loads) == {"iso-A", "iso-B", "iso-C1", "iso-C2"}
+    for v in loads.values():
+        # 1e-9: the levelled statics and the recursion at t = 0, round-off only
+        assert v["static"] == pytest.approx(static, rel=1e-9)
+        assert v["min"] == pytest.approx(static - k_air * z0, rel=1e-9)
+        assert static < v["max"] < static + k_air * z0

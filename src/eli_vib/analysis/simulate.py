@@ -22,8 +22,8 @@ from eli_vib.analysis.loads import (
     symmetric_case,
 )
 from eli_vib.analysis.modal import ModalResult, analyse
-from eli_vib.design import Design
-from eli_vib.physics import transient
+from eli_vib.design import Design, System
+from eli_vib.physics import air, transient
 from eli_vib.physics.transient import TransientModel, TransientResult, transient_model
 
 SAMPLES_PER_PERIOD = 10
@@ -44,6 +44,12 @@ class SimulationResult:
     static_load: np.ndarray | None = None
     """Static load of each support along its own axes (n_supports, 3) [N]
     (``ModalResult.reactions``; None without static equilibrium)."""
+    air_change: np.ndarray | None = None
+    """A platform with air springs: the history of each support's load
+    change (n_samples, n_supports, 3) [N] from the body's motion (an air
+    spring's force follows its valve's shared pressure)."""
+    air: bool = False
+    """The platform has air springs."""
 
     def load_case(self) -> LoadCase | None:
         """The dynamic change of the support loads, ``simulate``.
@@ -51,10 +57,13 @@ class SimulationResult:
         The support force of the run is positive in tension (the body pulls
         the support), a load positive in compression: the change of the load
         is minus the force. With the history kept its extremes are those of
-        the samples; without, the bound ``+-peak`` (``bound``).
+        the samples; without, the bound ``+-peak`` (``bound``). With air
+        springs, only from the history (None without it).
         """
         force = self.response.support_force
-        if force is None:
+        if self.air_change is not None:
+            return history_case("simulate", self.air_change)
+        if force is None or self.air:
             return None
         if force.history is not None:
             return history_case("simulate", -np.asarray(force.history))
@@ -193,13 +202,37 @@ def simulate(
             f"no damping acts on mode{'s' if len(undamped) > 1 else ''} {names}: "
             "its vibration never decays"
         )
+    system = design.system
+    if system.air is not None and response.displacement.history is None:
+        warnings.append(
+            "the total support loads of a platform with air springs need the "
+            "history (--history): not reported"
+        )
     return SimulationResult(
         response=response,
         natural_hz=mdl.omega_n / (2.0 * np.pi),
         classical=mdl.classical,
         warnings=warnings,
         static_load=None if result.reactions is None else np.array(result.reactions),
+        air_change=None if system.air is None else _air_change(system, response),
+        air=system.air is not None,
     )
+
+
+def _air_change(system: System, response: TransientResult) -> np.ndarray | None:
+    """Load change history of every support from the body's motion (n, n_s, 3).
+
+    ``-(F x + c R v)``: the force rows of the supports (an air spring's own z
+    row its valve's shared pressure, :func:`eli_vib.physics.air.force_rows`)
+    on the relative displacement, the dampers on the relative velocity.
+    """
+    x, v = response.displacement.history, response.velocity.history
+    if x is None or v is None:
+        return None
+    f_rows = air.force_rows(system).reshape(-1, 6)
+    rows = air.axis_rows(system.positions, system.rotations).reshape(-1, 6)
+    force = np.asarray(x) @ f_rows.T + (np.asarray(v) @ rows.T) * system.c.reshape(-1)
+    return -force.reshape(len(force), -1, 3)
 
 
 def _step_warnings(
