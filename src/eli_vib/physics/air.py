@@ -59,6 +59,10 @@ ZERO_PRESSURE_RTOL = 1e-9
 STATICS_RTOL = 1e-13
 """Convergence of the iterated statics (relative change of the loads)."""
 
+ROUNDOFF_RTOL = 1e-6
+"""An iteration whose change stops shrinking below this relative size has
+reached the round-off of its solves: converged."""
+
 MAX_ITERATIONS = 200
 """Iterations of the self-consistent statics before giving up."""
 
@@ -280,6 +284,7 @@ def _solve(system: System) -> AirStatics:
 
 def _check_tension(system: System, p: np.ndarray, mean: float) -> None:
     air = _air(system)
+    n_v = len(air.valves)
     for g, members in enumerate(_groups(air)):
         if p[g] > ZERO_PRESSURE_RTOL * mean:
             continue
@@ -289,7 +294,8 @@ def _check_tension(system: System, p: np.ndarray, mean: float) -> None:
             f"valve '{air.valves[g]}' would carry {load:.4g} N (gauge pressure "
             f"{p[g]:.4g} Pa) on air spring{'s' if len(members) > 1 else ''} "
             f"{names}: an air spring cannot pull; the centre of mass must lie "
-            "inside the valves' support (the triangle of the 3 valves' centres)",
+            "inside the valves' support"
+            + (" (the triangle of the 3 valves' centres)" if n_v == 3 else ""),
             "tension",
             g,
         )
@@ -322,6 +328,7 @@ def _elastic_split(system: System, b: np.ndarray, weight: float) -> np.ndarray:
     p = -w0 * (rows @ y)
     _, _, vt = np.linalg.svd(rows.T, full_matrices=True)
     null = vt[3:].T  # (n_v, n_v - 3)
+    last = np.inf
     for _ in range(MAX_ITERATIONS):
         d = -p / (kappa * (p + atm))
         slope = -atm / (kappa * (p + atm) ** 2)  # dd/dp < 0
@@ -330,11 +337,20 @@ def _elastic_split(system: System, b: np.ndarray, weight: float) -> np.ndarray:
         while np.any(p + t * step <= -atm) and t > 1e-12:
             t *= 0.5  # stay where the absolute pressure is positive
         p = p + t * step
-        if np.max(np.abs(t * step)) <= STATICS_RTOL * mean:
+        change = float(np.max(np.abs(t * step)))
+        if _converged(change, last, mean):
             return np.asarray(p)
+        last = change
     raise AirStaticsError(
         "the elastic split of the loads between the levelling valves did not converge",
         "converge",
+    )
+
+
+def _converged(change: float, last: float, size: float) -> bool:
+    """Converged: a change below ``STATICS_RTOL``, or at the round-off floor."""
+    return change <= STATICS_RTOL * size or (
+        change >= last and change <= ROUNDOFF_RTOL * size
     )
 
 
@@ -353,49 +369,83 @@ def _with_supports(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Fewer than three valves: ``B q = 0`` and ``K_m q = f + B^T p``.
 
-    The mechanical stiffness ``K_m`` (with the pendulum stages, which depend
-    on the loads) carries what the valves leave; iterated on the loads.
+    The mechanical stiffness ``K_m`` carries what the valves leave. It holds
+    the pendulum stages, whose ``P / L`` depend on the pressures: the
+    pressures are the fixed point ``p = F(p)`` of the linear solve at given
+    pressures (:func:`_supports_step`), found by Newton's method with a
+    difference Jacobian (at most two valves: two columns).
+    """
+    air = _air(system)
+    n_v = len(air.valves)
+    mean = weight / float(np.sum(air.area))
+    p = np.full(n_v, mean)
+    q, out = _supports_step(system, b, weight, p)
+    last = np.inf
+    for _ in range(MAX_ITERATIONS):
+        h = 1e-6 * mean
+        jac = np.column_stack(
+            [
+                (_supports_step(system, b, weight, p + h * e)[1] - out) / h
+                for e in np.eye(n_v)
+            ]
+        )
+        try:
+            step = np.linalg.solve(jac - np.eye(n_v), p - out)
+        except np.linalg.LinAlgError:
+            break
+        p = p + step
+        q, out = _supports_step(system, b, weight, p)
+        change = float(np.max(np.abs(step)))
+        if _converged(change, last, mean):
+            return q, out
+        last = change
+    raise AirStaticsError(
+        "the levelled statics with the pendulum stages did not converge", "converge"
+    )
+
+
+def _supports_step(
+    system: System, b: np.ndarray, weight: float, pressure: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """``q`` and the valves' pressures with the pendulum stages at ``pressure``.
+
+    Raises
+    ------
+    AirStaticsError
+        Where nothing carries a tilt (or heave) that the valves leave.
     """
     air = _air(system)
     f = np.zeros(6)
     f[2] = -weight
     _, _, vt = np.linalg.svd(b, full_matrices=True)
     null = vt[b.shape[0] :].T  # (6, 6 - n_v): the motions the valves leave
-    loads = np.zeros(len(system.support_names))
     length = max(float(np.max(np.abs(system.positions), initial=0.0)), 1e-300)
     scale = np.array([1.0, 1.0, 1.0, length, length, length])  # rotations as m
-    for _ in range(MAX_ITERATIONS):
-        _, km = _mechanical(system, lateral_stiffness(system, loads))
-        kn = null.T @ km @ null
-        fn = null.T @ f
-        d = np.sqrt(np.where(np.diag(kn) > 0, np.diag(kn), 1.0))
-        w, v = np.linalg.eigh(kn / np.outer(d, d))
-        keep = w > _FREE_RTOL * max(float(w.max()), 0.0)
-        # a tilt (or heave) that nothing carries: the platform is free to tilt
-        # whatever its load (the weight would tip it: no levelled state)
-        free = (null @ (v[:, ~keep] / d[:, None])) * scale[:, None]
-        norms = np.linalg.norm(free, axis=0)
-        tilt = np.linalg.norm(free[2:5], axis=0) > 1e-6 * norms
-        on_free = v[:, ~keep].T @ (fn / d)
-        loaded = np.abs(on_free) > 1e-9 * weight / float(np.mean(d))
-        if np.any(tilt | loaded):
-            n_v = len(air.valves)
-            raise AirStaticsError(
-                f"{n_v} levelling valve{'s' if n_v > 1 else ''} cannot level a "
-                "platform: it needs 3 (nothing else carries its tilt)",
-                "tilt",
-            )
-        z = v[:, keep] @ ((v[:, keep].T @ (fn / d)) / w[keep]) / d
-        q = null @ z
-        p = np.linalg.lstsq(b.T, km @ q - f, rcond=None)[0]
-        new = np.zeros_like(loads)
-        new[np.asarray(air.index)] = p[np.asarray(air.valve)] * air.area
-        if np.max(np.abs(new - loads)) <= STATICS_RTOL * weight:
-            return q, p
-        loads = new
-    raise AirStaticsError(
-        "the levelled statics with the pendulum stages did not converge", "converge"
-    )
+    loads = np.zeros(len(system.support_names))
+    loads[np.asarray(air.index)] = pressure[np.asarray(air.valve)] * air.area
+    _, km = _mechanical(system, lateral_stiffness(system, loads))
+    kn = null.T @ km @ null
+    fn = null.T @ f
+    d = np.sqrt(np.where(np.diag(kn) > 0, np.diag(kn), 1.0))
+    w, v = np.linalg.eigh(kn / np.outer(d, d))
+    keep = w > _FREE_RTOL * max(float(w.max()), 0.0)
+    # a tilt (or heave) that nothing carries: the platform is free to tilt
+    # whatever its load (the weight would tip it: no levelled state)
+    free = (null @ (v[:, ~keep] / d[:, None])) * scale[:, None]
+    norms = np.linalg.norm(free, axis=0)
+    tilt = np.linalg.norm(free[2:5], axis=0) > 1e-6 * norms
+    on_free = v[:, ~keep].T @ (fn / d)
+    loaded = np.abs(on_free) > 1e-9 * weight / float(np.mean(d))
+    if np.any(tilt | loaded):
+        n_v = len(air.valves)
+        raise AirStaticsError(
+            f"{n_v} levelling valve{'s' if n_v > 1 else ''} cannot level a "
+            "platform: it needs 3 (nothing else carries its tilt)",
+            "tilt",
+        )
+    z = v[:, keep] @ ((v[:, keep].T @ (fn / d)) / w[keep]) / d
+    q = null @ z
+    return q, np.linalg.lstsq(b.T, km @ q - f, rcond=None)[0]
 
 
 def lateral_stiffness(system: System, loads: np.ndarray) -> np.ndarray:
