@@ -158,6 +158,7 @@ def test_check_page_limits_snippet_runs_on_the_example(tmp_path, capsys):
         "frequency", "mode", "avoid", "separation", "decoupling", "static",
         "tension", "ground", "human", "support_force", "seismic_stroke",
         "seismic_force", "seismic_displacement", "seismic_acceleration",
+        "support_load", "stability",
     }  # fmt: skip
 
 
