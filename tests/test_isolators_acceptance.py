@@ -865,3 +865,111 @@ def test_tolerance_study_gives_the_probability_of_instability(tmp_path, capsys):
     want = (1 - 0.945) / 0.21
     for p in stab.values():
         assert p == pytest.approx(want, abs=0.01)
+
+
+def test_harmonic_support_load_at_its_frequency(tmp_path, capsys):
+    # Undamped symmetric table, Fz = F cos(w t) at the CM: Z = F/(4 kz - m w^2),
+    # each support's force kz Z; total load W/4 +- |kz F/(4 kz - m w^2)|.
+    m, kz, force, f = 1000.0, 2.5e5, 2000.0, 3.0
+    w = 2 * math.pi * f
+    dyn = abs(kz * force / (4 * kz - m * w * w))
+    static = m * G / 4
+    limit = static + dyn
+    for delta, code_want in ((+1.0, 0), (-1.0, 1)):  # 1 N either side of the max
+        lim = (
+            "limits:\n  support_load:\n"
+            f"    - {{min: 0, max: {limit + delta!r}, at_hz: {f!r},"
+            f" excitation: {{force: Fz, amplitude: {force!r}}}}}\n"
+        )
+        path = write(
+            tmp_path,
+            symmetric_yaml(m, (0.6, 0.7, 0.8), 0.8, 0.6, 0.2, (1e5, 1e5, kz)) + lim,
+            f"h{code_want}.yaml",
+        )
+        code, out, err = cli(capsys, "check", path, "--format", "json")
+        assert code == code_want, (out, err)
+        loads = [
+            c for c in json.loads(out)["checks"] if c["name"].startswith("support_load")
+        ]
+        assert loads
+        # the governing value of the max check is static + dyn (1e-9 rel:
+        # one complex solve); a min check's would be static - dyn
+        values = [c["value"] for c in loads]
+        assert any(v == pytest.approx(static + dyn, rel=1e-9) for v in values), values
+
+
+def test_air_table_max_deflection_does_not_apply(tmp_path, capsys):
+    # Levelled air springs have no static sag: a 1 mm max_deflection must not
+    # fail because of them (the issue: "do not apply to levelled supports").
+    corners = box(0.6, 0.45, 0.25)
+    text = air_table(
+        900.0, (0.5, 0.7, 0.8), corners, 7.9e-3, 2.1e-3, ["A", "B", "C", "C"]
+    )
+    text += "limits:\n  frequency_hz: {min: 0.1}\n  static: {max_deflection: 0.001}\n"
+    code, out, err = cli(capsys, "check", write(tmp_path, text), "--format", "json")
+    failed = [c["name"] for c in json.loads(out)["checks"] if not c["passed"]]
+    assert not any(n.startswith(("static", "deflection")) for n in failed), failed
+    assert code == 0, (failed, err)
+
+
+def test_spacing_rule_warning(tmp_path, capsys):
+    # The air-mount rule: narrowest spacing (2 b) < 2 x CM height warns.
+    for b, h, warned in ((0.3, 0.4, True), (0.45, 0.2, False)):
+        text = symmetric_yaml(1000.0, (0.5, 0.7, 0.8), 0.6, b, h, (5e4, 5e4, 2e5))
+        code, _, err = cli(capsys, "modal", write(tmp_path, text, f"{b}.yaml"))
+        assert code == 0, err
+        assert bool(re.search(r"spacing", err, re.I)) is warned, err
+
+
+def test_modal_says_how_much_gravity_lowers_the_rocking(tmp_path, capsys):
+    # "gravity lowers the rocking modes by up to x %": x by hand from the
+    # two 6x6 problems (with and without -W h).
+    m, radii, a, b, h = 1500.0, (0.45, 0.8, 0.9), 0.9, 0.4, 0.7
+    k = (3.0e4, 2.0e4, 6.0e4)
+    mm = mass_matrix(m, radii)
+    ke = hand_stiffness(box(a, b, h), [k] * 4)
+    kg = hand_load_stiffness(box(a, b, h), [[0, 0, m * G / 4]] * 4)
+    drop = 100 * np.max(1 - hand_frequencies(mm, ke + kg) / hand_frequencies(mm, ke))
+    code, out, err = cli(
+        capsys, "modal", write(tmp_path, symmetric_yaml(m, radii, a, b, h, k))
+    )
+    assert code == 0, err
+    found = re.search(r"gravity[^\n]*?(\d+(?:\.\d+)?) ?%", out + err, re.I)
+    assert found, out + err
+    # printed to 2-3 significant figures: within 0.5 % points
+    assert float(found[1]) == pytest.approx(drop, abs=0.5), (found[0], drop)
+
+
+def test_elastomer_seismic_uses_the_mode_at_its_own_frequency(tmp_path, capsys):
+    from scipy.optimize import brentq
+
+    # One support at the CM, z table; flat spectrum at 5 %, every mode taken
+    # at 5 % (seismic.damping), Z loaded: Z peak = Sa / w*^2 with w* the
+    # bounce at its own frequency (the modal approximation the issue names).
+    m, kz, sa = 400.0, 2.0e5, 3.0
+    (tmp_path / "flat.csv").write_text(
+        f"period (s), sa (m/s2)\n0.001, {sa}\n20.0, {sa}\n", encoding="utf-8"
+    )
+    text = (
+        f"body:\n  mass: {m}\n  radii_of_gyration: {{x: 0.5, y: 0.6, z: 0.7}}\n"
+        "supports:\n"
+        f"  - position: [0, 0, 0]\n    stiffness: {{x: 3.0e5, y: 3.9e5, z: {kz}}}\n"
+        "    rotational_stiffness: {x: 4.0e4, y: 5.0e4, z: 6.0e4}\n"
+        f"    dynamic: {{z: {json.dumps(ROWS)}}}\n"
+        "seismic:\n  spectrum: {code: CSV, file: flat.csv}\n  directions: [Z]\n"
+        "  damping: 0.05\n"
+    )
+    code, out, err = cli(capsys, "seismic", write(tmp_path, text), "--format", "json")
+    assert code == 0, err
+    doc = json.loads(out)
+    fz = brentq(
+        lambda x: x - math.sqrt(kz * table_at(ROWS, x, 1) / m) / (2 * math.pi),
+        0.1,
+        200.0,
+        xtol=1e-14,
+    )
+    want = sa / (2 * math.pi * fz) ** 2
+    got = doc["peaks"]["relative_displacement"]["Z"]["value"]
+    assert got == pytest.approx(want, rel=1e-8)  # the mode's 1e-10 iteration
+    notes = " ".join(doc.get("notes", []) + doc.get("warnings", []))
+    assert re.search(r"approximat|own frequenc|each mode", notes, re.I), notes
