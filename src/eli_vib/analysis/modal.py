@@ -236,10 +236,10 @@ def load_stiffness(system: System, reactions: np.ndarray) -> np.ndarray:
 
 def system_load_factor(system: System) -> float:
     """The load factor of a platform from scratch (for the advice searches)."""
-    m, k_e, _ = matrices(system)
-    constraints = support_constraints(system)
-    free = free_directions(constraints, list(range(6)))
-    try:
+    try:  # a moved layout may have no levelled equilibrium (air springs)
+        m, k_e, _ = matrices(system)
+        constraints = support_constraints(system)
+        free = free_directions(constraints, list(range(6)))
         _, reactions = static_state(system, m, k_e, constraints, free)
     except ValueError:
         return math.nan

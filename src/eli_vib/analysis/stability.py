@@ -202,17 +202,7 @@ def critical_height(
         return factor_of(replace(system, positions=shifted, symmetric=None)) - 1.0
 
     lo, hi = (h, 100.0 * h) if load_factor > 1 else (h / 100.0, h)
-    if at(lo) * at(hi) > 0:
-        return None
-    for _ in range(60):
-        mid = math.sqrt(lo * hi)
-        if at(mid) > 0:
-            lo = mid
-        else:
-            hi = mid
-        if hi - lo <= 1e-9 * hi:
-            break
-    return 0.5 * (lo + hi)
+    return _bisect(at, lo, hi, rising=False)
 
 
 def critical_spacing(
@@ -226,11 +216,26 @@ def critical_spacing(
         return factor_of(replace(system, positions=scaled, symmetric=None)) - 1.0
 
     lo, hi = (0.01, 1.0) if load_factor > 1 else (1.0, 100.0)
-    if at(lo) * at(hi) > 0:
+    return _bisect(at, lo, hi, rising=True)
+
+
+def _bisect(
+    at: Callable[[float], float], lo: float, hi: float, *, rising: bool
+) -> float | None:
+    """The root of ``at`` in [lo, hi] by geometric bisection to 1e-9, else None.
+
+    None when ``at`` has the same sign at both ends or cannot be evaluated
+    (nan: a moved layout without static equilibrium).
+    """
+    f_lo, f_hi = at(lo), at(hi)
+    if not (f_lo * f_hi <= 0):  # same sign, or nan
         return None
     for _ in range(60):
         mid = math.sqrt(lo * hi)
-        if at(mid) > 0:
+        f_mid = at(mid)
+        if math.isnan(f_mid):
+            return None
+        if (f_mid > 0) is rising:
             hi = mid
         else:
             lo = mid

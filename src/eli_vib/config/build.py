@@ -219,6 +219,7 @@ def to_system(platform: models.PlatformCore) -> System:
         load_rating=ratings,
         dynamic=tables,
     )
+    isolators.check_air(system)
     with np.errstate(over="ignore", invalid="ignore"):
         m, k, c = matrices(system)
     if np.min(np.diag(m)) < MIN_INERTIA:
