@@ -973,3 +973,66 @@ def test_elastomer_seismic_uses_the_mode_at_its_own_frequency(tmp_path, capsys):
     assert got == pytest.approx(want, rel=1e-8)  # the mode's 1e-10 iteration
     notes = " ".join(doc.get("notes", []) + doc.get("warnings", []))
     assert re.search(r"approximat|own frequenc|each mode", notes, re.I), notes
+
+
+def test_four_valves_split_is_the_elastic_statics_iterated(tmp_path, capsys):
+    # Four valves on four isolators (warned): the issue's rule, "the split of
+    # the elastic statics iterated with the pressures". By hand: solve the
+    # linear statics K u = -W e_Z with each spring's k_i = n p_abs,i A^2/V,
+    # p_i = P_i/A, take the new loads P_i = -k_i u_z,i, repeat to a fixed
+    # point. Off-centre CM and unequal spacing make the split uneven.
+    m, radii = 1000.0, (0.5, 0.7, 0.8)
+    pos = np.array(
+        [[0.5, 0.45, -0.3], [0.5, -0.35, -0.3], [-0.7, 0.45, -0.3], [-0.65, -0.4, -0.3]]
+    )
+    area, volume, n, k_lat = 7.9e-3, 2.1e-3, 1.4, 2.0e4
+    text = air_table(m, radii, pos, area, volume, ["A", "B", "C", "D"], lateral=k_lat)
+    code, out, err = cli(capsys, "modal", write(tmp_path, text), "--format", "json")
+    assert code == 0, err
+    got = np.array([s["reaction"]["z"] for s in json.loads(out)["static"]["supports"]])
+    w = m * G
+    tz = np.array([[0, 0, 1, y, -x, 0] for x, y, _ in pos], dtype=float)
+    loads = np.full(4, w / 4)
+    for _ in range(200):
+        kz = n * (loads / area + ATM) * area**2 / volume
+        k = hand_stiffness(pos, [[k_lat, k_lat, 0.0]] * 4)
+        k += np.einsum("i,ij,ik->jk", kz, tz, tz)
+        u = np.linalg.solve(k, [0, 0, -w, 0, 0, 0])
+        new = -kz * (tz @ u)
+        if np.max(np.abs(new - loads)) < 1e-12 * w:
+            break
+        loads = new
+    assert loads.sum() == pytest.approx(w, rel=1e-12)
+    assert np.ptp(loads) > 0.05 * w / 4  # uneven: the test can tell splits apart
+    # the iteration's tolerance is not specified: 1e-6 of the weight.
+    assert got == pytest.approx(loads, abs=1e-6 * w)
+
+
+def test_schema_covers_the_new_inputs(capsys):
+    # The issue's "Done when": the schema covers it. Every new key must be a
+    # property somewhere in the platform schema (and the limits' in both).
+    def properties(doc) -> set[str]:
+        out: set[str] = set()
+        stack = [doc]
+        while stack:
+            x = stack.pop()
+            if isinstance(x, dict):
+                out |= set(x.get("properties", {}) or {})
+                stack += list(x.values())
+            elif isinstance(x, list):
+                stack += x
+        return out
+
+    code, out, err = cli(capsys, "schema")
+    assert code == 0, err
+    platform = properties(json.loads(out))
+    for key in (
+        "air", "area", "volume", "polytropic", "pendulum_length", "levelling",
+        "load_rating", "dynamic", "gravity_stiffness", "atmosphere", "valves",
+        "support_load", "stability", "min_load_factor",
+    ):  # fmt: skip
+        assert key in platform, key
+    code, out, err = cli(capsys, "schema", "--limits")
+    assert code == 0, err
+    limits = properties(json.loads(out))
+    assert {"support_load", "stability", "min_load_factor"} <= limits
