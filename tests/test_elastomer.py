@@ -284,6 +284,10 @@ def test_bounce_sweep_with_modal_damping_is_the_one_dof_solve(tmp_path):
     assert f"tables of {names}, 1-100 Hz" in beyond[0]
     assert "the sweep (0.5-150 Hz)" in beyond[0]
     assert "at 1 Hz and 100 Hz are held" in beyond[0]
+    # a one-row table is a constant: never "beyond" it
+    one = load(symmetric(tmp_path, [[5.0, 1.4, 0.1]], m=m, kz=kz))
+    res1 = sweep(one, [make_drive("force", 2, 1.0)], _grid(0.5, 150.0))
+    assert not [w for w in res1.warnings if "beyond" in w], res1.warnings
     # the peak is the bounce at its own frequency, near f_n
     assert any(abs(p.frequency_hz / (wn / 2 / math.pi) - 1) < 0.01 for p in res.peaks)
 

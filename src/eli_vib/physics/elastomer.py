@@ -158,7 +158,8 @@ def outside_notes(
     left: dict[tuple[float, float], list[str]] = {}
     for table, used_t in zip(system.dynamic, use, strict=True):
         lo, hi = float(table.frequency_hz[0]), float(table.frequency_hz[-1])
-        if used_t and (f_lo_hz < lo or f_hi_hz > hi):
+        # a one-row table is a constant: it has no range to leave
+        if used_t and lo < hi and (f_lo_hz < lo or f_hi_hz > hi):
             left.setdefault((lo, hi), []).append(table_label(system, table))
     span = (
         f"{f_lo_hz:.4g} Hz" if f_lo_hz == f_hi_hz else f"{f_lo_hz:.4g}-{f_hi_hz:.4g} Hz"
