@@ -409,3 +409,18 @@ def test_air_springs_loads_follow_their_valves_pressure():
         assert v["static"] == pytest.approx(static, rel=1e-9)
         assert v["min"] == pytest.approx(static - k_air * z0, rel=1e-9)
         assert static < v["max"] < static + k_air * z0
+
+
+def test_a_lateral_axis_has_no_default_lift_off_bound(tmp_path, capsys):
+    path = write(tmp_path, 1.0, "  support_load: {axis: x}")
+    code, _out, err = run_cli(["check", str(path)], capsys)
+    assert (
+        code == 2 and "limits.support_load.axis: give 'min' or 'max' for axis x" in err
+    )
+    path = write(tmp_path, 1.0, "  support_load: {axis: x, max: 1.0e4}")
+    code, out, err = run_cli(["check", str(path), "--format", "json"], capsys)
+    assert code == 0, err
+    names = [
+        c["name"] for c in json.loads(out)["checks"] if c["kind"] == "support_load"
+    ]
+    assert names == ["support_load: supports x, max"]

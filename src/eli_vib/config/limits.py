@@ -485,11 +485,20 @@ def _support_loads(
                     "no excitation for the harmonic case: give 'excitation' here "
                     "or 'excitations:' in the platform file",
                 )
+        low = sl.min
+        if "min" not in sl.model_fields_set and sl.axis != "z":
+            low = None  # no lift-off along a lateral axis: no default bound
+            if sl.max is None:
+                raise FieldError(
+                    (*loc, "axis"),
+                    f"give 'min' or 'max' for axis {sl.axis} (the default "
+                    "'min: 0', no lift-off, is the compression axis z's)",
+                )
         out.append(
             checks.SupportLoadCheck(
                 support=sl.support,
                 axis=sl.axis,
-                min_n=sl.min,
+                min_n=low,
                 max_n=sl.max,
                 drives=drives,
                 f_from_hz=lo,

@@ -270,7 +270,8 @@ class SupportLoadLimit(Strict):
 
     min: Annotated[float, Field(allow_inf_nan=False)] | None = 0.0
     """Smallest load [N] (compression positive along own z); the default 0
-    means no lift-off; ``null`` checks no lower bound."""
+    means no lift-off (along z only: a lateral axis has no default);
+    ``null`` checks no lower bound."""
     max: Annotated[float, Field(allow_inf_nan=False)] | None = None
     """Largest load [N] (compression positive along own z)."""
     support: str | None = None
