@@ -1036,3 +1036,39 @@ def test_schema_covers_the_new_inputs(capsys):
     assert code == 0, err
     limits = properties(json.loads(out))
     assert {"support_load", "stability", "min_load_factor"} <= limits
+
+
+def test_study_grid_over_the_cm_height_includes_gravity(tmp_path, capsys):
+    # The batched kernel: each case's frequencies by hand (6x6 with -W h),
+    # and the stability check fails exactly above h* = 4 kz b^2/W (margin 1).
+    m, radii, a, b = 1200.0, (0.5, 0.8, 0.9), 0.9, 0.3
+    k = (2e4, 2e4, 3.0e4)
+    w = m * G
+    h_star = 4 * k[2] * b * b / w  # 0.9177 m
+    text = symmetric_yaml(m, radii, a, b, 0.5, k) + (
+        "limits:\n  frequency_hz: {min: 0.001}\n  stability: {min_load_factor: 1.0}\n"
+    )
+    code, out, err = cli(
+        capsys,
+        "study",
+        write(tmp_path, text),
+        "--vary",
+        "supports.symmetric.h=0.5:1.3:5",
+        "--format",
+        "json",
+    )
+    assert code in (0, 1), err
+    cases = json.loads(out)["cases"]
+    assert len(cases) == 5
+    for case in cases:
+        h = next(iter(case["values"].values()))
+        unstable = h > h_star
+        failed = case["failed"] or []
+        assert any(n.startswith("stability") for n in failed) is unstable, (h, failed)
+        if unstable:
+            continue
+        kk = hand_stiffness(box(a, b, h), [k] * 4)
+        kk += hand_load_stiffness(box(a, b, h), [[0, 0, w / 4]] * 4)
+        want = hand_frequencies(mass_matrix(m, radii), kk)
+        # eigh on a stack: round-off; the -W h term is >10 % here
+        assert np.sort(case["frequency_hz"]) == pytest.approx(want, rel=1e-8), h
