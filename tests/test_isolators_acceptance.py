@@ -1072,3 +1072,110 @@ def test_study_grid_over_the_cm_height_includes_gravity(tmp_path, capsys):
         want = hand_frequencies(mass_matrix(m, radii), kk)
         # eigh on a stack: round-off; the -W h term is >10 % here
         assert np.sort(case["frequency_hz"]) == pytest.approx(want, rel=1e-8), h
+
+
+def _rot(deg) -> np.ndarray:
+    """Own axes of a support, R = Rz Ry Rx (the README's orientation order)."""
+    ax, ay, az = np.radians(deg)
+    rx = np.array(
+        [[1, 0, 0], [0, math.cos(ax), -math.sin(ax)], [0, math.sin(ax), math.cos(ax)]]
+    )
+    ry = np.array(
+        [[math.cos(ay), 0, math.sin(ay)], [0, 1, 0], [-math.sin(ay), 0, math.cos(ay)]]
+    )
+    rz = np.array(
+        [[math.cos(az), -math.sin(az), 0], [math.sin(az), math.cos(az), 0], [0, 0, 1]]
+    )
+    return rz @ ry @ rx
+
+
+INCLINED = [  # position, own stiffness x y z, orientation [deg]
+    ([0.95, 0.60, -0.45], (3.5e5, 3.0e5, 1.4e6), (0, -30, 0)),
+    ([0.95, -0.60, -0.45], (3.5e5, 3.0e5, 1.4e6), (0, -30, 0)),
+    ([-1.10, 0.55, -0.50], (3.0e5, 2.5e5, 1.2e6), (10, 30, 0)),
+    ([-1.10, -0.55, -0.50], (3.0e5, 2.5e5, 1.2e6), (-10, 30, 15)),
+    ([-0.05, 0.10, 0.40], (2.0e5, 2.0e5, 3.0e5), (0, 0, 0)),  # above the CM
+]
+
+
+def test_general_load_stiffness_inclined_mounts(tmp_path, capsys):
+    # Inclined mounts carry the weight with horizontal components, one link
+    # sits above the CM, the body has products of inertia: the general
+    # K_g = -sum (sym(F r^T) - (F . r) I) with F the static forces of the
+    # elastic statics (K_e u = -W e_Z, F_i = -R k R^T (T_i u)), all by hand.
+    m = 2400.0
+    inertia = np.array(
+        [[820.0, -65.0, 110.0], [-65.0, 1540.0, 24.0], [110.0, 24.0, 1790.0]]
+    )
+    lines = [
+        f"body:\n  mass: {m}\n  inertia: {{xx: 820.0, yy: 1540.0, zz: 1790.0,"
+        " xy: -65.0, xz: 110.0, yz: 24.0}\nsupports:\n"
+    ]
+    ke = np.zeros((6, 6))
+    maps, springs = [], []
+    for pos, k, ori in INCLINED:
+        lines.append(
+            f"  - position: {list(pos)}\n    stiffness: {{x: {k[0]}, y: {k[1]}, z: {k[2]}}}\n"
+            f"    orientation: {list(ori)}\n"
+        )
+        x, y, z = pos
+        t = np.hstack([np.eye(3), [[0.0, z, -y], [-z, 0.0, x], [y, -x, 0.0]]])
+        r = _rot(ori)
+        kb = r @ np.diag(k) @ r.T  # body-axes stiffness of the support
+        ke += t.T @ kb @ t
+        maps.append(t)
+        springs.append(kb)
+    mm = np.zeros((6, 6))
+    mm[:3, :3] = m * np.eye(3)
+    mm[3:, 3:] = inertia
+    u = np.linalg.solve(ke, [0, 0, -m * G, 0, 0, 0])
+    forces = [-kb @ (t @ u) for t, kb in zip(maps, springs, strict=True)]
+    assert np.sum(forces, axis=0) == pytest.approx([0, 0, m * G], abs=1e-6)
+    kg = hand_load_stiffness([p for p, _, _ in INCLINED], forces)
+    low = np.linalg.cholesky(mm)
+    inv = np.linalg.inv(low)
+
+    def hz(k):
+        return np.sqrt(np.linalg.eigvalsh(inv @ k @ inv.T)) / (2 * math.pi)
+
+    text = "".join(lines)
+    off = modal_json(
+        capsys, write(tmp_path, "gravity_stiffness: false\n" + text, "off.yaml")
+    )
+    on = modal_json(capsys, write(tmp_path, text, "on.yaml"))
+    # without the weight term: validates the hand assembly and the rotations
+    assert np.sort(freqs(off)) == pytest.approx(hz(ke), rel=1e-9)
+    # with it: the general load stiffness, 1e-9 (a 6x6, condition ~1e2)
+    assert np.sort(freqs(on)) == pytest.approx(hz(ke + kg), rel=1e-9)
+    assert np.max(np.abs(np.sort(freqs(on)) / hz(ke) - 1)) > 1e-3  # the term shows
+
+
+def test_vertical_springs_only_rock_about_the_cm(tmp_path, capsys):
+    # No lateral stiffness: X, Y, phi_z are free (0 Hz), the CM does not move
+    # sideways, so the roll is w^2 = (4 kz b^2 - W h)/(m rho_x^2), and the
+    # load factor 4 kz b^2/(W h) (pitch with a is larger).
+    m, radii, a, b, h, kz = 1000.0, (0.5, 0.7, 0.8), 0.8, 0.5, 0.6, 1.0e5
+    w = m * G
+    doc = modal_json(
+        capsys, write(tmp_path, symmetric_yaml(m, radii, a, b, h, (0, 0, kz)))
+    )
+    want = math.sqrt((4 * kz * b * b - w * h) / (m * radii[0] ** 2)) / (2 * math.pi)
+    assert nearest(freqs(doc), want) < 1e-9
+    st = stability(doc)
+    assert st["stable"] is True
+    assert lf_value(st["load_factor"]) == pytest.approx(
+        4 * kz * b * b / (w * h), rel=1e-9
+    )
+
+
+@pytest.mark.parametrize(("atm", "n"), [(8.0e4, 1.4), (ATM, 1.0)])
+def test_air_spring_atmosphere_and_polytropic(tmp_path, capsys, atm, n):
+    # f = sqrt(n g A p_abs/(V p_gauge))/2pi with the file's atmosphere and n.
+    m, area, volume = 900.0, 7.9e-3, 2.1e-3
+    corners = box(0.6, 0.45, 0.25)
+    text = f"atmosphere: {atm!r}\n" + air_table(
+        m, (0.5, 0.7, 0.8), corners, area, volume, ["A", "A", "B", "C"]
+    ).replace("polytropic: 1.4", f"polytropic: {n!r}")
+    doc = modal_json(capsys, write(tmp_path, text))
+    want = air_bounce_hz(m * G / 4, area, volume, n=n, atm=atm)
+    assert nearest(freqs(doc), want) < 1e-9, (want, freqs(doc))
