@@ -1179,3 +1179,44 @@ def test_air_spring_atmosphere_and_polytropic(tmp_path, capsys, atm, n):
     doc = modal_json(capsys, write(tmp_path, text))
     want = air_bounce_hz(m * G / 4, area, volume, n=n, atm=atm)
     assert nearest(freqs(doc), want) < 1e-9, (want, freqs(doc))
+
+
+def test_sensitivity_includes_the_weight_term(tmp_path, capsys):
+    # df/dp of the mass and of h now act through -W h (W = m g): references
+    # by central differences of the hand 6x6 (step 1e-5 relative: truncation
+    # ~1e-10, round-off ~1e-11/1e-5 = 1e-6 relative of df/dp at worst).
+    m, radii, a, b, h = 1500.0, (0.45, 0.8, 0.9), 0.9, 0.4, 0.7
+    k = (3.0e4, 2.0e4, 6.0e4)
+
+    def hand(mass: float, height: float) -> np.ndarray:
+        kk = hand_stiffness(box(a, b, height), [k] * 4)
+        kk += hand_load_stiffness(box(a, b, height), [[0, 0, mass * G / 4]] * 4)
+        return hand_frequencies(mass_matrix(mass, radii), kk)
+
+    path = write(tmp_path, symmetric_yaml(m, radii, a, b, h, k))
+    code, out, err = cli(capsys, "modal", path, "--sensitivity", "--format", "json")
+    assert code == 0, err
+    doc = json.loads(out)
+    order = np.argsort(freqs(doc))
+    rows = {s["parameter"]: s for s in doc["sensitivity"]}
+    for name, _p, fd in (
+        (
+            "body.mass",
+            m,
+            lambda e: (hand(m * (1 + e), h) - hand(m * (1 - e), h)) / (2 * e * m),
+        ),
+        (
+            "supports.symmetric.h",
+            h,
+            lambda e: (hand(m, h * (1 + e)) - hand(m, h * (1 - e))) / (2 * e * h),
+        ),
+    ):
+        want = fd(1e-5)
+        got = np.array(rows[name]["dfrequency_dp"], dtype=float)[order]
+        scale = np.max(np.abs(want))
+        assert got == pytest.approx(want, abs=1e-6 * scale), (name, got, want)
+    # the roll pair does not follow the mass alone (-f/2m) any more
+    drop = np.array(rows["body.mass"]["dfrequency_dp"], dtype=float)[order]
+    assert np.max(np.abs(drop + np.sort(freqs(doc)) / (2 * m))) > 1e-2 * np.max(
+        np.abs(drop)
+    )
