@@ -66,8 +66,10 @@ def _no_constant(token):
 
 
 def checks_of(doc):
-    """The limits' checks: the built-in stability check (on every platform,
-    tested in test_stability_check.py) left out, after it passes."""
+    """The limits' checks, the built-in stability check left out once it passes.
+
+    It runs on every platform (tested in test_stability_check.py).
+    """
     builtin = [c for c in doc["checks"] if c["kind"] == "stability"]
     assert [c["name"] for c in builtin] == ["stability: load factor"]
     return [c for c in doc["checks"] if c["kind"] != "stability"]
