@@ -1220,3 +1220,45 @@ def test_sensitivity_includes_the_weight_term(tmp_path, capsys):
     assert np.max(np.abs(drop + np.sort(freqs(doc)) / (2 * m))) > 1e-2 * np.max(
         np.abs(drop)
     )
+
+
+def test_tune_balances_stability_against_a_frequency_limit(tmp_path, capsys):
+    from scipy.optimize import brentq
+
+    # The tall table with kz free: only the Z (bounce) limit pulls kz
+    # down, only the stability margin (default 1.5) pushes it up. The best
+    # worst margin is where the two margins are equal:
+    # (lambda(kz) - 1.5)/1.5 = (2.2 - f_Z(kz))/2.2, lambda = 4 kz b^2/(W h),
+    # f_Z = sqrt(4 kz/m)/2pi. Without the stability check the tuner would
+    # pick the lowest kz (unstable).
+    m, b, h = 1200.0, 0.3, 1.0
+    w = m * G
+    text = symmetric_yaml(m, (0.5, 0.8, 0.9), 0.9, b, h, (2e4, 2e4, 2.66e4)) + (
+        "limits:\n  modes:\n    - {label: Z, max: 2.2}\n"
+    )
+    code, out, err = cli(
+        capsys,
+        "tune",
+        write(tmp_path, text),
+        "--free",
+        "supports.symmetric.stiffness.z=1e4:6e4",
+        "--seed",
+        "1",
+        "--format",
+        "json",
+    )
+    assert code == 0, err
+    doc = json.loads(out)
+    assert doc["passed"] is True
+    tuned = doc["free"][0]["after"]
+
+    def gap(kz: float) -> float:
+        lam = 4 * kz * b * b / (w * h)
+        fz = math.sqrt(4 * kz / m) / (2 * math.pi)
+        return (lam - 1.5) / 1.5 - (2.2 - fz) / 2.2
+
+    want = brentq(gap, 4e4, 6e4, xtol=1e-10)
+    # the optimiser's own tolerance (and a value printed to ~6 digits): 1e-3
+    assert tuned == pytest.approx(want, rel=1e-3)
+    names = [c["name"] for c in doc["checks"]]
+    assert any(n.startswith("stability") for n in names), names
