@@ -122,17 +122,20 @@ def test_seismic_lift_off_fails_min_zero():
     assert ok.passed and ok.value == pytest.approx(static - 0.99 * dyn, rel=1e-9)
 
 
-def test_100_30_names_the_governing_combination():
+@pytest.mark.parametrize(
+    ("sa_x", "sa_z", "governs"), [(4.0, 1.0, "X"), (0.5, 10.0, "Z")]
+)
+def test_100_30_names_the_governing_combination(sa_x, sa_z, governs):
     """By 100-30 each support's load takes the worse of X+0.3Z and Z+0.3X."""
     m = 3000.0
     result = analyse(table(m))
     both = SeismicCase(
-        {"X": Flat(4.0), "Z": Flat(1.0)}, {"code": "test"}, "CQC", "100-30"
+        {"X": Flat(sa_x), "Z": Flat(sa_z)}, {"code": "test"}, "CQC", "100-30"
     )
     quake = seismic(result, Damping(), both)
     # each direction alone (the same analysis, one spectrum at a time)
-    ex = seismic(result, Damping(), SeismicCase({"X": Flat(4.0)}, {}, "CQC"))
-    ez = seismic(result, Damping(), SeismicCase({"Z": Flat(1.0)}, {}, "CQC"))
+    ex = seismic(result, Damping(), SeismicCase({"X": Flat(sa_x)}, {}, "CQC"))
+    ez = seismic(result, Damping(), SeismicCase({"Z": Flat(sa_z)}, {}, "CQC"))
     fx = np.array([v["force"][2] for v in ex.supports.values()])
     fz = np.array([v["force"][2] for v in ez.supports.values()])
     x_lead, z_lead = fx + 0.3 * fz, fz + 0.3 * fx
@@ -148,6 +151,14 @@ def test_100_30_names_the_governing_combination():
         "seismic, X+0.3Z",
         "seismic, Z+0.3X",
     }
+    # the check names the combination that governs the smallest load
+    limits = Limits(support_load=(SupportLoadCheck(),))
+    (low,) = [r for r in run_checks(result, limits, both) if r.kind == "support_load"]
+    i = int(np.argmax(worst))
+    assert low.value == pytest.approx(static - worst[i], rel=1e-12)
+    lead = "seismic, X+0.3Z" if x_lead[i] >= z_lead[i] else "seismic, Z+0.3X"
+    assert low.case == lead and f"({lead}: static" in low.detail
+    assert lead.startswith(f"seismic, {governs}+")
 
 
 def test_simulate_extremes_are_those_of_the_history():
