@@ -1262,3 +1262,39 @@ def test_tune_balances_stability_against_a_frequency_limit(tmp_path, capsys):
     assert tuned == pytest.approx(want, rel=1e-3)
     names = [c["name"] for c in doc["checks"]]
     assert any(n.startswith("stability") for n in names), names
+
+
+def test_seismic_100_30_total_loads_combine_the_directions(tmp_path, capsys):
+    # Each direction alone gives a support's peak z force F_X, F_Z (spring
+    # forces only: no dampers, every mode at 5 % via seismic.damping). The
+    # issue's 100-30 rule on that response: max(F_X + 0.3 F_Z, 0.3 F_X + F_Z),
+    # and the governing case is named ("X+0.3Z" or "Z+0.3X"), so the total
+    # loads are static -+ that.
+    (tmp_path / "flat.csv").write_text(
+        "period (s), sa (m/s2)\n0.01, 4.0\n10.0, 4.0\n", encoding="utf-8"
+    )
+    base = symmetric_yaml(1000.0, (0.6, 0.7, 0.8), 0.8, 0.6, 0.5, (1e5, 1e5, 2.5e5))
+    base += "seismic:\n  spectrum: {code: CSV, file: flat.csv}\n  damping: 0.05\n"
+
+    def loads(directions: str, extra: str = "") -> dict:
+        text = base + f"  directions: [{directions}]\n" + extra
+        path = write(
+            tmp_path, text, f"s-{directions.replace(', ', '')}{bool(extra)}.yaml"
+        )
+        code, out, err = cli(capsys, "seismic", path, "--format", "json")
+        assert code == 0, err
+        return json.loads(out)["support_loads"]
+
+    only_x, only_z = loads("X"), loads("Z")
+    both = loads("X, Z", "  directional: 100-30\n")
+    for name, v in both.items():
+        fx = only_x[name]["max"] - only_x[name]["static"]
+        fz = only_z[name]["max"] - only_z[name]["static"]
+        assert fx > 0.1 * fz > 0  # both directions load the support
+        combos = {"X+0.3Z": fx + 0.3 * fz, "Z+0.3X": 0.3 * fx + fz}
+        case = max(combos, key=combos.get)
+        # a sum of two numbers: round-off only
+        assert v["max"] == pytest.approx(v["static"] + combos[case], rel=1e-12)
+        assert v["min"] == pytest.approx(v["static"] - combos[case], rel=1e-12)
+        compact = v["max_case"].replace(" ", "")
+        assert case in compact or case.replace("0.3", "0.30") in compact, v
