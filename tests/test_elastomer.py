@@ -494,17 +494,18 @@ def test_equivalent_matrices_have_the_modes_at_their_own_frequencies(tmp_path):
     assert k_eq[2, 2] == pytest.approx(m * wn * wn, rel=1e-12)
     assert c_eq[2, 2] == pytest.approx(4 * c + m * info.loss[j] * wn, rel=1e-12)
     assert info.loss[j] == pytest.approx(table_at(ROWS, wn / 2 / math.pi)[1], rel=1e-9)
-    # seismic: each mode's ratio eta_j / 2, and its support forces with the
-    # stiffness at its own frequency (bounce: phi_Z = 1 / sqrt(m), every
+    # seismic: each mode's ratio eta_j / 2, and what the tables add to its
+    # support forces at its own frequency (bounce: phi_Z = 1 / sqrt(m), every
     # mount's z stroke)
     omega, zeta = ae.modal_values(result)
     assert omega[j] == pytest.approx(wn, rel=1e-15)
     assert zeta[j] == pytest.approx(0.5 * info.loss[j], rel=1e-12)
-    rows = ae.mode_force_rows(result)
+    rows = ae.table_force_rows(result)
     ratio = table_at(ROWS, wn / 2 / math.pi)[0]
     for i in range(4):
-        assert rows[j, 3 * i + 2] == pytest.approx(kz * ratio / math.sqrt(m), rel=1e-9)
-        assert rows[j, 3 * i : 3 * i + 2] == pytest.approx([0.0, 0.0], abs=1e-6)
+        want = kz * (ratio - 1.0) / math.sqrt(m)  # what the table adds
+        assert rows[j, 3 * i + 2] == pytest.approx(want, rel=1e-9)
+        assert rows[:, 3 * i : 3 * i + 2].tolist() == [[0.0, 0.0]] * 6  # no table
 
 
 # --- input ---------------------------------------------------------------------------------

@@ -192,29 +192,26 @@ def modal_values(result: ModalResult) -> tuple[FloatArray, FloatArray]:
     return np.asarray(modes.omega, dtype=float), np.asarray(0.5 * info.table_loss)
 
 
-def mode_force_rows(result: ModalResult) -> FloatArray:
-    """Each mode's elastic force per support axis per unit modal coordinate.
+def table_force_rows(result: ModalResult) -> FloatArray:
+    """What the tables add to each mode's support forces per unit modal coordinate.
 
-    ``k ratio(f_j) (R^T G(r) phi_j)`` along each support's own axes: the
-    support forces of a modal (response-spectrum) analysis with each mode's
-    stiffness at its own frequency, shape (n_modes, 3 n_supports) [N].
-    (The static ``k`` on axes without a table; an air spring's own z is 0
-    here, its force follows its valve.)
+    ``(ratio(f_j) - 1) k (R^T G(r) phi_j)`` along each support's own axes
+    with a table, 0 on the others: added to the static ``k`` rows of a modal
+    (response-spectrum) analysis, each mode's support forces use the
+    stiffness at its own frequency. Shape (n_modes, 3 n_supports) [N].
     """
     modes, info = mode_info(result)
     system = result.system
     g = np.einsum("nja,njk->nak", system.rotations, point_transform(system.positions))
-    strokes = g.reshape(-1, 6) @ modes.shapes  # (3 n, n_modes)
-    out = np.empty((modes.omega.size, strokes.shape[0]))
-    for j, f in enumerate(info.frequency_hz):
-        k = np.concatenate(
-            [
-                el.support_stiffness(system, i, [f]).real[0]
-                for i in range(len(system.support_names))
-            ]
-        )
-        out[j] = k * strokes[:, j]
-    return out
+    strokes = (g.reshape(-1, 6) @ modes.shapes).T  # (n_modes, 3 n)
+    out = np.zeros_like(strokes)
+    for table in system.dynamic:
+        ratio, _ = el.table_values(table, info.frequency_hz)
+        ratio = np.where(info.frequency_hz > 0, ratio, 1.0)
+        for a in table.axes:
+            row = 3 * table.support + a
+            out[:, row] = (ratio - 1.0) * system.k[table.support, a] * strokes[:, row]
+    return np.asarray(out)
 
 
 def modal_problem(info: el.DynamicModes) -> str | None:
