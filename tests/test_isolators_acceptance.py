@@ -1298,3 +1298,27 @@ def test_seismic_100_30_total_loads_combine_the_directions(tmp_path, capsys):
         assert v["min"] == pytest.approx(v["static"] - combos[case], rel=1e-12)
         compact = v["max_case"].replace(" ", "")
         assert case in compact or case.replace("0.3", "0.30") in compact, v
+
+
+def test_sensitivity_of_an_air_table(tmp_path, capsys):
+    # modal --sensitivity on air springs. The bounce is pure air stiffness,
+    # k ~ 1/V for every spring (shared or not): scaling every volume by s
+    # scales f_Z by s^-1/2, so sum_i V_i df_Z/dV_i = -f_Z/2 (Euler).
+    m, area, volume = 900.0, 7.9e-3, 2.1e-3
+    text = air_table(
+        m, (0.5, 0.7, 0.8), box(0.6, 0.45, 0.25), area, volume, ["A", "B", "C", "C"]
+    )
+    path = write(tmp_path, text)
+    code, out, err = cli(capsys, "modal", path, "--sensitivity", "--format", "json")
+    assert code == 0, err
+    doc = json.loads(out)
+    iz = next(i for i, md in enumerate(doc["modes"]) if md["energy"]["Z"] > 0.999)
+    fz = doc["modes"][iz]["frequency_hz"]
+    rows = [
+        s
+        for s in doc["sensitivity"]
+        if re.fullmatch(r"supports\[\d\]\.air\.volume", s["parameter"])
+    ]
+    assert len(rows) == 4, [s["parameter"] for s in doc["sensitivity"]]
+    total = sum(s["value"] * s["dfrequency_dp"][iz] for s in rows)
+    assert total == pytest.approx(-fz / 2, rel=1e-6)  # analytic derivatives
