@@ -1121,6 +1121,8 @@ def make_case(d: Draw) -> Case:
     if command == "modal":
         seed = d.choice(sorted(s.platforms))
         argv = ["modal", p, "--format", "json"]
+        if d.chance(20):  # the derivatives too (gravity, air springs, tables)
+            argv.append("--sensitivity")
     elif command == "sweep-force":
         seed = d.choice(sorted(s.platforms))
         argv = [
