@@ -506,6 +506,9 @@ def test_equivalent_matrices_have_the_modes_at_their_own_frequencies(tmp_path):
         want = kz * (ratio - 1.0) / math.sqrt(m)  # what the table adds
         assert rows[j, 3 * i + 2] == pytest.approx(want, rel=1e-9)
         assert rows[:, 3 * i : 3 * i + 2].tolist() == [[0.0, 0.0]] * 6  # no table
+    full = ae.mode_force_rows(result)  # the whole force: k ratio(f_j) stroke
+    for i in range(4):
+        assert full[j, 3 * i + 2] == pytest.approx(kz * ratio / math.sqrt(m), rel=1e-9)
 
 
 # --- input ---------------------------------------------------------------------------------

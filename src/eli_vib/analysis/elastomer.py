@@ -192,6 +192,22 @@ def modal_values(result: ModalResult) -> tuple[FloatArray, FloatArray]:
     return np.asarray(modes.omega, dtype=float), np.asarray(0.5 * info.table_loss)
 
 
+def mode_force_rows(result: ModalResult) -> FloatArray:
+    """Each mode's elastic force per support axis per unit modal coordinate.
+
+    ``k ratio(f_j) (R^T G(r) phi_j)`` along each support's own axes: the
+    support forces of a modal (response-spectrum) analysis with each mode's
+    stiffness at its own frequency, shape (n_modes, 3 n_supports) [N]. (The
+    static ``k`` on axes without a table; an air spring's own z is 0 here,
+    its force follows its valve.)
+    """
+    modes, _ = mode_info(result)
+    system = result.system
+    g = np.einsum("nja,njk->nak", system.rotations, point_transform(system.positions))
+    static = (system.k.reshape(-1)[:, None] * g.reshape(-1, 6) @ modes.shapes).T
+    return np.asarray(static + table_force_rows(result))
+
+
 def table_force_rows(result: ModalResult) -> FloatArray:
     """What the tables add to each mode's support forces per unit modal coordinate.
 
