@@ -1321,6 +1321,9 @@ USAGE_ERRORS = [
     re.compile(r"^error: no design ground acceleration: give --ag"),
     re.compile(r"^error: EC8 needs a ground type"),
     re.compile(r"^error: code (CSV|RECORD) needs a file"),
+    # issue 16: sweep, simulate and seismic refuse a platform that tips under
+    # its weight (the whole design, no one field: modal and check report it)
+    re.compile(r"^error: the platform is statically unstable under its weight"),
     re.compile(
         r"^error: --(output|junit|plot|at|from|to|points|amplitude|base-input)\b"
     ),
