@@ -22,13 +22,22 @@ from pathlib import Path
 import numpy as np
 import pytest
 from conftest import run_cli
+from scipy.optimize import brentq
 
 import eli_vib
 from eli_vib.analysis.modal import analyse
 from eli_vib.analysis.seismic import seismic
 from eli_vib.analysis.simulate import simulate
 from eli_vib.checks import Limits, SupportLoadCheck, run_checks, static_rating_doubts
-from eli_vib.design import Damping, Design, Drive, SeismicCase, SymmetricLayout, System
+from eli_vib.design import (
+    Damping,
+    Design,
+    Drive,
+    SeismicCase,
+    StiffnessTable,
+    SymmetricLayout,
+    System,
+)
 
 G = 9.80665
 A, B, H = 0.8, 0.5, 0.4
@@ -435,3 +444,43 @@ def test_a_lateral_axis_has_no_default_lift_off_bound(tmp_path, capsys):
         c["name"] for c in json.loads(out)["checks"] if c["kind"] == "support_load"
     ]
     assert names == ["support_load: supports x, max"]
+
+
+def test_elastomer_bounce_support_load_by_hand():
+    """Four mounts with a z table: the bounce at its own frequency f_n.
+
+    ``f_n = sqrt(4 kz ratio(f_n) / m) / 2 pi`` (solved by brentq), spring part
+    of each mount's force ``kz ratio Sa / w_n^2 = m Sa / 4`` whatever the
+    ratio, its own loss ``loss(f_n)`` times that a quarter period later:
+    ``m Sa sqrt(1 + loss^2) / 4``. The spectrum is read at the mode's ratio
+    ``loss / 2`` (a flat spectrum: the same Sa).
+    """
+    m, sa = 2000.0, 2.0
+    f_tab = np.array([1.0, 10.0, 100.0])
+    ratio, loss = np.array([1.2, 1.5, 2.0]), np.array([0.05, 0.10, 0.20])
+    tables = tuple(StiffnessTable(i, (2,), f_tab, ratio, loss) for i in range(4))
+    system = replace(table(m), dynamic=tables, symmetric=None)
+
+    def at(f):  # log-log interpolation, written out here
+        s = np.log(f / f_tab[0]) / np.log(f_tab[1] / f_tab[0])
+        if f > f_tab[1]:
+            s = np.log(f / f_tab[1]) / np.log(f_tab[2] / f_tab[1])
+            return ratio[1] * (ratio[2] / ratio[1]) ** s, loss[1] * (
+                loss[2] / loss[1]
+            ) ** s
+        return ratio[0] * (ratio[1] / ratio[0]) ** s, loss[0] * (loss[1] / loss[0]) ** s
+
+    f_n = brentq(
+        lambda f: f - math.sqrt(4 * KZ * at(f)[0] / m) / (2 * math.pi),
+        1.0,
+        99.0,
+        xtol=1e-14,
+    )
+    eta = at(f_n)[1]
+    quake = seismic(analyse(system), Damping(), z_case(sa))
+    want = m * sa * math.sqrt(1 + eta**2) / 4
+    for v in quake.supports.values():
+        # 1e-8: the mode's frequency iterated to 1e-10, the loss interpolated there
+        assert v["force"][2] == pytest.approx(want, rel=1e-8)
+    assert quake.support_loads["p"]["min"] == pytest.approx(m * G / 4 - want, rel=1e-8)
+    assert any("own natural frequency" in n for n in quake.notes)

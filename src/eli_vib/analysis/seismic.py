@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from eli_vib.analysis import elastomer as ae
 from eli_vib.analysis.loads import LoadCase, loads_payload, symmetric_case
 from eli_vib.analysis.modal import ModalResult
 from eli_vib.design import SEISMIC_DIRECTIONS as DIRECTIONS
@@ -25,6 +26,7 @@ from eli_vib.physics.code_spectra import (
     beyond_code_range,
     damping_correction,
 )
+from eli_vib.physics.elastomer import support_stiffness
 from eli_vib.physics.rigid_body import point_transform
 from eli_vib.physics.rsa import (
     combine_directions,
@@ -140,6 +142,9 @@ def mode_damping(
     if damping.eta:
         zeta += 0.5 * float(damping.eta)
         parts.append("half the loss factor")
+    if modal.system.dynamic:  # the mounts' loss at each mode's own frequency
+        zeta += ae.modal_values(modal)[1]
+        parts.append("the elastomer mounts' eta_j / 2 at each mode's own frequency")
     c = modal.damping_matrix
     if np.any(c):
         live = ~modes.rigid & (modes.omega > 0)
@@ -167,6 +172,10 @@ class _Rows:
     """Each mode's unit contribution to each support row's elastic force
     (n_modes, 3 n_supports) [N per unit modal coordinate]: ``k`` times the
     stroke, or an air spring's share of its valve's pressure change."""
+    loss_phi: np.ndarray | None
+    """Elastomer mounts: each mode's unit contribution to each row's loss
+    force ``k ratio(f_j) loss(f_j)`` times the stroke (n_modes, 3 n); None
+    without tables."""
     c: np.ndarray
     """Damper of each support row [N s/m]."""
     eta: float
@@ -183,18 +192,44 @@ def _rows(modal: ModalResult, damping: Damping) -> _Rows:
     rows += list(g_sup)
     b = np.concatenate(rows)
     n_pts, n_sup = len(system.points), len(system.support_names)
-    if system.air is None:
-        f_rows = system.k.reshape(-1)[:, None] * g_sup.reshape(-1, 6)
-    else:  # an air spring's force follows its valve's shared pressure
+    f_rows = system.k.reshape(-1)[:, None] * g_sup.reshape(-1, 6)
+    if system.air is not None:  # an air spring's force follows its valve's pressure
         f_rows = air.force_rows(system).reshape(-1, 6)
+    f_phi = (f_rows @ modal.modes.shapes).T
+    loss_phi = None
+    if system.dynamic:  # elastomer mounts: each mode's stiffness at its frequency
+        f_phi = f_phi + ae.table_force_rows(modal)
+        loss_phi = _table_loss_rows(modal, g_sup.reshape(-1, 6))
     return _Rows(
         b_phi=(b @ modal.modes.shapes).T,
         points=slice(6, 6 + 3 * n_pts),
         supports=slice(6 + 3 * n_pts, 6 + 3 * n_pts + 3 * n_sup),
-        f_phi=(f_rows @ modal.modes.shapes).T,
+        f_phi=f_phi,
+        loss_phi=loss_phi,
         c=system.c.reshape(-1),
         eta=float(damping.eta or 0.0),
     )
+
+
+def _table_loss_rows(modal: ModalResult, g_rows: np.ndarray) -> np.ndarray:
+    """Loss force of each support row per unit modal coordinate (n_modes, 3 n).
+
+    ``Im k(f_j)`` (the tables' ``k ratio loss`` at mode j's own frequency,
+    0 on axes without a table) times the mode's stroke of the row.
+    """
+    _, info = ae.mode_info(modal)
+    system = modal.system
+    strokes = g_rows @ modal.modes.shapes  # (3 n, n_modes)
+    out = np.zeros((strokes.shape[1], strokes.shape[0]))
+    for j, f in enumerate(info.frequency_hz):
+        if not f > 0:
+            continue
+        k = [
+            support_stiffness(system, i, [f]).imag[0]
+            for i in range(len(system.support_names))
+        ]
+        out[j] = np.concatenate(k) * strokes[:, j]
+    return out
 
 
 @dataclass
@@ -290,9 +325,10 @@ def _direction(
     w_live = omega[live][:, None]
     spring = rows.f_phi[live] * q[live][:, None]
     elastic = combine_modes(spring, rho)
-    dissipative = combine_modes(
-        rows.eta * spring + stroke_modal * w_live * rows.c[None, :], rho
-    )
+    lossy = rows.eta * spring + stroke_modal * w_live * rows.c[None, :]
+    if rows.loss_phi is not None:  # the mounts' own loss, at each mode's frequency
+        lossy = lossy + rows.loss_phi[live] * q[live][:, None]
+    dissipative = combine_modes(lossy, rho)
     force = np.hypot(elastic, dissipative)
     # axes that pass a force at all
     carries = np.any(rows.f_phi != 0, axis=0) | (rows.c > 0)
@@ -402,6 +438,7 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
     case : SeismicCase
         Spectra per direction and combination rules.
     """
+    modal = ae.ensure(modal)  # elastomer mounts: modes at their own frequencies
     system = modal.system
     modes = modal.modes
     directions = tuple(d for d in DIRECTIONS if d in case.spectra)
@@ -482,7 +519,7 @@ def seismic(modal: ModalResult, damping: Damping, case: SeismicCase) -> SeismicR
         }
         for k, s in enumerate(system.support_names)
     }
-    notes += _notes(case, directions, rule)
+    notes += _notes(case, directions, rule, bool(system.dynamic))
     return SeismicResult(
         directions=directions,
         combination=case.combination,
@@ -529,8 +566,10 @@ def _no_nan(values: np.ndarray, warnings: list[str]) -> np.ndarray:
     return np.where(bad, np.inf, values)
 
 
-def _notes(case: SeismicCase, directions: tuple[str, ...], rule: str) -> list[str]:
-    notes = []
+def _notes(
+    case: SeismicCase, directions: tuple[str, ...], rule: str, dynamic: bool = False
+) -> list[str]:
+    notes = [ae.MODAL_APPROXIMATION_NOTE] if dynamic else []
     if len(directions) > 1:
         notes.append(
             f"directions {', '.join(directions)} combined by {rule}"
