@@ -609,7 +609,8 @@ def support_stiffness(
     """Complex stiffness of one support along its own axes, (n_f, 3) [N/m].
 
     ``k ratio(f) (1 + i (loss(f) + eta))`` on a table's axes, ``k (1 + i
-    eta)`` on the others; the static ``k`` at 0 Hz.
+    eta)`` on the others; at 0 Hz the static ``k (1 + i eta)`` on every axis
+    (as :func:`eli_vib.physics.rigid_body.support_force` gives it).
     """
     f = np.atleast_1d(np.asarray(f_hz, dtype=float))
     k = np.broadcast_to(system.k[support] * (1.0 + 1j * eta), (f.size, 3)).copy()
@@ -617,7 +618,7 @@ def support_stiffness(
         if table.support != support:
             continue
         r, loss = table_values(table, f)
-        factor = np.where(f > 0, r * (1.0 + 1j * (loss + eta)), 1.0)
+        factor = np.where(f > 0, r * (1.0 + 1j * (loss + eta)), 1.0 + 1j * eta)
         for a in table.axes:
             k[:, a] = system.k[support, a] * factor
     return k
@@ -634,7 +635,7 @@ def force_amplitude_rows(
 
     :func:`eli_vib.physics.rigid_body.support_force_amplitude` on the axes
     without a table; ``|k ratio(f) (1 + i (loss(f) + eta)) + i omega c|
-    |stroke|`` on those with one (the static ``k`` at 0 Hz).
+    |stroke|`` on those with one (the static ``k (1 + i eta)`` at 0 Hz).
 
     Parameters
     ----------
@@ -661,9 +662,20 @@ def force_amplitude_rows(
     k = system.k.reshape(-1)[r]
     c = system.c.reshape(-1)[r]
     out = np.asarray(support_force_amplitude(amp, k, c, w, eta), dtype=float)
-    for i in np.flatnonzero(np.isin(r, table_axes(system))):
-        support, axis = divmod(int(r[i]), 3)
-        kc = support_stiffness(system, support, w / (2.0 * np.pi), eta)[:, axis]
-        with np.errstate(invalid="ignore"):  # 0 * inf: an axis that never moves
-            out[i] = np.where(amp[i] == 0, 0.0, amp[i] * np.abs(kc + 1j * w * c[i]))
+    where = {int(row): i for i, row in enumerate(r)}
+    f = w / (2.0 * np.pi)
+    for table in system.dynamic:
+        mine = [
+            where[3 * table.support + a]
+            for a in table.axes
+            if 3 * table.support + a in where
+        ]
+        if not mine:
+            continue
+        ratio, loss = table_values(table, f)
+        factor = np.where(f > 0, ratio * (1.0 + 1j * (loss + eta)), 1.0 + 1j * eta)
+        for i in mine:
+            dyn = np.abs(k[i] * factor + 1j * w * c[i])
+            with np.errstate(invalid="ignore"):  # 0 * inf: an axis that never moves
+                out[i] = np.where(amp[i] == 0, 0.0, amp[i] * dyn)
     return out
