@@ -1322,3 +1322,77 @@ def test_sensitivity_of_an_air_table(tmp_path, capsys):
     assert len(rows) == 4, [s["parameter"] for s in doc["sensitivity"]]
     total = sum(s["value"] * s["dfrequency_dp"][iz] for s in rows)
     assert total == pytest.approx(-fz / 2, rel=1e-6)  # analytic derivatives
+
+
+def test_unstable_fails_whatever_the_margin(tmp_path, capsys):
+    # The built-in check: even a required load factor of 1 (no margin)
+    # fails a platform that tips (lambda = 0.814).
+    text = symmetric_yaml(1200.0, (0.5, 0.8, 0.9), 0.9, 0.3, 1.0, (2e4, 2e4, 2.66e4))
+    text += (
+        "limits:\n  frequency_hz: {min: 0.0001}\n  stability: {min_load_factor: 1.0}\n"
+    )
+    code, out, err = cli(capsys, "check", write(tmp_path, text), "--format", "json")
+    assert code == 1, err
+    failed = [c for c in json.loads(out)["checks"] if not c["passed"]]
+    assert any(c["name"].startswith("stability") for c in failed), failed
+
+
+STEEP = [[1.0, 1.0, 0.0], [5.0, 1.0, 0.0], [6.0, 4.0, 0.0], [100.0, 4.0, 0.0]]
+
+
+def test_elastomer_ambiguous_frequency_is_reported(tmp_path, capsys):
+    from scipy.optimize import brentq
+
+    # Ratio 1 below 5 Hz, 4 above 6 Hz (k ~ f^7.6 between): f = f0 sqrt(r(f))
+    # has three roots, f0 = 3.559 Hz, 2 f0 = 7.118 Hz and one in (5, 6) Hz.
+    # modal must give one of them and say that the answer is not unique.
+    m, kz = 400.0, 2.0e5
+    f0 = math.sqrt(kz / m) / (2 * math.pi)
+    text = (
+        f"body:\n  mass: {m}\n  radii_of_gyration: {{x: 0.5, y: 0.6, z: 0.7}}\n"
+        "supports:\n"
+        f"  - position: [0, 0, 0]\n    stiffness: {{x: 3.0e5, y: 3.9e5, z: {kz}}}\n"
+        "    rotational_stiffness: {x: 4.0e4, y: 5.0e4, z: 6.0e4}\n"
+        f"    dynamic: {{z: {json.dumps(STEEP)}}}\n"
+    )
+    code, out, err = cli(capsys, "modal", write(tmp_path, text), "--format", "json")
+    assert code == 0, err
+    doc = json.loads(out)
+    mid = brentq(
+        lambda f: f - f0 * math.sqrt(table_at(STEEP, f, 1)), 5.0, 6.0, xtol=1e-14
+    )
+    roots = [f0, mid, 2 * f0]
+    z = next(md for md in doc["modes"] if md["energy"]["Z"] > 0.999)
+    assert min(abs(z["frequency_hz"] - r) / r for r in roots) < 1e-8, (z, roots)
+    said = err + " ".join(doc.get("warnings", []))
+    assert re.search(r"ambigu|several|more than one|multiple|not unique", said, re.I), (
+        said
+    )
+
+
+def test_elastomer_harmonic_support_load_uses_the_complex_stiffness(tmp_path, capsys):
+    # One mount at the CM, Fz = F at f: the mount's force is k* Z with
+    # k* = kz r(f)(1 + i eta(f)) and Z = F/(k* - m w^2); the total load's
+    # extreme is W + |k* F/(k* - m w^2)| (compression positive).
+    m, kz, force, f = 400.0, 2.0e5, 300.0, 4.0
+    k_star = kz * table_at(ROWS, f, 1) * (1 + 1j * table_at(ROWS, f, 2))
+    dyn = abs(k_star * force / (k_star - m * (2 * math.pi * f) ** 2))
+    text = (
+        f"body:\n  mass: {m}\n  radii_of_gyration: {{x: 0.5, y: 0.6, z: 0.7}}\n"
+        "supports:\n"
+        f"  - name: mount\n    position: [0, 0, 0]\n    stiffness: {{x: 3.0e5, y: 3.9e5, z: {kz}}}\n"
+        "    rotational_stiffness: {x: 4.0e4, y: 5.0e4, z: 6.0e4}\n"
+        f"    dynamic: {json.dumps(ROWS)}\n"
+        "limits:\n  support_load:\n"
+        f"    - {{min: 0, max: 1.0e9, at_hz: {f}, excitation: {{force: Fz, amplitude: {force}}}}}\n"
+    )
+    code, out, err = cli(capsys, "check", write(tmp_path, text), "--format", "json")
+    assert code == 0, err
+    values = [
+        c["value"]
+        for c in json.loads(out)["checks"]
+        if c["name"].startswith("support_load")
+    ]
+    w = m * G
+    # one complex solve: 1e-9 relative; the static-stiffness answer differs by ~30 %
+    assert any(v == pytest.approx(w + dyn, rel=1e-9) for v in values), (values, w + dyn)
