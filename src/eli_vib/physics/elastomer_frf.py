@@ -90,15 +90,22 @@ class DynamicResponseModel(ResponseModel):
         assert self.direct is not None
         return self.direct
 
-    def matrices(self, omega: FloatArray) -> tuple[ComplexArray, ComplexArray]:
-        """``Z = K(f) - omega^2 M + i omega C`` and ``K(f) - K_g + i omega C``."""
+    def matrices(
+        self, omega: FloatArray, floor: bool = True
+    ) -> tuple[ComplexArray, ComplexArray | None]:
+        """``Z = K(f) - omega^2 M + i omega C`` and ``K(f) - K_g + i omega C``.
+
+        The second is None unless ``floor`` (a floor motion needs it).
+        """
         d = self._d()
         _, a = coefficients(d.system, omega / (2.0 * np.pi), d.eta)
         w = omega[:, None, None]
         visc = 1j * w * d.viscous
         k = d.base[None] + np.einsum("tf,tij->fij", a, d.parts)
-        floor = k - d.gravity + visc
-        return k - w * w * self.mass + visc, floor
+        forcing = k - d.gravity + visc if floor else None
+        k += visc
+        k -= w * w * self.mass
+        return k, forcing
 
     def _record(self, omega: FloatArray) -> None:
         pos = omega[omega > 0]
@@ -130,6 +137,7 @@ class DynamicResponseModel(ResponseModel):
     ) -> ComplexArray:
         """One frequency > 0, inputs may be infinite, resonance allowed."""
         z, floor = self.matrices(np.array([omega]))
+        assert floor is not None
         b = safe_sum(np.stack([load, safe_matvec(floor[0], ground)]), axis=0)
         on2 = self.omega_n**2
         hit = self._d().undamped & (np.abs(omega**2 - on2) <= UNDAMPED_SNAP * on2)
@@ -167,11 +175,11 @@ class DynamicResponseModel(ResponseModel):
         for start in range(0, w.size, CHUNK):
             sl = slice(start, start + CHUNK)
             ws = w[sl]
-            z, floor = self.matrices(ws)
             fs = f if f.shape[0] == 1 else f[sl]
             gs = g if g.shape[0] == 1 else g[sl]
+            z, floor = self.matrices(ws, floor=bool(np.any(gs)))
             b = np.broadcast_to(np.where(np.isfinite(fs), fs, 0.0), (ws.size, 6))
-            if np.any(gs):
+            if floor is not None:
                 gf = np.broadcast_to(np.where(np.isfinite(gs), gs, 0.0), (ws.size, 6))
                 b = b + np.einsum("fij,fj->fi", floor, gf)
             with np.errstate(all="ignore"):
@@ -195,7 +203,7 @@ class DynamicResponseModel(ResponseModel):
         eye = np.eye(6, dtype=complex)
         for start in range(0, w.size, CHUNK):
             sl = slice(start, start + CHUNK)
-            z, _ = self.matrices(w[sl])
+            z, _ = self.matrices(w[sl], floor=False)
             h[sl] = solve_rows(z, np.broadcast_to(eye, z.shape))
         bad = (w == 0) | ~np.isfinite(h).all(axis=(1, 2)) | self._resonant(w)
         zero = np.zeros(6, dtype=complex)
