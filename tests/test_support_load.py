@@ -446,6 +446,26 @@ def test_a_lateral_axis_has_no_default_lift_off_bound(tmp_path, capsys):
     assert names == ["support_load: supports x, max"]
 
 
+F_TAB = np.array([1.0, 10.0, 100.0])
+RATIO, LOSS = np.array([1.2, 1.5, 2.0]), np.array([0.05, 0.10, 0.20])
+
+
+def mounts(m: float):
+    """The table on four elastomer mounts with one z table, and its values."""
+    tables = tuple(StiffnessTable(i, (2,), F_TAB, RATIO, LOSS) for i in range(4))
+    system = replace(table(m), dynamic=tables, symmetric=None)
+
+    def at(f):  # log-log interpolation between the rows, written out here
+        j = 0 if f <= F_TAB[1] else 1
+        s = np.log(f / F_TAB[j]) / np.log(F_TAB[j + 1] / F_TAB[j])
+        return (
+            RATIO[j] * (RATIO[j + 1] / RATIO[j]) ** s,
+            LOSS[j] * (LOSS[j + 1] / LOSS[j]) ** s,
+        )
+
+    return system, at
+
+
 def test_elastomer_bounce_support_load_by_hand():
     """Four mounts with a z table: the bounce at its own frequency f_n.
 
@@ -456,20 +476,7 @@ def test_elastomer_bounce_support_load_by_hand():
     ``loss / 2`` (a flat spectrum: the same Sa).
     """
     m, sa = 2000.0, 2.0
-    f_tab = np.array([1.0, 10.0, 100.0])
-    ratio, loss = np.array([1.2, 1.5, 2.0]), np.array([0.05, 0.10, 0.20])
-    tables = tuple(StiffnessTable(i, (2,), f_tab, ratio, loss) for i in range(4))
-    system = replace(table(m), dynamic=tables, symmetric=None)
-
-    def at(f):  # log-log interpolation, written out here
-        s = np.log(f / f_tab[0]) / np.log(f_tab[1] / f_tab[0])
-        if f > f_tab[1]:
-            s = np.log(f / f_tab[1]) / np.log(f_tab[2] / f_tab[1])
-            return ratio[1] * (ratio[2] / ratio[1]) ** s, loss[1] * (
-                loss[2] / loss[1]
-            ) ** s
-        return ratio[0] * (ratio[1] / ratio[0]) ** s, loss[0] * (loss[1] / loss[0]) ** s
-
+    system, at = mounts(m)
     f_n = brentq(
         lambda f: f - math.sqrt(4 * KZ * at(f)[0] / m) / (2 * math.pi),
         1.0,
@@ -484,3 +491,29 @@ def test_elastomer_bounce_support_load_by_hand():
         assert v["force"][2] == pytest.approx(want, rel=1e-8)
     assert quake.support_loads["p"]["min"] == pytest.approx(m * G / 4 - want, rel=1e-8)
     assert any("own natural frequency" in n for n in quake.notes)
+
+
+def test_elastomer_simulate_loads_use_the_bounce_at_its_own_frequency():
+    """A free bounce from Z0 on the mounts, its stiffness at its own f_n.
+
+    At t = 0 each load changes by ``-kz ratio(f_n) z0`` (the bounce shape).
+    """
+    m, z0 = 2000.0, 1e-3
+    system, at = mounts(m)
+    f_n = brentq(
+        lambda f: f - math.sqrt(4 * KZ * at(f)[0] / m) / (2 * math.pi),
+        1.0,
+        99.0,
+        xtol=1e-14,
+    )
+    design = Design("test", system)
+    run = simulate(design, 1e-3, 500, x0=[0, 0, z0, 0, 0, 0], history=True)
+    # 1e-9: the mode's frequency is iterated to 1e-10
+    assert np.min(np.abs(run.natural_hz - f_n)) <= 1e-9 * f_n
+    static = m * G / 4
+    for v in run.support_loads.values():
+        assert v["min"] == pytest.approx(static - KZ * at(f_n)[0] * z0, rel=1e-9)
+    assert any("own natural frequency" in w for w in run.warnings)
+    # without the history the loads are not given (the mounts' forces need it)
+    bare = simulate(design, 1e-3, 500, x0=[0, 0, z0, 0, 0, 0], history=False)
+    assert bare.support_loads == {}

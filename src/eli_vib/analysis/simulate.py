@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
+from eli_vib.analysis import elastomer as ae
 from eli_vib.analysis.loads import (
     LoadCase,
     history_case,
@@ -22,7 +23,7 @@ from eli_vib.analysis.loads import (
     symmetric_case,
 )
 from eli_vib.analysis.modal import ModalResult, analyse
-from eli_vib.design import Design, System
+from eli_vib.design import Design
 from eli_vib.physics import air, transient
 from eli_vib.physics.transient import TransientModel, TransientResult, transient_model
 
@@ -45,11 +46,13 @@ class SimulationResult:
     """Static load of each support along its own axes (n_supports, 3) [N]
     (``ModalResult.reactions``; None without static equilibrium)."""
     air_change: np.ndarray | None = None
-    """A platform with air springs: the history of each support's load
-    change (n_samples, n_supports, 3) [N] from the body's motion (an air
-    spring's force follows its valve's shared pressure)."""
+    """A platform with air springs or elastomer mounts: the history of each
+    support's load change (n_samples, n_supports, 3) [N] from the body's
+    motion (an air spring's force follows its valve's shared pressure, a
+    mount's each mode's stiffness at its own frequency)."""
     air: bool = False
-    """The platform has air springs."""
+    """The platform has air springs or elastomer mounts (its support forces
+    need the body's motion: only with the history)."""
 
     def load_case(self) -> LoadCase | None:
         """The dynamic change of the support loads, ``simulate``.
@@ -73,6 +76,8 @@ class SimulationResult:
     def support_loads(self) -> dict[str, dict[str, float | str]]:
         """Per support along own z: ``static``, ``min``, ``max`` total load [N]."""
         case = self.load_case()
+        if self.air and case is None:  # their forces need the history
+            return {}
         return loads_payload(
             self.response.support_names,
             self.static_load,
@@ -103,13 +108,20 @@ def model_of(design: Design, modal_result: ModalResult | None = None) -> Transie
         time-domain meaning: the message says to give a damping ratio.
     """
     result = modal_result or analyse(design.system, design.damping)
+    k, c = result.stiffness_matrix, result.damping_matrix
+    constraints = result.constraints
+    if design.system.dynamic:  # elastomer mounts: each mode at its own frequency
+        k, c = ae.equivalent_matrices(ae.ensure(result))
+        # the supports' rows sum their static stiffness: K_eq's eigenvalues
+        # are its own (free directions from the stiffness)
+        constraints = None
     return transient_model(
         result.mass_matrix,
-        result.stiffness_matrix,
-        result.damping_matrix,
+        k,
+        c,
         zeta=design.damping.zeta,
         eta=design.damping.eta,
-        constraints=result.constraints,
+        constraints=constraints,
     )
 
 
@@ -203,10 +215,13 @@ def simulate(
             "its vibration never decays"
         )
     system = design.system
-    if system.air is not None and response.displacement.history is None:
+    coupled = system.air is not None or bool(system.dynamic)
+    if system.dynamic:
+        warnings.append(ae.MODAL_APPROXIMATION_NOTE)
+    if coupled and response.displacement.history is None:
         warnings.append(
-            "the total support loads of a platform with air springs need the "
-            "history (--history): not reported"
+            "the total support loads of a platform with air springs or "
+            "elastomer mounts need the history (--history): not reported"
         )
     return SimulationResult(
         response=response,
@@ -214,23 +229,36 @@ def simulate(
         classical=mdl.classical,
         warnings=warnings,
         static_load=None if result.reactions is None else np.array(result.reactions),
-        air_change=None if system.air is None else _air_change(system, response),
-        air=system.air is not None,
+        air_change=_load_change(result, response) if coupled else None,
+        air=coupled,
     )
 
 
-def _air_change(system: System, response: TransientResult) -> np.ndarray | None:
+def _load_change(result: ModalResult, response: TransientResult) -> np.ndarray | None:
     """Load change history of every support from the body's motion (n, n_s, 3).
 
-    ``-(F x + c R v)``: the force rows of the supports (an air spring's own z
-    row its valve's shared pressure, :func:`eli_vib.physics.air.force_rows`)
-    on the relative displacement, the dampers on the relative velocity.
+    ``-(F x + c R v)``: the force rows ``F`` of the supports on the relative
+    displacement (an air spring's own z row its valve's shared pressure,
+    :func:`eli_vib.physics.air.force_rows`; with elastomer mounts the rows
+    that give each mode's shape its forces at its own frequency,
+    ``F = (F_static S + T) S^-1``, ``S`` the shapes and ``T`` what the tables
+    add, :func:`eli_vib.analysis.elastomer.table_force_rows`), the dampers on
+    the relative velocity (the mounts' loss, viscous in the time model, is
+    left out of the support force).
     """
     x, v = response.displacement.history, response.velocity.history
     if x is None or v is None:
         return None
-    f_rows = air.force_rows(system).reshape(-1, 6)
+    system = result.system
     rows = air.axis_rows(system.positions, system.rotations).reshape(-1, 6)
+    f_rows = system.k.reshape(-1)[:, None] * rows
+    if system.air is not None:
+        f_rows = air.force_rows(system).reshape(-1, 6)
+    if system.dynamic:
+        modal = ae.ensure(result)
+        shapes = modal.modes.shapes
+        with_tables = f_rows @ shapes + ae.table_force_rows(modal).T
+        f_rows = np.linalg.solve(shapes.T, with_tables.T).T
     force = np.asarray(x) @ f_rows.T + (np.asarray(v) @ rows.T) * system.c.reshape(-1)
     return -force.reshape(len(force), -1, 3)
 
