@@ -561,3 +561,46 @@ def test_the_modal_result_shares_the_exact_model(tmp_path):
         xtol=1e-14,
     )
     assert result.modes.frequency_hz[j] == pytest.approx(want, rel=1e-10)
+
+
+def test_receptance_is_the_inverse_of_the_dynamic_stiffness(tmp_path):
+    design = load(write(tmp_path, COUPLED))
+    result = ae.dynamic_modes(analyse(design.system, design.damping))
+    model = ae.response_model(result)
+    f = np.array([0.0, 0.7, 3.0, 9.0, 40.0, 250.0])
+    h = model.receptance(2 * np.pi * f)
+    for fi, hi in zip(f[1:], h[1:], strict=True):
+        w = 2 * math.pi * fi
+        m, k, c = _coupled_matrices(fi, 0.015)
+        want = np.linalg.inv(k - w * w * m + 1j * w * c)
+        # a 6x6 inverse: 1e-9 of its largest entry
+        assert np.max(np.abs(hi - want)) <= 1e-9 * np.max(np.abs(want)), fi
+    # 0 Hz: the static stiffness (the ratios are relative to it), no loss
+    # (_coupled_matrices at f = 0 takes every ratio as 1 and no loss)
+    k_static = _coupled_matrices(0.0, 0.0)[1].real
+    assert np.max(np.abs(h[0] - np.linalg.inv(k_static))) <= 1e-9 * np.max(
+        np.abs(np.linalg.inv(k_static))
+    )
+
+
+def test_an_undamped_mount_resonance_is_inf_never_nan(tmp_path):
+    # Tables without loss, no dampers, no eta: the bounce at its own
+    # frequency is an exact resonance; the response there is inf along Z and
+    # exactly 0 elsewhere (a vertical force at the CM of a symmetric layout).
+    rows = [[1.0, 1.2, 0.0], [100.0, 1.8, 0.0]]
+    design = load(symmetric(tmp_path, rows, gravity=False))
+    result = ae.dynamic_modes(analyse(design.system, design.damping))
+    j = bounce(result)
+    res = sweep(design, [make_drive("force", 2, 1.0)], _grid(1.0, 30.0, 30), result)
+    at = int(np.argmin(np.abs(res.frequency_hz - result.modes.frequency_hz[j])))
+    assert res.frequency_hz[at] == result.modes.frequency_hz[j]  # on the grid
+    q = res.response[at]
+    assert np.isinf(q[2]) and not np.isnan(q).any()
+    assert np.all(q[[0, 1, 3, 4, 5]] == 0)
+    assert not res.damped
+    assert any("unbounded" in w for w in res.warnings)
+    # next to it, finite and the one-DOF value
+    f = res.frequency_hz[at + 1]
+    w = 2 * math.pi * f
+    want = 1 / (4 * 4.0e5 * table_at(rows, f)[0] - 1000.0 * w * w)
+    assert res.response[at + 1, 2] == pytest.approx(want, rel=1e-9)
