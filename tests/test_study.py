@@ -46,7 +46,13 @@ from eli_vib.analysis.study import (
     summarise,
     wilson,
 )
-from eli_vib.checks import AvoidBand, Limits, ModeLimit, ModePair, run_checks
+from eli_vib.checks import (
+    AvoidBand,
+    Limits,
+    ModeLimit,
+    ModePair,
+    all_checks,
+)
 from eli_vib.checks.batch import make_verdicts, needs_shapes
 from eli_vib.checks.batch import static_deflection as batch_static_deflection
 from eli_vib.config.build import load_design, read_platform
@@ -64,8 +70,10 @@ from eli_vib.config.study import (
 from eli_vib.errors import UsageError
 from eli_vib.physics.batch import (
     sort6,
+    stacked_load,
     stacked_matrices,
     stacked_modes,
+    stacked_system,
     symmetric_frequencies,
 )
 from eli_vib.physics.rigid_body import rotation_matrix
@@ -93,6 +101,7 @@ F_PHIZ = math.sqrt(4.0 * (ELI_A**2 * ELI_KY + ELI_B**2 * ELI_KX) / ELI_JZ) / TWO
 
 # Check kinds a study evaluates on arrays (the others need a response).
 STUDY_KINDS = {
+    "stability",
     "frequency",
     "mode",
     "avoid",
@@ -134,6 +143,25 @@ def reference_matrices(mass, inertia, positions, rotations, k, kr):
         kk += g.T @ rot @ np.diag(ki) @ rot.T @ g
         kk[3:, 3:] += rot @ np.diag(kri) @ rot.T
     return m, kk
+
+
+def reference_load_stiffness(mass, positions, rotations, k, k_ref):
+    """The load stiffness of the weight's static support forces, from scratch.
+
+    The elastic statics by least squares (min-norm where a direction is
+    free), each support's force on the body ``F = -R diag(k) R^T u``, and the
+    second-order work of the preloads on the rotations:
+    ``K_g = sum_i (F_i . r_i) I - (F_i r_i^T + r_i F_i^T) / 2``.
+    """
+    load = np.zeros(6)
+    load[2] = -mass * G
+    q = np.linalg.lstsq(k_ref, load, rcond=1e-12)[0]
+    kg = np.zeros((6, 6))
+    for r, rot, ki in zip(positions, rotations, k, strict=True):
+        u = q[:3] + np.cross(q[3:], r)
+        f = -rot @ (ki * (rot.T @ u))
+        kg[3:, 3:] += f @ r * np.eye(3) - 0.5 * (np.outer(f, r) + np.outer(r, f))
+    return kg
 
 
 def reference_frequencies(m, k):
@@ -184,7 +212,9 @@ def random_symmetric(rng, i):
 
 def symmetric_system(mass, radii, a, b, h, kx, ky, kz):
     pos = np.array([[a, b, -h], [-a, b, -h], [-a, -b, -h], [a, -b, -h]])
-    return make_system(mass, mass * np.diag(np.square(radii)), pos, [kx, ky, kz])
+    return make_system(
+        mass, mass * np.diag(np.square(radii)), pos, [kx, ky, kz], gravity=True
+    )
 
 
 # --- 1. the kernel against the single-design solver ------------------------
@@ -211,13 +241,15 @@ def test_symmetric_closed_forms_and_stack_equal_the_single_design_solver():
         mass, mass * rx**2, mass * ry**2, mass * rz**2, a, b, h, kx, ky, kz
     )
     systems = [symmetric_system(*d) for d in designs]
-    mm, kk = stacked_matrices(
+    stack = stacked_system(
         mass,
         np.stack([s.inertia for s in systems]),
         np.stack([s.positions for s in systems]),
         np.tile(np.eye(3), (4, 1, 1)),
         np.stack([s.k for s in systems]),
     )
+    mm = stack.mass_matrix
+    kk = stack.stiffness + stacked_load(mass, stack).k_gravity  # with the weight
     f_stack, phi = stacked_modes(mm, kk, shapes=True)
     f_only, none = stacked_modes(mm, kk)
     assert none is None
@@ -226,9 +258,11 @@ def test_symmetric_closed_forms_and_stack_equal_the_single_design_solver():
         full = analyse(s)
         # analyse orders a cluster of repeated modes by DOF, not by frequency
         f_ref = np.sort(full.modes.frequency_hz)
-        f_sp = reference_frequencies(
-            *reference_matrices(s.mass, s.inertia, s.positions, s.rotations, s.k, s.kr)
+        m_ref, k_ref = reference_matrices(
+            s.mass, s.inertia, s.positions, s.rotations, s.k, s.kr
         )
+        k_g = reference_load_stiffness(s.mass, s.positions, s.rotations, s.k, k_ref)
+        f_sp = reference_frequencies(m_ref, k_ref + k_g)
         # 1e-9 relative: all are double-precision solutions of the same 6x6
         # problem (backward error ~1e-16 of the largest eigenvalue, spread
         # < 1e4 here); atol for the free (0 Hz) modes, which round-off puts at
@@ -237,8 +271,12 @@ def test_symmetric_closed_forms_and_stack_equal_the_single_design_solver():
         for f in (f_closed[i], f_stack[i], f_only[i]):
             np.testing.assert_allclose(f, f_ref, rtol=1e-9, atol=atol)
             np.testing.assert_allclose(f, f_sp, rtol=1e-9, atol=atol)
-        # the free modes are exactly 0 in every route, as many as analyse has
-        n_free = int(np.sum(full.modes.rigid))
+        # the free (and unstable) modes are exactly 0 in every route, as many
+        # as analyse has
+        unstable = full.modes.unstable  # None where the weight does not act
+        if unstable is None:
+            unstable = np.zeros(6, dtype=bool)
+        n_free = int(np.sum(full.modes.rigid | unstable))
         assert np.sum(f_closed[i] == 0.0) == n_free
         assert np.sum(f_stack[i] == 0.0) == n_free
     assert phi is not None
@@ -275,17 +313,27 @@ def test_stacked_modes_of_general_layouts_equal_the_single_design_solver():
     k = np.stack([d[4] for d in designs])
     kr = np.stack([d[5] for d in designs])
     assert np.any(inertia[:, 0, 1] != 0)  # full tensors
-    mm, kk = stacked_matrices(mass, inertia, pos, rot, k, kr)
+    mm, ke = stacked_matrices(mass, inertia, pos, rot, k, kr)
+    load = stacked_load(mass, stacked_system(mass, inertia, pos, rot, k, kr))
+    kk = ke + load.k_gravity
     f, phi = stacked_modes(mm, kk, shapes=True)
     assert phi is not None
     for i, d in enumerate(designs):
-        s = make_system(d[0], d[1], d[2], d[4], orientations=d[3], kr=d[5])
+        s = make_system(
+            d[0], d[1], d[2], d[4], orientations=d[3], kr=d[5], gravity=True
+        )
         m_ref, k_ref = reference_matrices(d[0], d[1], d[2], rot[i], d[4], d[5])
         # assembled in a different order: round-off of the largest entry
         np.testing.assert_allclose(mm[i], m_ref, rtol=0, atol=1e-13 * d[0])
         np.testing.assert_allclose(
-            kk[i], k_ref, rtol=0, atol=1e-12 * np.abs(k_ref).max()
+            ke[i], k_ref, rtol=0, atol=1e-12 * np.abs(k_ref).max()
         )
+        # the weight's load stiffness: a well conditioned solve each side
+        k_g = reference_load_stiffness(d[0], d[2], rot[i], d[4], k_ref)
+        np.testing.assert_allclose(
+            load.k_gravity[i], k_g, rtol=0, atol=1e-10 * np.abs(k_g).max()
+        )
+        k_ref = k_ref + k_g
         f_ref = np.sort(analyse(s).modes.frequency_hz)
         # as above: 1e-9 relative to the single-design solver and to scipy
         np.testing.assert_allclose(f[i], f_ref, rtol=1e-9)
@@ -293,10 +341,13 @@ def test_stacked_modes_of_general_layouts_equal_the_single_design_solver():
         # mass-normalised, and K-diagonal with the eigenvalues on the diagonal
         p = phi[i]
         np.testing.assert_allclose(p.T @ mm[i] @ p, np.eye(6), atol=1e-10)
-        lam = (TWO_PI * f[i]) ** 2
+        # (the signed eigenvalues of scipy: an unstable mode is 0 Hz, its
+        # stiffness quotient negative)
+        lam = scipy.linalg.eigh(k_ref, m_ref, eigvals_only=True)
         np.testing.assert_allclose(
-            p.T @ kk[i] @ p, np.diag(lam), rtol=0, atol=1e-10 * lam.max()
+            p.T @ kk[i] @ p, np.diag(lam), rtol=0, atol=1e-10 * np.abs(lam).max()
         )
+        np.testing.assert_array_equal(f[i] == 0, lam <= 0)
 
 
 def test_sort6_sorts_like_np_sort():
@@ -449,7 +500,19 @@ def assert_study_matches_full_check(base, params, values, limits):
         np.testing.assert_allclose(
             res.frequency_hz[i], np.sort(full.modes.frequency_hz), rtol=1e-9
         )
-        checks = [c for c in run_checks(full, limits) if c.kind in STUDY_KINDS]
+        assert full.stability is not None
+        if not full.stability.stable:
+            # unstable under its weight: both fail it on the stability check
+            # (the single-design checks of its 0 Hz unstable modes are the
+            # lead's to define; the study treats them as free modes)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                checks = all_checks(full, limits)
+            assert checks[0].name == "stability: load factor"
+            assert not checks[0].passed and not res.passed[i, 0]
+            assert not case_passed[i]
+            assert res.unstable[i]
+            continue
+        checks = [c for c in all_checks(full, limits) if c.kind in STUDY_KINDS]
         by_name = {LABEL.sub("", c.name): c for c in checks}
         assert len(by_name) == len(checks)
         assert sorted(by_name) == sorted(res.check_names), f"case {i}"
@@ -475,6 +538,7 @@ def assert_study_matches_full_check(base, params, values, limits):
             assert worst[i] == pytest.approx(ref_worst, abs=1e-9)
         outcomes.append([c.passed for c in checks])
     # the grid is a real test: some checks pass in some cases, fail in others
+    assert len({len(o) for o in outcomes}) == 1, [len(o) for o in outcomes]
     outcomes = np.array(outcomes)
     assert (outcomes.any(axis=0) & (~outcomes).any(axis=0)).sum() >= 2
     return res
@@ -525,9 +589,10 @@ def test_verdicts_of_the_eli_grid_equal_the_full_check():
             ["supports[*].stiffness.z", "body.mass"],
             [np.linspace(0.6e6, 2.0e6, 8), np.array([1800.0, 2400.0, 3000.0])],
         ),
-        # supports moved along x all alike: off the CM some are in tension
+        # the centre mount moved along x (every mount at one x would stand
+        # the machine on a line, which its weight tips over: unstable)
         (
-            ["supports[*].stiffness.z", "supports[*].position[0]"],
+            ["supports[*].stiffness.z", "supports[4].position[0]"],
             [np.linspace(0.8e6, 1.6e6, 3), np.array([-0.3, -0.05, 0.3])],
         ),
         # turned support axes (a rotation stack per case)
@@ -552,7 +617,10 @@ def test_tension_is_seen_where_the_full_check_sees_it():
     # as given (the centre mount's own x): every mount in compression
     params = [resolve_path(inp, "supports[4].position[0]", "--vary")]
     res = evaluate(base, params, np.array([[-0.05]]), verdicts=verdicts, screen=screen)
-    assert res.check_names == [f"tension: support {s}" for s in names]
+    assert res.check_names == [
+        "stability: load factor",
+        *(f"tension: support {s}" for s in names),
+    ]
     assert res.passed is not None and res.passed.all()
     # every mount at the same x: they stand on a line and the body tips over
     # it, held by the inclined mounts; some mounts pull (the reactions of
@@ -566,9 +634,9 @@ def test_tension_is_seen_where_the_full_check_sees_it():
         assert full.reactions is not None
         weight = full.system.mass * G
         np.testing.assert_array_equal(
-            res.passed[i], full.reactions[:, 2] >= -1e-9 * weight
+            res.passed[i, 1:], full.reactions[:, 2] >= -1e-9 * weight
         )
-    assert not res.passed.all()
+    assert not res.passed[:, 1:].all()
     assert res.passed.any()
 
 
@@ -605,7 +673,7 @@ def test_verdicts_of_limits_files_through_the_cli_equal_the_full_check(capsys):
         assert len(data["cases"]) == 15
         for case in data["cases"]:
             row = np.array([case["values"][p.path] for p in params])
-            checks = run_checks(analyse(case_system(base, params, row)), limits, quake)
+            checks = all_checks(analyse(case_system(base, params, row)), limits, quake)
             failed = sorted(
                 LABEL.sub("", c.name) if c.kind in STUDY_KINDS else c.name
                 for c in checks
@@ -697,7 +765,7 @@ def test_decoupling_of_repeated_modes_matches_the_full_check(tmp_path):
     )
     assert res.case_passed is not None
     for i, row in enumerate(values):
-        full = run_checks(analyse(case_system(base, params, row)), limits)
+        full = all_checks(analyse(case_system(base, params, row)), limits)
         assert bool(res.case_passed[i]) == all(c.passed for c in full), row
 
 

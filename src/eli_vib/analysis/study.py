@@ -5,7 +5,10 @@ and evaluates every case with the batched kernel of
 :mod:`eli_vib.physics.batch`: the parameters become stacked arrays (mass,
 inertia, support positions, axes and stiffness), the arrays natural
 frequencies (and mode shapes where a check needs them), and the frequencies
-verdicts (:mod:`eli_vib.checks.batch`). Cases are evaluated in chunks of
+verdicts (:mod:`eli_vib.checks.batch`). The weight's load stiffness is in
+the modes as in ``modal`` (``gravity_stiffness``), and every case has its
+load factor (the multiple of its weight at which it tips; unstable at 1 or
+below). Cases are evaluated in chunks of
 :data:`CHUNK` so memory stays bounded; each chunk's result depends only on
 its own values, so any chunking (and any worker) gives the same numbers.
 """
@@ -23,9 +26,12 @@ import numpy.typing as npt
 
 from eli_vib.design import CaseArrays, StudyBase, StudyParameter, System
 from eli_vib.physics.batch import (
-    stacked_matrices,
+    LoadState,
+    stacked_load,
     stacked_modes,
+    stacked_system,
     symmetric_frequencies,
+    symmetric_load,
 )
 from eli_vib.physics.modal import CLUSTER_RTOL, solve_modes
 from eli_vib.physics.rigid_body import rotation_matrix, support_constraints
@@ -143,21 +149,36 @@ def case_arrays(
 
 
 def natural_frequencies(
-    arrays: CaseArrays, *, shapes: bool = False
-) -> tuple[np.ndarray, np.ndarray | None, np.ndarray, np.ndarray]:
-    """Frequencies (N, 6) [Hz], shapes (N, 6, 6) or None, and M, K stacks.
+    arrays: CaseArrays, *, shapes: bool = False, gravity: bool = True
+) -> tuple[np.ndarray, np.ndarray | None, np.ndarray, np.ndarray, LoadState]:
+    """Frequencies (N, 6) [Hz], shapes (N, 6, 6) or None, M and K stacks, load state.
 
-    The symmetric closed forms when they apply and no shapes are needed;
-    else the stacked eigen-solution.
+    The symmetric closed forms when they apply and no shapes are needed
+    (the M and K stacks are then empty); else the stacked eigen-solution.
+    ``K`` is the elastic stiffness; with ``gravity`` (the platform's
+    ``gravity_stiffness``) the modes are those of ``K + K_g``
+    (``load.k_gravity``). An unstable motion is 0 Hz (``load.load_factor``
+    at 1 or below says the case is unstable).
     """
     if arrays.symmetric is not None and not shapes:
         a, b, h, kx, ky, kz = arrays.symmetric
         jd = np.diagonal(arrays.inertia, axis1=1, axis2=2)
         f = symmetric_frequencies(
-            arrays.mass, jd[:, 0], jd[:, 1], jd[:, 2], a, b, h, kx, ky, kz
+            arrays.mass,
+            jd[:, 0],
+            jd[:, 1],
+            jd[:, 2],
+            a,
+            b,
+            h,
+            kx,
+            ky,
+            kz,
+            gravity=gravity,
         )
-        return f, None, np.empty(0), np.empty(0)
-    mm, kk = stacked_matrices(
+        load = symmetric_load(arrays.mass, a, b, h, kz)
+        return f, None, np.empty(0), np.empty(0), load
+    stack = stacked_system(
         arrays.mass,
         arrays.inertia,
         arrays.positions,
@@ -165,14 +186,22 @@ def natural_frequencies(
         arrays.k,
         arrays.kr,
     )
-    f, phi = stacked_modes(mm, kk, shapes=shapes)
+    mm, kk = stack.mass_matrix, stack.stiffness
+    load = stacked_load(arrays.mass, stack)
+    total = kk + load.k_gravity if gravity else kk
+    f, phi = stacked_modes(mm, total, shapes=shapes)
     if phi is not None:
-        _align_repeated(arrays, f, phi, mm, kk)
-    return f, phi, mm, kk
+        _align_repeated(arrays, f, phi, mm, total, load.k_gravity if gravity else None)
+    return f, phi, mm, kk, load
 
 
 def _align_repeated(
-    arrays: CaseArrays, f: np.ndarray, phi: np.ndarray, mm: np.ndarray, kk: np.ndarray
+    arrays: CaseArrays,
+    f: np.ndarray,
+    phi: np.ndarray,
+    mm: np.ndarray,
+    kk: np.ndarray,
+    kg: np.ndarray | None,
 ) -> None:
     """Shapes of (nearly) repeated modes as the single-design solver gives them.
 
@@ -198,7 +227,10 @@ def _align_repeated(
             c=np.zeros((n, 3)),
             support_names=("",) * n,
         )
-        modes = solve_modes(mm[i], kk[i], support_constraints(one))
+        constraints = support_constraints(one)
+        if kg is not None:  # the load stiffness restrains or overturns too
+            constraints = replace(constraints, load=kg[i])
+        modes = solve_modes(mm[i], kk[i], constraints)
         f[i] = modes.frequency_hz
         phi[i] = modes.shapes
 
@@ -231,6 +263,17 @@ class StudyResult:
     """(n_checks,) valid cases failing each check."""
     not_evaluated: list[str] = field(default_factory=list)
     """Kinds of limits the study did not evaluate (a full analysis each)."""
+    load_factor: np.ndarray | None = None
+    """(N,) the multiple of its weight at which each case tips over
+    (``inf``: the weight only stiffens it; nan: invalid, or no static
+    equilibrium)."""
+
+    @property
+    def unstable(self) -> np.ndarray:
+        """(N,) valid cases that tip over under their weight (load factor <= 1)."""
+        if self.load_factor is None:
+            return np.zeros(len(self.valid), dtype=bool)
+        return np.asarray(self.valid & (self.load_factor <= 1.0))
 
 
 def add_checks(
@@ -261,9 +304,11 @@ Screen = Callable[[CaseArrays], tuple[np.ndarray, dict[int, str]]]
 """``arrays -> (code per case, reason per code)``: 0 for a valid case."""
 
 Verdicts = Callable[
-    [CaseArrays, np.ndarray, np.ndarray | None, np.ndarray, np.ndarray],
+    [CaseArrays, np.ndarray, np.ndarray | None, np.ndarray, np.ndarray, LoadState],
     tuple[list[str], np.ndarray, np.ndarray],
 ]
+"""``(arrays, f, shapes, M, K, load) -> (names, passed, margin)`` of a chunk
+(``K`` elastic, ``load`` the weight's static state and load factor)."""
 
 
 def evaluate(
@@ -288,8 +333,8 @@ def evaluate(
     values : ndarray, shape (N, columns)
         The parameter values of each case.
     verdicts : callable, optional
-        ``(arrays, f, shapes, M, K) -> (names, passed, margin)`` for a chunk
-        (:func:`eli_vib.checks.batch.make_verdicts`).
+        ``(arrays, f, shapes, M, K, load) -> (names, passed, margin)`` for a
+        chunk (:func:`eli_vib.checks.batch.make_verdicts`).
     needs_shapes : bool
         Whether ``verdicts`` reads the mode shapes.
     screen : callable, optional
@@ -365,6 +410,8 @@ class Chunk:
     reasons: dict[int, str]
     frequency_hz: np.ndarray
     """(n_valid, 6)."""
+    load_factor: np.ndarray
+    """(n_valid,)."""
     names: list[str] | None = None
     passed: np.ndarray | None = None
     """(n_valid, n_checks)."""
@@ -398,8 +445,11 @@ def evaluate_chunk(
         if not ok.all():  # evaluate the valid ones only
             arrays = _subset(arrays, ok)
         if not ok.any():
-            return Chunk(code, reasons, np.zeros((0, 6)))
-        f, phi, mm, kk = natural_frequencies(arrays, shapes=needs_shapes)
+            return Chunk(code, reasons, np.zeros((0, 6)), np.zeros(0))
+        gravity = base.system.gravity_stiffness
+        f, phi, mm, kk, load = natural_frequencies(
+            arrays, shapes=needs_shapes, gravity=gravity
+        )
         finite = np.isfinite(f).all(axis=1)
         if phi is not None:
             finite &= np.isfinite(phi).reshape(len(f), -1).all(axis=1)
@@ -411,10 +461,16 @@ def evaluate_chunk(
             phi = None if phi is None else phi[finite]
             mm = mm[finite] if mm.size else mm
             kk = kk[finite] if kk.size else kk
+            load = LoadState(*(x[finite] for x in astuple_load(load)))
         if verdicts is None or not finite.any():
-            return Chunk(code, reasons, f)
-        names, ps, mg = verdicts(arrays, f, phi, mm, kk)
-    return Chunk(code, reasons, f, names, ps, mg)
+            return Chunk(code, reasons, f, load.load_factor)
+        names, ps, mg = verdicts(arrays, f, phi, mm, kk, load)
+    return Chunk(code, reasons, f, load.load_factor, names, ps, mg)
+
+
+def astuple_load(load: LoadState) -> tuple[np.ndarray, ...]:
+    """The arrays of a load state, in field order (to take a subset of cases)."""
+    return (load.q, load.reactions, load.k_gravity, load.load_factor, load.equilibrium)
 
 
 def merge(
@@ -434,6 +490,7 @@ def merge(
     """
     n_cases = values.shape[0]
     freq = np.full((n_cases, 6), np.nan)
+    factor = np.full(n_cases, np.nan)
     valid = np.ones(n_cases, dtype=bool)
     names: list[str] = []
     passed = margin = all_passed = worst = counts = None
@@ -451,6 +508,7 @@ def merge(
             bad.append(Invalid(start + int(i), c.reasons[int(c.code[i])]))
         valid[start:stop] = ok
         freq[start:stop][ok] = c.frequency_hz
+        factor[start:stop][ok] = c.load_factor
         if c.passed is not None and c.margin is not None and c.names is not None:
             assert all_passed is not None and worst is not None and counts is not None
             if not names:  # the first chunk with verdicts names the checks
@@ -479,19 +537,31 @@ def merge(
         case_passed=all_passed,
         worst_margin=worst,
         fail_counts=counts,
+        load_factor=factor,
     )
 
 
 def _subset(arrays: CaseArrays, ok: np.ndarray) -> CaseArrays:
-    rot = arrays.rotations[ok] if arrays.rotations.ndim == 4 else arrays.rotations
+    """The cases ``ok``; arrays every case shares stay broadcast views.
+
+    (The kernel takes its one-geometry route on shared positions and axes:
+    the same route, so the same numbers, whatever the chunk holds.)
+    """
+
+    def take(a: np.ndarray) -> np.ndarray:
+        if a.shape[0] and a.strides[0] == 0:
+            return np.broadcast_to(a[0], (int(np.sum(ok)), *a.shape[1:]))
+        return a[ok]
+
+    rot = take(arrays.rotations) if arrays.rotations.ndim == 4 else arrays.rotations
     sym = None if arrays.symmetric is None else tuple(x[ok] for x in arrays.symmetric)
     return CaseArrays(
         arrays.mass[ok],
-        arrays.inertia[ok],
-        arrays.positions[ok],
+        take(arrays.inertia),
+        take(arrays.positions),
         rot,
-        arrays.k[ok],
-        arrays.kr[ok],
+        take(arrays.k),
+        take(arrays.kr),
         sym,
     )
 
@@ -549,6 +619,12 @@ class ToleranceSummary:
     """``any`` and each check's name."""
     interval: dict[str, tuple[float, float]]
     """95 % Wilson interval of each probability."""
+    unstable: int = 0
+    """Valid samples that tip over under their weight (load factor <= 1)."""
+    instability_probability: float = 0.0
+    """``unstable / valid``."""
+    instability_interval: tuple[float, float] = (0.0, 1.0)
+    """Its 95 % Wilson interval."""
 
 
 def summarise(result: StudyResult) -> ToleranceSummary:
@@ -568,7 +644,11 @@ def summarise(result: StudyResult) -> ToleranceSummary:
         prob["any"], ci["any"] = fails / n, wilson(fails, n)
         for name, k in zip(result.check_names, result.fail_counts, strict=True):
             prob[name], ci[name] = int(k) / n, wilson(int(k), n)
+    unstable = int(np.sum(result.unstable))
     return ToleranceSummary(
+        unstable=unstable,
+        instability_probability=unstable / n if n else 0.0,
+        instability_interval=wilson(unstable, n),
         samples=len(ok),
         valid=n,
         mean=f.mean(axis=0) if n else np.full(6, np.nan),

@@ -21,7 +21,7 @@ from eli_vib.api._common import (
     warn,
 )
 from eli_vib.api._study import MAX_SEED
-from eli_vib.checks import CheckResult, run_checks
+from eli_vib.checks import CheckResult, all_checks
 from eli_vib.checks.batch import make_verdicts, needs_shapes, unsupported
 from eli_vib.config.build import PlatformInput, read_platform, to_design
 from eli_vib.config.limits import read_limits
@@ -130,7 +130,7 @@ def tune(
     limits_file = None if limits is None else str(limits)
     inp = read_platform(file_only(source, "tune"), full=True, note=note)
     design = to_design(inp)  # the file as read (standard input once)
-    base = study_base(inp)
+    base = study_base(inp, "tune")
     parsed = [parse_free(inp, text) for text in free]
     params = [p for p, _, _ in parsed]
     check_overlap(params, "--free")
@@ -172,8 +172,9 @@ def tune(
     chosen = [float(f"{v:.6g}") for v in found.values]
     tuned = case_system(base, params, chosen)
     try:
-        before = run_checks(analyse(base.system, design.damping), checks, case)
-        after = run_checks(analyse(tuned, design.damping), checks, case)
+        # with the built-in stability check, as check runs them
+        before = all_checks(analyse(base.system, design.damping), checks, case)
+        after = all_checks(analyse(tuned, design.damping), checks, case)
     except ValueError as exc:  # a mode outside a seismic spectrum table
         raise UsageError(str(exc)) from None
     payload = tune_payload(

@@ -6,7 +6,10 @@ The same verdicts and margins as :mod:`eli_vib.checks.modal` and
 index only (a mode's label can change from case to case): ``frequency: mode
 3``, ``mode: Z``, ``avoid: pump 24.5 Hz, mode 2``, ``separation: modes 1-2``,
 ``decoupling: mode 4``, ``static: max deflection``, ``tension: support
-+a+b``. Checks of the response (ground, comfort, support force, seismic)
++a+b``, and first the built-in ``stability: load factor`` (as ``check``:
+every case, whatever the limits; it fails an unstable case, one short of
+``limits.stability_min_load_factor`` and one without static equilibrium).
+Checks of the response (ground, comfort, support force, seismic)
 need a full analysis per case: :func:`unsupported` names them.
 """
 
@@ -24,7 +27,9 @@ from eli_vib.analysis.modal import TENSION_TOL, analyse
 from eli_vib.checks import run_checks
 from eli_vib.checks.common import num
 from eli_vib.checks.specs import Limits
+from eli_vib.checks.stability import NAME as STABILITY
 from eli_vib.design import CaseArrays, Damping, SeismicCase
+from eli_vib.physics.batch import LoadState
 
 LABEL_SHARE = 0.10
 """A DOF with at least this kinetic-energy share is in a mode's label."""
@@ -127,7 +132,7 @@ def select(e: np.ndarray | None, ref: int | str, n: int) -> np.ndarray:
 def make_verdicts(
     limits: Limits, support_names: tuple[str, ...]
 ) -> Callable[
-    [CaseArrays, np.ndarray, np.ndarray | None, np.ndarray, np.ndarray],
+    [CaseArrays, np.ndarray, np.ndarray | None, np.ndarray, np.ndarray, LoadState],
     tuple[list[str], np.ndarray, np.ndarray],
 ]:
     """The verdicts of ``limits`` for chunks of cases (see the module doc)."""
@@ -138,12 +143,23 @@ def make_verdicts(
         phi: np.ndarray | None,
         mm: np.ndarray,
         kk: np.ndarray,
+        load: LoadState,
     ) -> tuple[list[str], np.ndarray, np.ndarray]:
         n = f.shape[0]
         cols = _Columns([], [], [])
         rigid = f <= 0.0
         nan = np.full(n, np.nan)
         e = None if phi is None else energies(mm, phi)
+        need = limits.stability_min_load_factor
+        factor = load.load_factor
+        with np.errstate(invalid="ignore"):
+            # stable (above 1) and at the required margin; nan (no
+            # equilibrium: it falls) fails; inf (it cannot tip) has no margin
+            cols.add(
+                STABILITY,
+                (factor > 1.0) & (factor >= need),
+                np.where(np.isfinite(factor), _lower(factor, need), np.nan),
+            )
         lo, hi = limits.frequency_min_hz, limits.frequency_max_hz
         if lo is not None or hi is not None:
             for j in range(6):
@@ -209,7 +225,7 @@ def make_verdicts(
                     np.where(rigid[:, j], np.nan, _lower(top[:, j], share)),
                 )
         if limits.max_deflection is not None or limits.no_tension:
-            q, ok = static_deflection(arrays, kk)
+            q, ok = load.q, load.equilibrium  # the elastic statics
             # u = X + phi x r at the CM and every support (no G matrices)
             pts = arrays.positions  # (N, n, 3)
             u_sup = q[:, None, :3] + np.cross(q[:, None, 3:], pts)
@@ -226,12 +242,7 @@ def make_verdicts(
                 )
             if limits.no_tension:
                 weight = arrays.mass * STANDARD_GRAVITY
-                rot = arrays.rotations
-                if rot.ndim == 3:  # the same axes in every case
-                    local_z = np.einsum("ni,Nni->Nn", rot[:, :, 2], u_sup)
-                else:
-                    local_z = np.einsum("Nni,Nni->Nn", rot[..., 2], u_sup)
-                reaction = -arrays.k[..., 2] * local_z
+                reaction = load.reactions[..., 2]  # own z, compression > 0
                 for i, s in enumerate(support_names):
                     cols.add(
                         f"tension: support {s}",
@@ -307,7 +318,9 @@ def full_checks(
 
     ``systems`` holds the System of each case (None for an invalid one);
     returns the check names and (n, n_checks) passed and margin (nan where
-    none), as the batched verdicts do.
+    none), as the batched verdicts do. A case unstable under its weight has
+    no response: its response checks are not evaluated and count as failed
+    (the stability column fails it anyway).
     """
     only = response_only(limits)
     names: list[str] = []
@@ -317,8 +330,10 @@ def full_checks(
             rows.append(None)
             continue
         results = run_checks(analyse(system, damping), only, seismic_case)
-        if not names:
-            names = [r.name for r in results]
+        # an unstable case has no response checks (no response): the names
+        # come from every case, and its missing ones count as failed
+        known = set(names)
+        names += [r.name for r in results if r.name not in known]
         rows.append(results)
     passed = np.zeros((len(systems), len(names)), dtype=bool)
     margin = np.full((len(systems), len(names)), np.nan)

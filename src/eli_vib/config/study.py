@@ -24,7 +24,7 @@ from eli_vib.checks.batch import unsupported
 from eli_vib.config.bounds import MAX_COEFFICIENT, MAX_LENGTH, MAX_MASS
 from eli_vib.config.build import MIN_INERTIA, PlatformInput, read_platform, to_system
 from eli_vib.config.limits import read_limits
-from eli_vib.design import CaseArrays, StudyBase, StudyParameter
+from eli_vib.design import CaseArrays, StudyBase, StudyParameter, System
 from eli_vib.errors import UsageError
 
 MAX_PARAMETERS = 3
@@ -163,15 +163,40 @@ def resolve_path(
     raise _unknown(inp, path, option)
 
 
-def study_base(inp: PlatformInput) -> StudyBase:
-    """What the cases vary from: the system, radii, support angles."""
+def study_base(inp: PlatformInput, command: str = "study") -> StudyBase:
+    """What the cases vary from: the system, radii, support angles.
+
+    Refused (a ``UsageError``) for air springs and frequency-dependent
+    (elastomer) supports: the batched kernel has neither.
+    """
     p = inp.platform
     r = p.body.radii_of_gyration
     radii = None if r is None else np.array([r.x, r.y, r.z])
     angles = None
     if isinstance(p.supports, list):
         angles = np.array([s.orientation for s in p.supports], dtype=float)
-    return StudyBase(to_system(p), radii, angles)
+    system = to_system(p)
+    refuse_unbatched(system, command)
+    return StudyBase(system, radii, angles)
+
+
+def refuse_unbatched(system: System, command: str) -> None:
+    """Refuse a platform the batched kernel cannot evaluate (air, elastomer tables)."""
+    names = system.support_names
+    if system.air is not None:
+        which = ", ".join(names[i] for i in system.air.index)
+        raise UsageError(
+            f"{command}: the batched kernel has no air springs (supports "
+            f"{which}: their stiffness follows from the valves' statics); "
+            "check each design with eli-vib check"
+        )
+    if system.dynamic:
+        which = ", ".join(dict.fromkeys(names[t.support] for t in system.dynamic))
+        raise UsageError(
+            f"{command}: the batched kernel has no frequency-dependent stiffness "
+            f"(supports {which} have dynamic: tables, whose modes are solved "
+            "each at its own frequency); check each design with eli-vib check"
+        )
 
 
 def check_overlap(params: Sequence[StudyParameter], option: str) -> None:
