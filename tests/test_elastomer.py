@@ -604,3 +604,20 @@ def test_an_undamped_mount_resonance_is_inf_never_nan(tmp_path):
     w = 2 * math.pi * f
     want = 1 / (4 * 4.0e5 * table_at(rows, f)[0] - 1000.0 * w * w)
     assert res.response[at + 1, 2] == pytest.approx(want, rel=1e-9)
+
+
+def test_doubtful_tables_are_warned(tmp_path):
+    from eli_vib.config.elastomer import doubts
+
+    soft = [[1.0, 0.8, 0.1], [10.0, 1.1, 0.1]]  # below 1: softer than static
+    steep = [[5.0, 1.0, 0.1], [10.0, 3.0, 0.1]]  # f^1.58
+    mild = ROWS  # f^0.1-0.12: rubber
+    for rows, want in ((soft, "ratio of 0.8"), (steep, "f^1.6 between 5 and 10 Hz")):
+        design = load(symmetric(tmp_path, rows))
+        said = doubts(design.system, lambda path: ".".join(map(str, path)))
+        # one per support (four mounts), positioned at its dynamic key
+        assert len(said) == 4, said
+        assert said[0].startswith("supports.0.dynamic: support 'm1'")
+        assert want in said[0], said[0]
+    design = load(symmetric(tmp_path, mild))
+    assert doubts(design.system, str) == []

@@ -7,14 +7,15 @@ Part of the one conversion to a :class:`~eli_vib.design.System`
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from eli_vib.config.isolators import support_stiffness
-from eli_vib.design import StiffnessTable
+from eli_vib.design import StiffnessTable, System
 from eli_vib.errors import FieldError
+from eli_vib.physics.elastomer import STEEP_SLOPE
 
 if TYPE_CHECKING:  # the models (pydantic) are not imported on a cache hit
     from eli_vib.config.models_base import Support
@@ -98,3 +99,42 @@ def _table(
     return StiffnessTable(
         support=support, axes=axes, frequency_hz=f, ratio=ratio, loss=loss
     )
+
+
+def doubts(system: System, where: Callable[[tuple[str | int, ...]], str]) -> list[str]:
+    """Warnings about the stiffness tables of a built system.
+
+    ``where(path)`` gives ``file:line:col: field.path`` of a field path. A
+    ratio below 1 (the mount softer than its static stiffness: is
+    ``stiffness`` the catalogue's dynamic value?) and a table steeper than
+    ``f^STEEP_SLOPE`` (:data:`eli_vib.physics.elastomer.STEEP_SLOPE`: a
+    typing error, or a mount whose modes may have several natural
+    frequencies; rubber stiffens about as ``f^0.05-0.3``) are warned, once
+    per support.
+    """
+    out: list[str] = []
+    seen: set[tuple[int, str]] = set()
+    for table in system.dynamic:
+        i = table.support
+        name = system.support_names[i]
+        at = where(("supports", i, "dynamic"))
+        low = float(np.min(table.ratio))
+        if low < 1.0 and (i, "low") not in seen:
+            seen.add((i, "low"))
+            out.append(
+                f"{at}: support '{name}': a dynamic-to-static stiffness ratio of "
+                f"{low:g} (below 1: the mount softer than static); rubber "
+                "stiffens with frequency: is 'stiffness' the static value?"
+            )
+        if table.frequency_hz.size > 1 and (i, "steep") not in seen:
+            slope = np.diff(np.log(table.ratio)) / np.diff(np.log(table.frequency_hz))
+            j = int(np.argmax(np.abs(slope)))
+            if abs(slope[j]) >= STEEP_SLOPE:
+                seen.add((i, "steep"))
+                out.append(
+                    f"{at}: support '{name}': the stiffness ratio changes as "
+                    f"f^{slope[j]:.2g} between {table.frequency_hz[j]:g} and "
+                    f"{table.frequency_hz[j + 1]:g} Hz (rubber: about f^0.05-0.3); "
+                    "a mode may have several natural frequencies"
+                )
+    return out
