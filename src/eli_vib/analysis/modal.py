@@ -15,6 +15,7 @@ import numpy as np
 
 from eli_vib import STANDARD_GRAVITY
 from eli_vib.analysis import stability as stab
+from eli_vib.analysis.loads import rating_doubts
 from eli_vib.design import NO_DAMPING, Damping, Design, System
 from eli_vib.physics import air
 from eli_vib.physics.closed_form import from_system
@@ -161,6 +162,8 @@ def analyse(system: System, damping: Damping = NO_DAMPING) -> ModalResult:
         warnings += _static_warnings(system, q0)
     if stability is not None:
         warnings += _stability_warnings(system, stability)
+    if reactions is not None:
+        warnings += rating_doubts(system, reactions)
     warnings += _damping_warnings(modes, c)
     if reactions is not None:
         for name, r in zip(system.support_names, reactions, strict=True):

@@ -274,6 +274,7 @@ _CHECK_CLASSES = (
     "GroundCheck",
     "HumanCheck",
     "SupportForceCheck",
+    "SupportLoadCheck",
     "SeismicLimits",
     "SeismicPointCheck",
 )

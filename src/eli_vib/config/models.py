@@ -356,6 +356,8 @@ _LIMIT_MODELS = frozenset(
         "Separation",
         "StaticLimits",
         "SupportForceLimit",
+        "SupportLoadLimit",
+        "StabilityLimit",
         "TimedExcitation",
         "_check_curve",
         "Platform",
