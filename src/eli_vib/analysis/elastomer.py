@@ -24,7 +24,7 @@ from eli_vib.physics import elastomer as el
 from eli_vib.physics import elastomer_frf as ef
 from eli_vib.physics.arrays import FloatArray
 from eli_vib.physics.frf import ResponseModel
-from eli_vib.physics.modal import solve_modes
+from eli_vib.physics.modal import Modes, solve_modes
 from eli_vib.physics.rigid_body import point_transform
 
 MODAL_APPROXIMATION_NOTE = (
@@ -55,7 +55,7 @@ def _k_elastic(result: ModalResult) -> np.ndarray:
     return np.asarray(result.stiffness_matrix if ke is None else ke, dtype=float)
 
 
-def mode_info(result: ModalResult) -> tuple[Any, el.DynamicModes]:
+def mode_info(result: ModalResult) -> tuple[Modes, el.DynamicModes]:
     """The modes at their own frequencies and how they were found.
 
     Solved from the static stiffness of ``result`` whatever its modes are, so
