@@ -9,7 +9,15 @@ For mass-normalised modes (``phi^T M phi = 1``) and ``K phi = omega^2 M phi``,
 change of the frequency per percent of the parameter). The derivative
 matrices of each input are exact: a support's stiffness enters ``K`` as
 ``w b b^T``, its position through ``G(r) = [I, -[r]x]`` (linear in r), the
-mass and inertia through ``M``. A free mode has no frequency to move, and
+mass and inertia through ``M``. With ``gravity_stiffness`` the modes are
+those of ``K_e + K_g`` and ``dK/dp`` has the load stiffness's part too:
+``K_g = sum_i (F_i . r_i) I - sym(F_i r_i^T)`` (rotations) with the static
+support forces ``F_i = -S_i (X + phi x r_i)``, ``S_i = R_i diag(k_i) R_i^T``,
+of the elastic statics ``K_e q = -m g e_z``; so ``dq = K_e^+ (df - dK_e q)``,
+``dF_i = -(dS_i u_i + S_i du_i)`` with ``du_i = dX + dphi x r_i + phi x dr_i``,
+and ``dK_g = sum_i (dF_i . r_i + F_i . dr_i) I - sym(dF_i r_i^T + F_i dr_i^T)``
+(the mass moves ``f``, a stiffness ``S_i``, a position ``r_i`` and ``K_e``).
+A free mode has no frequency to move, and
 the frequencies of a cluster of repeated modes are not differentiable (their
 derivative depends on the direction of the change): both are reported as
 undefined (nan).
@@ -22,6 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from eli_vib import STANDARD_GRAVITY
 from eli_vib.analysis.modal import ModalResult
 from eli_vib.design import StudyParameter, System
 from eli_vib.physics.rigid_body import point_transform, skew
@@ -71,10 +80,57 @@ def _support_position(system: System, i: int, coord: int) -> np.ndarray:
     return half + half.T
 
 
+def _changes(system: System, p: StudyParameter) -> tuple[np.ndarray, np.ndarray, float]:
+    """``dS_i`` (n, 3, 3), ``dr_i`` (n, 3) and ``dm`` of one input (the statics)."""
+    n = len(system.positions)
+    ds = np.zeros((n, 3, 3))
+    dr = np.zeros((n, 3))
+    dmass = 0.0
+    if p.target == "mass":
+        dmass = 1.0
+    elif p.target == "k":
+        for i in p.supports:
+            e = system.rotations[i][:, p.component]
+            ds[i] = np.outer(e, e)
+    elif p.target == "position":
+        dr[list(p.supports), p.component] = 1.0
+    elif p.target in ("a", "b"):
+        col = 0 if p.target == "a" else 1
+        dr[:4, col] = SYMMETRIC_SIGNS[:, col]
+    elif p.target == "h":
+        dr[:4, 2] = -1.0
+    return ds, dr, dmass
+
+
+def load_derivative(
+    modal: ModalResult, p: StudyParameter, dk_elastic: np.ndarray
+) -> np.ndarray:
+    """``dK_g/dp`` of the weight's load stiffness (6 x 6; see the module doc)."""
+    system = modal.system
+    q = modal.static_deflection
+    k_e = modal.elastic_stiffness
+    assert q is not None and k_e is not None
+    ds, dr, dmass = _changes(system, p)
+    df = np.zeros(6)
+    df[2] = -dmass * STANDARD_GRAVITY
+    # min-norm where the supports leave a direction free (it carries no force)
+    dq = np.linalg.lstsq(k_e, df - dk_elastic @ q, rcond=1e-12)[0]
+    r = system.positions
+    s_mat = np.einsum("nia,na,nja->nij", system.rotations, system.k, system.rotations)
+    u = q[:3] + np.cross(q[3:], r)
+    du = dq[:3] + np.cross(dq[3:], r) + np.cross(q[3:], dr)
+    f = -np.einsum("nij,nj->ni", s_mat, u)
+    dfi = -np.einsum("nij,nj->ni", ds, u) - np.einsum("nij,nj->ni", s_mat, du)
+    outer = np.einsum("ni,nj->ij", dfi, r) + np.einsum("ni,nj->ij", f, dr)
+    out = np.zeros((6, 6))
+    out[3:, 3:] = np.trace(outer) * np.eye(3) - 0.5 * (outer + outer.T)
+    return out
+
+
 def derivative_matrices(
     system: System, p: StudyParameter, radii: np.ndarray | None
 ) -> tuple[np.ndarray, np.ndarray]:
-    """``(dM/dp, dK/dp)`` of one input (6 x 6 each)."""
+    """``(dM/dp, dK_e/dp)`` of one input (6 x 6 each), the elastic stiffness."""
     dm = np.zeros((6, 6))
     dk = np.zeros((6, 6))
     if p.target == "mass":
@@ -110,7 +166,20 @@ def sensitivity(
     params: Sequence[StudyParameter],
     radii: np.ndarray | None = None,
 ) -> Sensitivity:
-    """df/dp and the elasticity of every natural frequency for each input."""
+    """df/dp and the elasticity of every natural frequency for each input.
+
+    Raises
+    ------
+    ValueError
+        For air springs or frequency-dependent supports (their stiffness
+        follows from the valves' statics or from the frequency: no analytic
+        derivative here).
+    """
+    if modal.system.air is not None or modal.system.dynamic:
+        raise ValueError(
+            "--sensitivity: no analytic sensitivities of air springs or "
+            "frequency-dependent (dynamic:) supports"
+        )
     modes = modal.modes
     phi = modes.shapes
     omega = modes.omega
@@ -132,8 +201,16 @@ def sensitivity(
         )
     out = np.zeros((len(params), 6))
     values = np.zeros(len(params))
+    gravity = (
+        modal.system.gravity_stiffness
+        and modal.static_deflection is not None
+        and modal.gravity_matrix is not None
+        and bool(np.any(modal.gravity_matrix))
+    )
     for n, p in enumerate(params):
         dm, dk = derivative_matrices(modal.system, p, radii)
+        if gravity:  # the modes include the load stiffness: so does dK
+            dk = dk + load_derivative(modal, p, dk)
         quad = np.einsum("ij,ik,kj->j", phi, dk, phi) - omega**2 * np.einsum(
             "ij,ik,kj->j", phi, dm, phi
         )
