@@ -756,16 +756,23 @@ def test_load_rating_fails_support_load_and_warns_in_modal(tmp_path, capsys):
 BAD = Path(__file__).parent / "bad_inputs" / "isolators"
 BAD_CASES = {
     # file: (field path the message must name, line of the offending field)
-    "air_tension.yaml": ("supports[", None),
+    "air_tension.yaml": ("supports[0].air", 5),
+    "air_four_valves_tension.yaml": ("supports[2].air", 6),
     "air_unknown_valve.yaml": ("supports[2].levelling", 14),
     "air_and_stiffness_z.yaml": ("supports[0].stiffness.z", 5),
-    "air_two_valves.yaml": ("supports", None),
+    "air_two_valves.yaml": ("supports", 4),
+    "air_not_upright.yaml": ("supports[0].orientation", 6),
+    "air_polytropic_out_of_range.yaml": ("supports[0].air.polytropic", 3),
+    "atmosphere_in_hpa.yaml": ("atmosphere", 2),
+    "gravity_stiffness_word.yaml": ("gravity_stiffness", 4),
     "levelling_without_air.yaml": ("supports[0].levelling", 6),
     "valves_without_air.yaml": ("valves", 1),
     "load_rating_order.yaml": ("supports[0].load_rating", 5),
     "dynamic_bad_row.yaml": ("supports[0].dynamic", 6),
+    "dynamic_zero_ratio.yaml": ("supports[0].dynamic.z", 6),
     "stability_margin_negative.yaml": ("limits.stability.min_load_factor", 7),
     "support_load_unknown.yaml": ("limits.support_load[0].support", 7),
+    "support_load_min_above_max.yaml": ("limits.support_load[0]", 7),
 }
 
 

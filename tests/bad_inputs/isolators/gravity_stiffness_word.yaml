@@ -1,0 +1,4 @@
+body: {mass: 900, radii_of_gyration: {x: 0.5, y: 0.7, z: 0.8}}
+supports:
+  symmetric: {a: 0.6, b: 0.4, h: 0.2, stiffness: {x: 1.0e4, y: 1.0e4, z: 5.0e4}}
+gravity_stiffness: "off"
