@@ -216,6 +216,18 @@ def test_tall_table_modal_reports_instability(tmp_path, capsys):
         4 * 2.66e4 * 0.09 / w_h, rel=1e-9
     )
     assert any("phi_x" in json.dumps(u) for u in st["unstable_modes"]), st
+    # "by how much": the negative eigenvalue of the hand (Y, phi_x) 2x2,
+    # K = [[4ky, 4ky h], [4ky h, 4ky h^2 + 4kz b^2 - W h]], M = diag(m, m rho^2)
+    k = np.array([[8e4, 8e4], [8e4, 8e4 + 4 * 2.66e4 * 0.09 - w_h]])
+    lam = np.linalg.eigvals(np.linalg.solve(np.diag([1200.0, 1200.0 * 0.25]), k)).real
+    worst = st["unstable_modes"][0]
+    if "omega_squared" in worst:  # the name that landed (the issue names none)
+        assert worst["omega_squared"] == pytest.approx(min(lam), rel=1e-9)
+    assert lam.min() < 0 < lam.max()
+    if "critical_cm_height_m" in st:  # 4 kz b^2/W; a search: 1e-8
+        assert st["critical_cm_height_m"] == pytest.approx(
+            4 * 2.66e4 * 0.09 / (1200.0 * G), rel=1e-8
+        )
 
 
 def test_tall_table_fails_check_and_says_what_to_change(tmp_path, capsys):
