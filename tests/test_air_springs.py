@@ -546,3 +546,38 @@ def test_max_deflection_does_not_apply_to_levelled_supports(tmp_path):
     )
     assert not check.passed
     assert "levelled" not in check.detail
+
+
+def test_harmonic_and_transient_support_forces_follow_the_shared_pressure():
+    # Heave of the three-valve table: each isolator's force is its area times
+    # the pressure change of its valve, n p_abs A^2 / V x Z for every one of
+    # them (the slaved pair has twice the volume and twice the area), so at
+    # a frequency far below the bounce a vertical force at the CM is shared
+    # equally: 1/4 each, times the one-DOF amplification 1 / (1 - (f/fn)^2).
+    from eli_vib.checks.forces import force_amplitudes
+    from eli_vib.design import make_drive
+    from eli_vib.physics.transient import simulate, transient_model
+
+    design = load_design("configs/optical-table-air.yaml")
+    result = analyse(design.system)
+    f_n = result.modes.frequency_hz[result.modes.labels.index("Z")]
+    f = np.array([0.01 * f_n])
+    amp = force_amplitudes(result, [make_drive("force", 2, 1.0)], f)
+    z_rows = amp.reshape(4, 3, 1)[:, 2, 0]
+    # the dampers add i omega c / k ~ 1e-3 of the spring force at 0.01 f_n,
+    # in quadrature: 1e-6 on the amplitude
+    np.testing.assert_allclose(z_rows, 0.25 / (1 - 0.01**2), rtol=2e-6)
+    # in time: the isolators' force at an imposed heave Z is k_one Z each,
+    # k_one = n p_abs A^2 / V (the stiffness of one isolator on its own air)
+    p_abs = result.valves[0].pressure_pa + 101325.0
+    k_one = 1.4 * p_abs * 8.0e-3**2 / 2.0e-3
+    model = transient_model(
+        result.mass_matrix, result.stiffness_matrix, result.damping_matrix
+    )
+    x0 = np.array([0, 0, 1e-3, 0, 0, 0])
+    run = simulate(model, 1e-3, 3, x0=x0, supports=design.system)
+    assert run.support_force is not None
+    history = run.support_force.history
+    assert history is not None
+    force = np.asarray(history)[0, :, 2]  # first sample, own z
+    np.testing.assert_allclose(force, k_one * 1e-3, rtol=1e-12)

@@ -12,6 +12,7 @@ from eli_vib.analysis.modal import ModalResult
 from eli_vib.checks.common import num, upper_margin
 from eli_vib.checks.specs import CheckResult, Limits, SupportForceCheck
 from eli_vib.design import Drive
+from eli_vib.physics import air
 from eli_vib.physics.peaks import frequency_grid
 from eli_vib.physics.rigid_body import (
     ground_displacement,
@@ -38,8 +39,15 @@ def force_amplitudes(
     floor = ground_displacement(drives, omega)
     q = result.response_model.response(omega, load, floor)
     relative = q if floor is None else q - floor
-    rows, strokes = support_stroke_rows(relative, system.positions, system.rotations)
     eta = float(result.damping.eta or 0.0)
+    if system.air is not None:
+        # an air spring's force follows its valve's shared pressure: the
+        # complex force (spring with the loss factor, and damper) per axis
+        axis = air.axis_rows(system.positions, system.rotations).reshape(-1, 6)
+        spring = air.force_rows(system).reshape(-1, 6) @ relative.T
+        damper = 1j * omega * system.c.reshape(-1, 1) * (axis @ relative.T)
+        return np.asarray(np.abs(spring * (1 + 1j * eta) + damper))
+    rows, strokes = support_stroke_rows(relative, system.positions, system.rotations)
     out = np.zeros((3 * len(system.support_names), len(f_hz)))
     out[rows] = support_force_amplitude(
         np.abs(strokes),

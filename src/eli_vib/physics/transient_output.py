@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike
 
 from eli_vib import AXES, DOF_NAMES
 from eli_vib.design import System
+from eli_vib.physics import air
 from eli_vib.physics.arrays import FloatArray
 from eli_vib.physics.rigid_body import point_transform
 
@@ -243,12 +244,16 @@ class Outputs:
         self.names: tuple[str, ...] = ()
         self.rows = np.zeros((0, 6))
         self.ks = self.cs = np.zeros((0, 1))
+        self.k_rows: FloatArray | None = None
         if supports is not None:
             g_sup = point_transform(supports.positions)  # (n_s, 3, 6)
             rows = np.einsum("nja,njk->nak", supports.rotations, g_sup)
             self.rows = rows.reshape(-1, 6)
             self.ks = np.asarray(supports.k, dtype=float).reshape(-1, 1)
             self.cs = np.asarray(supports.c, dtype=float).reshape(-1, 1)
+            if supports.air is not None:
+                # an air spring's force follows its valve's shared pressure
+                self.k_rows = air.force_rows(supports).reshape(-1, 6)
             self.names = tuple(supports.support_names)
         self.dof = [Collector((6,), total, history) for _ in range(3)]
         self.p_disp = {name: Collector((3,), total, history) for name in self.points}
@@ -273,7 +278,8 @@ class Outputs:
         if self.sup is not None:
             shape = (len(self.names), 3, x.shape[1])
             stroke = self.rows @ x  # R_i^T G(r_i) x, (3 n_s, n), own axes
-            carried = self.ks * stroke + self.cs * (self.rows @ v)
+            spring = self.ks * stroke if self.k_rows is None else self.k_rows @ x
+            carried = spring + self.cs * (self.rows @ v)
             self.sup[0].add(k0, stroke.reshape(shape))
             self.sup[1].add(k0, carried.reshape(shape))
 
