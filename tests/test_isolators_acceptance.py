@@ -370,6 +370,12 @@ def test_gravity_stiffness_false_is_the_paper(tmp_path, capsys):
     )
     assert on == pytest.approx(want_on, rel=1e-9)
     assert np.max(np.abs(on - f) / f) > 1e-2
+    # with the weight the closed forms carry the same -W h (the choice that
+    # landed; the issue allows it): they still agree with the modes
+    doc_on = modal_json(capsys, tmp_path / "on.yaml")
+    cf_on = doc_on["closed_form"]
+    paper_on = np.sort([cf_on[f"p{i}"] for i in range(1, 7)]) / (2 * math.pi)
+    assert paper_on == pytest.approx(on, rel=1e-9)
 
 
 # --- 2. air springs and levelling valves ------------------------------------------
@@ -1415,3 +1421,27 @@ def test_elastomer_harmonic_support_load_uses_the_complex_stiffness(tmp_path, ca
     w = m * G
     # one complex solve: 1e-9 relative; the static-stiffness answer differs by ~30 %
     assert any(v == pytest.approx(w + dyn, rel=1e-9) for v in values), (values, w + dyn)
+
+
+def test_supports_on_a_line_tip_over_about_it(tmp_path, capsys):
+    # Two supports on the x axis under the CM: rotation about that line is
+    # free elastically (u = 0 at both points), and the weight overturns it
+    # (potential -W h phi^2 / 2 < 0): the load factor is 0, unstable.
+    text = (
+        "body:\n  mass: 500.0\n  radii_of_gyration: {x: 0.5, y: 0.6, z: 0.7}\n"
+        "supports:\n"
+        "  - {position: [0.7, 0, -0.3], stiffness: {x: 1.0e5, y: 1.0e5, z: 2.0e5}}\n"
+        "  - {position: [-0.7, 0, -0.3], stiffness: {x: 1.0e5, y: 1.0e5, z: 2.0e5}}\n"
+        "limits:\n  frequency_hz: {min: 0.1, allow_free: true}\n"
+    )
+    path = write(tmp_path, text)
+    code, out, err = cli(capsys, "modal", path, "--format", "json")
+    assert code == 0, err
+    st = stability(json.loads(out))
+    assert st["stable"] is False
+    assert lf_value(st["load_factor"]) == 0.0
+    code, out, err = cli(capsys, "check", path, "--format", "json")
+    assert code in (1, 2), err  # refused or failed, never passed
+    if code == 1:
+        failed = [c["name"] for c in json.loads(out)["checks"] if not c["passed"]]
+        assert any(n.startswith("stability") for n in failed), failed
