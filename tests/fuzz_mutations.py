@@ -1392,6 +1392,9 @@ def _stability_report(data: Any) -> list[str]:
         return []
     if not isinstance(st, dict) or not isinstance(st.get("stable"), bool):
         return ["wrong-result: modal stability without a true/false 'stable'"]
+    # null is documented (docs/gravity.md) for "the weight only stiffens"
+    if st.get("load_factor") is None and st["stable"] and not st.get("unstable_modes"):
+        return []
     lam = _load_factor(st.get("load_factor"))
     if lam is None or lam < 0:
         return [f"nonfinite-result-accepted: load_factor {st.get('load_factor')!r}"]

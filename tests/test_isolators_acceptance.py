@@ -145,7 +145,9 @@ def stability(doc: dict) -> dict:
 
 
 def lf_value(x) -> float:
-    return math.inf if x == "inf" else float(x)
+    # unbounded: "inf" (check) or null (modal, docs/gravity.md: "the weight
+    # only stiffens the platform")
+    return math.inf if x in ("inf", None) else float(x)
 
 
 # --- 1. gravity (load) stiffness and stability ----------------------------------
@@ -343,6 +345,7 @@ def test_hanging_body_is_a_compound_pendulum(tmp_path, capsys):
     assert want == pytest.approx(math.sqrt(G / length) / (2 * math.pi), rel=0.02)
     st = stability(doc)
     assert st["stable"] is True  # tension stiffens: the weight never tips it
+    assert lf_value(st["load_factor"]) == math.inf
 
 
 def test_gravity_stiffness_false_is_the_paper(tmp_path, capsys):
