@@ -19,6 +19,8 @@ from eli_vib.analysis.loads import rating_doubts
 from eli_vib.design import NO_DAMPING, Damping, Design, System
 from eli_vib.physics import air
 from eli_vib.physics.closed_form import from_system
+from eli_vib.physics.elastomer import DynamicModes, dynamic_modes
+from eli_vib.physics.elastomer_frf import dynamic_response_model
 from eli_vib.physics.frf import ResponseModel, response_model
 from eli_vib.physics.gravity import geometric_stiffness, load_factor
 from eli_vib.physics.modal import (
@@ -90,6 +92,9 @@ class ModalResult:
     """Stability under the weight (None without static equilibrium)."""
     valves: tuple[air.ValveSummary, ...] = ()
     """The levelling valves of the air springs: members, load, pressure."""
+    elastomer: DynamicModes | None = None
+    """With stiffness tables: how each mode was found at its own frequency
+    (static frequencies, loss factors, convergence); None without."""
 
     @cached_property
     def ground_cache(self) -> dict[tuple[Any, ...], Any]:
@@ -98,7 +103,26 @@ class ModalResult:
 
     @cached_property
     def response_model(self) -> ResponseModel:
-        """Harmonic response model (support dampers plus ``damping``), built once."""
+        """Harmonic response model (support dampers plus ``damping``), built once.
+
+        With stiffness tables, the direct complex solve at each frequency
+        (:mod:`eli_vib.physics.elastomer_frf`).
+        """
+        if self.system.dynamic:
+            return dynamic_response_model(
+                self.system,
+                self.mass_matrix,
+                self.stiffness_matrix
+                if self.elastic_stiffness is None
+                else self.elastic_stiffness,
+                self.gravity_matrix if self.system.gravity_stiffness else None,
+                self.damping_matrix,
+                self.modes,
+                None if self.elastomer is None else self.elastomer.loss,
+                zeta=self.damping.zeta,
+                eta=self.damping.eta,
+                constraints=self.constraints,
+            )
         return response_model(
             self.mass_matrix,
             self.stiffness_matrix,
@@ -152,7 +176,13 @@ def analyse(system: System, damping: Damping = NO_DAMPING) -> ModalResult:
     stability = None
     if reactions is not None:
         stability = assess(system, elastic, modes, k_e, k_g, m, constraints)
+    info = None
+    if system.dynamic:  # elastomer mounts: each mode at its own frequency
+        eta = float(damping.eta or 0.0)
+        modes, info = dynamic_modes(system, m, k, constraints, modes, k_e, eta)
     warnings += _mode_warnings(modes)
+    if info is not None:
+        warnings += info.notes
     if q0 is None:
         warnings.append(
             "no static equilibrium under gravity: the supports leave the body "
@@ -203,6 +233,7 @@ def analyse(system: System, damping: Damping = NO_DAMPING) -> ModalResult:
         elastic_stiffness=k_e,
         gravity_matrix=k_g,
         stability=stability,
+        elastomer=info,
         valves=air.valve_summary(system)
         if system.air is not None and q0 is not None
         else (),

@@ -20,6 +20,7 @@ from eli_vib.config.seismic import limits_case, resolve
 from eli_vib.config.simulate import build
 from eli_vib.design import Design
 from eli_vib.errors import EliVibError, InputError, UsageError
+from eli_vib.physics.elastomer_frf import DynamicResponseModel
 from eli_vib.report import check as report
 from eli_vib.report.check import FileReport
 from eli_vib.report.common import to_json
@@ -161,6 +162,9 @@ def _one(
         raise UsageError(f"{where + ': ' if where else ''}{exc}") from None
     inputs += job.inputs
     warnings = [*result.warnings, *job.warnings]
+    model = result.__dict__.get("response_model")  # built only if a check used it
+    if isinstance(model, DynamicResponseModel):  # stiffness tables: their range
+        warnings += model.notes("the frequency-domain checks")
     source = job.design.source
     if several:  # say which file each warning is about
         warnings = [

@@ -13,11 +13,11 @@ from eli_vib.checks.common import num, upper_margin
 from eli_vib.checks.specs import CheckResult, Limits, SupportForceCheck
 from eli_vib.design import Drive
 from eli_vib.physics import air
+from eli_vib.physics.elastomer import force_amplitude_rows
 from eli_vib.physics.peaks import frequency_grid
 from eli_vib.physics.rigid_body import (
     ground_displacement,
     load_vector,
-    support_force_amplitude,
     support_stroke_rows,
 )
 
@@ -49,13 +49,7 @@ def force_amplitudes(
         return np.asarray(np.abs(spring * (1 + 1j * eta) + damper))
     rows, strokes = support_stroke_rows(relative, system.positions, system.rotations)
     out = np.zeros((3 * len(system.support_names), len(f_hz)))
-    out[rows] = support_force_amplitude(
-        np.abs(strokes),
-        system.k.reshape(-1)[rows],
-        system.c.reshape(-1)[rows],
-        omega,
-        eta,
-    )
+    out[rows] = force_amplitude_rows(system, rows, np.abs(strokes), omega, eta)
     return out
 
 

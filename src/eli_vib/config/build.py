@@ -323,6 +323,7 @@ def to_design(inp: PlatformInput) -> Design:
                 *_damping_doubts(inp),
                 *_seismic_doubts(inp),
                 *isolators.doubts(system, inp.doc.where),
+                *elastomer.doubts(system, inp.doc.where),
             ]
         ),
         simulate=spec,
