@@ -1448,3 +1448,27 @@ def test_supports_on_a_line_tip_over_about_it(tmp_path, capsys):
     if code == 1:
         failed = [c["name"] for c in json.loads(out)["checks"] if not c["passed"]]
         assert any(n.startswith("stability") for n in failed), failed
+
+
+@pytest.mark.parametrize("air", [False, True])
+def test_load_points_above_the_cm_never_tip(tmp_path, capsys, air):
+    # Vertical preloads P_i at (x_i, y_i, +c): K_g = diag(W c, W c, 0) plus
+    # -sum P x/2, -sum P y/2 off the diagonal, both 0 by moment equilibrium:
+    # positive semidefinite, the weight only stiffens (load factor inf/null).
+    m, c = 900.0, 0.5
+    pos = [[0.6, 0.45, c], [0.6, -0.45, c], [-0.6, 0.0, c]]
+    sup = ""
+    for i, p in enumerate(pos):
+        if air:
+            sup += air_support(
+                f"s{i}", p, 7.9e-3, 2.1e-3, valve="ABC"[i], lateral=1.0e4
+            )
+        else:
+            sup += (
+                f"  - {{position: {p}, stiffness: {{x: 1.0e4, y: 1.0e4, z: 5.0e4}}}}\n"
+            )
+    text = f"body:\n  mass: {m}\n  radii_of_gyration: {{x: 0.5, y: 0.7, z: 0.8}}\nsupports:\n"
+    doc = modal_json(capsys, write(tmp_path, text + sup))
+    st = stability(doc)
+    assert st["stable"] is True
+    assert lf_value(st["load_factor"]) == math.inf, st
