@@ -204,3 +204,29 @@ def test_load_factor_of_a_stack_broadcasts():
     kg = geometric_stiffness(pos, np.tile([0, 0, MASS * G / 4], (4, 1)))
     got = load_factor(ke, np.broadcast_to(kg, ke.shape))
     np.testing.assert_allclose(got, 4 * kz * B**2 / (MASS * G * H), rtol=1e-12)
+
+
+def test_a_floor_tilt_drives_the_body_through_the_springs_only():
+    # M q'' + C (q' - q_g') + K_e (q - q_g) + K_g q = 0: the weight acts on
+    # the absolute rotation, the springs on the relative motion, so
+    # (K_e + K_g - w^2 M + i w C) Q = (K_e + i w C) Q_g, solved directly here
+    # at each frequency (numpy, no modes).
+    system = dataclasses.replace(
+        tall_table(5e4), c=np.tile([300.0, 300.0, 500.0], (4, 1))
+    )
+    r = analyse(system)
+    m, c = r.mass_matrix, r.damping_matrix
+    ke, kg = r.elastic_stiffness, r.gravity_matrix
+    omega = 2 * np.pi * np.array([0.05, 0.7, 1.3, 4.0])
+    tilt = np.array([0, 0, 0, 1e-3, 2e-3, 0.0])
+    got = r.response_model.response(omega, None, tilt)
+    for i, w in enumerate(omega):
+        z = ke + kg - w * w * m + 1j * w * c
+        want = np.linalg.solve(z, (ke + 1j * w * c) @ tilt)
+        # modal superposition against a direct solve of a pencil of
+        # condition ~1e3: 1e-9 of the largest component
+        np.testing.assert_allclose(got[i], want, atol=1e-9 * np.abs(want).max())
+    # quasi-static: the rocking follows the tilt amplified by 1/(1 - 1/lambda)
+    assert r.stability is not None
+    lam_x = r.stability.load_factor  # the roll pair governs (b < a)
+    assert abs(got[0][3]) > 1e-3 * (1 + 0.5 / lam_x)

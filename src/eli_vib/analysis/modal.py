@@ -130,6 +130,7 @@ class ModalResult:
             zeta=self.damping.zeta,
             eta=self.damping.eta,
             constraints=self.constraints,
+            gravity=self.gravity_matrix if self.system.gravity_stiffness else None,
         )
 
 

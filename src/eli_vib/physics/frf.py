@@ -131,6 +131,13 @@ class ResponseModel:
         Modal displacement part of each eigenvector (zero outside its group).
     solved : tuple
         Damping-coupled groups too near-defective for the eigen-decomposition.
+    floor_load : ndarray, shape (6, 6), or None
+        ``-(1 + i eta) K_g``: the load stiffness of the weight
+        (:mod:`eli_vib.physics.gravity`) is part of ``K`` but acts on the
+        body's absolute rotation, not on its motion relative to the floor,
+        so a floor rotation ``Q_g`` drives the body with
+        ``(K* + i omega C) Q_g + floor_load Q_g`` (Eq. R2 with ``K = K_e +
+        K_g``). None without it.
     """
 
     mass: FloatArray
@@ -144,6 +151,7 @@ class ResponseModel:
     left: ComplexArray
     right: ComplexArray
     solved: tuple[_Solved, ...] = ()
+    floor_load: ComplexArray | None = None
 
     @property
     def classical(self) -> bool:
@@ -364,6 +372,9 @@ class ResponseModel:
         w, scalar = as_omega(omega)
         f = as_input(load, w.size, "load")
         g = as_input(ground, w.size, "ground")
+        if self.floor_load is not None and ground is not None:
+            with np.errstate(all="ignore"):
+                f = f + np.where(np.isfinite(g), g, 0.0) @ self.floor_load.T
         finite_in: NDArray[np.bool_] = np.asarray(
             np.isfinite(f).all(axis=1) & np.isfinite(g).all(axis=1), dtype=bool
         )
@@ -453,6 +464,7 @@ def response_model(
     zeta: ArrayLike | None = None,
     eta: float | None = None,
     constraints: Constraints | None = None,
+    gravity: ArrayLike | None = None,
 ) -> ResponseModel:
     """Prepare the modal model used by :func:`receptance` and :func:`response`.
 
@@ -470,6 +482,9 @@ def response_model(
     constraints : Constraints, optional
         The supports that make ``k``: free modes are then decided by geometry
         (see :func:`eli_vib.physics.modal.solve_modes`).
+    gravity : array_like, shape (6, 6), optional
+        The load stiffness included in ``k``: it does not act on the motion
+        relative to the floor (:attr:`ResponseModel.floor_load`).
 
     Returns
     -------
@@ -535,6 +550,9 @@ def response_model(
         left=np.vstack(lefts) if lefts else np.zeros((0, n), dtype=complex),
         right=np.hstack(rights) if rights else np.zeros((n, 0), dtype=complex),
         solved=tuple(solved),
+        floor_load=None
+        if gravity is None or not np.any(gravity)
+        else -(1 + 1j * loss) * np.asarray(gravity, dtype=float),
     )
 
 

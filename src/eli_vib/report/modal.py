@@ -75,9 +75,43 @@ def modal_payload(result: ModalResult, source: str) -> dict[str, Any]:
                 "paper": result.paper_names[j],
             }
         )
+    dyn = result.elastomer
+    if dyn is not None:
+        for j, mode in enumerate(out["modes"]):
+            mode["static_frequency_hz"] = float(dyn.static_hz[j])
+            mode["loss_factor"] = float(dyn.loss[j])
+            mode["frequency_status"] = dyn.status[j]
     if result.closed_form is not None:
         out["closed_form"] = result.closed_form
     return out
+
+
+def _elastomer_table(result: ModalResult) -> Table:
+    """Each mode at its own frequency on the stiffness tables, beside the static."""
+    dyn = result.elastomer
+    assert dyn is not None
+    columns = [
+        ("mode", "right", False),
+        ("static f [Hz]", "right", False),
+        ("f [Hz]", "right", False),
+        ("loss factor", "right", False),
+        ("found by", "left", False),
+    ]
+    rows = [
+        [
+            str(j + 1),
+            _freq(float(dyn.static_hz[j])),
+            _freq(float(dyn.frequency_hz[j])),
+            f"{dyn.loss[j]:.3g}",
+            dyn.status[j],
+        ]
+        for j in range(len(dyn.status))
+    ]
+    return Table(
+        "Elastomer mounts: modes at their own frequency",
+        columns,
+        rows,
+    )
 
 
 def _unstable(result: ModalResult) -> np.ndarray:
@@ -280,6 +314,8 @@ def _parts(result: ModalResult, all_rows: bool) -> list[Part]:
                 "(" + ", ".join(DOF_NAMES[i] for i in g) + ")" for g in result.groups
             )
         )
+    if result.elastomer is not None:
+        parts.append(_elastomer_table(result))
     line = gravity_line(result)
     if line is not None:
         parts.append(line)
