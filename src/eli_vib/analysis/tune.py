@@ -4,12 +4,15 @@ The objective is the worst-case margin of the verdicts (the smallest
 relative margin over every check, negative when one fails), evaluated for a
 whole population at once by the batched kernel; ``scipy.optimize.
 differential_evolution`` (seeded, vectorised, no gradient polish: the worst
-margin is not smooth) maximises it. Cases whose values make no platform
+margin is not smooth) maximises it. The built-in stability check is among
+the verdicts (margin ``load_factor / min_load_factor - 1``), and an unstable
+case ranks below every stable one. Cases whose values make no platform
 count as the worst possible.
 """
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -18,9 +21,15 @@ import numpy as np
 from eli_vib.analysis.study import Screen, Verdicts, evaluate
 from eli_vib.design import StudyBase, StudyParameter
 
+STABILITY = "stability: load factor"
+"""The built-in stability check's column (``checks.stability.NAME``)."""
+
 PENALTY = 1e6
 """Worst margin of a case that fails a check without a margin (a free
-mode, tension, no equilibrium)."""
+mode, tension, no equilibrium), and about that of a case short of the
+stability margin (``limits.stability_min_load_factor``, unstable or not):
+``-PENALTY`` plus its stability margin, so the search is led back to the
+margin, and a case that meets it always ranks above one that does not."""
 INVALID = 1e9
 """Worst margin of a case whose values make no platform."""
 
@@ -47,8 +56,9 @@ def worst_margins(
 ) -> np.ndarray:
     """(N,) the worst margin of each case.
 
-    -PENALTY for a failure without a margin, -INVALID for values that make
-    no platform.
+    -PENALTY for a failure without a margin, about that short of the
+    stability margin (:data:`PENALTY`), -INVALID for values that make no
+    platform.
     """
     result = evaluate(
         base,
@@ -57,11 +67,20 @@ def worst_margins(
         verdicts=verdicts,
         needs_shapes=needs_shapes,
         screen=screen,
+        keep=True,
     )
     worst = result.worst_margin
     assert worst is not None
     w = np.where(np.isnan(worst), 0.0, worst)
     w = np.where(np.isneginf(w), -PENALTY, w)
+    if STABILITY in result.check_names and result.margin is not None:
+        # short of the stability margin (unstable a fortiori): below every
+        # case that meets it, led back by that margin (none: it falls)
+        c = result.check_names.index(STABILITY)
+        assert result.passed is not None
+        short = ~result.passed[:, c]
+        lead = np.nan_to_num(result.margin[:, c], nan=-1.0)
+        w = np.where(short, -PENALTY + np.minimum(lead, 0.0), w)
     return np.where(result.valid, w, -INVALID)
 
 
@@ -76,11 +95,15 @@ def tune(
     seed: int | None = 0,
     maxiter: int = 300,
     progress: Callable[[int, int], None] | None = None,
+    digits: int | None = None,
 ) -> TuneResult:
     """Maximise the worst-case margin over the box ``bounds``.
 
     ``progress`` is called with (generation, most generations) as the
-    search goes.
+    search goes. ``digits``: the values returned have that many significant
+    digits, each rounded down or up, whichever combination inside the
+    bounds has the best worst margin (an optimum on a limit, the stability
+    margin say, stays on its side of it).
     """
     from scipy.optimize import differential_evolution  # deferred: tune only
 
@@ -115,11 +138,37 @@ def tune(
         callback=step,
     )
     best = np.asarray(res.x, dtype=float)
-    final = worst_margins(base, params, best[None, :], verdicts, needs_shapes, screen)
+    cases = best[None, :] if digits is None else rounded(best, bounds, digits)
+    final = worst_margins(base, params, cases, verdicts, needs_shapes, screen)
+    pick = int(np.argmax(final))  # the first of the best (ties: as rounded)
     return TuneResult(
-        values=best,
-        worst_margin=float(final[0]),
+        values=cases[pick],
+        worst_margin=float(final[pick]),
         evaluations=count[0],
         converged=bool(res.success),
         message=str(res.message),
     )
+
+
+def rounded(
+    x: np.ndarray, bounds: Sequence[tuple[float, float]], digits: int
+) -> np.ndarray:
+    """Every way of rounding ``x`` to ``digits`` significant digits (down or up).
+
+    (C, P): the nearest rounding first, then the others; values outside the
+    bounds are left out (the nearest is always kept).
+    """
+    options = []
+    for v, (lo, hi) in zip(x, bounds, strict=True):
+        near = float(f"{v:.{digits - 1}e}")
+        if v == 0.0:
+            options.append([near])
+            continue
+        step = 10.0 ** (np.floor(np.log10(abs(v))) - digits + 1)
+        down, up = (
+            float(f"{v - step / 2:.{digits - 1}e}"),
+            float(f"{v + step / 2:.{digits - 1}e}"),
+        )
+        each = [near] + [c for c in (down, up) if c != near and lo <= c <= hi]
+        options.append(list(dict.fromkeys(each)))
+    return np.array(list(itertools.product(*options)), dtype=float)

@@ -45,9 +45,10 @@ from eli_vib.report.plot import plot_study  # matplotlib only when drawing
 
 MAX_SEED = 2**32 - 1
 """Largest seed of the sampling (scipy's samplers take 32 bits)."""
-JSON_CASE_BYTES = 330
+JSON_CASE_BYTES = 380
 """Bytes of one case of a grid study's JSON besides its values (indentation,
-keys, six frequencies, verdict), measured on the bundled configs: 320-360."""
+keys, six frequencies, load factor, verdict), measured on the bundled
+configs: 370-410."""
 JSON_VALUE_BYTES = 30
 """Bytes of one value of a case besides its path (indentation, quotes, number)."""
 CSV_NUMBER_BYTES = 11
@@ -258,7 +259,7 @@ def _output_bytes(job: StudyJob, fmt: str) -> int:
     names = column_names(job.params)
     n = len(job.values)
     if fmt == "csv":
-        return CSV_NUMBER_BYTES * (len(names) + 6 + 2) * (n + 1)
+        return CSV_NUMBER_BYTES * (len(names) + 6 + 4) * (n + 1)
     if fmt == "json" and not job.tolerance:
         per_case = JSON_CASE_BYTES + sum(len(p) + JSON_VALUE_BYTES for p in names)
         return per_case * n

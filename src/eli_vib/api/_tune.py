@@ -161,6 +161,7 @@ def tune(
             screen=screen,
             seed=seed,
             progress=bar,
+            digits=6,  # as the rewritten file has them
         )
     if found.worst_margin <= -INVALID:
         raise UsageError(

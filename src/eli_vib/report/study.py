@@ -57,11 +57,22 @@ CHUNK_CASES = 10_000
 """Cases made at a time when a grid's JSON or CSV is written."""
 
 
+def _stable(result: StudyResult, i: int) -> bool | None:
+    """Whether case ``i`` stands under its weight (None: invalid, or it falls)."""
+    lf = None if result.load_factor is None else float(result.load_factor[i])
+    if not result.valid[i] or lf is None or np.isnan(lf):
+        return None
+    return lf > 1.0
+
+
 def _case(result: StudyResult, cols: list[tuple[str, int]], i: int) -> dict[str, Any]:
     passed, worst, failed = _verdict(result, i)
+    lf = None if result.load_factor is None else float(result.load_factor[i])
     return {
         "values": {p: float(result.values[i, c]) for p, c in cols},
         "frequency_hz": result.frequency_hz[i] if result.valid[i] else None,
+        "load_factor": lf if result.valid[i] and lf is not None and lf == lf else None,
+        "stable": _stable(result, i),
         "passed": passed,
         "worst_margin": worst,
         "failed": failed,
@@ -72,8 +83,12 @@ def grid_payload(result: StudyResult, source: str) -> dict[str, Any]:
     """The JSON of a parameter study (contract of issue 11).
 
     ``{"parameters": [{"path", "values"}], "cases": [{"values": {path: v},
-    "frequency_hz": [6], "passed": bool|null, "worst_margin": m|null,
-    "failed": [names]}]}``; ``frequency_hz`` is null for an invalid case.
+    "frequency_hz": [6], "load_factor": x|"inf"|null, "stable": bool|null,
+    "passed": bool|null, "worst_margin": m|null, "failed": [names]}],
+    "unstable": n}``; ``frequency_hz`` is null for an invalid case, an
+    unstable motion is 0 Hz; ``load_factor`` is the multiple of its weight at
+    which the case tips over (``stable``: above 1; null without static
+    equilibrium).
     ``cases`` is a :class:`~eli_vib.report.common.LazyList`: written by
     :func:`~eli_vib.report.common.json_chunks`, it is made
     :data:`CHUNK_CASES` cases at a time.
@@ -94,6 +109,7 @@ def grid_payload(result: StudyResult, source: str) -> dict[str, Any]:
             for p, (_, c) in zip(result.params, cols, strict=False)
         ],
         "checks": result.check_names,
+        "unstable": int(np.sum(result.unstable)),
         "cases": LazyList(n, chunks),
         "invalid": [{"case": b.case, "reason": b.reason} for b in result.invalid],
         "not_evaluated": result.not_evaluated,
@@ -112,11 +128,13 @@ def grid_csv_chunks(result: StudyResult) -> Iterator[str]:
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     header = [p for p, _ in cols] + [f"f{j + 1}_hz" for j in range(6)]
+    header += ["load_factor", "stable"]
     if result.passed is not None:
         header += ["passed", "worst_margin"]
     w.writerow(header)
     worst = result.worst_margin
     passed = result.case_passed
+    factor = result.load_factor
     n = len(result.values)
     for start in range(0, n, CHUNK_CASES):
         for i in range(start, min(start + CHUNK_CASES, n)):
@@ -124,6 +142,12 @@ def grid_csv_chunks(result: StudyResult) -> Iterator[str]:
             row += [
                 f"{x:.10g}" if result.valid[i] else "" for x in result.frequency_hz[i]
             ]
+            stable = _stable(result, i)
+            row += (
+                ["", ""]
+                if stable is None or factor is None
+                else [f"{factor[i]:.10g}", str(stable).lower()]
+            )
             if passed is not None and worst is not None:
                 row += [
                     str(bool(passed[i])).lower(),
@@ -150,6 +174,16 @@ def _margin_text(m: float | None) -> str:
     return f"{100 * m:+.1f} %"
 
 
+def _factor_text(result: StudyResult, i: int) -> str:
+    """A case's load factor, marked where it tips over (``0.81 unstable``)."""
+    stable = _stable(result, i)
+    if stable is None or result.load_factor is None:
+        return "—"
+    lf = float(result.load_factor[i])
+    text = "∞" if np.isinf(lf) else f"{lf:.3g}"
+    return text if stable else f"{text} unstable"
+
+
 def grid_table(
     result: StudyResult, source: str, title: str, *, color: bool | None = None
 ) -> str:
@@ -170,12 +204,16 @@ def grid_table(
             line += f", {int(passed.sum()):,} pass every {which}"
         if not r.valid.all():
             line += f", {int((~r.valid).sum()):,} invalid (skipped)"
+        unstable = int(np.sum(r.unstable))
+        if unstable:
+            line += f", {unstable:,} unstable (tip over under their weight)"
         console.print(line)
         t = Table(box=box.SIMPLE_HEAD)
         for p, _ in cols:
             t.add_column(p, justify="right")
         for j in range(6):
             t.add_column(f"f{j + 1} [Hz]", justify="right")
+        t.add_column("load factor", justify="right")
         if passed is not None:
             t.add_column("verdict")
             t.add_column("worst margin", justify="right")
@@ -185,9 +223,10 @@ def grid_table(
             hidden = n - TABLE_ROWS
         for i in rows:
             if hidden and i == n - TABLE_ROWS // 2:
-                t.add_row(f"... {hidden:,} more", *[""] * (len(cols) + 5))
+                t.add_row(f"... {hidden:,} more", *[""] * (len(cols) + 6))
             row = [fmt(float(r.values[i, c])) for _, c in cols]
             row += [f"{x:.4g}" if r.valid[i] else "—" for x in r.frequency_hz[i]]
+            row.append(_factor_text(r, i))
             if passed is not None:
                 ok, w_i, _ = _verdict(r, i)
                 row += ["pass" if ok else "FAIL", _margin_text(w_i)]
@@ -236,6 +275,11 @@ def tolerance_payload(
         "frequency_hz": fq,
         "failure_probability": summary.failure_probability,
         "failure_probability_ci95": {k: list(v) for k, v in summary.interval.items()},
+        "stability": {
+            "unstable": summary.unstable,
+            "probability": summary.instability_probability,
+            "ci95": list(summary.instability_interval),
+        },
         "invalid": [{"case": b.case, "reason": b.reason} for b in result.invalid],
         "not_evaluated": result.not_evaluated,
         "notes": result.notes,
@@ -280,6 +324,14 @@ def tolerance_table(
                 *(f"{s.percentiles[q][j]:.4g}" for q in PERCENTILES),
             )
         console.print(t)
+        lo, hi = s.instability_interval
+        console.print(
+            f"probability of instability (tipping over under the weight, load "
+            f"factor <= 1): {100 * s.instability_probability:.3g} % "
+            f"({s.unstable:,} of {s.valid:,} samples; 95 % interval "
+            f"{100 * lo:.3g} - {100 * hi:.3g} %)",
+            soft_wrap=True,
+        )
         if s.failure_probability:
             p = Table(
                 box=box.SIMPLE_HEAD,
