@@ -40,13 +40,9 @@ F_Z = math.sqrt(4 * KZ / MASS) / (2 * math.pi)  # bounce mode [Hz]
 
 
 def platform_text(*, damping: str = "", extra: str = "", points: bool = True) -> str:
-    """YAML of the small symmetric platform; ``damping`` is per support.
-
-    Without the load stiffness: the references are the paper's closed forms.
-    """
+    """YAML of the small symmetric platform; ``damping`` is per support."""
     text = (
         "name: small symmetric\n"
-        "gravity_stiffness: false\n"
         "body:\n"
         f"  mass: {MASS}\n"
         f"  radii_of_gyration: {{x: {RADII[0]}, y: {RADII[1]}, z: {RADII[2]}}}\n"
@@ -228,7 +224,8 @@ CASES = {
 @pytest.mark.parametrize("load", list(CASES))
 def test_undamped_symmetric_matches_closed_form(load, tmp_path, capsys):
     flag, excited, poles = CASES[load]
-    f = write(tmp_path, platform_text())
+    # the paper's forced closed forms leave the weight out
+    f = write(tmp_path, platform_text(extra="gravity_stiffness: false\n"))
     amp = 3.5
     doc, _ = sweep_json(
         [
