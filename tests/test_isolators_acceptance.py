@@ -1472,3 +1472,21 @@ def test_load_points_above_the_cm_never_tip(tmp_path, capsys, air):
     st = stability(doc)
     assert st["stable"] is True
     assert lf_value(st["load_factor"]) == math.inf, st
+
+
+def test_two_unstable_modes_with_a_separation_limit(tmp_path, capsys):
+    import warnings
+
+    # Roll and pitch both tip (4 kz b^2 and 4 kz a^2 below W h): two modes
+    # with no frequency. A separation limit must still give a clean verdict
+    # (exit 1: unstable), no numpy warning (0/0) and no NaN in the JSON.
+    text = symmetric_yaml(1200.0, (0.5, 0.8, 0.9), 0.5, 0.4, 1.0, (2e4, 2e4, 1.0e4))
+    text += "limits:\n  frequency_hz: {min: 0.01}\n  separation: {min_ratio: 1.01}\n"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        code, out, err = cli(capsys, "check", write(tmp_path, text), "--format", "json")
+    assert code == 1, err
+    assert "internal error" not in err
+    assert "NaN" not in out
+    failed = [c["name"] for c in json.loads(out)["checks"] if not c["passed"]]
+    assert any(n.startswith("stability") for n in failed), failed
