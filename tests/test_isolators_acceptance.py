@@ -32,6 +32,7 @@ from __future__ import annotations
 import json
 import math
 import re
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -794,6 +795,7 @@ BAD_CASES = {
     "stability_margin_negative.yaml": ("limits.stability.min_load_factor", 7),
     "support_load_unknown.yaml": ("limits.support_load[0].support", 7),
     "support_load_min_above_max.yaml": ("limits.support_load[0]", 7),
+    "air_tiny_area_volume.yaml": ("supports", None),
 }
 
 
@@ -801,7 +803,11 @@ BAD_CASES = {
 def test_bad_isolator_input_is_one_positioned_line(capsys, name):
     path = BAD / name
     command = "check" if "limits" in path.read_text(encoding="utf-8") else "modal"
-    code, out, err = cli(capsys, command, path)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        code, out, err = cli(capsys, command, path)
+    # no numpy warning on the way to the message (overflow, 0/0)
+    assert not [str(w.message) for w in caught], [str(w.message) for w in caught]
     assert code == 2, (code, out, err)
     lines = [
         ln for ln in err.splitlines() if ln.strip() and not ln.startswith("warning:")
@@ -1475,8 +1481,6 @@ def test_load_points_above_the_cm_never_tip(tmp_path, capsys, air):
 
 
 def test_two_unstable_modes_with_a_separation_limit(tmp_path, capsys):
-    import warnings
-
     # Roll and pitch both tip (4 kz b^2 and 4 kz a^2 below W h): two modes
     # with no frequency. A separation limit must still give a clean verdict
     # (exit 1: unstable), no numpy warning (0/0) and no NaN in the JSON.
