@@ -1494,3 +1494,47 @@ def test_two_unstable_modes_with_a_separation_limit(tmp_path, capsys):
     assert "NaN" not in out
     failed = [c["name"] for c in json.loads(out)["checks"] if not c["passed"]]
     assert any(n.startswith("stability") for n in failed), failed
+
+
+def test_floor_tilt_is_amplified_by_the_weight(tmp_path, capsys):
+    # A floor rotation phi_f about x: the springs see q - q_f, the weight acts
+    # on the body's absolute rotation, so (K_e + K_g - w^2 M) q = K_e q_f
+    # on (Y, phi_x): a 2x2 solve by hand at every frequency (undamped). At
+    # low frequency the body tilts more than the floor, q -> (K_e + K_g)^-1 K_e q_f.
+    m, radii, a, b, h = 1500.0, (0.45, 0.8, 0.9), 0.9, 0.4, 0.7
+    k = (3.0e4, 2.0e4, 6.0e4)
+    path = write(tmp_path, symmetric_yaml(m, radii, a, b, h, k))
+    code, out, err = cli(
+        capsys,
+        "sweep",
+        path,
+        "--base",
+        "phi_x",
+        "--from",
+        "0.05",
+        "--to",
+        "5",
+        "--points",
+        "40",
+        "--format",
+        "json",
+    )
+    assert code == 0, err
+    doc = json.loads(out)
+    fr = np.array(doc["frequency_hz"])
+    w = m * G
+    ke = np.array(
+        [[4 * k[1], 4 * k[1] * h], [4 * k[1] * h, 4 * k[1] * h * h + 4 * k[2] * b * b]]
+    )
+    kg = np.diag([0.0, -w * h])
+    mm = np.diag([m, m * radii[0] ** 2])
+    nat = y_phix_2x2(m, radii[0], 4 * k[1], h, 4 * k[2] * b * b, w * h)
+    keep = np.min(np.abs(fr[:, None] - nat[None, :]) / nat[None, :], axis=1) > 1e-3
+    for dof, row in (("Y", 0), ("phi_x", 1)):
+        amp = np.array(doc["response"][dof]["amplitude"], dtype=object)
+        for f, got in zip(fr[keep], amp[keep], strict=True):
+            q = np.linalg.solve(ke + kg - (2 * math.pi * f) ** 2 * mm, ke @ [0.0, 1.0])
+            # a 2x2 solve away from the resonances: 1e-8 relative
+            assert float(got) == pytest.approx(abs(q[row]), rel=1e-8), (dof, f)
+    q0 = np.linalg.solve(ke + kg, ke @ [0.0, 1.0])
+    assert q0[1] > 1.05  # the weight amplifies a slow tilt (test can fail)
