@@ -1538,3 +1538,49 @@ def test_floor_tilt_is_amplified_by_the_weight(tmp_path, capsys):
             assert float(got) == pytest.approx(abs(q[row]), rel=1e-8), (dof, f)
     q0 = np.linalg.solve(ke + kg, ke @ [0.0, 1.0])
     assert q0[1] > 1.05  # the weight amplifies a slow tilt (test can fail)
+
+
+def test_elastomer_simulate_uses_the_mode_at_its_own_frequency(tmp_path, capsys):
+    from scipy.optimize import brentq
+
+    # Loss factor 0 in the table (no damping at all): a free bounce from Z0
+    # under the modal approximation is Z0 cos(w* t), w* the bounce at its own
+    # frequency; the exact recursion reproduces it at every sample.
+    rows = [[1.0, 1.2, 0.0], [5.0, 1.45, 0.0], [20.0, 1.7, 0.0], [100.0, 2.0, 0.0]]
+    m, kz, z0 = 400.0, 2.0e5, 1.0e-3
+    fz = brentq(
+        lambda x: x - math.sqrt(kz * table_at(rows, x, 1) / m) / (2 * math.pi),
+        0.1,
+        200.0,
+        xtol=1e-14,
+    )
+    text = (
+        f"body:\n  mass: {m}\n  radii_of_gyration: {{x: 0.5, y: 0.6, z: 0.7}}\n"
+        "supports:\n"
+        f"  - position: [0, 0, 0]\n    stiffness: {{x: 3.0e5, y: 3.9e5, z: {kz}}}\n"
+        "    rotational_stiffness: {x: 4.0e4, y: 5.0e4, z: 6.0e4}\n"
+        f"    dynamic: {{z: {json.dumps(rows)}}}\n"
+    )
+    period = 1 / fz
+    code, out, err = cli(
+        capsys,
+        "simulate",
+        write(tmp_path, text),
+        "--initial",
+        f"Z={z0!r}",
+        "--duration",
+        repr(2 * period),
+        "--dt",
+        repr(period / 64),
+        "--history",
+        "--format",
+        "json",
+    )
+    assert code == 0, err
+    doc = json.loads(out)
+    t = np.array(doc["time_s"])
+    z = np.array(doc["history"]["relative_displacement"]["Z"], dtype=float)
+    # the recursion is exact for a mode: 1e-9 of Z0 (w* known to ~1e-12)
+    assert z == pytest.approx(z0 * np.cos(2 * math.pi * fz * t), abs=1e-9 * z0)
+    said = " ".join(doc.get("warnings", []) + doc.get("notes", [])) + err
+    assert re.search(r"approximat|own frequenc|each mode", said, re.I), said
