@@ -1584,3 +1584,38 @@ def test_elastomer_simulate_uses_the_mode_at_its_own_frequency(tmp_path, capsys)
     assert z == pytest.approx(z0 * np.cos(2 * math.pi * fz * t), abs=1e-9 * z0)
     said = " ".join(doc.get("warnings", []) + doc.get("notes", [])) + err
     assert re.search(r"approximat|own frequenc|each mode", said, re.I), said
+
+
+def test_slaved_pair_carries_no_roll_load_in_simulate(tmp_path, capsys):
+    # The 3-valve mirror table rolling freely (initial phi_x): the rear pair
+    # shares one air volume, and a roll changes its volume by A c phi - A c
+    # phi = 0, so its pressure and both its loads stay static (the roll
+    # group Y, phi_x, phi_z leaves Z at 0); the front springs do carry it.
+    m, radii = 1000.0, (0.5, 0.7, 0.8)
+    a, b, c, h = 0.6, 0.45, 0.45, 0.2
+    pos = [[a, b, -h], [a, -b, -h], [-a, c, -h], [-a, -c, -h]]
+    text = air_table(
+        m, radii, pos, 7.9e-3, 2.1e-3, ["A", "B", "C", "C"], pend=0.25, lateral=None
+    )
+    code, out, err = cli(
+        capsys,
+        "simulate",
+        write(tmp_path, text),
+        "--initial",
+        "phi_x=0.002",
+        "--duration",
+        "3",
+        "--format",
+        "json",
+    )
+    assert code == 0, err
+    loads = json.loads(out)["support_loads"]
+    names = list(loads)
+    static = m * G / 4
+    for name in names[2:]:  # the rear pair: static all along (round-off)
+        v = loads[name]
+        assert v["static"] == pytest.approx(static, rel=1e-12)
+        assert v["max"] - v["static"] == pytest.approx(0.0, abs=1e-9 * static)
+        assert v["static"] - v["min"] == pytest.approx(0.0, abs=1e-9 * static)
+    for name in names[:2]:  # the front springs: k_A b phi ~ 1e2 N
+        assert loads[name]["max"] - loads[name]["static"] > 10.0
