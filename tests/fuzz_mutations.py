@@ -1324,6 +1324,9 @@ USAGE_ERRORS = [
     # issue 16: sweep, simulate and seismic refuse a platform that tips under
     # its weight (the whole design, no one field: modal and check report it)
     re.compile(r"^error: the platform is statically unstable under its weight"),
+    # a flag the design's supports do not allow (modal --sensitivity runs the
+    # batched kernel, which has no stiffness tables): about the command
+    re.compile(r"^error: (study: )?the batched kernel has no "),
     re.compile(
         r"^error: --(output|junit|plot|at|from|to|points|amplitude|base-input)\b"
     ),
