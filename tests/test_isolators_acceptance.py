@@ -489,6 +489,8 @@ def test_three_valve_table_loads_are_three_point_equilibrium(tmp_path, capsys):
     # A 3x3 solve: 1e-9 relative of the weight.
     assert got == pytest.approx(want, abs=1e-9 * w)
     assert not re.search(r"\bsag\b", err, re.I), err
+    # three valves determine the split: no "more than three valves" warning
+    assert not re.search(r"do not determine|use 3", err, re.I), err
 
 
 def test_three_valve_table_roll_about_the_slaved_pair(tmp_path, capsys):
@@ -1619,3 +1621,25 @@ def test_slaved_pair_carries_no_roll_load_in_simulate(tmp_path, capsys):
         assert v["static"] - v["min"] == pytest.approx(0.0, abs=1e-9 * static)
     for name in names[:2]:  # the front springs: k_A b phi ~ 1e2 N
         assert loads[name]["max"] - loads[name]["static"] > 10.0
+
+
+def test_elastomer_table_held_constant_beyond_its_ends(tmp_path, capsys):
+    # Table from 10 Hz; the bounce of the static stiffness is 3.56 Hz and
+    # with the first row's ratio 1.3 it is f0 sqrt(1.3) = 4.06 Hz < 10 Hz:
+    # held constant there, exactly, and warned.
+    rows = [[10.0, 1.3, 0.1], [100.0, 2.0, 0.2]]
+    m, kz = 400.0, 2.0e5
+    text = (
+        f"body:\n  mass: {m}\n  radii_of_gyration: {{x: 0.5, y: 0.6, z: 0.7}}\n"
+        "supports:\n"
+        f"  - position: [0, 0, 0]\n    stiffness: {{x: 3.0e5, y: 3.9e5, z: {kz}}}\n"
+        "    rotational_stiffness: {x: 4.0e4, y: 5.0e4, z: 6.0e4}\n"
+        f"    dynamic: {{z: {json.dumps(rows)}}}\n"
+    )
+    code, out, err = cli(capsys, "modal", write(tmp_path, text), "--format", "json")
+    assert code == 0, err
+    doc = json.loads(out)
+    want = math.sqrt(kz * 1.3 / m) / (2 * math.pi)
+    assert nearest(freqs(doc), want) < 1e-9
+    said = err + " ".join(doc.get("warnings", []))
+    assert re.search(r"table|beyond|outside|below", said, re.I), said
