@@ -461,16 +461,11 @@ def evaluate_chunk(
             phi = None if phi is None else phi[finite]
             mm = mm[finite] if mm.size else mm
             kk = kk[finite] if kk.size else kk
-            load = LoadState(*(x[finite] for x in astuple_load(load)))
+            load = load.take(finite)
         if verdicts is None or not finite.any():
             return Chunk(code, reasons, f, load.load_factor)
         names, ps, mg = verdicts(arrays, f, phi, mm, kk, load)
     return Chunk(code, reasons, f, load.load_factor, names, ps, mg)
-
-
-def astuple_load(load: LoadState) -> tuple[np.ndarray, ...]:
-    """The arrays of a load state, in field order (to take a subset of cases)."""
-    return (load.q, load.reactions, load.k_gravity, load.load_factor, load.equilibrium)
 
 
 def merge(

@@ -376,7 +376,6 @@ _REGULARISE = 1e-6
 singular design, which designs are (nearly) singular."""
 
 
-@dataclass(frozen=True)
 class LoadState:
     """The static state of N designs under their weight, and its load stiffness.
 
@@ -398,18 +397,84 @@ class LoadState:
         ``inf`` where the weight only stiffens, nan without equilibrium.
     equilibrium : ndarray of bool, shape (N,)
         False where the weight acts along a free direction (the body falls).
+
+    The closed-form state of the symmetric layout (:func:`symmetric_load`)
+    makes ``q``, ``reactions`` and ``k_gravity`` only when asked (a study of
+    a million cases needs the load factor alone).
     """
 
-    q: np.ndarray
-    reactions: np.ndarray
-    k_gravity: np.ndarray
-    load_factor: np.ndarray
-    equilibrium: np.ndarray
+    def __init__(
+        self,
+        load_factor: np.ndarray,
+        equilibrium: np.ndarray,
+        q: np.ndarray | None = None,
+        reactions: np.ndarray | None = None,
+        k_gravity: np.ndarray | None = None,
+        closed_form: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
+    ) -> None:
+        self.load_factor = load_factor
+        self.equilibrium = equilibrium
+        self._q, self._reactions, self._kg = q, reactions, k_gravity
+        self._closed = closed_form  # (weight, h, kz) of the symmetric layout
+
+    @property
+    def q(self) -> np.ndarray:
+        """(N, 6) the static displacement."""
+        if self._q is None:
+            weight, _, kz = self._sym()
+            self._q = np.zeros((len(weight), 6))
+            with np.errstate(divide="ignore", invalid="ignore"):
+                self._q[:, 2] = np.where(self.equilibrium, -weight / (4.0 * kz), 0.0)
+        return self._q
+
+    @property
+    def reactions(self) -> np.ndarray:
+        """(N, n, 3) the support reactions along their own axes [N]."""
+        if self._reactions is None:
+            weight, _, _ = self._sym()
+            self._reactions = np.zeros((len(weight), 4, 3))
+            self._reactions[:, :, 2] = np.where(self.equilibrium, weight / 4.0, 0.0)[
+                :, None
+            ]
+        return self._reactions
+
+    @property
+    def k_gravity(self) -> np.ndarray:
+        """(N, 6, 6) the load stiffness."""
+        if self._kg is None:
+            weight, h, _ = self._sym()
+            self._kg = np.zeros((len(weight), 6, 6))
+            w_h = np.where(self.equilibrium, -weight * h, 0.0)
+            self._kg[:, 3, 3] = self._kg[:, 4, 4] = w_h
+        return self._kg
+
+    def _sym(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        assert self._closed is not None
+        return self._closed
 
     @property
     def unstable(self) -> np.ndarray:
         """(N,) the weight tips the design over (load factor 1 or less)."""
         return np.asarray(self.load_factor <= 1.0)
+
+    def take(self, ok: np.ndarray) -> LoadState:
+        """The designs ``ok`` (a boolean mask or indices)."""
+
+        def pick(a: np.ndarray | None) -> np.ndarray | None:
+            return None if a is None else a[ok]
+
+        closed = None
+        if self._closed is not None:
+            w, h, kz = self._closed
+            closed = (w[ok], h[ok], kz[ok])
+        return LoadState(
+            self.load_factor[ok],
+            self.equilibrium[ok],
+            pick(self._q),
+            pick(self._reactions),
+            pick(self._kg),
+            closed,
+        )
 
 
 def stacked_load(mass: npt.ArrayLike, stack: Stack) -> LoadState:
@@ -466,7 +531,7 @@ def stacked_load(mass: npt.ArrayLike, stack: Stack) -> LoadState:
         factor[direct] = _factor_direct(lower[direct][:, 3:, 3:], g[direct])
     if not direct.all():
         factor[~direct] = _factor_free(ke[~direct], kg[~direct])
-    return LoadState(q, reactions, kg, np.where(ok, factor, np.nan), ok)
+    return LoadState(np.where(ok, factor, np.nan), ok, q, reactions, kg)
 
 
 def _forces(stack: Stack, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -523,15 +588,8 @@ def symmetric_load(
     )
     ok = kz_ > 0
     weight = m * STANDARD_GRAVITY
-    q = np.zeros((len(m), 6))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        q[:, 2] = np.where(ok, -weight / (4.0 * kz_), 0.0)
-    reactions = np.zeros((len(m), 4, 3))
-    reactions[:, :, 2] = np.where(ok, weight / 4.0, 0.0)[:, None]
-    kg = np.zeros((len(m), 6, 6))
-    kg[:, 3, 3] = kg[:, 4, 4] = np.where(ok, -weight * h_, 0.0)
     factor = np.where(ok, symmetric_load_factor(m, a_, b_, h_, kz_), np.nan)
-    return LoadState(q, reactions, kg, factor, ok)
+    return LoadState(factor, ok, closed_form=(weight, h_, kz_))
 
 
 def _cholesky(ke: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
