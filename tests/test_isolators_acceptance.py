@@ -1643,3 +1643,29 @@ def test_elastomer_table_held_constant_beyond_its_ends(tmp_path, capsys):
     assert nearest(freqs(doc), want) < 1e-9
     said = err + " ".join(doc.get("warnings", []))
     assert re.search(r"table|beyond|outside|below", said, re.I), said
+
+
+def test_slaved_pair_carries_no_roll_load_in_seismic(tmp_path, capsys):
+    # As in simulate: a Y earthquake moves only the (Y, phi_x, phi_z) group of
+    # the mirror 3-valve table; the rear pair's shared volume does not change,
+    # so its seismic z force is 0 and its total loads are static.
+    (tmp_path / "flat.csv").write_text(
+        "period (s), sa (m/s2)\n0.01, 3.0\n20.0, 3.0\n", encoding="utf-8"
+    )
+    m, radii = 1000.0, (0.5, 0.7, 0.8)
+    a, b, c, h = 0.6, 0.45, 0.45, 0.2
+    pos = [[a, b, -h], [a, -b, -h], [-a, c, -h], [-a, -c, -h]]
+    text = air_table(
+        m, radii, pos, 7.9e-3, 2.1e-3, ["A", "B", "C", "C"], pend=0.25, lateral=None
+    )
+    text += "seismic:\n  spectrum: {code: CSV, file: flat.csv}\n  directions: [Y]\n  damping: 0.05\n"
+    code, out, err = cli(capsys, "seismic", write(tmp_path, text), "--format", "json")
+    assert code == 0, err
+    loads = json.loads(out)["support_loads"]
+    names = list(loads)
+    static = m * G / 4
+    for name in names[2:]:
+        v = loads[name]
+        assert v["max"] - v["static"] == pytest.approx(0.0, abs=1e-9 * static), v
+    for name in names[:2]:
+        assert loads[name]["max"] - loads[name]["static"] > 1.0
