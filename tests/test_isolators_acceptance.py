@@ -318,8 +318,8 @@ def test_inverted_pendulum(tmp_path, capsys):
     # k h^2 + k_t - W h]]): 1e-9 relative.
     exact = y_phix_2x2(m, rho, k_lat, h, k_t, w * h)
     assert nearest(f, exact[0]) < 1e-9, (exact, f)
-    # The constrained limit: the lateral spring's compliance shifts w^2 by
-    # about w^2 m / k_lat ~ 1e-7 relative; 1e-6 bounds it.
+    # The constrained limit: the lateral spring's compliance lowers f by
+    # the order of w^2 m / k_lat (2.7e-6 here), 5.4e-7 by the 2x2; 1e-6 bounds it.
     assert nearest(f, limit) < 1e-6, (limit, f)
     # It appears twice (about x and about y: the same numbers).
     assert np.sum(np.abs(f - limit) < 1e-6 * limit) == 2
@@ -340,7 +340,7 @@ def test_hanging_body_is_a_compound_pendulum(tmp_path, capsys):
     doc = modal_json(capsys, write(tmp_path, text))
     f = freqs(doc)
     want = math.sqrt(G * length / (length**2 + rho**2)) / (2 * math.pi)
-    # Stiff springs: the shift is ~ w^2 m / k ~ 1e-10; 1e-7 bounds it.
+    # Stiff springs: the shift is of the order w^2 m / k = 3e-8; 1e-7 bounds it.
     assert np.sum(np.abs(f - want) < 1e-7 * want) == 2, (want, f)
     # The small body limit sqrt(g/L) is 1.8 % off for rho/L = 0.13: only a sanity bound.
     assert want == pytest.approx(math.sqrt(G / length) / (2 * math.pi), rel=0.02)
