@@ -901,6 +901,11 @@ def test_tolerance_study_gives_the_probability_of_instability(tmp_path, capsys):
     want = (1 - 0.945) / 0.21
     for p in stab.values():
         assert p == pytest.approx(want, abs=0.01)
+    # and the probability of instability itself (the words), which
+    # needs no limits: the same fraction
+    doc = json.loads(out)
+    assert "stability" in doc, sorted(doc)
+    assert doc["stability"]["probability"] == pytest.approx(want, abs=0.01)
 
 
 def test_harmonic_support_load_at_its_frequency(tmp_path, capsys):
