@@ -1674,3 +1674,86 @@ def test_slaved_pair_carries_no_roll_load_in_seismic(tmp_path, capsys):
         assert v["max"] - v["static"] == pytest.approx(0.0, abs=1e-9 * static), v
     for name in names[:2]:
         assert loads[name]["max"] - loads[name]["static"] > 1.0
+
+
+def _hand_air_table(pos, area, volume, n, k_lat, valves, w):
+    """Loads and total 6x6 of a 3-valve air table by hand (module docstring)."""
+    names = sorted(set(valves))
+    rows, rhs = np.zeros((3, 3)), np.array([w, 0.0, 0.0])
+    centre = {}
+    for j, v in enumerate(names):
+        idx = [i for i in range(len(pos)) if valves[i] == v]
+        ac = area[idx].sum()
+        centre[v] = (idx, ac)
+        xc, yc = area[idx] @ pos[idx, 0] / ac, area[idx] @ pos[idx, 1] / ac
+        rows[:, j] = [1.0, yc, xc]  # sum P, sum P y, sum P x
+    group_load = np.linalg.solve(rows, rhs)
+    loads = np.zeros(len(pos))
+    k = hand_stiffness(pos, [[k_lat, k_lat, 0.0]] * len(pos))
+    tz = np.array([[0, 0, 1, y, -x, 0] for x, y, _ in pos], dtype=float)
+    for j, v in enumerate(names):
+        idx, ac = centre[v]
+        p = group_load[j] / ac  # one gauge pressure per valve
+        loads[idx] = p * area[idx]
+        g_row = area[idx] @ tz[idx]
+        k += n * (p + ATM) / volume[idx].sum() * np.outer(g_row, g_row)
+    k += hand_load_stiffness(pos, [[0.0, 0.0, p] for p in loads])
+    return loads, k
+
+
+def test_random_three_valve_tables_by_hand(tmp_path, capsys):
+    # 25 random tables: jittered corners at their own heights, any pair
+    # slaved, unequal areas and volumes, n 1 or 1.4. Each: loads by the
+    # three-point equilibrium, all six frequencies by the hand 6x6; a layout
+    # whose CM is outside the valves' triangle must be refused (exit 2).
+    rng = np.random.default_rng(16)
+    m, radii = 800.0, (0.5, 0.7, 0.8)
+    checked = refused = 0
+    for case in range(25):
+        base = box(0.6, 0.45, 0.0)
+        pos = base + rng.uniform(-0.15, 0.15, (4, 3))
+        pos[:, 2] = rng.uniform(-0.45, -0.1, 4)
+        area = rng.uniform(5e-3, 1e-2, 4)
+        volume = rng.uniform(1e-3, 4e-3, 4)
+        n = float(rng.choice([1.0, 1.4]))
+        k_lat = float(rng.uniform(5e3, 5e4))
+        slaved = rng.choice(4, 2, replace=False)
+        valves = ["A", "B", "C", "C"]
+        others = [i for i in range(4) if i not in slaved]
+        order = [others[0], others[1], slaved[0], slaved[1]]
+        valve_of = ["?"] * 4
+        for i, v in zip(order, valves, strict=True):
+            valve_of[i] = v
+        text = (
+            f"body:\n  mass: {m}\n  radii_of_gyration: {{x: 0.5, y: 0.7, z: 0.8}}\n"
+            "supports:\n"
+        )
+        for i in range(4):
+            text += air_support(
+                f"iso-{i + 1}",
+                pos[i],
+                area[i],
+                volume[i],
+                valve=valve_of[i],
+                n=n,
+                lateral=k_lat,
+            )
+        loads, k = _hand_air_table(pos, area, volume, n, k_lat, valve_of, m * G)
+        path = write(tmp_path, text, f"r{case}.yaml")
+        code, out, err = cli(capsys, "modal", path, "--format", "json")
+        if loads.min() <= 0:
+            assert code == 2, (case, err)  # an air spring cannot pull
+            refused += 1
+            continue
+        assert code == 0, (case, err)
+        doc = json.loads(out)
+        got = [s["reaction"]["z"] for s in doc["static"]["supports"]]
+        assert got == pytest.approx(loads, abs=1e-9 * m * G), case
+        lam = np.linalg.eigvalsh(k)
+        if lam.min() <= 0:  # tips: modal must say so
+            assert stability(doc)["stable"] is False, case
+            continue
+        want = hand_frequencies(mass_matrix(m, radii), k)
+        assert np.sort(freqs(doc)) == pytest.approx(want, rel=1e-8), case
+        checked += 1
+    assert checked >= 10 and refused >= 1, (checked, refused)  # both branches run
