@@ -1757,3 +1757,64 @@ def test_random_three_valve_tables_by_hand(tmp_path, capsys):
         assert np.sort(freqs(doc)) == pytest.approx(want, rel=1e-8), case
         checked += 1
     assert checked >= 10 and refused >= 1, (checked, refused)  # both branches run
+
+
+def test_random_inclined_platforms_by_hand(tmp_path, capsys):
+    # 20 random platforms: 3-6 supports anywhere (some above the CM), random
+    # own stiffness and orientation, a random inertia tensor; the static
+    # forces from the hand elastic statics, K_g from them, all six
+    # frequencies (or the verdict "unstable") against the modal JSON.
+    rng = np.random.default_rng(1616)
+    checked = 0
+    for case in range(20):
+        n_sup = int(rng.integers(3, 7))
+        m = float(rng.uniform(200.0, 5000.0))
+        q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+        s2 = rng.uniform(0.05, 0.4, 3)  # second moments: a realisable body
+        principal = np.array([s2[1] + s2[2], s2[0] + s2[2], s2[0] + s2[1]])
+        inertia = (m * q @ np.diag(principal) @ q.T).tolist()
+        text = (
+            f"body:\n  mass: {m!r}\n  inertia: {{xx: {inertia[0][0]!r}, yy: {inertia[1][1]!r},"
+            f" zz: {inertia[2][2]!r}, xy: {inertia[0][1]!r}, xz: {inertia[0][2]!r},"
+            f" yz: {inertia[1][2]!r}}}\nsupports:\n"
+        )
+        ke = np.zeros((6, 6))
+        maps, springs, points = [], [], []
+        for _ in range(n_sup):
+            pos = (rng.uniform(-1.0, 1.0, 3) * [1.0, 0.8, 0.6]).tolist()
+            k = rng.uniform(2e5, 2e6, 3).tolist()
+            ori = rng.uniform(-40, 40, 3).tolist()
+            text += (
+                f"  - position: {pos}\n"
+                f"    stiffness: {{x: {k[0]!r}, y: {k[1]!r}, z: {k[2]!r}}}\n"
+                f"    orientation: {ori}\n"
+            )
+            x, y, z = pos
+            t = np.hstack([np.eye(3), [[0.0, z, -y], [-z, 0.0, x], [y, -x, 0.0]]])
+            r = _rot(ori)
+            kb = r @ np.diag(k) @ r.T
+            ke += t.T @ kb @ t
+            maps.append(t)
+            springs.append(kb)
+            points.append(pos)
+        if np.linalg.eigvalsh(ke).min() <= 1e-6 * np.abs(ke).max():
+            continue  # a free direction: another test's business
+        u = np.linalg.solve(ke, [0, 0, -m * G, 0, 0, 0])
+        if np.max(np.abs(u[3:])) > 0.01:
+            continue  # a large static tilt: the linear model is warned out
+        forces = [-kb @ (t @ u) for t, kb in zip(maps, springs, strict=True)]
+        k_total = ke + hand_load_stiffness(points, forces)
+        mm = np.zeros((6, 6))
+        mm[:3, :3] = m * np.eye(3)
+        mm[3:, 3:] = np.array(inertia)
+        inv = np.linalg.inv(np.linalg.cholesky(mm))
+        lam = np.linalg.eigvalsh(inv @ k_total @ inv.T)
+        doc = modal_json(capsys, write(tmp_path, text, f"i{case}.yaml"))
+        if lam.min() <= 0:
+            assert stability(doc)["stable"] is False, case
+            continue
+        want = np.sqrt(lam) / (2 * math.pi)
+        # 6x6 with condition up to ~1e3: 1e-8 relative
+        assert np.sort(freqs(doc)) == pytest.approx(want, rel=1e-8), case
+        checked += 1
+    assert checked >= 10, checked
