@@ -337,7 +337,12 @@ def test_tune_never_returns_an_unstable_design(tmp_path, capsys) -> None:
 
 def test_study_refuses_air_springs() -> None:
     inp = read_platform("configs/optical-table-air.yaml", full=True)
-    with pytest.raises(UsageError, match="no air springs"):
+    with pytest.raises(UsageError, match=r"^study: no air springs"):
         study_base(inp)
     with pytest.raises(UsageError, match=r"^tune: "):
         study_base(inp, "tune")
+    with pytest.raises(UsageError, match="run modal without --sensitivity"):
+        study_base(inp, "modal --sensitivity")
+    rubber = read_platform("configs/machine-on-rubber.yaml", full=True)
+    with pytest.raises(UsageError, match="no frequency-dependent stiffness"):
+        study_base(rubber)

@@ -166,8 +166,9 @@ def resolve_path(
 def study_base(inp: PlatformInput, command: str = "study") -> StudyBase:
     """What the cases vary from: the system, radii, support angles.
 
-    Refused (a ``UsageError``) for air springs and frequency-dependent
-    (elastomer) supports: the batched kernel has neither.
+    Refused (a ``UsageError`` naming ``command``) for air springs and
+    frequency-dependent (elastomer) supports: the batched kernel and the
+    analytic sensitivities have neither.
     """
     p = inp.platform
     r = p.body.radii_of_gyration
@@ -183,19 +184,23 @@ def study_base(inp: PlatformInput, command: str = "study") -> StudyBase:
 def refuse_unbatched(system: System, command: str) -> None:
     """Refuse a platform the batched kernel cannot evaluate (air, elastomer tables)."""
     names = system.support_names
+    instead = (
+        "run modal without --sensitivity"
+        if command.startswith("modal")
+        else "check each design with eli-vib check"
+    )
     if system.air is not None:
         which = ", ".join(names[i] for i in system.air.index)
         raise UsageError(
-            f"{command}: the batched kernel has no air springs (supports "
-            f"{which}: their stiffness follows from the valves' statics); "
-            "check each design with eli-vib check"
+            f"{command}: no air springs here (supports {which}: their "
+            f"stiffness follows from the valves' statics); {instead}"
         )
     if system.dynamic:
         which = ", ".join(dict.fromkeys(names[t.support] for t in system.dynamic))
         raise UsageError(
-            f"{command}: the batched kernel has no frequency-dependent stiffness "
-            f"(supports {which} have dynamic: tables, whose modes are solved "
-            "each at its own frequency); check each design with eli-vib check"
+            f"{command}: no frequency-dependent stiffness here (supports "
+            f"{which} have dynamic: tables, whose modes are solved each at its "
+            f"own frequency); {instead}"
         )
 
 
