@@ -1328,6 +1328,7 @@ def test_seismic_100_30_total_loads_combine_the_directions(tmp_path, capsys):
 
     only_x, only_z = loads("X"), loads("Z")
     both = loads("X, Z", "  directional: 100-30\n")
+    assert len(both) == 4, both
     for name, v in both.items():
         fx = only_x[name]["max"] - only_x[name]["static"]
         fz = only_z[name]["max"] - only_z[name]["static"]
@@ -1612,12 +1613,14 @@ def test_slaved_pair_carries_no_roll_load_in_simulate(tmp_path, capsys):
         "phi_x=0.002",
         "--duration",
         "3",
+        "--history",  # air springs: the total loads need it
         "--format",
         "json",
     )
     assert code == 0, err
     loads = json.loads(out)["support_loads"]
     names = list(loads)
+    assert len(names) == 4, loads
     static = m * G / 4
     for name in names[2:]:  # the rear pair: static all along (round-off)
         v = loads[name]
@@ -1668,6 +1671,7 @@ def test_slaved_pair_carries_no_roll_load_in_seismic(tmp_path, capsys):
     assert code == 0, err
     loads = json.loads(out)["support_loads"]
     names = list(loads)
+    assert len(names) == 4, loads
     static = m * G / 4
     for name in names[2:]:
         v = loads[name]
@@ -1818,3 +1822,52 @@ def test_random_inclined_platforms_by_hand(tmp_path, capsys):
         assert np.sort(freqs(doc)) == pytest.approx(want, rel=1e-8), case
         checked += 1
     assert checked >= 10, checked
+
+
+def test_slaved_pair_loads_follow_their_areas_dynamically(tmp_path, capsys):
+    # One valve, one pressure: the slaved pair's z forces are A1 dp and A2 dp
+    # in every mode and at every instant, so their static, seismic and time
+    # history loads all stand in the ratio A1/A2 (CQC and SRSS are
+    # homogeneous of degree 1: a common factor passes through exactly).
+    (tmp_path / "flat.csv").write_text(
+        "period (s), sa (m/s2)\n0.01, 3.0\n20.0, 3.0\n", encoding="utf-8"
+    )
+    m, radii = 1100.0, (0.5, 0.7, 0.8)
+    pos = [
+        [0.5, 0.42, -0.3],
+        [0.5, -0.38, -0.3],
+        [-0.7, 0.45, -0.3],
+        [-0.7, -0.4, -0.3],
+    ]
+    area = [7.9e-3, 7.9e-3, 6.0e-3, 9.0e-3]
+    text = air_table(m, radii, pos, area, 2.1e-3, ["A", "B", "C", "C"])
+    text += "seismic:\n  spectrum: {code: CSV, file: flat.csv}\n  damping: 0.05\n"
+    path = write(tmp_path, text)
+    ratio = area[2] / area[3]
+    code, out, err = cli(capsys, "seismic", path, "--format", "json")
+    assert code == 0, err
+    s = json.loads(out)["support_loads"]
+    r1, r2 = s["iso-3"], s["iso-4"]
+    assert r1["static"] / r2["static"] == pytest.approx(ratio, rel=1e-12)
+    assert (r1["max"] - r1["static"]) / (r2["max"] - r2["static"]) == pytest.approx(
+        ratio, rel=1e-9
+    )
+    code, out, err = cli(
+        capsys,
+        "simulate",
+        path,
+        "--initial",
+        "Z=0.002",
+        "--initial",
+        "phi_y=0.003",
+        "--duration",
+        "2",
+        "--history",  # air springs: the total loads need it (a warning says so)
+        "--format",
+        "json",
+    )
+    assert code == 0, err
+    s = json.loads(out)["support_loads"]
+    r1, r2 = s["iso-3"], s["iso-4"]
+    for q in ("min", "max"):  # the extremes of two proportional histories
+        assert r1[q] / r2[q] == pytest.approx(ratio, rel=1e-9), q
