@@ -346,3 +346,25 @@ def test_study_refuses_air_springs() -> None:
     rubber = read_platform("configs/machine-on-rubber.yaml", full=True)
     with pytest.raises(UsageError, match="no frequency-dependent stiffness"):
         study_base(rubber)
+
+
+def test_support_load_limits_are_checked_case_by_case_or_listed(tmp_path, capsys):
+    lim = tmp_path / "lim.yaml"
+    lim.write_text("limits:\n  support_load: [{min: 0}]\n")
+    base = ["study", "configs/machine-on-mounts.yaml", "--limits", lim]
+    code, out, err = run(
+        [*base, "--vary", "supports[*].stiffness.z=5e5:2e6:4", "--format", "json"],
+        capsys,
+    )
+    assert code == 0, err
+    doc = json.loads(out)
+    assert any(name.startswith("support_load") for name in doc["checks"])
+    assert doc["not_evaluated"] == []
+    # past the case-by-case limit: said, not passed silently
+    code, out, err = run(
+        [*base, "--vary", "supports[*].stiffness.z=5e5:2e6:1001", "--format", "json"],
+        capsys,
+    )
+    assert code == 0, err
+    assert json.loads(out)["not_evaluated"] == ["support_load"]
+    assert "not evaluated" in err and "support_load" in err

@@ -144,7 +144,7 @@ def tune(
     )
     inputs = (file_of(source), limits_file, *spectra)
     guard(inputs)
-    skipped = unsupported(checks)
+    skipped = unsupported(checks, base.system.load_rating is not None)
     if skipped:
         note(
             "warning: the search uses the frequency and static checks; "

@@ -35,8 +35,12 @@ LABEL_SHARE = 0.10
 """A DOF with at least this kinetic-energy share is in a mode's label."""
 
 
-def unsupported(limits: Limits) -> list[str]:
-    """The kinds of limits a study cannot evaluate on arrays."""
+def unsupported(limits: Limits, ratings: bool = False) -> list[str]:
+    """The kinds of limits a study cannot evaluate on arrays.
+
+    ``ratings``: the platform's supports have load ratings (checked as
+    support loads, static and dynamic).
+    """
     out = []
     if limits.ground:
         out.append("response (ground vibration)")
@@ -46,6 +50,8 @@ def unsupported(limits: Limits) -> list[str]:
         out.append("support_force")
     if limits.seismic is not None:
         out.append("seismic")
+    if limits.support_load or ratings:
+        out.append("support_load" + ("" if limits.support_load else " (load ratings)"))
     return out
 
 
@@ -305,6 +311,7 @@ def response_only(limits: Limits) -> Limits:
         human=limits.human,
         support_force=limits.support_force,
         seismic=limits.seismic,
+        support_load=limits.support_load,
     )
 
 

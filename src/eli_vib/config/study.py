@@ -480,7 +480,7 @@ def build_study(
         limits, spectra = read_limits(inp, base.system, limits_file, seismic_case=False)
         inputs += [limits_file] if limits_file else []
         inputs += list(spectra)
-        skipped = tuple(unsupported(limits))
+        skipped = tuple(unsupported(limits, base.system.load_rating is not None))
     return StudyJob(inp, base, params, values, tol, limits, skipped, tuple(inputs))
 
 
