@@ -1,8 +1,11 @@
 #!/usr/bin/env python
 """Property-based mutation fuzzer for the eli-vib command line.
 
-Takes the bundled platform and limits files (``configs/*.yaml``) and the
-built-in example as seeds, mutates them at the YAML node level and at the byte
+Takes the bundled platform and limits files (``configs/*.yaml``), the
+built-in example and the isolator seeds of issue 16 (air springs on levelling
+valves, elastomer tables, a high centre of mass, ``limits.support_load`` and
+``limits.stability``) as seeds, mutates them at the YAML node level (with
+mutations aimed at those inputs: ``m_isolator``) and at the byte
 level, runs ``eli-vib modal | sweep | check`` *in process* through the only
 public entry point, ``eli_vib.cli.main(argv) -> int``, and checks the result
 against oracles that the README promises:
@@ -16,7 +19,9 @@ against oracles that the README promises:
   for real usage problems;
 * ``--format json`` output (exit 0/1) parses with :func:`json.loads` and holds
   no ``NaN``/``Infinity`` literals (unbounded is the string ``"inf"``);
-* stderr holds no raw control characters other than newline.
+* stderr holds no raw control characters other than newline;
+* ``modal``'s ``stability`` agrees with its own load factor (stable exactly
+  when it exceeds 1) and ``check`` never passes a stability check below 1.
 
 Usage (not collected by pytest: the file is not named ``test_*``)::
 
