@@ -1871,3 +1871,28 @@ def test_slaved_pair_loads_follow_their_areas_dynamically(tmp_path, capsys):
     r1, r2 = s["iso-3"], s["iso-4"]
     for q in ("min", "max"):  # the extremes of two proportional histories
         assert r1[q] / r2[q] == pytest.approx(ratio, rel=1e-9), q
+
+
+def test_harmonic_support_load_of_the_files_excitations(tmp_path, capsys):
+    # No excitation in the limit: the platform's own `excitations` at at_hz
+    # (the issue: "excitations in the file at their frequencies"). Two
+    # forces at the CM in phase, 1200 N + 800 N: Z = 2000/(4 kz - m w^2).
+    m, kz, f = 1000.0, 2.5e5, 3.0
+    w = 2 * math.pi * f
+    dyn = abs(kz * 2000.0 / (4 * kz - m * w * w))
+    static = m * G / 4
+    text = symmetric_yaml(m, (0.6, 0.7, 0.8), 0.8, 0.6, 0.2, (1e5, 1e5, kz)) + (
+        "excitations:\n"
+        "  - {kind: force, direction: z, amplitude: 1200, phase: 0}\n"
+        "  - {kind: force, direction: z, amplitude: 800, phase: 0}\n"
+        "limits:\n  support_load:\n"
+        f"    - {{min: 0, max: 1.0e9, at_hz: {f!r}}}\n"
+    )
+    code, out, err = cli(capsys, "check", write(tmp_path, text), "--format", "json")
+    assert code == 0, (out, err)
+    values = [
+        c["value"]
+        for c in json.loads(out)["checks"]
+        if c["name"].startswith("support_load")
+    ]
+    assert any(v == pytest.approx(static + dyn, rel=1e-9) for v in values), values
