@@ -1896,3 +1896,26 @@ def test_harmonic_support_load_of_the_files_excitations(tmp_path, capsys):
         if c["name"].startswith("support_load")
     ]
     assert any(v == pytest.approx(static + dyn, rel=1e-9) for v in values), values
+
+
+def test_band_support_load_is_the_largest_over_the_band(tmp_path, capsys):
+    # Below the bounce (5.03 Hz) the force kz F/(4 kz - m w^2) grows with f:
+    # over [1, 2] Hz the largest total load is at 2 Hz. Only Z moves (a
+    # force at the CM of a symmetric table).
+    m, kz, force = 1000.0, 2.5e5, 2000.0
+    w = 2 * math.pi * 2.0
+    dyn = abs(kz * force / (4 * kz - m * w * w))
+    static = m * G / 4
+    text = symmetric_yaml(m, (0.6, 0.7, 0.8), 0.8, 0.6, 0.2, (1e5, 1e5, kz)) + (
+        "limits:\n  support_load:\n"
+        f"    - {{min: 0, max: 1.0e9, band: [1.0, 2.0], excitation: {{force: Fz, amplitude: {force}}}}}\n"
+    )
+    code, out, err = cli(capsys, "check", write(tmp_path, text), "--format", "json")
+    assert code == 0, (out, err)
+    values = [
+        c["value"]
+        for c in json.loads(out)["checks"]
+        if c["name"].startswith("support_load")
+    ]
+    # the band's end is a grid point: 1e-9 (a search would be 1e-6: allowed)
+    assert any(v == pytest.approx(static + dyn, rel=1e-6) for v in values), values
