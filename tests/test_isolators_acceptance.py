@@ -1917,5 +1917,6 @@ def test_band_support_load_is_the_largest_over_the_band(tmp_path, capsys):
         for c in json.loads(out)["checks"]
         if c["name"].startswith("support_load")
     ]
-    # the band's end is a grid point: 1e-9 (a search would be 1e-6: allowed)
+    # the maximum sits at the band's end (on any grid); a refined peak
+    # search is good to ~1e-6 (the sweep's own tolerance): 1e-6
     assert any(v == pytest.approx(static + dyn, rel=1e-6) for v in values), values
