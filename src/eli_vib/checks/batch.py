@@ -156,16 +156,7 @@ def make_verdicts(
         rigid = f <= 0.0
         nan = np.full(n, np.nan)
         e = None if phi is None else energies(mm, phi)
-        need = limits.stability_min_load_factor
-        factor = load.load_factor
-        with np.errstate(invalid="ignore"):
-            # stable (above 1) and at the required margin; nan (no
-            # equilibrium: it falls) fails; inf (it cannot tip) has no margin
-            cols.add(
-                STABILITY,
-                (factor > 1.0) & (factor >= need),
-                np.where(np.isfinite(factor), _lower(factor, need), np.nan),
-            )
+        cols.add(STABILITY, *stability(load.load_factor, limits))
         lo, hi = limits.frequency_min_hz, limits.frequency_max_hz
         if lo is not None or hi is not None:
             for j in range(6):
@@ -260,6 +251,19 @@ def make_verdicts(
         return cols.names, np.stack(cols.passed, 1), np.stack(cols.margin, 1)
 
     return verdicts
+
+
+def stability(factor: np.ndarray, limits: Limits) -> tuple[np.ndarray, np.ndarray]:
+    """The built-in stability check on load factors: (passed, margin).
+
+    Stable (above 1) and at ``limits.stability_min_load_factor``; nan (no
+    equilibrium: it falls) fails; ``inf`` (it cannot tip) has no margin.
+    """
+    need = limits.stability_min_load_factor
+    with np.errstate(invalid="ignore"):
+        passed = (factor > 1.0) & (factor >= need)
+        margin = np.where(np.isfinite(factor), _lower(factor, need), np.nan)
+    return passed, margin
 
 
 def static_deflection(

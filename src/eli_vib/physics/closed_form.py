@@ -375,7 +375,11 @@ def symmetric_modal(
     >>> round(r["p_Z"], 6), r["mu1"], r["mu2"]
     (20.0, 0.0, None)
     """
-    s = _squares(mass, jx, jy, jz, a, b, h, kx, ky, kz, gravity)
+    return _modal_values(_squares(mass, jx, jy, jz, a, b, h, kx, ky, kz, gravity))
+
+
+def _modal_values(s: dict[str, float | None]) -> dict[str, float | None]:
+    """:func:`symmetric_modal`'s result from the squares of :func:`_squares`."""
 
     def square(key: str) -> float:
         value = s[key]
