@@ -24,7 +24,6 @@ from eli_vib.checks import Limits
 from eli_vib.checks.batch import make_verdicts
 from eli_vib.config.build import read_platform
 from eli_vib.config.study import resolve_path, study_base
-from eli_vib.errors import UsageError
 from eli_vib.physics.batch import (
     stacked_load,
     stacked_modes,
@@ -335,17 +334,24 @@ def test_tune_never_returns_an_unstable_design(tmp_path, capsys) -> None:
     assert after["value"] == pytest.approx(4 * kz * B * B / (M * G * H), rel=1e-9)
 
 
-def test_study_refuses_air_springs() -> None:
-    inp = read_platform("configs/optical-table-air.yaml", full=True)
-    with pytest.raises(UsageError, match=r"^study: no air springs"):
-        study_base(inp)
-    with pytest.raises(UsageError, match=r"^tune: "):
-        study_base(inp, "tune")
-    with pytest.raises(UsageError, match="run modal without --sensitivity"):
-        study_base(inp, "modal --sensitivity")
-    rubber = read_platform("configs/machine-on-rubber.yaml", full=True)
-    with pytest.raises(UsageError, match="no frequency-dependent stiffness"):
-        study_base(rubber)
+def test_study_and_tune_refuse_air_springs_and_tables(capsys) -> None:
+    for config, what in (
+        ("configs/optical-table-air.yaml", "no air springs"),
+        ("configs/machine-on-rubber.yaml", "no frequency-dependent stiffness"),
+    ):
+        for command, flag in (("study", "--vary"), ("tune", "--free")):
+            code, _, err = run(
+                [
+                    command,
+                    config,
+                    flag,
+                    "body.mass=100:200" + (":3" if flag == "--vary" else ""),
+                ],
+                capsys,
+            )
+            assert code == 2, err
+            assert f"{command}: the batched kernel has {what}" in err
+            assert len(err.strip().splitlines()) == 1
 
 
 def test_support_load_limits_are_checked_case_by_case_or_listed(tmp_path, capsys):
@@ -368,3 +374,36 @@ def test_support_load_limits_are_checked_case_by_case_or_listed(tmp_path, capsys
     assert code == 0, err
     assert json.loads(out)["not_evaluated"] == ["support_load"]
     assert "not evaluated" in err and "support_load" in err
+
+
+def test_numeric_sensitivities_equal_the_analytic_ones() -> None:
+    # the route taken for air springs and stiffness tables, on a platform
+    # both routes take: central differences of the whole analysis (step 1e-5:
+    # truncation ~1e-10, round-off ~1e-11) against the analytic one
+    from eli_vib.analysis.sensitivity import numeric, sensitivity
+    from eli_vib.config.study import sensitivity_parameters
+
+    inp = read_platform("configs/machine-on-mounts.yaml")
+    base = study_base(inp)
+    modal = analyse(base.system)
+    params = sensitivity_parameters(inp)
+    sens = sensitivity(modal, params, base.radii)
+    for n, p in enumerate(params):
+        got = numeric(modal, p, base.radii)
+        scale = max(np.max(np.abs(sens.dfrequency_dp[n])), 1e-300)
+        np.testing.assert_allclose(
+            got, sens.dfrequency_dp[n], atol=1e-5 * scale, err_msg=p.path
+        )
+
+
+def test_sensitivity_of_air_springs_and_tables_runs(capsys) -> None:
+    for config in ("configs/optical-table-air.yaml", "configs/machine-on-rubber.yaml"):
+        code, out, err = run(
+            ["modal", config, "--sensitivity", "--format", "json"], capsys
+        )
+        assert code == 0, err
+        rows = json.loads(out)["sensitivity"]
+        assert rows and all(len(r["dfrequency_dp"]) == 6 for r in rows)
+        if "air" in config:
+            assert any(r["parameter"].endswith(".air.volume") for r in rows)
+            assert not any(r["parameter"].endswith("].stiffness.z") for r in rows)

@@ -26,13 +26,14 @@ undefined (nan).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from eli_vib import STANDARD_GRAVITY
-from eli_vib.analysis.modal import ModalResult
-from eli_vib.design import StudyParameter, System
+from eli_vib.analysis.modal import ModalResult, analyse
+from eli_vib.analysis.study import case_system
+from eli_vib.design import StudyBase, StudyParameter, System
 from eli_vib.physics.rigid_body import point_transform, skew
 
 INERTIA_ENTRIES = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
@@ -168,18 +169,11 @@ def sensitivity(
 ) -> Sensitivity:
     """df/dp and the elasticity of every natural frequency for each input.
 
-    Raises
-    ------
-    ValueError
-        For air springs or frequency-dependent supports (their stiffness
-        follows from the valves' statics or from the frequency: no analytic
-        derivative here).
+    Analytic (module doc); for air springs and frequency-dependent supports
+    (whose stiffness follows from the valves' statics or from the frequency)
+    central differences of the whole analysis instead (:func:`numeric`).
     """
-    if modal.system.air is not None or modal.system.dynamic:
-        raise ValueError(
-            "--sensitivity: no analytic sensitivities of air springs or "
-            "frequency-dependent (dynamic:) supports"
-        )
+    numeric_route = modal.system.air is not None or bool(modal.system.dynamic)
     modes = modal.modes
     phi = modes.shapes
     omega = modes.omega
@@ -208,6 +202,10 @@ def sensitivity(
         and bool(np.any(modal.gravity_matrix))
     )
     for n, p in enumerate(params):
+        values[n] = p.base[0]
+        if numeric_route:
+            out[n] = np.where(bad, np.nan, numeric(modal, p, radii))
+            continue
         dm, dk = derivative_matrices(modal.system, p, radii)
         if gravity:  # the modes include the load stiffness: so does dK
             dk = dk + load_derivative(modal, p, dk)
@@ -218,7 +216,52 @@ def sensitivity(
             out[n] = np.where(
                 bad, np.nan, quad / (4.0 * np.pi * np.where(bad, 1.0, omega))
             )
-        values[n] = p.base[0]
     with np.errstate(divide="ignore", invalid="ignore"):
         elasticity = values[:, None] / np.where(bad, np.nan, f)[None, :] * out
     return Sensitivity([p.path for p in params], values, out, elasticity, undefined)
+
+
+NUMERIC_STEP = 1e-5
+"""Relative step of :func:`numeric` (1e-4 with stiffness tables, whose modes
+are iterated to 1e-10): truncation ~step^2, round-off ~1e-16 / step."""
+
+
+def numeric(
+    modal: ModalResult, p: StudyParameter, radii: np.ndarray | None
+) -> np.ndarray:
+    """``df/dp`` (6,) by central differences of the whole analysis, in mode order.
+
+    A value at 0 that may not go below it (a stiffness) is stepped forward
+    only. The frequencies of each side are matched to the modes by rank.
+    """
+    system = modal.system
+    x0 = float(p.base[0])
+    rel = 1e-4 if system.dynamic else NUMERIC_STEP
+    typical = {"k": float(np.max(system.k)), "kr": float(np.max(system.kr))}
+    h = rel * (abs(x0) or typical.get(p.target, 1.0) or 1.0)
+    lo = x0 - h if x0 - h >= 0 or p.target not in ("k", "kr", "air") else x0
+    hi = x0 + h
+
+    def f(x: float) -> np.ndarray:
+        modes = analyse(_perturbed(system, p, x, radii), modal.damping).modes
+        return np.sort(modes.frequency_hz)
+
+    order = np.argsort(modal.modes.frequency_hz)
+    out = np.empty(6)
+    out[order] = (f(hi) - f(lo)) / (hi - lo)
+    return out
+
+
+def _perturbed(
+    system: System, p: StudyParameter, x: float, radii: np.ndarray | None
+) -> System:
+    """The system with the input ``p`` at ``x``."""
+    if p.target == "air":
+        air = system.air
+        assert air is not None
+        j = air.index.index(p.supports[0])
+        volume, area = air.volume.copy(), air.area.copy()
+        (volume, area)[p.component][j] = x  # AIR_FIELDS: volume, area
+        return replace(system, air=replace(air, volume=volume, area=area))
+    base = StudyBase(system, radii, None)
+    return case_system(base, [p], np.array([x]))

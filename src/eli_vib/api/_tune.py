@@ -26,7 +26,14 @@ from eli_vib.checks.batch import make_verdicts, needs_shapes, unsupported
 from eli_vib.config.build import PlatformInput, read_platform, to_design
 from eli_vib.config.limits import read_limits
 from eli_vib.config.seismic import limits_case
-from eli_vib.config.study import check_overlap, parse_free, rewrite, screen, study_base
+from eli_vib.config.study import (
+    check_overlap,
+    parse_free,
+    refuse_unbatched,
+    rewrite,
+    screen,
+    study_base,
+)
 from eli_vib.design import StudyParameter
 from eli_vib.errors import UsageError
 from eli_vib.report.common import to_json
@@ -130,7 +137,8 @@ def tune(
     limits_file = None if limits is None else str(limits)
     inp = read_platform(file_only(source, "tune"), full=True, note=note)
     design = to_design(inp)  # the file as read (standard input once)
-    base = study_base(inp, "tune")
+    base = study_base(inp)
+    refuse_unbatched(base.system, "tune")
     parsed = [parse_free(inp, text) for text in free]
     params = [p for p, _, _ in parsed]
     check_overlap(params, "--free")

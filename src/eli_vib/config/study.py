@@ -66,13 +66,23 @@ def valid_paths(inp: PlatformInput) -> list[str]:
         out += [f"supports.symmetric.{n}" for n in ("a", "b", "h")]
         out += [f"supports.symmetric.stiffness.{a}" for a in AXIS]
         return out
+    air = [s.air is not None for s in p.supports]
     for ref in ["*", *range(len(p.supports))]:
         s = f"supports[{ref}]"
-        out += [f"{s}.stiffness.{a}" for a in AXIS]
+        on_air = any(air) if ref == "*" else air[int(ref)]
+        # an air spring's z stiffness follows from its air: not a number
+        out += [f"{s}.stiffness.{a}" for a in AXIS if not (on_air and a == "z")]
         out += [f"{s}.rotational_stiffness.{a}" for a in AXIS]
         out += [f"{s}.position[{j}]" for j in range(3)]
         out += [f"{s}.orientation[{j}]" for j in range(3)]
+        if ref != "*" and on_air:
+            out += [f"{s}.air.{name}" for name in AIR_FIELDS]
     return out
+
+
+AIR_FIELDS = ("volume", "area")
+"""An air spring's numbers a sensitivity can vary (``target`` ``air``,
+``component`` the index here)."""
 
 
 def _unknown(inp: PlatformInput, path: str, option: str, why: str = "") -> UsageError:
@@ -149,11 +159,26 @@ def resolve_path(
         if rest[0] not in AXIS:
             raise _unknown(inp, path, option)
         axis = str(rest[0])
-        base = tuple(
-            float(getattr(getattr(sup[i], str(field_name)), axis)) for i in which
-        )
+        given = [getattr(sup[i], str(field_name)) for i in which]
+        values = [None if g is None else getattr(g, axis) for g in given]
+        if field_name == "stiffness" and any(
+            v is None and sup[i].air is not None and axis == "z"
+            for v, i in zip(values, which, strict=True)
+        ):
+            raise _unknown(
+                inp, path, option, "an air spring's z stiffness follows from its air"
+            )
+        base = tuple(0.0 if v is None else float(v) for v in values)  # omitted: 0
         target = "k" if field_name == "stiffness" else "kr"
         return StudyParameter(text, target, tuple(which), AXIS[axis], base, each)
+    if field_name == "air" and len(rest) == 1 and rest[0] in AIR_FIELDS:
+        if t[1] == "*" or sup[int(t[1])].air is None:
+            raise _unknown(inp, path, option, "not an air spring (one support)")
+        name = str(rest[0])
+        value = float(getattr(sup[int(t[1])].air, name))
+        return StudyParameter(
+            text, "air", (int(t[1]),), AIR_FIELDS.index(name), (value,)
+        )
     if field_name in ("position", "orientation") and len(rest) == 1:
         j = rest[0]
         if not isinstance(j, int) or not 0 <= j < 3:
@@ -163,12 +188,11 @@ def resolve_path(
     raise _unknown(inp, path, option)
 
 
-def study_base(inp: PlatformInput, command: str = "study") -> StudyBase:
+def study_base(inp: PlatformInput) -> StudyBase:
     """What the cases vary from: the system, radii, support angles.
 
-    Refused (a ``UsageError`` naming ``command``) for air springs and
-    frequency-dependent (elastomer) supports: the batched kernel and the
-    analytic sensitivities have neither.
+    ``study`` and ``tune`` refuse air springs and stiffness tables
+    (:func:`refuse_unbatched`); ``modal --sensitivity`` takes them.
     """
     p = inp.platform
     r = p.body.radii_of_gyration
@@ -176,31 +200,29 @@ def study_base(inp: PlatformInput, command: str = "study") -> StudyBase:
     angles = None
     if isinstance(p.supports, list):
         angles = np.array([s.orientation for s in p.supports], dtype=float)
-    system = to_system(p)
-    refuse_unbatched(system, command)
-    return StudyBase(system, radii, angles)
+    return StudyBase(to_system(p), radii, angles)
 
 
 def refuse_unbatched(system: System, command: str) -> None:
-    """Refuse a platform the batched kernel cannot evaluate (air, elastomer tables)."""
+    """Refuse a platform the batched kernel cannot evaluate (air, elastomer tables).
+
+    A ``UsageError`` that names ``command`` (``study``, ``tune``).
+    """
     names = system.support_names
-    instead = (
-        "run modal without --sensitivity"
-        if command.startswith("modal")
-        else "check each design with eli-vib check"
-    )
+    instead = "check each design with eli-vib check"
     if system.air is not None:
         which = ", ".join(names[i] for i in system.air.index)
         raise UsageError(
-            f"{command}: no air springs here (supports {which}: their "
-            f"stiffness follows from the valves' statics); {instead}"
+            f"{command}: the batched kernel has no air springs (supports "
+            f"{which}: their stiffness follows from the valves' statics); "
+            f"{instead}"
         )
     if system.dynamic:
         which = ", ".join(dict.fromkeys(names[t.support] for t in system.dynamic))
         raise UsageError(
-            f"{command}: no frequency-dependent stiffness here (supports "
-            f"{which} have dynamic: tables, whose modes are solved each at its "
-            f"own frequency); {instead}"
+            f"{command}: the batched kernel has no frequency-dependent "
+            f"stiffness (supports {which} have dynamic: tables, whose modes are "
+            f"solved each at its own frequency); {instead}"
         )
 
 
@@ -449,6 +471,7 @@ def build_study(
     kwargs = {} if note is None else {"note": note}
     inp = read_platform(platform, full=True, **kwargs)
     base = study_base(inp)
+    refuse_unbatched(base.system, "study")
     if vary:
         parsed = [parse_vary(text, log) for text in vary]
         params = [resolve_path(inp, path, "--vary") for path, _ in parsed]
