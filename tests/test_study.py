@@ -1449,9 +1449,9 @@ def test_grid_csv_has_one_row_per_case(capsys):
     assert rows[0] == [
         "supports[*].stiffness.z",
         "body.mass",
-        *(f"f{j}_hz" for j in range(1, 7)),
         "load_factor",
         "stable",
+        *(f"f{j}_hz" for j in range(1, 7)),
     ]
     assert len(rows) == 1 + 12
     inp, base = load(MACHINE)
@@ -1464,10 +1464,10 @@ def test_grid_csv_has_one_row_per_case(capsys):
         f_ref = np.sort(analyse(case_system(base, params, v)).modes.frequency_hz)
         full = analyse(case_system(base, params, v))
         # printed with 10 significant digits
-        np.testing.assert_allclose([float(x) for x in row[2:8]], f_ref, rtol=1e-9)
+        np.testing.assert_allclose([float(x) for x in row[4:10]], f_ref, rtol=1e-9)
         assert full.stability is not None
-        assert float(row[8]) == pytest.approx(full.stability.load_factor, rel=1e-9)
-        assert row[9] == str(full.stability.stable).lower()
+        assert float(row[2]) == pytest.approx(full.stability.load_factor, rel=1e-9)
+        assert row[3] == str(full.stability.stable).lower()
 
 
 def test_tolerance_json_contract(capsys):

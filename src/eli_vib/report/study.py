@@ -127,8 +127,10 @@ def grid_csv_chunks(result: StudyResult) -> Iterator[str]:
     cols = _columns(result)
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    header = [p for p, _ in cols] + [f"f{j + 1}_hz" for j in range(6)]
-    header += ["load_factor", "stable"]
+    # load factor and stability before the frequencies: the header keeps the
+    # form files.guard_output knows (..., f1_hz, ..., f6_hz[, passed, ...])
+    header = [p for p, _ in cols] + ["load_factor", "stable"]
+    header += [f"f{j + 1}_hz" for j in range(6)]
     if result.passed is not None:
         header += ["passed", "worst_margin"]
     w.writerow(header)
@@ -139,15 +141,15 @@ def grid_csv_chunks(result: StudyResult) -> Iterator[str]:
     for start in range(0, n, CHUNK_CASES):
         for i in range(start, min(start + CHUNK_CASES, n)):
             row = [f"{result.values[i, c]:.10g}" for _, c in cols]
-            row += [
-                f"{x:.10g}" if result.valid[i] else "" for x in result.frequency_hz[i]
-            ]
             stable = _stable(result, i)
             row += (
                 ["", ""]
                 if stable is None or factor is None
                 else [f"{factor[i]:.10g}", str(stable).lower()]
             )
+            row += [
+                f"{x:.10g}" if result.valid[i] else "" for x in result.frequency_hz[i]
+            ]
             if passed is not None and worst is not None:
                 row += [
                     str(bool(passed[i])).lower(),
