@@ -1331,7 +1331,9 @@ USAGE_ERRORS = [
     re.compile(r"^error: the platform is statically unstable under its weight"),
     # a flag the design's supports do not allow (modal --sensitivity runs the
     # batched kernel, which has no stiffness tables): about the command
-    re.compile(r"^error: (study: )?the batched kernel has no "),
+    re.compile(
+        r"^error: (study: )?(the batched kernel has no |no frequency-dependent stiff)"
+    ),
     re.compile(
         r"^error: --(output|junit|plot|at|from|to|points|amplitude|base-input)\b"
     ),
