@@ -170,6 +170,16 @@ def test_y_phix_2x2_with_the_weight_term(tmp_path, capsys):
     # The same pair without the weight is measurably different (the test can fail).
     without = y_phix_2x2(m, radii[0], 4 * k[1], h, 4 * k[2] * b * b, 0.0)
     assert nearest(f, without[0]) > 1e-2
+    # The matrices in the JSON (names as landed): the load stiffness is
+    # diag(0, 0, 0, -W h, -W h, 0), the elastic one the hand assembly, the
+    # stiffness matrix their sum (round-off of sums of ~1e5: 1e-9 absolute).
+    if "gravity_stiffness_matrix" in doc:
+        kg = hand_load_stiffness(box(a, b, h), [[0, 0, w / 4]] * 4)
+        assert np.diag(kg)[3:5] == pytest.approx([-w * h, -w * h], rel=1e-15)
+        ke = hand_stiffness(box(a, b, h), [k] * 4)
+        assert np.array(doc["gravity_stiffness_matrix"]) == pytest.approx(kg, abs=1e-9)
+        assert np.array(doc["elastic_stiffness_matrix"]) == pytest.approx(ke, abs=1e-9)
+        assert np.array(doc["stiffness_matrix"]) == pytest.approx(ke + kg, abs=1e-9)
     st = stability(doc)
     assert st["stable"] is True and st["unstable_modes"] == []
     # Load factor: smallest lambda with K_e + lambda K_g singular. Roll:
