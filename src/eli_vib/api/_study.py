@@ -45,10 +45,10 @@ from eli_vib.report.plot import plot_study  # matplotlib only when drawing
 
 MAX_SEED = 2**32 - 1
 """Largest seed of the sampling (scipy's samplers take 32 bits)."""
-JSON_CASE_BYTES = 380
+JSON_CASE_BYTES = 400
 """Bytes of one case of a grid study's JSON besides its values (indentation,
 keys, six frequencies, load factor, verdict), measured on the bundled
-configs: 370-410."""
+configs: 390-420."""
 JSON_VALUE_BYTES = 30
 """Bytes of one value of a case besides its path (indentation, quotes, number)."""
 CSV_NUMBER_BYTES = 11
