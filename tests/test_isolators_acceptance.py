@@ -37,7 +37,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import run_cli
+import yaml
+from conftest import CONFIGS, run_cli
+from scipy.optimize import brentq
 
 G = 9.80665  # standard gravity [m/s^2], the value the issue's W = m g uses
 ATM = 101325.0  # the issue's default atmosphere [Pa]
@@ -587,8 +589,6 @@ def table_at(rows, f: float, col: int) -> float:
 
 
 def test_elastomer_mode_solves_its_own_frequency(tmp_path, capsys):
-    from scipy.optimize import brentq
-
     # One support at the CM: every axis is a one-DOF oscillator. Table on z
     # only; x keeps its static stiffness.
     m, kx, kz = 400.0, 3.0e5, 2.0e5
@@ -992,8 +992,6 @@ def test_modal_says_how_much_gravity_lowers_the_rocking(tmp_path, capsys):
 
 
 def test_elastomer_seismic_uses_the_mode_at_its_own_frequency(tmp_path, capsys):
-    from scipy.optimize import brentq
-
     # One support at the CM, z table; flat spectrum at 5 %, every mode taken
     # at 5 % (seismic.damping), Z loaded: Z peak = Sa / w*^2 with w* the
     # bounce at its own frequency (the modal approximation the issue names).
@@ -1274,8 +1272,6 @@ def test_sensitivity_includes_the_weight_term(tmp_path, capsys):
 
 
 def test_tune_balances_stability_against_a_frequency_limit(tmp_path, capsys):
-    from scipy.optimize import brentq
-
     # The issue's tall table with kz free: only the Z (bounce) limit pulls kz
     # down, only the stability margin (default 1.5) pushes it up. The best
     # worst margin is where the two margins are equal:
@@ -1393,8 +1389,6 @@ STEEP = [[1.0, 1.0, 0.0], [5.0, 1.0, 0.0], [6.0, 4.0, 0.0], [100.0, 4.0, 0.0]]
 
 
 def test_elastomer_ambiguous_frequency_is_reported(tmp_path, capsys):
-    from scipy.optimize import brentq
-
     # Ratio 1 below 5 Hz, 4 above 6 Hz (k ~ f^7.6 between): f = f0 sqrt(r(f))
     # has three roots, f0 = 3.559 Hz, 2 f0 = 7.118 Hz and one in (5, 6) Hz.
     # modal must give one of them and say that the answer is not unique.
@@ -1559,8 +1553,6 @@ def test_floor_tilt_is_amplified_by_the_weight(tmp_path, capsys):
 
 
 def test_elastomer_simulate_uses_the_mode_at_its_own_frequency(tmp_path, capsys):
-    from scipy.optimize import brentq
-
     # Loss factor 0 in the table (no damping at all): a free bounce from Z0
     # under the modal approximation is Z0 cos(w* t), w* the bounce at its own
     # frequency; the exact recursion reproduces it at every sample.
@@ -1930,3 +1922,48 @@ def test_band_support_load_is_the_largest_over_the_band(tmp_path, capsys):
     # the maximum sits at the band's end (on any grid); a refined peak
     # search is good to ~1e-6 (the sweep's own tolerance): 1e-6
     assert any(v == pytest.approx(static + dyn, rel=1e-6) for v in values), values
+
+
+def test_the_shipped_air_table_by_hand(capsys):
+    # configs/optical-table-air.yaml (the README's air table), read by a
+    # second reader; the hand model of the module docstring with the
+    # pendulum stages P/L laterally: loads by the three-point equilibrium,
+    # all six frequencies by the hand 6x6.
+    path = CONFIGS / "optical-table-air.yaml"
+    if not path.exists():
+        pytest.fail(
+            "the README's air-spring table configs/optical-table-air.yaml is missing"
+        )
+    raw = yaml.safe_load(path.read_text(encoding="utf-8"))
+    num = float  # YAML 1.1 reads 8.0e-3 as text
+    m = num(raw["body"]["mass"])
+    radii = [num(raw["body"]["radii_of_gyration"][a]) for a in "xyz"]
+    sup = raw["supports"]
+    pos = np.array([[num(v) for v in s["position"]] for s in sup])
+    area = np.array([num(s["air"]["area"]) for s in sup])
+    volume = np.array([num(s["air"]["volume"]) for s in sup])
+    n = num(sup[0]["air"].get("polytropic", 1.4))
+    assert all(num(s["air"].get("polytropic", 1.4)) == n for s in sup)
+    valves = [s["levelling"] for s in sup]
+    atm = num(raw.get("atmosphere", ATM))
+    assert atm == ATM and len(set(valves)) == 3
+    w = m * G
+    loads, k = _hand_air_table(pos, area, volume, n, 0.0, valves, w)
+    for i, s in enumerate(sup):
+        lat = [num(s.get("stiffness", {}).get(a, 0.0)) for a in "xy"]
+        pend = s["air"].get("pendulum_length")
+        extra = [lat[0], lat[1], 0.0]
+        if pend is not None:
+            extra = [
+                extra[0] + loads[i] / num(pend),
+                extra[1] + loads[i] / num(pend),
+                0.0,
+            ]
+        one = np.zeros((len(sup), 3))
+        one[i] = extra
+        k += hand_stiffness(pos, one)
+    doc = modal_json(capsys, path)
+    got = [x["reaction"]["z"] for x in doc["static"]["supports"]]
+    assert got == pytest.approx(loads, abs=1e-9 * w)
+    want = hand_frequencies(mass_matrix(m, radii), k)
+    assert np.sort(freqs(doc)) == pytest.approx(want, rel=1e-9)
