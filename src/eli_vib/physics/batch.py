@@ -517,8 +517,14 @@ def stacked_load(mass: npt.ArrayLike, stack: Stack) -> LoadState:
         q = _cholesky_solve(lower, weight)
     elif direct.any():
         q[direct] = _cholesky_solve(lower[direct], weight[direct])
+    # numbers out of the floating-point range: no statics (the case is left
+    # out by its frequencies); the others by eigenvalues
+    finite = np.ones(n_cases, dtype=bool)
     if not direct.all():
+        finite[~direct] = np.isfinite(ke[~direct]).all(axis=(1, 2))
+        ke = np.where(finite[:, None, None], ke, np.eye(6))
         ok[~direct], q[~direct] = _eigen_statics(ke[~direct], weight[~direct])
+        ok &= finite
         q[~ok] = 0.0
     reactions, kg = _forces(stack, q)
     if not ok.all():
