@@ -407,3 +407,23 @@ def test_sensitivity_of_air_springs_and_tables_runs(capsys) -> None:
         if "air" in config:
             assert any(r["parameter"].endswith(".air.volume") for r in rows)
             assert not any(r["parameter"].endswith("].stiffness.z") for r in rows)
+
+
+def test_supports_above_the_cm_never_tip_in_the_kernels() -> None:
+    # load points a height H above the CM, each carrying W/4 up on the body
+    # (a body hung from its supports): the weight stiffens the rocking by
+    # +W H, so the load factor is inf in both routes
+    kz = np.array([0.2 * KZ_CRIT])  # far below the standing table's limit
+    assert np.isinf(symmetric_load_factor(M, A, B, -H, kz)[0])
+    pos = np.array([[sx * A, sy * B, H] for sx in (1, -1) for sy in (1, -1)])
+    k = np.tile([KX, KY, float(kz[0])], (1, 4, 1))
+    stack = stacked_system(
+        np.array([M]), np.diag([JX, JY, JZ])[None], pos[None], np.eye(3), k
+    )
+    load = stacked_load(np.array([M]), stack)
+    assert np.isinf(load.load_factor[0]) and not load.unstable[0]
+    # +W H on phi_x and phi_y (the hand term with h = -H)
+    np.testing.assert_allclose(np.diag(load.k_gravity[0])[3:5], M * G * H, rtol=1e-12)
+    f = symmetric_frequencies(M, JX, JY, JZ, A, B, -H, KX, KY, kz)
+    fs, _ = stacked_modes(stack.mass_matrix, stack.stiffness + load.k_gravity)
+    np.testing.assert_allclose(fs[0], f[0], rtol=1e-10)
