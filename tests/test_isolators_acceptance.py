@@ -612,6 +612,12 @@ def test_elastomer_mode_solves_its_own_frequency(tmp_path, capsys):
     static = math.sqrt(kz / m) / (2 * math.pi)
     assert nearest(f, static) > 0.1  # ratio ~1.4 there: the table acts
     assert nearest(f, math.sqrt(kx / m) / (2 * math.pi)) < 1e-9  # x untouched
+    # the mode's loss factor: the table's eta at the mode's own frequency (the
+    # whole mode's strain energy is in that one table); field names as landed
+    z = next(md for md in doc["modes"] if md["energy"]["Z"] > 0.999)
+    if "loss_factor" in z:
+        assert z["loss_factor"] == pytest.approx(table_at(ROWS, want, 2), rel=1e-8)
+        assert z["static_frequency_hz"] == pytest.approx(static, rel=1e-12)
 
 
 def test_elastomer_sweep_is_the_direct_complex_solve(tmp_path, capsys):
