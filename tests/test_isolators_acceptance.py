@@ -1973,3 +1973,80 @@ def test_the_shipped_air_table_by_hand(capsys):
     assert got == pytest.approx(loads, abs=1e-9 * w)
     want = hand_frequencies(mass_matrix(m, radii), k)
     assert np.sort(freqs(doc)) == pytest.approx(want, rel=1e-9)
+
+
+ROWS_B = [[2.0, 1.3, 0.1], [50.0, 1.7, 0.15]]
+
+
+def test_elastomer_sweep_of_inclined_mounts_is_the_direct_solve(tmp_path, capsys):
+    # Four inclined mounts, products of inertia, dampers, tables on all axes
+    # (two mounts) or on z only (two): at each f the hand complex 6x6,
+    # (K_e*(f) + K_g + i w C - w^2 M) q = F, with K_e*(f) = sum T^T R
+    # diag(k r(f)(1 + i eta(f))) R^T T, K_g from the static (k_static)
+    # equilibrium, F = (f, r x f) of Fz = 1 N at a point.
+    m = 2400.0
+    inertia = np.array(
+        [[820.0, -65.0, 110.0], [-65.0, 1540.0, 24.0], [110.0, 24.0, 1790.0]]
+    )
+    damp = (800.0, 800.0, 2500.0)
+    tables = [("all", ROWS), ("all", ROWS), ("z", ROWS_B), ("z", ROWS_B)]
+    text = (
+        f"body:\n  mass: {m}\n  inertia: {{xx: 820.0, yy: 1540.0, zz: 1790.0,"
+        " xy: -65.0, xz: 110.0, yz: 24.0}\nsupports:\n"
+    )
+    parts = []
+    for (pos, k, ori), (kind, rows) in zip(INCLINED[:4], tables, strict=True):
+        dyn = json.dumps(rows) if kind == "all" else f"{{z: {json.dumps(rows)}}}"
+        text += (
+            f"  - position: {list(pos)}\n    stiffness: {{x: {k[0]}, y: {k[1]}, z: {k[2]}}}\n"
+            f"    damping: {{x: {damp[0]}, y: {damp[1]}, z: {damp[2]}}}\n"
+            f"    orientation: {list(ori)}\n    dynamic: {dyn}\n"
+        )
+        x, y, z = pos
+        t = np.hstack([np.eye(3), [[0.0, z, -y], [-z, 0.0, x], [y, -x, 0.0]]])
+        parts.append((t, _rot(ori), np.array(k), kind, rows, pos))
+    at = [0.3, 0.2, 0.25]
+    path = write(tmp_path, text)
+    code, out, err = cli(
+        capsys,
+        "sweep",
+        path,
+        "--force",
+        "Fz",
+        "--at",
+        ",".join(map(str, at)),
+        "--from",
+        "1",
+        "--to",
+        "60",
+        "--points",
+        "40",
+        "--format",
+        "json",
+    )
+    assert code == 0, err
+    doc = json.loads(out)
+    ke0 = sum(t.T @ r @ np.diag(k) @ r.T @ t for t, r, k, _, _, _ in parts)
+    u = np.linalg.solve(ke0, [0, 0, -m * G, 0, 0, 0])
+    forces = [-(r @ np.diag(k) @ r.T) @ (t @ u) for t, r, k, _, _, _ in parts]
+    kg = hand_load_stiffness([p[5] for p in parts], forces)
+    c = sum(t.T @ r @ np.diag(damp) @ r.T @ t for t, r, _, _, _, _ in parts)
+    mm = np.zeros((6, 6))
+    mm[:3, :3] = m * np.eye(3)
+    mm[3:, 3:] = inertia
+    load = np.array([0, 0, 1.0, *np.cross(at, [0, 0, 1.0])])
+    for i, f in enumerate(doc["frequency_hz"]):
+        w = 2 * math.pi * f
+        kd = np.zeros((6, 6), dtype=complex)
+        for t, r, k, kind, rows, _ in parts:
+            factor = table_at(rows, f, 1) * (1 + 1j * table_at(rows, f, 2))
+            scale = np.full(3, factor) if kind == "all" else np.array([1, 1, factor])
+            kd += t.T @ r @ np.diag(k * scale) @ r.T @ t
+        q = np.linalg.solve(kd + kg + 1j * w * c - w * w * mm, load)
+        for j, dof in enumerate(("X", "Y", "Z", "phi_x", "phi_y", "phi_z")):
+            got = float(doc["response"][dof]["amplitude"][i])
+            # a damped 6x6 complex solve: 1e-8 relative of the largest DOF
+            assert got == pytest.approx(abs(q[j]), abs=1e-8 * np.max(np.abs(q))), (
+                dof,
+                f,
+            )
