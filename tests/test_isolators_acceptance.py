@@ -2050,3 +2050,27 @@ def test_elastomer_sweep_of_inclined_mounts_is_the_direct_solve(tmp_path, capsys
                 dof,
                 f,
             )
+
+
+def test_new_limits_in_a_separate_limits_file(tmp_path, capsys):
+    # limits.stability and limits.support_load from --limits FILE (the
+    # built-in stability check and a lift-off bound on the file's platform).
+    plat = write(
+        tmp_path,
+        symmetric_yaml(1200.0, (0.5, 0.8, 0.9), 0.9, 0.3, 1.0, (2e4, 2e4, 2.66e4)),
+    )
+    lim = write(
+        tmp_path,
+        "limits:\n  frequency_hz: {min: 0.01}\n  stability: {min_load_factor: 1.0}\n"
+        "  support_load:\n    - {min: 0, max: 4000}\n",
+        "limits.yaml",
+    )
+    code, out, err = cli(capsys, "check", plat, "--limits", lim, "--format", "json")
+    assert code == 1, err
+    checks = json.loads(out)["checks"]
+    failed = [c["name"] for c in checks if not c["passed"]]
+    assert any(n.startswith("stability") for n in failed), failed
+    loads = [c for c in checks if c["name"].startswith("support_load")]
+    # static only (no dynamic case here): W/4 = 2,942 N each, within [0, 4000]
+    assert loads and all(c["passed"] for c in loads), loads
+    assert any(c["value"] == pytest.approx(1200.0 * G / 4, rel=1e-12) for c in loads)
