@@ -2074,3 +2074,54 @@ def test_new_limits_in_a_separate_limits_file(tmp_path, capsys):
     # static only (no dynamic case here): W/4 = 2,942 N each, within [0, 4000]
     assert loads and all(c["passed"] for c in loads), loads
     assert any(c["value"] == pytest.approx(1200.0 * G / 4, rel=1e-12) for c in loads)
+
+
+def test_study_kernel_of_inclined_mounts_includes_gravity(tmp_path, capsys):
+    # The eigh-on-a-stack path (a list of inclined supports, not the
+    # symmetric closed forms): a grid over the mass, whose weight scales the
+    # static forces and so K_g; each case by the hand 6x6.
+    inertia = np.array(
+        [[820.0, -65.0, 110.0], [-65.0, 1540.0, 24.0], [110.0, 24.0, 1790.0]]
+    )
+    text = (
+        "body:\n  mass: 2400.0\n  inertia: {xx: 820.0, yy: 1540.0, zz: 1790.0,"
+        " xy: -65.0, xz: 110.0, yz: 24.0}\nsupports:\n"
+    )
+    ke = np.zeros((6, 6))
+    maps, springs = [], []
+    for pos, k, ori in INCLINED:
+        text += (
+            f"  - position: {list(pos)}\n    stiffness: {{x: {k[0]}, y: {k[1]}, z: {k[2]}}}\n"
+            f"    orientation: {list(ori)}\n"
+        )
+        x, y, z = pos
+        t = np.hstack([np.eye(3), [[0.0, z, -y], [-z, 0.0, x], [y, -x, 0.0]]])
+        kb = _rot(ori) @ np.diag(k) @ _rot(ori).T
+        ke += t.T @ kb @ t
+        maps.append(t)
+        springs.append(kb)
+    text += "limits:\n  frequency_hz: {min: 0.01}\n"
+    code, out, err = cli(
+        capsys,
+        "study",
+        write(tmp_path, text),
+        "--vary",
+        "body.mass=1000:4000:4",
+        "--format",
+        "json",
+    )
+    assert code in (0, 1), err
+    cases = json.loads(out)["cases"]
+    assert len(cases) == 4
+    for case in cases:
+        m = next(iter(case["values"].values()))
+        u = np.linalg.solve(ke, [0, 0, -m * G, 0, 0, 0])
+        forces = [-kb @ (t @ u) for t, kb in zip(maps, springs, strict=True)]
+        kk = ke + hand_load_stiffness([p for p, _, _ in INCLINED], forces)
+        mm = np.zeros((6, 6))
+        mm[:3, :3] = m * np.eye(3)
+        mm[3:, 3:] = inertia  # given in kg m^2: the mass alone varies
+        inv = np.linalg.inv(np.linalg.cholesky(mm))
+        want = np.sqrt(np.linalg.eigvalsh(inv @ kk @ inv.T)) / (2 * math.pi)
+        # K_g moves these modes by 0.1-0.6 %; eigh on a stack: 1e-8 relative
+        assert np.sort(case["frequency_hz"]) == pytest.approx(want, rel=1e-8), m
