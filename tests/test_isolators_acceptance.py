@@ -814,6 +814,8 @@ BAD_CASES = {
     "support_load_unknown.yaml": ("limits.support_load[0].support", 7),
     "support_load_min_above_max.yaml": ("limits.support_load[0]", 7),
     "air_tiny_area_volume.yaml": ("supports", None),
+    "air_mixed_polytropic.yaml": ("supports[3].air.polytropic", 6),
+    "air_valves_on_a_line.yaml": ("supports", 4),
 }
 
 
