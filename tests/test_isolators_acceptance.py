@@ -2127,3 +2127,68 @@ def test_study_kernel_of_inclined_mounts_includes_gravity(tmp_path, capsys):
         want = np.sqrt(np.linalg.eigvalsh(inv @ kk @ inv.T)) / (2 * math.pi)
         # K_g moves these modes by 0.1-0.6 %; eigh on a stack: 1e-8 relative
         assert np.sort(case["frequency_hz"]) == pytest.approx(want, rel=1e-8), m
+
+
+def test_two_valves_beside_mechanical_supports(tmp_path, capsys):
+    # Two air springs on their own valves and two mechanical springs, off
+    # centre. A valve holds its spring at its design height: the constraint
+    # B q = 0 (u_z = 0 at each air spring), its force the multiplier p:
+    # [[K_m, -B^T], [B, 0]] [q; p] = [-W e_Z; 0]. The mechanical springs
+    # carry -k_i u_i. Loads by hand; then the six frequencies with each air
+    # spring's n p_abs A^2/V and K_g of those loads.
+    m, radii = 900.0, (0.5, 0.7, 0.8)
+    area, volume, n = 7.9e-3, 2.1e-3, 1.4
+    air_pos = np.array([[0.7, 0.4, -0.25], [0.6, -0.5, -0.25]])
+    mech_pos = np.array([[-0.5, 0.45, -0.3], [-0.8, -0.35, -0.3]])
+    k_mech = np.array([[3.0e4, 3.0e4, 9.0e4], [2.0e4, 2.5e4, 7.0e4]])
+    k_lat = 1.0e4
+    text = f"body:\n  mass: {m}\n  radii_of_gyration: {{x: 0.5, y: 0.7, z: 0.8}}\nsupports:\n"
+    for i, p in enumerate(air_pos):
+        text += air_support(f"air-{i}", p, area, volume, valve="AB"[i], lateral=k_lat)
+    for i, p in enumerate(mech_pos):
+        k = k_mech[i]
+        text += (
+            f"  - name: mech-{i}\n    position: {p.tolist()}\n"
+            f"    stiffness: {{x: {k[0]}, y: {k[1]}, z: {k[2]}}}\n"
+        )
+    code, out, err = cli(capsys, "modal", write(tmp_path, text), "--format", "json")
+    assert code == 0, err
+    doc = json.loads(out)
+    w = m * G
+    km = hand_stiffness(mech_pos, k_mech) + hand_stiffness(
+        air_pos, [[k_lat, k_lat, 0]] * 2
+    )
+    bz = np.array([[0, 0, 1, y, -x, 0] for x, y, _ in air_pos], dtype=float)
+    big = np.block([[km, -bz.T], [bz, np.zeros((2, 2))]])
+    sol = np.linalg.solve(big, [0, 0, -w, 0, 0, 0, 0, 0])
+    q, p_air = sol[:6], sol[6:]
+    mech_loads = [
+        float(-(hand_stiffness([r], [k])[2] @ q))
+        for r, k in zip(mech_pos, k_mech, strict=True)
+    ]
+    want = [*p_air, *mech_loads]
+    assert sum(want) == pytest.approx(w, rel=1e-12)
+    got = [s["reaction"]["z"] for s in doc["static"]["supports"]]
+    # one 8x8 solve (an iteration with no pendulum to iterate): 1e-9 of W
+    assert got == pytest.approx(want, abs=1e-9 * w)
+    # the modes: mechanical and lateral springs, each air spring its own
+    # n p_abs A^2/V at p = P/A, and K_g of all four static forces: the tilt
+    # q also loads the springs sideways, F_i = -diag(k_i) T_i q (+ p e_z)
+    k = km.copy()
+    for i in range(2):
+        k += n * (p_air[i] / area + ATM) * area**2 / volume * np.outer(bz[i], bz[i])
+
+    def side(r, kk):
+        x, y, z = r
+        t = np.hstack([np.eye(3), [[0.0, z, -y], [-z, 0.0, x], [y, -x, 0.0]]])
+        return -np.asarray(kk, dtype=float) * (t @ q)
+
+    forces = [
+        side(r, [k_lat, k_lat, 0.0]) + np.array([0.0, 0.0, p_air[i]])
+        for i, r in enumerate(air_pos)
+    ]
+    forces += [side(r, kk) for r, kk in zip(mech_pos, k_mech, strict=True)]
+    assert np.sum(forces, axis=0) == pytest.approx([0, 0, w], abs=1e-9 * w)
+    k += hand_load_stiffness(np.vstack([air_pos, mech_pos]), forces)
+    hz = hand_frequencies(mass_matrix(m, radii), k)
+    assert np.sort(freqs(doc)) == pytest.approx(hz, rel=1e-8)  # a 6x6: 1e-8
