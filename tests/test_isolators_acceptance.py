@@ -2192,3 +2192,36 @@ def test_two_valves_beside_mechanical_supports(tmp_path, capsys):
     k += hand_load_stiffness(np.vstack([air_pos, mech_pos]), forces)
     hz = hand_frequencies(mass_matrix(m, radii), k)
     assert np.sort(freqs(doc)) == pytest.approx(hz, rel=1e-8)  # a 6x6: 1e-8
+
+
+def test_mechanical_support_beside_three_valves_carries_no_static_load(
+    tmp_path, capsys
+):
+    # Three valves hold the platform at its design position: a mechanical
+    # spring beside them is at its design length, so it carries nothing (and
+    # is warned about), the valves carry the three-point loads, and the
+    # spring still adds its stiffness to the modes.
+    m, radii = 1000.0, (0.5, 0.7, 0.8)
+    pos = np.array([[0.6, 0.45, -0.25], [0.6, -0.45, -0.25], [-0.6, 0.0, -0.25]])
+    area, volume, n, k_lat = 7.9e-3, 2.1e-3, 1.4, 1.0e4
+    extra_pos, extra_k = [0.0, 0.3, -0.3], [2.0e4, 2.0e4, 6.0e4]
+    text = f"body:\n  mass: {m}\n  radii_of_gyration: {{x: 0.5, y: 0.7, z: 0.8}}\nsupports:\n"
+    for i, p in enumerate(pos):
+        text += air_support(f"air-{i}", p, area, volume, valve="ABC"[i], lateral=k_lat)
+    text += (
+        f"  - name: bumper\n    position: {extra_pos}\n"
+        f"    stiffness: {{x: {extra_k[0]}, y: {extra_k[1]}, z: {extra_k[2]}}}\n"
+    )
+    code, out, err = cli(capsys, "modal", write(tmp_path, text), "--format", "json")
+    assert code == 0, err
+    doc = json.loads(out)
+    w = m * G
+    loads, k = _hand_air_table(
+        pos, np.full(3, area), np.full(3, volume), n, k_lat, "ABC", w
+    )
+    got = [s["reaction"]["z"] for s in doc["static"]["supports"]]
+    assert got == pytest.approx([*loads, 0.0], abs=1e-9 * w)
+    assert re.search(r"bumper", err), err  # warned: no static load
+    k += hand_stiffness([extra_pos], [extra_k])
+    want = hand_frequencies(mass_matrix(m, radii), k)
+    assert np.sort(freqs(doc)) == pytest.approx(want, rel=1e-8)
