@@ -2225,3 +2225,37 @@ def test_mechanical_support_beside_three_valves_carries_no_static_load(
     k += hand_stiffness([extra_pos], [extra_k])
     want = hand_frequencies(mass_matrix(m, radii), k)
     assert np.sort(freqs(doc)) == pytest.approx(want, rel=1e-8)
+
+
+def test_elastomer_seismic_support_load_one_dof(tmp_path, capsys):
+    # The one-DOF case with a rubber mount: the mount's force is
+    # k*(f*) Z = k (1 + i eta) Z at the mode's own frequency f*, whose peak
+    # is k sqrt(1 + eta^2) |Z| = m Sa sqrt(1 + eta^2) (k = m w*^2, Z = Sa/w*^2):
+    # the m Sa sqrt(1 + 4 zeta^2)/n with zeta = eta/2, n = 1.
+    m, kz, sa = 400.0, 2.0e5, 3.0
+    (tmp_path / "flat.csv").write_text(
+        f"period (s), sa (m/s2)\n0.001, {sa}\n20.0, {sa}\n", encoding="utf-8"
+    )
+    text = (
+        f"body:\n  mass: {m}\n  radii_of_gyration: {{x: 0.5, y: 0.6, z: 0.7}}\n"
+        "supports:\n"
+        f"  - name: mount\n    position: [0, 0, 0]\n    stiffness: {{x: 3.0e5, y: 3.9e5, z: {kz}}}\n"
+        "    rotational_stiffness: {x: 4.0e4, y: 5.0e4, z: 6.0e4}\n"
+        f"    dynamic: {{z: {json.dumps(ROWS)}}}\n"
+        "seismic:\n  spectrum: {code: CSV, file: flat.csv}\n  directions: [Z]\n"
+        "  damping: 0.05\n"
+    )
+    code, out, err = cli(capsys, "seismic", write(tmp_path, text), "--format", "json")
+    assert code == 0, err
+    fz = brentq(
+        lambda x: x - math.sqrt(kz * table_at(ROWS, x, 1) / m) / (2 * math.pi),
+        0.1,
+        200.0,
+        xtol=1e-14,
+    )
+    dyn = m * sa * math.sqrt(1 + table_at(ROWS, fz, 2) ** 2)
+    v = json.loads(out)["support_loads"]["mount"]
+    assert v["static"] == pytest.approx(m * G, rel=1e-12)
+    # the mode's 1e-10 iteration: 1e-8 relative
+    assert v["max"] - v["static"] == pytest.approx(dyn, rel=1e-8)
+    assert v["static"] - v["min"] == pytest.approx(dyn, rel=1e-8)
