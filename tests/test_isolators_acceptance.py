@@ -2259,3 +2259,30 @@ def test_elastomer_seismic_support_load_one_dof(tmp_path, capsys):
     # the mode's 1e-10 iteration: 1e-8 relative
     assert v["max"] - v["static"] == pytest.approx(dyn, rel=1e-8)
     assert v["static"] - v["min"] == pytest.approx(dyn, rel=1e-8)
+
+
+def test_yawed_air_springs_with_anisotropic_lateral_stiffness(tmp_path, capsys):
+    # Upright air springs may be yawed (orientation [0, 0, g]): their own x, y
+    # lateral stiffness (and pendulum) turn with them, R diag(kx, ky, 0) R^T
+    # in body axes; the vertical air stiffness is unchanged.
+    m, radii = 1000.0, (0.5, 0.7, 0.8)
+    a, b, c, h = 0.6, 0.45, 0.45, 0.2
+    pos = np.array([[a, b, -h], [a, -b, -h], [-a, c, -h], [-a, -c, -h]])
+    area, volume, n, kx, ky = 7.9e-3, 2.1e-3, 1.4, 3.0e4, 1.0e4
+    yaw = [30.0, -20.0, 75.0, 0.0]
+    text = f"body:\n  mass: {m}\n  radii_of_gyration: {{x: 0.5, y: 0.7, z: 0.8}}\nsupports:\n"
+    for i in range(4):
+        text += air_support(f"iso-{i}", pos[i], area, volume, valve="ABCC"[i])
+        text += (
+            f"    stiffness: {{x: {kx}, y: {ky}}}\n    orientation: [0, 0, {yaw[i]}]\n"
+        )
+    doc = modal_json(capsys, write(tmp_path, text))
+    w = m * G
+    _, k = _hand_air_table(pos, np.full(4, area), np.full(4, volume), n, 0.0, "ABCC", w)
+    for i in range(4):
+        x, y, z = pos[i]
+        t = np.hstack([np.eye(3), [[0.0, z, -y], [-z, 0.0, x], [y, -x, 0.0]]])
+        r = _rot([0.0, 0.0, yaw[i]])
+        k += t.T @ r @ np.diag([kx, ky, 0.0]) @ r.T @ t
+    want = hand_frequencies(mass_matrix(m, radii), k)
+    assert np.sort(freqs(doc)) == pytest.approx(want, rel=1e-8)
