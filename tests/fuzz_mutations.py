@@ -227,6 +227,8 @@ limits:
     - {min: 0}
     - {max: 5000, support: iso-1, axis: z}
     - {max: 3500, min: 100}
+    - {max: 6000, at_hz: 12.0, excitation: {force: Fz, amplitude: 200, at: [0.1, 0.1, 0.1]}}
+    - {max: 6000, band: [2.0, 40.0], excitation: {force: Fx, amplitude: 100}}
 """
 TALL_LIMITS_SNIPPET = """\
 limits:
