@@ -2286,3 +2286,17 @@ def test_yawed_air_springs_with_anisotropic_lateral_stiffness(tmp_path, capsys):
         k += t.T @ r @ np.diag([kx, ky, 0.0]) @ r.T @ t
     want = hand_frequencies(mass_matrix(m, radii), k)
     assert np.sort(freqs(doc)) == pytest.approx(want, rel=1e-8)
+
+
+def test_a_denormal_cm_height_gives_no_numpy_warning(tmp_path, capsys):
+    # h = 4.9e-324 (found by the fuzzer): the weight term is W h ~ 5e-320,
+    # the platform stands (load factor inf); no overflow warning on the way.
+    text = symmetric_yaml(
+        1200.0, (0.5, 0.8, 0.9), 0.9, 0.3, 4.9e-324, (2e4, 2e4, 2.66e4)
+    )
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        code, out, err = cli(capsys, "modal", write(tmp_path, text), "--format", "json")
+    assert code == 0, err
+    assert not [str(w.message) for w in caught], [str(w.message) for w in caught]
+    assert lf_value(stability(json.loads(out))["load_factor"]) == math.inf
