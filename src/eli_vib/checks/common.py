@@ -59,5 +59,18 @@ def mode_name(result: ModalResult, j: int) -> str:
 
 
 def elastic(result: ModalResult) -> list[int]:
-    """Indices of the non-rigid modes, ascending frequency."""
-    return [int(j) for j in np.flatnonzero(~np.asarray(result.modes.rigid))]
+    """Indices of the modes with a natural frequency, ascending.
+
+    Free (rigid-body) modes and unstable ones (the weight tips them over:
+    ``Modes.unstable``) have none.
+    """
+    live = ~np.asarray(result.modes.rigid)
+    if result.modes.unstable is not None:
+        live &= ~np.asarray(result.modes.unstable)
+    return [int(j) for j in np.flatnonzero(live)]
+
+
+def unstable(result: ModalResult) -> list[int]:
+    """Indices of the modes the weight tips over."""
+    flags = result.modes.unstable
+    return [] if flags is None else [int(j) for j in np.flatnonzero(flags)]

@@ -15,6 +15,7 @@ from eli_vib.checks.common import (
     mode_name,
     num,
     pct,
+    unstable,
     upper_margin,
 )
 from eli_vib.checks.specs import CheckResult, Limits, ModeLimit
@@ -79,26 +80,31 @@ def frequency_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
                     "frequency",
                 )
             )
-    unstable = result.modes.unstable
-    for j in elastic(result):
-        name = mode_name(result, j)
-        if unstable is not None and unstable[j]:
-            out.append(
-                CheckResult(
-                    f"frequency: {name}",
-                    False,
-                    0.0,
-                    lo if lo is not None else hi,
-                    None,
-                    f"{name} is unstable: the weight tips it over, it has no "
-                    "natural frequency (see the stability check)",
-                    "frequency",
-                )
-            )
-            continue
+    for i in unstable(result):
+        name = mode_name(result, i)
         out.append(
-            _range_check(f"frequency: {name}", "frequency", name, float(f[j]), lo, hi)
+            CheckResult(
+                f"frequency: {name}",
+                False,
+                0.0,
+                lo if lo is not None else hi,
+                None,
+                f"{name} is unstable: the weight tips it over, it has no "
+                "natural frequency (see the stability check)",
+                "frequency",
+            )
         )
+    out += [
+        _range_check(
+            f"frequency: {mode_name(result, j)}",
+            "frequency",
+            mode_name(result, j),
+            float(f[j]),
+            lo,
+            hi,
+        )
+        for j in elastic(result)
+    ]
     return out
 
 

@@ -261,6 +261,10 @@ class SupportStiffness(Strict):
 
 MAX_AIR_AREA = 5.0
 """Largest effective area of one air spring [m^2] (a larger number is cm^2?)."""
+MIN_AIR_AREA = 1e-6
+"""Smallest effective area [m^2] (1 mm^2: a smaller number is not m^2)."""
+MIN_AIR_VOLUME = 1e-8
+"""Smallest air volume [m^3] (10 mm^3)."""
 MAX_AIR_VOLUME = 50.0
 """Largest air volume of one air spring [m^3] (a larger number is litres?)."""
 
@@ -268,9 +272,11 @@ MAX_AIR_VOLUME = 50.0
 class AirSpring(Strict):
     """A levelled air spring: its vertical stiffness follows from its air."""
 
-    area: Annotated[float, Field(gt=0, le=MAX_AIR_AREA, allow_inf_nan=False)]
+    area: Annotated[float, Field(ge=MIN_AIR_AREA, le=MAX_AIR_AREA, allow_inf_nan=False)]
     """Effective area [m^2] (load = gauge pressure x area)."""
-    volume: Annotated[float, Field(gt=0, le=MAX_AIR_VOLUME, allow_inf_nan=False)]
+    volume: Annotated[
+        float, Field(ge=MIN_AIR_VOLUME, le=MAX_AIR_VOLUME, allow_inf_nan=False)
+    ]
     """Air volume of the spring and its reservoir [m^3]."""
     polytropic: Annotated[float, Field(ge=1.0, le=1.67, allow_inf_nan=False)] = 1.4
     """Polytropic exponent [-]: 1.4 adiabatic (the usual value above about

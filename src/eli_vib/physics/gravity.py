@@ -37,6 +37,11 @@ round-off of a platform exactly at its stability limit stays on the stable
 side."""
 
 
+ROUND_OFF_FACTOR = 1e12
+"""A load factor above this is round-off: infinite (the weight never tips
+the platform), as in the batched kernel (:mod:`eli_vib.physics.batch`)."""
+
+
 def geometric_stiffness(positions: npt.ArrayLike, forces: npt.ArrayLike) -> FloatArray:
     """Load stiffness of static support forces, ``(..., 6, 6)``.
 
@@ -108,7 +113,12 @@ def load_factor(
     mu = np.linalg.eigvalsh(0.5 * (a + np.swapaxes(a, -1, -2)))
     lowest = mu[..., 0]
     with np.errstate(divide="ignore"):
-        return np.where(lowest < 0, -1.0 / np.where(lowest < 0, lowest, -1.0), math.inf)
+        factor = np.where(
+            lowest < 0, -1.0 / np.where(lowest < 0, lowest, -1.0), math.inf
+        )
+    # a factor this large is the round-off of a load stiffness that is zero
+    # (load points level with the CM) or only stiffens
+    return np.where(factor > ROUND_OFF_FACTOR, math.inf, factor)
 
 
 def _scale(k: np.ndarray) -> np.ndarray:
