@@ -67,8 +67,9 @@ def kernel() -> None:
 
     from eli_vib.config.build import load_design
     from eli_vib.physics.batch import (
-        stacked_matrices,
+        stacked_load,
         stacked_modes,
+        stacked_system,
         symmetric_frequencies,
     )
 
@@ -103,8 +104,13 @@ def kernel() -> None:
     )
 
     def general(shapes: bool) -> None:
-        mm, kk = stacked_matrices(*inputs)
-        stacked_modes(mm, kk, shapes=shapes)
+        # what a study runs: the matrices, the statics and load stiffness of
+        # the weight, the modes of K_e + K_g
+        stack = stacked_system(*inputs)
+        load = stacked_load(inputs[0], stack)
+        stacked_modes(
+            stack.mass_matrix, stack.stiffness + load.k_gravity, shapes=shapes
+        )
 
     t_f = _best(lambda: general(False))
     t_s = _best(lambda: general(True))
