@@ -1,7 +1,7 @@
 # A narrow 1,200 kg table with an enclosure on top: its centre of mass is
 # 1 m above four supports only 0.6 m apart across. The roll stiffness of the
 # vertical springs, 4 kz b^2 = 9,576 N m/rad, is below the overturning term
-# of the weight, W h = 11,772 N m/rad: the table tips over (docs/gravity.md).
+# of the weight, W h = 11,768 N m/rad: the table tips over (docs/gravity.md).
 #
 #   eli-vib check configs/tall-table.yaml
 name: Narrow table with enclosure

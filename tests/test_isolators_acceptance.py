@@ -813,7 +813,7 @@ BAD_CASES = {
     "stability_margin_negative.yaml": ("limits.stability.min_load_factor", 7),
     "support_load_unknown.yaml": ("limits.support_load[0].support", 7),
     "support_load_min_above_max.yaml": ("limits.support_load[0]", 7),
-    "air_tiny_area_volume.yaml": ("supports", None),
+    "air_tiny_area_volume.yaml": ("supports[0].air.area", 4),
     "air_mixed_polytropic.yaml": ("supports[3].air.polytropic", 6),
     "air_valves_on_a_line.yaml": ("supports", 4),
 }

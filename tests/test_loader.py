@@ -63,11 +63,21 @@ def test_examples_load(configs):
             assert system.positions.tolist() == [
                 [num(v) for v in x["position"]] for x in sup
             ]
+            # an air spring's own z stiffness comes from its air (0 here), its
+            # lateral stiffness is 0 unless given
             assert system.k.tolist() == [
-                [num(x["stiffness"][a]) for a in "xyz"] for x in sup
+                [
+                    0.0
+                    if "air" in x and (a == "z" or a not in x.get("stiffness", {}))
+                    else num(x["stiffness"][a])
+                    for a in "xyz"
+                ]
+                for x in sup
             ]
         seen += 1
-    assert seen == 2  # eli-np-platform.yaml, machine-on-mounts.yaml
+    # eli-np-platform, machine-on-mounts, machine-on-rubber, optical-table-air,
+    # tall-table
+    assert seen == 5
 
 
 def test_yaml12_floats_are_numbers(tmp_path):

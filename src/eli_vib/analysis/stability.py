@@ -105,7 +105,7 @@ class Stability:
                 f"the supports {self.critical_spacing_factor:.3g}x as far apart"
             )
         if not parts:
-            return "restrain the free direction the weight overturns"
+            return "needs the free direction that the weight overturns restrained"
         return "needs " + ", or ".join(parts)
 
 

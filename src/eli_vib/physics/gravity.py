@@ -112,7 +112,7 @@ def load_factor(
     a = inv @ kg @ np.swapaxes(inv, -1, -2)
     mu = np.linalg.eigvalsh(0.5 * (a + np.swapaxes(a, -1, -2)))
     lowest = mu[..., 0]
-    with np.errstate(divide="ignore"):
+    with np.errstate(divide="ignore", over="ignore"):
         factor = np.where(
             lowest < 0, -1.0 / np.where(lowest < 0, lowest, -1.0), math.inf
         )

@@ -159,7 +159,7 @@ def gravity_line(result: ModalResult) -> str | None:
     factor = (
         f"load factor {st.load_factor:.3g} (tips at {st.load_factor:.3g} x its weight)"
         if np.isfinite(st.load_factor)
-        else "the weight only stiffens it"
+        else "no multiple of the weight tips it"
     )
     if not st.stable:
         return (
