@@ -193,16 +193,19 @@ def test_simulate_extremes_are_those_of_the_history():
         )
     # the torque about x loads p (y > 0) and r (y < 0) differently
     assert loads["p"]["min"] != pytest.approx(loads["r"]["min"], rel=1e-3)
-    # without the history: the symmetric bound static +- peak
+    # without the history: the same extremes (the run keeps the signed
+    # extremes of every series), not the bound static +- peak
     bare = simulate(design, 0.002, len(t) - 1, load=load, history=False)
-    peak = np.abs(force).max(axis=0)
+    assert bare.response.support_force.history is None
     for i, name in enumerate(("p", "q", "r", "s")):
         assert bare.support_loads[name]["min"] == pytest.approx(
-            static - peak[i], rel=1e-12
+            static - force[:, i].max(), rel=1e-12
         )
         assert bare.support_loads[name]["max"] == pytest.approx(
-            static + peak[i], rel=1e-12
+            static - force[:, i].min(), rel=1e-12
         )
+        assert bare.support_loads[name]["max"] < static + np.abs(force[:, i]).max()
+    assert bare.load_case() is not None and not bare.load_case().bound
     limits = Limits(support_load=(SupportLoadCheck(max_n=static),))
     res = [
         r

@@ -70,6 +70,11 @@ class SimulationResult:
             return None
         if force.history is not None:
             return history_case("simulate", -np.asarray(force.history))
+        if force.high is not None and force.low is not None:
+            # the signed extremes of the samples, kept without the history:
+            # the load change is minus the force
+            extremes = np.stack([-np.asarray(force.high), -np.asarray(force.low)])
+            return history_case("simulate", extremes)
         return symmetric_case("simulate", np.asarray(force.peak))
 
     @property
@@ -215,13 +220,16 @@ def simulate(
             "its vibration never decays"
         )
     system = design.system
-    coupled = system.air is not None or bool(system.dynamic)
+    # an air spring's force follows its valve's pressure in the run's own
+    # support forces (physics.transient_output); a mount's stiffness at each
+    # mode's frequency only in the load change from the body's motion
+    coupled = bool(system.dynamic)
     if system.dynamic:
         warnings.append(ae.MODAL_APPROXIMATION_NOTE)
     if coupled and response.displacement.history is None:
         warnings.append(
-            "the total support loads of a platform with air springs or "
-            "elastomer mounts need the history (--history): not reported"
+            "the total support loads of a platform on elastomer mounts need "
+            "the history (--history): not reported"
         )
     return SimulationResult(
         response=response,

@@ -37,12 +37,17 @@ class Series:
     rms : ndarray, shape ``shape``
         Root mean square over the duration ``n_steps dt`` (trapezoidal rule
         on the samples; the value itself at ``n_steps = 0``).
+    high, low : ndarray, shape ``shape``, or None
+        Largest and smallest signed value over the samples (kept whether or
+        not the history is).
     """
 
     history: FloatArray | None
     peak: FloatArray
     time_s: FloatArray
     rms: FloatArray
+    high: FloatArray | None = None
+    low: FloatArray | None = None
 
 
 class Channel(NamedTuple):
@@ -178,12 +183,17 @@ class Collector:
         self.peak = np.full(shape, -1.0)
         self.at = np.zeros(shape, dtype=np.intp)
         self.sumsq = np.zeros(shape)
+        self.high = np.full(shape, -np.inf)
+        self.low = np.full(shape, np.inf)
         self.first: FloatArray = np.zeros(shape)
         self.last: FloatArray = np.zeros(shape)
 
     def add(self, k0: int, block: FloatArray) -> None:
         """Take samples ``k0 .. k0 + n - 1`` of a block shaped (*shape, n)."""
-        top = np.abs(np.maximum(block.max(axis=-1), -block.min(axis=-1)))  # no -0
+        hi, lo = block.max(axis=-1), block.min(axis=-1)
+        np.maximum(self.high, hi, out=self.high)
+        np.minimum(self.low, lo, out=self.low)
+        top = np.abs(np.maximum(hi, -lo))  # no -0
         if not np.all(np.isfinite(top)):
             # never a NaN history nor a sentinel peak (-1 at t = 0)
             raise OverflowError(
@@ -212,7 +222,14 @@ class Collector:
             total = self.sumsq - 0.5 * (self.first**2 + self.last**2)
             rms = np.sqrt(np.maximum(total, 0.0) / n_steps)
         history = None if self.store is None else np.moveaxis(self.store, -1, 0)
-        return Series(history=history, peak=self.peak, time_s=self.at * dt, rms=rms)
+        return Series(
+            history=history,
+            peak=self.peak,
+            time_s=self.at * dt,
+            rms=rms,
+            high=self.high + 0.0,
+            low=self.low + 0.0,
+        )
 
 
 class Outputs:

@@ -47,9 +47,10 @@ def simulate_payload(
     each ``{"value", "time_s", "rms"}``; ``history``, the same tree with
     arrays, only when asked for; ``support_loads`` per support: the total
     load along its own z [N] (compression positive), ``static``, ``min`` and
-    ``max`` (static plus the extremes of the load history; without the
-    history, static minus and plus the peak force, ``support_loads_bound``
-    true), empty without a static equilibrium.
+    ``max`` (static plus the extremes of the load change over the samples,
+    kept whether or not the history is; ``support_loads_bound`` true where
+    only the bound static +- peak is known), empty without a static
+    equilibrium.
     """
     r = result.response
     out: dict[str, Any] = {
@@ -64,8 +65,7 @@ def simulate_payload(
         "classical_damping": result.classical,
         "peaks": _tree(r, _peaks),
         "support_loads": _loads(result),
-        "support_loads_bound": r.support_force is not None
-        and r.support_force.history is None,
+        "support_loads_bound": _bound(result),
         "warnings": result.warnings,
     }
     out["time_s"] = r.time_s if history else [0.0, r.duration_s]
@@ -158,7 +158,7 @@ def simulate_table(
         console.print(t)
         loads = _loads(result)
         if loads:
-            bound = r.support_force is not None and r.support_force.history is None
+            bound = _bound(result)
             lt = Table(
                 box=box.SIMPLE_HEAD,
                 title="Support loads, own z (compression positive)",
@@ -176,6 +176,12 @@ def simulate_table(
                 )
 
     return render(draw, color=color)
+
+
+def _bound(result: SimulationResult) -> bool:
+    """Whether the total loads are the bound static +- peak (not extremes)."""
+    case = result.load_case()
+    return case is not None and case.bound
 
 
 def simulate_json(
