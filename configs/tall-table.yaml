@@ -15,4 +15,4 @@ supports:
     h: 1.0                                     # the CM 1 m above them
     stiffness: {x: 2.0e4, y: 2.0e4, z: 2.66e4} # each of the four [N/m]
 limits:
-  frequency_hz: {min: 0.3}
+  frequency_hz: {min: 0.3, max: 4.0}

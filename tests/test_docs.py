@@ -73,7 +73,9 @@ def test_every_main_command_has_a_real_example_in_the_readme():
 
 def test_readme_is_a_tour():
     # Issue 15: at most about 400 lines; the reference lives in docs/.
-    assert README.count("\n") <= 420
+    # a tour: one example per command and the isolators (issue 16), the
+    # reference in docs/
+    assert README.count("\n") <= 440
     assert "is still to come" not in README
 
 
@@ -224,10 +226,11 @@ def test_readme_limits_snippet_runs_on_the_example(tmp_path, capsys):
     # The example passes them all (exit 0): its six modes lie in 0.8-3 Hz,
     # none within 20 % of 24.5 Hz, its sag m g / (4 kz) = 96.8 mm is below
     # 0.12 m, the symmetric layout loads every support in compression, and
-    # the site floor is below VC-C at the laser head.
+    # the site floor is below VC-C at the laser head; and the built-in
+    # stability check (load factor 4 kz b^2 / (W h) ~ 1.4e3) passes.
     assert code == 0, err
     assert [c["name"] for c in doc["checks"] if not c["passed"]] == []
-    assert doc["summary"] == {"checks": 20, "failed": 0}
+    assert doc["summary"] == {"checks": 21, "failed": 0}
     sag = next(c for c in doc["checks"] if c["name"] == "static: max deflection")
     # 1e-9: a 6x6 solve of the closed form's numbers, round-off only
     assert sag["value"] == pytest.approx(5.41e7 * 9.80665 / (4 * 1.37e9), rel=1e-9)

@@ -41,6 +41,9 @@ from eli_vib.physics.rigid_body import (
 TENSION_TOL = 1e-9
 """Reactions below -TENSION_TOL x (weight) count as tension."""
 
+UNSTABLE_WARNING = "the platform is statically unstable under its weight"
+"""How the warning of an unstable platform starts (``check`` leaves it out:
+its stability check says it)."""
 SMALL_TILT = 0.01
 """Static tilt under gravity beyond which small rotations no longer hold [rad]."""
 SMALL_SAG = 0.10
@@ -350,7 +353,7 @@ def _stability_warnings(system: System, s: stab.Stability) -> list[str]:
             for u in s.unstable_modes
         )
         out.append(
-            f"the platform is statically unstable under its weight: load factor "
+            f"{UNSTABLE_WARNING}: load factor "
             f"{s.load_factor:.3g} (it tips at {s.load_factor:.3g} x its weight)"
             + (f"; {motions}" if motions else "")
             + f"; it {s.advice()}"

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from eli_vib.analysis import modal as modal_analysis  # called as .modal: patchable
-from eli_vib.analysis.modal import ModalResult
+from eli_vib.analysis.modal import UNSTABLE_WARNING, ModalResult
 from eli_vib.analysis.simulate import SimulationResult
 from eli_vib.analysis.simulate import simulate as time_history
 from eli_vib.api._common import Note, file_only, tell, warn
@@ -161,7 +161,9 @@ def _one(
         where = quake.origin.get("file", "") if quake else ""
         raise UsageError(f"{where + ': ' if where else ''}{exc}") from None
     inputs += job.inputs
-    warnings = [*result.warnings, *job.warnings]
+    # the stability check says what the warning of an unstable platform says
+    warnings = [w for w in result.warnings if not w.startswith(UNSTABLE_WARNING)]
+    warnings += job.warnings
     model = result.__dict__.get("response_model")  # built only if a check used it
     if isinstance(model, DynamicResponseModel):  # stiffness tables: their range
         warnings += model.notes("the frequency-domain checks")
