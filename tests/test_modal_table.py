@@ -65,7 +65,8 @@ def run(request, tmp_path):
             finally:
                 sys.stdout = old
         return api.modal(str(path)), str(path)
-    return api.modal(str(request.param)), str(request.param)
+    # the tall table warns of its sag and spacing: not what is tested here
+    return api.modal(str(request.param), note=lambda _: None), str(request.param)
 
 
 @pytest.mark.parametrize("all_rows", [False, True])
@@ -73,8 +74,13 @@ def test_every_config_and_the_example_take_the_plain_path(run, all_rows):
     r, source = run
     expected = rich_text(r.result, source, all_rows)
     plain = plain_text(r.result, source, all_rows)
-    assert plain is not None  # the point of it: no fallback for ordinary files
-    assert plain == expected
+    if r.result.stability is not None and not r.result.stability.stable:
+        # an unstable platform's "unstable" widens its table past 120
+        # columns: rich lays it out (and says so by the None)
+        assert plain is None
+    else:
+        assert plain is not None  # the point of it: no fallback for ordinary files
+        assert plain == expected
     assert (
         report.modal_table(r.result, source, color=False, all_rows=all_rows) == expected
     )

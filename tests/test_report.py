@@ -149,7 +149,14 @@ def test_undefined_closed_form_ratio_is_null(flat):
     closed = doc["closed_form"]
     assert {f"p{i}" for i in range(1, 7)} <= closed.keys()
     assert None in closed.values()
-    assert all(v is None or isinstance(v, float) for v in closed.values())
+    # numbers, null, or "inf" (the JSON form of an infinity: the load factor
+    # of a layout the weight cannot tip, h = 0)
+    assert all(
+        v is None or isinstance(v, float)
+        for k, v in closed.items()
+        if k != "load_factor"
+    )
+    assert closed["load_factor"] == "inf"
 
 
 @pytest.mark.parametrize("path", [ELI, MACHINE], ids=["symmetric", "listed"])

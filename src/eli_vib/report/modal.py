@@ -123,8 +123,8 @@ def _unstable(result: ModalResult) -> np.ndarray:
 def stability_payload(result: ModalResult) -> dict[str, Any] | None:
     """The ``stability`` object: ``{stable, load_factor, unstable_modes, ...}``.
 
-    ``load_factor`` is null when the weight only stiffens the platform (no
-    multiple of it tips the platform over).
+    ``load_factor`` is ``"inf"`` (the JSON form of an infinity, as
+    everywhere) when no multiple of the weight tips the platform over.
     """
     st = result.stability
     if st is None:
@@ -132,7 +132,7 @@ def stability_payload(result: ModalResult) -> dict[str, Any] | None:
     finite = np.isfinite(st.load_factor)
     return {
         "stable": st.stable,
-        "load_factor": float(st.load_factor) if finite else None,
+        "load_factor": float(st.load_factor),
         "unstable_modes": [
             {
                 "mode": u.mode,
