@@ -265,6 +265,9 @@ MIN_AIR_AREA = 1e-6
 """Smallest effective area [m^2] (1 mm^2: a smaller number is not m^2)."""
 MIN_AIR_VOLUME = 1e-8
 """Smallest air volume [m^3] (10 mm^3)."""
+MIN_PENDULUM_LENGTH = 1e-3
+"""Shortest pendulum stage [m]: shorter is no pendulum (and its load / length
+would be a lateral stiffness of absurd size)."""
 MAX_AIR_VOLUME = 50.0
 """Largest air volume of one air spring [m^3] (a larger number is litres?)."""
 
@@ -281,7 +284,12 @@ class AirSpring(Strict):
     polytropic: Annotated[float, Field(ge=1.0, le=1.67, allow_inf_nan=False)] = 1.4
     """Polytropic exponent [-]: 1.4 adiabatic (the usual value above about
     1 Hz), 1 isothermal."""
-    pendulum_length: PositiveLength | None = None
+    pendulum_length: (
+        Annotated[
+            float, Field(ge=MIN_PENDULUM_LENGTH, le=MAX_LENGTH, allow_inf_nan=False)
+        ]
+        | None
+    ) = None
     """Length of a pendulum (horizontal) stage [m]: adds load / length of
     lateral stiffness."""
 
