@@ -96,6 +96,14 @@ class StiffnessTable:
     loss: np.ndarray
 
 
+STEEP_SLOPE = 1.0
+"""A table whose ``d ln ratio / d ln f`` reaches this somewhere may give a
+mode several natural frequencies: they are then looked for even where the
+iteration converges. Below it ``d ln f_j / d ln f`` stays below 1/2 (a
+mode's stiffness is at most all tabled), so ``f = f_j(K(f))`` has one root
+unless the load stiffness takes more than half of the mode's stiffness."""
+
+
 @dataclass(frozen=True)
 class System:
     """A rigid body on elastic supports, as arrays.

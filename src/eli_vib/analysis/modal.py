@@ -9,18 +9,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from functools import cached_property
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from eli_vib import STANDARD_GRAVITY
 from eli_vib.analysis import stability as stab
-from eli_vib.analysis.loads import rating_doubts
 from eli_vib.design import NO_DAMPING, Damping, Design, System
 from eli_vib.physics import air
 from eli_vib.physics.closed_form import from_system
-from eli_vib.physics.elastomer import DynamicModes, dynamic_modes
-from eli_vib.physics.elastomer_frf import dynamic_response_model
 from eli_vib.physics.frf import ResponseModel, response_model
 from eli_vib.physics.gravity import geometric_stiffness, load_factor
 from eli_vib.physics.modal import (
@@ -37,6 +34,9 @@ from eli_vib.physics.rigid_body import (
     support_constraints,
     support_reactions,
 )
+
+if TYPE_CHECKING:  # imported on use: only a platform with stiffness tables
+    from eli_vib.physics.elastomer import DynamicModes
 
 TENSION_TOL = 1e-9
 """Reactions below -TENSION_TOL x (weight) count as tension."""
@@ -112,6 +112,9 @@ class ModalResult:
         (:mod:`eli_vib.physics.elastomer_frf`).
         """
         if self.system.dynamic:
+            # deferred: only a platform with stiffness tables needs it
+            from eli_vib.physics.elastomer_frf import dynamic_response_model
+
             return dynamic_response_model(
                 self.system,
                 self.mass_matrix,
@@ -182,6 +185,9 @@ def analyse(system: System, damping: Damping = NO_DAMPING) -> ModalResult:
         stability = assess(system, elastic, modes, k_e, k_g, m, constraints)
     info = None
     if system.dynamic:  # elastomer mounts: each mode at its own frequency
+        # deferred: only a platform with stiffness tables needs it
+        from eli_vib.physics.elastomer import dynamic_modes
+
         eta = float(damping.eta or 0.0)
         modes, info = dynamic_modes(system, m, k, constraints, modes, k_e, eta)
     warnings += _mode_warnings(modes)
@@ -196,7 +202,10 @@ def analyse(system: System, damping: Damping = NO_DAMPING) -> ModalResult:
         warnings += _static_warnings(system, q0)
     if stability is not None:
         warnings += _stability_warnings(system, stability)
-    if reactions is not None:
+    if reactions is not None and system.load_rating is not None:
+        # deferred: only a platform with load ratings needs it
+        from eli_vib.analysis.loads import rating_doubts
+
         warnings += rating_doubts(system, reactions)
     warnings += _damping_warnings(modes, c)
     if reactions is not None:

@@ -115,7 +115,9 @@ def footprint_width(positions: np.ndarray) -> float | None:
     The convex hull of the load points' (x, y); its least width is met
     across one of its edges. Collinear points give 0.
     """
-    pts = np.unique(np.round(np.asarray(positions, float)[:, :2], 12), axis=0)
+    # distinct plan points (a set, not np.unique: that imports numpy.ma)
+    plan = np.round(np.asarray(positions, float)[:, :2], 12) + 0.0
+    pts = np.array(sorted({(float(x), float(y)) for x, y in plan}))
     if len(pts) < 2:
         return None
     hull = _hull(pts)

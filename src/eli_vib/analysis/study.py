@@ -24,7 +24,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import numpy.typing as npt
 
-from eli_vib.design import CaseArrays, StudyBase, StudyParameter, System
+from eli_vib.design import AirSprings, CaseArrays, StudyBase, StudyParameter, System
 from eli_vib.physics.batch import (
     LoadState,
     stacked_load,
@@ -582,7 +582,35 @@ def case_system(
         k=a.k[0],
         kr=a.kr[0],
         symmetric=sym,
+        air=_case_air(base.system, params, np.asarray(row, dtype=float)),
     )
+
+
+AIR_COMPONENTS = ("volume", "area")
+"""What an ``air`` parameter's ``component`` sets (``config.study.AIR_FIELDS``)."""
+
+
+def _case_air(
+    system: System, params: Sequence[StudyParameter], row: np.ndarray
+) -> AirSprings | None:
+    """The air springs of one case: the file's, with the ``air`` parameters set.
+
+    (The batched arrays have no air; only the per-design path varies it.)
+    """
+    air = system.air
+    if air is None or not any(p.target == "air" for p in params):
+        return air
+    arrays = {"volume": air.volume.copy(), "area": air.area.copy()}
+    col = 0
+    for p in params:
+        vals = row[col : col + p.width]
+        col += p.width
+        if p.target != "air":
+            continue
+        arr = arrays[AIR_COMPONENTS[p.component]]
+        for n, i in enumerate(p.supports):
+            arr[air.index.index(i)] = vals[n] if p.each else vals[0]
+    return replace(air, volume=arrays["volume"], area=arrays["area"])
 
 
 PERCENTILES = (1, 5, 50, 95, 99)

@@ -7,7 +7,10 @@ differential_evolution`` (seeded, vectorised, no gradient polish: the worst
 margin is not smooth) maximises it. The built-in stability check is among
 the verdicts (margin ``load_factor / min_load_factor - 1``), and an unstable
 case ranks below every stable one. Cases whose values make no platform
-count as the worst possible.
+count as the worst possible. A platform the batched kernel cannot evaluate
+(air springs, stiffness tables) is searched with an ``evaluator`` of the
+same cases: the full analysis and checks of each candidate
+(:func:`eli_vib.checks.batch.evaluate_designs`).
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from eli_vib.analysis.study import Screen, Verdicts, evaluate
+from eli_vib.analysis.study import Screen, StudyResult, Verdicts, evaluate
 from eli_vib.design import StudyBase, StudyParameter
 
 STABILITY = "stability: load factor"
@@ -69,6 +72,16 @@ def worst_margins(
         screen=screen,
         keep=True,
     )
+    return margins_of(result)
+
+
+def margins_of(result: StudyResult) -> np.ndarray:
+    """(N,) the worst margin of each case of a study with limits (kept columns).
+
+    As :func:`worst_margins` ranks them: -PENALTY for a failure without a
+    margin, about that short of the stability margin, -INVALID for values
+    that make no platform.
+    """
     worst = result.worst_margin
     assert worst is not None
     w = np.where(np.isnan(worst), 0.0, worst)
@@ -84,11 +97,15 @@ def worst_margins(
     return np.where(result.valid, w, -INVALID)
 
 
+Evaluator = Callable[[np.ndarray], StudyResult]
+"""``values (N, P) -> StudyResult`` with limits and kept columns."""
+
+
 def tune(
     base: StudyBase,
     params: Sequence[StudyParameter],
     bounds: Sequence[tuple[float, float]],
-    verdicts: Verdicts,
+    verdicts: Verdicts | None,
     *,
     needs_shapes: bool = False,
     screen: Screen | None = None,
@@ -96,6 +113,7 @@ def tune(
     maxiter: int = 300,
     progress: Callable[[int, int], None] | None = None,
     digits: int | None = None,
+    evaluator: Evaluator | None = None,
 ) -> TuneResult:
     """Maximise the worst-case margin over the box ``bounds``.
 
@@ -103,18 +121,25 @@ def tune(
     search goes. ``digits``: the values returned have that many significant
     digits, each rounded down or up, whichever combination inside the
     bounds has the best worst margin (an optimum on a limit, the stability
-    margin say, stays on its side of it).
+    margin say, stays on its side of it). ``evaluator``: evaluates the
+    candidates instead of the batched kernel (``verdicts`` then unused).
     """
     from scipy.optimize import differential_evolution  # deferred: tune only
 
     count = [0]
+
+    def margins(cases: np.ndarray) -> np.ndarray:
+        if evaluator is not None:
+            return margins_of(evaluator(cases))
+        assert verdicts is not None, "give verdicts or an evaluator"
+        return worst_margins(base, params, cases, verdicts, needs_shapes, screen)
 
     def objective(x: np.ndarray) -> np.ndarray:
         cases = np.atleast_2d(np.asarray(x, dtype=float).T)  # (S, P)
         if cases.shape[1] != len(params):
             cases = cases.T
         count[0] += cases.shape[0]
-        return -worst_margins(base, params, cases, verdicts, needs_shapes, screen)
+        return -margins(cases)
 
     generation = [0]
 
@@ -139,7 +164,7 @@ def tune(
     )
     best = np.asarray(res.x, dtype=float)
     cases = best[None, :] if digits is None else rounded(best, bounds, digits)
-    final = worst_margins(base, params, cases, verdicts, needs_shapes, screen)
+    final = margins(cases)
     pick = int(np.argmax(final))  # the first of the best (ties: as rounded)
     return TuneResult(
         values=cases[pick],

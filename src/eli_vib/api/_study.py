@@ -30,6 +30,7 @@ from eli_vib.api._common import (
 )
 from eli_vib.checks.batch import (
     FULL_CHECK_MAX,
+    evaluate_designs,
     full_checks,
     make_verdicts,
     needs_shapes,
@@ -37,7 +38,7 @@ from eli_vib.checks.batch import (
 from eli_vib.config.build import to_design
 from eli_vib.config.limits import read_limits
 from eli_vib.config.seismic import limits_case
-from eli_vib.config.study import StudyJob, build_study, screen
+from eli_vib.config.study import StudyJob, build_study, screen, screen_system
 from eli_vib.errors import UsageError
 from eli_vib.report import study as report
 from eli_vib.report.common import to_json
@@ -270,6 +271,8 @@ def _evaluate(
     job: StudyJob, scheduler: str | None, workers: int | None, progress: bool
 ) -> StudyResult:
     """Every case's frequencies and array verdicts, here or on a Dask cluster."""
+    if job.per_design:
+        return _each_design(job, scheduler, workers, progress)
     verdicts = None
     shapes = False
     if job.limits is not None:
@@ -298,8 +301,40 @@ def _evaluate(
             raise UsageError(f"--scheduler {scheduler}: {exc}") from None
 
 
+def _each_design(
+    job: StudyJob, scheduler: str | None, workers: int | None, progress: bool
+) -> StudyResult:
+    """Every case by the full single-design analysis and checks, in this process."""
+    if scheduler is not None or workers is not None:
+        option = "--scheduler" if scheduler is not None else "--workers"
+        raise UsageError(
+            f"{option}: the batched kernel has no {job.per_design}: the cases are "
+            "analysed one design at a time, in this process; leave it out"
+        )
+    design = to_design(job.inp)  # the file as read (standard input once)
+    case = None if job.limits is None else limits_case(design, job.limits)
+    with progress_bar(f"analysing {len(job.values):,} designs", progress) as bar:
+        try:
+            return evaluate_designs(
+                job.base,
+                job.params,
+                job.values,
+                job.limits,
+                design.damping,
+                case,
+                screen=screen,
+                system_screen=screen_system,
+                progress=bar,
+            )
+        except ValueError as exc:  # a mode outside a seismic spectrum table
+            raise UsageError(str(exc)) from None
+
+
 def _full_checks(job: StudyJob, result: StudyResult) -> list[str]:
-    """A small study's response limits case by case; else the note that they are not."""
+    """A small study's response limits case by case; else the note that they are not.
+
+    (A study one design at a time has checked them already.)
+    """
     if job.not_evaluated and len(job.values) <= FULL_CHECK_MAX:
         assert job.limits is not None
         design = to_design(job.inp)  # the file as read (standard input once)

@@ -8,8 +8,8 @@ from pathlib import Path
 from typing import Any
 
 from eli_vib.analysis.modal import analyse
-from eli_vib.analysis.study import case_system
-from eli_vib.analysis.tune import INVALID
+from eli_vib.analysis.study import StudyResult, case_system
+from eli_vib.analysis.tune import INVALID, TuneResult
 from eli_vib.analysis.tune import tune as search
 from eli_vib.api._common import (
     Guard,
@@ -22,19 +22,26 @@ from eli_vib.api._common import (
 )
 from eli_vib.api._study import MAX_SEED
 from eli_vib.checks import CheckResult, all_checks
-from eli_vib.checks.batch import make_verdicts, needs_shapes, unsupported
+from eli_vib.checks.batch import (
+    evaluate_designs,
+    make_verdicts,
+    needs_shapes,
+    unsupported,
+)
+from eli_vib.checks.specs import Limits
 from eli_vib.config.build import PlatformInput, read_platform, to_design
 from eli_vib.config.limits import read_limits
 from eli_vib.config.seismic import limits_case
 from eli_vib.config.study import (
     check_overlap,
     parse_free,
-    refuse_unbatched,
+    per_design,
     rewrite,
     screen,
+    screen_system,
     study_base,
 )
-from eli_vib.design import StudyParameter
+from eli_vib.design import Design, SeismicCase, StudyBase, StudyParameter
 from eli_vib.errors import UsageError
 from eli_vib.report.common import to_json
 from eli_vib.report.study import tune_payload, tune_table
@@ -138,7 +145,7 @@ def tune(
     inp = read_platform(file_only(source, "tune"), full=True, note=note)
     design = to_design(inp)  # the file as read (standard input once)
     base = study_base(inp)
-    refuse_unbatched(base.system, "tune")
+    why = per_design(base.system)  # then every candidate is analysed on its own
     parsed = [parse_free(inp, text) for text in free]
     params = [p for p, _, _ in parsed]
     check_overlap(params, "--free")
@@ -152,29 +159,19 @@ def tune(
     )
     inputs = (file_of(source), limits_file, *spectra)
     guard(inputs)
-    skipped = unsupported(checks, base.system.load_rating is not None)
+    skipped = [] if why else unsupported(checks, base.system.load_rating is not None)
     if skipped:
         note(
             "warning: the search uses the frequency and static checks; "
             f"{', '.join(skipped)} are checked on the tuned design only"
         )
     case = limits_case(design, checks)
-    with progress_bar("tuning (generations)", progress) as bar:
-        found = search(
-            base,
-            params,
-            bounds,
-            make_verdicts(checks, base.system.support_names),
-            needs_shapes=needs_shapes(checks),
-            screen=screen,
-            seed=seed,
-            progress=bar,
-            digits=6,  # as the rewritten file has them
-        )
+    found = _search(base, params, bounds, checks, design, case, why, seed, progress)
     if found.worst_margin <= -INVALID:
         raise UsageError(
             "no values inside the --free bounds make a platform (a negative "
-            "stiffness or mass, an impossible inertia): narrow the bounds"
+            "stiffness or mass, an impossible inertia, an air spring in "
+            "tension): narrow the bounds"
         )
     # the numbers as the rewritten file has them (six digits): the design
     # checked is then exactly the file written
@@ -197,3 +194,47 @@ def tune(
         found.evaluations,
     )
     return TuneRun(inp, params, chosen, before, after, payload, inputs)
+
+
+def _search(
+    base: StudyBase,
+    params: list[StudyParameter],
+    bounds: list[tuple[float, float]],
+    checks: Limits,
+    design: Design,
+    case: SeismicCase | None,
+    why: str,
+    seed: int,
+    progress: bool,
+) -> TuneResult:
+    """The search: the batched kernel, or (``why``) each candidate on its own."""
+
+    def each_design(values: Any) -> StudyResult:
+        """The candidates by the full analysis and every check (air, tables)."""
+        return evaluate_designs(
+            base,
+            params,
+            values,
+            checks,
+            design.damping,
+            case,
+            screen=screen,
+            system_screen=screen_system,
+        )
+
+    with progress_bar("tuning (generations)", progress) as bar:
+        try:
+            return search(
+                base,
+                params,
+                bounds,
+                None if why else make_verdicts(checks, base.system.support_names),
+                needs_shapes=needs_shapes(checks),
+                screen=screen,
+                seed=seed,
+                progress=bar,
+                digits=6,  # as the rewritten file has them
+                evaluator=each_design if why else None,
+            )
+        except ValueError as exc:  # a mode outside a seismic spectrum table
+            raise UsageError(str(exc)) from None

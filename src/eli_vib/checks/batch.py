@@ -10,25 +10,45 @@ index only (a mode's label can change from case to case): ``frequency: mode
 every case, whatever the limits; it fails an unstable case, one short of
 ``limits.stability_min_load_factor`` and one without static equilibrium).
 Checks of the response (ground, comfort, support force, seismic)
-need a full analysis per case: :func:`unsupported` names them.
+need a full analysis per case: :func:`unsupported` names them, and
+:func:`full_checks` runs them for a small study. A platform the batched
+kernel cannot evaluate (air springs, stiffness tables) is studied one design
+at a time by :func:`evaluate_designs`: the full analysis and every check of
+each case, in the same columns.
 """
 
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable
-from dataclasses import dataclass
+import re
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
 from eli_vib import DOF_NAMES, STANDARD_GRAVITY
-from eli_vib.analysis.modal import TENSION_TOL, analyse
-from eli_vib.checks import run_checks
+from eli_vib.analysis.modal import TENSION_TOL, ModalResult, analyse
+from eli_vib.analysis.study import (
+    Chunk,
+    Screen,
+    StudyResult,
+    case_arrays,
+    case_system,
+    merge,
+)
+from eli_vib.checks import all_checks, run_checks, unique_names
 from eli_vib.checks.common import num
-from eli_vib.checks.specs import Limits
+from eli_vib.checks.specs import CheckResult, Limits
 from eli_vib.checks.stability import NAME as STABILITY
-from eli_vib.design import CaseArrays, Damping, SeismicCase
+from eli_vib.design import (
+    CaseArrays,
+    Damping,
+    SeismicCase,
+    StudyBase,
+    StudyParameter,
+    System,
+)
 from eli_vib.physics.batch import LoadState
 
 LABEL_SHARE = 0.10
@@ -334,28 +354,136 @@ def full_checks(
     (the stability column fails it anyway).
     """
     only = response_only(limits)
-    names: list[str] = []
-    rows: list[list[Any] | None] = []
-    for system in systems:
-        if system is None:
-            rows.append(None)
-            continue
-        results = run_checks(analyse(system, damping), only, seismic_case)
-        # an unstable case has no response checks (no response): the names
-        # come from every case, and its missing ones count as failed
-        known = set(names)
-        names += [r.name for r in results if r.name not in known]
-        rows.append(results)
-    passed = np.zeros((len(systems), len(names)), dtype=bool)
-    margin = np.full((len(systems), len(names)), np.nan)
+    rows = [
+        None
+        if system is None
+        else run_checks(analyse(system, damping), only, seismic_case)
+        for system in systems
+    ]
+    # an unstable case has no response checks (no response): the names come
+    # from every case, and its missing ones count as failed
+    return _table(rows, [False] * len(rows))
+
+
+def _table(
+    rows: Sequence[Sequence[CheckResult] | None], missing_passes: Sequence[bool]
+) -> tuple[list[str], np.ndarray, np.ndarray]:
+    """Check results per case as columns: names, (n, n_checks) passed, margin.
+
+    The names are those of every case, in order of first appearance; a row
+    None (an invalid case) is all False and nan. A check a case lacks passes
+    where ``missing_passes`` says so (it does not apply), else fails.
+    """
+    names = list(dict.fromkeys(r.name for row in rows if row is not None for r in row))
+    column = {name: c for c, name in enumerate(names)}
+    passed = np.zeros((len(rows), len(names)), dtype=bool)
+    margin = np.full((len(rows), len(names)), np.nan)
     for i, row in enumerate(rows):
         if row is None:
             continue
-        by_name = {r.name: r for r in row}
-        for c, name in enumerate(names):
-            r = by_name.get(name)
-            if r is None:
-                continue
+        passed[i] = missing_passes[i]
+        for r in row:
+            c = column[r.name]
             passed[i, c] = r.passed
             margin[i, c] = np.nan if r.margin is None else r.margin
     return names, passed, margin
+
+
+_LABELLED = re.compile(r"\bmode (\d+) \([^()]*\)")
+_SELECTED = re.compile(r"^(mode: .*) \(mode \d+\)$")
+
+
+def study_name(name: str) -> str:
+    """A check's name without mode labels, as the batched verdicts name it.
+
+    ``frequency: mode 3 (Z)`` -> ``frequency: mode 3``, ``mode: Z (mode 2)``
+    -> ``mode: Z``: a mode's label (and a label's mode) can change from case
+    to case, the column must not.
+    """
+    return _SELECTED.sub(r"\1", _LABELLED.sub(r"mode \1", name))
+
+
+def design_checks(
+    result: ModalResult, limits: Limits, seismic_case: SeismicCase | None
+) -> list[CheckResult]:
+    """Every check of one design (as ``check``), named as a study's columns."""
+    out = all_checks(result, limits, seismic_case)
+    return unique_names([replace(r, name=study_name(r.name)) for r in out])
+
+
+SystemScreen = Callable[[System], str]
+"""``system -> why it is no platform`` ("" for a valid case)."""
+ANALYSIS_FAILED = 100
+"""First code of a case whose analysis refuses it (one per message)."""
+
+
+def evaluate_designs(
+    base: StudyBase,
+    params: Sequence[StudyParameter],
+    values: np.ndarray,
+    limits: Limits | None,
+    damping: Damping,
+    seismic_case: SeismicCase | None = None,
+    *,
+    screen: Screen | None = None,
+    system_screen: SystemScreen | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    keep: bool = True,
+) -> StudyResult:
+    """A study evaluated one design at a time: the full analysis of each case.
+
+    For platforms the batched kernel cannot evaluate (air springs, stiffness
+    tables). Each case's System (:func:`~eli_vib.analysis.study.case_system`)
+    goes through :func:`~eli_vib.analysis.modal.analyse` and, with limits,
+    every check as ``check`` runs it (the built-in stability check first),
+    named without mode labels (:func:`study_name`). The result is the
+    batched path's :class:`~eli_vib.analysis.study.StudyResult`: frequencies,
+    load factors, verdicts and margins. A check a stable case lacks does not
+    apply to it (a separation next to a free mode) and passes; an unstable
+    case has no response, and its missing response checks fail. A case that
+    ``screen``, ``system_screen`` or the analysis refuses (an air spring in
+    tension) is invalid, with the reason. A check that cannot be evaluated
+    (a mode outside a seismic spectrum table) raises ``ValueError``.
+    """
+    v = np.asarray(values, dtype=float)
+    n = v.shape[0]
+    code = np.zeros(n, dtype=np.int32)
+    reasons: dict[int, str] = {}
+    if screen is not None:
+        with np.errstate(all="ignore"):  # extreme values are screened out
+            first, reasons = screen(case_arrays(base, params, v))
+        code[:] = first
+        reasons = dict(reasons)
+    codes: dict[str, int] = {}
+    freq: list[np.ndarray] = []
+    factor: list[float] = []
+    rows: list[list[CheckResult]] = []
+    applies: list[bool] = []
+    for i in range(n):
+        if code[i] == 0:
+            system = case_system(base, params, v[i])
+            why = "" if system_screen is None else system_screen(system)
+            result = None
+            if not why:
+                try:
+                    result = analyse(system, damping)
+                except ValueError as exc:  # e.g. an air spring in tension
+                    why = str(exc)
+            if result is None:
+                code[i] = codes.setdefault(why, ANALYSIS_FAILED + len(codes))
+                reasons[int(code[i])] = why
+            else:
+                freq.append(result.modes.frequency_hz)
+                s = result.stability
+                factor.append(np.nan if s is None else float(s.load_factor))
+                if limits is not None:
+                    rows.append(design_checks(result, limits, seismic_case))
+                    applies.append(s is None or bool(s.stable))
+        if progress is not None:
+            progress(i + 1, n)
+    f = np.array(freq).reshape(-1, 6)
+    chunk = Chunk(code, reasons, f, np.array(factor, dtype=float))
+    if limits is not None:
+        names, passed, margin = _table(rows, applies)
+        chunk = replace(chunk, names=names, passed=passed, margin=margin)
+    return merge(params, v, [0], [chunk], keep=keep, checked=limits is not None)

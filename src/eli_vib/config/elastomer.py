@@ -13,9 +13,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from eli_vib.config.isolators import support_stiffness
-from eli_vib.design import StiffnessTable, System
+from eli_vib.design import STEEP_SLOPE, StiffnessTable, System
 from eli_vib.errors import FieldError
-from eli_vib.physics.elastomer import STEEP_SLOPE
 
 if TYPE_CHECKING:  # the models (pydantic) are not imported on a cache hit
     from eli_vib.config.models_base import Support
@@ -107,7 +106,7 @@ def doubts(system: System, where: Callable[[tuple[str | int, ...]], str]) -> lis
     ``where(path)`` gives ``file:line:col: field.path`` of a field path. A
     ratio below 1 (the mount softer than its static stiffness: is
     ``stiffness`` the catalogue's dynamic value?) and a table steeper than
-    ``f^STEEP_SLOPE`` (:data:`eli_vib.physics.elastomer.STEEP_SLOPE`: a
+    ``f^STEEP_SLOPE`` (:data:`eli_vib.design.STEEP_SLOPE`: a
     typing error, or a mount whose modes may have several natural
     frequencies; rubber stiffens about as ``f^0.05-0.3``) are warned, once
     per support.

@@ -20,10 +20,16 @@ from typing import Any
 
 import numpy as np
 
-from eli_vib.checks.batch import unsupported
+from eli_vib.checks.batch import FULL_CHECK_MAX, unsupported
 from eli_vib.config.bounds import MAX_COEFFICIENT, MAX_LENGTH, MAX_MASS
 from eli_vib.config.build import MIN_INERTIA, PlatformInput, read_platform, to_system
 from eli_vib.config.limits import read_limits
+from eli_vib.config.models_base import (
+    MAX_AIR_AREA,
+    MAX_AIR_VOLUME,
+    MIN_AIR_AREA,
+    MIN_AIR_VOLUME,
+)
 from eli_vib.design import CaseArrays, StudyBase, StudyParameter, System
 from eli_vib.errors import UsageError
 
@@ -75,14 +81,15 @@ def valid_paths(inp: PlatformInput) -> list[str]:
         out += [f"{s}.rotational_stiffness.{a}" for a in AXIS]
         out += [f"{s}.position[{j}]" for j in range(3)]
         out += [f"{s}.orientation[{j}]" for j in range(3)]
-        if ref != "*" and on_air:
+        if on_air and (ref != "*" or all(air)):
             out += [f"{s}.air.{name}" for name in AIR_FIELDS]
     return out
 
 
 AIR_FIELDS = ("volume", "area")
-"""An air spring's numbers a sensitivity can vary (``target`` ``air``,
-``component`` the index here)."""
+"""An air spring's numbers a study, tune or sensitivity can vary (``target``
+``air``, ``component`` the index here; ``supports[*].air.area`` where every
+support is an air spring)."""
 
 
 def _unknown(inp: PlatformInput, path: str, option: str, why: str = "") -> UsageError:
@@ -172,12 +179,14 @@ def resolve_path(
         target = "k" if field_name == "stiffness" else "kr"
         return StudyParameter(text, target, tuple(which), AXIS[axis], base, each)
     if field_name == "air" and len(rest) == 1 and rest[0] in AIR_FIELDS:
-        if t[1] == "*" or sup[int(t[1])].air is None:
-            raise _unknown(inp, path, option, "not an air spring (one support)")
+        springs = [sup[i].air for i in which]
+        if any(a is None for a in springs):
+            why = "not every support is an air spring" if t[1] == "*" else ""
+            raise _unknown(inp, path, option, why or "not an air spring")
         name = str(rest[0])
-        value = float(getattr(sup[int(t[1])].air, name))
+        base = tuple(float(getattr(a, name)) for a in springs)
         return StudyParameter(
-            text, "air", (int(t[1]),), AIR_FIELDS.index(name), (value,)
+            text, "air", tuple(which), AIR_FIELDS.index(name), base, each
         )
     if field_name in ("position", "orientation") and len(rest) == 1:
         j = rest[0]
@@ -189,11 +198,7 @@ def resolve_path(
 
 
 def study_base(inp: PlatformInput) -> StudyBase:
-    """What the cases vary from: the system, radii, support angles.
-
-    ``study`` and ``tune`` refuse air springs and stiffness tables
-    (:func:`refuse_unbatched`); ``modal --sensitivity`` takes them.
-    """
+    """What the cases vary from: the system, radii, support angles."""
     p = inp.platform
     r = p.body.radii_of_gyration
     radii = None if r is None else np.array([r.x, r.y, r.z])
@@ -203,27 +208,48 @@ def study_base(inp: PlatformInput) -> StudyBase:
     return StudyBase(to_system(p), radii, angles)
 
 
-def refuse_unbatched(system: System, command: str) -> None:
-    """Refuse a platform the batched kernel cannot evaluate (air, elastomer tables).
+def per_design(system: System) -> str:
+    """Why the batched kernel cannot evaluate this platform ("" when it can).
 
-    A ``UsageError`` that names ``command`` (``study``, ``tune``).
+    Air springs (their stiffness follows from the valves' statics) and
+    stiffness tables (each mode solved at its own frequency): ``study`` and
+    ``tune`` then run the full single-design analysis case by case.
     """
     names = system.support_names
-    instead = "check each design with eli-vib check"
     if system.air is not None:
         which = ", ".join(names[i] for i in system.air.index)
-        raise UsageError(
-            f"{command}: the batched kernel has no air springs (supports "
-            f"{which}: their stiffness follows from the valves' statics); "
-            f"{instead}"
-        )
+        return f"air springs (supports {which})"
     if system.dynamic:
         which = ", ".join(dict.fromkeys(names[t.support] for t in system.dynamic))
+        return f"dynamic: stiffness tables (supports {which})"
+    return ""
+
+
+def refuse_per_design_size(why: str, n_cases: int, command: str) -> None:
+    """Refuse a per-design study of more than ``FULL_CHECK_MAX`` cases."""
+    if why and n_cases > FULL_CHECK_MAX:
         raise UsageError(
-            f"{command}: the batched kernel has no frequency-dependent "
-            f"stiffness (supports {which} have dynamic: tables, whose modes are "
-            f"solved each at its own frequency); {instead}"
+            f"{command}: {n_cases:,} cases, more than the {FULL_CHECK_MAX:,} that "
+            f"are analysed one design at a time: the batched kernel has no {why}; "
+            "give fewer cases"
         )
+
+
+def screen_system(system: System) -> str:
+    """Why one case's System is no platform beyond :func:`screen` ("" if none).
+
+    An air spring's area or volume outside the bounds of the input.
+    """
+    air = system.air
+    if air is None:
+        return ""
+    for name, arr, lo, hi in (
+        ("area", air.area, MIN_AIR_AREA, MAX_AIR_AREA),
+        ("volume", air.volume, MIN_AIR_VOLUME, MAX_AIR_VOLUME),
+    ):
+        if not (np.isfinite(arr) & (arr >= lo) & (arr <= hi)).all():
+            return f"an air spring's {name} must be {lo:g} to {hi:g} (SI)"
+    return ""
 
 
 def check_overlap(params: Sequence[StudyParameter], option: str) -> None:
@@ -444,6 +470,8 @@ class StudyJob:
     limits: Any = None  # checks.Limits or None
     not_evaluated: tuple[str, ...] = ()
     inputs: tuple[str, ...] = ()
+    per_design: str = ""
+    """Why every case is analysed on its own (:func:`per_design`), or ""."""
 
 
 def build_study(
@@ -471,7 +499,7 @@ def build_study(
     kwargs = {} if note is None else {"note": note}
     inp = read_platform(platform, full=True, **kwargs)
     base = study_base(inp)
-    refuse_unbatched(base.system, "study")
+    why = per_design(base.system)
     if vary:
         parsed = [parse_vary(text, log) for text in vary]
         params = [resolve_path(inp, path, "--vary") for path, _ in parsed]
@@ -496,6 +524,7 @@ def build_study(
         values = samples(params, specs, n_samples, sampling, seed)
         tol = True
     check_overlap(params, "--vary" if vary else "--tolerance")
+    refuse_per_design_size(why, len(values), "study")
     limits = None
     inputs: list[str] = [inp.path] if inp.path else []
     skipped: tuple[str, ...] = ()
@@ -503,8 +532,9 @@ def build_study(
         limits, spectra = read_limits(inp, base.system, limits_file, seismic_case=False)
         inputs += [limits_file] if limits_file else []
         inputs += list(spectra)
-        skipped = tuple(unsupported(limits, base.system.load_rating is not None))
-    return StudyJob(inp, base, params, values, tol, limits, skipped, tuple(inputs))
+        if not why:  # case by case, every limit is evaluated
+            skipped = tuple(unsupported(limits, base.system.load_rating is not None))
+    return StudyJob(inp, base, params, values, tol, limits, skipped, tuple(inputs), why)
 
 
 def sensitivity_parameters(inp: PlatformInput) -> list[StudyParameter]:
@@ -555,6 +585,8 @@ def value_locations(inp: PlatformInput, p: StudyParameter) -> list[tuple[Any, ..
         return [("supports", "symmetric", p.target)]
     if not isinstance(inp.platform.supports, list):  # the symmetric stiffness
         return [("supports", "symmetric", "stiffness", axis)]
+    if p.target == "air":
+        return [("supports", i, "air", AIR_FIELDS[p.component]) for i in p.supports]
     key: Any = axis if p.target in ("k", "kr") else p.component
     return [("supports", i, _FIELD[p.target], key) for i in p.supports]
 

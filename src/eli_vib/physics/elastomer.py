@@ -44,7 +44,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from eli_vib import AXES
-from eli_vib.design import StiffnessTable, System
+from eli_vib.design import STEEP_SLOPE, StiffnessTable, System
 from eli_vib.physics.arrays import ComplexArray, FloatArray
 from eli_vib.physics.modal import Constraints, Modes, clusters, solve_modes
 from eli_vib.physics.rigid_body import (
@@ -527,14 +527,6 @@ def _solve_mode(
             "one natural frequency of this mode"
         )
     return f_root, modes, how, steps, head + tail_note
-
-
-STEEP_SLOPE = 1.0
-"""A table whose ``d ln ratio / d ln f`` reaches this somewhere may give a
-mode several natural frequencies: they are then looked for even where the
-iteration converges. Below it ``d ln f_j / d ln f`` stays below 1/2 (a
-mode's stiffness is at most all tabled), so ``f = f_j(K(f))`` has one root
-unless the load stiffness takes more than half of the mode's stiffness."""
 
 
 def steep(system: System) -> bool:
