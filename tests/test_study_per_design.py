@@ -306,3 +306,23 @@ def test_mass_tolerance_probability_of_instability_by_hand(tmp_path, capsys):
     assert 0 < unstable < n
     assert doc["stability"]["unstable"] == unstable
     assert doc["stability"]["probability"] == pytest.approx(unstable / n, abs=1e-12)
+
+
+def test_a_case_the_analysis_refuses_is_invalid(capsys):
+    # iso-A at y = -2 m: the CM leaves the valves' triangle, valve A would pull
+    args = ["study", AIR, "--vary", "supports[0].position[1]=-2:0.4:3"]
+    code, _, err = run(args, capsys)
+    assert code == 2
+    assert "case 1 (supports[0].position[1] = -2) makes no platform" in err
+    assert "cannot pull" in err and len(err.strip().splitlines()) == 1
+    code, out, err = run([*args, "--on-invalid", "skip", "--format", "json"], capsys)
+    assert code == 0, err
+    assert "2 invalid cases skipped" in err
+    doc = json.loads(out)
+    assert [c["frequency_hz"] is None for c in doc["cases"]] == [True, True, False]
+    # an area below the input's bound: the same bound, the same refusal
+    code, _, err = run(
+        ["study", AIR, "--vary", "supports[0].air.area=1e-7:1e-2:3"], capsys
+    )
+    assert code == 2
+    assert "an air spring's area must be 1e-06 to 5" in err
