@@ -57,8 +57,13 @@ DEFERRED_OK = {
 # validated (`check`, the schema): config.models re-exports them on first use.
 # config.records in config.models only for an acceleration written with a unit.
 # analysis.sensitivity (the derivatives) only for `modal --sensitivity`.
+# physics.elastomer, physics.elastomer_frf and analysis.loads in
+# analysis.modal only for a platform with stiffness tables or load ratings.
 DEFERRED_MODULES = {
     "eli_vib.analysis.sensitivity",
+    "eli_vib.analysis.loads",
+    "eli_vib.physics.elastomer",
+    "eli_vib.physics.elastomer_frf",
     "eli_vib.config.loader",
     "eli_vib.config.models",
     "eli_vib.config.models_limits",

@@ -334,24 +334,23 @@ def test_tune_never_returns_an_unstable_design(tmp_path, capsys) -> None:
     assert after["value"] == pytest.approx(4 * kz * B * B / (M * G * H), rel=1e-9)
 
 
-def test_study_and_tune_refuse_air_springs_and_tables(capsys) -> None:
-    for config, what in (
-        ("configs/optical-table-air.yaml", "no air springs"),
-        ("configs/machine-on-rubber.yaml", "no frequency-dependent stiffness"),
-    ):
-        for command, flag in (("study", "--vary"), ("tune", "--free")):
-            code, _, err = run(
-                [
-                    command,
-                    config,
-                    flag,
-                    "body.mass=100:200" + (":3" if flag == "--vary" else ""),
-                ],
-                capsys,
-            )
-            assert code == 2, err
-            assert f"{command}: the batched kernel has {what}" in err
-            assert len(err.strip().splitlines()) == 1
+def test_study_of_air_springs_and_tables_goes_design_by_design(capsys) -> None:
+    # the batched kernel has neither: each case by the full analysis, up to
+    # 1,000 cases; beyond, one line that says why
+    for config in ("configs/optical-table-air.yaml", "configs/machine-on-rubber.yaml"):
+        code, out, err = run(
+            ["study", config, "--vary", "body.mass=800:1200:3", "--format", "json"],
+            capsys,
+        )
+        assert code == 0, err
+        doc = json.loads(out)
+        assert len(doc["cases"]) == 3
+        code, _, err = run(
+            ["study", config, "--vary", "body.mass=800:1200:1001"], capsys
+        )
+        assert code == 2, err
+        assert "1,001 cases, more than the 1,000" in err
+        assert len(err.strip().splitlines()) == 1
 
 
 def test_support_load_limits_are_checked_case_by_case_or_listed(tmp_path, capsys):

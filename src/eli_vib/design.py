@@ -371,6 +371,7 @@ STUDY_TARGETS = (
     "kr",
     "position",
     "orientation",
+    "air",
 )
 """What a study parameter sets (see :class:`StudyParameter`)."""
 
@@ -389,7 +390,8 @@ class StudyParameter:
         (``component`` 0-5: xx, yy, zz, xy, xz, yz), the symmetric layout's
         ``a``, ``b``, ``h``, a support's stiffness ``k`` or rotational
         stiffness ``kr`` (``component`` the own axis), ``position``
-        (``component`` the coordinate) or ``orientation`` angle [deg].
+        (``component`` the coordinate), ``orientation`` angle [deg] or an
+        air spring's ``air`` (``component`` 0 volume, 1 area).
     supports : tuple of int
         The supports it sets (all four for the symmetric layout's
         stiffness); empty for the body and a, b, h.

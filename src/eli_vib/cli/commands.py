@@ -332,11 +332,10 @@ def seismic(platform: str | None, fmt: str, output: str | None, **kw: Any) -> No
 def study(platform: str | None, fmt: str, output: str | None, **kw: Any) -> None:
     """Parameter grids and tolerance studies of PLATFORM, many designs at once.
 
-    Every case gets its six natural frequencies and, with limits, its verdict
-    and its worst margin (frequency, mode, avoid, separation, decoupling and
-    static checks; up to 1,000 cases, the response, support force and
-    seismic checks too). Without PLATFORM, uses ./eli-vib.yaml, else the
-    built-in example.
+    Every case: its frequencies, load factor and, with limits, verdict and
+    worst margin (up to 1,000 cases every check; beyond, those on arrays;
+    air springs, stiffness tables: up to 1,000, one design at a time).
+    Without PLATFORM, uses ./eli-vib.yaml, else the built-in example.
     """
     plot = kw.pop("plot_file")
     kw.update(progress=True, guard=guards(output, plot), note=note)
@@ -351,9 +350,9 @@ def tune(platform: str | None, tuned_file: str | None, fmt: str, **kw: Any) -> N
     """Values of PLATFORM's numbers that pass every check with the largest margin.
 
     Differential evolution (seeded, reproducible) over the --free bounds on
-    the worst-case margin of the frequency, mode, avoid, separation,
-    decoupling and static checks; every check of the limits is then run on
-    the tuned design. Exit 1 when no values inside the bounds pass.
+    the worst margin of the checks on arrays (air springs, stiffness tables:
+    every check, one design at a time); every check is then run on the
+    tuned design. Exit 1 when no values inside the bounds pass.
     """
     kw.update(progress=True, guard=guards(tuned_file), note=note)
     run = api.tune(platform, rewrite_check=tuned_file is not None, **kw)
