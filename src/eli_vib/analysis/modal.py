@@ -162,27 +162,27 @@ def analyse(system: System, damping: Damping = NO_DAMPING) -> ModalResult:
     """
     m, k_e, c = matrices(system)
     constraints = support_constraints(system)
-    elastic = solve_modes(m, k_e, constraints)
+    # the directions the supports leave free, by geometry: the statics need
+    # them before the modes (whose stiffness holds the statics' load term)
+    free = free_directions(constraints, list(range(6)))
     weight = system.mass * STANDARD_GRAVITY
     warnings: list[str] = []
     q0: np.ndarray | None
     reactions: np.ndarray | None
     try:
-        q0, reactions = static_state(
-            system, m, k_e, constraints, elastic.shapes[:, elastic.rigid]
-        )
+        q0, reactions = static_state(system, m, k_e, constraints, free)
     except ValueError:
         q0 = reactions = None
     k_g = np.zeros((6, 6)) if reactions is None else load_stiffness(system, reactions)
-    k, modes = k_e, elastic
+    k = k_e
     if system.gravity_stiffness and np.any(k_g):
         k = k_e + k_g
         constraints = replace(constraints, load=k_g)
-        modes = solve_modes(m, k, constraints)
+    modes = solve_modes(m, k, constraints)
     groups = dof_groups(m, k)
     stability = None
     if reactions is not None:
-        stability = assess(system, elastic, modes, k_e, k_g, m, constraints)
+        stability = assess(system, free, modes, k_e, k_g, m, constraints)
     info = None
     if system.dynamic:  # elastomer mounts: each mode at its own frequency
         # deferred: only a platform with stiffness tables needs it
@@ -286,7 +286,7 @@ def system_load_factor(system: System) -> float:
     try:  # a moved layout may have no levelled equilibrium (air springs)
         m, k_e, _ = matrices(system)
         constraints = support_constraints(system)
-        free = free_directions(constraints, list(range(6)))
+        free = free_directions(constraints, list(range(6)))  # as in analyse
         _, reactions = static_state(system, m, k_e, constraints, free)
     except ValueError:
         return math.nan
@@ -296,21 +296,27 @@ def system_load_factor(system: System) -> float:
 
 def assess(
     system: System,
-    elastic: Modes,
+    free: np.ndarray,
     modes: Modes,
     k_e: np.ndarray,
     k_g: np.ndarray,
     m: np.ndarray,
     constraints: Constraints,
 ) -> stab.Stability:
-    """Stability of a platform: load factor, diverging motions, advice."""
-    free = elastic.shapes[:, elastic.rigid]
+    """Stability of a platform: load factor, diverging motions, advice.
+
+    ``free`` spans the directions the supports leave free; ``modes`` are the
+    platform's (with the load stiffness when ``system.gravity_stiffness``).
+    """
     factor = float(load_factor(k_e, k_g, free if free.shape[1] else None))
-    total = modes
-    if not system.gravity_stiffness and factor <= 1.0:
+    total = modes if constraints.load is not None else None
+    if total is None and factor <= 1.0:
         # name the diverging motions even when the modes leave gravity out
         total = solve_modes(m, k_e + k_g, replace(constraints, load=k_g))
-    unstable = stab.unstable_modes(total)
+    unstable = () if total is None else stab.unstable_modes(total)
+    lowering = 0.0
+    if total is not None:
+        lowering = stab.lowering(stab.frequencies_hz(m, k_e), total)
     stable = factor > 1.0 and not unstable
     height = spacing = None
     if factor < stab.ADVICE_BELOW:
@@ -321,7 +327,7 @@ def assess(
         stable=stable,
         load_factor=factor,
         unstable_modes=unstable,
-        lowering=stab.lowering(elastic, total) if total is not elastic else 0.0,
+        lowering=lowering,
         stiffness_factor=1.0 / factor if factor > 0 else math.inf,
         height_m=stab.cm_height(system),
         critical_height_m=height,

@@ -168,11 +168,35 @@ def unstable_modes(modes: Modes) -> tuple[UnstableMode, ...]:
     )
 
 
-def lowering(elastic: Modes, total: Modes) -> float:
-    """Largest relative drop of the ascending frequencies by the load stiffness."""
-    fe = np.sort(elastic.omega[~elastic.rigid])
-    ft = np.sort(total.omega[~total.rigid])
-    if fe.size != ft.size or fe.size == 0:
+FREE_RTOL = 1e-13
+"""Eigenvalues below this fraction of the largest are free directions (0 Hz)
+in :func:`frequencies_hz` (as in :mod:`eli_vib.physics.batch`)."""
+
+
+def frequencies_hz(m: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """The six natural frequencies of ``(M, K)``, ascending [Hz] (no shapes).
+
+    For the comparison of :func:`lowering` only: the modes themselves come
+    from :func:`eli_vib.physics.modal.solve_modes`.
+    """
+    lower = np.linalg.cholesky(m)
+    a = np.linalg.solve(lower, np.linalg.solve(lower, k).T)
+    lam = np.linalg.eigvalsh(0.5 * (a + a.T))
+    lam = np.where(lam <= FREE_RTOL * np.max(np.abs(lam)), 0.0, lam)
+    return np.asarray(np.sqrt(lam) / (2.0 * np.pi))
+
+
+def lowering(elastic_hz: np.ndarray, total: Modes) -> float:
+    """Largest relative drop of the ascending frequencies by the load stiffness.
+
+    ``elastic_hz``: the six frequencies of the supports' stiffness alone,
+    ascending (free directions 0); ``total``: the modes with the load
+    stiffness. The frequencies are paired in ascending order above the
+    free modes of ``total``.
+    """
+    ft = np.sort(total.frequency_hz[~total.rigid])
+    fe = np.sort(np.asarray(elastic_hz, dtype=float))[len(elastic_hz) - ft.size :]
+    if ft.size == 0:
         return 0.0
     with np.errstate(divide="ignore", invalid="ignore"):
         drop = np.where(fe > 0, 1.0 - ft / fe, 0.0)
