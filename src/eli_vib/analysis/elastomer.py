@@ -185,10 +185,7 @@ def modal_values(result: ModalResult) -> tuple[FloatArray, FloatArray]:
     ValueError
         Where the approximation is not defensible (:func:`modal_problem`).
     """
-    modes, info = mode_info(result)
-    problem = modal_problem(info)
-    if problem:
-        raise ValueError(problem)
+    modes, info = defensible_modes(result)
     return np.asarray(modes.omega, dtype=float), np.asarray(0.5 * info.table_loss)
 
 
@@ -230,6 +227,15 @@ def table_force_rows(result: ModalResult) -> FloatArray:
     return np.asarray(out)
 
 
+def defensible_modes(result: ModalResult) -> tuple[Modes, el.DynamicModes]:
+    """:func:`mode_info`, refused (ValueError) where :func:`modal_problem` says."""
+    modes, info = mode_info(result)
+    problem = modal_problem(info)
+    if problem:
+        raise ValueError(problem)
+    return modes, info
+
+
 def modal_problem(info: el.DynamicModes) -> str | None:
     """Why the modal approximation is refused, or None."""
     if not info.defined:
@@ -267,10 +273,7 @@ def equivalent_matrices(result: ModalResult) -> tuple[FloatArray, FloatArray]:
     ValueError
         Where the approximation is not defensible (:func:`modal_problem`).
     """
-    modes, info = mode_info(result)
-    problem = modal_problem(info)
-    if problem:
-        raise ValueError(problem)
+    modes, info = defensible_modes(result)
     m = result.mass_matrix
     p = el.orthonormal_shapes(m, modes.shapes)
     lam = modes.omega**2

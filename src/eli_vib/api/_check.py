@@ -20,7 +20,6 @@ from eli_vib.config.seismic import limits_case, resolve
 from eli_vib.config.simulate import build
 from eli_vib.design import Design
 from eli_vib.errors import EliVibError, InputError, UsageError
-from eli_vib.physics.elastomer_frf import DynamicResponseModel
 from eli_vib.report import check as report
 from eli_vib.report.check import FileReport
 from eli_vib.report.common import to_json
@@ -165,7 +164,7 @@ def _one(
     warnings = [w for w in result.warnings if not w.startswith(UNSTABLE_WARNING)]
     warnings += job.warnings
     model = result.__dict__.get("response_model")  # built only if a check used it
-    if isinstance(model, DynamicResponseModel):  # stiffness tables: their range
+    if model is not None:  # stiffness tables: the range their checks used
         warnings += model.notes("the frequency-domain checks")
     source = job.design.source
     if several:  # say which file each warning is about
@@ -178,9 +177,10 @@ def _one(
 
 
 HISTORY_NUMBERS = 20_000_000
-"""Most samples (steps x support axes) of the support forces kept for the
-exact extremes of a ``simulate:`` run's loads (160 MB); beyond, the run keeps
-no history and the loads are bounded by ``+-`` the peak force."""
+"""Most samples (steps x channels) of a ``simulate:`` run on elastomer mounts
+kept for its support loads (160 MB); beyond, the run keeps no history and
+those loads are not reported. Other platforms need no history: every series
+keeps its signed extremes."""
 
 
 def _simulation(
@@ -196,8 +196,12 @@ def _simulation(
     spec = design.simulate
     inputs.extend(g.file for g in spec.ground)
     job = build(design, result.modes.frequency_hz, spec, note=note)
+    # every series keeps its signed extremes; only the load change of
+    # elastomer mounts is made from the motion's history
     channels = 18 + 6 * len(design.system.points) + 6 * len(design.system.support_names)
-    keep = (job.n_steps + 1) * channels <= HISTORY_NUMBERS
+    keep = bool(design.system.dynamic) and (
+        (job.n_steps + 1) * channels <= HISTORY_NUMBERS
+    )
     try:
         return time_history(
             design,

@@ -153,6 +153,14 @@ class ResponseModel:
     solved: tuple[_Solved, ...] = ()
     floor_load: ComplexArray | None = None
 
+    def notes(self, what: str = "the response") -> list[str]:
+        """What the evaluations so far say about the model's range (none here).
+
+        The model of a platform on stiffness tables says which tables they
+        went beyond (:mod:`eli_vib.physics.elastomer_frf`).
+        """
+        return []
+
     @property
     def classical(self) -> bool:
         """True when damping is classical (modal superposition only)."""
