@@ -29,6 +29,7 @@ from eli_vib.checks.specs import (
     KINDS,
     MIN_LOAD_FACTOR,
     AvoidBand,
+    BandResult,
     CheckResult,
     GroundCheck,
     HumanCheck,
@@ -39,6 +40,7 @@ from eli_vib.checks.specs import (
     SeismicPointCheck,
     SupportForceCheck,
     SupportLoadCheck,
+    WeightedAxes,
 )
 from eli_vib.checks.stability import responds, stability_check
 from eli_vib.checks.static import deflection_check, tension_checks
@@ -192,6 +194,7 @@ __all__ = [
     "KINDS",
     "MIN_LOAD_FACTOR",
     "AvoidBand",
+    "BandResult",
     "CheckResult",
     "GroundCheck",
     "GroundResponse",
@@ -203,6 +206,7 @@ __all__ = [
     "SeismicPointCheck",
     "SupportForceCheck",
     "SupportLoadCheck",
+    "WeightedAxes",
     "all_checks",
     "ground_response",
     "human_response",

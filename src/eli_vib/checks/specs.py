@@ -63,6 +63,113 @@ seated person: ISO 2631-1 clause 8.2.3 (comfort) and 7.2.3 (health)."""
 """Valid :attr:`HumanCheck.weighting` values."""
 
 
+def _same(a: np.ndarray, b: np.ndarray) -> bool:
+    return a.shape == b.shape and bool(np.array_equal(a, b, equal_nan=True))
+
+
+@dataclass(frozen=True, eq=False)
+class BandResult:
+    """Per-band numbers of a ground check on one point axis (what it compared).
+
+    The check's value and limit are those of the governing band, the argmax
+    of :attr:`ratio` (:attr:`governing`).
+
+    Attributes
+    ----------
+    centre_hz : ndarray, shape (n,)
+        Nominal centres of the compared bands (those inside the criterion's
+        range) [Hz].
+    floor : ndarray, shape (n,)
+        The floor's band RMS velocity along the same axis as the response
+        [m/s]; nan where the floor has no input on that axis.
+    response : ndarray, shape (n,)
+        The point's band RMS velocity along :attr:`axis` [m/s]; inf where an
+        undamped resonance makes it unbounded.
+    limit : ndarray, shape (n,)
+        The criterion's RMS velocity at the band centres [m/s].
+    axis : str
+        The point axis (``"x"``, ``"y"`` or ``"z"``).
+    criterion : str
+        The criterion curve (``"VC-E"``).
+    group : int
+        Index of the ground check in :attr:`Limits.ground` (the charts draw
+        the axes of one check in one panel).
+    """
+
+    centre_hz: np.ndarray
+    floor: np.ndarray
+    response: np.ndarray
+    limit: np.ndarray
+    axis: str
+    criterion: str
+    group: int = 0
+
+    def __post_init__(self) -> None:
+        """Store float arrays of one length."""
+        for what in ("centre_hz", "floor", "response", "limit"):
+            object.__setattr__(self, what, np.asarray(getattr(self, what), float))
+        if not (
+            self.centre_hz.ndim == 1
+            and self.centre_hz.shape
+            == self.floor.shape
+            == self.response.shape
+            == self.limit.shape
+        ):
+            raise ValueError("band results need 1-D arrays of one length")
+
+    @property
+    def ratio(self) -> np.ndarray:
+        """The ratio response / limit per band [-] (inf where the response is)."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return self.response / self.limit
+
+    @property
+    def governing(self) -> int:
+        """Index of the band with the largest ratio (the check's value)."""
+        return int(np.argmax(self.ratio))
+
+    def __eq__(self, other: object) -> bool:
+        """Equal fields (arrays element by element, nan equal to nan)."""
+        if not isinstance(other, BandResult):
+            return NotImplemented
+        return (self.axis, self.criterion, self.group) == (
+            other.axis,
+            other.criterion,
+            other.group,
+        ) and all(
+            _same(getattr(self, w), getattr(other, w))
+            for w in ("centre_hz", "floor", "response", "limit")
+        )
+
+    def __hash__(self) -> int:
+        """Hash of the scalars and the band centres."""
+        return hash((self.axis, self.criterion, self.group, self.centre_hz.tobytes()))
+
+
+@dataclass(frozen=True)
+class WeightedAxes:
+    """The per-axis weighted values of an ISO 2631 check (what it combined).
+
+    Attributes
+    ----------
+    axes : tuple of str
+        The axes weighted (``("z",)`` for Wk, ``("x", "y")`` for Wd, ...).
+    weightings : tuple of str
+        The weighting of each axis (``"Wd"``, ``"Wk"``, ``"Wm"``).
+    a_w : tuple of float
+        The weighted RMS acceleration of each axis [m/s^2] (before any factor
+        k).
+    k : tuple of float or None
+        The multiplying factors of the vibration total value, per axis
+        (``total`` only); None: the check takes the worst axis.
+    """
+
+    axes: tuple[str, ...]
+    weightings: tuple[str, ...]
+    a_w: tuple[float, ...]
+    k: tuple[float, ...] | None = None
+
+
 @dataclass(frozen=True)
 class CheckResult:
     """Outcome of one check instance.
@@ -91,6 +198,10 @@ class CheckResult:
     case : str or None
         The load case that governs the value (``"static"``, ``"seismic,
         X+0.3Z"``, ``"simulate"``, ...), where a check looks at several.
+    bands : BandResult or None
+        A ground check's per-band numbers (None for other kinds).
+    weighted : WeightedAxes or None
+        A human (ISO 2631) check's per-axis weighted values.
     """
 
     name: str
@@ -101,6 +212,8 @@ class CheckResult:
     detail: str
     kind: str
     case: str | None = None
+    bands: BandResult | None = None
+    weighted: WeightedAxes | None = None
 
     def __post_init__(self) -> None:
         """Store plain ``bool`` and ``float`` (not numpy scalars)."""

@@ -9,7 +9,7 @@ words the verdicts.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
@@ -17,7 +17,14 @@ import numpy.typing as npt
 from eli_vib import AXES
 from eli_vib.analysis.modal import ModalResult
 from eli_vib.checks.common import num, upper_margin
-from eli_vib.checks.specs import CheckResult, GroundCheck, HumanCheck, Limits
+from eli_vib.checks.specs import (
+    BandResult,
+    CheckResult,
+    GroundCheck,
+    HumanCheck,
+    Limits,
+    WeightedAxes,
+)
 from eli_vib.physics import criteria
 from eli_vib.physics.comfort import weighted_acceleration
 from eli_vib.physics.ground import GROUND_N_SUB, band_velocity_rms
@@ -44,6 +51,8 @@ class GroundResponse:
         -1 where the band is bounded.
     undamped_hz : ndarray, shape (n_point_axes, n_bands)
         Its natural frequency [Hz] (nan where bounded).
+    floor_rms : dict of str to ndarray, shape (n_bands,)
+        Per ground axis: the floor's RMS velocity in the checked bands [m/s].
     """
 
     bands_hz: FloatArray
@@ -51,6 +60,11 @@ class GroundResponse:
     limit_rms: FloatArray
     undamped_mode: npt.NDArray[np.intp]
     undamped_hz: FloatArray
+    floor_rms: dict[str, FloatArray] = field(default_factory=dict)
+
+    def floor_along(self, axis: str) -> FloatArray:
+        """The floor's band RMS velocity along ``axis`` (nan: no input there)."""
+        return self.floor_rms.get(axis, np.full(self.bands_hz.size, np.nan))
 
 
 def ground_response(
@@ -109,8 +123,14 @@ def ground_response(
         n_sub,
         result.ground_cache,
     )
+    floor = {g: check.ground_rms[g][inside] for g in check.ground_axes}
     return GroundResponse(
-        nominal, bands.velocity_rms, limit, bands.undamped_mode, bands.undamped_hz
+        nominal,
+        bands.velocity_rms,
+        limit,
+        bands.undamped_mode,
+        bands.undamped_hz,
+        floor,
     )
 
 
@@ -138,7 +158,7 @@ def um_s(value: float) -> str:
 def ground_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
     """Each point axis below its criterion curve in every band it defines."""
     out = []
-    for check in limits.ground:
+    for group, check in enumerate(limits.ground):
         resp = ground_response(result, check)
         crit = check.criterion
         for ia, a in enumerate(check.point_axes):
@@ -159,8 +179,10 @@ def ground_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
                 )
                 continue
             v = resp.velocity_rms[ia]
-            ratio = v / resp.limit_rms
-            b = int(np.argmax(ratio))
+            per_band = BandResult(
+                resp.bands_hz, resp.floor_along(a), v, resp.limit_rms, a, crit, group
+            )
+            b = per_band.governing
             value, limit = float(v[b]), float(resp.limit_rms[b])
             band = f"{num(float(resp.bands_hz[b]))} Hz band"
             if resp.undamped_mode[ia, b] >= 0:
@@ -170,7 +192,16 @@ def ground_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
                     f"(mode {j + 1}) inside the {band}: response unbounded"
                 )
                 out.append(
-                    CheckResult(name, False, math.inf, limit, None, detail, "ground")
+                    CheckResult(
+                        name,
+                        False,
+                        math.inf,
+                        limit,
+                        None,
+                        detail,
+                        "ground",
+                        bands=per_band,
+                    )
                 )
                 continue
             passed = bool(np.all(v <= resp.limit_rms))
@@ -197,6 +228,7 @@ def ground_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
                     upper_margin(value, limit),
                     detail,
                     "ground",
+                    bands=per_band,
                 )
             )
     return out
@@ -210,11 +242,40 @@ _HUMAN_WHAT = {
 }
 
 
+_HUMAN_AXES = {
+    "Wk": (("z", "Wk"),),
+    "Wd": (("x", "Wd"), ("y", "Wd")),
+    "Wm": (("x", "Wm"), ("y", "Wm"), ("z", "Wm")),
+    "total": (("x", "Wd"), ("y", "Wd"), ("z", "Wk")),
+}
+"""The axes each weighting looks at, and the weighting of each."""
+
+
+def weighted_axes(check: HumanCheck, amplitude: FloatArray) -> WeightedAxes:
+    """Each axis's weighted RMS acceleration from the point's amplitudes.
+
+    ``amplitude`` is the acceleration amplitude along x, y, z [m/s^2] (the
+    second return of :func:`human_response`).
+    """
+    pairs = _HUMAN_AXES[check.weighting]
+    a_w = tuple(
+        float(
+            criteria.weighted_rms_harmonic(
+                w, check.frequency_hz, amplitude[AXES.index(a)]
+            )
+        )
+        for a, w in pairs
+    )
+    k = check.factors if check.weighting == "total" else None
+    return WeightedAxes(tuple(a for a, _ in pairs), tuple(w for _, w in pairs), a_w, k)
+
+
 def human_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
     """ISO 2631 weighted acceleration of each point below its limit."""
     out = []
     for check in limits.human:
-        value, _ = human_response(result, check)
+        value, amplitude = human_response(result, check)
+        per_axis = weighted_axes(check, amplitude)
         name = f"human: {check.point} ({check.weighting}, {num(check.frequency_hz)} Hz)"
         what = _HUMAN_WHAT[check.weighting]
         if check.weighting == "total":
@@ -226,7 +287,11 @@ def human_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
                 f"{what} at {num(check.frequency_hz)} Hz is unbounded: the "
                 "excitation is at an undamped resonance"
             )
-            out.append(CheckResult(name, False, value, limit, None, detail, "human"))
+            out.append(
+                CheckResult(
+                    name, False, value, limit, None, detail, "human", weighted=per_axis
+                )
+            )
             continue
         passed = value <= limit
         word = "within" if passed else "above"
@@ -260,6 +325,7 @@ def human_checks(result: ModalResult, limits: Limits) -> list[CheckResult]:
                 upper_margin(value, limit),
                 detail,
                 "human",
+                weighted=per_axis,
             )
         )
     return out
