@@ -59,7 +59,9 @@ DEFERRED_OK = {
 # analysis.sensitivity (the derivatives) only for `modal --sensitivity`.
 # physics.elastomer, physics.elastomer_frf and analysis.loads in
 # analysis.modal only for a platform with stiffness tables or load ratings.
+# design.runs (the sweep, simulate and study specifications) when first named.
 DEFERRED_MODULES = {
+    "eli_vib.design.runs",
     "eli_vib.analysis.sensitivity",
     "eli_vib.analysis.loads",
     "eli_vib.physics.elastomer",
@@ -111,6 +113,18 @@ def imports(path: Path, *, top_level_only: bool) -> list[tuple[str, int]]:
     return out
 
 
+def type_checking_lines(path: Path) -> set[int]:
+    """Lines of the imports inside ``if TYPE_CHECKING:`` blocks (types only)."""
+    lines = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            for inner in node.body:
+                for sub in ast.walk(inner):
+                    if isinstance(sub, (ast.Import, ast.ImportFrom)):
+                        lines.add(sub.lineno)
+    return lines
+
+
 @pytest.mark.parametrize("path", modules(), ids=name_of)
 def test_module_opens_with_a_one_line_docstring(path):
     doc = ast.get_docstring(ast.parse(path.read_text(encoding="utf-8")))
@@ -146,10 +160,7 @@ def test_imports_are_at_the_top(path):
         if (target, line) in top:
             continue
         # TYPE_CHECKING blocks and deliberately deferred heavy imports
-        source = path.read_text(encoding="utf-8").splitlines()
-        guarded = any(
-            "TYPE_CHECKING" in source[i] for i in range(max(0, line - 3), line)
-        )
+        guarded = line in type_checking_lines(path)
         deferred = target.split(".")[0] in DEFERRED_OK or target in DEFERRED_MODULES
         assert guarded or deferred, f"{me}:{line} {target}"
 

@@ -18,17 +18,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from eli_vib import DOF_NAMES
+from eli_vib import design as specs  # its run specs load when first built
 from eli_vib.config import cache, elastomer, isolators
 from eli_vib.config.bounds import MAX_AMPLITUDE, MAX_FREQUENCY_HZ, low_ag_doubt
 from eli_vib.design import (
     Damping,
     Design,
     Drive,
-    Grid,
-    GroundRecord,
-    Pulse,
     SeismicSpec,
-    SimulateSpec,
     StiffnessTable,
     SymmetricLayout,
     System,
@@ -40,6 +37,7 @@ from eli_vib.files import decode, display_name, read_bytes
 if TYPE_CHECKING:
     from eli_vib.config import models
     from eli_vib.config.loader import Document
+    from eli_vib.design import Grid, SimulateSpec
 from eli_vib.physics.rigid_body import (
     matrices,
     rotation_matrix,
@@ -442,7 +440,7 @@ def to_simulate(
             raise FieldError(
                 (*base, "ground", i, "axis"), f"axis {g.axis} has a record already"
             )
-        ground.append(GroundRecord(str(file), g.axis, g.scale, g.units))
+        ground.append(specs.GroundRecord(str(file), g.axis, g.scale, g.units))
     pulse = None
     if section.pulse is not None:
         p = section.pulse
@@ -451,9 +449,9 @@ def to_simulate(
             raise FieldError(
                 (*base, "pulse", "at"), "a torque has no point: drop 'at' or use F"
             )
-        pulse = Pulse(p.shape, p.force, p.amplitude, p.duration, r)
+        pulse = specs.Pulse(p.shape, p.force, p.amplitude, p.duration, r)
     initial = section.initial
-    return SimulateSpec(
+    return specs.SimulateSpec(
         ground=tuple(ground),
         pulse=pulse,
         x0=None if initial is None else _dof_vector(initial.displacement.items()),
@@ -665,7 +663,7 @@ def sweep_drives(
 def sweep_grid(opt: SweepOptions) -> Grid:
     """The frequency grid of the sweep options (checked)."""
     check_sweep_options(opt)
-    return Grid(opt.f_from_hz, opt.f_to_hz, opt.points, opt.log)
+    return specs.Grid(opt.f_from_hz, opt.f_to_hz, opt.points, opt.log)
 
 
 # --- limits -> check specs --------------------------------------------------
