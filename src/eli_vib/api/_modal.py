@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -13,6 +14,7 @@ from eli_vib.api._common import Note, Source, file_of, path_of, tell, warn
 from eli_vib.config.build import load_design, read_platform, to_design
 from eli_vib.design import Design
 from eli_vib.errors import UsageError
+from eli_vib.report import charts_modal, figures
 from eli_vib.report import modal as report
 from eli_vib.report.common import to_json
 
@@ -95,6 +97,34 @@ class ModalRun:
         if self.sensitivity is not None:
             text += report.sensitivity_table(self.result, self.sensitivity, color=color)
         return text
+
+    def figure(self) -> Any:
+        """The mode shapes: each mode in three views (a matplotlib Figure).
+
+        See :func:`eli_vib.report.charts_modal.modes_figure`; needs
+        matplotlib (``eli-vib[plot]``).
+        """
+        return charts_modal.modes_figure(self.result, self.design)
+
+    def model_figure(self) -> Any:
+        """The model in three views: supports (with their static loads), points, CM.
+
+        See :func:`eli_vib.report.charts_modal.model_figure`; needs matplotlib.
+        """
+        return charts_modal.model_figure(self.design, self.result)
+
+    def plot(self, path: str | Path) -> Path:
+        """Draw the mode shapes (:meth:`figure`) to ``path`` (.png or .svg).
+
+        Raises
+        ------
+        ValueError
+            If the suffix is neither ``.png`` nor ``.svg`` (before drawing).
+        ImportError
+            Without matplotlib.
+        """
+        figures.plot_format(path)  # a wrong suffix fails before the drawing
+        return figures.save(self.figure(), path)
 
 
 def modal(
