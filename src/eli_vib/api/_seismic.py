@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
 
 from eli_vib.analysis import modal as modal_analysis  # called as .modal: patchable
 from eli_vib.analysis.seismic import SeismicResult
@@ -20,9 +22,11 @@ from eli_vib.api._common import (
 )
 from eli_vib.api._modal import load
 from eli_vib.config.seismic import from_flags, resolve
-from eli_vib.design import Design
+from eli_vib.design import Design, SeismicCase
 from eli_vib.errors import UsageError
+from eli_vib.report import figures
 from eli_vib.report import seismic as report
+from eli_vib.report.charts_seismic import seismic_figure  # matplotlib when drawing
 from eli_vib.report.common import to_json
 
 
@@ -36,11 +40,34 @@ class SeismicRun:
     """Per-mode values and the combined peaks (DOF, points, supports, base shear)."""
     inputs: tuple[str | None, ...]
     """The files read (an output must not replace them)."""
+    case: SeismicCase | None = None
+    """The spectra of each direction and the rules (None: no picture)."""
 
     @property
     def source(self) -> str:
         """Where the design came from."""
         return self.design.source
+
+    def figure(self) -> Any:
+        """The design spectra used, each mode's period marked with its Sa.
+
+        See :func:`eli_vib.report.charts_seismic.seismic_figure`.
+
+        Raises
+        ------
+        ImportError
+            Without matplotlib.
+        """
+        if self.case is None:
+            raise ValueError("this SeismicRun holds no spectra to draw")
+        return seismic_figure(
+            self.result, self.case.spectra, self.design.title, self.source
+        )
+
+    def plot(self, path: str | Path) -> None:
+        """Draw :meth:`figure` to ``path`` (.png or .svg; matplotlib)."""
+        figures.plot_format(path)  # a wrong suffix before any drawing
+        figures.save(self.figure(), path)
 
     def to_json(self) -> str:
         """The JSON document of ``eli-vib seismic --format json``."""
@@ -150,4 +177,4 @@ def seismic(
     except ValueError as exc:  # a period outside a spectrum table
         raise UsageError(str(exc)) from None
     tell(note, result.warnings)
-    return SeismicRun(design, result, inputs)
+    return SeismicRun(design, result, inputs, case)
