@@ -44,11 +44,44 @@ INERTIA_ENTRIES = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
 """``inertia`` components: xx, yy, zz, xy, xz, yz."""
 
 
+@dataclass(frozen=True)
+class ScaledParameter(StudyParameter):
+    """A factor on every number a path names (``PATH*=LO:HI``).
+
+    The value of a case is the factor: each support's number is its file
+    value (``base``) times it, so their differences are kept (a batch of
+    mounts softer or stiffer together). One column (``each`` is False).
+    """
+
+    @property
+    def label(self) -> str:
+        """The column's name: the path and ``*`` (``supports[*].stiffness.z*``)."""
+        return f"{self.path}*"
+
+
+def is_scaled(p: StudyParameter) -> bool:
+    """A factor on the file's values (:class:`ScaledParameter`)."""
+    return isinstance(p, ScaledParameter)
+
+
+def set_values(p: StudyParameter, one: np.ndarray) -> np.ndarray:
+    """The numbers a one-column parameter sets in each case, per support.
+
+    (N, len(supports)) each support's file value times the factor, or
+    (N, 1) the value itself (the same for every support: broadcast).
+    """
+    if is_scaled(p):
+        return one[:, None] * np.asarray(p.base, dtype=float)[None, :]
+    return one[:, None]
+
+
 def column_names(params: Sequence[StudyParameter]) -> list[str]:
     """The name of each value column: a ``[*]`` tolerance has one per support."""
     out = []
     for p in params:
-        if p.each:
+        if is_scaled(p):
+            out.append(f"{p.path}*")
+        elif p.each:
             out += [p.path.replace("[*]", f"[{i}]") for i in p.supports]
         else:
             out.append(p.path)
@@ -110,6 +143,8 @@ def case_arrays(
         vals = v[:, col : col + w]
         col += w
         one = vals[:, 0]
+        if is_scaled(p) and p.target in ("mass", "radius", "inertia", "a", "b", "h"):
+            one = one * p.base[0]
         if p.target == "mass":
             mass = one.copy()
         elif p.target == "radius":
@@ -123,13 +158,13 @@ def case_arrays(
         elif p.target in ("k", "kr", "position"):
             arr = {"k": k, "kr": kr, "position": positions}[p.target]
             idx = list(p.supports)
-            arr[:, idx, p.component] = vals if p.each else one[:, None]
+            arr[:, idx, p.component] = vals if p.each else set_values(p, one)
         elif p.target == "orientation":
             if angles is None:
                 assert base.orientation_deg is not None
                 angles = np.tile(base.orientation_deg, (n_cases, 1, 1))
             idx = list(p.supports)
-            angles[:, idx, p.component] = vals if p.each else one[:, None]
+            angles[:, idx, p.component] = vals if p.each else set_values(p, one)
     if radii is not None:
         inertia = mass[:, None, None] * (radii[:, :, None] ** 2 * np.eye(3))
     if sym is not None:
@@ -608,8 +643,9 @@ def _case_air(
         if p.target != "air":
             continue
         arr = arrays[AIR_COMPONENTS[p.component]]
+        scale = p.base if is_scaled(p) else (1.0,) * len(p.supports)
         for n, i in enumerate(p.supports):
-            arr[air.index.index(i)] = vals[n] if p.each else vals[0]
+            arr[air.index.index(i)] = vals[n] if p.each else vals[0] * scale[n]
     return replace(air, volume=arrays["volume"], area=arrays["area"])
 
 

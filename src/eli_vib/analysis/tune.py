@@ -35,6 +35,15 @@ stability margin (``limits.stability_min_load_factor``, unstable or not):
 margin, and a case that meets it always ranks above one that does not."""
 INVALID = 1e9
 """Worst margin of a case whose values make no platform."""
+CONSTRAINED = 1e7
+"""Worst margin of a case that breaks a ``--constraint``: ``-CONSTRAINED``
+less its relative miss (clipped at :data:`MAX_MISS`): below every case that
+keeps them, above every case that makes no platform, led back by the miss."""
+MAX_MISS = 1e8
+BOUND_RTOL = 1e-3
+"""A tuned value this close to a bound (relative to the bound span) is warned."""
+POPSIZE = 15
+"""Population of the search per free parameter (scipy's default)."""
 
 
 @dataclass(frozen=True)
@@ -99,6 +108,61 @@ def margins_of(result: StudyResult) -> np.ndarray:
 
 Evaluator = Callable[[np.ndarray], StudyResult]
 """``values (N, P) -> StudyResult`` with limits and kept columns."""
+Violation = Callable[[np.ndarray], np.ndarray]
+"""``values (N, P) -> (N,)``: 0 where the constraints hold, else the miss."""
+
+
+def constrained(margins: np.ndarray, miss: np.ndarray) -> np.ndarray:
+    """The margins with a case off a constraint ranked below every case on them."""
+    off = miss > 0
+    return np.where(off, -CONSTRAINED - np.minimum(miss, MAX_MISS), margins)
+
+
+def at_bounds(
+    values: Sequence[float],
+    bounds: Sequence[tuple[float, float]],
+    rtol: float = BOUND_RTOL,
+) -> list[tuple[int, str]]:
+    """(index, "lower" or "upper") of each value on or within ``rtol`` of a bound.
+
+    ``rtol`` is relative to the bound span ``HI - LO``: an optimum there is
+    likely outside the bounds (widen them).
+    """
+    out = []
+    for i, (v, (lo, hi)) in enumerate(zip(values, bounds, strict=True)):
+        near = rtol * (hi - lo)
+        if v - lo <= near:
+            out.append((i, "lower"))
+        elif hi - v <= near:
+            out.append((i, "upper"))
+    return out
+
+
+def initial_population(
+    bounds: Sequence[tuple[float, float]],
+    start: np.ndarray | None,
+    seed: int | None,
+) -> np.ndarray | str:
+    """The first generation: a scrambled Sobol' set, the input design among it.
+
+    ``start`` (a point inside the bounds, the design as given) replaces the
+    last point, so the search begins no worse than it. None: scipy's own.
+    """
+    if start is None:
+        return "sobol"
+    import warnings
+
+    from scipy.stats import qmc  # deferred: tune only
+
+    d = len(bounds)
+    lo = np.array([b[0] for b in bounds])
+    hi = np.array([b[1] for b in bounds])
+    with warnings.catch_warnings():  # Sobol's balance wants 2^m points: fine
+        warnings.simplefilter("ignore")
+        u = qmc.Sobol(d, scramble=True, seed=seed).random(POPSIZE * d)
+    pop = lo + u * (hi - lo)
+    pop[-1] = start
+    return pop
 
 
 def tune(
@@ -114,6 +178,8 @@ def tune(
     progress: Callable[[int, int], None] | None = None,
     digits: int | None = None,
     evaluator: Evaluator | None = None,
+    violation: Violation | None = None,
+    start: np.ndarray | None = None,
 ) -> TuneResult:
     """Maximise the worst-case margin over the box ``bounds``.
 
@@ -123,6 +189,9 @@ def tune(
     bounds has the best worst margin (an optimum on a limit, the stability
     margin say, stays on its side of it). ``evaluator``: evaluates the
     candidates instead of the batched kernel (``verdicts`` then unused).
+    ``violation``: the constraints' miss of each case (a case off them
+    ranks below every case on them, :func:`constrained`). ``start``: the
+    design as given, in the first generation when inside the bounds.
     """
     from scipy.optimize import differential_evolution  # deferred: tune only
 
@@ -130,9 +199,11 @@ def tune(
 
     def margins(cases: np.ndarray) -> np.ndarray:
         if evaluator is not None:
-            return margins_of(evaluator(cases))
-        assert verdicts is not None, "give verdicts or an evaluator"
-        return worst_margins(base, params, cases, verdicts, needs_shapes, screen)
+            w = margins_of(evaluator(cases))
+        else:
+            assert verdicts is not None, "give verdicts or an evaluator"
+            w = worst_margins(base, params, cases, verdicts, needs_shapes, screen)
+        return w if violation is None else constrained(w, violation(cases))
 
     def objective(x: np.ndarray) -> np.ndarray:
         cases = np.atleast_2d(np.asarray(x, dtype=float).T)  # (S, P)
@@ -159,7 +230,7 @@ def tune(
         maxiter=maxiter,
         tol=1e-8,
         atol=1e-10,
-        init="sobol",
+        init=initial_population(bounds, _inside(start, bounds), seed),
         callback=step,
     )
     best = np.asarray(res.x, dtype=float)
@@ -173,6 +244,17 @@ def tune(
         converged=bool(res.success),
         message=str(res.message),
     )
+
+
+def _inside(
+    start: np.ndarray | None, bounds: Sequence[tuple[float, float]]
+) -> np.ndarray | None:
+    """``start`` if it lies inside the bounds, else None."""
+    if start is None:
+        return None
+    x = np.asarray(start, dtype=float)
+    lo, hi = np.array(bounds, dtype=float).T
+    return x if bool(np.all((x >= lo) & (x <= hi))) else None
 
 
 def rounded(

@@ -2,14 +2,23 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from eli_vib.analysis.modal import analyse
-from eli_vib.analysis.study import StudyResult, case_system
-from eli_vib.analysis.tune import INVALID, TuneResult
+from eli_vib.analysis.study import StudyResult, case_system, column_names, is_scaled
+from eli_vib.analysis.tune import (
+    INVALID,
+    PENALTY,
+    TuneResult,
+    Violation,
+    at_bounds,
+)
 from eli_vib.analysis.tune import tune as search
 from eli_vib.api._common import (
     Guard,
@@ -29,7 +38,15 @@ from eli_vib.checks.batch import (
     unsupported,
 )
 from eli_vib.checks.specs import Limits
+from eli_vib.checks.stability import NAME as STABILITY
 from eli_vib.config.build import PlatformInput, read_platform, to_design
+from eli_vib.config.constraints import (
+    Constraint,
+    input_values,
+    parse_constraints,
+    support_values,
+    violation,
+)
 from eli_vib.config.limits import read_limits
 from eli_vib.config.seismic import limits_case
 from eli_vib.config.study import (
@@ -46,6 +63,11 @@ from eli_vib.errors import UsageError
 from eli_vib.report.common import to_json
 from eli_vib.report.study import tune_payload, tune_table
 
+BETTER = 1e-6
+"""How much larger (absolute, as a fraction) the tuned worst margin must be
+than the input's for the tuned design to replace it; else the input is
+kept: a change of no use is no change."""
+
 
 @dataclass
 class TuneRun:
@@ -55,16 +77,24 @@ class TuneRun:
     """The platform file as read."""
     params: list[StudyParameter]
     """The free numbers."""
-    chosen: list[float]
-    """Their tuned values (six significant digits, as the rewritten file has them)."""
+    chosen: list[Any]
+    """Their values in the result (six significant digits, as the rewritten
+    file has them; a factor for a ``PATH*``): the tuned ones, or the input's
+    when it is kept (a list where a ``[*]`` path differs support to support)."""
     before: list[CheckResult]
     """Every check of the limits on the design as given."""
     after: list[CheckResult]
-    """The same on the tuned design."""
+    """The same on the result (the input's own when it is kept)."""
     payload: dict[str, Any]
     """The JSON document (``eli-vib tune --format json``)."""
     inputs: tuple[str | None, ...]
     """The files read (an output must not replace them)."""
+    kept: bool = False
+    """Nothing inside the bounds did better: the result is the input design."""
+    found: list[float] | None = None
+    """The best values the search found (shown when the input is kept)."""
+    warnings: list[str] | None = None
+    """The warning lines given to ``note`` (a value at a bound)."""
 
     @property
     def passed(self) -> bool:
@@ -83,6 +113,14 @@ class TuneRun:
         if not failing:
             return ""
         worst = min(failing, key=lambda c: -1e300 if c.margin is None else c.margin)
+        if self.kept:
+            best = self.payload["best_found"]["worst_margin"]
+            shown = "—" if best is None else f"{100 * best:+.2f} %"
+            return (
+                "no values inside the bounds do better than the input, which "
+                f"fails: {worst.name} cannot be met (input: {worst.detail}; the "
+                f"best found: worst margin {shown}); the input design is kept"
+            )
         return (
             f"no values inside the bounds meet every check; {worst.name} cannot be "
             f"met (best: {worst.detail})"
@@ -97,7 +135,12 @@ class TuneRun:
         return tune_table(self.payload, self.title, color=color)
 
     def rewritten(self) -> str:
-        """The platform file with only the tuned numbers changed (layout kept)."""
+        """The platform file with only the tuned numbers changed (layout kept).
+
+        The input's own text when it is kept.
+        """
+        if self.kept:
+            return self.inp.doc.text
         return rewrite(self.inp, self.params, self.chosen)
 
 
@@ -105,6 +148,7 @@ def tune(
     source: str | Path | None = None,
     *,
     free: Sequence[str],
+    constraints: Sequence[str] = (),
     limits: str | Path | None = None,
     seed: int = 0,
     rewrite_check: bool = False,
@@ -119,7 +163,13 @@ def tune(
     source : str, pathlib.Path or None
         The platform file.
     free : sequence of str
-        ``PATH=LO:HI``: a number of the file to choose inside [LO, HI] [SI].
+        ``PATH=LO:HI``: a number of the file to choose inside [LO, HI] [SI];
+        ``PATH*=LO:HI``: a factor in [LO, HI] on every number the path names
+        (``supports[*].stiffness.z*=0.5:2``: the mounts' differences kept).
+    constraints : sequence of str
+        Relations the result keeps between free numbers:
+        ``supports[*].stiffness.y<=supports[*].stiffness.x`` (support by
+        support), ``stiffness.x/stiffness.z in 0.3:1``, ``PATH in LO:HI``.
     limits : str or pathlib.Path, optional
         The limits to meet (default the platform's ``limits:``).
     seed : int
@@ -137,7 +187,11 @@ def tune(
     -------
     TuneRun
         ``.passed``, ``.chosen``, the checks ``.before`` and ``.after``,
+        ``.kept`` (nothing did better than the input: it is the result),
         ``.rewritten()`` (the tuned file's text).
+
+    The design as given is always a candidate (when it keeps the
+    constraints): the result is never worse than it.
     """
     if not 0 <= seed <= MAX_SEED:
         raise UsageError(f"--seed {seed}: give 0 to {MAX_SEED:,}")
@@ -149,6 +203,7 @@ def tune(
     parsed = [parse_free(inp, text) for text in free]
     params = [p for p, _, _ in parsed]
     check_overlap(params, "--free")
+    rules = parse_constraints(inp, params, constraints)
     if rewrite_check:  # refuse an unwritable number before the search
         rewrite(inp, params, [p.base[0] for p in params])
     bounds = [(lo, hi) for _, lo, hi in parsed]
@@ -166,7 +221,11 @@ def tune(
             f"{', '.join(skipped)} are checked on the tuned design only"
         )
     case = limits_case(design, checks)
-    found = _search(base, params, bounds, checks, design, case, why, seed, progress)
+    miss = _miss(params, rules)
+    start = _start(params)
+    found = _search(
+        base, params, bounds, checks, design, case, why, seed, progress, miss, start
+    )
     if found.worst_margin <= -INVALID:
         raise UsageError(
             "no values inside the --free bounds make a platform (a negative "
@@ -175,14 +234,22 @@ def tune(
         )
     # the numbers as the rewritten file has them (six digits): the design
     # checked is then exactly the file written
-    chosen = [float(f"{v:.6g}") for v in found.values]
-    tuned = case_system(base, params, chosen)
+    values = [float(f"{v:.6g}") for v in found.values]
+    _refuse_off_constraints(rules, params, values)
+    tuned = case_system(base, params, values)
     try:
         # with the built-in stability check, as check runs them
         before = all_checks(analyse(base.system, design.damping), checks, case)
-        after = all_checks(analyse(tuned, design.damping), checks, case)
+        best = all_checks(analyse(tuned, design.damping), checks, case)
     except ValueError as exc:  # a mode outside a seismic spectrum table
         raise UsageError(str(exc)) from None
+    admissible = _admissible(rules, params, note)
+    kept = admissible and rank(best) <= rank(before) + BETTER
+    chosen = _input_values(params) if kept else list(values)
+    after = before if kept else best
+    lines = [] if kept else _bound_warnings(params, values, bounds)
+    for line in lines:
+        note(line)
     payload = tune_payload(
         params,
         [p.base for p in params],
@@ -192,8 +259,113 @@ def tune(
         after,
         inp.source,
         found.evaluations,
+        kept=kept,
+        found=values,
+        found_checks=best,
+        constraints=[c.text for c in rules],
+        warnings=lines,
     )
-    return TuneRun(inp, params, chosen, before, after, payload, inputs)
+    return TuneRun(
+        inp, params, chosen, before, after, payload, inputs, kept, values, lines
+    )
+
+
+def rank(checks: Sequence[CheckResult]) -> float:
+    """The worst margin of a design's checks as the search ranks designs.
+
+    A failed check without a margin (a free mode, tension) counts
+    ``-PENALTY``; short of the stability margin ``-PENALTY`` plus that
+    margin (``analysis.tune.margins_of`` on one design); no margins: 0.
+    """
+    worst = math.inf
+    for c in checks:
+        if c.name == STABILITY and not c.passed:
+            m = -PENALTY + min(-1.0 if c.margin is None else c.margin, 0.0)
+        elif c.margin is None:
+            m = math.inf if c.passed else -PENALTY
+        else:
+            m = c.margin
+        worst = min(worst, m)
+    return 0.0 if math.isinf(worst) else worst
+
+
+def _input_values(params: Sequence[StudyParameter]) -> list[Any]:
+    """The free numbers as the file has them (a factor: 1)."""
+    out: list[Any] = []
+    for p in params:
+        if is_scaled(p):
+            out.append(1.0)
+        else:
+            out.append(p.base[0] if len(set(p.base)) == 1 else list(p.base))
+    return out
+
+
+def _start(params: Sequence[StudyParameter]) -> Any:
+    """The input design as a point of the search (None: a [*] path differs)."""
+    values = _input_values(params)
+    if any(isinstance(v, list) for v in values):
+        return None
+    return np.array(values, dtype=float)
+
+
+def _miss(params: list[StudyParameter], rules: list[Constraint]) -> Violation | None:
+    """The constraints' miss of each case of the search, or None."""
+    if not rules:
+        return None
+
+    def miss(cases: Any) -> Any:
+        return violation(rules, support_values(params, cases))
+
+    return miss
+
+
+def _admissible(
+    rules: Sequence[Constraint], params: Sequence[StudyParameter], note: Note
+) -> bool:
+    """The input design keeps the constraints (else it is no candidate: noted)."""
+    if not rules:
+        return True
+    off = [c.text for c in rules if c.violation(input_values(params))[0] > 0]
+    if off:
+        note(
+            f"warning: the input design breaks --constraint {off[0]}: it is not a "
+            "candidate, the result may be worse than it"
+        )
+    return not off
+
+
+def _refuse_off_constraints(
+    rules: Sequence[Constraint], params: Sequence[StudyParameter], values: list[float]
+) -> None:
+    """No values inside the bounds keep the constraints: one line, exit 2."""
+    if not rules:
+        return
+    per_support = support_values(params, np.array([values]))
+    off = [c.text for c in rules if c.violation(per_support)[0] > 0]
+    if off:
+        raise UsageError(
+            f"--constraint {off[0]}: no values inside the --free bounds keep it "
+            "(with the other constraints): widen the bounds or drop it"
+        )
+
+
+def _bound_warnings(
+    params: Sequence[StudyParameter],
+    values: Sequence[float],
+    bounds: Sequence[tuple[float, float]],
+) -> list[str]:
+    """A warning line for each tuned value at (within 1e-3 of the span of) a bound."""
+    names = column_names(params)
+    out = []
+    for i, side in at_bounds(values, bounds):
+        lo, hi = bounds[i]
+        edge = hi if side == "upper" else lo
+        out.append(
+            f"warning: {names[i]} = {values[i]:.6g} is at the {side} bound "
+            f"({edge:g}) of --free {names[i]}={lo:g}:{hi:g}: the best may lie "
+            "beyond it; widen it"
+        )
+    return out
 
 
 def _search(
@@ -206,6 +378,8 @@ def _search(
     why: str,
     seed: int,
     progress: bool,
+    miss: Violation | None = None,
+    start: Any = None,
 ) -> TuneResult:
     """The search: the batched kernel, or (``why``) each candidate on its own."""
 
@@ -235,6 +409,8 @@ def _search(
                 progress=bar,
                 digits=6,  # as the rewritten file has them
                 evaluator=each_design if why else None,
+                violation=miss,
+                start=start,
             )
         except ValueError as exc:  # a mode outside a seismic spectrum table
             raise UsageError(str(exc)) from None

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from eli_vib.analysis.study import ScaledParameter, set_values
 from eli_vib.checks.batch import FULL_CHECK_MAX, unsupported
 from eli_vib.config.bounds import MAX_COEFFICIENT, MAX_LENGTH, MAX_MASS
 from eli_vib.config.build import MIN_INERTIA, PlatformInput, read_platform, to_system
@@ -195,6 +196,24 @@ def resolve_path(
         base = tuple(float(getattr(sup[i], str(field_name))[j]) for i in which)
         return StudyParameter(text, str(field_name), tuple(which), j, base, each)
     raise _unknown(inp, path, option)
+
+
+def resolve_any(inp: PlatformInput, path: str, option: str) -> StudyParameter:
+    """A path, or ``PATH*`` (a factor on every number it names, their differences kept).
+
+    ``supports[*].stiffness.z*`` scales each support's z stiffness by one
+    factor (:class:`~eli_vib.analysis.study.ScaledParameter`).
+    """
+    text = path.strip()
+    if not text.endswith("*"):
+        return resolve_path(inp, text, option)
+    p = resolve_path(inp, text[:-1], option)
+    if not any(p.base):
+        raise UsageError(
+            f"{option} {text}: the file's value is 0, so a factor keeps it 0; "
+            f"give {text[:-1]}=LO:HI"
+        )
+    return ScaledParameter(p.path, p.target, p.supports, p.component, p.base, False)
 
 
 def study_base(inp: PlatformInput) -> StudyBase:
@@ -502,7 +521,7 @@ def build_study(
     why = per_design(base.system)
     if vary:
         parsed = [parse_vary(text, log) for text in vary]
-        params = [resolve_path(inp, path, "--vary") for path, _ in parsed]
+        params = [resolve_any(inp, path, "--vary") for path, _ in parsed]
         values = grid([v for _, v in parsed], force=force)
         tol = False
     else:
@@ -555,7 +574,11 @@ def sensitivity_parameters(inp: PlatformInput) -> list[StudyParameter]:
 
 
 def parse_free(inp: PlatformInput, text: str) -> tuple[StudyParameter, float, float]:
-    """``--free PATH=LO:HI`` -> (parameter, lo, hi)."""
+    """``--free PATH=LO:HI`` -> (parameter, lo, hi).
+
+    ``PATH*=LO:HI``: a factor in [LO, HI] on every number the path names
+    (their differences kept).
+    """
     path, sep, spec = text.partition("=")
     what = f"--free {text}"
     parts = spec.split(":")
@@ -564,7 +587,7 @@ def parse_free(inp: PlatformInput, text: str) -> tuple[StudyParameter, float, fl
     lo, hi = _number(parts[0], what), _number(parts[1], what)
     if not lo < hi:
         raise UsageError(f"{what}: LO must be below HI (got {lo:g}, {hi:g})")
-    return resolve_path(inp, path, "--free"), lo, hi
+    return resolve_any(inp, path, "--free"), lo, hi
 
 
 _FIELD = {"k": "stiffness", "kr": "rotational_stiffness", "position": "position",
@@ -607,7 +630,8 @@ def rewrite(
         users[id(each)] = users.get(id(each), 0) + 1
     edits = []
     for p, v in zip(params, values, strict=True):
-        for loc in value_locations(inp, p):
+        written = set_values(p, np.array([float(v)]))[0]
+        for n, loc in enumerate(value_locations(inp, p)):
             node = doc.nodes.get(loc)
             where = ".".join(str(x) for x in loc)
             if node is None:
@@ -620,7 +644,8 @@ def rewrite(
                     f"--output: {p.path}: {where} is a YAML anchor used in several "
                     "places; write it out to tune it"
                 )
-            edits.append((node.start_mark.index, node.end_mark.index, f"{v:.6g}"))
+            number = float(written[min(n, len(written) - 1)])
+            edits.append((node.start_mark.index, node.end_mark.index, f"{number:.6g}"))
     for start, end, new in sorted(edits, reverse=True):
         text = text[:start] + new + text[end:]
     return text

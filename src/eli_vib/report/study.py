@@ -16,6 +16,7 @@ from eli_vib.analysis.study import (
     StudyResult,
     ToleranceSummary,
     column_names,
+    is_scaled,
 )
 from eli_vib.report.common import (
     LazyList,
@@ -372,8 +373,21 @@ def tune_payload(
     checks_after: Any,
     source: str,
     evaluations: int,
+    *,
+    kept: bool = False,
+    found: list[float] | None = None,
+    found_checks: Any = None,
+    constraints: list[str] | None = None,
+    warnings: list[str] | None = None,
 ) -> dict[str, Any]:
-    """The JSON of ``eli-vib tune``: the free values and every check before/after."""
+    """The JSON of ``eli-vib tune``: the free values and every check before/after.
+
+    ``kept``: nothing did better than the input, the result (``after``) is
+    the input design; ``found`` and ``found_checks`` the best the search
+    found (``best_found``, always given). A ``PATH*`` parameter's values
+    are factors, with each support's number in ``values_before`` and
+    ``values_after``.
+    """
     # a mode's label can change with the values: match checks without it
     after_by_name = {_key(c.name): c for c in checks_after}
     rows = []
@@ -398,24 +412,49 @@ def tune_payload(
                     "after": {"passed": c.passed, "value": c.value, "margin": c.margin},
                 }
             )
+    best = checks_after if found_checks is None else found_checks
     return {
         "source": source,
         "eli_vib_version": __version__,
         "free": [
-            {
-                "path": p.path,
-                # one value, or each support's where a [*] path differs
-                "before": b[0] if len(set(b)) == 1 else list(b),
-                "after": a,
-                "bounds": list(bd),
-            }
+            _free_row(p, b, a, bd)
             for p, b, a, bd in zip(params, before, after, bounds, strict=True)
         ],
+        "constraints": constraints or [],
         "passed": all(c.passed for c in checks_after),
+        "result": "input kept" if kept else "tuned",
+        "improved": not kept,
         "worst_margin_before": _worst(checks_before),
         "worst_margin_after": _worst(checks_after),
+        "best_found": {
+            "values": list(after if found is None else found),
+            "worst_margin": _worst(best),
+            "passed": all(c.passed for c in best),
+        },
+        "warnings": warnings or [],
         "evaluations": evaluations,
         "checks": rows,
+    }
+
+
+def _free_row(p: Any, b: tuple[float, ...], a: Any, bd: tuple[float, float]) -> Any:
+    """One free parameter's row: before, after, bounds (a factor: and the numbers)."""
+    if is_scaled(p):
+        return {
+            "path": f"{p.path}*",
+            "relative": True,
+            "before": 1.0,
+            "after": a,
+            "bounds": list(bd),
+            "values_before": list(b),
+            "values_after": [float(f"{a * x:.6g}") for x in b],
+        }
+    return {
+        "path": p.path,
+        # one value, or each support's where a [*] path differs
+        "before": b[0] if len(set(b)) == 1 else list(b),
+        "after": a,
+        "bounds": list(bd),
     }
 
 
@@ -441,14 +480,23 @@ def tune_table(
         t = Table(box=box.SIMPLE_HEAD, title="Tuned values", title_justify="left")
         for c in ("parameter", "before", "after", "bounds"):
             t.add_column(c, justify="left" if c == "parameter" else "right")
+
+        def span(v: Any) -> str:
+            return (
+                fmt(v) if not isinstance(v, list) else f"{fmt(min(v))} … {fmt(max(v))}"
+            )
+
         for f in payload["free"]:
             lo, hi = f["bounds"]
-            b = f["before"]
-            was = (
-                fmt(b) if not isinstance(b, list) else f"{fmt(min(b))} … {fmt(max(b))}"
-            )
-            t.add_row(f["path"], was, fmt(f["after"]), f"{fmt(lo)} … {fmt(hi)}")
+            if f.get("relative"):
+                was = f"factor 1 ({span(f['values_before'])})"
+                now = f"factor {fmt(f['after'])} ({span(f['values_after'])})"
+            else:
+                was, now = span(f["before"]), span(f["after"])
+            t.add_row(f["path"], was, now, f"{fmt(lo)} … {fmt(hi)}")
         console.print(t)
+        for c in payload["constraints"]:
+            console.print(f"constraint kept: {c}", soft_wrap=True)
         ct = Table(box=box.SIMPLE_HEAD, title="Checks (margin)", title_justify="left")
         for col in ("check", "before", "after"):
             ct.add_column(col, justify="left" if col == "check" else "right")
@@ -471,11 +519,34 @@ def tune_table(
             + ("—" if wa is None else f"{100 * wa:+.2f} %")
             + f" after ({payload['evaluations']:,} designs evaluated)"
         )
-        console.print(
-            "PASS: the tuned design meets every check"
-            if payload["passed"]
-            else "FAIL: no values inside the bounds meet every check (the best "
-            "found is above)"
-        )
+        found = payload["best_found"]
+        if payload["result"] == "input kept":
+            wf = found["worst_margin"]
+            console.print(
+                "no values inside the bounds do better than the input: the input "
+                "design is kept (the best found: "
+                + ", ".join(
+                    f"{f['path']} = {fmt(v)}"
+                    for f, v in zip(payload["free"], found["values"], strict=True)
+                )
+                + ", worst margin "
+                + ("—" if wf is None else f"{100 * wf:+.2f} %")
+                + ")",
+                soft_wrap=True,
+            )
+        if payload["passed"]:
+            console.print(
+                "PASS: the input design meets every check"
+                if payload["result"] == "input kept"
+                else "PASS: the tuned design meets every check"
+            )
+        else:
+            console.print(
+                "FAIL: the input design is kept and fails (nothing inside the "
+                "bounds does better)"
+                if payload["result"] == "input kept"
+                else "FAIL: no values inside the bounds meet every check (the best "
+                "found is above)"
+            )
 
     return render(draw, color=color)
