@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from eli_vib.analysis import modal as modal_analysis  # called as .modal: patchable
 from eli_vib.analysis.modal import UNSTABLE_WARNING, ModalResult
@@ -78,15 +79,96 @@ class CheckRun:
         """The JUnit XML report (a testsuite per file, bad input as an error)."""
         return report.junit_files_xml(self.reports)
 
-    def to_table(self, color: bool | None = None, all_rows: bool = False) -> str:
-        """The table of the checks (several files: a summary and each file's)."""
+    def to_table(
+        self, color: bool | None = None, all_rows: bool = False, bands: bool = False
+    ) -> str:
+        """The table of the checks (several files: a summary and each file's).
+
+        A failing ground check's band table follows the checks; with
+        ``bands`` every ground check's does.
+        """
         one = self.single
         if one is None:
-            return report.files_table(self.reports, color=color, all_rows=all_rows)
+            return report.files_table(
+                self.reports, color=color, all_rows=all_rows, bands=bands
+            )
         assert one.results is not None, "a bad file has no table"
         return report.check_table(
-            one.results, one.title, one.source, color=color, all_rows=all_rows
+            one.results,
+            one.title,
+            one.source,
+            color=color,
+            all_rows=all_rows,
+            bands=bands,
         )
+
+    def plot_paths(self, path: str | Path) -> list[str]:
+        """The picture files :meth:`plot` writes, one per file with results.
+
+        One platform file: ``[path]``. Several: ``path``'s stem, ``-``, the
+        platform file's stem and ``path``'s suffix, in ``path``'s directory
+        (``chk.png`` -> ``chk-optical-table-air.png``; a stem two files share
+        gets ``-2``, ``-3`` ...). A bad file gets no picture.
+
+        Raises
+        ------
+        ValueError
+            If the suffix is neither ``.png`` nor ``.svg``.
+        """
+        return [str(p) for _, p in self._pictures(path)]
+
+    def plot(self, path: str | Path) -> list[str]:
+        """Write the check chart of each file (see :meth:`plot_paths`).
+
+        A file with nothing to draw gets a picture saying so; a bad file
+        none. Returns the files written.
+
+        Raises
+        ------
+        ValueError
+            If the suffix is neither ``.png`` nor ``.svg``.
+        ImportError
+            Without matplotlib.
+        """
+        # deferred: drawing (matplotlib) only when a picture is asked for
+        from eli_vib.report.charts_check import check_figure, empty_figure
+        from eli_vib.report.figures import save
+
+        out = []
+        for r, p in self._pictures(path):
+            fig = check_figure(r) or empty_figure(r)
+            save(fig, p)
+            out.append(str(p))
+        return out
+
+    def figure(self, index: int = 0) -> Any:
+        """The check chart of file ``index`` (a matplotlib Figure), or None.
+
+        None when the file is bad input or has nothing to draw.
+        """
+        from eli_vib.report.charts_check import check_figure  # deferred: matplotlib
+
+        r = self.reports[index]
+        return None if r.results is None else check_figure(r)
+
+    def _pictures(self, path: str | Path) -> list[tuple[FileReport, Path]]:
+        """Each file with results, and the name of its picture."""
+        from eli_vib.report.figures import plot_format  # no matplotlib in it
+
+        out = Path(path)
+        plot_format(out)
+        good = [r for r in self.reports if r.results is not None]
+        if len(self.reports) == 1:
+            return [(r, out) for r in good]
+        seen: dict[str, int] = {}
+        pictures = []
+        for r in good:
+            stem = f"{out.stem}-{Path(r.source).stem}"
+            seen[stem] = seen.get(stem, 0) + 1
+            if seen[stem] > 1:
+                stem += f"-{seen[stem]}"
+            pictures.append((r, out.with_name(stem + out.suffix)))
+        return pictures
 
 
 def check(
@@ -173,7 +255,14 @@ def _one(
         ]
     tell(note, warnings)
     title = job.design.system.name or Path(source).stem
-    return FileReport(source, title, sort_for_report(checked), warnings=warnings)
+    return FileReport(
+        source,
+        title,
+        sort_for_report(checked),
+        warnings=warnings,
+        modal=result,
+        limits=job.limits,
+    )
 
 
 HISTORY_NUMBERS = 20_000_000

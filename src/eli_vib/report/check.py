@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from eli_vib import __version__
-from eli_vib.checks import CheckResult
+from eli_vib.checks import BandResult, CheckResult
 from eli_vib.report.common import echo, fmt, heading, render, shown_rows
 
 CHECK_ROWS = 50
@@ -19,6 +19,9 @@ CHECK_ROWS = 50
 
 if TYPE_CHECKING:
     from rich.console import Console
+
+    from eli_vib.analysis.modal import ModalResult
+    from eli_vib.checks import Limits
 
 CHECK_UNITS = {
     "stability": "1",
@@ -84,6 +87,18 @@ def check_payload(
     margin, detail}]``; also ``kind`` and ``unit`` per check (and ``case``,
     the load case that governs, where a check has several: the support
     loads), a ``summary`` and the ``warnings`` printed on stderr.
+
+    A ground check (a response limit against a criterion curve, one point
+    axis) also has ``bands: [{centre_hz, floor, response, limit, ratio}]``,
+    one entry per compared one-third-octave band: the nominal centre [Hz],
+    the floor's band RMS velocity along the same axis [m/s] (null where the
+    floor has no input on that axis), the point's response and the
+    criterion's limit [m/s RMS] and ``ratio`` = response / limit [-]
+    (``"inf"`` for an unbounded response); the governing band, the one of
+    ``value`` and ``limit``, is the one of the largest ratio. A human (ISO
+    2631) check has ``axes: [{axis, weighting, a_w}]`` (and ``k``, the
+    factor of each axis in a vibration total value): each axis's weighted RMS
+    acceleration [m/s^2] that ``value`` is made of.
     """
     failed = sum(not r.passed for r in results)
     return {
@@ -102,11 +117,54 @@ def check_payload(
                 "kind": r.kind,
                 "unit": CHECK_UNITS.get(r.kind, ""),
                 **({} if r.case is None else {"case": r.case}),
+                **_details(r),
             }
             for r in results
         ],
         "warnings": list(warnings),
     }
+
+
+def band_rows(bands: BandResult) -> list[dict[str, Any]]:
+    """The JSON entries of a ground check's bands (see :func:`check_payload`)."""
+    return [
+        {
+            "centre_hz": float(f),
+            "floor": None if math.isnan(g) else float(g),
+            "response": float(v),
+            "limit": echo(float(lim)),
+            "ratio": float(q),
+        }
+        for f, g, v, lim, q in zip(
+            bands.centre_hz,
+            bands.floor,
+            bands.response,
+            bands.limit,
+            bands.ratio,
+            strict=True,
+        )
+    ]
+
+
+def _details(r: CheckResult) -> dict[str, Any]:
+    """A check's per-band or per-axis numbers, for the JSON document."""
+    out: dict[str, Any] = {}
+    if r.bands is not None:
+        out["bands"] = band_rows(r.bands)
+    if r.weighted is not None:
+        w = r.weighted
+        out["axes"] = [
+            {
+                "axis": a,
+                "weighting": name,
+                "a_w": value,
+                **({} if w.k is None else {"k": w.k[i]}),
+            }
+            for i, (a, name, value) in enumerate(
+                zip(w.axes, w.weightings, w.a_w, strict=True)
+            )
+        ]
+    return out
 
 
 def verdict(results: Sequence[CheckResult]) -> str:
@@ -131,11 +189,13 @@ def check_table(
     *,
     color: bool | None = None,
     all_rows: bool = False,
+    bands: bool = False,
 ) -> str:
     """Human-readable report of ``eli-vib check``: failures first, in red.
 
     Long lists are summarised (the first and last rows of the failures and
-    of the passes) unless ``all_rows``.
+    of the passes) unless ``all_rows``. A failing ground check's band table
+    follows (:func:`band_table`), and with ``bands`` every ground check's.
     """
     from rich import box  # deferred with rich (see report.common.render)
     from rich.padding import Padding
@@ -178,6 +238,9 @@ def check_table(
                     Padding(f"{r.name}: {r.detail}", (0, 0, 0, 2)), style="red"
                 )
             console.print()
+        for r in results:
+            if r.bands is not None and (bands or not r.passed):
+                console.print(band_table(r, r.bands))
         v = verdict(results)
         console.print(
             v,
@@ -186,6 +249,47 @@ def check_table(
         )
 
     return render(draw, color=color)
+
+
+def band_table(r: CheckResult, bands: BandResult) -> Any:
+    """A ground check's bands as a rich Table, the governing band marked.
+
+    Columns: band centre [Hz], the floor's, the response's and the limit's
+    RMS velocity [µm/s] and their ratio; the governing band (the largest
+    ratio, the check's value) is marked ``governing`` (red when it fails).
+    """
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table
+
+    t = Table(
+        box=box.SIMPLE_HEAD,
+        title=f"Bands of {r.name} (RMS velocity)",
+        title_justify="left",
+    )
+    for col in ("band Hz", "floor µm/s", "response µm/s", "limit µm/s", "ratio"):
+        t.add_column(col, justify="right")
+    t.add_column("")
+    worst = bands.governing
+    for i, (f, g, v, lim, q) in enumerate(
+        zip(
+            bands.centre_hz,
+            bands.floor,
+            bands.response,
+            bands.limit,
+            bands.ratio,
+            strict=True,
+        )
+    ):
+        t.add_row(
+            fmt(float(f)),
+            "—" if math.isnan(g) else fmt(1e6 * float(g)),
+            fmt(1e6 * float(v)),
+            fmt(1e6 * float(lim)),
+            fmt(float(q), 3),
+            "governing" if i == worst else "",
+            style=("red" if q > 1 else "bold") if i == worst else None,
+        )
+    return t
 
 
 @dataclass(frozen=True)
@@ -204,6 +308,10 @@ class FileReport:
         The input errors (positioned lines) of a bad file.
     warnings : list of str
         Warnings printed for the file.
+    modal : ModalResult or None
+        The modal analysis the checks were made on (for the chart).
+    limits : Limits or None
+        The limits checked (for the chart).
     """
 
     source: str
@@ -211,6 +319,8 @@ class FileReport:
     results: list[CheckResult] | None = None
     errors: list[str] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
+    modal: ModalResult | None = field(default=None, compare=False, repr=False)
+    limits: Limits | None = field(default=None, compare=False, repr=False)
 
     @property
     def status(self) -> str:
@@ -246,14 +356,20 @@ def files_payload(reports: Sequence[FileReport]) -> dict[str, Any]:
 
 
 def files_table(
-    reports: Sequence[FileReport], *, color: bool | None = None, all_rows: bool = False
+    reports: Sequence[FileReport],
+    *,
+    color: bool | None = None,
+    all_rows: bool = False,
+    bands: bool = False,
 ) -> str:
     """Each file's check table, then one summary row per file."""
     from rich import box  # deferred with rich (see report.common.render)
     from rich.table import Table
 
     parts = [
-        check_table(r.results, r.title, r.source, color=color, all_rows=all_rows)
+        check_table(
+            r.results, r.title, r.source, color=color, all_rows=all_rows, bands=bands
+        )
         for r in reports
         if r.results is not None
     ]
