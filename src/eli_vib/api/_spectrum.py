@@ -5,17 +5,38 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from eli_vib.analysis import modal as modal_analysis  # called as .modal: patchable
 from eli_vib.analysis.spectrum import SpectrumResult
 from eli_vib.analysis.spectrum import spectrum as response_spectrum
-from eli_vib.api._common import Guard, Note, no_guard, tell, warn
+from eli_vib.api._common import Guard, Note, Source, file_of, no_guard, tell, warn
+from eli_vib.api._modal import load
 from eli_vib.config.records import parse_damping, parse_periods, read_record
+from eli_vib.config.seismic import from_flags, resolve
+from eli_vib.design import SEISMIC_DIRECTIONS, Design
 from eli_vib.errors import UsageError
+from eli_vib.physics.code_spectra import CodeSpectrum
+from eli_vib.report import figures
 from eli_vib.report import spectrum as report
+from eli_vib.report import spectrum_code as extra
+from eli_vib.report.charts_seismic import spectrum_figure  # matplotlib when drawing
 from eli_vib.report.common import to_json
-from eli_vib.report.plot import plot_spectrum  # matplotlib only when drawing
+from eli_vib.report.spectrum_code import CodeOverlay, PlatformPeriods
+
+CODE_OPTIONS = (
+    ("spectrum_type", "--type"),
+    ("ground", "--ground"),
+    ("ag", "--ag"),
+    ("importance", "--importance"),
+    ("soil_factor", "--soil-factor"),
+    ("tb_s", "--tb"),
+    ("tc_s", "--tc"),
+    ("td_s", "--td"),
+)
+"""The code options shared with ``seismic`` (keyword, flag)."""
 
 
 @dataclass
@@ -28,26 +49,45 @@ class SpectrumRun:
     """The record, as given (``<stdin>`` for ``-``)."""
     inputs: tuple[str | None, ...]
     """The files read (an output must not replace them)."""
+    code: CodeOverlay | None = None
+    """With ``code``: the code's horizontal and vertical elastic spectra."""
+    platform: PlatformPeriods | None = None
+    """With ``platform``: its periods and the record's PSA at them."""
 
     def to_json(self) -> str:
-        """The JSON document of ``eli-vib spectrum --format json``."""
-        return to_json(report.spectrum_payload(self.result, self.source))
+        """The JSON document of ``eli-vib spectrum --format json``.
+
+        With a code or a platform, also ``code_psa``, ``platform_periods_s``
+        and ``platform`` (:func:`eli_vib.report.spectrum_code.extra_payload`).
+        """
+        payload = report.spectrum_payload(self.result, self.source)
+        payload.update(extra.extra_payload(self.result, self.code, self.platform))
+        return to_json(payload)
 
     def to_csv(self) -> str:
-        """One row per period (``--format csv``)."""
-        return report.spectrum_csv(self.result)
+        """One row per period (``--format csv``); a code's Sa in the last columns."""
+        text = report.spectrum_csv(self.result)
+        return extra.extra_csv(text, self.result, self.code)
 
     def to_table(self, color: bool | None = None, all_rows: bool = False) -> str:
-        """The table of SD and PSA per period and damping."""
-        return report.spectrum_table(
+        """The table of SD and PSA per period and damping (then code, platform)."""
+        text = report.spectrum_table(
             self.result, self.source, color=color, all_rows=all_rows
         )
+        return text + extra.extra_lines(self.result, self.code, self.platform)
+
+    def figure(self) -> Any:
+        """PSA and SD per damping, the code's spectra, the platform's periods.
+
+        See :func:`eli_vib.report.charts_seismic.spectrum_figure`.
+        """
+        name = self.result.name or self.source
+        return spectrum_figure(self.result, name, self.source, self.code, self.platform)
 
     def plot(self, path: str | Path) -> None:
-        """Draw PSA and SD against period to ``path`` (.png or .svg; matplotlib)."""
-        s = self.result.spectrum
-        name = self.result.name or self.source
-        plot_spectrum(path, s.periods_s, s.damping, s.psa_g, s.sd_m, name)
+        """Draw :meth:`figure` to ``path`` (.png or .svg; matplotlib)."""
+        figures.plot_format(path)  # a wrong suffix before any drawing
+        figures.save(self.figure(), path)
 
 
 def spectrum(
@@ -57,6 +97,16 @@ def spectrum(
     periods: str | Sequence[float] = "0.02:10:200",
     units: str | None = None,
     resample: str | float | None = None,
+    code: str | None = None,
+    spectrum_type: int | None = None,
+    ground: str | None = None,
+    ag: str | float | None = None,
+    importance: float | None = None,
+    soil_factor: float | None = None,
+    tb_s: float | None = None,
+    tc_s: float | None = None,
+    td_s: float | None = None,
+    platform: Source = None,
     guard: Guard = no_guard,
     note: Note = warn,
 ) -> SpectrumRun:
@@ -76,6 +126,16 @@ def spectrum(
     resample : "auto" or float, optional
         Interpolate a CSV with uneven steps onto its median step or onto
         this step [s].
+    code : {"EC8", "P100"}, optional
+        Also the code's elastic spectra (horizontal and vertical) at the same
+        periods and damping ratios, eta-scaled as the code does; the code
+        options mean what they mean for :func:`eli_vib.seismic` (those not
+        given come from the ``platform``'s ``seismic:`` section).
+    spectrum_type, ground, ag, importance, soil_factor, tb_s, tc_s, td_s
+        As for :func:`eli_vib.seismic` (``ag``: m/s^2 or ``"0.3g"``).
+    platform : str, pathlib.Path or Design, optional
+        A platform file whose six periods are marked (and the record's PSA
+        read at them).
     guard : callable
         Called with the input files once the record is read.
     note : callable
@@ -91,9 +151,24 @@ def spectrum(
         step = True if resample == "auto" else _positive(resample, "--resample")
     zetas = parse_damping(_text(damping), "--damping")
     grid = parse_periods(_text(periods), "--periods")
+    design = (
+        None if platform is None else load(platform, allow_example=False, note=note)
+    )
+    options = dict(
+        spectrum_type=spectrum_type,
+        ground=ground,
+        ag=ag,
+        importance=importance,
+        soil_factor=soil_factor,
+        tb_s=tb_s,
+        tc_s=tc_s,
+        td_s=td_s,
+    )
+    overlay = _code(code, options, design, note)
     name = str(record)
     rec = read_record(name, units=units, resample=step)
     result = response_spectrum(rec, grid, zetas)
+    periods_of = None if design is None else _platform(design, rec, zetas)
     if rec.units_assumed:
         peak = float(np.abs(rec.acceleration_m_s2).max())
         result.warnings.insert(
@@ -102,8 +177,62 @@ def spectrum(
             f"{peak:.4g} m/s2); give --units g if the values are in g",
         )
     tell(note, result.warnings)
-    guard((name,))
-    return SpectrumRun(result, name if name != "-" else "<stdin>", (name,))
+    inputs = (name,) if design is None else (name, file_of(platform))
+    guard(inputs)
+    source = name if name != "-" else "<stdin>"
+    return SpectrumRun(result, source, inputs, overlay, periods_of)
+
+
+def _code(
+    code: str | None, options: dict[str, Any], design: Design | None, note: Note
+) -> CodeOverlay | None:
+    """The code's spectra, resolved as ``seismic`` resolves them (None: no code)."""
+    if code is None:
+        given = [flag for key, flag in CODE_OPTIONS if options[key] is not None]
+        if given:
+            raise UsageError(
+                f"{given[0]} applies to a code spectrum: give --code EC8 or "
+                "P100 with it"
+            )
+        return None
+    if code.upper() not in ("EC8", "P100"):
+        raise UsageError(
+            f"--code {code}: the spectrum of a record is compared with EC8 or P100"
+        )
+    ag = options["ag"]
+    spec = from_flags(
+        code=code,
+        **{**options, "ag": None if ag is None else str(ag)},
+        directions=SEISMIC_DIRECTIONS,  # both spectra, horizontal and vertical
+        note=note,
+    )
+    if design is not None:
+        spec = spec.over(design.seismic)
+    case = resolve(spec)
+    horizontal, vertical = case.spectra["X"], case.spectra["Z"]
+    assert isinstance(horizontal, CodeSpectrum)
+    assert isinstance(vertical, CodeSpectrum)
+    return CodeOverlay(case.description, horizontal, vertical)
+
+
+def _platform(design: Design, rec: Any, zetas: np.ndarray) -> PlatformPeriods:
+    """The platform's six periods and the record's PSA at each."""
+    modes = modal_analysis.modal(design).modes
+    f = np.asarray(modes.frequency_hz, dtype=float)
+    live = np.isfinite(f) & (f > 0)
+    period = np.where(live, 1.0 / np.where(live, f, 1.0), np.inf)
+    psa = np.full((len(zetas), len(f)), np.nan)
+    if np.any(live):
+        at = response_spectrum(rec, period[live], zetas).spectrum.psa_m_s2
+        psa[:, live] = at
+    return PlatformPeriods(
+        source=design.source,
+        title=design.title,
+        labels=tuple(modes.labels),
+        frequency_hz=f,
+        period_s=period,
+        record_psa_m_s2=psa,
+    )
 
 
 def _text(value: str | Sequence[float]) -> str:

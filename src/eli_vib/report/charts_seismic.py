@@ -18,17 +18,19 @@ label (``ζ = 5 %``), so its data can be read back from the figure.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from eli_vib import STANDARD_GRAVITY
-from eli_vib.analysis.seismic import SeismicResult
-from eli_vib.analysis.spectrum import SpectrumResult
-from eli_vib.design import SpectrumLike
 from eli_vib.physics.code_spectra import EC8_CODE_RANGE_S, CodeSpectrum, TableSpectrum
 from eli_vib.report.figures import new_figure, stamp
 from eli_vib.report.spectrum_code import CodeOverlay, PlatformPeriods, code_text
+
+if TYPE_CHECKING:  # annotations only: spectrum does not load the seismic analysis
+    from eli_vib.analysis.seismic import SeismicResult
+    from eli_vib.analysis.spectrum import SpectrumResult
+    from eli_vib.design import SpectrumLike
 
 CURVE_POINTS = 401
 """Periods of a drawn code or table spectrum (corner periods added)."""
@@ -140,7 +142,7 @@ def _seismic_panel(
 ) -> None:
     """One spectrum: a curve per damping ratio, the modes on them, the corners."""
     sa = np.array([result.sa_m_s2[d] for d in dirs])  # (n_dirs, n_modes)
-    loaded = np.flatnonzero(np.any(np.isfinite(sa), axis=0))
+    loaded = [int(j) for j in np.flatnonzero(np.any(np.isfinite(sa), axis=0))]
     periods = result.period_s
     longest = float(np.max(periods[loaded], initial=0.0))
     t = _periods(spectrum, longest)
@@ -158,7 +160,7 @@ def _seismic_panel(
         top = max(top, float(np.max(curve, initial=0.0)))
         handles.append(line)
         for j in modes:
-            _mark_mode(ax, j, periods[j], sa[:, j], _COLORS[i % 10])
+            _mark_mode(ax, j, float(periods[j]), sa[:, j], _COLORS[i % 10])
     _stagger(ax, loaded, periods)
     if isinstance(spectrum, CodeSpectrum):
         for name, tc in (
@@ -200,7 +202,7 @@ def _mark_mode(ax: Any, j: int, period: float, sa: np.ndarray, color: str) -> No
     )
 
 
-def _stagger(ax: Any, loaded: np.ndarray, periods: np.ndarray) -> None:
+def _stagger(ax: Any, loaded: list[int], periods: np.ndarray) -> None:
     """Label the markers ``mode k``, staggered so close periods stay readable."""
     order = sorted(loaded, key=lambda j: float(periods[j]))
     for n, j in enumerate(order):
@@ -264,12 +266,22 @@ def spectrum_figure(
     ax_a.set_ylabel(SA_LABEL)
     ax_d.set_ylabel("SD [m]")
     ax_d.set_xlabel(PERIOD_LABEL)
+    top = max(
+        (
+            float(np.nanmax(line.get_ydata()))
+            for line in ax_a.lines
+            if not line.get_gid()
+        ),
+        default=0.0,
+    )  # the spectra, not the platform's lines (in axes units)
+    ax_a.set_ylim(0.0, 1.2 * top if top > 0 else 1.0)  # room for the mode labels
     if t.size and float(t.min()) > 0:
         ax_a.set_xscale("log")
+    ax_d.set_ylim(bottom=0.0)
     for ax in (ax_a, ax_d):
         ax.grid(True, which="both", linewidth=0.3)
-        ax.set_ylim(bottom=0.0)
-    ax_a.legend(handles=handles, fontsize="x-small", loc="upper right")
+    # the legend where SD leaves room (short periods); it names both panels' lines
+    ax_d.legend(handles=handles, fontsize="x-small", loc="upper left")
     _g_axis(ax_a)
     stamp(fig, f"Response spectrum: {title}", source)
     return fig
@@ -277,13 +289,15 @@ def spectrum_figure(
 
 def _platform_lines(axes: Sequence[Any], platform: PlatformPeriods) -> list[Any]:
     """A faint vertical line per mode at its period, labelled ``k label``."""
-    handles = []
-    for j, period in enumerate(platform.period_s):
-        if not np.isfinite(period):
-            continue
+    handles: list[Any] = []
+    finite = [
+        j for j in range(len(platform.period_s)) if np.isfinite(platform.period_s[j])
+    ]
+    for n, j in enumerate(sorted(finite, key=lambda j: float(platform.period_s[j]))):
+        period = float(platform.period_s[j])
         for ax in axes:
             line = ax.axvline(
-                float(period),
+                period,
                 color="0.35",
                 lw=0.8,
                 ls="-.",
@@ -293,8 +307,8 @@ def _platform_lines(axes: Sequence[Any], platform: PlatformPeriods) -> list[Any]
             if not handles:
                 handles.append(line)
         axes[0].text(
-            float(period),
-            0.99 - 0.05 * (j % 3),
+            period,
+            0.99 - 0.055 * (n % 4),
             f" {j + 1} {platform.labels[j]}",
             transform=axes[0].get_xaxis_transform(),
             fontsize="x-small",
