@@ -310,10 +310,13 @@ def test_tolerance_of_a_zero_value_asks_for_an_absolute_sigma():
 def test_tune_free_within_and_beyond_what_the_limits_allow():
     # The machine's mounts: a vertical stiffness range that holds a design
     # meeting every limit (exit 0), and a mass range that cannot meet the
-    # static deflection limit anywhere (exit 1, the FAIL line).
+    # static deflection limit anywhere (exit 1, the FAIL line): every mass in
+    # it is worse than the file's (which fails a separation by 1.6 %), so the
+    # input design is kept (issue 18: never worse than the input).
     args = ["tune", MACHINE, "--limits", MACHINE_LIMITS, "--free"]
     code, _, err = _run([*args, "supports[*].stiffness.z=1e5:3e6"])
     assert code == 0, err
     code, _, err = _run([*args, "body.mass=1e5:3e6"])
     assert code == 1
-    assert err.startswith("FAIL: no values inside the bounds meet every check"), err
+    assert err.startswith("FAIL: no values inside the bounds do better than the"), err
+    assert "the input design is kept" in err
