@@ -369,9 +369,7 @@ def modes_figure(result: ModalResult, design: Design) -> Any:
 def _own_axes(ax: Any, system: System, body: Body, a: int, b: int) -> None:
     """Each rotated support's own x, y, z axes, projected."""
     rot = np.asarray(system.rotations, dtype=float).reshape(-1, 3, 3)
-    turned = np.flatnonzero(
-        np.any(np.abs(rot - np.eye(3)) > 1e-12, axis=(1, 2))
-    )
+    turned = np.flatnonzero(np.any(np.abs(rot - np.eye(3)) > 1e-12, axis=(1, 2)))
     if len(turned) == 0:
         return
     length = AXIS_LENGTH * body.size
@@ -394,9 +392,7 @@ def _model_view(
     """One view of the model: outline, footprint, supports, points, CM."""
     _, a, b = view
     ring = _ring(hull(body.xyz[:, [a, b]]))
-    ax.plot(
-        body.xyz[ring, a], body.xyz[ring, b], color="0.3", lw=1.0, label="outline"
-    )
+    ax.plot(body.xyz[ring, a], body.xyz[ring, b], color="0.3", lw=1.0, label="outline")
     sup = np.flatnonzero(body.of("support"))
     if b != 2 and len(sup) >= 3:
         foot = sup[_ring(hull(body.xyz[sup][:, [a, b]]))]
@@ -411,7 +407,8 @@ def _model_view(
         _springs(ax, body, body.xyz, a, _floor(body))
     _markers(ax, body, body.xyz, a, b)
     _own_axes(ax, design.system, body, a, b)
-    _names(ax, body, body.xyz, a, b, extra)
+    if b != 2:  # in the front and side views the supports hide each other
+        _names(ax, body, body.xyz, a, b, extra)
     _frame(ax, a, b)
     ax.set_title(view[0], fontsize="small")
 
@@ -446,7 +443,7 @@ def model_figure(design: Design, result: ModalResult | None = None) -> Any:
         if reactions is None or body.kinds[i] != "support":
             return ""
         fz = float(reactions[i, 2])
-        return f"\n{fz:.4g} N" + (" TENSION" if fz < 0 else "")
+        return f"\nFz {fz:.4g} N" + (" TENSION" if fz < 0 else "")
 
     fig = figures.new_figure(9.5, 4.2)
     for ax, view in zip(fig.subplots(1, 3), VIEWS, strict=True):
@@ -456,20 +453,24 @@ def model_figure(design: Design, result: ModalResult | None = None) -> Any:
     for ax in (fig.axes[0], fig.axes[2]):
         for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
             seen.setdefault(lab, h)
-    fig.legend(
+    count = len(system.support_names)
+    caption = f"positions from the centre of mass [m]; {count} support" + (
+        "s" if count != 1 else ""
+    )
+    if reactions is not None:
+        caption += "; under each support's name its static load along its own z"
+    if result is not None:
+        freqs = ", ".join(frequency_text(float(f)) for f in result.modes.frequency_hz)
+        caption += f"\nnatural frequencies: {freqs} Hz"
+    fig.legend(  # the caption as the legend's title: one block under the views
         list(seen.values()),
         list(seen),
         loc="outside lower center",
-        ncols=min(len(seen), 6),
+        ncols=min(len(seen), 8),
         fontsize="x-small",
+        title=caption,
+        title_fontsize="x-small",
+        frameon=False,
     )
-    caption = f"positions from the centre of mass; {len(system.support_names)} supports"
-    if reactions is not None:
-        caption += "; under each support's name its static load along its own z [N]"
-    if result is not None:
-        caption += "; modes: " + ", ".join(
-            frequency_text(float(f)) for f in result.modes.frequency_hz
-        ) + " Hz"
-    fig.supxlabel(caption, fontsize="x-small")
     figures.stamp(fig, f"{design.title}: the model", design.source)
     return fig
