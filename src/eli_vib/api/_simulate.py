@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from eli_vib import DOF_NAMES
 from eli_vib.analysis import modal as modal_analysis  # called as .modal: patchable
 from eli_vib.analysis.simulate import SimulationResult
 from eli_vib.analysis.simulate import simulate as time_history
@@ -29,9 +29,10 @@ from eli_vib.api._modal import load
 from eli_vib.config.simulate import build, from_flags
 from eli_vib.design import Design
 from eli_vib.errors import UsageError
+from eli_vib.report import figures
 from eli_vib.report import simulate as report
+from eli_vib.report.charts_response import simulate_figure  # matplotlib when drawing
 from eli_vib.report.common import to_json
-from eli_vib.report.plot import plot_histories  # matplotlib only when drawing
 
 JSON_BYTES_PER_NUMBER = 34
 """Most bytes one number of a history takes in the JSON: eight spaces of
@@ -51,6 +52,10 @@ class SimulateRun:
     """Peaks, their times and RMS (and histories when kept)."""
     inputs: tuple[str | None, ...]
     """The files read (an output must not replace them)."""
+    ground: dict[str | int, np.ndarray] = field(default_factory=dict)
+    """The floor acceleration of each record's DOF on the run's samples [m/s²]."""
+    load: np.ndarray | None = None
+    """A pulse's load at the CM (n_samples, 6) [N, N m]; None without one."""
 
     @property
     def source(self) -> str:
@@ -79,18 +84,32 @@ class SimulateRun:
         title = self.design.title
         return report.simulate_table(self.result, self.source, title, color=color)
 
-    def plot(self, path: str | Path) -> None:
-        """Draw the relative displacement of the DOF that move (needs histories)."""
-        disp = self.result.response.displacement.history
-        if disp is None:
+    def figure(self, what: str = "dof") -> Any:
+        """The time-history picture as a matplotlib Figure (see :meth:`plot`)."""
+        if self.result.response.displacement.history is None:
             raise UsageError("no histories to draw: simulate with history=True")
-        curves = {  # the DOF that move (a panel of zeros says nothing)
-            f"{n} [{'m' if i < 3 else 'rad'}]": disp[:, i]
-            for i, n in enumerate(DOF_NAMES)
-            if bool(np.any(disp[:, i]))
-        } or {"X [m]": disp[:, 0]}
-        title = f"{self.design.title}: relative motion"
-        plot_histories(path, self.result.response.time_s, curves, title)
+        title = f"{self.design.title}: " + (
+            "relative motion" if what == "dof" else "support strokes and forces"
+        )
+        return simulate_figure(
+            self.result,
+            title,
+            self.source,
+            what=what,
+            ground=self.ground,
+            load=self.load,
+        )
+
+    def plot(self, path: str | Path, what: str = "dof") -> None:
+        """Draw the input above the response to ``path`` (.png or .svg).
+
+        ``what``: ``"dof"`` the body's relative displacement (translations and
+        rotations on separate axes), ``"supports"`` each support's stroke and
+        force; each series' peak marked (value and time, as the JSON's).
+        Needs the histories and matplotlib (``eli-vib[plot]``).
+        """
+        figures.plot_format(path)  # a bad suffix before anything is drawn
+        figures.save(self.figure(what), path)
 
 
 def simulate(
@@ -204,7 +223,7 @@ def simulate(
         except ValueError as exc:  # e.g. a loss factor, which has no time domain
             raise UsageError(str(exc)) from None
     tell(note, result.warnings)
-    return SimulateRun(design, result, inputs)
+    return SimulateRun(design, result, inputs, dict(job.ground), job.load)
 
 
 def _history_bytes(design: Design, n_steps: int, fmt: str) -> int:

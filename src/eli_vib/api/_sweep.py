@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-from dataclasses import dataclass
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
-from eli_vib import DOF_NAMES
 from eli_vib.analysis.modal import analyse
 from eli_vib.analysis.sweep import SweepResult
 from eli_vib.analysis.sweep import sweep as sweep_analysis
@@ -25,9 +25,10 @@ from eli_vib.api._common import (
 from eli_vib.api._modal import load
 from eli_vib.config.build import SweepOptions, sweep_drives, sweep_grid
 from eli_vib.design import Design
+from eli_vib.report import figures
 from eli_vib.report import sweep as report
+from eli_vib.report.charts_response import sweep_figure  # matplotlib when drawing
 from eli_vib.report.common import to_json
-from eli_vib.report.plot import plot_sweep  # matplotlib only when drawing
 
 
 @dataclass
@@ -42,6 +43,11 @@ class SweepRun:
     """The files read (an output must not replace them)."""
     supports: bool = False
     """Whether the JSON holds each support's stroke and force."""
+    mode_labels: tuple[str, ...] = ()
+    """The modes' labels (written beside f1 ... f6 in the picture)."""
+    operating_hz: dict[str, float] = field(default_factory=dict)
+    """Operating frequencies marked in the picture (name -> Hz): none from a
+    platform file alone; ``charts_response.operating_frequencies(limits)``."""
 
     @property
     def source(self) -> str:
@@ -70,18 +76,37 @@ class SweepRun:
         name = self.design.system.name
         return report.sweep_table(self.result, self.source, name, color=color)
 
-    def plot(self, path: str | Path) -> None:
-        """Draw amplitude and phase of the six DOF to ``path`` (.png or .svg).
-
-        Needs matplotlib (``eli-vib[plot]``).
-        """
+    def figure(
+        self,
+        what: str = "dof",
+        phase: bool = False,
+        operating_hz: Mapping[str, float] | None = None,
+    ) -> Any:
+        """The sweep's picture as a matplotlib Figure (see :meth:`plot`)."""
         r = self.result
-        curves = {
-            f"{n} [{'m' if i < 3 else 'rad'}]": r.response[:, i]
-            for i, n in enumerate(DOF_NAMES)
-        }
-        label = f"{self.design.title}: " + ", ".join(d.label for d in r.drives)
-        plot_sweep(path, r.frequency_hz, curves, r.natural_hz, label)
+        title = f"{self.design.title}: " + ", ".join(d.label for d in r.drives)
+        marks = self.operating_hz if operating_hz is None else operating_hz
+        return sweep_figure(
+            r,
+            title,
+            self.source,
+            what=what,
+            phase=phase,
+            mode_labels=self.mode_labels,
+            operating_hz=marks,
+        )
+
+    def plot(self, path: str | Path, what: str = "dof", phase: bool = False) -> None:
+        """Draw the sweep to ``path`` (.png or .svg); needs ``eli-vib[plot]``.
+
+        ``what``: ``"dof"`` the six DOF (translations and rotations on
+        separate axes, per unit input for a unit load, transmissibility for a
+        floor input), ``"points"`` each named point's displacement per axis,
+        ``"supports"`` each support's stroke and force; natural frequencies
+        labelled, :attr:`operating_hz` marked; ``phase``: phase axes too.
+        """
+        figures.plot_format(path)  # a bad suffix before anything is drawn
+        figures.save(self.figure(what, phase), path)
 
 
 def sweep(
@@ -166,4 +191,5 @@ def sweep(
     refuse_unstable(modes, "steady harmonic")
     result = sweep_analysis(design, drives, grid, modes)
     tell(note, result.warnings)
-    return SweepRun(design, result, inputs, supports)
+    labels = tuple(modes.modes.labels)
+    return SweepRun(design, result, inputs, supports, mode_labels=labels)

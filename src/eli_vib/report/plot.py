@@ -1,4 +1,11 @@
-"""Plots of frequency sweeps (matplotlib is optional: ``eli-vib[plot]``)."""
+"""Plots written straight to a file (matplotlib is optional: ``eli-vib[plot]``).
+
+The commands' pictures are built by the ``report/charts_*.py`` modules on
+:mod:`eli_vib.report.figures`; this module keeps the generic
+:func:`plot_sweep` and :func:`plot_histories`, :func:`plot_spectrum` (until
+the seismic charts replace it) and :func:`plot_study`, the call of
+``StudyRun.plot`` (drawn by :func:`eli_vib.report.charts_response.study_figure`).
+"""
 
 from __future__ import annotations
 
@@ -9,14 +16,18 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-MISSING_MATPLOTLIB = (
-    "plotting needs matplotlib: pip install matplotlib (or, from the eli-vib "
-    "source folder, pip install '.[plot]')"
-)
-"""Message of the ImportError raised when matplotlib is not installed."""
+from eli_vib.report import figures
+from eli_vib.report.charts_response import study_figure
+from eli_vib.report.figures import FORMATS, MISSING_MATPLOTLIB
 
-FORMATS = {".png": "png", ".svg": "svg"}
-"""File suffixes accepted by :func:`plot_sweep` and their formats."""
+__all__ = [
+    "FORMATS",
+    "MISSING_MATPLOTLIB",
+    "plot_histories",
+    "plot_spectrum",
+    "plot_study",
+    "plot_sweep",
+]
 
 
 def plot_sweep(
@@ -60,7 +71,7 @@ def plot_sweep(
     Points that are zero, infinite (undamped resonance) or at 0 Hz cannot be
     drawn on log axes and are left as gaps.
     """
-    out, fmt, fig = _figure(path, height=6.5)
+    out, fig = _figure(path, height=6.5)
     f = np.asarray(freq_hz, dtype=float)
     ax_amp, ax_phase = fig.subplots(2, 1, sharex=True)
     drawn = False
@@ -105,26 +116,16 @@ def plot_sweep(
     if drawn or label is None:  # beside the axes, where it hides no curve
         handles, labels = ax_amp.get_legend_handles_labels()
         fig.legend(handles, labels, loc="outside right upper", fontsize="small")
-    fig.suptitle(title)
-    fig.savefig(out, format=fmt)
+    figures.stamp(fig, title)
+    figures.save(fig, out)
     return out
 
 
-def _figure(path: str | Path, height: float = 6.0) -> tuple[Path, str, Any]:
+def _figure(path: str | Path, height: float = 6.0) -> tuple[Path, Any]:
     """An Agg figure for ``path`` (PNG or SVG), or ImportError/ValueError."""
     out = Path(path)
-    fmt = FORMATS.get(out.suffix.lower())
-    if fmt is None:
-        raise ValueError(f"plot file must end in .png or .svg, got {out.name!r}")
-    try:
-        # deferred: matplotlib is optional and slow to import
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
-    except ImportError as exc:
-        raise ImportError(MISSING_MATPLOTLIB) from exc
-    fig = Figure(figsize=(9.5, height), layout="constrained")
-    FigureCanvasAgg(fig)  # Agg backend, no pyplot global state
-    return out, fmt, fig
+    figures.plot_format(out)  # a bad suffix before matplotlib is imported
+    return out, figures.new_figure(9.5, height)
 
 
 def plot_spectrum(
@@ -154,7 +155,7 @@ def plot_spectrum(
     -------
     Path
     """
-    out, fmt, fig = _figure(path)
+    out, fig = _figure(path)
     t = np.asarray(periods_s, dtype=float)
     ax_a, ax_d = fig.subplots(2, 1, sharex=True)
     zetas = np.asarray(damping, dtype=float).ravel()
@@ -170,8 +171,8 @@ def plot_spectrum(
     for ax in (ax_a, ax_d):
         ax.grid(True, which="both", linewidth=0.3)
     ax_a.legend(fontsize="small")
-    fig.suptitle(title)
-    fig.savefig(out, format=fmt)
+    figures.stamp(fig, title)
+    figures.save(fig, out)
     return out
 
 
@@ -198,7 +199,7 @@ def plot_histories(
     -------
     Path
     """
-    out, fmt, fig = _figure(path)
+    out, fig = _figure(path)
     t = np.asarray(time_s, dtype=float)
     axes = fig.subplots(max(len(curves), 1), 1, sharex=True, squeeze=False)[:, 0]
     for ax, (name, values) in zip(axes, curves.items(), strict=False):
@@ -206,19 +207,25 @@ def plot_histories(
         ax.set_ylabel(name, fontsize="small")
         ax.grid(True, linewidth=0.3)
     axes[-1].set_xlabel("time [s]")
-    fig.suptitle(title)
-    fig.savefig(out, format=fmt)
+    figures.stamp(fig, title)
+    figures.save(fig, out)
     return out
 
 
 def plot_study(
-    path: str | Path, result: Any, limits: Any, title: str, *, histogram: bool = False
+    path: str | Path,
+    result: Any,
+    limits: Any,
+    title: str,
+    *,
+    histogram: bool = False,
+    source: str | None = None,
 ) -> Path:
-    """Draw a study: frequencies against one parameter, or a pass/fail map.
+    """Draw a study to ``path`` (.png or .svg): see ``study_figure``.
 
     One varied parameter: the six frequencies against it (the limits' band
-    shaded); two: the pass/fail map; a tolerance study: the histograms of
-    the six frequencies.
+    shaded); two: the worst-margin map with its zero contour; a tolerance
+    study: the histograms of the six frequencies, each on its own range.
 
     Parameters
     ----------
@@ -227,56 +234,16 @@ def plot_study(
     result : eli_vib.analysis.study.StudyResult
         The cases.
     limits : eli_vib.checks.Limits or None
-        Limits of the study: the ``frequency_hz`` band is shaded.
+        Limits of the study: the ``frequency_hz`` band is drawn.
     title : str
         Figure title.
     histogram : bool
         A tolerance study: histograms of the frequencies.
+    source : str, optional
+        The platform file, stamped under the title.
     """
-    out, fmt, fig = _figure(path)
-    v = np.asarray(result.values, dtype=float)
-    f = np.asarray(result.frequency_hz, dtype=float)
-    ok = np.asarray(result.valid, dtype=bool)
-    lo = None if limits is None else limits.frequency_min_hz
-    hi = None if limits is None else limits.frequency_max_hz
-    grid_1 = not histogram and v.shape[1] == 1
-    passed = result.case_passed
-    if grid_1:
-        ax = fig.subplots()
-        x = v[:, 0]
-        for j in range(6):
-            ax.plot(x[ok], f[ok, j], marker=".", label=f"mode {j + 1}")
-        if lo is not None or hi is not None:
-            top = float(np.nanmax(f)) * 1.1 if np.any(ok) else 1.0
-            if lo is not None:
-                ax.axhspan(0, lo, color="red", alpha=0.08)
-            if hi is not None:
-                ax.axhspan(hi, max(top, hi * 1.1), color="red", alpha=0.08)
-        ax.set_xlabel(result.params[0].path)
-        ax.set_ylabel("natural frequency [Hz]")
-        ax.legend(fontsize="small")
-        ax.grid(True, linewidth=0.3)
-    elif (
-        not histogram
-        and v.shape[1] == 2
-        and passed is not None
-        and len(result.params) == 2
-    ):
-        ax = fig.subplots()
-        colours = np.where(passed, "tab:green", "tab:red")
-        ax.scatter(v[:, 0], v[:, 1], c=colours, s=12)
-        ax.set_xlabel(result.params[0].path)
-        ax.set_ylabel(result.params[1].path)
-        ax.set_title("pass (green) / fail (red)", fontsize="small")
-    else:
-        axes = fig.subplots(2, 3).ravel()
-        for j, ax in enumerate(axes):
-            ax.hist(f[ok, j], bins=60)
-            ax.set_xlabel(f"f{j + 1} [Hz]")
-            if lo is not None:
-                ax.axvline(lo, color="red", linestyle="--")
-            if hi is not None:
-                ax.axvline(hi, color="red", linestyle="--")
-    fig.suptitle(title)
-    fig.savefig(out, format=fmt)
+    out = Path(path)
+    figures.plot_format(out)  # a bad suffix before anything is drawn
+    fig = study_figure(result, limits, title, source, histogram=histogram)
+    figures.save(fig, out)
     return out

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import csv
 import io
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import asdict
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -60,6 +60,38 @@ def estimated_bytes(
     if fmt == "csv":
         return CSV_BYTES_PER_NUMBER * (1 + 12 + 9 * n_points) * n_freq
     return 10_000 + 500 * n_points
+
+
+def input_unit(d: Drive) -> str:
+    """The unit of a drive's amplitude: ``N``, ``N·m``, ``m``, ``rad/s²`` ..."""
+    if d.kind == "force":
+        return "N"
+    if d.kind == "torque":
+        return "N·m"
+    rot = d.index >= 3
+    return {
+        "displacement": "rad" if rot else "m",
+        "velocity": "rad/s" if rot else "m/s",
+        "acceleration": "rad/s²" if rot else "m/s²",
+    }[d.base_input]
+
+
+def ratio_unit(response: str, per: str) -> str:
+    """``response`` per ``per``: ``m/N``, ``rad/(N·m)``, ``m/m``."""
+    top = f"({response})" if "/" in response else response
+    return f"{top}/({per})" if ("·" in per or "/" in per) else f"{top}/{per}"
+
+
+def transfer_unit(response: str, drives: Sequence[Drive]) -> str:
+    """The unit a response is shown in: per unit input for one unit drive.
+
+    One drive of amplitude 1 (``sweep --force Fz``): the response is the
+    transfer function, ``m/N``, ``rad/(N·m)``, ``rad/m``; any other
+    amplitude, or several drives: the response's own unit (``m``, ``rad``).
+    """
+    if len(drives) == 1 and abs(drives[0].amplitude) == 1.0:
+        return ratio_unit(response, input_unit(drives[0]))
+    return response
 
 
 def drive_payload(d: Drive) -> dict[str, Any]:
@@ -277,17 +309,7 @@ def sparkline(
 
 def _drive_text(d: Drive) -> str:
     """``Fz at motor_bearing: 500 N, phase 0 deg``."""
-    if d.kind == "force":
-        unit = "N"
-    elif d.kind == "torque":
-        unit = "N m"
-    else:
-        rot = d.index >= 3
-        unit = {
-            "displacement": "rad" if rot else "m",
-            "velocity": "rad/s" if rot else "m/s",
-            "acceleration": "rad/s²" if rot else "m/s²",
-        }[d.base_input]
+    unit = input_unit(d)
     phase = float(np.degrees(np.angle(d.amplitude)))
     return f"{d.label}: {fmt(abs(d.amplitude))} {unit}" + (
         f", phase {phase:.4g}°" if abs(phase) > 1e-9 else ""
@@ -309,7 +331,7 @@ def _peak_table(result: SweepResult) -> Any:
     ):
         peaks.add_column(col, justify=just)  # type: ignore[arg-type]
     for p in result.peaks:
-        unit = "m" if p.dof in ("X", "Y", "Z") else "rad"
+        unit = transfer_unit("m" if p.dof in ("X", "Y", "Z") else "rad", result.drives)
         peaks.add_row(
             f"{p.frequency_hz:.5g}",
             p.dof,
@@ -347,7 +369,7 @@ def _curve_table(result: SweepResult) -> Any:
         for p in result.peaks:  # refined peaks beat the grid
             if p.dof == n and p.amplitude > top:
                 top, at = p.amplitude, p.frequency_hz
-        unit = "m" if i < 3 else "rad"
+        unit = transfer_unit("m" if i < 3 else "rad", result.drives)
         curves.add_row(
             n, sparkline(f, a, log=result.log), f"{fmt(top)} {unit}", f"{at:.5g}"
         )
@@ -368,9 +390,9 @@ def _point_table(result: SweepResult) -> Any:
     for col in (
         "point",
         "axis",
-        "displacement [m]",
-        "velocity [m/s]",
-        "acceleration [m/s²]",
+        f"displacement [{transfer_unit('m', result.drives)}]",
+        f"velocity [{transfer_unit('m/s', result.drives)}]",
+        f"acceleration [{transfer_unit('m/s²', result.drives)}]",
     ):
         pts.add_column(col, justify="left" if col in ("point", "axis") else "right")
 
@@ -407,7 +429,13 @@ def _support_table(result: SweepResult) -> Any:
         title="Supports: largest on the grid (own axes)",
         title_justify="left",
     )
-    for col in ("support", "axis", "stroke [m]", "force to floor [N]"):
+    stroke_unit, force_unit = (transfer_unit(u, result.drives) for u in ("m", "N"))
+    for col in (
+        "support",
+        "axis",
+        f"stroke [{stroke_unit}]",
+        f"force to floor [{force_unit}]",
+    ):
         sup.add_column(col, justify="left" if col in ("support", "axis") else "right")
     assert result.supports is not None
     names = list(result.supports)
