@@ -60,7 +60,11 @@ DEFERRED_OK = {
 # physics.elastomer, physics.elastomer_frf and analysis.loads in
 # analysis.modal only for a platform with stiffness tables or load ratings.
 # design.runs (the sweep, simulate and study specifications) when first named.
+# physics.air only for a platform with air springs; physics.frf in
+# analysis.modal only when a response is asked for (modal alone needs none).
 DEFERRED_MODULES = {
+    "eli_vib.physics.air",
+    "eli_vib.physics.frf",
     "eli_vib.design.runs",
     "eli_vib.analysis.sensitivity",
     "eli_vib.analysis.loads",
@@ -93,10 +97,30 @@ def layer(module: str) -> str:
     return "eli_vib" if len(parts) == 1 else parts[1]
 
 
+def module_level(tree: ast.Module) -> list[ast.stmt]:
+    """Statements run at import, top-level ``if``/``try`` blocks included.
+
+    A fallback import in a top-level ``try`` is at the top; nothing inside a
+    function, a class or an ``if TYPE_CHECKING:`` block is.
+    """
+    out: list[ast.stmt] = []
+    todo = list(tree.body)
+    while todo:
+        node = todo.pop(0)
+        out.append(node)
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            continue  # types only: not run
+        if isinstance(node, (ast.If, ast.Try)):
+            todo += node.body + node.orelse
+            if isinstance(node, ast.Try):
+                todo += [s for h in node.handlers for s in h.body] + node.finalbody
+    return out
+
+
 def imports(path: Path, *, top_level_only: bool) -> list[tuple[str, int]]:
     """Imported module names with their line, resolved to ``eli_vib.*``."""
     tree = ast.parse(path.read_text(encoding="utf-8"))
-    nodes = tree.body if top_level_only else list(ast.walk(tree))
+    nodes = module_level(tree) if top_level_only else list(ast.walk(tree))
     out = []
     for node in nodes:
         if isinstance(node, ast.Import):

@@ -16,9 +16,7 @@ import numpy as np
 from eli_vib import STANDARD_GRAVITY
 from eli_vib.analysis import stability as stab
 from eli_vib.design import NO_DAMPING, Damping, Design, System
-from eli_vib.physics import air
 from eli_vib.physics.closed_form import from_system
-from eli_vib.physics.frf import ResponseModel, response_model
 from eli_vib.physics.gravity import geometric_stiffness, load_factor
 from eli_vib.physics.modal import (
     CLUSTER_RTOL,
@@ -37,6 +35,9 @@ from eli_vib.physics.rigid_body import (
 
 if TYPE_CHECKING:  # imported on use: only a platform with stiffness tables
     from eli_vib.physics.elastomer import DynamicModes
+if TYPE_CHECKING:  # imported on use: air springs; a response (not modal alone)
+    from eli_vib.physics.air import ValveSummary
+    from eli_vib.physics.frf import ResponseModel
 
 TENSION_TOL = 1e-9
 """Reactions below -TENSION_TOL x (weight) count as tension."""
@@ -93,7 +94,7 @@ class ModalResult:
     or not the modes include it (``system.gravity_stiffness``)."""
     stability: stab.Stability | None = None
     """Stability under the weight (None without static equilibrium)."""
-    valves: tuple[air.ValveSummary, ...] = ()
+    valves: tuple[ValveSummary, ...] = ()
     """The levelling valves of the air springs: members, load, pressure."""
     elastomer: DynamicModes | None = None
     """With stiffness tables: how each mode was found at its own frequency
@@ -129,6 +130,8 @@ class ModalResult:
                 eta=self.damping.eta,
                 constraints=self.constraints,
             )
+        from eli_vib.physics.frf import response_model  # deferred: modal needs none
+
         return response_model(
             self.mass_matrix,
             self.stiffness_matrix,
@@ -247,10 +250,17 @@ def analyse(system: System, damping: Damping = NO_DAMPING) -> ModalResult:
         gravity_matrix=k_g,
         stability=stability,
         elastomer=info,
-        valves=air.valve_summary(system)
-        if system.air is not None and q0 is not None
-        else (),
+        valves=_valves(system) if q0 is not None else (),
     )
+
+
+def _valves(system: System) -> tuple[ValveSummary, ...]:
+    """The levelling valves' summary (none without air springs)."""
+    if system.air is None:
+        return ()
+    import eli_vib.physics.air as air  # deferred: air springs only
+
+    return air.valve_summary(system)
 
 
 def static_state(
@@ -268,6 +278,8 @@ def static_state(
         Without static equilibrium (the weight acts along a free direction).
     """
     if system.air is not None:  # levelled by its valves: no sag
+        import eli_vib.physics.air as air  # deferred: air springs only
+
         return air.levelled_statics(system)
     gravity = np.zeros(6)
     gravity[2] = -system.mass * STANDARD_GRAVITY

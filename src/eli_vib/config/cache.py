@@ -3,7 +3,7 @@
 Validating a file needs PyYAML and pydantic, whose import and model building
 cost more than the whole modal analysis. A file that converted once is stored
 as its solver-ready :class:`~eli_vib.design.Design` (and, for ``check``, its
-:class:`~eli_vib.checks.Limits`), keyed by the SHA-256 of the input bytes,
+:class:`~eli_vib.checks.Limits`), keyed by a 256-bit BLAKE2b hash of the input bytes,
 the name they were given by, and every source and data file of the installed
 eli-vib package (found by walking the package, not from a list: an upgrade
 or an edit never reuses a stale entry). Only inputs that converted are
@@ -29,7 +29,6 @@ The cache trusts nothing it reads:
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import re
@@ -38,6 +37,11 @@ from collections.abc import Callable
 from dataclasses import fields, is_dataclass
 from pathlib import Path
 from typing import Any
+
+try:  # CPython's own BLAKE2: hashlib would load OpenSSL (~4 ms) for nothing here
+    from _blake2 import blake2b
+except ImportError:  # pragma: no cover - an interpreter without the module
+    from hashlib import blake2b
 
 import numpy as np
 
@@ -88,11 +92,11 @@ def package_files() -> list[Path]:
 
 
 def package_digest() -> bytes:
-    """SHA-256 of every source and data file of the installed package."""
+    """Hash (BLAKE2b, 256 bits) of every source and data file of the package."""
     global _package_digest
     if _package_digest is None:
         root = Path(eli_vib.__file__).resolve().parent
-        h = hashlib.sha256(f"eli-vib {eli_vib.__version__} {FORMAT}\n".encode())
+        h = _hash(f"eli-vib {eli_vib.__version__} {FORMAT}\n".encode())
         for path in package_files():
             h.update(str(path.relative_to(root)).encode() + b"\0")
             h.update(path.read_bytes() + b"\0")
@@ -113,7 +117,7 @@ def key(*parts: bytes) -> str:
     """
     if off():
         return ""
-    h = hashlib.sha256(package_digest())
+    h = _hash(package_digest())
     for part in parts:
         h.update(len(part).to_bytes(8, "little") + part)
     return h.hexdigest()
@@ -153,8 +157,13 @@ def _warn_once(warn: Warn | None, message: str) -> None:
         warn(f"warning: {message}")
 
 
+def _hash(data: bytes) -> Any:
+    """A 256-bit BLAKE2b of ``data`` (64 hex digits, as the entries are named)."""
+    return blake2b(data, digest_size=32)
+
+
 def _digest(k: str, body: str) -> str:
-    return hashlib.sha256((k + "\0" + body).encode()).hexdigest()
+    return _hash((k + "\0" + body).encode()).hexdigest()
 
 
 def get(k: str, warn: Warn | None = None) -> dict[str, Any] | None:

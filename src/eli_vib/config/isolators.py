@@ -17,7 +17,6 @@ import numpy as np
 
 from eli_vib.design import AirSprings, System
 from eli_vib.errors import FieldError
-from eli_vib.physics import air as air_physics
 
 if TYPE_CHECKING:  # the models (pydantic) are not imported on a cache hit
     from eli_vib.config.models_base import Support
@@ -167,6 +166,8 @@ def check_air(system: System) -> None:
     air = system.air
     if air is None:
         return
+    import eli_vib.physics.air as air_physics  # deferred: air springs only
+
     try:
         air_physics.statics(system)
     except air_physics.AirStaticsError as exc:
@@ -190,6 +191,8 @@ def doubts(system: System, where: Callable[[tuple[str | int, ...]], str]) -> lis
     air = system.air
     if air is None:
         return []
+    import eli_vib.physics.air as air_physics  # deferred: air springs only
+
     try:
         state = air_physics.statics(system)
     except air_physics.AirStaticsError:

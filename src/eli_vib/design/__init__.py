@@ -447,7 +447,7 @@ def __getattr__(name: str) -> Any:
     path of ``modal``.
     """
     if name in _RUNS:
-        from eli_vib.design import runs  # deferred: see above
+        import eli_vib.design.runs  # deferred: see above
 
-        return getattr(runs, name)
+        return getattr(eli_vib.design.runs, name)
     raise AttributeError(f"module 'eli_vib.design' has no attribute {name!r}")

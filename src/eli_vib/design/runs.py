@@ -8,11 +8,12 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
-from eli_vib.design import System
+if TYPE_CHECKING:  # the package imports this module on first use
+    from eli_vib.design import System
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,6 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from eli_vib.design import BASE_INPUTS, Drive, System
-from eli_vib.physics import air as air_springs
 from eli_vib.physics.arrays import (
     ComplexArray,
     FloatArray,
@@ -198,6 +197,8 @@ def matrices(system: System) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     if system.air is None:
         k = support_matrix(system.positions, system.rotations, system.k, system.kr)
         return m, k, c
+    import eli_vib.physics.air as air_springs  # deferred: air springs only
+
     k_axes, rows, weights = air_springs.stiffness(system)
     k = support_matrix(system.positions, system.rotations, k_axes, system.kr)
     k += np.einsum("g,gi,gj->ij", weights, rows, rows)
@@ -344,6 +345,8 @@ def support_constraints(system: System) -> Constraints:
     k_axes = system.k
     extra_rows, extra_weights = np.zeros((0, 6)), np.zeros(0)
     if system.air is not None:
+        import eli_vib.physics.air as air_springs  # deferred: air springs only
+
         k_axes, extra_rows, extra_weights = air_springs.stiffness(system)
     weights = np.concatenate([k_axes.reshape(-1), system.kr.reshape(-1)])
     rows = np.concatenate([rows, extra_rows])
@@ -379,6 +382,8 @@ def support_reactions(system: System, q: np.ndarray) -> np.ndarray:
     laterally (:func:`eli_vib.physics.air.reactions_at`).
     """
     if system.air is not None:
+        import eli_vib.physics.air as air_springs  # deferred: air springs only
+
         state = air_springs.statics(system)
         return air_springs.reactions_at(system, q, state.pressure_pa)
     u = point_transform(system.positions) @ q  # (n, 3) body axes
