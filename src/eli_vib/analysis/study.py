@@ -24,6 +24,16 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import numpy.typing as npt
 
+from eli_vib.analysis.statistics import (  # re-exported: study's API
+    PERCENTILES as PERCENTILES,
+)
+from eli_vib.analysis.statistics import Z95 as Z95
+from eli_vib.analysis.statistics import ModeStatistics as ModeStatistics
+from eli_vib.analysis.statistics import ToleranceSummary as ToleranceSummary
+from eli_vib.analysis.statistics import mode_statistics as mode_statistics
+from eli_vib.analysis.statistics import summarise as summarise
+from eli_vib.analysis.statistics import wilson as wilson
+from eli_vib.analysis.tracking import Tracker, mac, track, tracked
 from eli_vib.design import AirSprings, CaseArrays, StudyBase, StudyParameter, System
 from eli_vib.physics.batch import (
     LoadState,
@@ -302,6 +312,14 @@ class StudyResult:
     """(N,) the multiple of its weight at which each case tips over
     (``inf``: the weight only stiffens it; nan: invalid, or no static
     equilibrium)."""
+    tracked_hz: np.ndarray | None = None
+    """(N, 6) each case's frequencies in the base design's mode order (MAC
+    tracking, :mod:`eli_vib.analysis.tracking`), nan for an invalid case;
+    None: not tracked."""
+    ambiguous: np.ndarray | None = None
+    """(N, 6) bool: that case's pairing with the base mode was ambiguous."""
+    mode_labels: tuple[str, ...] = ()
+    """The base design's mode labels (tracked)."""
 
     @property
     def unstable(self) -> np.ndarray:
@@ -358,6 +376,7 @@ def evaluate(
     chunk: int = CHUNK,
     keep: bool = True,
     threads: int = THREADS,
+    track: Tracker | None = None,
 ) -> StudyResult:
     """Frequencies (and verdicts) of every case, chunk by chunk.
 
@@ -385,13 +404,22 @@ def evaluate(
         (Without limits a case has no verdict either way.)
     threads : int
         Chunks evaluated at the same time (numpy releases the GIL).
+    track : Tracker, optional
+        The base design's modes: each case's are paired with them by MAC
+        (``tracked_hz``, ``ambiguous``); the shapes are then solved.
     """
     v = np.asarray(values, dtype=float)
     starts = list(range(0, v.shape[0], chunk))
 
     def one(start: int) -> Chunk:
         return evaluate_chunk(
-            base, params, v[start : start + chunk], verdicts, needs_shapes, screen
+            base,
+            params,
+            v[start : start + chunk],
+            verdicts,
+            needs_shapes,
+            screen,
+            track=track,
         )
 
     with ThreadPoolExecutor(max(1, threads)) as pool:
@@ -401,7 +429,7 @@ def evaluate(
             if threads > 1 and len(starts) > 1
             else map(one, starts)
         )
-        return merge(
+        result = merge(
             params,
             v,
             starts,
@@ -410,6 +438,9 @@ def evaluate(
             progress=progress,
             checked=verdicts is not None,
         )
+    if track is not None:
+        result.mode_labels = track.labels
+    return result
 
 
 def _bounded(
@@ -451,6 +482,10 @@ class Chunk:
     passed: np.ndarray | None = None
     """(n_valid, n_checks)."""
     margin: np.ndarray | None = None
+    tracked_hz: np.ndarray | None = None
+    """(n_valid, 6) in the base design's mode order (tracked), or None."""
+    ambiguous: np.ndarray | None = None
+    """(n_valid, 6) bool (tracked), or None."""
 
 
 def evaluate_chunk(
@@ -460,6 +495,8 @@ def evaluate_chunk(
     verdicts: Verdicts | None = None,
     needs_shapes: bool = False,
     screen: Screen | None = None,
+    *,
+    track: Tracker | None = None,
 ) -> Chunk:
     """One chunk of cases: a pure function of its values (any worker runs it).
 
@@ -483,7 +520,7 @@ def evaluate_chunk(
             return Chunk(code, reasons, np.zeros((0, 6)), np.zeros(0))
         gravity = base.system.gravity_stiffness
         f, phi, mm, kk, load = natural_frequencies(
-            arrays, shapes=needs_shapes, gravity=gravity
+            arrays, shapes=needs_shapes or track is not None, gravity=gravity
         )
         finite = np.isfinite(f).all(axis=1)
         if phi is not None:
@@ -497,10 +534,30 @@ def evaluate_chunk(
             mm = mm[finite] if mm.size else mm
             kk = kk[finite] if kk.size else kk
             load = load.take(finite)
+        paired = _paired(track, f, phi, mm)
         if verdicts is None or not finite.any():
-            return Chunk(code, reasons, f, load.load_factor)
-        names, ps, mg = verdicts(arrays, f, phi, mm, kk, load)
-    return Chunk(code, reasons, f, load.load_factor, names, ps, mg)
+            return Chunk(code, reasons, f, load.load_factor, None, None, None, *paired)
+        names, ps, mg = verdicts(arrays, f, phi if needs_shapes else None, mm, kk, load)
+    return Chunk(code, reasons, f, load.load_factor, names, ps, mg, *paired)
+
+
+def _paired(
+    track: Tracker | None, f: np.ndarray, phi: np.ndarray | None, mm: np.ndarray
+) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """(tracked frequencies, ambiguous) of a chunk's valid cases, or (None, None)."""
+    if track is None or phi is None:
+        return None, None
+    if not len(f):
+        return np.zeros((0, 6)), np.zeros((0, 6), dtype=bool)
+    order, _, ambiguous = _track_cases(track, phi, mm)
+    return tracked(f, order), ambiguous
+
+
+def _track_cases(
+    tr: Tracker, phi: np.ndarray, mm: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`~eli_vib.analysis.tracking.track` of the cases' shapes."""
+    return track(mac(tr.shapes, phi, mm), tr.threshold)
 
 
 def merge(
@@ -531,6 +588,8 @@ def merge(
         if keep:
             passed, margin = np.zeros((n_cases, 0), bool), np.zeros((n_cases, 0))
     bad: list[Invalid] = []
+    follow: np.ndarray | None = None
+    unsure: np.ndarray | None = None
     for start, c in zip(starts, chunks, strict=True):
         stop = start + len(c.code)
         ok = c.code == 0
@@ -539,6 +598,12 @@ def merge(
         valid[start:stop] = ok
         freq[start:stop][ok] = c.frequency_hz
         factor[start:stop][ok] = c.load_factor
+        if c.tracked_hz is not None and c.ambiguous is not None:
+            if follow is None or unsure is None:
+                follow = np.full((n_cases, 6), np.nan)
+                unsure = np.zeros((n_cases, 6), dtype=bool)
+            follow[start:stop][ok] = c.tracked_hz
+            unsure[start:stop][ok] = c.ambiguous
         if c.passed is not None and c.margin is not None and c.names is not None:
             assert all_passed is not None and worst is not None and counts is not None
             if not names:  # the first chunk with verdicts names the checks
@@ -568,6 +633,8 @@ def merge(
         worst_margin=worst,
         fail_counts=counts,
         load_factor=factor,
+        tracked_hz=follow,
+        ambiguous=unsure,
     )
 
 
@@ -647,72 +714,3 @@ def _case_air(
         for n, i in enumerate(p.supports):
             arr[air.index.index(i)] = vals[n] if p.each else vals[0] * scale[n]
     return replace(air, volume=arrays["volume"], area=arrays["area"])
-
-
-PERCENTILES = (1, 5, 50, 95, 99)
-Z95 = 1.959963984540054
-"""Two-sided 95 % normal quantile (Wilson interval)."""
-
-
-def wilson(failures: int, n: int) -> tuple[float, float]:
-    """95 % Wilson score interval of a probability from ``failures`` of ``n``."""
-    if n == 0:
-        return (0.0, 1.0)
-    p = failures / n
-    z2 = Z95 * Z95
-    centre = (p + z2 / (2 * n)) / (1 + z2 / n)
-    half = Z95 * np.sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n)
-    return (max(0.0, float(centre - half)), min(1.0, float(centre + half)))
-
-
-@dataclass(frozen=True)
-class ToleranceSummary:
-    """Statistics of a tolerance study over its valid samples."""
-
-    samples: int
-    valid: int
-    mean: np.ndarray
-    std: np.ndarray
-    percentiles: dict[int, np.ndarray]
-    failure_probability: dict[str, float]
-    """``any`` and each check's name."""
-    interval: dict[str, tuple[float, float]]
-    """95 % Wilson interval of each probability."""
-    unstable: int = 0
-    """Valid samples that tip over under their weight (load factor <= 1)."""
-    instability_probability: float = 0.0
-    """``unstable / valid``."""
-    instability_interval: tuple[float, float] = (0.0, 1.0)
-    """Its 95 % Wilson interval."""
-
-
-def summarise(result: StudyResult) -> ToleranceSummary:
-    """Mean, standard deviation and percentiles per mode; failure probabilities."""
-    ok = result.valid
-    f = result.frequency_hz[ok]
-    n = int(ok.sum())
-    if n:  # one partition for all five percentiles
-        table = np.percentile(f, list(PERCENTILES), axis=0)
-        pct = {q: table[k] for k, q in enumerate(PERCENTILES)}
-    else:
-        pct = {q: np.full(6, np.nan) for q in PERCENTILES}
-    prob: dict[str, float] = {}
-    ci: dict[str, tuple[float, float]] = {}
-    if result.fail_counts is not None and result.case_passed is not None and n:
-        fails = int(np.sum(~result.case_passed[ok]))
-        prob["any"], ci["any"] = fails / n, wilson(fails, n)
-        for name, k in zip(result.check_names, result.fail_counts, strict=True):
-            prob[name], ci[name] = int(k) / n, wilson(int(k), n)
-    unstable = int(np.sum(result.unstable))
-    return ToleranceSummary(
-        unstable=unstable,
-        instability_probability=unstable / n if n else 0.0,
-        instability_interval=wilson(unstable, n),
-        samples=len(ok),
-        valid=n,
-        mean=f.mean(axis=0) if n else np.full(6, np.nan),
-        std=f.std(axis=0, ddof=1) if n > 1 else np.full(6, np.nan),
-        percentiles=pct,
-        failure_probability=prob,
-        interval=ci,
-    )

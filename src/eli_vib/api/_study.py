@@ -7,6 +7,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from eli_vib.analysis.distributed import client, evaluate_on, scheduler_address
 from eli_vib.analysis.study import (
     StudyResult,
@@ -17,6 +19,7 @@ from eli_vib.analysis.study import (
     evaluate,
     summarise,
 )
+from eli_vib.analysis.tracking import THRESHOLD, Tracker
 from eli_vib.api._common import (
     Guard,
     Note,
@@ -72,6 +75,8 @@ class StudyRun:
     """The seed of the sampling."""
     warnings: list[str] = field(default_factory=list)
     """The warning lines given to ``note``."""
+    by_index: bool = False
+    """Statistics by mode index only (the modes not tracked)."""
 
     @property
     def source(self) -> str:
@@ -94,7 +99,7 @@ class StudyRun:
         if self.summary is None:
             return to_json(report.grid_payload(r, source))
         payload = report.tolerance_payload(
-            r, self.summary, source, self.sampling, self.seed
+            r, self.summary, source, self.sampling, self.seed, by_index=self.by_index
         )
         return to_json(payload)
 
@@ -117,7 +122,9 @@ class StudyRun:
         r, source, title = self.result, self.source, self.title
         if self.summary is None:
             return report.grid_table(r, source, title, color=color)
-        return report.tolerance_table(r, self.summary, source, title, color=color)
+        return report.tolerance_table(
+            r, self.summary, source, title, color=color, by_index=self.by_index
+        )
 
     def plot(self, path: str | Path) -> None:
         """Frequencies against one parameter, the map of two, or the histograms."""
@@ -142,6 +149,7 @@ def study(
     max_output: str | int | None = None,
     fmt: str = "json",
     progress: bool = False,
+    by_index: bool = False,
     guard: Guard = no_guard,
     note: Note = warn,
 ) -> StudyRun:
@@ -180,6 +188,12 @@ def study(
         The output format the size is estimated for.
     progress : bool
         Show a progress bar on stderr when the run turns out long.
+    by_index : bool
+        A tolerance study's statistics by mode index only (ascending in each
+        case). Else (the default) each case's modes are also paired with the
+        base design's by MAC in the mass metric, and the statistics given
+        per physical mode (``summary.modes``, JSON ``modes``) with the
+        fraction of cases whose pairing was ambiguous.
     guard : callable
         Called with the input files before the run.
     note : callable
@@ -207,15 +221,45 @@ def study(
     _refuse_unchecked_seismic(job, limits)
     guard((file_of(source), *job.inputs))
     refuse_size(_output_bytes(job, fmt), max_output, fmt, _fewer(job))
-    result = _evaluate(job, scheduler, workers, progress)
-    warnings = _full_checks(job, result)
+    tracker, why_not = _tracker(job, by_index, scheduler, workers)
+    result = _evaluate(job, scheduler, workers, progress, tracker)
+    warnings = [why_not] if why_not else []
+    warnings += _full_checks(job, result)
     for line in warnings:
         note(line)
     skipped = _invalid(job, result, on_invalid)
     for line in skipped:
         note(line)
     summary = summarise(result) if job.tolerance else None
-    return StudyRun(job, result, summary, sampling, seed, [*warnings, *skipped])
+    untracked = by_index or tracker is None
+    return StudyRun(
+        job, result, summary, sampling, seed, [*warnings, *skipped], untracked
+    )
+
+
+def _tracker(
+    job: StudyJob, by_index: bool, scheduler: str | None, workers: int | None
+) -> tuple[Tracker | None, str]:
+    """The base design's modes a tolerance study tracks, or None and why not.
+
+    (A grid lists each case; a study one design at a time or on a cluster
+    gives its statistics by mode index, said in a warning.)
+    """
+    if not job.tolerance or by_index:
+        return None, ""
+    why = ""
+    if job.per_design:
+        why = f"the cases are analysed one design at a time ({job.per_design})"
+    elif scheduler is not None or workers is not None:
+        why = "on a Dask cluster the chunks do not track the modes yet"
+    if why:
+        return None, (
+            f"warning: the statistics are by mode index, the modes not tracked: {why}"
+        )
+    from eli_vib.analysis.modal import analyse  # deferred: a tolerance study only
+
+    modes = analyse(job.base.system).modes
+    return Tracker(np.asarray(modes.shapes), tuple(modes.labels), THRESHOLD), ""
 
 
 def _check_options(
@@ -268,7 +312,11 @@ def _output_bytes(job: StudyJob, fmt: str) -> int:
 
 
 def _evaluate(
-    job: StudyJob, scheduler: str | None, workers: int | None, progress: bool
+    job: StudyJob,
+    scheduler: str | None,
+    workers: int | None,
+    progress: bool,
+    tracker: Tracker | None = None,
 ) -> StudyResult:
     """Every case's frequencies and array verdicts, here or on a Dask cluster."""
     if job.per_design:
@@ -289,7 +337,9 @@ def _evaluate(
     }
     with progress_bar(f"evaluating {len(job.values):,} cases", progress) as bar:
         if scheduler is None and workers is None:
-            return evaluate(job.base, job.params, job.values, progress=bar, **run)
+            return evaluate(
+                job.base, job.params, job.values, progress=bar, track=tracker, **run
+            )
         try:
             with client(scheduler, workers) as c:
                 return evaluate_on(

@@ -13,11 +13,13 @@ import numpy as np
 from eli_vib import __version__
 from eli_vib.analysis.study import (
     PERCENTILES,
+    ModeStatistics,
     StudyResult,
     ToleranceSummary,
     column_names,
     is_scaled,
 )
+from eli_vib.analysis.tracking import THRESHOLD
 from eli_vib.report.common import (
     LazyList,
     fmt,
@@ -263,10 +265,17 @@ def tolerance_payload(
     source: str,
     sampling: str,
     seed: int | None,
+    *,
+    by_index: bool = False,
 ) -> dict[str, Any]:
-    """The JSON of a tolerance study (contract of issue 11)."""
+    """The JSON of a tolerance study (contract of issue 11; ``modes``: issue 18).
+
+    ``frequency_hz``: by mode index (ascending in each case); ``modes``: per
+    tracked mode of the base design, in its order (empty ``by_index``).
+    """
     fq = {"mean": summary.mean, "std": summary.std}
     fq.update({f"p{q:02d}": summary.percentiles[q] for q in PERCENTILES})
+    tracked = [] if by_index else [_mode_row(m) for m in summary.modes]
     return {
         "source": source,
         "eli_vib_version": __version__,
@@ -276,6 +285,10 @@ def tolerance_payload(
         "seed": seed,
         "parameters": [p.path for p in result.params],
         "frequency_hz": fq,
+        "modes": tracked,
+        "tracking": None
+        if not tracked
+        else {"method": "MAC, mass metric", "ambiguous_below": THRESHOLD},
         "failure_probability": summary.failure_probability,
         "failure_probability_ci95": {k: list(v) for k, v in summary.interval.items()},
         "stability": {
@@ -289,6 +302,15 @@ def tolerance_payload(
     }
 
 
+def _mode_row(m: ModeStatistics) -> dict[str, Any]:
+    """One tracked mode's statistics (JSON ``modes``)."""
+    row: dict[str, Any] = {"mode": m.mode, "label": m.label, "mean": m.mean}
+    row["std"] = m.std
+    row.update({f"p{q:02d}": m.percentiles[q] for q in PERCENTILES})
+    row["ambiguous_fraction"] = m.ambiguous_fraction
+    return row
+
+
 def tolerance_table(
     result: StudyResult,
     summary: ToleranceSummary,
@@ -296,8 +318,13 @@ def tolerance_table(
     title: str,
     *,
     color: bool | None = None,
+    by_index: bool = False,
 ) -> str:
-    """Per mode statistics and the failure probabilities."""
+    """Per mode statistics and the failure probabilities.
+
+    Per tracked mode (label, ambiguous %) when the modes were tracked, else
+    (``by_index``) by mode index.
+    """
     from rich import box  # deferred with rich (see report.common.render)
     from rich.table import Table
 
@@ -313,20 +340,10 @@ def tolerance_table(
                 else ""
             )
         )
-        t = Table(
-            box=box.SIMPLE_HEAD, title="Natural frequencies [Hz]", title_justify="left"
-        )
-        for c in ("mode", "mean", "std", *(f"p{q}" for q in PERCENTILES)):
-            t.add_column(c, justify="right")
-        for j in range(6):
-            t.add_row(
-                str(j + 1),
-                f"{s.mean[j]:.4g}",
-                # round-off of a mode no sampled input moves reads as 0
-                f"{s.std[j]:.3g}" if s.std[j] > 1e-12 * abs(s.mean[j]) else "0",
-                *(f"{s.percentiles[q][j]:.4g}" for q in PERCENTILES),
-            )
-        console.print(t)
+        if s.modes and not by_index:
+            console.print(_tracked_table(s))
+        else:
+            console.print(_index_table(s))
         lo, hi = s.instability_interval
         console.print(
             f"probability of instability (tipping over under the weight, load "
@@ -362,6 +379,57 @@ def tolerance_table(
             console.print(f"note: {note}", soft_wrap=True)
 
     return render(draw, color=color)
+
+
+def _std_text(std: float, mean: float) -> str:
+    """A standard deviation; round-off of a mode no sampled input moves reads 0."""
+    return f"{std:.3g}" if std > 1e-12 * abs(mean) else "0"
+
+
+def _index_table(s: ToleranceSummary) -> Any:
+    """The statistics by mode index (ascending in each case)."""
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table
+
+    t = Table(
+        box=box.SIMPLE_HEAD, title="Natural frequencies [Hz]", title_justify="left"
+    )
+    for c in ("mode", "mean", "std", *(f"p{q}" for q in PERCENTILES)):
+        t.add_column(c, justify="right")
+    for j in range(6):
+        t.add_row(
+            str(j + 1),
+            f"{s.mean[j]:.4g}",
+            _std_text(s.std[j], s.mean[j]),
+            *(f"{s.percentiles[q][j]:.4g}" for q in PERCENTILES),
+        )
+    return t
+
+
+def _tracked_table(s: ToleranceSummary) -> Any:
+    """The statistics per mode of the base design (MAC tracking)."""
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table
+
+    t = Table(
+        box=box.SIMPLE_HEAD,
+        title="Natural frequencies [Hz] per mode of the design as given (MAC "
+        f"tracking; ambiguous: MAC below {THRESHOLD:g})",
+        title_justify="left",
+    )
+    heads = ("mode", "label", "mean", "std", *(f"p{q}" for q in PERCENTILES))
+    for c in (*heads, "ambiguous"):
+        t.add_column(c, justify="left" if c == "label" else "right")
+    for m in s.modes:
+        t.add_row(
+            str(m.mode),
+            m.label,
+            f"{m.mean:.4g}",
+            _std_text(m.std, m.mean),
+            *(f"{m.percentiles[q]:.4g}" for q in PERCENTILES),
+            f"{100 * m.ambiguous_fraction:.3g} %",
+        )
+    return t
 
 
 def tune_payload(
