@@ -130,17 +130,18 @@ def hull(xy: np.ndarray) -> np.ndarray:
     order = np.lexsort((xy[:, 1], xy[:, 0]))
     if len(order) < 3:
         return order
-    pts = xy[order]
+    pts = xy[order].tolist()  # Python floats: the loop below is scalar
     # cross products below this are round-off of the points' magnitude
-    tol = 1e-12 * max(float(np.max(np.abs(pts))), 1e-300) ** 2
+    tol = 1e-12 * max(float(np.max(np.abs(xy))), 1e-300) ** 2
 
     def chain(indices: range) -> list[int]:
         out: list[int] = []
         for i in indices:
+            bx, by = pts[i]
             while len(out) >= 2:
-                o, a, b = pts[out[-2]], pts[out[-1]], pts[i]
-                cross = (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-                if cross > tol:
+                ox, oy = pts[out[-2]]
+                ax, ay = pts[out[-1]]
+                if (ax - ox) * (by - oy) - (ay - oy) * (bx - ox) > tol:
                     break
                 out.pop()
             out.append(i)
@@ -258,7 +259,7 @@ def _markers(ax: Any, body: Body, moved: np.ndarray, a: int, b: int) -> None:
                 moved[mask, b],
                 linestyle="none",
                 marker=marker,
-                markersize=5,
+                markersize=5 if np.sum(mask) <= NAMED_AT_MOST else 2,
                 color=colour,
                 label=label,
             )
