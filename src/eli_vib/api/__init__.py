@@ -11,7 +11,7 @@ design that fails its checks is not an error here: :func:`check` returns a
 result whose ``passed`` is False.
 
 The functions are imported on first use (one private module per command,
-``_modal`` ... ``_tune``), so that
+``_modal`` ... ``_tune``, ``_report``), so that
 ``import eli_vib`` stays fast::
 
     import eli_vib
@@ -40,6 +40,8 @@ WHERE = {
     "SeismicRun": "eli_vib.api._seismic",
     "study": "eli_vib.api._study",
     "StudyRun": "eli_vib.api._study",
+    "report": "eli_vib.api._report",
+    "ReportRun": "eli_vib.api._report",
     "tune": "eli_vib.api._tune",
     "TuneRun": "eli_vib.api._tune",
 }
