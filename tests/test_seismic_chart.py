@@ -108,8 +108,9 @@ def test_each_mode_is_marked_at_the_sa_of_the_json():
 
 def test_the_drawn_ec8_spectra_are_en1998_closed_forms():
     ag, zeta = 0.2 * G, 0.03
-    run = api.seismic(ELI, code="EC8", spectrum_type=1, ground="C", ag="0.2g",
-                      damping=zeta)  # fmt: skip
+    run = api.seismic(
+        ELI, code="EC8", spectrum_type=1, ground="C", ag="0.2g", damping=zeta
+    )
     horizontal, vertical = axes_with_lines(run.figure())
     s, tb, tc, td = TYPE1["C"]
     ratio, tbv, tcv, tdv = TYPE1_VERTICAL
@@ -126,21 +127,34 @@ def test_the_drawn_ec8_spectra_are_en1998_closed_forms():
             assert line.get_xdata()[0] == t
             assert t in tt  # the corners are drawn points, not cut
         # every branch: the rise, the plateau, 1/T, 1/T^2 (and T = 0: a S)
-        picks = [0.0, 0.5 * corners[0], *corners, 0.5 * (corners[1] + corners[2]),
-                 1.5 * corners[2], 3.9]  # fmt: skip
+        picks = [
+            0.0,
+            0.5 * corners[0],
+            *corners,
+            0.5 * (corners[1] + corners[2]),
+            1.5 * corners[2],
+            3.9,
+        ]
         for t in picks:
             k = int(np.argmin(np.abs(tt - t)))
             assert sa[k] == pytest.approx(en1998(tt[k], *params, zeta), rel=REL)
         # and the analysis read the same closed form at each marked mode
         for line in ax.lines:
             if (line.get_gid() or "").startswith("mode "):
-                (x, y), = line.get_xydata()  # fmt: skip
+                ((x, y),) = line.get_xydata()
                 assert y == pytest.approx(en1998(x, *params, zeta), rel=REL)
 
 
 def test_the_spectrum_overlay_is_ec8_at_the_record_dampings():
-    run = api.spectrum(AT2, damping="0.02,0.05", code="EC8", spectrum_type=1,
-                       ground="B", ag="0.25g", importance=1.2)  # fmt: skip
+    run = api.spectrum(
+        AT2,
+        damping="0.02,0.05",
+        code="EC8",
+        spectrum_type=1,
+        ground="B",
+        ag="0.25g",
+        importance=1.2,
+    )
     data = json.loads(run.to_json())
     psa_ax, sd_ax = axes_with_lines(run.figure())
     assert psa_ax.get_ylabel() == "Sa [m/s²]" and sd_ax.get_ylabel() == "SD [m]"
@@ -284,3 +298,32 @@ def test_the_pictures_are_the_same_for_the_same_input(tmp_path):
     assert (tmp_path / "s.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     with pytest.raises(ValueError, match=r"must end in \.png or \.svg"):
         api.seismic(ELI).plot(tmp_path / "s.pdf")
+
+
+@pytest.mark.parametrize("code", ["CSV", "record"])
+def test_a_table_or_record_spectrum_is_one_panel_with_the_modes_on_it(tmp_path, code):
+    table = tmp_path / "spectrum.csv"
+    table.write_text("period,sa (g)\n0.0,0.3\n0.5,0.75\n1.0,0.5\n4.0,0.1\n")
+    file = str(table) if code == "CSV" else AT2
+    run = api.seismic(
+        ELI, code=code, spectrum_file=file, directions=["X", "Z"], damping=0.05
+    )
+    data = json.loads(run.to_json())
+    (ax,) = axes_with_lines(run.figure())  # one spectrum for every direction
+    assert ax.get_title(loc="left").startswith("all directions (X, Z)")
+    assert not by_gid(ax, "TB")  # no corner periods outside a code
+    n = 0
+    for mode in data["modes"]:
+        values = [v for v in mode["sa_m_s2"].values() if v is not None]
+        lines = by_gid(ax, f"mode {mode['mode']}")
+        assert len(lines) == (1 if values else 0)
+        if values:
+            assert tuple(lines[0].get_xydata()[0]) == (mode["period_s"], values[0])
+            n += 1
+    assert n >= 2  # X and Z load modes of the example
+    if code == "CSV":  # the table drawn over its own periods, eta-scaled
+        (curve,) = [c for c in ax.lines if c.get_label().startswith("ζ = 5 %")]
+        tt, sa = curve.get_xydata().T
+        assert (tt[0], tt[-1]) == (0.0, 4.0)
+        k = int(np.argmin(np.abs(tt - 0.5)))
+        assert sa[k] == pytest.approx(0.75 * G, rel=REL)  # at 5 %, eta = 1
