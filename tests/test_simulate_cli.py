@@ -127,7 +127,8 @@ def test_csv_one_column_per_series(capsys):
     )
     assert code == 0
     rows = list(csv.reader(io.StringIO(out)))
-    assert rows[0][0] == "time_s" and "displacement_Z" in rows[0]
+    assert rows[0][0] == "time_s" and "displacement_Z [m]" in rows[0]
+    assert "acceleration_phi_x [rad/s^2]" in rows[0]  # each column's unit
     assert len(rows) == 102  # header and 101 samples
 
 

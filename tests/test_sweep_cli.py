@@ -668,10 +668,15 @@ def test_csv(tmp_path, capsys):
     assert code == 0 and err == UNDAMPED_WARNING
     rows = list(csv.reader(io.StringIO(out)))
     header = ["frequency_hz"]
-    for d in DOFS:
-        header += [f"{d}_amplitude", f"{d}_phase_deg"]
-    for q in ("displacement", "velocity", "acceleration"):
-        header += [f"pump_{q}_{a}" for a in "xyz"]
+    for d in DOFS:  # each column's unit in its header (issue 17)
+        unit = "rad" if d.startswith("phi") else "m"
+        header += [f"{d}_amplitude [{unit}]", f"{d}_phase_deg"]
+    for q, unit in (
+        ("displacement", "m"),
+        ("velocity", "m/s"),
+        ("acceleration", "m/s^2"),
+    ):
+        header += [f"pump_{q}_{a} [{unit}]" for a in "xyz"]
     assert rows[0] == header
     doc, _ = sweep_json(args[1:], capsys, expect_err=None)
     assert len(rows) - 1 == len(doc["frequency_hz"])
@@ -686,11 +691,10 @@ def test_csv(tmp_path, capsys):
     )
     for d in DOFS:
         raw = doc["response"][d]["amplitude"]
-        assert [v == "inf" for v in table[f"{d}_amplitude"]] == [
-            v == "inf" for v in raw
-        ]
+        column = table[f"{d}_amplitude [{'rad' if d.startswith('phi') else 'm'}]"]
+        assert [v == "inf" for v in column] == [v == "inf" for v in raw]
         np.testing.assert_allclose(
-            [float(v) for v in table[f"{d}_amplitude"]], arr(raw), rtol=1e-9, atol=0
+            [float(v) for v in column], arr(raw), rtol=1e-9, atol=0
         )
         # an unbounded amplitude has no phase: an empty cell, else a number
         for v, p in zip(raw, table[f"{d}_phase_deg"], strict=True):

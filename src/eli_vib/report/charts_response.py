@@ -635,8 +635,14 @@ def _study_histograms(fig: Any, result: Any, limits: Any) -> None:
             ax.text(0.5, 0.5, "no valid case", transform=ax.transAxes, ha="center")
             continue
         a, b = float(x.min()), float(x.max())
-        pad = 0.05 * (b - a) if b > a else 0.01 * max(abs(a), 1e-9)
-        ax.hist(x, bins=40, range=(a - pad, b + pad), color="tab:blue", alpha=0.8)
+        # 5 % either side; a frequency the tolerance leaves (all but) fixed:
+        # 0.1 % of it, so that its one bar is not on a round-off range
+        pad = max(0.05 * (b - a), 0.001 * max(abs(a), abs(b), 1e-9))
+        _, _, bars = ax.hist(x, bins=40, range=(a - pad, b + pad), color="tab:blue")
+        for bar in bars:  # the cases outside the band in red
+            mid = bar.get_x() + 0.5 * bar.get_width()
+            if (lo is not None and mid < lo) or (hi is not None and mid > hi):
+                bar.set_facecolor("tab:red")
         ax.set_xlim(a - pad, b + pad)
         for bound, word in ((lo, "min"), (hi, "max")):
             if bound is None:

@@ -196,14 +196,21 @@ CSV_ROWS = 20_000
 
 
 def simulate_csv_chunks(result: SimulationResult) -> Iterator[str]:
-    """:func:`simulate_csv` in pieces of :data:`CSV_ROWS` rows."""
+    """:func:`simulate_csv` in pieces of :data:`CSV_ROWS` rows.
+
+    Header: ``time_s``, then one column per series,
+    ``QUANTITY[_ITEM]_COMPONENT [UNIT]`` (``displacement_Z [m]``,
+    ``point_acceleration_pump_x [m/s^2]``, ``support_force_A_z [N]``).
+    """
     r = result.response
     header = ["time_s"]
     cols: list[np.ndarray] = [r.time_s]
     for ch in r.channels():
         if ch.history is None:
             continue
-        header.append("_".join(p for p in (ch.quantity, ch.item, ch.component) if p))
+        name = "_".join(p for p in (ch.quantity, ch.item, ch.component) if p)
+        unit = _unit(ch.quantity, ch.component).replace("²", "^2")  # ASCII
+        header.append(f"{name} [{unit}]")
         cols.append(ch.history)
     buf = io.StringIO()
     csv.writer(buf, lineterminator="\n").writerow(header)

@@ -208,20 +208,30 @@ CSV_ROWS = 20_000
 """Frequencies written at a time by :func:`sweep_csv_chunks`."""
 
 
+CSV_POINT_UNITS = {"displacement": "m", "velocity": "m/s", "acceleration": "m/s^2"}
+"""The unit in the CSV header of each point column (ASCII, as the JSON's)."""
+
+
 def sweep_csv_chunks(result: SweepResult) -> Iterator[str]:
-    """:func:`sweep_csv` in pieces of :data:`CSV_ROWS` rows."""
+    """:func:`sweep_csv` in pieces of :data:`CSV_ROWS` rows.
+
+    Header: ``frequency_hz``, then ``X_amplitude [m]``, ``X_phase_deg`` ...
+    ``phi_z_amplitude [rad]``, ``phi_z_phase_deg``, then per point
+    ``NAME_displacement_x [m]`` ... ``NAME_acceleration_z [m/s^2]``: each
+    column's unit in brackets (a name ending in ``_hz``, ``_deg`` has it).
+    """
     header = ["frequency_hz"]
     cols: list[np.ndarray] = [result.frequency_hz]
     for i, n in enumerate(DOF_NAMES):
         z = result.response[:, i]
-        header += [f"{n}_amplitude", f"{n}_phase_deg"]
+        header += [f"{n}_amplitude [{'m' if i < 3 else 'rad'}]", f"{n}_phase_deg"]
         with np.errstate(invalid="ignore"):
             ph = np.where(np.isfinite(np.abs(z)), np.degrees(np.angle(z)), np.nan)
         cols += [np.abs(z), ph]
     for name, motion in result.points.items():
-        for q in ("displacement", "velocity", "acceleration"):
+        for q, unit in CSV_POINT_UNITS.items():
             for j, a in enumerate(AXES):
-                header.append(f"{name}_{q}_{a}")
+                header.append(f"{name}_{q}_{a} [{unit}]")
                 cols.append(np.abs(motion[q][:, j]))
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
@@ -241,7 +251,10 @@ def sweep_csv_chunks(result: SweepResult) -> Iterator[str]:
 
 
 def sweep_csv(result: SweepResult) -> str:
-    """One row per frequency: DOF amplitude and phase, then point amplitudes."""
+    """One row per frequency: DOF amplitude and phase, then point amplitudes.
+
+    The header gives each column's unit (see :func:`sweep_csv_chunks`).
+    """
     return "".join(sweep_csv_chunks(result))
 
 
