@@ -1,0 +1,185 @@
+"""Studies that follow modes (issue 18 §3): MAC tracking to the base design's modes.
+
+References: the closed-form uncoupled frequencies of each case, the MAC of a
+mode with itself, and a degenerate pair whose shapes turn by 45 degrees in
+every case (MAC = cos^2 45 = 0.5: always ambiguous).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import eli_vib
+from eli_vib.analysis.modal import analyse
+from eli_vib.analysis.tracking import THRESHOLD, mac, track, tracked
+from eli_vib.config.build import load_design
+from eli_vib.physics.rigid_body import matrices
+
+ROOT = Path(__file__).resolve().parent.parent
+MACHINE = ROOT / "configs" / "machine-on-mounts.yaml"
+M = 1000.0  # the test platforms' mass [kg]
+KX = 1.0e5  # their x stiffness per support [N/m]
+
+# Four supports level with the centre of mass (h = 0): X, Y and Z are
+# uncoupled from the rotations and from one another, f = sqrt(4 k / m) / 2 pi
+# each. The bounce is 2 % above the X sway, so a +-10 % kz tolerance (+-5 % in
+# frequency) puts it below X in about a third of the samples: by mode index,
+# "mode 1" and "mode 2" are then mixtures of X and Z.
+CROSSING = f"""\
+name: crossing
+body:
+  mass: {M}
+  radii_of_gyration: {{x: 0.5, y: 0.5, z: 0.5}}
+supports:
+  symmetric:
+    a: 1.0
+    b: 1.0
+    h: 0.0
+    stiffness: {{x: {KX}, y: 3.0e5, z: {1.04 * KX}}}
+"""
+
+# One mount at the centre of mass, turned 45 degrees about z, its x and y
+# stiffness equal in the file: the X and Y sways are one repeated frequency,
+# whose shapes the solver gives along the axes. With kx != ky (every sample
+# of a tolerance on each) the horizontal stiffness R diag(kx, ky) R^T has its
+# principal axes at 45 degrees whatever kx and ky are, so each case's X and Y
+# shapes are (1, +-1)/sqrt(2): MAC 0.5 with the base's, ambiguous in every case.
+DEGENERATE = """\
+name: degenerate pair
+body:
+  mass: 1000.0
+  radii_of_gyration: {x: 0.5, y: 0.6, z: 0.7}
+supports:
+  - name: mount
+    position: [0.0, 0.0, 0.0]
+    orientation: [0, 0, 45]
+    stiffness: {x: 1.0e5, y: 1.0e5, z: 4.0e5}
+    rotational_stiffness: {x: 2.0e5, y: 3.0e5, z: 5.0e5}
+"""
+
+
+def _hz(k_total: np.ndarray | float) -> np.ndarray:
+    return np.sqrt(np.asarray(k_total) / M) / (2 * math.pi)
+
+
+def _study(tmp_path: Path, text: str, tolerances: list[str], **kw):
+    p = tmp_path / "p.yaml"
+    p.write_text(text, encoding="utf-8")
+    return eli_vib.study(p, tolerances=tolerances, note=[].append, **kw)
+
+
+def test_crossing_modes_are_followed_per_physical_mode(tmp_path):
+    run = _study(
+        tmp_path, CROSSING, ["supports.symmetric.stiffness.z=±10%"], samples=4096
+    )
+    r = run.result
+    kz = r.values[:, 0]
+    f_z = _hz(4 * kz)  # closed form, case by case
+    f_x = _hz(4 * KX)
+    crossed = np.mean(f_z < f_x)
+    assert 0.1 < crossed < 0.6  # the modes do swap by index
+    assert r.mode_labels[:2] == ("X", "Z")
+    assert r.tracked_hz is not None
+    # the eigen-solution against the closed form: round-off only
+    assert r.tracked_hz[:, 1] == pytest.approx(f_z, rel=1e-9)
+    assert r.tracked_hz[:, 0] == pytest.approx(np.full_like(f_z, f_x), rel=1e-9)
+    doc = json.loads(run.to_json())
+    modes = {m["label"]: m for m in doc["modes"]}
+    assert [m["label"] for m in doc["modes"]] == list(r.mode_labels)
+    z = modes["Z"]
+    assert z["mean"] == pytest.approx(f_z.mean(), rel=1e-9)
+    assert z["std"] == pytest.approx(f_z.std(ddof=1), rel=1e-6)
+    for q in (1, 5, 50, 95, 99):
+        assert z[f"p{q:02d}"] == pytest.approx(np.percentile(f_z, q), rel=1e-9)
+    assert modes["X"]["std"] == pytest.approx(0.0, abs=1e-9 * f_x)
+    # uncoupled shapes: MAC 1 or 0, never ambiguous
+    assert all(m["ambiguous_fraction"] == 0.0 for m in doc["modes"])
+    assert doc["tracking"]["ambiguous_below"] == THRESHOLD
+    # by index, "mode 2" is the larger of X and Z: not the bounce's statistics
+    by_index = np.maximum(f_z, f_x)
+    assert doc["frequency_hz"]["mean"][1] == pytest.approx(by_index.mean(), rel=1e-9)
+    assert abs(by_index.mean() - f_z.mean()) > 0.1 * f_z.std()
+    # the per-index view as an option: the same per-index numbers, no modes
+    flat = _study(
+        tmp_path,
+        CROSSING,
+        ["supports.symmetric.stiffness.z=±10%"],
+        samples=4096,
+        by_index=True,
+    )
+    flat_doc = json.loads(flat.to_json())
+    assert flat_doc["modes"] == [] and flat_doc["tracking"] is None
+    assert flat_doc["frequency_hz"]["mean"] == pytest.approx(
+        doc["frequency_hz"]["mean"], rel=1e-12
+    )
+    assert "ambiguous" not in flat.to_table(color=False)
+    assert "ambiguous" in run.to_table(color=False)
+
+
+def test_a_mode_with_itself_has_mac_1_and_with_the_others_0():
+    design = load_design(str(MACHINE))
+    modes = analyse(design.system).modes
+    phi = np.asarray(modes.shapes)
+    mm = matrices(design.system)[0]
+    m = mac(phi, phi[None], mm[None])[0]
+    # mass-normalised shapes are M-orthonormal: the identity to round-off
+    assert m == pytest.approx(np.eye(6), abs=1e-12)
+    # the MAC does not depend on a shape's scale or sign
+    m2 = mac(phi, -3.0 * phi[None], mm[None])[0]
+    assert m2 == pytest.approx(np.eye(6), abs=1e-12)
+    order, best, ambiguous = track(m[None])
+    assert order[0].tolist() == list(range(6))
+    assert best[0] == pytest.approx(np.ones(6), abs=1e-12) and not ambiguous.any()
+
+
+def test_tracking_undoes_a_permutation_of_the_shapes():
+    # The same shapes in another order, frequencies permuted alike: tracking
+    # gives back the base order.
+    design = load_design(str(MACHINE))
+    modes = analyse(design.system).modes
+    phi = np.asarray(modes.shapes)
+    mm = matrices(design.system)[0]
+    perm = np.array([2, 0, 1, 5, 3, 4])
+    f = np.asarray(modes.omega) / (2 * math.pi)
+    order, _, ambiguous = track(mac(phi, phi[None, :, perm], mm[None]))
+    assert tracked(f[perm][None], order)[0] == pytest.approx(f, rel=1e-15)
+    assert not ambiguous.any()
+
+
+def test_a_degenerate_pair_is_ambiguous_in_every_case(tmp_path):
+    run = _study(
+        tmp_path,
+        DEGENERATE,
+        ["supports[0].stiffness.x=±10%", "supports[0].stiffness.y=±10%"],
+        samples=256,
+    )
+    r = run.result
+    assert r.mode_labels[:2] == ("X", "Y")
+    fractions = {m.label: m.ambiguous_fraction for m in run.summary.modes}
+    assert fractions["X"] == 1.0 and fractions["Y"] == 1.0
+    assert all(v == 0.0 for k, v in fractions.items() if k not in ("X", "Y"))
+    # the pair's frequencies are those of the principal stiffnesses kx, ky:
+    # the tracked pair holds the two values (in either order)
+    kx, ky = r.values[:, 0], r.values[:, 1]
+    assert r.tracked_hz is not None
+    pair = np.sort(r.tracked_hz[:, :2], axis=1)
+    want = np.sort(np.stack([_hz(kx), _hz(ky)], axis=1), axis=1)
+    assert pair == pytest.approx(want, rel=1e-9)
+
+
+def test_the_mac_of_the_turned_pair_is_one_half():
+    # The degenerate pair's MAC by hand: base shapes along x and y, a case's
+    # at 45 degrees: cos^2(45) = 0.5 for each pairing.
+    base = np.eye(6)
+    turned = np.eye(6)
+    c = 1 / math.sqrt(2)
+    turned[:2, :2] = [[c, c], [c, -c]]
+    m = mac(base, turned[None], np.eye(6)[None])[0]
+    assert m[:2, :2] == pytest.approx(np.full((2, 2), 0.5), abs=1e-15)
+    _, best, ambiguous = track(m[None])
+    assert best[0, :2] == pytest.approx([0.5, 0.5]) and ambiguous[0, :2].all()
