@@ -186,7 +186,7 @@ def test_check_without_plot_imports_no_matplotlib():
         "import sys, eli_vib\n"
         f"eli_vib.check({ELI!r}, limits={PASS!r}, note=lambda s: None)\n"
         "bad = [m for m in sys.modules if m.startswith('matplotlib')"
-        " or m == 'eli_vib.report.charts_check' or m == 'eli_vib.report.figures']\n"
+        " or m == 'eli_vib.report.charts_check']\n"
         "print(bad)\n"
     )
     out = subprocess.run(

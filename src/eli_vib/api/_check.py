@@ -22,6 +22,7 @@ from eli_vib.config.simulate import build
 from eli_vib.design import Design
 from eli_vib.errors import EliVibError, InputError, UsageError
 from eli_vib.report import check as report
+from eli_vib.report import figures  # no matplotlib: that is in new_figure
 from eli_vib.report.check import FileReport
 from eli_vib.report.common import to_json
 
@@ -130,14 +131,13 @@ class CheckRun:
         ImportError
             Without matplotlib.
         """
-        # deferred: drawing (matplotlib) only when a picture is asked for
+        # deferred: the chart (and matplotlib) only when a picture is asked for
         from eli_vib.report.charts_check import check_figure, empty_figure
-        from eli_vib.report.figures import save
 
         out = []
         for r, p in self._pictures(path):
             fig = check_figure(r) or empty_figure(r)
-            save(fig, p)
+            figures.save(fig, p)
             out.append(str(p))
         return out
 
@@ -153,10 +153,8 @@ class CheckRun:
 
     def _pictures(self, path: str | Path) -> list[tuple[FileReport, Path]]:
         """Each file with results, and the name of its picture."""
-        from eli_vib.report.figures import plot_format  # no matplotlib in it
-
         out = Path(path)
-        plot_format(out)
+        figures.plot_format(out)
         good = [r for r in self.reports if r.results is not None]
         if len(self.reports) == 1:
             return [(r, out) for r in good]
