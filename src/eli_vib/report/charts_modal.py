@@ -268,32 +268,41 @@ def _markers(ax: Any, body: Body, moved: np.ndarray, a: int, b: int) -> None:
 def _names(ax: Any, body: Body, moved: np.ndarray, a: int, b: int, extra: Any) -> None:
     """Name the supports and points beside their markers where legible.
 
+    A support's name goes above or below it, away from the middle of the
+    body, and runs inwards; a point's below it, inwards, and the CM's above
+    it, so that a point near a support keeps its name clear and no name
+    leaves the axes.
     ``extra(i)`` gives a second line for point ``i`` (or "").
     """
-    for kind in ("support", "point"):
+    xy = body.xyz[:, [a, b]]
+    middle = 0.5 * (xy.min(axis=0) + xy.max(axis=0))
+    for kind, away in (("support", (-1.0, 1.0)), ("point", (-1.0, 0.0))):
         idx = np.flatnonzero(body.of(kind))
-        if 0 < len(idx) <= NAMED_AT_MOST:
-            for i in idx:
-                text = body.names[i] + extra(i)
-                ax.annotate(
-                    text,
-                    (moved[i, a], moved[i, b]),
-                    xytext=(3, 3) if kind == "support" else (3, -4),
-                    va="bottom" if kind == "support" else "top",
-                    textcoords="offset points",
-                    fontsize=6.5,
-                    color="0.15",
-                )
+        if not 0 < len(idx) <= NAMED_AT_MOST:
+            continue
+        side = np.where(np.multiply(away, xy[idx] - middle) > 0, 1.0, -1.0)
+        for i, (sx, sy) in zip(idx, side, strict=True):
+            ax.annotate(
+                body.names[i] + extra(i),
+                (moved[i, a], moved[i, b]),
+                xytext=(3 * sx, 3 * sy),
+                textcoords="offset points",
+                ha="left" if sx > 0 else "right",
+                va="bottom" if sy > 0 else "top",
+                fontsize=6.5,
+                color="0.15",
+            )
     cm = np.flatnonzero(body.of("cm"))
     ax.annotate(
-        "CM", (moved[cm[0], a], moved[cm[0], b]), xytext=(3, -8),
-        textcoords="offset points", fontsize=6.5,
+        "CM", (moved[cm[0], a], moved[cm[0], b]), xytext=(-3, 3),
+        textcoords="offset points", ha="right", va="bottom", fontsize=6.5,
     )  # fmt: skip
 
 
 def _frame(ax: Any, a: int, b: int) -> None:
     """Equal aspect, axes in metres, small ticks."""
     ax.set_aspect("equal", adjustable="datalim")
+    ax.margins(0.08)  # room for the names at the edges
     ax.set_xlabel(f"{AXES[a]} [m]", fontsize="small")
     ax.set_ylabel(f"{AXES[b]} [m]", fontsize="small")
     ax.tick_params(labelsize="x-small")
