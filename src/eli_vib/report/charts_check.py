@@ -341,7 +341,7 @@ def frequency_panel(ax: Any, modal: Any, limits: Limits) -> None:
     ax.grid(True, axis="x", which="both", lw=0.3, color="0.85")
     handles = {h.get_label(): h for h in ax.get_lines() + ax.patches}
     keep = [h for k, h in handles.items() if not k.startswith("_")]
-    ax.legend(handles=keep[:6], fontsize="x-small", loc="lower right")
+    ax.legend(handles=keep[:6], fontsize="x-small", loc="lower left")
 
 
 def _mode_index(modal: Any, m: ModeLimit) -> int | None:
