@@ -210,6 +210,14 @@ def test_the_model_shows_supports_loads_and_their_own_axes():
         d, [[-s30, c30], [-s30, c30], [s30, c30], [s30, c30]], atol=1e-12
     )
     assert fig.legends and "footprint" in [t.get_text() for t in fig.legends[0].texts]
+    # without the modal result: the names alone, no loads
+    bare = charts_modal.model_figure(run.design)
+    names = {t.get_text() for t in bare.axes[0].texts}
+    assert names == {s["name"] for s in payload["static"]["supports"]} | {
+        "motor_bearing",
+        "control_panel",
+        "CM",
+    }
 
 
 @pytest.mark.xfail(
