@@ -183,3 +183,50 @@ def test_the_mac_of_the_turned_pair_is_one_half():
     assert m[:2, :2] == pytest.approx(np.full((2, 2), 0.5), abs=1e-15)
     _, best, ambiguous = track(m[None])
     assert best[0, :2] == pytest.approx([0.5, 0.5]) and ambiguous[0, :2].all()
+
+
+def test_the_symmetric_closed_forms_track_as_the_eigen_solution():
+    # The symmetric layout is tracked from its closed forms (no shapes solved);
+    # with the shapes solved (needs_shapes) the general MAC route runs: the
+    # same pairing, frequencies and ambiguity, case by case. A wide tolerance
+    # on the CM height, spacing, stiffness and mass turns the coupled pairs'
+    # shapes, so some pairings are ambiguous.
+    from eli_vib.analysis.study import evaluate
+    from eli_vib.analysis.tracking import Tracker
+    from eli_vib.config.build import read_platform
+    from eli_vib.config.study import (
+        parse_tolerance,
+        resolve_path,
+        samples,
+        screen,
+        study_base,
+    )
+
+    inp = read_platform(str(ROOT / "configs" / "eli-np-platform.yaml"), full=True)
+    base = study_base(inp)
+    specs = [
+        parse_tolerance(t)
+        for t in (
+            "supports.symmetric.h=±60%",
+            "supports.symmetric.a=±30%",
+            "supports.symmetric.stiffness.x=±40%",
+            "supports.symmetric.stiffness.y=±40%",
+            "supports.symmetric.stiffness.z=±30%",
+            "body.mass=±10%",
+        )
+    ]
+    params = [resolve_path(inp, t.path, "--tolerance", each=True) for t in specs]
+    values = samples(params, specs, 2048, "sobol", 3)
+    modes = analyse(base.system).modes
+    tr = Tracker(np.asarray(modes.shapes), tuple(modes.labels))
+    closed = evaluate(base, params, values, screen=screen, track=tr)
+    solved = evaluate(base, params, values, screen=screen, track=tr, needs_shapes=True)
+    assert closed.tracked_hz is not None and solved.tracked_hz is not None
+    ok = closed.valid
+    assert ok.mean() > 0.9 and (solved.valid == ok).all()
+    # the closed forms against the eigen-solution: round-off (1e-9 relative)
+    assert closed.tracked_hz[ok] == pytest.approx(solved.tracked_hz[ok], rel=1e-9)
+    assert closed.ambiguous is not None and solved.ambiguous is not None
+    same = closed.ambiguous[ok] == solved.ambiguous[ok]
+    assert same.mean() > 0.999  # a MAC within round-off of 0.9 may differ
+    assert 0 < closed.ambiguous[ok].mean() < 0.5  # the tolerance turns shapes

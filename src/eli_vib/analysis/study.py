@@ -33,7 +33,7 @@ from eli_vib.analysis.statistics import ToleranceSummary as ToleranceSummary
 from eli_vib.analysis.statistics import mode_statistics as mode_statistics
 from eli_vib.analysis.statistics import summarise as summarise
 from eli_vib.analysis.statistics import wilson as wilson
-from eli_vib.analysis.tracking import Tracker, mac, track, tracked
+from eli_vib.analysis.tracking import Tracker, mac, track, track_symmetric, tracked
 from eli_vib.design import AirSprings, CaseArrays, StudyBase, StudyParameter, System
 from eli_vib.physics.batch import (
     LoadState,
@@ -519,8 +519,12 @@ def evaluate_chunk(
         if not ok.any():
             return Chunk(code, reasons, np.zeros((0, 6)), np.zeros(0))
         gravity = base.system.gravity_stiffness
+        # the symmetric layout's modes are tracked from its closed forms
+        closed = track is not None and arrays.symmetric is not None
+        closed = closed and not needs_shapes and base.system.symmetric is not None
+        solve = needs_shapes or (track is not None and not closed)
         f, phi, mm, kk, load = natural_frequencies(
-            arrays, shapes=needs_shapes or track is not None, gravity=gravity
+            arrays, shapes=solve, gravity=gravity
         )
         finite = np.isfinite(f).all(axis=1)
         if phi is not None:
@@ -534,7 +538,12 @@ def evaluate_chunk(
             mm = mm[finite] if mm.size else mm
             kk = kk[finite] if kk.size else kk
             load = load.take(finite)
-        paired = _paired(track, f, phi, mm)
+        if closed and track is not None:
+            paired: tuple[np.ndarray | None, np.ndarray | None] = track_symmetric(
+                track, base.system, arrays, f
+            )
+        else:
+            paired = _paired(track, f, phi, mm)
         if verdicts is None or not finite.any():
             return Chunk(code, reasons, f, load.load_factor, None, None, None, *paired)
         names, ps, mg = verdicts(arrays, f, phi if needs_shapes else None, mm, kk, load)

@@ -25,6 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from eli_vib.design import CaseArrays, System
+
 THRESHOLD = 0.9
 """A pairing with a MAC below this is ambiguous (0.9: the shape is at most
 about 18 degrees, in the mass metric, from the base mode's)."""
@@ -112,3 +114,169 @@ def track(
 def tracked(frequency_hz: np.ndarray, order: np.ndarray) -> np.ndarray:
     """(n, 6) each case's frequencies in the base design's mode order."""
     return np.take_along_axis(frequency_hz, order, axis=1)
+
+
+# --- the symmetric layout: tracking from the closed forms ---------------------
+
+BRANCHES = ("X-phi_y low", "X-phi_y high", "Y-phi_x low", "Y-phi_x high", "Z", "phi_z")
+"""The symmetric layout's modes by their closed form: the pairs (X, phi_y)
+and (Y, phi_x), each a lower and a higher root, Z and phi_z alone."""
+_PAIRS = ((0, 4), (1, 3))
+"""The DOFs (translation, rotation) of the two pairs: (X, phi_y), (Y, phi_x)."""
+
+
+def symmetric_pairs(
+    mass: np.ndarray,
+    jd: np.ndarray,
+    a: np.ndarray,
+    b: np.ndarray,
+    h: np.ndarray,
+    kx: np.ndarray,
+    ky: np.ndarray,
+    kz: np.ndarray,
+    gravity: bool,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Branch eigenvalues (N, 6) in :data:`BRANCHES` order and the pairs' angles (N, 2).
+
+    Each pair's mass-normalised dynamic matrix ``[[d11, e], [e, d22]]``
+    (``physics.batch.symmetric_frequencies``: ``d11 = 4 k / m``, ``d22`` the
+    rocking term with the weight's ``-W h``, ``e = 4 h k / sqrt(m J)``); its
+    higher root's shape is ``(cos t, sin t)``, the lower's ``(-sin t, cos
+    t)``, ``t = atan2(2 e, d11 - d22) / 2``. (The branch order only ranks
+    the cases' frequencies; the values are the closed forms'.)
+    """
+    from eli_vib import STANDARD_GRAVITY
+
+    g_h = np.where(kz > 0, STANDARD_GRAVITY * h, 0.0) if gravity else 0.0
+    lam = np.empty((len(mass), 6))
+    angles = np.empty((len(mass), 2))
+    # (stiffness, rotation's moment, arm, sign of the coupling): the spring
+    # below the CM stretches by x - h phi_y along x and by y + h phi_x along y
+    for p, (k, j, arm, sign) in enumerate(
+        ((kx, jd[:, 1], a, -1.0), (ky, jd[:, 0], b, 1.0))
+    ):
+        d11 = 4.0 * k / mass
+        d22 = 4.0 * (h * h * k + arm * arm * kz) / j - mass * g_h / j
+        e = sign * 4.0 * h * k / np.sqrt(mass * j)
+        mid, half = 0.5 * (d11 + d22), 0.5 * np.sqrt((d22 - d11) ** 2 + 4.0 * e * e)
+        lam[:, 2 * p], lam[:, 2 * p + 1] = mid - half, mid + half
+        angles[:, p] = 0.5 * np.arctan2(2.0 * e, d11 - d22)
+    lam[:, 4] = 4.0 * kz / mass
+    lam[:, 5] = 4.0 * (a * a * ky + b * b * kx) / jd[:, 2]
+    return lam, angles
+
+
+def branch_shapes(mass: float, jd: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    """(6, 6) one design's mass-normalised shapes, one column per branch."""
+    phi = np.zeros((6, 6))
+    for p, (tr, rot) in enumerate(_PAIRS):
+        c, s = np.cos(angles[p]), np.sin(angles[p])
+        jr = jd[rot - 3]
+        phi[tr, 2 * p], phi[rot, 2 * p] = -s / np.sqrt(mass), c / np.sqrt(jr)
+        phi[tr, 2 * p + 1], phi[rot, 2 * p + 1] = c / np.sqrt(mass), s / np.sqrt(jr)
+    phi[2, 4] = 1.0 / np.sqrt(mass)
+    phi[5, 5] = 1.0 / np.sqrt(jd[2])
+    return phi
+
+
+@dataclass(frozen=True)
+class SymmetricBase:
+    """The base design as the closed forms see it."""
+
+    branch: np.ndarray
+    """(6,) the branch of each base mode (:data:`BRANCHES` index)."""
+    mass: float
+    jd: np.ndarray
+    """(3,) principal moments."""
+    angles: np.ndarray
+    """(2,) the pairs' angles."""
+
+
+def symmetric_base(
+    tr: Tracker, mass: float, jd: np.ndarray, pairs: np.ndarray
+) -> SymmetricBase:
+    """Which branch each base mode is: its shape's MAC with the branches' shapes.
+
+    ``pairs``: :func:`symmetric_pairs`' angles of the base design (2,).
+    """
+    shapes = branch_shapes(mass, jd, pairs)
+    mm = np.diag([mass, mass, mass, *jd])
+    order, _, _ = track(mac(tr.shapes, shapes[None], mm[None]))
+    return SymmetricBase(order[0], mass, np.asarray(jd, float), np.asarray(pairs))
+
+
+def symmetric_track(
+    tr: Tracker,
+    sb: SymmetricBase,
+    frequency_hz: np.ndarray,
+    lam: np.ndarray,
+    angles: np.ndarray,
+    mass: np.ndarray,
+    jd: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """(tracked frequencies, ambiguous) of symmetric-layout cases (closed forms).
+
+    Modes of different blocks are M-orthogonal (MAC 0): a base mode pairs
+    with a case mode of its own block. Inside a pair the four MACs follow
+    from the angles, the masses and inertias (no shapes solved); the
+    greedy pairing there swaps the two roots where a cross MAC is largest.
+    ``frequency_hz`` the closed forms' ascending values, ``lam`` and
+    ``angles`` :func:`symmetric_pairs` of the cases.
+    """
+    n = len(lam)
+    # each branch's place among the ascending frequencies
+    place = np.empty((n, 6), dtype=np.intp)
+    np.put_along_axis(place, np.argsort(lam, axis=1), np.arange(6)[None, :], axis=1)
+    case_branch = np.tile(np.arange(6), (n, 1))  # Z, phi_z: themselves
+    best = np.ones((n, 6))
+    conflict = np.zeros((n, 6), dtype=bool)
+    for p, (_, rot) in enumerate(_PAIRS):
+        rm = np.sqrt(mass / sb.mass)
+        rj = np.sqrt(jd[:, rot - 3] / sb.jd[rot - 3])
+        cb, sbn = np.cos(sb.angles[p]), np.sin(sb.angles[p])
+        cc, sc = np.cos(angles[:, p]), np.sin(angles[:, p])
+        norm_lo = sbn * sbn * rm * rm + cb * cb * rj * rj
+        norm_hi = cb * cb * rm * rm + sbn * sbn * rj * rj
+        ll = (sbn * sc * rm + cb * cc * rj) ** 2 / norm_lo
+        lh = (-sbn * cc * rm + cb * sc * rj) ** 2 / norm_lo
+        hh = (cb * cc * rm + sbn * sc * rj) ** 2 / norm_hi
+        hl = (-cb * sc * rm + sbn * cc * rj) ** 2 / norm_hi
+        swap = np.maximum(lh, hl) > np.maximum(ll, hh)
+        lo, hi = 2 * p, 2 * p + 1
+        case_branch[:, lo] = np.where(swap, hi, lo)
+        case_branch[:, hi] = np.where(swap, lo, hi)
+        best[:, lo] = np.where(swap, lh, ll)
+        best[:, hi] = np.where(swap, hl, hh)
+        conflict[:, lo] = np.where(swap, ll > lh, lh > ll)
+        conflict[:, hi] = np.where(swap, hh > hl, hl > hh)
+    # base mode i is branch sb.branch[i]; its case branch, then its place
+    mine = case_branch[:, sb.branch]
+    col = np.take_along_axis(place, mine, axis=1)
+    out = np.take_along_axis(frequency_hz, col, axis=1)
+    ambiguous = (best[:, sb.branch] < tr.threshold) | conflict[:, sb.branch]
+    return out, ambiguous
+
+
+def track_symmetric(
+    tr: Tracker, system: System, arrays: CaseArrays, frequency_hz: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`symmetric_track` of cases of the symmetric layout (``arrays.symmetric``).
+
+    ``system`` the base design (its symmetric layout), ``frequency_hz`` the
+    cases' ascending closed-form frequencies.
+    """
+    sym = system.symmetric
+    assert sym is not None and arrays.symmetric is not None
+    gravity = system.gravity_stiffness
+    jd = np.diagonal(arrays.inertia, axis1=1, axis2=2)
+    a, b, h, kx, ky, kz = arrays.symmetric
+    lam, angles = symmetric_pairs(arrays.mass, jd, a, b, h, kx, ky, kz, gravity)
+    jd0 = np.diag(system.inertia).astype(float)
+    a0, b0, h0, kx0, ky0, kz0 = (
+        np.array([x], dtype=float) for x in (sym.a, sym.b, sym.h, *sym.k)
+    )
+    _, angles0 = symmetric_pairs(
+        np.array([system.mass]), jd0[None], a0, b0, h0, kx0, ky0, kz0, gravity
+    )
+    sb = symmetric_base(tr, system.mass, jd0, angles0[0])
+    return symmetric_track(tr, sb, frequency_hz, lam, angles, arrays.mass, jd)
