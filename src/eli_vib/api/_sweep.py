@@ -84,7 +84,9 @@ class SweepRun:
     ) -> Any:
         """The sweep's picture as a matplotlib Figure (see :meth:`plot`)."""
         r = self.result
-        title = f"{self.design.title}: " + ", ".join(d.label for d in r.drives)
+        labels = [d.label for d in r.drives]
+        what_drives = ", ".join(labels) if len(labels) <= 3 else f"{len(labels)} loads"
+        title = f"{self.design.title}: {what_drives}"
         marks = self.operating_hz if operating_hz is None else operating_hz
         return sweep_figure(
             r,

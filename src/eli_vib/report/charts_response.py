@@ -50,6 +50,8 @@ SIMULATE_WHAT = ("dof", "supports")
 """What ``SimulateRun.plot`` can draw."""
 MAX_CURVES = 12
 """Curves drawn on one panel of supports (the largest; the legend says so)."""
+MAX_POINTS = 8
+"""Named points drawn by ``what="points"`` (one axes each; the first ones)."""
 MAX_SAMPLES = 20_000
 """Above this many samples a history is drawn as its min/max envelope."""
 
@@ -183,6 +185,15 @@ def _no_ticks() -> Any:
     return NullLocator()
 
 
+def _phase_ticks(ax: Any) -> None:
+    """Phase ticks at multiples of 90 degrees (180 or 360 on a long span)."""
+    from matplotlib.ticker import MultipleLocator  # deferred: matplotlib is drawn in
+
+    lo, hi = ax.get_ylim()
+    step = 90.0 if hi - lo <= 720 else (180.0 if hi - lo <= 1440 else 360.0)
+    ax.yaxis.set_major_locator(MultipleLocator(step))
+
+
 def _legend(ax: Any, note: str | None = None) -> None:
     """The axes' legend beside it (outside, where it hides no curve)."""
     handles, labels = ax.get_legend_handles_labels()
@@ -257,11 +268,15 @@ def sweep_panels(result: SweepResult, what: str = "dof") -> list[dict[str, Any]]
                 {"ylabel": label, "curves": [(DOF_NAMES[i], q[:, i]) for i in cols]}
             )
     elif what == "points":
-        for name, motion in result.points.items():
+        names = list(result.points)
+        for name in names[:MAX_POINTS]:
+            motion = result.points[name]
             t = result.point_transmissibility
             z = t[name] if floor is not None and name in t else motion["displacement"]
             label = _axis_label("displacement", "m", per)
             curves = [(a, z[:, j]) for j, a in enumerate(AXES)]
+            if len(names) > MAX_POINTS and name == names[MAX_POINTS - 1]:
+                name += f" (the first {MAX_POINTS} of {len(names)} points)"
             panels.append({"ylabel": label, "curves": curves, "title": name})
     else:
         sup = result.supports
@@ -327,7 +342,7 @@ def sweep_figure(
     )[:, 0]
     amp_axes = list(grid[:: 2 if phase else 1])
     for k, ax in enumerate(amp_axes):
-        ax.set_xscale("log")
+        ax.set_xscale("log" if result.log else "linear")
         if k >= len(panels):
             ax.text(0.5, 0.5, "nothing moves", transform=ax.transAxes, ha="center")
             continue
@@ -343,6 +358,7 @@ def sweep_figure(
             for name, z in p["curves"]:
                 _phase(ph, f, name, z)
             ph.set_ylabel("phase [deg]")
+            _phase_ticks(ph)
     _mark_frequencies(list(grid), result.natural_hz, mode_labels, operating_hz or {}, f)
     for k, ax in enumerate(amp_axes):
         _legend(ax, panels[k]["note"] if k < len(panels) else None)
