@@ -84,13 +84,15 @@ def check_figure(report: FileReport) -> Any:
 def empty_figure(report: FileReport) -> Any:
     """A picture saying that the file has no limit to draw (so the file exists)."""
     fig = new_figure(9.5, 2.5)
-    fig.text(
-        0.5,
-        0.45,
-        "no limits to draw: no ground (VC), ISO 2631 or frequency limit is set",
-        ha="center",
-        va="center",
-    )
+    text = "no limits to draw: no ground (VC), ISO 2631 or frequency limit is checked"
+    unstable = [
+        r
+        for r in report.results or []
+        if r.kind == "stability" and not r.passed and "not evaluated" in r.detail
+    ]
+    if unstable:  # its response checks were left out: say why
+        text += "\n(the platform is unstable under its weight: no response exists)"
+    fig.text(0.5, 0.45, text, ha="center", va="center")
     stamp(fig, f"{report.title}: design checks", report.source)
     return fig
 
@@ -152,14 +154,15 @@ def ground_panel(ax: Any, results: Sequence[CheckResult], title: str) -> None:
     f_hi = max(float(centres[-1]), hi_hz)
     grid = criteria.third_octave_bands(f_lo, f_hi).nominal_hz
     shown: list[np.ndarray] = []
+    own = UM * criteria.criterion_velocity_rms(crit, grid)
     for name in VC_CURVES:
         if name == crit:
             continue
         v = UM * criteria.criterion_velocity_rms(name, grid)
         ax.plot(grid, v, color="0.7", lw=0.8, label=name, zorder=1)
-        ax.text(grid[-1] * 1.04, v[-1], name, fontsize="x-small", color="0.45")
+        if abs(v[-1] / own[-1] - 1) > 0.2:  # not on top of the limit's name
+            ax.text(grid[-1] * 1.04, v[-1], name, fontsize="x-small", color="0.45")
         shown.append(v)
-    own = UM * criteria.criterion_velocity_rms(crit, grid)
     ax.plot(grid, own, color="black", lw=2.0, label=crit, zorder=2)
     ax.text(grid[-1] * 1.04, own[-1], crit, fontsize="x-small", weight="bold")
     shown.append(own)
@@ -194,9 +197,8 @@ def ground_panel(ax: Any, results: Sequence[CheckResult], title: str) -> None:
         f"{title}\n{text}", fontsize="small", color="black" if passed else "red"
     )
     ax.grid(True, which="both", lw=0.3, color="0.85")
-    handles = [
-        h for h in ax.get_lines() if not h.get_label().startswith(("VC-", "governing"))
-    ]
+    hidden = ("VC-", "governing", "_")
+    handles = [h for h in ax.get_lines() if not h.get_label().startswith(hidden)]
     handles += [h for h in ax.get_lines() if h.get_label() == crit]
     ax.legend(
         handles=list(dict.fromkeys(handles)), fontsize="x-small", loc="lower left"
@@ -213,13 +215,16 @@ def _velocity_limits(ax: Any, shown: Sequence[np.ndarray]) -> None:
 
 def _unbounded(ax: Any, bands: Sequence[BandResult]) -> None:
     """Say where an undamped resonance leaves a band unbounded (not drawable)."""
+    where: dict[float, list[str]] = {}
     for b in bands:
         for f in b.centre_hz[~np.isfinite(b.response)]:
-            ax.axvline(f, color=AXIS_COLOURS[b.axis], lw=0.8, ls=":")
-            ax.text(
-                f, 0.5, f" {b.axis} unbounded", rotation=90, fontsize="x-small",
-                transform=ax.get_xaxis_transform(), color="red",
-            )  # fmt: skip
+            where.setdefault(float(f), []).append(b.axis)
+    for f, axes in where.items():
+        ax.axvline(f, color="red", lw=0.8, ls=":", label="_unbounded")
+        ax.text(
+            f, 0.03, f" {', '.join(axes)} unbounded", rotation=90, va="bottom",
+            fontsize="x-small", transform=ax.get_xaxis_transform(), color="red",
+        )  # fmt: skip
 
 
 def log_ticks(ax: Any, lo: float, hi: float) -> None:
@@ -241,11 +246,13 @@ def governing_text(results: Sequence[CheckResult]) -> tuple[str, bool]:
     assert b is not None
     j = b.governing
     word = "pass" if worst.passed else "FAIL"
-    margin = "unbounded" if worst.margin is None else margin_text(worst.margin)
+    where = f"{word}: governing band {fmt(float(b.centre_hz[j]))} Hz {b.axis}"
+    limit = f"{fmt(UM * float(b.limit[j]))} µm/s"
+    if not math.isfinite(float(b.response[j])):
+        return f"{where}, unbounded (undamped resonance) against {limit}", False
     text = (
-        f"{word}: governing band {fmt(float(b.centre_hz[j]))} Hz {b.axis}, "
-        f"{fmt(UM * float(b.response[j]))} of {fmt(UM * float(b.limit[j]))} µm/s, "
-        f"margin {margin}"
+        f"{where}, {fmt(UM * float(b.response[j]))} of {limit}, "
+        f"margin {margin_text(worst.margin)}"
     )
     return text, worst.passed
 

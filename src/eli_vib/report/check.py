@@ -130,7 +130,7 @@ def band_rows(bands: BandResult) -> list[dict[str, Any]]:
     return [
         {
             "centre_hz": float(f),
-            "floor": None if math.isnan(g) else float(g),
+            "floor": None if math.isnan(g) else echo(float(g)),  # an input level
             "response": float(v),
             "limit": echo(float(lim)),
             "ratio": float(q),
