@@ -201,7 +201,7 @@ def test_supports_draw_each_supports_stroke_and_force(platform):
     doc = json.loads(run.to_json())
     stroke, force = amplitude_axes(run.figure(what="supports"))
     assert stroke.get_ylabel() == "stroke [m/N]"
-    assert force.get_ylabel() == "force transmissibility [-]"  # N per N
+    assert force.get_ylabel() == "force [N/N]"  # per newton of the load
     names = set(doc["supports"])
     drawn = curves(force)
     assert {n.rsplit(" ", 1)[0] for n in drawn} == names
@@ -211,6 +211,18 @@ def test_supports_draw_each_supports_stroke_and_force(platform):
     # four equal supports share Fz: each passes a quarter at 0 Hz... and at
     # the lowest grid frequency, to the one-DOF's (f/fz)^2 = 2e-4
     assert drawn[f"{sorted(names)[0]} z"][0, 1] == pytest.approx(0.25, rel=1e-3)
+
+
+def test_supports_under_a_floor_input_are_per_metre_of_floor_motion(platform):
+    run = api.sweep(platform, base="Z", amplitude=3e-3, f_to_hz=1000.0, points=40)
+    stroke, force = amplitude_axes(run.figure(what="supports"))
+    assert (stroke.get_ylabel(), force.get_ylabel()) == ("stroke [m/m]", "force [N/m]")
+    for name, xy in curves(stroke).items():
+        # far above the bounce mode (7.1 Hz) the body stands still: the stroke
+        # is the floor's motion, 1 m per m, to (7.1/1000)^2 = 5e-5
+        assert xy[-1, 1] == pytest.approx(1.0, rel=1e-3), name
+        # far below it the body follows the floor: (0.1/7.1)^2 = 2e-4 m per m
+        assert xy[0, 1] < 1e-3
 
 
 def test_bad_what_and_bad_suffix_are_refused_before_drawing(platform, tmp_path):

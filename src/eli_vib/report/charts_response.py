@@ -63,9 +63,8 @@ def _axis_label(word: str, response: str, per: str | None) -> str:
     """``receptance [m/N]``, ``transmissibility [-]``, ``rotation [rad]``."""
     if per is None:
         return f"{word} [{response}]"
-    if per == response:
-        lead = "" if word in ("displacement", "rotation") else f"{word} "
-        return f"{lead}transmissibility [-]"
+    if per == response and word in ("displacement", "rotation"):
+        return "transmissibility [-]"
     if word == "displacement" and per == "N":
         return "receptance [m/N]"
     return f"{word} [{ratio_unit(response, per)}]"
