@@ -193,3 +193,28 @@ def test_check_without_plot_imports_no_matplotlib():
         [sys.executable, "-c", code], capture_output=True, text=True, check=True
     )
     assert out.stdout.strip() == "[]"
+
+
+def test_unbounded_bands_are_marked(tmp_path):
+    # tall-table.yaml without damping, made stable (kz 8e4 N/m): its
+    # undamped resonances inside bands make those bands unbounded ("inf").
+    text = (CONFIGS / "tall-table.yaml").read_text().split("limits:")[0]
+    path = tmp_path / "undamped.yaml"
+    path.write_text(
+        text.replace("z: 2.66e4", "z: 8e4")
+        + "points:\n  top: [0.1, 0.1, 0.5]\nlimits:\n  response:\n"
+        "    - point: top\n      ground: {curve: VC-C}\n      criterion: NIST-A\n"
+    )
+    run = eli_vib.check(str(path), note=quiet)
+    doc = json.loads(run.to_json())
+    inf_bands = sorted(
+        {b["centre_hz"] for c in doc["checks"] if "bands" in c
+         for b in c["bands"] if b["response"] == "inf"}
+    )  # fmt: skip
+    assert inf_bands  # the case is what it claims
+    ax = run.figure().axes[0]
+    marks = sorted(
+        ln.get_xdata()[0] for ln in ax.get_lines() if ln.get_label() == "_unbounded"
+    )
+    assert marks == pytest.approx(inf_bands, rel=RTOL)
+    assert "unbounded (undamped resonance)" in ax.get_title()
