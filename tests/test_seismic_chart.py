@@ -103,7 +103,9 @@ def test_each_mode_is_marked_at_the_sa_of_the_json():
     # X and Y load modes 1, 2, 5, 6 of the example, Z mode 3; mode 4 (yaw) none
     assert marked == 5
     text = " ".join(t.get_text() for ax in panels for t in ax.texts)
-    assert "mode 1: 7.45" in text and "TB" in text and "TD" in text
+    assert "TB" in text and "TD" in text
+    legend = [t.get_text() for t in panels[0].get_legend().get_texts()]
+    assert "mode 1 Y: T 0.824 s, Sa 7.45 m/s²" in legend  # rounded JSON values
 
 
 def test_the_drawn_ec8_spectra_are_en1998_closed_forms():

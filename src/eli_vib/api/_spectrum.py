@@ -168,7 +168,7 @@ def spectrum(
     name = str(record)
     rec = read_record(name, units=units, resample=step)
     result = response_spectrum(rec, grid, zetas)
-    periods_of = None if design is None else _platform(design, rec, zetas)
+    periods_of = None if design is None else _platform(design, rec, zetas, note)
     if rec.units_assumed:
         peak = float(np.abs(rec.acceleration_m_s2).max())
         result.warnings.insert(
@@ -215,7 +215,9 @@ def _code(
     return CodeOverlay(case.description, horizontal, vertical)
 
 
-def _platform(design: Design, rec: Any, zetas: np.ndarray) -> PlatformPeriods:
+def _platform(
+    design: Design, rec: Any, zetas: np.ndarray, note: Note
+) -> PlatformPeriods:
     """The platform's six periods and the record's PSA at each."""
     modes = modal_analysis.modal(design).modes
     f = np.asarray(modes.frequency_hz, dtype=float)
@@ -225,6 +227,11 @@ def _platform(design: Design, rec: Any, zetas: np.ndarray) -> PlatformPeriods:
     if np.any(live):
         at = response_spectrum(rec, period[live], zetas).spectrum.psa_m_s2
         psa[:, live] = at
+    for j in np.flatnonzero(~live):
+        note(
+            f"warning: {design.source}: mode {j + 1} ({modes.labels[j]}) has no "
+            "period (a free or unstable mode): not marked"
+        )
     return PlatformPeriods(
         source=design.source,
         title=design.title,

@@ -41,8 +41,16 @@ PERIOD_LABEL = "period [s]"
 _COLORS = tuple(f"C{i}" for i in range(10))
 
 
-def _pct(zeta: float) -> str:
-    return f"{100 * zeta:.3g} %"
+def _pct(zeta: float, digits: int = 3) -> str:
+    return f"{100 * zeta:.{digits}g} %"
+
+
+def _digits(zetas: Sequence[float]) -> int:
+    """Significant digits that tell the damping ratios apart (3, up to 6)."""
+    for digits in range(3, 7):
+        if len({_pct(z, digits) for z in zetas}) == len(zetas):
+            return digits
+    return 6
 
 
 def _g_axis(ax: Any) -> None:
@@ -147,71 +155,83 @@ def _seismic_panel(
     longest = float(np.max(periods[loaded], initial=0.0))
     t = _periods(spectrum, longest)
     zetas = sorted({float(result.damping[j]) for j in loaded}) or [0.05]
-    handles = []
+    curves, markers = [], []
     top = 0.0
+    digits = _digits(zetas)
     for i, zeta in enumerate(zetas):
         modes = [j for j in loaded if float(result.damping[j]) == zeta]
         which = ", ".join(str(j + 1) for j in modes)
-        label = f"ζ = {_pct(zeta)}" + (
+        label = f"ζ = {_pct(zeta, digits)}" + (
             f" (mode{'s' if len(modes) > 1 else ''} {which})" if modes else ""
         )
         curve = spectrum.sa(t, np.full(t.shape, zeta))
         (line,) = ax.plot(t, curve, color=_COLORS[i % 10], lw=1.4, label=label)
         top = max(top, float(np.max(curve, initial=0.0)))
-        handles.append(line)
+        curves.append(line)
         for j in modes:
-            _mark_mode(ax, j, float(periods[j]), sa[:, j], _COLORS[i % 10])
-    _stagger(ax, loaded, periods)
-    if isinstance(spectrum, CodeSpectrum):
-        for name, tc in (
-            ("TB", spectrum.tb_s),
-            ("TC", spectrum.tc_s),
-            ("TD", spectrum.td_s),
-        ):
-            ax.axvline(tc, color="0.6", lw=0.7, ls=":", gid=name, label=f"_{name}")
-            ax.text(
-                tc,
-                0.01,
-                f" {name}",
-                transform=ax.get_xaxis_transform(),
-                fontsize="x-small",
-                color="0.45",
-                va="bottom",
+            markers.append(
+                _mark_mode(ax, j, result.labels[j], float(periods[j]), sa[:, j], i)
             )
+    _stagger(ax, markers)
+    if isinstance(spectrum, CodeSpectrum):
+        _corners(ax, spectrum)
     ax.set_xlim(float(t[0]), float(t[-1]))
     ax.set_ylim(0.0, 1.3 * top if top > 0 else 1.0)  # room for the labels
     ax.set_ylabel(SA_LABEL)
     ax.grid(True, linewidth=0.3)
-    ax.legend(handles=handles, fontsize="small", loc="upper right")
+    markers.sort(key=lambda line: int(line.get_gid().split()[1]))
+    ax.legend(handles=curves + markers, fontsize="x-small", loc="upper right")
     _g_axis(ax)
 
 
-def _mark_mode(ax: Any, j: int, period: float, sa: np.ndarray, color: str) -> None:
-    """Mode ``j+1``'s marker at (T, Sa), Sa as the analysis read it."""
+def _corners(ax: Any, spectrum: CodeSpectrum) -> None:
+    """The corner periods TB, TC, TD: faint dotted lines, named at the foot."""
+    for name, tc in (
+        ("TB", spectrum.tb_s),
+        ("TC", spectrum.tc_s),
+        ("TD", spectrum.td_s),
+    ):
+        ax.axvline(tc, color="0.6", lw=0.7, ls=":", gid=name, label=f"_{name}")
+        ax.text(
+            tc,
+            0.01,
+            f" {name}",
+            transform=ax.get_xaxis_transform(),
+            fontsize="x-small",
+            color="0.45",
+            va="bottom",
+        )
+
+
+def _mark_mode(ax: Any, j: int, dof: str, period: float, sa: np.ndarray, i: int) -> Any:
+    """Mode ``j+1``'s marker at (T, Sa), Sa as the analysis read it.
+
+    Its legend entry says the mode, its DOF, T and Sa.
+    """
     value = float(sa[np.isfinite(sa)][0])  # the same spectrum in each direction
-    ax.plot(
+    (line,) = ax.plot(
         [period],
         [value],
         marker="o",
         ls="none",
-        color=color,
+        color=_COLORS[i % 10],
         markeredgecolor="black",
         markersize=6,
         gid=f"mode {j + 1}",
-        label=f"_mode {j + 1}",
+        label=f"mode {j + 1} {dof}: T {period:.3g} s, Sa {value:.3g} m/s²",
     )
+    return line
 
 
-def _stagger(ax: Any, loaded: list[int], periods: np.ndarray) -> None:
-    """Label the markers ``mode k``, staggered so close periods stay readable."""
-    order = sorted(loaded, key=lambda j: float(periods[j]))
-    for n, j in enumerate(order):
-        marker = next(line for line in ax.lines if line.get_gid() == f"mode {j + 1}")
+def _stagger(ax: Any, markers: list[Any]) -> None:
+    """Number the markers, staggered so that close periods stay readable."""
+    order = sorted(markers, key=lambda line: float(line.get_xydata()[0, 0]))
+    for n, marker in enumerate(order):
         x, y = marker.get_xydata()[0]
         ax.annotate(
-            f"mode {j + 1}: {y:.3g}",
+            marker.get_gid().split()[1],
             (x, y),
-            xytext=(6, 8 + 11 * (n % 3)),
+            xytext=(5 + 4 * (n % 2), 7 + 9 * (n % 3)),
             textcoords="offset points",
             fontsize="x-small",
             arrowprops={"arrowstyle": "-", "color": "0.5", "lw": 0.5},

@@ -163,6 +163,11 @@ def extra_lines(
             "and the code's Sa there [m/s²]:"
         )
         for j, label in enumerate(platform.labels):
+            if not np.isfinite(platform.period_s[j]):
+                lines.append(
+                    f"  mode {j + 1} {label}: no period (a free or unstable mode)"
+                )
+                continue
             parts = []
             for i, zeta in enumerate(s.damping):
                 cell = f"PSA {fmt(float(platform.record_psa_m_s2[i, j]))}"
