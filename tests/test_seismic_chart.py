@@ -329,3 +329,17 @@ def test_a_table_or_record_spectrum_is_one_panel_with_the_modes_on_it(tmp_path, 
         assert (tt[0], tt[-1]) == (0.0, 4.0)
         k = int(np.argmin(np.abs(tt - 0.5)))
         assert sa[k] == pytest.approx(0.75 * G, rel=REL)  # at 5 %, eta = 1
+
+
+def test_an_unstable_mode_has_no_period_to_mark():
+    tall = str(ROOT / "configs" / "tall-table.yaml")  # tips over under its weight
+    lines: list[str] = []
+    run = api.spectrum(AT2, platform=tall, note=lines.append)
+    data = json.loads(run.to_json())
+    assert data["platform_periods_s"][0] == "inf"  # strict JSON: no Infinity
+    assert data["platform"]["modes"][0]["psa_m_s2"] == [None]
+    assert any("mode 1" in line and "no period" in line for line in lines)
+    psa_ax, _ = axes_with_lines(run.figure())
+    assert not by_gid(psa_ax, "platform mode 1")
+    assert len(by_gid(psa_ax, "platform mode 2")) == 1
+    assert "no period (a free or unstable mode)" in run.to_table(color=False)
