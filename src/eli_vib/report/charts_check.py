@@ -115,9 +115,9 @@ def _panels(report: FileReport) -> list[Panel]:
             else members[0].name
         )
         out.append(_bind(ground_panel, members, title))
-    for r in results:
-        if r.weighted is not None:
-            out.append(_bind(human_panel, r))
+    # by name, not failures first: the same panels in the same places
+    for r in sorted((r for r in results if r.weighted is not None), key=_name):
+        out.append(_bind(human_panel, r))
     if report.modal is not None and limits is not None and _has_frequency(limits):
         out.append(_bind(frequency_panel, report.modal, limits))
     return out
@@ -125,6 +125,10 @@ def _panels(report: FileReport) -> list[Panel]:
 
 def _bind(fn: Callable[..., None], *args: Any) -> Panel:
     return lambda ax: fn(ax, *args)
+
+
+def _name(r: CheckResult) -> str:
+    return r.name
 
 
 def _axis_order(bands: BandResult | None) -> int:
