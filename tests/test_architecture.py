@@ -55,13 +55,14 @@ DEFERRED_OK = {
 # config.cache only to decode cached limits (a cached `modal` never needs them).
 # config.models_limits (the limit models and Platform) only where limits are
 # validated (`check`, the schema): config.models re-exports them on first use.
-# config.records in config.models only for an acceleration written with a unit.
 # analysis.sensitivity (the derivatives) only for `modal --sensitivity`.
 # physics.elastomer, physics.elastomer_frf and analysis.loads in
 # analysis.modal only for a platform with stiffness tables or load ratings.
 # design.runs (the sweep, simulate and study specifications) when first named.
 # physics.air only for a platform with air springs; physics.frf in
 # analysis.modal only when a response is asked for (modal alone needs none).
+DEFERRED_PREFIXES = ("eli_vib.report.charts_",)
+"""The chart modules: imported by the API only to draw."""
 DEFERRED_MODULES = {
     "eli_vib.physics.air",
     "eli_vib.physics.frf",
@@ -73,7 +74,6 @@ DEFERRED_MODULES = {
     "eli_vib.config.loader",
     "eli_vib.config.models",
     "eli_vib.config.models_limits",
-    "eli_vib.config.records",
     "eli_vib.config",
     "eli_vib.config.study",
     "eli_vib.checks",
@@ -185,7 +185,11 @@ def test_imports_are_at_the_top(path):
             continue
         # TYPE_CHECKING blocks and deliberately deferred heavy imports
         guarded = line in type_checking_lines(path)
-        deferred = target.split(".")[0] in DEFERRED_OK or target in DEFERRED_MODULES
+        deferred = (
+            target.split(".")[0] in DEFERRED_OK
+            or target in DEFERRED_MODULES
+            or target.startswith(DEFERRED_PREFIXES)
+        )
         assert guarded or deferred, f"{me}:{line} {target}"
 
 

@@ -220,11 +220,6 @@ def test_the_model_shows_supports_loads_and_their_own_axes():
     }
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="figures.save and svg_text take the SVG clip-path ids from a random "
-    "salt (rcParams svg.hashsalt None): requested of the lead",
-)
 def test_the_svg_is_the_same_bytes_for_two_runs(tmp_path, eli):
     run = eli[0]
     a, b = tmp_path / "a.svg", tmp_path / "b.svg"

@@ -14,7 +14,7 @@ from eli_vib.api._common import Note, Source, file_of, path_of, tell, warn
 from eli_vib.config.build import load_design, read_platform, to_design
 from eli_vib.design import Design
 from eli_vib.errors import UsageError
-from eli_vib.report import charts_modal, figures
+from eli_vib.report import figures
 from eli_vib.report import modal as report
 from eli_vib.report.common import to_json
 
@@ -104,14 +104,18 @@ class ModalRun:
         See :func:`eli_vib.report.charts_modal.modes_figure`; needs
         matplotlib (``eli-vib[plot]``).
         """
-        return charts_modal.modes_figure(self.result, self.design)
+        from eli_vib.report.charts_modal import modes_figure  # deferred: drawing
+
+        return modes_figure(self.result, self.design)
 
     def model_figure(self) -> Any:
         """The model in three views: supports (with their static loads), points, CM.
 
         See :func:`eli_vib.report.charts_modal.model_figure`; needs matplotlib.
         """
-        return charts_modal.model_figure(self.design, self.result)
+        from eli_vib.report.charts_modal import model_figure  # deferred: drawing
+
+        return model_figure(self.design, self.result)
 
     def plot(self, path: str | Path) -> Path:
         """Draw the mode shapes (:meth:`figure`) to ``path`` (.png or .svg).

@@ -81,6 +81,7 @@ from eli_vib.config.models_base import _ratio_below_one as _ratio_below_one
 from eli_vib.config.models_base import _supports_kind as _supports_kind
 from eli_vib.config.models_base import _zero_or_not_tiny as _zero_or_not_tiny
 from eli_vib.config.models_base import one_or_list as one_or_list
+from eli_vib.config.units import acceleration_value
 
 if TYPE_CHECKING:  # at run time from models_limits on first use (__getattr__)
     from eli_vib.config.models_limits import AvoidFrequency as AvoidFrequency
@@ -173,9 +174,6 @@ class SimulateSection(Strict):
 def _acceleration(value: Any) -> Any:
     """A number in m/s^2, or text with a unit: ``0.3g``, ``2.94 m/s2``."""
     if isinstance(value, str):
-        # deferred: the record readers load only for an acceleration with a unit
-        from eli_vib.config.records import acceleration_value
-
         number = acceleration_value(value)
         if np.isnan(number):
             raise ValueError(

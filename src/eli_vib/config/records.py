@@ -32,7 +32,6 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from eli_vib import STANDARD_GRAVITY
 from eli_vib.config.bounds import quote
 from eli_vib.config.spectrum_options import (
     DEFAULT_DAMPING,
@@ -52,6 +51,9 @@ from eli_vib.config.tables import (
     numeric_table,
     read_table_text,
 )
+from eli_vib.config.units import UNIT_FACTORS as UNIT_FACTORS
+from eli_vib.config.units import acceleration_value as acceleration_value
+from eli_vib.config.units import unit_name as unit_name
 from eli_vib.errors import InputError, UsageError
 from eli_vib.files import display_name
 
@@ -69,31 +71,6 @@ __all__ = [
 ]
 
 FloatArray = npt.NDArray[np.float64]
-
-UNIT_FACTORS: dict[str, float] = {"g": STANDARD_GRAVITY, "m/s2": 1.0, "cm/s2": 0.01}
-"""SI factor of each accepted acceleration unit [m/s^2 per unit]."""
-
-_UNIT_ALIASES = {
-    "g": "g",
-    "m/s2": "m/s2",
-    "m/s^2": "m/s2",
-    "m/s²": "m/s2",
-    "m/s/s": "m/s2",
-    "m/sec/sec": "m/s2",
-    "m/sec2": "m/s2",
-    "m/sec^2": "m/s2",
-    "m_s2": "m/s2",
-    "ms-2": "m/s2",
-    "cm/s2": "cm/s2",
-    "cm/s^2": "cm/s2",
-    "cm/s²": "cm/s2",
-    "cm/s/s": "cm/s2",
-    "cm/sec/sec": "cm/s2",
-    "cm/sec2": "cm/s2",
-    "cm/sec^2": "cm/s2",
-    "cm_s2": "cm/s2",
-    "gal": "cm/s2",
-}
 
 UNIFORM_RTOL = 0.01
 """A CSV's sample times may stray from the uniform grid ``t_0 + k dt`` by this
@@ -165,36 +142,6 @@ class Record:
     def duration_s(self) -> float:
         """Time from the first to the last sample [s]."""
         return (self.npts - 1) * self.dt_s
-
-
-# --- units -----------------------------------------------------------------
-
-
-def unit_name(text: str) -> str | None:
-    """Canonical unit (``g``, ``m/s2``, ``cm/s2``) of a unit text, else None."""
-    key = text.strip().lower().replace(" ", "")
-    return _UNIT_ALIASES.get(key)
-
-
-_NUMBER_AND_UNIT = re.compile(r"^\s*([-+0-9.eE]+)\s*(.*?)\s*$")
-
-
-def acceleration_value(text: str, units: tuple[str, ...] = ("g", "m/s2")) -> float:
-    """An acceleration written with or without its unit, in m/s^2 (nan if not).
-
-    ``2.94`` and ``2.94 m/s2`` are m/s^2, ``0.3g`` is g: the unit names of
-    :func:`unit_name`, of those in ``units``.
-    """
-    m = _NUMBER_AND_UNIT.match(text)
-    if not m:
-        return math.nan
-    unit = unit_name(m.group(2)) if m.group(2) else "m/s2"
-    if unit not in units:
-        return math.nan
-    try:
-        return float(m.group(1)) * UNIT_FACTORS[unit]
-    except ValueError:
-        return math.nan
 
 
 def _units_option(units: str | None) -> str | None:

@@ -94,14 +94,14 @@ def save(fig: Any, path: str | Path) -> Path:
     """Write ``fig`` to ``path``; the suffix (.png or .svg) picks the format."""
     out = Path(path)
     fmt = plot_format(out)
-    fig.savefig(out, format=fmt, dpi=PNG_DPI, metadata=_metadata(fmt))
+    _savefig(fig, out, fmt)
     return out
 
 
 def svg_text(fig: Any) -> str:
     """The figure as an ``<svg>`` element to inline in HTML (no XML prolog)."""
     buf = io.StringIO()
-    fig.savefig(buf, format="svg", metadata=_metadata("svg"))
+    _savefig(fig, buf, "svg")
     text = buf.getvalue()
     return text[text.index("<svg") :]
 
@@ -109,8 +109,21 @@ def svg_text(fig: Any) -> str:
 def png_bytes(fig: Any) -> bytes:
     """The figure as PNG bytes (for a data URI)."""
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=PNG_DPI, metadata=_metadata("png"))
+    _savefig(fig, buf, "png")
     return buf.getvalue()
+
+
+def _savefig(fig: Any, target: Any, fmt: str) -> None:
+    """``fig.savefig`` with reproducible bytes.
+
+    No date in the metadata, and SVG element ids from a fixed salt
+    (matplotlib salts them with a fresh ``uuid4`` otherwise): the same input
+    gives the same file, in one process or two.
+    """
+    from matplotlib import rc_context  # deferred: drawing only
+
+    with rc_context({"svg.hashsalt": "eli-vib"}):
+        fig.savefig(target, format=fmt, dpi=PNG_DPI, metadata=_metadata(fmt))
 
 
 def _metadata(fmt: str) -> dict[str, Any]:
