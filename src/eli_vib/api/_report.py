@@ -100,8 +100,8 @@ class ReportRun:
                 "response",
                 "Response to the file's excitations",
                 parts["sweep"],
-                "The file has no excitations: (eli-vib sweep --force/--torque/--base "
-                "gives the response to one load).",
+                "The file has no excitations: section (eli-vib sweep --force, --torque "
+                "or --base gives the response to one load).",
             ),
             sections.checks_section(tree, errors, chart, NO_LIMITS),
         ]
@@ -214,9 +214,10 @@ def report(
     parts = {"sweep": Part()}
     if design.excitations:
         views = [("The response of the body (six DOF)", {"what": "dof"})]
-        if design.system.points:
+        if design.system.points:  # else the supports' (two pictures: drawing is slow)
             views.append(("The response of the named points", {"what": "points"}))
-        views.append(("The support forces", {"what": "supports"}))
+        else:
+            views.append(("The support strokes and forces", {"what": "supports"}))
         parts["sweep"] = _part(
             lambda: sweep(path, points=SWEEP_POINTS, note=collect), inputs, views
         )

@@ -38,9 +38,10 @@ h3 { font-size: 1.05rem; margin: 1.2rem 0 0.4rem; }
 .meta, figcaption, .note { color: var(--muted); font-size: 0.9rem; }
 .verdict { display: inline-block; font-weight: 700; padding: 0.15rem 0.6rem;
   border-radius: 4px; color: #fff; background: var(--muted); }
-.verdict.pass { background: var(--pass); } .verdict.fail { background: var(--fail); }
-td.fail, span.fail { color: var(--fail); font-weight: 600; }
-td.pass, span.pass { color: var(--pass); }
+.verdict.pass { background: var(--pass); color: #fff; }
+.verdict.fail { background: var(--fail); color: #fff; }
+td.fail, span.fail, p.fail { color: var(--fail); font-weight: 600; }
+td.pass, span.pass, p.pass { color: var(--pass); }
 table { border-collapse: collapse; margin: 0.4rem 0 1rem; font-size: 0.9rem; }
 th, td { border-bottom: 1px solid var(--line); padding: 0.2rem 0.55rem;
   text-align: left; vertical-align: top; }
@@ -191,12 +192,23 @@ def scoped_svg(svg: str, prefix: str) -> str:
     """``svg`` with every id and reference to it prefixed (unique in the page).
 
     matplotlib names the glyphs, clip paths and markers of every picture
-    alike; inline in one document, the ids must not collide. The XML
-    metadata block (RDF, with its namespace URLs) is dropped.
+    alike, and a chart's artists may share a ``gid``; inline in one document
+    every id must be unique: the first keeps its name (prefixed, spaces made
+    ``_``), the next get ``-2``, ``-3``. The XML metadata block (RDF, with
+    its namespace URLs) is dropped.
     """
     svg = re.sub(r"<metadata>.*?</metadata>\s*", "", svg, flags=re.DOTALL)
-    svg = _ID.sub(lambda m: f'id="{prefix}-{m.group(1)}"', svg)
-    return _REF.sub(lambda m: f"{m.group(1)}{prefix}-{m.group(2)}", svg)
+    seen: dict[str, int] = {}
+
+    def rename(m: re.Match[str]) -> str:
+        name = f"{prefix}-{'_'.join(m.group(1).split())}"
+        seen[name] = seen.get(name, 0) + 1
+        return f'id="{name}"' if seen[name] == 1 else f'id="{name}-{seen[name]}"'
+
+    svg = _ID.sub(rename, svg)
+    return _REF.sub(
+        lambda m: f"{m.group(1)}{prefix}-{'_'.join(m.group(2).split())}", svg
+    )
 
 
 def document(

@@ -113,7 +113,7 @@ def modes_section(modal: Tree, svg: str | None) -> Section:
 
 
 STABILITY_ROWS = (
-    ("load_factor", "load factor (the weight that tips it, in weights)", ""),
+    ("load_factor", "load factor (it tips at this many times its weight)", ""),
     ("frequency_lowering", "largest lowering of a frequency by the weight", "%"),
     ("stiffness_factor_at_limit", "stiffness factor at the stability limit", ""),
     ("cm_height_m", "CM height above the supports", "m"),
