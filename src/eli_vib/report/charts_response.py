@@ -404,8 +404,8 @@ def _history_with_peak(
 ) -> None:
     """A history and its peak: a marker at (time, signed value).
 
-    The legend entry is ``NAME: PEAK UNIT @ T s``; ``annotate`` writes it
-    beside the marker too (the panel's largest).
+    The legend entry is ``NAME: PEAK UNIT @ T s``; ``annotate`` writes it in
+    the axes' corner too (the panel's largest).
     """
     tt, yy = _envelope(t, y)
     text = f"{fmt(peak)} {unit} @ {at_s:.4g} s"
@@ -425,15 +425,17 @@ def _history_with_peak(
         color=line.get_color(),
         gid="peak",
     )
-    if annotate:
-        ax.annotate(
-            f"{name}: {text}",
-            (at_s, value),
-            xytext=(6, -4 if value < 0 else 4),
-            textcoords="offset points",
-            va="top" if value < 0 else "bottom",
+    if annotate:  # in the corner, inside the axes: it never runs into a neighbour
+        ax.text(
+            0.99,
+            0.97,
+            f"largest: {name}: {text}",
+            transform=ax.transAxes,
+            ha="right",
+            va="top",
             fontsize="x-small",
             color=line.get_color(),
+            bbox={"facecolor": "white", "edgecolor": "0.8", "alpha": 0.85},
         )
 
 
