@@ -180,10 +180,11 @@ def _is_junit(head: bytes) -> bool:
 
 
 def _is_plot(head: bytes) -> bool:
-    """A PNG or SVG drawn by matplotlib (our plots say so in their metadata)."""
+    """A PNG or SVG drawn by eli-vib (its metadata says so) or by matplotlib."""
     png = head.startswith(b"\x89PNG\r\n\x1a\n")
     svg = head.startswith(b"<?xml") and b"<svg" in head[:4096]
-    return (png or svg) and b"Matplotlib" in head[:4096]
+    signed = b"eli-vib" in head[:4096] or b"Matplotlib" in head[:4096]
+    return (png or svg) and signed
 
 
 def _is_text_output(head: bytes) -> bool:
@@ -267,7 +268,7 @@ def guard_output(
     An existing file may be replaced only if it is empty or an earlier
     output of the same kind (``--output``: a table, JSON, CSV or JUnit
     report of eli-vib, or the platform file ``tune`` rewrote; ``--junit``: a
-    JUnit report of eli-vib; ``--plot``: a matplotlib PNG or SVG). ``text``
+    JUnit report of eli-vib; ``--plot``: a PNG or SVG that eli-vib drew). ``text``
     is what will be written, when known.
 
     Raises
