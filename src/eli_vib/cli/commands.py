@@ -14,8 +14,8 @@ from typing import Any
 
 import click
 
+import eli_vib.cli.options as o  # the writing: o.write, o.draw, o.guards, o.note
 from eli_vib import DOF_NAMES, __version__, api
-from eli_vib.cli import options as o  # the writing; and the options of the tables:
 from eli_vib.cli.options import (
     FILE,
     SEED,
