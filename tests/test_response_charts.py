@@ -397,7 +397,7 @@ def test_a_two_parameter_map_colours_the_worst_margin_around_zero(platform, tmp_
     assert "[%]" in bar.get_ylabel()
     (mesh,) = ax.collections[:1]
     norm = mesh.norm
-    assert norm.vcenter == 0.0 and norm.vmin == -norm.vmax  # centred at 0
+    assert norm.vmax > 0 and norm.vmin == -norm.vmax  # linear, centred at 0
     values = np.asarray(mesh.get_array()).ravel()
     worst = 100 * np.asarray(run.result.worst_margin)
     finite = np.isfinite(worst)

@@ -172,25 +172,17 @@ def _mark_frequencies(
         top = axes[0].secondary_xaxis("top")
         top.set_xticks([m[0] for m in marks], labels=[m[1] for m in marks])
         top.tick_params(labelsize="x-small", labelrotation=90, length=3)
-        top.xaxis.set_minor_locator(_no_ticks())
+        top.set_xticks([], minor=True)
         for tick, m in zip(top.get_xticklabels(), marks, strict=True):
             tick.set_color("0.3" if m[3] else "tab:red")
 
 
-def _no_ticks() -> Any:
-    """A matplotlib locator of no ticks (the top axis shows the marks only)."""
-    from matplotlib.ticker import NullLocator  # deferred: matplotlib is drawn in
-
-    return NullLocator()
-
-
 def _phase_ticks(ax: Any) -> None:
     """Phase ticks at multiples of 90 degrees (180 or 360 on a long span)."""
-    from matplotlib.ticker import MultipleLocator  # deferred: matplotlib is drawn in
-
     lo, hi = ax.get_ylim()
     step = 90.0 if hi - lo <= 720 else (180.0 if hi - lo <= 1440 else 360.0)
-    ax.yaxis.set_major_locator(MultipleLocator(step))
+    ax.set_yticks(np.arange(np.ceil(lo / step) * step, hi + 0.5 * step, step))
+    ax.set_ylim(lo, hi)
 
 
 def _legend(ax: Any, note: str | None = None) -> None:
@@ -611,8 +603,6 @@ def _study_line(ax: Any, fig: Any, result: Any, limits: Any) -> None:
 
 def _study_map(ax: Any, fig: Any, result: Any) -> None:
     """Two parameters: the worst margin [%] as colour, its zero contour."""
-    from matplotlib.colors import TwoSlopeNorm  # deferred: matplotlib is drawn in
-
     v = np.asarray(result.values, dtype=float)
     m = 100.0 * np.asarray(result.worst_margin, dtype=float)
     finite = m[np.isfinite(m)]
@@ -623,16 +613,17 @@ def _study_map(ax: Any, fig: Any, result: Any) -> None:
     span = float(np.max(np.abs(finite))) if finite.size else 1.0
     span = span if span > 0 else 1.0
     m = np.clip(np.where(np.isneginf(m), -span, m), -span, span)
-    norm = TwoSlopeNorm(vcenter=0.0, vmin=-span, vmax=span)
+    # a linear colour scale from -span to +span: white (the map's middle) at 0
+    scale = {"cmap": "RdBu", "vmin": -span, "vmax": span}
     xs, ys = np.unique(v[:, 0]), np.unique(v[:, 1])
     if xs.size * ys.size == len(v) and xs.size > 1 and ys.size > 1:
         order = np.lexsort((v[:, 0], v[:, 1]))  # y-major, x fastest
         z = m[order].reshape(ys.size, xs.size)
-        image = ax.pcolormesh(xs, ys, z, cmap="RdBu", norm=norm, shading="nearest")
+        image = ax.pcolormesh(xs, ys, z, shading="nearest", **scale)
         if np.nanmin(z) < 0 < np.nanmax(z):
             ax.contour(xs, ys, z, levels=[0.0], colors="k", linewidths=1.2)
     else:
-        image = ax.scatter(v[:, 0], v[:, 1], c=m, cmap="RdBu", norm=norm, s=14)
+        image = ax.scatter(v[:, 0], v[:, 1], c=m, s=14, **scale)
     bar = fig.colorbar(image, ax=ax)
     bar.set_label(label)
     ax.set_xlabel(_param_label(result.params[0]))
