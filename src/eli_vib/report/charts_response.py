@@ -180,7 +180,7 @@ def _mark_frequencies(
 def _phase_ticks(ax: Any) -> None:
     """Phase ticks at multiples of 90 degrees (180 or 360 on a long span)."""
     lo, hi = ax.get_ylim()
-    step = 90.0 if hi - lo <= 720 else (180.0 if hi - lo <= 1440 else 360.0)
+    step = 90.0 if hi - lo <= 400 else (180.0 if hi - lo <= 1100 else 360.0)
     ax.set_yticks(np.arange(np.ceil(lo / step) * step, hi + 0.5 * step, step))
     ax.set_ylim(lo, hi)
 
