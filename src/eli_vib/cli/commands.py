@@ -336,7 +336,6 @@ def spectrum(record: str, fmt: str, output: str | None, **kw: Any) -> None:
     acceleration; exact for the record's piecewise-linear acceleration.
     """
     plot, all_rows = kw.pop("plot_file"), kw.pop("all_rows")
-    kw = {k: v for k, v in kw.items() if v is not None}  # the code's: when given
     run = api.spectrum(record, guard=o.guards(output, plot), note=o.note, **kw)
     o.draw(plot, run)
     o.write(run, fmt, output, table={"all_rows": all_rows})
