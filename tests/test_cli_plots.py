@@ -244,3 +244,44 @@ def test_spectrum_code_options_are_seismics():
 
     for option in CODE:
         assert option in SEISMIC and option in SPECTRUM
+
+
+def test_report_lists_the_records_it_read_with_their_sha256(
+    tmp_path, capsys, no_matplotlib
+):
+    import hashlib
+
+    record = DATA / "RSN6_IMPVALL.I_I-ELC180-hor1.AT2"
+    platform = tmp_path / "with-record.yaml"
+    text = MACHINE.read_text(encoding="utf-8")
+    extra = (
+        f"simulate:\n  ground:\n    - {{file: '{record}', axis: X}}\n  duration: 2\n"
+    )
+    platform.write_text(text + extra, encoding="utf-8")
+    out = tmp_path / "r.html"
+    code, _, err = run(["report", platform, "-o", out], capsys)
+    assert code == 0, err
+    page = out.read_text(encoding="utf-8")
+    assert hashlib.sha256(record.read_bytes()).hexdigest() in page  # independent
+    assert hashlib.sha256(platform.read_bytes()).hexdigest() in page
+    assert '<section id="simulate">' in page
+
+
+def test_report_never_replaces_a_users_html_file(tmp_path, capsys, no_matplotlib):
+    mine = tmp_path / "notes.html"
+    mine.write_text("<!DOCTYPE html><p>my notes</p>\n", encoding="utf-8")
+    code, _, err = run(["report", MACHINE, "-o", mine], capsys)
+    assert code == 2 and "refusing to replace it" in one_line(err)
+    assert mine.read_text(encoding="utf-8") == "<!DOCTYPE html><p>my notes</p>\n"
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="files._is_text_output must know a report (<meta name=generator "
+    "content='eli-vib ...'>): a request to the lead; remove this mark then",
+)
+def test_report_replaces_an_earlier_report(tmp_path, capsys, no_matplotlib):
+    out = tmp_path / "r.html"
+    assert run(["report", MACHINE, "-o", out], capsys)[0] == 0
+    code, _, err = run(["report", MACHINE, "-o", out], capsys)
+    assert code == 0, err
