@@ -64,6 +64,8 @@ DEFERRED_OK = {
 DEFERRED_PREFIXES = ("eli_vib.report.charts_",)
 """The chart modules: imported by the API only to draw."""
 DEFERRED_MODULES = {
+    "eli_vib.api._spectrum_code",  # spectrum --code/--platform only
+    "eli_vib.api._modal",  # spectrum --platform only
     "eli_vib.physics.air",
     "eli_vib.physics.frf",
     "eli_vib.design.runs",

@@ -6,11 +6,14 @@ import warnings
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from eli_vib.analysis.modal import ModalResult
 from eli_vib.design import Design
 from eli_vib.errors import EliVibWarning, UsageError
 from eli_vib.report.common import LateProgress
+
+if TYPE_CHECKING:  # a type only: spectrum needs no modal analysis
+    from eli_vib.analysis.modal import ModalResult
 
 Note = Callable[[str], None]
 """Receives each warning line (the command line prints it on stderr)."""

@@ -9,20 +9,14 @@ from typing import Any
 
 import numpy as np
 
-from eli_vib.analysis import modal as modal_analysis  # called as .modal: patchable
 from eli_vib.analysis.spectrum import SpectrumResult
 from eli_vib.analysis.spectrum import spectrum as response_spectrum
 from eli_vib.api._common import Guard, Note, Source, file_of, no_guard, tell, warn
-from eli_vib.api._modal import load
 from eli_vib.config.records import parse_damping, parse_periods, read_record
-from eli_vib.config.seismic import from_flags, resolve
-from eli_vib.design import SEISMIC_DIRECTIONS, Design
 from eli_vib.errors import UsageError
-from eli_vib.physics.code_spectra import CodeSpectrum
 from eli_vib.report import figures
 from eli_vib.report import spectrum as report
 from eli_vib.report import spectrum_code as extra
-from eli_vib.report.charts_seismic import spectrum_figure  # matplotlib when drawing
 from eli_vib.report.common import to_json
 from eli_vib.report.spectrum_code import CodeOverlay, PlatformPeriods
 
@@ -81,6 +75,8 @@ class SpectrumRun:
 
         See :func:`eli_vib.report.charts_seismic.spectrum_figure`.
         """
+        from eli_vib.report.charts_seismic import spectrum_figure  # deferred: draws
+
         name = self.result.name or self.source
         return spectrum_figure(self.result, name, self.source, self.code, self.platform)
 
@@ -151,9 +147,14 @@ def spectrum(
         step = True if resample == "auto" else _positive(resample, "--resample")
     zetas = parse_damping(_text(damping), "--damping")
     grid = parse_periods(_text(periods), "--periods")
-    design = (
-        None if platform is None else load(platform, allow_example=False, note=note)
-    )
+    design = None
+    if code is not None or platform is not None:
+        # deferred: a code's spectra and a platform's modes load only when asked
+        from eli_vib.api._spectrum_code import code_overlay, platform_periods
+    if platform is not None:
+        from eli_vib.api._modal import load  # deferred: as above
+
+        design = load(platform, allow_example=False, note=note)
     options = dict(
         spectrum_type=spectrum_type,
         ground=ground,
@@ -164,11 +165,15 @@ def spectrum(
         tc_s=tc_s,
         td_s=td_s,
     )
-    overlay = _code(code, options, design, note)
+    overlay = None
+    if code is not None:
+        overlay = code_overlay(code, options, design, note)
+    else:
+        _no_code_options(options)
     name = str(record)
     rec = read_record(name, units=units, resample=step)
     result = response_spectrum(rec, grid, zetas)
-    periods_of = None if design is None else _platform(design, rec, zetas, note)
+    periods_of = None if design is None else platform_periods(design, rec, zetas, note)
     if rec.units_assumed:
         peak = float(np.abs(rec.acceleration_m_s2).max())
         result.warnings.insert(
@@ -183,63 +188,13 @@ def spectrum(
     return SpectrumRun(result, source, inputs, overlay, periods_of)
 
 
-def _code(
-    code: str | None, options: dict[str, Any], design: Design | None, note: Note
-) -> CodeOverlay | None:
-    """The code's spectra, resolved as ``seismic`` resolves them (None: no code)."""
-    if code is None:
-        given = [flag for key, flag in CODE_OPTIONS if options[key] is not None]
-        if given:
-            raise UsageError(
-                f"{given[0]} applies to a code spectrum: give --code EC8 or "
-                "P100 with it"
-            )
-        return None
-    if code.upper() not in ("EC8", "P100"):
+def _no_code_options(options: dict[str, Any]) -> None:
+    """Refuse a code option given without ``--code``."""
+    given = [flag for key, flag in CODE_OPTIONS if options[key] is not None]
+    if given:
         raise UsageError(
-            f"--code {code}: the spectrum of a record is compared with EC8 or P100"
+            f"{given[0]} applies to a code spectrum: give --code EC8 or P100 with it"
         )
-    ag = options["ag"]
-    spec = from_flags(
-        code=code,
-        **{**options, "ag": None if ag is None else str(ag)},
-        directions=SEISMIC_DIRECTIONS,  # both spectra, horizontal and vertical
-        note=note,
-    )
-    if design is not None:
-        spec = spec.over(design.seismic)
-    case = resolve(spec)
-    horizontal, vertical = case.spectra["X"], case.spectra["Z"]
-    assert isinstance(horizontal, CodeSpectrum)
-    assert isinstance(vertical, CodeSpectrum)
-    return CodeOverlay(case.description, horizontal, vertical)
-
-
-def _platform(
-    design: Design, rec: Any, zetas: np.ndarray, note: Note
-) -> PlatformPeriods:
-    """The platform's six periods and the record's PSA at each."""
-    modes = modal_analysis.modal(design).modes
-    f = np.asarray(modes.frequency_hz, dtype=float)
-    live = np.isfinite(f) & (f > 0)
-    period = np.where(live, 1.0 / np.where(live, f, 1.0), np.inf)
-    psa = np.full((len(zetas), len(f)), np.nan)
-    if np.any(live):
-        at = response_spectrum(rec, period[live], zetas).spectrum.psa_m_s2
-        psa[:, live] = at
-    for j in np.flatnonzero(~live):
-        note(
-            f"warning: {design.source}: mode {j + 1} ({modes.labels[j]}) has no "
-            "period (a free or unstable mode): not marked"
-        )
-    return PlatformPeriods(
-        source=design.source,
-        title=design.title,
-        labels=tuple(modes.labels),
-        frequency_hz=f,
-        period_s=period,
-        record_psa_m_s2=psa,
-    )
 
 
 def _text(value: str | Sequence[float]) -> str:
