@@ -31,7 +31,6 @@ from eli_vib.design import Design
 from eli_vib.errors import UsageError
 from eli_vib.report import figures
 from eli_vib.report import simulate as report
-from eli_vib.report.charts_response import simulate_figure  # matplotlib when drawing
 from eli_vib.report.common import to_json
 
 JSON_BYTES_PER_NUMBER = 34
@@ -86,6 +85,8 @@ class SimulateRun:
 
     def figure(self, what: str = "dof") -> Any:
         """The time-history picture as a matplotlib Figure (see :meth:`plot`)."""
+        from eli_vib.report.charts_response import simulate_figure  # deferred: drawing
+
         if self.result.response.displacement.history is None:
             raise UsageError("no histories to draw: simulate with history=True")
         title = f"{self.design.title}: " + (

@@ -27,7 +27,6 @@ from eli_vib.config.build import SweepOptions, sweep_drives, sweep_grid
 from eli_vib.design import Design
 from eli_vib.report import figures
 from eli_vib.report import sweep as report
-from eli_vib.report.charts_response import sweep_figure  # matplotlib when drawing
 from eli_vib.report.common import to_json
 
 
@@ -83,6 +82,8 @@ class SweepRun:
         operating_hz: Mapping[str, float] | None = None,
     ) -> Any:
         """The sweep's picture as a matplotlib Figure (see :meth:`plot`)."""
+        from eli_vib.report.charts_response import sweep_figure  # deferred: drawing
+
         r = self.result
         labels = [d.label for d in r.drives]
         what_drives = ", ".join(labels) if len(labels) <= 3 else f"{len(labels)} loads"

@@ -17,7 +17,6 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from eli_vib.report import figures
-from eli_vib.report.charts_response import study_figure
 from eli_vib.report.figures import FORMATS, MISSING_MATPLOTLIB
 
 __all__ = [
@@ -242,6 +241,8 @@ def plot_study(
     source : str, optional
         The platform file, stamped under the title.
     """
+    from eli_vib.report.charts_response import study_figure  # deferred: drawing
+
     out = Path(path)
     figures.plot_format(out)  # a bad suffix before anything is drawn
     fig = study_figure(result, limits, title, source, histogram=histogram)
