@@ -44,6 +44,8 @@ WHERE = {
     "ReportRun": "eli_vib.api._report",
     "tune": "eli_vib.api._tune",
     "TuneRun": "eli_vib.api._tune",
+    "random": "eli_vib.api._random",
+    "RandomRun": "eli_vib.api._random",
 }
 """Public name -> the module that defines it."""
 

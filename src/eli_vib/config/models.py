@@ -292,6 +292,59 @@ class SeismicSection(Strict):
         return self
 
 
+PsdUnit = Literal["g2/Hz", "(m/s2)2/Hz", "m2/s4/Hz", "N2/Hz"]
+
+
+class PsdSpec(Strict):
+    """A one-sided PSD: a CSV file or a table of breakpoints (log-log between)."""
+
+    file: Annotated[str, Field(min_length=1)] | None = None
+    """CSV with a header row, then frequency [Hz] and PSD columns (relative
+    to this file)."""
+    table: list[list[float]] | None = None
+    """Breakpoints ``[[f_hz, psd], ...]``, frequencies increasing."""
+    units: PsdUnit | None = None
+    """``g2/Hz`` or ``(m/s2)2/Hz`` (``m2/s4/Hz``) for a floor acceleration,
+    ``N2/Hz`` for a force; a CSV may say it in its header instead."""
+
+    @model_validator(mode="after")
+    def _one(self) -> PsdSpec:
+        if (self.file is None) == (self.table is None):
+            raise ValueError("give exactly one of 'file' and 'table'")
+        return self
+
+
+class RandomInput(Strict):
+    """One PSD input of ``eli-vib random``: a floor axis or a force at a point."""
+
+    axis: Literal["X", "Y", "Z"] | None = None
+    """Floor acceleration along this axis."""
+    force: Literal["x", "y", "z"] | None = None
+    """A force along this body axis (with ``at``)."""
+    at: PointRef | None = None
+    """Where the force acts: a name from ``points`` or ``[x, y, z]`` [m]; the
+    CM when omitted."""
+    psd: PsdSpec
+    """Its PSD."""
+
+    @model_validator(mode="after")
+    def _one(self) -> RandomInput:
+        if (self.axis is None) == (self.force is None):
+            raise ValueError("give exactly one of 'axis' and 'force'")
+        if self.at is not None and self.force is None:
+            raise ValueError("'at' is for a force")
+        return self
+
+
+class RandomSection(Strict):
+    """Defaults of ``eli-vib random``; ``--psd`` flags replace the inputs."""
+
+    inputs: Annotated[list[RandomInput], Field(min_length=1)]
+    """Uncorrelated PSD inputs, one per floor axis and forces."""
+    duration: Seconds | None = None
+    """Duration of the peak factor [s] (``--duration``; default 3600)."""
+
+
 class PlatformCore(Strict):
     """A platform file as ``modal`` and ``sweep`` read it: ``limits`` unchecked.
 
@@ -318,6 +371,8 @@ class PlatformCore(Strict):
     seismic: SeismicSection | None = None
     """The design spectrum and rules of ``eli-vib seismic`` (and of
     ``limits.seismic``)."""
+    random: RandomSection | None = None
+    """PSD inputs and duration of ``eli-vib random``."""
     gravity_stiffness: bool = True
     """Include the load (geometric) stiffness of the weight carried by the
     supports (it lowers the rocking modes of a platform whose centre of mass

@@ -1,0 +1,173 @@
+"""Stationary random vibration: PSD interpolation, resonance-resolving integration.
+
+Conventions (docs/random.md):
+
+* every PSD is one-sided, per hertz: ``S(f)`` with ``f >= 0`` and
+  ``variance = integral_0^inf S(f) df`` (a base acceleration in
+  ``(m/s^2)^2/Hz``, a force in ``N^2/Hz``);
+* a PSD given at frequencies (breakpoints of a specification, or the rows
+  of a measured spectrum) is interpolated linearly in log-log between them
+  (a straight line in dB per octave) and is zero outside them;
+* inputs are uncorrelated: the response PSD is ``sum_i |H_i(f)|^2 S_i(f)``;
+* RMS ``sigma = sqrt(m0)``, zero up-crossing rate ``nu0 = sqrt(m2 / m0)``
+  [Hz] with ``m_k = integral f^k S(f) df``; the expected largest peak in a
+  duration ``T`` is Davenport's ``(sqrt(2 ln(nu0 T)) + 0.5772 /
+  sqrt(2 ln(nu0 T))) sigma`` [1].
+
+The integrals are trapezoid sums over a grid that resolves every resonance:
+a logarithmic grid, the PSD's own frequencies, and around each mode nodes
+``f_n + gamma tan(theta)`` with ``theta`` uniform, ``gamma = zeta f_n`` its
+half-power half-width: a one-DOF peak ``1 / ((f - f_n)^2 + gamma^2)`` is
+constant in ``theta``, so the rule stays accurate however light the damping
+(``tests/test_random_vibration.py``: 1e-4 against the closed forms).
+
+References
+----------
+.. [1] A. G. Davenport, "Note on the distribution of the largest value of a
+   random function with application to gust loading", Proc. ICE 28 (1964).
+.. [2] J. W. Miles, "On structural fatigue under random loading", J. Aeron.
+   Sci. 21 (1954): ``a_rms = sqrt(pi / 2 f_n Q S0)``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import numpy.typing as npt
+
+FloatArray = npt.NDArray[np.float64]
+
+EULER_GAMMA = 0.5772156649015329
+"""Euler-Mascheroni constant of Davenport's peak factor."""
+
+POINTS_PER_DECADE = 400
+"""Logarithmic background grid of the integration [points per decade]."""
+
+RESONANCE_NODES = 161
+"""Nodes ``f_n + gamma tan(theta)`` per mode (theta uniform)."""
+
+RESONANCE_SPAN = 400.0
+"""The resonance nodes reach ``f_n +- RESONANCE_SPAN gamma``."""
+
+MIN_FACTOR_ARG = math.exp(EULER_GAMMA**2 / 2.0)
+"""``nu0 T`` below which Davenport's factor would rise again (its minimum,
+at ``sqrt(2 ln(nu0 T)) = sqrt(0.5772)``); shorter runs get that minimum."""
+
+
+def loglog_psd(
+    f_hz: npt.ArrayLike, psd: npt.ArrayLike, at_hz: npt.ArrayLike
+) -> FloatArray:
+    """A PSD given at frequencies, interpolated in log-log, zero outside them.
+
+    Parameters
+    ----------
+    f_hz : array_like, shape (n,)
+        Strictly increasing frequencies, > 0 [Hz].
+    psd : array_like, shape (n,)
+        The PSD there, >= 0 (any unit per Hz). A segment with a zero end
+        is interpolated linearly.
+    at_hz : array_like, shape (m,)
+        Where to evaluate [Hz].
+
+    Returns
+    -------
+    ndarray, shape (m,)
+    """
+    f = np.asarray(f_hz, dtype=float)
+    s = np.asarray(psd, dtype=float)
+    x = np.asarray(at_hz, dtype=float)
+    out = np.zeros(x.shape)
+    inside = (x >= f[0]) & (x <= f[-1])
+    xi = x[inside]
+    k = np.clip(np.searchsorted(f, xi, side="right") - 1, 0, f.size - 2)
+    f0, f1, s0, s1 = f[k], f[k + 1], s[k], s[k + 1]
+    t = (xi - f0) / (f1 - f0)
+    positive = (s0 > 0) & (s1 > 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slope = np.log(s1 / s0) / np.log(f1 / f0)
+        log_value = s0 * (xi / f0) ** slope
+    out[inside] = np.where(positive, log_value, s0 + t * (s1 - s0))
+    return out
+
+
+def integration_grid(
+    f_lo_hz: float,
+    f_hi_hz: float,
+    natural_hz: npt.ArrayLike,
+    half_width_hz: npt.ArrayLike,
+    extra_hz: npt.ArrayLike = (),
+) -> FloatArray:
+    """Frequencies [Hz] that resolve every resonance between two limits.
+
+    The union of a logarithmic grid (:data:`POINTS_PER_DECADE`), the nodes
+    ``f_n + gamma tan(theta)`` of every mode with ``gamma > 0``
+    (:data:`RESONANCE_NODES`, out to :data:`RESONANCE_SPAN` half-widths)
+    and ``extra_hz`` (the PSDs' own frequencies, band edges), all within
+    ``[f_lo_hz, f_hi_hz]``, sorted and unique.
+    """
+    n_log = max(2, math.ceil(POINTS_PER_DECADE * math.log10(f_hi_hz / f_lo_hz)) + 1)
+    parts = [np.geomspace(f_lo_hz, f_hi_hz, n_log), np.asarray(extra_hz, dtype=float)]
+    theta = np.linspace(-1.0, 1.0, RESONANCE_NODES) * math.atan(RESONANCE_SPAN)
+    tan = np.tan(theta)
+    for fn, gamma in zip(
+        np.atleast_1d(natural_hz), np.atleast_1d(half_width_hz), strict=True
+    ):
+        if fn > 0 and gamma > 0:
+            parts.append(fn + gamma * tan)
+    f = np.unique(np.concatenate(parts))
+    return np.asarray(f[(f >= f_lo_hz) & (f <= f_hi_hz)], dtype=float)
+
+
+def trapezoid(y: FloatArray, x: FloatArray) -> FloatArray:
+    """Trapezoid sum of ``y`` (..., n) over ``x`` (n,), along the last axis."""
+    dx = np.diff(x)
+    return np.asarray(0.5 * ((y[..., 1:] + y[..., :-1]) @ dx), dtype=float)
+
+
+def moments(f_hz: FloatArray, psd: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Spectral moments ``m0`` and ``m2`` (with ``f`` in Hz) along the last axis."""
+    return trapezoid(psd, f_hz), trapezoid(psd * f_hz**2, f_hz)
+
+
+def zero_crossing_hz(m0: FloatArray, m2: FloatArray) -> FloatArray:
+    """Zero up-crossing rate ``sqrt(m2 / m0)`` [Hz]; 0 where ``m0`` is 0."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        nu = np.sqrt(np.where(m0 > 0, m2 / np.where(m0 > 0, m0, 1.0), 0.0))
+    return np.asarray(nu, dtype=float)
+
+
+def peak_factor(nu0_hz: npt.ArrayLike, duration_s: float) -> FloatArray:
+    """Davenport's expected peak over RMS in ``duration_s`` (module docstring).
+
+    ``nu0 T`` below :data:`MIN_FACTOR_ARG` (fewer than about 1.4 crossings)
+    gives the formula's minimum, ``2 sqrt(0.5772)`` = 1.52; a series that
+    never moves (``nu0 = 0``) gets the same.
+    """
+    n = np.maximum(np.asarray(nu0_hz, dtype=float) * duration_s, MIN_FACTOR_ARG)
+    x = np.sqrt(2.0 * np.log(n))
+    return np.asarray(x + EULER_GAMMA / x, dtype=float)
+
+
+def band_rms(
+    f_hz: FloatArray, psd: FloatArray, lower_hz: FloatArray, upper_hz: FloatArray
+) -> FloatArray:
+    """RMS in each band ``[lower, upper]``: ``sqrt(integral S df)`` there.
+
+    The cumulative trapezoid sum is interpolated linearly at the band edges
+    (exact when the edges are grid nodes, as :func:`integration_grid` makes
+    them); ``psd`` is (..., n), the result (..., n_bands).
+    """
+    dx = np.diff(f_hz)
+    cum = np.concatenate(
+        [
+            np.zeros((*psd.shape[:-1], 1)),
+            np.cumsum(0.5 * (psd[..., 1:] + psd[..., :-1]) * dx, axis=-1),
+        ],
+        axis=-1,
+    )
+    flat = cum.reshape(-1, f_hz.size)
+    lo = np.stack([np.interp(lower_hz, f_hz, row) for row in flat])
+    hi = np.stack([np.interp(upper_hz, f_hz, row) for row in flat])
+    out = np.sqrt(np.maximum(hi - lo, 0.0))
+    return np.asarray(out.reshape((*psd.shape[:-1], np.size(lower_hz))), dtype=float)
