@@ -547,9 +547,9 @@ def simulate_figure(
     if not panels:
         axes[0].text(0.5, 0.5, "nothing moves", transform=axes[0].transAxes)
     for ax, p in zip(axes, panels, strict=False):
-        top = max(c[2] for c in p["curves"])
-        for name, y, peak, at_s in p["curves"]:
-            big = peak == top
+        top = int(np.argmax([c[2] for c in p["curves"]]))  # the first on a tie
+        for k, (name, y, peak, at_s) in enumerate(p["curves"]):
+            big = k == top
             _history_with_peak(ax, t, name, y, peak, at_s, p["unit"], annotate=big)
         ax.set_ylabel(p["ylabel"])
         _legend(ax, p["note"])
