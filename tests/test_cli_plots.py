@@ -85,6 +85,7 @@ def test_report_with_a_bad_limits_file_is_written_then_exit_2(
     text = out.read_text(encoding="utf-8")
     first = err.splitlines()[0]
     assert "bad-limits.yaml" in first and first.split(": ", 1)[1][:20] in text
+    assert "ERROR: bad input: no checks made" in text  # not a verdict
 
 
 def test_report_of_a_bad_platform_writes_nothing(tmp_path, capsys):

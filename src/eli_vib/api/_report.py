@@ -78,8 +78,10 @@ class ReportRun:
 
     @property
     def verdict(self) -> str:
-        """One line: the checks' verdict, or that there were no limits."""
-        return "no limits checked" if self.check is None else self.check.verdict
+        """One line: the checks' verdict, that there were no limits, or bad input."""
+        if self.check is None:
+            return "no limits checked"
+        return "bad input: no checks made" if self.error else self.check.verdict
 
     def to_html(self) -> str:
         """The report: one self-contained HTML document (inline CSS and SVG)."""
@@ -113,7 +115,10 @@ class ReportRun:
             )
         body.append(sections.warnings_section(self.warnings))
         kind = "none" if checked is None else ("pass" if self.passed else "fail")
-        text = {"pass": "PASS", "fail": f"FAIL: {self.verdict}"}.get(kind, self.verdict)
+        word = "ERROR" if self.error else "FAIL"
+        text = {"pass": "PASS", "fail": f"{word}: {self.verdict}"}.get(
+            kind, self.verdict
+        )
         design = self.modal.design
         return html.document(
             design.title, design.source, (kind, text), body, __version__, self.date

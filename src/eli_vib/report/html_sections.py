@@ -157,8 +157,25 @@ def statics_section(modal: Tree, gravity: str | None) -> Section:
             rows,
             [False, *[True] * 3],
         )
-    for v in modal.get("valves") or []:
-        body += paragraph(f"valve: {_flat(v)}")
+    valves = modal.get("valves") or []
+    if valves:
+        body += "<h3>Levelling valves (air springs)</h3>\n"
+        body += paragraph(
+            "The valves level the platform: its height under the weight is the "
+            "valves', not a spring deflection."
+        )
+        rows = [
+            [
+                esc(v.get("valve")),
+                esc(", ".join(v.get("members", []))),
+                number(v.get("load_n")),
+                number(v.get("pressure_pa")),
+                number(v.get("stiffness_n_m")),
+            ]
+            for v in valves
+        ]
+        head = ["valve", "air springs", "load [N]", "pressure [Pa]", "stiffness [N/m]"]
+        body += table(head, rows, [False, False, True, True, True])
     body += "<h3>Stability and the gravity effect</h3>\n"
     if gravity:
         body += paragraph(gravity)
