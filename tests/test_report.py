@@ -285,11 +285,19 @@ def test_sweep_csv_one_row_per_frequency():
     points = list(design(MACHINE).system.points)
     assert header == [
         "frequency_hz",
-        *(f"{n}_{what}" for n in DOF_NAMES for what in ("amplitude", "phase_deg")),
         *(
-            f"{p}_{q}_{a}"
+            h
+            for i, n in enumerate(DOF_NAMES)
+            for h in (f"{n}_amplitude [{'m' if i < 3 else 'rad'}]", f"{n}_phase_deg")
+        ),
+        *(
+            f"{p}_{q}_{a} [{u}]"
             for p in points
-            for q in ("displacement", "velocity", "acceleration")
+            for q, u in (
+                ("displacement", "m"),
+                ("velocity", "m/s"),
+                ("acceleration", "m/s^2"),
+            )
             for a in AXES
         ),
     ]
@@ -298,7 +306,7 @@ def test_sweep_csv_one_row_per_frequency():
     freq = np.array([float(row[0]) for row in body])
     # rtol: written with 10 significant digits, i.e. to half a unit in the 10th.
     np.testing.assert_allclose(freq, result.frequency_hz, rtol=5e-10, atol=0)
-    z = header.index("Z_amplitude")
+    z = header.index("Z_amplitude [m]")
     np.testing.assert_allclose(
         [float(row[z]) for row in body], np.abs(result.response[:, 2]), rtol=5e-10
     )
@@ -307,7 +315,7 @@ def test_sweep_csv_one_row_per_frequency():
 def test_sweep_csv_of_an_undamped_sweep(flat):
     result = run_sweep(flat, make_drive("force", 2, 100.0))
     rows = list(csv.reader(io.StringIO(sweep_csv(result))))
-    z, phase = rows[0].index("Z_amplitude"), rows[0].index("Z_phase_deg")
+    z, phase = rows[0].index("Z_amplitude [m]"), rows[0].index("Z_phase_deg")
     at_resonance = [row for row in rows[1:] if row[z] == "inf"]
     assert at_resonance  # the natural frequency is a grid point
     assert all(row[phase] == "" for row in at_resonance)  # no phase for inf

@@ -160,7 +160,7 @@ def test_simulate_history_json_and_csv_in_chunks(monkeypatch):
     assert len(rows) == 1 + len(r.response.time_s)
     # each cell is the number at ten significant digits, as csv rows were
     z = r.response.displacement.history[:, 2]
-    col = rows[0].split(",").index("displacement_Z")
+    col = rows[0].split(",").index("displacement_Z [m]")
     assert [row.split(",")[col] for row in rows[1:]] == [f"{v:.10g}" for v in z]
     assert [row.split(",")[0] for row in rows[1:]] == [
         f"{t:.10g}" for t in r.response.time_s

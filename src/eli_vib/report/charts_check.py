@@ -254,10 +254,14 @@ def governing_text(results: Sequence[CheckResult]) -> tuple[str, bool]:
     limit = f"{fmt(UM * float(b.limit[j]))} µm/s"
     if not math.isfinite(float(b.response[j])):
         return f"{where}, unbounded (undamped resonance) against {limit}", False
-    text = (
-        f"{where}, {fmt(UM * float(b.response[j]))} of {limit}, "
-        f"margin {margin_text(worst.margin)}"
+    ratio = float(b.ratio[j])
+    # far above the limit, a margin of -23,100 % reads worse than "232x"
+    how = (
+        f"{fmt(ratio)}x the limit"
+        if ratio >= 10
+        else f"margin {margin_text(worst.margin)}"
     )
+    text = f"{where}, {fmt(UM * float(b.response[j]))} of {limit}, {how}"
     return text, worst.passed
 
 
