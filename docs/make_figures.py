@@ -64,7 +64,34 @@ def _spectrum(out: Path) -> None:
     ).plot(out)
 
 
+def _sweep(out: Path) -> None:
+    # eli-vib sweep configs/eli-np-platform.yaml --base Z --from 0.5 --to 20
+    #   --points 400 --plot docs/img/sweep.png
+    eli_vib.sweep(
+        "configs/eli-np-platform.yaml",
+        base="Z",
+        f_from_hz=0.5,
+        f_to_hz=20.0,
+        points=400,
+        note=quiet,
+    ).plot(out)
+
+
+def _simulate(out: Path) -> None:
+    # eli-vib simulate configs/optical-table-air.yaml --ground
+    #   tests/data/RSN6_IMPVALL.I_I-ELC-UP.AT2 --ground-axis Z --plot-what supports
+    eli_vib.simulate(
+        "configs/optical-table-air.yaml",
+        grounds=["tests/data/RSN6_IMPVALL.I_I-ELC-UP.AT2"],
+        axes=["Z"],
+        history=True,
+        note=quiet,
+    ).plot(out, what="supports")
+
+
 PICTURES: dict[str, Callable[[Path], None]] = {
+    "sweep.png": _sweep,
+    "simulate-supports.png": _simulate,
     "check-vc.png": _check,
     "modes.png": _modal,
     "seismic.png": _seismic,
