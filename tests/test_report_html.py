@@ -89,6 +89,12 @@ def test_the_verdict_is_the_checks(made):
     checks = json.loads(run.check.to_json())["checks"]
     for c in checks:
         assert html.escape(c["detail"], quote=True) in text
+    # under the verdict, why: each failing check (the platform fails a few)
+    why = text.split('<ul class="summary">', 1)[1].split("</ul>", 1)[0]
+    failing = [c for c in checks if not c["passed"]]
+    assert 0 < len(failing) == why.count("<li>")
+    for c in failing:
+        assert html.escape(f"{c['name']}: {c['detail']}", quote=True) in why
 
 
 def test_the_inputs_carry_their_sha256_and_the_yaml_with_line_numbers(made):
@@ -272,7 +278,8 @@ def test_the_browser_shows_every_picture_and_anchor_without_errors(browser):
     assert got["sections"] == len(SECTIONS)
     assert len(got["svgs"]) == 7 and all(w > 0 and h > 0 for w, h in got["svgs"])
     assert all(ok and w > 0 for ok, w in got["images"])
-    assert len(got["anchors"]) == len(SECTIONS) + 1  # the contents and "top"
+    hrefs = [href for href, _ in got["anchors"]]
+    assert {f"#{s}" for s in SECTIONS} | {"#top"} <= set(hrefs)  # contents, "top"
     assert all(ok for _, ok in got["anchors"]), got["anchors"]
 
 

@@ -120,8 +120,9 @@ class ReportRun:
             kind, self.verdict
         )
         design = self.modal.design
+        why = sections.summary(tree, errors)
         return html.document(
-            design.title, design.source, (kind, text), body, __version__, self.date
+            design.title, design.source, (kind, text), body, __version__, self.date, why
         )
 
     def _files(self) -> list[InputFile]:

@@ -218,11 +218,12 @@ def document(
     sections: Sequence[Section],
     version: str,
     date: str,
+    summary: str = "",
 ) -> str:
     """The whole HTML file: head (inline CSS), title, contents, sections, footer.
 
     ``verdict`` is (class, text): ``("pass", "PASS")``, ``("fail", ...)`` or
-    ``("none", "no limits checked")``.
+    ``("none", "no limits checked")``; ``summary`` (HTML) follows it (why).
     """
     toc = "".join(
         f'<li><a href="#{esc(s.anchor)}">{esc(s.title)}</a></li>' for s in sections
@@ -241,7 +242,7 @@ def document(
         f"<style>{CSS}</style>\n</head>\n<body>\n"
         f'<header id="top">\n<h1>Design review: {esc(title)}</h1>\n'
         f'<p class="meta">{esc(source)} · eli-vib {esc(version)} · {esc(date)}</p>\n'
-        f'<p><span class="verdict {esc(kind)}">{esc(text)}</span></p>\n'
+        f'<p><span class="verdict {esc(kind)}">{esc(text)}</span></p>\n{summary}'
         f'<nav id="contents"><h3>Contents</h3><ol>{toc}</ol></nav>\n</header>\n'
         f"{body}"
         f'<footer><p class="meta">Made by eli-vib {esc(version)} on {esc(date)} '

@@ -222,6 +222,25 @@ def part_section(anchor: str, title: str, part: Part, absent: str = "") -> Secti
     return Section(anchor, title, body + (preformatted(part.text) if part.text else ""))
 
 
+SUMMARY_LINES = 12
+"""Most failing checks listed under the verdict (the Checks section has all)."""
+
+
+def summary(check: Tree | None, errors: Sequence[str]) -> str:
+    """Why the design fails, under the verdict: each failing check's detail."""
+    lines = list(errors)
+    if check is not None:
+        lines += [
+            f"{c['name']}: {c['detail']}" for c in check["checks"] if not c["passed"]
+        ]
+    if not lines:
+        return ""
+    items = "".join(f"<li>{esc(line)}</li>" for line in lines[:SUMMARY_LINES])
+    more = len(lines) - SUMMARY_LINES
+    tail = f'<li><a href="#checks">{more} more</a></li>' if more > 0 else ""
+    return f'<ul class="summary">{items}{tail}</ul>\n'
+
+
 def checks_section(
     check: Tree | None, errors: Sequence[str], pictures: Part, absent: str
 ) -> Section:
