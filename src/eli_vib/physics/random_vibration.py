@@ -16,10 +16,12 @@ Conventions (docs/random.md):
 
 The integrals are trapezoid sums over a grid that resolves every resonance:
 a logarithmic grid, the PSD's own frequencies, and around each mode nodes
-``f_n + gamma tan(theta)`` with ``theta`` uniform, ``gamma = zeta f_n`` its
-half-power half-width: a one-DOF peak ``1 / ((f - f_n)^2 + gamma^2)`` is
-constant in ``theta``, so the rule stays accurate however light the damping
-(``tests/test_random_vibration.py``: 1e-4 against the closed forms).
+``f_n + gamma sinh(u)`` with ``u`` uniform (step ``du``), ``gamma = zeta
+f_n`` its half-power half-width: steps of ``gamma du`` across the peak and
+of ``du`` times the distance from it further out. On a one-DOF peak ``1 /
+((f - f_n)^2 + gamma^2)`` the trapezoid's relative error is then about
+``du^2 / (2 pi)`` whatever the damping (``du = 0.01``: 2e-5;
+``tests/test_random_vibration.py``: 1e-4 against the closed forms).
 
 References
 ----------
@@ -44,13 +46,11 @@ EULER_GAMMA = 0.5772156649015329
 POINTS_PER_DECADE = 400
 """Logarithmic background grid of the integration [points per decade]."""
 
-RESONANCE_NODES = 161
-"""Nodes ``f_n + gamma tan(theta)`` per mode (theta uniform)."""
+RESONANCE_STEP = 0.01
+"""Step ``du`` of the nodes ``f_n + gamma sinh(u)`` around each mode; they
+reach ``f_n +- f_n`` (``u`` up to ``asinh(f_n / gamma)``)."""
 
-RESONANCE_SPAN = 400.0
-"""The resonance nodes reach ``f_n +- RESONANCE_SPAN gamma``."""
-
-MIN_FACTOR_ARG = math.exp(EULER_GAMMA**2 / 2.0)
+MIN_FACTOR_ARG = math.exp(EULER_GAMMA / 2.0)
 """``nu0 T`` below which Davenport's factor would rise again (its minimum,
 at ``sqrt(2 ln(nu0 T)) = sqrt(0.5772)``); shorter runs get that minimum."""
 
@@ -101,20 +101,21 @@ def integration_grid(
     """Frequencies [Hz] that resolve every resonance between two limits.
 
     The union of a logarithmic grid (:data:`POINTS_PER_DECADE`), the nodes
-    ``f_n + gamma tan(theta)`` of every mode with ``gamma > 0``
-    (:data:`RESONANCE_NODES`, out to :data:`RESONANCE_SPAN` half-widths)
+    ``f_n + gamma sinh(u)`` of every mode with ``gamma > 0``
+    (:data:`RESONANCE_STEP`)
     and ``extra_hz`` (the PSDs' own frequencies, band edges), all within
     ``[f_lo_hz, f_hi_hz]``, sorted and unique.
     """
     n_log = max(2, math.ceil(POINTS_PER_DECADE * math.log10(f_hi_hz / f_lo_hz)) + 1)
     parts = [np.geomspace(f_lo_hz, f_hi_hz, n_log), np.asarray(extra_hz, dtype=float)]
-    theta = np.linspace(-1.0, 1.0, RESONANCE_NODES) * math.atan(RESONANCE_SPAN)
-    tan = np.tan(theta)
     for fn, gamma in zip(
         np.atleast_1d(natural_hz), np.atleast_1d(half_width_hz), strict=True
     ):
         if fn > 0 and gamma > 0:
-            parts.append(fn + gamma * tan)
+            u_max = math.asinh(fn / gamma)
+            u = np.arange(0.0, u_max + RESONANCE_STEP, RESONANCE_STEP)
+            d = gamma * np.sinh(u)
+            parts += [fn + d, fn - d[1:]]
     f = np.unique(np.concatenate(parts))
     return np.asarray(f[(f >= f_lo_hz) & (f <= f_hi_hz)], dtype=float)
 
