@@ -29,6 +29,7 @@ from eli_vib.cli.options import (
     platform_argument,
     plot_option,
     plot_what,
+    shown,
     units_option,
 )
 from eli_vib.errors import CheckFailed, UsageError
@@ -55,10 +56,10 @@ SWEEP = (
         help="What --amplitude of --base gives  [default: displacement]."),
     opt("--amplitude", type=float, default=1.0, show_default=True, help="Amplitude in "
         "SI (N, N m, m, m/s, m/s^2, rad); 1 gives receptance or transmissibility."),
-    opt("--from", "f_from_hz", type=float, default=0.1, show_default=True, help="Hz."),
-    opt("--to", "f_to_hz", type=float, default=100.0, show_default=True, help="Hz."),
-    opt("--points", type=int, default=1000, show_default=True, help="Plus f1..f6."),
-    opt("--log/--linear", default=True, show_default=True, help="Frequency grid."),
+    shown("--from", "f_from_hz", type=float, default=0.1, help="Lowest [Hz]."),
+    shown("--to", "f_to_hz", type=float, default=100.0, help="Highest [Hz]."),
+    shown("--points", type=int, default=1000, help="Grid points (plus f1..f6)."),
+    shown("--log/--linear", default=True, help="Logarithmic or linear grid."),
     fmt_option(*CSV), output_option,
     flag("--supports", help="Put each support's stroke and force into the JSON."),
     max_output_option, plot_option("Draw the response (translations, rotations)"),
@@ -89,7 +90,7 @@ SIMULATE = (
     opt("--at", metavar="x,y,z|POINT", help="Where a pulse force acts."),
     opt("--amplitude", type=float, default=1.0, show_default=True, help="[N or N m]."),
     opt("--pulse-duration", "pulse_duration_s", type=float, help="Its length [s]."),
-    opt("--initial", multiple=True, metavar="DOF=VALUE", help="Displacement [m, rad]."),
+    opt("--initial", multiple=True, metavar="DOF=VALUE", help="Start offset [m, rad]."),
     opt("--initial-velocity", multiple=True, metavar="DOF=VALUE", help="[m/s, rad/s]."),
     opt("--duration", "duration_s", type=float, help="Length of the run [s]  "
         "[default: the record plus five periods of the slowest mode]."),
@@ -168,7 +169,7 @@ TUNE = (
 )
 SPECTRUM = (
     click.argument("record", type=FILE),
-    opt("--damping", default="0.05", show_default=True, help="0.02,0.05 or 2%,5%."),
+    shown("--damping", default="0.05", help="Damping ratios: 0.02,0.05 or 2%,5%."),
     opt("--periods", default="0.02:10:200", show_default=True,
         help="START:STOP:N (N log-spaced periods) or a comma-separated list [s]."),
     units_option,

@@ -15,6 +15,7 @@ from eli_vib.files import guard_output, replace_atomic, write_output
 MAX_MESSAGE = 500  # longest line of a message printed (longer ones end in "...")
 opt = click.option  # an option of a command's table
 flag = partial(click.option, is_flag=True)  # an on/off option
+shown = partial(click.option, show_default=True)  # its default in --help
 FILE = click.Path(dir_okay=False)  # an input or output file, not a folder
 UNITS = click.Choice(["g", "m/s2"])  # a record's or spectrum's accelerations
 SEED = click.IntRange(0, 2**32 - 1)  # of the sampling or the search: 32 bits
