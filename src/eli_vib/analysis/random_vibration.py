@@ -19,14 +19,16 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from eli_vib import AXES, DOF_NAMES
-from eli_vib.analysis import elastomer
 from eli_vib.analysis.modal import ModalResult, analyse
-from eli_vib.analysis.sweep import SupportResponse
-from eli_vib.design import Design
+from eli_vib.design import Design, System
 from eli_vib.physics import random_vibration as rv
 from eli_vib.physics.criteria import third_octave_bands
 from eli_vib.physics.frf import ResponseModel
-from eli_vib.physics.rigid_body import force_at_point, point_transform
+from eli_vib.physics.rigid_body import (
+    force_at_point,
+    point_transform,
+    support_stroke_rows,
+)
 
 DEFAULT_DURATION_S = 3600.0
 """Duration of the peak factor when none is given [s] (one hour)."""
@@ -119,6 +121,8 @@ def _resonances(result: ModalResult, model: object) -> tuple[np.ndarray, np.ndar
         )
     # stiffness tables: the tables' loss at each mode's own frequency (the
     # dampers add width; narrower nodes still resolve a wider peak)
+    from eli_vib.analysis import elastomer  # deferred: stiffness tables only
+
     _, info = elastomer.mode_info(result)
     fn = np.asarray(info.frequency_hz, dtype=float)
     gamma = np.maximum(0.5 * np.asarray(info.loss) * fn, 1e-3 * fn)
@@ -164,10 +168,15 @@ def _transfer(
     omega = 2 * np.pi * f_hz
     n = f_hz.size
     if one.kind == "base":
-        ground = np.zeros((n, 6), dtype=complex)
-        ground[:, one.index] = -1.0 / omega**2
-        q = model.response(omega, None, ground)  # type: ignore[attr-defined]
-        rel = q - ground
+        # linear in the floor motion: the response to a unit floor
+        # displacement (the same at every frequency: the model's fast path),
+        # times the floor displacement -1 / omega^2 of a unit acceleration
+        unit = np.zeros(6)
+        unit[one.index] = 1.0
+        scale = (-1.0 / omega**2)[:, None]
+        q = model.response(omega, None, unit) * scale  # type: ignore[attr-defined]
+        rel = q.copy()
+        rel[:, one.index] -= scale[:, 0]
     else:
         vec = np.zeros(3)
         vec[one.index] = 1.0
@@ -185,12 +194,35 @@ def _transfer(
         vel = [(gall @ q.T) * (1j * omega)]
         for i in range(len(g)):
             rows += [prel[3 * i : 3 * i + 3], pacc[3 * i : 3 * i + 3]]
-    supports = SupportResponse(rel, s, omega, eta)
-    for name in s.support_names:
-        resp = supports[name]
-        rows += [resp["deformation"].T, resp["force"].T]
+    rows += _support_rows(s, rel, f_hz, eta)
     v = vel[0] if vel else np.zeros((0, n), dtype=complex)
     return np.concatenate(rows), v
+
+
+def _support_rows(
+    s: System, rel: np.ndarray, f_hz: np.ndarray, eta: float
+) -> list[np.ndarray]:
+    """Stroke and force of each support along its own axes, (3, n_f) each."""
+    n = f_hz.size
+    live, values = support_stroke_rows(rel, s.positions, s.rotations)
+    stroke = np.zeros((3 * len(s.support_names), n), dtype=complex)
+    stroke[live] = values
+    omega = 2 * np.pi * f_hz
+    # k (1 + i eta) + i omega c per support axis (rigid_body.support_force)
+    dyn = (s.k.reshape(-1, 1) * (1 + 1j * eta)) + 1j * omega * s.c.reshape(-1, 1)
+    if s.dynamic:
+        # deferred: only stiffness tables need them (start-up time)
+        from eli_vib.physics.elastomer import support_stiffness, table_axes
+
+        for row in table_axes(s):
+            i, a = divmod(row, 3)
+            kc = support_stiffness(s, i, f_hz, eta)[:, a]
+            dyn[row] = kc + 1j * omega * s.c[i, a]
+    force = stroke * dyn
+    out = []
+    for i in range(len(s.support_names)):
+        out += [stroke[3 * i : 3 * i + 3], force[3 * i : 3 * i + 3]]
+    return out
 
 
 def random_response(
@@ -220,6 +252,9 @@ def random_response(
         raise ValueError("no PSD input")
     result = modal_result or analyse(design.system, design.damping)
     if design.system.dynamic:
+        # deferred: only stiffness tables need it (start-up time)
+        from eli_vib.analysis import elastomer
+
         result = elastomer.ensure(result)
         model: object = elastomer.response_model(result)
     else:
@@ -260,6 +295,8 @@ def random_response(
     band_v = rv.band_rms(f, vel_psd, lower, upper) if n_points else np.zeros((0, 0))
     warnings = list(design.warnings)
     if design.system.dynamic:
+        from eli_vib.analysis import elastomer  # deferred, as above
+
         warnings += elastomer.table_notes(result, f, "the random response")
     return RandomResult(
         frequency_hz=f,

@@ -17,10 +17,11 @@ Conventions (docs/random.md):
 The integrals are trapezoid sums over a grid that resolves every resonance:
 a logarithmic grid, the PSD's own frequencies, and around each mode nodes
 ``f_n + gamma sinh(u)`` with ``u`` uniform (step ``du``), ``gamma = zeta
-f_n`` its half-power half-width: steps of ``gamma du`` across the peak and
+f_n`` its half-power half-width (nodes equidistributing the finest density
+any mode or the log grid asks for): steps of ``gamma du`` across the peak and
 of ``du`` times the distance from it further out. On a one-DOF peak ``1 /
 ((f - f_n)^2 + gamma^2)`` the trapezoid's relative error is then about
-``du^2 / (2 pi)`` whatever the damping (``du = 0.01``: 2e-5;
+``du^2 / (2 pi)`` whatever the damping (``du = 0.02``: 6e-5;
 ``tests/test_random_vibration.py``: 1e-4 against the closed forms).
 
 References
@@ -46,7 +47,7 @@ EULER_GAMMA = 0.5772156649015329
 POINTS_PER_DECADE = 400
 """Logarithmic background grid of the integration [points per decade]."""
 
-RESONANCE_STEP = 0.01
+RESONANCE_STEP = 0.02
 """Step ``du`` of the nodes ``f_n + gamma sinh(u)`` around each mode; they
 reach ``f_n +- f_n`` (``u`` up to ``asinh(f_n / gamma)``)."""
 
@@ -91,6 +92,19 @@ def loglog_psd(
     return out
 
 
+def _density(
+    f: FloatArray, natural_hz: FloatArray, half_width_hz: FloatArray
+) -> FloatArray:
+    """Nodes per hertz the rule needs at ``f``: the largest of the log grid's
+    and each mode's ``1 / (du sqrt(gamma^2 + (f - f_n)^2))``."""
+    rho = POINTS_PER_DECADE / (math.log(10.0) * f)
+    for fn, gamma in zip(natural_hz, half_width_hz, strict=True):
+        if fn > 0 and gamma > 0:
+            mode = 1.0 / (RESONANCE_STEP * np.hypot(gamma, f - fn))
+            np.maximum(rho, mode, out=rho)
+    return rho
+
+
 def integration_grid(
     f_lo_hz: float,
     f_hi_hz: float,
@@ -100,23 +114,31 @@ def integration_grid(
 ) -> FloatArray:
     """Frequencies [Hz] that resolve every resonance between two limits.
 
-    The union of a logarithmic grid (:data:`POINTS_PER_DECADE`), the nodes
-    ``f_n + gamma sinh(u)`` of every mode with ``gamma > 0``
-    (:data:`RESONANCE_STEP`)
-    and ``extra_hz`` (the PSDs' own frequencies, band edges), all within
-    ``[f_lo_hz, f_hi_hz]``, sorted and unique.
+    Steps of ``f ln(10) / POINTS_PER_DECADE`` (a logarithmic grid), and
+    within reach of a mode with ``gamma > 0`` steps of ``du sqrt(gamma^2 +
+    (f - f_n)^2)`` (:data:`RESONANCE_STEP`, the nodes ``f_n + gamma
+    sinh(u)``), whichever is finer: the nodes equidistribute that density
+    (modes near each other share theirs). ``extra_hz`` (the PSDs' own
+    frequencies, band edges) and the limits are nodes too; sorted, unique.
     """
-    n_log = max(2, math.ceil(POINTS_PER_DECADE * math.log10(f_hi_hz / f_lo_hz)) + 1)
-    parts = [np.geomspace(f_lo_hz, f_hi_hz, n_log), np.asarray(extra_hz, dtype=float)]
-    for fn, gamma in zip(
-        np.atleast_1d(natural_hz), np.atleast_1d(half_width_hz), strict=True
-    ):
+    fn_all = np.atleast_1d(np.asarray(natural_hz, dtype=float))
+    gamma_all = np.atleast_1d(np.asarray(half_width_hz, dtype=float))
+    n_log = max(2, math.ceil(2 * POINTS_PER_DECADE * math.log10(f_hi_hz / f_lo_hz)))
+    parts = [np.geomspace(f_lo_hz, f_hi_hz, n_log)]
+    for fn, gamma in zip(fn_all, gamma_all, strict=True):
         if fn > 0 and gamma > 0:
-            u_max = math.asinh(fn / gamma)
-            u = np.arange(0.0, u_max + RESONANCE_STEP, RESONANCE_STEP)
+            # twice as fine as needed: the density's own sampling
+            u = np.arange(0.0, math.asinh(fn / gamma), RESONANCE_STEP / 2)
             d = gamma * np.sinh(u)
             parts += [fn + d, fn - d[1:]]
-    f = np.unique(np.concatenate(parts))
+    fine = np.unique(np.concatenate(parts))
+    fine = fine[(fine >= f_lo_hz) & (fine <= f_hi_hz)]
+    rho = _density(fine, fn_all, gamma_all)
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (rho[1:] + rho[:-1]) * np.diff(fine))])
+    n = max(2, math.ceil(cum[-1]) + 1)
+    f = np.interp(np.linspace(0.0, cum[-1], n), cum, fine)
+    extra = np.asarray(extra_hz, dtype=float)
+    f = np.unique(np.concatenate([f, extra, [f_lo_hz, f_hi_hz]]))
     return np.asarray(f[(f >= f_lo_hz) & (f <= f_hi_hz)], dtype=float)
 
 

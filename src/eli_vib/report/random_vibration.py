@@ -4,13 +4,15 @@ from __future__ import annotations
 
 import csv
 import io
+import sys
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from eli_vib import __version__
 from eli_vib.analysis.random_vibration import RandomResult
-from eli_vib.report.common import fmt, heading, render
+from eli_vib.report.common import fmt, render
+from eli_vib.report.plain import PIPE_WIDTH, Part, Table, draw, plain
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -104,70 +106,86 @@ def random_payload(
     return out
 
 
-def random_table(
-    result: RandomResult, source: str, title: str, *, color: bool | None = None
-) -> str:
-    """Summary of ``eli-vib random``: RMS, 3 sigma, expected peak of each series."""
-    from rich import box  # deferred with rich (see report.common.render)
-    from rich.table import Table
-
-    def draw(console: Console) -> None:
-        heading(console, title, source)
-        for i, rms in zip(result.inputs, result.input_rms, strict=True):
-            unit = "m/s²" if i.kind == "base" else "N"
-            console.print(
-                f"input {i.label}: {fmt(float(i.frequency_hz[0]))} to "
-                f"{fmt(float(i.frequency_hz[-1]))} Hz, RMS {fmt(float(rms))} {unit}"
-            )
-        console.print(
-            f"expected peak over {fmt(result.duration_s)} s (Davenport); "
-            "inputs uncorrelated"
+def _parts(result: RandomResult) -> list[Part]:
+    """The lines and tables of :func:`random_table`."""
+    parts: list[Part] = []
+    for i, rms in zip(result.inputs, result.input_rms, strict=True):
+        unit = "m/s²" if i.kind == "base" else "N"
+        parts.append(
+            f"input {i.label}: {fmt(float(i.frequency_hz[0]))} to "
+            f"{fmt(float(i.frequency_hz[-1]))} Hz, RMS {fmt(float(rms))} {unit}"
         )
-        t = Table(box=box.SIMPLE_HEAD, title="RMS and peaks", title_justify="left")
-        for col in ("series", "of", "", "RMS", "3 sigma", "peak", "nu0 [Hz]"):
-            t.add_column(
-                col, justify="left" if col in ("series", "of", "") else "right"
-            )
-        for k, path in enumerate(result.paths):
-            rms = float(result.rms[k])
-            if rms == 0:
-                continue
-            unit = _unit(path)
-            of = "body" if len(path) == 2 else path[1]
-            t.add_row(
+    parts.append(
+        f"expected peak over {fmt(result.duration_s)} s (Davenport); "
+        "inputs uncorrelated"
+    )
+    rows = []
+    for k, path in enumerate(result.paths):
+        rms = float(result.rms[k])
+        if rms == 0:
+            continue
+        unit = _unit(path)
+        rows.append(
+            [
                 path[-2].replace("_", " "),
-                of,
+                "body" if len(path) == 2 else path[1],
                 path[-1],
                 f"{fmt(rms)} {unit}",
                 f"{fmt(3 * rms)} {unit}",
                 f"{fmt(float(result.peak[k]))} {unit}",
                 f"{float(result.zero_crossing_hz[k]):.4g}",
-            )
-        console.print(t)
-        if result.band_velocity and result.band_nominal_hz.size:
-            b = Table(
-                box=box.SIMPLE_HEAD,
-                title="Largest one-third-octave RMS velocity (absolute)",
-                title_justify="left",
-            )
-            for col in ("point", "axis", "velocity [µm/s RMS]", "band [Hz]"):
-                b.add_column(
-                    col, justify="left" if col in ("point", "axis") else "right"
-                )
-            for name, v in result.band_velocity.items():
-                for j, a in enumerate("xyz"):
-                    k = int(np.argmax(v[j]))
-                    if v[j, k] == 0:
-                        continue
-                    b.add_row(
+            ]
+        )
+    heads = ("series", "of", "", "RMS", "3 sigma", "peak", "nu0 [Hz]")
+    columns = [(h, "left" if n < 3 else "right", False) for n, h in enumerate(heads)]
+    parts.append(Table("RMS and peaks", columns, rows))
+    band_rows = []
+    for name, v in result.band_velocity.items():
+        for j, a in enumerate("xyz"):
+            if not v.shape[1]:
+                continue
+            k = int(np.argmax(v[j]))
+            if v[j, k] > 0:
+                band_rows.append(
+                    [
                         name,
                         a,
                         fmt(float(v[j, k]) * 1e6),
                         fmt(float(result.band_nominal_hz[k])),
-                    )
-            console.print(b)
+                    ]
+                )
+    if band_rows:
+        heads = ("point", "axis", "velocity [µm/s RMS]", "band [Hz]")
+        columns = [
+            (h, "left" if n < 2 else "right", False) for n, h in enumerate(heads)
+        ]
+        parts.append(
+            Table(
+                "Largest one-third-octave RMS velocity (absolute)", columns, band_rows
+            )
+        )
+    return parts
 
-    return render(draw, color=color)
+
+def random_table(
+    result: RandomResult, source: str, title: str, *, color: bool | None = None
+) -> str:
+    """Summary of ``eli-vib random``: RMS, 3 sigma, expected peak of each series.
+
+    Off a terminal laid out by :mod:`eli_vib.report.plain` (no rich), as
+    ``modal``'s table.
+    """
+    parts = _parts(result)
+    tty = sys.stdout.isatty() if color is None else color
+    if not tty:
+        text = plain(title, source, parts, PIPE_WIDTH)
+        if text is not None:
+            return text
+
+    def draw_all(console: Console) -> None:
+        draw(console, title, source, parts)
+
+    return render(draw_all, color=color)
 
 
 def _column(path: tuple[str, ...]) -> str:
