@@ -65,6 +65,7 @@ footer { margin-top: 3rem; border-top: 1px solid var(--line); }
   section { break-before: page; }
   h2, h3 { break-after: avoid; }
   tr, figure, pre.keep, .keep { break-inside: avoid; }
+  figure svg { max-height: 240mm; }  /* a tall picture (the modes) on one page */
   thead { display: table-header-group; }
   pre { white-space: pre-wrap; overflow: visible; }
   a { color: inherit; text-decoration: none; }
