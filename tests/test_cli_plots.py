@@ -286,3 +286,25 @@ def test_report_replaces_an_earlier_report(tmp_path, capsys, no_matplotlib):
     assert run(["report", MACHINE, "-o", out], capsys)[0] == 0
     code, _, err = run(["report", MACHINE, "-o", out], capsys)
     assert code == 0, err
+
+
+def test_report_of_an_unstable_platform_says_what_it_could_not_make(
+    tmp_path, capsys, no_matplotlib
+):
+    # the tall table tips over: no sweep and no seismic response, the rest is
+    # reported and the checks decide the exit code
+    platform = tmp_path / "tall.yaml"
+    text = (CONFIGS / "tall-table.yaml").read_text(encoding="utf-8")
+    extra = (
+        "excitations:\n  - {kind: force, direction: z, amplitude: 500, phase: 0}\n"
+        "seismic:\n  spectrum: {code: EC8, ag: 0.2g, ground: B}\n"
+    )
+    platform.write_text(text + extra, encoding="utf-8")
+    out = tmp_path / "r.html"
+    code, _, err = run(["report", platform, "-o", out], capsys)
+    verdict = api.check(platform, note=quiet)
+    assert code == 1 and err.splitlines()[-1] == f"FAIL: {verdict.verdict}"
+    page = out.read_text(encoding="utf-8")
+    for section in ("response", "seismic"):
+        body = page.split(f'<section id="{section}">', 1)[1].split("</section>", 1)[0]
+        assert "Not made: the platform is statically unstable" in body
