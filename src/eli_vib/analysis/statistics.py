@@ -69,21 +69,48 @@ class ModeStatistics:
     """Valid cases whose pairing with this mode was ambiguous."""
 
 
-def mode_statistics(result: StudyResult) -> tuple[ModeStatistics, ...]:
-    """Statistics per tracked mode (empty when the modes were not tracked)."""
+def mode_statistics(
+    result: StudyResult,
+    by_index: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None,
+) -> tuple[ModeStatistics, ...]:
+    """Statistics per tracked mode (empty when the modes were not tracked).
+
+    ``by_index``: (valid frequencies (n, 6), mean, std, percentile table)
+    by mode index, as :func:`summarise` has them: a tracked mode that is one
+    index in every case (no crossing) takes that index's statistics, so
+    only the modes that do cross are partitioned again (the same numbers).
+    """
     if result.tracked_hz is None or result.ambiguous is None:
         return ()
     ok = result.valid
-    f = result.tracked_hz[ok]
-    n = len(f)
-    if n:
-        table = np.percentile(f, list(PERCENTILES), axis=0)
-        mean = f.mean(axis=0)
-        unsure = result.ambiguous[ok].mean(axis=0)
-    else:
-        table = np.full((len(PERCENTILES), 6), np.nan)
-        mean = unsure = np.full(6, np.nan)
-    std = f.std(axis=0, ddof=1) if n > 1 else np.full(6, np.nan)
+    every = bool(ok.all())  # no copy of a million rows
+    t = result.tracked_hz if every else result.tracked_hz[ok]
+    unsure_rows = result.ambiguous if every else result.ambiguous[ok]
+    n = len(t)
+    mean = np.full(6, np.nan)
+    std = np.full(6, np.nan)
+    table = np.full((len(PERCENTILES), 6), np.nan)
+    unsure = unsure_rows.mean(axis=0) if n else np.full(6, np.nan)
+    fresh = list(range(6))
+    if by_index is not None and n:
+        f, f_mean, f_std, f_table = by_index
+        fresh = []
+        for i in range(6):
+            same = _same_column(t[:, i], f, i)
+            if same is None:
+                fresh.append(i)
+            else:
+                mean[i], std[i], table[:, i] = (
+                    f_mean[same],
+                    f_std[same],
+                    f_table[:, same],
+                )
+    if fresh and n:
+        part = t[:, fresh]
+        table[:, fresh] = np.percentile(part, list(PERCENTILES), axis=0)
+        mean[fresh] = part.mean(axis=0)
+        if n > 1:
+            std[fresh] = part.std(axis=0, ddof=1)
     labels = result.mode_labels or tuple(f"mode {j + 1}" for j in range(6))
     return tuple(
         ModeStatistics(
@@ -96,6 +123,17 @@ def mode_statistics(result: StudyResult) -> tuple[ModeStatistics, ...]:
         )
         for j in range(6)
     )
+
+
+def _same_column(column: np.ndarray, f: np.ndarray, first: int) -> int | None:
+    """The index of ``f``'s column equal to ``column`` in every case, or None."""
+    for j in (first, *(k for k in range(f.shape[1]) if k != first)):
+        head = min(len(column), 1024)  # most columns differ in the first rows
+        if np.array_equal(column[:head], f[:head, j]) and np.array_equal(
+            column, f[:, j]
+        ):
+            return j
+    return None
 
 
 def summarise(result: StudyResult) -> ToleranceSummary:
@@ -116,16 +154,19 @@ def summarise(result: StudyResult) -> ToleranceSummary:
         for name, k in zip(result.check_names, result.fail_counts, strict=True):
             prob[name], ci[name] = int(k) / n, wilson(int(k), n)
     unstable = int(np.sum(result.unstable))
+    mean = f.mean(axis=0) if n else np.full(6, np.nan)
+    std = f.std(axis=0, ddof=1) if n > 1 else np.full(6, np.nan)
+    table6 = np.array([pct[q] for q in PERCENTILES])
     return ToleranceSummary(
         unstable=unstable,
         instability_probability=unstable / n if n else 0.0,
         instability_interval=wilson(unstable, n),
         samples=len(ok),
         valid=n,
-        mean=f.mean(axis=0) if n else np.full(6, np.nan),
-        std=f.std(axis=0, ddof=1) if n > 1 else np.full(6, np.nan),
+        mean=mean,
+        std=std,
         percentiles=pct,
         failure_probability=prob,
         interval=ci,
-        modes=mode_statistics(result),
+        modes=mode_statistics(result, (f, mean, std, table6)),
     )

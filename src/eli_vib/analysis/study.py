@@ -540,7 +540,7 @@ def evaluate_chunk(
             load = load.take(finite)
         if closed and track is not None:
             paired: tuple[np.ndarray | None, np.ndarray | None] = track_symmetric(
-                track, base.system, arrays, f
+                track, base.system, arrays
             )
         else:
             paired = _paired(track, f, phi, mm)
@@ -611,8 +611,12 @@ def merge(
             if follow is None or unsure is None:
                 follow = np.full((n_cases, 6), np.nan)
                 unsure = np.zeros((n_cases, 6), dtype=bool)
-            follow[start:stop][ok] = c.tracked_hz
-            unsure[start:stop][ok] = c.ambiguous
+            if ok.all():  # a slice, not a mask: the usual chunk
+                follow[start:stop] = c.tracked_hz
+                unsure[start:stop] = c.ambiguous
+            else:
+                follow[start:stop][ok] = c.tracked_hz
+                unsure[start:stop][ok] = c.ambiguous
         if c.passed is not None and c.margin is not None and c.names is not None:
             assert all_passed is not None and worst is not None and counts is not None
             if not names:  # the first chunk with verdicts names the checks

@@ -135,21 +135,23 @@ def symmetric_pairs(
     ky: np.ndarray,
     kz: np.ndarray,
     gravity: bool,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Branch eigenvalues (N, 6) in :data:`BRANCHES` order and the pairs' angles (N, 2).
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Branch eigenvalues (N, 6) (:data:`BRANCHES`), the pairs' cos t and sin t (N, 2).
 
     Each pair's mass-normalised dynamic matrix ``[[d11, e], [e, d22]]``
     (``physics.batch.symmetric_frequencies``: ``d11 = 4 k / m``, ``d22`` the
-    rocking term with the weight's ``-W h``, ``e = 4 h k / sqrt(m J)``); its
-    higher root's shape is ``(cos t, sin t)``, the lower's ``(-sin t, cos
-    t)``, ``t = atan2(2 e, d11 - d22) / 2``. (The branch order only ranks
-    the cases' frequencies; the values are the closed forms'.)
+    rocking term with the weight's ``-W h``, ``e = -+4 h k / sqrt(m J)``);
+    its higher root's shape is ``(cos t, sin t)``, the lower's ``(-sin t,
+    cos t)``, ``tan 2t = 2 e / (d11 - d22)``. The lower root is
+    ``product / higher`` with the cancellation-free product of the closed
+    forms (``16 arm^2 k kz / (m J) - 4 k g h / J``).
     """
     from eli_vib import STANDARD_GRAVITY
 
     g_h = np.where(kz > 0, STANDARD_GRAVITY * h, 0.0) if gravity else 0.0
     lam = np.empty((len(mass), 6))
-    angles = np.empty((len(mass), 2))
+    cos = np.empty((len(mass), 2))
+    sin = np.empty((len(mass), 2))
     # (stiffness, rotation's moment, arm, sign of the coupling): the spring
     # below the CM stretches by x - h phi_y along x and by y + h phi_x along y
     for p, (k, j, arm, sign) in enumerate(
@@ -157,20 +159,30 @@ def symmetric_pairs(
     ):
         d11 = 4.0 * k / mass
         d22 = 4.0 * (h * h * k + arm * arm * kz) / j - mass * g_h / j
-        e = sign * 4.0 * h * k / np.sqrt(mass * j)
-        mid, half = 0.5 * (d11 + d22), 0.5 * np.sqrt((d22 - d11) ** 2 + 4.0 * e * e)
-        lam[:, 2 * p], lam[:, 2 * p + 1] = mid - half, mid + half
-        angles[:, p] = 0.5 * np.arctan2(2.0 * e, d11 - d22)
+        e2 = sign * 8.0 * h * k / np.sqrt(mass * j)  # 2 e
+        diff = d11 - d22
+        root = np.sqrt(diff * diff + e2 * e2)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            hi = 0.5 * (d11 + d22 + root)
+            product = 4.0 * k * (4.0 * arm * arm * kz / mass - g_h) / j
+            lam[:, 2 * p] = np.where(hi > 0, product / hi, d11 + d22 - hi)
+            c2 = np.where(root > 0, diff / root, 1.0)  # cos 2t
+        lam[:, 2 * p + 1] = hi
+        np.clip(c2, -1.0, 1.0, out=c2)
+        cos[:, p] = np.sqrt(0.5 * (1.0 + c2))
+        sin[:, p] = np.copysign(np.sqrt(0.5 * (1.0 - c2)), e2)
     lam[:, 4] = 4.0 * kz / mass
     lam[:, 5] = 4.0 * (a * a * ky + b * b * kx) / jd[:, 2]
-    return lam, angles
+    return lam, cos, sin
 
 
-def branch_shapes(mass: float, jd: np.ndarray, angles: np.ndarray) -> np.ndarray:
+def branch_shapes(
+    mass: float, jd: np.ndarray, cos: np.ndarray, sin: np.ndarray
+) -> np.ndarray:
     """(6, 6) one design's mass-normalised shapes, one column per branch."""
     phi = np.zeros((6, 6))
     for p, (tr, rot) in enumerate(_PAIRS):
-        c, s = np.cos(angles[p]), np.sin(angles[p])
+        c, s = cos[p], sin[p]
         jr = jd[rot - 3]
         phi[tr, 2 * p], phi[rot, 2 * p] = -s / np.sqrt(mass), c / np.sqrt(jr)
         phi[tr, 2 * p + 1], phi[rot, 2 * p + 1] = c / np.sqrt(mass), s / np.sqrt(jr)
@@ -188,95 +200,91 @@ class SymmetricBase:
     mass: float
     jd: np.ndarray
     """(3,) principal moments."""
-    angles: np.ndarray
-    """(2,) the pairs' angles."""
+    cos: np.ndarray
+    """(2,) the pairs' cos t."""
+    sin: np.ndarray
+    """(2,) the pairs' sin t."""
 
 
 def symmetric_base(
-    tr: Tracker, mass: float, jd: np.ndarray, pairs: np.ndarray
+    tr: Tracker, mass: float, jd: np.ndarray, cos: np.ndarray, sin: np.ndarray
 ) -> SymmetricBase:
-    """Which branch each base mode is: its shape's MAC with the branches' shapes.
-
-    ``pairs``: :func:`symmetric_pairs`' angles of the base design (2,).
-    """
-    shapes = branch_shapes(mass, jd, pairs)
+    """Which branch each base mode is: its shape's MAC with the branches' shapes."""
+    shapes = branch_shapes(mass, jd, cos, sin)
     mm = np.diag([mass, mass, mass, *jd])
     order, _, _ = track(mac(tr.shapes, shapes[None], mm[None]))
-    return SymmetricBase(order[0], mass, np.asarray(jd, float), np.asarray(pairs))
+    return SymmetricBase(order[0], mass, np.asarray(jd, float), cos, sin)
 
 
 def symmetric_track(
     tr: Tracker,
     sb: SymmetricBase,
-    frequency_hz: np.ndarray,
     lam: np.ndarray,
-    angles: np.ndarray,
+    cos: np.ndarray,
+    sin: np.ndarray,
     mass: np.ndarray,
     jd: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
     """(tracked frequencies, ambiguous) of symmetric-layout cases (closed forms).
 
     Modes of different blocks are M-orthogonal (MAC 0): a base mode pairs
-    with a case mode of its own block. Inside a pair the four MACs follow
-    from the angles, the masses and inertias (no shapes solved); the
-    greedy pairing there swaps the two roots where a cross MAC is largest.
-    ``frequency_hz`` the closed forms' ascending values, ``lam`` and
-    ``angles`` :func:`symmetric_pairs` of the cases.
+    with a case mode of its own block. Inside a pair the MACs follow from
+    the angles, masses and inertias, no shapes solved: ``ll`` (lower with
+    lower) and ``hh``; the cross MACs are ``1 - ll`` and ``1 - hh`` (the
+    pair's two case shapes span the base shape's plane), so the greedy
+    pairing swaps the roots where ``ll + hh < 1``. ``lam``, ``cos``, ``sin``
+    :func:`symmetric_pairs` of the cases.
     """
     n = len(lam)
-    # each branch's place among the ascending frequencies
-    place = np.empty((n, 6), dtype=np.intp)
-    np.put_along_axis(place, np.argsort(lam, axis=1), np.arange(6)[None, :], axis=1)
-    case_branch = np.tile(np.arange(6), (n, 1))  # Z, phi_z: themselves
-    best = np.ones((n, 6))
-    conflict = np.zeros((n, 6), dtype=bool)
+    f = np.sqrt(np.maximum(lam, 0.0)) / (2.0 * np.pi)
+    out = np.empty((n, 6))
+    ambiguous = np.zeros((n, 6), dtype=bool)
+    where = {int(b): i for i, b in enumerate(sb.branch)}  # branch -> base mode
+    for b in (4, 5):  # Z, phi_z: themselves, MAC 1
+        out[:, where[b]] = f[:, b]
     for p, (_, rot) in enumerate(_PAIRS):
-        rm = np.sqrt(mass / sb.mass)
-        rj = np.sqrt(jd[:, rot - 3] / sb.jd[rot - 3])
-        cb, sbn = np.cos(sb.angles[p]), np.sin(sb.angles[p])
-        cc, sc = np.cos(angles[:, p]), np.sin(angles[:, p])
-        norm_lo = sbn * sbn * rm * rm + cb * cb * rj * rj
-        norm_hi = cb * cb * rm * rm + sbn * sbn * rj * rj
-        ll = (sbn * sc * rm + cb * cc * rj) ** 2 / norm_lo
-        lh = (-sbn * cc * rm + cb * sc * rj) ** 2 / norm_lo
-        hh = (cb * cc * rm + sbn * sc * rj) ** 2 / norm_hi
-        hl = (-cb * sc * rm + sbn * cc * rj) ** 2 / norm_hi
-        swap = np.maximum(lh, hl) > np.maximum(ll, hh)
-        lo, hi = 2 * p, 2 * p + 1
-        case_branch[:, lo] = np.where(swap, hi, lo)
-        case_branch[:, hi] = np.where(swap, lo, hi)
-        best[:, lo] = np.where(swap, lh, ll)
-        best[:, hi] = np.where(swap, hl, hh)
-        conflict[:, lo] = np.where(swap, ll > lh, lh > ll)
-        conflict[:, hi] = np.where(swap, hh > hl, hl > hh)
-    # base mode i is branch sb.branch[i]; its case branch, then its place
-    mine = case_branch[:, sb.branch]
-    col = np.take_along_axis(place, mine, axis=1)
-    out = np.take_along_axis(frequency_hz, col, axis=1)
-    ambiguous = (best[:, sb.branch] < tr.threshold) | conflict[:, sb.branch]
+        # the rotation's inertia relative to the mass, against the base's:
+        # in the base's normalised coordinates the case's metric is
+        # diag(1, q) up to a factor
+        q = (jd[:, rot - 3] * sb.mass) / (sb.jd[rot - 3] * mass)
+        root_q = np.sqrt(q)
+        cb, sbn = sb.cos[p], sb.sin[p]
+        cc_, sc_ = cos[:, p], sin[:, p]
+        cos_cos = cb * cc_
+        sin_sin = sbn * sc_
+        ll = (sin_sin + cos_cos * root_q) ** 2 / (sbn * sbn + cb * cb * q)
+        hh = (cos_cos + sin_sin * root_q) ** 2 / (cb * cb + sbn * sbn * q)
+        swap = ll + hh < 1.0
+        lo, hi = where[2 * p], where[2 * p + 1]
+        out[:, lo] = np.where(swap, f[:, 2 * p + 1], f[:, 2 * p])
+        out[:, hi] = np.where(swap, f[:, 2 * p], f[:, 2 * p + 1])
+        best_lo = np.where(swap, 1.0 - ll, ll)
+        best_hi = np.where(swap, 1.0 - hh, hh)
+        # below 0.5 the pairing is not the row's own first choice (a tie)
+        ambiguous[:, lo] = best_lo < max(tr.threshold, 0.5)
+        ambiguous[:, hi] = best_hi < max(tr.threshold, 0.5)
     return out, ambiguous
 
 
 def track_symmetric(
-    tr: Tracker, system: System, arrays: CaseArrays, frequency_hz: np.ndarray
+    tr: Tracker, system: System, arrays: CaseArrays
 ) -> tuple[np.ndarray, np.ndarray]:
     """:func:`symmetric_track` of cases of the symmetric layout (``arrays.symmetric``).
 
-    ``system`` the base design (its symmetric layout), ``frequency_hz`` the
-    cases' ascending closed-form frequencies.
+    ``system`` the base design (its symmetric layout).
     """
     sym = system.symmetric
     assert sym is not None and arrays.symmetric is not None
     gravity = system.gravity_stiffness
     jd = np.diagonal(arrays.inertia, axis1=1, axis2=2)
     a, b, h, kx, ky, kz = arrays.symmetric
-    lam, angles = symmetric_pairs(arrays.mass, jd, a, b, h, kx, ky, kz, gravity)
+    lam, cos, sin = symmetric_pairs(arrays.mass, jd, a, b, h, kx, ky, kz, gravity)
     jd0 = np.diag(system.inertia).astype(float)
     a0, b0, h0, kx0, ky0, kz0 = (
         np.array([x], dtype=float) for x in (sym.a, sym.b, sym.h, *sym.k)
     )
-    _, angles0 = symmetric_pairs(
+    _, cos0, sin0 = symmetric_pairs(
         np.array([system.mass]), jd0[None], a0, b0, h0, kx0, ky0, kz0, gravity
     )
-    sb = symmetric_base(tr, system.mass, jd0, angles0[0])
-    return symmetric_track(tr, sb, frequency_hz, lam, angles, arrays.mass, jd)
+    sb = symmetric_base(tr, system.mass, jd0, cos0[0], sin0[0])
+    return symmetric_track(tr, sb, lam, cos, sin, arrays.mass, jd)
