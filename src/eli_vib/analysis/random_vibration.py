@@ -114,10 +114,14 @@ def _resonances(result: ModalResult, model: object) -> tuple[np.ndarray, np.ndar
         safe = np.where(w > 0, w, 1.0)
         zeta = np.diag(model.damping) / (2 * safe) + model.kstar.imag / safe**2 / 2
         fn = np.where(model.rigid, 0.0, w / (2 * np.pi))
+        # modes coupled by damping: their complex poles (and for a group too
+        # near-defective for poles, the undamped modes' values)
+        j = np.concatenate([model.single, *(g.index for g in model.solved)])
+        j = j.astype(np.intp)
         poles = model.poles[model.poles.imag > 0]
         return (
-            np.concatenate([fn, np.abs(poles) / (2 * np.pi)]),
-            np.concatenate([zeta * fn, -poles.real / (2 * np.pi)]),
+            np.concatenate([fn[j], np.abs(poles) / (2 * np.pi)]),
+            np.concatenate([zeta[j] * fn[j], -poles.real / (2 * np.pi)]),
         )
     # stiffness tables: the tables' loss at each mode's own frequency (the
     # dampers add width; narrower nodes still resolve a wider peak)

@@ -95,8 +95,11 @@ def loglog_psd(
 def _density(
     f: FloatArray, natural_hz: FloatArray, half_width_hz: FloatArray
 ) -> FloatArray:
-    """Nodes per hertz the rule needs at ``f``: the largest of the log grid's
-    and each mode's ``1 / (du sqrt(gamma^2 + (f - f_n)^2))``."""
+    """Nodes per hertz the rule needs at ``f``.
+
+    The largest of the log grid's and each mode's ``1 / (du sqrt(gamma^2 +
+    (f - f_n)^2))``.
+    """
     rho = POINTS_PER_DECADE / (math.log(10.0) * f)
     for fn, gamma in zip(natural_hz, half_width_hz, strict=True):
         if fn > 0 and gamma > 0:
@@ -123,12 +126,13 @@ def integration_grid(
     """
     fn_all = np.atleast_1d(np.asarray(natural_hz, dtype=float))
     gamma_all = np.atleast_1d(np.asarray(half_width_hz, dtype=float))
-    n_log = max(2, math.ceil(2 * POINTS_PER_DECADE * math.log10(f_hi_hz / f_lo_hz)))
+    n_log = max(2, math.ceil(POINTS_PER_DECADE * math.log10(f_hi_hz / f_lo_hz)))
     parts = [np.geomspace(f_lo_hz, f_hi_hz, n_log)]
     for fn, gamma in zip(fn_all, gamma_all, strict=True):
         if fn > 0 and gamma > 0:
-            # twice as fine as needed: the density's own sampling
-            u = np.arange(0.0, math.asinh(fn / gamma), RESONANCE_STEP / 2)
+            # the density changes by a factor 1 + du from node to node: its
+            # integral on these nodes places the final ones well enough
+            u = np.arange(0.0, math.asinh(fn / gamma), RESONANCE_STEP)
             d = gamma * np.sinh(u)
             parts += [fn + d, fn - d[1:]]
     fine = np.unique(np.concatenate(parts))

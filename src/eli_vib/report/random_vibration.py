@@ -155,9 +155,9 @@ def _parts(result: RandomResult) -> list[Part]:
                     ]
                 )
     if band_rows:
-        heads = ("point", "axis", "velocity [µm/s RMS]", "band [Hz]")
+        band_heads = ("point", "axis", "velocity [µm/s RMS]", "band [Hz]")
         columns = [
-            (h, "left" if n < 2 else "right", False) for n, h in enumerate(heads)
+            (h, "left" if n < 2 else "right", False) for n, h in enumerate(band_heads)
         ]
         parts.append(
             Table(
