@@ -230,3 +230,49 @@ def test_the_symmetric_closed_forms_track_as_the_eigen_solution():
     same = closed.ambiguous[ok] == solved.ambiguous[ok]
     assert same.mean() > 0.999  # a MAC within round-off of 0.9 may differ
     assert 0 < closed.ambiguous[ok].mean() < 0.5  # the tolerance turns shapes
+
+
+def test_a_common_tolerance_correlates_the_mounts():
+    # ±10 % each, plus a common ±5 % per sample: dev_i = e_i + c, e_i and c
+    # independent uniform, Var(e) = 0.1^2/3, Var(c) = 0.05^2/3, so two mounts
+    # correlate by Var(c) / (Var(e) + Var(c)) = 0.0025 / 0.0125 = 0.2; each
+    # deviation stays within ±15 %. 16,384 scrambled Sobol' samples: the
+    # sample correlation's standard error is about 1/sqrt(n) = 0.008, so 0.03.
+    from eli_vib.config.study import build_study
+
+    job = build_study(
+        str(MACHINE),
+        tolerances=["supports[*].stiffness.z=±10%,common:5%"],
+        n_samples=16384,
+        seed=2,
+    )
+    base = np.array(job.params[0].base)
+    dev = job.values / base[None, :] - 1.0
+    assert np.abs(dev).max() <= 0.15 + 1e-12
+    corr = np.corrcoef(dev.T)
+    off = corr[~np.eye(len(base), dtype=bool)]
+    assert off == pytest.approx(np.full_like(off, 0.2), abs=0.03)
+    # without the common part the mounts are independent
+    plain = build_study(
+        str(MACHINE), tolerances=["supports[*].stiffness.z=±10%"], n_samples=16384
+    )
+    free = np.corrcoef((plain.values / base[None, :] - 1.0).T)
+    assert np.abs(free[~np.eye(len(base), dtype=bool)]).max() < 0.03
+
+
+@pytest.mark.parametrize(
+    ("tolerance", "message"),
+    [
+        ("supports[*].stiffness.z=±10%,common:95%", "would reach zero"),
+        ("supports[*].stiffness.z=normal:5%,common:2e4", "in the units"),
+        ("supports[*].stiffness.z=±10%,shared:5%", "common:5%"),
+        ("body.mass=±10%,common:5%", "names one number"),
+    ],
+)
+def test_a_bad_common_tolerance_is_one_line(tolerance, message):
+    from eli_vib.config.study import build_study
+    from eli_vib.errors import UsageError
+
+    with pytest.raises(UsageError) as err:
+        build_study(str(MACHINE), tolerances=[tolerance], n_samples=8)
+    assert message in str(err.value) and "\n" not in str(err.value)

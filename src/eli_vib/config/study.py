@@ -339,12 +339,18 @@ def grid(axes: Sequence[np.ndarray], *, force: bool = False) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Tolerance:
-    """One ``--tolerance PATH=±10%`` (or ``normal:5%``, ``normal:SIGMA``)."""
+    """One ``--tolerance PATH=±10%`` (or ``normal:5%``, ``normal:SIGMA``).
+
+    ``common``: a deviation shared by every support of a ``[*]`` path in a
+    sample (``±10%,common:5%``: a batch of mounts stiff together), of the
+    same kind and units as ``size``, added to each support's own; 0: none.
+    """
 
     path: str
     kind: str  # "uniform" | "normal"
     size: float
     relative: bool
+    common: float = 0.0
 
 
 _TOL = re.compile(
@@ -352,10 +358,20 @@ _TOL = re.compile(
 )
 
 
+_COMMON = re.compile(r"^common:\s*(?P<size>[0-9.eE+-]+)\s*(?P<pct>%)?$")
+
+
 def parse_tolerance(text: str) -> Tolerance:
-    """``PATH=±10%``, ``PATH=+-10%``, ``PATH=normal:5%`` or ``PATH=normal:2e4``."""
+    """``PATH=±10%``, ``PATH=+-10%``, ``PATH=normal:5%`` or ``PATH=normal:2e4``.
+
+    ``,common:5%`` after it: a common deviation of every support in a
+    sample (same kind and units), besides each one's own.
+    """
     path, sep, spec = text.partition("=")
     what = f"--tolerance {text}"
+    own, comma, shared = spec.partition(",")
+    common = _common(shared, what) if comma else None
+    spec = own
     m = _TOL.match(spec.strip())
     if not sep or not m:
         raise UsageError(
@@ -373,7 +389,32 @@ def parse_tolerance(text: str) -> Tolerance:
         raise UsageError(f"{what}: the tolerance must be positive")
     if kind == "uniform" and size >= 1:
         raise UsageError(f"{what}: ±{100 * size:g}% would reach zero or below")
-    return Tolerance(path.strip(), kind, size, relative)
+    c = 0.0
+    if common is not None:
+        c, c_relative = common
+        if c_relative != relative:
+            raise UsageError(
+                f"{what}: give the common part in the units of the tolerance "
+                f"({'percent' if relative else 'SI units'})"
+            )
+        if kind == "uniform" and size + c >= 1:
+            raise UsageError(
+                f"{what}: ±{100 * size:g}% and a common ±{100 * c:g}% would reach "
+                "zero or below"
+            )
+    return Tolerance(path.strip(), kind, size, relative, c)
+
+
+def _common(text: str, what: str) -> tuple[float, bool]:
+    """``common:5%`` -> (0.05, relative)."""
+    m = _COMMON.match(text.strip())
+    if not m:
+        raise UsageError(f"{what}: write PATH=±10%,common:5% (a shared part)")
+    size = _number(m.group("size"), what)
+    relative = m.group("pct") is not None
+    if not size > 0:
+        raise UsageError(f"{what}: the common part must be positive")
+    return (size / 100.0 if relative else size), relative
 
 
 def unit_samples(n: int, d: int, sampling: str, seed: int | None) -> np.ndarray:
@@ -402,22 +443,27 @@ def samples(
     """The value matrix of a tolerance study: (n, columns)."""
     from scipy.special import ndtri  # deferred with scipy
 
-    d = sum(p.width for p in params)
+    pairs = list(zip(params, tolerances, strict=True))
+    d = sum(p.width + (1 if t.common else 0) for p, t in pairs)
     u = unit_samples(n, d, sampling, seed)
     u = np.clip(u, 1e-12, 1.0 - 1e-12)
+
+    def deviate(t: Tolerance, x: np.ndarray, size: float) -> np.ndarray:
+        """A unit sample's deviation: uniform in ±size, or normal of sigma size."""
+        return size * (2.0 * x - 1.0) if t.kind == "uniform" else size * ndtri(x)
+
     cols = []
     c = 0
-    for p, t in zip(params, tolerances, strict=True):
+    for p, t in pairs:
+        shared: float | np.ndarray = 0.0
+        if t.common:  # one column for the whole path, then each support's own
+            shared = deviate(t, u[:, c], t.common)
+            c += 1
         for w in range(p.width):
             base = p.base[w] if p.each else p.base[0]
-            x = u[:, c]
+            dev = deviate(t, u[:, c], t.size) + shared
             c += 1
-            if t.kind == "uniform":
-                cols.append(base * (1.0 + t.size * (2.0 * x - 1.0)))
-            elif t.relative:
-                cols.append(base * (1.0 + t.size * ndtri(x)))
-            else:
-                cols.append(base + t.size * ndtri(x))
+            cols.append(base * (1.0 + dev) if t.relative else base + dev)
     return np.column_stack(cols)
 
 
@@ -537,6 +583,11 @@ def build_study(
                 raise UsageError(
                     f"--tolerance {t.path}: the file's value is 0, so a relative "
                     "tolerance is 0; give an absolute normal:SIGMA"
+                )
+            if t.common and p.width < 2:
+                raise UsageError(
+                    f"--tolerance {t.path}: a common part is shared by the supports "
+                    "of a [*] path; this path names one number"
                 )
         if sampling not in SAMPLINGS:
             raise UsageError(f"--sampling {sampling}: one of {', '.join(SAMPLINGS)}")
