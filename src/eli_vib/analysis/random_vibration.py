@@ -19,11 +19,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from eli_vib import AXES, DOF_NAMES
+from eli_vib.analysis import elastomer
 from eli_vib.analysis.modal import ModalResult, analyse
 from eli_vib.design import Design, System
 from eli_vib.physics import random_vibration as rv
 from eli_vib.physics.criteria import third_octave_bands
 from eli_vib.physics.frf import ResponseModel
+from eli_vib.physics.random_vibration import PsdInput
 from eli_vib.physics.rigid_body import (
     force_at_point,
     point_transform,
@@ -34,42 +36,6 @@ DEFAULT_DURATION_S = 3600.0
 """Duration of the peak factor when none is given [s] (one hour)."""
 
 Path = tuple[str, ...]
-
-
-@dataclass(frozen=True)
-class PsdInput:
-    """One solver-ready PSD input (SI, one-sided per Hz).
-
-    Attributes
-    ----------
-    kind : {"base", "force"}
-        Floor acceleration [(m/s^2)^2/Hz] or force [N^2/Hz].
-    index : int
-        Axis 0-2 (X, Y, Z of the floor, or x, y, z of the force).
-    frequency_hz, psd : ndarray, shape (n,)
-        The PSD at increasing frequencies [Hz], log-log between them, zero
-        outside.
-    r : ndarray or None
-        Point of a force from the CM [m] (None: the CM).
-    label : str
-        ``floor Z``, ``Fz at pump``.
-    """
-
-    kind: str
-    index: int
-    frequency_hz: np.ndarray
-    psd: np.ndarray
-    r: np.ndarray | None = None
-    label: str = ""
-
-    def at(self, f_hz: np.ndarray) -> np.ndarray:
-        """The PSD on ``f_hz`` (log-log interpolation, zero outside)."""
-        return rv.loglog_psd(self.frequency_hz, self.psd, f_hz)
-
-    @property
-    def unit(self) -> str:
-        """SI unit of the PSD."""
-        return "(m/s²)²/Hz" if self.kind == "base" else "N²/Hz"
 
 
 @dataclass(frozen=True)
@@ -125,8 +91,6 @@ def _resonances(result: ModalResult, model: object) -> tuple[np.ndarray, np.ndar
         )
     # stiffness tables: the tables' loss at each mode's own frequency (the
     # dampers add width; narrower nodes still resolve a wider peak)
-    from eli_vib.analysis import elastomer  # deferred: stiffness tables only
-
     _, info = elastomer.mode_info(result)
     fn = np.asarray(info.frequency_hz, dtype=float)
     gamma = np.maximum(0.5 * np.asarray(info.loss) * fn, 1e-3 * fn)
@@ -256,9 +220,6 @@ def random_response(
         raise ValueError("no PSD input")
     result = modal_result or analyse(design.system, design.damping)
     if design.system.dynamic:
-        # deferred: only stiffness tables need it (start-up time)
-        from eli_vib.analysis import elastomer
-
         result = elastomer.ensure(result)
         model: object = elastomer.response_model(result)
     else:
@@ -299,8 +260,6 @@ def random_response(
     band_v = rv.band_rms(f, vel_psd, lower, upper) if n_points else np.zeros((0, 0))
     warnings = list(design.warnings)
     if design.system.dynamic:
-        from eli_vib.analysis import elastomer  # deferred, as above
-
         warnings += elastomer.table_notes(result, f, "the random response")
     return RandomResult(
         frequency_hz=f,

@@ -26,7 +26,6 @@ from eli_vib.design import Design
 from eli_vib.errors import UsageError
 from eli_vib.report import figures
 from eli_vib.report import random_vibration as report
-from eli_vib.report.charts_random import random_figure  # matplotlib when drawing
 from eli_vib.report.common import to_json
 
 MAX_DURATION_S = 1e9
@@ -75,6 +74,9 @@ class RandomRun:
         """The PSD picture as a matplotlib Figure (see :meth:`plot`)."""
         if what not in ("dof", "points", "supports"):
             raise UsageError(f"what must be dof, points or supports (got '{what}')")
+        # deferred: the chart module only to draw
+        from eli_vib.report.charts_random import random_figure
+
         title = f"{self.design.title}: random response"
         return random_figure(self.result, title, self.source, what=what)
 

@@ -20,12 +20,12 @@ from typing import Any
 import numpy as np
 
 from eli_vib import AXES, STANDARD_GRAVITY
-from eli_vib.analysis.random_vibration import PsdInput
 from eli_vib.config.build import unknown_point
 from eli_vib.config.tables import column_of_cells, csv_rows, header_row, read_table_text
 from eli_vib.design import Design
 from eli_vib.errors import InputError, UsageError
 from eli_vib.files import display_name
+from eli_vib.physics.random_vibration import PsdInput
 
 UNITS: dict[str, tuple[str, float]] = {
     "g2/hz": ("base", STANDARD_GRAVITY**2),

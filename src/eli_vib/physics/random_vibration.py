@@ -35,6 +35,7 @@ References
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
@@ -54,6 +55,42 @@ reach ``f_n +- f_n`` (``u`` up to ``asinh(f_n / gamma)``)."""
 MIN_FACTOR_ARG = math.exp(EULER_GAMMA / 2.0)
 """``nu0 T`` below which Davenport's factor would rise again (its minimum,
 at ``sqrt(2 ln(nu0 T)) = sqrt(0.5772)``); shorter runs get that minimum."""
+
+
+@dataclass(frozen=True)
+class PsdInput:
+    """One solver-ready PSD input (SI, one-sided per Hz).
+
+    Attributes
+    ----------
+    kind : {"base", "force"}
+        Floor acceleration [(m/s^2)^2/Hz] or force [N^2/Hz].
+    index : int
+        Axis 0-2 (X, Y, Z of the floor, or x, y, z of the force).
+    frequency_hz, psd : ndarray, shape (n,)
+        The PSD at increasing frequencies [Hz], log-log between them, zero
+        outside.
+    r : ndarray or None
+        Point of a force from the CM [m] (None: the CM).
+    label : str
+        ``floor Z``, ``Fz at pump``.
+    """
+
+    kind: str
+    index: int
+    frequency_hz: np.ndarray
+    psd: np.ndarray
+    r: np.ndarray | None = None
+    label: str = ""
+
+    def at(self, f_hz: np.ndarray) -> np.ndarray:
+        """The PSD on ``f_hz`` (log-log interpolation, zero outside)."""
+        return loglog_psd(self.frequency_hz, self.psd, f_hz)
+
+    @property
+    def unit(self) -> str:
+        """SI unit of the PSD."""
+        return "(m/s²)²/Hz" if self.kind == "base" else "N²/Hz"
 
 
 def loglog_psd(
