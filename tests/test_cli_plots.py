@@ -276,11 +276,6 @@ def test_report_never_replaces_a_users_html_file(tmp_path, capsys, no_matplotlib
     assert mine.read_text(encoding="utf-8") == "<!DOCTYPE html><p>my notes</p>\n"
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="files._is_text_output must know a report (<meta name=generator "
-    "content='eli-vib ...'>): a request to the lead; remove this mark then",
-)
 def test_report_replaces_an_earlier_report(tmp_path, capsys, no_matplotlib):
     out = tmp_path / "r.html"
     assert run(["report", MACHINE, "-o", out], capsys)[0] == 0

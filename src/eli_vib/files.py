@@ -153,6 +153,8 @@ _CSV_HEADERS = re.compile(
     # ^ report.study.grid_csv
 )
 """The header rows of the CSV files eli-vib writes."""
+_REPORT_GENERATOR = '<meta name="generator" content="eli-vib '
+"""What the head of every HTML report says (report.html)."""
 
 _NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
 
@@ -194,6 +196,8 @@ def _is_text_output(head: bytes) -> bool:
     text = head.decode("utf-8", errors="replace")
     if text.startswith("{") and '\n  "eli_vib_version": ' in text:
         return True  # every JSON document carries the version at the top level
+    if text.startswith("<!DOCTYPE html>") and _REPORT_GENERATOR in text[:4096]:
+        return True  # a design review of report.html
     if _CSV_HEADERS.match(text):
         return True
     first = text.split("\n", 1)[0]
