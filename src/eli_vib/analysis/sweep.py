@@ -27,12 +27,12 @@ from eli_vib.physics.frf import ResponseModel, response_model
 from eli_vib.physics.peaks import Peak, find_peaks, frequency_grid
 from eli_vib.physics.rigid_body import (
     ground_displacement,
-    load_vector,
     point_displacement,
     point_motion,
     support_force,
     support_stroke_rows,
 )
+from eli_vib.physics.unbalance import harmonic_load
 
 
 class _Lazy(Mapping[str, Any]):
@@ -184,6 +184,98 @@ class SweepResult:
     supports: SupportResponse | None = None
     """Per support: ``deformation`` (stroke) and ``force`` into the floor along
     its own axes, (n_freq, 3) complex [m], [N]; computed on use."""
+    operating: OperatingResult | None = None
+    """The response at the excitations' operating frequencies, if they give
+    any (``Drive.frequency_hz``)."""
+
+    @property
+    def speed_rpm(self) -> np.ndarray | None:
+        """The shaft speed of each frequency [rev/min] of a run-up (an unbalance)."""
+        if any(d.unbalance for d in self.drives):
+            return self.frequency_hz * 60.0
+        return None
+
+
+@dataclass(frozen=True)
+class OperatingResult:
+    """The response at a few operating frequencies (``sweep --at-hz``)."""
+
+    frequency_hz: np.ndarray
+    """The frequencies [Hz], in the order given, shape (n,)."""
+    response: np.ndarray
+    """Complex displacement amplitude of the six DOF (n, 6) [m, rad]."""
+    points: dict[str, PointMotion]
+    """Per point: displacement, velocity, acceleration (n, 3) complex."""
+    supports: SupportResponse
+    """Per support: stroke and force into the floor (n, 3) complex."""
+    drives: list[Drive]
+    natural_hz: np.ndarray
+    warnings: list[str] = field(default_factory=list)
+    from_rpm: bool = False
+    """Whether the frequencies were given as shaft speeds (``--at-rpm``)."""
+
+    @property
+    def speed_rpm(self) -> np.ndarray | None:
+        """The shaft speeds [rev/min], for speeds given or an unbalance."""
+        if self.from_rpm or any(d.unbalance for d in self.drives):
+            return self.frequency_hz * 60.0
+        return None
+
+
+def _model(design: Design, result: ModalResult) -> tuple[ModalResult, ResponseModel]:
+    """The modal result and the response model a harmonic response uses."""
+    if design.system.dynamic:
+        # elastomer mounts: the modes at their own frequencies, and the
+        # direct complex solve at each frequency (static stiffness at 0 Hz)
+        result = elastomer.ensure(result)
+        return result, elastomer.response_model(result)
+    return result, result.response_model
+
+
+def operating(
+    design: Design,
+    drives: Sequence[Drive],
+    frequency_hz: Sequence[float] | np.ndarray,
+    modal_result: ModalResult | None = None,
+    *,
+    from_rpm: bool = False,
+) -> OperatingResult:
+    """The harmonic response at the given frequencies only.
+
+    One complex solve per frequency (``(K* - omega^2 M + i omega C) Q = F +
+    floor terms``, :mod:`eli_vib.physics.frf`): no grid, no peak search.
+    An unbalance's force is ``U omega^2`` at each frequency.
+    """
+    result, model = _model(
+        design, modal_result or analyse(design.system, design.damping)
+    )
+    f_hz = np.asarray(frequency_hz, dtype=float)
+    omega = 2 * np.pi * f_hz
+    floor = ground_displacement(drives, omega)
+    q = np.asarray(
+        model.response(omega, harmonic_load(drives, omega), floor), dtype=complex
+    ).reshape(-1, 6)
+    relative = q if floor is None else q - floor
+    system = design.system
+    eta = float(design.damping.eta or 0.0)
+    notes = _undamped_warnings(result, design.damping, model)[1]
+    if system.dynamic:
+        notes += elastomer.table_notes(result, f_hz, "the response")
+    return OperatingResult(
+        frequency_hz=f_hz,
+        response=q,
+        points={n: PointMotion(q, r, omega) for n, r in system.points.items()},
+        supports=SupportResponse(relative, system, omega, eta),
+        drives=list(drives),
+        natural_hz=result.modes.frequency_hz,
+        warnings=[*design.warnings, *notes],
+        from_rpm=from_rpm,
+    )
+
+
+def operating_frequencies(drives: Sequence[Drive]) -> list[float]:
+    """The excitations' operating frequencies [Hz], ascending, each once."""
+    return sorted({d.frequency_hz for d in drives if d.frequency_hz is not None})
 
 
 def _undamped_warnings(
@@ -276,15 +368,10 @@ def sweep(
     -------
     SweepResult
     """
-    result = modal_result or analyse(design.system, design.damping)
+    result, model = _model(
+        design, modal_result or analyse(design.system, design.damping)
+    )
     tables = bool(design.system.dynamic)
-    if tables:
-        # elastomer mounts: the modes at their own frequencies, and the
-        # direct complex solve at each frequency (static stiffness at 0 Hz)
-        result = elastomer.ensure(result)
-        model = elastomer.response_model(result)
-    else:
-        model = result.response_model
     modes = result.modes
     damping = design.damping
     natural_hz = modes.frequency_hz
@@ -292,8 +379,7 @@ def sweep(
         grid.f_from_hz, grid.f_to_hz, grid.points, grid.log, natural_hz[~modes.rigid]
     )
     omega = 2 * np.pi * f_hz
-    load = load_vector(drives)
-    has_load = bool(np.any(load))
+    has_load = harmonic_load(drives, omega[:1]) is not None
 
     # The static reference of a peak's amplification is K^-1 f: a structural
     # loss factor describes harmonic motion and is left out at 0 Hz.
@@ -308,14 +394,15 @@ def sweep(
         else model
     )
 
-    def solve(fq: Any, these: Sequence[Drive], f_load: np.ndarray | None) -> np.ndarray:
+    def solve(fq: Any, these: Sequence[Drive], loaded: bool) -> np.ndarray:
         w = 2 * np.pi * np.atleast_1d(np.asarray(fq, dtype=float))
         mdl = static_model if np.ndim(fq) == 0 and float(fq) == 0.0 else model
+        f_load = harmonic_load(these, w) if loaded else None
         out = mdl.response(w, f_load, ground_displacement(these, w))
         return out[0] if np.ndim(fq) == 0 else out
 
     def evaluate(fq: Any) -> np.ndarray:
-        return solve(fq, drives, load if has_load else None)
+        return solve(fq, drives, has_load)
 
     base = [d for d in drives if d.kind == "base"]
     single_floor = len(base) == 1 and not has_load
@@ -326,7 +413,7 @@ def sweep(
         unit = [replace(base[0], amplitude=1.0 + 0j, base_input="displacement")]
 
         def transmissibility(fq: Any) -> np.ndarray:
-            return solve(fq, unit, None)
+            return solve(fq, unit, False)
 
         trans = np.asarray(transmissibility(f_hz), dtype=complex)
         floor = ground_displacement(base, omega)
@@ -357,6 +444,7 @@ def sweep(
         )
     if tables:
         undamped_notes += elastomer.table_notes(result, f_hz, "the sweep")
+    at = operating_frequencies(drives)
     return SweepResult(
         frequency_hz=f_hz,
         response=q,
@@ -370,4 +458,5 @@ def sweep(
         damped=damped,
         log=grid.log,
         warnings=[*design.warnings, *undamped_notes],
+        operating=operating(design, drives, at, result) if at else None,
     )

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
-from dataclasses import dataclass, field
+import math
+from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, overload
 
 from eli_vib.analysis.modal import analyse
-from eli_vib.analysis.sweep import SweepResult
+from eli_vib.analysis.sweep import OperatingResult, SweepResult, operating
 from eli_vib.analysis.sweep import sweep as sweep_analysis
 from eli_vib.api._common import (
     Guard,
@@ -23,8 +24,11 @@ from eli_vib.api._common import (
     warn,
 )
 from eli_vib.api._modal import load
+from eli_vib.config.bounds import MAX_FREQUENCY_HZ
 from eli_vib.config.build import SweepOptions, sweep_drives, sweep_grid
-from eli_vib.design import Design
+from eli_vib.design import Design, Drive
+from eli_vib.errors import UsageError
+from eli_vib.physics.unbalance import speed_range
 from eli_vib.report import figures
 from eli_vib.report import sweep as report
 from eli_vib.report.common import to_json
@@ -112,6 +116,99 @@ class SweepRun:
         figures.save(self.figure(what, phase), path)
 
 
+@dataclass
+class OperatingRun:
+    """The result of :func:`sweep` with ``at_hz`` or ``at_rpm``."""
+
+    design: Design
+    """The platform."""
+    result: OperatingResult
+    """The complex response, points and supports at each frequency."""
+    inputs: tuple[str | None, ...]
+    """The files read (an output must not replace them)."""
+
+    @property
+    def source(self) -> str:
+        """Where the design came from."""
+        return self.design.source
+
+    def to_json(self) -> str:
+        """The JSON document: ``operating: [{frequency_hz, response, ...}]``."""
+        from eli_vib.report.operating import operating_document
+
+        return to_json(operating_document(self.result, self.source))
+
+    def to_csv(self) -> str:
+        """One row per frequency: each DOF's amplitude and phase."""
+        from eli_vib.report.operating import operating_csv
+
+        return operating_csv(self.result)
+
+    def to_table(self, color: bool | None = None) -> str:
+        """The tables: each DOF, point and support at each frequency."""
+        from eli_vib.report.operating import operating_table
+
+        name = self.design.system.name
+        return operating_table(self.result, self.source, name, color=color)
+
+    def plot(self, path: str | Path, what: str = "dof", phase: bool = False) -> None:
+        """Refused: a picture needs a frequency range."""
+        raise UsageError(
+            "--plot draws a sweep over a range: drop --at-hz/--at-rpm (a sweep's "
+            "table and picture mark the excitations' frequency_hz)"
+        )
+
+
+MAX_OPERATING = 10_000
+"""At most this many operating frequencies in one run."""
+
+
+def _operating_hz(
+    at_hz: Sequence[float] | None, at_rpm: Sequence[float] | None
+) -> list[float]:
+    """The frequencies [Hz] of ``--at-hz`` or ``--at-rpm`` (checked)."""
+    if at_hz is not None and at_rpm is not None:
+        raise UsageError("give one of --at-hz and --at-rpm")
+    flag, values, scale = (
+        ("--at-hz", at_hz, 1.0) if at_hz is not None else ("--at-rpm", at_rpm, 60.0)
+    )
+    assert values is not None
+    values = list(values)
+    if not 1 <= len(values) <= MAX_OPERATING:
+        raise UsageError(f"{flag}: give 1 to {MAX_OPERATING} values")
+    for v in values:
+        f = float(v) / scale
+        if not (math.isfinite(f) and 0 < f <= MAX_FREQUENCY_HZ):
+            top = MAX_FREQUENCY_HZ * scale
+            raise UsageError(f"{flag}: each value must be > 0 and <= {top:g} (got {v})")
+    return [float(v) / scale for v in values]
+
+
+def _refuse_one_frequency(
+    f_from_hz: float | None, f_to_hz: float | None, points: int | None
+) -> None:
+    """``--from 25 --to 25`` and ``--points 1``: point at ``--at-hz``."""
+    if f_from_hz is not None and f_from_hz == f_to_hz:
+        raise UsageError(
+            f"--from and --to are both {f_from_hz:g} Hz: for the response at one "
+            f"frequency use --at-hz {f_from_hz:g}"
+        )
+    if points == 1:
+        raise UsageError(
+            "--points must be from 2: for the response at given frequencies use "
+            "--at-hz F1,F2 (or --at-rpm)"
+        )
+
+
+def _runup_grid(drives: Sequence[Drive], grid: Any, given: bool) -> Any:
+    """An unbalance's speed range as the grid, unless --from/--to are given."""
+    speeds = speed_range(drives)
+    if given or speeds is None or speeds[0] >= speeds[1]:
+        return grid
+    return replace(grid, f_from_hz=speeds[0] / 60.0, f_to_hz=speeds[1] / 60.0)
+
+
+@overload
 def sweep(
     source: Source = None,
     *,
@@ -121,16 +218,65 @@ def sweep(
     base: str | None = None,
     base_input: str | None = None,
     amplitude: float = 1.0,
-    f_from_hz: float = 0.1,
-    f_to_hz: float = 100.0,
-    points: int = 1000,
+    f_from_hz: float | None = None,
+    f_to_hz: float | None = None,
+    points: int | None = None,
     log: bool = True,
     supports: bool = False,
     max_output: str | int | None = None,
     fmt: str = "json",
+    at_hz: None = None,
+    at_rpm: None = None,
     guard: Guard = no_guard,
     note: Note = warn,
-) -> SweepRun:
+) -> SweepRun: ...
+
+
+@overload
+def sweep(
+    source: Source = None,
+    *,
+    torque: str | None = None,
+    force: str | None = None,
+    at: str | None = None,
+    base: str | None = None,
+    base_input: str | None = None,
+    amplitude: float = 1.0,
+    f_from_hz: float | None = None,
+    f_to_hz: float | None = None,
+    points: int | None = None,
+    log: bool = True,
+    supports: bool = False,
+    max_output: str | int | None = None,
+    fmt: str = "json",
+    at_hz: Sequence[float] | None = None,
+    at_rpm: Sequence[float] | None = None,
+    guard: Guard = no_guard,
+    note: Note = warn,
+) -> SweepRun | OperatingRun: ...
+
+
+def sweep(
+    source: Source = None,
+    *,
+    torque: str | None = None,
+    force: str | None = None,
+    at: str | None = None,
+    base: str | None = None,
+    base_input: str | None = None,
+    amplitude: float = 1.0,
+    f_from_hz: float | None = None,
+    f_to_hz: float | None = None,
+    points: int | None = None,
+    log: bool = True,
+    supports: bool = False,
+    max_output: str | int | None = None,
+    fmt: str = "json",
+    at_hz: Sequence[float] | None = None,
+    at_rpm: Sequence[float] | None = None,
+    guard: Guard = no_guard,
+    note: Note = warn,
+) -> SweepRun | OperatingRun:
     """Forced and ground-borne harmonic response (``eli-vib sweep``).
 
     Parameters
@@ -147,10 +293,11 @@ def sweep(
         What ``amplitude`` of ``base`` gives (default displacement).
     amplitude : float
         Load amplitude in SI (N, N m, m, m/s, m/s^2, rad).
-    f_from_hz, f_to_hz : float
-        Frequency range [Hz].
-    points : int
-        Grid points (the natural frequencies are added).
+    f_from_hz, f_to_hz : float, optional
+        Frequency range [Hz]; default 0.1 to 100, or the speed range of the
+        file's unbalance (``speed_rpm / 60``: a run-up).
+    points : int, optional
+        Grid points (the natural frequencies are added); default 1000.
     log : bool
         Logarithmic (else linear) grid.
     supports : bool
@@ -160,6 +307,9 @@ def sweep(
         this (bytes, or ``"500M"``, ``"2G"``).
     fmt : {"json", "csv", "table"}
         The output format the size is estimated for.
+    at_hz, at_rpm : sequence of float, optional
+        The response at these frequencies [Hz] (or shaft speeds [rev/min])
+        only, no grid: an :class:`OperatingRun` (not with a range).
     guard : callable
         Called with the input files before the analysis.
     note : callable
@@ -167,12 +317,27 @@ def sweep(
 
     Returns
     -------
-    SweepRun
-        ``.result`` is the :class:`~eli_vib.analysis.sweep.SweepResult`.
+    SweepRun or OperatingRun
+        ``.result`` is the :class:`~eli_vib.analysis.sweep.SweepResult` (or,
+        with ``at_hz``/``at_rpm``, the
+        :class:`~eli_vib.analysis.sweep.OperatingResult`).
     """
+    _refuse_one_frequency(f_from_hz, f_to_hz, points)
+    given = f_from_hz is not None or f_to_hz is not None
+    f_lo = 0.1 if f_from_hz is None else f_from_hz
+    f_hi = 100.0 if f_to_hz is None else f_to_hz
+    n = 1000 if points is None else points
     opt = SweepOptions(
-        torque, force, at, base, base_input, amplitude, f_from_hz, f_to_hz, points, log
+        torque, force, at, base, base_input, amplitude, f_lo, f_hi, n, log
     )
+    if at_hz is not None or at_rpm is not None:
+        if given or points is not None:
+            raise UsageError(
+                "--at-hz/--at-rpm give the frequencies: drop --from/--to/--points"
+            )
+        at_list = _operating_hz(at_hz, at_rpm)
+        sweep_grid(opt)  # the excitation flags, checked before the file is read
+        return _operating_run(source, opt, at_list, at_rpm is not None, guard, note)
     grid = sweep_grid(opt)
     if max_output is not None:
         parse_size(max_output)  # a bad size is refused before the file is read
@@ -180,6 +345,7 @@ def sweep(
     inputs = (file_of(source),)
     guard(inputs)
     drives = sweep_drives(design, opt, note=note)
+    grid = _runup_grid(drives, grid, given)
     if max_output is not None:
         floor = len(drives) == 1 and drives[0].kind == "base"
         size = report.estimated_bytes(
@@ -196,3 +362,23 @@ def sweep(
     tell(note, result.warnings)
     labels = tuple(modes.modes.labels)
     return SweepRun(design, result, inputs, supports, mode_labels=labels)
+
+
+def _operating_run(
+    source: Source,
+    opt: SweepOptions,
+    at_hz: list[float],
+    from_rpm: bool,
+    guard: Guard,
+    note: Note,
+) -> OperatingRun:
+    """``sweep --at-hz``: the response at the given frequencies only."""
+    design = load(source, note=note)
+    inputs = (file_of(source),)
+    guard(inputs)
+    drives = sweep_drives(design, opt, note=note)
+    modes = analyse(design.system, design.damping)
+    refuse_unstable(modes, "steady harmonic")
+    result = operating(design, drives, at_hz, modes, from_rpm=from_rpm)
+    tell(note, result.warnings)
+    return OperatingRun(design, result, inputs)

@@ -285,6 +285,26 @@ def to_drives(
     for i, ex in enumerate(excitations):
         r = point_of(ex.point, points, (*base, i, "point"))
         name = ex.point if isinstance(ex.point, str) else None
+        if ex.kind == "unbalance":
+            from dataclasses import replace
+
+            from eli_vib.physics.unbalance import unbalance_drives
+
+            assert ex.axis is not None
+            speeds = ex.speeds()
+            two = unbalance_drives(
+                ex.unbalance(),
+                "xyz".index(ex.axis),
+                direction=ex.direction,
+                phase_deg=ex.phase,
+                r=r,
+                point_name=name,
+                speed_rpm=speeds,
+            )
+            if speeds is not None and speeds[0] == speeds[1]:
+                two = [replace(d, frequency_hz=speeds[0] / 60.0) for d in two]
+            drives += two
+            continue
         index = DOF_NAMES.index(ex.direction) if ex.kind == "base" else ex.axis_index()
         drives.append(
             make_drive(
@@ -295,6 +315,7 @@ def to_drives(
                 r=r,
                 point_name=name,
                 base_input=ex.base_input,
+                frequency_hz=ex.frequency_hz,
             )
         )
     return drives

@@ -418,22 +418,60 @@ BASE_DIRECTIONS = {"X": 0, "Y": 1, "Z": 2, "phi_x": 3, "phi_y": 4, "phi_z": 5}
 _SHORTHAND = ("force", "torque", "base")
 
 
+MAX_SPEED_RPM = 60.0 * MAX_FREQUENCY_HZ
+"""The highest shaft speed [rev/min] (the highest frequency)."""
+SpeedRpm = Annotated[float, Field(gt=0, le=MAX_SPEED_RPM, allow_inf_nan=False)]
+_UNBALANCE_ONLY = ("mass_eccentricity", "balance_grade", "rotor_mass", "speed_rpm")
+
+
 class Excitation(Strict):
-    """A harmonic load or ground motion, at the swept (or given) frequency."""
+    """A harmonic load or ground motion, at the swept (or given) frequency.
+
+    Harmonic convention: ``x(t) = Re(X e^{i omega t})``; a ``phase`` is a
+    lead (``amplitude cos(omega t + phase)``).
+    """
 
     model_config = ConfigDict(json_schema_extra=lambda s: _excitation_schema(s))
 
-    kind: Literal["force", "torque", "base"]
-    """``force`` [N] at a point, ``torque`` [N m] on the body, or ``base``:
-    motion of the rigid floor under all supports."""
+    kind: Literal["force", "torque", "base", "unbalance"]
+    """``force`` [N] at a point, ``torque`` [N m] on the body, ``base``:
+    motion of the rigid floor under all supports, or ``unbalance``: a rotor's
+    rotating force ``m e omega^2`` in the plane normal to ``axis``."""
     direction: str
     """Axis ``x``, ``y`` or ``z`` (also ``Fz``, ``Mx`` ...) for a force or torque;
-    DOF ``X``, ``Y``, ``Z``, ``phi_x``, ``phi_y`` or ``phi_z`` for the floor."""
+    DOF ``X``, ``Y``, ``Z``, ``phi_x``, ``phi_y`` or ``phi_z`` for the floor;
+    for an unbalance the sense of rotation seen from the tip of ``+axis``:
+    ``ccw`` (default, right-handed about ``+axis``) or ``cw``."""
     amplitude: Amplitude = 1.0
     """Amplitude in SI: N, N m, or for the floor m (rad), m/s (rad/s) or m/s^2
     (rad/s^2) according to ``base_input``."""
     phase: FiniteFloat = 0.0
-    """Phase relative to the other excitations [deg]."""
+    """Phase relative to the other excitations [deg], a lead; of an
+    unbalance, the heavy spot's angle at t = 0 from the first in-plane axis
+    (``axis: z``: from x towards y) in the sense of rotation."""
+    frequency_hz: FrequencyHz | None = None
+    """An operating frequency [Hz]: ``sweep`` also reports the response
+    there (a row of its table, ``operating`` in its JSON)."""
+    axis: Literal["x", "y", "z"] | None = None
+    """The shaft axis of an unbalance (the force turns in the plane normal
+    to it)."""
+    mass_eccentricity: (
+        Annotated[float, Field(gt=0, le=MAX_AMPLITUDE, allow_inf_nan=False)] | None
+    ) = None
+    """The unbalance ``U = m e`` [kg m] (or ``balance_grade`` and
+    ``rotor_mass``)."""
+    balance_grade: str | None = None
+    """ISO 21940-11 balance grade, ``G6.3``: ``U = m G / omega_max`` at the
+    highest of ``speed_rpm``."""
+    rotor_mass: Annotated[float, Field(gt=0, le=MAX_MASS, allow_inf_nan=False)] | (
+        None
+    ) = None
+    """The rotor's mass [kg], with ``balance_grade``."""
+    speed_rpm: (
+        SpeedRpm | Annotated[list[SpeedRpm], Field(min_length=1, max_length=2)] | None
+    ) = None
+    """An unbalance's shaft speed [rev/min]: one operating speed, or the
+    range ``[low, high]`` that ``sweep`` runs up over."""
     point: PointRef | None = None
     """Where a force acts: a name from ``points`` or ``[x, y, z]`` from the CM
     [m]; the CM when omitted."""
@@ -460,10 +498,17 @@ class Excitation(Strict):
             data["kind"], data["direction"] = kind, data.pop(kind)
         if "at" in data and "point" not in data:
             data["point"] = data.pop("at")
+        if data.get("kind") == "unbalance" and "direction" not in data:
+            data["direction"] = "ccw"  # the default sense of rotation
         return data
 
     @model_validator(mode="after")
     def _check(self) -> Excitation:
+        if self.kind == "unbalance":
+            return self._check_unbalance()
+        given = [k for k in (*_UNBALANCE_ONLY, "axis") if getattr(self, k) is not None]
+        if given:
+            raise ValueError(f"'{given[0]}' belongs to kind: unbalance")
         if self.kind == "base":
             if self.direction not in BASE_DIRECTIONS:
                 raise ValueError(
@@ -480,6 +525,71 @@ class Excitation(Strict):
                     "remove 'point'"
                 )
         return self
+
+    def _check_unbalance(self) -> Excitation:
+        """An unbalance: its size, axis, sense and speeds."""
+        if self.axis is None:
+            raise ValueError("an unbalance needs 'axis' (x, y or z): its shaft axis")
+        if self.direction not in ("ccw", "cw"):
+            raise ValueError(
+                "an unbalance's direction is its sense of rotation seen from +axis: "
+                f"ccw or cw (got '{self.direction}')"
+            )
+        for key in ("amplitude", "base_input", "frequency_hz"):
+            if key in self.model_fields_set:
+                why = (
+                    "its size is m e omega^2"
+                    if key == "amplitude"
+                    else "give speed_rpm"
+                )
+                raise ValueError(f"an unbalance takes no '{key}': {why}")
+        if self.mass_eccentricity is not None:
+            if self.balance_grade is not None or self.rotor_mass is not None:
+                raise ValueError(
+                    "give mass_eccentricity [kg m] or balance_grade with rotor_mass, "
+                    "not both"
+                )
+        elif self.balance_grade is None:
+            raise ValueError(
+                "an unbalance needs mass_eccentricity [kg m] or balance_grade "
+                "with rotor_mass"
+            )
+        elif self.rotor_mass is None:
+            raise ValueError("balance_grade goes with rotor_mass [kg]")
+        speeds = self.speeds()
+        if self.balance_grade is not None:
+            from eli_vib.physics.unbalance import grade_value
+
+            grade_value(self.balance_grade)  # raises on an unknown grade
+            if speeds is None:
+                raise ValueError(
+                    "balance_grade needs speed_rpm: the grade gives e = G / omega "
+                    "at the highest service speed"
+                )
+        if speeds is not None and speeds[0] > speeds[1]:
+            raise ValueError(
+                f"speed_rpm must be [low, high] (got [{speeds[0]:g}, {speeds[1]:g}])"
+            )
+        return self
+
+    def speeds(self) -> tuple[float, float] | None:
+        """An unbalance's speed range [rev/min] (equal ends for one speed)."""
+        s = self.speed_rpm
+        if s is None:
+            return None
+        if isinstance(s, list):
+            return (s[0], s[-1])
+        return (s, s)
+
+    def unbalance(self) -> float:
+        """The unbalance ``U`` [kg m] (from the grade at the highest speed)."""
+        if self.mass_eccentricity is not None:
+            return self.mass_eccentricity
+        from eli_vib.physics.unbalance import permissible_unbalance
+
+        speeds = self.speeds()
+        assert self.balance_grade and self.rotor_mass and speeds
+        return permissible_unbalance(self.balance_grade, self.rotor_mass, speeds[1])
 
     def axis_index(self) -> int:
         """Index 0-2 of the axis of a force or torque."""
@@ -539,6 +649,7 @@ def _excitation_schema(schema: dict[str, Any]) -> None:
         schema["required"] = required
     schema["anyOf"] = [
         {"required": ["kind", "direction"]},
+        {"required": ["kind", "axis"]},
         {"required": ["force"]},
         {"required": ["torque"]},
         {"required": ["base"]},

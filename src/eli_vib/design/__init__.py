@@ -198,6 +198,16 @@ class Drive:
         ``displacement``, ``velocity`` or ``acceleration`` (floor motion).
     label : str
         Short description for reports (``Fz at pump``).
+    frequency_hz : float or None
+        The excitation's operating frequency [Hz], if the file gives one
+        (``sweep`` reports the response there too).
+    unbalance : bool
+        A component of a rotating unbalance: ``amplitude`` is ``U e^{i phi}``
+        times its unit phasor [kg m] and the force is that times
+        ``omega^2`` (:mod:`eli_vib.physics.unbalance`).
+    speed_rpm : tuple of float or None
+        An unbalance's speed range ``(low, high)`` [rev/min] (equal for one
+        operating speed).
     """
 
     kind: str
@@ -206,6 +216,9 @@ class Drive:
     r: np.ndarray | None = None
     base_input: str = "displacement"
     label: str = ""
+    frequency_hz: float | None = None
+    unbalance: bool = False
+    speed_rpm: tuple[float, float] | None = None
 
     @property
     def direction(self) -> str:
@@ -232,6 +245,7 @@ def make_drive(
     r: np.ndarray | None = None,
     point_name: str | None = None,
     base_input: str = "displacement",
+    frequency_hz: float | None = None,
 ) -> Drive:
     """Build a :class:`Drive` with its label.
 
@@ -251,6 +265,8 @@ def make_drive(
         Name of that point, for the label.
     base_input : str
         What ``amplitude`` of a floor motion gives.
+    frequency_hz : float, optional
+        The operating frequency [Hz].
     """
     if kind == "base":
         label = f"floor {DOF_NAMES[index]} {base_input}"
@@ -261,7 +277,7 @@ def make_drive(
         )
         label = name + (f" at {where}" if where else " at the CM")
     amp = amplitude * unit_phasor(phase_deg)
-    return Drive(kind, index, amp, r, base_input, label)
+    return Drive(kind, index, amp, r, base_input, label, frequency_hz)
 
 
 SEISMIC_FIELDS = (

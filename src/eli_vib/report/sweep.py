@@ -64,6 +64,8 @@ def estimated_bytes(
 
 def input_unit(d: Drive) -> str:
     """The unit of a drive's amplitude: ``N``, ``N·m``, ``m``, ``rad/s²`` ..."""
+    if d.unbalance:
+        return "kg·m"
     if d.kind == "force":
         return "N"
     if d.kind == "torque":
@@ -107,6 +109,13 @@ def drive_payload(d: Drive) -> dict[str, Any]:
         out["base_input"] = d.base_input
     if d.r is not None:
         out["point"] = [float(v) for v in d.r]
+    if d.unbalance:
+        # amplitude: U [kg m] (times its unit phasor); the force is U omega^2
+        out["unbalance_kg_m"] = abs(d.amplitude)
+        if d.speed_rpm is not None:
+            out["speed_rpm"] = list(d.speed_rpm)
+    if d.frequency_hz is not None:
+        out["frequency_hz"] = d.frequency_hz
     return out
 
 
@@ -152,6 +161,7 @@ def sweep_payload(
         },
         "natural_frequency_hz": result.natural_hz,
         "frequency_hz": result.frequency_hz,
+        **({} if result.speed_rpm is None else {"speed_rpm": result.speed_rpm}),
         "response": {
             n: _amp_phase(result.response[:, i]) for i, n in enumerate(DOF_NAMES)
         },
@@ -166,6 +176,10 @@ def sweep_payload(
             n: _amp_phase(result.transmissibility[:, i])
             for i, n in enumerate(DOF_NAMES)
         }
+    if result.operating is not None:
+        from eli_vib.report.operating import operating_entries
+
+        out["operating"] = operating_entries(result.operating)
     for name, motion in result.points.items():
         entry: dict[str, Any] = {
             q: {a: jsonable(np.abs(motion[q][:, j])) for j, a in enumerate(AXES)}
@@ -481,9 +495,11 @@ def sweep_table(
             "excitation: " + "; ".join(_drive_text(d) for d in result.drives),
             soft_wrap=True,
         )
+        rpm = result.speed_rpm
         console.print(
             f"{len(f)} frequencies from {fmt(f[0])} to {fmt(f[-1])} Hz "
-            f"({'log' if result.log else 'linear'} grid)"
+            + ("" if rpm is None else f"({fmt(rpm[0])} to {fmt(rpm[-1])} rpm) ")
+            + f"({'log' if result.log else 'linear'} grid)"
             + ("" if result.damped else "; some modes undamped")
         )
         if result.transmissibility is not None:
@@ -500,5 +516,17 @@ def sweep_table(
             console.print(_point_table(result))
         if result.supports:
             console.print(_support_table(result))
+        if result.speed_rpm is not None and result.supports is not None:
+            from eli_vib.report.operating import runup_table
+
+            console.print(runup_table(result))
+        if result.operating is not None:
+            from eli_vib.report.operating import print_operating
+
+            print_operating(
+                console,
+                result.operating,
+                "At the excitations' operating frequencies (amplitude ∠ phase)",
+            )
 
     return render(draw, color=color)
