@@ -53,6 +53,8 @@ JSON_CASE_BYTES = 400
 """Bytes of one case of a grid study's JSON besides its values (indentation,
 keys, six frequencies, load factor, verdict), measured on the bundled
 configs: 390-420."""
+JSON_TRACKED_BYTES = 180
+"""Bytes of a grid case's ``mode_frequency_hz`` (six frequencies, indented)."""
 JSON_VALUE_BYTES = 30
 """Bytes of one value of a case besides its path (indentation, quotes, number)."""
 CSV_NUMBER_BYTES = 11
@@ -240,13 +242,13 @@ def study(
 def _tracker(
     job: StudyJob, by_index: bool, scheduler: str | None, workers: int | None
 ) -> tuple[Tracker | None, str]:
-    """The base design's modes a tolerance study tracks, or None and why not.
+    """The base design's modes a study tracks, or None and why not.
 
-    (A grid lists each case; a study one design at a time or on a cluster
-    gives its statistics by mode index, said in a warning.)
+    (A study one design at a time or on a cluster is by mode index: a
+    tolerance study says so in a warning.)
     """
-    if not job.tolerance or by_index:
-        return None, ""
+    if by_index or (not job.tolerance and (job.per_design or scheduler or workers)):
+        return None, ""  # a grid lists each case: by index there, no warning
     why = ""
     if job.per_design:
         why = f"the cases are analysed one design at a time ({job.per_design})"
@@ -307,7 +309,7 @@ def _output_bytes(job: StudyJob, fmt: str) -> int:
         return CSV_NUMBER_BYTES * (len(names) + 6 + 4) * (n + 1)
     if fmt == "json" and not job.tolerance:
         per_case = JSON_CASE_BYTES + sum(len(p) + JSON_VALUE_BYTES for p in names)
-        return per_case * n
+        return (per_case + JSON_TRACKED_BYTES) * n  # an upper bound by index
     return 10_000 + 100 * len(names)  # a table or a tolerance summary
 
 

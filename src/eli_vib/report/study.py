@@ -18,6 +18,7 @@ from eli_vib.analysis.study import (
     ToleranceSummary,
     column_names,
     is_scaled,
+    mode_statistics,
 )
 from eli_vib.analysis.tracking import THRESHOLD
 from eli_vib.report.common import (
@@ -71,7 +72,7 @@ def _stable(result: StudyResult, i: int) -> bool | None:
 def _case(result: StudyResult, cols: list[tuple[str, int]], i: int) -> dict[str, Any]:
     passed, worst, failed = _verdict(result, i)
     lf = None if result.load_factor is None else float(result.load_factor[i])
-    return {
+    out = {
         "values": {p: float(result.values[i, c]) for p, c in cols},
         "frequency_hz": result.frequency_hz[i] if result.valid[i] else None,
         "load_factor": lf if result.valid[i] and lf is not None and lf == lf else None,
@@ -80,6 +81,9 @@ def _case(result: StudyResult, cols: list[tuple[str, int]], i: int) -> dict[str,
         "worst_margin": worst,
         "failed": failed,
     }
+    if result.tracked_hz is not None:  # in the base design's mode order
+        out["mode_frequency_hz"] = result.tracked_hz[i] if result.valid[i] else None
+    return out
 
 
 def grid_payload(result: StudyResult, source: str) -> dict[str, Any]:
@@ -104,15 +108,19 @@ def grid_payload(result: StudyResult, source: str) -> dict[str, Any]:
             stop = min(start + CHUNK_CASES, n)
             yield [_case(result, cols, i) for i in range(start, stop)]
 
+    tracked = {}
+    if result.tracked_hz is not None:
+        tracked["modes"] = [_mode_row(m) for m in mode_statistics(result)]
     return {
         "source": source,
         "eli_vib_version": __version__,
         "parameters": [
-            {"path": p.path, "values": np.unique(result.values[:, c])}
-            for p, (_, c) in zip(result.params, cols, strict=False)
+            {"path": name, "values": np.unique(result.values[:, c])}
+            for p, (name, c) in zip(result.params, cols, strict=False)
         ],
         "checks": result.check_names,
         "unstable": int(np.sum(result.unstable)),
+        **tracked,
         "cases": LazyList(n, chunks),
         "invalid": [{"case": b.case, "reason": b.reason} for b in result.invalid],
         "not_evaluated": result.not_evaluated,
