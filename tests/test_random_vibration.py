@@ -183,3 +183,36 @@ def test_rms_matches_simulate_of_a_long_record(tmp_path: Path) -> None:
     # interpolation between samples (< 0.1 % at 5 Hz, 40 samples a period).
     # 2 % in RMS covers these with room.
     assert got == pytest.approx(want, rel=0.02)
+
+
+@pytest.mark.parametrize(
+    "config", ["configs/machine-on-mounts.yaml", "configs/machine-on-rubber.yaml"]
+)
+def test_every_output_against_a_dense_grid(config: str) -> None:
+    """All series of a platform with dampers (complex modes) or stiffness tables.
+
+    The reference integrates the same transfer functions on 400,001 evenly
+    spaced points (0.00025 Hz, over 100 per half-power width of the lightest
+    mode), so the comparison tests the grid, not the model.
+    """
+    from eli_vib.analysis.random_vibration import _transfer, random_response
+    from eli_vib.api import load
+    from eli_vib.api._modal import modal
+    from eli_vib.physics.random_vibration import PsdInput
+
+    design = load(config)
+    s_in = PsdInput(
+        "base", 2, np.array([2.0, 20.0, 102.0]), np.array([1e-3, 4e-3, 1e-4])
+    )
+    s_x = PsdInput("base", 0, np.array([2.0, 102.0]), np.array([2e-3, 2e-3]))
+    res = random_response(design, [s_in, s_x])
+    mr = modal(design).result
+    model = mr.response_model
+    f = np.linspace(2.0, 102.0, 400_001)
+    ref = np.zeros(len(res.paths))
+    for one in (s_in, s_x):
+        h, _ = _transfer(design, model, one, f, float(design.damping.eta or 0.0))
+        ref += np.trapezoid((h.real**2 + h.imag**2) * one.at(f), f, axis=1)
+    moving = ref > 1e-20 * ref.max()
+    # every output within 2e-4 in RMS^2 (measured 3.4e-5; 1e-3 is asked for)
+    np.testing.assert_allclose(res.rms[moving] ** 2, ref[moving], rtol=2e-4)
