@@ -17,9 +17,9 @@ from eli_vib.physics.elastomer import force_amplitude_rows
 from eli_vib.physics.peaks import frequency_grid
 from eli_vib.physics.rigid_body import (
     ground_displacement,
-    load_vector,
     support_stroke_rows,
 )
+from eli_vib.physics.unbalance import harmonic_load
 
 BAND_POINTS = 2001
 """Log-spaced frequencies of a band (natural frequencies in it added)."""
@@ -35,7 +35,7 @@ def force_amplitudes(
     system = result.system
     omega = 2.0 * np.pi * f_hz
     drives = list(drives)
-    load = load_vector(drives)
+    load = harmonic_load(drives, omega)  # an unbalance's force: U omega^2
     floor = ground_displacement(drives, omega)
     q = result.response_model.response(omega, load, floor)
     relative = q if floor is None else q - floor

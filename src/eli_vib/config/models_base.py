@@ -421,6 +421,12 @@ _SHORTHAND = ("force", "torque", "base")
 MAX_SPEED_RPM = 60.0 * MAX_FREQUENCY_HZ
 """The highest shaft speed [rev/min] (the highest frequency)."""
 SpeedRpm = Annotated[float, Field(gt=0, le=MAX_SPEED_RPM, allow_inf_nan=False)]
+Speeds = Annotated[
+    Annotated[SpeedRpm, Tag("one")]
+    | Annotated[list[SpeedRpm], Field(min_length=1, max_length=2), Tag("list")],
+    Discriminator(_one_or_list),
+]
+"""One shaft speed or a range ``[low, high]`` [rev/min]."""
 _UNBALANCE_ONLY = ("mass_eccentricity", "balance_grade", "rotor_mass", "speed_rpm")
 
 
@@ -467,9 +473,7 @@ class Excitation(Strict):
         None
     ) = None
     """The rotor's mass [kg], with ``balance_grade``."""
-    speed_rpm: (
-        SpeedRpm | Annotated[list[SpeedRpm], Field(min_length=1, max_length=2)] | None
-    ) = None
+    speed_rpm: Speeds | None = None
     """An unbalance's shaft speed [rev/min]: one operating speed, or the
     range ``[low, high]`` that ``sweep`` runs up over."""
     point: PointRef | None = None
