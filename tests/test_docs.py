@@ -75,7 +75,8 @@ def test_readme_is_a_tour():
     # Issue 15: at most about 400 lines; the reference lives in docs/.
     # a tour: one example per command and the isolators (issue 16), the
     # reference in docs/
-    assert README.count("\n") <= 440
+    # and the pictures and the report (issue 17) in a table of six images
+    assert README.count("\n") <= 460
     assert "is still to come" not in README
 
 
