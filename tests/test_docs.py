@@ -235,3 +235,19 @@ def test_readme_limits_snippet_runs_on_the_example(tmp_path, capsys):
     sag = next(c for c in doc["checks"] if c["name"] == "static: max deflection")
     # 1e-9: a 6x6 solve of the closed form's numbers, round-off only
     assert sag["value"] == pytest.approx(5.41e7 * 9.80665 / (4 * 1.37e9), rel=1e-9)
+
+
+def test_every_readme_picture_exists_and_the_script_draws_it():
+    # issue 17: the README shows each chart, drawn by docs/make_figures.py
+    spec = importlib.util.spec_from_file_location(
+        "make_figures", ROOT / "docs" / "make_figures.py"
+    )
+    assert spec is not None and spec.loader is not None
+    make_figures = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(make_figures)
+    shown = set(re.findall(r"\]\(docs/img/([^)]+)\)", README))
+    assert shown == set(make_figures.PICTURES)
+    for name in shown:
+        png = (ROOT / "docs" / "img" / name).read_bytes()
+        assert png.startswith(b"\x89PNG") and b"eli-vib" in png[:4096]
+        assert len(png) < 400_000  # small enough for a README
