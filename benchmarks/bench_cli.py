@@ -29,6 +29,8 @@ The commands (targets of issue 15 in brackets):
 - ``modal`` of the example, cached: a file seen before (a private cache
   folder, ``ELI_VIB_CACHE_DIR``, warmed by the first run) [<= 1.6];
 - ``sweep`` of 100,000 points of the example (table output);
+- ``check`` of the example against ``configs/limits-pass.yaml`` (a file seen
+  before; no ``--plot``: drawing costs nothing where nothing is drawn);
 - ``simulate`` of the example under El Centro 1940 (PEER ``.AT2``);
 - ``spectrum`` of that record at 200 periods x 3 dampings [<= 1.5x cached
   ``modal``].
@@ -51,6 +53,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 PLATFORM = str(ROOT / "configs" / "eli-np-platform.yaml")
 RECORD = str(ROOT / "tests" / "data" / "RSN6_IMPVALL.I_I-ELC180-hor1.AT2")
+LIMITS = str(ROOT / "configs" / "limits-pass.yaml")
 
 TARGETS = {"modal (cold)": 2.5, "modal (first sight)": 2.5, "modal (cached)": 1.6}
 """Ratio to ``import numpy`` that issue 15 asks for."""
@@ -95,6 +98,7 @@ def commands(python: str) -> dict[str, tuple[list[str], dict[str, str]]]:
             [*t, "sweep", PLATFORM, "--base", "Z", "--points", "100000"],
             {},
         ),
+        "check (cached)": ([*t, "check", PLATFORM, "--limits", LIMITS], {}),
         "simulate El Centro": ([*t, "simulate", PLATFORM, "--ground", RECORD], {}),
         "spectrum 200 T x 3 zeta": (
             [
