@@ -50,7 +50,8 @@ def csv_rows(draw: st.DrawFn) -> list[list[str]]:
     for _ in range(draw(st.integers(0, 2))):
         i = draw(st.integers(0, len(rows) - 1))
         if draw(st.booleans()):
-            rows[i][draw(st.integers(0, 1))] = draw(CELLS)
+            j = draw(st.integers(0, 1))
+            rows[i] = [*rows[i][:j], draw(CELLS), *rows[i][j + 1 :]]
         else:
             rows[i] = rows[i][: draw(st.integers(0, 1))] + draw(
                 st.lists(CELLS, max_size=2)

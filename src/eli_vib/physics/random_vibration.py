@@ -122,9 +122,12 @@ def loglog_psd(
     f0, f1, s0, s1 = f[k], f[k + 1], s[k], s[k + 1]
     t = (xi - f0) / (f1 - f0)
     positive = (s0 > 0) & (s1 > 0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        slope = np.log(s1 / s0) / np.log(f1 / f0)
-        log_value = s0 * (xi / f0) ** slope
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        # in logarithms, so that the value stays between s0 and s1 (also
+        # for values far apart, denormal ones included)
+        ls0 = np.log(s0)
+        slope = (np.log(s1) - ls0) / np.log(f1 / f0)
+        log_value = np.exp(ls0 + slope * np.log(xi / f0))
     out[inside] = np.where(positive, log_value, s0 + t * (s1 - s0))
     return out
 
