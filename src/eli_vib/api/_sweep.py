@@ -32,6 +32,11 @@ from eli_vib.physics.unbalance import speed_range
 from eli_vib.report import figures
 from eli_vib.report import sweep as report
 from eli_vib.report.common import to_json
+from eli_vib.report.operating import (
+    operating_csv,
+    operating_document,
+    operating_table,
+)
 
 
 @dataclass
@@ -134,20 +139,14 @@ class OperatingRun:
 
     def to_json(self) -> str:
         """The JSON document: ``operating: [{frequency_hz, response, ...}]``."""
-        from eli_vib.report.operating import operating_document
-
         return to_json(operating_document(self.result, self.source))
 
     def to_csv(self) -> str:
         """One row per frequency: each DOF's amplitude and phase."""
-        from eli_vib.report.operating import operating_csv
-
         return operating_csv(self.result)
 
     def to_table(self, color: bool | None = None) -> str:
         """The tables: each DOF, point and support at each frequency."""
-        from eli_vib.report.operating import operating_table
-
         name = self.design.system.name
         return operating_table(self.result, self.source, name, color=color)
 

@@ -33,6 +33,7 @@ from eli_vib.design import (
 )
 from eli_vib.errors import FieldError, InputError, UsageError
 from eli_vib.files import decode, display_name, read_bytes
+from eli_vib.physics.unbalance import unbalance_drives
 
 if TYPE_CHECKING:
     from eli_vib.config import models
@@ -286,24 +287,16 @@ def to_drives(
         r = point_of(ex.point, points, (*base, i, "point"))
         name = ex.point if isinstance(ex.point, str) else None
         if ex.kind == "unbalance":
-            from dataclasses import replace
-
-            from eli_vib.physics.unbalance import unbalance_drives
-
             assert ex.axis is not None
-            speeds = ex.speeds()
-            two = unbalance_drives(
+            drives += unbalance_drives(
                 ex.unbalance(),
                 "xyz".index(ex.axis),
                 direction=ex.direction,
                 phase_deg=ex.phase,
                 r=r,
                 point_name=name,
-                speed_rpm=speeds,
+                speed_rpm=ex.speeds(),
             )
-            if speeds is not None and speeds[0] == speeds[1]:
-                two = [replace(d, frequency_hz=speeds[0] / 60.0) for d in two]
-            drives += two
             continue
         index = DOF_NAMES.index(ex.direction) if ex.kind == "base" else ex.axis_index()
         drives.append(

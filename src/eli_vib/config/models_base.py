@@ -30,6 +30,7 @@ from eli_vib.config.bounds import (
     MIN_STIFFNESS,
 )
 from eli_vib.physics.rigid_body import inertia_problem
+from eli_vib.physics.unbalance import grade_value, permissible_unbalance
 
 FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
@@ -562,8 +563,6 @@ class Excitation(Strict):
             raise ValueError("balance_grade goes with rotor_mass [kg]")
         speeds = self.speeds()
         if self.balance_grade is not None:
-            from eli_vib.physics.unbalance import grade_value
-
             grade_value(self.balance_grade)  # raises on an unknown grade
             if speeds is None:
                 raise ValueError(
@@ -589,8 +588,6 @@ class Excitation(Strict):
         """The unbalance ``U`` [kg m] (from the grade at the highest speed)."""
         if self.mass_eccentricity is not None:
             return self.mass_eccentricity
-        from eli_vib.physics.unbalance import permissible_unbalance
-
         speeds = self.speeds()
         assert self.balance_grade and self.rotor_mass and speeds
         return permissible_unbalance(self.balance_grade, self.rotor_mass, speeds[1])

@@ -28,10 +28,12 @@ other speed the force is ``U_per omega^2``.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 
 from eli_vib.design import Drive, make_drive
+from eli_vib.physics.rigid_body import load_vector
 
 BALANCE_GRADES_MM_S = {
     "G0.4": 0.4,
@@ -128,10 +130,11 @@ def unbalance_drives(
 
     Their ``amplitude`` is the unbalance ``U e^{i phi}`` [kg m] times the
     unit phasor of :func:`components`; ``unbalance=True`` says that the force
-    is that times ``omega^2`` (:func:`harmonic_load`).
+    is that times ``omega^2`` (:func:`harmonic_load`). One speed (equal
+    ends of ``speed_rpm``) is their operating frequency ``rpm / 60``.
     """
-    from dataclasses import replace  # only here: a file with an unbalance
-
+    one = speed_rpm is not None and speed_rpm[0] == speed_rpm[1]
+    f_hz = speed_rpm[0] / 60.0 if one and speed_rpm is not None else None
     out = []
     axis_name = "xyz"[axis]
     for index, factor in components(axis, direction).items():
@@ -142,6 +145,7 @@ def unbalance_drives(
                 amplitude=d.amplitude * factor,
                 unbalance=True,
                 speed_rpm=speed_rpm,
+                frequency_hz=f_hz,
                 label=f"unbalance about +{axis_name} ({direction}) {d.label}",
             )
         )
@@ -161,8 +165,6 @@ def harmonic_load(drives: Sequence[Drive], omega: np.ndarray) -> np.ndarray | No
     grows as ``omega^2``: shape (n_freq, 6). None when nothing loads the
     body (floor motions only).
     """
-    from eli_vib.physics.rigid_body import load_vector
-
     fixed, rotating = split(drives)
     load = load_vector(fixed)
     if not rotating:

@@ -25,8 +25,8 @@ from eli_vib import AXES, DOF_NAMES
 from eli_vib.errors import UsageError
 from eli_vib.physics.rigid_body import ground_displacement
 from eli_vib.report.common import fmt
+from eli_vib.report.drives import input_unit, ratio_unit, transfer_unit
 from eli_vib.report.figures import new_figure, stamp
-from eli_vib.report.sweep import input_unit, ratio_unit, transfer_unit
 
 if TYPE_CHECKING:  # the results are only read here
     from eli_vib.analysis.simulate import SimulationResult

@@ -15,7 +15,9 @@ import numpy as np
 
 from eli_vib import AXES, DOF_NAMES, __version__
 from eli_vib.analysis.sweep import OperatingResult, SweepResult
+from eli_vib.physics.unbalance import split
 from eli_vib.report.common import fmt, heading, jsonable, render
+from eli_vib.report.drives import drive_payload, drive_text
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -73,8 +75,6 @@ def operating_document(result: OperatingResult, source: str) -> dict[str, Any]:
     natural_frequency_hz, operating: [...]`` (:func:`operating_entries`),
     ``warnings``.
     """
-    from eli_vib.report.sweep import drive_payload
-
     return {
         "source": source,
         "eli_vib_version": __version__,
@@ -160,8 +160,6 @@ def runup_table(result: SweepResult) -> Any:
     """
     from rich import box
     from rich.table import Table
-
-    from eli_vib.physics.unbalance import split
 
     rpm = result.speed_rpm
     assert rpm is not None
@@ -256,12 +254,11 @@ def operating_table(
     result: OperatingResult, source: str, name: str | None, *, color: bool | None = None
 ) -> str:
     """Human-readable report of ``eli-vib sweep --at-hz``."""
-    from eli_vib.report.sweep import _drive_text
 
     def draw(console: Console) -> None:
         heading(console, name or Path(source).stem, source)
         console.print(
-            "excitation: " + "; ".join(_drive_text(d) for d in result.drives),
+            "excitation: " + "; ".join(drive_text(d) for d in result.drives),
             soft_wrap=True,
         )
         console.print(

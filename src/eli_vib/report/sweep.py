@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import csv
 import io
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator
 from dataclasses import asdict
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -13,7 +13,6 @@ import numpy as np
 
 from eli_vib import AXES, DOF_NAMES, __version__
 from eli_vib.analysis.sweep import SweepResult
-from eli_vib.design import Drive
 from eli_vib.physics.peaks import Peak
 from eli_vib.report.common import (
     SUMMARY_ROWS,
@@ -24,6 +23,12 @@ from eli_vib.report.common import (
     render,
     shown_rows,
 )
+from eli_vib.report.drives import (
+    drive_payload,
+    drive_text,
+    transfer_unit,
+)
+from eli_vib.report.operating import operating_entries, print_operating, runup_table
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -60,63 +65,6 @@ def estimated_bytes(
     if fmt == "csv":
         return CSV_BYTES_PER_NUMBER * (1 + 12 + 9 * n_points) * n_freq
     return 10_000 + 500 * n_points
-
-
-def input_unit(d: Drive) -> str:
-    """The unit of a drive's amplitude: ``N``, ``N·m``, ``m``, ``rad/s²`` ..."""
-    if d.unbalance:
-        return "kg·m"
-    if d.kind == "force":
-        return "N"
-    if d.kind == "torque":
-        return "N·m"
-    rot = d.index >= 3
-    return {
-        "displacement": "rad" if rot else "m",
-        "velocity": "rad/s" if rot else "m/s",
-        "acceleration": "rad/s²" if rot else "m/s²",
-    }[d.base_input]
-
-
-def ratio_unit(response: str, per: str) -> str:
-    """``response`` per ``per``: ``m/N``, ``rad/(N·m)``, ``m/m``."""
-    top = f"({response})" if "/" in response else response
-    return f"{top}/({per})" if ("·" in per or "/" in per) else f"{top}/{per}"
-
-
-def transfer_unit(response: str, drives: Sequence[Drive]) -> str:
-    """The unit a response is shown in: per unit input for one unit drive.
-
-    One drive of amplitude 1 (``sweep --force Fz``): the response is the
-    transfer function, ``m/N``, ``rad/(N·m)``, ``rad/m``; any other
-    amplitude, or several drives: the response's own unit (``m``, ``rad``).
-    """
-    if len(drives) == 1 and abs(drives[0].amplitude) == 1.0:
-        return ratio_unit(response, input_unit(drives[0]))
-    return response
-
-
-def drive_payload(d: Drive) -> dict[str, Any]:
-    """JSON description of one drive."""
-    out: dict[str, Any] = {
-        "kind": d.kind,
-        "direction": d.direction,
-        "amplitude": abs(d.amplitude),
-        "phase_deg": float(np.degrees(np.angle(d.amplitude))),
-        "label": d.label,
-    }
-    if d.kind == "base":
-        out["base_input"] = d.base_input
-    if d.r is not None:
-        out["point"] = [float(v) for v in d.r]
-    if d.unbalance:
-        # amplitude: U [kg m] (times its unit phasor); the force is U omega^2
-        out["unbalance_kg_m"] = abs(d.amplitude)
-        if d.speed_rpm is not None:
-            out["speed_rpm"] = list(d.speed_rpm)
-    if d.frequency_hz is not None:
-        out["frequency_hz"] = d.frequency_hz
-    return out
 
 
 def peak_payload(p: Peak) -> dict[str, Any]:
@@ -177,8 +125,6 @@ def sweep_payload(
             for i, n in enumerate(DOF_NAMES)
         }
     if result.operating is not None:
-        from eli_vib.report.operating import operating_entries
-
         out["operating"] = operating_entries(result.operating)
     for name, motion in result.points.items():
         entry: dict[str, Any] = {
@@ -334,15 +280,6 @@ def sparkline(
     return "".join(out)
 
 
-def _drive_text(d: Drive) -> str:
-    """``Fz at motor_bearing: 500 N, phase 0 deg``."""
-    unit = input_unit(d)
-    phase = float(np.degrees(np.angle(d.amplitude)))
-    return f"{d.label}: {fmt(abs(d.amplitude))} {unit}" + (
-        f", phase {phase:.4g}°" if abs(phase) > 1e-9 else ""
-    )
-
-
 def _peak_table(result: SweepResult) -> Any:
     """The resonance peaks, one row each."""
     from rich import box  # deferred with rich (see report.common.render)
@@ -492,7 +429,7 @@ def sweep_table(
     def draw(console: Console) -> None:
         heading(console, name or Path(source).stem, source)
         console.print(
-            "excitation: " + "; ".join(_drive_text(d) for d in result.drives),
+            "excitation: " + "; ".join(drive_text(d) for d in result.drives),
             soft_wrap=True,
         )
         rpm = result.speed_rpm
@@ -517,12 +454,8 @@ def sweep_table(
         if result.supports:
             console.print(_support_table(result))
         if result.speed_rpm is not None and result.supports is not None:
-            from eli_vib.report.operating import runup_table
-
             console.print(runup_table(result))
         if result.operating is not None:
-            from eli_vib.report.operating import print_operating
-
             print_operating(
                 console,
                 result.operating,
