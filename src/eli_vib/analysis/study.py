@@ -54,24 +54,13 @@ INERTIA_ENTRIES = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
 """``inertia`` components: xx, yy, zz, xy, xz, yz."""
 
 
-@dataclass(frozen=True)
-class ScaledParameter(StudyParameter):
-    """A factor on every number a path names (``PATH*=LO:HI``).
-
-    The value of a case is the factor: each support's number is its file
-    value (``base``) times it, so their differences are kept (a batch of
-    mounts softer or stiffer together). One column (``each`` is False).
-    """
-
-    @property
-    def label(self) -> str:
-        """The column's name: the path and ``*`` (``supports[*].stiffness.z*``)."""
-        return f"{self.path}*"
-
-
 def is_scaled(p: StudyParameter) -> bool:
-    """A factor on the file's values (:class:`ScaledParameter`)."""
-    return isinstance(p, ScaledParameter)
+    """A factor on the file's values (``PATH*=``: ``config.study.ScaledParameter``).
+
+    Its value is the factor: each support's number is its file value
+    (``base``) times it, so their differences are kept.
+    """
+    return bool(getattr(p, "scaled", False))
 
 
 def set_values(p: StudyParameter, one: np.ndarray) -> np.ndarray:

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from eli_vib import STANDARD_GRAVITY
 from eli_vib.design import CaseArrays, System
 
 THRESHOLD = 0.9
@@ -146,8 +147,6 @@ def symmetric_pairs(
     ``product / higher`` with the cancellation-free product of the closed
     forms (``16 arm^2 k kz / (m J) - 4 k g h / J``).
     """
-    from eli_vib import STANDARD_GRAVITY
-
     g_h = np.where(kz > 0, STANDARD_GRAVITY * h, 0.0) if gravity else 0.0
     lam = np.empty((len(mass), 6))
     cos = np.empty((len(mass), 2))

@@ -16,6 +16,7 @@ same cases: the full analysis and checks of each candidate
 from __future__ import annotations
 
 import itertools
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -150,8 +151,6 @@ def initial_population(
     """
     if start is None:
         return "sobol"
-    import warnings
-
     from scipy.stats import qmc  # deferred: tune only
 
     d = len(bounds)

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from eli_vib.analysis.distributed import client, evaluate_on, scheduler_address
+from eli_vib.analysis.modal import analyse
 from eli_vib.analysis.study import (
     StudyResult,
     ToleranceSummary,
@@ -258,8 +259,6 @@ def _tracker(
         return None, (
             f"warning: the statistics are by mode index, the modes not tracked: {why}"
         )
-    from eli_vib.analysis.modal import analyse  # deferred: a tolerance study only
-
     modes = analyse(job.base.system).modes
     return Tracker(np.asarray(modes.shapes), tuple(modes.labels), THRESHOLD), ""
 

@@ -226,23 +226,11 @@ def tune(
     found = _search(
         base, params, bounds, checks, design, case, why, seed, progress, miss, start
     )
-    if found.worst_margin <= -INVALID:
-        raise UsageError(
-            "no values inside the --free bounds make a platform (a negative "
-            "stiffness or mass, an impossible inertia, an air spring in "
-            "tension): narrow the bounds"
-        )
     # the numbers as the rewritten file has them (six digits): the design
     # checked is then exactly the file written
     values = [float(f"{v:.6g}") for v in found.values]
     _refuse_off_constraints(rules, params, values)
-    tuned = case_system(base, params, values)
-    try:
-        # with the built-in stability check, as check runs them
-        before = all_checks(analyse(base.system, design.damping), checks, case)
-        best = all_checks(analyse(tuned, design.damping), checks, case)
-    except ValueError as exc:  # a mode outside a seismic spectrum table
-        raise UsageError(str(exc)) from None
+    before, best = _both(base, params, values, checks, design, case)
     admissible = _admissible(rules, params, note)
     kept = admissible and rank(best) <= rank(before) + BETTER
     chosen = _input_values(params) if kept else list(values)
@@ -268,6 +256,27 @@ def tune(
     return TuneRun(
         inp, params, chosen, before, after, payload, inputs, kept, values, lines
     )
+
+
+def _both(
+    base: StudyBase,
+    params: list[StudyParameter],
+    values: list[float],
+    checks: Limits,
+    design: Design,
+    case: SeismicCase | None,
+) -> tuple[list[CheckResult], list[CheckResult]]:
+    """Every check on the design as given and on the values found.
+
+    With the built-in stability check, as ``check`` runs them.
+    """
+    tuned = case_system(base, params, values)
+    try:
+        before = all_checks(analyse(base.system, design.damping), checks, case)
+        best = all_checks(analyse(tuned, design.damping), checks, case)
+    except ValueError as exc:  # a mode outside a seismic spectrum table
+        raise UsageError(str(exc)) from None
+    return before, best
 
 
 def rank(checks: Sequence[CheckResult]) -> float:
@@ -398,7 +407,7 @@ def _search(
 
     with progress_bar("tuning (generations)", progress) as bar:
         try:
-            return search(
+            found = search(
                 base,
                 params,
                 bounds,
@@ -414,3 +423,10 @@ def _search(
             )
         except ValueError as exc:  # a mode outside a seismic spectrum table
             raise UsageError(str(exc)) from None
+    if found.worst_margin <= -INVALID:
+        raise UsageError(
+            "no values inside the --free bounds make a platform (a negative "
+            "stiffness or mass, an impossible inertia, an air spring in "
+            "tension): narrow the bounds"
+        )
+    return found

@@ -22,9 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from eli_vib.analysis.study import set_values
 from eli_vib.config.build import PlatformInput
-from eli_vib.config.study import resolve_path
+from eli_vib.config.study import resolve_path, support_numbers
 from eli_vib.design import StudyParameter
 from eli_vib.errors import UsageError
 
@@ -90,7 +89,7 @@ def support_values(
 ) -> list[np.ndarray]:
     """Each one-column parameter's numbers per support in the cases (N, P)."""
     v = np.atleast_2d(np.asarray(values, dtype=float))
-    return [set_values(p, v[:, j]) for j, p in enumerate(params)]
+    return [support_numbers(p, v[:, j]) for j, p in enumerate(params)]
 
 
 def input_values(params: Sequence[StudyParameter]) -> list[np.ndarray]:

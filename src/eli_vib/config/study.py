@@ -16,11 +16,10 @@ import re
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
-from eli_vib.analysis.study import ScaledParameter, set_values
 from eli_vib.checks.batch import FULL_CHECK_MAX, unsupported
 from eli_vib.config.bounds import MAX_COEFFICIENT, MAX_LENGTH, MAX_MASS
 from eli_vib.config.build import MIN_INERTIA, PlatformInput, read_platform, to_system
@@ -196,6 +195,31 @@ def resolve_path(
         base = tuple(float(getattr(sup[i], str(field_name))[j]) for i in which)
         return StudyParameter(text, str(field_name), tuple(which), j, base, each)
     raise _unknown(inp, path, option)
+
+
+@dataclass(frozen=True)
+class ScaledParameter(StudyParameter):
+    """A factor on every number a path names (``PATH*=LO:HI``).
+
+    The value of a case is the factor: each support's number is its file
+    value (``base``) times it, so their differences are kept (a batch of
+    mounts softer or stiffer together). One column (``each`` is False).
+    The kernel reads ``scaled`` (``analysis.study.is_scaled``).
+    """
+
+    scaled: ClassVar[bool] = True
+
+
+def support_numbers(p: StudyParameter, one: np.ndarray) -> np.ndarray:
+    """The numbers a one-column parameter sets in each case, per support.
+
+    (N, len(supports)) each support's file value times the factor, or
+    (N, 1) the value itself (the same for every support); as
+    ``analysis.study.set_values``.
+    """
+    if getattr(p, "scaled", False):
+        return one[:, None] * np.asarray(p.base, dtype=float)[None, :]
+    return one[:, None]
 
 
 def resolve_any(inp: PlatformInput, path: str, option: str) -> StudyParameter:
@@ -681,7 +705,7 @@ def rewrite(
         users[id(each)] = users.get(id(each), 0) + 1
     edits = []
     for p, v in zip(params, values, strict=True):
-        written = set_values(p, np.array([float(v)]))[0]
+        written = support_numbers(p, np.array([float(v)]))[0]
         for n, loc in enumerate(value_locations(inp, p)):
             node = doc.nodes.get(loc)
             where = ".".join(str(x) for x in loc)
