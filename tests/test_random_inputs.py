@@ -297,3 +297,31 @@ def test_picture_plots_the_json_psds(tmp_path: Path) -> None:
     assert out.read_bytes() == first  # reproducible
     with pytest.raises(UsageError):
         run.figure("everything")
+
+
+def test_ground_band_velocity_of_a_psd(tmp_path: Path) -> None:
+    """The VC check's floor input from a PSD (for ``ground: {psd: ...}``)."""
+    from types import SimpleNamespace
+
+    from eli_vib.config.psd import ground_band_velocity
+    from eli_vib.errors import FieldError
+
+    s_a0 = 1e-6  # g2/Hz, flat from 1 to 100 Hz
+    spec = SimpleNamespace(file=None, table=[[1, s_a0], [100, s_a0]], units="g2/Hz")
+    nominal, v = ground_band_velocity(spec, tmp_path, ("limits", "response", 0))
+    bands = third_octave_bands(1.0, 100.0)
+    whole = (bands.lower_hz >= 1.0) & (bands.upper_hz <= 100.0)
+    lo, hi = bands.lower_hz[whole], bands.upper_hz[whole]
+    # v^2 = S_a / (2 pi)^2 * int df / f^2 = S_a (1/lo - 1/hi) / (4 pi^2)
+    want = np.sqrt(s_a0 * STANDARD_GRAVITY**2 * (1 / lo - 1 / hi) / (4 * np.pi**2))
+    np.testing.assert_array_equal(nominal, bands.nominal_hz[whole])
+    assert nominal[0] == 1.25 and nominal[-1] == 80.0  # whole bands only
+    # a trapezoid of 1/f^2 at 400 points a decade: ~ h^2 / 4 = 8e-6 (measured)
+    np.testing.assert_allclose(v, want, rtol=3e-5)
+    bad = SimpleNamespace(file=None, table=[[1, 1e-6], [0.5, 1e-6]], units="g2/Hz")
+    with pytest.raises(FieldError) as exc:
+        ground_band_velocity(bad, tmp_path, ("limits", "response", 0, "ground", "psd"))
+    assert exc.value.path == ("limits", "response", 0, "ground", "psd", "table", 1, 0)
+    narrow = SimpleNamespace(file=None, table=[[10, 1e-6], [11, 1e-6]], units="g2/Hz")
+    with pytest.raises(FieldError, match="spans no whole one-third-octave band"):
+        ground_band_velocity(narrow, tmp_path, ("psd",))

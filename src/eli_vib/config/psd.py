@@ -23,8 +23,10 @@ from eli_vib import AXES, STANDARD_GRAVITY
 from eli_vib.config.build import unknown_point
 from eli_vib.config.tables import column_of_cells, csv_rows, header_row, read_table_text
 from eli_vib.design import Design
-from eli_vib.errors import InputError, UsageError
+from eli_vib.errors import FieldError, InputError, UsageError
 from eli_vib.files import display_name
+from eli_vib.physics import random_vibration as rv
+from eli_vib.physics.criteria import third_octave_bands
 from eli_vib.physics.random_vibration import PsdInput
 
 UNITS: dict[str, tuple[str, float]] = {
@@ -67,34 +69,41 @@ def _header_unit(cell: str) -> str | None:
     return None
 
 
+def table_problem(f: np.ndarray, s: np.ndarray) -> tuple[int, int, str] | None:
+    """The first reason a PSD is unusable: (row, column, message), or None.
+
+    Fewer than 2 rows, a frequency not finite or not > 0, frequencies not
+    increasing, a PSD value not finite or negative.
+    """
+    if f.size < 2:
+        return 0, 0, f"a PSD needs at least 2 rows (got {f.size})"
+    bad = np.flatnonzero(~np.isfinite(f) | (f <= 0))
+    if bad.size:
+        k = int(bad[0])
+        return k, 0, f"frequency must be > 0 Hz (got {f[k]:g})"
+    bad = np.flatnonzero(np.diff(f) <= 0)
+    if bad.size:
+        k = int(bad[0]) + 1
+        return k, 0, f"frequencies must increase ({f[k]:g} Hz after {f[k - 1]:g} Hz)"
+    bad = np.flatnonzero(~np.isfinite(s) | (s < 0))
+    if bad.size:
+        k = int(bad[0])
+        return k, 1, f"PSD must be finite and >= 0 (got {s[k]:g})"
+    return None
+
+
 def check_table(f: np.ndarray, s: np.ndarray, where: Callable[[int, int], str]) -> None:
     """Refuse a PSD that is not usable; ``where(row, column)`` positions it.
 
     Raises
     ------
     InputError
-        Fewer than 2 rows, a frequency not finite or not > 0, frequencies not
-        increasing, a PSD value not finite or negative (the first problem).
+        The first problem of :func:`table_problem`.
     """
-    if f.size < 2:
-        raise InputError([f"{where(0, 0)}: a PSD needs at least 2 rows (got {f.size})"])
-    bad = np.flatnonzero(~np.isfinite(f) | (f <= 0))
-    if bad.size:
-        k = int(bad[0])
-        raise InputError([f"{where(k, 0)}: frequency must be > 0 Hz (got {f[k]:g})"])
-    bad = np.flatnonzero(np.diff(f) <= 0)
-    if bad.size:
-        k = int(bad[0]) + 1
-        raise InputError(
-            [
-                f"{where(k, 0)}: frequencies must increase ({f[k]:g} Hz after "
-                f"{f[k - 1]:g} Hz)"
-            ]
-        )
-    bad = np.flatnonzero(~np.isfinite(s) | (s < 0))
-    if bad.size:
-        k = int(bad[0])
-        raise InputError([f"{where(k, 1)}: PSD must be finite and >= 0 (got {s[k]:g})"])
+    problem = table_problem(f, s)
+    if problem is not None:
+        row, col, message = problem
+        raise InputError([f"{where(row, col)}: {message}"])
 
 
 def read_psd_csv(
@@ -353,11 +362,75 @@ def _section_psd(
     return table[:, 0], table[:, 1], str(unit_key(spec.units))
 
 
+def ground_band_velocity(
+    spec: Any, base_dir: Path, loc: tuple[str | int, ...]
+) -> tuple[np.ndarray, np.ndarray]:
+    """One-third-octave RMS floor velocity of a floor acceleration PSD.
+
+    For ``limits.response[*].ground: {psd: {...}}`` (a :class:`PsdSpec`):
+    ``v_band = sqrt(integral_band S_a(f) / (2 pi f)^2 df)``, the PSD log-log
+    between its rows, over the bands that lie wholly within its range.
+
+    Returns
+    -------
+    nominal_hz, velocity_rms : ndarray, shape (n_bands,)
+        The bands' nominal centres [Hz] and the floor's RMS velocity [m/s].
+
+    Raises
+    ------
+    FieldError
+        At ``loc`` (the ``psd`` entry): a bad table, a force unit, a PSD
+        that spans no whole band, a missing file.
+    InputError
+        A bad CSV file (positioned in it).
+    """
+    if spec.file is not None:
+        file = Path(spec.file)
+        file = file if file.is_absolute() else base_dir / file
+        if not file.is_file():
+            raise FieldError((*loc, "file"), f"no such PSD file: {spec.file}")
+        f, s, unit = read_psd_csv(file, spec.units)
+    else:
+        if spec.units is None:
+            raise FieldError(loc, f"give 'units' of the table ({UNIT_NAMES})")
+        rows = spec.table
+        for k, row in enumerate(rows):
+            if len(row) != 2:
+                raise FieldError((*loc, "table", k), "a row is [f_hz, psd]")
+        table = np.asarray(rows, dtype=float).reshape(-1, 2)
+        f, s = table[:, 0], table[:, 1]
+        problem = table_problem(f, s)
+        if problem is not None:
+            row, col, message = problem
+            raise FieldError((*loc, "table", row, col), message)
+        unit = str(unit_key(spec.units))
+    kind, factor = UNITS[unit]
+    if kind != "base":
+        raise FieldError((*loc, "units"), "a floor PSD is in g2/Hz or (m/s2)2/Hz")
+    bands = third_octave_bands(float(f[0]), float(f[-1]))
+    whole = (bands.lower_hz >= f[0]) & (bands.upper_hz <= f[-1])
+    if not whole.any():
+        raise FieldError(
+            loc,
+            f"the PSD ({f[0]:g} to {f[-1]:g} Hz) spans no whole one-third-octave band",
+        )
+    lower, upper = bands.lower_hz[whole], bands.upper_hz[whole]
+    grid = rv.integration_grid(
+        float(f[0]), float(f[-1]), [], [], np.r_[f, lower, upper]
+    )
+    velocity_psd = rv.loglog_psd(f, s * factor, grid) / (2 * np.pi * grid) ** 2
+    return bands.nominal_hz[whole], rv.band_rms(grid, velocity_psd[None], lower, upper)[
+        0
+    ]
+
+
 __all__ = [
     "UNITS",
     "check_table",
     "from_flags",
     "from_section",
+    "ground_band_velocity",
     "read_psd_csv",
+    "table_problem",
     "unit_key",
 ]
