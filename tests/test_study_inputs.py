@@ -187,6 +187,67 @@ def test_tolerance(case):
         table(code, out, err, n_cases)
 
 
+# issue 18: factors (PATH*=) and common parts of a [*] tolerance. A factor
+# of 0.9 to 1.1 on a path whose +-10 % makes a platform makes one too.
+GOOD_FACTORS = ["*=0.9:1.1:2", "*=0.95:1.05:3"]
+BAD_FACTORS = ["*=1:2", "*=x:1:2", "**=0.9:1.1:2", "*=1.1:0.9:2"]
+COMMON = {  # [*] paths of the machine, a common part that keeps +-10 %
+    "good": ["±5%,common:5%", "normal:3%,common:2%", "uniform:8%,common:1%"],
+    "bad": [
+        "±10%,common:",
+        "±10%,common:-1%",
+        "±10%,common:x%",
+        "±60%,common:50%",
+        "normal:5%,common:1e3",
+        "±10%,shared:5%",
+        "±10%,common:5%,common:5%",
+    ],
+}
+
+
+@st.composite
+def factor_case(draw):
+    """(args, expected cases or None) of a study --vary PATH*= line."""
+    platform = draw(st.sampled_from(PLATFORMS))
+    head = draw(st.sampled_from(TOLERANT[platform]))
+    if draw(st.booleans()):
+        spec = draw(st.sampled_from(GOOD_FACTORS))
+        n = int(spec.rsplit(":", 1)[1])
+    else:
+        spec, n = draw(st.sampled_from(BAD_FACTORS)), None
+    return ["study", platform, "--format", "json", "--vary", head + spec], n
+
+
+@settings(max_examples=20, deadline=None, suppress_health_check=list(HealthCheck))
+@given(case=factor_case())
+def test_vary_a_factor(case):
+    args, n_cases = case
+    code, out, err = _run(args)
+    if n_cases is None:
+        refused(code, err)
+    else:
+        table(code, out, err, n_cases)
+        doc = json.loads(out)
+        assert doc["parameters"][0]["path"].endswith("*")
+
+
+@settings(max_examples=20, deadline=None, suppress_health_check=list(HealthCheck))
+@given(
+    good=st.booleans(),
+    pick=st.integers(0, 10),
+    head=st.sampled_from(["supports[*].stiffness.z", "supports[*].stiffness.x"]),
+)
+def test_tolerance_with_a_common_part(good, pick, head):
+    specs = COMMON["good" if good else "bad"]
+    spec = specs[pick % len(specs)]
+    args = ["study", MACHINE, "--samples", "16", "--format", "json"]
+    code, out, err = _run([*args, "--tolerance", f"{head}={spec}"])
+    if good:
+        table(code, out, err, 16)
+    else:
+        refused(code, err)
+
+
 BAD_FREE = [
     "body=1:2",
     "supports[*].stiffness.z=x:2",
@@ -197,6 +258,8 @@ BAD_FREE = [
     "supports[9].stiffness.x=1:2",
     "=1:2",
     "points.laser_head=0:1",
+    "supports[*].stiffness.z*=0:x",
+    "supports[*].rotational_stiffness.x*=0.5:2",  # a factor on 0 keeps it 0
 ]
 
 
