@@ -97,6 +97,12 @@ def test_crossing_modes_are_followed_per_physical_mode(tmp_path):
     for q in (1, 5, 50, 95, 99):
         assert z[f"p{q:02d}"] == pytest.approx(np.percentile(f_z, q), rel=1e-9)
     assert modes["X"]["std"] == pytest.approx(0.0, abs=1e-9 * f_x)
+    # every mode's statistics are those of its tracked column (those that
+    # never cross reuse the by-index figures: the same numbers)
+    for j, m in enumerate(doc["modes"]):
+        col = r.tracked_hz[:, j]
+        assert m["mean"] == pytest.approx(col.mean(), rel=1e-12)
+        assert m["p95"] == pytest.approx(np.percentile(col, 95), rel=1e-12)
     # uncoupled shapes: MAC 1 or 0, never ambiguous
     assert all(m["ambiguous_fraction"] == 0.0 for m in doc["modes"])
     assert doc["tracking"]["ambiguous_below"] == THRESHOLD
