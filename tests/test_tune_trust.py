@@ -272,3 +272,22 @@ def test_a_factor_grid_is_the_absolute_grid_at_the_scaled_values():
     f = rel.result.frequency_hz
     for i, want in enumerate(bounce):
         assert np.min(np.abs(f[i] - want)) < 1e-9 * want
+
+
+def test_a_kept_input_keeps_its_mounts_differences(tmp_path):
+    # The case: supports[*] would give every mount one value, and the
+    # limit (all modes above 30 Hz) cannot be met. Every kz inside [5e5, 6e5]
+    # is softer than each of the file's mounts (9e5 ... 1.4e6), so (Rayleigh,
+    # as above) each candidate's lowest mode is lower: the input is kept, with
+    # its own per-mount values, and the rewritten file is the input's.
+    lim = _file(tmp_path, "l.yaml", "limits:\n  frequency_hz: {min: 30.0}\n")
+    run = eli_vib.tune(
+        MACHINE, limits=lim, free=["supports[*].stiffness.z=5e5:6e5"], note=_quiet()
+    )
+    assert run.kept and not run.passed
+    doc = run.payload
+    assert doc["free"][0]["after"] == [1.4e6, 1.4e6, 1.2e6, 1.2e6, 9.0e5]
+    assert doc["free"][0]["after"] == doc["free"][0]["before"]
+    assert doc["worst_margin_after"] == doc["worst_margin_before"]
+    assert doc["best_found"]["worst_margin"] < doc["worst_margin_before"]
+    assert run.rewritten() == Path(MACHINE).read_text(encoding="utf-8")
