@@ -13,6 +13,11 @@ from eli_vib.analysis.random_vibration import RandomResult
 from eli_vib.report.common import fmt
 from eli_vib.report.figures import new_figure, stamp
 
+DECADES_SHOWN = 1e-8
+"""A response panel shows from this fraction of its highest PSD up (a log
+axis would otherwise reach down to the round-off of the axes that hardly
+move)."""
+
 WHAT = ("dof", "points", "supports")
 """What the response panels show."""
 
@@ -112,7 +117,11 @@ def random_figure(
                 linewidth=0.9,
             )
         ax.set_ylabel(label)
-        if not idx:
+        if idx:
+            # eight decades below the highest peak: what carries the RMS
+            top = float(np.max(result.psd[idx]))
+            ax.set_ylim(top * DECADES_SHOWN, top * 3.0)
+        else:
             ax.text(0.5, 0.5, "nothing moves", transform=ax.transAxes, ha="center")
     for ax in axes:
         ax.grid(True, which="both", linewidth=0.3)
