@@ -216,3 +216,88 @@ def test_every_output_against_a_dense_grid(config: str) -> None:
     moving = ref > 1e-20 * ref.max()
     # every output within 2e-4 in RMS^2 (measured 3.4e-5; 1e-3 is asked for)
     np.testing.assert_allclose(res.rms[moving] ** 2, ref[moving], rtol=2e-4)
+
+
+ORACLE_PLATFORM = """
+name: oracle check
+body: {mass: 800.0, radii_of_gyration: {x: 0.5, y: 0.7, z: 0.8}}
+supports:
+  - {name: A, position: [0.9, 0.6, -0.4], stiffness: {x: 8.0e4, y: 9.0e4, z: 3.0e5},
+     damping: {x: 150, y: 150, z: 600}, orientation: [0, 25, 0]}
+  - {name: B, position: [0.9, -0.6, -0.4], stiffness: {x: 8.0e4, y: 9.0e4, z: 3.0e5},
+     damping: {x: 150, y: 150, z: 600}}
+  - {name: C, position: [-1.0, 0.5, -0.45], stiffness: {x: 7.0e4, y: 7.0e4, z: 2.5e5},
+     damping: {x: 100, y: 100, z: 400}, orientation: [10, 0, 15]}
+  - {name: D, position: [-1.0, -0.5, -0.45], stiffness: {x: 7.0e4, y: 7.0e4, z: 2.5e5}}
+points:
+  head: [0.3, 0.2, 0.6]
+gravity_stiffness: false
+"""
+
+
+def test_every_output_against_a_direct_solve(tmp_path: Path) -> None:
+    """Points and supports too, against M, K, C assembled by ``tests/oracle``.
+
+    The reference: ``(K - w^2 M + i w C) r = -M e_g a_g`` (relative motion
+    under a floor acceleration) or ``= G(r_F)^T e_F`` (a force), solved
+    directly at 200,001 frequencies (0.0005 Hz apart) and integrated by
+    ``np.trapezoid``; outputs by hand: point ``G(r) q``, stroke ``R^T G(r)
+    r``, force ``(k + i w c)`` times the stroke.
+    """
+    path = tmp_path / "o.yaml"
+    path.write_text(ORACLE_PLATFORM)
+    s_z, s_x, s_f = 2e-3, 1e-3, 9.0  # (m/s^2)^2/Hz, N^2/Hz, flat 1..100 Hz
+    table = "random:\n  inputs:\n"
+    table += f"    - {{axis: Z, psd: {{table: [[1, {s_z}], [100, {s_z}]], units: m2/s4/Hz}}}}\n"
+    table += f"    - {{axis: X, psd: {{table: [[1, {s_x}], [100, {s_x}]], units: m2/s4/Hz}}}}\n"
+    table += f"    - {{force: y, at: head, psd: {{table: [[1, {s_f}], [100, {s_f}]], units: N2/Hz}}}}\n"
+    path.write_text(ORACLE_PLATFORM + table)
+    run = random_run(str(path), note=lambda _: None)
+    inertia = np.diag(800.0 * np.array([0.5, 0.7, 0.8]) ** 2)
+    pos = np.array(
+        [[0.9, 0.6, -0.4], [0.9, -0.6, -0.4], [-1.0, 0.5, -0.45], [-1.0, -0.5, -0.45]]
+    )
+    k = np.array([[8e4, 9e4, 3e5]] * 2 + [[7e4, 7e4, 2.5e5]] * 2)
+    c = np.array([[150, 150, 600]] * 2 + [[100, 100, 400], [0, 0, 0]])
+    ori = np.array([[0, 25, 0], [0, 0, 0], [10, 0, 15], [0, 0, 0]])
+    m, kk, cc = oracle.assemble(800.0, inertia, pos, k, orientations=ori, c=c)
+    head = np.array([0.3, 0.2, 0.6])
+    g_head = oracle.point_map(head)
+    f = np.linspace(1.0, 100.0, 200_001)
+    w = 2 * np.pi * f
+    ref: dict[tuple[str, ...], np.ndarray] = {}
+    inputs = [
+        (-m[:, 2], s_z, 2),  # unit floor acceleration along Z: -M e_Z
+        (-m[:, 0], s_x, 0),
+        (g_head.T @ np.array([0.0, 1.0, 0.0]), s_f, None),  # 1 N along y at head
+    ]
+    for rhs, level, axis in inputs:
+        z = (
+            kk[None]
+            - w[:, None, None] ** 2 * m[None]
+            + 1j * w[:, None, None] * cc[None]
+        )
+        rel = np.linalg.solve(z, np.broadcast_to(rhs, (f.size, 6))[..., None])[..., 0]
+        absolute = rel.copy()
+        if axis is not None:  # floor displacement of a unit acceleration
+            absolute[:, axis] += -1.0 / w**2
+        acc = -(w**2)[:, None] * absolute
+        series = {("relative_displacement", "Z"): rel[:, 2]}
+        series[("absolute_acceleration", "phi_y")] = acc[:, 4]
+        series[("points", "head", "absolute_acceleration", "y")] = (acc @ g_head.T)[
+            :, 1
+        ]
+        series[("points", "head", "relative_displacement", "x")] = (rel @ g_head.T)[
+            :, 0
+        ]
+        for i, name in enumerate("ABCD"):
+            stroke = rel @ (oracle.support_axes(ori[i]).T @ oracle.point_map(pos[i])).T
+            series[("supports", name, "deformation", "z")] = stroke[:, 2]
+            force = stroke * (k[i] + 1j * w[:, None] * c[i])
+            series[("supports", name, "force", "x")] = force[:, 0]
+        for key, h in series.items():
+            ref[key] = ref.get(key, 0.0) + np.trapezoid(np.abs(h) ** 2 * level, f)
+    for key, want in ref.items():
+        got = run.result.rms[run.result.paths.index(key)] ** 2
+        # the rule's 6e-5 (the reference's own error is ~1e-7)
+        assert got == pytest.approx(want, rel=2e-4), key
