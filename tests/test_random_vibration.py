@@ -191,9 +191,10 @@ def test_rms_matches_simulate_of_a_long_record(tmp_path: Path) -> None:
 def test_every_output_against_a_dense_grid(config: str) -> None:
     """All series of a platform with dampers (complex modes) or stiffness tables.
 
-    The reference integrates the same transfer functions on 400,001 evenly
-    spaced points (0.00025 Hz, over 100 per half-power width of the lightest
-    mode), so the comparison tests the grid, not the model.
+    The reference integrates the same transfer functions on 100,001 evenly
+    spaced points (0.001 Hz, some 80 per half-power half-width of the
+    lightest pole, 0.08 Hz: its own error ~ 1e-5), so the comparison tests
+    the grid, not the model.
     """
     from eli_vib.analysis.random_vibration import _transfer, random_response
     from eli_vib.api import load
@@ -208,7 +209,7 @@ def test_every_output_against_a_dense_grid(config: str) -> None:
     res = random_response(design, [s_in, s_x])
     mr = modal(design).result
     model = mr.response_model
-    f = np.linspace(2.0, 102.0, 400_001)
+    f = np.linspace(2.0, 102.0, 100_001)
     ref = np.zeros(len(res.paths))
     for one in (s_in, s_x):
         h, _ = _transfer(design, model, one, f, float(design.damping.eta or 0.0))
