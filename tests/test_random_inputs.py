@@ -325,3 +325,9 @@ def test_ground_band_velocity_of_a_psd(tmp_path: Path) -> None:
     narrow = SimpleNamespace(file=None, table=[[10, 1e-6], [11, 1e-6]], units="g2/Hz")
     with pytest.raises(FieldError, match="spans no whole one-third-octave band"):
         ground_band_velocity(narrow, tmp_path, ("psd",))
+
+
+def test_undamped_platform_is_refused(tmp_path: Path) -> None:
+    plat = write(tmp_path, "p.yaml", BASE.replace(f"damping: {{ratio: {ZETA}}}\n", ""))
+    with pytest.raises(UsageError, match=r"no damping acts on modes 1 \(.*unbounded"):
+        random_run(plat, psd=[[[1.0, 1e-6], [10.0, 1e-6]]], psd_units=["g2/Hz"])

@@ -228,7 +228,7 @@ def random_response(
     if undamped:
         raise ValueError(
             f"no damping acts on mode{'s' if len(undamped) > 1 else ''} "
-            f"{', '.join(undamped)}: its random response is unbounded; give damping"
+            f"{', '.join(undamped)}: the random response is unbounded; give damping"
         )
     duration = DEFAULT_DURATION_S if duration_s is None else float(duration_s)
     f_lo = min(float(i.frequency_hz[0]) for i in inputs)
