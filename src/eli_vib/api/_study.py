@@ -12,12 +12,15 @@ import numpy as np
 from eli_vib.analysis.distributed import client, evaluate_on, scheduler_address
 from eli_vib.analysis.modal import analyse
 from eli_vib.analysis.study import (
+    CHUNK,
     StudyResult,
     ToleranceSummary,
     add_checks,
     case_system,
     column_names,
     evaluate,
+    evaluate_chunk,
+    merge,
     summarise,
 )
 from eli_vib.analysis.tracking import THRESHOLD, Tracker
@@ -224,7 +227,7 @@ def study(
     _refuse_unchecked_seismic(job, limits)
     guard((file_of(source), *job.inputs))
     refuse_size(_output_bytes(job, fmt), max_output, fmt, _fewer(job))
-    tracker, why_not = _tracker(job, by_index, scheduler, workers)
+    tracker, why_not = _tracker(job, by_index)
     result = _evaluate(job, scheduler, workers, progress, tracker)
     warnings = [why_not] if why_not else []
     warnings += _full_checks(job, result)
@@ -240,21 +243,17 @@ def study(
     )
 
 
-def _tracker(
-    job: StudyJob, by_index: bool, scheduler: str | None, workers: int | None
-) -> tuple[Tracker | None, str]:
+def _tracker(job: StudyJob, by_index: bool) -> tuple[Tracker | None, str]:
     """The base design's modes a study tracks, or None and why not.
 
-    (A study one design at a time or on a cluster is by mode index: a
-    tolerance study says so in a warning.)
+    (A study one design at a time is by mode index: a tolerance study says
+    so in a warning.)
     """
-    if by_index or (not job.tolerance and (job.per_design or scheduler or workers)):
+    if by_index or (not job.tolerance and job.per_design):
         return None, ""  # a grid lists each case: by index there, no warning
     why = ""
     if job.per_design:
         why = f"the cases are analysed one design at a time ({job.per_design})"
-    elif scheduler is not None or workers is not None:
-        why = "on a Dask cluster the chunks do not track the modes yet"
     if why:
         return None, (
             f"warning: the statistics are by mode index, the modes not tracked: {why}"
@@ -343,6 +342,8 @@ def _evaluate(
             )
         try:
             with client(scheduler, workers) as c:
+                if tracker is not None:
+                    return _tracked_on(c, job, tracker, bar, run)
                 return evaluate_on(
                     c, job.base, job.params, job.values, progress=bar, **run
                 )
@@ -350,6 +351,43 @@ def _evaluate(
             raise UsageError(str(exc)) from None
         except OSError as exc:  # no scheduler there
             raise UsageError(f"--scheduler {scheduler}: {exc}") from None
+
+
+def _tracked_on(
+    dask_client: Any, job: StudyJob, tracker: Tracker, bar: Any, run: dict[str, Any]
+) -> StudyResult:
+    """``analysis.distributed.evaluate_on`` with the modes tracked in each chunk.
+
+    (The same chunks and merge: the result equals the in-process one.)
+    """
+    v = np.asarray(job.values, dtype=float)
+    starts = list(range(0, v.shape[0], CHUNK))
+    shared = dask_client.scatter(job.base, broadcast=True)
+    futures = [
+        dask_client.submit(
+            evaluate_chunk,
+            shared,
+            list(job.params),
+            v[s : s + CHUNK],
+            run["verdicts"],
+            run["needs_shapes"],
+            run["screen"],
+            track=tracker,
+            pure=False,
+        )
+        for s in starts
+    ]
+    result = merge(
+        job.params,
+        v,
+        starts,
+        (f.result() for f in futures),
+        keep=run["keep"],
+        progress=bar,
+        checked=run["verdicts"] is not None,
+    )
+    result.mode_labels = tracker.labels
+    return result
 
 
 def _each_design(
