@@ -168,9 +168,8 @@ def _folded_scan(acc: FloatArray, f: Filters, y: ComplexArray, block: int) -> No
     """Eq. (3) by blocks into ``y`` (rows, n - 1): ``eta_1 .. eta_{n-1}``."""
     rows, steps = y.shape
     log_mu = np.log(f.pole)[:, None]
-    j = np.arange(block)
-    power = np.exp(log_mu * j)  # mu^j
-    inverse = np.exp(-log_mu * j)  # mu^-j
+    power = _powers(log_mu, block)  # mu^j
+    inverse = _powers(-log_mu, block)  # mu^-j
     w_prev = f.b_prev[:, None] * inverse
     w_next = f.b_next[:, None] * inverse
     tmp = np.empty((rows, block), dtype=complex)
@@ -182,10 +181,28 @@ def _folded_scan(acc: FloatArray, f: Filters, y: ComplexArray, block: int) -> No
         np.multiply(w_prev[:, :m], acc[s : s + m], out=t)
         np.multiply(w_next[:, :m], acc[s + 1 : s + m + 1], out=t2)
         t += t2
+        t[:, 0] += f.pole * carry  # mu eta_s, carried through the sum
         np.cumsum(t, axis=1, out=t)
-        t += (f.pole * carry)[:, None]
         np.multiply(power[:, :m], t, out=y[:, s : s + m])
         carry = y[:, s + m - 1]
+
+
+POWER_SPLIT = 16
+"""``mu^j = mu^(16 a) mu^b``: :func:`_powers` takes ``exp`` of ``16 + j / 16``
+values per row, not ``j`` (a complex ``exp`` costs as much as a block's scan)."""
+
+
+def _powers(log_mu: ComplexArray, block: int) -> ComplexArray:
+    """``exp(log_mu j)`` for ``j < block`` (rows, block), as products of two.
+
+    ``exp(log_mu (16 a + b)) = exp(16 a log_mu) exp(b log_mu)``: one rounding
+    more than ``exp`` of each (a relative 1e-16), for ``16 + block / 16``
+    exponentials per row instead of ``block``.
+    """
+    lo = np.exp(log_mu * np.arange(POWER_SPLIT))
+    hi = np.exp(log_mu * (POWER_SPLIT * np.arange(-(-block // POWER_SPLIT))))
+    rows = log_mu.shape[0]
+    return (hi[:, :, None] * lo[:, None, :]).reshape(rows, -1)[:, :block]
 
 
 def histories(
@@ -218,11 +235,11 @@ def row_peaks(acc: FloatArray, f: Filters, between: bool, after: bool) -> FloatA
     powers = [np.ones_like(lam), lam, lam * lam]
     out = np.empty((lam.size, 3))
     with np.errstate(over="ignore", invalid="ignore"):
-        xs, peaks, nears = _histories_and_peaks(eta, lam)
+        peaks, nears = _histories_and_peaks(eta, lam)
         for q in range(3):
             peak, near = peaks[q], nears[q]
             if between and acc.size > 1:
-                found = _between_samples(acc, f, eta, xs, q, peak, near)
+                found = _between_samples(acc, f, eta, q, peak, near)
                 peak = np.maximum(peak, found)
             if after:
                 peak = np.maximum(peak, _after_record(eta[:, -1], lam, powers[q]))
@@ -237,30 +254,33 @@ histories of so many rows stay in a core's cache for their peaks [-]."""
 
 def _histories_and_peaks(
     eta: ComplexArray, lam: ComplexArray
-) -> tuple[list[FloatArray], FloatArray, list[tuple[np.ndarray, np.ndarray]]]:
+) -> tuple[FloatArray, list[tuple[np.ndarray, np.ndarray]]]:
     """:func:`histories` and, for each, :func:`_sample_peaks`, a few rows at a time.
 
-    Returns ``X_0, X_1, X_2`` (each (n_rows, n)), their peaks (3, n_rows) and
-    near samples (rows, sample index, in row then sample order): each row's
-    values are those of the whole-array calls, the rows' histories read back
-    for their peaks while still in cache.
+    Returns the peaks of ``X_0, X_1, X_2`` (3, n_rows) and their near
+    samples (rows, sample index, in row then sample order): each row's
+    values are those of the whole-array calls. The histories of a few rows
+    at a time are written into one buffer that stays in a core's cache and
+    read back for their peaks; none is kept (the search between samples
+    takes its few values from ``eta``).
     """
     rows, n = eta.shape
-    xs = np.empty((3, rows, n))
     peaks = np.empty((3, rows))
     parts: list[list[tuple[np.ndarray, np.ndarray]]] = [[], [], []]
     step = max(1, SUB_ELEMENTS // max(1, n))
+    buffer = np.empty((3, min(step, rows), n))
     for r0 in range(0, rows, step):
         r1 = min(rows, r0 + step)
-        histories(eta[r0:r1], lam[r0:r1], out=xs[:, r0:r1])
+        xs = buffer[:, : r1 - r0]
+        histories(eta[r0:r1], lam[r0:r1], out=xs)
         for q in range(3):
-            peaks[q, r0:r1], (r, k) = _sample_peaks(xs[q, r0:r1], CANDIDATE_FLOOR)
+            peaks[q, r0:r1], (r, k) = _sample_peaks(xs[q], CANDIDATE_FLOOR)
             parts[q].append((r + r0, k))
     nears = [
         (np.concatenate([r for r, _ in p]), np.concatenate([k for _, k in p]))
         for p in parts
     ]
-    return list(xs), peaks, nears
+    return peaks, nears
 
 
 def _sample_peaks(
@@ -307,14 +327,15 @@ def _between_samples(
     acc: FloatArray,
     f: Filters,
     eta: ComplexArray,
-    xs: list[FloatArray],
     q: int,
     at_samples: FloatArray,
     near: tuple[np.ndarray, np.ndarray],
 ) -> FloatArray:
     """Largest ``|x|`` at the extrema of ``x = 2 Re(lambda^q eta)`` between samples.
 
-    ``xs`` holds ``X_0, X_1, X_2`` (``u, u', u'' + a_g``). The derivative
+    ``x`` and ``X_{q+1} = 2 Re(lambda^{q+1} eta)`` are read from ``eta``
+    at the few samples needed (``X_0, X_1, X_2`` are ``u, u', u'' + a_g``).
+    The derivative
     ``x' = X_{q+1} + 2 Re(lambda^q beta) a_g`` is known at the samples;
     where it changes sign within a step next to a sample above
     :data:`CANDIDATE_FLOOR` of the samples' peak, ``x`` has an extremum
@@ -328,9 +349,8 @@ def _between_samples(
     Hermite estimate puts within :data:`CANDIDATE_MARGIN` of the samples'
     peak are evaluated.
     """
-    x = xs[q]
     out = np.zeros(len(f.lam))
-    n = x.shape[1]
+    n = eta.shape[1]
     rows, k = near
     # the steps on both sides of each such sample, each step once: the step
     # before a sample is the step after the sample before it, when that one
@@ -344,21 +364,19 @@ def _between_samples(
     lam = f.lam
     c = lam**q
     gain = 2.0 * (c * f.beta).real  # 0 for u (beta is imaginary)
+    cr, cn = c[rows], (c * lam)[rows]
+    e0, e1 = eta[rows, k], eta[rows, k + 1]
 
-    def slope_at(j: np.ndarray) -> FloatArray:
-        if q < 2:
-            nxt = xs[q + 1][rows, j]
-        else:  # X_3 = -2 zeta omega X_2 - omega^2 X_1
-            lr = lam[rows]
-            nxt = 2.0 * lr.real * xs[2][rows, j] - np.abs(lr) ** 2 * xs[1][rows, j]
-        return np.asarray(nxt + gain[rows] * acc[j])
+    def slope_at(e: ComplexArray, j: np.ndarray) -> FloatArray:
+        return np.asarray(2.0 * (cn * e).real + gain[rows] * acc[j])
 
-    dd0, dd1 = slope_at(k), slope_at(k + 1)
+    dd0, dd1 = slope_at(e0, k), slope_at(e1, k + 1)
     cross = np.signbit(dd0) != np.signbit(dd1)
     rows, k, dd0, dd1 = rows[cross], k[cross], dd0[cross], dd1[cross]
     if rows.size == 0:
         return out
-    x0, x1 = x[rows, k], x[rows, k + 1]
+    cr, e0, e1 = cr[cross], e0[cross], e1[cross]
+    x0, x1 = 2.0 * (cr * e0).real, 2.0 * (cr * e1).real
     with np.errstate(divide="ignore", invalid="ignore"):
         s = _unit(dd0 / (dd0 - dd1))
     h = f.h[rows]
@@ -375,11 +393,11 @@ def _between_samples(
     if rows.size == 0:
         return out
     sub = f.take(rows)
-    cr, g = c[rows], gain[rows]
+    cr, g, e0 = cr[keep], gain[rows], e0[keep]
     a0, a1 = acc[k], acc[k + 1]
     best = np.zeros(rows.size)
     for _ in range(2):
-        e, a_s = _state_within(sub, eta[rows, k], a0, a1, s)
+        e, a_s = _state_within(sub, e0, a0, a1, s)
         best = np.maximum(best, np.abs(2.0 * (cr * e).real))
         slope = 2.0 * (cr * sub.lam * e).real + g * a_s
         # Newton on x' = 0, with the step's secant of x' for x''
