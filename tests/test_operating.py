@@ -138,14 +138,14 @@ def test_frequency_hz_of_an_excitation_gives_rows_in_a_sweep(tmp_path):
     assert entry["response"]["Z"]["amplitude"] == pytest.approx(abs(z), rel=1e-10)
     table = run.to_table(color=False)
     assert "At the excitations' operating frequencies" in table
-    assert "25 Hz" in table and f"{abs(z):.4g}" in table
+    assert "  25  " in table and f"{abs(z):.4g}" in table
 
 
 def test_at_rpm_and_the_speed(tmp_path):
     run = sweep(write(tmp_path, platform()), force="Fz", at_rpm=[1500], note=quiet)
     (entry,) = json.loads(run.to_json())["operating"]
     assert entry["frequency_hz"] == 25.0 and entry["speed_rpm"] == 1500.0
-    assert "25 Hz (1500 rpm)" in run.to_table(color=False)
+    assert "25 (1500 rpm)" in run.to_table(color=False)
     csv_rows = run.to_csv().splitlines()
     assert csv_rows[0].startswith("frequency_hz,speed_rpm,X_amplitude [m]")
     assert csv_rows[1].startswith("25,1500,")

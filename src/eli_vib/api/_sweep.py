@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, overload
 
 from eli_vib.analysis.modal import analyse
-from eli_vib.analysis.sweep import OperatingResult, SweepResult, operating
+from eli_vib.analysis.sweep import SweepResult
 from eli_vib.analysis.sweep import sweep as sweep_analysis
 from eli_vib.api._common import (
     Guard,
@@ -24,7 +23,7 @@ from eli_vib.api._common import (
     warn,
 )
 from eli_vib.api._modal import load
-from eli_vib.config.bounds import MAX_FREQUENCY_HZ
+from eli_vib.api._operating import OperatingRun, operating_hz, operating_run
 from eli_vib.config.build import SweepOptions, sweep_drives, sweep_grid
 from eli_vib.design import Design, Drive
 from eli_vib.errors import UsageError
@@ -32,11 +31,6 @@ from eli_vib.physics.unbalance import speed_range
 from eli_vib.report import figures
 from eli_vib.report import sweep as report
 from eli_vib.report.common import to_json
-from eli_vib.report.operating import (
-    operating_csv,
-    operating_document,
-    operating_table,
-)
 
 
 @dataclass
@@ -119,68 +113,6 @@ class SweepRun:
         """
         figures.plot_format(path)  # a bad suffix before anything is drawn
         figures.save(self.figure(what, phase), path)
-
-
-@dataclass
-class OperatingRun:
-    """The result of :func:`sweep` with ``at_hz`` or ``at_rpm``."""
-
-    design: Design
-    """The platform."""
-    result: OperatingResult
-    """The complex response, points and supports at each frequency."""
-    inputs: tuple[str | None, ...]
-    """The files read (an output must not replace them)."""
-
-    @property
-    def source(self) -> str:
-        """Where the design came from."""
-        return self.design.source
-
-    def to_json(self) -> str:
-        """The JSON document: ``operating: [{frequency_hz, response, ...}]``."""
-        return to_json(operating_document(self.result, self.source))
-
-    def to_csv(self) -> str:
-        """One row per frequency: each DOF's amplitude and phase."""
-        return operating_csv(self.result)
-
-    def to_table(self, color: bool | None = None) -> str:
-        """The tables: each DOF, point and support at each frequency."""
-        name = self.design.system.name
-        return operating_table(self.result, self.source, name, color=color)
-
-    def plot(self, path: str | Path, what: str = "dof", phase: bool = False) -> None:
-        """Refused: a picture needs a frequency range."""
-        raise UsageError(
-            "--plot draws a sweep over a range: drop --at-hz/--at-rpm (a sweep's "
-            "table and picture mark the excitations' frequency_hz)"
-        )
-
-
-MAX_OPERATING = 10_000
-"""At most this many operating frequencies in one run."""
-
-
-def _operating_hz(
-    at_hz: Sequence[float] | None, at_rpm: Sequence[float] | None
-) -> list[float]:
-    """The frequencies [Hz] of ``--at-hz`` or ``--at-rpm`` (checked)."""
-    if at_hz is not None and at_rpm is not None:
-        raise UsageError("give one of --at-hz and --at-rpm")
-    flag, values, scale = (
-        ("--at-hz", at_hz, 1.0) if at_hz is not None else ("--at-rpm", at_rpm, 60.0)
-    )
-    assert values is not None
-    values = list(values)
-    if not 1 <= len(values) <= MAX_OPERATING:
-        raise UsageError(f"{flag}: give 1 to {MAX_OPERATING} values")
-    for v in values:
-        f = float(v) / scale
-        if not (math.isfinite(f) and 0 < f <= MAX_FREQUENCY_HZ):
-            top = MAX_FREQUENCY_HZ * scale
-            raise UsageError(f"{flag}: each value must be > 0 and <= {top:g} (got {v})")
-    return [float(v) / scale for v in values]
 
 
 def _refuse_one_frequency(
@@ -334,9 +266,9 @@ def sweep(
             raise UsageError(
                 "--at-hz/--at-rpm give the frequencies: drop --from/--to/--points"
             )
-        at_list = _operating_hz(at_hz, at_rpm)
+        at_list = operating_hz(at_hz, at_rpm)
         sweep_grid(opt)  # the excitation flags, checked before the file is read
-        return _operating_run(source, opt, at_list, at_rpm is not None, guard, note)
+        return operating_run(source, opt, at_list, at_rpm is not None, guard, note)
     grid = sweep_grid(opt)
     if max_output is not None:
         parse_size(max_output)  # a bad size is refused before the file is read
@@ -361,23 +293,3 @@ def sweep(
     tell(note, result.warnings)
     labels = tuple(modes.modes.labels)
     return SweepRun(design, result, inputs, supports, mode_labels=labels)
-
-
-def _operating_run(
-    source: Source,
-    opt: SweepOptions,
-    at_hz: list[float],
-    from_rpm: bool,
-    guard: Guard,
-    note: Note,
-) -> OperatingRun:
-    """``sweep --at-hz``: the response at the given frequencies only."""
-    design = load(source, note=note)
-    inputs = (file_of(source),)
-    guard(inputs)
-    drives = sweep_drives(design, opt, note=note)
-    modes = analyse(design.system, design.damping)
-    refuse_unstable(modes, "steady harmonic")
-    result = operating(design, drives, at_hz, modes, from_rpm=from_rpm)
-    tell(note, result.warnings)
-    return OperatingRun(design, result, inputs)

@@ -6,18 +6,18 @@ a table of its report when the file's excitations give a ``frequency_hz``.
 
 from __future__ import annotations
 
-import csv
-import io
+import sys
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from eli_vib import AXES, DOF_NAMES, __version__
-from eli_vib.analysis.sweep import OperatingResult, SweepResult
-from eli_vib.physics.unbalance import split
-from eli_vib.report.common import fmt, heading, jsonable, render
+from eli_vib.analysis.operating import OperatingResult
+from eli_vib.report.common import fmt, jsonable, render
 from eli_vib.report.drives import drive_payload, drive_text
+from eli_vib.report.plain import PIPE_WIDTH, Part, Table, Unwrapped, draw, plain
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -86,187 +86,159 @@ def operating_document(result: OperatingResult, source: str) -> dict[str, Any]:
     }
 
 
+def _number(v: Any) -> str:
+    """A CSV cell: ten significant digits, ``inf``, or empty for none."""
+    if v is None:
+        return ""
+    return "inf" if v == "inf" else f"{v:.10g}"
+
+
 def operating_csv(result: OperatingResult) -> str:
     """One row per frequency: ``frequency_hz``, ``X_amplitude [m]``, ``X_phase_deg``."""
     header = ["frequency_hz"]
-    if result.speed_rpm is not None:
+    rpm = result.speed_rpm
+    if rpm is not None:
         header.append("speed_rpm")
     for i, n in enumerate(DOF_NAMES):
         header += [f"{n}_amplitude [{'m' if i < 3 else 'rad'}]", f"{n}_phase_deg"]
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(header)
+    lines = [",".join(header)]
     for k, f in enumerate(result.frequency_hz):
-        row = [f"{f:.10g}"]
-        if result.speed_rpm is not None:
-            row.append(f"{result.speed_rpm[k]:.10g}")
+        row = [_number(float(f))] + ([] if rpm is None else [_number(float(rpm[k]))])
         for i in range(6):
             p = _phasor(complex(result.response[k, i]))
-            row += ["inf" if p["amplitude"] == "inf" else f"{p['amplitude']:.10g}"]
-            row += ["" if p["phase_deg"] is None else f"{p['phase_deg']:.10g}"]
-        w.writerow(row)
-    return buf.getvalue()
+            row += [_number(p["amplitude"]), _number(p["phase_deg"])]
+        lines.append(",".join(row))
+    return "\n".join(lines) + "\n"
 
 
-def _cell(z: complex) -> str:
-    """``1.234e-05 ∠ -37.2°`` (amplitude and phase of a complex amplitude)."""
+def _amp(z: complex) -> str:
+    """The amplitude of a complex amplitude (``inf`` unbounded)."""
     amp = abs(z)
-    if not np.isfinite(amp):
-        return "inf"
-    if amp == 0:
-        return "0"
-    return f"{fmt(amp)} ∠ {float(np.degrees(np.angle(z))):.1f}°"
+    return "inf" if not np.isfinite(amp) else fmt(amp)
+
+
+def _phase(z: complex) -> str:
+    """Its phase [deg], one decimal (``-`` where there is none)."""
+    if not np.isfinite(abs(z)) or z == 0:
+        return "-"
+    return f"{float(np.degrees(np.angle(z))):.1f}"
 
 
 def _where(result: OperatingResult, k: int) -> str:
-    """``25 Hz`` or ``25 Hz (1500 rpm)``."""
-    f = f"{result.frequency_hz[k]:.6g} Hz"
+    """``25`` or ``25 (1500 rpm)``: the frequency [Hz] of row ``k``."""
+    f = f"{result.frequency_hz[k]:.6g}"
     rpm = result.speed_rpm
     return f if rpm is None else f"{f} ({rpm[k]:.6g} rpm)"
 
 
-def dof_table(result: OperatingResult, title: str) -> Any:
+def dof_table(result: OperatingResult, title: str) -> Table:
     """Each moving DOF's complex amplitude at each frequency, one row each."""
-    from rich import box  # deferred with rich (see report.common.render)
-    from rich.table import Table
-
     moving = [i for i in range(6) if np.any(np.abs(result.response[:, i]) > 0)]
-    table = Table(box=box.SIMPLE_HEAD, title=title, title_justify="left")
-    for col, just in (("f", "left"), ("DOF", "left"), ("amplitude", "right")):
-        table.add_column(col, justify=just)  # type: ignore[arg-type]
-    table.add_column("phase [°]", justify="right")
+    rows = []
     for k in range(len(result.frequency_hz)):
         for i in moving:
             z = complex(result.response[k, i])
-            p = _phasor(z)
             unit = "m" if i < 3 else "rad"
-            phase = "—" if p["phase_deg"] is None else f"{p['phase_deg']:.1f}"
-            table.add_row(
-                _where(result, k), DOF_NAMES[i], f"{fmt(abs(z))} {unit}", phase
+            rows.append(
+                [_where(result, k), DOF_NAMES[i], f"{_amp(z)} {unit}", _phase(z)]
             )
-    return table
-
-
-RUNUP_ROWS = 13
-"""Speeds in the run-up table (evenly spaced in rpm, the nearest grid point)."""
-
-
-def runup_table(result: SweepResult) -> Any:
-    """Response and support forces against shaft speed (a run-up).
-
-    One row per speed: the unbalance force ``U omega^2``, each moving
-    translation of the CM, and the largest support force (any support, any
-    own axis) with its support.
-    """
-    from rich import box
-    from rich.table import Table
-
-    rpm = result.speed_rpm
-    assert rpm is not None
-    want = np.linspace(rpm[0], rpm[-1], RUNUP_ROWS)
-    rows = sorted({int(np.argmin(np.abs(rpm - w))) for w in want})
-    omega = 2 * np.pi * result.frequency_hz[rows]
-    rotating = split(result.drives)[1]
-    u_total = abs(sum(d.amplitude for d in rotating if d.index == rotating[0].index))
-    table = Table(
-        box=box.SIMPLE_HEAD,
-        title="Run-up: response and support forces against speed",
-        title_justify="left",
+    cols = [("f [Hz]", "left"), ("DOF", "left"), ("amplitude", "right")]
+    return Table(
+        title,
+        [*((c, j, False) for c, j in cols), ("phase [deg]", "right", False)],
+        rows,
     )
-    for col in ("speed [rpm]", "f [Hz]", "unbalance force [N]"):
-        table.add_column(col, justify="right")
-    moving = [i for i in range(3) if np.any(np.abs(result.response[:, i]) > 0)]
-    for i in moving:
-        table.add_column(f"{DOF_NAMES[i]} [m]", justify="right")
-    table.add_column("largest support force [N]", justify="right")
-    assert result.supports is not None
-    names = list(result.supports)
-    forces = np.stack(
-        [np.abs(result.supports[n]["force"][rows]) for n in names]
-    )  # (n_support, n_rows, 3)
-    top = forces.max(axis=2)
-    for k, row in enumerate(rows):
-        s = int(np.argmax(top[:, k]))
-        table.add_row(
-            f"{rpm[row]:.6g}",
-            f"{result.frequency_hz[row]:.5g}",
-            fmt(u_total * omega[k] ** 2),
-            *(fmt(abs(result.response[row, i])) for i in moving),
-            f"{fmt(top[s, k])} ({names[s]})",
-        )
-    return table
 
 
-def point_table(result: OperatingResult) -> Any:
+def point_table(result: OperatingResult) -> Table:
     """Each point's displacement (amplitude, phase), velocity and acceleration."""
-    from rich import box
-    from rich.table import Table
-
-    table = Table(
-        box=box.SIMPLE_HEAD, title="Points (amplitude ∠ phase)", title_justify="left"
-    )
-    for col in ("f", "point", "axis"):
-        table.add_column(col)
-    for col in ("displacement [m]", "velocity [m/s]", "acceleration [m/s²]"):
-        table.add_column(col, justify="right")
+    rows = []
     for k in range(len(result.frequency_hz)):
         for name, m in result.points.items():
             u, v, a = (m[q][k] for q in ("displacement", "velocity", "acceleration"))
             for j, ax in enumerate(AXES):
                 if abs(u[j]) > 0:
-                    row = (_cell(u[j]), _cell(v[j]), _cell(a[j]))
-                    table.add_row(_where(result, k), name, ax, *row)
-    return table
+                    cells = [_amp(u[j]), _phase(u[j]), _amp(v[j]), _amp(a[j])]
+                    rows.append([_where(result, k), name, ax, *cells])
+    left = [(c, "left", False) for c in ("f [Hz]", "point", "axis")]
+    right = [
+        (c, "right", False)
+        for c in (
+            "displacement [m]",
+            "phase [deg]",
+            "velocity [m/s]",
+            "acceleration [m/s²]",
+        )
+    ]
+    title = "Points (velocity and acceleration lead the displacement by 90, 180 deg)"
+    return Table(title, left + right, rows)
 
 
-def support_table(result: OperatingResult) -> Any:
+def support_table(result: OperatingResult) -> Table:
     """Each support's stroke and force into the floor (own axes)."""
-    from rich import box
-    from rich.table import Table
-
-    table = Table(
-        box=box.SIMPLE_HEAD,
-        title="Supports (own axes; amplitude ∠ phase)",
-        title_justify="left",
-    )
-    for col in ("f", "support", "axis"):
-        table.add_column(col)
-    for col in ("stroke [m]", "force to floor [N]"):
-        table.add_column(col, justify="right")
+    rows = []
     for k in range(len(result.frequency_hz)):
         for name, v in result.supports.items():
             s, f = v["deformation"][k], v["force"][k]
             for j, ax in enumerate(AXES):
                 if abs(s[j]) > 0:
-                    table.add_row(_where(result, k), name, ax, _cell(s[j]), _cell(f[j]))
-    return table
+                    cells = [_amp(s[j]), _phase(s[j]), _amp(f[j]), _phase(f[j])]
+                    rows.append([_where(result, k), name, ax, *cells])
+    left = [(c, "left", False) for c in ("f [Hz]", "support", "axis")]
+    right = [
+        (c, "right", False)
+        for c in ("stroke [m]", "phase [deg]", "force to floor [N]", "phase [deg]")
+    ]
+    return Table("Supports (own axes)", left + right, rows)
 
 
-def print_operating(console: Console, result: OperatingResult, title: str) -> None:
+def operating_parts(result: OperatingResult, title: str) -> list[Part]:
     """The DOF, point and support tables of ``result``."""
-    console.print(dof_table(result, title))
+    parts: list[Part] = [dof_table(result, title)]
     if result.points:
-        console.print(point_table(result))
-    console.print(support_table(result))
+        parts.append(point_table(result))
+    parts.append(support_table(result))
+    return parts
+
+
+def print_parts(console: Console, parts: Sequence[Part]) -> None:
+    """Draw ``parts`` with rich (a report that rich draws anyway: the sweep's)."""
+    from rich import box  # deferred with rich (see report.common.render)
+    from rich.table import Table as RichTable
+
+    for part in parts:
+        if not isinstance(part, Table):
+            console.print(part if isinstance(part, str) else part.text)
+            continue
+        table = RichTable(box=box.SIMPLE_HEAD, title=part.title, title_justify="left")
+        for header, justify, no_wrap in part.columns:
+            table.add_column(header, justify=justify, no_wrap=no_wrap)  # type: ignore[arg-type]
+        for row in part.rows:
+            table.add_row(*row)
+        console.print(table)
 
 
 def operating_table(
     result: OperatingResult, source: str, name: str | None, *, color: bool | None = None
 ) -> str:
-    """Human-readable report of ``eli-vib sweep --at-hz``."""
+    """Human-readable report of ``eli-vib sweep --at-hz``.
 
-    def draw(console: Console) -> None:
-        heading(console, name or Path(source).stem, source)
-        console.print(
-            "excitation: " + "; ".join(drive_text(d) for d in result.drives),
-            soft_wrap=True,
-        )
-        console.print(
-            "harmonic convention: x(t) = Re(X e^{iωt}); a phase is a lead over "
-            "the excitation"
-        )
-        n = len(result.frequency_hz)
-        title = f"Response at {n} operating frequenc{'y' if n == 1 else 'ies'}"
-        print_operating(console, result, title + " (amplitude ∠ phase)")
-
-    return render(draw, color=color)
+    Off a terminal laid out by :mod:`eli_vib.report.plain` (as rich lays it
+    out, without importing rich); on a terminal, rich draws it.
+    """
+    title = name or Path(source).stem
+    n = len(result.frequency_hz)
+    parts: list[Part] = [
+        Unwrapped("excitation: " + "; ".join(drive_text(d) for d in result.drives)),
+        "harmonic convention: x(t) = Re(X exp(i ω t)); a phase is a lead over the "
+        "excitation",
+        *operating_parts(
+            result, f"Response at {n} operating frequenc{'y' if n == 1 else 'ies'}"
+        ),
+    ]
+    tty = sys.stdout.isatty() if color is None else color
+    if not tty:
+        text = plain(title, source, parts, PIPE_WIDTH)
+        if text is not None:
+            return text
+    return render(lambda console: draw(console, title, source, parts), color=color)

@@ -14,6 +14,7 @@ import numpy as np
 from eli_vib import AXES, DOF_NAMES, __version__
 from eli_vib.analysis.sweep import SweepResult
 from eli_vib.physics.peaks import Peak
+from eli_vib.physics.unbalance import split
 from eli_vib.report.common import (
     SUMMARY_ROWS,
     fmt,
@@ -28,7 +29,7 @@ from eli_vib.report.drives import (
     drive_text,
     transfer_unit,
 )
-from eli_vib.report.operating import operating_entries, print_operating, runup_table
+from eli_vib.report.operating import operating_entries, operating_parts, print_parts
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -420,6 +421,56 @@ def _support_table(result: SweepResult) -> Any:
     return sup
 
 
+RUNUP_ROWS = 13
+"""Speeds in the run-up table (evenly spaced in rpm, the nearest grid point)."""
+
+
+def runup_table(result: SweepResult) -> Any:
+    """Response and support forces against shaft speed (a run-up).
+
+    One row per speed: the unbalance force ``U omega^2``, each moving
+    translation of the CM, and the largest support force (any support, any
+    own axis) with its support.
+    """
+    from rich import box
+    from rich.table import Table
+
+    rpm = result.speed_rpm
+    assert rpm is not None
+    want = np.linspace(rpm[0], rpm[-1], RUNUP_ROWS)
+    rows = sorted({int(np.argmin(np.abs(rpm - w))) for w in want})
+    omega = 2 * np.pi * result.frequency_hz[rows]
+    rotating = split(result.drives)[1]
+    u_total = abs(sum(d.amplitude for d in rotating if d.index == rotating[0].index))
+    table = Table(
+        box=box.SIMPLE_HEAD,
+        title="Run-up: response and support forces against speed",
+        title_justify="left",
+    )
+    for col in ("speed [rpm]", "f [Hz]", "unbalance force [N]"):
+        table.add_column(col, justify="right")
+    moving = [i for i in range(3) if np.any(np.abs(result.response[:, i]) > 0)]
+    for i in moving:
+        table.add_column(f"{DOF_NAMES[i]} [m]", justify="right")
+    table.add_column("largest support force [N]", justify="right")
+    assert result.supports is not None
+    names = list(result.supports)
+    forces = np.stack(
+        [np.abs(result.supports[n]["force"][rows]) for n in names]
+    )  # (n_support, n_rows, 3)
+    top = forces.max(axis=2)
+    for k, row in enumerate(rows):
+        s = int(np.argmax(top[:, k]))
+        table.add_row(
+            f"{rpm[row]:.6g}",
+            f"{result.frequency_hz[row]:.5g}",
+            fmt(u_total * omega[k] ** 2),
+            *(fmt(abs(result.response[row, i])) for i in moving),
+            f"{fmt(top[s, k])} ({names[s]})",
+        )
+    return table
+
+
 def sweep_table(
     result: SweepResult, source: str, name: str | None, *, color: bool | None = None
 ) -> str:
@@ -456,10 +507,7 @@ def sweep_table(
         if result.speed_rpm is not None and result.supports is not None:
             console.print(runup_table(result))
         if result.operating is not None:
-            print_operating(
-                console,
-                result.operating,
-                "At the excitations' operating frequencies (amplitude ∠ phase)",
-            )
+            title = "At the excitations' operating frequencies"
+            print_parts(console, operating_parts(result.operating, title))
 
     return render(draw, color=color)

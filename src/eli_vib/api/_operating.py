@@ -1,0 +1,157 @@
+"""``sweep --at-hz`` / ``--at-rpm``: the response at operating frequencies only.
+
+Kept off the sweep's machinery (no grid, no peak search, no rich off a
+terminal): about the cost of ``modal``. :func:`operating` is the entry
+point; ``api.sweep(..., at_hz=...)`` comes here too.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from eli_vib.analysis.modal import analyse
+from eli_vib.analysis.operating import OperatingResult
+from eli_vib.analysis.operating import operating as solve
+from eli_vib.api._common import (
+    Guard,
+    Note,
+    Source,
+    file_of,
+    no_guard,
+    refuse_unstable,
+    tell,
+    warn,
+)
+from eli_vib.api._modal import load
+from eli_vib.config.bounds import MAX_FREQUENCY_HZ
+from eli_vib.config.build import SweepOptions, check_sweep_options, sweep_drives
+from eli_vib.design import Design
+from eli_vib.errors import UsageError
+from eli_vib.report.common import to_json
+from eli_vib.report.operating import operating_csv, operating_document, operating_table
+
+
+@dataclass
+class OperatingRun:
+    """The result of :func:`sweep` with ``at_hz`` or ``at_rpm``."""
+
+    design: Design
+    """The platform."""
+    result: OperatingResult
+    """The complex response, points and supports at each frequency."""
+    inputs: tuple[str | None, ...]
+    """The files read (an output must not replace them)."""
+
+    @property
+    def source(self) -> str:
+        """Where the design came from."""
+        return self.design.source
+
+    def to_json(self) -> str:
+        """The JSON document: ``operating: [{frequency_hz, response, ...}]``."""
+        return to_json(operating_document(self.result, self.source))
+
+    def to_csv(self) -> str:
+        """One row per frequency: each DOF's amplitude and phase."""
+        return operating_csv(self.result)
+
+    def to_table(self, color: bool | None = None) -> str:
+        """The tables: each DOF, point and support at each frequency."""
+        name = self.design.system.name
+        return operating_table(self.result, self.source, name, color=color)
+
+    def plot(self, path: str | Path, what: str = "dof", phase: bool = False) -> None:
+        """Refused: a picture needs a frequency range."""
+        raise UsageError(
+            "--plot draws a sweep over a range: drop --at-hz/--at-rpm (a sweep's "
+            "table and picture mark the excitations' frequency_hz)"
+        )
+
+
+MAX_OPERATING = 10_000
+"""At most this many operating frequencies in one run."""
+
+
+def operating_hz(
+    at_hz: Sequence[float] | None, at_rpm: Sequence[float] | None
+) -> list[float]:
+    """The frequencies [Hz] of ``--at-hz`` or ``--at-rpm`` (checked)."""
+    if at_hz is not None and at_rpm is not None:
+        raise UsageError("give one of --at-hz and --at-rpm")
+    flag, values, scale = (
+        ("--at-hz", at_hz, 1.0) if at_hz is not None else ("--at-rpm", at_rpm, 60.0)
+    )
+    assert values is not None
+    values = list(values)
+    if not 1 <= len(values) <= MAX_OPERATING:
+        raise UsageError(f"{flag}: give 1 to {MAX_OPERATING} values")
+    for v in values:
+        f = float(v) / scale
+        if not (math.isfinite(f) and 0 < f <= MAX_FREQUENCY_HZ):
+            top = MAX_FREQUENCY_HZ * scale
+            raise UsageError(f"{flag}: each value must be > 0 and <= {top:g} (got {v})")
+    return [float(v) / scale for v in values]
+
+
+def operating_run(
+    source: Source,
+    opt: SweepOptions,
+    at_hz: list[float],
+    from_rpm: bool,
+    guard: Guard,
+    note: Note,
+) -> OperatingRun:
+    """``sweep --at-hz``: the response at the given frequencies only."""
+    design = load(source, note=note)
+    inputs = (file_of(source),)
+    guard(inputs)
+    drives = sweep_drives(design, opt, note=note)  # checks the flags first
+    modes = analyse(design.system, design.damping)
+    refuse_unstable(modes, "steady harmonic")
+    result = solve(design, drives, at_hz, modes, from_rpm=from_rpm)
+    tell(note, result.warnings)
+    return OperatingRun(design, result, inputs)
+
+
+def operating(
+    source: Source = None,
+    *,
+    at_hz: Sequence[float] | None = None,
+    at_rpm: Sequence[float] | None = None,
+    torque: str | None = None,
+    force: str | None = None,
+    at: str | None = None,
+    base: str | None = None,
+    base_input: str | None = None,
+    amplitude: float = 1.0,
+    guard: Guard = no_guard,
+    note: Note = warn,
+) -> OperatingRun:
+    """The harmonic response at given frequencies (``eli-vib sweep --at-hz``).
+
+    Parameters
+    ----------
+    source : str, pathlib.Path, Design or None
+        The platform (see :func:`eli_vib.load`).
+    at_hz, at_rpm : sequence of float
+        The frequencies [Hz] or shaft speeds [rev/min] (one of the two).
+    torque, force, at, base, base_input, amplitude
+        One excitation, as :func:`eli_vib.api.sweep`; none: the file's
+        ``excitations:`` (an unbalance's force is ``U omega^2`` at each).
+    guard, note : callable
+        As :func:`eli_vib.api.sweep`.
+
+    Returns
+    -------
+    OperatingRun
+        ``.result`` is the :class:`~eli_vib.analysis.operating.OperatingResult`.
+    """
+    if at_hz is None and at_rpm is None:
+        raise UsageError("give --at-hz or --at-rpm")
+    at_list = operating_hz(at_hz, at_rpm)
+    opt = SweepOptions(torque, force, at, base, base_input, amplitude)
+    check_sweep_options(opt)  # the excitation flags, before the file is read
+    return operating_run(source, opt, at_list, at_rpm is not None, guard, note)
