@@ -185,17 +185,21 @@ def test_factors_keep_the_mounts_differences_and_a_ratio_constraint_holds():
         r = rows[path]
         assert r["relative"] is True and r["before"] == 1.0
         ratio = np.array(r["values_after"]) / np.array(r["values_before"])
-        # the numbers are written with six digits: the ratio to 1e-5
-        assert ratio == pytest.approx(r["after"], rel=1e-5)
+        # each support's number is the factor times its own, to 12 digits
+        assert ratio == pytest.approx(r["after"], rel=1e-11)
     x = np.array(rows["supports[*].stiffness.x*"]["values_after"])
     y = np.array(rows["supports[*].stiffness.y*"]["values_after"])
     z = np.array(rows["supports[*].stiffness.z*"]["values_after"])
-    assert np.all(y <= x * (1 + 1e-6))  # six digits each
-    assert np.all((x / z >= 0.3 * (1 - 1e-6)) & (x / z <= 1 + 1e-6))
-    # the rewritten file has exactly these numbers
-    text = run.rewritten()
-    for value in x:
-        assert f"x: {value:.6g}" in text
+    assert np.all(y <= x * (1 + 1e-11))  # 12 digits each
+    assert np.all((x / z >= 0.3 * (1 - 1e-11)) & (x / z <= 1 + 1e-11))
+    # the rewritten file has exactly these numbers (the design checked)
+    import yaml
+
+    doc = yaml.safe_load(run.rewritten())
+    written = [s["stiffness"] for s in doc["supports"]]
+    assert [w["x"] for w in written] == list(x)
+    assert [w["y"] for w in written] == list(y)
+    assert [w["z"] for w in written] == list(z)
 
 
 def test_a_factor_on_the_symmetric_stiffness_finds_the_hand_optimum(tmp_path):

@@ -720,7 +720,10 @@ def rewrite(
                     "places; write it out to tune it"
                 )
             number = float(written[min(n, len(written) - 1)])
-            edits.append((node.start_mark.index, node.end_mark.index, f"{number:.6g}"))
+            # a factor's products to 12 digits: the file is the design checked
+            digits = 12 if getattr(p, "scaled", False) else 6
+            text_number = f"{number:.{digits}g}"
+            edits.append((node.start_mark.index, node.end_mark.index, text_number))
     for start, end, new in sorted(edits, reverse=True):
         text = text[:start] + new + text[end:]
     return text

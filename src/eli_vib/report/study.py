@@ -523,7 +523,8 @@ def _free_row(p: Any, b: tuple[float, ...], a: Any, bd: tuple[float, float]) -> 
             "after": a,
             "bounds": list(bd),
             "values_before": list(b),
-            "values_after": [float(f"{a * x:.6g}") for x in b],
+            # as the rewritten file has them (12 digits of the product)
+            "values_after": [float(f"{a * x:.12g}") for x in b],
         }
     return {
         "path": p.path,
