@@ -234,6 +234,8 @@ def test_a_factor_on_the_symmetric_stiffness_finds_the_hand_optimum(tmp_path):
         ("supports[*].stiffness.x", "write A<=B"),
         ("stiffness.x/stiffness.z in 1:0.3", "LO must be below HI"),
         ("stiffness.x in 1:2:3", "write A<=B"),
+        ("stiffness.y<=stiffness.x", "no --free path is or ends with stiffness.y"),
+        ("stiffness.x/stiffness.z in 0:x", "not a finite number"),
     ],
 )
 def test_a_bad_constraint_is_one_line(rule, message):

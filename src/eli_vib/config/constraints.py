@@ -125,7 +125,7 @@ def _term(
     if not m:
         raise UsageError(f"{what}: '{text.strip()}' is not a path; {HELP}")
     coef = 1.0 if m.group("coef") is None else _number(m.group("coef"), what)
-    path = m.group("path")
+    path = m.group("path").rstrip("*")  # a factor's path names its numbers
     exact = [i for i, p in enumerate(params) if p.path == path]
     ends = [i for i, p in enumerate(params) if p.path.endswith("." + path)]
     found = exact or ends
@@ -134,6 +134,10 @@ def _term(
     if len(found) > 1:
         which = ", ".join(params[i].path for i in found)
         raise UsageError(f"{what}: {path} could be {which}: give the whole path")
+    if not path.startswith(("body.", "supports")):
+        raise UsageError(
+            f"{what}: no --free path is or ends with {path}; constrain free numbers"
+        )
     resolve_path(inp, path, what)  # not a number of the file: its own message
     raise UsageError(f"{what}: {path} is not free: give it --free {path}=LO:HI")
 
