@@ -35,6 +35,7 @@ API = (
     "seismic",
     "study",
     "tune",
+    "random",
 )
 """The Python API (:mod:`eli_vib.api`), re-exported here on first use."""
 

@@ -148,6 +148,7 @@ _CSV_HEADERS = re.compile(
     r"frequency_hz,X_amplitude( \[m\])?,X_phase_deg,"  # report.sweep.sweep_csv
     r"|time_s,displacement_X( \[m\])?,"  # report.simulate.simulate_csv
     r"|period_s,sd_m_zeta"  # report.spectrum.spectrum_csv
+    r"|frequency_hz,input\."  # report.random_vibration.random_csv
     r"|quantity,item,component,value\n"  # report.seismic.seismic_csv
     r"|[^\n]*,f1_hz,f2_hz,f3_hz,f4_hz,f5_hz,f6_hz(,passed,worst_margin)?\n"
     # ^ report.study.grid_csv

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from eli_vib import STANDARD_GRAVITY, checks
-from eli_vib.config import cache
+from eli_vib.config import cache, psd
 from eli_vib.config.build import (
     Loc,
     Note,
@@ -134,6 +134,12 @@ def read_limits(
         str(base_dir / r.ground.spectrum)
         for r in spec.response
         if r.ground is not None and r.ground.spectrum is not None
+    ) + tuple(  # the PSD files, read again (and compared) on a cache hit
+        str(base_dir / r.ground.psd.file)
+        for r in spec.response
+        if r.ground is not None
+        and r.ground.psd is not None
+        and r.ground.psd.file is not None
     )
     try:
         limits = to_limits(
@@ -251,6 +257,9 @@ def _ground(
         bands = criteria.third_octave_bands(lo, hi).nominal_hz
         level = criteria.criterion_velocity_rms(g.curve, bands)
         return bands, {a: level for a in g.axes}
+    if g.psd is not None:
+        bands, velocity = psd.ground_band_velocity(g.psd, base_dir, (*loc, "psd"))
+        return bands, {a: velocity for a in g.axes}
     if g.bands is not None:
         seen: dict[float, str] = {}
         for key, given in g.bands.items():

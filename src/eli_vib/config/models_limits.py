@@ -21,7 +21,7 @@ from pydantic import (
     model_validator,
 )
 
-from eli_vib.config.models import PlatformCore
+from eli_vib.config.models import PlatformCore, PsdSpec
 from eli_vib.config.models_base import (
     AxisValues,
     Excitation,
@@ -131,17 +131,25 @@ class GroundInput(Strict):
     bands: dict[str, AxisValues] | None = None
     """Measured spectrum inline: band centre [Hz] -> RMS velocity per axis
     [m/s], e.g. ``{4: {x: 2.0e-6, y: 2.0e-6, z: 5.0e-6}}``."""
+    psd: PsdSpec | None = None
+    """A floor acceleration PSD (``g2/Hz`` or ``(m/s2)2/Hz``; a CSV file or a
+    table of breakpoints, log-log between): its one-third-octave RMS velocity
+    ``sqrt(integral S_a / (2 pi f)^2 df)`` over each band it spans wholly, the
+    same on every axis of ``axes`` (give one ground entry per measured axis:
+    ``axes: [z]``)."""
     axes: list[Axis] = ["x", "y", "z"]  # noqa: RUF012
     """Ground directions that vibrate."""
 
     @model_validator(mode="after")
     def _one(self) -> GroundInput:
         given = [
-            n for n in ("curve", "spectrum", "bands") if getattr(self, n) is not None
+            n
+            for n in ("curve", "spectrum", "bands", "psd")
+            if getattr(self, n) is not None
         ]
         if len(given) != 1:
             raise ValueError(
-                "give exactly one of 'curve', 'spectrum' and 'bands'"
+                "give exactly one of 'curve', 'spectrum', 'bands' and 'psd'"
                 + (f" (got {', '.join(given)})" if given else "")
             )
         if self.curve is not None:
