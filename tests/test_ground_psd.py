@@ -43,7 +43,7 @@ def _run(tmp_path, capsys, ground: str) -> dict:
 
 
 def test_a_flat_psd_gives_the_closed_form_band_velocity(tmp_path, capsys):
-    table = "{table: [[1.0, %g], [200.0, %g]], units: g2/Hz}" % (S0_G2, S0_G2)
+    table = f"{{table: [[1.0, {S0_G2:g}], [200.0, {S0_G2:g}]], units: g2/Hz}}"
     doc = _run(tmp_path, capsys, table)
     (ground,) = [c for c in doc["checks"] if c["name"].startswith("ground: optic z")]
     rows = ground["bands"]
