@@ -313,3 +313,32 @@ def test_bad_unbalance_is_one_positioned_line(tmp_path, ex, message):
     assert "\n" not in text
     assert text.startswith(f"{f}:14:")  # the excitation's line
     assert message in text
+
+
+# --- the run-up picture -------------------------------------------------------
+
+
+def test_runup_picture_is_against_rpm(tmp_path):
+    pytest.importorskip("matplotlib")
+    f = write(
+        tmp_path,
+        platform(
+            "{kind: unbalance, mass_eccentricity: 0.02, axis: z, at: off, "
+            "speed_rpm: [300, 3000]}"
+        ),
+    )
+    run = sweep(f, points=40, note=lambda s: None)
+    fig = run.figure(what="supports")
+    stroke_ax, force_ax = fig.axes[0], fig.axes[1]
+    assert force_ax.get_xlabel() == "speed [rpm]"
+    curve = next(ln for ln in force_ax.lines if ln.get_label() == "+a+b z")
+    xy = curve.get_xydata()
+    # the plotted values are the result's own: x = 60 f [rpm], y = |force|
+    expect = np.abs(run.result.supports["+a+b"]["force"][:, 2])
+    np.testing.assert_allclose(xy[:, 0], 60 * run.result.frequency_hz, rtol=1e-15)
+    np.testing.assert_allclose(xy[:, 1], expect, rtol=1e-15)
+    # the natural frequencies inside the range are marked at 60 f_j rpm
+    marks = [ln.get_xdata()[0] for ln in stroke_ax.lines if ln.get_gid() == "natural"]
+    inside = [60 * fn for fn in run.result.natural_hz if 300 <= 60 * fn <= 3000]
+    np.testing.assert_allclose(sorted(marks), sorted(inside), rtol=1e-12)
+    assert inside  # the case has modes inside the speed range

@@ -91,7 +91,10 @@ class SweepRun:
         labels = [d.label for d in r.drives]
         what_drives = ", ".join(labels) if len(labels) <= 3 else f"{len(labels)} loads"
         title = f"{self.design.title}: {what_drives}"
-        marks = self.operating_hz if operating_hz is None else operating_hz
+        marks = dict(self.operating_hz if operating_hz is None else operating_hz)
+        if r.operating is not None:  # the excitations' frequency_hz
+            for f in r.operating.frequency_hz:
+                marks.setdefault(f"operating {f:.4g} Hz", float(f))
         return sweep_figure(
             r,
             title,

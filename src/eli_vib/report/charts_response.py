@@ -134,12 +134,18 @@ def _mark_frequencies(
     labels: Sequence[str],
     operating_hz: Mapping[str, float],
     f: np.ndarray,
+    scale: float = 1.0,
 ) -> None:
     """Natural and operating frequencies as vertical lines on every axes.
 
     ``f1`` ... (and the operating frequencies' names, in red) on a top axis;
-    each line's frequency and mode label in the first axes' legend.
+    each line's frequency and mode label in the first axes' legend. ``f``
+    is the x axis: frequencies times ``scale`` (60 for a run-up in rpm).
     """
+    if scale != 1.0:
+        natural_hz = np.asarray(natural_hz, dtype=float) * scale
+        operating_hz = {k: v * scale for k, v in operating_hz.items()}
+    unit = "Hz" if scale == 1.0 else "rpm"
     pos = f[f > 0]
     if pos.size < 2:
         return
@@ -148,13 +154,15 @@ def _mark_frequencies(
         (
             float(fn),
             f"f{j + 1}",
-            f"f{j + 1} {fn:.4g} Hz" + (f" {labels[j]}" if j < len(labels) else ""),
+            f"f{j + 1} {fn:.4g} {unit}" + (f" {labels[j]}" if j < len(labels) else ""),
             True,
         )
         for j, fn in enumerate(np.asarray(natural_hz, dtype=float).ravel())
         if np.isfinite(fn) and fn > 0
     ]
-    marks += [(float(v), k, f"{k} {v:.4g} Hz", False) for k, v in operating_hz.items()]
+    marks += [
+        (float(v), k, f"{k} {v:.4g} {unit}", False) for k, v in operating_hz.items()
+    ]
     marks = [m for m in marks if lo <= m[0] <= hi]
     for fn, _, text, natural in marks:
         for i, ax in enumerate(axes):
@@ -300,6 +308,9 @@ def sweep_figure(
 ) -> Any:
     """The sweep's picture: amplitude (log-log) per panel, phase on request.
 
+    A run-up (an unbalance's sweep over its speed range) is drawn against
+    the shaft speed [rpm], its natural frequencies marked in rpm.
+
     Parameters
     ----------
     result : SweepResult
@@ -323,7 +334,9 @@ def sweep_figure(
     matplotlib.figure.Figure
     """
     panels = sweep_panels(result, what)
-    f = np.asarray(result.frequency_hz, dtype=float)
+    rpm = result.speed_rpm
+    scale = 1.0 if rpm is None else 60.0
+    f = np.asarray(result.frequency_hz, dtype=float) * scale
     n = max(len(panels), 1)
     rows = n * (2 if phase else 1)
     fig = new_figure(9.5, min(2.2 + (3.6 if phase else 2.8) * n, 22.0))
@@ -350,13 +363,15 @@ def sweep_figure(
                 _phase(ph, f, name, z)
             ph.set_ylabel("phase [deg]")
             _phase_ticks(ph)
-    _mark_frequencies(list(grid), result.natural_hz, mode_labels, operating_hz or {}, f)
+    _mark_frequencies(
+        list(grid), result.natural_hz, mode_labels, operating_hz or {}, f, scale
+    )
     for k, ax in enumerate(amp_axes):
         _legend(ax, panels[k]["note"] if k < len(panels) else None)
     for ax in grid:
         ax.grid(True, which="major", linewidth=0.4)
         ax.grid(True, which="minor", axis="x", linewidth=0.2)
-    grid[-1].set_xlabel("frequency [Hz]")
+    grid[-1].set_xlabel("frequency [Hz]" if rpm is None else "speed [rpm]")
     stamp(fig, title, source)
     return fig
 
