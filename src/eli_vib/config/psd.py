@@ -24,7 +24,7 @@ from eli_vib.config.build import unknown_point
 from eli_vib.config.tables import column_of_cells, csv_rows, header_row, read_table_text
 from eli_vib.design import Design
 from eli_vib.errors import FieldError, InputError, UsageError
-from eli_vib.files import display_name
+from eli_vib.files import display_name, read_bytes
 from eli_vib.physics import random_vibration as rv
 from eli_vib.physics.criteria import third_octave_bands
 from eli_vib.physics.random_vibration import PsdInput
@@ -256,6 +256,8 @@ def from_section(
     Empty inputs when the file has none (or there is no file).
     """
     if path is None or path == "-" or not Path(path).is_file():
+        return [], None, []
+    if b"random" not in read_bytes(path):  # no section, surely: no YAML parse
         return [], None, []
     # deferred: PyYAML and pydantic only for a platform relying on its section
     from eli_vib.config import loader
