@@ -326,3 +326,16 @@ def test_a_case_the_analysis_refuses_is_invalid(capsys):
     )
     assert code == 2
     assert "an air spring's area must be 1e-06 to 5" in err
+
+
+def test_a_tolerance_study_one_design_at_a_time_is_by_mode_index_with_a_warning():
+    # Air springs: each case is analysed on its own (no stacked shapes), so the
+    # statistics stay by mode index, and the run says so (issue 18 §3).
+    import eli_vib
+
+    seen: list[str] = []
+    run = eli_vib.study(AIR, tolerances=["body.mass=±5%"], samples=8, note=seen.append)
+    doc = json.loads(run.to_json())
+    assert doc["modes"] == [] and doc["tracking"] is None
+    assert any("the statistics are by mode index" in s for s in seen), seen
+    assert "ambiguous" not in run.to_table(color=False)
