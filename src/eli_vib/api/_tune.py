@@ -248,6 +248,7 @@ def tune(
         inp.source,
         found.evaluations,
         kept=kept,
+        improved=rank(after) > rank(before) + BETTER,
         found=values,
         found_checks=best,
         constraints=[c.text for c in rules],

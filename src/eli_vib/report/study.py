@@ -451,6 +451,7 @@ def tune_payload(
     evaluations: int,
     *,
     kept: bool = False,
+    improved: bool | None = None,
     found: list[float] | None = None,
     found_checks: Any = None,
     constraints: list[str] | None = None,
@@ -459,7 +460,8 @@ def tune_payload(
     """The JSON of ``eli-vib tune``: the free values and every check before/after.
 
     ``kept``: nothing did better than the input, the result (``after``) is
-    the input design; ``found`` and ``found_checks`` the best the search
+    the input design; ``improved``: the result's worst margin is above the
+    input's (default: not ``kept``); ``found`` and ``found_checks`` the best the search
     found (``best_found``, always given). A ``PATH*`` parameter's values
     are factors, with each support's number in ``values_before`` and
     ``values_after``.
@@ -499,7 +501,8 @@ def tune_payload(
         "constraints": constraints or [],
         "passed": all(c.passed for c in checks_after),
         "result": "input kept" if kept else "tuned",
-        "improved": not kept,
+        # better than the input (not so where the input broke a constraint)
+        "improved": (not kept) if improved is None else improved,
         "worst_margin_before": _worst(checks_before),
         "worst_margin_after": _worst(checks_after),
         "best_found": {
