@@ -203,3 +203,28 @@ def test_operating_run_refuses_a_picture(tmp_path):
     run = sweep(write(tmp_path, platform()), force="Fz", at_hz=[10.0], note=quiet)
     with pytest.raises(EliVibError, match="--plot draws a sweep over a range"):
         run.plot(tmp_path / "x.png")
+
+
+def test_plain_table_is_what_rich_draws(tmp_path):
+    # off a terminal the table is laid out without rich (report.plain); it
+    # must be rich's own layout, character for character
+    from eli_vib.report import operating as writer
+    from eli_vib.report.common import render
+    from eli_vib.report.plain import draw
+
+    ex = "  - {kind: unbalance, mass_eccentricity: 0.01, axis: x, speed_rpm: [600, 1800]}\n"
+    f = write(tmp_path, platform(ex))
+    run = sweep(f, at_rpm=[600, 1500], note=quiet)
+    text = run.to_table(color=False)
+    assert "Response at 2 operating frequencies" in text
+    n = len(run.result.frequency_hz)
+    parts = [
+        writer.Unwrapped(
+            "excitation: " + "; ".join(writer.drive_text(d) for d in run.result.drives)
+        ),
+        "harmonic convention: x(t) = Re(X exp(i ω t)); a phase is a lead over the "
+        "excitation",
+        *writer.operating_parts(run.result, f"Response at {n} operating frequencies"),
+    ]
+    rich = render(lambda c: draw(c, "table", f, parts), color=False)
+    assert text == rich

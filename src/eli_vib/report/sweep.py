@@ -462,7 +462,7 @@ def runup_table(result: SweepResult) -> Any:
     for k, row in enumerate(rows):
         s = int(np.argmax(top[:, k]))
         table.add_row(
-            f"{rpm[row]:.6g}",
+            f"{rpm[row]:.0f}" if rpm[row] >= 10 else f"{rpm[row]:.3g}",
             f"{result.frequency_hz[row]:.5g}",
             fmt(u_total * omega[k] ** 2),
             *(fmt(abs(result.response[row, i])) for i in moving),
