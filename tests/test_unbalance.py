@@ -342,3 +342,57 @@ def test_runup_picture_is_against_rpm(tmp_path):
     inside = [60 * fn for fn in run.result.natural_hz if 300 <= 60 * fn <= 3000]
     np.testing.assert_allclose(sorted(marks), sorted(inside), rtol=1e-12)
     assert inside  # the case has modes inside the speed range
+
+
+# --- check: support forces at the running speed and over the speed range -----
+
+
+def test_support_force_limits_at_operating_rpm_and_over_the_speed_range(tmp_path):
+    from eli_vib.api import check
+
+    f = write(
+        tmp_path,
+        platform(
+            "{kind: unbalance, mass_eccentricity: 0.02, axis: z, at: off, "
+            "speed_rpm: [300, 3000]}"
+        ),
+    )
+    limits = tmp_path / "limits.yaml"
+    limits.write_text(
+        "support_force:\n"
+        "  - {max: 1.0e6, operating_rpm: 1500}\n"
+        "  - {max: 1.0e6, speed_rpm: [300, 3000]}\n"
+        "  - {max: 1.0e6, band: [5, 50]}\n"
+    )
+    doc = json.loads(check([f], limits=str(limits), note=lambda s: None).to_json())
+    value = {
+        c["name"]: c["value"] for c in doc["checks"] if c["kind"] == "support_force"
+    }
+    # at 1500 rpm: the largest |force| of any support axis, U w^2 included,
+    # as the operating point gives it (verified above against the hand case)
+    at = sweep(f, at_rpm=[1500], note=lambda s: None).result
+    top = max(np.abs(v["force"][0]).max() for v in at.supports.values())
+    assert value["support force: supports (25 Hz)"] == pytest.approx(top, rel=1e-12)
+    # speed_rpm [300, 3000] is the band [5, 50] Hz: the same check
+    bands = [v for k, v in value.items() if "(5-50 Hz)" in k]
+    assert len(bands) == 2 and bands[0] == bands[1]
+    # and at least the run-up grid's largest force (the check refines peaks)
+    run = sweep(f, points=400, note=lambda s: None).result
+    grid_top = max(np.abs(v["force"]).max() for v in run.supports.values())
+    assert grid_top <= bands[0] <= grid_top * 1.01
+
+
+def test_a_limit_takes_one_of_at_hz_and_operating_rpm(tmp_path):
+    from eli_vib.api import check
+
+    f = write(
+        tmp_path,
+        platform(
+            "{kind: unbalance, mass_eccentricity: 0.02, axis: z, speed_rpm: 1500}"
+        ),
+    )
+    limits = tmp_path / "limits.yaml"
+    limits.write_text("support_force:\n  - {max: 10, at_hz: 25, operating_rpm: 1500}\n")
+    run = check([f], limits=str(limits), note=lambda s: None)
+    assert not run.passed and run.error is not None
+    assert "give one of at_hz, operating_rpm" in str(run.error)

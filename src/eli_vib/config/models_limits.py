@@ -11,7 +11,7 @@ copies a mutable default per instance): hence its ``noqa: RUF012``.
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import (
@@ -27,6 +27,7 @@ from eli_vib.config.models_base import (
     Excitation,
     FrequencyHz,
     Positive,
+    SpeedRpm,
     Strict,
     one_or_list,
 )
@@ -247,6 +248,39 @@ class ResponseLimit(Strict):
         return self
 
 
+SpeedRange = Annotated[list[SpeedRpm], Field(min_length=2, max_length=2)]
+"""``[low, high]`` shaft speeds [rev/min]."""
+
+
+def _speeds_to_hz(data: Any) -> Any:
+    """``operating_rpm`` as ``at_hz``, ``speed_rpm`` as ``band`` (rpm / 60).
+
+    A machine's limit is given at its running speed or over its speed range;
+    the check itself is on frequencies. Giving both forms is refused.
+    """
+    if not isinstance(data, dict):
+        return data
+    data = dict(data)
+    given = [k for k in ("at_hz", "band", "operating_rpm", "speed_rpm") if k in data]
+    if len(given) > 1:
+        raise ValueError(f"give one of {', '.join(given)}")
+    rpm = data.get("operating_rpm")
+    if isinstance(rpm, (int, float)) and not isinstance(rpm, bool) and rpm > 0:
+        data["at_hz"] = float(rpm) / 60.0
+    speeds = data.get("speed_rpm")
+    if (
+        isinstance(speeds, list)
+        and len(speeds) == 2
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in speeds)
+        and 0 < speeds[0] < speeds[1]
+    ):
+        data["band"] = [float(v) / 60.0 for v in speeds]
+    elif isinstance(speeds, list) and len(speeds) == 2:
+        if all(isinstance(v, (int, float)) for v in speeds) and speeds[0] >= speeds[1]:
+            raise ValueError("'speed_rpm' must be [low, high] with low < high")
+    return data
+
+
 class SupportForceLimit(Strict):
     """Largest dynamic force a support passes to the floor, under harmonic input."""
 
@@ -263,11 +297,24 @@ class SupportForceLimit(Strict):
     """Only this axis of the support's own axes; default the largest of x, y, z."""
     excitation: one_or_list(Excitation) | None = None  # type: ignore[valid-type]
     """The load(s) or floor motion(s); default the platform's ``excitations``."""
+    operating_rpm: SpeedRpm | None = None
+    """Or at this shaft speed [rev/min] (``at_hz`` = rpm / 60): a machine's
+    running speed (an unbalance's force ``U omega^2`` there)."""
+    speed_rpm: SpeedRange | None = None
+    """Or the largest over this speed range ``[low, high]`` [rev/min]
+    (``band`` = rpm / 60): a run-up."""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _speeds(cls, data: Any) -> Any:
+        return _speeds_to_hz(data)
 
     @model_validator(mode="after")
     def _where(self) -> SupportForceLimit:
         if (self.at_hz is None) == (self.band is None):
-            raise ValueError("give exactly one of 'at_hz' and 'band'")
+            raise ValueError(
+                "give exactly one of 'at_hz', 'band', 'operating_rpm' and 'speed_rpm'"
+            )
         if self.band is not None and not self.band[0] < self.band[1]:
             raise ValueError("'band' must be [from, to] with from < to")
         return self
@@ -294,6 +341,15 @@ class SupportLoadLimit(Strict):
     excitation: one_or_list(Excitation) | None = None  # type: ignore[valid-type]
     """The load(s) or floor motion(s) of the harmonic case (with ``at_hz`` or
     ``band``)."""
+    operating_rpm: SpeedRpm | None = None
+    """Or the harmonic case at this shaft speed [rev/min] (``at_hz`` = rpm / 60)."""
+    speed_rpm: SpeedRange | None = None
+    """Or over this speed range ``[low, high]`` [rev/min] (``band`` = rpm / 60)."""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _speeds(cls, data: Any) -> Any:
+        return _speeds_to_hz(data)
 
     @model_validator(mode="after")
     def _bounds(self) -> SupportLoadLimit:
