@@ -100,8 +100,14 @@ def evaluate_on(
     keep: bool = True,
     progress: Callable[[int, int], None] | None = None,
     chunk: int = CHUNK,
+    track: Any = None,
 ) -> StudyResult:
-    """:func:`eli_vib.analysis.study.evaluate` with the chunks on a cluster."""
+    """:func:`eli_vib.analysis.study.evaluate` with the chunks on a cluster.
+
+    ``track`` (an :class:`eli_vib.analysis.tracking.Tracker`) tracks each
+    chunk's modes against the base design's, as in process: the same chunks
+    and merge, so the result equals the in-process one.
+    """
     v = np.asarray(values, dtype=float)
     starts = list(range(0, v.shape[0], chunk))
     shared = dask_client.scatter(base, broadcast=True)
@@ -114,12 +120,13 @@ def evaluate_on(
             verdicts,
             needs_shapes,
             screen,
+            track=track,
             pure=False,
         )
         for s in starts
     ]
     results = (f.result() for f in futures)
-    return merge(
+    result = merge(
         params,
         v,
         starts,
@@ -128,3 +135,6 @@ def evaluate_on(
         progress=progress,
         checked=verdicts is not None,
     )
+    if track is not None:
+        result.mode_labels = track.labels
+    return result

@@ -12,15 +12,12 @@ import numpy as np
 from eli_vib.analysis.distributed import client, evaluate_on, scheduler_address
 from eli_vib.analysis.modal import analyse
 from eli_vib.analysis.study import (
-    CHUNK,
     StudyResult,
     ToleranceSummary,
     add_checks,
     case_system,
     column_names,
     evaluate,
-    evaluate_chunk,
-    merge,
     summarise,
 )
 from eli_vib.analysis.tracking import THRESHOLD, Tracker
@@ -342,52 +339,19 @@ def _evaluate(
             )
         try:
             with client(scheduler, workers) as c:
-                if tracker is not None:
-                    return _tracked_on(c, job, tracker, bar, run)
                 return evaluate_on(
-                    c, job.base, job.params, job.values, progress=bar, **run
+                    c,
+                    job.base,
+                    job.params,
+                    job.values,
+                    progress=bar,
+                    track=tracker,
+                    **run,
                 )
         except ImportError as exc:
             raise UsageError(str(exc)) from None
         except OSError as exc:  # no scheduler there
             raise UsageError(f"--scheduler {scheduler}: {exc}") from None
-
-
-def _tracked_on(
-    dask_client: Any, job: StudyJob, tracker: Tracker, bar: Any, run: dict[str, Any]
-) -> StudyResult:
-    """``analysis.distributed.evaluate_on`` with the modes tracked in each chunk.
-
-    (The same chunks and merge: the result equals the in-process one.)
-    """
-    v = np.asarray(job.values, dtype=float)
-    starts = list(range(0, v.shape[0], CHUNK))
-    shared = dask_client.scatter(job.base, broadcast=True)
-    futures = [
-        dask_client.submit(
-            evaluate_chunk,
-            shared,
-            list(job.params),
-            v[s : s + CHUNK],
-            run["verdicts"],
-            run["needs_shapes"],
-            run["screen"],
-            track=tracker,
-            pure=False,
-        )
-        for s in starts
-    ]
-    result = merge(
-        job.params,
-        v,
-        starts,
-        (f.result() for f in futures),
-        keep=run["keep"],
-        progress=bar,
-        checked=run["verdicts"] is not None,
-    )
-    result.mode_labels = tracker.labels
-    return result
 
 
 def _each_design(
