@@ -217,11 +217,11 @@ def test_plain_table_is_what_rich_draws(tmp_path):
     run = sweep(f, at_rpm=[600, 1500], note=quiet)
     text = run.to_table(color=False)
     assert "Response at 2 operating frequencies" in text
+    # the unbalance is one entry of the excitation line
+    assert "excitation: unbalance about +x (ccw) at the CM: 0.01 kg·m\n" in text
     n = len(run.result.frequency_hz)
     parts = [
-        writer.Unwrapped(
-            "excitation: " + "; ".join(writer.drive_text(d) for d in run.result.drives)
-        ),
+        writer.Unwrapped("excitation: " + writer.drives_text(run.result.drives)),
         "harmonic convention: x(t) = Re(X exp(i ω t)); a phase is a lead over the "
         "excitation",
         *writer.operating_parts(run.result, f"Response at {n} operating frequencies"),

@@ -88,7 +88,7 @@ class SweepRun:
         from eli_vib.report.charts_response import sweep_figure  # deferred: drawing
 
         r = self.result
-        labels = [d.label for d in r.drives]
+        labels = list(dict.fromkeys(d.label for d in r.drives))  # an unbalance once
         what_drives = ", ".join(labels) if len(labels) <= 3 else f"{len(labels)} loads"
         title = f"{self.design.title}: {what_drives}"
         marks = dict(self.operating_hz if operating_hz is None else operating_hz)

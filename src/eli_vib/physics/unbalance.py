@@ -128,7 +128,8 @@ def unbalance_drives(
 ) -> list[Drive]:
     """The two force drives of one rotating unbalance.
 
-    Their ``amplitude`` is the unbalance ``U e^{i phi}`` [kg m] times the
+    Both are labelled ``unbalance about +z (ccw) at rotor``. Their
+    ``amplitude`` is the unbalance ``U e^{i phi}`` [kg m] times the
     unit phasor of :func:`components`; ``unbalance=True`` says that the force
     is that times ``omega^2`` (:func:`harmonic_load`). One speed (equal
     ends of ``speed_rpm``) is their operating frequency ``rpm / 60``.
@@ -136,7 +137,10 @@ def unbalance_drives(
     one = speed_rpm is not None and speed_rpm[0] == speed_rpm[1]
     f_hz = speed_rpm[0] / 60.0 if one and speed_rpm is not None else None
     out = []
-    axis_name = "xyz"[axis]
+    where = point_name or (
+        "the CM" if r is None else "[" + ", ".join(f"{v:g}" for v in r) + "]"
+    )
+    label = f"unbalance about +{'xyz'[axis]} ({direction}) at {where}"
     for index, factor in components(axis, direction).items():
         d = make_drive("force", index, unbalance, phase_deg, r=r, point_name=point_name)
         out.append(
@@ -146,7 +150,7 @@ def unbalance_drives(
                 unbalance=True,
                 speed_rpm=speed_rpm,
                 frequency_hz=f_hz,
-                label=f"unbalance about +{axis_name} ({direction}) {d.label}",
+                label=label,
             )
         )
     return out

@@ -10,7 +10,14 @@ import numpy as np
 from eli_vib.design import Drive
 from eli_vib.report.common import fmt
 
-__all__ = ["drive_payload", "drive_text", "input_unit", "ratio_unit", "transfer_unit"]
+__all__ = [
+    "drive_payload",
+    "drive_text",
+    "drives_text",
+    "input_unit",
+    "ratio_unit",
+    "transfer_unit",
+]
 
 
 def input_unit(d: Drive) -> str:
@@ -77,3 +84,18 @@ def drive_text(d: Drive) -> str:
     return f"{d.label}: {fmt(abs(d.amplitude))} {unit}" + (
         f", phase {phase:.4g}°" if abs(phase) > 1e-9 else ""
     )
+
+
+def drives_text(drives: Sequence[Drive]) -> str:
+    """The excitation line of a report: each drive's text, ``; `` between.
+
+    An unbalance (two force components) is one entry: ``unbalance about +z
+    (ccw) at rotor: 0.012 kg·m`` (the phase of its first component).
+    """
+    out, last = [], None
+    for d in drives:
+        if d.unbalance and d.label == last:
+            continue  # the second component of the same unbalance
+        out.append(drive_text(d))
+        last = d.label if d.unbalance else None
+    return "; ".join(out)

@@ -16,7 +16,7 @@ import numpy as np
 from eli_vib import AXES, DOF_NAMES, __version__
 from eli_vib.analysis.operating import OperatingResult
 from eli_vib.report.common import fmt, jsonable, render
-from eli_vib.report.drives import drive_payload, drive_text
+from eli_vib.report.drives import drive_payload, drives_text
 from eli_vib.report.plain import PIPE_WIDTH, Part, Table, Unwrapped, draw, plain
 
 if TYPE_CHECKING:
@@ -229,7 +229,7 @@ def operating_table(
     title = name or Path(source).stem
     n = len(result.frequency_hz)
     parts: list[Part] = [
-        Unwrapped("excitation: " + "; ".join(drive_text(d) for d in result.drives)),
+        Unwrapped("excitation: " + drives_text(result.drives)),
         "harmonic convention: x(t) = Re(X exp(i ω t)); a phase is a lead over the "
         "excitation",
         *operating_parts(

@@ -26,7 +26,7 @@ from eli_vib.report.common import (
 )
 from eli_vib.report.drives import (
     drive_payload,
-    drive_text,
+    drives_text,
     transfer_unit,
 )
 from eli_vib.report.operating import operating_entries, operating_parts, print_parts
@@ -480,7 +480,7 @@ def sweep_table(
     def draw(console: Console) -> None:
         heading(console, name or Path(source).stem, source)
         console.print(
-            "excitation: " + "; ".join(drive_text(d) for d in result.drives),
+            "excitation: " + drives_text(result.drives),
             soft_wrap=True,
         )
         rpm = result.speed_rpm
