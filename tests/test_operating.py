@@ -166,6 +166,8 @@ def test_at_rpm_and_the_speed(tmp_path):
         ({"at_rpm": [-60.0]}, "--at-rpm: each value must be > 0"),
         ({"at_hz": [float("nan")]}, "--at-hz: each value must be > 0"),
         ({"at_hz": []}, "--at-hz: give 1 to"),
+        ({"at_hz": "25,abc"}, "--at-hz 25,abc: not a number: 'abc' (give e.g. 25,50)"),
+        ({"at_rpm": "1500,"}, "--at-rpm 1500,: not a number: ''"),
     ],
 )
 def test_refused_in_one_line(tmp_path, kw, message):
@@ -228,3 +230,12 @@ def test_plain_table_is_what_rich_draws(tmp_path):
     ]
     rich = render(lambda c: draw(c, "table", f, parts), color=False)
     assert text == rich
+
+
+def test_the_command_line_list(tmp_path):
+    # the CLI passes --at-hz as written: "25,50" is [25, 50]
+    f = write(tmp_path, platform())
+    a = sweep(f, force="Fz", at_hz="25,50", note=quiet).result
+    b = sweep(f, force="Fz", at_hz=[25.0, 50.0], note=quiet).result
+    np.testing.assert_array_equal(a.frequency_hz, [25.0, 50.0])
+    np.testing.assert_array_equal(a.response, b.response)

@@ -75,25 +75,44 @@ MAX_OPERATING = 10_000
 """At most this many operating frequencies in one run."""
 
 
-def operating_hz(
-    at_hz: Sequence[float] | None, at_rpm: Sequence[float] | None
-) -> list[float]:
+Values = Sequence[float] | str
+"""Frequencies or speeds: numbers, or the command line's ``"25,50"``."""
+
+
+def _numbers(flag: str, values: Values) -> list[float]:
+    """``values`` as floats (``"25,50"`` split at commas), or one error line."""
+    if not isinstance(values, str):
+        return [float(v) for v in values]
+    out = []
+    for text in values.split(","):
+        try:
+            out.append(float(text))
+        except ValueError:
+            raise UsageError(
+                f"{flag} {values}: not a number: '{text.strip()}' (give e.g. 25,50)"
+            ) from None
+    return out
+
+
+def operating_hz(at_hz: Values | None, at_rpm: Values | None) -> list[float]:
     """The frequencies [Hz] of ``--at-hz`` or ``--at-rpm`` (checked)."""
     if at_hz is not None and at_rpm is not None:
         raise UsageError("give one of --at-hz and --at-rpm")
-    flag, values, scale = (
+    flag, given, scale = (
         ("--at-hz", at_hz, 1.0) if at_hz is not None else ("--at-rpm", at_rpm, 60.0)
     )
-    assert values is not None
-    values = list(values)
+    assert given is not None
+    values = _numbers(flag, given)
     if not 1 <= len(values) <= MAX_OPERATING:
         raise UsageError(f"{flag}: give 1 to {MAX_OPERATING} values")
     for v in values:
-        f = float(v) / scale
+        f = v / scale
         if not (math.isfinite(f) and 0 < f <= MAX_FREQUENCY_HZ):
             top = MAX_FREQUENCY_HZ * scale
-            raise UsageError(f"{flag}: each value must be > 0 and <= {top:g} (got {v})")
-    return [float(v) / scale for v in values]
+            raise UsageError(
+                f"{flag}: each value must be > 0 and <= {top:g} (got {v:g})"
+            )
+    return [v / scale for v in values]
 
 
 def operating_run(
@@ -119,8 +138,8 @@ def operating_run(
 def operating(
     source: Source = None,
     *,
-    at_hz: Sequence[float] | None = None,
-    at_rpm: Sequence[float] | None = None,
+    at_hz: Values | None = None,
+    at_rpm: Values | None = None,
     torque: str | None = None,
     force: str | None = None,
     at: str | None = None,
@@ -136,8 +155,9 @@ def operating(
     ----------
     source : str, pathlib.Path, Design or None
         The platform (see :func:`eli_vib.load`).
-    at_hz, at_rpm : sequence of float
-        The frequencies [Hz] or shaft speeds [rev/min] (one of the two).
+    at_hz, at_rpm : sequence of float or str
+        The frequencies [Hz] or shaft speeds [rev/min] (one of the two);
+        a string is the command line's ``"25,50"``.
     torque, force, at, base, base_input, amplitude
         One excitation, as :func:`eli_vib.api.sweep`; none: the file's
         ``excitations:`` (an unbalance's force is ``U omega^2`` at each).

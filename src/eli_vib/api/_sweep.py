@@ -183,8 +183,8 @@ def sweep(
     supports: bool = False,
     max_output: str | int | None = None,
     fmt: str = "json",
-    at_hz: Sequence[float] | None = None,
-    at_rpm: Sequence[float] | None = None,
+    at_hz: Sequence[float] | str | None = None,
+    at_rpm: Sequence[float] | str | None = None,
     guard: Guard = no_guard,
     note: Note = warn,
 ) -> SweepRun | OperatingRun: ...
@@ -206,8 +206,8 @@ def sweep(
     supports: bool = False,
     max_output: str | int | None = None,
     fmt: str = "json",
-    at_hz: Sequence[float] | None = None,
-    at_rpm: Sequence[float] | None = None,
+    at_hz: Sequence[float] | str | None = None,
+    at_rpm: Sequence[float] | str | None = None,
     guard: Guard = no_guard,
     note: Note = warn,
 ) -> SweepRun | OperatingRun:
@@ -241,7 +241,7 @@ def sweep(
         this (bytes, or ``"500M"``, ``"2G"``).
     fmt : {"json", "csv", "table"}
         The output format the size is estimated for.
-    at_hz, at_rpm : sequence of float, optional
+    at_hz, at_rpm : sequence of float or str, optional
         The response at these frequencies [Hz] (or shaft speeds [rev/min])
         only, no grid: an :class:`OperatingRun` (not with a range).
     guard : callable
