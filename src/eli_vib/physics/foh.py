@@ -260,21 +260,37 @@ def _histories_and_peaks(
     Returns the peaks of ``X_0, X_1, X_2`` (3, n_rows) and their near
     samples (rows, sample index, in row then sample order): each row's
     values are those of the whole-array calls. The histories of a few rows
-    at a time are written into one buffer that stays in a core's cache and
-    read back for their peaks; none is kept (the search between samples
-    takes its few values from ``eta``).
+    at a time are written into buffers that stay in a core's cache (no
+    temporary arrays) and read back for their peaks; none is kept (the
+    search between samples takes its few values from ``eta``).
     """
     rows, n = eta.shape
     peaks = np.empty((3, rows))
     parts: list[list[tuple[np.ndarray, np.ndarray]]] = [[], [], []]
     step = max(1, SUB_ELEMENTS // max(1, n))
-    buffer = np.empty((3, min(step, rows), n))
+    size = min(step, rows)
+    buffer = np.empty((3, size, n))
+    scratch = np.empty((size, n))
+    words = np.zeros(-(-size * n // 8) * 8, dtype=bool)
+    two_re, two_im = 2.0 * lam.real, 2.0 * lam.imag
+    square = np.abs(lam) ** 2
     for r0 in range(0, rows, step):
         r1 = min(rows, r0 + step)
-        xs = buffer[:, : r1 - r0]
-        histories(eta[r0:r1], lam[r0:r1], out=xs)
-        for q in range(3):
-            peaks[q, r0:r1], (r, k) = _sample_peaks(xs[q], CANDIDATE_FLOOR)
+        m = r1 - r0
+        u, v, a = buffer[:, :m]
+        er, ei, t = eta[r0:r1].real, eta[r0:r1].imag, scratch[:m]
+        # u = 2 Re(eta), u' = 2 Re(lambda eta), u'' + a_g = X_2 (histories)
+        np.multiply(2.0, er, out=u)
+        np.multiply(two_re[r0:r1, None], er, out=v)
+        np.multiply(two_im[r0:r1, None], ei, out=t)
+        v -= t
+        np.multiply(two_re[r0:r1, None], v, out=a)
+        np.multiply(square[r0:r1, None], u, out=t)
+        a -= t
+        for q, x in enumerate((u, v, a)):
+            peaks[q, r0:r1], (r, k) = _sample_peaks(
+                x, CANDIDATE_FLOOR, scratch[:m], words[: -(-m * n // 8) * 8]
+            )
             parts[q].append((r + r0, k))
     nears = [
         (np.concatenate([r for r, _ in p]), np.concatenate([k for _, k in p]))
@@ -284,9 +300,15 @@ def _histories_and_peaks(
 
 
 def _sample_peaks(
-    x: FloatArray, fraction: float
+    x: FloatArray,
+    fraction: float,
+    size: FloatArray | None = None,
+    words: np.ndarray | None = None,
 ) -> tuple[FloatArray, tuple[np.ndarray, np.ndarray]]:
     """Largest ``|x|`` of each row, and the samples above ``fraction`` of it.
+
+    ``size`` (x's shape) and ``words`` (booleans, x's size rounded up to a
+    multiple of 8) are work arrays, made if not given.
 
     Returns
     -------
@@ -295,10 +317,12 @@ def _sample_peaks(
         Row and sample index of each sample with ``|x| >= fraction * peak``.
     """
     rows, n = x.shape
-    size = np.abs(x)
+    size = np.abs(x, out=size)
     peak = size.max(axis=1)
     # the few set flags found eight at a time (a word of eight booleans)
-    words = np.zeros(-(-size.size // 8) * 8, dtype=bool)
+    if words is None:
+        words = np.zeros(-(-size.size // 8) * 8, dtype=bool)
+    words[size.size :] = False
     np.greater_equal(
         size, (fraction * peak)[:, None], out=words[: size.size].reshape(rows, n)
     )
