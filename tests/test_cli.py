@@ -185,6 +185,7 @@ COMMANDS = [
     "seismic",
     "study",
     "tune",
+    "random",
     "report",
     "example",
     "schema",

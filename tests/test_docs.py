@@ -75,8 +75,9 @@ def test_readme_is_a_tour():
     # Issue 15: at most about 400 lines; the reference lives in docs/.
     # a tour: one example per command and the isolators (issue 16), the
     # reference in docs/
-    # and the pictures and the report (issue 17) in a table of six images
-    assert README.count("\n") <= 460
+    # and the pictures and the report (issue 17) in a table of six images,
+    # random vibration (issue 18): eleven commands, one example each
+    assert README.count("\n") <= 500
     assert "is still to come" not in README
 
 

@@ -155,13 +155,17 @@ STUDY = (
     fmt_option(*CSV, help="Output format (csv: one row per case of a --vary study)."),
     output_option, max_output_option,
     plot_option("Frequencies, the pass/fail map or the histograms of the study"),
+    flag("--per-index", "by_index", help="Statistics by mode index (modes untracked)."),
     opt("--scheduler", metavar="tcp://HOST:PORT", help="Dask cluster (eli-vib[dask])."),
     opt("--workers", type=int, help="Start a local Dask cluster of N workers (dask)."),
 )
 TUNE = (
     platform_argument, limits_option("the platform's limits:", "The limits to meet"),
-    opt("--free", "free", multiple=True, required=True, metavar="PATH=LO:HI",
-        help="A number of the platform file to choose inside [LO, HI] (repeatable)."),
+    opt("--free", "free", multiple=True, required=True, metavar="PATH[*]=LO:HI",
+        help="A number of the platform file to choose inside [LO, HI] (repeatable); "
+        "PATH*=: one factor on every number PATH names (their differences kept)."),
+    opt("--constraint", "constraints", multiple=True, metavar="RULE", help="Kept "
+        "between free numbers: A<=B, A>=B, A/B in LO:HI (support by support for [*])."),
     opt("--seed", type=SEED, default=0, show_default=True, help="Seed of the search."),
     opt("--output", "-o", "tuned_file", type=FILE, help="Write the platform file with "
         "only the tuned numbers changed (comments, order and layout kept)."),
@@ -181,6 +185,21 @@ SPECTRUM = (
     opt("--platform", type=FILE, help="A platform file whose six periods are marked."),
     fmt_option(*CSV), output_option, all_option,
     plot_option("Draw PSA and SD (and the code's spectrum, the platform's periods)"),
+)
+RANDOM = (
+    platform_argument,
+    opt("--psd", multiple=True, type=FILE, help="Floor acceleration PSD (CSV: "
+        "frequency [Hz], PSD); one per axis  [default: the file's random: section]."),
+    opt("--psd-axis", multiple=True, type=click.Choice(["X", "Y", "Z"]),
+        help="Axis of each --psd, in order  [default: Z]."),
+    opt("--psd-units", multiple=True, metavar="UNITS", help="g2/Hz or (m/s2)2/Hz: one "
+        "for all or one per --psd (else the CSV header's)."),
+    opt("--duration", "duration_s", type=float, help="Of the expected peak [s]  "
+        "[default: the random: section's, else 3600]."),
+    fmt_option(*CSV, help="Output format (csv: a row per frequency, every PSD)."),
+    flag("--history", help="Put the response PSDs in the JSON."), output_option,
+    plot_option("Draw the input and response PSDs"),
+    plot_what("dof", "points", "supports"),
 )
 REPORT = (
     click.argument("platform", type=click.Path()),
@@ -318,7 +337,8 @@ def tune(platform: str | None, tuned_file: str | None, fmt: str, **kw: Any) -> N
     """Values of PLATFORM's numbers that pass every check with the largest margin.
 
     Differential evolution (seeded) over the --free bounds, then every check
-    on the tuned design. Exit 1 when no values inside the bounds pass.
+    on the tuned design; the input is kept when nothing in the bounds does
+    better. Exit 1 when no values inside the bounds pass.
     """
     kw.update(progress=True, guard=o.guards(tuned_file), note=o.note)
     run = api.tune(platform, rewrite_check=tuned_file is not None, **kw)
@@ -356,6 +376,20 @@ def report(platform: str, limits: str | None, output: str) -> None:
     write_output(run.to_html(), output, run.inputs)
     if not run.passed:  # bad input first (exit 2), else the verdict (exit 1)
         raise run.error or CheckFailed(run.verdict)
+
+
+@command(RANDOM, "Response to random vibration: PSDs in, RMS and peaks out.", True)
+def random(platform: str | None, fmt: str, output: str | None, **kw: Any) -> None:
+    """Response of PLATFORM to floor acceleration (and force) PSDs.
+
+    Response PSDs, RMS, 3 sigma and expected peaks (Davenport) of every DOF,
+    named point and support; axes uncorrelated.
+    """
+    plot = kw.pop("plot_file")
+    how = o.plot_options(plot, kw.pop("plot_what"))
+    run = api.random(platform, guard=o.guards(output, plot), note=o.note, **kw)
+    o.draw(plot, run, **how)
+    o.write(run, fmt, output, json={"history": kw["history"]})
 
 
 @cli.command(short_help="Print the built-in example platform YAML.")
