@@ -396,3 +396,17 @@ def test_a_limit_takes_one_of_at_hz_and_operating_rpm(tmp_path):
     run = check([f], limits=str(limits), note=lambda s: None)
     assert not run.passed and run.error is not None
     assert "give one of at_hz, operating_rpm" in str(run.error)
+
+
+def test_runup_csv_has_the_speed(tmp_path):
+    f = write(
+        tmp_path,
+        platform(
+            "{kind: unbalance, mass_eccentricity: 0.02, axis: z, speed_rpm: [600, 1200]}"
+        ),
+    )
+    run = sweep(f, points=20, note=lambda s: None)
+    rows = run.to_csv().splitlines()
+    assert rows[0].startswith("frequency_hz,speed_rpm,X_amplitude [m],")
+    first = rows[1].split(",")
+    assert float(first[1]) == pytest.approx(60 * float(first[0]), rel=1e-9)

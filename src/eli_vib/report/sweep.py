@@ -176,13 +176,16 @@ CSV_POINT_UNITS = {"displacement": "m", "velocity": "m/s", "acceleration": "m/s^
 def sweep_csv_chunks(result: SweepResult) -> Iterator[str]:
     """:func:`sweep_csv` in pieces of :data:`CSV_ROWS` rows.
 
-    Header: ``frequency_hz``, then ``X_amplitude [m]``, ``X_phase_deg`` ...
-    ``phi_z_amplitude [rad]``, ``phi_z_phase_deg``, then per point
+    Header: ``frequency_hz`` (a run-up: then ``speed_rpm``), then
+    ``X_amplitude [m]``, ``X_phase_deg`` ... ``phi_z_amplitude [rad]``, ``phi_z_phase_deg``, then per point
     ``NAME_displacement_x [m]`` ... ``NAME_acceleration_z [m/s^2]``: each
     column's unit in brackets (a name ending in ``_hz``, ``_deg`` has it).
     """
     header = ["frequency_hz"]
     cols: list[np.ndarray] = [result.frequency_hz]
+    if result.speed_rpm is not None:  # a run-up: the shaft speed too
+        header.append("speed_rpm")
+        cols.append(result.speed_rpm)
     for i, n in enumerate(DOF_NAMES):
         z = result.response[:, i]
         header += [f"{n}_amplitude [{'m' if i < 3 else 'rad'}]", f"{n}_phase_deg"]
