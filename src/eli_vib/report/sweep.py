@@ -177,7 +177,8 @@ def sweep_csv_chunks(result: SweepResult) -> Iterator[str]:
     """:func:`sweep_csv` in pieces of :data:`CSV_ROWS` rows.
 
     Header: ``frequency_hz`` (a run-up: then ``speed_rpm``), then
-    ``X_amplitude [m]``, ``X_phase_deg`` ... ``phi_z_amplitude [rad]``, ``phi_z_phase_deg``, then per point
+    ``X_amplitude [m]``, ``X_phase_deg`` ... ``phi_z_amplitude [rad]``,
+    ``phi_z_phase_deg``, then per point
     ``NAME_displacement_x [m]`` ... ``NAME_acceleration_z [m/s^2]``: each
     column's unit in brackets (a name ending in ``_hz``, ``_deg`` has it).
     """
