@@ -1,19 +1,34 @@
 """Benchmark of the response spectrum behind ``eli-vib spectrum``.
 
-Times 200 periods x 3 damping ratios of the first 5,000 samples of the El
-Centro 1940 record (``tests/data``), against the same spectrum by a plain
-per-step Python loop of the exact recursion (Chopra, Table 5.2.1) timed on 2
-periods and scaled: the baseline measured in the same run. Then the table
-writer, laid out directly (as ``eli-vib spectrum`` does off a terminal)
-against rich drawing the same text. Then the whole command against
-``eli-vib modal`` of the example platform, each a fresh process, median of 5
-(issue 15: <= 1.5x; it was 4.7x with scipy.signal's import on the path).
+Every time here is process CPU time (``time.process_time``, or the children's
+CPU time for whole processes), median of interleaved runs: the machine is
+shared, and CPU time is what load changes least.
 
-Run: ``python benchmarks/bench_spectrum.py`` (eli-vib installed).
+* The kernel: 200 periods x 3 damping ratios of the whole El Centro 1940
+  record (``tests/data``, 5,372 samples at 0.01 s), today's
+  ``sdof.peaks_of_pairs`` against the code before issue 15's last speed-up,
+  kept verbatim in ``tests/test_spectrum_kernel.py`` (the reference its
+  tests compare to, 1e-9), run alternately in one process.
+* The same spectrum of the first 5,000 samples against a plain per-step
+  Python loop of the exact recursion (Chopra, Table 5.2.1), timed on 2
+  periods and scaled.
+* The table writer, laid out directly (as ``eli-vib spectrum`` does off a
+  terminal) against rich drawing the same text.
+* The whole command (``--periods 0.02:10:200 --damping 0.02,0.05,0.1``)
+  against ``eli-vib modal`` of the example platform, a fresh process each,
+  median of 5 (issue 15: <= 1.5x; it was 4.7x with scipy.signal's import on
+  the path); with ``--before SRC`` (a copy of ``src/`` of another version),
+  that version's ``spectrum`` is timed in the same rounds (``PYTHONPATH``).
+
+Run: ``python benchmarks/bench_spectrum.py [--before SRC]`` (eli-vib installed).
 """
 
 from __future__ import annotations
 
+import argparse
+import importlib.util
+import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -23,11 +38,13 @@ from pathlib import Path
 import numpy as np
 
 from eli_vib.config.records import read_record
+from eli_vib.physics import sdof
 from eli_vib.physics.sdof import response_spectrum
 
 RECORD = Path(__file__).resolve().parent.parent / "tests" / "data"
 RECORD = RECORD / "RSN6_IMPVALL.I_I-ELC180-hor1.AT2"
 PLATFORM = Path(__file__).resolve().parent.parent / "configs" / "eli-np-platform.yaml"
+REFERENCE = Path(__file__).resolve().parent.parent / "tests" / "test_spectrum_kernel.py"
 
 
 def loop_peak(acc: np.ndarray, dt: float, period: float, zeta: float) -> float:
@@ -85,39 +102,89 @@ def loop_peak(acc: np.ndarray, dt: float, period: float, zeta: float) -> float:
     return peak
 
 
-def main() -> None:
-    """Print the timing against the loop baseline."""
+def main(argv: list[str] | None = None) -> None:
+    """Print the kernel against the code before, the loop, the table, the CLI."""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--before", help="src/ folder of another version to time")
+    parser.add_argument("--repeats", type=int, default=9, help="runs of each")
+    args = parser.parse_args(argv)
     rec = read_record(RECORD)
-    acc, dt = rec.acceleration_m_s2[:5000], rec.dt_s
     periods = np.geomspace(0.02, 10.0, 200)
     dampings = np.array([0.02, 0.05, 0.10])
+    today_ms, before_ms = kernel_times(
+        rec.acceleration_m_s2, rec.dt_s, periods, dampings, args.repeats
+    )
+    print(
+        f"  kernel, 200 periods x 3 dampings, El Centro ({rec.acceleration_m_s2.size:,} samples), "
+        f"CPU median of {args.repeats}: {today_ms:6.1f} ms, before "
+        f"{before_ms:6.1f} ms: {before_ms / today_ms:.2f}x faster"
+    )
+    acc, dt = rec.acceleration_m_s2[:5000], rec.dt_s
     response_spectrum(acc, dt, periods, dampings)  # warm up
-    best = min(
+    best = statistics.median(
         _time(lambda: response_spectrum(acc, dt, periods, dampings)) for _ in range(5)
     )
     t_loop = _time(lambda: [loop_peak(acc, dt, 1.0, z) for z in (0.02, 0.05)])
     scaled = t_loop / 2 * periods.size * dampings.size
     print(
-        f"  200 periods x 3 dampings, 5,000 samples: {1e3 * best:6.1f} ms "
-        f"(target <= 100 ms); per-step loop {scaled:6.1f} s (2 oscillators "
-        f"timed, scaled): ratio {scaled / best:,.0f}"
+        f"  200 periods x 3 dampings, 5,000 samples: {1e3 * best:6.1f} ms; "
+        f"per-step loop {scaled:6.1f} s (2 oscillators timed, scaled): "
+        f"ratio {scaled / best:,.0f}"
     )
     table_ms, rich_ms = table_times(acc, dt, periods, dampings)
     print(
         f"  table of that spectrum: {table_ms:5.1f} ms laid out, "
         f"{rich_ms:5.1f} ms by rich (the same text)"
     )
-    spectrum_s, modal_s = process_times()
-    print(
-        f"  whole process, median of 5: spectrum {spectrum_s:.2f} s, modal "
-        f"{modal_s:.2f} s: ratio {spectrum_s / modal_s:.2f} (target <= 1.5)"
+    t = process_times(before=args.before)
+    line = (
+        f"  whole process, CPU median of 5: spectrum {t['spectrum']:.3f} s, "
+        f"modal {t['modal']:.3f} s: ratio {t['spectrum'] / t['modal']:.2f} "
+        "(target <= 1.5)"
+    )
+    if "before" in t:
+        line += (
+            f"; the version before: spectrum {t['before']:.3f} s, ratio "
+            f"{t['before'] / t['modal']:.2f}"
+        )
+    print(line)
+
+
+def kernel_times(
+    acc: np.ndarray,
+    dt: float,
+    periods: np.ndarray,
+    dampings: np.ndarray,
+    repeats: int,
+) -> tuple[float, float]:
+    """CPU medians [ms] of today's peaks and the reference's, alternated."""
+    spec = importlib.util.spec_from_file_location("spectrum_reference", REFERENCE)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses look their module up
+    spec.loader.exec_module(module)
+    period = np.tile(periods, dampings.size)
+    zeta = np.repeat(dampings, periods.size)
+    runs = {
+        "today": lambda: sdof.peaks_of_pairs(acc, dt, period, zeta),
+        "before": lambda: module.reference_peaks_of_pairs(acc, dt, period, zeta),
+    }
+    times: dict[str, list[float]] = {k: [] for k in runs}
+    for fun in runs.values():  # warm up
+        fun()
+    for _ in range(repeats):
+        for name, fun in runs.items():
+            times[name].append(_time(fun))
+    return (
+        1e3 * statistics.median(times["today"]),
+        1e3 * statistics.median(times["before"]),
     )
 
 
 def table_times(
     acc: np.ndarray, dt: float, periods: np.ndarray, dampings: np.ndarray
 ) -> tuple[float, float]:
-    """Best of 5 of the table writer, and of rich drawing the same text [ms]."""
+    """Medians of 5 of the table writer, and of rich drawing the same text [ms]."""
     from eli_vib.analysis.spectrum import PeakPsa, SpectrumResult
     from eli_vib.report import spectrum as report
 
@@ -130,37 +197,57 @@ def table_times(
     parts = report._parts(result, False)
     plain = report.spectrum_table(result, "r.AT2", color=False)
     assert plain == report._rich("El Centro", "r.AT2", parts, False)
-    fast = min(
+    fast = statistics.median(
         _time(lambda: report.spectrum_table(result, "r.AT2", color=False))
         for _ in range(5)
     )
-    slow = min(
+    slow = statistics.median(
         _time(lambda: report._rich("El Centro", "r.AT2", parts, False))
         for _ in range(5)
     )
     return 1e3 * fast, 1e3 * slow
 
 
-def process_times(repeats: int = 5) -> tuple[float, float]:
-    """Median wall time of ``spectrum`` (3 dampings) and ``modal`` processes [s]."""
+def process_times(repeats: int = 5, before: str | None = None) -> dict[str, float]:
+    """CPU medians [s] of ``spectrum`` and ``modal`` processes (and ``before``'s).
+
+    The children's CPU time (user + system, ``getrusage``) of each process:
+    what load changes least on a shared machine.
+    """
     run = [sys.executable, "-m", "eli_vib.cli"]
-    commands = (
-        [*run, "spectrum", str(RECORD), "--damping", "0.02,0.05,0.1"],
-        [*run, "modal", str(PLATFORM)],
-    )
-    times: list[list[float]] = [[], []]
-    for _ in range(repeats):  # alternated: both see the same machine load
-        for i, argv in enumerate(commands):
-            t0 = time.perf_counter()
-            subprocess.run(argv, stdout=subprocess.DEVNULL, check=True)
-            times[i].append(time.perf_counter() - t0)
-    return statistics.median(times[0]), statistics.median(times[1])
+    spectrum = [
+        *run,
+        "spectrum",
+        str(RECORD),
+        "--periods",
+        "0.02:10:200",
+        "--damping",
+        "0.02,0.05,0.1",
+    ]
+    commands: dict[str, tuple[list[str], dict[str, str]]] = {
+        "spectrum": (spectrum, dict(os.environ)),
+        "modal": ([*run, "modal", str(PLATFORM)], dict(os.environ)),
+    }
+    if before:
+        commands["before"] = (spectrum, {**os.environ, "PYTHONPATH": before})
+    times: dict[str, list[float]] = {k: [] for k in commands}
+    for argv, env in commands.values():  # warm the caches
+        subprocess.run(argv, stdout=subprocess.DEVNULL, check=True, env=env)
+    for _ in range(repeats):  # alternated: all see the same machine load
+        for name, (argv, env) in commands.items():
+            r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            subprocess.run(argv, stdout=subprocess.DEVNULL, check=True, env=env)
+            r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            used = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+            times[name].append(used)
+    return {k: statistics.median(v) for k, v in times.items()}
 
 
 def _time(fun: object) -> float:
-    t0 = time.perf_counter()
+    """CPU time [s] of one call (this process's)."""
+    t0 = time.process_time()
     fun()  # type: ignore[operator]
-    return time.perf_counter() - t0
+    return time.process_time() - t0
 
 
 if __name__ == "__main__":
