@@ -9,7 +9,6 @@ scipy, no sweep machinery) so that it costs about what ``modal`` costs.
 from __future__ import annotations
 
 from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -164,23 +163,45 @@ class SupportResponse(Mapping[str, Mapping[str, np.ndarray]]):
         )
 
 
-@dataclass(frozen=True)
 class OperatingResult:
-    """The response at a few operating frequencies (``sweep --at-hz``)."""
+    """The response at a few operating frequencies (``sweep --at-hz``).
 
-    frequency_hz: np.ndarray
-    """The frequencies [Hz], in the order given, shape (n,)."""
-    response: np.ndarray
-    """Complex displacement amplitude of the six DOF (n, 6) [m, rad]."""
-    points: dict[str, PointMotion]
-    """Per point: displacement, velocity, acceleration (n, 3) complex."""
-    supports: SupportResponse
-    """Per support: stroke and force into the floor (n, 3) complex."""
-    drives: list[Drive]
-    natural_hz: np.ndarray
-    warnings: list[str] = field(default_factory=list)
-    from_rpm: bool = False
-    """Whether the frequencies were given as shaft speeds (``--at-rpm``)."""
+    A plain class, not a dataclass: making a frozen dataclass costs about
+    1.5 ms of every ``sweep --at-hz`` (see :mod:`eli_vib.design`).
+
+    Attributes
+    ----------
+    frequency_hz : ndarray, shape (n,)
+        The frequencies [Hz], in the order given.
+    response : ndarray, shape (n, 6), complex
+        Displacement amplitude of the six DOF [m, rad].
+    points : dict of str to PointMotion
+        Per point: displacement, velocity, acceleration (n, 3) complex.
+    supports : SupportResponse
+        Per support: stroke and force into the floor (n, 3) complex.
+    drives : list of Drive
+    natural_hz : ndarray, shape (6,)
+    warnings : list of str
+    from_rpm : bool
+        Whether the frequencies were given as shaft speeds (``--at-rpm``).
+    """
+
+    def __init__(
+        self,
+        frequency_hz: np.ndarray,
+        response: np.ndarray,
+        points: dict[str, PointMotion],
+        supports: SupportResponse,
+        drives: list[Drive],
+        natural_hz: np.ndarray,
+        warnings: list[str] | None = None,
+        from_rpm: bool = False,
+    ) -> None:
+        self.frequency_hz, self.response = frequency_hz, response
+        self.points, self.supports = points, supports
+        self.drives, self.natural_hz = drives, natural_hz
+        self.warnings = [] if warnings is None else warnings
+        self.from_rpm = from_rpm
 
     @property
     def speed_rpm(self) -> np.ndarray | None:

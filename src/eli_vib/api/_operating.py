@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
 
 from eli_vib.analysis.modal import analyse
@@ -34,16 +33,23 @@ from eli_vib.report.common import to_json
 from eli_vib.report.operating import operating_csv, operating_document, operating_table
 
 
-@dataclass
 class OperatingRun:
-    """The result of :func:`sweep` with ``at_hz`` or ``at_rpm``."""
+    """The result of :func:`operating` (``sweep`` with ``at_hz`` or ``at_rpm``).
 
-    design: Design
-    """The platform."""
-    result: OperatingResult
-    """The complex response, points and supports at each frequency."""
-    inputs: tuple[str | None, ...]
-    """The files read (an output must not replace them)."""
+    Attributes
+    ----------
+    design : Design
+        The platform.
+    result : OperatingResult
+        The complex response, points and supports at each frequency.
+    inputs : tuple of str or None
+        The files read (an output must not replace them).
+    """
+
+    def __init__(
+        self, design: Design, result: OperatingResult, inputs: tuple[str | None, ...]
+    ) -> None:
+        self.design, self.result, self.inputs = design, result, inputs
 
     @property
     def source(self) -> str:
