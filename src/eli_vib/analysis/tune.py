@@ -19,11 +19,15 @@ import itertools
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from eli_vib.analysis.study import Screen, StudyResult, Verdicts, evaluate
 from eli_vib.design import StudyBase, StudyParameter
+
+if TYPE_CHECKING:
+    from eli_vib.analysis.tune_catalog import CatalogSearch
 
 STABILITY = "stability: load factor"
 """The built-in stability check's column (``checks.stability.NAME``)."""
@@ -179,6 +183,7 @@ def tune(
     evaluator: Evaluator | None = None,
     violation: Violation | None = None,
     start: np.ndarray | None = None,
+    catalog: CatalogSearch | None = None,
 ) -> TuneResult:
     """Maximise the worst-case margin over the box ``bounds``.
 
@@ -191,22 +196,50 @@ def tune(
     ``violation``: the constraints' miss of each case (a case off them
     ranks below every case on them, :func:`constrained`). ``start``: the
     design as given, in the first generation when inside the bounds.
+    ``catalog``: a type per support group too, as integer variables after
+    the free ones (``values`` then ends with the type indices; ``start``
+    unused: the input is no catalog choice).
     """
     from scipy.optimize import differential_evolution  # deferred: tune only
 
     count = [0]
+    n_free = len(params)
+    box = list(bounds)
+    integrality = None
+    if catalog is not None:
+        # one type: (0, 1) clipped to it (scipy wants LO < HI)
+        box += [(0.0, float(max(catalog.n_types - 1, 1)))] * len(catalog.groups)
+        integrality = [False] * n_free + [True] * len(catalog.groups)
+        start = None
 
     def margins(cases: np.ndarray) -> np.ndarray:
-        if evaluator is not None:
+        if catalog is not None:
+            from eli_vib.analysis.tune_catalog import catalog_margins
+
+            assert verdicts is not None, "a catalog needs the batched verdicts"
+            idx = np.clip(np.rint(cases[:, n_free:]), 0, catalog.n_types - 1)
+            w = catalog_margins(
+                base,
+                params,
+                cases[:, :n_free],
+                catalog,
+                idx.astype(int),
+                verdicts,
+                needs_shapes,
+                screen,
+            )
+        elif evaluator is not None:
             w = margins_of(evaluator(cases))
         else:
             assert verdicts is not None, "give verdicts or an evaluator"
             w = worst_margins(base, params, cases, verdicts, needs_shapes, screen)
-        return w if violation is None else constrained(w, violation(cases))
+        if violation is None:
+            return w
+        return constrained(w, violation(cases[:, :n_free]))
 
     def objective(x: np.ndarray) -> np.ndarray:
         cases = np.atleast_2d(np.asarray(x, dtype=float).T)  # (S, P)
-        if cases.shape[1] != len(params):
+        if cases.shape[1] != len(box):
             cases = cases.T
         count[0] += cases.shape[0]
         return -margins(cases)
@@ -221,7 +254,7 @@ def tune(
 
     res = differential_evolution(
         objective,
-        bounds=list(bounds),
+        bounds=box,
         seed=seed,
         vectorized=True,
         updating="deferred",
@@ -229,11 +262,15 @@ def tune(
         maxiter=maxiter,
         tol=1e-8,
         atol=1e-10,
-        init=initial_population(bounds, _inside(start, bounds), seed),
+        init=initial_population(box, _inside(start, box), seed),
         callback=step,
+        integrality=integrality,
     )
     best = np.asarray(res.x, dtype=float)
-    cases = best[None, :] if digits is None else rounded(best, bounds, digits)
+    cases = best[None, :] if digits is None else rounded(best, box, digits)
+    if catalog is not None:  # the type indices as they are
+        top = catalog.n_types - 1
+        cases[:, n_free:] = np.clip(np.rint(best[n_free:]), 0, top)
     final = margins(cases)
     pick = int(np.argmax(final))  # the first of the best (ties: as rounded)
     return TuneResult(

@@ -30,6 +30,18 @@ from eli_vib.api._common import (
     warn,
 )
 from eli_vib.api._study import MAX_SEED
+from eli_vib.api._tune_catalog import (
+    CatalogSetup,
+    Choice,
+    candidate_system,
+    enumerate_best,
+    full_checks,
+    needs_search,
+    placeholder,
+    rows,
+    setup,
+    written,
+)
 from eli_vib.checks import CheckResult, all_checks
 from eli_vib.checks.batch import (
     evaluate_designs,
@@ -40,6 +52,7 @@ from eli_vib.checks.batch import (
 from eli_vib.checks.specs import Limits
 from eli_vib.checks.stability import NAME as STABILITY
 from eli_vib.config.build import PlatformInput, read_platform, to_design
+from eli_vib.config.catalog import rewrite_catalog
 from eli_vib.config.constraints import (
     Constraint,
     input_values,
@@ -95,6 +108,10 @@ class TuneRun:
     """The best values the search found (shown when the input is kept)."""
     warnings: list[str] | None = None
     """The warning lines given to ``note`` (a value at a bound)."""
+    catalog: CatalogSetup | None = None
+    """``--catalog``: the catalog read and its support groups."""
+    choice: Choice | None = None
+    """The catalog choice of the result (None: none, or the input kept)."""
 
     @property
     def passed(self) -> bool:
@@ -141,13 +158,23 @@ class TuneRun:
         """
         if self.kept:
             return self.inp.doc.text
-        return rewrite(self.inp, self.params, self.chosen)
+        text = rewrite(self.inp, self.params, self.chosen)
+        if self.catalog is not None and self.choice is not None:
+            text = rewrite_catalog(
+                text,
+                self.inp.source,
+                self.catalog.groups,
+                written(self.catalog, self.choice),
+            )
+        return text
 
 
 def tune(
     source: str | Path | None = None,
     *,
-    free: Sequence[str],
+    free: Sequence[str] = (),
+    catalog: str | Path | None = None,
+    groups: Sequence[str] = (),
     constraints: Sequence[str] = (),
     limits: str | Path | None = None,
     seed: int = 0,
@@ -166,6 +193,13 @@ def tune(
         ``PATH=LO:HI``: a number of the file to choose inside [LO, HI] [SI];
         ``PATH*=LO:HI``: a factor in [LO, HI] on every number the path names
         (``supports[*].stiffness.z*=0.5:2``: the mounts' differences kept).
+    catalog : str or pathlib.Path, optional
+        A catalog of mount types (``config.catalog``): one type per support
+        group, checked against its load rating at the static loads; alone
+        or with ``free``.
+    groups : sequence of str
+        ``GLOB[,GLOB]`` of support names per group (default: the supports
+        the file writes alike form a group each).
     constraints : sequence of str
         Relations the result keeps between free numbers:
         ``supports[*].stiffness.y<=supports[*].stiffness.x`` (support by
@@ -196,6 +230,10 @@ def tune(
     if not 0 <= seed <= MAX_SEED:
         raise UsageError(f"--seed {seed}: give 0 to {MAX_SEED:,}")
     limits_file = None if limits is None else str(limits)
+    if not free and catalog is None:
+        raise UsageError("nothing to tune: give --free PATH=LO:HI or --catalog FILE")
+    if groups and catalog is None:
+        raise UsageError("--group chooses catalog types: give --catalog FILE")
     inp = read_platform(file_only(source, "tune"), full=True, note=note)
     design = to_design(inp)  # the file as read (standard input once)
     base = study_base(inp)
@@ -212,15 +250,27 @@ def tune(
     checks, spectra = read_limits(
         inp, base.system, limits_file, excitations=design.excitations
     )
+    cat = None if catalog is None else setup(inp, str(catalog), groups, why)
+    if cat is not None:
+        check_overlap([*params, *cat.params], "--free")
+        if rewrite_check:  # refuse an unwritable support before the search
+            rewrite_catalog(inp.doc.text, inp.source, cat.groups, placeholder(cat))
     inputs = (file_of(source), limits_file, *spectra)
+    if catalog is not None:
+        inputs = (*inputs, str(catalog))
     guard(inputs)
     skipped = [] if why else unsupported(checks, base.system.load_rating is not None)
-    if skipped:
+    if skipped and (cat is None or needs_search(cat, len(params))):
         note(
             "warning: the search uses the frequency and static checks; "
             f"{', '.join(skipped)} are checked on the tuned design only"
         )
     case = limits_case(design, checks)
+    if cat is not None:
+        return _with_catalog(
+            inp, design, base, params, bounds, rules, checks, case, inputs, cat,
+            seed, progress, note,
+        )  # fmt: skip
     miss = _miss(params, rules)
     start = _start(params)
     found = _search(
@@ -431,3 +481,99 @@ def _search(
             "tension): narrow the bounds"
         )
     return found
+
+
+def _with_catalog(
+    inp: PlatformInput,
+    design: Design,
+    base: StudyBase,
+    params: list[StudyParameter],
+    bounds: list[tuple[float, float]],
+    rules: list[Constraint],
+    checks: Limits,
+    case: SeismicCase | None,
+    inputs: tuple[str | None, ...],
+    cat: CatalogSetup,
+    seed: int,
+    progress: bool,
+    note: Note,
+) -> TuneRun:
+    """``tune --catalog``: a type per group (and the free numbers, if any)."""
+    verdicts = make_verdicts(checks, base.system.support_names)
+    shapes = needs_shapes(checks)
+    if not needs_search(cat, len(params)):
+        choice = enumerate_best(
+            base, cat, verdicts, shapes, screen, design, checks, case, rank, note
+        )
+    else:
+        with progress_bar("tuning (generations)", progress) as bar:
+            try:
+                found = search(
+                    base,
+                    params,
+                    bounds,
+                    verdicts,
+                    needs_shapes=shapes,
+                    screen=screen,
+                    seed=seed,
+                    progress=bar,
+                    digits=6,
+                    violation=_miss(params, rules),
+                    catalog=cat.search,
+                )
+            except ValueError as exc:  # a mode outside a seismic spectrum table
+                raise UsageError(str(exc)) from None
+        n = len(params)
+        free = [float(f"{v:.6g}") for v in found.values[:n]]
+        idx = [int(v) for v in found.values[n:]]
+        _refuse_off_constraints(rules, params, free)
+        system, loads = candidate_system(base, params, cat, free, idx)
+        result = full_checks(system, design, checks, case)
+        choice = Choice(free, idx, result, system, loads, found.evaluations, 1)
+    before = full_checks(base.system, design, checks, case)
+    best = choice.checks
+    admissible = _admissible(rules, params, note)
+    kept = admissible and rank(best) <= rank(before) + BETTER
+    chosen = _input_values(params) if kept else list(choice.free)
+    after = before if kept else best
+    lines = [] if kept else _bound_warnings(params, choice.free, bounds)
+    if not kept and base.system.symmetric is not None:
+        lines.append(
+            "warning: --output: the symmetric layout has no load_rating: the file "
+            "written keeps the types' stiffness and damping, not their rating"
+        )
+    for line in lines:
+        note(line)
+    payload = tune_payload(
+        params,
+        [p.base for p in params],
+        chosen,
+        bounds,
+        before,
+        after,
+        inp.source,
+        choice.evaluations,
+        kept=kept,
+        improved=rank(after) > rank(before) + BETTER,
+        found=choice.free,
+        found_checks=best,
+        constraints=[c.text for c in rules],
+        warnings=lines,
+        catalog=rows(cat, None if kept else choice, base.system.support_names, inp),
+        catalog_found=rows(cat, choice, base.system.support_names, inp),
+        catalog_file=cat.catalog.source,
+    )
+    return TuneRun(
+        inp,
+        params,
+        chosen,
+        before,
+        after,
+        payload,
+        inputs,
+        kept,
+        choice.free,
+        lines,
+        cat,
+        None if kept else choice,
+    )

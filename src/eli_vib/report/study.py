@@ -456,8 +456,15 @@ def tune_payload(
     found_checks: Any = None,
     constraints: list[str] | None = None,
     warnings: list[str] | None = None,
+    catalog: list[dict[str, Any]] | None = None,
+    catalog_found: list[dict[str, Any]] | None = None,
+    catalog_file: str | None = None,
 ) -> dict[str, Any]:
     """The JSON of ``eli-vib tune``: the free values and every check before/after.
+
+    ``catalog`` (``--catalog``): per support group ``{group, supports, type,
+    load_n, rating}`` of the result (``type`` null: the input kept), and
+    ``catalog_found`` the best choice found (in ``best_found``).
 
     ``kept``: nothing did better than the input, the result (``after``) is
     the input design; ``improved``: the result's worst margin is above the
@@ -491,7 +498,7 @@ def tune_payload(
                 }
             )
     best = checks_after if found_checks is None else found_checks
-    return {
+    out = {
         "source": source,
         "eli_vib_version": __version__,
         "free": [
@@ -514,6 +521,11 @@ def tune_payload(
         "evaluations": evaluations,
         "checks": rows,
     }
+    if catalog is not None:
+        out["catalog_file"] = catalog_file
+        out["catalog"] = catalog
+        out["best_found"]["catalog"] = catalog_found or catalog  # type: ignore[index]
+    return out
 
 
 def _free_row(p: Any, b: tuple[float, ...], a: Any, bd: tuple[float, float]) -> Any:
@@ -574,7 +586,10 @@ def tune_table(
             else:
                 was, now = span(f["before"]), span(f["after"])
             t.add_row(f["path"], was, now, f"{fmt(lo)} … {fmt(hi)}")
-        console.print(t)
+        if payload["free"]:
+            console.print(t)
+        if "catalog" in payload:
+            _catalog_table(console, payload)
         for c in payload["constraints"]:
             console.print(f"constraint kept: {c}", soft_wrap=True)
         ct = Table(box=box.SIMPLE_HEAD, title="Checks (margin)", title_justify="left")
@@ -606,8 +621,11 @@ def tune_table(
                 "no values inside the bounds do better than the input: the input "
                 "design is kept (the best found: "
                 + ", ".join(
-                    f"{f['path']} = {fmt(v)}"
-                    for f, v in zip(payload["free"], found["values"], strict=True)
+                    [
+                        f"{f['path']} = {fmt(v)}"
+                        for f, v in zip(payload["free"], found["values"], strict=True)
+                    ]
+                    + [f"{g['group']}: {g['type']}" for g in found.get("catalog", [])]
                 )
                 + ", worst margin "
                 + ("—" if wf is None else f"{100 * wf:+.2f} %")
@@ -630,3 +648,33 @@ def tune_table(
             )
 
     return render(draw, color=color)
+
+
+def _catalog_table(console: Console, payload: dict[str, Any]) -> None:
+    """The catalog type chosen per support group, its static loads and rating."""
+    from rich import box  # deferred with rich
+    from rich.table import Table
+
+    t = Table(
+        box=box.SIMPLE_HEAD,
+        title=f"Mount types ({payload['catalog_file']})",
+        title_justify="left",
+    )
+    for c in ("group", "supports", "type", "static load [N]", "rating [N]"):
+        t.add_column(c, justify="right" if c.endswith("[N]") else "left")
+    for g in payload["catalog"]:
+        loads = [v for v in g["load_n"] if v is not None]
+        load = (
+            "—"
+            if not loads
+            else (
+                fmt(loads[0])
+                if len(set(loads)) == 1
+                else f"{fmt(min(loads))} … {fmt(max(loads))}"
+            )
+        )
+        r = g["rating"]
+        rating = "—" if r is None else f"{fmt(r['min'])} … {fmt(r['max'])}"
+        kind = "as in the file" if g["type"] is None else g["type"]
+        t.add_row(g["group"], ", ".join(g["supports"]), kind, load, rating)
+    console.print(t)
