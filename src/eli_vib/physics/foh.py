@@ -38,6 +38,13 @@ _SERIES_RADIUS = 0.5
 """``|z|`` below which ``psi_0, psi_1`` are summed as series (no cancellation)."""
 _SERIES_TERMS = 20
 """Series terms: ``0.5**20 / 22!`` is far below round-off."""
+_SERIES = np.array(
+    [
+        [(n + 1) / math.factorial(n + 2) for n in range(_SERIES_TERMS)],
+        [1.0 / math.factorial(n + 2) for n in range(_SERIES_TERMS)],
+    ]
+).astype(complex)
+"""Coefficients of ``z^n`` in ``psi_0`` and ``psi_1`` (2, terms)."""
 
 
 def foh_weights(z: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
@@ -61,16 +68,14 @@ def foh_weights(z: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     psi1 = np.empty_like(z)
     # each value by the one form it takes (the other is not evaluated)
     zs = z[small]
-    # Series: psi_1 = sum z^n / (n+2)!, psi_0 = sum (n+1) z^n / (n+2)!.
-    psi0_s = np.zeros_like(zs)
-    psi1_s = np.zeros_like(zs)
-    power = np.ones_like(zs)
-    for n in range(_SERIES_TERMS):
-        c = 1.0 / math.factorial(n + 2)
-        psi1_s += c * power
-        psi0_s += (n + 1) * c * power
-        power = power * zs
-    psi0[small], psi1[small] = psi0_s, psi1_s
+    # Series: psi_1 = sum z^n / (n+2)!, psi_0 = sum (n+1) z^n / (n+2)!, from
+    # the powers z^n (each the product of the one before and z, as a loop
+    # would make them) in one cumulative product, summed in one product
+    powers = np.empty((_SERIES_TERMS, zs.size), dtype=complex)
+    powers[0] = 1.0
+    powers[1:] = zs
+    np.cumprod(powers, axis=0, out=powers)
+    psi0[small], psi1[small] = _SERIES @ powers
     zl = z[~small]
     with np.errstate(over="ignore", invalid="ignore"):
         e = np.exp(zl)
@@ -389,7 +394,9 @@ def _between_samples(
     c = lam**q
     gain = 2.0 * (c * f.beta).real  # 0 for u (beta is imaginary)
     cr, cn = c[rows], (c * lam)[rows]
-    e0, e1 = eta[rows, k], eta[rows, k + 1]
+    flat = np.ravel(eta)  # one index per value, not two (eta is contiguous)
+    at = rows * n + k
+    e0, e1 = flat[at], flat[at + 1]
 
     def slope_at(e: ComplexArray, j: np.ndarray) -> FloatArray:
         return np.asarray(2.0 * (cn * e).real + gain[rows] * acc[j])
