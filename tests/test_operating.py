@@ -239,3 +239,84 @@ def test_the_command_line_list(tmp_path):
     b = sweep(f, force="Fz", at_hz=[25.0, 50.0], note=quiet).result
     np.testing.assert_array_equal(a.frequency_hz, [25.0, 50.0])
     np.testing.assert_array_equal(a.response, b.response)
+
+
+SKID = """\
+name: skid
+body:
+  mass: 2400.0
+  inertia: {xx: 820.0, yy: 1540.0, zz: 1790.0, xy: -65.0, xz: 110.0, yz: 24.0}
+supports:
+  - {name: a, position: [0.95, 0.60, -0.45], stiffness: {x: 3.5e5, y: 3.1e5, z: 1.4e6},
+     damping: {x: 800, y: 0, z: 2500}, orientation: [0, -30, 0]}
+  - {name: b, position: [0.95, -0.60, -0.45], stiffness: {x: 3.5e5, y: 3.1e5, z: 1.4e6},
+     orientation: [0, -30, 0]}
+  - {name: c, position: [-1.10, 0.55, -0.50], stiffness: {x: 3.0e5, y: 2.8e5, z: 1.2e6},
+     damping: {x: 700, y: 650, z: 2200}, orientation: [0, 30, 0]}
+  - {name: d, position: [-1.10, -0.55, -0.50], stiffness: {x: 3.0e5, y: 2.8e5, z: 1.2e6},
+     orientation: [0, 30, 0]}
+points:
+  shaft: [0.7, 0.2, 0.35]
+"""
+
+
+@pytest.mark.parametrize(
+    ("damping", "excitation"),
+    [
+        ("damping: {ratio: [0.01, 0.02, 0.03, 0.02, 0.05, 0.01]}\n", "--base"),
+        ("damping: {loss_factor: 0.08}\n", "--base"),
+        ("damping: {ratio: 0.02}\n", "--force"),
+        ("", "unbalance"),
+    ],
+)
+def test_operating_equals_the_sweeps_model(tmp_path, damping, excitation):
+    # the operating point is a direct 6x6 solve per frequency; the sweep uses
+    # the modal response model (state space for non-classical damping, the
+    # load stiffness of the weight kept off the floor's path): the two agree
+    # to round-off (1e-9 relative: conditioning of the 6x6 solves near modes)
+    text = SKID + damping
+    kw = {}
+    if excitation == "--base":
+        kw = {"base": "Z", "base_input": "acceleration", "amplitude": 0.1}
+    elif excitation == "--force":
+        kw = {"force": "Fy", "at": "shaft", "amplitude": 300.0}
+    else:
+        text += (
+            "excitations:\n  - {kind: unbalance, mass_eccentricity: 0.01, axis: x, "
+            "at: shaft, phase: 20}\n"
+        )
+    f = write(tmp_path, text)
+    full = sweep(
+        f, f_from_hz=0.25, f_to_hz=20.0, points=80, log=False, note=quiet, **kw
+    )
+    at = [2.0, 3.25, 4.5, 7.25, 12.5]
+    rows = [int(np.flatnonzero(full.result.frequency_hz == v)[0]) for v in at]
+    one = sweep(f, at_hz=at, note=quiet, **kw)
+    np.testing.assert_allclose(
+        one.result.response, full.result.response[rows], rtol=1e-9, atol=0
+    )
+    got = one.result.supports["a"]["force"]
+    np.testing.assert_allclose(got, full.result.supports["a"]["force"][rows], rtol=1e-9)
+
+
+def test_undamped_goes_through_the_modal_model(tmp_path):
+    # no damping at all: the response is unbounded at a natural frequency,
+    # and the operating point gives what the sweep's modal model gives there
+    # (its exact inf where the frequency hits the mode's), with the warning
+    from eli_vib.analysis.modal import analyse
+    from eli_vib.api._modal import load
+
+    text = platform().replace(f", damping: {{x: 300, y: 450, z: {CZ}}}", "")
+    f = write(tmp_path, text)
+    notes = []
+    run = sweep(f, force="Fz", at_hz=[F_N, 2 * F_N], note=notes.append)
+    assert any("no damping given" in n for n in notes)
+    design = load(f, note=quiet)
+    model = analyse(design.system, design.damping).response_model
+    w = 2 * np.pi * np.array([F_N, 2 * F_N])
+    load_z = np.array([0, 0, 1.0, 0, 0, 0], dtype=complex)
+    np.testing.assert_array_equal(run.result.response, model.response(w, load_z))
+    # away from it, the one DOF by hand
+    assert abs(run.result.response[1, 2]) == pytest.approx(
+        1 / abs(K - MASS * w[1] ** 2), rel=1e-10
+    )

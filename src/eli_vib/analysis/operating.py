@@ -26,7 +26,7 @@ from eli_vib.physics.rigid_body import (
 from eli_vib.physics.unbalance import harmonic_load
 
 if TYPE_CHECKING:
-    from eli_vib.physics.frf import ResponseModel
+    pass
 
 
 class _Lazy(Mapping[str, Any]):
@@ -221,23 +221,31 @@ def operating(
 ) -> OperatingResult:
     """The harmonic response at the given frequencies only.
 
-    One complex solve per frequency (``(K* - omega^2 M + i omega C) Q = F +
-    floor terms``, :mod:`eli_vib.physics.frf`): no grid, no peak search.
-    An unbalance's force is ``U omega^2`` at each frequency.
+    One direct complex solve per frequency (:func:`_direct`): no grid, no
+    peak search, no modal response model to build. Stiffness tables, and a
+    singular dynamic stiffness, go through the modal analysis's response
+    model (:mod:`eli_vib.physics.frf`). An unbalance's force is ``U omega^2``
+    at each frequency.
     """
-    # analyse() gives a platform with stiffness tables its exact model (E1)
     result = modal_result or analyse(design.system, design.damping)
-    model = result.response_model
     f_hz = np.asarray(frequency_hz, dtype=float)
     omega = 2 * np.pi * f_hz
     floor = ground_displacement(drives, omega)
-    q = np.asarray(
-        model.response(omega, harmonic_load(drives, omega), floor), dtype=complex
-    ).reshape(-1, 6)
+    load = harmonic_load(drives, omega)
+    direct = None if design.system.dynamic else _direct(result, omega, load, floor)
+    if direct is None:
+        # stiffness tables (analyse() gave the exact model, E1), or an
+        # undamped mode (at its natural frequency: the model's inf)
+        model = result.response_model
+        q = np.asarray(model.response(omega, load, floor), dtype=complex)
+        q = q.reshape(-1, 6)
+        d, kstar = model.damping, model.kstar
+    else:
+        q, d, kstar = direct
     relative = q if floor is None else q - floor
     system = design.system
     eta = float(design.damping.eta or 0.0)
-    notes = undamped_warnings(result, design.damping, model)[1]
+    notes = undamped_warnings(result, design.damping, d, kstar)[1]
     if system.dynamic:
         notes += _table_notes(result, f_hz)
     return OperatingResult(
@@ -250,6 +258,56 @@ def operating(
         warnings=[*design.warnings, *notes],
         from_rpm=from_rpm,
     )
+
+
+def _direct(
+    result: ModalResult,
+    omega: np.ndarray,
+    load: np.ndarray | None,
+    floor: np.ndarray | None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """``Q`` of Eqs. (R1)-(R2) of :mod:`eli_vib.physics.frf` by a 6x6 solve each.
+
+    ``(K* - omega^2 M + i omega C) Q = F + (K_e* + i omega C) Q_g`` with
+    ``K* = K (1 + i eta)``, ``C`` the support dampers plus the modal
+    damping ``M Phi diag(2 zeta_j omega_j) Phi^T M`` (free modes none), and
+    ``K_e = K - K_g``: the load stiffness of the weight does not act through
+    the floor (``ResponseModel.floor_load``). Also returns the modal damping
+    matrix ``Phi^T C Phi`` and modal stiffness (for the undamped warning).
+    None where a mode is undamped (its resonance is an exact infinity of the
+    modal model), the dynamic stiffness singular or the answer not finite.
+    """
+    m, k, c = result.mass_matrix, result.stiffness_matrix, result.damping_matrix
+    modes, damping = result.modes, result.damping
+    eta = float(damping.eta or 0.0)
+    phi = modes.shapes
+    if damping.zeta is not None:
+        zeta = np.broadcast_to(np.asarray(damping.zeta, dtype=float), modes.omega.shape)
+        zeta = np.where(modes.rigid, 0.0, zeta)
+        m_phi = m @ phi
+        c = c + (m_phi * (2.0 * zeta * modes.omega)) @ m_phi.T
+    modal_damping = phi.T @ c @ phi
+    kstar = modes.omega**2 * (1 + 1j * eta)
+    if not undamped_warnings(result, damping, modal_damping, kstar)[0]:
+        return None  # a mode no damping touches: its resonance is the model's inf
+    w = omega[:, None, None]
+    k_star = k * (1 + 1j * eta)
+    z = k_star[None] - w * w * m[None] + 1j * w * c[None]
+    rhs = np.zeros((omega.size, 6), dtype=complex)
+    if load is not None:
+        rhs = rhs + load
+    if floor is not None:
+        gravity = result.gravity_matrix if result.system.gravity_stiffness else None
+        k_floor = k if gravity is None else k - gravity
+        through = k_floor * (1 + 1j * eta) + 1j * w * c[None]
+        rhs = rhs + (through @ np.asarray(floor)[:, :, None])[:, :, 0]
+    try:
+        q = np.linalg.solve(z, rhs[:, :, None])[:, :, 0]
+    except np.linalg.LinAlgError:
+        return None
+    if not np.all(np.isfinite(q)):
+        return None
+    return q, modal_damping, kstar
 
 
 def _table_notes(result: ModalResult, f_hz: np.ndarray) -> list[str]:
@@ -268,12 +326,14 @@ def operating_frequencies(drives: Sequence[Drive]) -> list[float]:
 
 
 def undamped_warnings(
-    result: ModalResult, damping: Any, model: ResponseModel
+    result: ModalResult, damping: Any, modal_damping: np.ndarray, kstar: np.ndarray
 ) -> tuple[bool, list[str]]:
     """Whether every mode is damped, and the warning about those that are not.
 
-    A mode is undamped when no damping term touches it (modal coordinates;
-    with stiffness tables, its loss factor at its frequency is 0 too).
+    A mode is undamped when no damping term touches it: its row of the modal
+    damping matrix ``Phi^T C Phi`` is zero and its modal stiffness ``kstar``
+    is real (with stiffness tables, its loss factor at its frequency is 0
+    too).
     """
     modes = result.modes
     undamped = [
@@ -281,8 +341,8 @@ def undamped_warnings(
         for j in range(6)
         if not modes.rigid[j]
         and not damping.eta
-        and not np.any(model.damping[j])
-        and not model.kstar[j].imag
+        and not np.any(modal_damping[j])
+        and not kstar[j].imag
     ]
     if undamped and len(undamped) == int(np.sum(~modes.rigid)):
         return False, [

@@ -194,7 +194,9 @@ def sweep(
     else:
         trans = None
         q = np.asarray(evaluate(f_hz), dtype=complex)
-    damped, undamped_notes = undamped_warnings(result, damping, model)
+    damped, undamped_notes = undamped_warnings(
+        result, damping, model.damping, model.kstar
+    )
     system = design.system
     floor = ground_displacement(drives, omega)
     relative = q if floor is None else q - floor
