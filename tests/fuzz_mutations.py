@@ -37,6 +37,8 @@ from __future__ import annotations
 import argparse
 import contextlib
 import copy
+import dataclasses
+import functools
 import io
 import itertools
 import json
@@ -1051,6 +1053,8 @@ class Case:
     mutated: str  # which file was mutated
     log: list[str] = field(default_factory=list)
     original: bytes = b""  # the mutated file before mutation (the seed)
+    outputs: list[tuple[str, str]] = field(default_factory=list)  # (option, name)
+    timeout: float = CASE_TIMEOUT_S
 
     def shell(self) -> str:
         return "eli-vib " + " ".join(a.replace("{dir}/", "") for a in self.argv)
@@ -1100,10 +1104,10 @@ def mutate_record(data: bytes, d: Draw) -> tuple[bytes, list[str]]:
     return data, log
 
 
-def make_case(d: Draw) -> Case:
-    """Draw a command, its seed files and a mutation of one of them."""
+def make_case(d: Draw, command: str | None = None) -> Case:
+    """Draw a command (unless given), its seed files and a mutation of one of them."""
     s = seeds()
-    command = d.choice(
+    command = command or d.choice(
         ["modal", "sweep-force", "sweep-own", "check", "check", "simulate", "seismic",
          "spectrum"]
     )  # fmt: skip
@@ -1200,6 +1204,493 @@ def cases():  # -> hypothesis SearchStrategy[Case]
     return _cases()
 
 
+# --- issues 17 and 18: random, report, pictures, tune and study flags ----------------
+#
+# Cases of the commands and flags that issues 17 (pictures, `report`) and 18
+# (`random`, `limits.response[*].ground: {psd: ...}`, `tune --constraint` and
+# factors, `study --per-index`, correlated tolerances) added, with mutations
+# aimed at their inputs: PSD tables and CSV files, the `random:` section, the
+# `-o` of `report` (inputs, foreign files, bad suffixes), `--plot` names.
+
+PSD_NAME = "floor.csv"
+PSD_SEED = (CONFIGS / "floor-psd.csv").read_bytes()
+REPORT_NAME = "review.html"
+PLOT_NAME = "fig.png"
+RANDOM_SECTION = """
+random:
+  duration: 600
+  inputs:
+    - axis: Z
+      psd: {file: floor.csv}
+    - axis: X
+      psd: {table: [[5, 1.0e-6], [20, 4.0e-6], [80, 4.0e-6], [200, 1.0e-6]], units: g2/Hz}
+    - force: z
+      at: [0.1, 0.1, 0.1]
+      psd: {table: [[10, 25.0], [100, 25.0]], units: N2/Hz}
+"""
+"""Appended to a damped platform of a ``random`` case that reads its section."""
+PSD_LIMITS = """\
+limits:
+  frequency_hz: {min: 0.5}
+  response:
+    - point: POINT
+      ground: {psd: {file: floor.csv}, axes: [z]}
+      criterion: VC-C
+    - point: POINT
+      ground: {psd: {table: [[1, 1.0e-8], [10, 1.0e-7], [100, 1.0e-7]], units: g2/Hz}, axes: [x, y]}
+      criterion: VC-A
+"""
+"""Limits with floor PSDs (check, report) for a platform with that point."""
+DAMPED = {  # seed name -> a named point of it
+    "optical-table-air.yaml": "laser",
+    "machine-on-mounts.yaml": "motor_bearing",
+    "eli-np-platform.yaml": "laser_head",
+    "issue16-air-table.yaml": "optics",
+    "machine-unbalance.yaml": None,
+}
+PSD_HEADERS = [
+    b"frequency [Hz],psd [g2/Hz]", b"f,psd", b"f,psd [g/Hz]", b"f,psd [N2/Hz]",
+    b"f,psd [(m/s2)2/Hz]", b"f,psd [m2/s4/Hz]", b"f,psd [G2/HZ]", b"f,psd [m/s2]",
+    b"f;psd [g2/Hz]", b"f,psd [g2/Hz],extra", b"", b"1,1e-8", b"f,psd [g2/Hz] [g2/Hz]",
+]  # fmt: skip
+PSD_NUMBERS = [
+    b"-1e-7", b"0", b"-0", b"nan", b"inf", b"-inf", b"1e300", b"1e308", b"1e-300",
+    b"5e-324", b"1e-320", b"1e999", b"x", b"", b"1e-8 ", b"0x10", b"1_0", b"1,5",
+]  # fmt: skip
+
+
+def mutate_psd_csv(data: bytes, d: Draw) -> tuple[bytes, list[str]]:
+    """A floor PSD CSV with its rows or header made hostile (or bytes damaged)."""
+    log: list[str] = []
+    for _ in range(d.int(1, 2)):
+        lines = data.split(b"\n")
+        body = [i for i, ln in enumerate(lines) if i > 0 and ln.strip()]
+        op = d.choice(
+            ["number", "number", "zero-f", "unsorted", "repeat-f", "one-row",
+             "header", "no-header", "drop-column", "blank", "comment", "bytes"]
+        )  # fmt: skip
+        if op == "number" and body:
+            i = d.choice(body)
+            cells = lines[i].split(b",")
+            j = d.int(0, len(cells) - 1)
+            cells[j] = d.choice(PSD_NUMBERS)
+            lines[i] = b",".join(cells)
+            log.append(f"psd row {i + 1} cell {j} -> {cells[j]!r}")
+        elif op == "zero-f" and body:
+            i = body[0]
+            lines[i] = (
+                d.choice([b"0", b"-1", b"1e-300"]) + lines[i][lines[i].find(b",") :]
+            )
+            log.append(f"psd row {i + 1}: frequency 0 or below")
+        elif op == "unsorted" and len(body) > 1:
+            a, b = body[0], body[-1]
+            lines[a], lines[b] = lines[b], lines[a]
+            log.append("psd rows unsorted")
+        elif op == "repeat-f" and body:
+            i = d.choice(body)
+            lines.insert(i + 1, lines[i].split(b",")[0] + b",3e-8")
+            log.append(f"psd row {i + 1}: frequency repeated")
+        elif op == "one-row" and body:
+            lines = [lines[0], lines[body[0]], b""]
+            log.append("psd one row")
+        elif op == "header":
+            lines[0] = d.choice(PSD_HEADERS)
+            log.append(f"psd header -> {lines[0]!r}")
+        elif op == "no-header":
+            lines = lines[1:]
+            log.append("psd without header")
+        elif op == "drop-column" and body:
+            i = d.choice(body)
+            lines[i] = lines[i].split(b",")[0]
+            log.append(f"psd row {i + 1}: one column")
+        elif op == "blank":
+            lines.insert(d.int(0, len(lines)), d.choice([b"", b"   ", b","]))
+            log.append("psd blank line")
+        elif op == "comment":
+            lines.insert(d.int(0, len(lines)), b"# survey 2026, \xc3\xbc")
+            log.append("psd comment line")
+        else:
+            data, what = mutate_bytes(data, d)
+            log.append(what)
+            continue
+        data = b"\n".join(lines)
+    return data, log
+
+
+PSD_TABLES = [
+    "[[1, 1.0e-6]]", "[[10, 1.0e-6], [1, 1.0e-6]]", "[[1, 1.0e-6], [1, 2.0e-6]]",
+    "[[0, 1.0e-6], [10, 1.0e-6]]", "[[-1, 1.0e-6], [10, 1.0e-6]]",
+    "[[1, -1.0e-6], [10, 1.0e-6]]", "[[1, .nan], [10, 1.0e-6]]", "[[1, .inf], [10, 1]]",
+    "[[1, 1.0e300], [10, 1.0e300]]", "[[1, 1.0e-300], [10, 1.0e-300]]",
+    "[[1, 0], [10, 0]]", "[[1, 0], [10, 1.0e-6]]", "[]", "[[]]", "[[1, 2, 3]]",
+    "[1, 2]", "[[1.0e-300, 1], [1.0e300, 1]]", "[[1, 1e-6], [10, 1e-6], [5, 1e-6]]",
+    "[[x, 1], [2, 1]]", "{}", "[[1, 1e-6], [1.0000000001, 1e-6]]",
+    "[[1e-3, 1e-6], [1e6, 1e-6]]", "[[1, 1e308], [2, 1e308]]",
+]  # fmt: skip
+PSD_UNITS = [
+    "g2/Hz", "(m/s2)2/Hz", "m2/s4/Hz", "N2/Hz", "g/Hz", "g2", "G2/HZ", "''", "null",
+    "[g2/Hz]", "dB", "g^2/Hz",
+]  # fmt: skip
+PSD_BLOCKS = [
+    "{file: floor.csv, table: [[1, 1], [2, 1]]}", "{}", "{units: g2/Hz}", "5",
+    "[floor.csv]", "{file: floor.csv, units: N2/Hz}", "{file: floor.csv, units: g2/Hz}",
+    "{file: missing.csv}", "{file: ''}", "{file: platform.yaml}", "{file: .}",
+    "{file: ground-site.csv, units: g2/Hz}", "{file: floor.csv, unit: g2/Hz}",
+]  # fmt: skip
+RANDOM_VALUES = {
+    "axis": ["X", "Y", "Z", "x", "z", "phi_x", "W", "null", "[Z]"],
+    "force": ["x", "z", "X", "Fz", "q", "null"],
+    "at": ["nowhere", "laser", "optics", "[0, 0, 0]", "[1e300, 0, 0]", "[0, 0]", "null",
+           "motor_bearing", "[.nan, 0, 0]"],
+    "duration": ["0", "-1", "1e300", ".inf", ".nan", "1e-9", "600", "x", "1e9", "1e10"],
+    "file": ["missing.csv", "''", "floor.csv", "ground-site.csv", "platform.yaml",
+             "/dev/null", "../floor.csv", "floor.csv/", "FLOOR.CSV"],
+    "axes": ["[z]", "[x, x]", "[]", "[w]", "z", "[x, y, z]", "[Z]"],
+    "criterion": ["VC-C", "VC-G", "VC-Q", "NIST-A", "ISO", "null"],
+}  # fmt: skip
+"""Values m_random puts at keys of the random: section and ground PSDs."""
+
+
+def m_random(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    """A change aimed at issue 18's inputs: PSD tables, units, axes, points."""
+
+    def replace(keys: set[str], blocks: Sequence[str]) -> str:
+        s = _pick(d, _values_of(slots, frozenset(keys)), lambda s: True)
+        if s is None:
+            return "none"
+        block = d.choice(blocks)
+        t.replace(s, t.raw_node(block))
+        return f"{'/'.join(sorted(keys))} -> {block[:40]}"
+
+    def twice() -> str:  # an input (an axis) given twice
+        s = _pick(d, _values_of(slots, frozenset({"inputs"})), lambda s: True)
+        if s is None or not isinstance(s.node, yaml.SequenceNode) or not s.node.value:
+            return "none"
+        s.node.value.append(copy.deepcopy(s.node.value[0]))
+        return "inputs: the first twice"
+
+    ops: list[tuple[str, Callable[[], str]]] = [
+        ("table", lambda: replace({"table"}, PSD_TABLES)),
+        ("table", lambda: replace({"table"}, PSD_TABLES)),
+        ("units", lambda: replace({"units"}, PSD_UNITS)),
+        ("psd", lambda: replace({"psd"}, PSD_BLOCKS)),
+        ("twice", twice),
+        *[(k, functools.partial(replace, {k}, v)) for k, v in RANDOM_VALUES.items()],
+    ]
+    for _ in range(4):  # another op where this one found nothing to change
+        name, go = d.choice(ops)
+        what = go()
+        if what != "none":
+            break
+    return f"random {name}: {what}"
+
+
+HTML_INJECTIONS = [
+    "<script>alert(1)</script>", "<fuzz-b>&amp;</fuzz-b>", "\"><fuzz-img src=http://x.example/a.png>",
+    "</title><fuzz-x>", "<fuzz-a href='https://x.example'>x</fuzz-a>", "&lt;fuzz-already&gt; & <",
+    "]]><fuzz-cdata/>", "<!--", "<svg onload=alert(1)>",
+]  # fmt: skip
+"""Texts from the input that the HTML report must show escaped."""
+
+
+def m_html(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    """A name, point or support name that is HTML (the report must escape it)."""
+    text = d.choice(HTML_INJECTIONS)
+    if d.chance(50) and isinstance(t.root, yaml.MappingNode):
+        _set_key(t.root, "name", quoted(text), 0)
+        return f"html name {text[:30]!r}"
+    s = _pick(d, _values_of(slots, frozenset({"name", "points"})), lambda s: True)
+    if s is not None and isinstance(s.node, yaml.MappingNode) and s.node.value:
+        s.node.value[0] = (quoted(text), s.node.value[0][1])
+        return f"html point name {text[:30]!r}"
+    if s is not None and isinstance(s.node, yaml.ScalarNode):
+        t.replace(s, quoted(text))
+        return f"html value {text[:30]!r}"
+    return "html: none"
+
+
+RANDOM_MUTATIONS: list[Callable[[Tree, Draw, list[Slot]], str]] = [
+    m_random, m_random, m_random, m_random, m_scale_number, m_extreme_number,
+    m_delete_key, m_sequence, m_type_swap, m_yaml11,
+]  # fmt: skip
+PLOT_NAMES = [
+    "fig.png", "fig.png", "fig.svg", "fig.svg", "fig.pdf", "fig", "fig.PNG",
+    "fig.png.txt", "platform.yaml", "nodir/fig.png", ".png", "fig.SVG",
+]  # fmt: skip
+PLOT_WHAT = {
+    "sweep": ["dof", "points", "supports", "modes", ""],
+    "simulate": ["dof", "supports", "points", "DOF"],
+    "random": ["dof", "points", "supports", "bands"],
+}
+FOREIGN_PLOT = b"\x89PNG\r\n\x1a\nmy own picture, not eli-vib's"
+FOREIGN_HTML = b"<!DOCTYPE html>\n<html><body>my review notes</body></html>\n"
+
+
+def _with_plot(d: Draw, case: Case) -> Case:
+    """``case`` with ``--plot NAME`` (a good or bad suffix), maybe --plot-what."""
+    name = d.choice(PLOT_NAMES)
+    if d.chance(10) and "/" not in name and name not in case.files:
+        case.files[name] = FOREIGN_PLOT  # a picture of the user's own there already
+    i = case.argv.index("--format")  # plot beside the JSON, not instead of it
+    extra = ["--plot", "{dir}/" + name]
+    base = case.command.split("-")[0]
+    if base in PLOT_WHAT and d.chance(40):
+        extra += ["--plot-what", d.choice(PLOT_WHAT[base])]
+    if base == "sweep" and d.chance(40):
+        extra.append("--phase")
+    if base == "check" and d.chance(30):
+        extra.append("--bands")
+    case.argv[i:i] = extra
+    case.outputs.append(("--plot", name))
+    case.timeout = 60.0
+    case.log.append("plot " + " ".join(extra).replace("{dir}/", ""))
+    return case
+
+
+def _random_case(d: Draw) -> Case:
+    s = seeds()
+    seed = d.choice([n for n in DAMPED if n in s.platforms])
+    platform = s.platforms[seed]
+    files = {PSD_NAME: PSD_SEED}
+    section = d.chance(40)
+    if section:
+        platform = platform.rstrip("\n") + "\n" + RANDOM_SECTION
+        argv = ["random", "{dir}/" + PLATFORM, "--format", "json"]
+    else:
+        argv = ["random", "{dir}/" + PLATFORM, "--psd", "{dir}/" + PSD_NAME]
+        if d.chance(30):
+            argv += ["--psd-axis", d.choice(["X", "Y", "Z", "z", "phi_x"])]
+        if d.chance(20):  # a second PSD: another axis, or the same one twice
+            argv += ["--psd", "{dir}/" + PSD_NAME, "--psd-axis", d.choice(["X", "Z"])]
+        if d.chance(25):
+            argv += ["--psd-units", d.choice([*PSD_UNITS[:7], "g2/Hz,g2/Hz"])]
+        if d.chance(10):
+            argv += ["--duration", d.choice(["600", "0", "-5", "1e300", "nan", "1e-9"])]
+        argv += ["--format", "json"]
+    files[PLATFORM] = platform.encode()
+    original = files[PLATFORM]
+    if (section and d.chance(70)) or (not section and d.chance(25)):
+        pool = RANDOM_MUTATIONS if section else GENTLE_MUTATIONS
+        baseline = Tree(platform).dump().encode()
+        text, log = mutate_nodes(platform, d, d.int(1, 2), pool)
+        files[PLATFORM], target, original = (
+            text.encode("utf-8", "surrogatepass"),
+            PLATFORM,
+            baseline,
+        )
+    else:
+        files[PSD_NAME], log = mutate_psd_csv(PSD_SEED, d)
+        target, original = PSD_NAME, PSD_SEED
+    case = Case("random", argv, files, target, [f"seed {seed}", *log], original)
+    return _with_plot(d, case) if d.chance(6) else case
+
+
+def _psd_check_case(d: Draw) -> Case:
+    """``check`` of limits with ``ground: {psd: ...}`` (embedded or --limits)."""
+    s = seeds()
+    seed = d.choice([n for n, p in DAMPED.items() if p and n in s.platforms])
+    limits = PSD_LIMITS.replace("POINT", str(DAMPED[seed]))
+    files = {PSD_NAME: PSD_SEED}
+    text = s.platforms[seed].split("\nlimits:")[0].rstrip("\n") + "\n"
+    if d.chance(50):
+        files[PLATFORM] = (text + limits).encode()
+        argv, target = ["check", "{dir}/" + PLATFORM, "--format", "json"], PLATFORM
+    else:
+        files[PLATFORM], files[LIMITS] = text.encode(), limits.encode()
+        argv = ["check", "{dir}/" + PLATFORM, "--limits", "{dir}/" + LIMITS]
+        argv += ["--format", "json"]
+        target = LIMITS
+    if d.chance(35):
+        files[PSD_NAME], log = mutate_psd_csv(PSD_SEED, d)
+        target, original = PSD_NAME, PSD_SEED
+    else:
+        original = Tree(files[target].decode()).dump().encode()
+        new, log = mutate_nodes(
+            files[target].decode(), d, d.int(1, 2), RANDOM_MUTATIONS
+        )
+        files[target] = new.encode("utf-8", "surrogatepass")
+    case = Case(
+        "check", argv, files, target, [f"seed {seed} + psd limits", *log], original
+    )
+    return _with_plot(d, case) if d.chance(6) else case
+
+
+REPORT_OUTPUTS = [
+    REPORT_NAME, REPORT_NAME, REPORT_NAME, REPORT_NAME, "review.htm", "review.HTML",
+    "review.pdf", "review", PLATFORM, LIMITS, CSV_NAME, "nodir/review.html",
+    "review.html/", ".html",
+]  # fmt: skip
+
+
+def _report_case(d: Draw) -> Case:
+    """``report`` of a seed (maybe mutated, maybe HTML in its names) to an -o."""
+    s = seeds()
+    seed = d.choice(sorted(s.platforms))
+    files: dict[str, bytes] = {PLATFORM: s.platforms[seed].encode()}
+    argv = ["report", "{dir}/" + PLATFORM]
+    if d.chance(40) and seed not in s.with_limits:
+        lim = d.choice(sorted(s.limits))
+        files[LIMITS] = s.limits[lim].encode()
+        argv += ["--limits", "{dir}/" + LIMITS]
+    out = d.choice(REPORT_OUTPUTS)
+    if out == REPORT_NAME and d.chance(15):
+        files[REPORT_NAME] = FOREIGN_HTML  # a user's file: never replaced
+    argv += ["-o", "{dir}/" + out]
+    target = d.choice(sorted(n for n in files if n.endswith(".yaml")))
+    text = files[target].decode()
+    original = Tree(text).dump().encode()
+    if d.chance(35):
+        new, log = mutate_nodes(text, d, 1, [m_html])
+        files[target] = new.encode()
+    elif d.chance(60):
+        new, log = mutate_nodes(text, d, d.int(1, 2), GENTLE_MUTATIONS)
+        files[target] = new.encode("utf-8", "surrogatepass")
+    else:
+        files[target], log, original = mutate(text, d)
+    case = Case("report", argv, files, target, [f"seed {seed}", *log], original)
+    case.outputs.append(("-o", out))
+    case.timeout = 90.0
+    return case
+
+
+FREE_SPECS = {
+    "machine": [
+        "supports[*].stiffness.x=1e5:6e5", "supports[*].stiffness.z*=0.5:2",
+        "supports[*].stiffness*=0.5:2", "supports[*].stiffness.y=1e5:6e5",
+        "supports[*].stiffness.z*=2:0.5", "supports[*].stiffness.z*=0:2",
+        "supports[*].stiffness.z*=-1:2", "supports[*].stiffness.x=6e5:1e5",
+        "supports[0].stiffness.x=1e5:6e5", "body.mass=2000:3000", "body.mass*=0.9:1.1",
+        "nothing.here=1:2", "supports[*].stiffness.x=1e5", "supports[*].stiffness.x=a:b",
+        "supports[*].stiffness.x=nan:inf", "supports[*].name=1:2", "=1:2",
+        "supports[*].stiffness.x*=1e-300:1e300",
+    ],
+    "tall": [
+        "supports.symmetric.stiffness.z=2e4:2e5", "supports.symmetric.h=0.5:1.5",
+        "supports.symmetric.stiffness*=0.5:2", "supports.symmetric.stiffness.x*=0.5:2",
+        "supports.symmetric.a=0:1", "supports.symmetric.stiffness.z=-1:1",
+        "supports.symmetric=1:2",
+    ],
+}  # fmt: skip
+CONSTRAINTS = {
+    "machine": [
+        "supports[*].stiffness.y<=supports[*].stiffness.x",
+        "supports[*].stiffness.x>=supports[*].stiffness.y",
+        "supports[*].stiffness.x/supports[*].stiffness.y in 0.9:1.1",
+        "supports[*].stiffness.x/supports[*].stiffness.y in 5:6",
+        "supports[*].stiffness.x/supports[*].stiffness.y in 2:1",
+        "supports[*].stiffness.x<=supports[*].stiffness.x",
+        "supports[*].stiffness.x<supports[*].stiffness.y",
+        "body.mass<=supports[*].stiffness.x", "supports[*].stiffness.z<=body.mass",
+        "a<<b", "", "<=", "x in 1:2", "supports[*].stiffness.x/supports[*].stiffness.y in",
+        "supports[*].stiffness.x/0 in 1:2", "supports[*].stiffness.x==supports[*].stiffness.y",
+        "supports[*].stiffness.x/supports[*].stiffness.y in nan:1",
+        "supports[0].stiffness.x<=supports[1].stiffness.x",
+    ],
+    "tall": [
+        "supports.symmetric.stiffness.x<=supports.symmetric.stiffness.z",
+        "supports.symmetric.h<=supports.symmetric.stiffness.z",
+        "supports.symmetric.stiffness.z/supports.symmetric.h in 1e9:1e10",
+        "supports.symmetric.a<=supports.symmetric.b",
+    ],
+}  # fmt: skip
+TOLERANCES = [
+    "supports[*].stiffness.z=±10%,common:5%", "supports[*].stiffness.z=±10%",
+    "body.mass=normal:5%", "supports[*].stiffness.z=±10%,common:200%",
+    "supports[*].stiffness.z=±100%", "body.mass=±10%,common:5%",
+    "supports[*].stiffness.z=±-5%", "x=±10%", "supports[*].stiffness.z=normal:5%,common:2%",
+    "supports[*].stiffness.z=±10%,common:normal:2%", "supports[*].stiffness.z=±10%,common:",
+    "supports[*].stiffness.z=±10%,common:5%,common:5%", "supports[*].stiffness.z=normal:1e6",
+    "supports[*].stiffness.z=±10%,common:5", "supports[*].stiffness.z=±50%,common:50%",
+    "supports[*].stiffness.x=±nan%", "supports[*].stiffness.z*=±10%",
+]  # fmt: skip
+VARIES = [
+    "supports[*].stiffness.z*=0.5:2:3", "supports[*].stiffness.z=1e5:3e5:3",
+    "supports[*].stiffness.z*=0:2:3", "supports[*].stiffness.z*=2:0.5:3",
+    "body.mass=2000:3000:1", "supports[*].stiffness.z*=0.5:2:0",
+]  # fmt: skip
+
+
+def _tune_study_case(d: Draw) -> Case:
+    """``tune`` with --free and --constraint rules, ``study`` with tolerances."""
+    s = seeds()
+    family = d.choice(["machine", "machine", "tall"])
+    seed = "machine-on-mounts.yaml" if family == "machine" else "tall-table.yaml"
+    if seed not in s.platforms:
+        seed, family = "issue16-tall-table.yaml", "tall"
+    files = {PLATFORM: s.platforms[seed].encode()}
+    argv = ["{dir}/" + PLATFORM]
+    if family == "machine" and "limits-machine.yaml" in s.limits:
+        files[LIMITS] = s.limits["limits-machine.yaml"].encode()
+        argv += ["--limits", "{dir}/" + LIMITS]
+    if d.chance(55):
+        command = "tune"
+        frees = FREE_SPECS[family]
+        for _ in range(d.int(1, 2)):
+            argv += ["--free", frees[0] if d.chance(30) else d.choice(frees)]
+        for _ in range(d.int(0, 2)):
+            argv += ["--constraint", d.choice(CONSTRAINTS[family])]
+    else:
+        command = "study"
+        if d.chance(70):
+            argv += ["--tolerance", d.choice(TOLERANCES), "--samples", "6"]
+            if d.chance(30):
+                argv += ["--tolerance", d.choice(TOLERANCES)]
+        else:
+            argv += ["--vary", d.choice(VARIES)]
+        if d.chance(50):
+            argv.append("--per-index")
+    argv = [command, *argv, "--format", "json"]
+    if family == "tall":  # symmetric paths: the [*] of a list has no meaning there
+        argv = [a.replace("supports[*]", "supports.symmetric") for a in argv]
+    log = [f"seed {seed}"]
+    original = files[PLATFORM]
+    if d.chance(30):
+        original = Tree(files[PLATFORM].decode()).dump().encode()
+        new, more = mutate_nodes(files[PLATFORM].decode(), d, 1, GENTLE_MUTATIONS)
+        files[PLATFORM] = new.encode("utf-8", "surrogatepass")
+        log += more
+    case = Case(command, argv, files, PLATFORM, log, original)
+    case.timeout = 90.0
+    return case
+
+
+def make_case_new(d: Draw) -> Case:
+    """A case of a command or flag of issues 17 and 18."""
+    kind = d.choice(
+        ["random", "random", "random", "psd-check", "psd-check", "report", "tune-study",
+         "plot"]
+    )  # fmt: skip
+    if kind == "random":
+        return _random_case(d)
+    if kind == "psd-check":
+        return _psd_check_case(d)
+    if kind == "report":
+        return _report_case(d)
+    if kind == "tune-study":
+        return _tune_study_case(d)
+    command = d.choice(["modal", "check", "seismic", "sweep-force", "simulate"])
+    return _with_plot(d, make_case(d, command))
+
+
+NEW_SHARE = 45
+"""Percent of the runner's cases drawn from make_case_new."""
+
+
+def make_any_case(d: Draw) -> Case:
+    return make_case_new(d) if d.chance(NEW_SHARE) else make_case(d)
+
+
+def new_cases():  # -> hypothesis SearchStrategy[Case]
+    """Hypothesis strategy of the cases of issues 17 and 18."""
+    from hypothesis import strategies as st
+
+    @st.composite
+    def _cases(draw: Callable[[Any], Any]) -> Case:
+        return make_case_new(HypothesisDraw(draw))
+
+    return _cases()
+
+
 # --- running --------------------------------------------------------------------
 
 
@@ -1220,6 +1711,7 @@ class Outcome:
     py_warnings: list[str] = field(default_factory=list)
     workdir: str = ""
     line_counts: dict[str, int] = field(default_factory=dict)
+    after: dict[str, bytes | None] = field(default_factory=dict)  # the dir after
 
 
 def _innermost_project_frame(tb: Any) -> str:
@@ -1237,7 +1729,9 @@ def _count_lines(data: bytes) -> int:
     return max(data.count(b"\n"), yaml_breaks) + 1
 
 
-def run_case(argv: Sequence[str], files: dict[str, bytes]) -> Outcome:
+def run_case(
+    argv: Sequence[str], files: dict[str, bytes], timeout: float = CASE_TIMEOUT_S
+) -> Outcome:
     """Run ``eli_vib.cli.main(argv)`` in process on ``files`` in a temp dir.
 
     ``{dir}`` in ``argv`` is replaced by the temp dir, which also holds a copy
@@ -1261,7 +1755,7 @@ def run_case(argv: Sequence[str], files: dict[str, bytes]) -> Outcome:
         old = None
         if use_alarm:
             old = signal.signal(signal.SIGALRM, _on_alarm)
-            signal.setitimer(signal.ITIMER_REAL, CASE_TIMEOUT_S)
+            signal.setitimer(signal.ITIMER_REAL, timeout)
         t0 = time.perf_counter()
         try:
             with (
@@ -1289,6 +1783,7 @@ def run_case(argv: Sequence[str], files: dict[str, bytes]) -> Outcome:
             f"{w.category.__name__}: {w.message} ({Path(w.filename).name}:{w.lineno})"
             for w in caught
         ]
+        outcome.after = _snapshot_dir(Path(work))
     finally:
         if saved_env is None:
             os.environ.pop("ELI_VIB_NO_CACHE", None)
@@ -1312,8 +1807,19 @@ def _on_alarm(signum: int, frame: Any) -> None:
     raise CaseTimeout()
 
 
+def _snapshot_dir(work: Path) -> dict[str, bytes | None]:
+    """Every entry of the work dir (one level down too): bytes, or None if not a file."""
+    out: dict[str, bytes | None] = {}
+    for p in sorted(work.rglob("*")):
+        if len(p.relative_to(work).parts) > 2:
+            continue
+        name = p.relative_to(work).as_posix()
+        out[name] = p.read_bytes() if p.is_file() and not p.is_symlink() else None
+    return out
+
+
 def execute(case: Case) -> Outcome:
-    return run_case(case.argv, case.files)
+    return run_case(case.argv, case.files, case.timeout)
 
 
 # --- oracles ----------------------------------------------------------------------
@@ -1339,6 +1845,10 @@ USAGE_ERRORS = [
     re.compile(
         r"^error: --(output|junit|plot|at|from|to|points|amplitude|base-input)\b"
     ),
+    # issues 17 and 18: flags of the command line (the fuzzer draws bad ones)
+    re.compile(r"^error: (Invalid value for|No such option|Missing option|Got unexp)"),
+    re.compile(r"^error: several --psd: give --psd-axis"),
+    re.compile(r"^error: \d+ --psd but \d+ --psd-(axis|units)"),
 ]
 CHECKS_FAILED = re.compile(r"^FAIL: (\d+) of (\d+) checks failed$")
 CONTROL = re.compile(r"[\x00-\x09\x0b-\x1f\x7f\x80-\x9f]")
@@ -1353,6 +1863,14 @@ SEVERITY = {
     "wrong-result": 1,
     "yaml11-number-read-silently": 1,
     "false-duplicate-key": 1,
+    "overwritten-input": 1,
+    "bad-output-accepted": 1,
+    "output-missing": 1,
+    "output-written-on-usage-error": 1,
+    "html-fetches": 1,
+    "html-unescaped-input": 1,
+    "wrong-output": 2,
+    "html-broken-anchor": 2,
     "exception-escaped": 2,
     "internal-error": 2,
     "traceback-in-output": 2,
@@ -1527,7 +2045,14 @@ def _semantic(case: Case, code: int, data: Any, stderr_lines: list[str]) -> list
             v.append("nonfinite-result-accepted: simulate JSON without 6 DOF peaks")
         elif not all(_finite_number(p.get("value")) for p in series.values()):
             v.append("nonfinite-result-accepted: simulate peak not finite")
-    else:
+    elif case.command == "random":
+        v.extend(_random_semantic(data))
+    elif case.command == "tune" and isinstance(data, dict):
+        if data.get("passed") is not (code == 0):
+            v.append(
+                f"wrong-verdict: tune exit {code} but JSON passed={data.get('passed')}"
+            )
+    elif case.command.startswith("sweep"):
         nat = data.get("natural_frequency_hz") if isinstance(data, dict) else None
         if not isinstance(nat, list) or not all(
             _finite_number(x) and x >= 0 for x in nat
@@ -1544,6 +2069,51 @@ def _semantic(case: Case, code: int, data: Any, stderr_lines: list[str]) -> list
                 bad = next(a for a in amps if not (_finite_number(a) or a == "inf"))
                 v.append(f"nonfinite-result-accepted: sweep amplitude {bad!r}")
                 break
+    return v
+
+
+def _leaves(tree: Any, path: str = "") -> list[tuple[str, Any]]:
+    if isinstance(tree, dict):
+        return [x for k, sub in tree.items() for x in _leaves(sub, f"{path}.{k}")]
+    if isinstance(tree, list):
+        return [x for i, sub in enumerate(tree) for x in _leaves(sub, f"{path}[{i}]")]
+    return [(path, tree)]
+
+
+def _random_semantic(data: Any) -> list[str]:
+    """The random JSON: every RMS, 3 sigma and peak finite and >= 0 (or "inf")."""
+    if not isinstance(data, dict) or not isinstance(data.get("rms"), dict):
+        return ["nonfinite-result-accepted: random JSON without an 'rms' tree"]
+    v = []
+    for key in ("rms", "three_sigma", "peak"):
+        for path, x in _leaves(data.get(key)):
+            if not (x == "inf" or (_finite_number(x) and x >= 0)):
+                v.append(f"nonfinite-result-accepted: random {key}{path} = {x!r}")
+                break
+    rms, three, peak = (
+        dict(_leaves(data.get(k))) for k in ("rms", "three_sigma", "peak")
+    )
+    for path, r in rms.items():
+        if not (_finite_number(r) and r > 0):
+            continue
+        s3, pk = three.get(path), peak.get(path)
+        if _finite_number(s3) and abs(s3 - 3 * r) > 1e-9 * 3 * r:
+            v.append(
+                f"wrong-result: random three_sigma{path} = {s3!r} is not 3 x {r!r}"
+            )
+            break
+        if _finite_number(pk) and pk < r * (1 - 1e-12):  # a peak factor is >= 1.52
+            v.append(f"wrong-result: random peak{path} = {pk!r} below its RMS {r!r}")
+            break
+    bands = (data.get("band_velocity") or {}).get("points")
+    for path, x in _leaves(bands):
+        if not (x == "inf" or (_finite_number(x) and x >= 0)):
+            v.append(f"nonfinite-result-accepted: random band_velocity{path} = {x!r}")
+            break
+    for i, inp in enumerate(data.get("inputs") or []):
+        r = inp.get("rms") if isinstance(inp, dict) else None
+        if not (r == "inf" or (_finite_number(r) and r >= 0)):
+            v.append(f"nonfinite-result-accepted: random inputs[{i}].rms = {r!r}")
     return v
 
 
@@ -1630,7 +2200,10 @@ def _yaml_differential(case: Case, outcome: Outcome, lines: list[str]) -> list[s
         nodes = _walk(root)
         if outcome.code in (0, 1):
             # modal and sweep do not read `limits:` (documented): skip it there.
-            skip = () if case.command == "check" else ("limits",)
+            reads_limits = case.command in ("check", "report", "tune", "study")
+            skip = (() if reads_limits else ("limits",)) + (
+                () if case.command in ("random", "report") else ("random",)
+            )
             for n in _numeric_candidates(root, skip):
                 if (
                     isinstance(n, yaml.ScalarNode)
@@ -1677,7 +2250,7 @@ def check_outcome(case: Case, outcome: Outcome) -> list[str]:
     lines = [ln for ln in stderr.split("\n") if ln.strip()]
     names = [*sorted(case.files), CSV_NAME]
     if outcome.timed_out:
-        return [f"timeout: no result after {CASE_TIMEOUT_S:g} s"]
+        return [f"timeout: no result after {case.timeout:g} s"]
     if outcome.exception is not None:
         v.append(
             f"exception-escaped: {outcome.exception.split(':')[0]} @ {outcome.where}"
@@ -1691,7 +2264,7 @@ def check_outcome(case: Case, outcome: Outcome) -> list[str]:
         v.append(f"stderr-control-chars: {' '.join(chars[:4])}")
     for w in outcome.py_warnings[:1]:
         v.append(f"python-warning: {w}")
-    if code == 1 and case.command != "check":
+    if code == 1 and case.command not in EXIT1_COMMANDS:
         v.append("exit1-without-check-failure: exit 1 from " + case.command)
     if code == 0 and any(ln.startswith("error:") for ln in lines):
         v.append(
@@ -1720,7 +2293,7 @@ def check_outcome(case: Case, outcome: Outcome) -> list[str]:
                 v.append("internal-error: " + ln.removeprefix("internal error: ")[:200])
                 continue
             if ln.startswith("error:"):
-                if any(r.match(ln) for r in USAGE_ERRORS):
+                if any(r.match(ln) for r in USAGE_ERRORS) or _flag_error(ln, case):
                     continue
                 v.append("unpositioned-content-error: " + ln[:200])
             elif filemsg.match(ln):
@@ -1728,7 +2301,8 @@ def check_outcome(case: Case, outcome: Outcome) -> list[str]:
             else:
                 v.append("unprefixed-stderr-line: " + ln[:200])
     v.extend(_yaml_differential(case, outcome, lines))
-    if code in (0, 1) and outcome.exception is None:
+    v.extend(_file_oracles(case, outcome, lines))
+    if code in (0, 1) and outcome.exception is None and case.command != "report":
         try:
             data, consts = _json_constants(stdout)
         except ValueError as exc:
@@ -1737,6 +2311,91 @@ def check_outcome(case: Case, outcome: Outcome) -> list[str]:
             if consts:
                 v.append(f"json-nan-infinity-literal: {', '.join(sorted(set(consts)))}")
             v.extend(_semantic(case, code, data, lines))
+    return v
+
+
+EXIT1_COMMANDS = ("check", "report", "tune")
+"""Commands whose exit 1 means a check failed (tune: nothing in the bounds passes)."""
+CONTENT_FLAGS = ("--psd", "--limits", "--ground", "--spectrum-file")
+"""Flags naming a file: an error about its content must be positioned."""
+
+
+def _flag_error(line: str, case: Case) -> bool:
+    """``error: --FLAG ...`` about a flag on the command line (a usage problem)."""
+    if line.startswith("error: unknown PSD units") and "--psd-units" in case.argv:
+        return True
+    m = re.match(r"^error: (--[\w-]+|-o)\b", line)
+    if m is None:
+        return False
+    flag = m[1]
+    given = flag in case.argv or (flag == "--output" and "-o" in case.argv)
+    return given and flag not in CONTENT_FLAGS
+
+
+HTML_FETCH = re.compile(rb"""(?:src|href)\s*=\s*["']?\s*(?:https?:)?//""", re.I)
+HTML_RAW = re.compile(rb"<script|<fuzz-|onload\s*=\s*alert|<svg onload", re.I)
+
+
+def _html_problems(name: str, html: bytes) -> list[str]:
+    """A report must stand alone, run no script and show the input escaped."""
+    v = []
+    if not html.lstrip().lower().startswith(b"<!doctype html>"):
+        v.append(f"wrong-output: {name} is not an HTML document: {html[:30]!r}")
+    m = HTML_FETCH.search(html)
+    if m:
+        v.append(f"html-fetches: {name}: {html[m.start() : m.end() + 30]!r}")
+    m = HTML_RAW.search(html)
+    if m:
+        v.append(f"html-unescaped-input: {name}: {html[m.start() : m.end() + 30]!r}")
+    ids = set(re.findall(rb'\bid="([^"]+)"', html))
+    missing = set(re.findall(rb'href="#([^"]+)"', html)) - ids
+    if missing:
+        v.append(f"html-broken-anchor: {name}: #{sorted(missing)[0][:40]!r}")
+    return v
+
+
+def _file_oracles(case: Case, outcome: Outcome, lines: list[str]) -> list[str]:
+    """No input or user's file replaced; outputs written exactly when they should."""
+    if outcome.timed_out or not outcome.after:
+        return []
+    v = []
+    code = outcome.code
+    for name, data in case.files.items():
+        if outcome.after.get(name) != data:
+            v.append(f"overwritten-input: {name} changed (exit {code})")
+    for option, name in case.outputs:
+        key = name.rstrip("/")
+        before = case.files.get(key)
+        after = outcome.after.get(key)
+        fresh = before is None and after is not None
+        refused = any(
+            ln.startswith(f"error: {option} ")
+            or (option == "-o" and ln.startswith("error: --output "))
+            for ln in lines
+        )
+        suffix = "." + name.lower().rsplit(".", 1)[-1] if "." in name else ""
+        good = {"--plot": (".png", ".svg"), "-o": (".html", ".htm")}[option]
+        ok_name = name.lower().endswith(good) and "/" not in name
+        if code in (0, 1) and not ok_name:
+            v.append(f"bad-output-accepted: {option} {name} (exit {code})")
+        if code in (0, 1) and ok_name and before is None and after is None:
+            v.append(f"output-missing: {option} {name} not written (exit {code})")
+        if refused and fresh:
+            v.append(f"output-written-on-usage-error: {option} {name}")
+        if fresh and after and option == "--plot":
+            magic = (
+                after.startswith(b"\x89PNG")
+                if suffix == ".png"
+                else (b"<svg" in after[:4096])
+            )
+            if not magic:
+                v.append(f"wrong-output: {name} is not a {suffix}: {after[:20]!r}")
+        if fresh and after is not None and option == "-o":
+            v.extend(_html_problems(name, after))
+            if code == 1 and not (lines and CHECKS_FAILED.match(lines[-1])):
+                v.append(
+                    f"exit1-without-check-failure: report, last line {lines[-1:]!r}"
+                )
     return v
 
 
@@ -1776,7 +2435,7 @@ def _minimise(case: Case, sig: str, budget: int = 250) -> Case:
         runs += 1
         files = dict(case.files)
         files[name] = b"".join(candidate)
-        c = Case(case.command, case.argv, files, name, case.log, case.original)
+        c = dataclasses.replace(case, files=files)
         return sig in {signature(x) for x in check_outcome(c, execute(c))}
 
     n = 2
@@ -1796,7 +2455,7 @@ def _minimise(case: Case, sig: str, budget: int = 250) -> Case:
             n = min(len(lines), n * 2)
     files = dict(case.files)
     files[name] = b"".join(lines)
-    return Case(case.command, case.argv, files, name, case.log, case.original)
+    return dataclasses.replace(case, files=files)
 
 
 def _show(raw: bytes) -> str:
@@ -1840,7 +2499,13 @@ def shorten(data: bytes, max_lines: int = 14, width: int = 110) -> str:
     return "\n".join("    | " + ln for ln in out)
 
 
-def run(examples: int, seed: int, minimise: bool = True, quiet: bool = False) -> int:
+def run(
+    examples: int,
+    seed: int,
+    minimise: bool = True,
+    quiet: bool = False,
+    mix: bool = True,
+) -> int:
     rng = random.Random(seed)
     d = RandomDraw(rng)
     by_code: Counter[str] = Counter()
@@ -1859,7 +2524,7 @@ def run(examples: int, seed: int, minimise: bool = True, quiet: bool = False) ->
     done = 0
     try:
         for i in range(examples):
-            case = make_case(d)
+            case = make_any_case(d) if mix else make_case(d)
             outcome = execute(case)
             done += 1
             violations = check_outcome(case, outcome)
@@ -1908,7 +2573,12 @@ def run(examples: int, seed: int, minimise: bool = True, quiet: bool = False) ->
     )
     for n, sig in enumerate(order, 1):
         _, case, outcome, example = sigs[sig]
-        if minimise:
+        # drawing and tuning cases take seconds each, a timeout 20 s: not reduced
+        if (
+            minimise
+            and case.timeout <= CASE_TIMEOUT_S
+            and not sig.startswith("timeout")
+        ):
             case = _minimise(case, sig)
             outcome = execute(case)
         print(
@@ -1933,9 +2603,20 @@ def main_cli(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=None)
     ap.add_argument("--no-minimise", action="store_true", help="skip line reduction")
     ap.add_argument("--quiet", action="store_true")
+    ap.add_argument(
+        "--old-only",
+        action="store_true",
+        help="only the cases of issues up to 16 (no random, report, plots, tune)",
+    )
     args = ap.parse_args(argv)
     seed = args.seed if args.seed is not None else random.randrange(1 << 30)
-    return run(args.examples, seed, minimise=not args.no_minimise, quiet=args.quiet)
+    return run(
+        args.examples,
+        seed,
+        minimise=not args.no_minimise,
+        quiet=args.quiet,
+        mix=not args.old_only,
+    )
 
 
 if __name__ == "__main__":
