@@ -320,3 +320,33 @@ def test_undamped_goes_through_the_modal_model(tmp_path):
     assert abs(run.result.response[1, 2]) == pytest.approx(
         1 / abs(K - MASS * w[1] ** 2), rel=1e-10
     )
+
+
+def test_an_operating_point_loads_none_of_the_sweep_machinery(tmp_path):
+    # the cost target (modal + 5 %) holds because nothing of the sweep, the
+    # modal response model, scipy or rich is loaded on this path
+    import subprocess
+    import sys
+
+    f = write(tmp_path, platform())
+    code = (
+        "import sys\n"
+        "from eli_vib.api._operating import operating\n"
+        f"out = operating({f!r}, force='Fz', at_hz='25').to_table(color=False)\n"
+        "assert 'Response at 1 operating frequency' in out\n"
+        "bad = ('eli_vib.analysis.sweep', 'eli_vib.physics.peaks', "
+        "'eli_vib.physics.frf', 'eli_vib.report.sweep', 'eli_vib.design.runs', "
+        "'scipy', 'rich')\n"
+        "print(sorted(m for m in sys.modules if m.startswith(bad)))\n"
+    )
+    env = {"ELI_VIB_CACHE_DIR": str(tmp_path / "cache")}
+    import os
+
+    done = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        env={**os.environ, **env},
+        check=True,
+    )
+    assert done.stdout.strip() == "[]"
