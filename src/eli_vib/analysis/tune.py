@@ -214,15 +214,12 @@ def tune(
 
     def margins(cases: np.ndarray) -> np.ndarray:
         if catalog is not None:
-            from eli_vib.analysis.tune_catalog import catalog_margins
-
             assert verdicts is not None, "a catalog needs the batched verdicts"
             idx = np.clip(np.rint(cases[:, n_free:]), 0, catalog.n_types - 1)
-            w = catalog_margins(
+            w = catalog.margins(
                 base,
                 params,
                 cases[:, :n_free],
-                catalog,
                 idx.astype(int),
                 verdicts,
                 needs_shapes,

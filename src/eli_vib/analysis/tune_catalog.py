@@ -6,7 +6,7 @@ supports); its load rating is checked against the supports' static loads
 along their own z (the batched statics, :func:`static_loads`), as
 ``checks.support_load`` checks a ``load_rating``: ``(max - W) / max`` and
 ``(W - min) / min`` (a failed ``min`` of 0, tension, has no margin:
-``-PENALTY``). :func:`catalog_margins` is then the worst of those and the
+``-PENALTY``). :meth:`CatalogSearch.margins` is then the worst of those and the
 kernel's margins; :func:`ranked` orders every combination (few: all of them
 in one batched call) by it. The kernel's checks are a subset of ``check``'s
 and its static loads those of the static case only, so a candidate's full
@@ -57,6 +57,27 @@ class CatalogSearch:
     def n_combinations(self) -> int:
         """Types ** groups."""
         return self.n_types ** len(self.groups)
+
+    def margins(
+        self,
+        base: StudyBase,
+        params: Sequence[StudyParameter],
+        free: np.ndarray,
+        idx: np.ndarray,
+        verdicts: Verdicts,
+        needs_shapes: bool,
+        screen: Screen | None,
+    ) -> np.ndarray:
+        """(N,) the worst margin of each candidate: the kernel's and the ratings'.
+
+        ``free`` (N, P) the free parameters' values (P may be 0), ``idx``
+        (N, G) the type of each group.
+        """
+        allp = [*params, *self.params]
+        values = np.concatenate([free, self.values(idx)], axis=1)
+        w = worst_margins(base, allp, values, verdicts, needs_shapes, screen)
+        r = rating_margins(self, idx, static_loads(base, allp, values))
+        return np.minimum(w, r)
 
     def values(self, idx: np.ndarray) -> np.ndarray:
         """(N, 3 G) the parameters' values of type indices ``idx`` (N, G)."""
@@ -116,28 +137,6 @@ def rating_margins(
     return worst
 
 
-def catalog_margins(
-    base: StudyBase,
-    params: Sequence[StudyParameter],
-    free: np.ndarray,
-    search: CatalogSearch,
-    idx: np.ndarray,
-    verdicts: Verdicts,
-    needs_shapes: bool,
-    screen: Screen | None,
-) -> np.ndarray:
-    """(N,) the worst margin of each candidate: the kernel's and the ratings'.
-
-    ``free`` (N, P) the free parameters' values (P may be 0), ``idx`` (N, G)
-    the type of each group.
-    """
-    allp = [*params, *search.params]
-    values = np.concatenate([free, search.values(idx)], axis=1)
-    w = worst_margins(base, allp, values, verdicts, needs_shapes, screen)
-    r = rating_margins(search, idx, static_loads(base, allp, values))
-    return np.minimum(w, r)
-
-
 def ranked(
     base: StudyBase,
     search: CatalogSearch,
@@ -150,15 +149,8 @@ def ranked(
     One batched call for all of them (ties: the earlier combination first).
     """
     idx = combinations(search.n_types, len(search.groups))
-    m = catalog_margins(
-        base,
-        [],
-        np.zeros((len(idx), 0)),
-        search,
-        idx,
-        verdicts,
-        needs_shapes,
-        screen,
+    m = search.margins(
+        base, [], np.zeros((len(idx), 0)), idx, verdicts, needs_shapes, screen
     )
     order = np.argsort(-m, kind="stable")
     return idx[order], m[order]

@@ -71,7 +71,7 @@ from eli_vib.config.study import (
     screen_system,
     study_base,
 )
-from eli_vib.design import Design, SeismicCase, StudyBase, StudyParameter
+from eli_vib.design import Design, SeismicCase, StudyBase, StudyParameter, System
 from eli_vib.errors import UsageError
 from eli_vib.report.common import to_json
 from eli_vib.report.study import tune_payload, tune_table
@@ -194,12 +194,10 @@ def tune(
         ``PATH*=LO:HI``: a factor in [LO, HI] on every number the path names
         (``supports[*].stiffness.z*=0.5:2``: the mounts' differences kept).
     catalog : str or pathlib.Path, optional
-        A catalog of mount types (``config.catalog``): one type per support
-        group, checked against its load rating at the static loads; alone
-        or with ``free``.
+        Mount types (``config.catalog``): one per support group, its load
+        rating checked at the static loads; alone or with ``free``.
     groups : sequence of str
-        ``GLOB[,GLOB]`` of support names per group (default: the supports
-        the file writes alike form a group each).
+        ``GLOB[,GLOB]`` of support names per group (default: alike supports).
     constraints : sequence of str
         Relations the result keeps between free numbers:
         ``supports[*].stiffness.y<=supports[*].stiffness.x`` (support by
@@ -227,13 +225,8 @@ def tune(
     The design as given is always a candidate (when it keeps the
     constraints): the result is never worse than it.
     """
-    if not 0 <= seed <= MAX_SEED:
-        raise UsageError(f"--seed {seed}: give 0 to {MAX_SEED:,}")
+    _refuse_nothing(free, catalog, groups, seed)
     limits_file = None if limits is None else str(limits)
-    if not free and catalog is None:
-        raise UsageError("nothing to tune: give --free PATH=LO:HI or --catalog FILE")
-    if groups and catalog is None:
-        raise UsageError("--group chooses catalog types: give --catalog FILE")
     inp = read_platform(file_only(source, "tune"), full=True, note=note)
     design = to_design(inp)  # the file as read (standard input once)
     base = study_base(inp)
@@ -250,27 +243,16 @@ def tune(
     checks, spectra = read_limits(
         inp, base.system, limits_file, excitations=design.excitations
     )
-    cat = None if catalog is None else setup(inp, str(catalog), groups, why)
-    if cat is not None:
-        check_overlap([*params, *cat.params], "--free")
-        if rewrite_check:  # refuse an unwritable support before the search
-            rewrite_catalog(inp.doc.text, inp.source, cat.groups, placeholder(cat))
+    cat = _catalog(inp, catalog, groups, why, params, rewrite_check)
     inputs = (file_of(source), limits_file, *spectra)
-    if catalog is not None:
-        inputs = (*inputs, str(catalog))
+    inputs += () if catalog is None else (str(catalog),)
     guard(inputs)
-    skipped = [] if why else unsupported(checks, base.system.load_rating is not None)
-    if skipped and (cat is None or needs_search(cat, len(params))):
-        note(
-            "warning: the search uses the frequency and static checks; "
-            f"{', '.join(skipped)} are checked on the tuned design only"
-        )
+    if cat is None or needs_search(cat, len(params)):
+        _note_skipped(checks, base.system, why, note)
     case = limits_case(design, checks)
     if cat is not None:
-        return _with_catalog(
-            inp, design, base, params, bounds, rules, checks, case, inputs, cat,
-            seed, progress, note,
-        )  # fmt: skip
+        args = (inp, design, base, params, bounds, rules, checks, case, inputs, cat)
+        return _with_catalog(*args, seed, progress, note)
     miss = _miss(params, rules)
     start = _start(params)
     found = _search(
@@ -307,6 +289,46 @@ def tune(
     return TuneRun(
         inp, params, chosen, before, after, payload, inputs, kept, values, lines
     )
+
+
+def _note_skipped(checks: Limits, system: System, why: str, note: Note) -> None:
+    """Warn of the limits the search does not evaluate (checked on the result)."""
+    skipped = [] if why else unsupported(checks, system.load_rating is not None)
+    if skipped:
+        note(
+            "warning: the search uses the frequency and static checks; "
+            f"{', '.join(skipped)} are checked on the tuned design only"
+        )
+
+
+def _refuse_nothing(
+    free: Sequence[str], catalog: str | Path | None, groups: Sequence[str], seed: int
+) -> None:
+    """Nothing to tune, --group without --catalog, a bad seed: one line, exit 2."""
+    if not 0 <= seed <= MAX_SEED:
+        raise UsageError(f"--seed {seed}: give 0 to {MAX_SEED:,}")
+    if not free and catalog is None:
+        raise UsageError("nothing to tune: give --free PATH=LO:HI or --catalog FILE")
+    if groups and catalog is None:
+        raise UsageError("--group chooses catalog types: give --catalog FILE")
+
+
+def _catalog(
+    inp: PlatformInput,
+    catalog: str | Path | None,
+    groups: Sequence[str],
+    why: str,
+    params: list[StudyParameter],
+    rewrite_check: bool,
+) -> CatalogSetup | None:
+    """The catalog and its groups (None without --catalog), checked early."""
+    if catalog is None:
+        return None
+    cat = setup(inp, str(catalog), groups, why)
+    check_overlap([*params, *cat.params], "--free")
+    if rewrite_check:  # refuse an unwritable support before the search
+        rewrite_catalog(inp.doc.text, inp.source, cat.groups, placeholder(cat))
+    return cat
 
 
 def _both(

@@ -33,6 +33,7 @@ from typing import Annotated, Any
 import numpy as np
 from pydantic import Field, model_validator
 
+from eli_vib import STANDARD_GRAVITY
 from eli_vib.config.build import PlatformInput
 from eli_vib.config.models_base import (
     AxisValues,
@@ -99,8 +100,6 @@ class MountType:
         """Viscous damping at a static load [N]: ``c``, or ``2 zeta sqrt(k W/g)``."""
         if self.c is not None:
             return self.c
-        from eli_vib import STANDARD_GRAVITY
-
         m = max(load_n, 0.0) / STANDARD_GRAVITY
         z = float(self.zeta or 0.0)
         return tuple(float(2.0 * z * np.sqrt(k * m)) for k in self.k)  # type: ignore[return-value]
@@ -320,10 +319,8 @@ def _insert(
     doc: Any, loc: tuple[Any, ...], key: str, value: str, edits: list[Any]
 ) -> None:
     """Add ``key: value`` to the mapping at ``loc`` (before ``stiffness``, or first)."""
-    import yaml  # deferred with the loader
-
     node = doc.nodes.get(loc)
-    if not isinstance(node, yaml.MappingNode):
+    if getattr(node, "id", None) != "mapping":  # a PyYAML MappingNode
         where = ".".join(str(x) for x in loc)
         raise UsageError(f"--output: {where} is not a mapping the file writes")
     if not node.value:  # {}: inside its braces
