@@ -19,7 +19,7 @@ import numpy.typing as npt
 import pytest
 
 from eli_vib.config.records import read_record
-from eli_vib.physics import sdof
+from eli_vib.physics import foh, sdof
 from eli_vib.physics.arrays import ComplexArray
 from eli_vib.physics.recursion import MAX_GROWTH, scan_rows
 
@@ -423,14 +423,28 @@ def _after_record(
     return np.abs(2.0 * (c * eta_end * np.exp(lam * t1)).real)
 
 
-def reference_peaks_of_pairs(acc, dt_s, period_s, zeta, steps_per_period=10):
-    """The loop of ``sdof.peaks_of_pairs`` before (defaults: every part on)."""
+def reference_peaks_of_pairs(
+    acc,
+    dt_s,
+    period_s,
+    zeta,
+    *,
+    sub_step=True,
+    between_samples=True,
+    free_vibration=True,
+    steps_per_period=10,
+):
+    """The loop of ``sdof.peaks_of_pairs`` before (d6362b8), verbatim."""
     rigid = period_s == 0
     omega = 2.0 * np.pi / np.where(rigid, 1.0, period_s)
-    m_all = sdof.substeps(period_s, dt_s, steps_per_period)
+    m_all = (
+        sdof.substeps(period_s, dt_s, steps_per_period)
+        if sub_step
+        else np.ones(len(period_s), np.intp)
+    )
     peaks = np.zeros((len(period_s), 3))
     peaks[rigid, 2] = np.max(np.abs(acc))
-    if acc[-1] != 0.0:
+    if free_vibration and acc[-1] != 0.0:
         acc = np.append(acc, 0.0)
     with np.errstate(all="ignore"):
         for m in sorted(set(m_all[~rigid].tolist())):
@@ -440,7 +454,7 @@ def reference_peaks_of_pairs(acc, dt_s, period_s, zeta, steps_per_period=10):
             for c0 in range(0, group.size, step):
                 rows = group[c0 : c0 + step]
                 f = filters(omega[rows], zeta[rows], dt_s / m)
-                peaks[rows] = row_peaks(fine, f, True, True)
+                peaks[rows] = row_peaks(fine, f, between_samples, free_vibration)
     return peaks
 
 
@@ -457,10 +471,10 @@ def _pairs(periods, dampings):
     return np.tile(periods, dampings.size), np.repeat(dampings, periods.size)
 
 
-def _agree(acc, dt, period, zeta):
+def _agree(acc, dt, period, zeta, **options):
     """Today's peaks against the reference's, each of the three, to 1e-9."""
-    got = sdof.peaks_of_pairs(acc, dt, period, zeta)
-    want = reference_peaks_of_pairs(acc, dt, period, zeta)
+    got = sdof.peaks_of_pairs(acc, dt, period, zeta, **options)
+    want = reference_peaks_of_pairs(acc, dt, period, zeta, **options)
     assert got.shape == want.shape == (period.size, 3)
     # both are the exact first-order-hold map and the same search between
     # (sub-)samples; they differ by the round-off of the block sums (about
@@ -498,3 +512,53 @@ def test_random_records_agree_with_the_reference(n):
     acc = rng.standard_normal(n) * 2.0
     period, zeta = _pairs([0.004, 0.013, 0.03, 0.09, 0.4, 2.0], [0.0, 0.05, 0.5])
     _agree(acc, 0.005, period, zeta)
+
+
+@pytest.mark.parametrize(
+    "options",
+    [
+        {"between_samples": False},
+        {"free_vibration": False},
+        {"sub_step": False},
+        {"steps_per_period": 25},
+    ],
+)
+def test_each_option_agrees_with_the_reference(options):
+    # the sub-stepped rows read at the record's step (foh.row_peaks' sub)
+    # with each part of the peak off, and more sub-steps per period
+    acc, dt = _record("RSN6_IMPVALL.I_I-ELC180-hor1.AT2")
+    period, zeta = _pairs(np.geomspace(0.02, 1.0, 25), [0.02, 0.2])
+    _agree(acc[:3000], dt, period, zeta, **options)
+
+
+@pytest.mark.parametrize("dense", [0.0, np.inf])
+def test_bounded_and_whole_sub_steps_give_the_same_peaks(monkeypatch, dense):
+    # DENSE 0: every sub-stepped row stepped at its sub-steps whole (the
+    # refined record); inf: always only the steps the bound chooses
+    monkeypatch.setattr(foh, "DENSE", dense)
+    acc, dt = _record("RSN6_IMPVALL.I_I-ELC180-hor1.AT2")
+    period, zeta = _pairs(np.geomspace(0.02, 0.1, 12), [0.0, 0.05, 0.3])
+    _agree(acc, dt, period, zeta)
+
+
+def test_the_bound_chooses_few_steps_and_holds_every_peak():
+    # the chosen steps are few (the point of the bound), and every sub-sample
+    # above the samples' peak lies in one of them: checked against every
+    # sub-sample of the refined record (its own history at the sub-step)
+    acc, dt = _record("RSN6_IMPVALL.I_I-ELC180-hor1.AT2")
+    acc = np.append(acc, 0.0)
+    periods, m = np.array([0.036, 0.045, 0.06, 0.09]), 3
+    f = foh.filters(2 * np.pi / periods, np.full(4, 0.05), dt)
+    eta = foh.modal_histories(acc, f)
+    peaks, _ = foh._histories_and_peaks(eta, f.lam)
+    rows, k = foh._bounded_steps(acc, f, eta, peaks)
+    assert 0 < rows.size < 0.02 * eta.size
+    fs = foh.filters(2 * np.pi / periods, np.full(4, 0.05), dt / m)
+    fine = foh.histories(foh.modal_histories(foh.refined(acc, m), fs), fs.lam)
+    chosen = np.zeros(eta[:, :-1].shape, dtype=bool)
+    chosen[rows, k] = True
+    for q in range(3):
+        above = np.abs(fine[q][:, :-1]) > peaks[q][:, None] * (1 + 1e-12)
+        r, j = np.nonzero(above)
+        assert r.size > 0  # some sub-sample is above the samples' peak
+        assert np.all(chosen[r, j // m])  # ... and in a chosen step

@@ -233,17 +233,29 @@ def histories(
     return out
 
 
-def row_peaks(acc: FloatArray, f: Filters, between: bool, after: bool) -> FloatArray:
-    """The three peaks (n_rows, 3) of oscillators stepped at ``f``'s step."""
+def row_peaks(
+    acc: FloatArray, f: Filters, between: bool, after: bool, sub: int = 1
+) -> FloatArray:
+    """The three peaks (n_rows, 3) of oscillators stepped at ``f``'s step.
+
+    ``sub > 1`` gives the peaks of the record refined to that many sub-steps
+    per step (:func:`refined`, stepped at ``f``'s step over ``sub``),
+    without stepping it: the rows are stepped at ``f``'s step, and only the
+    steps where a rigorous bound on ``|x|`` reaches the samples' peak
+    (:func:`_bounded_steps`, a few per cent) are sub-stepped, by the exact
+    map (:func:`_substep_peaks`).
+    """
     eta = modal_histories(acc, f)
     lam = f.lam
     powers = [np.ones_like(lam), lam, lam * lam]
     out = np.empty((lam.size, 3))
     with np.errstate(over="ignore", invalid="ignore"):
         peaks, nears = _histories_and_peaks(eta, lam)
+        if sub > 1 and acc.size > 1:
+            out[:] = _substep_peaks(acc, f, eta, peaks, sub, between)
         for q in range(3):
-            peak, near = peaks[q], nears[q]
-            if between and acc.size > 1:
+            peak, near = (out[:, q], None) if sub > 1 else (peaks[q], nears[q])
+            if between and acc.size > 1 and near is not None:
                 found = _between_samples(acc, f, eta, q, peak, near)
                 peak = np.maximum(peak, found)
             if after:
@@ -302,6 +314,203 @@ def _histories_and_peaks(
         for p in parts
     ]
     return peaks, nears
+
+
+def refined(acc: FloatArray, m: int) -> FloatArray:
+    """The piecewise-linear record at ``m`` sub-steps per step (same input)."""
+    if m == 1:
+        return acc
+    s = np.arange(m) / m
+    fine = (acc[:-1, None] + np.diff(acc)[:, None] * s).ravel()
+    return np.append(fine, acc[-1])
+
+
+BOUND_MARGIN = 1e-9
+"""Relative slack of the bound that skips a step's sub-steps (round-off) [-]."""
+
+DENSE = 0.5
+"""Rows whose bound lets more than this share of their sub-samples through
+are stepped at their sub-steps whole instead (cheaper then) [-]."""
+
+
+def _substep_peaks(
+    acc: FloatArray,
+    f: Filters,
+    eta: ComplexArray,
+    peaks: FloatArray,
+    m: int,
+    between: bool,
+) -> FloatArray:
+    """Peaks (n_rows, 3) of the record refined to ``m`` sub-steps, and between them.
+
+    The values of :func:`row_peaks` of :func:`refined` (the same
+    sub-samples, the same search between them), evaluated only in the steps
+    that can hold a value above ``peaks`` (the peaks at the record's
+    samples, (3, n_rows)), :func:`_bounded_steps`: a step below its bound
+    for every ``q`` holds no sub-sample and no extremum above them, so
+    skipping it changes no peak. In the other steps, the sub-samples are the
+    exact map (:func:`_state_within`) from ``eta_k``.
+    """
+    lam = f.lam
+    fs = filters(np.abs(lam), -lam.real / np.abs(lam), float(f.h[0]) / m)
+    rows, k = _bounded_steps(acc, f, eta, peaks * (1.0 - BOUND_MARGIN))
+    if rows.size * (m - 1) > DENSE * m * eta.size:
+        return row_peaks(refined(acc, m), fs, between, False)
+    out = peaks.T.copy()
+    if rows.size == 0:
+        return out
+    # layout (sub-sample, chosen step): the reductions over a step's
+    # sub-samples run across the steps (a few long loops, not many short)
+    s = (np.arange(m + 1) / m)[:, None]  # sub-samples j / m of each step
+    psi0, psi1 = foh_weights(s[1:-1] * f.z)
+    bh = s[1:-1] * (f.beta * f.h)
+    a0, a1 = acc[k], acc[k + 1]
+    states = np.empty((m + 1, rows.size), dtype=complex)
+    states[0], states[m] = eta[rows, k], eta[rows, k + 1]
+    states[1:m] = (
+        np.exp(s[1:-1] * f.z)[:, rows] * states[0]
+        + (bh * (psi0 + psi1 * (1.0 - s[1:-1])))[:, rows] * a0
+        + (bh * psi1 * s[1:-1])[:, rows] * a1
+    )
+    a_s = a0 + s * (a1 - a0)  # the input at the sub-samples
+    lr = lam[rows]
+    xq = [2.0 * states.real, 2.0 * (lr * states).real]
+    xq.append(2.0 * lr.real * xq[1] - np.abs(lr) ** 2 * xq[0])
+    xq.append(2.0 * lr.real * xq[2] - np.abs(lr) ** 2 * xq[1])
+    first = np.flatnonzero(np.diff(rows, prepend=-1))  # rows are sorted
+    for q in range(3):
+        top = np.maximum.reduceat(np.abs(xq[q]).max(axis=0), first)
+        out[rows[first], q] = np.maximum(out[rows[first], q], top)
+        if between:
+            found = _between_substeps(fs, rows, states, a_s, xq, q, out[:, q])
+            out[:, q] = np.maximum(out[:, q], found)
+    return out
+
+
+def _bounded_steps(
+    acc: FloatArray, f: Filters, eta: ComplexArray, floor: FloatArray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The steps ``(rows, k)`` where some ``|x_q|`` may reach ``floor`` (3, n_rows).
+
+    A rigorous bound on ``|x_q| = |2 Re(lambda^q eta)|`` over a step: ``x_q``
+    is smooth within it (the input is a line there), so it is its cubic
+    Hermite interpolant from both ends' values and slopes ``x'_q = X_{q+1}
+    + 2 Re(lambda^q beta) a`` within ``h^4 max |x_q''''| / 384``; the
+    interpolant lies within the hull of its Bezier points ``x_k, x_k + h
+    x'_k / 3, x_{k+1} - h x'_{k+1} / 3, x_{k+1}``, so below the larger of
+    ``|x| + h |x'| / 3`` at the two ends. And ``x_q'''' = 2 Re(lambda^q
+    eta'''')`` with ``eta'''' = lambda^4 eta + lambda^3 beta a + lambda^2
+    beta a'``, where ``|eta| <= max |eta_k| + |beta| h max |a|`` within a
+    step (``|e^{lambda tau}| <= 1``), and ``max |eta_k|`` is bounded by the
+    samples' peaks of ``X_0 = 2 Re(eta)`` and ``X_1 = 2 Re(lambda eta)``.
+    A step is chosen where either end's bound reaches ``floor``. Run a few
+    rows at a time, in cache.
+    """
+    lam, h = f.lam, f.h
+    w, b = np.abs(lam), np.abs(f.beta)
+    amax, jump = float(np.max(np.abs(acc))), float(np.max(np.abs(np.diff(acc))))
+    # |Re eta| <= P_0 / 2, |Im eta| <= (|Re lambda| P_0 + P_1) / (2 Im lambda)
+    p0, p1 = floor[0] / (1.0 - BOUND_MARGIN), floor[1] / (1.0 - BOUND_MARGIN)
+    top = np.hypot(p0, (np.abs(lam.real) * p0 + p1) / lam.imag) / 2.0 + b * h * amax
+    error = (w**4 * top + w**3 * b * amax + w**2 * b * jump / h) * (2 * h**4 / 384)
+    gains = 2.0 * (np.array([np.ones_like(lam), lam, lam * lam]) * f.beta).real
+    two_re, two_im, square = 2.0 * lam.real, 2.0 * lam.imag, w * w
+    rows, n = eta.shape
+    step = max(1, SUB_ELEMENTS // max(1, n))
+    work = np.empty((6, min(step, rows), n))
+    found: list[tuple[np.ndarray, np.ndarray]] = []
+    for r0 in range(0, rows, step):
+        r1 = min(rows, r0 + step)
+        x0, x1, x2, t, bound = work[:5, : r1 - r0]
+        could = work[5, : r1 - r0] > 0.0  # all False (any array of the shape)
+        could[:] = False
+        er, ei = eta[r0:r1].real, eta[r0:r1].imag
+        c1, c2 = two_re[r0:r1, None], square[r0:r1, None]
+        np.multiply(2.0, er, out=x0)
+        np.multiply(c1, er, out=x1)
+        np.multiply(two_im[r0:r1, None], ei, out=t)
+        x1 -= t
+        np.multiply(c1, x1, out=x2)
+        np.multiply(c2, x0, out=t)
+        x2 -= t
+        third = h[r0:r1, None] / 3.0
+        for q in range(3):
+            if q == 0:
+                np.abs(x1, out=t)
+            else:  # x_1' = X_2 - a; x_2' = X_3 + g a, X_3 = 2 Re(lam) X_2 - |lam|^2 X_1
+                np.multiply(gains[q, r0:r1, None], acc, out=t)
+                if q == 1:
+                    t += x2
+                else:
+                    t += c1 * x2
+                    t -= c2 * x1
+                np.abs(t, out=t)
+            t *= third
+            np.abs((x0, x1, x2)[q], out=bound)
+            bound += t
+            limit = floor[q, r0:r1] - w[r0:r1] ** q * error[r0:r1]
+            could |= bound >= limit[:, None]
+        r, k = np.nonzero(could[:, :-1] | could[:, 1:])
+        found.append((r + r0, k))
+    return np.concatenate([r for r, _ in found]), np.concatenate([k for _, k in found])
+
+
+def _between_substeps(
+    fs: Filters,
+    rows: np.ndarray,
+    states: ComplexArray,
+    a_s: FloatArray,
+    xq: list[FloatArray],
+    q: int,
+    at_samples: FloatArray,
+) -> FloatArray:
+    """:func:`_between_samples` on the sub-steps of chosen steps.
+
+    ``states`` (m + 1, n_chosen): ``eta`` at the sub-samples of each chosen
+    step (of row ``rows``), ``a_s`` the input there, ``xq`` ``X_0 .. X_3``
+    there; ``fs`` the rows' filters at the sub-step. The same search as
+    :func:`_between_samples`: sub-steps next to a sub-sample above
+    :data:`CANDIDATE_FLOOR` of the peak, where ``x'`` changes sign, whose
+    Hermite estimate is within :data:`CANDIDATE_MARGIN` of the peak.
+    """
+    out = np.zeros(len(fs.lam))
+    x = xq[q]
+    near = np.abs(x) >= CANDIDATE_FLOOR * at_samples[rows]
+    gain = 2.0 * ((fs.lam**q) * fs.beta).real
+    slope = xq[q + 1] + gain[rows] * a_s
+    cross = np.signbit(slope[:-1]) != np.signbit(slope[1:])
+    j, i = np.nonzero(cross & (near[:-1] | near[1:]))
+    if i.size == 0:
+        return out
+    r = rows[i]
+    dd0, dd1 = slope[j, i], slope[j + 1, i]
+    x0, x1 = x[j, i], x[j + 1, i]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = _unit(dd0 / (dd0 - dd1))
+    h = fs.h[r]
+    s2, s3 = s * s, s * s * s
+    est = (
+        (2 * s3 - 3 * s2 + 1) * x0
+        + (s3 - 2 * s2 + s) * h * dd0
+        + (3 * s2 - 2 * s3) * x1
+        + (s3 - s2) * h * dd1
+    )
+    keep = np.abs(est) >= (1.0 - CANDIDATE_MARGIN) * at_samples[r]
+    i, j, r, s, dd0, dd1 = i[keep], j[keep], r[keep], s[keep], dd0[keep], dd1[keep]
+    if r.size == 0:
+        return out
+    sub = fs.take(r)
+    cr, g = fs.lam[r] ** q, gain[r]
+    a0, a1 = a_s[j, i], a_s[j + 1, i]
+    best = np.zeros(r.size)
+    for _ in range(2):
+        e, a_now = _state_within(sub, states[j, i], a0, a1, s)
+        best = np.maximum(best, np.abs(2.0 * (cr * e).real))
+        d = 2.0 * (cr * sub.lam * e).real + g * a_now
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = _unit(s - d / (dd1 - dd0))
+    np.maximum.at(out, r, best)
+    return out
 
 
 def _sample_peaks(
