@@ -44,8 +44,8 @@ def test_examples_load(configs):
 
     seen = 0
     for path in sorted(configs.glob("*.yaml")):
-        if "limits" in path.name:
-            continue
+        if "limits" in path.name or "catalog" in path.name:
+            continue  # limits files and the mount catalog of tune --catalog
         raw = yaml.safe_load(path.read_text(encoding="utf-8"))
         system = build.to_system(load(path))
         assert system.mass == num(raw["body"]["mass"])
@@ -75,9 +75,9 @@ def test_examples_load(configs):
                 for x in sup
             ]
         seen += 1
-    # eli-np-platform, machine-on-mounts, machine-on-rubber, optical-table-air,
-    # tall-table
-    assert seen == 5
+    # eli-np-platform, machine-on-mounts, machine-on-rubber, machine-unbalance,
+    # optical-table-air, tall-table
+    assert seen == 6
 
 
 def test_yaml12_floats_are_numbers(tmp_path):
