@@ -18,6 +18,7 @@ import pytest
 import yaml
 
 from eli_vib import api
+from eli_vib.api import _tune_catalog
 from eli_vib.config.catalog import read_catalog
 from eli_vib.errors import InputError, UsageError
 
@@ -111,6 +112,10 @@ def test_exceeded_rating_never_chosen(tmp_path: Path) -> None:
     run = api.tune(platform, catalog=_catalog(tmp_path, types), note=lambda _: None)
     assert run.kept and not run.passed
     assert run.payload["catalog"][0]["type"] is None
+    # the input's static loads: m g / 4 each (1e-12: round-off)
+    assert run.payload["catalog"][0]["load_n"] == pytest.approx(
+        [MASS * G / 4] * 4, rel=1e-12
+    )
     assert run.rewritten() == platform.read_text()
     # the best found is one of them, and its rating check fails
     found = run.payload["best_found"]
@@ -142,8 +147,13 @@ def _worst(results: list) -> float:
     return out
 
 
-def test_brute_force_over_check(tmp_path: Path) -> None:
-    """The choice is the best of api.check on each of the 9 combinations."""
+def test_brute_force_over_check(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The choice is the best of api.check on each of the 9 combinations.
+
+    Enumerated, and found by the search (the enumeration limit set below 9).
+    """
     mounts = [
         {
             "name": n,
@@ -193,6 +203,16 @@ def test_brute_force_over_check(tmp_path: Path) -> None:
     again = api.check(out, limits=LIMITS, note=lambda _: None).reports[0].results
     assert _worst(again) == pytest.approx(scores[best], rel=1e-9)
     assert "# tilted 30 deg about y" in out.read_text()  # comments kept
+    monkeypatch.setattr(_tune_catalog, "ENUMERATE_MAX", 4)
+    searched = api.tune(
+        MACHINE,
+        limits=LIMITS,
+        catalog=cat,
+        groups=["front-*", "rear-*"],
+        note=lambda _: None,
+    )
+    assert tuple(g["type"] for g in searched.payload["catalog"]) == best
+    assert searched.payload["evaluations"] != run.payload["evaluations"]  # searched
 
 
 def test_with_free_search(tmp_path: Path) -> None:

@@ -30,8 +30,10 @@ from eli_vib.analysis.tune import PENALTY, worst_margins
 from eli_vib.design import StudyBase, StudyParameter
 from eli_vib.physics.batch import stacked_load, stacked_system
 
-ENUMERATE_MAX = 4096
-"""Most combinations (types ** groups) evaluated all at once; more: the search."""
+ENUMERATE_MAX = 65_536
+"""Most combinations (types ** groups) evaluated all at once (one chunk of
+the kernel); more: the search. All 32,768 of 8 types on the five mounts of
+``configs/machine-on-mounts.yaml`` take 1.9 s, the search of them 6.4 s."""
 
 
 @dataclass(frozen=True)

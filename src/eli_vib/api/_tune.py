@@ -581,8 +581,10 @@ def _with_catalog(
         found_checks=best,
         constraints=[c.text for c in rules],
         warnings=lines,
-        catalog=rows(cat, None if kept else choice, base.system.support_names, inp),
-        catalog_found=rows(cat, choice, base.system.support_names, inp),
+        catalog=rows(
+            base, cat, None if kept else choice, base.system.support_names, inp
+        ),
+        catalog_found=rows(base, cat, choice, base.system.support_names, inp),
         catalog_file=cat.catalog.source,
     )
     return TuneRun(

@@ -179,6 +179,7 @@ def needs_search(cat: CatalogSetup, n_free: int) -> bool:
 
 
 def rows(
+    base: StudyBase,
     cat: CatalogSetup,
     choice: Choice | None,
     names: Sequence[str],
@@ -186,15 +187,22 @@ def rows(
 ) -> list[dict[str, Any]]:
     """JSON ``catalog``: per group its supports, type, static loads and rating.
 
-    ``choice`` None: the input kept (``type`` null, the file's ratings).
+    ``choice`` None: the input kept (``type`` null, the file's ratings and
+    the input's static loads).
     """
     out = []
+    mine = None
+    if choice is None:
+        mine = static_loads(base, [], np.zeros((1, 0)))[0]
     for g_i, g in enumerate(cat.groups):
-        if choice is None:
+        if mine is not None:
             kind = None
             rating = _file_rating(inp, g.supports[0])
-            loads: list[float | None] = [None] * len(g.supports)
+            loads: list[float | None] = [
+                float(mine[i]) if np.isfinite(mine[i]) else None for i in g.supports
+            ]
         else:
+            assert choice is not None
             t = cat.catalog.types[choice.idx[g_i]]
             kind = t.name
             rating = {"min": t.rating[0], "max": t.rating[1]}
