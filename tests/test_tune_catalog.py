@@ -128,6 +128,7 @@ def test_exceeded_rating_never_chosen(tmp_path: Path) -> None:
 
 MACHINE = Path(__file__).resolve().parent.parent / "configs" / "machine-on-mounts.yaml"
 LIMITS = Path(__file__).resolve().parent.parent / "configs" / "limits-machine.yaml"
+CATALOG = Path(__file__).resolve().parent.parent / "configs" / "mounts-catalog.yaml"
 SMALL = {
     # name: (k x/y, kz, c z, rating min, max): three types, two groups = 9
     "S": (2.0e5, 8.0e5, 1500.0, 2000.0, 5200.0),
@@ -289,3 +290,61 @@ def test_bad_groups(tmp_path: Path) -> None:
             api.tune(MACHINE, limits=LIMITS, catalog=cat, groups=groups)
     with pytest.raises(UsageError, match="nothing to tune"):
         api.tune(MACHINE, limits=LIMITS)
+
+
+FLOW = """\
+name: flow
+body: {mass: 1000.0, radii_of_gyration: {x: 0.4, y: 0.5, z: 0.55}}
+supports:
+  - {name: a, position: [0.5, 0.4, -0.3], stiffness: {x: 1e5, y: 1e5, z: 3e5}}
+  - {name: b, position: [-0.5, 0.4, -0.3], stiffness: {x: 1e5, y: 1e5, z: 3e5},
+     damping: {z: 10}}
+  - name: c   # block style
+    position: [0.5, -0.4, -0.3]
+    stiffness:
+      x: 1e5
+      y: 1e5
+      z: 3e5
+    damping: {}
+  - name: d
+    position: [-0.5, -0.4, -0.3]
+    stiffness: {x: 1e5, y: 1e5, z: 3e5}
+    load_rating: {max: 9000}
+limits:
+  frequency_hz: {min: 3, max: 12}
+"""
+
+
+def test_rewritten_file_is_the_design_checked(tmp_path: Path) -> None:
+    """Flow and block styles, missing and partial damping and ratings written.
+
+    ``check`` of the written file gives tune's worst margin (1e-9: the
+    damping written to 12 digits; the margins here do not depend on it).
+    """
+    platform = tmp_path / "flow.yaml"
+    platform.write_text(FLOW)
+    run = api.tune(
+        platform,
+        catalog=CATALOG,
+        groups=["a,b", "c", "d"],
+        note=lambda _: None,
+    )
+    text = run.rewritten()
+    assert text == run.rewritten()  # the same text each time
+    assert "  - name: c   # block style" in text
+    out = tmp_path / "out.yaml"
+    out.write_text(text)
+    written = yaml.safe_load(text)["supports"]
+    types = {m["name"]: m for m in yaml.safe_load(CATALOG.read_text())["mounts"]}
+    for g in run.payload["catalog"]:
+        t = types[g["type"]]
+        for name in g["supports"]:
+            s = next(x for x in written if x["name"] == name)
+            assert {k: float(v) for k, v in s["stiffness"].items()} == {
+                k: float(v) for k, v in t["stiffness"].items()
+            }
+            assert s["load_rating"] == t["load_rating"]
+            assert set(s["damping"]) == {"x", "y", "z"}
+    results = api.check(out, note=lambda _: None).reports[0].results
+    assert results is not None
+    assert _worst(results) == pytest.approx(run.payload["worst_margin_after"], rel=1e-9)

@@ -561,8 +561,8 @@ def _with_catalog(
     lines = [] if kept else _bound_warnings(params, choice.free, bounds)
     if not kept and base.system.symmetric is not None:
         lines.append(
-            "warning: --output: the symmetric layout has no load_rating: the file "
-            "written keeps the types' stiffness and damping, not their rating"
+            "warning: the symmetric layout has no load_rating: a file written "
+            "(--output) has the types' stiffness and damping, not their rating"
         )
     for line in lines:
         note(line)

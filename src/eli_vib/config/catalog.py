@@ -291,12 +291,19 @@ def rewrite_catalog(
                 f"--output: {where} is a YAML anchor used in several places; "
                 "write it out to choose a catalog type"
             )
+        missing = []
         for key, v in values.items():
             child = doc.nodes.get((*loc, key))
             if child is None:
-                _insert(doc, loc, key, _number(v), edits)
+                missing.append((key, _number(v)))
             else:
                 edits.append((child.start_mark.index, child.end_mark.index, _number(v)))
+        if missing and not getattr(node, "value", None):  # {}: one entry inside
+            i = node.start_mark.index + 1
+            edits.append((i, i, ", ".join(f"{k}: {v}" for k, v in missing)))
+            return
+        for key, value in missing:
+            _insert(doc, loc, key, value, edits)
 
     for g, group in zip(groups, choices, strict=True):
         for n, (k, c, rating) in zip(g.supports, group, strict=True):
@@ -310,7 +317,10 @@ def rewrite_catalog(
             if symmetric:
                 break  # one entry writes all four
     out = text
-    for start, end, new in sorted(set(edits), key=lambda e: (e[0], e[1]), reverse=True):
+    # from the end; insertions at one place in reverse, so they read in order
+    order = sorted(range(len(edits)), key=lambda j: (*edits[j][:2], j), reverse=True)
+    for j in order:
+        start, end, new = edits[j]
         out = out[:start] + new + out[end:]
     return out
 
