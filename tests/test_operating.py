@@ -350,3 +350,16 @@ def test_an_operating_point_loads_none_of_the_sweep_machinery(tmp_path):
         check=True,
     )
     assert done.stdout.strip() == "[]"
+
+
+def test_api_operating_takes_what_the_command_line_passes(tmp_path):
+    from eli_vib.api._operating import operating
+
+    f = write(tmp_path, platform())
+    flags = {"log": True, "supports": False, "max_output": None, "fmt": "table"}
+    run = operating(f, force="Fz", at_hz="25", note=quiet, **flags)
+    assert run.result.frequency_hz.tolist() == [25.0]
+    with pytest.raises(EliVibError, match="drop --from/--to/--points"):
+        operating(f, force="Fz", at_hz="25", f_from_hz=1.0, note=quiet)
+    with pytest.raises(EliVibError, match="give --at-hz or --at-rpm"):
+        operating(f, force="Fz", note=quiet)

@@ -152,6 +152,13 @@ def operating(
     base: str | None = None,
     base_input: str | None = None,
     amplitude: float = 1.0,
+    f_from_hz: float | None = None,
+    f_to_hz: float | None = None,
+    points: int | None = None,
+    log: bool = True,
+    supports: bool = False,
+    max_output: str | int | None = None,
+    fmt: str = "json",
     guard: Guard = no_guard,
     note: Note = warn,
 ) -> OperatingRun:
@@ -167,6 +174,11 @@ def operating(
     torque, force, at, base, base_input, amplitude
         One excitation, as :func:`eli_vib.api.sweep`; none: the file's
         ``excitations:`` (an unbalance's force is ``U omega^2`` at each).
+    f_from_hz, f_to_hz, points : optional
+        The grid of a sweep: refused here (the frequencies are given).
+    log, supports, max_output, fmt
+        ``sweep``'s other options, taken so that the command line passes
+        them all: no effect (every support is in the output, which is small).
     guard, note : callable
         As :func:`eli_vib.api.sweep`.
 
@@ -177,6 +189,10 @@ def operating(
     """
     if at_hz is None and at_rpm is None:
         raise UsageError("give --at-hz or --at-rpm")
+    if f_from_hz is not None or f_to_hz is not None or points is not None:
+        raise UsageError(
+            "--at-hz/--at-rpm give the frequencies: drop --from/--to/--points"
+        )
     at_list = operating_hz(at_hz, at_rpm)
     opt = SweepOptions(torque, force, at, base, base_input, amplitude)
     check_sweep_options(opt)  # the excitation flags, before the file is read
