@@ -2332,8 +2332,11 @@ def _flag_error(line: str, case: Case) -> bool:
     return given and flag not in CONTENT_FLAGS
 
 
-HTML_FETCH = re.compile(rb"""(?:src|href)\s*=\s*["']?\s*(?:https?:)?//""", re.I)
-HTML_RAW = re.compile(rb"<script|<fuzz-|onload\s*=\s*alert|<svg onload", re.I)
+HTML_FETCH = re.compile(
+    rb"""<[^<>]*\b(?:src|href)\s*=\s*["']?\s*(?:https?:)?//""", re.I
+)
+HTML_COMMENT = re.compile(rb"<!--.*?-->", re.S)
+HTML_RAW = re.compile(rb"<script|<fuzz-|<svg onload|<img src=http", re.I)
 
 
 def _html_problems(name: str, html: bytes) -> list[str]:
@@ -2341,9 +2344,9 @@ def _html_problems(name: str, html: bytes) -> list[str]:
     v = []
     if not html.lstrip().lower().startswith(b"<!doctype html>"):
         v.append(f"wrong-output: {name} is not an HTML document: {html[:30]!r}")
-    m = HTML_FETCH.search(html)
+    m = HTML_FETCH.search(HTML_COMMENT.sub(b"", html))
     if m:
-        v.append(f"html-fetches: {name}: {html[m.start() : m.end() + 30]!r}")
+        v.append(f"html-fetches: {name}: {m.group()[-60:]!r}")
     m = HTML_RAW.search(html)
     if m:
         v.append(f"html-unescaped-input: {name}: {html[m.start() : m.end() + 30]!r}")
@@ -2382,7 +2385,7 @@ def _file_oracles(case: Case, outcome: Outcome, lines: list[str]) -> list[str]:
             v.append(f"output-missing: {option} {name} not written (exit {code})")
         if refused and fresh:
             v.append(f"output-written-on-usage-error: {option} {name}")
-        if fresh and after and option == "--plot":
+        if fresh and after and option == "--plot" and suffix in good:
             magic = (
                 after.startswith(b"\x89PNG")
                 if suffix == ".png"

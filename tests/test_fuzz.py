@@ -8,8 +8,11 @@ mutations at scale and groups the failures.
 
 from __future__ import annotations
 
+import json
 import os
+import re
 import shutil
+import sys
 
 import fuzz_mutations as fm
 import pytest
@@ -315,3 +318,194 @@ def test_a_record_at_its_bounds_gives_finite_output(work, capsys, dt, value):
     code, out, err = run_cli(["spectrum", "rec.AT2", "--format", "json"], capsys)
     assert code == 0, err
     assert "NaN" not in out and "null" not in out and "Infinity" not in out
+
+
+# --- issues 17 and 18: random, report, pictures, tune and study flags ------------------
+
+
+def _kinds(*kinds):
+    """Hypothesis strategy of make_case_new restricted to some kinds."""
+    from hypothesis import strategies as st
+
+    @st.composite
+    def _cases(draw):
+        d = fm.HypothesisDraw(draw)
+        kind = d.choice(kinds)
+        if kind == "random":
+            return fm._random_case(d)
+        return fm._psd_check_case(d)
+
+    return _cases()
+
+
+# A few dozen examples (CI): the PSD inputs of `random` and of
+# limits.response[*].ground.psd (each case well under a second). The report,
+# the pictures and tune/study take seconds a case: `python
+# tests/fuzz_mutations.py` runs them at scale; the tests below take one each.
+@settings(
+    max_examples=30,
+    deadline=None,
+    phases=PHASES,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+)
+@given(case=_kinds("random", "random", "psd-check"))
+def test_psd_inputs_survive_mutation(case: fm.Case) -> None:
+    outcome = fm.execute(case)
+    violations = fm.check_outcome(case, outcome)
+    assert not violations, (
+        f"{case.shell()}  (mutated {case.mutated}: {'; '.join(case.log)})\n"
+        f"exit {outcome.code}\nstderr: {fm._strip_dir(outcome.stderr, outcome)[-600:]!r}\n"
+        f"violations: {violations}\n" + fm.reproducer(case, 40)
+    )
+
+
+RANDOM_CORPUS = CONFIGS.parent / "tests" / "bad_inputs" / "random"
+RANDOM_EXPECTED = json.loads((RANDOM_CORPUS / "expected.json").read_text("utf-8"))
+
+
+def test_random_corpus_is_complete():
+    names = [*RANDOM_CORPUS.glob("psd_*.csv"), *RANDOM_CORPUS.glob("section_*.yaml")]
+    assert sorted(RANDOM_EXPECTED) == sorted(p.name for p in names)
+
+
+@pytest.mark.parametrize("name", sorted(RANDOM_EXPECTED))
+def test_bad_random_input_is_one_positioned_line(capsys, name):
+    # expected.json holds each message as `regenerate.py` printed it (reviewed):
+    # the file, line and column of the bad row, cell or field, and what is wrong
+    path = RANDOM_CORPUS / name
+    sys.path.insert(0, str(RANDOM_CORPUS))
+    try:
+        import regenerate  # the command line of each corpus file
+    finally:
+        sys.path.pop(0)
+    code, out, err = run_cli(regenerate.argv(path), capsys)
+    assert code == 2 and out == "", err
+    assert err.splitlines() == [
+        x.replace("{file}", str(path)) for x in RANDOM_EXPECTED[name]
+    ]
+    assert re.match(re.escape(str(path)) + r":\d+:\d+: ", err), err
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="fuzz finding (issue 18): the message names --psd-units, not given",
+)
+def test_a_force_psd_header_on_a_floor_input_is_positioned(work, capsys):
+    # --psd takes a floor acceleration PSD; a column that says N2/Hz is the
+    # file's mistake (no --psd-units was given): its line and column, as the
+    # other header problems (psd_no_units.csv: "FILE:1:11: ...")
+    (work / "force.csv").write_text("f,psd [N2/Hz]\n1,1\n10,1\n")
+    code, out, err = run_cli(
+        ["random", "eli-np-platform.yaml", "--psd", "force.csv"], capsys
+    )
+    assert code == 2 and out == "", err
+    assert err.startswith("force.csv:1:"), err  # today: "error: --psd-units n2/hz: ..."
+    assert len(err.splitlines()) == 1, err
+
+
+REPORT_CORPUS = CONFIGS.parent / "tests" / "bad_inputs" / "report"
+
+
+def test_report_shows_html_names_escaped_and_guards_its_output(work, capsys):
+    shutil.copy(REPORT_CORPUS / "html_names.yaml", work / "html.yaml")
+    (work / "notes.html").write_text("<!DOCTYPE html>\n<p>my review notes</p>\n")
+    before = _snapshot(work)
+    # names, a support and a point are HTML; the VC-A floor fails VC-C at the point
+    code, _, err = run_cli(["report", "html.yaml", "-o", "review.html"], capsys)
+    assert code == 1, err
+    assert err.splitlines()[-1] == "FAIL: 1 of 10 checks failed", err
+    html = (work / "review.html").read_bytes()
+    assert fm._html_problems("review.html", html) == []
+    assert b"&lt;script&gt;alert(&#x27;name&#x27;)&lt;/script&gt;" in html
+    assert b"&lt;svg onload=alert(1)&gt;" in html
+    after = _snapshot(work)
+    assert {k: v for k, v in after.items() if k != "review.html"} == before
+    # -o onto an input, onto a user's HTML file, with a wrong suffix: one line,
+    # exit 2, nothing replaced, no file made
+    for target, says in [
+        ("html.yaml", "error: --output html.yaml"),
+        ("notes.html", "error: --output notes.html exists and is not an earlier"),
+        ("review.pdf", "error: --output review.pdf: the file name must end in .html"),
+    ]:
+        code, out, err = run_cli(["report", "html.yaml", "-o", target], capsys)
+        assert code == 2 and out == "", err
+        assert err.startswith(says) and len(err.splitlines()) == 1, err
+        assert _snapshot(work) == after
+
+
+# --- the oracles themselves can fail ------------------------------------------------
+
+
+def _outcome(case, code, stderr="", after=None):
+    out = fm.Outcome(code, "", stderr, workdir="/nowhere")
+    out.after = dict(case.files) if after is None else after
+    return out
+
+
+def test_the_file_oracles_see_a_replaced_input_and_a_missing_or_wrong_output():
+    case = fm.Case("report", [], {"platform.yaml": b"name: x\n"}, "platform.yaml")
+    case.outputs.append(("-o", "review.html"))
+    kinds = lambda v: sorted(x.split(":")[0] for x in v)  # noqa: E731
+    same = _outcome(case, 0)
+    assert kinds(fm._file_oracles(case, same, [])) == ["output-missing"]
+    replaced = _outcome(case, 2, after={"platform.yaml": b"<!DOCTYPE html>"})
+    assert kinds(fm._file_oracles(case, replaced, [])) == ["overwritten-input"]
+    written = {"platform.yaml": b"name: x\n", "review.html": b"<!DOCTYPE html>\n"}
+    refused = ["error: --output review.html: refused"]
+    assert kinds(fm._file_oracles(case, _outcome(case, 2, after=written), refused)) == [
+        "output-written-on-usage-error"
+    ]
+    plot = fm.Case("modal", [], {}, "platform.yaml", outputs=[("--plot", "f.pdf")])
+    assert kinds(
+        fm._file_oracles(plot, _outcome(plot, 0, after={"f.pdf": b"%PDF"}), [])
+    ) == ["bad-output-accepted"]
+    png = fm.Case("modal", [], {}, "platform.yaml", outputs=[("--plot", "f.png")])
+    assert kinds(
+        fm._file_oracles(png, _outcome(png, 0, after={"f.png": b"<svg/>"}), [])
+    ) == ["wrong-output"]
+
+
+@pytest.mark.parametrize(
+    ("html", "kind"),
+    [
+        (b"<!DOCTYPE html><p><script>alert(1)</script>", "html-unescaped-input"),
+        (b"<!DOCTYPE html><img src='https://x.example/a.png'>", "html-fetches"),
+        (b'<!DOCTYPE html><link href="//cdn.example/a.css">', "html-fetches"),
+        (b'<!DOCTYPE html><a href="#nowhere">x</a>', "html-broken-anchor"),
+        (b"<html>no doctype</html>", "wrong-output"),
+    ],
+)
+def test_the_html_oracle_sees_a_script_a_fetch_and_a_broken_anchor(html, kind):
+    assert [x.split(":")[0] for x in fm._html_problems("r.html", html)] == [kind]
+
+
+def test_the_html_oracle_passes_escaped_text_in_svg_comments():
+    html = (
+        b'<!DOCTYPE html><a href="#s1">x</a><h2 id="s1">s</h2>'
+        b"<svg><!-- &lt;img src=http://x.example/a.png&gt; --></svg>"
+        b"<p>&lt;script&gt;</p>"
+    )
+    assert fm._html_problems("r.html", html) == []
+
+
+def test_the_random_oracle_sees_negative_nan_and_inconsistent_values():
+    good = {
+        "rms": {"relative_displacement": {"Z": 1e-5, "X": 0.0}},
+        "three_sigma": {"relative_displacement": {"Z": 3e-5, "X": 0.0}},
+        "peak": {"relative_displacement": {"Z": 4.5e-5, "X": 0.0}},
+        "band_velocity": {"points": {"top": {"z": [1e-6, "inf"]}}},
+        "inputs": [{"rms": 0.03}],
+    }
+    assert fm._random_semantic(good) == []
+    for key, path, value, kind in [
+        ("rms", "Z", -1e-5, "nonfinite-result-accepted"),
+        ("rms", "X", None, "nonfinite-result-accepted"),
+        ("three_sigma", "Z", 2e-5, "wrong-result"),
+        ("peak", "Z", 0.5e-5, "wrong-result"),
+    ]:
+        bad = json.loads(json.dumps(good))
+        bad[key]["relative_displacement"][path] = value
+        assert [x.split(":")[0] for x in fm._random_semantic(bad)] == [kind], (
+            key,
+            value,
+        )
