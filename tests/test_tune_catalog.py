@@ -348,3 +348,41 @@ def test_rewritten_file_is_the_design_checked(tmp_path: Path) -> None:
     results = api.check(out, note=lambda _: None).reports[0].results
     assert results is not None
     assert _worst(results) == pytest.approx(run.payload["worst_margin_after"], rel=1e-9)
+
+
+def test_mutated_catalogs_fail_cleanly(tmp_path: Path) -> None:
+    """Seeded random edits of a good catalog: a Catalog or positioned lines, no crash."""
+    import random
+
+    good = yaml.safe_load(CATALOG.read_text())
+    rng = random.Random(18)
+    junk = [None, -1.0, 0.0, "x", [], {}, 1e300, True, "EC-500"]
+    path = tmp_path / "m.yaml"
+    outcomes = set()
+    for _ in range(150):
+        doc = json.loads(json.dumps(good))
+        for _ in range(rng.randint(1, 3)):
+            m = rng.choice(doc["mounts"]) if doc["mounts"] else {}
+            key = rng.choice(["name", "stiffness", "damping_ratio", "load_rating", "k"])
+            what = rng.random()
+            if what < 0.3:
+                m.pop(key, None)
+            elif what < 0.6 and isinstance(m.get(key), dict) and m[key]:
+                sub = m[key]
+                sub[rng.choice(list(sub))] = rng.choice(junk)
+            elif what < 0.9:
+                m[key] = rng.choice(junk)
+            else:
+                doc["mounts"] = doc["mounts"][:1] * 2  # a duplicate name
+        path.write_text(yaml.safe_dump(doc))
+        try:
+            cat = read_catalog(path)
+        except InputError as exc:
+            assert exc.lines and all(
+                line.startswith(f"{path}:") for line in exc.lines
+            ), exc.lines
+            outcomes.add("error")
+        else:
+            assert cat.types and all(t.rating[1] > t.rating[0] for t in cat.types)
+            outcomes.add("ok")
+    assert outcomes == {"error", "ok"}  # both kinds were drawn
