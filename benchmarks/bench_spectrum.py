@@ -114,8 +114,9 @@ def main(argv: list[str] | None = None) -> None:
     today_ms, before_ms = kernel_times(
         rec.acceleration_m_s2, rec.dt_s, periods, dampings, args.repeats
     )
+    samples = rec.acceleration_m_s2.size
     print(
-        f"  kernel, 200 periods x 3 dampings, El Centro ({rec.acceleration_m_s2.size:,} samples), "
+        f"  kernel, 200 periods x 3 dampings, El Centro ({samples:,} samples), "
         f"CPU median of {args.repeats}: {today_ms:6.1f} ms, before "
         f"{before_ms:6.1f} ms: {before_ms / today_ms:.2f}x faster"
     )
@@ -224,12 +225,15 @@ def process_times(repeats: int = 5, before: str | None = None) -> dict[str, floa
         "--damping",
         "0.02,0.05,0.1",
     ]
+    # from .pyc files, as an installed eli-vib runs (pip compiles them):
+    # PYTHONDONTWRITEBYTECODE would compile the sources again in every run
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     commands: dict[str, tuple[list[str], dict[str, str]]] = {
-        "spectrum": (spectrum, dict(os.environ)),
-        "modal": ([*run, "modal", str(PLATFORM)], dict(os.environ)),
+        "spectrum": (spectrum, env),
+        "modal": ([*run, "modal", str(PLATFORM)], env),
     }
     if before:
-        commands["before"] = (spectrum, {**os.environ, "PYTHONPATH": before})
+        commands["before"] = (spectrum, {**env, "PYTHONPATH": before})
     times: dict[str, list[float]] = {k: [] for k in commands}
     for argv, env in commands.values():  # warm the caches
         subprocess.run(argv, stdout=subprocess.DEVNULL, check=True, env=env)
