@@ -857,7 +857,7 @@ BAD_FLAGS = [
     ),
     (
         ["--torque", "Mx", "--from", "10", "--to", "10"],
-        "error: need 0 <= --from < --to (got 10 and 10)",
+        "error: --from and --to are both 10 Hz: for the response at one frequency use --at-hz 10",
     ),
     (
         ["--torque", "Mx", "--from", "20", "--to", "10"],
@@ -873,7 +873,7 @@ BAD_FLAGS = [
     ),
     (
         ["--torque", "Mx", "--points", "1"],
-        "error: --points must be from 2 to 200000 (got 1)",
+        "error: --points must be from 2: for the response at given frequencies use --at-hz F1,F2 (or --at-rpm)",
     ),
     (
         ["--torque", "Mx", "--points", "200001"],
@@ -947,7 +947,7 @@ def test_bad_choice_is_click_usage_error(tmp_path, capsys):
 BAD_EXCITATIONS = [
     (
         "  - kind: pull\n    direction: z\n",
-        "14:11: excitations[0].kind: must be one of 'force', 'torque' or 'base' (got 'pull')",
+        "14:11: excitations[0].kind: must be one of 'force', 'torque', 'base' or 'unbalance' (got 'pull')",
     ),
     (
         "  - kind: force\n    direction: w\n",

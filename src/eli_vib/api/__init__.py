@@ -30,6 +30,8 @@ WHERE = {
     "ModalRun": "eli_vib.api._modal",
     "sweep": "eli_vib.api._sweep",
     "SweepRun": "eli_vib.api._sweep",
+    "operating": "eli_vib.api._operating",
+    "OperatingRun": "eli_vib.api._operating",
     "check": "eli_vib.api._check",
     "CheckRun": "eli_vib.api._check",
     "simulate": "eli_vib.api._simulate",

@@ -56,9 +56,13 @@ SWEEP = (
         help="What --amplitude of --base gives  [default: displacement]."),
     opt("--amplitude", type=float, default=1.0, show_default=True, help="Amplitude in "
         "SI (N, N m, m, m/s, m/s^2, rad); 1 gives receptance or transmissibility."),
-    shown("--from", "f_from_hz", type=float, default=0.1, help="Lowest [Hz]."),
-    shown("--to", "f_to_hz", type=float, default=100.0, help="Highest [Hz]."),
-    shown("--points", type=int, default=1000, help="Grid points (plus f1..f6)."),
+    opt("--from", "f_from_hz", type=float,
+        help="Lowest [Hz]  [default: 0.1, or an unbalance's lowest speed]."),
+    opt("--to", "f_to_hz", type=float,
+        help="Highest [Hz]  [default: 100, or an unbalance's highest speed]."),
+    opt("--points", type=int, help="Grid points (plus f1..f6)  [default: 1000]."),
+    opt("--at-hz", metavar="F1,F2", help="The response at these frequencies only."),
+    opt("--at-rpm", metavar="N1,N2", help="Or at these shaft speeds [rev/min]."),
     shown("--log/--linear", default=True, help="Logarithmic or linear grid."),
     fmt_option(*CSV), output_option,
     flag("--supports", help="Put each support's stroke and force into the JSON."),
@@ -250,7 +254,9 @@ def sweep(platform: str | None, fmt: str, output: str | None, **kw: Any) -> None
     """
     plot = kw.pop("plot_file")
     how = o.plot_options(plot, kw.pop("plot_what"), kw.pop("phase"))
-    run = api.sweep(platform, fmt=fmt, guard=o.guards(output, plot), note=o.note, **kw)
+    kw.update(fmt=fmt, guard=o.guards(output, plot), note=o.note)
+    at = kw["at_hz"] is not None or kw["at_rpm"] is not None
+    run = api.operating(platform, **kw) if at else api.sweep(platform, **kw)
     o.draw(plot, run, **how)
     o.write(run, fmt, output)
 
