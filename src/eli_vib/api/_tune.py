@@ -130,16 +130,21 @@ class TuneRun:
         if not failing:
             return ""
         worst = min(failing, key=lambda c: -1e300 if c.margin is None else c.margin)
+        what = "values inside the bounds"
+        if self.catalog is not None:
+            what = "catalog types" + (
+                " and values inside the bounds" * bool(self.params)
+            )
         if self.kept:
             best = self.payload["best_found"]["worst_margin"]
             shown = "—" if best is None else f"{100 * best:+.2f} %"
             return (
-                "no values inside the bounds do better than the input, which "
+                f"no {what} do better than the input, which "
                 f"fails: {worst.name} cannot be met (input: {worst.detail}; the "
                 f"best found: worst margin {shown}); the input design is kept"
             )
         return (
-            f"no values inside the bounds meet every check; {worst.name} cannot be "
+            f"no {what} meet every check; {worst.name} cannot be "
             f"met (best: {worst.detail})"
         )
 
