@@ -1422,7 +1422,7 @@ PLOT_WHAT = {
     "simulate": ["dof", "supports", "points", "DOF"],
     "random": ["dof", "points", "supports", "bands"],
 }
-FOREIGN_PLOT = b"\x89PNG\r\n\x1a\nmy own picture, not eli-vib's"
+FOREIGN_PLOT = b"\x89PNG\r\n\x1a\nmy own picture (not drawn by this program)"
 FOREIGN_HTML = b"<!DOCTYPE html>\n<html><body>my review notes</body></html>\n"
 
 
@@ -2369,6 +2369,8 @@ def _file_oracles(case: Case, outcome: Outcome, lines: list[str]) -> list[str]:
     for option, name in case.outputs:
         key = name.rstrip("/")
         before = case.files.get(key)
+        if key == CSV_NAME and before is None:  # run_case copies the site CSV in
+            before = seeds().csv
         after = outcome.after.get(key)
         fresh = before is None and after is not None
         refused = any(
