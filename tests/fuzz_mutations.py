@@ -1654,11 +1654,89 @@ def _tune_study_case(d: Draw) -> Case:
     return case
 
 
+UNBALANCE_VALUES = {
+    "balance_grade": ["G6.3", "G2.5", "G0.4", "G4000", "G0", "G-1", "6.3", "g6.3", "G",
+                      "Gnan", "null", "[G6.3]", "G1e300"],
+    "rotor_mass": ["800", "0", "-1", "1e300", ".nan", "1e-300", "1e12"],
+    "speed_rpm": ["[300, 1500]", "[1500, 300]", "[0, 1500]", "[-1, 1500]", "[1500]",
+                  "[1500, 1500]", "1500", "[]", "[1, 1e300]", "[1e-300, 1]",
+                  "[300, 1500, 3000]", "[.nan, 1500]", "[1, 1e7]"],
+    "axis": ["x", "y", "z", "X", "w", "null"],
+    "direction": ["ccw", "cw", "CCW", "both", "null", "x"],
+    "at": ["fan_bearing", "nowhere", "[0, 0, 0]", "[1e300, 0, 0]", "[0, 0]"],
+    "kind": ["unbalance", "force", "Unbalance", "imbalance"],
+}  # fmt: skip
+"""Values m_unbalance puts at the keys of a ``kind: unbalance`` excitation."""
+AT_FREQUENCIES = [
+    "25", "25,50", "0", "-1", "1e300", "nan", "inf", "", "25,,50", "1e-300", "25,25",
+    "5000000", "a", "50,25", " 25", "1e5", "0.001",
+]  # fmt: skip
+
+
+def m_unbalance(t: Tree, d: Draw, slots: list[Slot]) -> str:
+    """A change aimed at a rotating unbalance (issue 18's ``kind: unbalance``)."""
+    key = d.choice([*UNBALANCE_VALUES, "mass_eccentricity"])
+    if key == "mass_eccentricity":  # the other way to give U (alone, or both: refused)
+        maps = [
+            s.node
+            for s in slots
+            if isinstance(s.node, yaml.MappingNode)
+            and any(
+                getattr(k, "value", None) == "balance_grade" for k, _ in s.node.value
+            )
+        ]
+        if not maps:
+            return "unbalance: none"
+        value = d.choice(["0.03", "0", "-1", "1e300", ".inf"])
+        node = d.choice(maps)
+        if d.chance(60):
+            node.value = [
+                kv for kv in node.value
+                if getattr(kv[0], "value", None) not in ("balance_grade", "rotor_mass")
+            ]  # fmt: skip
+        _set_key(node, "mass_eccentricity", t.raw_node(value), 0)
+        return f"unbalance mass_eccentricity: {value}"
+    s = _pick(d, _values_of(slots, frozenset({key})), lambda s: True)
+    if s is None:
+        return "unbalance: none"
+    value = d.choice(UNBALANCE_VALUES[key])
+    t.replace(s, t.raw_node(value))
+    return f"unbalance {key} -> {value}"
+
+
+def _operating_case(d: Draw) -> Case:
+    """``sweep --at-hz/--at-rpm`` (operating points) and unbalance run-ups."""
+    s = seeds()
+    seed = "machine-unbalance.yaml"
+    if seed not in s.platforms:
+        seed = d.choice(sorted(s.platforms))
+    text = s.platforms[seed]
+    argv = ["sweep", "{dir}/" + PLATFORM]
+    if d.chance(30):
+        argv += ["--force", "Fz"]
+    if d.chance(65):
+        flag = d.choice(["--at-hz", "--at-rpm"])
+        argv += [flag, d.choice(AT_FREQUENCIES)]
+        if d.chance(10):
+            argv += [d.choice(["--at-hz", "--at-rpm"]), "25"]
+        command = "sweep-at"
+    else:
+        argv += ["--points", SWEEP_POINTS]
+        command = "sweep-own"
+    argv += ["--format", "json"]
+    original = Tree(text).dump().encode()
+    pool = [m_unbalance, m_unbalance, m_unbalance, m_scale_number, m_delete_key]
+    new, log = mutate_nodes(text, d, d.int(0, 2), pool)
+    files = {PLATFORM: new.encode("utf-8", "surrogatepass")}
+    case = Case(command, argv, files, PLATFORM, [f"seed {seed}", *log], original)
+    return _with_plot(d, case) if d.chance(5) else case
+
+
 def make_case_new(d: Draw) -> Case:
     """A case of a command or flag of issues 17 and 18."""
     kind = d.choice(
         ["random", "random", "random", "psd-check", "psd-check", "report", "tune-study",
-         "plot"]
+         "plot", "operating", "operating"]
     )  # fmt: skip
     if kind == "random":
         return _random_case(d)
@@ -1668,6 +1746,8 @@ def make_case_new(d: Draw) -> Case:
         return _report_case(d)
     if kind == "tune-study":
         return _tune_study_case(d)
+    if kind == "operating":
+        return _operating_case(d)
     command = d.choice(["modal", "check", "seismic", "sweep-force", "simulate"])
     return _with_plot(d, make_case(d, command))
 
@@ -2053,6 +2133,7 @@ def _semantic(case: Case, code: int, data: Any, stderr_lines: list[str]) -> list
                 f"wrong-verdict: tune exit {code} but JSON passed={data.get('passed')}"
             )
     elif case.command.startswith("sweep"):
+        v.extend(_operating_semantic(data))
         nat = data.get("natural_frequency_hz") if isinstance(data, dict) else None
         if not isinstance(nat, list) or not all(
             _finite_number(x) and x >= 0 for x in nat
@@ -2078,6 +2159,19 @@ def _leaves(tree: Any, path: str = "") -> list[tuple[str, Any]]:
     if isinstance(tree, list):
         return [x for i, sub in enumerate(tree) for x in _leaves(sub, f"{path}[{i}]")]
     return [(path, tree)]
+
+
+def _operating_semantic(data: Any) -> list[str]:
+    """The JSON of sweep --at-hz/--at-rpm: every amplitude finite and >= 0 (or "inf")."""
+    ops = data.get("operating") if isinstance(data, dict) else None
+    for path, x in _leaves(ops):
+        if path.endswith(".amplitude") and not (
+            x == "inf" or (_finite_number(x) and x >= 0)
+        ):
+            return [f"nonfinite-result-accepted: operating{path} = {x!r}"]
+        if path.endswith(("frequency_hz", "speed_rpm")) and not _finite_number(x):
+            return [f"nonfinite-result-accepted: operating{path} = {x!r}"]
+    return []
 
 
 def _random_semantic(data: Any) -> list[str]:
