@@ -1928,6 +1928,7 @@ USAGE_ERRORS = [
     # issues 17 and 18: flags of the command line (the fuzzer draws bad ones)
     re.compile(r"^error: (Invalid value for|No such option|Missing option|Got unexp)"),
     re.compile(r"^error: several --psd: give --psd-axis"),
+    re.compile(r"^error: give one of --at-hz and --at-rpm"),
     re.compile(r"^error: \d+ --psd but \d+ --psd-(axis|units)"),
 ]
 CHECKS_FAILED = re.compile(r"^FAIL: (\d+) of (\d+) checks failed$")
