@@ -165,11 +165,15 @@ STUDY = (
 )
 TUNE = (
     platform_argument, limits_option("the platform's limits:", "The limits to meet"),
-    opt("--free", "free", multiple=True, required=True, metavar="PATH[*]=LO:HI",
+    opt("--free", "free", multiple=True, metavar="PATH[*]=LO:HI",
         help="A number of the platform file to choose inside [LO, HI] (repeatable); "
         "PATH*=: one factor on every number PATH names (their differences kept)."),
     opt("--constraint", "constraints", multiple=True, metavar="RULE", help="Kept "
         "between free numbers: A<=B, A>=B, A/B in LO:HI (support by support for [*])."),
+    opt("--catalog", type=FILE, help="Mount types (YAML: stiffness, damping, load "
+        "rating): one chosen per support group."),
+    opt("--group", "groups", multiple=True, metavar="GLOB[,GLOB]", help="Supports by "
+        "name taking one --catalog type  [default: the supports written alike]."),
     opt("--seed", type=SEED, default=0, show_default=True, help="Seed of the search."),
     opt("--output", "-o", "tuned_file", type=FILE, help="Write the platform file with "
         "only the tuned numbers changed (comments, order and layout kept)."),
@@ -342,7 +346,8 @@ def study(platform: str | None, fmt: str, output: str | None, **kw: Any) -> None
 def tune(platform: str | None, tuned_file: str | None, fmt: str, **kw: Any) -> None:
     """Values of PLATFORM's numbers that pass every check with the largest margin.
 
-    Differential evolution (seeded) over the --free bounds, then every check
+    Differential evolution (seeded) over the --free bounds and --catalog
+    types (every combination when few), then every check
     on the tuned design; the input is kept when nothing in the bounds does
     better. Exit 1 when no values inside the bounds pass.
     """
