@@ -1440,6 +1440,9 @@ def _with_plot(d: Draw, case: Case) -> Case:
         extra.append("--phase")
     if base == "check" and d.chance(30):
         extra.append("--bands")
+    if d.chance(8) and "/" not in name:  # two outputs onto one file
+        other = "--junit" if base == "check" and d.chance(50) else "--output"
+        extra += [other, "{dir}/" + name]
     case.argv[i:i] = extra
     case.outputs.append(("--plot", name))
     case.timeout = 60.0
@@ -2468,11 +2471,8 @@ def _file_oracles(case: Case, outcome: Outcome, lines: list[str]) -> list[str]:
             before = seeds().csv
         after = outcome.after.get(key)
         fresh = before is None and after is not None
-        refused = any(
-            ln.startswith(f"error: {option} ")
-            or (option == "-o" and ln.startswith("error: --output "))
-            for ln in lines
-        )
+        # a guard refused an output path: nothing may be written then
+        refused = any(re.match(r"error: --(output|plot|junit) ", ln) for ln in lines)
         suffix = "." + name.lower().rsplit(".", 1)[-1] if "." in name else ""
         good = {"--plot": (".png", ".svg"), "-o": (".html", ".htm")}[option]
         ok_name = name.lower().endswith(good) and "/" not in name
