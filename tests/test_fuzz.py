@@ -345,6 +345,7 @@ def _kinds(*kinds):
 @settings(
     max_examples=30,
     deadline=None,
+    derandomize=True,  # the same 30 cases each run: CI stays deterministic
     phases=PHASES,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
 )
