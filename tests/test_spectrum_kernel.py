@@ -514,6 +514,16 @@ def test_random_records_agree_with_the_reference(n):
     _agree(acc, 0.005, period, zeta)
 
 
+@pytest.mark.parametrize("sample", [0.0, 0.3])
+def test_a_record_of_one_sample_agrees_with_the_reference(sample):
+    # no step at all (the ground at rest after it, or no free vibration):
+    # the sub-stepped periods too (0.005 and 0.05 s at 0.01 s)
+    period, zeta = _pairs([0.0, 0.005, 0.05, 0.5], [0.0, 0.05])
+    for free in (True, False):
+        got = _agree(np.array([sample]), 0.01, period, zeta, free_vibration=free)
+        assert np.all(np.isfinite(got))
+
+
 @pytest.mark.parametrize(
     "options",
     [

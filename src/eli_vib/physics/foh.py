@@ -4,7 +4,11 @@ The machinery of :mod:`eli_vib.physics.sdof` (whose notes give the equations
 (1)-(3) cited here): the weights of Eq. (3), the oscillators' filters, their
 histories in blocks (:func:`eli_vib.physics.recursion.scan_rows`), and their
 peaks at the samples, between the samples (the exact map over part of a step)
-and in the free vibration after the record (closed form).
+and in the free vibration after the record (closed form). Short periods read
+at sub-steps of the record are stepped at the record's step where a rigorous
+bound lets few steps hold a peak (:func:`_bounded_steps`), and only those
+steps are sub-stepped, by the exact map: the peaks of the refined record,
+without stepping it.
 """
 
 from __future__ import annotations
@@ -251,12 +255,13 @@ def row_peaks(
     out = np.empty((lam.size, 3))
     with np.errstate(over="ignore", invalid="ignore"):
         peaks, nears = _histories_and_peaks(eta, lam)
+        out[:] = peaks.T
         if sub > 1 and acc.size > 1:
             out[:] = _substep_peaks(acc, f, eta, peaks, sub, between)
         for q in range(3):
-            peak, near = (out[:, q], None) if sub > 1 else (peaks[q], nears[q])
-            if between and acc.size > 1 and near is not None:
-                found = _between_samples(acc, f, eta, q, peak, near)
+            peak = out[:, q]
+            if between and acc.size > 1 and sub == 1:
+                found = _between_samples(acc, f, eta, q, peak, nears[q])
                 peak = np.maximum(peak, found)
             if after:
                 peak = np.maximum(peak, _after_record(eta[:, -1], lam, powers[q]))
