@@ -510,3 +510,55 @@ def test_the_random_oracle_sees_negative_nan_and_inconsistent_values():
             key,
             value,
         )
+
+
+# --- findings of the fuzzer (issues 17 and 18), each one case ------------------------
+#
+# xfail(strict): each passes once the lead's fix lands, and then fails until
+# its marker is removed.
+
+
+@pytest.mark.xfail(strict=True, reason="fuzz finding: --plot .png is an internal error")
+def test_a_plot_named_only_by_its_suffix_is_no_internal_error(work, capsys):
+    code, _, err = run_cli(["modal", "eli-np-platform.yaml", "--plot", ".png"], capsys)
+    assert "internal error" not in err, err
+    assert code == 0 or (code == 2 and err.startswith("error: --plot .png")), err
+
+
+@pytest.mark.xfail(strict=True, reason="fuzz finding: modal draws, then refuses -o")
+def test_modal_plot_and_output_onto_one_file_is_refused_before_drawing(work, capsys):
+    before = _snapshot(work)
+    code, out, err = run_cli(
+        ["modal", "eli-np-platform.yaml", "--plot", "m.svg", "-o", "m.svg"], capsys
+    )
+    # as seismic, sweep, simulate, random, spectrum and study say it
+    assert code == 2 and out == "", err
+    assert err == "error: --plot m.svg is also the --output file; give two files\n"
+    assert _snapshot(work) == before  # no m.svg left behind
+
+
+@pytest.mark.xfail(strict=True, reason="fuzz finding: study's FieldError escapes")
+def test_study_of_a_bad_field_is_one_positioned_line(work, capsys):
+    text = (CONFIGS / "machine-on-mounts.yaml").read_text()
+    first = text.index("\n", text.index("- name", text.index("supports:")))
+    # a levelling valve on a mount that is no air spring
+    (work / "lev.yaml").write_text(text[:first] + "\n    levelling: B" + text[first:])
+    # modal says "lev.yaml:L:C: supports[0].levelling: ..." for it; study must too
+    code, _, modal_err = run_cli(["modal", "lev.yaml"], capsys)
+    assert code == 2 and modal_err.startswith("lev.yaml:"), modal_err
+    code, out, err = run_cli(
+        ["study", "lev.yaml", "--vary", "body.mass=2000:3000:2", "--format", "json"],
+        capsys,
+    )
+    assert code == 2 and out == "", err
+    assert err == modal_err  # today: "internal error: FieldError: ..."
+
+
+@pytest.mark.xfail(strict=True, reason="fuzz finding: a denormal frequency")
+def test_a_psd_from_a_denormal_frequency_is_positioned(work, capsys):
+    (work / "den.csv").write_text("f,psd [g2/Hz]\n1e-320,1e-8\n200,2.5e-8\n")
+    code, _, err = run_cli(
+        ["random", "eli-np-platform.yaml", "--psd", "den.csv"], capsys
+    )
+    # today: "error: numerical problem (cannot convert float infinity to integer)"
+    assert code == 0 or err.startswith("den.csv:2:1: "), err
