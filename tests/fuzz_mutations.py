@@ -1932,6 +1932,8 @@ USAGE_ERRORS = [
     re.compile(r"^error: (Invalid value for|No such option|Missing option|Got unexp)"),
     re.compile(r"^error: several --psd: give --psd-axis"),
     re.compile(r"^error: give one of --at-hz and --at-rpm"),
+    # study: a --vary/--tolerance value that makes no platform (--on-invalid)
+    re.compile(r"^error: case \d+ \(.*\) makes no platform: "),
     re.compile(r"^error: \d+ --psd but \d+ --psd-(axis|units)"),
 ]
 CHECKS_FAILED = re.compile(r"^FAIL: (\d+) of (\d+) checks failed$")
