@@ -1267,7 +1267,7 @@ def mutate_psd_csv(data: bytes, d: Draw) -> tuple[bytes, list[str]]:
         body = [i for i, ln in enumerate(lines) if i > 0 and ln.strip()]
         op = d.choice(
             ["number", "number", "zero-f", "unsorted", "repeat-f", "one-row",
-             "header", "no-header", "drop-column", "blank", "comment", "bytes"]
+             "header", "no-header", "drop-column", "blank", "comment", "bytes", "top-f"]
         )  # fmt: skip
         if op == "number" and body:
             i = d.choice(body)
@@ -1282,6 +1282,11 @@ def mutate_psd_csv(data: bytes, d: Draw) -> tuple[bytes, list[str]]:
                 d.choice([b"0", b"-1", b"1e-300"]) + lines[i][lines[i].find(b",") :]
             )
             log.append(f"psd row {i + 1}: frequency 0 or below")
+        elif op == "top-f" and body:  # the last row at a huge frequency (still sorted)
+            i = body[-1]
+            top = d.choice([b"1e300", b"1e20", b"1e9", b"1.7e308"])
+            lines[i] = top + lines[i][lines[i].find(b",") :]
+            log.append(f"psd row {i + 1}: frequency {top.decode()}")
         elif op == "unsorted" and len(body) > 1:
             a, b = body[0], body[-1]
             lines[a], lines[b] = lines[b], lines[a]
@@ -1325,7 +1330,8 @@ PSD_TABLES = [
     "[[1, 0], [10, 0]]", "[[1, 0], [10, 1.0e-6]]", "[]", "[[]]", "[[1, 2, 3]]",
     "[1, 2]", "[[1.0e-300, 1], [1.0e300, 1]]", "[[1, 1e-6], [10, 1e-6], [5, 1e-6]]",
     "[[x, 1], [2, 1]]", "{}", "[[1, 1e-6], [1.0000000001, 1e-6]]",
-    "[[1e-3, 1e-6], [1e6, 1e-6]]", "[[1, 1e308], [2, 1e308]]",
+    "[[1e-3, 1e-6], [1e6, 1e-6]]", "[[1, 1e308], [2, 1e308]]", "[[1, 1e-6], [1e300, 1e-6]]",
+    "[[1, 1e-6], [1e20, 1e-6]]",
 ]  # fmt: skip
 PSD_UNITS = [
     "g2/Hz", "(m/s2)2/Hz", "m2/s4/Hz", "N2/Hz", "g/Hz", "g2", "G2/HZ", "''", "null",

@@ -562,3 +562,19 @@ def test_a_psd_from_a_denormal_frequency_is_positioned(work, capsys):
     )
     # today: "error: numerical problem (cannot convert float infinity to integer)"
     assert code == 0 or err.startswith("den.csv:2:1: "), err
+
+
+@pytest.mark.xfail(strict=True, reason="fuzz finding: nan RMS at exit 0")
+def test_a_psd_to_a_huge_frequency_gives_no_nan(work, capsys):
+    # a breakpoint at 1e300 Hz: today exit 0, the absolute accelerations' RMS
+    # null in the JSON ("nan" in the table) and numpy's overflow warnings
+    (work / "hi.csv").write_text("f,psd [g2/Hz]\n10,1e-8\n1e300,1e-8\n")
+    code, out, err = run_cli(
+        ["random", "eli-np-platform.yaml", "--psd", "hi.csv", "--format", "json"],
+        capsys,
+    )
+    if code == 2:  # refused: one positioned line at the row
+        assert err.startswith("hi.csv:3:1: ") and len(err.splitlines()) == 1, err
+    else:
+        assert code == 0 and "Warning" not in err, err
+        assert fm._random_semantic(json.loads(out)) == []
