@@ -27,7 +27,11 @@ from eli_vib.report import modal as report
 from eli_vib.report import plain as layout
 
 ROOT = Path(__file__).resolve().parent.parent
-CONFIGS = sorted(p for p in (ROOT / "configs").glob("*.yaml") if "limits" not in p.name)
+CONFIGS = sorted(
+    p
+    for p in (ROOT / "configs").glob("*.yaml")
+    if "limits" not in p.name and "catalog" not in p.name
+)
 
 
 def rich_text(result, source: str, all_rows: bool = False, matrices=False) -> str:
