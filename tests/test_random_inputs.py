@@ -99,7 +99,7 @@ def one_line(exc: pytest.ExceptionInfo[InputError]) -> str:
 @pytest.mark.parametrize(
     ("body", "where", "says"),
     [
-        ("f,psd\n1,1e-4\n10,-1e-5\n", "3:4", "PSD must be finite and >= 0"),
+        ("f,psd\n1,1e-4\n10,-1e-5\n", "3:4", "PSD must be from 0 to 1e+20"),
         ("f,psd\n1,1e-4\n10,1e-5\n10,1e-6\n", "4:1", "frequencies must increase"),
         ("f,psd\n0,1e-4\n10,1e-5\n", "2:1", "frequency must be > 0 Hz"),
         ("f,psd\n1,1e-4\n10,x\n", "3:4", "not a number"),
@@ -154,7 +154,7 @@ def test_bad_flags(tmp_path: Path) -> None:
             "  inputs:\n    - {axis: Z, psd: {table: [[1, 1e-4], [9, -1e-5]], "
             "units: g2/Hz}}\n",
             ": random.inputs[0].psd.table[1][1]: ",
-            "PSD must be finite and >= 0",
+            "PSD must be from 0 to 1e+20",
         ),
         (
             "  inputs:\n    - {axis: Z, psd: {table: [[1, 1e-4], [0.5, 1e-5]], "

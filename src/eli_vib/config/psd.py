@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from eli_vib import AXES, STANDARD_GRAVITY
+from eli_vib.config.bounds import MAX_FREQUENCY_HZ
 from eli_vib.config.build import unknown_point
 from eli_vib.config.tables import column_of_cells, csv_rows, header_row, read_table_text
 from eli_vib.design import Design
@@ -69,11 +70,21 @@ def _header_unit(cell: str) -> str | None:
     return None
 
 
+MIN_PSD_HZ = 1e-4
+"""Lowest frequency of a PSD row [Hz] (a period of about three hours: below
+any floor or vehicle vibration; the velocity and displacement PSDs divide by
+``(2 pi f)^2`` and ``(2 pi f)^4``)."""
+MAX_PSD = 1e20
+"""Largest PSD value in the file's units: far above any real input, far
+below overflow of its integral."""
+
+
 def table_problem(f: np.ndarray, s: np.ndarray) -> tuple[int, int, str] | None:
     """The first reason a PSD is unusable: (row, column, message), or None.
 
-    Fewer than 2 rows, a frequency not finite or not > 0, frequencies not
-    increasing, a PSD value not finite or negative.
+    Fewer than 2 rows, a frequency not finite or outside
+    [:data:`MIN_PSD_HZ`, ``MAX_FREQUENCY_HZ``], frequencies not increasing,
+    a PSD value not finite, negative or above :data:`MAX_PSD`.
     """
     if f.size < 2:
         return 0, 0, f"a PSD needs at least 2 rows (got {f.size})"
@@ -81,14 +92,23 @@ def table_problem(f: np.ndarray, s: np.ndarray) -> tuple[int, int, str] | None:
     if bad.size:
         k = int(bad[0])
         return k, 0, f"frequency must be > 0 Hz (got {f[k]:g})"
+    bad = np.flatnonzero((f < MIN_PSD_HZ) | (f > MAX_FREQUENCY_HZ))
+    if bad.size:
+        k = int(bad[0])
+        return (
+            k,
+            0,
+            f"frequency must be from {MIN_PSD_HZ:g} to {MAX_FREQUENCY_HZ:g} Hz "
+            f"(got {f[k]:g})",
+        )
     bad = np.flatnonzero(np.diff(f) <= 0)
     if bad.size:
         k = int(bad[0]) + 1
         return k, 0, f"frequencies must increase ({f[k]:g} Hz after {f[k - 1]:g} Hz)"
-    bad = np.flatnonzero(~np.isfinite(s) | (s < 0))
+    bad = np.flatnonzero(~np.isfinite(s) | (s < 0) | (s > MAX_PSD))
     if bad.size:
         k = int(bad[0])
-        return k, 1, f"PSD must be finite and >= 0 (got {s[k]:g})"
+        return k, 1, f"PSD must be from 0 to {MAX_PSD:g} (got {s[k]:g})"
     return None
 
 
