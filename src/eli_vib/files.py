@@ -384,7 +384,8 @@ def replace_atomic(path: str | Path, write: Callable[[Path], object]) -> None:
     is kept: the file it points to is replaced.
     """
     target = Path(path)
-    suffix = target.suffix
+    # ".png" alone: a name that is all suffix keeps it too
+    suffix = target.suffix or (target.name if target.name.startswith(".") else "")
     if target.exists() and not stat.S_ISREG(target.stat().st_mode):
         # A device or a pipe (/dev/null, /dev/stdout): write into it; it cannot
         # be replaced, and must not be.

@@ -127,9 +127,13 @@ def check_table(f: np.ndarray, s: np.ndarray, where: Callable[[int, int], str]) 
 
 
 def read_psd_csv(
-    path: str | Path, units: str | None
+    path: str | Path, units: str | None, kind: str | None = None
 ) -> tuple[np.ndarray, np.ndarray, str]:
-    """A PSD CSV file: frequencies [Hz], values as written, and the unit key."""
+    """A PSD CSV file: frequencies [Hz], values as written, and the unit key.
+
+    ``kind`` (``"base"`` or ``"force"``): what the PSD must be; a header
+    that says the other is refused at its column.
+    """
     name = display_name(path)
     text = read_table_text(path, "PSD file")
     line, header, _ = header_row(text, name, "no header row (expected frequency,psd)")
@@ -149,6 +153,18 @@ def read_psd_csv(
             ]
         )
     unit = stated or option
+    if kind is not None and stated and UNITS[stated][0] != kind:
+        want = (
+            "a floor acceleration (g2/Hz or (m/s2)2/Hz)"
+            if kind == "base"
+            else ("a force (N2/Hz)")
+        )
+        raise InputError(
+            [
+                f"{name}:{line}:{column_of_cells(header)[1]}: the column says "
+                f"{header[1].strip()!r}, but this PSD must be {want}"
+            ]
+        )
     if unit is None:
         raise InputError(
             [
@@ -228,7 +244,7 @@ def from_flags(
         seen.add(ax)
         units = psd_units[k if len(psd_units) > 1 else 0] if psd_units else None
         if isinstance(item, (str, Path)):
-            f, s, unit = read_psd_csv(item, units)
+            f, s, unit = read_psd_csv(item, units, "base")
             label = f"floor {'XYZ'[ax]} ({display_name(item)})"
         else:
             f, s, unit = _api_table(item, units, k)

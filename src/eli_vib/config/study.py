@@ -22,7 +22,13 @@ import numpy as np
 
 from eli_vib.checks.batch import FULL_CHECK_MAX, unsupported
 from eli_vib.config.bounds import MAX_COEFFICIENT, MAX_LENGTH, MAX_MASS
-from eli_vib.config.build import MIN_INERTIA, PlatformInput, read_platform, to_system
+from eli_vib.config.build import (
+    MIN_INERTIA,
+    PlatformInput,
+    positioned,
+    read_platform,
+    to_system,
+)
 from eli_vib.config.limits import read_limits
 from eli_vib.config.models_base import (
     MAX_AIR_AREA,
@@ -31,7 +37,7 @@ from eli_vib.config.models_base import (
     MIN_AIR_VOLUME,
 )
 from eli_vib.design import CaseArrays, StudyBase, StudyParameter, System
-from eli_vib.errors import UsageError
+from eli_vib.errors import FieldError, UsageError
 
 MAX_PARAMETERS = 3
 """Most ``--vary`` of one study (a full grid)."""
@@ -248,7 +254,11 @@ def study_base(inp: PlatformInput) -> StudyBase:
     angles = None
     if isinstance(p.supports, list):
         angles = np.array([s.orientation for s in p.supports], dtype=float)
-    return StudyBase(to_system(p), radii, angles)
+    try:
+        system = to_system(p)
+    except FieldError as exc:  # positioned in the file, as modal says it
+        raise positioned(inp.doc)(exc) from None
+    return StudyBase(system, radii, angles)
 
 
 def per_design(system: System) -> str:

@@ -42,7 +42,8 @@ def plot_format(path: str | Path) -> str:
     ValueError
         If the suffix is neither ``.png`` nor ``.svg``.
     """
-    fmt = FORMATS.get(Path(path).suffix.lower())
+    name = Path(path).name.lower()  # ".png" alone is a file name too
+    fmt = next((f for s, f in FORMATS.items() if name.endswith(s)), None)
     if fmt is None:
         raise ValueError(f"plot file must end in .png or .svg, got {Path(path).name!r}")
     return fmt
