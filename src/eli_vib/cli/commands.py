@@ -244,7 +244,9 @@ def command(table: tuple[Any, ...], short: str, default: bool = False) -> Any:
 def modal(platform: str | None, fmt: str, output: str | None, **kw: Any) -> None:
     """Natural frequencies and mode shapes of PLATFORM (a YAML file)."""
     plot = kw.pop("plot_file")
-    o.guards(output, plot)([platform])  # bad names, one file for two: refused first
+    o.guards(output, plot)  # a bad --plot name: refused before the analysis
+    if plot and output and Path(plot).resolve() == Path(output).resolve():
+        raise UsageError(f"--plot {plot} is also the --output file; give two files")
     run = api.modal(platform, sensitivity=kw.pop("sensitivity"), note=o.note)
     o.draw(plot, run)
     o.write(run, fmt, output, table=kw)
