@@ -64,6 +64,7 @@ DEFERRED_OK = {
 DEFERRED_PREFIXES = ("eli_vib.report.charts_",)
 """The chart modules: imported by the API only to draw."""
 DEFERRED_MODULES = {
+    "eli_vib.config.psd",  # in config.limits: a ground PSD only
     "eli_vib.api._spectrum_code",  # spectrum --code/--platform only
     "eli_vib.api._modal",  # spectrum --platform only
     "eli_vib.physics.air",

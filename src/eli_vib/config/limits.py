@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from eli_vib import STANDARD_GRAVITY, checks
-from eli_vib.config import cache, psd
+from eli_vib.config import cache
 from eli_vib.config.build import (
     Loc,
     Note,
@@ -258,7 +258,9 @@ def _ground(
         level = criteria.criterion_velocity_rms(g.curve, bands)
         return bands, {a: level for a in g.axes}
     if g.psd is not None:
-        bands, velocity = psd.ground_band_velocity(g.psd, base_dir, (*loc, "psd"))
+        from eli_vib.config.psd import ground_band_velocity  # deferred: PSDs only
+
+        bands, velocity = ground_band_velocity(g.psd, base_dir, (*loc, "psd"))
         return bands, {a: velocity for a in g.axes}
     if g.bands is not None:
         seen: dict[float, str] = {}
