@@ -387,10 +387,6 @@ def test_bad_random_input_is_one_positioned_line(capsys, name):
     assert re.match(re.escape(str(path)) + r":\d+:\d+: ", err), err
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="fuzz finding (issue 18): the message names --psd-units, not given",
-)
 def test_a_force_psd_header_on_a_floor_input_is_positioned(work, capsys):
     # --psd takes a floor acceleration PSD; a column that says N2/Hz is the
     # file's mistake (no --psd-units was given): its line and column, as the
@@ -400,7 +396,7 @@ def test_a_force_psd_header_on_a_floor_input_is_positioned(work, capsys):
         ["random", "eli-np-platform.yaml", "--psd", "force.csv"], capsys
     )
     assert code == 2 and out == "", err
-    assert err.startswith("force.csv:1:"), err  # today: "error: --psd-units n2/hz: ..."
+    assert err.startswith("force.csv:1:"), err  # was "error: --psd-units n2/hz: ..."
     assert len(err.splitlines()) == 1, err
 
 
@@ -514,18 +510,15 @@ def test_the_random_oracle_sees_negative_nan_and_inconsistent_values():
 
 # --- findings of the fuzzer (issues 17 and 18), each one case ------------------------
 #
-# xfail(strict): each passes once the lead's fix lands, and then fails until
-# its marker is removed.
+# Each failed before its fix (2fc1e72, f98de19): the fuzzer's reproducer kept.
 
 
-@pytest.mark.xfail(strict=True, reason="fuzz finding: --plot .png is an internal error")
 def test_a_plot_named_only_by_its_suffix_is_no_internal_error(work, capsys):
     code, _, err = run_cli(["modal", "eli-np-platform.yaml", "--plot", ".png"], capsys)
     assert "internal error" not in err, err
     assert code == 0 or (code == 2 and err.startswith("error: --plot .png")), err
 
 
-@pytest.mark.xfail(strict=True, reason="fuzz finding: modal draws, then refuses -o")
 def test_modal_plot_and_output_onto_one_file_is_refused_before_drawing(work, capsys):
     before = _snapshot(work)
     code, out, err = run_cli(
@@ -537,7 +530,6 @@ def test_modal_plot_and_output_onto_one_file_is_refused_before_drawing(work, cap
     assert _snapshot(work) == before  # no m.svg left behind
 
 
-@pytest.mark.xfail(strict=True, reason="fuzz finding: study's FieldError escapes")
 def test_study_of_a_bad_field_is_one_positioned_line(work, capsys):
     text = (CONFIGS / "machine-on-mounts.yaml").read_text()
     first = text.index("\n", text.index("- name", text.index("supports:")))
@@ -551,22 +543,20 @@ def test_study_of_a_bad_field_is_one_positioned_line(work, capsys):
         capsys,
     )
     assert code == 2 and out == "", err
-    assert err == modal_err  # today: "internal error: FieldError: ..."
+    assert err == modal_err  # was "internal error: FieldError: ..."
 
 
-@pytest.mark.xfail(strict=True, reason="fuzz finding: a denormal frequency")
 def test_a_psd_from_a_denormal_frequency_is_positioned(work, capsys):
     (work / "den.csv").write_text("f,psd [g2/Hz]\n1e-320,1e-8\n200,2.5e-8\n")
     code, _, err = run_cli(
         ["random", "eli-np-platform.yaml", "--psd", "den.csv"], capsys
     )
-    # today: "error: numerical problem (cannot convert float infinity to integer)"
+    # was "error: numerical problem (cannot convert float infinity to integer)"
     assert code == 0 or err.startswith("den.csv:2:1: "), err
 
 
-@pytest.mark.xfail(strict=True, reason="fuzz finding: nan RMS at exit 0")
 def test_a_psd_to_a_huge_frequency_gives_no_nan(work, capsys):
-    # a breakpoint at 1e300 Hz: today exit 0, the absolute accelerations' RMS
+    # a breakpoint at 1e300 Hz: was exit 0, the absolute accelerations' RMS
     # null in the JSON ("nan" in the table) and numpy's overflow warnings
     (work / "hi.csv").write_text("f,psd [g2/Hz]\n10,1e-8\n1e300,1e-8\n")
     code, out, err = run_cli(
