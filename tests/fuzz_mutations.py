@@ -1938,6 +1938,8 @@ USAGE_ERRORS = [
     re.compile(r"^error: (Invalid value for|No such option|Missing option|Got unexp)"),
     re.compile(r"^error: several --psd: give --psd-axis"),
     re.compile(r"^error: give one of --at-hz and --at-rpm"),
+    # a mutation that cut the random: section leaves nothing to run
+    re.compile(r"^error: no random input: give --psd"),
     # study: a --vary/--tolerance value that makes no platform (--on-invalid)
     re.compile(r"^error: case \d+ \(.*\) makes no platform: "),
     re.compile(r"^error: \d+ --psd but \d+ --psd-(axis|units)"),
