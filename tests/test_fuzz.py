@@ -568,3 +568,19 @@ def test_a_psd_to_a_huge_frequency_gives_no_nan(work, capsys):
     else:
         assert code == 0 and "Warning" not in err, err
         assert fm._random_semantic(json.loads(out)) == []
+
+
+@pytest.mark.xfail(
+    strict=True, reason="fuzz finding (open): the JUnit goes into the --plot file"
+)
+def test_plot_and_junit_onto_one_file_are_refused_also_for_bad_input(work, capsys):
+    # with good input "error: --plot x.svg is also the --junit file" comes first;
+    # with a file that fails to read, the JUnit report is written into x.svg
+    (work / "bad.yaml").write_text("body: {mass: 0}\n")
+    before = _snapshot(work)
+    code, _, err = run_cli(
+        ["check", "bad.yaml", "--plot", "x.svg", "--junit", "x.svg"], capsys
+    )
+    assert code == 2, err
+    assert "error: --plot x.svg is also the --junit file" in err, err
+    assert _snapshot(work) == before
