@@ -570,9 +570,6 @@ def test_a_psd_to_a_huge_frequency_gives_no_nan(work, capsys):
         assert fm._random_semantic(json.loads(out)) == []
 
 
-@pytest.mark.xfail(
-    strict=True, reason="fuzz finding (open): the JUnit goes into the --plot file"
-)
 def test_plot_and_junit_onto_one_file_are_refused_also_for_bad_input(work, capsys):
     # with good input "error: --plot x.svg is also the --junit file" comes first;
     # with a file that fails to read, the JUnit report is written into x.svg

@@ -275,7 +275,11 @@ def check(platforms: tuple[str, ...], limits: str | None, **kw: Any) -> None:
     when any file is bad input (the others are still checked and reported).
     Without PLATFORMS, uses ./eli-vib.yaml; never the built-in example.
     """
-    o.guards(None, kw["plot_file"])  # a bad --plot name: refused before the checks
+    plot = kw["plot_file"]
+    o.guards(None, plot)  # a bad --plot name: refused before the checks
+    for option, other in (("--junit", kw["junit_file"]), ("--output", kw["output"])):
+        if plot and other and Path(plot).resolve() == Path(other).resolve():
+            raise UsageError(f"--plot {plot} is also the {option} file; give two files")
     run = api.check(list(platforms), limits=limits, note=o.note)
     _write_check(run, **kw)
     if not run.passed:  # bad input first (exit 2), else the verdict (exit 1)
