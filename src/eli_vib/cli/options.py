@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from functools import partial, reduce
+from importlib.util import find_spec
 from pathlib import Path
 from typing import Any
 
@@ -86,6 +87,11 @@ def guards(output: str | None, plot: str | None = None, junit: str | None = None
     """The API's ``guard`` of these outputs (a bad ``--plot`` name: refused now)."""
     if plot is not None and not plot.lower().endswith((".png", ".svg")):
         raise UsageError(f"--plot {plot}: the file name must end in .png or .svg")
+    if plot is not None and find_spec("matplotlib") is None:  # before any work
+        raise UsageError(
+            "plotting needs matplotlib: pip install matplotlib (or, from the "
+            "eli-vib source folder, pip install '.[plot]')"
+        )
     outputs = (("--junit", junit), ("--output", output), ("--plot", plot))
 
     def guard(inputs: Sequence[str | None]) -> None:
