@@ -268,11 +268,9 @@ def tune(
     values = [float(f"{v:.6g}") for v in found.values]
     _refuse_off_constraints(rules, params, values)
     before, best = _both(base, params, values, checks, design, case)
-    admissible = _admissible(rules, params, note)
-    kept = admissible and rank(best) <= rank(before) + BETTER
-    chosen = _input_values(params) if kept else list(values)
-    after = before if kept else best
-    lines = [] if kept else _bound_warnings(params, values, bounds)
+    kept, chosen, after, lines = _keep_or_take(
+        rules, params, values, bounds, before, best, note
+    )
     for line in lines:
         note(line)
     payload = tune_payload(
@@ -404,6 +402,26 @@ def _miss(params: list[StudyParameter], rules: list[Constraint]) -> Violation | 
         return violation(rules, support_values(params, cases))
 
     return miss
+
+
+def _keep_or_take(
+    rules: list[Constraint],
+    params: Sequence[StudyParameter],
+    values: Sequence[Any],
+    bounds: Any,
+    before: list[CheckResult],
+    best: list[CheckResult],
+    note: Note,
+) -> tuple[bool, list[Any], list[CheckResult], list[str]]:
+    """The input kept unless the best found is better (and the input admissible).
+
+    Returns ``kept``, the values chosen, their checks and the bound warnings
+    of the values taken (none when the input is kept).
+    """
+    kept = _admissible(rules, params, note) and rank(best) <= rank(before) + BETTER
+    if kept:
+        return True, _input_values(params), before, []
+    return False, list(values), best, _bound_warnings(params, values, bounds)
 
 
 def _admissible(
@@ -559,11 +577,9 @@ def _with_catalog(
         choice = Choice(free, idx, result, system, loads, found.evaluations, 1)
     before = full_checks(base.system, design, checks, case)
     best = choice.checks
-    admissible = _admissible(rules, params, note)
-    kept = admissible and rank(best) <= rank(before) + BETTER
-    chosen = _input_values(params) if kept else list(choice.free)
-    after = before if kept else best
-    lines = [] if kept else _bound_warnings(params, choice.free, bounds)
+    kept, chosen, after, lines = _keep_or_take(
+        rules, params, choice.free, bounds, before, best, note
+    )
     if not kept and base.system.symmetric is not None:
         lines.append(
             "warning: the symmetric layout has no load_rating: a file written "
