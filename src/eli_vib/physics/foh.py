@@ -488,34 +488,9 @@ def _between_substeps(
     if i.size == 0:
         return out
     r = rows[i]
-    dd0, dd1 = slope[j, i], slope[j + 1, i]
-    x0, x1 = x[j, i], x[j + 1, i]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s = _unit(dd0 / (dd0 - dd1))
-    h = fs.h[r]
-    s2, s3 = s * s, s * s * s
-    est = (
-        (2 * s3 - 3 * s2 + 1) * x0
-        + (s3 - 2 * s2 + s) * h * dd0
-        + (3 * s2 - 2 * s3) * x1
-        + (s3 - s2) * h * dd1
-    )
-    keep = np.abs(est) >= (1.0 - CANDIDATE_MARGIN) * at_samples[r]
-    i, j, r, s, dd0, dd1 = i[keep], j[keep], r[keep], s[keep], dd0[keep], dd1[keep]
-    if r.size == 0:
-        return out
-    sub = fs.take(r)
-    cr, g = fs.lam[r] ** q, gain[r]
-    a0, a1 = a_s[j, i], a_s[j + 1, i]
-    best = np.zeros(r.size)
-    for _ in range(2):
-        e, a_now = _state_within(sub, states[j, i], a0, a1, s)
-        best = np.maximum(best, np.abs(2.0 * (cr * e).real))
-        d = 2.0 * (cr * sub.lam * e).real + g * a_now
-        with np.errstate(divide="ignore", invalid="ignore"):
-            s = _unit(s - d / (dd1 - dd0))
-    np.maximum.at(out, r, best)
-    return out
+    step = (states[j, i], a_s[j, i], a_s[j + 1, i])
+    ends = (x[j, i], x[j + 1, i], slope[j, i], slope[j + 1, i])
+    return _extrema_within(fs, r, step, ends, fs.lam[r] ** q, gain, at_samples, out)
 
 
 def _sample_peaks(
@@ -621,11 +596,38 @@ def _between_samples(
     if rows.size == 0:
         return out
     cr, e0, e1 = cr[cross], e0[cross], e1[cross]
-    x0, x1 = 2.0 * (cr * e0).real, 2.0 * (cr * e1).real
+    ends = (2.0 * (cr * e0).real, 2.0 * (cr * e1).real, dd0, dd1)
+    return _extrema_within(
+        f, rows, (e0, acc[k], acc[k + 1]), ends, cr, gain, at_samples, out
+    )
+
+
+def _extrema_within(
+    f: Filters,
+    rows: np.ndarray,
+    step: tuple[ComplexArray, FloatArray, FloatArray],
+    ends: tuple[FloatArray, FloatArray, FloatArray, FloatArray],
+    cr: ComplexArray,
+    gain: FloatArray,
+    at_samples: FloatArray,
+    out: FloatArray,
+) -> FloatArray:
+    """``out`` raised to the exact ``|x|`` at extrema inside the given steps.
+
+    Each step (of row ``rows``) starts in state ``eta_k`` with input ``a_k``
+    and ends at ``a_{k+1}`` (``step``); ``x`` and ``x'`` at its two ends
+    (``ends``: ``x_0, x_1, x'_0, x'_1``) change sign in ``x'``. The place is
+    the secant root of ``x'``; a cubic Hermite estimate of ``x`` there skips
+    extrema below :data:`CANDIDATE_MARGIN` of the samples' peak; the others
+    take two Newton steps on ``x' = 0`` (the step's secant of ``x'`` for
+    ``x''``), ``x`` evaluated by the exact map at each (``cr`` =
+    ``lambda^q`` of the rows, ``gain`` per filter row).
+    """
+    e0, a0, a1 = step
+    x0, x1, dd0, dd1 = ends
     with np.errstate(divide="ignore", invalid="ignore"):
         s = _unit(dd0 / (dd0 - dd1))
     h = f.h[rows]
-    # cubic Hermite estimate of x at s, to skip extrema below the peak
     s2, s3 = s * s, s * s * s
     est = (
         (2 * s3 - 3 * s2 + 1) * x0
@@ -634,18 +636,17 @@ def _between_samples(
         + (s3 - s2) * h * dd1
     )
     keep = np.abs(est) >= (1.0 - CANDIDATE_MARGIN) * at_samples[rows]
-    rows, k, s, dd0, dd1 = rows[keep], k[keep], s[keep], dd0[keep], dd1[keep]
+    rows, s, dd0, dd1 = rows[keep], s[keep], dd0[keep], dd1[keep]
     if rows.size == 0:
         return out
+    e0, a0, a1, cr = e0[keep], a0[keep], a1[keep], cr[keep]
     sub = f.take(rows)
-    cr, g, e0 = cr[keep], gain[rows], e0[keep]
-    a0, a1 = acc[k], acc[k + 1]
+    g = gain[rows]
     best = np.zeros(rows.size)
     for _ in range(2):
         e, a_s = _state_within(sub, e0, a0, a1, s)
         best = np.maximum(best, np.abs(2.0 * (cr * e).real))
         slope = 2.0 * (cr * sub.lam * e).real + g * a_s
-        # Newton on x' = 0, with the step's secant of x' for x''
         with np.errstate(divide="ignore", invalid="ignore"):
             s = _unit(s - slope / (dd1 - dd0))
     np.maximum.at(out, rows, best)
