@@ -244,9 +244,7 @@ def command(table: tuple[Any, ...], short: str, default: bool = False) -> Any:
 def modal(platform: str | None, fmt: str, output: str | None, **kw: Any) -> None:
     """Natural frequencies and mode shapes of PLATFORM (a YAML file)."""
     plot = kw.pop("plot_file")
-    o.guards(output, plot)  # a bad --plot name: refused before the analysis
-    if plot and output and Path(plot).resolve() == Path(output).resolve():
-        raise UsageError(f"--plot {plot} is also the --output file; give two files")
+    o.guards(output, plot)  # a bad --plot name or a clash: refused before the analysis
     run = api.modal(platform, sensitivity=kw.pop("sensitivity"), note=o.note)
     o.draw(plot, run)
     o.write(run, fmt, output, table=kw)
@@ -261,6 +259,8 @@ def sweep(platform: str | None, fmt: str, output: str | None, **kw: Any) -> None
     plot = kw.pop("plot_file")
     how = o.plot_options(plot, kw.pop("plot_what"), kw.pop("phase"))
     kw.update(fmt=fmt, guard=o.guards(output, plot), note=o.note)
+    # operating points straight from api.operating: api.sweep's module loads
+    # the sweep machinery, which they do not need
     at = kw["at_hz"] is not None or kw["at_rpm"] is not None
     run = api.operating(platform, **kw) if at else api.sweep(platform, **kw)
     o.draw(plot, run, **how)
@@ -275,11 +275,8 @@ def check(platforms: tuple[str, ...], limits: str | None, **kw: Any) -> None:
     when any file is bad input (the others are still checked and reported).
     Without PLATFORMS, uses ./eli-vib.yaml; never the built-in example.
     """
-    plot = kw["plot_file"]
-    o.guards(None, plot)  # a bad --plot name: refused before the checks
-    for option, other in (("--junit", kw["junit_file"]), ("--output", kw["output"])):
-        if plot and other and Path(plot).resolve() == Path(other).resolve():
-            raise UsageError(f"--plot {plot} is also the {option} file; give two files")
+    # a bad --plot name or a clash with another output: refused before the checks
+    o.guards(kw["output"], kw["plot_file"], kw["junit_file"])
     run = api.check(list(platforms), limits=limits, note=o.note)
     _write_check(run, **kw)
     if not run.passed:  # bad input first (exit 2), else the verdict (exit 1)

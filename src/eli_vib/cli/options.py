@@ -93,6 +93,9 @@ def guards(output: str | None, plot: str | None = None, junit: str | None = None
             "eli-vib source folder, pip install '.[plot]')"
         )
     outputs = (("--junit", junit), ("--output", output), ("--plot", plot))
+    for option, other in outputs[:2]:  # the picture is drawn apart: clash now
+        if plot and other and Path(plot).resolve() == Path(other).resolve():
+            raise UsageError(f"--plot {plot} is also the {option} file; give two files")
 
     def guard(inputs: Sequence[str | None]) -> None:
         for option, path in outputs:
