@@ -2,8 +2,7 @@
 
 The commands' pictures are built by the ``report/charts_*.py`` modules on
 :mod:`eli_vib.report.figures`; this module keeps the generic
-:func:`plot_sweep` and :func:`plot_histories`, :func:`plot_spectrum` (until
-the seismic charts replace it) and :func:`plot_study`, the call of
+:func:`plot_sweep` and :func:`plot_study`, the call of
 ``StudyRun.plot`` (drawn by :func:`eli_vib.report.charts_response.study_figure`).
 """
 
@@ -22,8 +21,6 @@ from eli_vib.report.figures import FORMATS, MISSING_MATPLOTLIB
 __all__ = [
     "FORMATS",
     "MISSING_MATPLOTLIB",
-    "plot_histories",
-    "plot_spectrum",
     "plot_study",
     "plot_sweep",
 ]
@@ -125,90 +122,6 @@ def _figure(path: str | Path, height: float = 6.0) -> tuple[Path, Any]:
     out = Path(path)
     figures.plot_format(out)  # a bad suffix before matplotlib is imported
     return out, figures.new_figure(9.5, height)
-
-
-def plot_spectrum(
-    path: str | Path,
-    periods_s: ArrayLike,
-    damping: ArrayLike,
-    psa_g: ArrayLike,
-    sd_m: ArrayLike,
-    title: str,
-) -> Path:
-    """Draw PSA [g] and SD [m] against period, one line per damping ratio.
-
-    Parameters
-    ----------
-    path : str or Path
-        ``.png`` or ``.svg`` file.
-    periods_s : array_like, shape (n_periods,)
-        Periods [s].
-    damping : array_like, shape (n_damping,)
-        Damping ratios [-].
-    psa_g, sd_m : array_like, shape (n_damping, n_periods)
-        Pseudo-acceleration [g] and deformation [m].
-    title : str
-        Figure title.
-
-    Returns
-    -------
-    Path
-    """
-    out, fig = _figure(path)
-    t = np.asarray(periods_s, dtype=float)
-    ax_a, ax_d = fig.subplots(2, 1, sharex=True)
-    zetas = np.asarray(damping, dtype=float).ravel()
-    for zeta, a, d in zip(zetas, np.asarray(psa_g), np.asarray(sd_m), strict=True):
-        label = f"ζ = {100 * float(zeta):g} %"
-        ax_a.plot(t, a, label=label)
-        ax_d.plot(t, d, label=label)
-    ax_a.set_ylabel("PSA [g]")
-    ax_d.set_ylabel("SD [m]")
-    ax_d.set_xlabel("period [s]")
-    if t.size and t.min() > 0:
-        ax_a.set_xscale("log")
-    for ax in (ax_a, ax_d):
-        ax.grid(True, which="both", linewidth=0.3)
-    ax_a.legend(fontsize="small")
-    figures.stamp(fig, title)
-    figures.save(fig, out)
-    return out
-
-
-def plot_histories(
-    path: str | Path,
-    time_s: ArrayLike,
-    curves: Mapping[str, ArrayLike],
-    title: str,
-) -> Path:
-    """Draw time histories, one panel per curve (name with its unit).
-
-    Parameters
-    ----------
-    path : str or Path
-        ``.png`` or ``.svg`` file.
-    time_s : array_like, shape (n,)
-        Sample times [s].
-    curves : mapping of str to array_like, shape (n,)
-        Histories to draw, e.g. ``{"Z [m]": z}``.
-    title : str
-        Figure title.
-
-    Returns
-    -------
-    Path
-    """
-    out, fig = _figure(path)
-    t = np.asarray(time_s, dtype=float)
-    axes = fig.subplots(max(len(curves), 1), 1, sharex=True, squeeze=False)[:, 0]
-    for ax, (name, values) in zip(axes, curves.items(), strict=False):
-        ax.plot(t, np.asarray(values, dtype=float), linewidth=0.8)
-        ax.set_ylabel(name, fontsize="small")
-        ax.grid(True, linewidth=0.3)
-    axes[-1].set_xlabel("time [s]")
-    figures.stamp(fig, title)
-    figures.save(fig, out)
-    return out
 
 
 def plot_study(
