@@ -278,3 +278,37 @@ def test_decode_turns_any_failure_into_invalid():
     for data in bad:
         with pytest.raises(cache.Invalid):
             cache.check_design(cache.decode(data))
+
+
+def test_the_key_changes_with_any_edit_of_a_package_file(tmp_path, monkeypatch):
+    # The package is known by its files' paths, sizes and modification times
+    # (as CPython knows a source behind its .pyc): an edit of the same size
+    # still moves the time; a compiled file or an unrelated one changes nothing.
+    pkg = tmp_path / "eli_vib"
+    (pkg / "config" / "__pycache__").mkdir(parents=True)
+    (pkg / "__init__.py").write_text("x = 1\n")
+    (pkg / "config" / "build.py").write_text("y = 2\n")
+    monkeypatch.setattr(cache.eli_vib, "__file__", str(pkg / "__init__.py"))
+
+    def digest() -> bytes:
+        monkeypatch.setattr(cache, "_package_digest", None)
+        return cache.package_digest()
+
+    first = digest()
+    assert digest() == first  # the same files: the same key
+    assert set(cache.package_files()) == {
+        pkg / "__init__.py",
+        pkg / "config" / "build.py",
+    }
+    (pkg / "config" / "__pycache__" / "build.cpython-311.pyc").write_bytes(b"\0")
+    (pkg / "config" / "notes.txt").write_text("not a source\n")
+    assert digest() == first
+    build = pkg / "config" / "build.py"
+    stat = build.stat()
+    build.write_text("y = 3\n")  # same size, new content
+    os.utime(build, ns=(stat.st_atime_ns, stat.st_mtime_ns + 1))
+    assert digest() != first
+    os.utime(build, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+    assert digest() == first  # the time alone told them apart
+    (pkg / "config" / "new.py").write_text("")
+    assert digest() != first  # a new module joins the key

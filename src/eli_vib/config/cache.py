@@ -78,28 +78,48 @@ _warned = False
 
 def package_files() -> list[Path]:
     """Every source and data file of the installed package (walked, not listed)."""
-    root = Path(eli_vib.__file__).resolve().parent
-    found = []
-    for folder, subfolders, names in os.walk(root):
-        # compiled files only: not walked (a Path per .pyc costs a cached run ms)
-        subfolders[:] = [d for d in subfolders if d != "__pycache__"]
-        found += [
-            p
-            for p in (Path(folder, n) for n in names if n.endswith(PACKAGE_SUFFIXES))
-            if p.is_file()
-        ]
+    root = str(Path(eli_vib.__file__).resolve().parent)
+    return [Path(root, rel) for rel, _, _ in _fingerprints(root)]
+
+
+def _fingerprints(root: str) -> list[tuple[str, int, int]]:
+    """``(path relative to root, size, mtime_ns)`` of every file of the package.
+
+    Sorted by path. ``os.scandir`` gives each file's status from the folder
+    listing and one ``stat``: no file is opened, no path object built (reading
+    and hashing the 130 files cost a cached run 10 ms, a tenth of ``import
+    numpy``). Compiled files (``__pycache__``) are not walked.
+    """
+    found: list[tuple[str, int, int]] = []
+    folders = [""]
+    while folders:
+        rel = folders.pop()
+        with os.scandir(os.path.join(root, rel) if rel else root) as listing:
+            for entry in listing:
+                name = os.path.join(rel, entry.name) if rel else entry.name
+                if entry.is_dir(follow_symlinks=False):
+                    if entry.name != "__pycache__":
+                        folders.append(name)
+                elif entry.name.endswith(PACKAGE_SUFFIXES) and entry.is_file():
+                    st = entry.stat()
+                    found.append((name, st.st_size, st.st_mtime_ns))
     return sorted(found)
 
 
 def package_digest() -> bytes:
-    """Hash (BLAKE2b, 256 bits) of every source and data file of the package."""
+    """Hash (BLAKE2b, 256 bits) of the version and every package file's status.
+
+    A file is known by its path, size and modification time (nanoseconds), as
+    CPython knows a source file behind its compiled ``.pyc`` (by its size and
+    modification time): an edit, a reinstall or a ``git checkout`` changes
+    them, and the key with them, without reading a file.
+    """
     global _package_digest
     if _package_digest is None:
-        root = Path(eli_vib.__file__).resolve().parent
+        root = str(Path(eli_vib.__file__).resolve().parent)
         h = _hash(f"eli-vib {eli_vib.__version__} {FORMAT}\n".encode())
-        for path in package_files():
-            h.update(str(path.relative_to(root)).encode() + b"\0")
-            h.update(path.read_bytes() + b"\0")
+        for rel, size, mtime_ns in _fingerprints(root):
+            h.update(f"{rel}\0{size}\0{mtime_ns}\n".encode())
         _package_digest = h.digest()
     return _package_digest
 
