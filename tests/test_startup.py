@@ -95,6 +95,23 @@ def test_a_cached_modal_loads_neither_yaml_nor_pydantic(env):
     assert not loaded(mods, "rich")  # the table laid out by report.plain
 
 
+def test_a_record_spectrum_loads_no_platform_model_and_no_code_spectra(env):
+    # `spectrum` of a record alone: no Design, no code spectra, no scipy
+    record = ROOT / "tests" / "data" / "RSN6_IMPVALL.I_I-ELC180-hor1.AT2"
+    args = ["spectrum", str(record), "--periods", "0.1:1:5", "--damping", "0.05"]
+    mods, out = modules_after(args, env)
+    assert "Response spectrum" in out
+    for name in (
+        *NEVER,
+        "pydantic",
+        "yaml",
+        "eli_vib.design",
+        "eli_vib.physics.code_spectra",
+        "eli_vib.report.spectrum_code",
+    ):
+        assert not loaded(mods, name), name
+
+
 def test_check_still_loads_the_limit_models(env):
     limits = ROOT / "configs" / "limits-pass.yaml"
     mods, out = modules_after(["check", str(ELI), "--limits", str(limits)], env)

@@ -2,25 +2,26 @@
 
 from __future__ import annotations
 
+import sys
 import warnings
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Union
 
-from eli_vib.design import Design
 from eli_vib.errors import EliVibWarning, UsageError
 from eli_vib.report.common import LateProgress
 
-if TYPE_CHECKING:  # a type only: spectrum needs no modal analysis
+if TYPE_CHECKING:  # types only: spectrum needs no modal analysis, nor a Design
     from eli_vib.analysis.modal import ModalResult
+    from eli_vib.design import Design
 
 Note = Callable[[str], None]
 """Receives each warning line (the command line prints it on stderr)."""
 Guard = Callable[[Sequence[str | None]], None]
 """Called with the run's input files once they are known, before the analysis:
 the command line refuses an output that would replace one of them there."""
-Source = str | Path | Design | None
+Source = Union[str, Path, "Design", None]  # a string: Design is not imported
 """A platform: a path, ``"-"`` (standard input), None (``./eli-vib.yaml``,
 else the built-in example) or a :class:`~eli_vib.design.Design`."""
 
@@ -45,14 +46,24 @@ def path_of(source: str | Path | None) -> str | None:
     return None if source is None else str(source)
 
 
+def is_design(source: object) -> bool:
+    """Whether ``source`` is a :class:`~eli_vib.design.Design`.
+
+    Without importing :mod:`eli_vib.design` (``spectrum`` never needs it): no
+    object is a Design before that module is imported.
+    """
+    design = sys.modules.get("eli_vib.design")
+    return design is not None and isinstance(source, design.Design)
+
+
 def file_of(source: Source) -> str | None:
     """The file a source names (None for a Design or the default file)."""
-    return None if source is None or isinstance(source, Design) else str(source)
+    return None if source is None or is_design(source) else str(source)
 
 
 def file_only(source: object, command: str) -> str | None:
     """The path of a source that must be a file (its numbers are read by place)."""
-    if isinstance(source, Design):
+    if is_design(source):
         raise UsageError(f"{command} reads the platform file itself: give its path")
     return None if source is None else str(source)
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -16,9 +16,10 @@ from eli_vib.config.records import parse_damping, parse_periods, read_record
 from eli_vib.errors import UsageError
 from eli_vib.report import figures
 from eli_vib.report import spectrum as report
-from eli_vib.report import spectrum_code as extra
 from eli_vib.report.common import to_json
-from eli_vib.report.spectrum_code import CodeOverlay, PlatformPeriods
+
+if TYPE_CHECKING:  # imported with a code or a platform only (code spectra)
+    from eli_vib.report.spectrum_code import CodeOverlay, PlatformPeriods
 
 CODE_OPTIONS = (
     ("spectrum_type", "--type"),
@@ -55,12 +56,19 @@ class SpectrumRun:
         and ``platform`` (:func:`eli_vib.report.spectrum_code.extra_payload`).
         """
         payload = report.spectrum_payload(self.result, self.source)
-        payload.update(extra.extra_payload(self.result, self.code, self.platform))
+        if self.code is not None or self.platform is not None:
+            from eli_vib.report import spectrum_code as extra  # deferred
+
+            payload.update(extra.extra_payload(self.result, self.code, self.platform))
         return to_json(payload)
 
     def to_csv(self) -> str:
         """One row per period (``--format csv``); a code's Sa in the last columns."""
         text = report.spectrum_csv(self.result)
+        if self.code is None:
+            return text
+        from eli_vib.report import spectrum_code as extra  # deferred
+
         return extra.extra_csv(text, self.result, self.code)
 
     def to_table(self, color: bool | None = None, all_rows: bool = False) -> str:
@@ -68,6 +76,10 @@ class SpectrumRun:
         text = report.spectrum_table(
             self.result, self.source, color=color, all_rows=all_rows
         )
+        if self.code is None and self.platform is None:
+            return text
+        from eli_vib.report import spectrum_code as extra  # deferred
+
         return text + extra.extra_lines(self.result, self.code, self.platform)
 
     def figure(self) -> Any:
