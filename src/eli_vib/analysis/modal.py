@@ -63,7 +63,7 @@ _PAPER_GROUPS = {
 }
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ModalResult:
     """Everything ``eli-vib modal`` reports about a platform."""
 

@@ -55,7 +55,7 @@ def load(
     return load_design(path_of(source), allow_example=allow_example, note=note)
 
 
-@dataclass
+@dataclass(eq=False)
 class ModalRun:
     """The result of :func:`modal`: the design, its modes and sensitivities."""
 

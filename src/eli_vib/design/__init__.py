@@ -2,6 +2,11 @@
 
 :mod:`eli_vib.config.build` makes these from the validated input; physics,
 analyses, checks and writers read them. SI units throughout.
+
+The classes that hold arrays compare by identity (``eq=False``): a field-wise
+``==`` of arrays has no single truth value (it raised), and the generated
+``__eq__`` and ``__hash__`` cost start-up time (a frozen dataclass is about
+1.5 ms on Python 3.11, a third of it those two methods).
 """
 
 from __future__ import annotations
@@ -14,7 +19,7 @@ import numpy as np
 from eli_vib import AXES, DOF_NAMES
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class SymmetricLayout:
     """The paper's layout: four identical supports at (+-a, +-b, -h) [m]."""
 
@@ -27,7 +32,7 @@ class SymmetricLayout:
     """Viscous damping of each support along x, y, z [N s/m], shape (3,)."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class AirSprings:
     """The levelled air springs among a platform's supports.
 
@@ -66,7 +71,7 @@ class AirSprings:
     atmosphere_pa: float = 101325.0
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class StiffnessTable:
     """Frequency-dependent stiffness of an elastomer support.
 
@@ -103,7 +108,7 @@ mode's stiffness is at most all tabled), so ``f = f_j(K(f))`` has one root
 unless the load stiffness takes more than half of the mode's stiffness."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class System:
     """A rigid body on elastic supports, as arrays.
 
@@ -180,7 +185,7 @@ BASE_INPUTS = ("displacement", "velocity", "acceleration")
 """What the amplitude of a floor motion gives."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Drive:
     """One solver-ready harmonic excitation.
 
@@ -387,7 +392,7 @@ class SeismicSpec:
         return SeismicSpec(**values, origin=origin)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Design:
     """Everything an analysis needs about one platform file.
 

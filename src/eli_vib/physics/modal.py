@@ -47,7 +47,7 @@ CLUSTER_RTOL = 1e-5
 mode basis inside the cluster is chosen aligned with the DOF axes."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Modes:
     """Natural modes, ascending in frequency.
 
@@ -93,7 +93,7 @@ class Modes:
         return self.omega / (2.0 * np.pi)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Constraints:
     """The supports as constraint rows: ``K = sum_i w_i b_i b_i^T``.
 
