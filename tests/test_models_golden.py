@@ -1,0 +1,77 @@
+"""The input models accept, refuse and say exactly what they did before they were made cheaper.
+
+``tests/data/models_golden.json`` was written by ``tests/models_golden.py``
+with the models as they were (837bdf3): about 20,000 inputs (every seed of the
+fuzzer and two of its own, each node replaced by text, a negative number,
+zero, 1e300, true, null, a list or a mapping, each key dropped, misspelt or
+an unknown one added), validated by every model a command uses (the platform
+as ``modal`` and as ``check`` read it, the limits, a mount catalog), and both
+JSON Schemas. Compared exactly: the error lines (position, field path,
+wording, order), a digest of every valid model's ``repr`` (each value and
+class), the schemas as ``eli-vib schema`` prints them. When a group differs,
+``python tests/models_golden.py --full`` at both versions shows the lines.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+import models_golden  # noqa: E402  (its folder is put on the path above)
+
+GOLDEN = json.loads((HERE / "data" / "models_golden.json").read_text(encoding="utf-8"))
+
+
+def test_schemas_are_unchanged():
+    from eli_vib.config.schema import json_schema
+
+    assert json_schema() == GOLDEN["schema"]
+    assert json_schema(limits_file=True) == GOLDEN["schema_limits"]
+
+
+def test_every_group_of_inputs_gives_what_it_gave():
+    now = models_golden.golden()["cases"]
+    assert set(now) == set(GOLDEN["cases"])
+    changed = [g for g in now if now[g] != GOLDEN["cases"][g]]
+    assert not changed, changed[:20]
+
+
+def test_the_golden_file_can_fail():
+    # The comparison is not vacuous: one changed message changes its group.
+    groups: dict[str, list[object]] = {}
+    for group, label, model, doc, base in models_golden.cases():
+        if group.startswith("eli-np-platform.yaml|core|body/mass"):
+            groups.setdefault(group, []).append(
+                [label, models_golden.outcome(model, doc, base)]
+            )
+    ((group, outcomes),) = groups.items()
+    assert models_golden.digest(outcomes) == GOLDEN["cases"][group]
+    errors = [o for o in outcomes if isinstance(o[1], list)]
+    assert errors, "body.mass mutations give errors"
+    errors[0][1] = [errors[0][1][0] + "."]  # one character more
+    assert models_golden.digest(outcomes) != GOLDEN["cases"][group]
+
+
+@pytest.mark.parametrize("value", ["x", -1, None])
+def test_a_refused_mass_says_where_and_why(value):
+    # Independent of the golden file: the wording the README documents.
+    from eli_vib.config import loader, models
+    from eli_vib.errors import InputError
+
+    text = f"body: {{mass: {json.dumps(value)}, radii_of_gyration: {{x: 1, y: 1, z: 1}}}}\n"
+    text += "supports: {symmetric: {a: 1, b: 1, h: 0, stiffness: {x: 1e5, y: 1e5, z: 1e5}}}\n"
+    doc = loader.parse_yaml(text, "p.yaml")
+    with pytest.raises(InputError) as exc:
+        loader.validate(models.PlatformCore, doc)
+    want = {
+        "x": "p.yaml:1:14: body.mass: must be a number (got 'x')",
+        -1: "p.yaml:1:14: body.mass: must be > 0 (got -1)",
+        None: "p.yaml:1:14: body.mass: must be a number (got null)",
+    }[value]
+    assert exc.value.lines == [want]
