@@ -67,6 +67,10 @@ DEFERRED_MODULES = {
     "eli_vib.config.psd",  # in config.limits: a ground PSD only
     "eli_vib.api._spectrum_code",  # spectrum --code/--platform only
     "eli_vib.api._modal",  # spectrum --platform only
+    "eli_vib.report.spectrum_code",  # spectrum --code/--platform only
+    "eli_vib.design.parts",  # air springs and elastomer tables, when first named
+    "eli_vib.design.drives",  # harmonic drives, when first named
+    "eli_vib.physics.unbalance",  # in config.build: building drives only
     "eli_vib.physics.air",
     "eli_vib.physics.frf",
     "eli_vib.design.runs",

@@ -93,6 +93,17 @@ def test_a_cached_modal_loads_neither_yaml_nor_pydantic(env):
         assert not loaded(mods, name), name
     assert "eli_vib.config.models" not in mods
     assert not loaded(mods, "rich")  # the table laid out by report.plain
+    # a platform on plain springs, no excitations: decoded, not built, so no
+    # isolator or drive model (each frozen dataclass costs start-up time)
+    for name in (
+        "eli_vib.design.parts",
+        "eli_vib.design.drives",
+        "eli_vib.design.runs",
+        "eli_vib.config.isolators",
+        "eli_vib.config.elastomer",
+        "eli_vib.physics.unbalance",
+    ):
+        assert name not in mods, name
 
 
 def test_a_record_spectrum_loads_no_platform_model_and_no_code_spectra(env):

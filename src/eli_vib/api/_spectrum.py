@@ -57,9 +57,9 @@ class SpectrumRun:
         """
         payload = report.spectrum_payload(self.result, self.source)
         if self.code is not None or self.platform is not None:
-            from eli_vib.report import spectrum_code as extra  # deferred
+            from eli_vib.report.spectrum_code import extra_payload  # deferred
 
-            payload.update(extra.extra_payload(self.result, self.code, self.platform))
+            payload.update(extra_payload(self.result, self.code, self.platform))
         return to_json(payload)
 
     def to_csv(self) -> str:
@@ -67,9 +67,9 @@ class SpectrumRun:
         text = report.spectrum_csv(self.result)
         if self.code is None:
             return text
-        from eli_vib.report import spectrum_code as extra  # deferred
+        from eli_vib.report.spectrum_code import extra_csv  # deferred
 
-        return extra.extra_csv(text, self.result, self.code)
+        return extra_csv(text, self.result, self.code)
 
     def to_table(self, color: bool | None = None, all_rows: bool = False) -> str:
         """The table of SD and PSA per period and damping (then code, platform)."""
@@ -78,9 +78,9 @@ class SpectrumRun:
         )
         if self.code is None and self.platform is None:
             return text
-        from eli_vib.report import spectrum_code as extra  # deferred
+        from eli_vib.report.spectrum_code import extra_lines  # deferred
 
-        return text + extra.extra_lines(self.result, self.code, self.platform)
+        return text + extra_lines(self.result, self.code, self.platform)
 
     def figure(self) -> Any:
         """PSA and SD per damping, the code's spectra, the platform's periods.

@@ -19,26 +19,22 @@ import numpy as np
 
 from eli_vib import DOF_NAMES
 from eli_vib import design as specs  # its run specs load when first built
-from eli_vib.config import cache, elastomer, isolators
+from eli_vib.config import cache
 from eli_vib.config.bounds import MAX_AMPLITUDE, MAX_FREQUENCY_HZ, low_ag_doubt
 from eli_vib.design import (
     Damping,
     Design,
-    Drive,
     SeismicSpec,
-    StiffnessTable,
     SymmetricLayout,
     System,
-    make_drive,
 )
 from eli_vib.errors import FieldError, InputError, UsageError
 from eli_vib.files import decode, display_name, read_bytes
-from eli_vib.physics.unbalance import unbalance_drives
 
 if TYPE_CHECKING:
     from eli_vib.config import models
     from eli_vib.config.loader import Document
-    from eli_vib.design import Grid, SimulateSpec
+    from eli_vib.design import Drive, Grid, SimulateSpec, StiffnessTable
 from eli_vib.physics.rigid_body import (
     matrices,
     rotation_matrix,
@@ -163,6 +159,9 @@ def to_system(platform: models.PlatformCore) -> System:
     FieldError
         For problems that need more than one field to see.
     """
+    # deferred: a file seen before is decoded, not built (no isolator models)
+    from eli_vib.config import elastomer, isolators
+
     body = platform.body
     symmetric = None
     if not isinstance(platform.supports, list):  # {symmetric: {...}}
@@ -282,6 +281,8 @@ def to_drives(
     FieldError
         For a point name that is not among the platform's points.
     """
+    from eli_vib.physics.unbalance import unbalance_drives  # deferred: built only
+
     drives = []
     for i, ex in enumerate(excitations):
         r = point_of(ex.point, points, (*base, i, "point"))
@@ -300,7 +301,7 @@ def to_drives(
             continue
         index = DOF_NAMES.index(ex.direction) if ex.kind == "base" else ex.axis_index()
         drives.append(
-            make_drive(
+            specs.make_drive(
                 ex.kind,
                 index,
                 ex.amplitude,
@@ -316,6 +317,8 @@ def to_drives(
 
 def to_design(inp: PlatformInput) -> Design:
     """The Design of a validated platform file, errors positioned in it."""
+    from eli_vib.config import elastomer, isolators  # deferred: built only
+
     try:
         system = to_system(inp.platform)
         drives = to_drives(inp.platform.excitations, system.points, ("excitations",))
@@ -636,19 +639,19 @@ def sweep_drives(
     """The drives of a sweep: the command line's, else the file's excitations."""
     flags = check_sweep_options(opt)
     if opt.torque:
-        drives = [make_drive("torque", "xyz".index(opt.torque[1]), opt.amplitude)]
+        drives = [specs.make_drive("torque", "xyz".index(opt.torque[1]), opt.amplitude)]
     elif opt.force:
         r, name = (
             (None, None) if opt.at is None else parse_at(opt.at, design.system.points)
         )
         drives = [
-            make_drive(
+            specs.make_drive(
                 "force", "xyz".index(opt.force[1]), opt.amplitude, r=r, point_name=name
             )
         ]
     elif opt.base:
         drives = [
-            make_drive(
+            specs.make_drive(
                 "base",
                 DOF_NAMES.index(opt.base),
                 opt.amplitude,

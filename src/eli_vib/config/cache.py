@@ -46,13 +46,11 @@ except ImportError:  # pragma: no cover - an interpreter without the module
 import numpy as np
 
 import eli_vib
+from eli_vib import design as designs
 from eli_vib.design import (
-    AirSprings,
     Damping,
     Design,
-    Drive,
     SeismicSpec,
-    StiffnessTable,
     SymmetricLayout,
     System,
 )
@@ -287,14 +285,14 @@ _CLASSES: dict[str, type] = {
     for cls in (
         System,
         SymmetricLayout,
-        AirSprings,
-        StiffnessTable,
         Damping,
-        Drive,
         Design,
         SeismicSpec,
     )
 }
+_DESIGN_PARTS = ("AirSprings", "StiffnessTable", "Drive")
+"""Classes :mod:`eli_vib.design` defines on first use (an entry of a platform
+on plain springs without excitations never names them)."""
 _CHECK_CLASSES = (
     "Limits",
     "ModeLimit",
@@ -313,6 +311,8 @@ that a cached ``modal`` does not import the checks)."""
 
 def _class(name: str) -> type | None:
     cls = _CLASSES.get(name)
+    if cls is None and name in _DESIGN_PARTS:
+        cls = _CLASSES[name] = getattr(designs, name)
     if cls is None and name in _CHECK_CLASSES:
         import eli_vib.checks  # deferred: only limits need it
 

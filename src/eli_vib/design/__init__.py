@@ -16,8 +16,6 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from eli_vib import AXES, DOF_NAMES
-
 
 @dataclass(frozen=True, eq=False)
 class SymmetricLayout:
@@ -30,74 +28,6 @@ class SymmetricLayout:
     """Stiffness of each support along x, y, z [N/m], shape (3,)."""
     c: np.ndarray
     """Viscous damping of each support along x, y, z [N s/m], shape (3,)."""
-
-
-@dataclass(frozen=True, eq=False)
-class AirSprings:
-    """The levelled air springs among a platform's supports.
-
-    Each air spring belongs to one levelling valve; the springs of one valve
-    share their air (one pressure). An air spring given no ``levelling`` has
-    a valve of its own, named after the support. Arrays are per air spring,
-    in the order of ``index``.
-
-    Attributes
-    ----------
-    index : tuple of int, length n_air
-        Which supports are air springs.
-    area : ndarray, shape (n_air,)
-        Effective area [m^2].
-    volume : ndarray, shape (n_air,)
-        Air volume (spring and reservoir) [m^3].
-    polytropic : ndarray, shape (n_air,)
-        Polytropic exponent [-] (1.4 adiabatic, 1 isothermal).
-    pendulum_length : ndarray, shape (n_air,)
-        Length of the pendulum (horizontal) stage [m]; 0 where none.
-    valve : tuple of int, length n_air
-        Index into ``valves`` of each air spring's valve.
-    valves : tuple of str
-        Valve names, in order of first appearance.
-    atmosphere_pa : float
-        Atmospheric pressure [Pa] (absolute pressure = gauge + this).
-    """
-
-    index: tuple[int, ...]
-    area: np.ndarray
-    volume: np.ndarray
-    polytropic: np.ndarray
-    pendulum_length: np.ndarray
-    valve: tuple[int, ...]
-    valves: tuple[str, ...]
-    atmosphere_pa: float = 101325.0
-
-
-@dataclass(frozen=True, eq=False)
-class StiffnessTable:
-    """Frequency-dependent stiffness of an elastomer support.
-
-    The complex stiffness along each of ``axes`` is
-    ``k_static ratio(f) (1 + i loss(f))``, interpolated log-log in f and
-    held constant beyond the ends of the table.
-
-    Attributes
-    ----------
-    support : int
-        Index of the support.
-    axes : tuple of int
-        Own axes (0 x, 1 y, 2 z) the table applies to.
-    frequency_hz : ndarray, shape (m,)
-        Ascending frequencies [Hz].
-    ratio : ndarray, shape (m,)
-        Dynamic-to-static stiffness ratio [-].
-    loss : ndarray, shape (m,)
-        Loss factor [-].
-    """
-
-    support: int
-    axes: tuple[int, ...]
-    frequency_hz: np.ndarray
-    ratio: np.ndarray
-    loss: np.ndarray
 
 
 STEEP_SLOPE = 1.0
@@ -183,106 +113,6 @@ DRIVE_KINDS = ("force", "torque", "base")
 
 BASE_INPUTS = ("displacement", "velocity", "acceleration")
 """What the amplitude of a floor motion gives."""
-
-
-@dataclass(frozen=True, eq=False)
-class Drive:
-    """One solver-ready harmonic excitation.
-
-    Attributes
-    ----------
-    kind : str
-        ``force`` [N], ``torque`` [N m] or ``base`` (floor motion).
-    index : int
-        Axis 0-2 of a force or torque; DOF 0-5 of a floor motion.
-    amplitude : complex
-        Complex amplitude (phase included) in SI.
-    r : ndarray or None
-        Point of a force, from the CM [m]; None for the CM.
-    base_input : str
-        ``displacement``, ``velocity`` or ``acceleration`` (floor motion).
-    label : str
-        Short description for reports (``Fz at pump``).
-    frequency_hz : float or None
-        The excitation's operating frequency [Hz], if the file gives one
-        (``sweep`` reports the response there too).
-    unbalance : bool
-        A component of a rotating unbalance: ``amplitude`` is ``U e^{i phi}``
-        times its unit phasor [kg m] and the force is that times
-        ``omega^2`` (:mod:`eli_vib.physics.unbalance`).
-    speed_rpm : tuple of float or None
-        An unbalance's speed range ``(low, high)`` [rev/min] (equal for one
-        operating speed).
-    """
-
-    kind: str
-    index: int
-    amplitude: complex
-    r: np.ndarray | None = None
-    base_input: str = "displacement"
-    label: str = ""
-    frequency_hz: float | None = None
-    unbalance: bool = False
-    speed_rpm: tuple[float, float] | None = None
-
-    @property
-    def direction(self) -> str:
-        """``Fx`` ... ``Mz`` for a force or torque, a DOF name for the floor."""
-        if self.kind == "base":
-            return DOF_NAMES[self.index]
-        return ("F" if self.kind == "force" else "M") + AXES[self.index]
-
-
-def unit_phasor(phase_deg: float) -> complex:
-    """``exp(i phase)``, exact at multiples of 90 degrees (so 0 and 180 cancel)."""
-    quarter, rest = divmod(float(phase_deg), 90.0)
-    if rest == 0.0:
-        return (1 + 0j, 1j, -1 + 0j, -1j)[int(quarter) % 4]
-    return complex(np.exp(1j * np.radians(phase_deg)))
-
-
-def make_drive(
-    kind: str,
-    index: int,
-    amplitude: float = 1.0,
-    phase_deg: float = 0.0,
-    *,
-    r: np.ndarray | None = None,
-    point_name: str | None = None,
-    base_input: str = "displacement",
-    frequency_hz: float | None = None,
-) -> Drive:
-    """Build a :class:`Drive` with its label.
-
-    Parameters
-    ----------
-    kind : {"force", "torque", "base"}
-        What the drive is.
-    index : int
-        Axis 0-2 (force, torque) or DOF 0-5 (floor motion).
-    amplitude : float
-        Amplitude in SI [N, N m, m, m/s, m/s^2, rad ...].
-    phase_deg : float
-        Phase [deg].
-    r : ndarray, optional
-        Point of a force from the CM [m].
-    point_name : str, optional
-        Name of that point, for the label.
-    base_input : str
-        What ``amplitude`` of a floor motion gives.
-    frequency_hz : float, optional
-        The operating frequency [Hz].
-    """
-    if kind == "base":
-        label = f"floor {DOF_NAMES[index]} {base_input}"
-    else:
-        name = ("F" if kind == "force" else "M") + AXES[index]
-        where = point_name or (
-            None if r is None else "[" + ", ".join(f"{v:g}" for v in r) + "]"
-        )
-        label = name + (f" at {where}" if where else " at the CM")
-    amp = amplitude * unit_phasor(phase_deg)
-    return Drive(kind, index, amp, r, base_input, label, frequency_hz)
 
 
 SEISMIC_FIELDS = (
@@ -446,7 +276,22 @@ _RUNS = (
 )
 """Names defined in :mod:`eli_vib.design.runs`, imported from there on first use."""
 
+_PARTS = {
+    "AirSprings": "parts",
+    "StiffnessTable": "parts",
+    "Drive": "drives",
+    "make_drive": "drives",
+    "unit_phasor": "drives",
+}
+"""Names defined in :mod:`eli_vib.design.parts` and :mod:`eli_vib.design.drives`,
+imported from there on first use (a frozen dataclass costs start-up time)."""
+
 if TYPE_CHECKING:
+    from eli_vib.design.drives import Drive as Drive
+    from eli_vib.design.drives import make_drive as make_drive
+    from eli_vib.design.drives import unit_phasor as unit_phasor
+    from eli_vib.design.parts import AirSprings as AirSprings
+    from eli_vib.design.parts import StiffnessTable as StiffnessTable
     from eli_vib.design.runs import SEISMIC_DIRECTIONS as SEISMIC_DIRECTIONS
     from eli_vib.design.runs import STUDY_TARGETS as STUDY_TARGETS
     from eli_vib.design.runs import CaseArrays as CaseArrays
@@ -461,7 +306,10 @@ if TYPE_CHECKING:
 
 
 def __getattr__(name: str) -> Any:
-    """The run specifications (:mod:`eli_vib.design.runs`), loaded on first use.
+    """Run specifications, air springs, elastomer tables, drives: on first use.
+
+    From :mod:`eli_vib.design.runs`, :mod:`~eli_vib.design.parts` and
+    :mod:`~eli_vib.design.drives`.
 
     Creating a frozen dataclass costs about 1.5 ms on Python 3.11: the ten
     classes of a sweep, a simulation, a seismic case and a study stay off the
@@ -471,4 +319,12 @@ def __getattr__(name: str) -> Any:
         import eli_vib.design.runs  # deferred: see above
 
         return getattr(eli_vib.design.runs, name)
+    if _PARTS.get(name) == "parts":
+        import eli_vib.design.parts  # deferred: see above
+
+        return getattr(eli_vib.design.parts, name)
+    if _PARTS.get(name) == "drives":
+        import eli_vib.design.drives  # deferred: see above
+
+        return getattr(eli_vib.design.drives, name)
     raise AttributeError(f"module 'eli_vib.design' has no attribute {name!r}")

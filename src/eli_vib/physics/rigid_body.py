@@ -10,11 +10,12 @@ with stiffness ``k`` along its own axes (columns of ``R``) stores the energy
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from eli_vib.design import BASE_INPUTS, Drive, System
+from eli_vib.design import BASE_INPUTS, System
 from eli_vib.physics.arrays import (
     ComplexArray,
     FloatArray,
@@ -26,6 +27,9 @@ from eli_vib.physics.arrays import (
     safe_mul,
 )
 from eli_vib.physics.modal import Constraints
+
+if TYPE_CHECKING:  # a type only: a modal run never defines Drive
+    from eli_vib.design import Drive
 
 
 def skew(r: np.ndarray) -> np.ndarray:
