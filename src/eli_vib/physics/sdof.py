@@ -73,14 +73,9 @@ import numpy as np
 import numpy.typing as npt
 
 from eli_vib import STANDARD_GRAVITY
-from eli_vib.physics.foh import (
-    filters,
-    histories,
-    modal_histories,
-    refined,
-    row_peaks,
-)
+from eli_vib.physics.foh import filters, histories, modal_histories, refined
 from eli_vib.physics.foh import foh_weights as foh_weights  # re-exported
+from eli_vib.physics.foh_blocks import BLOCK_STEPS, block_peaks
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -91,12 +86,6 @@ periods are sub-stepped (up to :data:`MAX_SUBSTEPS` per record step)."""
 MAX_SUBSTEPS = 16
 """Most sub-steps per record step for reading the peaks of short periods [-]."""
 
-
-BOUND_SUBSTEPS = 3
-"""Periods of up to this many sub-steps per record step are stepped at the
-record's step and sub-stepped only where a rigorous bound lets a peak be
-(:func:`eli_vib.physics.foh.row_peaks`: a few per cent of the steps);
-shorter periods, where the bound is looser, at their sub-steps [-]."""
 
 CHUNK_ELEMENTS = 1 << 19
 """Oscillators x samples run at once (about 40 MB of temporaries) [-]."""
@@ -463,24 +452,24 @@ def peaks_of_pairs(
         acc = np.append(acc, 0.0)
     # overflow of absurd magnitudes is caught once, by _finite
     with np.errstate(all="ignore"):
-        # periods of up to BOUND_SUBSTEPS sub-steps are stepped at the
-        # record's step and read at their sub-steps only where a bound lets
-        # a peak be (foh.row_peaks); shorter ones at their sub-steps whole
+        # each group of periods read at m sub-steps per record step, in the
+        # blocks that may hold a peak (foh_blocks.block_peaks); rows at a
+        # time so that their block states stay small
         # (sorted(set(...)), not np.unique: numpy 2.4's unique imports numpy.ma)
+        blocks = max(1, -(-(acc.size - 1) // BLOCK_STEPS))
+        step = max(1, CHUNK_ELEMENTS // blocks)
         for m in sorted(set(m_all[~rigid].tolist())):
-            bounded = m <= BOUND_SUBSTEPS
-            fine = acc if bounded else refine(acc, int(m))
             group = np.flatnonzero((m_all == m) & ~rigid)
-            step = max(1, CHUNK_ELEMENTS // len(fine))
             for c0 in range(0, group.size, step):
                 rows = group[c0 : c0 + step]
-                f = filters(omega[rows], zeta[rows], dt_s if bounded else dt_s / m)
-                peaks[rows] = row_peaks(
-                    fine,
-                    f,
+                peaks[rows] = block_peaks(
+                    acc,
+                    dt_s,
+                    omega[rows],
+                    zeta[rows],
+                    int(m),
                     between_samples,
                     free_vibration,
-                    sub=int(m) if bounded else 1,
                 )
     _finite(peaks, dt_s, acc)
     return peaks
