@@ -28,7 +28,7 @@ ADVICE_BELOW = 2.0
 the load factor is below this: a platform far from tipping needs no advice."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class UnstableMode:
     """A motion that the weight overturns."""
 
@@ -45,7 +45,7 @@ class UnstableMode:
         return math.sqrt(-self.eigenvalue)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Stability:
     """Static stability of a platform under its weight.
 

@@ -96,7 +96,7 @@ def resolve_platform(
     return EXAMPLE_SOURCE, None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class PlatformInput:
     """A platform file read and validated, with its positions for later errors."""
 
@@ -559,7 +559,7 @@ def load_design(
 # --- sweep: command-line excitation and grid -------------------------------
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class SweepOptions:
     """The command-line options of ``eli-vib sweep``, as given."""
 

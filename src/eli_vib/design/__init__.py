@@ -3,10 +3,11 @@
 :mod:`eli_vib.config.build` makes these from the validated input; physics,
 analyses, checks and writers read them. SI units throughout.
 
-The classes that hold arrays compare by identity (``eq=False``): a field-wise
-``==`` of arrays has no single truth value (it raised), and the generated
-``__eq__`` and ``__hash__`` cost start-up time (a frozen dataclass is about
-1.5 ms on Python 3.11, a third of it those two methods).
+The classes compare by identity (``eq=False``), :class:`Damping` aside: for
+those that hold arrays a field-wise ``==`` had no single truth value (it
+raised), no caller compares the others, and the generated ``__eq__`` and
+``__hash__`` cost start-up time (a frozen dataclass is about 1.5 ms on Python
+3.11, a third of it those two methods).
 """
 
 from __future__ import annotations
@@ -134,7 +135,7 @@ SEISMIC_FIELDS = (
 )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class SeismicSpec:
     """The design spectrum and rules of ``eli-vib seismic``, as given.
 
