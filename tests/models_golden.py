@@ -237,5 +237,6 @@ def digest(outcomes: list[Any]) -> str:
 
 if __name__ == "__main__":
     # --full: every case's lines (to compare two versions when a digest differs)
-    json.dump(golden("--full" in sys.argv), sys.stdout, indent=0, sort_keys=True)
+    # keys in their order: ``eli-vib schema`` prints the schema's in this order
+    json.dump(golden("--full" in sys.argv), sys.stdout, indent=0)
     sys.stdout.write("\n")

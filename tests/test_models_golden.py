@@ -31,8 +31,13 @@ GOLDEN = json.loads((HERE / "data" / "models_golden.json").read_text(encoding="u
 def test_schemas_are_unchanged():
     from eli_vib.config.schema import json_schema
 
-    assert json_schema() == GOLDEN["schema"]
-    assert json_schema(limits_file=True) == GOLDEN["schema_limits"]
+    # as ``eli-vib schema`` prints them: the keys' order is compared too
+    for now, before in (
+        (json_schema(), GOLDEN["schema"]),
+        (json_schema(limits_file=True), GOLDEN["schema_limits"]),
+    ):
+        assert now == before
+        assert json.dumps(now, indent=2) == json.dumps(before, indent=2)
 
 
 def test_every_group_of_inputs_gives_what_it_gave():
