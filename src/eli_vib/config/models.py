@@ -18,8 +18,6 @@ Ruff cannot tell that ``Strict`` is a pydantic model across modules (pydantic
 copies a mutable default per instance): hence its ``noqa: RUF012``.
 """
 
-from __future__ import annotations
-
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
@@ -246,7 +244,7 @@ class SeismicSpectrumInput(Strict):
     """Unit of the file's accelerations when its header does not say."""
 
     @model_validator(mode="after")
-    def _fits_code(self) -> SeismicSpectrumInput:
+    def _fits_code(self) -> "SeismicSpectrumInput":
         code_only = {"type": "EC8", "ground": "EC8", "S": "EC8"}
         for name, code in code_only.items():
             if getattr(self, name) is not None and self.code != code:
@@ -282,7 +280,7 @@ class SeismicSection(Strict):
     default the platform's damping, 5 % where it gives none."""
 
     @model_validator(mode="after")
-    def _distinct(self) -> SeismicSection:
+    def _distinct(self) -> "SeismicSection":
         if self.directions is not None and len(set(self.directions)) != len(
             self.directions
         ):
@@ -308,7 +306,7 @@ class PsdSpec(Strict):
     ``N2/Hz`` for a force; a CSV may say it in its header instead."""
 
     @model_validator(mode="after")
-    def _one(self) -> PsdSpec:
+    def _one(self) -> "PsdSpec":
         if (self.file is None) == (self.table is None):
             raise ValueError("give exactly one of 'file' and 'table'")
         return self
@@ -328,7 +326,7 @@ class RandomInput(Strict):
     """Its PSD."""
 
     @model_validator(mode="after")
-    def _one(self) -> RandomInput:
+    def _one(self) -> "RandomInput":
         if (self.axis is None) == (self.force is None):
             raise ValueError("give exactly one of 'axis' and 'force'")
         if self.at is not None and self.force is None:

@@ -6,8 +6,6 @@ are in :mod:`eli_vib.config.models_limits`). Every field carries a
 docstring: they become the descriptions of the JSON Schema.
 """
 
-from __future__ import annotations
-
 from typing import Annotated, Any, Literal
 
 import numpy as np
@@ -30,7 +28,6 @@ from eli_vib.config.bounds import (
     MIN_STIFFNESS,
 )
 from eli_vib.physics.rigid_body import inertia_problem
-from eli_vib.physics.unbalance import grade_value, permissible_unbalance
 
 FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
@@ -195,7 +192,7 @@ class Body(Strict):
     ``radii_of_gyration``."""
 
     @model_validator(mode="after")
-    def _one_inertia(self) -> Body:
+    def _one_inertia(self) -> "Body":
         if (self.radii_of_gyration is None) == (self.inertia is None):
             raise ValueError(
                 "give exactly one of 'radii_of_gyration' and 'inertia'"
@@ -306,7 +303,7 @@ class LoadRating(Strict):
     """Largest rated load [N]."""
 
     @model_validator(mode="after")
-    def _order(self) -> LoadRating:
+    def _order(self) -> "LoadRating":
         if self.max is not None and self.max <= self.min:
             raise ValueError(f"max ({self.max:g}) must exceed min ({self.min:g})")
         return self
@@ -485,7 +482,7 @@ class Excitation(Strict):
 
     @model_validator(mode="before")
     @classmethod
-    def _shorthand(cls, data: Any) -> Any:
+    def _shorthand(cls, data: Any) -> "Any":
         """Accept the shorthand ``{force: Fz, at: pump}``.
 
         It stands for ``{kind: force, direction: z, point: pump}``.
@@ -508,7 +505,7 @@ class Excitation(Strict):
         return data
 
     @model_validator(mode="after")
-    def _check(self) -> Excitation:
+    def _check(self) -> "Excitation":
         if self.kind == "unbalance":
             return self._check_unbalance()
         given = [k for k in (*_UNBALANCE_ONLY, "axis") if getattr(self, k) is not None]
@@ -531,7 +528,7 @@ class Excitation(Strict):
                 )
         return self
 
-    def _check_unbalance(self) -> Excitation:
+    def _check_unbalance(self) -> "Excitation":
         """An unbalance: its size, axis, sense and speeds."""
         if self.axis is None:
             raise ValueError("an unbalance needs 'axis' (x, y or z): its shaft axis")
@@ -563,6 +560,9 @@ class Excitation(Strict):
             raise ValueError("balance_grade goes with rotor_mass [kg]")
         speeds = self.speeds()
         if self.balance_grade is not None:
+            # deferred: only a balance grade needs the unbalance module (and its drives)
+            from eli_vib.physics.unbalance import grade_value
+
             grade_value(self.balance_grade)  # raises on an unknown grade
             if speeds is None:
                 raise ValueError(
@@ -590,6 +590,8 @@ class Excitation(Strict):
             return self.mass_eccentricity
         speeds = self.speeds()
         assert self.balance_grade and self.rotor_mass and speeds
+        from eli_vib.physics.unbalance import permissible_unbalance  # deferred: above
+
         return permissible_unbalance(self.balance_grade, self.rotor_mass, speeds[1])
 
     def axis_index(self) -> int:
@@ -618,7 +620,7 @@ class ModalDamping(Strict):
     becomes K (1 + i eta)."""
 
     @model_validator(mode="after")
-    def _one(self) -> ModalDamping:
+    def _one(self) -> "ModalDamping":
         if (self.ratio is None) == (self.loss_factor is None):
             raise ValueError("give exactly one of 'ratio' and 'loss_factor'")
         if isinstance(self.ratio, list) and len(self.ratio) != 6:

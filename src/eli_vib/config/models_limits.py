@@ -9,8 +9,6 @@ Ruff cannot tell that ``Strict`` is a pydantic model across modules (pydantic
 copies a mutable default per instance): hence its ``noqa: RUF012``.
 """
 
-from __future__ import annotations
-
 from typing import Annotated, Any, Literal
 
 import numpy as np
@@ -45,7 +43,7 @@ class FrequencyBounds(Strict):
     """Highest allowed natural frequency [Hz]."""
 
     @model_validator(mode="after")
-    def _bounds(self) -> FrequencyBounds:
+    def _bounds(self) -> "FrequencyBounds":
         if self.min is None and self.max is None:
             raise ValueError("give 'min', 'max' or both")
         if self.min is not None and self.max is not None and self.min > self.max:
@@ -62,7 +60,7 @@ class ModeLimit(FrequencyBounds):
     """Label of the mode, as ``eli-vib modal`` prints it (``Z``, ``X+phi_y``)."""
 
     @model_validator(mode="after")
-    def _which(self) -> ModeLimit:
+    def _which(self) -> "ModeLimit":
         if (self.mode is None) == (self.label is None):
             raise ValueError("give exactly one of 'mode' and 'label'")
         return self
@@ -142,7 +140,7 @@ class GroundInput(Strict):
     """Ground directions that vibrate."""
 
     @model_validator(mode="after")
-    def _one(self) -> GroundInput:
+    def _one(self) -> "GroundInput":
         given = [
             n
             for n in ("curve", "spectrum", "bands", "psd")
@@ -193,7 +191,7 @@ class HumanLimit(Strict):
     1.4, 1.4, 1 for health."""
 
     @model_validator(mode="after")
-    def _k_for_total(self) -> HumanLimit:
+    def _k_for_total(self) -> "HumanLimit":
         if self.k is not None and self.weighting != "total":
             raise ValueError("'k' applies to 'weighting: total' only")
         return self
@@ -230,7 +228,7 @@ class ResponseLimit(Strict):
     """ISO 2631 limit for the response to ``excitation``."""
 
     @model_validator(mode="after")
-    def _kind(self) -> ResponseLimit:
+    def _kind(self) -> "ResponseLimit":
         ground = self.ground is not None or self.criterion is not None
         human = self.excitation is not None or self.human is not None
         if ground == human:
@@ -306,11 +304,11 @@ class SupportForceLimit(Strict):
 
     @model_validator(mode="before")
     @classmethod
-    def _speeds(cls, data: Any) -> Any:
+    def _speeds(cls, data: Any) -> "Any":
         return _speeds_to_hz(data)
 
     @model_validator(mode="after")
-    def _where(self) -> SupportForceLimit:
+    def _where(self) -> "SupportForceLimit":
         if (self.at_hz is None) == (self.band is None):
             raise ValueError(
                 "give exactly one of 'at_hz', 'band', 'operating_rpm' and 'speed_rpm'"
@@ -348,11 +346,11 @@ class SupportLoadLimit(Strict):
 
     @model_validator(mode="before")
     @classmethod
-    def _speeds(cls, data: Any) -> Any:
+    def _speeds(cls, data: Any) -> "Any":
         return _speeds_to_hz(data)
 
     @model_validator(mode="after")
-    def _bounds(self) -> SupportLoadLimit:
+    def _bounds(self) -> "SupportLoadLimit":
         if self.min is None and self.max is None:
             raise ValueError("give 'min', 'max' or both")
         if self.min is not None and self.max is not None and self.min > self.max:
@@ -407,7 +405,7 @@ class SeismicPointLimit(Strict):
     """Only this axis; default the largest of x, y, z."""
 
     @model_validator(mode="after")
-    def _one(self) -> SeismicPointLimit:
+    def _one(self) -> "SeismicPointLimit":
         if (self.max is None) == (self.max_g is None):
             raise ValueError("give exactly one of 'max' and 'max_g'")
         return self
@@ -426,7 +424,7 @@ class SeismicLimits(Strict):
     """Absolute acceleration of named points (``max`` [m/s^2] or ``max_g``)."""
 
     @model_validator(mode="after")
-    def _some(self) -> SeismicLimits:
+    def _some(self) -> "SeismicLimits":
         if not (self.stroke or self.force or self.displacement or self.acceleration):
             raise ValueError(
                 "give at least one of 'stroke', 'force', 'displacement', 'acceleration'"
