@@ -6,9 +6,12 @@ shared, and CPU time is what load changes least.
 
 * The kernel: 200 periods x 3 damping ratios of the whole El Centro 1940
   record (``tests/data``, 5,372 samples at 0.01 s), today's
-  ``sdof.peaks_of_pairs`` against the code before issue 15's last speed-up,
+  ``sdof.peaks_of_pairs`` against the code before issue 15's speed-ups,
   kept verbatim in ``tests/test_spectrum_kernel.py`` (the reference its
-  tests compare to, 1e-9), run alternately in one process.
+  tests compare to, 1e-9), run alternately in one process; and, with
+  ``--before-python PATH`` (an interpreter with another version installed),
+  against that version's kernel: the two timed in child processes run
+  alternately, each its own CPU time, one BLAS thread as ``eli-vib`` runs.
 * The same spectrum of the first 5,000 samples against a plain per-step
   Python loop of the exact recursion (Chopra, Table 5.2.1), timed on 2
   periods and scaled.
@@ -20,13 +23,15 @@ shared, and CPU time is what load changes least.
   the path); with ``--before SRC`` (a copy of ``src/`` of another version),
   that version's ``spectrum`` is timed in the same rounds (``PYTHONPATH``).
 
-Run: ``python benchmarks/bench_spectrum.py [--before SRC]`` (eli-vib installed).
+Run: ``python benchmarks/bench_spectrum.py [--before SRC] [--before-python PATH]``
+(eli-vib installed).
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib.util
+import json
 import os
 import resource
 import statistics
@@ -35,11 +40,16 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
+# one BLAS thread, as ``eli-vib`` runs (its CLI sets these before numpy loads):
+# idle BLAS threads would spin on the CPU time measured here
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
-from eli_vib.config.records import read_record
-from eli_vib.physics import sdof
-from eli_vib.physics.sdof import response_spectrum
+import numpy as np  # noqa: E402
+
+from eli_vib.config.records import read_record  # noqa: E402
+from eli_vib.physics import sdof  # noqa: E402
+from eli_vib.physics.sdof import response_spectrum  # noqa: E402
 
 RECORD = Path(__file__).resolve().parent.parent / "tests" / "data"
 RECORD = RECORD / "RSN6_IMPVALL.I_I-ELC180-hor1.AT2"
@@ -106,8 +116,20 @@ def main(argv: list[str] | None = None) -> None:
     """Print the kernel against the code before, the loop, the table, the CLI."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--before", help="src/ folder of another version to time")
+    parser.add_argument(
+        "--before-python", help="interpreter of another version: its kernel timed too"
+    )
     parser.add_argument("--repeats", type=int, default=9, help="runs of each")
     args = parser.parse_args(argv)
+    if args.before_python:
+        today, before = kernel_versions(args.before_python, args.repeats)
+        print(
+            f"  kernel, today against {args.before_python}, CPU median of "
+            f"{len(today)} runs each ({args.repeats} alternated child processes): "
+            f"{statistics.median(today):6.1f} ms, before "
+            f"{statistics.median(before):6.1f} ms: "
+            f"{statistics.median(before) / statistics.median(today):.2f}x faster"
+        )
     rec = read_record(RECORD)
     periods = np.geomspace(0.02, 10.0, 200)
     dampings = np.array([0.02, 0.05, 0.10])
@@ -180,6 +202,50 @@ def kernel_times(
         1e3 * statistics.median(times["today"]),
         1e3 * statistics.median(times["before"]),
     )
+
+
+KERNEL_CHILD = """
+import json, sys, time
+import numpy as np
+from eli_vib.config.records import read_record
+from eli_vib.physics import sdof
+rec = read_record(sys.argv[1])
+acc, dt = rec.acceleration_m_s2, rec.dt_s
+periods = np.geomspace(0.02, 10.0, 200)
+period = np.tile(periods, 3)
+zeta = np.repeat([0.02, 0.05, 0.10], periods.size)
+sdof.peaks_of_pairs(acc, dt, period, zeta)  # warm up
+times = []
+for _ in range(3):
+    t0 = time.process_time()
+    sdof.peaks_of_pairs(acc, dt, period, zeta)
+    times.append(1e3 * (time.process_time() - t0))
+print(json.dumps(times))
+"""
+"""A child's kernel timing: 3 runs after a warm-up, CPU ms of each (JSON)."""
+
+
+def kernel_versions(before: str, repeats: int) -> tuple[list[float], list[float]]:
+    """CPU times [ms] of today's kernel and of ``before``'s, alternated children.
+
+    Each child process (this interpreter, then ``before``) times the kernel
+    three times after a warm-up; ``repeats`` rounds of the two alternate,
+    so that both see the same load. One BLAS thread, as ``eli-vib`` runs.
+    """
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    env.update(OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
+    times: dict[str, list[float]] = {sys.executable: [], before: []}
+    for _ in range(repeats):
+        for python in times:
+            done = subprocess.run(
+                [python, "-c", KERNEL_CHILD, str(RECORD)],
+                capture_output=True,
+                check=True,
+                env=env,
+                text=True,
+            )
+            times[python].extend(json.loads(done.stdout))
+    return times[sys.executable], times[before]
 
 
 def table_times(

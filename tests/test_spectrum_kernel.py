@@ -1,11 +1,15 @@
-"""The spectrum kernel against the implementation before it was fused (issue 15).
+"""The spectrum kernel against the implementation before it was made fast (issue 15).
 
-``peaks_of_pairs`` was made faster (every period stepped at the record's
-step, sub-steps evaluated only where a rigorous bound lets a peak be, no
-arrays of histories); its results must be those of the code before it to
-1e-9 relative. That code is kept below, verbatim (``physics/foh.py`` and the
-loop of ``sdof.peaks_of_pairs`` as of commit d6362b8), as the reference;
-``benchmarks/bench_spectrum.py`` times it against today's.
+``peaks_of_pairs`` was made faster (the states at the ends of blocks of
+samples by one matrix product, only the blocks that a rigorous bound lets
+hold a peak stepped, at their sub-steps; no arrays of histories); its
+results must be those of the code before to 1e-9 relative. That code is
+kept below, verbatim (``physics/foh.py`` and the loop of
+``sdof.peaks_of_pairs`` as of commit d6362b8: every oscillator stepped
+whole at its sub-steps), as the reference; ``benchmarks/bench_spectrum.py``
+times it against today's. Below the reference, the tests of the blocks:
+skipping changes no peak, the bound holds between samples, the block
+states are the histories' states.
 """
 
 from __future__ import annotations
@@ -19,7 +23,7 @@ import numpy.typing as npt
 import pytest
 
 from eli_vib.config.records import read_record
-from eli_vib.physics import foh, sdof
+from eli_vib.physics import foh, foh_blocks, sdof
 from eli_vib.physics.arrays import ComplexArray
 from eli_vib.physics.recursion import MAX_GROWTH, scan_rows
 
@@ -541,34 +545,118 @@ def test_each_option_agrees_with_the_reference(options):
     _agree(acc[:3000], dt, period, zeta, **options)
 
 
-@pytest.mark.parametrize("dense", [0.0, np.inf])
-def test_bounded_and_whole_sub_steps_give_the_same_peaks(monkeypatch, dense):
-    # DENSE 0: every sub-stepped row stepped at its sub-steps whole (the
-    # refined record); inf: always only the steps the bound chooses
-    monkeypatch.setattr(foh, "DENSE", dense)
-    acc, dt = _record("RSN6_IMPVALL.I_I-ELC180-hor1.AT2")
-    period, zeta = _pairs(np.geomspace(0.02, 0.1, 12), [0.0, 0.05, 0.3])
-    _agree(acc, dt, period, zeta)
+def _every_block(acc, f, states, ends, length, low):
+    # the bound never skips: every block of every row is stepped
+    return np.ones((states.shape[0] - 1, f.lam.size), dtype=bool)
 
 
-def test_the_bound_chooses_few_steps_and_holds_every_peak():
-    # the chosen steps are few (the point of the bound), and every sub-sample
-    # above the samples' peak lies in one of them: checked against every
-    # sub-sample of the refined record (its own history at the sub-step)
+@pytest.mark.parametrize(
+    ("name", "n"),
+    [("RSN6_IMPVALL.I_I-ELC180-hor1.AT2", None), ("RSN6_IMPVALL.I_I-ELC-UP.AT2", 2999)],
+)
+def test_skipped_blocks_change_no_peak(monkeypatch, name, n):
+    # every block stepped against only those the bound lets through: the
+    # same samples, the same search between them (the skipped blocks hold
+    # no value above the peak), on periods of each number of sub-steps
+    acc, dt = _record(name)
+    acc = acc[:n]
+    period, zeta = _pairs(np.geomspace(0.007, 20.0, 40), [0.0, 0.05, 0.3])
+    skipped = sdof.peaks_of_pairs(acc, dt, period, zeta)
+    monkeypatch.setattr(foh_blocks, "reaching_blocks", _every_block)
+    every = sdof.peaks_of_pairs(acc, dt, period, zeta)
+    # the same arithmetic on the same blocks; only the set of steps searched
+    # between samples differs (1e-12: round-off, none seen)
+    np.testing.assert_allclose(skipped, every, rtol=1e-12, atol=0.0)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_random_records_skip_no_peak(monkeypatch, seed):
+    # white noise, a decaying burst, a record of steps: lengths that are not
+    # a multiple of any block, with and without the free vibration
+    rng = np.random.default_rng(seed)
+    n = [1237, 501, 3001][seed]
+    acc = rng.standard_normal(n) * np.exp(-np.arange(n) / [1e9, 100.0, 700.0][seed])
+    if seed == 2:
+        acc = np.repeat(rng.standard_normal(n // 10 + 1), 10)[:n]
+    period, zeta = _pairs([0.003, 0.011, 0.024, 0.06, 0.2, 1.3, 9.0], [0.0, 0.1, 0.7])
+    for free in (True, False):
+        skipped = sdof.peaks_of_pairs(acc, 0.005, period, zeta, free_vibration=free)
+        with monkeypatch.context() as patch:
+            patch.setattr(foh_blocks, "reaching_blocks", _every_block)
+            every = sdof.peaks_of_pairs(acc, 0.005, period, zeta, free_vibration=free)
+        np.testing.assert_allclose(skipped, every, rtol=1e-12, atol=0.0)
+
+
+@pytest.mark.parametrize("seed", [3, 4])
+def test_the_block_bound_holds_between_samples(seed):
+    # every block whose response (sampled 24 times per record step, so
+    # between the samples too) reaches a level is chosen for that level:
+    # the bound is rigorous (the strong part of the record, scaled)
+    rng = np.random.default_rng(seed)
     acc, dt = _record("RSN6_IMPVALL.I_I-ELC180-hor1.AT2")
+    acc = acc[: 800 + 37 * seed] * rng.uniform(0.5, 2.0)
     acc = np.append(acc, 0.0)
-    periods, m = np.array([0.036, 0.045, 0.06, 0.09]), 3
-    f = foh.filters(2 * np.pi / periods, np.full(4, 0.05), dt)
+    period = np.array([0.025, 0.05, 0.12, 0.5, 2.0, 8.0, 0.05, 0.5])
+    zeta = np.array([0.0, 0.02, 0.05, 0.1, 0.2, 0.02, 0.9, 0.6])
+    fine = 24
+    for length in (4, 16):
+        f = foh.filters(2 * np.pi / period, zeta, dt)
+        states = foh_blocks.block_states(acc, f, length)
+        ends = np.abs(foh_blocks._histories(states, f.lam))
+        f_fine = foh.filters(2 * np.pi / period, zeta, dt / fine)
+        x = foh.histories(
+            foh.modal_histories(foh.refined(acc, fine), f_fine), f_fine.lam
+        )
+        x = np.abs(x)  # (3, rows, samples)
+        starts = np.arange(0, acc.size - 1, length)
+        # largest |x_q| of each block, both ends included (3, blocks, rows)
+        inside = np.stack(
+            [
+                x[:, :, s * fine : min(s + length, acc.size - 1) * fine + 1].max(axis=2)
+                for s in starts
+            ],
+            axis=1,
+        )
+        peak = x.max(axis=2)
+        for fraction in (0.1, 0.5, 0.9, 1.0):
+            low = fraction * peak
+            chosen = foh_blocks.reaching_blocks(acc, f, states, ends, length, low)
+            for q in range(3):
+                must = inside[q] >= low[q] * (1.0 + 1e-12)
+                assert np.all(chosen[must])
+
+
+@pytest.mark.parametrize("per_row", [0, 10**9])
+def test_block_states_are_the_states_at_the_blocks_ends(monkeypatch, per_row):
+    # block by block (many rows) and by the row-wise scan (many blocks): the
+    # states at samples 0, L, 2L, ... and at the last sample
+    monkeypatch.setattr(foh_blocks, "LOOP_BLOCKS_PER_ROW", per_row)
+    acc, dt = _record("RSN6_IMPVALL.I_I-ELC180-hor1.AT2")
+    acc = acc[:1001]
+    period = np.array([0.005, 0.03, 0.3, 3.0, 0.01])
+    f = foh.filters(2 * np.pi / period, np.array([0.0, 0.05, 0.2, 0.02, 0.99]), dt)
     eta = foh.modal_histories(acc, f)
-    peaks, _ = foh._histories_and_peaks(eta, f.lam)
-    rows, k = foh._bounded_steps(acc, f, eta, peaks)
-    assert 0 < rows.size < 0.02 * eta.size
-    fs = foh.filters(2 * np.pi / periods, np.full(4, 0.05), dt / m)
-    fine = foh.histories(foh.modal_histories(foh.refined(acc, m), fs), fs.lam)
-    chosen = np.zeros(eta[:, :-1].shape, dtype=bool)
-    chosen[rows, k] = True
-    for q in range(3):
-        above = np.abs(fine[q][:, :-1]) > peaks[q][:, None] * (1 + 1e-12)
-        r, j = np.nonzero(above)
-        assert r.size > 0  # some sub-sample is above the samples' peak
-        assert np.all(chosen[r, j // m])  # ... and in a chosen step
+    for length in (4, 7, 16):
+        states = foh_blocks.block_states(acc, f, length)
+        at = np.append(np.arange(0, acc.size - 1, length), acc.size - 1)
+        # two summations of the same map: round-off (1e-13 of the peak seen)
+        scale = np.abs(eta).max(axis=1)
+        assert np.all(np.abs(states - eta[:, at].T) <= 1e-12 * scale)
+
+
+def test_few_blocks_are_stepped(monkeypatch):
+    # the point of the bound: of the issue's grid on El Centro, a few per
+    # cent of the (sub-)samples are stepped (about 9 % seen)
+    acc, dt = _record("RSN6_IMPVALL.I_I-ELC180-hor1.AT2")
+    period, zeta = _pairs(np.geomspace(0.02, 10.0, 200), [0.02, 0.05, 0.10])
+    stepped = []
+    maxima = foh_blocks._Run.maxima
+
+    def counted(self, b, r):
+        stepped.append(r.size * self.width)
+        return maxima(self, b, r)
+
+    monkeypatch.setattr(foh_blocks._Run, "maxima", counted)
+    sdof.peaks_of_pairs(acc, dt, period, zeta)
+    whole = (acc.size * sdof.substeps(period, dt)).sum()
+    assert 0 < sum(stepped) < 0.15 * whole

@@ -2,13 +2,12 @@
 
 The machinery of :mod:`eli_vib.physics.sdof` (whose notes give the equations
 (1)-(3) cited here): the weights of Eq. (3), the oscillators' filters, their
-histories in blocks (:func:`eli_vib.physics.recursion.scan_rows`), and their
-peaks at the samples, between the samples (the exact map over part of a step)
-and in the free vibration after the record (closed form). Short periods read
-at sub-steps of the record are stepped at the record's step where a rigorous
-bound lets few steps hold a peak (:func:`_bounded_steps`), and only those
-steps are sub-stepped, by the exact map: the peaks of the refined record,
-without stepping it.
+whole histories in blocks (:func:`modal_histories`, for
+:func:`eli_vib.physics.sdof.sdof_response`), the extrema between two samples
+(:func:`extrema_within`: the exact map over part of a step) and the free
+vibration after the record (:func:`after_record`, closed form). The peaks of
+a response spectrum are read by :mod:`eli_vib.physics.foh_blocks`, which
+steps only the blocks of the record that may hold them.
 """
 
 from __future__ import annotations
@@ -237,90 +236,6 @@ def histories(
     return out
 
 
-def row_peaks(
-    acc: FloatArray, f: Filters, between: bool, after: bool, sub: int = 1
-) -> FloatArray:
-    """The three peaks (n_rows, 3) of oscillators stepped at ``f``'s step.
-
-    ``sub > 1`` gives the peaks of the record refined to that many sub-steps
-    per step (:func:`refined`, stepped at ``f``'s step over ``sub``),
-    without stepping it: the rows are stepped at ``f``'s step, and only the
-    steps where a rigorous bound on ``|x|`` reaches the samples' peak
-    (:func:`_bounded_steps`, a few per cent) are sub-stepped, by the exact
-    map (:func:`_substep_peaks`).
-    """
-    eta = modal_histories(acc, f)
-    lam = f.lam
-    powers = [np.ones_like(lam), lam, lam * lam]
-    out = np.empty((lam.size, 3))
-    with np.errstate(over="ignore", invalid="ignore"):
-        peaks, nears = _histories_and_peaks(eta, lam)
-        out[:] = peaks.T
-        if sub > 1 and acc.size > 1:
-            out[:] = _substep_peaks(acc, f, eta, peaks, sub, between)
-        for q in range(3):
-            peak = out[:, q]
-            if between and acc.size > 1 and sub == 1:
-                found = _between_samples(acc, f, eta, q, peak, nears[q])
-                peak = np.maximum(peak, found)
-            if after:
-                peak = np.maximum(peak, _after_record(eta[:, -1], lam, powers[q]))
-            out[:, q] = peak
-    return out
-
-
-SUB_ELEMENTS = 1 << 16
-"""Oscillators x samples of :func:`_histories_and_peaks` at a time: the three
-histories of so many rows stay in a core's cache for their peaks [-]."""
-
-
-def _histories_and_peaks(
-    eta: ComplexArray, lam: ComplexArray
-) -> tuple[FloatArray, list[tuple[np.ndarray, np.ndarray]]]:
-    """:func:`histories` and, for each, :func:`_sample_peaks`, a few rows at a time.
-
-    Returns the peaks of ``X_0, X_1, X_2`` (3, n_rows) and their near
-    samples (rows, sample index, in row then sample order): each row's
-    values are those of the whole-array calls. The histories of a few rows
-    at a time are written into buffers that stay in a core's cache (no
-    temporary arrays) and read back for their peaks; none is kept (the
-    search between samples takes its few values from ``eta``).
-    """
-    rows, n = eta.shape
-    peaks = np.empty((3, rows))
-    parts: list[list[tuple[np.ndarray, np.ndarray]]] = [[], [], []]
-    step = max(1, SUB_ELEMENTS // max(1, n))
-    size = min(step, rows)
-    buffer = np.empty((3, size, n))
-    scratch = np.empty((size, n))
-    words = np.zeros(-(-size * n // 8) * 8, dtype=bool)
-    two_re, two_im = 2.0 * lam.real, 2.0 * lam.imag
-    square = np.abs(lam) ** 2
-    for r0 in range(0, rows, step):
-        r1 = min(rows, r0 + step)
-        m = r1 - r0
-        u, v, a = buffer[:, :m]
-        er, ei, t = eta[r0:r1].real, eta[r0:r1].imag, scratch[:m]
-        # u = 2 Re(eta), u' = 2 Re(lambda eta), u'' + a_g = X_2 (histories)
-        np.multiply(2.0, er, out=u)
-        np.multiply(two_re[r0:r1, None], er, out=v)
-        np.multiply(two_im[r0:r1, None], ei, out=t)
-        v -= t
-        np.multiply(two_re[r0:r1, None], v, out=a)
-        np.multiply(square[r0:r1, None], u, out=t)
-        a -= t
-        for q, x in enumerate((u, v, a)):
-            peaks[q, r0:r1], (r, k) = _sample_peaks(
-                x, CANDIDATE_FLOOR, scratch[:m], words[: -(-m * n // 8) * 8]
-            )
-            parts[q].append((r + r0, k))
-    nears = [
-        (np.concatenate([r for r, _ in p]), np.concatenate([k for _, k in p]))
-        for p in parts
-    ]
-    return peaks, nears
-
-
 def refined(acc: FloatArray, m: int) -> FloatArray:
     """The piecewise-linear record at ``m`` sub-steps per step (same input)."""
     if m == 1:
@@ -328,169 +243,6 @@ def refined(acc: FloatArray, m: int) -> FloatArray:
     s = np.arange(m) / m
     fine = (acc[:-1, None] + np.diff(acc)[:, None] * s).ravel()
     return np.append(fine, acc[-1])
-
-
-BOUND_MARGIN = 1e-9
-"""Relative slack of the bound that skips a step's sub-steps (round-off) [-]."""
-
-DENSE = 0.5
-"""Rows whose bound lets more than this share of their sub-samples through
-are stepped at their sub-steps whole instead (cheaper then) [-]."""
-
-
-def _substep_peaks(
-    acc: FloatArray,
-    f: Filters,
-    eta: ComplexArray,
-    peaks: FloatArray,
-    m: int,
-    between: bool,
-) -> FloatArray:
-    """Peaks (n_rows, 3) of the record refined to ``m`` sub-steps, and between them.
-
-    The values of :func:`row_peaks` of :func:`refined` (the same
-    sub-samples, the same search between them), evaluated only in the steps
-    that can hold a value above ``peaks`` (the peaks at the record's
-    samples, (3, n_rows)), :func:`_bounded_steps`: a step below its bound
-    for every ``q`` holds no sub-sample and no extremum above them, so
-    skipping it changes no peak. In the other steps, the sub-samples are the
-    exact map (:func:`_state_within`) from ``eta_k``.
-    """
-    lam = f.lam
-    fs = filters(np.abs(lam), -lam.real / np.abs(lam), float(f.h[0]) / m)
-    rows, k = _bounded_steps(acc, f, eta, peaks * (1.0 - BOUND_MARGIN))
-    if rows.size * (m - 1) > DENSE * m * eta.size:
-        return row_peaks(refined(acc, m), fs, between, False)
-    out = peaks.T.copy()
-    if rows.size == 0:
-        return out
-    # layout (sub-sample, chosen step): the reductions over a step's
-    # sub-samples run across the steps (a few long loops, not many short)
-    s = (np.arange(m + 1) / m)[:, None]  # sub-samples j / m of each step
-    psi0, psi1 = foh_weights(s[1:-1] * f.z)
-    bh = s[1:-1] * (f.beta * f.h)
-    a0, a1 = acc[k], acc[k + 1]
-    states = np.empty((m + 1, rows.size), dtype=complex)
-    states[0], states[m] = eta[rows, k], eta[rows, k + 1]
-    states[1:m] = (
-        np.exp(s[1:-1] * f.z)[:, rows] * states[0]
-        + (bh * (psi0 + psi1 * (1.0 - s[1:-1])))[:, rows] * a0
-        + (bh * psi1 * s[1:-1])[:, rows] * a1
-    )
-    a_s = a0 + s * (a1 - a0)  # the input at the sub-samples
-    lr = lam[rows]
-    xq = [2.0 * states.real, 2.0 * (lr * states).real]
-    xq.append(2.0 * lr.real * xq[1] - np.abs(lr) ** 2 * xq[0])
-    xq.append(2.0 * lr.real * xq[2] - np.abs(lr) ** 2 * xq[1])
-    first = np.flatnonzero(np.diff(rows, prepend=-1))  # rows are sorted
-    for q in range(3):
-        top = np.maximum.reduceat(np.abs(xq[q]).max(axis=0), first)
-        out[rows[first], q] = np.maximum(out[rows[first], q], top)
-        if between:
-            found = _between_substeps(fs, rows, states, a_s, xq, q, out[:, q])
-            out[:, q] = np.maximum(out[:, q], found)
-    return out
-
-
-def _bounded_steps(
-    acc: FloatArray, f: Filters, eta: ComplexArray, floor: FloatArray
-) -> tuple[np.ndarray, np.ndarray]:
-    """The steps ``(rows, k)`` where some ``|x_q|`` may reach ``floor`` (3, n_rows).
-
-    A rigorous bound on ``|x_q| = |2 Re(lambda^q eta)|`` over a step: ``x_q``
-    is smooth within it (the input is a line there), so it is its cubic
-    Hermite interpolant from both ends' values and slopes ``x'_q = X_{q+1}
-    + 2 Re(lambda^q beta) a`` within ``h^4 max |x_q''''| / 384``; the
-    interpolant lies within the hull of its Bezier points ``x_k, x_k + h
-    x'_k / 3, x_{k+1} - h x'_{k+1} / 3, x_{k+1}``, so below the larger of
-    ``|x| + h |x'| / 3`` at the two ends. And ``x_q'''' = 2 Re(lambda^q
-    eta'''')`` with ``eta'''' = lambda^4 eta + lambda^3 beta a + lambda^2
-    beta a'``, where ``|eta| <= max |eta_k| + |beta| h max |a|`` within a
-    step (``|e^{lambda tau}| <= 1``), and ``max |eta_k|`` is bounded by the
-    samples' peaks of ``X_0 = 2 Re(eta)`` and ``X_1 = 2 Re(lambda eta)``.
-    A step is chosen where either end's bound reaches ``floor``. Run a few
-    rows at a time, in cache.
-    """
-    lam, h = f.lam, f.h
-    w, b = np.abs(lam), np.abs(f.beta)
-    amax, jump = float(np.max(np.abs(acc))), float(np.max(np.abs(np.diff(acc))))
-    # |Re eta| <= P_0 / 2, |Im eta| <= (|Re lambda| P_0 + P_1) / (2 Im lambda)
-    p0, p1 = floor[0] / (1.0 - BOUND_MARGIN), floor[1] / (1.0 - BOUND_MARGIN)
-    top = np.hypot(p0, (np.abs(lam.real) * p0 + p1) / lam.imag) / 2.0 + b * h * amax
-    error = (w**4 * top + w**3 * b * amax + w**2 * b * jump / h) * (2 * h**4 / 384)
-    gains = 2.0 * (np.array([np.ones_like(lam), lam, lam * lam]) * f.beta).real
-    two_re, two_im, square = 2.0 * lam.real, 2.0 * lam.imag, w * w
-    rows, n = eta.shape
-    step = max(1, SUB_ELEMENTS // max(1, n))
-    work = np.empty((6, min(step, rows), n))
-    found: list[tuple[np.ndarray, np.ndarray]] = []
-    for r0 in range(0, rows, step):
-        r1 = min(rows, r0 + step)
-        x0, x1, x2, t, bound = work[:5, : r1 - r0]
-        could = work[5, : r1 - r0] > 0.0  # all False (any array of the shape)
-        could[:] = False
-        er, ei = eta[r0:r1].real, eta[r0:r1].imag
-        c1, c2 = two_re[r0:r1, None], square[r0:r1, None]
-        np.multiply(2.0, er, out=x0)
-        np.multiply(c1, er, out=x1)
-        np.multiply(two_im[r0:r1, None], ei, out=t)
-        x1 -= t
-        np.multiply(c1, x1, out=x2)
-        np.multiply(c2, x0, out=t)
-        x2 -= t
-        third = h[r0:r1, None] / 3.0
-        for q in range(3):
-            if q == 0:
-                np.abs(x1, out=t)
-            else:  # x_1' = X_2 - a; x_2' = X_3 + g a, X_3 = 2 Re(lam) X_2 - |lam|^2 X_1
-                np.multiply(gains[q, r0:r1, None], acc, out=t)
-                if q == 1:
-                    t += x2
-                else:
-                    t += c1 * x2
-                    t -= c2 * x1
-                np.abs(t, out=t)
-            t *= third
-            np.abs((x0, x1, x2)[q], out=bound)
-            bound += t
-            limit = floor[q, r0:r1] - w[r0:r1] ** q * error[r0:r1]
-            could |= bound >= limit[:, None]
-        r, k = np.nonzero(could[:, :-1] | could[:, 1:])
-        found.append((r + r0, k))
-    return np.concatenate([r for r, _ in found]), np.concatenate([k for _, k in found])
-
-
-def _between_substeps(
-    fs: Filters,
-    rows: np.ndarray,
-    states: ComplexArray,
-    a_s: FloatArray,
-    xq: list[FloatArray],
-    q: int,
-    at_samples: FloatArray,
-) -> FloatArray:
-    """:func:`_between_samples` on the sub-steps of chosen steps.
-
-    ``states`` (m + 1, n_chosen): ``eta`` at the sub-samples of each chosen
-    step (of row ``rows``), ``a_s`` the input there, ``xq`` ``X_0 .. X_3``
-    there; ``fs`` the rows' filters at the sub-step. The same search as
-    :func:`_between_samples`: sub-steps next to a sub-sample above
-    :data:`CANDIDATE_FLOOR` of the peak, where ``x'`` changes sign, whose
-    Hermite estimate is within :data:`CANDIDATE_MARGIN` of the peak.
-    """
-    out = np.zeros(len(fs.lam))
-    x = xq[q]
-    near = np.abs(x) >= CANDIDATE_FLOOR * at_samples[rows]
-    gain = 2.0 * ((fs.lam**q) * fs.beta).real
-    slope = xq[q + 1] + gain[rows] * a_s
-    cross = np.signbit(slope[:-1]) != np.signbit(slope[1:])
-    j, i = np.nonzero(cross & (near[:-1] | near[1:]))
-    if i.size == 0:
-        return out
-    r = rows[i]
-    step = (states[j, i], a_s[j, i], a_s[j + 1, i])
-    ends = (x[j, i], x[j + 1, i], slope[j, i], slope[j + 1, i])
-    return _extrema_within(fs, r, step, ends, fs.lam[r] ** q, gain, at_samples, out)
 
 
 def _sample_peaks(
@@ -541,68 +293,7 @@ def _state_within(
     return eta, a_s
 
 
-def _between_samples(
-    acc: FloatArray,
-    f: Filters,
-    eta: ComplexArray,
-    q: int,
-    at_samples: FloatArray,
-    near: tuple[np.ndarray, np.ndarray],
-) -> FloatArray:
-    """Largest ``|x|`` at the extrema of ``x = 2 Re(lambda^q eta)`` between samples.
-
-    ``x`` and ``X_{q+1} = 2 Re(lambda^{q+1} eta)`` are read from ``eta``
-    at the few samples needed (``X_0, X_1, X_2`` are ``u, u', u'' + a_g``).
-    The derivative
-    ``x' = X_{q+1} + 2 Re(lambda^q beta) a_g`` is known at the samples;
-    where it changes sign within a step next to a sample above
-    :data:`CANDIDATE_FLOOR` of the samples' peak, ``x`` has an extremum
-    there. Its place is found by the secant of ``x'`` and refined by a
-    Newton step, and ``x`` is evaluated by the exact map
-    (:func:`_state_within`), so each value is the exact response at some
-    instant: never above the true peak, and below it by about
-    ``x'(s)^2 / (2 |x''|)`` after the Newton step (second order in the
-    remaining error of the place: below 1e-5 of the peak at
-    10 steps per period (``sdof.STEPS_PER_PERIOD``)). Only extrema that a cubic
-    Hermite estimate puts within :data:`CANDIDATE_MARGIN` of the samples'
-    peak are evaluated.
-    """
-    out = np.zeros(len(f.lam))
-    n = eta.shape[1]
-    rows, k = near
-    # the steps on both sides of each such sample, each step once: the step
-    # before a sample is the step after the sample before it, when that one
-    # is near too (``near`` is in row, then sample order)
-    opens = np.ones(rows.size, dtype=bool)  # the first near sample of a run
-    opens[1:] = (rows[1:] != rows[:-1]) | (k[1:] != k[:-1] + 1)
-    rows = np.concatenate([rows[opens], rows])
-    k = np.concatenate([k[opens] - 1, k])
-    inside = (k >= 0) & (k < n - 1)
-    rows, k = rows[inside], k[inside]
-    lam = f.lam
-    c = lam**q
-    gain = 2.0 * (c * f.beta).real  # 0 for u (beta is imaginary)
-    cr, cn = c[rows], (c * lam)[rows]
-    flat = np.ravel(eta)  # one index per value, not two (eta is contiguous)
-    at = rows * n + k
-    e0, e1 = flat[at], flat[at + 1]
-
-    def slope_at(e: ComplexArray, j: np.ndarray) -> FloatArray:
-        return np.asarray(2.0 * (cn * e).real + gain[rows] * acc[j])
-
-    dd0, dd1 = slope_at(e0, k), slope_at(e1, k + 1)
-    cross = np.signbit(dd0) != np.signbit(dd1)
-    rows, k, dd0, dd1 = rows[cross], k[cross], dd0[cross], dd1[cross]
-    if rows.size == 0:
-        return out
-    cr, e0, e1 = cr[cross], e0[cross], e1[cross]
-    ends = (2.0 * (cr * e0).real, 2.0 * (cr * e1).real, dd0, dd1)
-    return _extrema_within(
-        f, rows, (e0, acc[k], acc[k + 1]), ends, cr, gain, at_samples, out
-    )
-
-
-def _extrema_within(
+def extrema_within(
     f: Filters,
     rows: np.ndarray,
     step: tuple[ComplexArray, FloatArray, FloatArray],
@@ -616,12 +307,18 @@ def _extrema_within(
 
     Each step (of row ``rows``) starts in state ``eta_k`` with input ``a_k``
     and ends at ``a_{k+1}`` (``step``); ``x`` and ``x'`` at its two ends
-    (``ends``: ``x_0, x_1, x'_0, x'_1``) change sign in ``x'``. The place is
-    the secant root of ``x'``; a cubic Hermite estimate of ``x`` there skips
-    extrema below :data:`CANDIDATE_MARGIN` of the samples' peak; the others
-    take two Newton steps on ``x' = 0`` (the step's secant of ``x'`` for
-    ``x''``), ``x`` evaluated by the exact map at each (``cr`` =
-    ``lambda^q`` of the rows, ``gain`` per filter row).
+    (``ends``: ``x_0, x_1, x'_0, x'_1``) change sign in ``x'``, so ``x`` has
+    an extremum inside. The place is the secant root of ``x'``; a cubic
+    Hermite estimate of ``x`` there skips extrema below
+    :data:`CANDIDATE_MARGIN` of the samples' peak (``at_samples``); the
+    others take two Newton steps on ``x' = 0`` (the step's secant of ``x'``
+    for ``x''``), ``x`` evaluated by the exact map at each
+    (:func:`_state_within`; ``cr`` = ``lambda^q`` of the rows, ``gain``
+    ``2 Re(lambda^q beta)`` per filter row). So each value is the exact
+    response at some instant: never above the true peak, and below it by
+    about ``x'(s)^2 / (2 |x''|)`` after the Newton steps (second order in
+    the remaining error of the place: below 1e-5 of the peak at 10 steps
+    per period, ``sdof.STEPS_PER_PERIOD``).
     """
     e0, a0, a1 = step
     x0, x1, dd0, dd1 = ends
@@ -658,7 +355,7 @@ def _unit(s: FloatArray) -> FloatArray:
     return np.fmin(np.fmax(s, 0.0), 1.0)
 
 
-def _after_record(
+def after_record(
     eta_end: ComplexArray, lam: ComplexArray, c: ComplexArray
 ) -> FloatArray:
     """Exact largest ``|x|`` of the free vibration after the record's end.

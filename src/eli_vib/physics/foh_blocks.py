@@ -10,7 +10,7 @@ bound on ``|x_q|`` (``u, u', u'' + a_g``) over the whole block, between
 samples too (:func:`reaching_blocks`), tells which blocks may hold a peak: only
 those are stepped, at the oscillator's (sub-)step, from their start state,
 and read at their (sub-)samples, between them (the search of
-:func:`eli_vib.physics.foh._extrema_within`) and, after the record, in
+:func:`eli_vib.physics.foh.extrema_within`) and, after the record, in
 closed form. A block skipped is one whose every value lies below a value
 read elsewhere, so the peaks are those of stepping the whole record.
 """
@@ -26,8 +26,8 @@ from eli_vib.physics.arrays import ComplexArray
 from eli_vib.physics.foh import (
     CANDIDATE_FLOOR,
     Filters,
-    _after_record,
-    _extrema_within,
+    after_record,
+    extrema_within,
     filters,
 )
 from eli_vib.physics.recursion import scan_rows
@@ -128,7 +128,7 @@ def block_peaks(
     if after:
         lam = fine.lam
         for q, c in enumerate((np.ones_like(lam), lam, lam * lam)):
-            out[:, q] = np.maximum(out[:, q], _after_record(states[-1], lam, c))
+            out[:, q] = np.maximum(out[:, q], after_record(states[-1], lam, c))
     return out
 
 
@@ -340,11 +340,13 @@ class _Run:
         return out
 
     def between(self, b: np.ndarray, r: np.ndarray, peaks: FloatArray) -> FloatArray:
-        """The largest ``|x_q|`` at extrema between the blocks' (sub-)samples (3, n_rows).
+        """Largest ``|x_q|`` at extrema between the blocks' (sub-)samples (3, n_rows).
 
-        The search of :func:`eli_vib.physics.foh._between_samples`: the steps
-        next to a sample above :data:`CANDIDATE_FLOOR` of the peak where
-        ``x'`` changes sign, evaluated by :func:`_extrema_within`.
+        ``x_q`` and ``x_q' = X_{q+1} + 2 Re(lambda^q beta) a`` at the
+        (sub-)samples; where ``x_q'`` changes sign within a step next to a
+        sample above :data:`eli_vib.physics.foh.CANDIDATE_FLOOR` of the
+        samples' peak (``peaks``, (3, n_rows)), ``x_q`` has an extremum
+        there, evaluated by :func:`eli_vib.physics.foh.extrema_within`.
         """
         f = self.f
         lam = f.lam
@@ -369,7 +371,7 @@ class _Run:
                     continue
                 step = (eta[j, i], a[j, i], a[j + 1, i])
                 ends = (x[j, i], x[j + 1, i], slope[j, i], slope[j + 1, i])
-                _extrema_within(
+                extrema_within(
                     f, rp[i], step, ends, lp[i] ** q, gains[q], peaks[q], found[q]
                 )
         return found

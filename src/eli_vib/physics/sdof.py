@@ -27,7 +27,10 @@ and over a step ``h`` with ``z = lambda h`` the exact first-order-hold map is
 (``psi_1 = int_0^1 e^{z(1-s)} s ds``, ``psi_0 = int_0^1 e^{z(1-s)} (1-s) ds``).
 Eq. (3) is a first-order linear recursion of the samples, run on blocks of
 oscillators at once by :func:`eli_vib.physics.recursion.scan_rows` (numpy,
-no Python loop over time steps, no scipy). The oscillator starts at rest at
+no Python loop over time steps, no scipy). For the peaks, the map over a
+block of samples is applied to all blocks at once, and only the blocks whose
+rigorous bound can reach a peak are stepped
+(:mod:`eli_vib.physics.foh_blocks`). The oscillator starts at rest at
 the first sample; after the last sample the ground acceleration returns to
 zero over one more step and stays there (a record padded with zeros, as
 ``simulate`` treats a record shorter than its run).
@@ -43,16 +46,16 @@ read in three places:
   ``T = STEPS_PER_PERIOD dt / MAX_SUBSTEPS`` (below, the oscillator follows
   the ground: PSA -> PGA);
 * between them, where the derivative changes sign: the extremum's place by
-  a secant and a Newton step, its value by the exact map over the part of
-  the step (``_between_samples``), so a peak between two samples is no
-  longer up to ``1 - cos(pi / N)`` low at N steps per period (5 % at 10, and
-  more at long periods, where the ground's own acceleration bends the
-  response between samples), but within about 1e-5;
+  a secant and Newton steps, its value by the exact map over the part of
+  the step (:func:`eli_vib.physics.foh.extrema_within`), so a peak between
+  two samples is no longer up to ``1 - cos(pi / N)`` low at N steps per
+  period (5 % at 10, and more at long periods, where the ground's own
+  acceleration bends the response between samples), but within about 1e-5;
 * after the record, in closed form: ``x = 2 Re(c eta_N e^{lambda t})``
   decays monotonically between extrema that shrink by
   ``e^{-zeta omega pi / omega_d}`` each, so its largest value is at the
-  end or at the first extremum (``_after_record``): a soft oscillator whose
-  peak comes after the record is not cut short.
+  end or at the first extremum (:func:`eli_vib.physics.foh.after_record`):
+  a soft oscillator whose peak comes after the record is not cut short.
 
 References
 ----------
@@ -75,7 +78,7 @@ import numpy.typing as npt
 from eli_vib import STANDARD_GRAVITY
 from eli_vib.physics.foh import filters, histories, modal_histories, refined
 from eli_vib.physics.foh import foh_weights as foh_weights  # re-exported
-from eli_vib.physics.foh_blocks import BLOCK_STEPS, block_peaks
+from eli_vib.physics.foh_blocks import block_peaks, block_steps
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -88,7 +91,8 @@ MAX_SUBSTEPS = 16
 
 
 CHUNK_ELEMENTS = 1 << 19
-"""Oscillators x samples run at once (about 40 MB of temporaries) [-]."""
+"""Oscillators x samples run at once by :func:`sdof_response` (about 40 MB of
+temporaries), oscillators x blocks by :func:`peaks_of_pairs` [-]."""
 
 MAX_HISTORY_BYTES = 2 * 1024**3
 """Largest set of response histories :func:`sdof_response` builds [bytes]."""
@@ -456,10 +460,10 @@ def peaks_of_pairs(
         # blocks that may hold a peak (foh_blocks.block_peaks); rows at a
         # time so that their block states stay small
         # (sorted(set(...)), not np.unique: numpy 2.4's unique imports numpy.ma)
-        blocks = max(1, -(-(acc.size - 1) // BLOCK_STEPS))
-        step = max(1, CHUNK_ELEMENTS // blocks)
         for m in sorted(set(m_all[~rigid].tolist())):
             group = np.flatnonzero((m_all == m) & ~rigid)
+            blocks = max(1, -(-(acc.size - 1) // block_steps(int(m))))
+            step = max(1, CHUNK_ELEMENTS // blocks)
             for c0 in range(0, group.size, step):
                 rows = group[c0 : c0 + step]
                 peaks[rows] = block_peaks(
