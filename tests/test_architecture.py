@@ -226,12 +226,13 @@ def test_no_import_cycles():
 
 # --- sizes -------------------------------------------------------------------
 
-CLI_LINES = 660
+CLI_LINES = 680
 """Most lines of the whole CLI (every module of eli_vib/cli together): issue 15
 set 600 for its eight analysis commands; issues 17 and 18 added ``report``,
 ``random`` and the pictures' flags (about 55 lines a command, each body a few
 lines: the orchestration stays in the API, which the 40-line limit below
-keeps)."""
+keeps); the group that builds a command when first named (start-up, 15
+lines) took the rest."""
 CLI_FUNCTION_LINES = 40
 """Most lines of one CLI function, from ``def`` to its end."""
 MODULE_LINES = 800

@@ -7,6 +7,7 @@ import json
 import re
 from pathlib import Path
 
+import click
 import numpy as np
 import pytest
 
@@ -49,14 +50,18 @@ def test_documented_output_is_current(page, command, recorded):
     assert update_readme.run(command) == recorded, page
 
 
-@pytest.mark.parametrize("name", sorted(cli.commands))  # type: ignore[attr-defined]
+COMMANDS = cli.list_commands(click.Context(cli))  # type: ignore[attr-defined]
+"""Every command, those built on first use included (``Commands``)."""
+
+
+@pytest.mark.parametrize("name", COMMANDS)
 def test_every_command_has_help_and_is_in_readme(name):
-    command = cli.commands[name]  # type: ignore[attr-defined]
+    command = cli.get_command(click.Context(cli), name)  # type: ignore[attr-defined]
     assert command.help and len(command.help) > 20
     assert f"eli-vib {name}" in README
 
 
-@pytest.mark.parametrize("name", sorted(cli.commands))  # type: ignore[attr-defined]
+@pytest.mark.parametrize("name", COMMANDS)
 def test_every_command_has_a_docs_page(name):
     page = "docs/" + COMMAND_PAGES.get(name, f"{name}.md")
     assert page in PAGES, f"no {page}"
@@ -67,7 +72,7 @@ def test_every_command_has_a_docs_page(name):
 
 def test_every_main_command_has_a_real_example_in_the_readme():
     shown = {c.split()[1] for c in (c for c, _ in update_readme.blocks(README))}
-    main = set(cli.commands) - set(COMMAND_PAGES)  # type: ignore[attr-defined]
+    main = set(COMMANDS) - set(COMMAND_PAGES)
     assert main - shown == set()
 
 

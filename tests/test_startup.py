@@ -123,6 +123,23 @@ def test_a_record_spectrum_loads_no_platform_model_and_no_code_spectra(env):
         assert not loaded(mods, name), name
 
 
+def test_a_run_builds_only_its_own_command():
+    # the commands' click options are built when a command is first named
+    probe = (
+        "import io, contextlib, json\n"
+        "from eli_vib.cli import cli, main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    main(['example'])\n"
+        "print(json.dumps([sorted(cli.commands), sorted(cli.unbuilt)]))\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", probe], capture_output=True, text=True, check=True
+    ).stdout
+    built, unbuilt = json.loads(out)
+    assert built == ["example", "schema"]  # plain click commands, always there
+    assert "modal" in unbuilt and "check" in unbuilt and len(unbuilt) == 10
+
+
 def test_check_still_loads_the_limit_models(env):
     limits = ROOT / "configs" / "limits-pass.yaml"
     mods, out = modules_after(["check", str(ELI), "--limits", str(limits)], env)

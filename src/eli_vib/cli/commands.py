@@ -10,7 +10,7 @@ import json
 import sys
 from contextlib import suppress
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import click
 
@@ -218,7 +218,20 @@ REPORT = (
 DEFAULT = "Without PLATFORM, uses ./eli-vib.yaml, else the built-in example."
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+class Commands(click.Group):
+    """A group that builds a command (its options: click objects) when first named."""
+
+    unbuilt: ClassVar[dict[str, Any]] = {}  # the builders of its commands, by name
+
+    def list_commands(self, ctx: click.Context) -> list[str]:  # noqa: D102
+        return sorted({*self.commands, *self.unbuilt})
+
+    def get_command(self, ctx: click.Context, name: str) -> click.Command | None:  # noqa: D102
+        self.unbuilt.pop(name, lambda: None)()
+        return super().get_command(ctx, name)
+
+
+@click.group(cls=Commands, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="eli-vib")
 def cli() -> None:
     """Vibration design checks for a rigid platform on elastic supports.
@@ -231,11 +244,17 @@ def cli() -> None:
 
 
 def command(table: tuple[Any, ...], short: str, default: bool = False) -> Any:
-    """A command of ``cli`` with its table (``default``: its help says DEFAULT)."""
+    """A command of ``cli`` with its table (``default``: its help says DEFAULT).
+
+    Built when first named (:class:`Commands`: a run builds its own command's
+    options only, not the 130 of all ten); the function is returned as is.
+    """
 
     def make(function: Any) -> Any:
         function.__doc__ += f"\n\n    {DEFAULT}\n" * default
-        return cli.command(short_help=short)(o.params(*table)(function))
+        build = cli.command(short_help=short)
+        Commands.unbuilt[function.__name__] = lambda: build(o.params(*table)(function))
+        return function
 
     return make
 
