@@ -33,7 +33,8 @@ The commands (targets of issue 15 in brackets):
   before; no ``--plot``: drawing costs nothing where nothing is drawn);
 - ``simulate`` of the example under El Centro 1940 (PEER ``.AT2``);
 - ``spectrum`` of that record at 200 periods x 3 dampings [<= 1.5x cached
-  ``modal``].
+  ``modal``], and of its first 4,000 samples (the record size issue 15 names;
+  a PEER file written into the run's temporary folder).
 """
 
 from __future__ import annotations
@@ -86,8 +87,29 @@ def tool(python: str) -> list[str]:
     return [str(script)] if script.exists() else [python, "-m", "eli_vib.cli"]
 
 
-def commands(python: str) -> dict[str, tuple[list[str], dict[str, str]]]:
-    """Name -> (argv, extra environment) of every timed process."""
+SHORT_SAMPLES = 4000
+"""Samples of the shorter record (issue 15: "a 4,000-sample record")."""
+
+
+def short_record(folder: Path) -> str:
+    """The first :data:`SHORT_SAMPLES` samples of :data:`RECORD`, a PEER file."""
+    lines = Path(RECORD).read_text().splitlines()
+    values = " ".join(lines[4:]).split()[:SHORT_SAMPLES]
+    dt = lines[3].split("DT=")[1].split()[0].rstrip(",")
+    head = [*lines[:3], f"NPTS= {SHORT_SAMPLES}, DT= {dt} SEC"]
+    rows = [" ".join(values[i : i + 5]) for i in range(0, len(values), 5)]
+    path = folder / "first-4000.AT2"
+    path.write_text("\n".join(head + rows) + "\n")
+    return str(path)
+
+
+def commands(
+    python: str, short: str = RECORD
+) -> dict[str, tuple[list[str], dict[str, str]]]:
+    """Name -> (argv, extra environment) of every timed process.
+
+    ``short``: the 4,000-sample record (:func:`short_record`).
+    """
     t = tool(python)
     return {
         "import numpy": ([python, "-c", "import numpy"], {}),
@@ -101,18 +123,15 @@ def commands(python: str) -> dict[str, tuple[list[str], dict[str, str]]]:
         "check (cached)": ([*t, "check", PLATFORM, "--limits", LIMITS], {}),
         "simulate El Centro": ([*t, "simulate", PLATFORM, "--ground", RECORD], {}),
         "spectrum 200 T x 3 zeta": (
-            [
-                *t,
-                "spectrum",
-                RECORD,
-                "--periods",
-                "0.02:10:200",
-                "--damping",
-                "0.02,0.05,0.1",
-            ],
+            [*t, "spectrum", RECORD, *GRID],
             {},
         ),
+        "spectrum 4,000 samples": ([*t, "spectrum", short, *GRID], {}),
     }
+
+
+GRID = ("--periods", "0.02:10:200", "--damping", "0.02,0.05,0.1")
+"""The spectrum's 200 periods x 3 damping ratios."""
 
 
 FRESH = "ELI_VIB_BENCH_FRESH_CACHE"
@@ -143,6 +162,7 @@ def measure(pythons: list[str], repeats: int) -> list[dict[str, float]]:
     # again, a cost no user pays.
     base = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     with tempfile.TemporaryDirectory(prefix="eli-vib-bench-") as cache:
+        short = short_record(Path(cache))
         runs = []
         for k, python in enumerate(pythons):
             folder = Path(cache) / str(k)  # one cache per installation
@@ -152,7 +172,7 @@ def measure(pythons: list[str], repeats: int) -> list[dict[str, float]]:
             runs.append(
                 {
                     name: (argv, {**env, **extra, **(fresh if FRESH in extra else {})})
-                    for name, (argv, extra) in commands(python).items()
+                    for name, (argv, extra) in commands(python, short).items()
                 }
             )
         for run in runs:  # warm the OS file cache, .pyc files and the cache
