@@ -626,20 +626,20 @@ def test_the_block_bound_holds_between_samples(seed):
                 assert np.all(chosen[must])
 
 
-@pytest.mark.parametrize("per_row", [0, 10**9])
-def test_block_states_are_the_states_at_the_blocks_ends(monkeypatch, per_row):
-    # block by block (many rows) and by the row-wise scan (many blocks): the
-    # states at samples 0, L, 2L, ... and at the last sample
-    monkeypatch.setattr(foh_blocks, "LOOP_BLOCKS_PER_ROW", per_row)
+@pytest.mark.parametrize("n", [2, 5, 18, 1001, None])
+def test_block_states_are_the_states_at_the_blocks_ends(n):
+    # the states at samples 0, L, 2L, ... and at the last sample: records of
+    # one block, of a few (fewer than a group of the two-level scan), and of
+    # many groups and a remainder, heavy damping (a pole ^ L near 0) too
     acc, dt = _record("RSN6_IMPVALL.I_I-ELC180-hor1.AT2")
-    acc = acc[:1001]
+    acc = acc[:n]
     period = np.array([0.005, 0.03, 0.3, 3.0, 0.01])
     f = foh.filters(2 * np.pi / period, np.array([0.0, 0.05, 0.2, 0.02, 0.99]), dt)
     eta = foh.modal_histories(acc, f)
     for length in (4, 7, 16):
         states = foh_blocks.block_states(acc, f, length)
         at = np.append(np.arange(0, acc.size - 1, length), acc.size - 1)
-        # two summations of the same map: round-off (1e-13 of the peak seen)
+        # two summations of the same map: round-off (1e-14 of the peak seen)
         scale = np.abs(eta).max(axis=1)
         assert np.all(np.abs(states - eta[:, at].T) <= 1e-12 * scale)
 

@@ -17,6 +17,7 @@ read elsewhere, so the peaks are those of stepping the whole record.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator
 
 import numpy as np
@@ -30,7 +31,6 @@ from eli_vib.physics.foh import (
     extrema_within,
     filters,
 )
-from eli_vib.physics.recursion import scan_rows
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -42,13 +42,15 @@ few of them), long enough that the blocks' ends are few [-]."""
 MIN_BLOCK_STEPS = 4
 """Fewest record steps per block (:func:`block_steps`) [-]."""
 
-LOOP_BLOCKS_PER_ROW = 8
-"""Block ends are stepped block by block (a numpy operation per block, on
-all rows) up to this many blocks per row, by a row-wise scan beyond [-]."""
 
 SKIP_MARGIN = 1e-9
 """Relative slack of the bound that skips a block (round-off of the block
 states and of the bound itself, about 1e-14) [-]."""
+
+LINE_RADIANS = 4.0
+"""Rows whose block spans less than this phase (``omega L h``) are bounded
+by the envelope and by the lines from the block's ends too; faster rows
+only by ``xi`` (the other two do not choose fewer blocks there) [-]."""
 
 BOUND_ELEMENTS = 1 << 14
 """Blocks x rows whose bounds are computed at a time (in cache) [-]."""
@@ -90,6 +92,9 @@ def block_peaks(
     out = np.zeros((rows, 3))
     if rows == 0 or n < 2:  # no step: at rest throughout
         return out
+    # the longest periods first: the slow rows of reaching_blocks lead
+    by_omega = np.argsort(omega, kind="stable")
+    omega, zeta = omega[by_omega], zeta[by_omega]
     coarse = filters(omega, zeta, dt)
     fine = coarse if m == 1 else filters(omega, zeta, dt / m)
     length = block_steps(m)
@@ -129,7 +134,9 @@ def block_peaks(
         lam = fine.lam
         for q, c in enumerate((np.ones_like(lam), lam, lam * lam)):
             out[:, q] = np.maximum(out[:, q], after_record(states[-1], lam, c))
-    return out
+    result = np.empty_like(out)
+    result[by_omega] = out
+    return result
 
 
 def block_steps(m: int) -> int:
@@ -149,10 +156,9 @@ def block_states(acc: FloatArray, f: Filters, length: int) -> ComplexArray:
     block of ``K`` steps, with ``c_i = mu^{K-1-i} b_prev`` (``i < K``) ``+
     mu^{K-i} b_next`` (``i > 0``): the sums of all full blocks are one real
     matrix product of the record's windows and the weights, and the block
-    ends a first-order recursion with the pole ``mu^L``, stepped block by
-    block for all rows at once, or (many blocks of few rows) by
-    :func:`eli_vib.physics.recursion.scan_rows`; a last, shorter block is
-    added by its own weights.
+    ends a first-order recursion with the pole ``mu^L``
+    (:func:`_scan_blocks`); a last, shorter block is added by its own
+    weights.
     """
     rows, steps = f.lam.size, acc.size - 1
     full, rest = divmod(steps, length)
@@ -165,19 +171,46 @@ def block_states(acc: FloatArray, f: Filters, length: int) -> ComplexArray:
         weights = _block_weights(f, log_mu, length)
         both = windows[:full] @ np.concatenate([weights.real, weights.imag]).T
         sums = both[:, :rows] + 1j * both[:, rows:]  # (full, rows)
-        pole = np.exp(length * log_mu)
-        if full <= LOOP_BLOCKS_PER_ROW * rows:
-            t = np.empty(rows, dtype=complex)
-            for k in range(full):
-                np.multiply(pole, states[k], out=t)
-                np.add(t, sums[k], out=states[k + 1])
-        else:
-            states[1 : full + 1] = scan_rows(pole, np.ascontiguousarray(sums.T)).T
+        _scan_blocks(length * log_mu, sums, states[: full + 1])
     if rest:
         weights = _block_weights(f, log_mu, rest)
         tail = acc[full * length :]
         states[-1] = np.exp(rest * log_mu) * states[full] + weights @ tail
     return states
+
+
+def _scan_blocks(log_pole: ComplexArray, sums: ComplexArray, states: ComplexArray) -> None:
+    """``states[k + 1] = e^{log_pole} states[k] + sums[k]``, ``states[0]`` given.
+
+    In two levels, so that a record of ``K`` blocks takes about ``2 sqrt(K)``
+    numpy operations, not ``K``: the sums of ``g`` blocks at a time
+    (``sum_j pole^{g-1-j} sums_j``) give the states every ``g`` blocks by a
+    short recursion with ``pole^g``, and the blocks between them follow by
+    ``g`` steps run over all groups at once. No negative power of the pole
+    is formed (nothing overflows).
+    """
+    full = sums.shape[0]
+    g = max(1, math.isqrt(full))
+    groups = full // g
+    pole = np.exp(log_pole)
+    grouped = sums[: groups * g].reshape(groups, g, -1)
+    power = np.exp(log_pole * np.arange(g - 1, -1, -1)[:, None])  # pole^(g-1-j)
+    totals = np.sum(grouped * power, axis=1)
+    pole_g = np.exp(g * log_pole)
+    starts = np.empty((groups + 1, log_pole.size), dtype=complex)
+    starts[0] = states[0]
+    for k in range(groups):
+        np.multiply(pole_g, starts[k], out=starts[k + 1])
+        starts[k + 1] += totals[k]
+    inner = states[1 : groups * g + 1].reshape(groups, g, -1)
+    before = starts[:-1]
+    for j in range(g):
+        np.multiply(pole, before, out=inner[:, j])
+        inner[:, j] += grouped[:, j]
+        before = inner[:, j]
+    for k in range(groups * g, full):  # fewer than g blocks left
+        np.multiply(pole, states[k], out=states[k + 1])
+        states[k + 1] += sums[k]
 
 
 def _block_weights(f: Filters, log_mu: ComplexArray, k: int) -> ComplexArray:
@@ -225,10 +258,10 @@ def reaching_blocks(
     starts = np.arange(0, n - 1, length)
     size = np.abs(acc)
     h = float(f.h[0])
-    area = np.add.reduceat(0.5 * h * (size[:-1] + size[1:]), starts)
-    top = np.maximum.reduceat(np.maximum(size[:-1], size[1:]), starts)
-    variation = np.add.reduceat(np.abs(np.diff(acc)), starts)
-    span = np.diff(np.append(starts, n - 1)) * h
+    top = np.maximum.reduceat(np.maximum(size[:-1], size[1:]), starts)[:, None]
+    variation = np.add.reduceat(np.abs(np.diff(acc)), starts)[:, None]
+    area = np.add.reduceat(0.5 * h * (size[:-1] + size[1:]), starts)[:, None]
+    span = (np.diff(np.append(starts, n - 1)) * h)[:, None]
     lam, beta = f.lam, f.beta
     w, ratio = np.abs(lam), beta / lam
     r_abs, b_abs = np.abs(ratio), np.abs(beta)
@@ -236,25 +269,31 @@ def reaching_blocks(
     scale = [2.0 * w**q for q in range(3)]
     gain = [np.abs(2.0 * (lam**q * beta).real) for q in range(3)]
     lag = [np.abs(2.0 * (lam ** (q - 1) * beta).real) for q in range(3)]
+    # the rows (a leading run of them) slow enough for the other two bounds
+    k = int(np.argmin(np.append(w * length * h < LINE_RADIANS, False)))
     chosen = np.zeros((starts.size, rows), dtype=bool)
     size_c = max(1, BOUND_ELEMENTS // rows)
     for c0 in range(0, starts.size, size_c):
-        c1 = min(starts.size, c0 + size_c)
-        part = slice(c0, c1)
-        col = (slice(c0, c1), None)
+        part = slice(c0, min(starts.size, c0 + size_c))
+        next_ = slice(c0 + 1, part.stop + 1)
         xi = np.abs(states[part] + ratio * acc[starts[part], None].astype(complex))
-        xi += r_abs * variation[col]  # |xi| over the block
-        envelope = np.abs(states[part])
-        envelope += b_abs * area[col]
-        np.minimum(envelope, xi + r_abs * top[col], out=envelope)  # B
+        xi += r_abs * variation[part]  # |xi| over the block
+        if k:  # B of the slow rows
+            envelope = np.abs(states[part, :k]) + b_abs[:k] * area[part]
+            np.minimum(envelope, xi[:, :k] + r_abs[:k] * top[part], out=envelope)
         hit = chosen[part]
         for q in range(3):
-            line = ends[q, c0:c1] + ends[q, c0 + 1 : c1 + 1]
-            line += span[col] * ((scale[q] * w) * envelope + gain[q] * top[col])
-            line *= 0.5
-            np.minimum(line, scale[q] * envelope, out=line)
-            np.minimum(line, scale[q] * xi + lag[q] * top[col], out=line)
-            hit |= line >= floor[q]
+            bound = scale[q] * xi
+            bound += lag[q] * top[part]
+            reach = bound >= floor[q]
+            if k:
+                line = ends[q, part, :k] + ends[q, next_, :k]
+                slope = (scale[q][:k] * w[:k]) * envelope + gain[q][:k] * top[part]
+                line += span[part] * slope
+                line *= 0.5
+                np.minimum(line, scale[q][:k] * envelope, out=line)
+                reach[:, :k] &= line >= floor[q, :k]
+            hit |= reach
     return chosen
 
 
