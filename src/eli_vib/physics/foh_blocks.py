@@ -179,7 +179,9 @@ def block_states(acc: FloatArray, f: Filters, length: int) -> ComplexArray:
     return states
 
 
-def _scan_blocks(log_pole: ComplexArray, sums: ComplexArray, states: ComplexArray) -> None:
+def _scan_blocks(
+    log_pole: ComplexArray, sums: ComplexArray, states: ComplexArray
+) -> None:
     """``states[k + 1] = e^{log_pole} states[k] + sums[k]``, ``states[0]`` given.
 
     In two levels, so that a record of ``K`` blocks takes about ``2 sqrt(K)``
