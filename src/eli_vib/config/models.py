@@ -38,6 +38,7 @@ from eli_vib.config.models_base import BASE_DIRECTIONS as BASE_DIRECTIONS
 from eli_vib.config.models_base import FORCE_DIRECTIONS as FORCE_DIRECTIONS
 from eli_vib.config.models_base import MAX_DAMPING_RATIO as MAX_DAMPING_RATIO
 from eli_vib.config.models_base import MAX_LOSS_FACTOR as MAX_LOSS_FACTOR
+from eli_vib.config.models_base import OWN_VALIDATOR as OWN_VALIDATOR
 from eli_vib.config.models_base import UNION_TAGS as UNION_TAGS
 from eli_vib.config.models_base import AirSpring as AirSpring
 from eli_vib.config.models_base import Amplitude as Amplitude
@@ -359,17 +360,17 @@ class PlatformCore(Strict):
     list of supports."""
     points: dict[Annotated[str, Field(min_length=1)], Point] = {}  # noqa: RUF012
     """Named points on the body, relative to the centre of mass [m]."""
-    damping: ModalDamping | None = None
+    damping: Annotated[ModalDamping, OWN_VALIDATOR] | None = None
     """Damping besides the support dampers: a modal ratio or a loss factor."""
-    excitations: list[Excitation] = []  # noqa: RUF012
+    excitations: list[Annotated[Excitation, OWN_VALIDATOR]] = []  # noqa: RUF012
     """Loads and floor motions that ``eli-vib sweep`` applies together when no
     excitation is given on the command line."""
-    simulate: SimulateSection | None = None
+    simulate: Annotated[SimulateSection, OWN_VALIDATOR] | None = None
     """Defaults of ``eli-vib simulate`` (records, pulse, initial state)."""
-    seismic: SeismicSection | None = None
+    seismic: Annotated[SeismicSection, OWN_VALIDATOR] | None = None
     """The design spectrum and rules of ``eli-vib seismic`` (and of
     ``limits.seismic``)."""
-    random: RandomSection | None = None
+    random: Annotated[RandomSection, OWN_VALIDATOR] | None = None
     """PSD inputs and duration of ``eli-vib random``."""
     gravity_stiffness: bool = True
     """Include the load (geometric) stiffness of the weight carried by the

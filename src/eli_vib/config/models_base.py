@@ -15,9 +15,11 @@ from pydantic import (
     ConfigDict,
     Discriminator,
     Field,
+    GetCoreSchemaHandler,
     Tag,
     model_validator,
 )
+from pydantic_core import CoreSchema, core_schema
 
 from eli_vib.config.bounds import (
     MAX_AMPLITUDE,
@@ -99,6 +101,60 @@ class Strict(BaseModel):
         # models it validates (``modal`` never builds the limits).
         defer_build=True,
     )
+
+    @classmethod
+    def __pydantic_init_subclass__(cls, **kwargs: Any) -> None:
+        super().__pydantic_init_subclass__(**kwargs)
+        MODELS.append(cls)
+
+
+class _OwnValidator:
+    """Annotation: a model field validated by the model's own validator, built on first use.
+
+    ``Annotated[Inertia, OWN_VALIDATOR]`` validates like ``Inertia``: the same
+    errors (pydantic prefixes the nested errors with the field's path), the
+    same value. But the enclosing model's validator does not contain the
+    nested model's: that is built only when a file gives the field. A platform
+    file uses few of the models (one kind of supports, few of the optional
+    sections), so its first validation builds only those.
+
+    The JSON Schema needs every model's whole schema: :func:`whole_schemas`
+    rebuilds the models with their nested models' schemas inlined, exactly as
+    they are without the annotation.
+    """
+
+    __slots__ = ()
+    whole = False
+    """Set by :func:`whole_schemas`: each field's schema is its model's."""
+
+    def __get_pydantic_core_schema__(
+        self, source: type[BaseModel], handler: GetCoreSchemaHandler
+    ) -> CoreSchema:
+        if _OwnValidator.whole:
+            return handler(source)
+
+        def validate(value: Any) -> Any:
+            return source.__pydantic_validator__.validate_python(value)
+
+        return core_schema.no_info_plain_validator_function(validate)
+
+
+OWN_VALIDATOR = _OwnValidator()
+"""Marks a model field validated by its model's own validator (see above)."""
+MODELS: list[type[BaseModel]] = []
+"""Every input model, in the order of definition (a model after those it uses)."""
+
+
+def whole_schemas() -> None:
+    """Rebuild every input model as it is without :data:`OWN_VALIDATOR` (for the schema).
+
+    A model defined later may use the earlier ones, so each is rebuilt after
+    those: each then takes their whole schemas.
+    """
+    if not _OwnValidator.whole:
+        _OwnValidator.whole = True
+        for model in MODELS:
+            model.model_rebuild(force=True)
 
 
 class AxisValues(Strict):
@@ -184,10 +240,10 @@ class Body(Strict):
 
     mass: Annotated[float, Field(gt=0, le=MAX_MASS, allow_inf_nan=False)]
     """Mass of the body [kg]."""
-    radii_of_gyration: Radii | None = None
+    radii_of_gyration: Annotated[Radii, OWN_VALIDATOR] | None = None
     """Radii of gyration about the body axes [m] (principal axes); give this or
     ``inertia``."""
-    inertia: Inertia | None = None
+    inertia: Annotated[Inertia, OWN_VALIDATOR] | None = None
     """Full inertia tensor about the centre of mass [kg m^2]; give this or
     ``radii_of_gyration``."""
 
@@ -374,8 +430,10 @@ def _supports_kind(value: Any) -> str:
 
 
 SupportsField = Annotated[
-    Annotated[SymmetricBlock, Tag("symmetric")]
-    | Annotated[list[Support], Field(min_length=1), Tag("list")],
+    Annotated[SymmetricBlock, OWN_VALIDATOR, Tag("symmetric")]
+    | Annotated[
+        list[Annotated[Support, OWN_VALIDATOR]], Field(min_length=1), Tag("list")
+    ],
     Discriminator(_supports_kind),
 ]
 

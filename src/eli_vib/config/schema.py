@@ -62,6 +62,7 @@ def json_schema(limits_file: bool = False) -> dict[str, Any]:
         or under a ``limits:`` key) instead of a platform file.
     """
     root: type[BaseModel] = Limits if limits_file else Platform
+    models_base.whole_schemas()
     schema = root.model_json_schema()
     docs = field_docs()
     models: dict[str, type] = {}
