@@ -168,9 +168,11 @@ def block_states(acc: FloatArray, f: Filters, length: int) -> ComplexArray:
     log_mu = np.log(f.pole)
     if full:
         windows = np.lib.stride_tricks.sliding_window_view(acc, length + 1)[::length]
-        weights = _block_weights(f, log_mu, length)
-        both = windows[:full] @ np.concatenate([weights.real, weights.imag]).T
-        sums = both[:, :rows] + 1j * both[:, rows:]  # (full, rows)
+        weights = np.ascontiguousarray(_block_weights(f, log_mu, length).T)
+        sums = np.empty((full, rows), dtype=complex)
+        # real windows by complex weights: a real product on the weights'
+        # real and imaginary parts side by side, written as complex (full, rows)
+        np.matmul(windows[:full], weights.view(float), out=sums.view(float))
         _scan_blocks(length * log_mu, sums, states[: full + 1])
     if rest:
         weights = _block_weights(f, log_mu, rest)
@@ -300,18 +302,20 @@ def reaching_blocks(
 
 
 def _histories(eta: ComplexArray, lam: ComplexArray) -> FloatArray:
-    """``x_0, x_1, x_2 = 2 Re(lambda^q eta)`` (3, *eta.shape), as :func:`foh.histories`.
+    """``x_0, x_1, x_2 = 2 Re(lambda^q eta)`` (3, *eta.shape): ``u, u', u'' + a_g``.
 
     ``lam`` broadcasts against ``eta`` (a row's pole along its axis).
+    ``2 Re(c eta) = 2 Re(c) Re(eta) - 2 Im(c) Im(eta)`` for ``c = 1,
+    lambda, lambda^2``, written in place (a fourth array for the products).
     """
-    lr, li = lam.real, lam.imag
-    out = np.empty((3, *eta.shape))
-    np.multiply(2.0, eta.real, out=out[0])
-    np.multiply(2.0 * lr, eta.real, out=out[1])
-    out[1] -= 2.0 * li * eta.imag
-    np.multiply(2.0 * lr, out[1], out=out[2])
-    out[2] -= (lr * lr + li * li) * out[0]
-    return out
+    er, ei = eta.real, eta.imag
+    out = np.empty((4, *eta.shape))
+    np.multiply(2.0, er, out=out[0])
+    for q, c in ((1, lam), (2, lam * lam)):
+        np.multiply(2.0 * c.real, er, out=out[q])
+        np.multiply(2.0 * c.imag, ei, out=out[3])
+        out[q] -= out[3]
+    return out[:3]
 
 
 class _Run:
@@ -373,7 +377,8 @@ class _Run:
         """Largest ``|x_q|`` at the (sub-)samples of each block (3, n_blocks)."""
         out = np.empty((3, r.size))
         for part, eta, _ in self.chunks(b, r):
-            x = np.abs(_histories(eta, self.f.lam[r[part]]), out=None)
+            x = _histories(eta, self.f.lam[r[part]])
+            np.abs(x, out=x)
             short = self._past_end(b[part])
             if short is not None:
                 x[:, self.last_width + 1 :, short] = 0.0
