@@ -92,7 +92,11 @@ MAX_SUBSTEPS = 16
 
 CHUNK_ELEMENTS = 1 << 19
 """Oscillators x samples run at once by :func:`sdof_response` (about 40 MB of
-temporaries), oscillators x blocks by :func:`peaks_of_pairs` [-]."""
+temporaries) [-]."""
+
+PEAK_ELEMENTS = 1 << 16
+"""Oscillators x blocks of :func:`peaks_of_pairs` at once: their block states
+and bounds stay small (a fresh large array costs its page faults) [-]."""
 
 MAX_HISTORY_BYTES = 2 * 1024**3
 """Largest set of response histories :func:`sdof_response` builds [bytes]."""
@@ -463,7 +467,7 @@ def peaks_of_pairs(
         for m in sorted(set(m_all[~rigid].tolist())):
             group = np.flatnonzero((m_all == m) & ~rigid)
             blocks = max(1, -(-(acc.size - 1) // block_steps(int(m))))
-            step = max(1, CHUNK_ELEMENTS // blocks)
+            step = max(1, PEAK_ELEMENTS // blocks)
             for c0 in range(0, group.size, step):
                 rows = group[c0 : c0 + step]
                 peaks[rows] = block_peaks(
