@@ -15,6 +15,8 @@ class), the schemas as ``eli-vib schema`` prints them. When a group differs,
 from __future__ import annotations
 
 import json
+import os
+import subprocess
 import sys
 from pathlib import Path
 
@@ -40,11 +42,58 @@ def test_schemas_are_unchanged():
         assert json.dumps(now, indent=2) == json.dumps(before, indent=2)
 
 
-def test_every_group_of_inputs_gives_what_it_gave():
-    now = models_golden.golden()["cases"]
+def _compare(now: dict[str, str]) -> None:
     assert set(now) == set(GOLDEN["cases"])
     changed = [g for g in now if now[g] != GOLDEN["cases"][g]]
     assert not changed, changed[:20]
+
+
+def test_every_group_of_inputs_gives_what_it_gave():
+    # In a fresh interpreter: each model builds its validator on first use,
+    # nested models given by the file their own (the state of every command).
+    out = subprocess.run(
+        [sys.executable, str(HERE / "models_golden.py")],
+        capture_output=True,
+        text=True,
+        check=True,
+        env={**os.environ, "PYDANTIC_DISABLE_PLUGINS": "__all__"},
+    ).stdout
+    _compare(json.loads(out)["cases"])
+
+
+def test_every_group_gives_the_same_with_whole_schemas():
+    # After `eli-vib schema` (whole_schemas): every model with its nested
+    # models' validators inlined, as pydantic builds them without the marker.
+    from eli_vib.config import models_base
+
+    models_base.whole_schemas()
+    _compare(models_golden.golden()["cases"])
+
+
+def test_a_platform_builds_only_the_models_it_gives():
+    # What makes the first validation cheap: the example has no `simulate:`,
+    # `random:`, `damping:`, `excitations:` nor a list of supports.
+    code = (
+        "from eli_vib.config import build, models\n"
+        "build.read_platform('configs/eli-np-platform.yaml')\n"
+        "names = ('PlatformCore', 'SymmetricBlock', 'SeismicSection', 'Radii',"
+        " 'SimulateSection', 'RandomSection', 'Support', 'Excitation', 'ModalDamping',"
+        " 'Inertia')\n"
+        "print(' '.join(n for n in names if getattr(models, n).__pydantic_complete__))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=HERE.parent,
+    ).stdout
+    assert out.split() == [
+        "PlatformCore",
+        "SymmetricBlock",
+        "SeismicSection",
+        "Radii",
+    ]
 
 
 def test_the_golden_file_can_fail():

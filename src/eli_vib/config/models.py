@@ -13,7 +13,10 @@ and here the ``simulate:`` and ``seismic:`` sections and the file as the
 commands but ``check`` read it (:class:`PlatformCore`). Every model is
 importable from here; the limit models load on first use (module
 ``__getattr__``), so that a command that validates no limits never defines
-them (start-up time).
+them (start-up time). A nested model that a file may leave out (a kind of
+supports, ``damping``, the excitations, the sections) is marked
+``OWN_VALIDATOR``: it has a validator of its own, built when a file gives it,
+so that the first validation of a file builds only the models it uses.
 Ruff cannot tell that ``Strict`` is a pydantic model across modules (pydantic
 copies a mutable default per instance): hence its ``noqa: RUF012``.
 """

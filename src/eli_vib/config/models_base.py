@@ -109,7 +109,7 @@ class Strict(BaseModel):
 
 
 class _OwnValidator:
-    """Annotation: a model field validated by the model's own validator, built on first use.
+    """Annotation: a model field checked by the model's own validator, built when used.
 
     ``Annotated[Inertia, OWN_VALIDATOR]`` validates like ``Inertia``: the same
     errors (pydantic prefixes the nested errors with the field's path), the
@@ -146,7 +146,7 @@ MODELS: list[type[BaseModel]] = []
 
 
 def whole_schemas() -> None:
-    """Rebuild every input model as it is without :data:`OWN_VALIDATOR` (for the schema).
+    """Rebuild every input model as if without :data:`OWN_VALIDATOR` (for the schema).
 
     A model defined later may use the earlier ones, so each is rebuilt after
     those: each then takes their whole schemas.
