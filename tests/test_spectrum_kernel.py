@@ -587,43 +587,71 @@ def test_random_records_skip_no_peak(monkeypatch, seed):
         np.testing.assert_allclose(skipped, every, rtol=1e-12, atol=0.0)
 
 
-@pytest.mark.parametrize("seed", [3, 4])
-def test_the_block_bound_holds_between_samples(seed):
-    # every block whose response (sampled 24 times per record step, so
-    # between the samples too) reaches a level is chosen for that level:
-    # the bound is rigorous (the strong part of the record, scaled)
-    rng = np.random.default_rng(seed)
-    acc, dt = _record("RSN6_IMPVALL.I_I-ELC180-hor1.AT2")
-    acc = acc[: 800 + 37 * seed] * rng.uniform(0.5, 2.0)
-    acc = np.append(acc, 0.0)
-    period = np.array([0.025, 0.05, 0.12, 0.5, 2.0, 8.0, 0.05, 0.5])
-    zeta = np.array([0.0, 0.02, 0.05, 0.1, 0.2, 0.02, 0.9, 0.6])
+def _assert_bound_holds(acc, dt, period, zeta, fractions):
+    """Every block whose response reaches a level is chosen for that level.
+
+    The response sampled 24 times per record step (the record refined and
+    stepped whole, the code before) stands for the continuous one between
+    the samples. Rows in the given order and with the longest periods first
+    (the order ``block_peaks`` uses: there the slow rows' bounds apply too).
+    """
     fine = 24
-    for length in (4, 16):
-        f = foh.filters(2 * np.pi / period, zeta, dt)
-        states = foh_blocks.block_states(acc, f, length)
-        ends = np.abs(foh_blocks._histories(states, f.lam))
-        f_fine = foh.filters(2 * np.pi / period, zeta, dt / fine)
+    for order in (np.arange(period.size), np.argsort(-period, kind="stable")):
+        p, z = period[order], zeta[order]
+        f = foh.filters(2 * np.pi / p, z, dt)
+        f_fine = foh.filters(2 * np.pi / p, z, dt / fine)
         x = foh.histories(
             foh.modal_histories(foh.refined(acc, fine), f_fine), f_fine.lam
         )
         x = np.abs(x)  # (3, rows, samples)
-        starts = np.arange(0, acc.size - 1, length)
-        # largest |x_q| of each block, both ends included (3, blocks, rows)
-        inside = np.stack(
-            [
-                x[:, :, s * fine : min(s + length, acc.size - 1) * fine + 1].max(axis=2)
-                for s in starts
-            ],
-            axis=1,
-        )
         peak = x.max(axis=2)
-        for fraction in (0.1, 0.5, 0.9, 1.0):
-            low = fraction * peak
-            chosen = foh_blocks.reaching_blocks(acc, f, states, ends, length, low)
-            for q in range(3):
-                must = inside[q] >= low[q] * (1.0 + 1e-12)
-                assert np.all(chosen[must])
+        for length in (4, 16):
+            states = foh_blocks.block_states(acc, f, length)
+            ends = np.abs(foh_blocks._histories(states, f.lam))
+            starts = np.arange(0, acc.size - 1, length)
+            stops = np.minimum(starts + length, acc.size - 1)
+            # largest |x_q| of each block, both ends included (3, blocks, rows)
+            inside = np.stack(
+                [
+                    x[:, :, a * fine : b * fine + 1].max(axis=2)
+                    for a, b in zip(starts, stops, strict=True)
+                ],
+                axis=1,
+            )
+            for fraction in fractions:
+                low = fraction * peak
+                chosen = foh_blocks.reaching_blocks(acc, f, states, ends, length, low)
+                for q in range(3):
+                    must = inside[q] >= low[q] * (1.0 + 1e-12)
+                    assert np.all(chosen[must])
+
+
+@pytest.mark.parametrize("seed", [3, 4])
+def test_the_block_bound_holds_between_samples(seed):
+    # the strong part of El Centro, scaled: slow and fast rows, undamped to
+    # heavily damped
+    rng = np.random.default_rng(seed)
+    acc, dt = _record("RSN6_IMPVALL.I_I-ELC180-hor1.AT2")
+    acc = acc[: 800 + 37 * seed] * rng.uniform(0.5, 2.0)
+    acc = np.append(acc, 0.0)
+    period = np.array([0.025, 0.05, 0.12, 0.5, 2.0, 8.0, 0.05, 0.5, 0.3])
+    zeta = np.array([0.0, 0.02, 0.05, 0.1, 0.2, 0.02, 0.9, 0.6, 0.3])
+    _assert_bound_holds(acc, dt, period, zeta, (0.1, 0.5, 0.9, 1.0))
+
+
+@pytest.mark.parametrize("shape", ["pulse", "step"])
+def test_the_block_bound_holds_in_free_and_forced_decay(shape):
+    # a pulse, then the free vibration (the state decays within a block:
+    # the bound from both ends must allow for the decay); and a step held
+    # (a constant input, no variation): down to 1e-3 of the peak
+    acc = np.zeros(400)
+    if shape == "pulse":
+        acc[3:6] = [1.0, -2.0, 0.5]
+    else:
+        acc[3:] = 1.5
+    period = np.array([0.04, 0.1, 0.3, 1.0, 0.1, 0.3, 0.05])
+    zeta = np.array([0.02, 0.3, 0.7, 0.5, 0.9, 0.05, 0.0])
+    _assert_bound_holds(acc, 0.01, period, zeta, (1e-3, 0.01, 0.1, 0.5, 1.0))
 
 
 @pytest.mark.parametrize("n", [2, 5, 18, 1001, None])
@@ -646,7 +674,7 @@ def test_block_states_are_the_states_at_the_blocks_ends(n):
 
 def test_few_blocks_are_stepped(monkeypatch):
     # the point of the bound: of the issue's grid on El Centro, a few per
-    # cent of the (sub-)samples are stepped (about 9 % seen)
+    # cent of the (sub-)samples are stepped (about 5 % seen)
     acc, dt = _record("RSN6_IMPVALL.I_I-ELC180-hor1.AT2")
     period, zeta = _pairs(np.geomspace(0.02, 10.0, 200), [0.02, 0.05, 0.10])
     stepped = []
@@ -659,4 +687,4 @@ def test_few_blocks_are_stepped(monkeypatch):
     monkeypatch.setattr(foh_blocks._Run, "maxima", counted)
     sdof.peaks_of_pairs(acc, dt, period, zeta)
     whole = (acc.size * sdof.substeps(period, dt)).sum()
-    assert 0 < sum(stepped) < 0.15 * whole
+    assert 0 < sum(stepped) < 0.1 * whole

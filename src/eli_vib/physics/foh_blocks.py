@@ -248,6 +248,12 @@ def reaching_blocks(
     * ``xi = eta + (beta / lambda) a`` obeys ``xi' = lambda xi + (beta /
       lambda) a'``, so ``|xi| <= |xi_s| + |beta / lambda| V``, and
       ``|eta| <= |xi| + |beta / lambda| A``;
+    * each also from the block's end, backwards, where ``|e^{-lambda
+      tau}| <= G = e^{zeta omega L h}``: ``|xi(t)| <= G (|xi_e| + |beta /
+      lambda| V_{t,e})``; the smaller of the forward and backward bound is
+      largest where the two lines cross, so ``|xi| <= G / (1 + G) (|xi_s| +
+      |xi_e| + |beta / lambda| V)`` (about half the forward bound's
+      ``V`` term at light damping), and the same for ``eta``;
 
     ``B`` the smaller bound of ``|eta|``. Then each ``|x_q| = |2 Re(lambda^q
     eta)|`` is below the least of ``2 |lambda|^q B``; ``2 |lambda|^q |xi| +
@@ -265,25 +271,39 @@ def reaching_blocks(
     top = np.maximum.reduceat(np.maximum(size[:-1], size[1:]), starts)[:, None]
     variation = np.add.reduceat(np.abs(np.diff(acc)), starts)[:, None]
     area = np.add.reduceat(0.5 * h * (size[:-1] + size[1:]), starts)[:, None]
-    span = (np.diff(np.append(starts, n - 1)) * h)[:, None]
     lam, beta = f.lam, f.beta
     w, ratio = np.abs(lam), beta / lam
     r_abs, b_abs = np.abs(ratio), np.abs(beta)
     floor = low * (1.0 - SKIP_MARGIN)
+    half = 1.0 / (1.0 + np.exp(lam.real * length * h))  # G / (1 + G)
     scale = [2.0 * w**q for q in range(3)]
-    gain = [np.abs(2.0 * (lam**q * beta).real) for q in range(3)]
     lag = [np.abs(2.0 * (lam ** (q - 1) * beta).real) for q in range(3)]
-    # the rows (a leading run of them) slow enough for the other two bounds
+    # the rows (a leading run of them) slow enough for the other two bounds;
+    # there, the lines' test doubled (x 2 exact) and H = L h for every block
+    # (a last, shorter block's bound only larger)
     k = int(np.argmin(np.append(w * length * h < LINE_RADIANS, False)))
+    span = length * h
+    rise = [span * scale[q][:k] * w[:k] for q in range(3)]
+    ramp = [span * np.abs(2.0 * (lam[:k] ** q * beta[:k]).real) for q in range(3)]
+    at_env = [floor[q, :k] / scale[q][:k] for q in range(3)]
     chosen = np.zeros((starts.size, rows), dtype=bool)
     size_c = max(1, BOUND_ELEMENTS // rows)
     for c0 in range(0, starts.size, size_c):
         part = slice(c0, min(starts.size, c0 + size_c))
         next_ = slice(c0 + 1, part.stop + 1)
+        stops = np.minimum(starts[part] + length, n - 1)
         xi = np.abs(states[part] + ratio * acc[starts[part], None].astype(complex))
-        xi += r_abs * variation[part]  # |xi| over the block
+        xi += r_abs * variation[part]  # |xi| over the block, from its start
+        at_end = np.abs(states[next_] + ratio * acc[stops, None].astype(complex))
+        at_end += xi
+        at_end *= half
+        np.minimum(xi, at_end, out=xi)  # ... or from both ends
         if k:  # B of the slow rows
             envelope = np.abs(states[part, :k]) + b_abs[:k] * area[part]
+            at_end = np.abs(states[next_, :k])
+            at_end += envelope
+            at_end *= half[:k]
+            np.minimum(envelope, at_end, out=envelope)
             np.minimum(envelope, xi[:, :k] + r_abs[:k] * top[part], out=envelope)
         hit = chosen[part]
         for q in range(3):
@@ -292,11 +312,11 @@ def reaching_blocks(
             reach = bound >= floor[q]
             if k:
                 line = ends[q, part, :k] + ends[q, next_, :k]
-                slope = (scale[q][:k] * w[:k]) * envelope + gain[q][:k] * top[part]
-                line += span[part] * slope
-                line *= 0.5
-                np.minimum(line, scale[q][:k] * envelope, out=line)
-                reach[:, :k] &= line >= floor[q, :k]
+                line += rise[q] * envelope
+                line += ramp[q] * top[part]
+                slow = reach[:, :k]
+                slow &= line >= 2.0 * floor[q, :k]
+                slow &= envelope >= at_env[q]
             hit |= reach
     return chosen
 
