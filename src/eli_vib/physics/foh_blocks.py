@@ -288,20 +288,21 @@ def reaching_blocks(
     at_env = [floor[q, :k] / scale[q][:k] for q in range(3)]
     chosen = np.zeros((starts.size, rows), dtype=bool)
     size_c = max(1, BOUND_ELEMENTS // rows)
+    at = np.append(starts, n - 1)  # the blocks' ends
+    acc_c = acc.astype(complex)
     for c0 in range(0, starts.size, size_c):
         part = slice(c0, min(starts.size, c0 + size_c))
         next_ = slice(c0 + 1, part.stop + 1)
-        stops = np.minimum(starts[part] + length, n - 1)
-        xi = np.abs(states[part] + ratio * acc[starts[part], None].astype(complex))
-        xi += r_abs * variation[part]  # |xi| over the block, from its start
-        at_end = np.abs(states[next_] + ratio * acc[stops, None].astype(complex))
-        at_end += xi
+        both = slice(c0, part.stop + 1)  # the ends of the chunk's blocks
+        xi_at = np.abs(states[both] + ratio * acc_c[at[both], None])
+        xi = xi_at[:-1] + r_abs * variation[part]  # over the block, from its start
+        at_end = xi_at[1:] + xi
         at_end *= half
         np.minimum(xi, at_end, out=xi)  # ... or from both ends
         if k:  # B of the slow rows
-            envelope = np.abs(states[part, :k]) + b_abs[:k] * area[part]
-            at_end = np.abs(states[next_, :k])
-            at_end += envelope
+            eta_at = np.abs(states[both, :k])
+            envelope = eta_at[:-1] + b_abs[:k] * area[part]
+            at_end = eta_at[1:] + envelope
             at_end *= half[:k]
             np.minimum(envelope, at_end, out=envelope)
             np.minimum(envelope, xi[:, :k] + r_abs[:k] * top[part], out=envelope)
