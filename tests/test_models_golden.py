@@ -72,10 +72,13 @@ def test_every_group_gives_the_same_with_whole_schemas():
 
 def test_a_platform_builds_only_the_models_it_gives():
     # What makes the first validation cheap: the example has no `simulate:`,
-    # `random:`, `damping:`, `excitations:` nor a list of supports.
+    # `random:`, `damping:`, `excitations:` nor a list of supports. (Asking
+    # `models` for the section models below defines them, unbuilt.)
     code = (
+        "import sys\n"
         "from eli_vib.config import build, models\n"
         "build.read_platform('configs/eli-np-platform.yaml')\n"
+        "print('eli_vib.config.models_sections' in sys.modules)\n"
         "names = ('PlatformCore', 'SymmetricBlock', 'SeismicSection', 'Radii',"
         " 'SimulateSection', 'RandomSection', 'Support', 'Excitation', 'ModalDamping',"
         " 'Inertia')\n"
@@ -88,7 +91,9 @@ def test_a_platform_builds_only_the_models_it_gives():
         check=True,
         cwd=HERE.parent,
     ).stdout
-    assert out.split() == [
+    defined, built = out.split("\n", 1)
+    assert defined == "False"  # the simulate: and random: models not even defined
+    assert built.split() == [
         "PlatformCore",
         "SymmetricBlock",
         "SeismicSection",

@@ -24,6 +24,7 @@ from pydantic import BaseModel, ValidationError
 
 from eli_vib.config.bounds import quote
 from eli_vib.config.models import UNION_TAGS
+from eli_vib.config.models_own import own_model
 from eli_vib.errors import FieldError, InputError, format_path
 from eli_vib.files import MAX_FILE_BYTES, display_name, read_text
 
@@ -573,9 +574,7 @@ def _num(value: Any) -> str:
 
 
 def _unwrap(ann: Any) -> Any:
-    while typing.get_origin(ann) is typing.Annotated:
-        ann = typing.get_args(ann)[0]
-    return ann
+    return own_model(ann)  # a model defined on first use: now
 
 
 def _is_union(ann: Any) -> bool:

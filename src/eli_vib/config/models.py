@@ -36,10 +36,7 @@ from pydantic import (
     model_validator,
 )
 
-from eli_vib.config.bounds import (
-    MAX_AG_M_S2,
-    MAX_RECORD_SCALE,
-)
+from eli_vib.config.bounds import MAX_AG_M_S2
 from eli_vib.config.models_base import _SHORTHAND as _SHORTHAND
 from eli_vib.config.models_base import BASE_DIRECTIONS as BASE_DIRECTIONS
 from eli_vib.config.models_base import FORCE_DIRECTIONS as FORCE_DIRECTIONS
@@ -87,6 +84,7 @@ from eli_vib.config.models_base import _ratio_below_one as _ratio_below_one
 from eli_vib.config.models_base import _supports_kind as _supports_kind
 from eli_vib.config.models_base import _zero_or_not_tiny as _zero_or_not_tiny
 from eli_vib.config.models_base import one_or_list as one_or_list
+from eli_vib.config.models_base import own_validator
 from eli_vib.config.units import acceleration_value
 
 if TYPE_CHECKING:  # at run time from models_limits on first use (__getattr__)
@@ -111,70 +109,26 @@ if TYPE_CHECKING:  # at run time from models_limits on first use (__getattr__)
     from eli_vib.config.models_limits import SupportForceLimit as SupportForceLimit
     from eli_vib.config.models_limits import TimedExcitation as TimedExcitation
     from eli_vib.config.models_limits import _check_curve as _check_curve
+    from eli_vib.config.models_sections import DofName as DofName
+    from eli_vib.config.models_sections import GroundRecordInput as GroundRecordInput
+    from eli_vib.config.models_sections import InitialConditions as InitialConditions
+    from eli_vib.config.models_sections import PsdSpec as PsdSpec
+    from eli_vib.config.models_sections import PsdUnit as PsdUnit
+    from eli_vib.config.models_sections import PulseInput as PulseInput
+    from eli_vib.config.models_sections import RandomInput as RandomInput
+    from eli_vib.config.models_sections import RandomSection as RandomSection
+    from eli_vib.config.models_sections import Seconds as Seconds
+    from eli_vib.config.models_sections import SimulateSection as SimulateSection
 
-DofName = Literal["X", "Y", "Z", "phi_x", "phi_y", "phi_z"]
-Seconds = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-
-
-class InitialConditions(Strict):
-    """Initial state of ``eli-vib simulate``, about the static equilibrium."""
-
-    displacement: dict[DofName, Amplitude] = {}  # noqa: RUF012
-    """Per DOF [m, rad], e.g. ``{Z: 0.01, phi_x: 1.0e-3}``."""
-    velocity: dict[DofName, Amplitude] = {}  # noqa: RUF012
-    """Per DOF [m/s, rad/s]."""
-
-
-class GroundRecordInput(Strict):
-    """A floor acceleration record for ``eli-vib simulate``."""
-
-    file: Annotated[str, Field(min_length=1)]
-    """PEER ``.AT2`` or CSV (time, acceleration); a relative path is taken
-    from the platform file's folder."""
-    axis: DofName = "X"
-    """The DOF the record moves the floor along."""
-    scale: Annotated[
-        float,
-        Field(allow_inf_nan=False, ge=-MAX_RECORD_SCALE, le=MAX_RECORD_SCALE),
-    ] = 1.0
-    """Factor on the record's values."""
-    units: Literal["g", "m/s2"] | None = None
-    """Unit of the values (an ``.AT2`` file says g itself; a CSV is read in
-    m/s^2 unless its header or this says g)."""
-
-
-class PulseInput(Strict):
-    """A force or torque pulse for ``eli-vib simulate``."""
-
-    shape: Literal["half-sine", "rectangular", "triangular"]
-    """Shape of the pulse in time."""
-    force: Literal["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
-    """What the pulse is: a force [N] along an axis or a torque [N m]."""
-    amplitude: Amplitude = 1.0
-    """Peak value [N or N m]."""
-    duration: Seconds
-    """Length of the pulse [s]."""
-    at: PointRef | None = None
-    """Where a force acts: a name from ``points`` or ``[x, y, z]`` [m]; the
-    CM when omitted."""
-
-
-class SimulateSection(Strict):
-    """Defaults of ``eli-vib simulate``; its flags override each entry."""
-
-    initial: InitialConditions | None = None
-    """Initial displacement and velocity (``--initial``,
-    ``--initial-velocity``)."""
-    ground: list[GroundRecordInput] = []  # noqa: RUF012
-    """Floor acceleration records, one per axis (``--ground``)."""
-    pulse: PulseInput | None = None
-    """A load pulse (``--pulse``)."""
-    duration: Seconds | None = None
-    """Length of the run [s]; default the record plus five periods of the
-    slowest mode (``--duration``)."""
-    dt: Seconds | None = None
-    """Time step [s]; default the record's, else 1/20 of the shortest period
-    (``--dt``)."""
+    SimulateField = Annotated[SimulateSection, OWN_VALIDATOR]
+    RandomField = Annotated[RandomSection, OWN_VALIDATOR]
+else:  # the two sections' models are defined when a file gives one (start-up)
+    SimulateField = Annotated[
+        Any, own_validator("eli_vib.config.models_sections:SimulateSection")
+    ]
+    RandomField = Annotated[
+        Any, own_validator("eli_vib.config.models_sections:RandomSection")
+    ]
 
 
 def _acceleration(value: Any) -> Any:
@@ -298,59 +252,6 @@ class SeismicSection(Strict):
         return self
 
 
-PsdUnit = Literal["g2/Hz", "(m/s2)2/Hz", "m2/s4/Hz", "N2/Hz"]
-
-
-class PsdSpec(Strict):
-    """A one-sided PSD: a CSV file or a table of breakpoints (log-log between)."""
-
-    file: Annotated[str, Field(min_length=1)] | None = None
-    """CSV with a header row, then frequency [Hz] and PSD columns (relative
-    to this file)."""
-    table: list[list[float]] | None = None
-    """Breakpoints ``[[f_hz, psd], ...]``, frequencies increasing."""
-    units: PsdUnit | None = None
-    """``g2/Hz`` or ``(m/s2)2/Hz`` (``m2/s4/Hz``) for a floor acceleration,
-    ``N2/Hz`` for a force; a CSV may say it in its header instead."""
-
-    @model_validator(mode="after")
-    def _one(self) -> "PsdSpec":
-        if (self.file is None) == (self.table is None):
-            raise ValueError("give exactly one of 'file' and 'table'")
-        return self
-
-
-class RandomInput(Strict):
-    """One PSD input of ``eli-vib random``: a floor axis or a force at a point."""
-
-    axis: Literal["X", "Y", "Z"] | None = None
-    """Floor acceleration along this axis."""
-    force: Literal["x", "y", "z"] | None = None
-    """A force along this body axis (with ``at``)."""
-    at: PointRef | None = None
-    """Where the force acts: a name from ``points`` or ``[x, y, z]`` [m]; the
-    CM when omitted."""
-    psd: PsdSpec
-    """Its PSD."""
-
-    @model_validator(mode="after")
-    def _one(self) -> "RandomInput":
-        if (self.axis is None) == (self.force is None):
-            raise ValueError("give exactly one of 'axis' and 'force'")
-        if self.at is not None and self.force is None:
-            raise ValueError("'at' is for a force")
-        return self
-
-
-class RandomSection(Strict):
-    """Defaults of ``eli-vib random``; ``--psd`` flags replace the inputs."""
-
-    inputs: Annotated[list[RandomInput], Field(min_length=1)]
-    """Uncorrelated PSD inputs, one per floor axis and forces."""
-    duration: Seconds | None = None
-    """Duration of the peak factor [s] (``--duration``; default 3600)."""
-
-
 class PlatformCore(Strict):
     """A platform file as ``modal`` and ``sweep`` read it: ``limits`` unchecked.
 
@@ -372,12 +273,12 @@ class PlatformCore(Strict):
     excitations: list[Annotated[Excitation, OWN_VALIDATOR]] = []  # noqa: RUF012
     """Loads and floor motions that ``eli-vib sweep`` applies together when no
     excitation is given on the command line."""
-    simulate: Annotated[SimulateSection, OWN_VALIDATOR] | None = None
+    simulate: SimulateField | None = None
     """Defaults of ``eli-vib simulate`` (records, pulse, initial state)."""
     seismic: Annotated[SeismicSection, OWN_VALIDATOR] | None = None
     """The design spectrum and rules of ``eli-vib seismic`` (and of
     ``limits.seismic``)."""
-    random: Annotated[RandomSection, OWN_VALIDATOR] | None = None
+    random: RandomField | None = None
     """PSD inputs and duration of ``eli-vib random``."""
     gravity_stiffness: bool = True
     """Include the load (geometric) stiffness of the weight carried by the
@@ -423,19 +324,40 @@ _LIMIT_MODELS = frozenset(
     }
 )
 """Names re-exported from :mod:`eli_vib.config.models_limits` on first use."""
+_SECTION_MODELS = frozenset(
+    {
+        "DofName",
+        "GroundRecordInput",
+        "InitialConditions",
+        "PsdSpec",
+        "PsdUnit",
+        "PulseInput",
+        "RandomInput",
+        "RandomSection",
+        "Seconds",
+        "SimulateSection",
+    }
+)
+"""Names re-exported from :mod:`eli_vib.config.models_sections` on first use."""
 
 
 def __getattr__(name: str) -> Any:
-    """The limit models and :class:`Platform`, imported on first use.
+    """The limit and section models and :class:`Platform`, imported on first use.
 
     ``modal``, ``sweep`` and the other commands but ``check`` validate
-    :class:`PlatformCore` and never need them: off their path, the limit
+    :class:`PlatformCore` and never need the limits: off their path, the limit
     models (and the criteria curves their validators know) are not even
-    defined.
+    defined; nor are the ``simulate:`` and ``random:`` models where a file has
+    neither section.
     """
     if name in _LIMIT_MODELS:
         # deferred: only `check` (and the schema) validate limits
         import eli_vib.config.models_limits as limit_models
 
         return getattr(limit_models, name)
+    if name in _SECTION_MODELS:
+        # deferred: only a file with such a section (and the schema) needs them
+        import eli_vib.config.models_sections as section_models
+
+        return getattr(section_models, name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

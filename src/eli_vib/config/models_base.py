@@ -19,11 +19,9 @@ from pydantic import (
     ConfigDict,
     Discriminator,
     Field,
-    GetCoreSchemaHandler,
     Tag,
     model_validator,
 )
-from pydantic_core import CoreSchema, core_schema
 
 from eli_vib.config.bounds import (
     MAX_AMPLITUDE,
@@ -33,6 +31,10 @@ from eli_vib.config.bounds import (
     MAX_MASS,
     MIN_STIFFNESS,
 )
+from eli_vib.config.models_own import MODELS as MODELS
+from eli_vib.config.models_own import OWN_VALIDATOR as OWN_VALIDATOR
+from eli_vib.config.models_own import own_validator as own_validator
+from eli_vib.config.models_own import whole_schemas as whole_schemas
 from eli_vib.physics.rigid_body import inertia_problem
 
 FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
@@ -110,55 +112,6 @@ class Strict(BaseModel):
     def __pydantic_init_subclass__(cls, **kwargs: Any) -> None:
         super().__pydantic_init_subclass__(**kwargs)
         MODELS.append(cls)
-
-
-class _OwnValidator:
-    """Annotation: a model field checked by the model's own validator, built when used.
-
-    ``Annotated[Inertia, OWN_VALIDATOR]`` validates like ``Inertia``: the same
-    errors (pydantic prefixes the nested errors with the field's path), the
-    same value. But the enclosing model's validator does not contain the
-    nested model's: that is built only when a file gives the field. A platform
-    file uses few of the models (one kind of supports, few of the optional
-    sections), so its first validation builds only those.
-
-    The JSON Schema needs every model's whole schema: :func:`whole_schemas`
-    rebuilds the models with their nested models' schemas inlined, exactly as
-    they are without the annotation.
-    """
-
-    __slots__ = ()
-    whole = False
-    """Set by :func:`whole_schemas`: each field's schema is its model's."""
-
-    def __get_pydantic_core_schema__(
-        self, source: type[BaseModel], handler: GetCoreSchemaHandler
-    ) -> CoreSchema:
-        if _OwnValidator.whole:
-            return handler(source)
-
-        def validate(value: Any) -> Any:
-            return source.__pydantic_validator__.validate_python(value)
-
-        return core_schema.no_info_plain_validator_function(validate)
-
-
-OWN_VALIDATOR = _OwnValidator()
-"""Marks a model field validated by its model's own validator (see above)."""
-MODELS: list[type[BaseModel]] = []
-"""Every input model, in the order of definition (a model after those it uses)."""
-
-
-def whole_schemas() -> None:
-    """Rebuild every input model as if without :data:`OWN_VALIDATOR` (for the schema).
-
-    A model defined later may use the earlier ones, so each is rebuilt after
-    those: each then takes their whole schemas.
-    """
-    if not _OwnValidator.whole:
-        _OwnValidator.whole = True
-        for model in MODELS:
-            model.model_rebuild(force=True)
 
 
 class AxisValues(Strict):

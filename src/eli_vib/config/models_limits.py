@@ -23,7 +23,7 @@ from pydantic import (
     model_validator,
 )
 
-from eli_vib.config.models import PlatformCore, PsdSpec
+from eli_vib.config.models import PlatformCore
 from eli_vib.config.models_base import (
     AxisValues,
     Excitation,
@@ -33,6 +33,7 @@ from eli_vib.config.models_base import (
     Strict,
     one_or_list,
 )
+from eli_vib.config.models_sections import PsdSpec
 from eli_vib.physics.criteria import curve_names
 
 Axis = Literal["x", "y", "z"]
