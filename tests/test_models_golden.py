@@ -48,6 +48,31 @@ def _compare(now: dict[str, str]) -> None:
     assert not changed, changed[:20]
 
 
+def test_the_schemas_after_validating_files_are_unchanged():
+    # Models built with their own validators first (every section given),
+    # then `whole_schemas`: each is rebuilt after the models it uses.
+    code = (
+        "import json, sys\n"
+        "sys.path.insert(0, 'tests')\n"
+        "import models_golden\n"
+        "from eli_vib.config import loader, models\n"
+        "for text in models_golden.EXTRA_SEEDS.values():\n"
+        "    loader.validate(models.Platform, loader.parse_yaml(text, 'f.yaml'))\n"
+        "from eli_vib.config.schema import json_schema\n"
+        "print(json.dumps([json_schema(), json_schema(limits_file=True)]))\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=HERE.parent,
+    ).stdout
+    platform, limits = json.loads(out)
+    assert json.dumps(platform) == json.dumps(GOLDEN["schema"])
+    assert json.dumps(limits) == json.dumps(GOLDEN["schema_limits"])
+
+
 def test_every_group_of_inputs_gives_what_it_gave():
     # In a fresh interpreter: each model builds its validator on first use,
     # nested models given by the file their own (the state of every command).
