@@ -103,7 +103,8 @@ def test_a_platform_builds_only_the_models_it_gives():
         "import sys\n"
         "from eli_vib.config import build, models\n"
         "build.read_platform('configs/eli-np-platform.yaml')\n"
-        "print('eli_vib.config.models_sections' in sys.modules)\n"
+        "print('eli_vib.config.models_sections' in sys.modules,"
+        " 'eli_vib.config.models_supports' in sys.modules)\n"
         "names = ('PlatformCore', 'SymmetricBlock', 'SeismicSection', 'Radii',"
         " 'SimulateSection', 'RandomSection', 'Support', 'Excitation', 'ModalDamping',"
         " 'Inertia')\n"
@@ -117,7 +118,8 @@ def test_a_platform_builds_only_the_models_it_gives():
         cwd=HERE.parent,
     ).stdout
     defined, built = out.split("\n", 1)
-    assert defined == "False"  # the simulate: and random: models not even defined
+    # the simulate:, random: and supports' models not even defined
+    assert defined == "False False"
     assert built.split() == [
         "PlatformCore",
         "SymmetricBlock",

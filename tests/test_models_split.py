@@ -1,4 +1,4 @@
-"""config.models in four modules: every model importable from models, every docstring in the schema."""
+"""config.models in five modules: every model importable from models, every docstring in the schema."""
 
 from __future__ import annotations
 
@@ -6,11 +6,18 @@ import inspect
 
 from pydantic import BaseModel
 
-from eli_vib.config import models, models_base, models_limits, models_sections, schema
+from eli_vib.config import (
+    models,
+    models_base,
+    models_limits,
+    models_sections,
+    models_supports,
+    schema,
+)
 
 
 def test_every_model_is_importable_from_models():
-    for module in (models_base, models_limits, models_sections):
+    for module in (models_base, models_supports, models_limits, models_sections):
         for name, obj in vars(module).items():
             if inspect.isclass(obj) and issubclass(obj, BaseModel):
                 if obj.__module__ == module.__name__:

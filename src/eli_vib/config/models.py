@@ -44,19 +44,16 @@ from eli_vib.config.models_base import MAX_DAMPING_RATIO as MAX_DAMPING_RATIO
 from eli_vib.config.models_base import MAX_LOSS_FACTOR as MAX_LOSS_FACTOR
 from eli_vib.config.models_base import OWN_VALIDATOR as OWN_VALIDATOR
 from eli_vib.config.models_base import UNION_TAGS as UNION_TAGS
-from eli_vib.config.models_base import AirSpring as AirSpring
 from eli_vib.config.models_base import Amplitude as Amplitude
 from eli_vib.config.models_base import AxisValues as AxisValues
 from eli_vib.config.models_base import Body as Body
 from eli_vib.config.models_base import Coefficient as Coefficient
 from eli_vib.config.models_base import DampingRatio as DampingRatio
-from eli_vib.config.models_base import DynamicAxes as DynamicAxes
 from eli_vib.config.models_base import Excitation as Excitation
 from eli_vib.config.models_base import FiniteFloat as FiniteFloat
 from eli_vib.config.models_base import FrequencyHz as FrequencyHz
 from eli_vib.config.models_base import Inertia as Inertia
 from eli_vib.config.models_base import Length as Length
-from eli_vib.config.models_base import LoadRating as LoadRating
 from eli_vib.config.models_base import LossFactor as LossFactor
 from eli_vib.config.models_base import ModalDamping as ModalDamping
 from eli_vib.config.models_base import NonNegative as NonNegative
@@ -66,13 +63,10 @@ from eli_vib.config.models_base import PointRef as PointRef
 from eli_vib.config.models_base import Positive as Positive
 from eli_vib.config.models_base import PositiveLength as PositiveLength
 from eli_vib.config.models_base import Radii as Radii
-from eli_vib.config.models_base import RotationalStiffness as RotationalStiffness
 from eli_vib.config.models_base import Stiffness as Stiffness
 from eli_vib.config.models_base import StiffnessValue as StiffnessValue
 from eli_vib.config.models_base import Strict as Strict
-from eli_vib.config.models_base import Support as Support
 from eli_vib.config.models_base import SupportsField as SupportsField
-from eli_vib.config.models_base import SupportStiffness as SupportStiffness
 from eli_vib.config.models_base import SymmetricBlock as SymmetricBlock
 from eli_vib.config.models_base import SymmetricSupports as SymmetricSupports
 from eli_vib.config.models_base import Vec3 as Vec3
@@ -119,6 +113,14 @@ if TYPE_CHECKING:  # at run time from models_limits on first use (__getattr__)
     from eli_vib.config.models_sections import RandomSection as RandomSection
     from eli_vib.config.models_sections import Seconds as Seconds
     from eli_vib.config.models_sections import SimulateSection as SimulateSection
+    from eli_vib.config.models_supports import AirSpring as AirSpring
+    from eli_vib.config.models_supports import DynamicAxes as DynamicAxes
+    from eli_vib.config.models_supports import LoadRating as LoadRating
+    from eli_vib.config.models_supports import (
+        RotationalStiffness as RotationalStiffness,
+    )
+    from eli_vib.config.models_supports import Support as Support
+    from eli_vib.config.models_supports import SupportStiffness as SupportStiffness
 
     SimulateField = Annotated[SimulateSection, OWN_VALIDATOR]
     RandomField = Annotated[RandomSection, OWN_VALIDATOR]
@@ -339,22 +341,38 @@ _SECTION_MODELS = frozenset(
     }
 )
 """Names re-exported from :mod:`eli_vib.config.models_sections` on first use."""
+_SUPPORT_MODELS = frozenset(
+    {
+        "AirSpring",
+        "DynamicAxes",
+        "LoadRating",
+        "RotationalStiffness",
+        "Support",
+        "SupportStiffness",
+    }
+)
+"""Names re-exported from :mod:`eli_vib.config.models_supports` on first use."""
 
 
 def __getattr__(name: str) -> Any:
-    """The limit and section models and :class:`Platform`, imported on first use.
+    """The limit, section and support models and :class:`Platform`, on first use.
 
     ``modal``, ``sweep`` and the other commands but ``check`` validate
     :class:`PlatformCore` and never need the limits: off their path, the limit
     models (and the criteria curves their validators know) are not even
     defined; nor are the ``simulate:`` and ``random:`` models where a file has
-    neither section.
+    neither section, nor a list of supports' where it has the symmetric layout.
     """
     if name in _LIMIT_MODELS:
         # deferred: only `check` (and the schema) validate limits
         import eli_vib.config.models_limits as limit_models
 
         return getattr(limit_models, name)
+    if name in _SUPPORT_MODELS:
+        # deferred: only a list of supports (and the schema, a catalog) needs them
+        import eli_vib.config.models_supports as support_models
+
+        return getattr(support_models, name)
     if name in _SECTION_MODELS:
         # deferred: only a file with such a section (and the schema) needs them
         import eli_vib.config.models_sections as section_models

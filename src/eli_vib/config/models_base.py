@@ -10,7 +10,7 @@ docstring: they become the descriptions of the JSON Schema.
 from eli_vib.config import lean  # noqa: F401
 
 # isort: split
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
 from pydantic import (
@@ -140,17 +140,6 @@ class Stiffness(AxisValues):
     """Stiffness along z [N/m]."""
 
 
-class RotationalStiffness(AxisValues):
-    """Rotational stiffness about each axis [N m/rad]; 0 when omitted."""
-
-    x: StiffnessValue = 0.0
-    """Rotational stiffness about x [N m/rad]."""
-    y: StiffnessValue = 0.0
-    """Rotational stiffness about y [N m/rad]."""
-    z: StiffnessValue = 0.0
-    """Rotational stiffness about z [N m/rad]."""
-
-
 class Radii(Strict):
     """Radii of gyration about axes through the centre of mass [m]."""
 
@@ -254,22 +243,6 @@ class SymmetricBlock(Strict):
     """Four identical supports placed symmetrically about the centre of mass."""
 
 
-class SupportStiffness(Strict):
-    """Translational stiffness along a support's own axes [N/m].
-
-    All three are required, except on an air spring: there ``z`` follows
-    from the pressure and must not be given, and ``x``, ``y`` are 0 when
-    omitted.
-    """
-
-    x: StiffnessValue | None = None
-    """Stiffness along x [N/m]."""
-    y: StiffnessValue | None = None
-    """Stiffness along y [N/m]."""
-    z: StiffnessValue | None = None
-    """Stiffness along z [N/m] (not on an air spring)."""
-
-
 MAX_AIR_AREA = 5.0
 """Largest effective area of one air spring [m^2] (a larger number is cm^2?)."""
 MIN_AIR_AREA = 1e-6
@@ -283,114 +256,31 @@ MAX_AIR_VOLUME = 50.0
 """Largest air volume of one air spring [m^3] (a larger number is litres?)."""
 
 
-class AirSpring(Strict):
-    """A levelled air spring: its vertical stiffness follows from its air."""
-
-    area: Annotated[float, Field(ge=MIN_AIR_AREA, le=MAX_AIR_AREA, allow_inf_nan=False)]
-    """Effective area [m^2] (load = gauge pressure x area)."""
-    volume: Annotated[
-        float, Field(ge=MIN_AIR_VOLUME, le=MAX_AIR_VOLUME, allow_inf_nan=False)
-    ]
-    """Air volume of the spring and its reservoir [m^3]."""
-    polytropic: Annotated[float, Field(ge=1.0, le=1.67, allow_inf_nan=False)] = 1.4
-    """Polytropic exponent [-]: 1.4 adiabatic (the usual value above about
-    1 Hz), 1 isothermal."""
-    pendulum_length: (
-        Annotated[
-            float, Field(ge=MIN_PENDULUM_LENGTH, le=MAX_LENGTH, allow_inf_nan=False)
-        ]
-        | None
-    ) = None
-    """Length of a pendulum (horizontal) stage [m]: adds load / length of
-    lateral stiffness."""
-
-
-class LoadRating(Strict):
-    """Rated load of a support along its own z axis [N], compression positive."""
-
-    min: NonNegative = 0.0
-    """Smallest rated load [N]."""
-    max: (
-        Annotated[float, Field(gt=0, le=MAX_COEFFICIENT, allow_inf_nan=False)] | None
-    ) = None
-    """Largest rated load [N]."""
-
-    @model_validator(mode="after")
-    def _order(self) -> "LoadRating":
-        if self.max is not None and self.max <= self.min:
-            raise ValueError(f"max ({self.max:g}) must exceed min ({self.min:g})")
-        return self
-
-
-TableRow = Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]
-"""``[frequency_hz, stiffness_ratio, loss_factor]``."""
-StiffnessTableRows = Annotated[list[TableRow], Field(min_length=1, max_length=1000)]
-
-
-class DynamicAxes(Strict):
-    """A stiffness table per own axis of a support."""
-
-    x: StiffnessTableRows | None = None
-    """Table along x."""
-    y: StiffnessTableRows | None = None
-    """Table along y."""
-    z: StiffnessTableRows | None = None
-    """Table along z."""
-
-
-def _table_kind(value: Any) -> str:
-    return "all" if isinstance(value, list) else "axes"
-
-
-DynamicField = Annotated[
-    Annotated[StiffnessTableRows, Tag("all")] | Annotated[DynamicAxes, Tag("axes")],
-    Discriminator(_table_kind),
-]
-
-
-class Support(Strict):
-    """One elastic support (spring, mount, isolator) at a point of the body."""
-
-    name: str | None = None
-    """Name used in reports; defaults to ``support-N``."""
-    position: Point
-    """Support point relative to the centre of mass [m] (the load point: the
-    top of an isolator)."""
-    stiffness: SupportStiffness | None = None
-    """Stiffness along the support's own axes [N/m] (static stiffness of an
-    elastomer mount)."""
-    air: AirSpring | None = None
-    """A levelled air spring: its vertical (own z) stiffness follows from its
-    pressure, area and volume."""
-    levelling: Annotated[str, Field(min_length=1)] | None = None
-    """The levelling valve that fills this air spring (one name per valve;
-    the air springs of one valve share their air)."""
-    load_rating: LoadRating | None = None
-    """Rated load along the support's own z axis [N]."""
-    dynamic: DynamicField | None = None
-    """Elastomer mount: rows ``[frequency_hz, stiffness_ratio, loss_factor]``
-    for all axes, or ``{x: rows, y: rows, z: rows}``; the stiffness at f is
-    static stiffness x ratio(f) x (1 + i loss(f)), interpolated log-log."""
-    rotational_stiffness: RotationalStiffness = Field(
-        default_factory=RotationalStiffness
-    )
-    """Rotational stiffness about the support's own axes [N m/rad]."""
-    damping: AxisValues = Field(default_factory=AxisValues)
-    """Viscous damping along the support's own axes [N s/m]."""
-    orientation: Vec3 = [0.0, 0.0, 0.0]
-    """Support axes as the body axes rotated about body x, then body y, then
-    body z [deg] (R = Rz Ry Rx)."""
-
-
 def _supports_kind(value: Any) -> str:
     return "list" if isinstance(value, list) else "symmetric"
 
 
+if TYPE_CHECKING:  # at run time from models_supports on first use (__getattr__)
+    from eli_vib.config.models_supports import AirSpring as AirSpring
+    from eli_vib.config.models_supports import DynamicAxes as DynamicAxes
+    from eli_vib.config.models_supports import DynamicField as DynamicField
+    from eli_vib.config.models_supports import LoadRating as LoadRating
+    from eli_vib.config.models_supports import (
+        RotationalStiffness as RotationalStiffness,
+    )
+    from eli_vib.config.models_supports import StiffnessTableRows as StiffnessTableRows
+    from eli_vib.config.models_supports import Support as Support
+    from eli_vib.config.models_supports import SupportStiffness as SupportStiffness
+    from eli_vib.config.models_supports import TableRow as TableRow
+
+    SupportItem = Annotated[Support, OWN_VALIDATOR]
+else:  # a list of supports' models are defined when a file gives one (start-up)
+    SupportItem = Annotated[
+        Any, own_validator("eli_vib.config.models_supports:Support")
+    ]
 SupportsField = Annotated[
     Annotated[SymmetricBlock, OWN_VALIDATOR, Tag("symmetric")]
-    | Annotated[
-        list[Annotated[Support, OWN_VALIDATOR]], Field(min_length=1), Tag("list")
-    ],
+    | Annotated[list[SupportItem], Field(min_length=1), Tag("list")],
     Discriminator(_supports_kind),
 ]
 
@@ -672,3 +562,33 @@ def _excitation_schema(schema: dict[str, Any]) -> None:
         {"required": ["torque"]},
         {"required": ["base"]},
     ]
+
+
+_SUPPORT_MODELS = frozenset(
+    {
+        "AirSpring",
+        "DynamicAxes",
+        "DynamicField",
+        "LoadRating",
+        "RotationalStiffness",
+        "StiffnessTableRows",
+        "Support",
+        "SupportStiffness",
+        "TableRow",
+        "_table_kind",
+    }
+)
+"""Names re-exported from :mod:`eli_vib.config.models_supports` on first use."""
+
+
+def __getattr__(name: str) -> Any:
+    """The models of a list of supports, imported on first use.
+
+    A platform on ``supports: {symmetric: ...}`` never defines them.
+    """
+    if name in _SUPPORT_MODELS:
+        # deferred: only a list of supports (and the schema, the catalog) needs them
+        import eli_vib.config.models_supports as support_models
+
+        return getattr(support_models, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

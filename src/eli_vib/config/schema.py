@@ -10,10 +10,16 @@ from typing import Any
 
 from pydantic import BaseModel
 
-from eli_vib.config import models, models_base, models_limits, models_sections
+from eli_vib.config import (
+    models,
+    models_base,
+    models_limits,
+    models_sections,
+    models_supports,
+)
 from eli_vib.config.models import Limits, Platform, Strict
 
-MODEL_MODULES = (models_base, models_sections, models_limits, models)
+MODEL_MODULES = (models_base, models_supports, models_sections, models_limits, models)
 """The modules that define the input models (their sources are read)."""
 
 
