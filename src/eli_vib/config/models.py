@@ -6,17 +6,21 @@ the only ones that define pydantic models; nothing outside :mod:`eli_vib.config`
 sees them: :mod:`eli_vib.config.build` turns them into a plain
 :class:`~eli_vib.design.Design`.
 
-The models are in three modules, under 800 lines each: the shared types and
-the platform's parts (:mod:`eli_vib.config.models_base`), the limits and the
-whole file with them (:mod:`eli_vib.config.models_limits`, :class:`Platform`)
-and here the ``simulate:`` and ``seismic:`` sections and the file as the
-commands but ``check`` read it (:class:`PlatformCore`). Every model is
-importable from here; the limit models load on first use (module
-``__getattr__``), so that a command that validates no limits never defines
-them (start-up time). A nested model that a file may leave out (a kind of
+The models are in five modules, under 800 lines each: the shared types and
+the platform's parts (:mod:`eli_vib.config.models_base`), a list of supports
+(:mod:`eli_vib.config.models_supports`), the ``simulate:`` and ``random:``
+sections (:mod:`eli_vib.config.models_sections`), the limits and the whole
+file with them (:mod:`eli_vib.config.models_limits`, :class:`Platform`) and
+here the ``seismic:`` section and the file as the commands but ``check`` read
+it (:class:`PlatformCore`). Every model is importable from here; the models
+of the other modules but the first load on first use (module ``__getattr__``),
+so that a command defines only the models of what it validates (start-up
+time): no limits but for ``check``, no sections and no list of supports where
+a file has none. A nested model that a file may leave out (a kind of
 supports, ``damping``, the excitations, the sections) is marked
-``OWN_VALIDATOR``: it has a validator of its own, built when a file gives it,
-so that the first validation of a file builds only the models it uses.
+``OWN_VALIDATOR`` (:mod:`eli_vib.config.models_own`): it has a validator of
+its own, built when a file gives it (its module imported then), so that the
+first validation of a file builds only the models it uses.
 Ruff cannot tell that ``Strict`` is a pydantic model across modules (pydantic
 copies a mutable default per instance): hence its ``noqa: RUF012``.
 """

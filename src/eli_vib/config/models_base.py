@@ -1,9 +1,10 @@
 """Pydantic models of the input files: the shared types and the platform's parts.
 
-The platform file's body, supports, damping and excitations, and the types
-every model uses (:mod:`eli_vib.config.models` gathers them all; the limits
-are in :mod:`eli_vib.config.models_limits`). Every field carries a
-docstring: they become the descriptions of the JSON Schema.
+The platform file's body, symmetric supports, damping and excitations, and
+the types every model uses (:mod:`eli_vib.config.models` gathers them all; a
+list of supports is in :mod:`eli_vib.config.models_supports`, re-exported here
+on first use, the limits in :mod:`eli_vib.config.models_limits`). Every field
+carries a docstring: they become the descriptions of the JSON Schema.
 """
 
 # first, before pydantic: it spares pydantic a module the models never use
