@@ -261,8 +261,12 @@ def reaching_blocks(
     Re(lambda^{q-1} beta) a``); and, as ``|x_q'| = |x_{q+1} + 2 Re(lambda^q
     beta) a| <= D = 2 |lambda|^{q+1} B + |2 Re(lambda^q beta)| A``, the two
     lines of slope ``D`` from its ends, ``(|x_q(t_s)| + |x_q(t_e)| + D H) /
-    2``. A block is chosen where a bound reaches ``low`` (less
-    :data:`SKIP_MARGIN`). Run a few blocks at a time, in cache.
+    2``. The first and the last only for the leading rows whose block spans
+    less than :data:`LINE_RADIANS` of phase (the longest periods first, as
+    :func:`block_peaks` orders them; elsewhere they choose no fewer
+    blocks): each bound holds alone. A block is chosen where its bound of
+    some ``q`` reaches ``low`` (less :data:`SKIP_MARGIN`). Run a few blocks
+    at a time, in cache.
     """
     n, rows = acc.size, f.lam.size
     starts = np.arange(0, n - 1, length)
