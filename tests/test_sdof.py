@@ -403,11 +403,17 @@ def test_peaks_are_the_maxima_of_the_histories(elcentro):
         between_samples=False,
         free_vibration=False,
     )
-    # same recursion, same samples: identical
-    np.testing.assert_array_equal(p.sd_m, np.max(np.abs(h.displacement_m), axis=-1))
-    np.testing.assert_array_equal(p.sv_m_s, np.max(np.abs(h.velocity_m_s), axis=-1))
-    np.testing.assert_array_equal(
-        p.sa_m_s2, np.max(np.abs(h.acceleration_m_s2), axis=-1)
+    # the same exact map at the same samples, summed in another order (block
+    # states, then the chosen blocks stepped): equal to round-off (4e-15 seen)
+    close = {"rtol": 1e-13, "atol": 0.0}
+    np.testing.assert_allclose(
+        p.sd_m, np.max(np.abs(h.displacement_m), axis=-1), **close
+    )
+    np.testing.assert_allclose(
+        p.sv_m_s, np.max(np.abs(h.velocity_m_s), axis=-1), **close
+    )
+    np.testing.assert_allclose(
+        p.sa_m_s2, np.max(np.abs(h.acceleration_m_s2), axis=-1), **close
     )
     assert np.all(h.acceleration_m_s2[:, 0] == acc)  # T = 0 is rigid
 
@@ -426,8 +432,9 @@ def test_sub_steps_keep_the_response_at_the_samples(elcentro):
     with_sub = sdof_peaks(
         acc, dt, [period], [zeta], between_samples=False, free_vibration=False
     ).sd_m[0, 0]
-    assert with_sub == np.max(np.abs(sub))
-    assert with_sub >= np.max(np.abs(coarse))
+    # the same sub-samples, summed in another order: round-off (1.3e-15 seen)
+    assert with_sub == pytest.approx(np.max(np.abs(sub)), rel=1e-13)
+    assert with_sub >= np.max(np.abs(coarse)) * (1 - 1e-13)
     # the peaks between the sub-steps: exact values at other instants, so
     # never lower
     assert sdof_peaks(acc, dt, [period], [zeta]).sd_m[0, 0] >= with_sub

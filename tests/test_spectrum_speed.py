@@ -1,9 +1,7 @@
-"""The fast paths of ``eli-vib spectrum`` against their plain definitions.
+"""A fast path of ``eli-vib spectrum`` against its plain definition.
 
-``physics.foh._sample_peaks`` finds the samples near each row's peak eight
-flags at a time, and ``foh_weights`` evaluates each value by its one form;
-both are checked here against the definition written out directly (the
-near samples exactly: the same exact comparisons).
+``foh_weights`` evaluates each value by its one form (series or closed form);
+checked here against the definition written out directly.
 """
 
 from __future__ import annotations
@@ -14,28 +12,6 @@ import numpy as np
 import pytest
 
 from eli_vib.physics import foh
-
-
-@pytest.mark.parametrize("shape", [(1, 1), (3, 7), (5, 8), (4, 1001), (2, 17)])
-def test_sample_peaks_are_the_samples_above_the_floor(shape):
-    rng = np.random.default_rng(sum(shape))
-    x = rng.standard_normal(shape)
-    x[0, 0] = 0.0
-    if shape[1] > 3:
-        x[-1, 1] = -np.abs(x[-1]).max()  # the peak at a negative sample
-        x[-1, 2] = 0.8 * np.abs(x[-1]).max()  # a sample at the floor itself
-    peak, (rows, k) = foh._sample_peaks(x, 0.8)
-    np.testing.assert_array_equal(peak, np.abs(x).max(axis=1))
-    want_rows, want_k = np.nonzero(np.abs(x) >= 0.8 * peak[:, None])
-    np.testing.assert_array_equal(rows, want_rows)
-    np.testing.assert_array_equal(k, want_k)
-
-
-def test_a_zero_row_is_near_everywhere():
-    # floor 0: every sample of a row at rest is "near" (as the definition says)
-    peak, (rows, k) = foh._sample_peaks(np.zeros((2, 5)), 0.8)
-    np.testing.assert_array_equal(peak, [0.0, 0.0])
-    assert rows.tolist() == [0] * 5 + [1] * 5 and k.tolist() == [*range(5)] * 2
 
 
 def test_foh_weights_take_the_series_or_the_closed_form():

@@ -245,39 +245,6 @@ def refined(acc: FloatArray, m: int) -> FloatArray:
     return np.append(fine, acc[-1])
 
 
-def _sample_peaks(
-    x: FloatArray,
-    fraction: float,
-    size: FloatArray | None = None,
-    words: np.ndarray | None = None,
-) -> tuple[FloatArray, tuple[np.ndarray, np.ndarray]]:
-    """Largest ``|x|`` of each row, and the samples above ``fraction`` of it.
-
-    ``size`` (x's shape) and ``words`` (booleans, x's size rounded up to a
-    multiple of 8) are work arrays, made if not given.
-
-    Returns
-    -------
-    peak : ndarray, shape (n_rows,)
-    (rows, k) : ndarray of int
-        Row and sample index of each sample with ``|x| >= fraction * peak``.
-    """
-    rows, n = x.shape
-    size = np.abs(x, out=size)
-    peak = size.max(axis=1)
-    # the few set flags found eight at a time (a word of eight booleans)
-    if words is None:
-        words = np.zeros(-(-size.size // 8) * 8, dtype=bool)
-    words[size.size :] = False
-    np.greater_equal(
-        size, (fraction * peak)[:, None], out=words[: size.size].reshape(rows, n)
-    )
-    hit = np.flatnonzero(words.view(np.uint64))
-    pos = (hit[:, None] * 8 + np.arange(8)).ravel()
-    pos = pos[words[pos]]
-    return peak, (pos // n, pos % n)
-
-
 def _state_within(
     f: Filters, eta_k: ComplexArray, a0: FloatArray, a1: FloatArray, s: FloatArray
 ) -> tuple[ComplexArray, FloatArray]:
