@@ -71,6 +71,10 @@ DEFERRED_MODULES = {
     "eli_vib.design.parts",  # air springs and elastomer tables, when first named
     "eli_vib.design.drives",  # harmonic drives, when first named
     "eli_vib.physics.unbalance",  # in config.build: building drives only
+    # the simulate:/random: and list-of-supports models, re-exported by
+    # config.models / models_base on first use
+    "eli_vib.config.models_sections",
+    "eli_vib.config.models_supports",
     "eli_vib.physics.air",
     "eli_vib.physics.frf",
     "eli_vib.design.runs",

@@ -84,6 +84,21 @@ def test_a_cold_modal_loads_pydantic_but_nothing_it_does_not_need(env):
     assert not loaded(mods, "rich")
 
 
+def test_a_first_sight_of_a_platform_on_springs_builds_no_isolator_model(env):
+    # a symmetric layout without excitations: no air spring, table or drive
+    mods, _ = modules_after(["modal", str(ELI)], {**env, "ELI_VIB_NO_CACHE": "1"})
+    for name in (
+        "eli_vib.design.parts",
+        "eli_vib.design.drives",
+        "eli_vib.config.isolators",
+        "eli_vib.config.elastomer",
+        "eli_vib.physics.unbalance",
+        "eli_vib.config.models_sections",
+        "eli_vib.config.models_supports",
+    ):
+        assert name not in mods, name
+
+
 def test_a_cached_modal_loads_neither_yaml_nor_pydantic(env):
     first, out1 = modules_after(["modal", str(ELI)], env)  # fills the cache
     assert "pydantic" in first

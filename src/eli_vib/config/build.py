@@ -159,9 +159,6 @@ def to_system(platform: models.PlatformCore) -> System:
     FieldError
         For problems that need more than one field to see.
     """
-    # deferred: a file seen before is decoded, not built (no isolator models)
-    from eli_vib.config import elastomer, isolators
-
     body = platform.body
     symmetric = None
     if not isinstance(platform.supports, list):  # {symmetric: {...}}
@@ -182,6 +179,9 @@ def to_system(platform: models.PlatformCore) -> System:
             a=s.a, b=s.b, h=s.h, k=s.stiffness.array(), c=s.damping.array()
         )
     else:
+        # deferred: a list of supports only (a symmetric layout needs neither)
+        from eli_vib.config import elastomer, isolators
+
         sup = platform.supports
         positions = np.array([x.position for x in sup], dtype=float)
         rotations = rotation_matrix(np.array([x.orientation for x in sup]))
@@ -217,7 +217,10 @@ def to_system(platform: models.PlatformCore) -> System:
         load_rating=ratings,
         dynamic=tables,
     )
-    isolators.check_air(system)
+    if system.air is not None:
+        from eli_vib.config import isolators  # deferred: air springs only
+
+        isolators.check_air(system)
     with np.errstate(over="ignore", invalid="ignore"):
         m, k, c = matrices(system)
     if np.min(np.diag(m)) < MIN_INERTIA:
@@ -281,13 +284,13 @@ def to_drives(
     FieldError
         For a point name that is not among the platform's points.
     """
-    from eli_vib.physics.unbalance import unbalance_drives  # deferred: built only
-
     drives = []
     for i, ex in enumerate(excitations):
         r = point_of(ex.point, points, (*base, i, "point"))
         name = ex.point if isinstance(ex.point, str) else None
         if ex.kind == "unbalance":
+            from eli_vib.physics.unbalance import unbalance_drives  # deferred
+
             assert ex.axis is not None
             drives += unbalance_drives(
                 ex.unbalance(),
@@ -315,10 +318,20 @@ def to_drives(
     return drives
 
 
+def _isolator_doubts(system: System, inp: PlatformInput) -> list[str]:
+    """The air springs' and stiffness tables' warnings (none on plain springs)."""
+    if system.air is None and not system.dynamic:
+        return []
+    from eli_vib.config import elastomer, isolators  # deferred: isolators only
+
+    return [
+        *isolators.doubts(system, inp.doc.where),
+        *elastomer.doubts(system, inp.doc.where),
+    ]
+
+
 def to_design(inp: PlatformInput) -> Design:
     """The Design of a validated platform file, errors positioned in it."""
-    from eli_vib.config import elastomer, isolators  # deferred: built only
-
     try:
         system = to_system(inp.platform)
         drives = to_drives(inp.platform.excitations, system.points, ("excitations",))
@@ -337,8 +350,7 @@ def to_design(inp: PlatformInput) -> Design:
             [
                 *_damping_doubts(inp),
                 *_seismic_doubts(inp),
-                *isolators.doubts(system, inp.doc.where),
-                *elastomer.doubts(system, inp.doc.where),
+                *_isolator_doubts(system, inp),
             ]
         ),
         simulate=spec,

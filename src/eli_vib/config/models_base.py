@@ -7,9 +7,6 @@ on first use, the limits in :mod:`eli_vib.config.models_limits`). Every field
 carries a docstring: they become the descriptions of the JSON Schema.
 """
 
-# first, before pydantic: it spares pydantic a module the models never use
-from eli_vib.config import lean  # noqa: F401
-
 # isort: split
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 

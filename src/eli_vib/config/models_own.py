@@ -10,9 +10,6 @@ model (:class:`~eli_vib.config.models_base.Strict` adds each), for
 :func:`whole_schemas`, which the JSON Schema needs.
 """
 
-# first, before pydantic: it spares pydantic a module the models never use
-from eli_vib.config import lean  # noqa: F401
-
 # isort: split
 import importlib
 import typing

@@ -11,9 +11,6 @@ Ruff cannot tell that ``Strict`` is a pydantic model across modules (pydantic
 copies a mutable default per instance): hence its ``noqa: RUF012``.
 """
 
-# first, before pydantic: it spares pydantic a module the models never use
-from eli_vib.config import lean  # noqa: F401
-
 # isort: split
 from typing import Annotated, Literal
 
