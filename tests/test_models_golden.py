@@ -20,6 +20,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pydantic
 import pytest
 
 HERE = Path(__file__).resolve().parent
@@ -28,6 +29,15 @@ sys.path.insert(0, str(HERE))
 import models_golden  # noqa: E402  (its folder is put on the path above)
 
 GOLDEN = json.loads((HERE / "data" / "models_golden.json").read_text(encoding="utf-8"))
+GOLDEN_PYDANTIC = "2.14.4"
+"""The pydantic the golden file was written with: its error texts and schemas
+are part of what is compared, and another release may word them otherwise
+(the models' own behaviour is tested elsewhere against every pydantic)."""
+
+pytestmark = pytest.mark.skipif(
+    pydantic.VERSION != GOLDEN_PYDANTIC,
+    reason=f"the golden file was written with pydantic {GOLDEN_PYDANTIC}",
+)
 
 
 def test_schemas_are_unchanged():
