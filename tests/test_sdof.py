@@ -243,11 +243,14 @@ def test_foh_weights_are_the_defining_integrals(size):
     z = size * np.exp(1j * np.linspace(np.pi / 2, 3 * np.pi / 2, 7))
     kernel = np.exp(z[:, None] * (1 - s)) * weights / 2
     psi0, psi1 = foh_weights(z)
-    # 1e-14 relative, and 1e-15 absolute: the quadrature sums an integrand
-    # of size up to 1 that turns |z| radians (round-off ~eps each); the
-    # closed forms cancel to about eps/|z|^2 just above |z| = 0.5 (1e-15).
-    np.testing.assert_allclose(psi0, kernel @ (1 - s), rtol=1e-14, atol=1e-15)
-    np.testing.assert_allclose(psi1, kernel @ s, rtol=1e-14, atol=1e-15)
+    # 1e-14 relative, and 1e-14 absolute: the quadrature sums 100 terms of
+    # size up to 1/100 (the integrand is at most 1), each rounded by ~eps, so
+    # its absolute error is up to ~100 eps (2e-14) whatever the size of the
+    # result (at |z| = 40 a value of 2e-5 is off by 2.4e-15 with numpy 2.2:
+    # 1e-13 relative); the closed forms cancel to about eps/|z|^2 just above
+    # |z| = 0.5 (1e-15).
+    np.testing.assert_allclose(psi0, kernel @ (1 - s), rtol=1e-14, atol=1e-14)
+    np.testing.assert_allclose(psi1, kernel @ s, rtol=1e-14, atol=1e-14)
 
 
 # --- El Centro (Chopra's record) -----------------------------------------------
