@@ -303,3 +303,7 @@ def test_report_of_an_unstable_platform_says_what_it_could_not_make(
     for section in ("response", "seismic"):
         body = page.split(f'<section id="{section}">', 1)[1].split("</section>", 1)[0]
         assert "Not made: the platform is statically unstable" in body
+        # and said on stderr, once, as a warning (the report is still written)
+        said = [line for line in err.splitlines() if f"report's {section} sec" in line]
+        assert len(said) == 1 and said[0].startswith("warning: ")
+        assert "not made: the platform is statically unstable" in said[0]

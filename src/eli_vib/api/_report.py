@@ -225,19 +225,24 @@ def report(
         else:
             views.append(("The support strokes and forces", {"what": "supports"}))
         parts["sweep"] = _part(
-            lambda: sweep(path, points=SWEEP_POINTS, note=collect), inputs, views
+            lambda: sweep(path, points=SWEEP_POINTS, note=collect),
+            inputs,
+            views,
+            lambda why: note(f"warning: the report's response section: {why}"),
         )
     if design.seismic is not None:
         parts["seismic"] = _part(
             lambda: seismic(path, note=collect),
             inputs,
             [("The design spectra and the modes' periods", {})],
+            lambda why: note(f"warning: the report's seismic section: {why}"),
         )
     if design.simulate is not None:
         parts["simulate"] = _part(
             lambda: simulate(path, history=True, fmt="table", note=collect),
             inputs,
             [("The input records and the response", {})],
+            lambda why: note(f"warning: the report's time-history section: {why}"),
         )
     return ReportRun(modes, checked, parts, tuple(inputs), limits_file, seen, _today())
 
@@ -246,12 +251,18 @@ def _part(
     run: Callable[[], Any],
     inputs: list[str | None],
     pictures: list[tuple[str, dict[str, Any]]],
+    missed: Callable[[str], None],
 ) -> Part:
-    """Run an optional analysis: its table and pictures, or why it could not be."""
+    """Run an optional analysis: its table and pictures, or why it could not be.
+
+    ``missed`` is told why, when it could not be (a line on stderr: the
+    report is written, but a section says "Not made").
+    """
     try:
         done = run()
     except EliVibError as exc:
         lines = getattr(exc, "lines", None) or [str(exc)]
+        missed("not made: " + "; ".join(lines))
         return Part(problem="Not made: " + "; ".join(lines))
     inputs += done.inputs
     made = [(caption, _svg(partial(done.figure, **kw))) for caption, kw in pictures]
