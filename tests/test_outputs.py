@@ -321,3 +321,31 @@ def test_total_value_factors_and_weighting_range(tmp_path, capsys):
     assert a14 >= a1  # larger horizontal factors can only raise a_v
     assert "outside the weighting's nominal 0.5-80 Hz range" in checks[2]["detail"]
     assert low >= 0
+
+
+def test_the_catalog_schema_is_valid_accepts_the_example_and_refuses_a_bad_one(
+    capsys,
+):
+    # `eli-vib schema --catalog`: what an editor checks a `tune --catalog`
+    # file against; the bundled catalog passes, a misspelt key and a missing
+    # stiffness (both refused by `tune` with a positioned line) do not
+    jsonschema = pytest.importorskip("jsonschema")
+    from eli_vib.config import loader
+
+    assert main(["schema", "--catalog"]) == 0
+    schema = json.loads(capsys.readouterr().out)
+    jsonschema.Draft202012Validator.check_schema(schema)
+    assert schema["title"] == "eli-vib mount catalog"
+    data = loader.load_document(ROOT / "configs" / "mounts-catalog.yaml").data
+    jsonschema.validate(data, schema)
+    mount = schema["$defs"]["CatalogMount"]["properties"]
+    assert (
+        "Static stiffness along the mount's own axes"
+        in mount["stiffness"]["description"]
+    )
+    first = dict(data["mounts"][0])
+    for bad in ({**first, "stifness": first["stiffness"]}, {"name": "x"}):
+        with pytest.raises(jsonschema.ValidationError):
+            jsonschema.validate({"mounts": [bad]}, schema)
+    assert main(["schema", "--catalog", "--limits"]) == 2
+    assert "give one" in capsys.readouterr().err

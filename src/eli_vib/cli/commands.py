@@ -436,8 +436,12 @@ def example() -> None:
 @cli.command(short_help="Print the JSON Schema of the platform YAML.")
 @opt("--limits", "limits_file", is_flag=True,
      help="Schema of a separate --limits file instead of a platform file.")  # fmt: skip
-def schema(limits_file: bool) -> None:
+@opt("--catalog", is_flag=True, help="Schema of a tune --catalog file instead.")
+def schema(limits_file: bool, catalog: bool) -> None:
     """Print the JSON Schema of the platform YAML (for editors' language servers)."""
     from eli_vib.config.schema import json_schema
 
-    sys.stdout.write(json.dumps(json_schema(limits_file), indent=2) + "\n")
+    if limits_file and catalog:
+        raise UsageError("--limits and --catalog: give one (a file is one of them)")
+    text = json.dumps(json_schema(limits_file, catalog=catalog), indent=2)
+    sys.stdout.write(text + "\n")

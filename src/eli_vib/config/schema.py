@@ -58,7 +58,7 @@ def _read_docs(source: str, docs: dict[str, dict[str, str]]) -> None:
                 docs.setdefault(node.name, {})[stmt.target.id] = text
 
 
-def json_schema(limits_file: bool = False) -> dict[str, Any]:
+def json_schema(limits_file: bool = False, *, catalog: bool = False) -> dict[str, Any]:
     """JSON Schema of the input, with every field's docstring.
 
     Parameters
@@ -66,11 +66,19 @@ def json_schema(limits_file: bool = False) -> dict[str, Any]:
     limits_file : bool
         Schema of a separate ``--limits`` file (the ``limits`` mapping, bare
         or under a ``limits:`` key) instead of a platform file.
+    catalog : bool
+        Schema of a mount catalog (``tune --catalog FILE``) instead.
     """
     root: type[BaseModel] = Limits if limits_file else Platform
+    sources = None
+    if catalog:
+        from eli_vib.config import catalog as catalogs  # deferred: tune's only
+
+        root = catalogs.CatalogFile
+        sources = [*MODEL_MODULES, catalogs]
     models_base.whole_schemas()
     schema = root.model_json_schema()
-    docs = field_docs()
+    docs = field_docs() if sources is None else _docs_of(sources)
     models: dict[str, type] = {}
     stack: list[type] = [Strict]
     while stack:
@@ -104,8 +112,22 @@ def json_schema(limits_file: bool = False) -> dict[str, Any]:
             ],
         }
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
-    schema["title"] = "eli-vib limits" if limits_file else "eli-vib platform"
+    schema["title"] = (
+        "eli-vib mount catalog"
+        if catalog
+        else "eli-vib limits"
+        if limits_file
+        else "eli-vib platform"
+    )
     return schema
+
+
+def _docs_of(modules: list[Any]) -> dict[str, dict[str, str]]:
+    """:func:`field_docs` of the given modules' sources."""
+    docs: dict[str, dict[str, str]] = {}
+    for module in modules:
+        _read_docs(Path(inspect.getfile(module)).read_text(encoding="utf-8"), docs)
+    return docs
 
 
 def _plain(text: str) -> str:
