@@ -342,6 +342,15 @@ def test_runup_picture_is_against_rpm(tmp_path):
     inside = [60 * fn for fn in run.result.natural_hz if 300 <= 60 * fn <= 3000]
     np.testing.assert_allclose(sorted(marks), sorted(inside), rtol=1e-12)
     assert inside  # the case has modes inside the speed range
+    # one decade of speed: labelled 1-2-5 in plain rpm, not in powers of ten
+    fig.canvas.draw()
+    labels = [t.get_text() for t in force_ax.get_xticklabels() if t.get_visible()]
+    lo, hi = force_ax.get_xlim()
+    shown = [
+        t for t, v in zip(labels, force_ax.get_xticks(), strict=True) if lo <= v <= hi
+    ]
+    assert {"500", "1000", "2000"} <= set(shown), shown
+    assert not any("$" in t or "^" in t for t in shown), shown
 
 
 # --- check: support forces at the running speed and over the speed range -----

@@ -372,8 +372,30 @@ def sweep_figure(
         ax.grid(True, which="major", linewidth=0.4)
         ax.grid(True, which="minor", axis="x", linewidth=0.2)
     grid[-1].set_xlabel("frequency [Hz]" if rpm is None else "speed [rpm]")
+    if result.log:
+        _plain_log_ticks(grid[-1], f)
     stamp(fig, title, source)
     return fig
+
+
+PLAIN_DECADES = 2.0
+"""A log axis spanning fewer decades than this is labelled in plain numbers
+(1-2-5: 500, 1000, 2000 rpm; within one decade 1-2-3-4-5-6-8: 300, 400, 500,
+600, 800 rpm): its decades alone would leave one label or none, in powers of
+ten."""
+
+
+def _plain_log_ticks(ax: Any, x: np.ndarray) -> None:
+    """Plain labels on a log x axis that spans less than two decades."""
+    lo, hi = float(np.min(x)), float(np.max(x))
+    if not (lo > 0.0 and hi > lo) or np.log10(hi / lo) >= PLAIN_DECADES:
+        return
+    from matplotlib import ticker  # deferred: drawing only
+
+    subs = (1.0, 2.0, 5.0) if np.log10(hi / lo) >= 1.0 else (1, 2, 3, 4, 5, 6, 8)
+    ax.xaxis.set_major_locator(ticker.LogLocator(base=10.0, subs=subs))
+    ax.xaxis.set_major_formatter(ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+    ax.xaxis.set_minor_formatter(ticker.NullFormatter())
 
 
 # --- simulate --------------------------------------------------------------
