@@ -363,3 +363,18 @@ def test_api_operating_takes_what_the_command_line_passes(tmp_path):
         operating(f, force="Fz", at_hz="25", f_from_hz=1.0, note=quiet)
     with pytest.raises(EliVibError, match="give --at-hz or --at-rpm"):
         operating(f, force="Fz", note=quiet)
+
+
+def test_at_rpm_repeated_on_the_command_line_takes_every_value(tmp_path, capsys):
+    # `--at-rpm 1500 --at-rpm 3000` as `--at-rpm 1500,3000` (not the last only)
+    from eli_vib.cli import main
+
+    f = write(tmp_path, platform())
+    both = ["sweep", f, "--force", "Fz", "--format", "json"]
+    assert main([*both, "--at-rpm", "1500", "--at-rpm", "3000"]) == 0
+    repeated = json.loads(capsys.readouterr().out)["operating"]
+    assert main([*both, "--at-rpm", "1500,3000"]) == 0
+    assert repeated == json.loads(capsys.readouterr().out)["operating"]
+    assert [e["speed_rpm"] for e in repeated] == [1500.0, 3000.0]
+    assert main([*both, "--at-hz", ""]) == 2  # an empty value is still refused
+    assert "--at-hz : not a number: ''" in capsys.readouterr().err

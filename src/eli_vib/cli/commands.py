@@ -61,8 +61,9 @@ SWEEP = (
     opt("--to", "f_to_hz", type=float,
         help="Highest [Hz]  [default: 100, or an unbalance's highest speed]."),
     opt("--points", type=int, help="Grid points (plus f1..f6)  [default: 1000]."),
-    opt("--at-hz", metavar="F1,F2", help="The response at these frequencies only."),
-    opt("--at-rpm", metavar="N1,N2", help="Or at these shaft speeds [rev/min]."),
+    opt("--at-hz", metavar="F1,F2", multiple=True,
+        help="The response at these frequencies only [Hz]."),
+    opt("--at-rpm", metavar="N1,N2", multiple=True, help="Or at these speeds [rpm]."),
     shown("--log/--linear", default=True, help="Logarithmic or linear grid."),
     fmt_option(*CSV), output_option,
     flag("--supports", help="Put each support's stroke and force into the JSON."),
@@ -280,6 +281,7 @@ def sweep(platform: str | None, fmt: str, output: str | None, **kw: Any) -> None
     kw.update(fmt=fmt, guard=o.guards(output, plot), note=o.note)
     # operating points straight from api.operating: api.sweep's module loads
     # the sweep machinery, which they do not need
+    kw.update({n: ",".join(kw[n]) if kw[n] else None for n in ("at_hz", "at_rpm")})
     at = kw["at_hz"] is not None or kw["at_rpm"] is not None
     run = api.operating(platform, **kw) if at else api.sweep(platform, **kw)
     o.draw(plot, run, **how)
