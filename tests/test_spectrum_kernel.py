@@ -601,13 +601,13 @@ def _assert_bound_holds(acc, dt, period, zeta, fractions):
         f = foh.filters(2 * np.pi / p, z, dt)
         f_fine = foh.filters(2 * np.pi / p, z, dt / fine)
         x = foh.histories(
-            foh.modal_histories(foh.refined(acc, fine), f_fine), f_fine.lam
+            foh.modal_histories(foh.refined(acc, fine), f_fine), f_fine.lam[:, None]
         )
         x = np.abs(x)  # (3, rows, samples)
         peak = x.max(axis=2)
         for length in (4, 16):
             states = foh_blocks.block_states(acc, f, length)
-            ends = np.abs(foh_blocks._histories(states, f.lam))
+            ends = np.abs(foh.histories(states, f.lam))
             starts = np.arange(0, acc.size - 1, length)
             stops = np.minimum(starts + length, acc.size - 1)
             # largest |x_q| of each block, both ends included (3, blocks, rows)

@@ -216,8 +216,10 @@ def _powers(log_mu: ComplexArray, block: int) -> ComplexArray:
 def histories(
     eta: ComplexArray, lam: ComplexArray, out: FloatArray | None = None
 ) -> FloatArray:
-    """``u, u', u'' + a_g`` (3, n_rows, n) from ``eta`` (n_rows, n), Eq. (2).
+    """``u, u', u'' + a_g`` (3, *eta.shape) from ``eta``, Eq. (2).
 
+    ``lam`` broadcasts against ``eta``: ``lam[:, None]`` for ``eta`` of
+    shape (n_rows, n), ``lam`` itself for (n, n_rows).
     ``u = 2 Re(eta)``, ``u' = 2 Re(lambda eta)``; and, since
     ``lambda^2 = -2 zeta omega lambda - omega^2``, each ``X_q = 2 Re(lambda^q
     eta)`` obeys ``X_{q+2} = -2 zeta omega X_{q+1} - omega^2 X_q``, so
@@ -229,10 +231,10 @@ def histories(
         out = np.empty((3, *eta.shape))
     u, v, a = out
     np.multiply(2.0, er, out=u)
-    np.multiply((2.0 * lam.real)[:, None], er, out=v)
-    v -= (2.0 * lam.imag)[:, None] * ei
-    np.multiply((2.0 * lam.real)[:, None], v, out=a)
-    a -= (np.abs(lam) ** 2)[:, None] * u
+    np.multiply(2.0 * lam.real, er, out=v)
+    v -= (2.0 * lam.imag) * ei
+    np.multiply(2.0 * lam.real, v, out=a)
+    a -= (np.abs(lam) ** 2) * u
     return out
 
 

@@ -30,6 +30,7 @@ from eli_vib.physics.foh import (
     after_record,
     extrema_within,
     filters,
+    histories,
 )
 
 FloatArray = npt.NDArray[np.float64]
@@ -102,7 +103,7 @@ def block_peaks(
     run = _Run(acc, fine, states, length, m)
     # first the blocks on both sides of each row's largest |x_q| at the
     # blocks' ends: their samples raise the lower bound of the peak
-    ends = np.abs(_histories(states, coarse.lam))
+    ends = np.abs(histories(states, coarse.lam))
     at = np.argmax(ends, axis=1)  # (3, rows)
     every = np.arange(rows)
     b1 = np.clip(np.concatenate([at - 1, at]).ravel(), 0, run.last)
@@ -326,23 +327,6 @@ def reaching_blocks(
     return chosen
 
 
-def _histories(eta: ComplexArray, lam: ComplexArray) -> FloatArray:
-    """``x_0, x_1, x_2 = 2 Re(lambda^q eta)`` (3, *eta.shape): ``u, u', u'' + a_g``.
-
-    ``lam`` broadcasts against ``eta`` (a row's pole along its axis).
-    ``2 Re(c eta) = 2 Re(c) Re(eta) - 2 Im(c) Im(eta)`` for ``c = 1,
-    lambda, lambda^2``, written in place (a fourth array for the products).
-    """
-    er, ei = eta.real, eta.imag
-    out = np.empty((4, *eta.shape))
-    np.multiply(2.0, er, out=out[0])
-    for q, c in ((1, lam), (2, lam * lam)):
-        np.multiply(2.0 * c.real, er, out=out[q])
-        np.multiply(2.0 * c.imag, ei, out=out[3])
-        out[q] -= out[3]
-    return out[:3]
-
-
 class _Run:
     """Chosen blocks stepped at the fine step from their start states.
 
@@ -402,7 +386,7 @@ class _Run:
         """Largest ``|x_q|`` at the (sub-)samples of each block (3, n_blocks)."""
         out = np.empty((3, r.size))
         for part, eta, _ in self.chunks(b, r):
-            x = _histories(eta, self.f.lam[r[part]])
+            x = histories(eta, self.f.lam[r[part]])
             np.abs(x, out=x)
             short = self._past_end(b[part])
             if short is not None:
@@ -426,7 +410,7 @@ class _Run:
         for part, eta, a in self.chunks(b, r):
             rp = r[part]
             lp = lam[rp]
-            xs = _histories(eta, lp)
+            xs = histories(eta, lp)
             x3 = 2.0 * lp.real * xs[2] - np.abs(lp) ** 2 * xs[1]
             short = self._past_end(b[part])
             for q in range(3):

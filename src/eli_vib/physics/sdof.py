@@ -305,7 +305,7 @@ def sdof_response(
         for c0 in range(0, live.size, step):
             rows = live[c0 : c0 + step]
             f = filters(omega[rows], zeta[rows], dt_s)
-            out[:, rows] = histories(modal_histories(acc, f), f.lam)
+            out[:, rows] = histories(modal_histories(acc, f), f.lam[:, None])
     _finite(out, dt_s, acc)
     u, v, a = out.reshape(3, *shape)
     return SdofHistories(displacement_m=u, velocity_m_s=v, acceleration_m_s2=a)
